@@ -1,0 +1,1 @@
+//! Gain synthesis from a communication graph (graph and matrix math only, no robot code).

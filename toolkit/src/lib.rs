@@ -1,0 +1,2 @@
+//! elsync: the paper's model (generated from CasADi), plant, observer, controller,
+//! simulator, gain calculator and report.
