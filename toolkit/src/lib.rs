@@ -1,2 +1,4 @@
 //! elsync: the paper's model (generated from CasADi), plant, observer, controller,
 //! simulator, gain calculator and report.
+
+pub mod model;

@@ -1,0 +1,24 @@
+"""`python -m elsync_symbolic {emit,verify} ...`: dispatches to the subcommand's `main`."""
+
+import argparse
+import importlib
+import sys
+
+SUBCOMMANDS = {
+    "emit": "generate the Rust model module and golden vectors (--check: compare only)",
+    "verify": "check every claim of the paper and write the verdicts (--check: compare only)",
+}
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="python -m elsync_symbolic")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, help_text in SUBCOMMANDS.items():
+        sub.add_parser(name, help=help_text, add_help=False)
+    args, rest = parser.parse_known_args(argv)
+    module = importlib.import_module(f"elsync_symbolic.{args.command}")  # lazy: only the one run
+    return module.main(rest)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
