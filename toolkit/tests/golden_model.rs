@@ -1,0 +1,164 @@
+//! Golden vectors: every generated model function against CasADi's own numeric evaluation
+//! of the same SX Function, at the seeded points of `toolkit/tests/golden/*.json` (written
+//! by `python -m elsync_symbolic emit`, which also checks them with `emit --check`).
+//!
+//! Tolerance: an entry passes when |rust − casadi| ≤ 1e-13 · max(|casadi|, scale, MIN_POSITIVE).
+//! `scale` (stored per entry by the emitter) is the largest magnitude of any input,
+//! constant or intermediate value that the entry's computation reads: the rounding error of
+//! a straight-line float computation is a modest multiple of ε = 2.2e-16 times its largest
+//! term, not of its result, which may have cancelled (e.g. q̈ = M⁻¹(τ − C q̇ − G) with τ ≈ G,
+//! or sin(1000 + q2), whose argument itself is only known to ulp(1000) ≈ 1.1e-13). 1e-13 is
+//! ~450 ε: room for a different platform libm (a few ulps per call, compounded over the
+//! ≤ 100 operations of a function) while still catching any wrong operation, operand or
+//! constant. Rust and CasADi run the same operations in the same order on this machine, so
+//! the measured error is far below it (printed with `--nocapture`). A scale of 0 means every
+//! term is exactly zero (a structural zero, emitted as the literal `0.0`): the floor
+//! f64::MIN_POSITIVE (the smallest normal) then demands an exact zero without dividing by 0.
+
+use elsync::model::generated as model;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// Relative tolerance, justified in the module documentation.
+const RELATIVE_TOLERANCE: f64 = 1e-13;
+/// The issue asks for at least this many golden points per function.
+const MIN_CASES: usize = 200;
+
+#[derive(Deserialize)]
+struct Golden {
+    function: String,
+    inputs: Vec<String>,
+    cases: Vec<Case>,
+}
+
+#[derive(Deserialize)]
+struct Case {
+    #[serde(rename = "in")]
+    inputs: Vec<Vec<f64>>,
+    out: Vec<f64>,
+    scale: Vec<f64>,
+}
+
+/// A generated function called on the inputs of one golden case.
+type Eval = fn(&[Vec<f64>]) -> Vec<f64>;
+
+fn a<const N: usize>(v: &[f64]) -> [f64; N] {
+    v.try_into()
+        .expect("golden input has the length of the Rust argument")
+}
+
+/// Every generated function, with the contract's signature spelled out.
+const FUNCTIONS: &[(&str, Eval)] = &[
+    ("o_from_physical", |x| {
+        model::o_from_physical(&a(&x[0])).to_vec()
+    }),
+    ("mass_matrix", |x| {
+        model::mass_matrix(x[0][0], &a(&x[1])).to_vec()
+    }),
+    ("mass_matrix_inv", |x| {
+        model::mass_matrix_inv(x[0][0], &a(&x[1])).to_vec()
+    }),
+    ("mass_det", |x| vec![model::mass_det(x[0][0], &a(&x[1]))]),
+    ("gravity", |x| {
+        model::gravity(&a(&x[0]), &a(&x[1]), x[2][0]).to_vec()
+    }),
+    ("coriolis_qd", |x| {
+        model::coriolis_qd(x[0][0], &a(&x[1]), &a(&x[2])).to_vec()
+    }),
+    ("transform", |x| {
+        model::transform(x[0][0], &a(&x[1])).to_vec()
+    }),
+    ("a_matrix", |x| model::a_matrix(x[0][0], &a(&x[1])).to_vec()),
+    ("d_matrix", |x| model::d_matrix(x[0][0], &a(&x[1])).to_vec()),
+    ("d_matrix_inv", |x| {
+        model::d_matrix_inv(x[0][0], &a(&x[1])).to_vec()
+    }),
+    ("delta", |x| vec![model::delta(x[0][0], &a(&x[1]))]),
+    ("f_vector", |x| {
+        model::f_vector(x[0][0], &a(&x[1]), &a(&x[2])).to_vec()
+    }),
+    ("t22", |x| vec![model::t22(x[0][0], &a(&x[1]))]),
+    ("int_m12", |x| vec![model::int_m12(x[0][0], &a(&x[1]))]),
+    ("forward_dynamics", |x| {
+        model::forward_dynamics(&a(&x[0]), &a(&x[1]), &a(&x[2]), &a(&x[3]), x[4][0]).to_vec()
+    }),
+    ("forward_dynamics_jac", |x| {
+        model::forward_dynamics_jac(&a(&x[0]), &a(&x[1]), &a(&x[2]), &a(&x[3]), x[4][0]).to_vec()
+    }),
+    ("z_from_qd", |x| {
+        model::z_from_qd(x[0][0], &a(&x[1]), &a(&x[2])).to_vec()
+    }),
+    ("z_dot", |x| {
+        model::z_dot(x[0][0], &a(&x[1]), &a(&x[2]), &a(&x[3])).to_vec()
+    }),
+    ("energy", |x| {
+        vec![model::energy(&a(&x[0]), &a(&x[1]), &a(&x[2]), x[3][0])]
+    }),
+];
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn load(name: &str) -> Golden {
+    let path = golden_dir().join(format!("{name}.json"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+}
+
+/// The error of `got` relative to the tolerance's normaliser; ≤ RELATIVE_TOLERANCE passes.
+fn relative_error(got: f64, expected: f64, scale: f64) -> f64 {
+    (got - expected).abs() / expected.abs().max(scale).max(f64::MIN_POSITIVE)
+}
+
+#[test]
+fn every_generated_function_matches_casadi() {
+    for (name, eval) in FUNCTIONS {
+        let golden = load(name);
+        assert_eq!(golden.function, *name);
+        assert!(golden.cases.len() >= MIN_CASES, "{name}: too few cases");
+        let mut worst = 0.0_f64;
+        for case in &golden.cases {
+            assert_eq!(case.inputs.len(), golden.inputs.len(), "{name}: arity");
+            let got = eval(&case.inputs);
+            assert_eq!(got.len(), case.out.len(), "{name}: output length");
+            for (k, (&g, (&e, &s))) in got.iter().zip(case.out.iter().zip(&case.scale)).enumerate()
+            {
+                let err = relative_error(g, e, s);
+                assert!(g.is_finite(), "{name}[{k}] at {:?}: {g}", case.inputs);
+                assert!(
+                    err <= RELATIVE_TOLERANCE,
+                    "{name}[{k}] at {:?}: rust {g:e}, casadi {e:e}, scale {s:e}, error {err:e}",
+                    case.inputs
+                );
+                worst = worst.max(err);
+            }
+        }
+        println!(
+            "{name}: {} cases, worst relative error {worst:e}",
+            golden.cases.len()
+        );
+    }
+}
+
+#[test]
+fn every_golden_file_is_tested() {
+    let mut files: Vec<String> = std::fs::read_dir(golden_dir())
+        .expect("golden directory")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .map(|p| p.file_stem().expect("stem").to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let mut tested: Vec<String> = FUNCTIONS.iter().map(|(n, _)| n.to_string()).collect();
+    tested.sort();
+    assert_eq!(files, tested);
+}
+
+#[test]
+fn tolerance_rejects_an_error_above_it_and_demands_exact_zeros() {
+    assert!(relative_error(1.0 + 1e-12, 1.0, 0.5) > RELATIVE_TOLERANCE);
+    assert!(relative_error(1.0 + 1e-14, 1.0, 0.5) <= RELATIVE_TOLERANCE);
+    assert!(relative_error(1e-300, 0.0, 0.0) > RELATIVE_TOLERANCE);
+    assert_eq!(relative_error(0.0, 0.0, 0.0), 0.0);
+}
