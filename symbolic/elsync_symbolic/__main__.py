@@ -16,7 +16,16 @@ def main(argv: list[str]) -> int:
     for name, help_text in SUBCOMMANDS.items():
         sub.add_parser(name, help=help_text, add_help=False)
     args, rest = parser.parse_known_args(argv)
-    module = importlib.import_module(f"elsync_symbolic.{args.command}")  # lazy: only the one run
+    name = f"elsync_symbolic.{args.command}"
+    try:
+        module = importlib.import_module(name)  # lazily: only the subcommand that runs
+    except ModuleNotFoundError as e:
+        if e.name != name:
+            raise
+        print(
+            f"elsync_symbolic: subcommand {args.command!r} is not installed ({e})", file=sys.stderr
+        )
+        return 1
     return module.main(rest)
 
 

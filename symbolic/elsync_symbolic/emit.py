@@ -11,7 +11,7 @@ from pathlib import Path
 
 from . import emit_functions, golden
 from .rust_codegen import Signature, render_function, rustfmt
-from .sx_walk import walk
+from .sx_walk import UnsupportedOpError, walk
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = Path("toolkit/src/model/generated.rs")
@@ -62,7 +62,11 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--check", action="store_true", help="compare, do not write")
     parser.add_argument("--root", type=Path, default=ROOT, help="repository root")
     args = parser.parse_args(argv)
-    files = emission()
+    try:
+        files = emission()
+    except (UnsupportedOpError, RuntimeError, OSError) as e:
+        print(f"emit: {e}", file=sys.stderr)
+        return 1
     if args.check:
         stale = stale_files(args.root, files)
         for p in stale:

@@ -28,7 +28,6 @@ EXTREME_ANGLE = 1e3  # rad
 RANGES = {"qd": 10.0, "qdd": 50.0, "tau": 20.0, "z": 10.0}
 
 _PY_OPS = {
-    "assign": lambda a: a,
     "add": np.add,
     "sub": np.subtract,
     "mul": np.multiply,

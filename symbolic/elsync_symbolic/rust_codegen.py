@@ -6,8 +6,8 @@ sign(0) = 0 (and sign keeps -0.0 and NaN), comparisons and logic give 1.0 / 0.0 
 "true" meaning "!= 0" as in C, if_else_zero(c, x) = (c == 0 ? 0 : x), fmod is C's fmod
 (Rust's `%` on f64), pow and constpow are C's pow (`powf`), fmin/fmax are C's (NaN-ignoring,
 as Rust's `min`/`max`). Functions Rust takes from the platform libm (sin, exp, pow, atan2,
-hypot, log1p, ...) give the same bits as CasADi; asinh, acosh and atanh are computed by
-Rust's std in its own way and agree to a few ulps.
+hypot, log1p, ...) give the same bits as CasADi; asinh and acosh are computed by Rust's
+std in its own way, atanh by the formula below, and agree to a few ulps.
 """
 
 import subprocess
@@ -17,7 +17,6 @@ from .sx_walk import Instr, Program, Value
 
 #: op name -> Rust template over operands {0}, {1}; "R" marks a method receiver slot.
 RUST_OPS: dict[str, str] = {
-    "assign": "{0}",
     "add": "{0} + {1}",
     "sub": "{0} - {1}",
     "mul": "{0} * {1}",
@@ -50,7 +49,8 @@ RUST_OPS: dict[str, str] = {
     "tanh": "R{0}.tanh()",
     "asinh": "R{0}.asinh()",
     "acosh": "R{0}.acosh()",
-    "atanh": "R{0}.atanh()",
+    # Not Rust's atanh, which loses ~100 ulp near -1; glibc's formula, by symmetry:
+    "atanh": "R(0.5 * (2.0 * {0}.abs() / (1.0 - {0}.abs())).ln_1p()).copysign({0})",
     "floor": "R{0}.floor()",
     "ceil": "R{0}.ceil()",
     "fabs": "R{0}.abs()",
@@ -75,12 +75,38 @@ class Signature:
     doc: tuple[str, ...]
 
 
+#: Rust's std::f64::consts by their documented decimal expansions (which parse to the same
+#: f64 in Python and Rust); a constant equal to one is emitted by name, as clippy wants.
+STD_CONSTS = {
+    float(digits): f"std::f64::consts::{name}"
+    for name, digits in (
+        ("PI", "3.14159265358979323846264338327950288"),
+        ("TAU", "6.28318530717958647692528676655900577"),
+        ("E", "2.71828182845904523536028747135266250"),
+        ("FRAC_PI_2", "1.57079632679489661923132169163975144"),
+        ("FRAC_PI_3", "1.04719755119659774615421446109316763"),
+        ("FRAC_PI_4", "0.785398163397448309615660845819875721"),
+        ("FRAC_PI_6", "0.52359877559829887307710723054658381"),
+        ("FRAC_PI_8", "0.39269908169872415480783042290993786"),
+        ("FRAC_1_PI", "0.318309886183790671537767526745028724"),
+        ("FRAC_2_PI", "0.636619772367581343075535053490057448"),
+        ("SQRT_2", "1.41421356237309504880168872420969808"),
+        ("FRAC_1_SQRT_2", "0.707106781186547524400844362104849039"),
+        ("LN_2", "0.693147180559945309417232121458176568"),
+        ("LN_10", "2.30258509299404568401799145468436421"),
+    )
+}
+
+
 def float_literal(x: float) -> str:
-    """A Rust f64 literal that parses back to exactly `x` (Python's repr round-trips)."""
+    """Rust text that evaluates to exactly `x`: Python's repr (which round-trips), a
+    std constant's name, or f64::NAN / f64::INFINITY / f64::NEG_INFINITY."""
     if x != x:
         return "f64::NAN"
     if x in (float("inf"), float("-inf")):
         return "f64::INFINITY" if x > 0 else "f64::NEG_INFINITY"
+    if abs(x) in STD_CONSTS:
+        return f"{'-' if x < 0 else ''}{STD_CONSTS[abs(x)]}"
     return repr(x)
 
 
@@ -93,8 +119,8 @@ def _operand(v: Value, names: tuple[str, ...], n_in: tuple[int, ...], ctx: str) 
         i, nz = v.ref
         return names[i] if n_in[i] == 1 else f"{names[i]}[{nz}]"
     text = float_literal(v.ref)
-    if ctx == "receiver" and not text.startswith("f64::"):
-        text = f"{text}_f64"
+    if ctx == "receiver" and text.lstrip("-")[0].isdigit():
+        text = f"{text}_f64"  # a bare literal's type would be ambiguous
     return f"({text})" if ctx != "bare" and text.startswith("-") else text
 
 
