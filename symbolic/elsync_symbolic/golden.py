@@ -1,10 +1,10 @@
 """Golden vectors: seeded inputs and CasADi's outputs for every emitted function.
 
-Each case also carries, per output entry, the *scale of its terms*: the largest magnitude
-of any value (input, constant or intermediate) that the entry's computation reads, found
-by re-running the walked program in floating point. The Rust test measures the error of an
-entry relative to max(|expected|, scale), because the rounding error of a computation is
-proportional to the largest term that enters it, not to the (possibly cancelled) result.
+Each case also carries, per output entry, the *scale of its terms*: the first-order
+rounding-error bound of `error_bound` in units of ε (≥ |value|; the sizes of the terms the
+entry is computed from, weighted by its sensitivity to them). The Rust test measures the
+error of an entry relative to max(|expected|, scale), because the rounding error of a
+computation is proportional to its terms, not to the (possibly cancelled) result.
 """
 
 import functools
@@ -17,7 +17,8 @@ import numpy as np
 
 from . import model
 from .emit_functions import INPUT_LEN, Spec, function
-from .sx_walk import Program, Value, walk
+from .error_bound import evaluate
+from .sx_walk import walk
 
 SEED = 20261212
 N_CASES = 240
@@ -26,79 +27,6 @@ EXTREME_ANGLE = 1e3  # rad
 
 #: Sampling range of each non-parameter input (uniform), by name.
 RANGES = {"qd": 10.0, "qdd": 50.0, "tau": 20.0, "z": 10.0}
-
-_PY_OPS = {
-    "add": np.add,
-    "sub": np.subtract,
-    "mul": np.multiply,
-    "div": np.divide,
-    "neg": np.negative,
-    "sq": np.square,
-    "twice": lambda a: 2.0 * a,
-    "inv": lambda a: 1.0 / a,
-    "fmod": np.fmod,
-    "lt": lambda a, b: float(a < b),
-    "le": lambda a, b: float(a <= b),
-    "eq": lambda a, b: float(a == b),
-    "ne": lambda a, b: float(a != b),
-    "not": lambda a: float(a == 0),
-    "and": lambda a, b: float(a != 0 and b != 0),
-    "or": lambda a, b: float(a != 0 or b != 0),
-    "if_else_zero": lambda c, x: 0.0 if c == 0 else x,
-    "sign": np.sign,
-    "exp": np.exp,
-    "log": np.log,
-    "sqrt": np.sqrt,
-    "sin": np.sin,
-    "cos": np.cos,
-    "tan": np.tan,
-    "asin": np.arcsin,
-    "acos": np.arccos,
-    "atan": np.arctan,
-    "sinh": np.sinh,
-    "cosh": np.cosh,
-    "tanh": np.tanh,
-    "asinh": np.arcsinh,
-    "acosh": np.arccosh,
-    "atanh": np.arctanh,
-    "floor": np.floor,
-    "ceil": np.ceil,
-    "fabs": np.fabs,
-    "log1p": np.log1p,
-    "expm1": np.expm1,
-    "pow": np.power,
-    "constpow": np.power,
-    "fmin": np.fmin,
-    "fmax": np.fmax,
-    "copysign": np.copysign,
-    "atan2": np.arctan2,
-    "hypot": np.hypot,
-}
-
-
-def evaluate(p: Program, inputs: list[list[float]]) -> tuple[list[float], list[float]]:
-    """(values, scales) of the single output of `p` at `inputs`, in numpy floating point
-    (close to, not bit-identical with, CasADi); scale = largest |term| the entry reads."""
-    value: dict[Value, float] = {}
-    scale: dict[Value, float] = {}
-
-    def get(v: Value) -> float:
-        if v.kind == "const":
-            value[v], scale[v] = v.ref, abs(v.ref)
-        elif v.kind == "input":
-            x = inputs[v.ref[0]][v.ref[1]]
-            value[v], scale[v] = x, abs(x)
-        return value[v]
-
-    with np.errstate(all="ignore"):
-        for ins in p.instrs:
-            args = [get(a) for a in ins.args]
-            out = Value("var", ins.k)
-            value[out] = float(_PY_OPS[ins.op](*args))
-            scale[out] = max([abs(value[out])] + [scale[a] for a in ins.args])
-        outs = p.outputs[0]
-        vals = [get(v) for v in outs]
-    return vals, [scale[v] for v in outs]
 
 
 def _physical(rng: np.random.Generator) -> list[float]:

@@ -21,7 +21,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from elsync_symbolic import emit, emit_functions
+from elsync_symbolic import emit, emit_functions, golden, model
+from elsync_symbolic.error_bound import evaluate
 from elsync_symbolic.rust_codegen import Signature, float_literal, render_function
 from elsync_symbolic.sx_walk import OP_NAMES, UnsupportedOpError, walk
 
@@ -271,3 +272,26 @@ def test_emit_check_detects_a_modified_and_an_extra_file(tmp_path, capsys):
     err = capsys.readouterr().err
     assert str(emit.GENERATED) in err and "removed_function.json" in err
     assert "mass_matrix.json" not in err
+
+
+def test_golden_cases_cover_extreme_angles_and_random_robots():
+    spec = next(s for s in emit_functions.SPECS if s.name == "forward_dynamics")
+    cases = golden.cases(spec)
+    assert len(cases) >= 200
+    q = [x for c in cases for x in c["in"][0]]
+    assert 1e3 in q and -1e3 in q
+    assert sum(abs(x) > 10 for x in q) >= len(cases) // 5
+    o_paper = golden.o_and_g(list(model.PAPER_PHYSICAL))[0]
+    robots = {tuple(c["in"][3]) for c in cases}
+    assert tuple(o_paper) in robots and len(robots) == len(cases) - golden.N_PAPER + 1
+
+
+def test_error_bound_keeps_the_size_of_cancelled_terms():
+    # (x + y) - 1e8 at x = 1e8, y = 1: the result is 1, its rounding error up to ~ε 1e8.
+    f = ca.Function("cancel", [X, Y], [(X + Y) - 1e8])
+    values, bound = evaluate(walk(f), [[1e8], [1.0]])
+    assert values == [1.0]
+    assert bound == [1e8 + 2]  # |x + y| + |(x + y) - 1e8|
+    g = ca.Function("sine", [X, Y], [ca.sin(X + Y)])
+    _, bound = evaluate(walk(g), [[1e3], [0.25]])
+    assert bound[0] >= abs(math.cos(1e3 + 0.25)) * 1e3  # carries the argument's rounding

@@ -3,17 +3,19 @@
 //! by `python -m elsync_symbolic emit`, which also checks them with `emit --check`).
 //!
 //! Tolerance: an entry passes when |rust − casadi| ≤ 1e-13 · max(|casadi|, scale, MIN_POSITIVE).
-//! `scale` (stored per entry by the emitter) is the largest magnitude of any input,
-//! constant or intermediate value that the entry's computation reads: the rounding error of
-//! a straight-line float computation is a modest multiple of ε = 2.2e-16 times its largest
-//! term, not of its result, which may have cancelled (e.g. q̈ = M⁻¹(τ − C q̇ − G) with τ ≈ G,
-//! or sin(1000 + q2), whose argument itself is only known to ulp(1000) ≈ 1.1e-13). 1e-13 is
-//! ~450 ε: room for a different platform libm (a few ulps per call, compounded over the
-//! ≤ 100 operations of a function) while still catching any wrong operation, operand or
-//! constant. Rust and CasADi run the same operations in the same order on this machine, so
-//! the measured error is far below it (printed with `--nocapture`). A scale of 0 means every
-//! term is exactly zero (a structural zero, emitted as the literal `0.0`): the floor
-//! f64::MIN_POSITIVE (the smallest normal) then demands an exact zero without dividing by 0.
+//! `scale` (stored per entry by the emitter, symbolic/elsync_symbolic/error_bound.py) is a
+//! first-order running error bound in units of ε = 2.2e-16: every operation adds its own
+//! result's magnitude to the propagated bounds of its operands, weighted by the partial
+//! derivatives (Wilkinson). So scale ≥ |result|, and it keeps the size of the terms where a
+//! result cancels (q̈ = M⁻¹(τ − C q̇ − G) with τ ≈ G) or is ill-conditioned (sin(1000 + q2),
+//! whose argument is only known to ulp(1000) ≈ 1.1e-13). A correct evaluation errs by at
+//! most about ε · scale; 1e-13 ≈ 450 ε leaves room for another platform's libm (an ulp or
+//! two per call instead of ½) while still catching a wrong operation or operand, or a
+//! constant off by more than ~1e-13 relative (test_emit.py checks constants bit for bit). Rust and CasADi run the same
+//! operations in the same order on the same libm here, so the measured error is 0 (printed
+//! with `--nocapture`). A scale of 0 means the entry is a constant (emitted as a literal,
+//! e.g. the structural zero of T21): the floor f64::MIN_POSITIVE (the smallest normal) then
+//! demands the exact constant without dividing by 0.
 
 use elsync::model::generated as model;
 use serde::Deserialize;
