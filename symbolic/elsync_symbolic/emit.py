@@ -2,7 +2,8 @@
 
 Writes toolkit/src/model/generated.rs (every function of `emit_functions.SPECS`, walked
 instruction by instruction after CSE) and toolkit/tests/golden/*.json. With `--check`,
-writes nothing and exits 1 naming each file that differs from a fresh emission.
+writes nothing and exits 1 naming each file that differs from a fresh emission (golden
+outputs may differ in the last ulps that another platform's libm changes; see `golden`).
 """
 
 import argparse
@@ -46,11 +47,18 @@ def emission() -> dict[Path, str]:
 
 
 def stale_files(root: Path, files: dict[Path, str]) -> list[Path]:
-    """The files under `root` whose content differs from `files` (or that are missing),
-    plus golden files that no function emits any more."""
-    stale = [p for p, text in files.items() if _read(root / p) != text]
+    """The files under `root` that differ from `files` (the Rust source byte for byte, the
+    golden vectors by `golden.same_vectors`) or are missing, plus golden files that no
+    function emits any more."""
+    stale = [p for p, text in files.items() if not _matches(p, _read(root / p), text)]
     extra = sorted(set((root / GOLDEN_DIR).glob("*.json")) - {root / p for p in files})
     return stale + [p.relative_to(root) for p in extra]
+
+
+def _matches(path: Path, committed: str | None, fresh: str) -> bool:
+    if committed is None:
+        return False
+    return golden.same_vectors(committed, fresh) if path.suffix == ".json" else committed == fresh
 
 
 def _read(path: Path) -> str | None:

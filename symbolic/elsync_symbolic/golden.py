@@ -105,3 +105,41 @@ def vectors(spec: Spec) -> str:
     lines = [json.dumps(c, separators=(",", ":")) for c in cases(spec)]
     body = ",\n".join(lines)
     return f'{json.dumps(head)[:-1]}, "cases": [\n{body}\n]}}\n'
+
+
+#: `emit --check` accepts golden outputs that differ from a fresh emission by this much
+#: relative to max(|value|, scale): CasADi's outputs come from the platform libm, whose
+#: last bit may differ between versions (≤ a few ulp ≈ 1e-15 of the result's terms).
+OUT_TOLERANCE = 1e-15
+#: ... and scales that differ by this much relative: numpy (which computes them) may pick
+#: other SIMD kernels on another CPU; a scale is a bound, needed to a few digits only.
+SCALE_TOLERANCE = 1e-9
+
+
+def same_vectors(committed: str, fresh: str) -> bool:
+    """Whether a committed golden file matches a fresh emission: identical text, or the same
+    functions, seeds and inputs with outputs and scales equal up to the platform tolerances
+    above (so a stale or hand-edited file is caught, another libm is not)."""
+    if committed == fresh:
+        return True
+    try:
+        old, new = json.loads(committed), json.loads(fresh)
+    except json.JSONDecodeError:
+        return False
+    head = ("function", "inputs", "seed")
+    if [old.get(k) for k in head] != [new[k] for k in head]:
+        return False
+    if not isinstance(old.get("cases"), list) or len(old["cases"]) != len(new["cases"]):
+        return False
+    return all(_same_case(a, b) for a, b in zip(old["cases"], new["cases"], strict=True))
+
+
+def _same_case(old: dict, new: dict) -> bool:
+    if old.get("in") != new["in"] or len(old.get("out", [])) != len(new["out"]):
+        return False
+    if len(old.get("scale", [])) != len(new["scale"]):
+        return False
+    for a, b, sa, sb in zip(old["out"], new["out"], old["scale"], new["scale"], strict=True):
+        if abs(a - b) > OUT_TOLERANCE * max(abs(b), sb) or abs(sa - sb) > SCALE_TOLERANCE * sb:
+            return False
+    return True

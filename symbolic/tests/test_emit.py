@@ -10,6 +10,7 @@ platform libm like CasADi does (so they are bit-identical on this machine), exce
 acosh and atanh, which Rust's std computes itself, correctly rounded to within a few ulps.
 """
 
+import json
 import math
 import shutil
 import struct
@@ -295,3 +296,22 @@ def test_error_bound_keeps_the_size_of_cancelled_terms():
     g = ca.Function("sine", [X, Y], [ca.sin(X + Y)])
     _, bound = evaluate(walk(g), [[1e3], [0.25]])
     assert bound[0] >= abs(math.cos(1e3 + 0.25)) * 1e3  # carries the argument's rounding
+
+
+def test_golden_comparison_tolerates_last_ulps_only():
+    spec = next(s for s in emit_functions.SPECS if s.name == "delta")
+    fresh = golden.vectors(spec)
+    data = json.loads(fresh)
+    case = data["cases"][7]
+
+    def variant(key: str, factor: float) -> str:
+        scaled = [[x * factor for x in v] for v in case[key]] if key == "in" else None
+        new = dict(case, **{key: scaled or [x * factor for x in case[key]]})
+        return json.dumps(dict(data, cases=[*data["cases"][:7], new, *data["cases"][8:]]))
+
+    assert golden.same_vectors(variant("out", 1 + 2.2e-16), fresh)  # another libm's last bit
+    assert not golden.same_vectors(variant("out", 1 + 1e-12), fresh)  # a stale value
+    assert golden.same_vectors(variant("scale", 1 + 1e-12), fresh)
+    assert not golden.same_vectors(variant("scale", 2.0), fresh)
+    assert not golden.same_vectors(variant("in", 1 + 2.2e-16), fresh)  # inputs are exact
+    assert not golden.same_vectors(fresh[:-5], fresh)
