@@ -134,8 +134,8 @@ def _expression(ins: Instr, names: tuple[str, ...], n_in: tuple[int, ...]) -> st
 
 def render_function(sig: Signature, p: Program) -> str:
     """`pub fn` source for one program; scalar inputs are `f64`, others `&[f64; n]`."""
-    if len(p.outputs) != 1:
-        raise ValueError(f"function {p.name!r}: exactly one output expected")
+    if len(p.outputs) != 1 or len(sig.inputs) != len(p.n_in):
+        raise ValueError(f"function {p.name!r}: one output and {len(p.n_in)} input names expected")
     read = {v.ref[0] for v in p.uses() if v.kind == "input"}
     params = ", ".join(
         f"{'' if i in read else '_'}{n}: {'f64' if p.n_in[i] == 1 else f'&[f64; {p.n_in[i]}]'}"
@@ -144,11 +144,11 @@ def render_function(sig: Signature, p: Program) -> str:
     out = p.outputs[0]
     ret = "f64" if len(out) == 1 else f"[f64; {len(out)}]"
     lines = [f"let w{ins.k} = {_expression(ins, sig.inputs, p.n_in)};" for ins in p.instrs]
-    values = [_operand(v, sig.inputs, p.n_in, "bare") for v in out]
     if len(out) == 1 and p.instrs and out[0] == Value("var", p.instrs[-1].k):
         tail = _expression(p.instrs[-1], sig.inputs, p.n_in)  # no `let x = ..; x`
         lines.pop()
     else:
+        values = [_operand(v, sig.inputs, p.n_in, "bare") for v in out]
         tail = values[0] if len(out) == 1 else f"[{', '.join(values)}]"
     doc = "".join(f"/// {d}\n" if d else "///\n" for d in sig.doc)
     body = "".join(f"    {line}\n" for line in lines)

@@ -3,8 +3,9 @@
 CasADi reuses work-vector slots; here every computing instruction k gets its own value
 `Value("var", k)`, so a consumer renders it as `w{k}` without caring about slot reuse.
 Inputs and constants are not instructions of the program: they become operands
-(`Value("input", (input_index, row_major_free_index))`, `Value("const", float)`) that
-consumers substitute directly. Nothing here knows about Rust.
+(`Value("input", (input_index, nonzero_index))`, `Value("const", float)`) that consumers
+substitute directly. Structural zeros of an output become the constant 0.0, so outputs
+are dense. Nothing here knows about Rust.
 """
 
 from dataclasses import dataclass

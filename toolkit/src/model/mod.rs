@@ -101,6 +101,16 @@ impl RobotParams {
 
     /// $O$ and $g$ after checking that every parameter is finite and positive and that
     /// $M(q)$ is positive definite for every $q_2$ (see [`ModelParams::from_o`]).
+    ///
+    /// ```
+    /// use elsync::model::{generated, RobotParams, RobotParamsError};
+    /// let p = RobotParams::paper().model()?;
+    /// let m = generated::mass_matrix(0.3, &p.o); // column-major M(q)
+    /// assert!(m[0] > 0.0 && generated::mass_det(0.3, &p.o) > 0.0);
+    /// let bad = RobotParams { m2: -0.4, ..RobotParams::paper() };
+    /// assert!(matches!(bad.model(), Err(RobotParamsError::NotPositive { name: "m2", .. })));
+    /// # Ok::<(), RobotParamsError>(())
+    /// ```
     pub fn model(&self) -> Result<ModelParams, RobotParamsError> {
         const NAMES: [&str; 9] = ["m1", "m2", "l1", "l2", "lc1", "lc2", "j1", "j2", "g"];
         let values = self.as_array();
