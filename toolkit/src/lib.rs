@@ -2,3 +2,4 @@
 //! simulator, gain calculator and report.
 
 pub mod input;
+pub mod model;
