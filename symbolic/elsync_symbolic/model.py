@@ -61,8 +61,18 @@ class Symbols:
 def symbols() -> Symbols:
     s = ca.SX.sym
     return Symbols(
-        q1=s("q1"), q2=s("q2"), qd1=s("qd1"), qd2=s("qd2"), qdd1=s("qdd1"), qdd2=s("qdd2"),
-        z1=s("z1"), z2=s("z2"), u1=s("u1"), u2=s("u2"), O=s("O", 5), g=s("g"),
+        q1=s("q1"),
+        q2=s("q2"),
+        qd1=s("qd1"),
+        qd2=s("qd2"),
+        qdd1=s("qdd1"),
+        qdd2=s("qdd2"),
+        z1=s("z1"),
+        z2=s("z2"),
+        u1=s("u1"),
+        u2=s("u2"),
+        O=s("O", 5),
+        g=s("g"),
         phys=s("phys", 9),
     )
 
@@ -140,9 +150,7 @@ def d_matrix(q2, O) -> ca.SX:
     """D(q) of eq. (equ14)."""
     M = mass_matrix(q2, O)
     det = mass_det(q2, O)
-    return ca.blockcat(
-        [[1, 0], [-M[0, 1] / ca.sqrt(M[0, 0] * det), ca.sqrt(M[0, 0] / det)]]
-    )
+    return ca.blockcat([[1, 0], [-M[0, 1] / ca.sqrt(M[0, 0] * det), ca.sqrt(M[0, 0] / det)]])
 
 
 def delta(q2, O) -> ca.SX:
