@@ -1,0 +1,206 @@
+//! Everything the theorem needs from a graph, for Lemma 2's P and for the SDP's P, and the
+//! verdict on a gain set.
+
+use serde::Serialize;
+
+use crate::bounds::{self, Alphas, Constants, Gains};
+use crate::error::ComputeError;
+use crate::matrices::GraphMatrices;
+use crate::sdp::{self, SdpSolve};
+use crate::spectra;
+use crate::topology::Graph;
+
+/// Which diagonal P.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PChoice {
+    /// Lemma 2's P = diag(1/h_i).
+    Lemma2,
+    /// The SDP's optimal positive diagonal P.
+    Optimal,
+}
+
+/// One choice of P and what it gives.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PAnalysis {
+    /// Which P.
+    pub choice: PChoice,
+    /// Its diagonal p_i.
+    pub p: Vec<f64>,
+    /// λ̄_P, λ_min(Q), σ̄(L+B).
+    pub constants: Constants,
+    /// λ_min(Q)/λ̄_P, the figure of merit (the k_c2 bound is inversely proportional to it).
+    pub ratio: f64,
+    /// The whole spectrum of Q for small n.
+    pub q_spectrum: Option<Vec<f64>>,
+    /// For the optimal P: the solver's report.
+    pub sdp: Option<SdpReport>,
+}
+
+/// The SDP's solution as checked independently.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SdpReport {
+    /// What clarabel returned.
+    pub solve: SdpSolve,
+    /// True if the SDP's P was worse than Lemma 2's (by the independent eigenvalue check)
+    /// and Lemma 2's P is used instead.
+    pub fell_back_to_lemma2: bool,
+}
+
+/// L+B, H and the analysis for each requested P.
+#[derive(Debug, Clone)]
+pub struct GraphAnalysis {
+    /// L+B and B.
+    pub matrices: GraphMatrices,
+    /// H = (L+B)⁻¹1, all positive.
+    pub h: Vec<f64>,
+    /// σ̄(L+B).
+    pub sigma_max: f64,
+    /// With Lemma 2's P.
+    pub lemma2: PAnalysis,
+    /// With the SDP's P, if asked for.
+    pub optimal: Option<PAnalysis>,
+}
+
+impl GraphAnalysis {
+    /// Computes items of Lemma 2 and, if `optimal`, the SDP's P.
+    ///
+    /// # Errors
+    /// A [`ComputeError`] if a numerical step fails.
+    pub fn new(graph: &Graph, optimal: bool) -> Result<Self, ComputeError> {
+        let matrices = GraphMatrices::new(graph);
+        let h = matrices.h()?;
+        let sigma_max = spectra::sigma_max(&matrices)?;
+        let p = h.iter().map(|x| 1.0 / x).collect();
+        let lemma2 = analyse_p(&matrices, PChoice::Lemma2, p, sigma_max, None)?;
+        let optimal = match optimal {
+            true => Some(optimise(&matrices, &h, sigma_max, &lemma2)?),
+            false => None,
+        };
+        Ok(GraphAnalysis {
+            matrices,
+            h,
+            sigma_max,
+            lemma2,
+            optimal,
+        })
+    }
+}
+
+fn analyse_p(
+    m: &GraphMatrices,
+    choice: PChoice,
+    p: Vec<f64>,
+    sigma_max: f64,
+    sdp: Option<SdpReport>,
+) -> Result<PAnalysis, ComputeError> {
+    if let Some(i) = p.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+        return Err(ComputeError::NotPositiveDefinite {
+            matrix: "P",
+            detail: format!("p_{} = {}", i + 1, p[i]),
+        });
+    }
+    let spectrum = spectra::spectrum(&m.q(&p))?;
+    let lambda_max_p = p.iter().copied().fold(0.0, f64::max);
+    Ok(PAnalysis {
+        choice,
+        constants: Constants {
+            lambda_max_p,
+            lambda_min_q: spectrum.lambda_min,
+            sigma_max,
+        },
+        ratio: spectrum.lambda_min / lambda_max_p,
+        q_spectrum: spectrum.all,
+        p,
+        sdp,
+    })
+}
+
+/// The SDP's P, re-evaluated by [`spectra::spectrum`]; Lemma 2's P if that is better.
+fn optimise(
+    m: &GraphMatrices,
+    h: &[f64],
+    sigma_max: f64,
+    lemma2: &PAnalysis,
+) -> Result<PAnalysis, ComputeError> {
+    let solve = sdp::optimal_p(m, h)?;
+    let p = solve.p.clone();
+    let report = |fell_back| SdpReport {
+        solve: solve.clone(),
+        fell_back_to_lemma2: fell_back,
+    };
+    let candidate = analyse_p(m, PChoice::Optimal, p, sigma_max, Some(report(false)));
+    match candidate {
+        Ok(c) if c.ratio >= lemma2.ratio => Ok(c),
+        _ => Ok(PAnalysis {
+            choice: PChoice::Optimal,
+            sdp: Some(report(true)),
+            ..lemma2.clone()
+        }),
+    }
+}
+
+/// The k_c3 condition k_c3 > z̄₀ of eq. (eq_r2_them).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Kc3Condition {
+    /// z̄₀ = sup_t ‖ż₀(t)‖ if known.
+    pub zbar0: Option<f64>,
+    /// Whether k_c3 > z̄₀, if z̄₀ is known.
+    pub satisfied: Option<bool>,
+}
+
+/// What the theorem says about a gain set with one choice of P.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Assessment {
+    /// The lower bound on k_c2 of eq. (eq_r2_them) at the gain set's κ.
+    pub kc2_bound: f64,
+    /// k_c2 − bound (positive iff the k_c2 condition holds).
+    pub kc2_margin: f64,
+    /// The admissible open interval of ϖ, `None` if empty.
+    pub varpi_interval: Option<(f64, f64)>,
+    /// The ϖ maximising ᾱ (see [`bounds::best_varpi`]), if the interval is nonempty.
+    pub varpi: Option<f64>,
+    /// α₁…α₄ at that ϖ.
+    pub alphas: Option<Alphas>,
+    /// ᾱ = 2 min(α₁, α₂)/max(λ̄_P, ϖ) at that ϖ.
+    pub alpha_bar: Option<f64>,
+    /// k_c3 > z̄₀.
+    pub kc3: Kc3Condition,
+    /// Whether the gain set satisfies Theorem 1; `None` if z̄₀ is unknown and the k_c2
+    /// condition holds.
+    pub satisfied: Option<bool>,
+}
+
+/// Assesses a validated gain set against the constants of one P.
+pub fn assess(c: &Constants, g: &Gains, zbar0: Option<f64>) -> Assessment {
+    let kc2_bound = bounds::kc2_bound(c, g.kappa, g.kc1, g.ko2);
+    let varpi = bounds::best_varpi(c, g);
+    let alphas = varpi.map(|w| bounds::alphas(c, g, w));
+    let kc3_ok = zbar0.map(|z| g.kc3 > z);
+    let kc2_ok = g.kc2 > kc2_bound && varpi.is_some();
+    Assessment {
+        kc2_bound,
+        kc2_margin: g.kc2 - kc2_bound,
+        varpi_interval: bounds::varpi_interval(c, g),
+        varpi,
+        alpha_bar: alphas
+            .zip(varpi)
+            .map(|(a, w)| bounds::decay_constant(c, &a, w)),
+        alphas,
+        kc3: Kc3Condition {
+            zbar0,
+            satisfied: kc3_ok,
+        },
+        satisfied: match kc2_ok {
+            false => Some(false),
+            true => kc3_ok,
+        },
+    }
+}
+
+/// What the paper leaves unknown about the overall decay rate, in words.
+pub const RATE_NOTE: &str = "V = V_c + ϱV_o decays at rate min{ᾱ, β̄/ϱ} (so ‖(s, x_r)‖ at half \
+that rate, at most ᾱ/2): β > 0 is the converse-Lyapunov constant of the observer error \
+system (eq-f-1), which the paper does not compute; ϱ > max(α₃, α₄)/β is free; \
+β̄ = βϱ − max(α₃, α₄) (the paper writes max{βϱ−α₃, βϱ−α₄}; only the min is supported \
+by the inequality). Only ᾱ is computable here.";
