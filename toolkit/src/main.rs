@@ -1,4 +1,35 @@
 //! The `elsync` command line: parses arguments, calls the library, formats results.
-fn main() {
-    println!("elsync");
+
+mod cli;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// elsync: distributed output-feedback tracking for networked two-link manipulators.
+#[derive(Debug, Parser)]
+#[command(name = "elsync", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Gains the theorem guarantees for a communication graph (eq. (eq_r2_them)).
+    Gains(cli::gains::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Gains(args) => cli::gains::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
 }
