@@ -2,32 +2,14 @@
 
 pub mod gains;
 
-use elsync::input::InputError;
-use elsync_gains::{ComputeError, GainError, TopologyError};
+use elsync::gains_report::GainsError;
 
 /// Why a subcommand failed; [`CliError::exit_code`] maps it to 2 (the user's input) or 1 (ours).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    /// An input file could not be read or is malformed JSON.
+    /// `elsync gains` could not make its report (bad graph, bad gains, numerical failure).
     #[error(transparent)]
-    Input(#[from] InputError),
-    /// The graph is unusable.
-    #[error("{source_name}: {error}")]
-    Topology {
-        /// The file, or "built-in graph".
-        source_name: String,
-        /// What is wrong with it.
-        error: TopologyError,
-    },
-    /// A gain or constant given on the command line is out of range.
-    #[error(transparent)]
-    Gain(#[from] GainError),
-    /// A request the implementation cannot serve for this input (e.g. too large).
-    #[error("{0}")]
-    Unsupported(String),
-    /// A numerical step failed on valid input.
-    #[error("internal: {0}")]
-    Compute(#[from] ComputeError),
+    Gains(#[from] GainsError),
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
@@ -37,11 +19,8 @@ impl CliError {
     /// 2 for usage and input errors, 1 for internal failures.
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Input(_)
-            | CliError::Topology { .. }
-            | CliError::Gain(_)
-            | CliError::Unsupported(_) => 2,
-            CliError::Compute(_) | CliError::Output(_) => 1,
+            CliError::Gains(e) => e.exit_code(),
+            CliError::Output(_) => 1,
         }
     }
 }

@@ -1,0 +1,120 @@
+//! `elsync.gains`: [`elsync::gains_report::report`], the function behind `elsync gains --json`,
+//! returning the same structure as a dict.
+
+use std::path::PathBuf;
+
+use elsync::gains_report::{report, GainsRequest, GraphInput, PSelection};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use crate::errors::{input_error, GainsFailure};
+
+/// What stands for a graph given as a dict in messages and in `graph.source`.
+pub const DICT_SOURCE: &str = "<graph dict>";
+
+/// The graph argument: None (the paper's Fig. 1), a path, or a dict in one of the JSON
+/// graph formats (ours or networkx node-link).
+enum GraphArg {
+    Paper,
+    File(PathBuf),
+    Json(String),
+}
+
+fn graph_arg(py: Python<'_>, graph: Option<&Bound<'_, PyAny>>) -> PyResult<GraphArg> {
+    let Some(graph) = graph else {
+        return Ok(GraphArg::Paper);
+    };
+    if graph.is_instance_of::<PyDict>() {
+        let json = py.import("json")?;
+        let text: String = json.call_method1("dumps", (graph,))?.extract()?;
+        return Ok(GraphArg::Json(text));
+    }
+    graph.extract::<PathBuf>().map(GraphArg::File).map_err(|_| {
+        input_error(format!(
+            "graph must be None, a path or a dict, got {}",
+            graph
+                .get_type()
+                .name()
+                .map_or("?".into(), |n| n.to_string())
+        ))
+    })
+}
+
+/// κ: None or "auto" for the κ minimising the k_c2 bound, else a number.
+fn kappa_arg(kappa: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
+    match kappa {
+        None => Ok(None),
+        Some(k) if k.is_instance_of::<PyString>() => match k.extract::<String>()?.as_str() {
+            "auto" => Ok(None),
+            text => Err(input_error(format!(
+                "kappa: expected a number or `auto`, got `{text}`"
+            ))),
+        },
+        Some(k) => k
+            .extract::<f64>()
+            .map(Some)
+            .map_err(|_| input_error(format!("kappa: expected a number or `auto`, got {k}"))),
+    }
+}
+
+fn p_arg(p: &str) -> PyResult<PSelection> {
+    <PSelection as clap::ValueEnum>::from_str(p, false).map_err(|_| {
+        input_error(format!(
+            "p must be \"lemma2\", \"optimal\" or \"both\", got \"{p}\""
+        ))
+    })
+}
+
+/// The gains Theorem 1 guarantees for a communication graph (eq. (eq_r2_them)), for Lemma
+/// 2's P and the SDP's optimal P: the dict `elsync gains --json` prints for the same input
+/// (schema "elsync-gains/1").
+///
+/// graph: None (the paper's Fig. 1), a path to a JSON graph file, or a dict in our format
+/// or networkx's node-link format (`networkx.node_link_data(G)` of a DiGraph).
+/// kappa: κ > 1 of eq. (cd-02), or None / "auto" for the κ minimising the k_c2 bound.
+/// kc1, kc2, kc3, ko1, ko2: the gains (default: the paper's Sec. V values).
+/// zbar0: z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
+/// p: "lemma2", "optimal" or "both".
+///
+/// Raises elsync.InputError (a ValueError) with the CLI's message for a bad graph or bad
+/// gains, elsync.InternalError for a numerical failure.
+#[pyfunction]
+#[pyo3(signature = (
+    graph=None, *, kappa=None, kc1=5.0, kc2=6.0, kc3=3.0, ko1=3.0, ko2=5.0, zbar0=None,
+    p="both"
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn gains<'py>(
+    py: Python<'py>,
+    graph: Option<&Bound<'py, PyAny>>,
+    kappa: Option<&Bound<'py, PyAny>>,
+    kc1: f64,
+    kc2: f64,
+    kc3: f64,
+    ko1: f64,
+    ko2: f64,
+    zbar0: Option<f64>,
+    p: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let graph = graph_arg(py, graph)?;
+    let request = GainsRequest {
+        graph: match &graph {
+            GraphArg::Paper => GraphInput::Paper,
+            GraphArg::File(path) => GraphInput::File(path),
+            GraphArg::Json(text) => GraphInput::Text {
+                text,
+                name: DICT_SOURCE,
+            },
+        },
+        kappa: kappa_arg(kappa)?,
+        kc1,
+        kc2,
+        kc3,
+        ko1,
+        ko2,
+        zbar0,
+        p: p_arg(p)?,
+    };
+    let report = py.detach(|| report(&request)).map_err(GainsFailure)?;
+    crate::json::to_python(py, &report)
+}

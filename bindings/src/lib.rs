@@ -1,0 +1,23 @@
+//! `elsync._elsync`, the native module of the Python package `elsync` (python/elsync):
+//! `gains` (the report of `elsync gains --json`), the vectorised model functions in
+//! `model`, and the exceptions `InputError` (a `ValueError`) and `InternalError`.
+
+mod errors;
+mod gains;
+mod json;
+mod model;
+mod points;
+
+use pyo3::prelude::*;
+
+/// The module `elsync._elsync`; python/elsync/__init__.py re-exports it as `elsync`.
+#[pymodule]
+fn _elsync(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("InputError", py.get_type::<errors::InputError>())?;
+    m.add("InternalError", py.get_type::<errors::InternalError>())?;
+    m.add("GRAPH_DICT_SOURCE", gains::DICT_SOURCE)?;
+    m.add_function(wrap_pyfunction!(gains::gains, m)?)?;
+    m.add_submodule(&model::module(py)?)?;
+    Ok(())
+}

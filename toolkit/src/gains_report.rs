@@ -1,0 +1,491 @@
+//! The gain report of `elsync gains` (schemas/gains.schema.json): a graph's matrices and the
+//! gain conditions of Theorem 1 (eq. (eq_r2_them)), for Lemma 2's P and the SDP's optimal P.
+//!
+//! [`report`] is the one function behind both the CLI (`elsync gains --json`, which also
+//! prints it as a table) and the Python bindings (`elsync.gains`), so both give the same
+//! structure for the same input.
+//!
+//! ```
+//! use elsync::gains_report::{report, GainsRequest, GraphInput};
+//! let r = report(&GainsRequest::paper(GraphInput::Paper))?;
+//! assert_eq!(r.graph.followers, ["1", "2", "3", "4"]);
+//! assert_eq!(r.p.len(), 2); // Lemma 2's P and the SDP's
+//! # Ok::<(), elsync::gains_report::GainsError>(())
+//! ```
+
+use std::path::Path;
+
+use elsync_gains::analysis::SdpReport;
+use elsync_gains::bounds::{self, check_kappa};
+use elsync_gains::sdp::SDP_LIMIT;
+use elsync_gains::{
+    assess, Alphas, Assessment, ComputeError, GainError, Gains, Graph, GraphAnalysis, GraphFile,
+    PAnalysis, PChoice, Topology, TopologyError, RATE_NOTE,
+};
+use serde::Serialize;
+
+use crate::input::{self, InputError};
+
+/// Graphs up to this many followers have their matrices in the report.
+pub const MATRIX_PRINT_LIMIT: usize = 12;
+
+/// Version tag of the JSON output; bump on any incompatible change of the schema.
+pub const SCHEMA: &str = "elsync-gains/1";
+
+/// Where the communication graph comes from.
+#[derive(Debug, Clone, Copy)]
+pub enum GraphInput<'a> {
+    /// The paper's Fig. 1.
+    Paper,
+    /// A JSON file in our format or networkx node-link (see `elsync_gains::format`).
+    File(&'a Path),
+    /// JSON text in either format; `name` stands for it in messages and in `graph.source`.
+    Text {
+        /// The JSON document.
+        text: &'a str,
+        /// What to call it.
+        name: &'a str,
+    },
+}
+
+/// Which diagonal P the report covers (`--p`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PSelection {
+    /// Lemma 2's P = diag(1/h_i) only.
+    Lemma2,
+    /// The SDP's optimal P only.
+    Optimal,
+    /// Both, with the improvement of the optimal P over Lemma 2's.
+    Both,
+}
+
+/// Everything `elsync gains` takes. Gains default to the paper's Sec. V values.
+#[derive(Debug, Clone, Copy)]
+pub struct GainsRequest<'a> {
+    /// The graph.
+    pub graph: GraphInput<'a>,
+    /// κ > 1 of eq. (cd-02); `None` for the κ minimising the k_c2 bound.
+    pub kappa: Option<f64>,
+    /// k_c1 > 0.
+    pub kc1: f64,
+    /// k_c2 > 0, checked against the bound.
+    pub kc2: f64,
+    /// k_c3 > 0, checked against z̄₀.
+    pub kc3: f64,
+    /// k_o1 > 0.
+    pub ko1: f64,
+    /// k_o2 > 0.
+    pub ko2: f64,
+    /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
+    pub zbar0: Option<f64>,
+    /// Which P.
+    pub p: PSelection,
+}
+
+impl<'a> GainsRequest<'a> {
+    /// The paper's gains, automatic κ, unknown z̄₀ and both P, for `graph`.
+    pub fn paper(graph: GraphInput<'a>) -> Self {
+        let g = Gains::paper(bounds::optimal_kappa());
+        GainsRequest {
+            graph,
+            kappa: None,
+            kc1: g.kc1,
+            kc2: g.kc2,
+            kc3: g.kc3,
+            ko1: g.ko1,
+            ko2: g.ko2,
+            zbar0: None,
+            p: PSelection::Both,
+        }
+    }
+}
+
+/// Why no report could be made; [`GainsError::exit_code`] says whose fault it is.
+#[derive(Debug, thiserror::Error)]
+pub enum GainsError {
+    /// The graph file could not be read or is malformed JSON.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// The graph is unusable.
+    #[error("{source_name}: {error}")]
+    Topology {
+        /// The file, or "built-in graph".
+        source_name: String,
+        /// What is wrong with it.
+        error: TopologyError,
+    },
+    /// A gain or constant is out of range.
+    #[error(transparent)]
+    Gain(#[from] GainError),
+    /// The SDP for the optimal P was asked for a graph larger than it supports.
+    #[error(
+        "the SDP for the optimal P is limited to {limit} followers (this graph has {followers}); \
+         use --p lemma2"
+    )]
+    TooLargeForSdp {
+        /// Followers in the graph.
+        followers: usize,
+        /// [`SDP_LIMIT`].
+        limit: usize,
+    },
+    /// A numerical step failed on valid input.
+    #[error("internal: {0}")]
+    Compute(#[from] ComputeError),
+}
+
+impl GainsError {
+    /// 2 for the user's input, 1 for internal failures.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            GainsError::Compute(_) => 1,
+            _ => 2,
+        }
+    }
+}
+
+/// The report for `request`.
+///
+/// # Errors
+/// [`GainsError`] for a bad graph, bad gains, a graph too large for the SDP, or a
+/// numerical failure.
+pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
+    let gains = gains_from(request)?;
+    let zbar0 = zbar0_from(request.zbar0)?;
+    let (source, topology) = load(request.graph)?;
+    let graph = topology.validate().map_err(|error| GainsError::Topology {
+        source_name: source.clone(),
+        error,
+    })?;
+    if request.p != PSelection::Lemma2 && graph.len() > SDP_LIMIT {
+        return Err(GainsError::TooLargeForSdp {
+            followers: graph.len(),
+            limit: SDP_LIMIT,
+        });
+    }
+    let analysis = GraphAnalysis::new(&graph, request.p != PSelection::Lemma2)?;
+    Ok(Report::new(
+        &source, &graph, &analysis, &gains, zbar0, request,
+    ))
+}
+
+fn gains_from(request: &GainsRequest) -> Result<Gains, GainsError> {
+    let kappa = request.kappa.unwrap_or_else(bounds::optimal_kappa);
+    check_kappa(kappa)?;
+    let gains = Gains {
+        kappa,
+        kc1: request.kc1,
+        kc2: request.kc2,
+        kc3: request.kc3,
+        ko1: request.ko1,
+        ko2: request.ko2,
+    };
+    gains.validate()?;
+    Ok(gains)
+}
+
+fn zbar0_from(zbar0: Option<f64>) -> Result<Option<f64>, GainsError> {
+    match zbar0 {
+        Some(value) if !(value.is_finite() && value >= 0.0) => {
+            Err(GainError::NegativeZbar0 { value }.into())
+        }
+        z => Ok(z),
+    }
+}
+
+/// The graph and a name for it in messages.
+fn load(graph: GraphInput) -> Result<(String, Topology), GainsError> {
+    let (source, file): (String, GraphFile) = match graph {
+        GraphInput::Paper => {
+            return Ok(("built-in graph (paper Fig. 1)".into(), Topology::paper()))
+        }
+        GraphInput::File(path) => (path.display().to_string(), input::read_json(path)?),
+        GraphInput::Text { text, name } => {
+            (name.to_string(), input::parse_json(text, Path::new(name))?)
+        }
+    };
+    let topology = file.into_topology().map_err(|error| GainsError::Topology {
+        source_name: source.clone(),
+        error,
+    })?;
+    Ok((source, topology))
+}
+
+/// The report, documented in schemas/gains.schema.json.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    /// [`SCHEMA`].
+    pub schema: &'static str,
+    /// The graph's ids and size.
+    pub graph: GraphInfo,
+    /// L, B and L+B for graphs of at most [`MATRIX_PRINT_LIMIT`] followers.
+    pub matrices: Option<Matrices>,
+    /// Why L+B is a nonsingular M-matrix (Lemma 2's premise).
+    pub m_matrix: &'static str,
+    /// H = (L+B)⁻¹ 1.
+    pub h: Vec<f64>,
+    /// σ̄(L+B).
+    pub sigma_max: f64,
+    /// κ used, and the optimal one.
+    pub kappa: KappaInfo,
+    /// The gains assessed.
+    pub gains: Gains,
+    /// z̄₀, if given.
+    pub zbar0: Option<f64>,
+    /// One block per P asked for.
+    pub p: Vec<PBlock>,
+    /// With both P: how much lower the optimal P's k_c2 bound is.
+    pub improvement: Option<Improvement>,
+    /// What the decay rate of the theorem means.
+    pub rate_note: &'static str,
+}
+
+/// The graph's ids and size.
+#[derive(Debug, Clone, Serialize)]
+pub struct GraphInfo {
+    /// The file, or what stands for it.
+    pub source: String,
+    /// The leader's id.
+    pub leader: String,
+    /// Follower ids, in the row order of the matrices.
+    pub followers: Vec<String>,
+    /// Links between followers plus pinning edges.
+    pub edges: usize,
+}
+
+/// The graph's matrices, row by row.
+#[derive(Debug, Clone, Serialize)]
+pub struct Matrices {
+    /// L.
+    pub laplacian: Vec<Vec<f64>>,
+    /// The diagonal of B.
+    pub pinning: Vec<f64>,
+    /// L+B.
+    pub l_plus_b: Vec<Vec<f64>>,
+}
+
+/// κ of eq. (cd-02).
+#[derive(Debug, Clone, Serialize)]
+pub struct KappaInfo {
+    /// κ used.
+    pub value: f64,
+    /// Whether it was chosen automatically.
+    pub auto: bool,
+    /// The κ minimising g(κ).
+    pub optimal: f64,
+    /// g(κ) = 3κ + κ² + κ²/(2(κ−1)) at the κ used.
+    pub g: f64,
+}
+
+/// The conditions of Theorem 1 for one choice of P.
+#[derive(Debug, Clone, Serialize)]
+pub struct PBlock {
+    /// Which P.
+    pub choice: PChoice,
+    /// Its diagonal.
+    pub p: Vec<f64>,
+    /// λ̄_P.
+    pub lambda_max_p: f64,
+    /// λ_min(Q).
+    pub lambda_min_q: f64,
+    /// λ_min(Q)/λ̄_P.
+    pub ratio: f64,
+    /// Spectrum of Q for small graphs.
+    pub q_spectrum: Option<Vec<f64>>,
+    /// The k_c2 bound of eq. (eq_r2_them) at the κ used.
+    pub kc2_bound: f64,
+    /// The k_c2 bound at the optimal κ.
+    pub kc2_bound_at_optimal_kappa: f64,
+    /// k_c2 minus its bound.
+    pub kc2_margin: f64,
+    /// The admissible ϖ of the proof, if any.
+    pub varpi_interval: Option<Interval>,
+    /// The ϖ maximising ᾱ.
+    pub varpi: Option<f64>,
+    /// α₁…α₄ at that ϖ.
+    pub alphas: Option<Alphas>,
+    /// ᾱ, the decay constant of V_c.
+    pub alpha_bar: Option<f64>,
+    /// k_c3 > z̄₀, if z̄₀ is known.
+    pub kc3_satisfied: Option<bool>,
+    /// All conditions, if decidable.
+    pub theorem_satisfied: Option<bool>,
+    /// For the optimal P: the SDP's report.
+    pub sdp: Option<SdpReport>,
+}
+
+/// An open interval.
+#[derive(Debug, Clone, Serialize)]
+pub struct Interval {
+    /// Lower end.
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+}
+
+/// Lemma 2's P against the optimal P.
+#[derive(Debug, Clone, Serialize)]
+pub struct Improvement {
+    /// The k_c2 bound with Lemma 2's P.
+    pub kc2_bound_lemma2: f64,
+    /// The k_c2 bound with the optimal P.
+    pub kc2_bound_optimal: f64,
+    /// 1 − optimal / Lemma 2.
+    pub relative_reduction: f64,
+}
+
+impl Report {
+    fn new(
+        source: &str,
+        graph: &Graph,
+        analysis: &GraphAnalysis,
+        gains: &Gains,
+        zbar0: Option<f64>,
+        request: &GainsRequest,
+    ) -> Self {
+        let chosen: Vec<&PAnalysis> = match request.p {
+            PSelection::Lemma2 => vec![&analysis.lemma2],
+            PSelection::Optimal => analysis.optimal.iter().collect(),
+            PSelection::Both => std::iter::once(&analysis.lemma2)
+                .chain(&analysis.optimal)
+                .collect(),
+        };
+        let p: Vec<PBlock> = chosen
+            .iter()
+            .map(|pa| PBlock::new(pa, gains, zbar0))
+            .collect();
+        let improvement = match (request.p, p.as_slice()) {
+            (PSelection::Both, [l, o]) => Some(Improvement {
+                kc2_bound_lemma2: l.kc2_bound,
+                kc2_bound_optimal: o.kc2_bound,
+                relative_reduction: 1.0 - o.kc2_bound / l.kc2_bound,
+            }),
+            _ => None,
+        };
+        Report {
+            schema: SCHEMA,
+            graph: GraphInfo {
+                source: source.to_string(),
+                leader: graph.leader.to_string(),
+                followers: graph.followers.iter().map(ToString::to_string).collect(),
+                edges: graph.links.len() + graph.pinning.iter().filter(|b| **b > 0.0).count(),
+            },
+            matrices: (graph.len() <= MATRIX_PRINT_LIMIT).then(|| Matrices::new(analysis)),
+            m_matrix: "L+B is a Z-matrix and H = (L+B)^-1 1 > 0, so it is a nonsingular M-matrix",
+            h: analysis.h.clone(),
+            sigma_max: analysis.sigma_max,
+            kappa: KappaInfo {
+                value: gains.kappa,
+                auto: request.kappa.is_none(),
+                optimal: bounds::optimal_kappa(),
+                g: bounds::kappa_part(gains.kappa),
+            },
+            gains: *gains,
+            zbar0,
+            p,
+            improvement,
+            rate_note: RATE_NOTE,
+        }
+    }
+}
+
+impl Matrices {
+    fn new(analysis: &GraphAnalysis) -> Self {
+        let rows = |m: faer::Mat<f64>| {
+            (0..m.nrows())
+                .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+                .collect()
+        };
+        Matrices {
+            laplacian: rows(analysis.matrices.laplacian_dense()),
+            pinning: analysis.matrices.pinning().to_vec(),
+            l_plus_b: rows(analysis.matrices.l_plus_b().to_dense()),
+        }
+    }
+}
+
+impl PBlock {
+    fn new(pa: &PAnalysis, gains: &Gains, zbar0: Option<f64>) -> Self {
+        let a: Assessment = assess(&pa.constants, gains, zbar0);
+        let c = &pa.constants;
+        PBlock {
+            choice: pa.choice,
+            p: pa.p.clone(),
+            lambda_max_p: c.lambda_max_p,
+            lambda_min_q: c.lambda_min_q,
+            ratio: pa.ratio,
+            q_spectrum: pa.q_spectrum.clone(),
+            kc2_bound: a.kc2_bound,
+            kc2_bound_at_optimal_kappa: bounds::kc2_bound(
+                c,
+                bounds::optimal_kappa(),
+                gains.kc1,
+                gains.ko2,
+            ),
+            kc2_margin: a.kc2_margin,
+            varpi_interval: a.varpi_interval.map(|(low, high)| Interval { low, high }),
+            varpi: a.varpi,
+            alphas: a.alphas,
+            alpha_bar: a.alpha_bar,
+            kc3_satisfied: a.kc3.satisfied,
+            theorem_satisfied: a.satisfied,
+            sdp: pa.sdp.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_graph_is_named_in_errors() {
+        let request = GainsRequest::paper(GraphInput::Text {
+            text: r#"{"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}"#,
+            name: "<graph dict>",
+        });
+        let err = report(&request).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        let text = err.to_string();
+        assert!(
+            text.starts_with("<graph dict>: Assumption 2 fails"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn file_and_text_give_the_same_report_but_for_the_source() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/paper_graph.json");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut from_file = GainsRequest::paper(GraphInput::File(&path));
+        from_file.p = PSelection::Lemma2;
+        let mut from_text = from_file;
+        from_text.graph = GraphInput::Text {
+            text: &text,
+            name: "text",
+        };
+        let a = serde_json::to_value(report(&from_file).unwrap()).unwrap();
+        let mut b = serde_json::to_value(report(&from_text).unwrap()).unwrap();
+        assert_eq!(b["graph"]["source"], "text");
+        b["graph"]["source"] = a["graph"]["source"].clone();
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn bad_gain_and_zbar0_are_input_errors() {
+        let mut request = GainsRequest::paper(GraphInput::Paper);
+        request.kappa = Some(1.0);
+        let err = report(&request).unwrap_err();
+        assert!(matches!(
+            err,
+            GainsError::Gain(GainError::KappaNotAboveOne { .. })
+        ));
+        request.kappa = None;
+        request.zbar0 = Some(f64::NAN);
+        let err = report(&request).unwrap_err();
+        assert!(matches!(
+            err,
+            GainsError::Gain(GainError::NegativeZbar0 { .. })
+        ));
+        assert_eq!(err.exit_code(), 2);
+    }
+}
