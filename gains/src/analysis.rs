@@ -27,10 +27,15 @@ pub struct PAnalysis {
     pub choice: PChoice,
     /// Its diagonal p_i.
     pub p: Vec<f64>,
-    /// λ̄_P, λ_min(Q), σ̄(L+B).
-    pub constants: Constants,
-    /// λ_min(Q)/λ̄_P, the figure of merit (the k_c2 bound is inversely proportional to it).
-    pub ratio: f64,
+    /// λ̄_P, the largest p_i.
+    pub lambda_max_p: f64,
+    /// λ_min(Q); `None` only if Q is not positive definite and too large for dense methods.
+    pub lambda_min_q: Option<f64>,
+    /// λ̄_P, λ_min(Q), σ̄(L+B) — only if Q ≻ 0; otherwise this P gives no bound at all.
+    pub constants: Option<Constants>,
+    /// λ_min(Q)/λ̄_P, the figure of merit (the k_c2 bound is inversely proportional to
+    /// it); `None` if Q is not positive definite.
+    pub ratio: Option<f64>,
     /// The whole spectrum of Q for small n.
     pub q_spectrum: Option<Vec<f64>>,
     /// For the optimal P: the solver's report.
@@ -102,21 +107,25 @@ fn analyse_p(
     }
     let spectrum = spectra::spectrum(&m.q(&p))?;
     let lambda_max_p = p.iter().copied().fold(0.0, f64::max);
+    let constants = spectrum.positive_definite().map(|lambda_min_q| Constants {
+        lambda_max_p,
+        lambda_min_q,
+        sigma_max,
+    });
     Ok(PAnalysis {
         choice,
-        constants: Constants {
-            lambda_max_p,
-            lambda_min_q: spectrum.lambda_min,
-            sigma_max,
-        },
-        ratio: spectrum.lambda_min / lambda_max_p,
+        lambda_max_p,
+        lambda_min_q: spectrum.lambda_min,
+        ratio: constants.map(|c| c.lambda_min_q / c.lambda_max_p),
+        constants,
         q_spectrum: spectrum.all,
         p,
         sdp,
     })
 }
 
-/// The SDP's P, re-evaluated by [`spectra::spectrum`]; Lemma 2's P if that is better.
+/// The SDP's P, re-evaluated by [`spectra::spectrum`]; Lemma 2's P if that is better
+/// (Lemma 2's P can fail to make Q ≻ 0, see the crate docs; then any SDP P with Q ≻ 0 wins).
 fn optimise(
     m: &GraphMatrices,
     h: &[f64],
@@ -131,7 +140,10 @@ fn optimise(
     };
     let candidate = analyse_p(m, PChoice::Optimal, p, sigma_max, Some(report(false)));
     match candidate {
-        Ok(c) if c.ratio >= lemma2.ratio => Ok(c),
+        Ok(c) if c.ratio.is_some() && c.ratio >= lemma2.ratio => Ok(c),
+        _ if lemma2.ratio.is_none() => Err(ComputeError::Sdp {
+            detail: "the SDP's P does not make Q positive definite".into(),
+        }),
         _ => Ok(PAnalysis {
             choice: PChoice::Optimal,
             sdp: Some(report(true)),

@@ -31,11 +31,22 @@
 //! own λ̄_P and λ_min(Q); Lemma 2 only supplies one such P. Since every term of the k_c2
 //! bound carries one factor λ̄_P and the bound divides by λ_min(Q), the bound depends on P
 //! only through λ_min(Q)/λ̄_P, which is invariant under P → cP. [`sdp`] maximises it.
+//!
+//! # Lemma 2 does not hold for every digraph
+//! Lemma 2 claims Q ≻ 0 for P = diag(1/h_i). That is false in general. Counterexample
+//! (unit weights): edges 0→1, 2→1, 3→1, 1→2, 3→2, 2→3 give h = (6, 8, 9) and
+//! 72·Q = [[72, −21, −12], [−21, 36, −17], [−12, −17, 16]] with det(72·Q) = −144 < 0 (test
+//! `lemma2_counterexample`). The construction that always works for a nonsingular
+//! M-matrix A is P = diag(y_i/x_i) with x = A⁻¹1, y = A⁻ᵀ1: Q x = y/x + 1 > 0 with Q a
+//! symmetric Z-matrix, so Q is a nonsingular M-matrix and positive definite. This crate
+//! reports Lemma 2's P as the paper defines it, says when its Q is not positive definite
+//! (it then gives no bound), and the SDP finds a P with Q ≻ 0 whenever Assumption 2 holds.
 
 pub mod analysis;
 pub mod bounds;
 pub mod error;
 pub mod format;
+pub mod generate;
 pub mod matrices;
 pub mod sdp;
 pub mod spectra;

@@ -18,56 +18,72 @@ const LANCZOS_TOL: f64 = 1e-12;
 /// Lanczos steps before giving up.
 const LANCZOS_MAX_STEPS: usize = 300;
 
-/// The spectrum of a symmetric positive definite matrix, as far as computed.
+/// The spectrum of a symmetric matrix Q, as far as computed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spectrum {
-    /// Smallest eigenvalue.
-    pub lambda_min: f64,
+    /// Smallest eigenvalue; `None` if Q is not positive definite and n is too large for
+    /// the dense method (the sparse Cholesky failed, so its sign is known but not its value).
+    pub lambda_min: Option<f64>,
     /// All eigenvalues in nondecreasing order, for n ≤ [`DENSE_LIMIT`].
     pub all: Option<Vec<f64>>,
 }
 
+impl Spectrum {
+    /// λ_min(Q) if Q is positive definite.
+    pub fn positive_definite(&self) -> Option<f64> {
+        self.lambda_min.filter(|l| *l > 0.0)
+    }
+}
+
 /// Eigenvalues of the symmetric matrix Q: dense for small n, else λ_min(Q) by Lanczos on
-/// Q⁻¹ (applied through a sparse Cholesky factorisation, which also proves Q ≻ 0).
+/// Q⁻¹ (through a sparse Cholesky factorisation, whose failure shows Q is not ≻ 0).
 ///
 /// # Errors
-/// [`ComputeError::NotPositiveDefinite`] if Q is not positive definite,
 /// [`ComputeError::NoConvergence`] if an eigensolver fails.
 pub fn spectrum(q: &Sparse) -> Result<Spectrum, ComputeError> {
-    let n = q.nrows();
-    let spectrum = if n <= DENSE_LIMIT {
+    if q.nrows() <= DENSE_LIMIT {
         let all = q
             .to_dense()
             .self_adjoint_eigenvalues(Side::Lower)
             .map_err(|e| no_convergence("dense eigenvalues of Q", e))?;
-        Spectrum {
-            lambda_min: all[0],
+        return Ok(Spectrum {
+            lambda_min: Some(all[0]),
             all: Some(all),
-        }
-    } else {
-        let llt = q
-            .sp_cholesky(Side::Lower)
-            .map_err(|e| ComputeError::NotPositiveDefinite {
-                matrix: "Q",
-                detail: format!("sparse Cholesky failed: {e:?}"),
-            })?;
-        let inverse = |x: &[f64]| {
-            let mut y = Mat::from_fn(n, 1, |i, _| x[i]);
-            llt.solve_in_place(y.as_mut());
-            (0..n).map(|i| y[(i, 0)]).collect()
-        };
-        Spectrum {
-            lambda_min: 1.0 / lanczos_largest(n, inverse, "Lanczos for λ_min(Q)")?,
-            all: None,
-        }
-    };
-    match spectrum.lambda_min > 0.0 {
-        true => Ok(spectrum),
-        false => Err(ComputeError::NotPositiveDefinite {
-            matrix: "Q",
-            detail: format!("smallest eigenvalue {:e}", spectrum.lambda_min),
-        }),
+        });
     }
+    match lambda_min_lanczos(q) {
+        Ok(l) => Ok(Spectrum {
+            lambda_min: Some(l),
+            all: None,
+        }),
+        Err(ComputeError::NotPositiveDefinite { .. }) => Ok(Spectrum {
+            lambda_min: None,
+            all: None,
+        }),
+        Err(e) => Err(e),
+    }
+}
+
+/// λ_min(Q) of a symmetric positive definite Q by Lanczos on Q⁻¹, applied through a sparse
+/// Cholesky factorisation (whose success also proves Q ≻ 0).
+///
+/// # Errors
+/// [`ComputeError::NotPositiveDefinite`] if the factorisation fails,
+/// [`ComputeError::NoConvergence`] if Lanczos does not converge.
+pub fn lambda_min_lanczos(q: &Sparse) -> Result<f64, ComputeError> {
+    let n = q.nrows();
+    let llt = q
+        .sp_cholesky(Side::Lower)
+        .map_err(|e| ComputeError::NotPositiveDefinite {
+            matrix: "Q",
+            detail: format!("sparse Cholesky failed: {e:?}"),
+        })?;
+    let inverse = |x: &[f64]| {
+        let mut y = Mat::from_fn(n, 1, |i, _| x[i]);
+        llt.solve_in_place(y.as_mut());
+        (0..n).map(|i| y[(i, 0)]).collect()
+    };
+    Ok(1.0 / lanczos_largest(n, inverse, "Lanczos for λ_min(Q)")?)
 }
 
 /// σ̄(L+B), the largest singular value: dense SVD for small n, else Lanczos on (L+B)ᵀ(L+B).
@@ -84,9 +100,17 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
             .map_err(|e| no_convergence("dense SVD of L+B", e))?;
         Ok(s[0])
     } else {
-        let gram = |x: &[f64]| m.apply(&m.apply(x, false), true);
-        Ok(lanczos_largest(n, gram, "Lanczos for σ̄(L+B)")?.sqrt())
+        sigma_max_lanczos(m)
     }
+}
+
+/// σ̄(L+B) by Lanczos on (L+B)ᵀ(L+B).
+///
+/// # Errors
+/// [`ComputeError::NoConvergence`] if Lanczos does not converge.
+pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
+    let gram = |x: &[f64]| m.apply(&m.apply(x, false), true);
+    Ok(lanczos_largest(m.len(), gram, "Lanczos for σ̄(L+B)")?.sqrt())
 }
 
 fn no_convergence(what: &'static str, e: impl std::fmt::Debug) -> ComputeError {

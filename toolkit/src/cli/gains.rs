@@ -224,12 +224,13 @@ struct PBlock {
     choice: PChoice,
     p: Vec<f64>,
     lambda_max_p: f64,
-    lambda_min_q: f64,
-    ratio: f64,
+    lambda_min_q: Option<f64>,
+    q_positive_definite: bool,
+    ratio: Option<f64>,
     q_spectrum: Option<Vec<f64>>,
-    kc2_bound: f64,
-    kc2_bound_at_optimal_kappa: f64,
-    kc2_margin: f64,
+    kc2_bound: Option<f64>,
+    kc2_bound_at_optimal_kappa: Option<f64>,
+    kc2_margin: Option<f64>,
     varpi_interval: Option<Interval>,
     varpi: Option<f64>,
     alphas: Option<Alphas>,
@@ -272,11 +273,11 @@ impl Report {
             .iter()
             .map(|pa| PBlock::new(pa, gains, zbar0))
             .collect();
-        let improvement = match (args.p, p.as_slice()) {
-            (PArg::Both, [l, o]) => Some(Improvement {
-                kc2_bound_lemma2: l.kc2_bound,
-                kc2_bound_optimal: o.kc2_bound,
-                relative_reduction: 1.0 - o.kc2_bound / l.kc2_bound,
+        let improvement = match p.as_slice() {
+            [l, o] => l.kc2_bound.zip(o.kc2_bound).map(|(l, o)| Improvement {
+                kc2_bound_lemma2: l,
+                kc2_bound_optimal: o,
+                relative_reduction: 1.0 - o / l,
             }),
             _ => None,
         };
@@ -324,29 +325,29 @@ impl Matrices {
 
 impl PBlock {
     fn new(pa: &PAnalysis, gains: &Gains, zbar0: Option<f64>) -> Self {
-        let a: Assessment = assess(&pa.constants, gains, zbar0);
-        let c = &pa.constants;
+        let a: Option<Assessment> = pa.constants.map(|c| assess(&c, gains, zbar0));
+        let a = a.as_ref();
         PBlock {
             choice: pa.choice,
             p: pa.p.clone(),
-            lambda_max_p: c.lambda_max_p,
-            lambda_min_q: c.lambda_min_q,
+            lambda_max_p: pa.lambda_max_p,
+            lambda_min_q: pa.lambda_min_q,
+            q_positive_definite: pa.constants.is_some(),
             ratio: pa.ratio,
             q_spectrum: pa.q_spectrum.clone(),
-            kc2_bound: a.kc2_bound,
-            kc2_bound_at_optimal_kappa: bounds::kc2_bound(
-                c,
-                bounds::optimal_kappa(),
-                gains.kc1,
-                gains.ko2,
-            ),
-            kc2_margin: a.kc2_margin,
-            varpi_interval: a.varpi_interval.map(|(low, high)| Interval { low, high }),
-            varpi: a.varpi,
-            alphas: a.alphas,
-            alpha_bar: a.alpha_bar,
-            kc3_satisfied: a.kc3.satisfied,
-            theorem_satisfied: a.satisfied,
+            kc2_bound: a.map(|a| a.kc2_bound),
+            kc2_bound_at_optimal_kappa: pa
+                .constants
+                .map(|c| bounds::kc2_bound(&c, bounds::optimal_kappa(), gains.kc1, gains.ko2)),
+            kc2_margin: a.map(|a| a.kc2_margin),
+            varpi_interval: a
+                .and_then(|a| a.varpi_interval)
+                .map(|(low, high)| Interval { low, high }),
+            varpi: a.and_then(|a| a.varpi),
+            alphas: a.and_then(|a| a.alphas),
+            alpha_bar: a.and_then(|a| a.alpha_bar),
+            kc3_satisfied: zbar0.map(|z| gains.kc3 > z),
+            theorem_satisfied: a.map_or(Some(false), |a| a.satisfied),
             sdp: pa.sdp.clone(),
         }
     }
@@ -479,27 +480,38 @@ impl PBlock {
         let rows = [
             ("p_i", nums(&self.p)),
             ("λ̄_P", num(self.lambda_max_p)),
-            ("λ_min(Q)", num(self.lambda_min_q)),
-            ("λ_min(Q)/λ̄_P", num(self.ratio)),
+            (
+                "λ_min(Q)",
+                match (self.lambda_min_q, self.q_positive_definite) {
+                    (Some(l), true) => num(l),
+                    (Some(l), false) => format!(
+                        "{} — Q is NOT positive definite: no bound from this P",
+                        num(l)
+                    ),
+                    (None, _) => {
+                        "Q is NOT positive definite (sparse Cholesky failed): no bound from this P"
+                            .into()
+                    }
+                },
+            ),
+            ("λ_min(Q)/λ̄_P", opt(self.ratio)),
             (
                 "spectrum of Q",
                 self.q_spectrum
                     .as_deref()
                     .map_or("(not computed for large n)".into(), nums),
             ),
-            ("k_c2 bound at this κ", num(self.kc2_bound)),
+            ("k_c2 bound at this κ", opt(self.kc2_bound)),
             (
                 "k_c2 bound at optimal κ",
-                num(self.kc2_bound_at_optimal_kappa),
+                opt(self.kc2_bound_at_optimal_kappa),
             ),
             (
                 "k_c2 condition",
-                format!(
-                    "k_c2 = {} {} bound (margin {})",
-                    gains.kc2,
-                    if self.kc2_margin > 0.0 { ">" } else { "≤" },
-                    num(self.kc2_margin)
-                ),
+                self.kc2_margin.map_or("—".into(), |m| {
+                    let sign = if m > 0.0 { ">" } else { "≤" };
+                    format!("k_c2 = {} {sign} bound (margin {})", gains.kc2, num(m))
+                }),
             ),
             (
                 "admissible ϖ",
