@@ -233,7 +233,7 @@ pub struct Report {
     pub zbar0: Option<f64>,
     /// One block per P asked for.
     pub p: Vec<PBlock>,
-    /// With both P: how much lower the optimal P's k_c2 bound is.
+    /// With both P, if both give a bound: how much lower the optimal P's k_c2 bound is.
     pub improvement: Option<Improvement>,
     /// What the decay rate of the theorem means.
     pub rate_note: &'static str,
@@ -285,18 +285,20 @@ pub struct PBlock {
     pub p: Vec<f64>,
     /// λ̄_P.
     pub lambda_max_p: f64,
-    /// λ_min(Q).
-    pub lambda_min_q: f64,
-    /// λ_min(Q)/λ̄_P.
-    pub ratio: f64,
+    /// λ_min(Q); `None` only if Q is not positive definite and too large for dense methods.
+    pub lambda_min_q: Option<f64>,
+    /// Whether Q ≻ 0 (Lemma 2's P can fail it; then this P gives no bound).
+    pub q_positive_definite: bool,
+    /// λ_min(Q)/λ̄_P, if Q ≻ 0.
+    pub ratio: Option<f64>,
     /// Spectrum of Q for small graphs.
     pub q_spectrum: Option<Vec<f64>>,
-    /// The k_c2 bound of eq. (eq_r2_them) at the κ used.
-    pub kc2_bound: f64,
-    /// The k_c2 bound at the optimal κ.
-    pub kc2_bound_at_optimal_kappa: f64,
-    /// k_c2 minus its bound.
-    pub kc2_margin: f64,
+    /// The k_c2 bound of eq. (eq_r2_them) at the κ used, if Q ≻ 0.
+    pub kc2_bound: Option<f64>,
+    /// The k_c2 bound at the optimal κ, if Q ≻ 0.
+    pub kc2_bound_at_optimal_kappa: Option<f64>,
+    /// k_c2 minus its bound, if Q ≻ 0.
+    pub kc2_margin: Option<f64>,
     /// The admissible ϖ of the proof, if any.
     pub varpi_interval: Option<Interval>,
     /// The ϖ maximising ᾱ.
@@ -353,11 +355,11 @@ impl Report {
             .iter()
             .map(|pa| PBlock::new(pa, gains, zbar0))
             .collect();
-        let improvement = match (request.p, p.as_slice()) {
-            (PSelection::Both, [l, o]) => Some(Improvement {
-                kc2_bound_lemma2: l.kc2_bound,
-                kc2_bound_optimal: o.kc2_bound,
-                relative_reduction: 1.0 - o.kc2_bound / l.kc2_bound,
+        let improvement = match p.as_slice() {
+            [l, o] => l.kc2_bound.zip(o.kc2_bound).map(|(l, o)| Improvement {
+                kc2_bound_lemma2: l,
+                kc2_bound_optimal: o,
+                relative_reduction: 1.0 - o / l,
             }),
             _ => None,
         };
@@ -405,29 +407,29 @@ impl Matrices {
 
 impl PBlock {
     fn new(pa: &PAnalysis, gains: &Gains, zbar0: Option<f64>) -> Self {
-        let a: Assessment = assess(&pa.constants, gains, zbar0);
-        let c = &pa.constants;
+        let a: Option<Assessment> = pa.constants.map(|c| assess(&c, gains, zbar0));
+        let a = a.as_ref();
         PBlock {
             choice: pa.choice,
             p: pa.p.clone(),
-            lambda_max_p: c.lambda_max_p,
-            lambda_min_q: c.lambda_min_q,
+            lambda_max_p: pa.lambda_max_p,
+            lambda_min_q: pa.lambda_min_q,
+            q_positive_definite: pa.constants.is_some(),
             ratio: pa.ratio,
             q_spectrum: pa.q_spectrum.clone(),
-            kc2_bound: a.kc2_bound,
-            kc2_bound_at_optimal_kappa: bounds::kc2_bound(
-                c,
-                bounds::optimal_kappa(),
-                gains.kc1,
-                gains.ko2,
-            ),
-            kc2_margin: a.kc2_margin,
-            varpi_interval: a.varpi_interval.map(|(low, high)| Interval { low, high }),
-            varpi: a.varpi,
-            alphas: a.alphas,
-            alpha_bar: a.alpha_bar,
-            kc3_satisfied: a.kc3.satisfied,
-            theorem_satisfied: a.satisfied,
+            kc2_bound: a.map(|a| a.kc2_bound),
+            kc2_bound_at_optimal_kappa: pa
+                .constants
+                .map(|c| bounds::kc2_bound(&c, bounds::optimal_kappa(), gains.kc1, gains.ko2)),
+            kc2_margin: a.map(|a| a.kc2_margin),
+            varpi_interval: a
+                .and_then(|a| a.varpi_interval)
+                .map(|(low, high)| Interval { low, high }),
+            varpi: a.and_then(|a| a.varpi),
+            alphas: a.and_then(|a| a.alphas),
+            alpha_bar: a.and_then(|a| a.alpha_bar),
+            kc3_satisfied: zbar0.map(|z| gains.kc3 > z),
+            theorem_satisfied: a.map_or(Some(false), |a| a.satisfied),
             sdp: pa.sdp.clone(),
         }
     }

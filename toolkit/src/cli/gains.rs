@@ -242,8 +242,21 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: Option<f6
     let rows = [
         ("p_i", nums(&block.p)),
         ("λ̄_P", num(block.lambda_max_p)),
-        ("λ_min(Q)", num(block.lambda_min_q)),
-        ("λ_min(Q)/λ̄_P", num(block.ratio)),
+        (
+            "λ_min(Q)",
+            match (block.lambda_min_q, block.q_positive_definite) {
+                (Some(l), true) => num(l),
+                (Some(l), false) => format!(
+                    "{} — Q is NOT positive definite: no bound from this P",
+                    num(l)
+                ),
+                (None, _) => {
+                    "Q is NOT positive definite (sparse Cholesky failed): no bound from this P"
+                        .into()
+                }
+            },
+        ),
+        ("λ_min(Q)/λ̄_P", opt(block.ratio)),
         (
             "spectrum of Q",
             block
@@ -251,19 +264,17 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: Option<f6
                 .as_deref()
                 .map_or("(not computed for large n)".into(), nums),
         ),
-        ("k_c2 bound at this κ", num(block.kc2_bound)),
+        ("k_c2 bound at this κ", opt(block.kc2_bound)),
         (
             "k_c2 bound at optimal κ",
-            num(block.kc2_bound_at_optimal_kappa),
+            opt(block.kc2_bound_at_optimal_kappa),
         ),
         (
             "k_c2 condition",
-            format!(
-                "k_c2 = {} {} bound (margin {})",
-                gains.kc2,
-                if block.kc2_margin > 0.0 { ">" } else { "≤" },
-                num(block.kc2_margin)
-            ),
+            block.kc2_margin.map_or("—".into(), |m| {
+                let sign = if m > 0.0 { ">" } else { "≤" };
+                format!("k_c2 = {} {sign} bound (margin {})", gains.kc2, num(m))
+            }),
         ),
         (
             "admissible ϖ",
