@@ -2,3 +2,17 @@
 //! simulator, gain calculator and report.
 
 pub mod input;
+pub mod model;
+
+pub mod controller;
+pub mod graph_input;
+pub mod integrate;
+pub mod leader;
+pub mod measurement;
+pub mod network;
+pub mod observer;
+pub mod plant;
+pub mod scenario;
+pub mod simulate;
+pub mod summary;
+pub mod x_map;

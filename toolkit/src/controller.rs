@@ -1,0 +1,261 @@
+//! The distributed controller of follower i, exactly as the paper writes it: x from measured
+//! positions (errata eq. (15)), the observers (ob-03)/(ob-08), ξ, x_ir, z_ir, s_i
+//! (cd-02 … cd-05), the law (eq_r2_in) and τ = u + G(q).
+//!
+//! Its inputs are a [`Measurement`], its own [`ControllerState`] and [`NeighbourMessages`]:
+//! nothing here can read q̇ or a true z.
+
+use serde::{Deserialize, Serialize};
+
+use crate::measurement::Measurement;
+use crate::model::{generated, ModelParams};
+use crate::observer::{observer_rate, ObserverGains, ObserverState};
+use crate::x_map::{self, X2Map};
+
+/// The gains of the observers and of the law (eq_r2_in).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Gains {
+    /// k_{o,1} > 0 of (ob-03)/(ob-08).
+    pub ko1: f64,
+    /// k_{o,2} > 0 of (ob-03)/(ob-08).
+    pub ko2: f64,
+    /// k_{c,1} > 0 of (eq_r2_in).
+    pub kc1: f64,
+    /// k_{c,2} > 0 of (eq_r2_in).
+    pub kc2: f64,
+    /// k_{c,3} > 0 of (eq_r2_in).
+    pub kc3: f64,
+    /// κ > 1 of (cd-02).
+    pub kappa: f64,
+}
+
+impl Gains {
+    /// The observer part.
+    #[must_use]
+    pub fn observer(&self) -> ObserverGains {
+        ObserverGains {
+            ko1: self.ko1,
+            ko2: self.ko2,
+        }
+    }
+}
+
+/// The switching function applied to each component of s_i in (eq_r2_in).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Switching {
+    /// sign(s), the paper's law (sign 0 = 0).
+    Sign,
+    /// tanh(s/ε), the paper's remark on chattering.
+    Tanh {
+        /// ε > 0.
+        epsilon: f64,
+    },
+    /// sat(s/ε) = clamp(s/ε, −1, 1), the paper's remark on chattering.
+    Sat {
+        /// ε > 0.
+        epsilon: f64,
+    },
+}
+
+impl Switching {
+    /// The function's value at `s`.
+    #[must_use]
+    pub fn apply(&self, s: f64) -> f64 {
+        match *self {
+            Self::Sign => {
+                if s == 0.0 {
+                    0.0
+                } else {
+                    s.signum()
+                }
+            }
+            Self::Tanh { epsilon } => (s / epsilon).tanh(),
+            Self::Sat { epsilon } => (s / epsilon).clamp(-1.0, 1.0),
+        }
+    }
+}
+
+/// What follower j sends to its out-neighbours, and what the leader sends (x₀, z₀).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Message {
+    /// x_j (x₀ from the leader).
+    pub x: [f64; 2],
+    /// ẑ_j (z₀ from the leader).
+    pub zhat: [f64; 2],
+}
+
+/// Follower i's inbox: the leader's message weighted by b_i (when b_i > 0) and the messages of
+/// its in-neighbours j weighted by a_ij.
+#[derive(Debug, Clone, Copy)]
+pub struct NeighbourMessages<'a> {
+    /// (b_i, (x₀, z₀)) when the leader is an in-neighbour.
+    pub leader: Option<(f64, &'a Message)>,
+    /// (j, a_ij) for every in-neighbour j.
+    pub edges: &'a [(usize, f64)],
+    /// Every follower's message this instant, indexed by j.
+    pub messages: &'a [Message],
+}
+
+/// The controller's own state: the observer and, in the sampled mode, the accumulated path
+/// integral P with the previous position sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerState {
+    /// (x̂ᵢ, ẑᵢ).
+    pub observer: ObserverState,
+    /// Sampled mode only: (P, previous sample q).
+    pub sampled_path: Option<(f64, [f64; 2])>,
+}
+
+/// The controller's output at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// u_i of (eq_r2_in).
+    pub u: [f64; 2],
+    /// τ_i = u_i + G_i(q_i) at the measured q.
+    pub tau: [f64; 2],
+    /// The observer's time derivative (ob-03)/(ob-08).
+    pub observer_rate: ObserverState,
+    /// s_i of (cd-04).
+    pub s: [f64; 2],
+}
+
+/// Follower i's controller: its robot model (exact knowledge, Remark 3), gains and switching.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Controller {
+    model: ModelParams,
+    x2_map: X2Map,
+    gains: Gains,
+    switching: Switching,
+}
+
+impl Controller {
+    /// A controller for a robot with `model`.
+    #[must_use]
+    pub fn new(model: ModelParams, gains: Gains, switching: Switching) -> Self {
+        Self {
+            x2_map: X2Map::new(&model),
+            model,
+            gains,
+            switching,
+        }
+    }
+
+    /// The robot model the controller uses.
+    #[must_use]
+    pub fn model(&self) -> &ModelParams {
+        &self.model
+    }
+
+    /// Its gains.
+    #[must_use]
+    pub fn gains(&self) -> &Gains {
+        &self.gains
+    }
+
+    /// The x₂ map of its robot.
+    #[must_use]
+    pub fn x2_map(&self) -> &X2Map {
+        &self.x2_map
+    }
+
+    /// x_i from measured positions, errata eq. (15): P from the continuous sensor or from the
+    /// sampled accumulation.
+    ///
+    /// # Panics
+    /// If neither the measurement nor the state carries P (a wiring error of the simulator).
+    #[must_use]
+    pub fn x(&self, state: &ControllerState, meas: &Measurement) -> [f64; 2] {
+        let path = meas
+            .path
+            .or(state.sampled_path.map(|(p, _)| p))
+            .expect("either the sensor or the sampled accumulator provides P");
+        x_map::x_of(meas.q, path, &self.x2_map, &self.model)
+    }
+
+    /// Sampled mode: adds the trapezoidal Stieltjes increment of P from the previous sample to
+    /// `meas` (see [`crate::measurement`]).
+    pub fn accumulate_path(&self, state: &mut ControllerState, meas: &Measurement) {
+        if let Some((p, last)) = &mut state.sampled_path {
+            *p += x_map::path_increment(*last, meas.q, &self.model);
+            *last = meas.q;
+        }
+    }
+
+    /// The message (x_i, ẑ_i) sent to out-neighbours.
+    #[must_use]
+    pub fn message(&self, state: &ControllerState, meas: &Measurement) -> Message {
+        Message {
+            x: self.x(state, meas),
+            zhat: state.observer.zhat,
+        }
+    }
+
+    /// u_i, τ_i and the observer rate, given the follower's own message `own`.
+    #[must_use]
+    pub fn output(
+        &self,
+        state: &ControllerState,
+        meas: &Measurement,
+        own: &Message,
+        inbox: &NeighbourMessages,
+    ) -> ControlOutput {
+        let (x_ir, z_ir) = local_differences(own, inbox);
+        let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
+        let u = self.control_law(&state.observer, &own.x, meas.q[1], &s);
+        let g = generated::gravity(&meas.q, &self.model.o, self.model.g);
+        ControlOutput {
+            u,
+            tau: [u[0] + g[0], u[1] + g[1]],
+            observer_rate: observer_rate(
+                &state.observer,
+                &own.x,
+                &u,
+                meas.q[1],
+                &self.gains.observer(),
+                &self.model,
+            ),
+            s,
+        }
+    }
+
+    /// eq. (eq_r2_in): u_i = D_i⁻¹(q_i)(k_{c,1} x̃_i − k_{c,2} s_i − k_{c,3} sw(s_i) − f_i(q_i, ẑ_i)),
+    /// with x̃_i = x̂_i − x_i.
+    fn control_law(&self, obs: &ObserverState, x: &[f64; 2], q2: f64, s: &[f64; 2]) -> [f64; 2] {
+        let g = &self.gains;
+        let f = generated::f_vector(q2, &obs.zhat, &self.model.o);
+        let v: [f64; 2] = std::array::from_fn(|k| {
+            g.kc1 * (obs.xhat[k] - x[k]) - g.kc2 * s[k] - g.kc3 * self.switching.apply(s[k]) - f[k]
+        });
+        let di = generated::d_matrix_inv(q2, &self.model.o);
+        [di[0] * v[0] + di[2] * v[1], di[1] * v[0] + di[3] * v[1]]
+    }
+}
+
+/// eq. (cd-03): x_ir = Σ a_ij (x_i − x_j) + b_i (x_i − x₀),
+/// z_ir = Σ a_ij (ẑ_i − ẑ_j) + b_i (ẑ_i − z₀).
+#[must_use]
+pub fn local_differences(own: &Message, inbox: &NeighbourMessages) -> ([f64; 2], [f64; 2]) {
+    let mut x_ir = [0.0; 2];
+    let mut z_ir = [0.0; 2];
+    let senders = inbox
+        .edges
+        .iter()
+        .map(|&(j, a)| (a, &inbox.messages[j]))
+        .chain(inbox.leader);
+    for (w, m) in senders {
+        for k in 0..2 {
+            x_ir[k] += w * (own.x[k] - m.x[k]);
+            z_ir[k] += w * (own.zhat[k] - m.zhat[k]);
+        }
+    }
+    (x_ir, z_ir)
+}
+
+/// eq. (cd-04): s_i = z_ir + κ x_ir (equivalently s = ((L + B) ⊗ I₂) ξ of (cd-05) with
+/// ξ_i = ẑ_i − z₀ + κ (x_i − x₀) of (cd-02)).
+#[must_use]
+pub fn sliding_variable(x_ir: &[f64; 2], z_ir: &[f64; 2], kappa: f64) -> [f64; 2] {
+    [z_ir[0] + kappa * x_ir[0], z_ir[1] + kappa * x_ir[1]]
+}

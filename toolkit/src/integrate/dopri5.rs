@@ -1,0 +1,163 @@
+//! The Dormand–Prince 5(4) embedded pair (FSAL) with a standard error controller:
+//! the mixed error norm ‖e‖ = RMS(eᵢ / (atol + rtol·max(|yᵢ|, |ŷᵢ|))), accept when ‖e‖ ≤ 1,
+//! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
+
+use super::{axpy, IntegrateError, OdeSystem, Stats};
+
+/// Tolerances and limits of an adaptive integration.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Upper bound on the number of accepted plus rejected steps.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: usize,
+}
+
+fn default_max_steps() -> usize {
+    10_000_000
+}
+
+const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// Fifth-order weights minus the embedded fourth-order weights.
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+
+/// Integrates `sys` from `t0` to `t1` with error control, calling `after_step(sys, t, y)` after
+/// every accepted step.
+///
+/// # Errors
+/// [`IntegrateError::Stopped`] from the callback, [`IntegrateError::StepSizeUnderflow`],
+/// [`IntegrateError::TooManySteps`].
+pub fn integrate<S: OdeSystem, E2>(
+    sys: &mut S,
+    y: &mut [f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
+) -> Result<Stats, IntegrateError<E2>> {
+    let n = sys.dim();
+    let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; n]);
+    let mut ynew = vec![0.0; n];
+    let mut stats = Stats::default();
+    let mut t = t0;
+    sys.rhs(t, y, &mut k[0]);
+    stats.rhs_evaluations += 1;
+    let mut h = initial_step(y, &k[0], tol, t1 - t0);
+    while t < t1 {
+        if stats.steps + stats.rejected >= tol.max_steps {
+            return Err(IntegrateError::TooManySteps {
+                max_steps: tol.max_steps,
+                t,
+            });
+        }
+        if t + h > t1 {
+            h = t1 - t;
+        }
+        if h <= 1e-14 * t.abs().max(1.0) {
+            return Err(IntegrateError::StepSizeUnderflow { t });
+        }
+        for s in 1..7 {
+            ynew.copy_from_slice(y);
+            for (j, a) in A[s][..s].iter().enumerate() {
+                if *a != 0.0 {
+                    axpy(&mut ynew, h * a, &k[j]);
+                }
+            }
+            sys.rhs(t + C[s] * h, &ynew, &mut k[s]);
+        }
+        stats.rhs_evaluations += 6;
+        // ynew now holds the fifth-order solution (stage 7 is evaluated at it: FSAL).
+        let err = error_norm(y, &ynew, &k, h, tol);
+        if err <= 1.0 {
+            t += h;
+            y.copy_from_slice(&ynew);
+            k.swap(0, 6);
+            stats.steps += 1;
+            after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
+        } else {
+            stats.rejected += 1;
+        }
+        let factor = if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+        };
+        h *= factor;
+    }
+    Ok(stats)
+}
+
+/// The scaled RMS norm of the embedded error estimate h Σ Eⱼ kⱼ.
+fn error_norm(y: &[f64], ynew: &[f64], k: &[Vec<f64>; 7], h: f64, tol: &Tolerances) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..y.len() {
+        let e: f64 = h * (0..7).map(|j| E[j] * k[j][i]).sum::<f64>();
+        let scale = tol.atol + tol.rtol * y[i].abs().max(ynew[i].abs());
+        sum += (e / scale).powi(2);
+    }
+    (sum / y.len().max(1) as f64).sqrt()
+}
+
+/// A first step from the size of y and f (Hairer–Wanner's simple estimate).
+fn initial_step(y: &[f64], f: &[f64], tol: &Tolerances, span: f64) -> f64 {
+    let scale = |v: f64| tol.atol + tol.rtol * v.abs();
+    let d0 = rms(y.iter().map(|&v| v / scale(v)));
+    let d1 = rms(y.iter().zip(f).map(|(&v, &fv)| fv / scale(v)));
+    let h = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    h.min(span)
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for v in values {
+        s += v * v;
+        n += 1;
+    }
+    (s / n.max(1) as f64).sqrt()
+}

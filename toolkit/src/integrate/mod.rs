@@ -1,0 +1,53 @@
+//! Time integrators for the continuous mode: fixed-step classical RK4 ([`rk4`]) and the
+//! adaptive embedded Dormand–Prince 5(4) pair with error control ([`dopri5`]).
+
+pub mod dopri5;
+pub mod rk4;
+
+/// An ODE y' = f(t, y). `rhs` takes `&mut self` so systems can keep scratch buffers.
+pub trait OdeSystem {
+    /// The length of y.
+    fn dim(&self) -> usize;
+    /// Writes f(t, y) into `dy`.
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// Work done by an integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps (adaptive methods).
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+}
+
+/// Why an integration stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum IntegrateError<E> {
+    /// The per-step callback asked to stop (e.g. a diverging state).
+    #[error(transparent)]
+    Stopped(E),
+    /// The adaptive step size fell below the smallest representable step at time `t`.
+    #[error("step size underflow at t = {t} s (the solution is not smooth enough here)")]
+    StepSizeUnderflow {
+        /// Where it happened (s).
+        t: f64,
+    },
+    /// More than the allowed number of steps were needed.
+    #[error("more than {max_steps} steps needed (stopped at t = {t} s)")]
+    TooManySteps {
+        /// The limit.
+        max_steps: usize,
+        /// Where it stopped (s).
+        t: f64,
+    },
+}
+
+/// y ← y + a·x.
+pub(crate) fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
+    }
+}

@@ -1,0 +1,50 @@
+//! The velocity observers of follower i: eq. (ob-03) for (x₁, z₁) and eq. (ob-08) for
+//! (x₂, z₂). They use only the measured x (from positions), the applied u and q₂.
+
+use crate::model::{generated, ModelParams};
+
+/// Observer state (x̂ᵢ, ẑᵢ).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ObserverState {
+    /// x̂ᵢ.
+    pub xhat: [f64; 2],
+    /// ẑᵢ.
+    pub zhat: [f64; 2],
+}
+
+/// Observer gains k_{o,1}, k_{o,2} > 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverGains {
+    /// k_{o,1}.
+    pub ko1: f64,
+    /// k_{o,2}.
+    pub ko2: f64,
+}
+
+/// The observer's time derivative (d x̂/dt, d ẑ/dt):
+/// eq. (ob-03): dx̂₁ = −k_{o,1}(x̂₁ − x₁) + ẑ₁, dẑ₁ = −k_{o,2}(x̂₁ − x₁) + u₁;
+/// eq. (ob-08): dx̂₂ = −k_{o,1}(x̂₂ − x₂) + ẑ₂,
+/// dẑ₂ = −k_{o,2}(x̂₂ − x₂) + δ(q₂) ẑ₁² + D₂₁ u₁ + D₂₂ u₂.
+#[must_use]
+pub fn observer_rate(
+    state: &ObserverState,
+    x: &[f64; 2],
+    u: &[f64; 2],
+    q2: f64,
+    gains: &ObserverGains,
+    model: &ModelParams,
+) -> ObserverState {
+    let d = generated::d_matrix(q2, &model.o);
+    let xt = [state.xhat[0] - x[0], state.xhat[1] - x[1]];
+    let delta = generated::delta(q2, &model.o);
+    ObserverState {
+        xhat: [
+            -gains.ko1 * xt[0] + state.zhat[0],
+            -gains.ko1 * xt[1] + state.zhat[1],
+        ],
+        zhat: [
+            -gains.ko2 * xt[0] + u[0],
+            -gains.ko2 * xt[1] + delta * state.zhat[0] * state.zhat[0] + d[1] * u[0] + d[3] * u[1],
+        ],
+    }
+}

@@ -1,0 +1,411 @@
+//! The scenario file: everything a simulation needs, as JSON (schema:
+//! `toolkit/schemas/scenario.schema.json`, example: `examples/paper_scenario.json`).
+//! Every field has a default, and the defaults are the paper's Section V example, so `{}` is
+//! that example.
+//!
+//! Choices the paper leaves open, documented here:
+//! - κ (the paper gives none): [`PAPER_KAPPA`] = 1.287, the κ that minimises the theorem's
+//!   k_{c,2} bound on the paper's graph with k_{c,1} = 5, k_{o,2} = 5 (gains crate), rounded.
+//! - switching: tanh(s/ε) with ε = 0.01 (k_{c,3}/ε = 300, the stiff case of the issue).
+//! - initial state, paper style ([`Initial::RandomX`]): x_i(0) = scale·U[−1, 1]² (MATLAB's
+//!   `rands`) drawn per follower in graph order from a ChaCha8 generator seeded by `seed`;
+//!   q̇_i(0) = 0, so z_i(0) = 0; q_i(0) solves x(q) = x_i(0) for the errata's maps at rest with
+//!   the path convention of [`crate::x_map::path_from_rest`] (Newton on x₂ for q₂, then x₁ is
+//!   linear in q₁); x̂_i(0) = x_i(0) (x is available from the first position measurement),
+//!   ẑ_i(0) = 0 as the paper says.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{Gains, Switching};
+use crate::integrate::dopri5::Tolerances;
+use crate::leader::LeaderTrajectory;
+use crate::model::RobotParams;
+
+/// The κ used when the scenario gives none (see the module docs).
+pub const PAPER_KAPPA: f64 = 1.287;
+
+/// A complete simulation scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Physical parameters of every arm unless overridden in `robots`.
+    pub robot: RobotParams,
+    /// Per-follower overrides, keyed by follower id (robots may differ).
+    pub robots: BTreeMap<String, RobotParams>,
+    /// The communication graph, in the format of `elsync gains`.
+    pub graph: serde_json::Value,
+    /// The leader.
+    pub leader: LeaderSpec,
+    /// Observer and controller gains.
+    pub gains: Gains,
+    /// Switching function of (eq_r2_in).
+    pub switching: Switching,
+    /// Initial conditions.
+    pub initial: Initial,
+    /// Simulated time span (s).
+    pub horizon: f64,
+    /// Continuous or sampled-data execution.
+    pub mode: Mode,
+    /// Output options.
+    pub output: OutputSpec,
+}
+
+/// The leader's arm and trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LeaderSpec {
+    /// Its physical parameters (default: the scenario's `robot`).
+    pub robot: Option<RobotParams>,
+    /// q₀(t).
+    pub trajectory: LeaderTrajectory,
+}
+
+impl Default for LeaderSpec {
+    fn default() -> Self {
+        Self {
+            robot: None,
+            trajectory: LeaderTrajectory::paper(),
+        }
+    }
+}
+
+/// Initial conditions of the followers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Initial {
+    /// The paper's x_i(0) = scale·rands(2,1), ẑ_i(0) = 0 (see the module docs).
+    RandomX {
+        /// Half-width of the uniform distribution (the paper's 3).
+        scale: f64,
+        /// RNG seed.
+        seed: u64,
+    },
+    /// Explicit states per follower id; every follower must be listed.
+    Explicit {
+        /// Follower id → its initial state.
+        agents: BTreeMap<String, AgentInitial>,
+    },
+}
+
+/// One follower's explicit initial state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentInitial {
+    /// q_i(0) (rad).
+    pub q: [f64; 2],
+    /// q̇_i(0) (rad/s), default 0.
+    #[serde(default)]
+    pub qd: [f64; 2],
+    /// x̂_i(0), default x_i(0).
+    #[serde(default)]
+    pub xhat: Option<[f64; 2]>,
+    /// ẑ_i(0), default 0.
+    #[serde(default)]
+    pub zhat: [f64; 2],
+}
+
+/// How the closed loop is executed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Mode {
+    /// Controller states integrated together with the plant.
+    Continuous {
+        /// The integrator.
+        integrator: Integrator,
+    },
+    /// The controller runs every `h` seconds on sampled positions; τ is held (zero-order
+    /// hold) and the plant is integrated by RK4 with step `dt` in between.
+    Sampled {
+        /// Sampling period (s).
+        h: f64,
+        /// Plant RK4 step (s); h must be an integer multiple of it.
+        dt: f64,
+        /// Standard deviation of the Gaussian position noise (rad), 0 for none.
+        #[serde(default)]
+        noise_std: f64,
+        /// Quantisation step of the positions (rad), 0 for none.
+        #[serde(default)]
+        quantum: f64,
+        /// Noise seed.
+        #[serde(default)]
+        seed: u64,
+    },
+}
+
+/// The integrator of the continuous mode.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Integrator {
+    /// Classical RK4 with a fixed step `dt` (s).
+    Rk4 {
+        /// Step (s).
+        dt: f64,
+    },
+    /// Dormand–Prince 5(4) with error control.
+    Dopri5(Tolerances),
+}
+
+/// Output options.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Time between CSV rows (s).
+    pub csv_interval: f64,
+    /// An error counts as converged when it stays below this over the last tenth of the
+    /// horizon.
+    pub converged_threshold: f64,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self {
+            csv_interval: 0.01,
+            converged_threshold: 1e-3,
+        }
+    }
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            robot: RobotParams::paper(),
+            robots: BTreeMap::new(),
+            graph: paper_graph(),
+            leader: LeaderSpec::default(),
+            gains: Gains {
+                ko1: 3.0,
+                ko2: 5.0,
+                kc1: 5.0,
+                kc2: 6.0,
+                kc3: 3.0,
+                kappa: PAPER_KAPPA,
+            },
+            switching: Switching::Tanh { epsilon: 0.01 },
+            initial: Initial::RandomX {
+                scale: 3.0,
+                seed: 1,
+            },
+            horizon: 20.0,
+            mode: Mode::Continuous {
+                integrator: Integrator::Rk4 { dt: 1e-4 },
+            },
+            output: OutputSpec::default(),
+        }
+    }
+}
+
+/// The paper's Fig. 1 graph: leader 0; edges 0→1, 1→2, 3→1, 2→4, 4→3.
+#[must_use]
+pub fn paper_graph() -> serde_json::Value {
+    serde_json::json!({
+        "leader": "0",
+        "followers": ["1", "2", "3", "4"],
+        "edges": [
+            {"from": "0", "to": "1"},
+            {"from": "1", "to": "2"},
+            {"from": "3", "to": "1"},
+            {"from": "2", "to": "4"},
+            {"from": "4", "to": "3"}
+        ]
+    })
+}
+
+/// A scenario field is invalid. Maps to exit code 2.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read or is not valid JSON of the scenario's shape.
+    #[error(transparent)]
+    Input(#[from] crate::input::InputError),
+    /// A field has a value outside its domain.
+    #[error("scenario field `{field}`: {problem}")]
+    Invalid {
+        /// Dotted path of the field, e.g. `gains.kappa`.
+        field: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+}
+
+/// The checked, derived parts of a scenario that the simulator needs.
+#[derive(Debug, Clone)]
+pub struct Checked {
+    /// Follower ids in graph order.
+    pub ids: Vec<String>,
+    /// The graph.
+    pub network: crate::network::Network,
+    /// Each follower's model, in graph order.
+    pub models: Vec<crate::model::ModelParams>,
+    /// The leader's model.
+    pub leader_model: crate::model::ModelParams,
+}
+
+fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.into(),
+        problem: problem.into(),
+    }
+}
+
+/// `v` must be finite and > 0.
+fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be finite and > 0, got {v}")))
+    }
+}
+
+/// `v` must be finite and ≥ 0.
+fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be finite and ≥ 0, got {v}")))
+    }
+}
+
+/// Every entry of `v` must be finite.
+fn finite(field: &str, v: &[f64]) -> Result<(), ScenarioError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("must be finite, got {v:?}")))
+    }
+}
+
+impl Scenario {
+    /// Reads a scenario file.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Input`] with file, line and column.
+    pub fn read(file: &std::path::Path) -> Result<Self, ScenarioError> {
+        Ok(crate::input::read_json(file)?)
+    }
+
+    /// Checks every field and derives the graph and the models.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] naming the first invalid field.
+    pub fn check(&self) -> Result<Checked, ScenarioError> {
+        let (ids, network) = crate::graph_input::network_from_graph(&self.graph)
+            .map_err(|problem| invalid("graph", problem))?;
+        let model_of = |field: &str, r: &RobotParams| {
+            r.model().map_err(|e| invalid(field, e.to_string()))
+        };
+        let default_model = model_of("robot", &self.robot)?;
+        if let Some(id) = self.robots.keys().find(|id| !ids.contains(id)) {
+            return Err(invalid(format!("robots.{id}"), "not a follower of the graph"));
+        }
+        let models = ids
+            .iter()
+            .map(|id| match self.robots.get(id) {
+                Some(r) => model_of(&format!("robots.{id}"), r),
+                None => Ok(default_model),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let leader_model = match &self.leader.robot {
+            Some(r) => model_of("leader.robot", r)?,
+            None => default_model,
+        };
+        if !(self.leader.trajectory.q1.is_finite() && self.leader.trajectory.q2.is_finite()) {
+            return Err(invalid("leader.trajectory", "every coefficient must be finite"));
+        }
+        self.check_gains()?;
+        self.check_initial(&ids)?;
+        positive("horizon", self.horizon)?;
+        self.check_mode()?;
+        positive("output.csv_interval", self.output.csv_interval)?;
+        positive("output.converged_threshold", self.output.converged_threshold)?;
+        Ok(Checked {
+            ids,
+            network,
+            models,
+            leader_model,
+        })
+    }
+
+    fn check_gains(&self) -> Result<(), ScenarioError> {
+        let g = &self.gains;
+        for (name, v) in [
+            ("ko1", g.ko1),
+            ("ko2", g.ko2),
+            ("kc1", g.kc1),
+            ("kc2", g.kc2),
+            ("kc3", g.kc3),
+        ] {
+            positive(&format!("gains.{name}"), v)?;
+        }
+        if !(g.kappa.is_finite() && g.kappa > 1.0) {
+            return Err(invalid(
+                "gains.kappa",
+                format!("must be finite and > 1 (cd-02), got {}", g.kappa),
+            ));
+        }
+        match self.switching {
+            Switching::Sign => Ok(()),
+            Switching::Tanh { epsilon } | Switching::Sat { epsilon } => {
+                positive("switching.epsilon", epsilon)
+            }
+        }
+    }
+
+    fn check_initial(&self, ids: &[String]) -> Result<(), ScenarioError> {
+        match &self.initial {
+            Initial::RandomX { scale, .. } => non_negative("initial.scale", *scale),
+            Initial::Explicit { agents } => {
+                if let Some(id) = agents.keys().find(|id| !ids.contains(id)) {
+                    return Err(invalid(
+                        format!("initial.agents.{id}"),
+                        "not a follower of the graph",
+                    ));
+                }
+                for id in ids {
+                    let a = agents.get(id).ok_or_else(|| {
+                        invalid(format!("initial.agents.{id}"), "missing initial state")
+                    })?;
+                    let f = |name: &str| format!("initial.agents.{id}.{name}");
+                    finite(&f("q"), &a.q)?;
+                    finite(&f("qd"), &a.qd)?;
+                    finite(&f("xhat"), &a.xhat.unwrap_or_default())?;
+                    finite(&f("zhat"), &a.zhat)?;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn check_mode(&self) -> Result<(), ScenarioError> {
+        match self.mode {
+            Mode::Continuous {
+                integrator: Integrator::Rk4 { dt },
+            } => positive("mode.integrator.dt", dt),
+            Mode::Continuous {
+                integrator: Integrator::Dopri5(tol),
+            } => {
+                positive("mode.integrator.rtol", tol.rtol)?;
+                positive("mode.integrator.atol", tol.atol)
+            }
+            Mode::Sampled {
+                h,
+                dt,
+                noise_std,
+                quantum,
+                ..
+            } => {
+                positive("mode.h", h)?;
+                positive("mode.dt", dt)?;
+                let ratio = h / dt;
+                if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+                    return Err(invalid(
+                        "mode.dt",
+                        format!("h = {h} must be an integer multiple of dt = {dt}"),
+                    ));
+                }
+                non_negative("mode.noise_std", noise_std)?;
+                non_negative("mode.quantum", quantum)
+            }
+        }
+    }
+}

@@ -1,0 +1,258 @@
+//! The summary of a run, from the true plant states: per follower and per error, the final
+//! and peak value, the maximum over the last tenth of the horizon, a fitted exponential decay
+//! rate where the decay is exponential, and a verdict; the peak torque; and the decimated
+//! time series as CSV.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use crate::integrate::Stats;
+use crate::scenario::{Checked, Scenario};
+use crate::simulate::{AgentSnapshot, LeaderState};
+
+/// The errors tracked per follower, in summary and CSV order.
+pub const ERROR_NAMES: [&str; 6] = [
+    "position",
+    "velocity",
+    "x",
+    "z",
+    "x_observer",
+    "z_observer",
+];
+
+/// The fraction of the horizon at its end over which convergence is judged.
+pub const TAIL_FRACTION: f64 = 0.1;
+
+/// Errors below this are rounding noise: the decay fit stops there.
+const FIT_FLOOR: f64 = 1e-10;
+
+/// Minimum coefficient of determination for a fit of ln e(t) to count as exponential.
+const MIN_R2: f64 = 0.9;
+
+/// One error's statistics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ErrorStats {
+    /// Value at the end of the horizon.
+    pub final_value: f64,
+    /// Largest value.
+    pub peak: f64,
+    /// Largest value over the last [`TAIL_FRACTION`] of the horizon.
+    pub tail_max: f64,
+    /// λ of a least-squares fit e(t) ≈ c e^{−λt} from the last peak until the error reaches
+    /// the rounding floor (1e-10), when R² ≥ 0.9 and λ > 0; otherwise `None`.
+    pub decay_rate: Option<f64>,
+    /// `tail_max` ≤ the threshold.
+    pub converged: bool,
+}
+
+/// One follower's summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AgentSummary {
+    /// Follower id.
+    pub id: String,
+    /// ‖q_i − q₀‖ (rad), ‖q̇_i − q̇₀‖ (rad/s), ‖x_i − x₀‖, ‖z_i − z₀‖, ‖x̂_i − x_i‖, ‖ẑ_i − z_i‖,
+    /// keyed by [`ERROR_NAMES`].
+    pub errors: std::collections::BTreeMap<String, ErrorStats>,
+    /// max over t of ‖τ_i(t)‖₂ (N·m).
+    pub peak_torque: f64,
+}
+
+/// The whole summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Horizon (s).
+    pub horizon: f64,
+    /// Convergence threshold applied to `tail_max`.
+    pub converged_threshold: f64,
+    /// Integrator work.
+    pub stats: Stats,
+    /// Per follower, in graph order.
+    pub agents: Vec<AgentSummary>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct Track {
+    last: f64,
+    peak: f64,
+    tail_max: f64,
+    samples: Vec<(f64, f64)>,
+}
+
+/// Accumulates statistics at every step and CSV rows every `csv_interval`.
+#[derive(Debug, Clone)]
+pub struct Recorder {
+    ids: Vec<String>,
+    tracks: Vec<[Track; 6]>,
+    peak_torque: Vec<f64>,
+    tail_start: f64,
+    csv_interval: f64,
+    next_row: f64,
+    csv: String,
+}
+
+impl Recorder {
+    /// A recorder for a checked scenario.
+    #[must_use]
+    pub fn new(scenario: &Scenario, checked: &Checked) -> Self {
+        let n = checked.ids.len();
+        Self {
+            ids: checked.ids.clone(),
+            tracks: vec![Default::default(); n],
+            peak_torque: vec![0.0; n],
+            tail_start: scenario.horizon * (1.0 - TAIL_FRACTION),
+            csv_interval: scenario.output.csv_interval,
+            next_row: 0.0,
+            csv: csv_header(&checked.ids),
+        }
+    }
+
+    /// Records one instant.
+    pub fn record(&mut self, t: f64, leader: &LeaderState, agents: &[AgentSnapshot]) {
+        let row = t >= self.next_row - 1e-9 * self.csv_interval;
+        for (i, a) in agents.iter().enumerate() {
+            let errors = error_norms(leader, a);
+            for (track, e) in self.tracks[i].iter_mut().zip(errors) {
+                track.last = e;
+                track.peak = track.peak.max(e);
+                if t >= self.tail_start {
+                    track.tail_max = track.tail_max.max(e);
+                }
+                if row {
+                    track.samples.push((t, e));
+                }
+            }
+            self.peak_torque[i] = self.peak_torque[i].max(a.tau[0].hypot(a.tau[1]));
+        }
+        if row {
+            csv_row(&mut self.csv, t, leader, agents);
+            self.next_row += self.csv_interval * ((t - self.next_row) / self.csv_interval + 1.0).floor().max(1.0);
+        }
+    }
+
+    /// The summary and the CSV text.
+    #[must_use]
+    pub fn finish(self, scenario: &Scenario, stats: Stats) -> (Summary, String) {
+        let threshold = scenario.output.converged_threshold;
+        let agents = self
+            .ids
+            .iter()
+            .zip(&self.tracks)
+            .zip(&self.peak_torque)
+            .map(|((id, tracks), &peak_torque)| AgentSummary {
+                id: id.clone(),
+                errors: ERROR_NAMES
+                    .iter()
+                    .zip(tracks)
+                    .map(|(name, tr)| (name.to_string(), stats_of(tr, threshold)))
+                    .collect(),
+                peak_torque,
+            })
+            .collect();
+        let summary = Summary {
+            horizon: scenario.horizon,
+            converged_threshold: threshold,
+            stats,
+            agents,
+        };
+        (summary, self.csv)
+    }
+}
+
+fn stats_of(tr: &Track, threshold: f64) -> ErrorStats {
+    ErrorStats {
+        final_value: tr.last,
+        peak: tr.peak,
+        tail_max: tr.tail_max,
+        decay_rate: fit_decay(&tr.samples),
+        converged: tr.tail_max <= threshold,
+    }
+}
+
+fn dist(a: &[f64; 2], b: &[f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// The six errors of [`ERROR_NAMES`] from the true states.
+fn error_norms(l: &LeaderState, a: &AgentSnapshot) -> [f64; 6] {
+    [
+        dist(&a.plant.q, &l.plant.q),
+        dist(&a.plant.qd, &l.plant.qd),
+        dist(&a.x, &l.x),
+        dist(&a.z, &l.z),
+        dist(&a.observer.xhat, &a.x),
+        dist(&a.observer.zhat, &a.z),
+    ]
+}
+
+/// λ of a least-squares fit of ln e = c − λ t from the last peak of the sampled error until it
+/// first falls below [`FIT_FLOOR`]; `None` unless at least 10 samples, λ > 0 and R² ≥ 0.9.
+#[must_use]
+pub fn fit_decay(samples: &[(f64, f64)]) -> Option<f64> {
+    let start = samples
+        .iter()
+        .enumerate()
+        .fold((0, f64::NEG_INFINITY), |best, (k, &(_, e))| if e >= best.1 { (k, e) } else { best })
+        .0;
+    let window: Vec<(f64, f64)> = samples[start..]
+        .iter()
+        .take_while(|(_, e)| *e > FIT_FLOOR)
+        .map(|&(t, e)| (t, e.ln()))
+        .collect();
+    if window.len() < 10 {
+        return None;
+    }
+    let m = window.len() as f64;
+    let (mt, ml) = window.iter().fold((0.0, 0.0), |(a, b), (t, l)| (a + t / m, b + l / m));
+    let (mut stt, mut stl, mut sll) = (0.0, 0.0, 0.0);
+    for (t, l) in &window {
+        stt += (t - mt) * (t - mt);
+        stl += (t - mt) * (l - ml);
+        sll += (l - ml) * (l - ml);
+    }
+    if stt == 0.0 || sll == 0.0 {
+        return None;
+    }
+    let slope = stl / stt;
+    let r2 = stl * stl / (stt * sll);
+    (slope < 0.0 && r2 >= MIN_R2).then_some(-slope)
+}
+
+/// Column names with units: x₁ is in kg·m² (∫M₁₁ dq₁), x₂ in kg^½·m (∫T₂₂ dq₂), z = ẋ.
+fn csv_header(ids: &[String]) -> String {
+    let mut h = String::from("t_s,leader_q1_rad,leader_q2_rad,leader_qd1_rad_per_s,leader_qd2_rad_per_s");
+    for id in ids {
+        for col in [
+            "q1_rad",
+            "q2_rad",
+            "qd1_rad_per_s",
+            "qd2_rad_per_s",
+            "tau1_N_m",
+            "tau2_N_m",
+            "err_q_rad",
+            "err_qd_rad_per_s",
+            "err_x",
+            "err_z",
+            "err_xhat",
+            "err_zhat",
+        ] {
+            let _ = write!(h, ",{id}_{col}");
+        }
+    }
+    h.push('\n');
+    h
+}
+
+fn csv_row(out: &mut String, t: f64, l: &LeaderState, agents: &[AgentSnapshot]) {
+    let _ = write!(out, "{t}");
+    for v in l.plant.q.iter().chain(&l.plant.qd) {
+        let _ = write!(out, ",{v:e}");
+    }
+    for a in agents {
+        let e = error_norms(l, a);
+        for v in a.plant.q.iter().chain(&a.plant.qd).chain(&a.tau).chain(&e) {
+            let _ = write!(out, ",{v:e}");
+        }
+    }
+    out.push('\n');
+}

@@ -1,0 +1,160 @@
+//! The errata's x-maps, eq. (15) of the errata (replacing eq. (equ3-14)):
+//! x₁ = ∫ M₁₁(q₂) dq₁ + ∫₀^{q₂} M₁₂(s) ds and x₂ = ∫₀^{q₂} T₂₂(s) ds.
+//!
+//! **x₂.** T₂₂ (eq. (equ12)) is smooth, even and 2π-periodic in q₂, so it has a cosine
+//! series T₂₂(θ) = a₀ + Σₖ aₖ cos kθ whose coefficients decay geometrically (|M| has complex
+//! zeros at Im q₂ ≈ ±0.85 for the paper's robot, so |aₖ| ~ e^{−0.85k}). The coefficients are
+//! computed once per robot by the trapezoid rule on N equispaced points (spectrally accurate
+//! for periodic integrands), and
+//! ∫₀^{q₂} T₂₂ = a₀ q₂ + Σₖ aₖ sin(k q₂)/k,
+//! evaluated with one `sin_cos` and a rotation recurrence for sin(k q₂).
+//!
+//! **x₁.** The symbolic verification found that the errata's x₁ satisfies ẋ₁ = z₁ only when
+//! ∫ M₁₁(q₂) dq₁ is read as a path (Stieltjes) integral along the trajectory,
+//! P(t) = P(0) + ∫₀ᵗ M₁₁(q₂(τ)) q̇₁(τ) dτ. We define it from the reference configuration
+//! q = 0 along the path that first moves q₂ (with q₁ = 0, contributing nothing) and then q₁,
+//! so that at a configuration q reached this way P = M₁₁(q₂) q₁ ([`path_from_rest`]).
+//! How P is obtained without reading q̇ is the measurement layer's business
+//! ([`crate::measurement`]).
+
+use crate::model::{generated, ModelParams};
+
+/// Number of equispaced points for the cosine coefficients of T₂₂. With the paper's robot the
+/// series has converged to below 1e-16 by k ≈ 45, so 128 points are far more than enough
+/// (tested against adaptive quadrature in `tests/sim_x_map.rs`).
+pub const FOURIER_POINTS: usize = 128;
+
+/// Coefficients below this fraction of a₀ are dropped (they are below rounding).
+const TRUNCATION: f64 = 1e-18;
+
+/// The map q₂ ↦ x₂ = ∫₀^{q₂} T₂₂(s) ds of one robot, errata eq. (15).
+#[derive(Debug, Clone, PartialEq)]
+pub struct X2Map {
+    /// Mean value a₀ of T₂₂ over a period.
+    a0: f64,
+    /// aₖ / k for k = 1, 2, …
+    sine_coefficients: Vec<f64>,
+}
+
+impl X2Map {
+    /// Cosine coefficients of T₂₂ by the trapezoid rule on [`FOURIER_POINTS`] points.
+    #[must_use]
+    pub fn new(model: &ModelParams) -> Self {
+        Self::with_points(model, FOURIER_POINTS)
+    }
+
+    /// As [`X2Map::new`] with `n` points (n ≥ 4); for convergence studies.
+    #[must_use]
+    pub fn with_points(model: &ModelParams, n: usize) -> Self {
+        let n = n.max(4);
+        let samples: Vec<f64> = (0..n)
+            .map(|j| generated::t22(std::f64::consts::TAU * j as f64 / n as f64, &model.o))
+            .collect();
+        let a0 = samples.iter().sum::<f64>() / n as f64;
+        let mut sine_coefficients: Vec<f64> = (1..n / 2)
+            .map(|k| {
+                let ak = samples
+                    .iter()
+                    .enumerate()
+                    .map(|(j, t)| t * (std::f64::consts::TAU * (k * j % n) as f64 / n as f64).cos())
+                    .sum::<f64>()
+                    * 2.0
+                    / n as f64;
+                ak / k as f64
+            })
+            .collect();
+        while sine_coefficients
+            .last()
+            .is_some_and(|b| b.abs() < TRUNCATION * a0.abs())
+        {
+            sine_coefficients.pop();
+        }
+        Self {
+            a0,
+            sine_coefficients,
+        }
+    }
+
+    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15).
+    #[must_use]
+    pub fn x2(&self, q2: f64) -> f64 {
+        let (s1, c1) = q2.sin_cos();
+        let (mut s, mut c) = (s1, c1);
+        let mut sum = 0.0;
+        for b in &self.sine_coefficients {
+            sum += b * s;
+            (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
+        }
+        self.a0 * q2 + sum
+    }
+
+    /// The q₂ with x₂(q₂) = `x2`. x₂ is strictly increasing (T₂₂ > 0 for a positive definite
+    /// M), so Newton from the linear guess x₂/a₀, safeguarded by bisection, converges.
+    #[must_use]
+    pub fn inverse(&self, x2: f64, model: &ModelParams) -> f64 {
+        let period_gain = self.a0 * std::f64::consts::TAU;
+        // x₂(q + 2π) = x₂(q) + 2π a₀, and |x₂(q) − a₀q| ≤ Σ|bₖ|, which brackets the root.
+        let wobble: f64 = self.sine_coefficients.iter().map(|b| b.abs()).sum();
+        let (mut lo, mut hi) = ((x2 - wobble) / self.a0, (x2 + wobble) / self.a0);
+        let mut q = x2 / self.a0;
+        for _ in 0..100 {
+            let r = self.x2(q) - x2;
+            if r.abs() <= 4.0 * f64::EPSILON * (x2.abs() + period_gain) {
+                break;
+            }
+            if r > 0.0 {
+                hi = q;
+            } else {
+                lo = q;
+            }
+            let newton = q - r / generated::t22(q, &model.o);
+            q = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+        }
+        q
+    }
+}
+
+/// M₁₁(q₂) of eq. (equ01).
+#[must_use]
+pub fn m11(q2: f64, model: &ModelParams) -> f64 {
+    generated::mass_matrix(q2, &model.o)[0]
+}
+
+/// x₁ = P + ∫₀^{q₂} M₁₂, errata eq. (15), from the path integral P = ∫ M₁₁(q₂) dq₁.
+#[must_use]
+pub fn x1(path: f64, q2: f64, model: &ModelParams) -> f64 {
+    path + generated::int_m12(q2, &model.o)
+}
+
+/// The path integral P = ∫ M₁₁(q₂) dq₁ at a configuration reached from q = 0 by first moving
+/// q₂ and then q₁: P = M₁₁(q₂) q₁ (the convention that fixes the constant of integration).
+#[must_use]
+pub fn path_from_rest(q: [f64; 2], model: &ModelParams) -> f64 {
+    m11(q[1], model) * q[0]
+}
+
+/// The trapezoidal Stieltjes increment ½(M₁₁(q₂ₖ) + M₁₁(q₂ₖ₊₁))(q₁ₖ₊₁ − q₁ₖ) of P between
+/// two successive position samples (sampled-data mode).
+#[must_use]
+pub fn path_increment(previous: [f64; 2], next: [f64; 2], model: &ModelParams) -> f64 {
+    0.5 * (m11(previous[1], model) + m11(next[1], model)) * (next[0] - previous[0])
+}
+
+/// The errata's x = [x₁, x₂] at a configuration `q` with path integral `path`.
+#[must_use]
+pub fn x_of(q: [f64; 2], path: f64, map: &X2Map, model: &ModelParams) -> [f64; 2] {
+    [x1(path, q[1], model), map.x2(q[1])]
+}
+
+/// The configuration q (with the path convention of [`path_from_rest`]) whose errata x is
+/// `x`: q₂ from x₂ by [`X2Map::inverse`], then x₁ = M₁₁(q₂) q₁ + ∫₀^{q₂} M₁₂ is linear in q₁.
+#[must_use]
+pub fn q_from_x(x: [f64; 2], map: &X2Map, model: &ModelParams) -> [f64; 2] {
+    let q2 = map.inverse(x[1], model);
+    let q1 = (x[0] - generated::int_m12(q2, &model.o)) / m11(q2, model);
+    [q1, q2]
+}
