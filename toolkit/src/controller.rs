@@ -26,11 +26,25 @@ pub struct Gains {
     pub kc2: f64,
     /// k_{c,3} > 0 of (eq_r2_in).
     pub kc3: f64,
-    /// κ > 1 of (cd-02).
+    /// κ > 1 of (cd-02); default [`crate::scenario::default_kappa`].
+    #[serde(default = "crate::scenario::default_kappa")]
     pub kappa: f64,
 }
 
 impl Gains {
+    /// The same gains as the gains crate's type.
+    #[must_use]
+    pub fn to_gains_crate(&self) -> elsync_gains::Gains {
+        elsync_gains::Gains {
+            kappa: self.kappa,
+            kc1: self.kc1,
+            kc2: self.kc2,
+            kc3: self.kc3,
+            ko1: self.ko1,
+            ko2: self.ko2,
+        }
+    }
+
     /// The observer part.
     #[must_use]
     pub fn observer(&self) -> ObserverGains {

@@ -150,8 +150,16 @@ pub fn zbar0_with_grid(
     let values: Vec<f64> = (0..=n).map(|k| f(t0 + h * k as f64)).collect();
     let mut best = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     for k in 0..=n {
-        let left = if k == 0 { f64::NEG_INFINITY } else { values[k - 1] };
-        let right = if k == n { f64::NEG_INFINITY } else { values[k + 1] };
+        let left = if k == 0 {
+            f64::NEG_INFINITY
+        } else {
+            values[k - 1]
+        };
+        let right = if k == n {
+            f64::NEG_INFINITY
+        } else {
+            values[k + 1]
+        };
         if values[k] >= left && values[k] >= right {
             let a = t0 + h * (k as f64 - 1.0);
             let b = t0 + h * (k as f64 + 1.0);

@@ -5,7 +5,6 @@ pub mod input;
 pub mod model;
 
 pub mod controller;
-pub mod graph_input;
 pub mod integrate;
 pub mod leader;
 pub mod measurement;
@@ -15,4 +14,5 @@ pub mod plant;
 pub mod scenario;
 pub mod simulate;
 pub mod summary;
+pub mod theorem;
 pub mod x_map;

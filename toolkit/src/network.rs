@@ -28,6 +28,16 @@ impl Network {
         }
     }
 
+    /// From the gains crate's validated graph.
+    #[must_use]
+    pub fn from_graph(graph: &elsync_gains::Graph) -> Self {
+        let mut in_edges = vec![Vec::new(); graph.len()];
+        for link in &graph.links {
+            in_edges[link.to].push((link.from, link.weight));
+        }
+        Self::new(&in_edges, graph.pinning.clone())
+    }
+
     /// Number of followers n.
     #[must_use]
     pub fn len(&self) -> usize {
@@ -52,18 +62,22 @@ impl Network {
         self.leader_weights[i]
     }
 
-    /// L + B as a dense row-major n×n matrix (for small n: Lyapunov checks).
+    /// ((L + B) ⊗ I₂) v for one 2-vector per follower: row i is
+    /// Σ_j a_ij (v_i − v_j) + b_i v_i.
     #[must_use]
-    pub fn l_plus_b(&self) -> Vec<Vec<f64>> {
-        let n = self.len();
-        let mut m = vec![vec![0.0; n]; n];
-        for (i, row) in m.iter_mut().enumerate() {
-            row[i] = self.leader_weight(i);
-            for &(j, a) in self.in_edges(i) {
-                row[i] += a;
-                row[j] -= a;
-            }
-        }
-        m
+    pub fn apply_l_plus_b(&self, v: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        (0..self.len())
+            .map(|i| {
+                let mut r = [
+                    self.leader_weight(i) * v[i][0],
+                    self.leader_weight(i) * v[i][1],
+                ];
+                for &(j, a) in self.in_edges(i) {
+                    r[0] += a * (v[i][0] - v[j][0]);
+                    r[1] += a * (v[i][1] - v[j][1]);
+                }
+                r
+            })
+            .collect()
     }
 }

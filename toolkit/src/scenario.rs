@@ -4,15 +4,16 @@
 //! that example.
 //!
 //! Choices the paper leaves open, documented here:
-//! - κ (the paper gives none): [`PAPER_KAPPA`] = 1.287, the κ that minimises the theorem's
-//!   k_{c,2} bound on the paper's graph with k_{c,1} = 5, k_{o,2} = 5 (gains crate), rounded.
+//! - κ (the paper gives none): [`default_kappa`], the gains crate's κ* ≈ 1.287 that minimises
+//!   the theorem's k_{c,2} bound (it is the same for every graph and every P).
 //! - switching: tanh(s/ε) with ε = 0.01 (k_{c,3}/ε = 300, the stiff case of the issue).
 //! - initial state, paper style ([`Initial::RandomX`]): x_i(0) = scale·U[−1, 1]² (MATLAB's
 //!   `rands`) drawn per follower in graph order from a ChaCha8 generator seeded by `seed`;
 //!   q̇_i(0) = 0, so z_i(0) = 0; q_i(0) solves x(q) = x_i(0) for the errata's maps at rest with
 //!   the path convention of [`crate::x_map::path_from_rest`] (Newton on x₂ for q₂, then x₁ is
-//!   linear in q₁); x̂_i(0) = x_i(0) (x is available from the first position measurement),
-//!   ẑ_i(0) = 0 as the paper says.
+//!   linear in q₁); ẑ_i(0) = 0 as the paper says, and x̂_i(0) = 0, the zero initial state of
+//!   an observer (the paper does not say; with x̂_i(0) = x_i(0) and q̇_i(0) = 0 the observer
+//!   would start exact and stay exact, and its Fig. 4 shows non-trivial observation errors).
 
 use std::collections::BTreeMap;
 
@@ -23,8 +24,12 @@ use crate::integrate::dopri5::Tolerances;
 use crate::leader::LeaderTrajectory;
 use crate::model::RobotParams;
 
-/// The κ used when the scenario gives none (see the module docs).
-pub const PAPER_KAPPA: f64 = 1.287;
+/// The κ used when the scenario gives none: the gains crate's bound-minimising κ* ≈ 1.287
+/// (see the module docs).
+#[must_use]
+pub fn default_kappa() -> f64 {
+    elsync_gains::optimal_kappa()
+}
 
 /// A complete simulation scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -180,7 +185,7 @@ impl Default for Scenario {
                 kc1: 5.0,
                 kc2: 6.0,
                 kc3: 3.0,
-                kappa: PAPER_KAPPA,
+                kappa: default_kappa(),
             },
             switching: Switching::Tanh { epsilon: 0.01 },
             initial: Initial::RandomX {
@@ -196,20 +201,13 @@ impl Default for Scenario {
     }
 }
 
-/// The paper's Fig. 1 graph: leader 0; edges 0→1, 1→2, 3→1, 2→4, 4→3.
+/// The paper's Fig. 1 graph: leader 0; edges 0→1, 1→2, 3→1, 2→4, 4→3 (the gains crate's).
+///
+/// # Panics
+/// Never: the gains crate's `Topology` serialises to JSON.
 #[must_use]
 pub fn paper_graph() -> serde_json::Value {
-    serde_json::json!({
-        "leader": "0",
-        "followers": ["1", "2", "3", "4"],
-        "edges": [
-            {"from": "0", "to": "1"},
-            {"from": "1", "to": "2"},
-            {"from": "3", "to": "1"},
-            {"from": "2", "to": "4"},
-            {"from": "4", "to": "3"}
-        ]
-    })
+    serde_json::to_value(elsync_gains::Topology::paper()).expect("a Topology serialises")
 }
 
 /// A scenario field is invalid. Maps to exit code 2.
@@ -284,19 +282,34 @@ impl Scenario {
         Ok(crate::input::read_json(file)?)
     }
 
+    /// The graph, parsed and validated by the gains crate (the format of `elsync gains`).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] for the field `graph` with the gains crate's message.
+    pub fn graph(&self) -> Result<elsync_gains::Graph, ScenarioError> {
+        let file: elsync_gains::GraphFile = serde_json::from_value(self.graph.clone())
+            .map_err(|e| invalid("graph", e.to_string()))?;
+        file.into_topology()
+            .and_then(|t| t.validate())
+            .map_err(|e| invalid("graph", e.to_string()))
+    }
+
     /// Checks every field and derives the graph and the models.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] naming the first invalid field.
     pub fn check(&self) -> Result<Checked, ScenarioError> {
-        let (ids, network) = crate::graph_input::network_from_graph(&self.graph)
-            .map_err(|problem| invalid("graph", problem))?;
-        let model_of = |field: &str, r: &RobotParams| {
-            r.model().map_err(|e| invalid(field, e.to_string()))
-        };
+        let graph = self.graph()?;
+        let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
+        let network = crate::network::Network::from_graph(&graph);
+        let model_of =
+            |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
         let default_model = model_of("robot", &self.robot)?;
         if let Some(id) = self.robots.keys().find(|id| !ids.contains(id)) {
-            return Err(invalid(format!("robots.{id}"), "not a follower of the graph"));
+            return Err(invalid(
+                format!("robots.{id}"),
+                "not a follower of the graph",
+            ));
         }
         let models = ids
             .iter()
@@ -310,14 +323,20 @@ impl Scenario {
             None => default_model,
         };
         if !(self.leader.trajectory.q1.is_finite() && self.leader.trajectory.q2.is_finite()) {
-            return Err(invalid("leader.trajectory", "every coefficient must be finite"));
+            return Err(invalid(
+                "leader.trajectory",
+                "every coefficient must be finite",
+            ));
         }
         self.check_gains()?;
         self.check_initial(&ids)?;
         positive("horizon", self.horizon)?;
         self.check_mode()?;
         positive("output.csv_interval", self.output.csv_interval)?;
-        positive("output.converged_threshold", self.output.converged_threshold)?;
+        positive(
+            "output.converged_threshold",
+            self.output.converged_threshold,
+        )?;
         Ok(Checked {
             ids,
             network,

@@ -17,6 +17,7 @@ use crate::observer::{observer_rate, ObserverState};
 use crate::plant::{Plant, PlantState};
 use crate::scenario::{Checked, Initial, Integrator, Mode, Scenario, ScenarioError};
 use crate::summary::{Recorder, Summary};
+use crate::theorem::{self, LyapunovTracker};
 use crate::x_map::{self, X2Map};
 
 /// ODE entries per follower.
@@ -140,7 +141,11 @@ impl ClosedLoop {
             .map(|m| Controller::new(*m, scenario.gains, scenario.switching))
             .collect();
         Self {
-            plants: checked.models.iter().map(|&model| Plant { model }).collect(),
+            plants: checked
+                .models
+                .iter()
+                .map(|&model| Plant { model })
+                .collect(),
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
@@ -176,7 +181,12 @@ impl ClosedLoop {
     }
 
     /// Continuous mode: every controller's output at (t, y). Fills the message buffer first.
-    fn continuous_outputs(&mut self, t: f64, y: &[f64], mut each: impl FnMut(usize, &ControlOutput)) {
+    fn continuous_outputs(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        mut each: impl FnMut(usize, &ControlOutput),
+    ) {
         let lm = self.leader_message(t, y);
         for i in 0..self.len() {
             let st = ControllerState {
@@ -191,7 +201,8 @@ impl ClosedLoop {
                 sampled_path: None,
             };
             let meas = continuous_measurement(y, i);
-            let out = self.controllers[i].output(&st, &meas, &self.messages[i], &self.inbox(i, &lm));
+            let out =
+                self.controllers[i].output(&st, &meas, &self.messages[i], &self.inbox(i, &lm));
             each(i, &out);
         }
     }
@@ -217,7 +228,12 @@ impl ClosedLoop {
             let (q, qd, xhat, zhat) = match &scenario.initial {
                 Initial::RandomX { scale, .. } => {
                     let x0 = [scale * draw(), scale * draw()];
-                    (x_map::q_from_x(x0, c.x2_map(), c.model()), [0.0; 2], x0, [0.0; 2])
+                    (
+                        x_map::q_from_x(x0, c.x2_map(), c.model()),
+                        [0.0; 2],
+                        [0.0; 2],
+                        [0.0; 2],
+                    )
                 }
                 Initial::Explicit { agents } => {
                     let a = &agents[&ids[i]];
@@ -274,7 +290,9 @@ impl OdeSystem for ClosedLoop {
             self.held_torques = Some(held);
         } else {
             let plants = std::mem::take(&mut self.plants);
-            self.continuous_outputs(t, y, |i, out| rate(i, &out.tau, Some(&out.observer_rate), &plants));
+            self.continuous_outputs(t, y, |i, out| {
+                rate(i, &out.tau, Some(&out.observer_rate), &plants)
+            });
             self.plants = plants;
         }
         dy[n * STRIDE] = self.leader.path_rate(t);
@@ -324,7 +342,9 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulateError> {
     let checked = scenario.check()?;
     let mut sys = ClosedLoop::new(scenario, &checked);
     let mut y = sys.initial_state(scenario, &checked.ids);
-    let mut rec = Recorder::new(scenario, &checked);
+    let (theorem, p) = theorem::assess(scenario, &checked)?;
+    let tracker = LyapunovTracker::new(&theorem, p, checked.network.clone(), scenario.gains.kappa);
+    let mut rec = Recorder::new(scenario, &checked, tracker);
     let snap = |sys: &mut ClosedLoop, t: f64, y: &[f64], rec: &mut Recorder| {
         check_finite(t, y, &checked.ids)?;
         let taus = sys.torques(t, y);
@@ -334,15 +354,33 @@ pub fn run(scenario: &Scenario) -> Result<Run, SimulateError> {
     };
     snap(&mut sys, 0.0, &y, &mut rec)?;
     let stats = match scenario.mode {
-        Mode::Continuous { integrator } => integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |sys, t, y| {
-            snap(sys, t, y, &mut rec)
-        })?,
-        Mode::Sampled { h, dt, noise_std, quantum, seed } => {
+        Mode::Continuous { integrator } => integrate_continuous(
+            &mut sys,
+            &mut y,
+            scenario.horizon,
+            integrator,
+            |sys, t, y| snap(sys, t, y, &mut rec),
+        )?,
+        Mode::Sampled {
+            h,
+            dt,
+            noise_std,
+            quantum,
+            seed,
+        } => {
             let sensor = PositionSensor::new(noise_std, quantum, seed);
-            run_sampled(&mut sys, &mut y, scenario.horizon, h, dt, sensor, |sys, t, y| snap(sys, t, y, &mut rec))?
+            run_sampled(
+                &mut sys,
+                &mut y,
+                scenario.horizon,
+                h,
+                dt,
+                sensor,
+                |sys, t, y| snap(sys, t, y, &mut rec),
+            )?
         }
     };
-    let (summary, csv) = rec.finish(scenario, stats);
+    let (summary, csv) = rec.finish(scenario, stats, theorem);
     Ok(Run {
         summary,
         csv,
@@ -418,7 +456,8 @@ pub fn run_sampled(
             let own = sys.messages[i];
             let out = c.output(&states[i], &meas[i], &own, &sys.inbox(i, &lm));
             taus[i] = out.tau;
-            states[i].observer = advance_observer(c, &states[i].observer, &own.x, &out.u, meas[i].q[1], h);
+            states[i].observer =
+                advance_observer(c, &states[i].observer, &own.x, &out.u, meas[i].q[1], h);
         }
         sys.held_torques = Some(taus);
         for j in 0..substeps {
@@ -464,14 +503,20 @@ fn advance_observer(
 
 /// Stops a run whose state is non-finite or beyond [`BLOW_UP`], naming time and follower.
 fn check_finite(t: f64, y: &[f64], ids: &[String]) -> Result<(), SimulateError> {
-    const NAMES: [&str; STRIDE] = ["q1", "q2", "qd1", "qd2", "xhat1", "xhat2", "zhat1", "zhat2", "P"];
+    const NAMES: [&str; STRIDE] = [
+        "q1", "q2", "qd1", "qd2", "xhat1", "xhat2", "zhat1", "zhat2", "P",
+    ];
     for (k, v) in y.iter().enumerate() {
         if !v.is_finite() || v.abs() > BLOW_UP {
             let (agent, what) = match ids.get(k / STRIDE) {
                 Some(id) => (id.clone(), NAMES[k % STRIDE]),
                 None => ("leader".to_string(), "P0"),
             };
-            let kind = if v.is_nan() { "NaN".to_string() } else { format!("|value| > {BLOW_UP:e}") };
+            let kind = if v.is_nan() {
+                "NaN".to_string()
+            } else {
+                format!("|value| > {BLOW_UP:e}")
+            };
             return Err(SimulateError::Diverged {
                 t,
                 agent,
@@ -499,7 +544,12 @@ pub struct AgentSnapshot {
 
 /// The leader's and every follower's true quantities at (t, y).
 #[must_use]
-pub fn snapshot(sys: &ClosedLoop, t: f64, y: &[f64], taus: &[[f64; 2]]) -> (LeaderState, Vec<AgentSnapshot>) {
+pub fn snapshot(
+    sys: &ClosedLoop,
+    t: f64,
+    y: &[f64],
+    taus: &[[f64; 2]],
+) -> (LeaderState, Vec<AgentSnapshot>) {
     let n = sys.len();
     let leader = sys.leader.state(t, y[n * STRIDE]);
     let agents = (0..n)

@@ -10,16 +10,10 @@ use serde::Serialize;
 use crate::integrate::Stats;
 use crate::scenario::{Checked, Scenario};
 use crate::simulate::{AgentSnapshot, LeaderState};
+use crate::theorem::{LyapunovTracker, TheoremCheck};
 
 /// The errors tracked per follower, in summary and CSV order.
-pub const ERROR_NAMES: [&str; 6] = [
-    "position",
-    "velocity",
-    "x",
-    "z",
-    "x_observer",
-    "z_observer",
-];
+pub const ERROR_NAMES: [&str; 6] = ["position", "velocity", "x", "z", "x_observer", "z_observer"];
 
 /// The fraction of the horizon at its end over which convergence is judged.
 pub const TAIL_FRACTION: f64 = 0.1;
@@ -39,8 +33,10 @@ pub struct ErrorStats {
     pub peak: f64,
     /// Largest value over the last [`TAIL_FRACTION`] of the horizon.
     pub tail_max: f64,
-    /// λ of a least-squares fit e(t) ≈ c e^{−λt} from the last peak until the error reaches
-    /// the rounding floor (1e-10), when R² ≥ 0.9 and λ > 0; otherwise `None`.
+    /// λ (1/s) of an exponential fit to the error's upper envelope over the CSV samples,
+    /// from the peak until the error first falls below max(1e-10, 10·`tail_max`) (the
+    /// rounding floor or the residual it settles to); `None` where the decay is not
+    /// exponential or not a decay (see [`fit_decay`]).
     pub decay_rate: Option<f64>,
     /// `tail_max` ≤ the threshold.
     pub converged: bool,
@@ -69,6 +65,8 @@ pub struct Summary {
     pub stats: Stats,
     /// Per follower, in graph order.
     pub agents: Vec<AgentSummary>,
+    /// Theorem 1: the gains crate's verdict and, when it holds, the V_c check.
+    pub theorem: TheoremCheck,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -89,12 +87,13 @@ pub struct Recorder {
     csv_interval: f64,
     next_row: f64,
     csv: String,
+    lyapunov: Option<LyapunovTracker>,
 }
 
 impl Recorder {
-    /// A recorder for a checked scenario.
+    /// A recorder for a checked scenario, with a V_c tracker when the theorem applies.
     #[must_use]
-    pub fn new(scenario: &Scenario, checked: &Checked) -> Self {
+    pub fn new(scenario: &Scenario, checked: &Checked, lyapunov: Option<LyapunovTracker>) -> Self {
         let n = checked.ids.len();
         Self {
             ids: checked.ids.clone(),
@@ -104,12 +103,16 @@ impl Recorder {
             csv_interval: scenario.output.csv_interval,
             next_row: 0.0,
             csv: csv_header(&checked.ids),
+            lyapunov,
         }
     }
 
     /// Records one instant.
     pub fn record(&mut self, t: f64, leader: &LeaderState, agents: &[AgentSnapshot]) {
         let row = t >= self.next_row - 1e-9 * self.csv_interval;
+        if let Some(l) = &mut self.lyapunov {
+            l.record(t, leader, agents);
+        }
         for (i, a) in agents.iter().enumerate() {
             let errors = error_norms(leader, a);
             for (track, e) in self.tracks[i].iter_mut().zip(errors) {
@@ -126,13 +129,22 @@ impl Recorder {
         }
         if row {
             csv_row(&mut self.csv, t, leader, agents);
-            self.next_row += self.csv_interval * ((t - self.next_row) / self.csv_interval + 1.0).floor().max(1.0);
+            self.next_row += self.csv_interval
+                * ((t - self.next_row) / self.csv_interval + 1.0)
+                    .floor()
+                    .max(1.0);
         }
     }
 
     /// The summary and the CSV text.
     #[must_use]
-    pub fn finish(self, scenario: &Scenario, stats: Stats) -> (Summary, String) {
+    pub fn finish(
+        self,
+        scenario: &Scenario,
+        stats: Stats,
+        mut theorem: TheoremCheck,
+    ) -> (Summary, String) {
+        theorem.lyapunov = self.lyapunov.as_ref().map(LyapunovTracker::finish);
         let threshold = scenario.output.converged_threshold;
         let agents = self
             .ids
@@ -154,6 +166,7 @@ impl Recorder {
             converged_threshold: threshold,
             stats,
             agents,
+            theorem,
         };
         (summary, self.csv)
     }
@@ -164,7 +177,7 @@ fn stats_of(tr: &Track, threshold: f64) -> ErrorStats {
         final_value: tr.last,
         peak: tr.peak,
         tail_max: tr.tail_max,
-        decay_rate: fit_decay(&tr.samples),
+        decay_rate: fit_decay(&tr.samples, FIT_FLOOR.max(10.0 * tr.tail_max)),
         converged: tr.tail_max <= threshold,
     }
 }
@@ -185,25 +198,45 @@ fn error_norms(l: &LeaderState, a: &AgentSnapshot) -> [f64; 6] {
     ]
 }
 
-/// λ of a least-squares fit of ln e = c − λ t from the last peak of the sampled error until it
-/// first falls below [`FIT_FLOOR`]; `None` unless at least 10 samples, λ > 0 and R² ≥ 0.9.
+/// λ of a least-squares fit of ln ē = c − λ t, where ē(t) = max_{s ≥ t} e(s) is the upper
+/// envelope of the sampled error (so the dips of an oscillating decay do not spoil the fit),
+/// from the peak until e first falls below `floor`. `None` unless the error fell by at least
+/// a factor 100 from its peak (a decay, not a plateau), the window has ≥ 10 samples, λ > 0
+/// and R² ≥ 0.9.
 #[must_use]
-pub fn fit_decay(samples: &[(f64, f64)]) -> Option<f64> {
-    let start = samples
+pub fn fit_decay(samples: &[(f64, f64)], floor: f64) -> Option<f64> {
+    let (start, peak) =
+        samples
+            .iter()
+            .enumerate()
+            .fold((0, f64::NEG_INFINITY), |best, (k, &(_, e))| {
+                if e > best.1 {
+                    (k, e)
+                } else {
+                    best
+                }
+            });
+    let last = samples.last()?.1;
+    if !(last <= peak / 100.0) {
+        return None;
+    }
+    let mut window: Vec<(f64, f64)> = samples[start..]
         .iter()
-        .enumerate()
-        .fold((0, f64::NEG_INFINITY), |best, (k, &(_, e))| if e >= best.1 { (k, e) } else { best })
-        .0;
-    let window: Vec<(f64, f64)> = samples[start..]
-        .iter()
-        .take_while(|(_, e)| *e > FIT_FLOOR)
-        .map(|&(t, e)| (t, e.ln()))
+        .take_while(|(_, e)| *e > floor)
+        .copied()
         .collect();
     if window.len() < 10 {
         return None;
     }
+    let mut envelope = 0.0_f64;
+    for (_, e) in window.iter_mut().rev() {
+        envelope = envelope.max(*e);
+        *e = envelope.ln();
+    }
     let m = window.len() as f64;
-    let (mt, ml) = window.iter().fold((0.0, 0.0), |(a, b), (t, l)| (a + t / m, b + l / m));
+    let (mt, ml) = window
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (t, l)| (a + t / m, b + l / m));
     let (mut stt, mut stl, mut sll) = (0.0, 0.0, 0.0);
     for (t, l) in &window {
         stt += (t - mt) * (t - mt);
@@ -220,7 +253,8 @@ pub fn fit_decay(samples: &[(f64, f64)]) -> Option<f64> {
 
 /// Column names with units: x₁ is in kg·m² (∫M₁₁ dq₁), x₂ in kg^½·m (∫T₂₂ dq₂), z = ẋ.
 fn csv_header(ids: &[String]) -> String {
-    let mut h = String::from("t_s,leader_q1_rad,leader_q2_rad,leader_qd1_rad_per_s,leader_qd2_rad_per_s");
+    let mut h =
+        String::from("t_s,leader_q1_rad,leader_q2_rad,leader_qd1_rad_per_s,leader_qd2_rad_per_s");
     for id in ids {
         for col in [
             "q1_rad",

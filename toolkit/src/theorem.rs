@@ -1,0 +1,198 @@
+//! Theorem 1, numerically: does the scenario's gain set satisfy eq. (eq_r2_them) (asked of the
+//! gains crate, with Lemma 2's P), and — when it does — does the proof's V_c of eq.
+//! (eq_r2_001) obey the inequality (eq_r2_16),
+//! V̇_c ≤ −ᾱ V_c + α₃‖z̃_r‖² + α₄‖x̃‖²,
+//! along the simulated trajectory?
+//!
+//! V_c = ½ sᵀ(P⊗I₂)s + ϖ/2 ‖x_r‖² with s of (cd-04) (from x and ẑ), x_r of (cd-03),
+//! z̃_r = ((L+B)⊗I₂)(ẑ − z), x̃ = x̂ − x, all from the true states; ϖ, ᾱ, α₃, α₄ are the
+//! gains crate's (ϖ maximising ᾱ). V̇_c is the difference quotient between successive
+//! integrator steps, compared with the mean of the bound at both ends. The proof assumes
+//! sign(s); with tanh/sat the k_{c,3} terms are weaker near s = 0, so violations there are
+//! expected and are reported, not hidden.
+
+use serde::Serialize;
+
+use crate::leader::zbar0;
+use crate::network::Network;
+use crate::scenario::{Checked, Scenario, ScenarioError};
+use crate::simulate::{AgentSnapshot, LeaderState};
+
+/// What the theorem says about the scenario, and what the trajectory did.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TheoremCheck {
+    /// z̄₀ = sup ‖ż₀‖ over the horizon, of the leader's trajectory on its arm.
+    pub zbar0: f64,
+    /// The gains crate's verdict with Lemma 2's P.
+    pub assessment: elsync_gains::Assessment,
+    /// The V_c check, present only when the gains satisfy the theorem.
+    pub lyapunov: Option<LyapunovCheck>,
+}
+
+/// How V_c behaved.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LyapunovCheck {
+    /// V_c(0).
+    pub initial: f64,
+    /// V_c at the end.
+    pub final_value: f64,
+    /// Number of step intervals compared.
+    pub intervals: usize,
+    /// Intervals where V̇_c exceeded the bound by more than the tolerance
+    /// 1e-6·(|V̇_c| + |bound|) + 1e-12 (difference-quotient error of a smooth V_c).
+    pub violations: usize,
+    /// Largest V̇_c − bound over the violating intervals (0 if none).
+    pub worst_excess: f64,
+    /// Time of the worst excess (s).
+    pub worst_time: f64,
+}
+
+/// The gains crate's verdict for a checked scenario.
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] for `graph` if the gains crate cannot analyse it.
+pub fn assess(
+    scenario: &Scenario,
+    checked: &Checked,
+) -> Result<(TheoremCheck, Vec<f64>), ScenarioError> {
+    let graph = scenario.graph()?;
+    let analysis =
+        elsync_gains::GraphAnalysis::new(&graph, false).map_err(|e| ScenarioError::Invalid {
+            field: "graph".into(),
+            problem: e.to_string(),
+        })?;
+    let z = zbar0(
+        &scenario.leader.trajectory,
+        &checked.leader_model,
+        0.0,
+        scenario.horizon,
+    );
+    let assessment = elsync_gains::assess(
+        &analysis.lemma2.constants,
+        &scenario.gains.to_gains_crate(),
+        Some(z),
+    );
+    Ok((
+        TheoremCheck {
+            zbar0: z,
+            assessment,
+            lyapunov: None,
+        },
+        analysis.lemma2.p,
+    ))
+}
+
+/// Evaluates V_c and the bound of (eq_r2_16) at every step.
+#[derive(Debug, Clone)]
+pub struct LyapunovTracker {
+    network: Network,
+    p: Vec<f64>,
+    kappa: f64,
+    varpi: f64,
+    alpha_bar: f64,
+    alpha3: f64,
+    alpha4: f64,
+    previous: Option<(f64, f64, f64)>,
+    check: LyapunovCheck,
+}
+
+impl LyapunovTracker {
+    /// A tracker if the assessment says the theorem holds (else `None`).
+    #[must_use]
+    pub fn new(check: &TheoremCheck, p: Vec<f64>, network: Network, kappa: f64) -> Option<Self> {
+        let a = &check.assessment;
+        if a.satisfied != Some(true) {
+            return None;
+        }
+        let (alphas, varpi, alpha_bar) = (a.alphas?, a.varpi?, a.alpha_bar?);
+        Some(Self {
+            network,
+            p,
+            kappa,
+            varpi,
+            alpha_bar,
+            alpha3: alphas.alpha3,
+            alpha4: alphas.alpha4,
+            previous: None,
+            check: LyapunovCheck {
+                initial: f64::NAN,
+                final_value: f64::NAN,
+                intervals: 0,
+                violations: 0,
+                worst_excess: 0.0,
+                worst_time: 0.0,
+            },
+        })
+    }
+
+    /// (V_c, bound on V̇_c) at one instant.
+    fn evaluate(&self, leader: &LeaderState, agents: &[AgentSnapshot]) -> (f64, f64) {
+        let rel = |f: &dyn Fn(&AgentSnapshot) -> [f64; 2], r: [f64; 2]| -> Vec<[f64; 2]> {
+            agents
+                .iter()
+                .map(|a| {
+                    let v = f(a);
+                    [v[0] - r[0], v[1] - r[1]]
+                })
+                .collect()
+        };
+        let x_r = self.network.apply_l_plus_b(&rel(&|a| a.x, leader.x));
+        let z_r = self
+            .network
+            .apply_l_plus_b(&rel(&|a| a.observer.zhat, leader.z));
+        let zt_r = self.network.apply_l_plus_b(
+            &agents
+                .iter()
+                .map(|a| [a.observer.zhat[0] - a.z[0], a.observer.zhat[1] - a.z[1]])
+                .collect::<Vec<_>>(),
+        );
+        let sq = |v: &[f64; 2]| v[0] * v[0] + v[1] * v[1];
+        let mut vc = 0.0;
+        for i in 0..agents.len() {
+            let s = [
+                z_r[i][0] + self.kappa * x_r[i][0],
+                z_r[i][1] + self.kappa * x_r[i][1],
+            ];
+            vc += 0.5 * self.p[i] * sq(&s) + 0.5 * self.varpi * sq(&x_r[i]);
+        }
+        let zt: f64 = zt_r.iter().map(sq).sum();
+        let xt: f64 = agents
+            .iter()
+            .map(|a| sq(&[a.observer.xhat[0] - a.x[0], a.observer.xhat[1] - a.x[1]]))
+            .sum();
+        (
+            vc,
+            -self.alpha_bar * vc + self.alpha3 * zt + self.alpha4 * xt,
+        )
+    }
+
+    /// Records one instant.
+    pub fn record(&mut self, t: f64, leader: &LeaderState, agents: &[AgentSnapshot]) {
+        let (vc, bound) = self.evaluate(leader, agents);
+        match self.previous {
+            None => self.check.initial = vc,
+            Some((t0, v0, b0)) if t > t0 => {
+                let rate = (vc - v0) / (t - t0);
+                let mean_bound = 0.5 * (bound + b0);
+                let excess = rate - mean_bound;
+                self.check.intervals += 1;
+                if excess > 1e-6 * (rate.abs() + mean_bound.abs()) + 1e-12 {
+                    self.check.violations += 1;
+                    if excess > self.check.worst_excess {
+                        self.check.worst_excess = excess;
+                        self.check.worst_time = t;
+                    }
+                }
+            }
+            Some(_) => {}
+        }
+        self.check.final_value = vc;
+        self.previous = Some((t, vc, bound));
+    }
+
+    /// The result.
+    #[must_use]
+    pub fn finish(&self) -> LyapunovCheck {
+        self.check
+    }
+}
