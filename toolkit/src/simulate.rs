@@ -105,8 +105,9 @@ pub struct ClosedLoop {
     held_torques: Option<Vec<[f64; 2]>>,
 }
 
-/// Views of one follower's entries of the ODE state.
-fn plant_state(y: &[f64], i: usize) -> PlantState {
+/// Follower i's true plant state in the ODE state `y`.
+#[must_use]
+pub fn plant_state(y: &[f64], i: usize) -> PlantState {
     let b = i * STRIDE;
     PlantState {
         q: [y[b + Q], y[b + Q + 1]],
@@ -114,12 +115,20 @@ fn plant_state(y: &[f64], i: usize) -> PlantState {
     }
 }
 
-fn observer_state(y: &[f64], i: usize) -> ObserverState {
+/// Follower i's observer state in `y`.
+#[must_use]
+pub fn observer_state(y: &[f64], i: usize) -> ObserverState {
     let b = i * STRIDE;
     ObserverState {
         xhat: [y[b + XHAT], y[b + XHAT + 1]],
         zhat: [y[b + ZHAT], y[b + ZHAT + 1]],
     }
+}
+
+/// Follower i's true path integral P in `y` (the continuous sensor's value).
+#[must_use]
+pub fn path(y: &[f64], i: usize) -> f64 {
+    y[i * STRIDE + PATH]
 }
 
 /// What the continuous sensor of follower i delivers: q and P, nothing else.

@@ -217,7 +217,7 @@ pub fn fit_decay(samples: &[(f64, f64)], floor: f64) -> Option<f64> {
                 }
             });
     let last = samples.last()?.1;
-    if !(last <= peak / 100.0) {
+    if last.is_nan() || last > peak / 100.0 {
         return None;
     }
     let mut window: Vec<(f64, f64)> = samples[start..]

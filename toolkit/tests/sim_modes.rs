@@ -1,0 +1,84 @@
+//! The execution modes agree: sampled-data → continuous as h → 0, and the adaptive pair
+//! against fixed-step RK4.
+
+use elsync::integrate::dopri5::Tolerances;
+use elsync::scenario::{Integrator, Mode, Scenario};
+use elsync::simulate;
+
+fn short() -> Scenario {
+    Scenario {
+        horizon: 2.0,
+        ..Default::default()
+    }
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// With a zero-order hold the sampled loop is first order in h: halving h must halve the
+/// final-state difference to the continuous loop (ratio in [1.6, 2.4]). Run with ε = 0.1:
+/// with the paper's ε = 0.01 the loop gain k_c3/ε·λ(L+B) ≈ 600/s makes h·gain ~ 1 at
+/// h = 1e-3, outside the asymptotic regime (the differences there are ~1 and not yet
+/// halving). The continuous reference's own RK4 error (~1e-8) is far below the differences.
+#[test]
+fn sampled_mode_converges_to_continuous() {
+    let mut base = short();
+    base.switching = elsync::controller::Switching::Tanh { epsilon: 0.1 };
+    let reference = simulate::run(&base).unwrap().final_state;
+    let diff = |h: f64| {
+        let mut s = base.clone();
+        s.mode = Mode::Sampled {
+            h,
+            dt: 1e-4,
+            noise_std: 0.0,
+            quantum: 0.0,
+            seed: 0,
+        };
+        max_diff(&simulate::run(&s).unwrap().final_state, &reference)
+    };
+    let (d1, d2, d3) = (diff(2e-3), diff(1e-3), diff(5e-4));
+    for ratio in [d1 / d2, d2 / d3] {
+        assert!((1.6..=2.4).contains(&ratio), "{d1:e} {d2:e} {d3:e}");
+    }
+}
+
+/// DoPri5 at rtol = atol = 1e-10 and RK4 at dt = 1e-4 reach the same final state to 1e-6 on
+/// the stiff tanh loop (RK4's own error at this step is ~1e-8 here; the looser bound allows
+/// for error accumulation of the adaptive method over 2 s).
+#[test]
+fn adaptive_pair_agrees_with_rk4() {
+    let reference = simulate::run(&short()).unwrap().final_state;
+    let mut s = short();
+    s.mode = Mode::Continuous {
+        integrator: Integrator::Dopri5(Tolerances {
+            rtol: 1e-10,
+            atol: 1e-10,
+            max_steps: 1_000_000,
+        }),
+    };
+    let run = simulate::run(&s).unwrap();
+    assert!(max_diff(&run.final_state, &reference) < 1e-6);
+    assert!(run.stats.rejected < run.stats.steps);
+}
+
+/// Noise is seeded: the same seed gives the same run, another seed another one.
+#[test]
+fn sampled_noise_is_reproducible() {
+    let noisy = |seed| {
+        let mut s = short();
+        s.mode = Mode::Sampled {
+            h: 1e-3,
+            dt: 1e-4,
+            noise_std: 1e-4,
+            quantum: 1e-5,
+            seed,
+        };
+        simulate::run(&s).unwrap().final_state
+    };
+    assert_eq!(noisy(7), noisy(7));
+    assert!(max_diff(&noisy(7), &noisy(8)) > 0.0);
+}
