@@ -18,12 +18,15 @@ struct Cli {
 enum Command {
     /// Gains the theorem guarantees for a communication graph (eq. (eq_r2_them)).
     Gains(cli::gains::Args),
+    /// Simulate the closed loop of a scenario (default: the paper's Section V example).
+    Simulate(cli::simulate::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Gains(args) => cli::gains::run(args),
+        Command::Simulate(args) => cli::simulate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

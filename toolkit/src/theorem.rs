@@ -1,5 +1,5 @@
 //! Theorem 1, numerically: does the scenario's gain set satisfy eq. (eq_r2_them) (asked of the
-//! gains crate, with Lemma 2's P), and — when it does — does the proof's V_c of eq.
+//! gains crate, with Lemma 2's P, or the SDP's P where Lemma 2's Q is indefinite), and — when it does — does the proof's V_c of eq.
 //! (eq_r2_001) obey the inequality (eq_r2_16),
 //! V̇_c ≤ −ᾱ V_c + α₃‖z̃_r‖² + α₄‖x̃‖²,
 //! along the simulated trajectory?
@@ -23,8 +23,11 @@ use crate::simulate::{AgentSnapshot, LeaderState};
 pub struct TheoremCheck {
     /// z̄₀ = sup ‖ż₀‖ over the horizon, of the leader's trajectory on its arm.
     pub zbar0: f64,
-    /// The gains crate's verdict with Lemma 2's P.
-    pub assessment: elsync_gains::Assessment,
+    /// The diagonal P used: Lemma 2's when its Q is positive definite, else the SDP's
+    /// optimal P (for graphs small enough for the SDP); `None` if neither gives a bound.
+    pub p_choice: Option<elsync_gains::PChoice>,
+    /// The gains crate's verdict with that P.
+    pub assessment: Option<elsync_gains::Assessment>,
     /// The V_c check, present only when the gains satisfy the theorem.
     pub lyapunov: Option<LyapunovCheck>,
 }
@@ -47,7 +50,7 @@ pub struct LyapunovCheck {
     pub worst_time: f64,
 }
 
-/// The gains crate's verdict for a checked scenario.
+/// The gains crate's verdict for a checked scenario, and the P it used.
 ///
 /// # Errors
 /// [`ScenarioError::Invalid`] for `graph` if the gains crate cannot analyse it.
@@ -56,30 +59,36 @@ pub fn assess(
     checked: &Checked,
 ) -> Result<(TheoremCheck, Vec<f64>), ScenarioError> {
     let graph = scenario.graph()?;
-    let analysis =
-        elsync_gains::GraphAnalysis::new(&graph, false).map_err(|e| ScenarioError::Invalid {
+    let analyse = |optimal| {
+        elsync_gains::GraphAnalysis::new(&graph, optimal).map_err(|e| ScenarioError::Invalid {
             field: "graph".into(),
             problem: e.to_string(),
-        })?;
+        })
+    };
+    let mut analysis = analyse(false)?;
+    if analysis.lemma2.constants.is_none() && graph.len() <= elsync_gains::sdp::SDP_LIMIT {
+        analysis = analyse(true)?;
+    }
+    let chosen = [Some(&analysis.lemma2), analysis.optimal.as_ref()]
+        .into_iter()
+        .flatten()
+        .find(|pa| pa.constants.is_some());
     let z = zbar0(
         &scenario.leader.trajectory,
         &checked.leader_model,
         0.0,
         scenario.horizon,
     );
-    let assessment = elsync_gains::assess(
-        &analysis.lemma2.constants,
-        &scenario.gains.to_gains_crate(),
-        Some(z),
-    );
-    Ok((
-        TheoremCheck {
-            zbar0: z,
-            assessment,
-            lyapunov: None,
-        },
-        analysis.lemma2.p,
-    ))
+    let gains = scenario.gains.to_gains_crate();
+    let check = TheoremCheck {
+        zbar0: z,
+        p_choice: chosen.map(|pa| pa.choice),
+        assessment: chosen
+            .and_then(|pa| pa.constants)
+            .map(|c| elsync_gains::assess(&c, &gains, Some(z))),
+        lyapunov: None,
+    };
+    Ok((check, chosen.map(|pa| pa.p.clone()).unwrap_or_default()))
 }
 
 /// Evaluates V_c and the bound of (eq_r2_16) at every step.
@@ -100,7 +109,7 @@ impl LyapunovTracker {
     /// A tracker if the assessment says the theorem holds (else `None`).
     #[must_use]
     pub fn new(check: &TheoremCheck, p: Vec<f64>, network: Network, kappa: f64) -> Option<Self> {
-        let a = &check.assessment;
+        let a = check.assessment.as_ref()?;
         if a.satisfied != Some(true) {
             return None;
         }

@@ -1,6 +1,7 @@
 //! Subcommands of `elsync`, one module each, and the error type they share.
 
 pub mod gains;
+pub mod simulate;
 
 use elsync::input::InputError;
 use elsync_gains::{ComputeError, GainError, TopologyError};
@@ -25,6 +26,12 @@ pub enum CliError {
     /// A request the implementation cannot serve for this input (e.g. too large).
     #[error("{0}")]
     Unsupported(String),
+    /// The scenario is invalid (names the field) or unreadable.
+    #[error(transparent)]
+    Scenario(#[from] elsync::scenario::ScenarioError),
+    /// A simulation diverged (names time and follower) or its integrator failed.
+    #[error(transparent)]
+    Simulation(elsync::simulate::SimulateError),
     /// A numerical step failed on valid input.
     #[error("internal: {0}")]
     Compute(#[from] ComputeError),
@@ -40,8 +47,9 @@ impl CliError {
             CliError::Input(_)
             | CliError::Topology { .. }
             | CliError::Gain(_)
-            | CliError::Unsupported(_) => 2,
-            CliError::Compute(_) | CliError::Output(_) => 1,
+            | CliError::Unsupported(_)
+            | CliError::Scenario(_) => 2,
+            CliError::Compute(_) | CliError::Output(_) | CliError::Simulation(_) => 1,
         }
     }
 }
