@@ -1,12 +1,14 @@
 //! `elsync._elsync`, the native module of the Python package `elsync` (python/elsync):
-//! `gains` (the report of `elsync gains --json`), the vectorised model functions in
-//! `model`, and the exceptions `InputError` (a `ValueError`) and `InternalError`.
+//! `gains` (the report of `elsync gains --json`), `simulate` (the run of `elsync simulate`
+//! with numpy time series), the vectorised model functions in `model`, and the exceptions
+//! `InputError` (a `ValueError`) and `InternalError`.
 
 mod errors;
 mod gains;
 mod json;
 mod model;
 mod points;
+mod simulate;
 
 use pyo3::prelude::*;
 
@@ -17,7 +19,9 @@ fn _elsync(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", py.get_type::<errors::InputError>())?;
     m.add("InternalError", py.get_type::<errors::InternalError>())?;
     m.add("GRAPH_DICT_SOURCE", gains::DICT_SOURCE)?;
+    m.add("SCENARIO_DICT_SOURCE", simulate::DICT_SOURCE)?;
     m.add_function(wrap_pyfunction!(gains::gains, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_submodule(&model::module(py)?)?;
     Ok(())
 }

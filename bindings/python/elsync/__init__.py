@@ -3,6 +3,7 @@
 Python bindings of the Rust toolkit (the same code as the `elsync` CLI):
 
 - `gains(graph, ...)`: the gain report of `elsync gains --json`, as a dict;
+- `simulate(scenario)`: the run of `elsync simulate`: its summary and numpy time series;
 - `model`: every generated model function (M, G, C q̇, T, A, D, δ, f, q̈, ...), vectorised
   over numpy arrays of points;
 - `InputError` (a `ValueError`) for bad input, with the CLI's message; `InternalError` (a
@@ -10,6 +11,21 @@ Python bindings of the Rust toolkit (the same code as the `elsync` CLI):
 """
 
 from . import model
-from ._elsync import GRAPH_DICT_SOURCE, InputError, InternalError, gains
+from ._elsync import (
+    GRAPH_DICT_SOURCE,
+    SCENARIO_DICT_SOURCE,
+    InputError,
+    InternalError,
+    gains,
+    simulate,
+)
 
-__all__ = ["GRAPH_DICT_SOURCE", "InputError", "InternalError", "gains", "model"]
+__all__ = [
+    "GRAPH_DICT_SOURCE",
+    "SCENARIO_DICT_SOURCE",
+    "InputError",
+    "InternalError",
+    "gains",
+    "model",
+    "simulate",
+]

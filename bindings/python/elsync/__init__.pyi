@@ -1,11 +1,15 @@
 """Type stubs of `elsync` (the functions live in the native module elsync._elsync)."""
 
 import os
-from typing import Any, Literal
+from typing import Any, Literal, TypedDict
+
+import numpy as np
+from numpy.typing import NDArray
 
 from . import model as model
 
 GRAPH_DICT_SOURCE: str
+SCENARIO_DICT_SOURCE: str
 
 class InputError(ValueError):
     """Bad input (a graph, gains, a scenario or model arguments); the CLI exits 2 for it."""
@@ -31,4 +35,37 @@ def gains(
     InternalError for a numerical failure.
     """
 
-__all__ = ["GRAPH_DICT_SOURCE", "InputError", "InternalError", "gains", "model"]
+class LeaderSeries(TypedDict):
+    q: NDArray[np.float64]  # (T, 2)
+    qd: NDArray[np.float64]  # (T, 2)
+
+class Simulation(TypedDict):
+    summary: dict[str, Any]
+    ids: list[str]
+    t: NDArray[np.float64]  # (T,)
+    leader: LeaderSeries
+    q: NDArray[np.float64]  # (T, N, 2)
+    qd: NDArray[np.float64]  # (T, N, 2)
+    tau: NDArray[np.float64]  # (T, N, 2)
+    errors: dict[str, NDArray[np.float64]]  # name -> (T, N)
+    csv: str
+
+def simulate(scenario: dict[str, Any] | str | os.PathLike[str] | None = None) -> Simulation:
+    """Runs `elsync simulate` on the scenario (None: the paper's Section V example).
+
+    Returns the summary (the dict `elsync simulate --json` prints) and the rows of
+    timeseries.csv as arrays: t (T,), leader q/qd (T, 2), q, qd, tau (T, N, 2) in the order
+    of ids, errors {position, velocity, x, z, x_observer, z_observer: (T, N)}, and the csv
+    text. Raises InputError (a ValueError) with the CLI's message for a bad scenario,
+    InternalError if the run diverges.
+    """
+
+__all__ = [
+    "GRAPH_DICT_SOURCE",
+    "SCENARIO_DICT_SOURCE",
+    "InputError",
+    "InternalError",
+    "gains",
+    "model",
+    "simulate",
+]

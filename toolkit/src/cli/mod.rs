@@ -1,6 +1,7 @@
 //! Subcommands of `elsync`, one module each, and the error type they share.
 
 pub mod gains;
+pub mod simulate;
 
 use elsync::gains_report::GainsError;
 
@@ -10,6 +11,12 @@ pub enum CliError {
     /// `elsync gains` could not make its report (bad graph, bad gains, numerical failure).
     #[error(transparent)]
     Gains(#[from] GainsError),
+    /// The scenario is invalid (names the field) or unreadable.
+    #[error(transparent)]
+    Scenario(#[from] elsync::scenario::ScenarioError),
+    /// A simulation diverged (names time and follower) or its integrator failed.
+    #[error(transparent)]
+    Simulation(elsync::simulate::SimulateError),
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
@@ -20,7 +27,8 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Gains(e) => e.exit_code(),
-            CliError::Output(_) => 1,
+            CliError::Scenario(_) => 2,
+            CliError::Simulation(_) | CliError::Output(_) => 1,
         }
     }
 }
