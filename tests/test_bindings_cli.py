@@ -11,6 +11,7 @@ import subprocess
 from pathlib import Path
 
 import networkx as nx
+import numpy as np
 import pytest
 
 import elsync
@@ -186,3 +187,65 @@ def test_bad_arguments_raise_input_error(kwargs, message):
     with pytest.raises(elsync.InputError) as info:
         elsync.gains(**kwargs)
     assert str(info.value).startswith(message)
+
+
+#: A short run (2 s of the paper's example, RK4 at 1 ms) keeps the comparison fast.
+SHORT = {"horizon": 2.0, "mode": {"kind": "continuous", "integrator": {"kind": "rk4", "dt": 1e-3}}}
+
+
+def test_simulate_matches_cli_summary_and_timeseries(cli, tmp_path):
+    file = tmp_path / "scenario.json"
+    file.write_text(json.dumps(SHORT))
+    out = tmp_path / "out"
+    done = run_cli(cli, "simulate", "--scenario", str(file), "--json", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    run = elsync.simulate(SHORT)
+    # The same deterministic run: summaries equal exactly, the CSV text byte for byte.
+    assert run["summary"] == json.loads(done.stdout)
+    assert run["csv"] == (out / "timeseries.csv").read_text()
+    assert elsync.simulate(file)["summary"] == run["summary"]
+
+
+def test_simulate_arrays_are_the_csv_columns(cli, tmp_path):
+    run = elsync.simulate(SHORT)
+    lines = run["csv"].splitlines()
+    header = lines[0].split(",")
+    table = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
+    col = {name: table[:, j] for j, name in enumerate(header)}
+    ids = run["ids"]
+    assert ids == ["1", "2", "3", "4"]
+    n_rows = len(lines) - 1
+    assert run["t"].shape == (n_rows,) and run["t"].dtype == np.float64
+    assert run["q"].shape == run["qd"].shape == run["tau"].shape == (n_rows, 4, 2)
+    np.testing.assert_array_equal(run["t"], col["t_s"])
+    np.testing.assert_array_equal(run["leader"]["qd"][:, 1], col["leader_qd2_rad_per_s"])
+    np.testing.assert_array_equal(run["q"][:, 2, 0], col["3_q1_rad"])  # follower "3", q1
+    np.testing.assert_array_equal(run["tau"][:, 0, 1], col["1_tau2_N_m"])
+    np.testing.assert_array_equal(run["errors"]["z_observer"][:, 3], col["4_err_zhat"])
+    assert set(run["errors"]) == set(run["summary"]["agents"][0]["errors"])
+    # The summary's final values are the last row's errors.
+    final = run["summary"]["agents"][1]["errors"]["velocity"]["final_value"]
+    assert run["errors"]["velocity"][-1, 1] == final
+
+
+@pytest.mark.parametrize(
+    "scenario",
+    [{"horizon": -1.0}, {"horizonx": 1.0}, {"gains": {"kc1": 0.0}}],
+)
+def test_bad_scenario_raises_the_clis_message(cli, tmp_path, scenario):
+    file = tmp_path / "bad.json"
+    file.write_text(json.dumps(scenario))
+    done = run_cli(cli, "simulate", "--scenario", str(file))
+    assert done.returncode == 2
+    with pytest.raises(elsync.InputError) as info:
+        elsync.simulate(file)
+    assert done.stderr == f"error: {info.value}\n"
+    with pytest.raises(elsync.InputError):
+        elsync.simulate(scenario)
+
+
+def test_simulate_rejects_a_non_scenario():
+    with pytest.raises(
+        elsync.InputError, match="scenario must be None, a path or a dict, got list"
+    ):
+        elsync.simulate([1, 2])
