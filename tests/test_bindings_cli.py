@@ -111,6 +111,26 @@ def test_networkx_node_link_dict_matches_cli(cli, tmp_path):
     assert got == expected
 
 
+def test_graph_dict_may_hold_numpy_values(cli):
+    edges = [(0, 1), (1, 2), (3, 1), (2, 4), (4, 3)]
+    graph = {
+        "leader": np.int64(0),
+        "followers": np.arange(1, 5),
+        "edges": [
+            {"from": np.int64(a), "to": np.int64(b), "weight": np.float32(1)} for a, b in edges
+        ],
+    }
+    expected = without_timing(cli_json(cli, "--graph", str(EXAMPLES / "paper_graph.json")))
+    got = without_timing(elsync.gains(graph))
+    got["graph"]["source"] = expected["graph"]["source"]
+    assert got == expected
+
+
+def test_graph_dict_with_a_non_json_value_raises_input_error():
+    with pytest.raises(elsync.InputError, match="^<graph dict>: .*object is not JSON-compatible"):
+        elsync.gains({"leader": 0, "followers": [object()], "edges": []})
+
+
 def test_kappa_auto_is_the_default():
     assert without_timing(elsync.gains(kappa="auto")) == without_timing(elsync.gains())
     assert elsync.gains(kappa="auto", p="lemma2")["kappa"]["auto"] is True

@@ -25,9 +25,7 @@ fn graph_arg(py: Python<'_>, graph: Option<&Bound<'_, PyAny>>) -> PyResult<Graph
         return Ok(GraphArg::Paper);
     };
     if graph.is_instance_of::<PyDict>() {
-        let json = py.import("json")?;
-        let text: String = json.call_method1("dumps", (graph,))?.extract()?;
-        return Ok(GraphArg::Json(text));
+        return crate::json::from_python(py, graph, DICT_SOURCE).map(GraphArg::Json);
     }
     graph.extract::<PathBuf>().map(GraphArg::File).map_err(|_| {
         input_error(format!(

@@ -46,10 +46,7 @@ fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult
         return Ok(Scenario::default());
     };
     let parsed = if scenario.is_instance_of::<PyDict>() {
-        let text: String = py
-            .import("json")?
-            .call_method1("dumps", (scenario,))?
-            .extract()?;
+        let text = crate::json::from_python(py, scenario, DICT_SOURCE)?;
         input::parse_json(&text, Path::new(DICT_SOURCE)).map_err(ScenarioError::from)
     } else if let Ok(path) = scenario.extract::<PathBuf>() {
         Scenario::read(&path)
