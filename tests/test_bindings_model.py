@@ -190,3 +190,12 @@ def test_check_fails_on_a_transposed_matrix():
     verdict = bindings_check.check(_with("transform", transposed), n=100)
     assert verdict["verdict"] == "fails"
     assert verdict["counterexample"]["relative"] > 1e-3
+
+
+def test_check_counts_a_nan_as_an_infinite_error():
+    def nan(q2, o):
+        return elsync.model.t22(q2, o) * np.nan
+
+    verdict = bindings_check.check(_with("t22", nan), n=50)
+    assert verdict["verdict"] == "fails"
+    assert verdict["residual"]["max_relative"] == math.inf

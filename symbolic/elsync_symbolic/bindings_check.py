@@ -4,7 +4,8 @@ CasADi's evaluation of the same SX Function (`emit_functions.SPECS`) at `N_POINT
 random points.
 
 `check()` returns a verdict dict in the verifier's format (label, statement, verdict,
-residual, counterexample, method): ``numeric`` when the largest relative error over all
+residual, counterexample, method; `verdict.Verdict(**check())` takes it, and its `as_json`
+writes a non-finite error as a string): ``numeric`` when the largest relative error over all
 functions and points is at most `TOLERANCE`, else ``fails`` with the worst point.
 
 Relative error at a point: ‖rust − casadi‖∞ / max(‖casadi‖∞, smallest normal float) over
@@ -146,7 +147,7 @@ def check(module: ModuleType | None = None, n: int = N_POINTS) -> dict:
             "lhs": [float(x) for x in rust_row],
             "rhs": [float(x) for x in casadi_row],
             "lhs_minus_rhs": [float(x) for x in rust_row - casadi_row],
-            "relative": error if math.isfinite(error) else str(error),
+            "relative": error,
         }
     return {
         "label": LABEL,
@@ -156,7 +157,7 @@ def check(module: ModuleType | None = None, n: int = N_POINTS) -> dict:
             "expression": "max over the functions of ‖elsync.model.f(x) − casadi f(x)‖∞ "
             + "/ ‖casadi f(x)‖∞"
             + (f" (worst: {spec.name})" if counterexample else ""),
-            "max_relative": error if math.isfinite(error) else str(error),
+            "max_relative": error,
         },
         "counterexample": counterexample,
         "method": (
