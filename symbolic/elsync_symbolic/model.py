@@ -9,9 +9,11 @@ Every expression is built from the symbols of `Symbols`; nothing here evaluates 
 Equation labels refer to the paper in ../shared/paper (errata at its end).
 """
 
+# ruff: noqa: E741 - `O` is the paper's name for the inertial parameter vector.
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 #: Physical parameters of the paper's Section V robots, in SI units:
 #: [m1, m2, l1, l2, lc1, lc2, J1, J2, g] (kg, kg, m, m, m, m, kg m^2, kg m^2, m/s^2).
@@ -61,8 +63,18 @@ class Symbols:
 def symbols() -> Symbols:
     s = ca.SX.sym
     return Symbols(
-        q1=s("q1"), q2=s("q2"), qd1=s("qd1"), qd2=s("qd2"), qdd1=s("qdd1"), qdd2=s("qdd2"),
-        z1=s("z1"), z2=s("z2"), u1=s("u1"), u2=s("u2"), O=s("O", 5), g=s("g"),
+        q1=s("q1"),
+        q2=s("q2"),
+        qd1=s("qd1"),
+        qd2=s("qd2"),
+        qdd1=s("qdd1"),
+        qdd2=s("qdd2"),
+        z1=s("z1"),
+        z2=s("z2"),
+        u1=s("u1"),
+        u2=s("u2"),
+        O=s("O", 5),
+        g=s("g"),
         phys=s("phys", 9),
     )
 
@@ -140,9 +152,7 @@ def d_matrix(q2, O) -> ca.SX:
     """D(q) of eq. (equ14)."""
     M = mass_matrix(q2, O)
     det = mass_det(q2, O)
-    return ca.blockcat(
-        [[1, 0], [-M[0, 1] / ca.sqrt(M[0, 0] * det), ca.sqrt(M[0, 0] / det)]]
-    )
+    return ca.blockcat([[1, 0], [-M[0, 1] / ca.sqrt(M[0, 0] * det), ca.sqrt(M[0, 0] / det)]])
 
 
 def delta(q2, O) -> ca.SX:
@@ -211,3 +221,28 @@ def energy_model(q, qd, phys):
             )
     G = ca.gradient(potential, q)
     return M, C, G
+
+
+def acceleration(q2, qd, u, O) -> ca.SX:
+    """q̈ = M(q)⁻¹ (u − C(q, q̇) q̇) from eq. (equ01) with u = τ − G(q) (the paper's input)."""
+    M = mass_matrix(q2, O)
+    rhs = u - coriolis_matrix(q2, qd, O) @ qd
+    det = mass_det(q2, O)
+    return ca.vertcat(
+        (M[1, 1] * rhs[0] - M[0, 1] * rhs[1]) / det,
+        (M[0, 0] * rhs[1] - M[1, 0] * rhs[0]) / det,
+    )
+
+
+def int_t22(q2, O, panels: int = 8, order: int = 16) -> ca.SX:
+    """x2 = ∫_0^{q2} T22(s) ds of the errata's eq. (15), by composite Gauss–Legendre
+    quadrature (`panels` equal panels of `order` nodes on [0, q2]); T22 has no elementary
+    primitive. Accurate to rounding for |q2| ≤ π on well-conditioned robots; for larger |q2|
+    split off whole periods (T22 is 2π-periodic) before calling."""
+    nodes, weights = np.polynomial.legendre.leggauss(order)
+    width = q2 / panels
+    total = 0
+    for p in range(panels):
+        for xi, w in zip(nodes, weights, strict=True):
+            total += float(w) * t22(width * (p + 0.5 + 0.5 * float(xi)), O)
+    return 0.5 * width * total
