@@ -79,7 +79,7 @@ def _claim(label, statement, formula, text, equality):
     point.update(q2=float(q_star), k_m=float(k_m))
     method = (
         f"paper's robot; sup δ by a {GRID}-point grid on [−π, π) plus {REFINE} golden-section "
-        f"steps; k_m = min_q2 λ_min(M(q2)) likewise; relative gap {rel:.3g}"
+        "steps; k_m = min_q2 λ_min(M(q2)) likewise; relative gap in `residual`"
     )
     verdict = "fails" if rel > NUMERIC_TOL else "numeric"
     return Verdict(

@@ -173,15 +173,24 @@ def _algebraic_zero(expr: sp.Expr) -> bool:
     return sp.expand(remainder) == 0
 
 
-#: Simplification strategies tried in order; each returns an expression (0 when proven).
+#: sympy's general `simplify` is tried only on residuals of at most this many operations
+#: (a size rule rather than a timeout, so the chosen form does not depend on machine speed).
+SIMPLIFY_MAX_OPS = 150
+
+
+def _small_simplify(e: sp.Expr) -> sp.Expr:
+    return sp.simplify(e) if sp.count_ops(e) <= SIMPLIFY_MAX_OPS else e
+
+
 def _strategies() -> list[tuple[str, Callable[[sp.Expr], sp.Expr]]]:
+    """Simplification strategies tried in order; each returns an expression (0 when proven)."""
     return [
-        ("sympy cancel(expand_trig)", lambda e: sp.cancel(sp.expand_trig(e))),
         (
             "sympy reduction modulo sin²+cos²=1 and r²=f for each sqrt(f) over positive factors f",
             lambda e: sp.Integer(0) if _algebraic_zero(e) else e,
         ),
-        ("sympy simplify", sp.simplify),
+        ("sympy cancel(expand_trig)", lambda e: sp.cancel(sp.expand_trig(e))),
+        ("sympy simplify", _small_simplify),
     ]
 
 

@@ -183,8 +183,8 @@ def judge(identity: Identity, n: int = N_POINTS) -> Verdict:
     rel = relative_residuals(lhs, rhs, size, identity.at_most)
     worst = int(np.argmax(rel))
     sampled = (
-        f"max relative residual {rel[worst]:.3g} over {n} seeded points "
-        f"(seed {SEED}) of {identity.domain.text}"
+        f"sampled at {n} seeded points (seed {SEED}; max relative residual in `residual`) of "
+        f"{identity.domain.text}"
     )
     symbolic = identity.prove and not identity.at_most
     method, forms = _prove_zero(identity) if symbolic else (None, None)

@@ -72,7 +72,7 @@ def markdown(verdicts: list[Verdict]) -> str:
             v.label,
             f"**{v.verdict}**",
             v.statement,
-            f"`{v.residual['expression']}`",
+            f"`{v.residual['expression']}` (max relative {v.residual['max_relative']:.3g})",
             _counterexample_text(v.counterexample),
             v.method,
         ]
