@@ -178,6 +178,12 @@ def _algebraic_zero(expr: sp.Expr) -> bool:
 SIMPLIFY_MAX_OPS = 150
 
 
+def _numerator(e: sp.Expr) -> sp.Expr:
+    """0 if the numerator of expand_trig(e) over a common denominator expands to 0, else e."""
+    numerator, _ = sp.fraction(sp.together(sp.expand_trig(e)))
+    return sp.Integer(0) if sp.expand(numerator) == 0 else e
+
+
 def _small_simplify(e: sp.Expr) -> sp.Expr:
     return sp.simplify(e) if sp.count_ops(e) <= SIMPLIFY_MAX_OPS else e
 
@@ -185,6 +191,7 @@ def _small_simplify(e: sp.Expr) -> sp.Expr:
 def _strategies() -> list[tuple[str, Callable[[sp.Expr], sp.Expr]]]:
     """Simplification strategies tried in order; each returns an expression (0 when proven)."""
     return [
+        ("sympy expand_trig + together (numerator expands to 0)", _numerator),
         (
             "sympy reduction modulo sin²+cos²=1 and r²=f for each sqrt(f) over positive factors f",
             lambda e: sp.Integer(0) if _algebraic_zero(e) else e,

@@ -52,14 +52,28 @@ class Verdict:
     method: str
 
     def as_json(self) -> dict:
-        return {
-            "label": self.label,
-            "statement": self.statement,
-            "verdict": self.verdict,
-            "residual": self.residual,
-            "counterexample": self.counterexample,
-            "method": self.method,
-        }
+        """Plain JSON data; a non-finite float (a singular sample) becomes the string
+        "inf"/"-inf"/"nan", so the file stays valid JSON."""
+        return _finite(
+            {
+                "label": self.label,
+                "statement": self.statement,
+                "verdict": self.verdict,
+                "residual": self.residual,
+                "counterexample": self.counterexample,
+                "method": self.method,
+            }
+        )
+
+
+def _finite(data):
+    if isinstance(data, dict):
+        return {k: _finite(v) for k, v in data.items()}
+    if isinstance(data, list):
+        return [_finite(v) for v in data]
+    if isinstance(data, float) and not np.isfinite(data):
+        return str(data)
+    return data
 
 
 @dataclass(frozen=True)

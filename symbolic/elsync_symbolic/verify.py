@@ -81,7 +81,8 @@ def markdown(verdicts: list[Verdict]) -> str:
 
 
 def to_json(verdicts: list[Verdict]) -> str:
-    return json.dumps([v.as_json() for v in verdicts], ensure_ascii=False, indent=2) + "\n"
+    data = [v.as_json() for v in verdicts]
+    return json.dumps(data, ensure_ascii=False, indent=2, allow_nan=False) + "\n"
 
 
 def _same(a, b, deterministic: bool) -> bool:

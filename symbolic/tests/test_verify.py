@@ -167,3 +167,38 @@ def test_committed_verdicts_cover_the_issue_labels():
     for v in committed:
         assert v["verdict"] in verdict.VERDICTS
         assert (v["counterexample"] is None) == (v["verdict"] != "fails")
+
+
+def _gauss_legendre(integrand, upper: float, order: int = 40) -> float:
+    nodes, weights = np.polynomial.legendre.leggauss(order)
+    s = 0.5 * upper * (nodes + 1)
+    return 0.5 * upper * float(np.dot(weights, integrand(s)))
+
+
+def test_printed_x_map_closed_form_matches_its_integrals():
+    # x1 = ∫_0^{q1} M11(q2) e^{-(q1-s)} ds + ∫_0^{q1} M12(s) ds, x2 = ∫_0^{q2} M12(s) ds,
+    # against 40-node Gauss–Legendre on smooth integrands (error ≪ the 1e-12 tolerance).
+    q, O = ca.SX.sym("q", 2), ca.SX.sym("O", 5)
+    closed = ca.Function("x", [q, O], [model.x_map_printed(q, O)])
+    o = np.array([0.1027, 0.024, 0.012, 0.26, 0.06])
+    rng = np.random.default_rng(5)
+    for q1, q2 in rng.uniform(-np.pi, np.pi, (20, 2)):
+        m11 = o[0] + 2 * o[1] * np.cos(q2)
+        x1 = _gauss_legendre(lambda s, q1=q1, m11=m11: m11 * np.exp(-(q1 - s)), q1)
+        x1 += _gauss_legendre(lambda s: o[2] + o[1] * np.cos(s), q1)
+        x2 = _gauss_legendre(lambda s: o[2] + o[1] * np.cos(s), q2)
+        np.testing.assert_allclose(np.array(closed([q1, q2], o)).ravel(), [x1, x2], atol=1e-12)
+
+
+def test_non_finite_numbers_stay_valid_json():
+    v = verdict.Verdict("x", "s", "fails", {"expression": "e", "max_relative": np.inf}, None, "m")
+    assert json.loads(json.dumps(v.as_json(), allow_nan=False))["residual"]["max_relative"] == "inf"
+
+
+def test_print_writes_nothing(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(verify, "run_all", _fast_run)
+    path = tmp_path / "v.json"
+    assert verify.main(["--print", "--json", str(path), "--md", str(tmp_path / "v.md")]) == 0
+    assert not path.exists() and not (tmp_path / "v.md").exists()
+    out = capsys.readouterr().out
+    assert "| errata-15.x1-potential | **fails** |" in out and "| model-G | **exact** |" in out
