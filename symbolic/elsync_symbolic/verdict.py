@@ -202,45 +202,41 @@ def judge(identity: Identity, n: int = N_POINTS) -> Verdict:
     )
     symbolic = identity.prove and not identity.at_most
     method, forms = _prove_zero(identity) if symbolic else (None, None)
-    note = f" {identity.note}" if identity.note else ""
     if rel[worst] > NUMERIC_TOL:
-        return Verdict(
-            label=identity.label,
-            statement=identity.statement,
-            verdict="fails",
-            residual={
-                "expression": _expression_text(forms, identity),
-                "max_relative": float(rel[worst]),
-            },
-            counterexample=counterexample(
-                _point(identity.domain, values, worst), lhs[:, worst], rhs[:, worst], rel[worst]
-            ),
-            method=f"{sampled}.{note}",
+        if method is not None:
+            sampled += f" (sympy's {method} gives 0 only under assumptions the domain violates)"
+        verdict, expression = "fails", _expression_text(forms, identity)
+        example = counterexample(
+            _point(identity.domain, values, worst), lhs[:, worst], rhs[:, worst], rel[worst]
         )
-    if method is not None:
-        verdict, how = "exact", f"lhs − rhs ≡ 0 by {method}; also {sampled}."
-    elif identity.at_most:
-        verdict, how = (
-            "numeric",
-            f"bound lhs ≤ rhs sampled (violation max(0, lhs − rhs)); {sampled}.",
-        )
-    elif not identity.prove:
-        verdict, how = "numeric", f"no symbolic proof attempted; {sampled}."
+        how = f"{sampled}."
     else:
-        verdict, how = "numeric", f"not simplified to 0 in the time bound; {sampled}."
+        verdict, expression, how = _holding(identity, method, forms, sampled)
+        example = None
     return Verdict(
         label=identity.label,
         statement=identity.statement,
         verdict=verdict,
-        residual={
-            "expression": "0"
-            if method
-            else (_expression_text(forms, identity) if symbolic else "(sampled only)"),
-            "max_relative": float(rel[worst]),
-        },
-        counterexample=None,
-        method=how + note,
+        residual={"expression": expression, "max_relative": float(rel[worst])},
+        counterexample=example,
+        method=how + (f" {identity.note}" if identity.note else ""),
     )
+
+
+def _holding(identity: Identity, method, forms, sampled: str) -> tuple[str, str, str]:
+    """(verdict, residual expression, method text) of a claim that passed its sample."""
+    if method is not None:
+        return "exact", "0", f"lhs − rhs ≡ 0 by {method}; also {sampled}."
+    if identity.at_most:
+        return (
+            "numeric",
+            "(sampled only)",
+            f"bound lhs ≤ rhs, violation max(0, lhs − rhs); {sampled}.",
+        )
+    if not identity.prove:
+        return "numeric", "(sampled only)", f"no symbolic proof attempted; {sampled}."
+    text = f"not simplified to 0 in the time bound; {sampled}."
+    return "numeric", _expression_text(forms, identity), text
 
 
 def counterexample(point: dict[str, float], lhs, rhs, relative: float) -> dict:
