@@ -426,6 +426,31 @@ def ob_05_hurwitz() -> Identity:
     )
 
 
+def eq_r2_02(f_vector=model.f_vector) -> Identity:
+    xt, zh = ca.SX.sym("xt", 2), ca.SX.sym("zh", 2)  # x̃ = x̂ − x and ẑ, per robot
+    D = model.d_matrix(S.q2, S.O)
+    d = model.delta(S.q2, S.O)
+    zh_dot = ca.vertcat(  # second rows of (ob-03) and (ob-08)
+        -KO[1] * xt[0] + S.u1,
+        -KO[1] * xt[1] + d * zh[0] ** 2 + D[1, 0] * S.u1 + D[1, 1] * S.u2,
+    )
+    return Identity(
+        "eq_r2_02",
+        "the observers (ob-03), (ob-08) stack to d/dt ẑ = −k_o2 x̃ + f(q, ẑ) + D(q) u",
+        zh_dot,
+        -KO[1] * xt + f_vector(S.q2, zh, S.O) + D @ S.u,
+        domain(
+            [
+                O,
+                Q,
+                U,
+                GAINS,
+                box(ca.vertcat(xt, zh), ("xt1", "xt2", "zh1", "zh2"), -10, 10, "(x̃, ẑ)"),
+            ]
+        ),
+    )
+
+
 def identities() -> list[Identity]:
     """Every identity-type check (`verify.run_all` fixes the report order)."""
     return [
@@ -434,5 +459,5 @@ def identities() -> list[Identity]:
         equ14_a(), errata_a(), equ14_d(), equ14_f(),
         equ3_14(), errata_15_x1_frozen(), errata_15_x1_path(), errata_15_x1_potential(),
         errata_15_x2(),
-        ob_05(), ob_05_hurwitz(), ob_12(),
+        ob_05(), ob_05_hurwitz(), ob_12(), eq_r2_02(),
     ]  # fmt: skip

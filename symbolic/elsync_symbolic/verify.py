@@ -39,7 +39,7 @@ def run_all() -> list[Verdict]:
         "equbb-01", "equaa-100", "equ14-A", "errata-A", "equ14-D", "equ14-f",
         "equ-002", "equ-002.reciprocal", "equ-002.corrected", "equ3-14",
         "errata-15.x1-frozen", "errata-15.x1-path", "errata-15.x1-potential", "errata-15.x2",
-        "ob-05", "ob-05-hurwitz", "ob-12",
+        "ob-05", "ob-05-hurwitz", "ob-12", "eq_r2_02",
     ]  # fmt: skip
     bounds = {"equ-002": delta_sup.equ_002, "equ-002.reciprocal": delta_sup.equ_002_reciprocal}
     missing = set(identities) - set(order)
