@@ -13,7 +13,7 @@ within an ulp or two, not ε, which is why the consumer's tolerance is a multipl
 
 import numpy as np
 
-from .sx_walk import Program, Value
+from .sx_walk import Program, fold
 
 
 def _zero(*_args):
@@ -71,29 +71,18 @@ OPS = {
 
 
 def evaluate(p: Program, inputs: list[list[float]]) -> tuple[list[float], list[float]]:
-    """(values, e) of the single output of `p` at `inputs`, in numpy floating point
+    """(values, e) of the first output of `p` at `inputs`, in numpy floating point
     (close to, not bit-identical with, CasADi)."""
-    value: dict[Value, float] = {}
-    bound: dict[Value, float] = {}
 
-    def get(v: Value) -> float:
-        if v.kind == "const":
-            value[v], bound[v] = v.ref, 0.0
-        elif v.kind == "input":
-            value[v], bound[v] = inputs[v.ref[0]][v.ref[1]], 0.0
-        return value[v]
+    def on_op(op: str, args: list[tuple[float, float]]) -> tuple[float, float]:
+        f, partials = OPS[op]
+        xs = [x for x, _ in args]
+        y = float(f(*xs))
+        propagated = sum(
+            abs(float(d)) * e for d, (_, e) in zip(partials(*xs), args, strict=True) if e > 0.0
+        )
+        return y, propagated + abs(y)
 
     with np.errstate(all="ignore"):
-        for ins in p.instrs:
-            args = [get(a) for a in ins.args]
-            f, partials = OPS[ins.op]
-            y = float(f(*args))
-            propagated = sum(
-                abs(float(d)) * bound[a]
-                for d, a in zip(partials(*args), ins.args, strict=True)
-                if bound[a] > 0.0
-            )
-            value[Value("var", ins.k)] = y
-            bound[Value("var", ins.k)] = propagated + abs(y)
-        vals = [get(v) for v in p.outputs[0]]
-    return vals, [bound[v] for v in p.outputs[0]]
+        out = fold(p, lambda i, j: (inputs[i][j], 0.0), lambda c: (c, 0.0), on_op)[0]
+    return [y for y, _ in out], [e for _, e in out]

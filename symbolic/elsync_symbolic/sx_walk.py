@@ -22,6 +22,9 @@ OP_NAMES = {
     ).split()
 }
 
+#: our op name -> CasADi operation code.
+OP_CODES = {name: code for code, name in OP_NAMES.items()}
+
 
 class UnsupportedOpError(ValueError):
     """The Function uses a CasADi operation the emitter cannot translate."""
@@ -71,6 +74,29 @@ class Program:
 
 
 ZERO = Value("const", 0.0)
+
+
+def program_of(inputs, outputs, name: str = "expr") -> Program:
+    """The program computing the SX `outputs` from the SX symbols `inputs`."""
+    return walk(ca.Function(name, list(inputs), list(outputs), {"cse": False}))
+
+
+def fold(p: Program, on_input, on_const, on_op) -> list[list]:
+    """Re-evaluates `p` over another algebra (sympy, SX pairs, floats with error bounds).
+
+    `on_input(input_index, nonzero_index)` and `on_const(float)` make operands,
+    `on_op(op_name, operands)` combines them. Returns, per output, its dense entries.
+    """
+    value: dict[Value, object] = {}
+
+    def get(v: Value):
+        if v.kind == "var":
+            return value[v]
+        return on_input(*v.ref) if v.kind == "input" else on_const(v.ref)
+
+    for ins in p.instrs:
+        value[Value("var", ins.k)] = on_op(ins.op, [get(a) for a in ins.args])
+    return [[get(v) for v in out] for out in p.outputs]
 
 
 def walk(f: ca.Function) -> Program:

@@ -12,45 +12,44 @@ from contextlib import contextmanager
 import casadi as ca
 import sympy as sp
 
-from .algorithm import walk
+from .sx_walk import fold, program_of
 
-_UNARY: dict[int, Callable[[sp.Expr], sp.Expr]] = {
-    ca.OP_NEG: lambda a: -a,
-    ca.OP_SQ: lambda a: a**2,
-    ca.OP_TWICE: lambda a: 2 * a,
-    ca.OP_INV: lambda a: 1 / a,
-    ca.OP_SQRT: sp.sqrt,
-    ca.OP_SIN: sp.sin,
-    ca.OP_COS: sp.cos,
-    ca.OP_TAN: sp.tan,
-    ca.OP_EXP: sp.exp,
-    ca.OP_LOG: sp.log,
-    ca.OP_FABS: sp.Abs,
-    ca.OP_ASIN: sp.asin,
-    ca.OP_ACOS: sp.acos,
-    ca.OP_ATAN: sp.atan,
-    ca.OP_SINH: sp.sinh,
-    ca.OP_COSH: sp.cosh,
-    ca.OP_TANH: sp.tanh,
-    ca.OP_SIGN: sp.sign,
-    ca.OP_ASSIGN: lambda a: a,
+_UNARY: dict[str, Callable[[sp.Expr], sp.Expr]] = {
+    "neg": lambda a: -a,
+    "sq": lambda a: a**2,
+    "twice": lambda a: 2 * a,
+    "inv": lambda a: 1 / a,
+    "sqrt": sp.sqrt,
+    "sin": sp.sin,
+    "cos": sp.cos,
+    "tan": sp.tan,
+    "exp": sp.exp,
+    "log": sp.log,
+    "fabs": sp.Abs,
+    "asin": sp.asin,
+    "acos": sp.acos,
+    "atan": sp.atan,
+    "sinh": sp.sinh,
+    "cosh": sp.cosh,
+    "tanh": sp.tanh,
+    "sign": sp.sign,
 }
-_BINARY: dict[int, Callable[[sp.Expr, sp.Expr], sp.Expr]] = {
-    ca.OP_ADD: lambda a, b: a + b,
-    ca.OP_SUB: lambda a, b: a - b,
-    ca.OP_MUL: lambda a, b: a * b,
-    ca.OP_DIV: lambda a, b: a / b,
-    ca.OP_POW: lambda a, b: a**b,
-    ca.OP_CONSTPOW: lambda a, b: a**b,
-    ca.OP_ATAN2: sp.atan2,
+_BINARY: dict[str, Callable[[sp.Expr, sp.Expr], sp.Expr]] = {
+    "add": lambda a, b: a + b,
+    "sub": lambda a, b: a - b,
+    "mul": lambda a, b: a * b,
+    "div": lambda a, b: a / b,
+    "pow": lambda a, b: a**b,
+    "constpow": lambda a, b: a**b,
+    "atan2": sp.atan2,
 }
 
 
 class UnsupportedOperation(ValueError):
     """An SX instruction whose operation code has no sympy counterpart here."""
 
-    def __init__(self, op: int):
-        super().__init__(f"CasADi operation code {op} has no sympy translation")
+    def __init__(self, op: str):
+        super().__init__(f"CasADi operation {op} has no sympy translation")
         self.op = op
 
 
@@ -62,7 +61,7 @@ def _constant(value: float) -> sp.Expr:
     return rational if rational.q <= 1024 else sp.Float(value, 17)
 
 
-def _op(op: int, args: list[sp.Expr]) -> sp.Expr:
+def _op(op: str, args: list[sp.Expr]) -> sp.Expr:
     if len(args) == 1 and op in _UNARY:
         return _UNARY[op](args[0])
     if len(args) == 2 and op in _BINARY:
@@ -78,7 +77,7 @@ def sx_to_sympy(
     `names[i][j]` is the sympy symbol of nonzero j of input i. Returns, per output, the list
     of its entries (densified, column-major).
     """
-    return walk(inputs, outputs, lambda i, j: names[i][j], _constant, _op)
+    return fold(program_of(inputs, outputs), lambda i, j: names[i][j], _constant, _op)
 
 
 class SimplificationTimeout(Exception):

@@ -11,35 +11,35 @@ from collections.abc import Sequence
 
 import casadi as ca
 
-from .algorithm import walk
+from .sx_walk import OP_CODES, fold, program_of
 
-_SUMS = {ca.OP_ADD, ca.OP_SUB}
+_SUMS = {"add", "sub"}
 
 
-def _op(op: int, args: list[tuple[ca.SX, ca.SX]]) -> tuple[ca.SX, ca.SX]:
+def _op(op: str, args: list[tuple[ca.SX, ca.SX]]) -> tuple[ca.SX, ca.SX]:
     """(value, size) of one instruction from its operands' (value, size)."""
     values = [v for v, _ in args]
-    value = ca.SX.binary(op, *values) if len(values) == 2 else ca.SX.unary(op, values[0])
+    code = OP_CODES[op]
+    value = ca.SX.binary(code, *values) if len(values) == 2 else ca.SX.unary(code, values[0])
     if op in _SUMS:
         return value, args[0][1] + args[1][1]
-    if op == ca.OP_MUL:
+    if op == "mul":
         return value, args[0][1] * args[1][1]
-    if op == ca.OP_DIV:
+    if op == "div":
         return value, args[0][1] / ca.fabs(args[1][0])
-    if op in (ca.OP_NEG, ca.OP_ASSIGN):
+    if op == "neg":
         return value, args[0][1]
-    if op == ca.OP_TWICE:
+    if op == "twice":
         return value, 2 * args[0][1]
-    if op == ca.OP_SQ:
+    if op == "sq":
         return value, args[0][1] ** 2
     return value, ca.fabs(value)
 
 
 def term_size(inputs: Sequence[ca.SX], expr: ca.SX) -> ca.SX:
     """Entry-wise term size of `expr` (a column), as SX in the same `inputs`."""
-    (entries,) = walk(
-        inputs,
-        [expr],
+    (entries,) = fold(
+        program_of(inputs, [expr]),
         on_input=lambda i, j: (inputs[i][j], ca.fabs(inputs[i][j])),
         on_const=lambda c: (ca.SX(c), ca.SX(abs(c))),
         on_op=_op,
