@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import checks, delta_sup
+from . import bindings_check, checks, delta_sup
 from .verdict import Verdict, judge
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
@@ -31,7 +31,7 @@ FLOAT_ATOL = 1e-12
 
 
 def run_all() -> list[Verdict]:
-    """Every check, in the paper's order."""
+    """Every check, in the paper's order, then the generated Rust through the bindings."""
     identities = {c.label: c for c in checks.identities()}
     identities["equ-002.corrected"] = delta_sup.equ_002_corrected()
     order = [
@@ -45,7 +45,8 @@ def run_all() -> list[Verdict]:
     missing = set(identities) - set(order)
     if missing:
         raise RuntimeError(f"checks without a place in the report order: {sorted(missing)}")
-    return [bounds[k]() if k in bounds else judge(identities[k]) for k in order]
+    verdicts = [bounds[k]() if k in bounds else judge(identities[k]) for k in order]
+    return [*verdicts, Verdict(**bindings_check.check())]
 
 
 def _cell(text: str) -> str:
