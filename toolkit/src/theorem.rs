@@ -67,8 +67,16 @@ pub fn assess(
         0.0,
         scenario.horizon,
     );
+    let constants = analysis
+        .lemma2
+        .constants
+        .as_ref()
+        .ok_or_else(|| ScenarioError::Invalid {
+            field: "graph".into(),
+            problem: "Lemma 2's Q is not positive definite for this graph".into(),
+        })?;
     let assessment = elsync_gains::assess(
-        &analysis.lemma2.constants,
+        constants,
         &scenario.gains.to_gains_crate(),
         Some(z),
     );
