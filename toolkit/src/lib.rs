@@ -11,6 +11,7 @@ pub mod measurement;
 pub mod network;
 pub mod observer;
 pub mod plant;
+pub mod report;
 pub mod scenario;
 pub mod simulate;
 pub mod summary;

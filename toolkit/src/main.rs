@@ -18,12 +18,15 @@ struct Cli {
 enum Command {
     /// Gains the theorem guarantees for a communication graph (eq. (eq_r2_them)).
     Gains(cli::gains::Args),
+    /// The HTML report of a scenario: inputs, verdicts, gain regions, simulation, convergence map.
+    Report(cli::report::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Gains(args) => cli::gains::run(args),
+        Command::Report(args) => cli::report::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! Subcommands of `elsync`, one module each, and the error type they share.
 
 pub mod gains;
+pub mod report;
 
 use elsync::input::InputError;
 use elsync_gains::{ComputeError, GainError, TopologyError};
@@ -28,6 +29,9 @@ pub enum CliError {
     /// A numerical step failed on valid input.
     #[error("internal: {0}")]
     Compute(#[from] ComputeError),
+    /// The report could not be produced.
+    #[error("{0}")]
+    Report(#[from] elsync::report::ReportError),
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
@@ -41,6 +45,7 @@ impl CliError {
             | CliError::Topology { .. }
             | CliError::Gain(_)
             | CliError::Unsupported(_) => 2,
+            CliError::Report(e) => e.exit_code(),
             CliError::Compute(_) | CliError::Output(_) => 1,
         }
     }

@@ -1,0 +1,159 @@
+//! `elsync report`: one self-contained HTML page (inline SVG, no JavaScript) with the inputs,
+//! the symbolic verification's verdicts, the gains crate's matrices and bounds, plots of the
+//! admissible gain region, the closed-loop simulation (the paper's Figs. 2–4 and torques),
+//! and an empirical convergence map beside the theorem's sufficient region; the data behind
+//! every figure is written beside the page.
+//!
+//! The output is deterministic: fixed seeds, no timestamps or paths, floats printed with fixed
+//! formats, and the sweep's cells collected in grid order whatever the thread schedule.
+
+pub mod figures;
+pub mod html;
+pub mod region;
+pub mod series;
+pub mod sweep;
+pub mod verdicts;
+
+use std::path::Path;
+
+use elsync_gains::GraphAnalysis;
+
+use crate::scenario::{ScenarioError, Scenario};
+use crate::simulate::{self, SimulateError};
+
+pub use sweep::{SweepConfig, SweepResult};
+
+/// Why a report could not be produced.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// The scenario is invalid (exit code 2).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The scenario's own simulation failed (diverged or the integrator gave up).
+    #[error("simulation of the scenario: {0}")]
+    Simulate(SimulateError),
+    /// The gains crate could not analyse the graph.
+    #[error("gain analysis: {0}")]
+    Gains(#[from] elsync_gains::ComputeError),
+    /// Lemma 2's P gives no bound for this graph (its Q is not positive definite) and the
+    /// report needs one to draw the admissible region.
+    #[error("{which}'s Q is not positive definite for this graph: no admissible region")]
+    NoBound {
+        /// Which P ("Lemma 2's P" or "the SDP's P").
+        which: &'static str,
+    },
+    /// The committed verdicts file is malformed.
+    #[error("symbolic/verdicts.json: {0}")]
+    Verdicts(String),
+    /// A figure could not be drawn.
+    #[error("figure `{figure}`: {detail}")]
+    Figure {
+        /// The figure's id.
+        figure: &'static str,
+        /// plotters' message.
+        detail: String,
+    },
+    /// The output directory could not be written.
+    #[error("cannot write {path}: {detail}")]
+    Write {
+        /// The file.
+        path: String,
+        /// The OS error.
+        detail: String,
+    },
+}
+
+impl ReportError {
+    /// 2 when the user's scenario is at fault, 1 otherwise.
+    #[must_use]
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            ReportError::Scenario(_) | ReportError::Simulate(SimulateError::Scenario(_)) => 2,
+            _ => 1,
+        }
+    }
+}
+
+impl From<SimulateError> for ReportError {
+    fn from(e: SimulateError) -> Self {
+        match e {
+            SimulateError::Scenario(s) => ReportError::Scenario(s),
+            other => ReportError::Simulate(other),
+        }
+    }
+}
+
+/// The files of a report: `index.html` and the data beside it, as (file name, contents).
+#[derive(Debug, Clone)]
+pub struct Report {
+    /// File name → contents, in a fixed order.
+    pub files: Vec<(String, String)>,
+}
+
+impl Report {
+    /// Writes every file into `dir` (created if needed).
+    ///
+    /// # Errors
+    /// [`ReportError::Write`] naming the file.
+    pub fn write(&self, dir: &Path) -> Result<(), ReportError> {
+        let fail = |path: &Path, e: std::io::Error| ReportError::Write {
+            path: path.display().to_string(),
+            detail: e.to_string(),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
+        for (name, text) in &self.files {
+            let path = dir.join(name);
+            std::fs::write(&path, text).map_err(|e| fail(&path, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Everything the page shows, computed.
+#[derive(Debug)]
+pub struct Inputs<'a> {
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The validated graph.
+    pub graph: elsync_gains::Graph,
+    /// The gains crate's analysis with both P's.
+    pub analysis: GraphAnalysis,
+    /// The scenario's run.
+    pub run: simulate::Run,
+    /// The convergence sweep.
+    pub sweep: SweepResult,
+}
+
+/// The scenario with its CSV interval coarsened to at most [`series::MAX_POINTS`] rows, the
+/// points the figures draw (the summary's statistics are taken at every step regardless).
+fn plotted(scenario: &Scenario) -> Scenario {
+    let mut s = scenario.clone();
+    let interval = s.horizon / series::MAX_POINTS as f64;
+    s.output.csv_interval = s.output.csv_interval.max(interval);
+    s
+}
+
+/// Builds the report of `scenario`; `on_cell` is called once per finished sweep cell (for a
+/// progress bar).
+///
+/// # Errors
+/// [`ReportError`] naming what failed.
+pub fn generate(
+    scenario: &Scenario,
+    sweep: &SweepConfig,
+    on_cell: impl Fn() + Sync,
+) -> Result<Report, ReportError> {
+    let graph = scenario.graph()?;
+    let analysis = GraphAnalysis::new(&graph, true)?;
+    let run = simulate::run(&plotted(scenario))?;
+    let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
+    let sweep = sweep::run(scenario, sweep, &region, on_cell)?;
+    let inputs = Inputs {
+        scenario,
+        graph,
+        analysis,
+        run,
+        sweep,
+    };
+    html::page(&inputs, &region)
+}

@@ -1,0 +1,164 @@
+//! The scenario's closed-loop run as figures: the paper's Figs. 2–4 (position and velocity
+//! tracking errors, velocity observation errors, per follower, log scale), the tracking
+//! errors in the transformed coordinates x and z that the theorem is about, and the torques.
+
+use super::figures::{self, colour, Axis, Figure, LineChart, Series, Stroke};
+use super::ReportError;
+
+/// At most this many points per plotted curve.
+pub const MAX_POINTS: usize = 1000;
+/// Errors are plotted down to this floor on log axes (below it they are rounding noise).
+const LOG_FLOOR: f64 = 1e-12;
+
+/// The simulator's CSV, parsed.
+#[derive(Debug, Clone)]
+pub struct TimeSeries {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl TimeSeries {
+    /// Parses the simulator's CSV text.
+    ///
+    /// # Errors
+    /// [`ReportError::Simulate`]-free: a malformed CSV is an internal error
+    /// ([`ReportError::Figure`] naming the row).
+    pub fn parse(csv: &str) -> Result<Self, ReportError> {
+        let mut lines = csv.lines();
+        let header: Vec<String> = lines.next().unwrap_or("").split(',').map(String::from).collect();
+        let rows = lines
+            .enumerate()
+            .map(|(k, line)| {
+                line.split(',')
+                    .map(|v| v.parse::<f64>())
+                    .collect::<Result<Vec<f64>, _>>()
+                    .map_err(|e| ReportError::Figure {
+                        figure: "time series",
+                        detail: format!("CSV row {}: {e}", k + 2),
+                    })
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(TimeSeries { header, rows })
+    }
+
+    /// (t, value) of a column, thinned to at most [`MAX_POINTS`].
+    fn column(&self, name: &str) -> Result<Vec<(f64, f64)>, ReportError> {
+        let k = self.header.iter().position(|h| h == name).ok_or_else(|| ReportError::Figure {
+            figure: "time series",
+            detail: format!("no CSV column `{name}`"),
+        })?;
+        let stride = self.rows.len().div_ceil(MAX_POINTS).max(1);
+        Ok(self.rows.iter().step_by(stride).map(|r| (r[0], r[k])).collect())
+    }
+
+    fn horizon(&self) -> f64 {
+        self.rows.last().map_or(1.0, |r| r[0])
+    }
+}
+
+/// One figure: a column suffix per follower (and optionally per joint) on one chart.
+struct Spec {
+    id: &'static str,
+    title: &'static str,
+    y_label: &'static str,
+    /// (column suffix, legend suffix, stroke).
+    columns: &'static [(&'static str, &'static str, Stroke)],
+    log: bool,
+    caption: &'static str,
+}
+
+const SPECS: [Spec; 6] = [
+    Spec {
+        id: "fig-position",
+        title: "Position tracking errors (paper's Fig. 2)",
+        y_label: "‖q_i − q_0‖ (rad)",
+        columns: &[("err_q_rad", "", Stroke::Solid)],
+        log: true,
+        caption: "‖q_i(t) − q_0(t)‖ from the true plant states.",
+    },
+    Spec {
+        id: "fig-velocity",
+        title: "Velocity tracking errors (paper's Fig. 3)",
+        y_label: "‖q̇_i − q̇_0‖ (rad/s)",
+        columns: &[("err_qd_rad_per_s", "", Stroke::Solid)],
+        log: true,
+        caption: "‖q̇_i(t) − q̇_0(t)‖ from the true plant states.",
+    },
+    Spec {
+        id: "fig-observer",
+        title: "Velocity observation errors (paper's Fig. 4)",
+        y_label: "‖ẑ_i − z_i‖ (model units)",
+        columns: &[("err_zhat", "", Stroke::Solid)],
+        log: true,
+        caption: "‖ẑ_i − z_i‖: the observer's error in the velocity coordinates z = T(q)q̇ (eq. (equ02)); z₁ in kg·m²/s, z₂ in √kg·m/s.",
+    },
+    Spec {
+        id: "fig-x",
+        title: "Tracking errors in the transformed positions x",
+        y_label: "‖x_i − x_0‖ (model units)",
+        columns: &[("err_x", "", Stroke::Solid)],
+        log: true,
+        caption: "‖x_i − x_0‖, x of the errata's eq. (15): what Theorem 1 is about, with ‖z_i − z_0‖ below; x₁ in kg·m², x₂ in √kg·m.",
+    },
+    Spec {
+        id: "fig-z",
+        title: "Tracking errors in the transformed velocities z",
+        y_label: "‖z_i − z_0‖ (model units)",
+        columns: &[("err_z", "", Stroke::Solid)],
+        log: true,
+        caption: "‖z_i − z_0‖, z = T(q)q̇; z₁ in kg·m²/s, z₂ in √kg·m/s.",
+    },
+    Spec {
+        id: "fig-torque",
+        title: "Joint torques",
+        y_label: "τ_i (N·m)",
+        columns: &[("tau1_N_m", ", joint 1", Stroke::Solid), ("tau2_N_m", ", joint 2", Stroke::Dashed)],
+        log: false,
+        caption: "τ_i = u_i + G_i(q_i): joint 1 solid, joint 2 dashed.",
+    },
+];
+
+/// The six time-series figures; the data of all of them is `timeseries.csv`.
+///
+/// # Errors
+/// [`ReportError::Figure`].
+pub fn figures(ts: &TimeSeries, ids: &[String], csv: &str) -> Result<Vec<Figure>, ReportError> {
+    SPECS.iter().map(|spec| figure(ts, ids, spec, csv)).collect()
+}
+
+fn figure(ts: &TimeSeries, ids: &[String], spec: &Spec, csv: &str) -> Result<Figure, ReportError> {
+    let mut series = Vec::new();
+    for (i, id) in ids.iter().enumerate() {
+        for (suffix, legend, stroke) in spec.columns {
+            series.push(Series {
+                label: format!("follower {id}{legend}"),
+                points: ts.column(&format!("{id}_{suffix}"))?,
+                colour: colour(i),
+                stroke: *stroke,
+            });
+        }
+    }
+    let values = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let y = if spec.log {
+        Axis::log(spec.y_label, (lo.max(LOG_FLOOR), hi.max(LOG_FLOOR * 10.0)))
+    } else {
+        let pad = 0.05 * (hi - lo).max(1e-9);
+        Axis::linear(spec.y_label, (lo - pad, hi + pad))
+    };
+    let chart = LineChart {
+        title: spec.title.into(),
+        x: Axis::linear("time t (s)", (0.0, ts.horizon())),
+        y,
+        bands: vec![],
+        series,
+        markers: vec![],
+    };
+    Ok(Figure {
+        id: spec.id,
+        caption: spec.caption.into(),
+        svg: figures::render(spec.id, figures::SIZE, |a| figures::line_chart(a, &chart))?,
+        data_file: "timeseries.csv".into(),
+        data: csv.into(),
+    })
+}

@@ -1,0 +1,219 @@
+//! The empirical convergence map: the scenario re-simulated on a grid of (k_c2, κ) with
+//! several seeded initial conditions per cell, in parallel (rayon).
+//!
+//! Convergence criterion (what Theorem 1 promises, s → 0 and x_r → 0, i.e. x_i → x_0 and
+//! z_i → z_0): a run converges when it completes without divergence and, for every follower,
+//! max ‖x_i − x_0‖ and max ‖z_i − z_0‖ over the last tenth of the horizon are both at most
+//! [`SweepConfig::threshold`]. A cell is coloured by how many of its initial conditions
+//! converge. The position error q_i − q_0 is recorded too but not part of the criterion,
+//! because x_1 is a path integral (errata's eq. (15)): x_i = x_0 does not imply q_i = q_0.
+//!
+//! Integrator: Dormand–Prince 5(4) with rtol 1e-6, atol 1e-8. The step size adapts to the
+//! stiffness of each cell (k_c3/ε = 300 with tanh switching, and high k_c2), so no cell is
+//! misjudged by a fixed step that is unstable for it; the tolerance is four orders below the
+//! threshold. Horizon 10 s by default: long enough for the paper's example to settle below
+//! 1e-2 in x and z (its errors there are about 1e-3), short enough for the time budget.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::region::{Region, KAPPA_RANGE};
+use super::ReportError;
+use crate::integrate::dopri5::Tolerances;
+use crate::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
+use crate::simulate;
+
+/// The criterion in words, for the page.
+pub const CRITERION: &str = "Each cell re-simulates the scenario with that (k_c2, κ) and the other gains \
+unchanged, for several seeded random initial conditions x_i(0) = 3·U[−1, 1]² (seeds 1, 2, …), over a shorter \
+horizon with an adaptive Dormand–Prince 5(4) integrator (rtol 1e-6, atol 1e-8). A run converges when it completes \
+without divergence and, for every follower, the largest ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth of the \
+horizon are at most the threshold — what Theorem 1 promises (s → 0, x_r → 0). The joint position error is recorded \
+in sweep.json but is not part of the criterion (x₁ is a path integral, so x_i = x_0 does not force q_i = q_0).";
+
+/// The grid and the criterion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepConfig {
+    /// Cells per axis (k_c2 log-spaced, κ linear).
+    pub size: usize,
+    /// Seeded initial conditions per cell: seeds 1..=n of the scenario's random x_i(0)
+    /// (seed 1 is the scenario's own when it is random).
+    pub initial_conditions: u64,
+    /// Simulated time per run (s).
+    pub horizon: f64,
+    /// Convergence threshold on ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth.
+    pub threshold: f64,
+}
+
+impl Default for SweepConfig {
+    fn default() -> Self {
+        SweepConfig {
+            size: 20,
+            initial_conditions: 4,
+            horizon: 10.0,
+            threshold: 1e-2,
+        }
+    }
+}
+
+/// One run's outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunOutcome {
+    /// Seed of x_i(0).
+    pub seed: u64,
+    /// Criterion met.
+    pub converged: bool,
+    /// The run diverged (counts as not converged).
+    pub diverged: bool,
+    /// Worst tail max of ‖x_i − x_0‖ and ‖z_i − z_0‖ over followers (absent if diverged).
+    pub worst_tail: Option<f64>,
+    /// Worst tail max of ‖q_i − q_0‖ (rad), for information.
+    pub worst_position_tail: Option<f64>,
+}
+
+/// One cell.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Cell {
+    /// k_c2 (1/s).
+    pub kc2: f64,
+    /// κ.
+    pub kappa: f64,
+    /// Inside the theorem's sufficient region (optimal P, with k_c3 > z̄₀).
+    pub guaranteed: bool,
+    /// Its runs.
+    pub runs: Vec<RunOutcome>,
+}
+
+impl Cell {
+    /// How many runs converged.
+    #[must_use]
+    pub fn converged(&self) -> usize {
+        self.runs.iter().filter(|r| r.converged).count()
+    }
+}
+
+/// The whole map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepResult {
+    /// The configuration.
+    pub config: SweepConfig,
+    /// k_c2 values (cell centres, log-spaced).
+    pub kc2: Vec<f64>,
+    /// κ values (cell centres).
+    pub kappa: Vec<f64>,
+    /// Cells, κ-major (all k_c2 of the first κ, then the next κ).
+    pub cells: Vec<Cell>,
+}
+
+/// The k_c2 range of the map: from 1/4 to 1.25 × Lemma 2's bound at the largest κ, so the
+/// whole boundary of both sufficient regions is inside it.
+#[must_use]
+pub fn kc2_range(region: &Region) -> (f64, f64) {
+    (0.25, 1.25 * region.bound(0, KAPPA_RANGE.1))
+}
+
+/// Centres of `n` equal cells tiling `range`.
+fn cell_centres(range: (f64, f64), n: usize) -> Vec<f64> {
+    (0..n).map(|i| range.0 + (range.1 - range.0) * (i as f64 + 0.5) / n as f64).collect()
+}
+
+/// k_c2 cell centres: equal cells in log k_c2 over [`kc2_range`].
+fn kc2_axis(region: &Region, n: usize) -> Vec<f64> {
+    let (lo, hi) = kc2_range(region);
+    cell_centres((lo.ln(), hi.ln()), n).into_iter().map(f64::exp).collect()
+}
+
+/// Runs the sweep; `on_cell` after each finished cell.
+///
+/// # Errors
+/// [`ReportError::Scenario`] if a cell's scenario is invalid (only if the base one is).
+pub fn run(
+    base: &Scenario,
+    config: &SweepConfig,
+    region: &Region,
+    on_cell: impl Fn() + Sync,
+) -> Result<SweepResult, ReportError> {
+    let kc2 = kc2_axis(region, config.size);
+    let kappa = cell_centres(KAPPA_RANGE, config.size);
+    let pairs: Vec<(f64, f64)> = kappa.iter().flat_map(|&k| kc2.iter().map(move |&c| (c, k))).collect();
+    let cells = pairs
+        .par_iter()
+        .map(|&(c, k)| {
+            let cell = run_cell(base, config, region, c, k);
+            on_cell();
+            cell
+        })
+        .collect::<Result<Vec<Cell>, ReportError>>()?;
+    Ok(SweepResult {
+        config: *config,
+        kc2,
+        kappa,
+        cells,
+    })
+}
+
+/// The scenario of one run: the base with (k_c2, κ), seed, and the sweep's integrator.
+fn cell_scenario(base: &Scenario, config: &SweepConfig, kc2: f64, kappa: f64, seed: u64) -> Scenario {
+    let mut s = base.clone();
+    s.gains.kc2 = kc2;
+    s.gains.kappa = kappa;
+    s.horizon = config.horizon;
+    s.mode = Mode::Continuous {
+        integrator: Integrator::Dopri5(Tolerances {
+            rtol: 1e-6,
+            atol: 1e-8,
+            max_steps: 2_000_000,
+        }),
+    };
+    s.initial = match base.initial {
+        Initial::RandomX { scale, .. } => Initial::RandomX { scale, seed },
+        Initial::Explicit { .. } => Initial::RandomX { scale: 3.0, seed },
+    };
+    s.output = OutputSpec {
+        csv_interval: config.horizon,
+        converged_threshold: config.threshold,
+    };
+    s
+}
+
+fn run_cell(base: &Scenario, config: &SweepConfig, region: &Region, kc2: f64, kappa: f64) -> Result<Cell, ReportError> {
+    let runs = (1..=config.initial_conditions)
+        .map(|seed| outcome(&cell_scenario(base, config, kc2, kappa, seed), seed, config.threshold))
+        .collect::<Result<_, _>>()?;
+    Ok(Cell {
+        kc2,
+        kappa,
+        guaranteed: region.guaranteed(kappa, kc2),
+        runs,
+    })
+}
+
+fn outcome(s: &Scenario, seed: u64, threshold: f64) -> Result<RunOutcome, ReportError> {
+    match simulate::run(s) {
+        Ok(run) => {
+            let worst = |names: &[&str]| {
+                run.summary
+                    .agents
+                    .iter()
+                    .flat_map(|a| names.iter().map(|n| a.errors[*n].tail_max))
+                    .fold(0.0, f64::max)
+            };
+            let tail = worst(&["x", "z"]);
+            Ok(RunOutcome {
+                seed,
+                converged: tail <= threshold,
+                diverged: false,
+                worst_tail: Some(tail),
+                worst_position_tail: Some(worst(&["position"])),
+            })
+        }
+        Err(simulate::SimulateError::Diverged { .. } | simulate::SimulateError::Integrator(_)) => Ok(RunOutcome {
+            seed,
+            converged: false,
+            diverged: true,
+            worst_tail: None,
+            worst_position_tail: None,
+        }),
+        Err(e) => Err(e.into()),
+    }
+}
