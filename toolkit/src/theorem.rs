@@ -75,11 +75,7 @@ pub fn assess(
             field: "graph".into(),
             problem: "Lemma 2's Q is not positive definite for this graph".into(),
         })?;
-    let assessment = elsync_gains::assess(
-        constants,
-        &scenario.gains.to_gains_crate(),
-        Some(z),
-    );
+    let assessment = elsync_gains::assess(constants, &scenario.gains.to_gains_crate(), Some(z));
     Ok((
         TheoremCheck {
             zbar0: z,

@@ -34,8 +34,10 @@ fn progress(cells: u64) -> ProgressBar {
     };
     let bar = ProgressBar::with_draw_target(Some(cells), target);
     bar.set_style(
-        ProgressStyle::with_template("convergence map {bar:40} {pos}/{len} cells, {elapsed} elapsed, ETA {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(
+            "convergence map {bar:40} {pos}/{len} cells, {elapsed} elapsed, ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar
 }

@@ -18,7 +18,7 @@ use std::path::Path;
 
 use elsync_gains::GraphAnalysis;
 
-use crate::scenario::{ScenarioError, Scenario};
+use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{self, SimulateError};
 
 pub use sweep::{SweepConfig, SweepResult};

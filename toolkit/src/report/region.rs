@@ -34,8 +34,18 @@ impl Region {
         let optimal = a.optimal.as_ref().and_then(|o| o.constants);
         Ok(Region {
             p: [
-                ("Lemma 2's P", a.lemma2.constants.ok_or(ReportError::NoBound { which: "Lemma 2's P" })?),
-                ("optimal P (SDP)", optimal.ok_or(ReportError::NoBound { which: "the SDP's P" })?),
+                (
+                    "Lemma 2's P",
+                    a.lemma2.constants.ok_or(ReportError::NoBound {
+                        which: "Lemma 2's P",
+                    })?,
+                ),
+                (
+                    "optimal P (SDP)",
+                    optimal.ok_or(ReportError::NoBound {
+                        which: "the SDP's P",
+                    })?,
+                ),
             ],
             gains: scenario.gains.to_gains_crate(),
             zbar0,
@@ -65,16 +75,27 @@ impl Region {
     /// # Errors
     /// [`ReportError::Figure`].
     pub fn figures(&self) -> Result<Vec<Figure>, ReportError> {
-        Ok(vec![self.kappa_figure()?, self.varpi_figure()?, self.coupling_figure()?])
+        Ok(vec![
+            self.kappa_figure()?,
+            self.varpi_figure()?,
+            self.coupling_figure()?,
+        ])
     }
 
     fn chosen(&self) -> String {
-        format!("chosen: κ = {:.3}, k_c2 = {}", self.gains.kappa, figures::short_number(self.gains.kc2))
+        format!(
+            "chosen: κ = {:.3}, k_c2 = {}",
+            self.gains.kappa,
+            figures::short_number(self.gains.kc2)
+        )
     }
 
     fn kappa_figure(&self) -> Result<Figure, ReportError> {
         let kappas = grid(KAPPA_RANGE, SAMPLES);
-        let rows: Vec<Vec<f64>> = kappas.iter().map(|&k| vec![k, self.bound(0, k), self.bound(1, k)]).collect();
+        let rows: Vec<Vec<f64>> = kappas
+            .iter()
+            .map(|&k| vec![k, self.bound(0, k), self.bound(1, k)])
+            .collect();
         let top = rows.iter().map(|r| r[1]).fold(self.gains.kc2, f64::max) * 1.1;
         let chart = LineChart {
             title: "Lower bound on k_c2 against κ (eq. eq_r2_them)".into(),
@@ -82,7 +103,10 @@ impl Region {
             y: Axis::linear("k_c2 lower bound (1/s)", (0.0, top)),
             bands: vec![],
             series: self.curves(&rows),
-            markers: vec![Marker { label: self.chosen(), at: (self.gains.kappa, self.gains.kc2) }],
+            markers: vec![Marker {
+                label: self.chosen(),
+                at: (self.gains.kappa, self.gains.kc2),
+            }],
         };
         Ok(Figure {
             id: "fig-bound-kappa",
@@ -107,7 +131,11 @@ impl Region {
                 label: self.p[k].0.into(),
                 points: rows.iter().map(|r| (r[0], r[k + 1])).collect(),
                 colour: colour(k),
-                stroke: if k == 0 { Stroke::Solid } else { Stroke::Dashed },
+                stroke: if k == 0 {
+                    Stroke::Solid
+                } else {
+                    Stroke::Dashed
+                },
             })
             .collect()
     }
@@ -115,10 +143,15 @@ impl Region {
     fn varpi_figure(&self) -> Result<Figure, ReportError> {
         let hi = 2.5 * self.bound(0, self.gains.kappa).max(self.gains.kc2);
         let kc2s = grid((0.0, hi), SAMPLES);
-        let interval = |k: usize, kc2: f64| varpi_interval(&self.p[k].1, &Gains { kc2, ..self.gains });
+        let interval =
+            |k: usize, kc2: f64| varpi_interval(&self.p[k].1, &Gains { kc2, ..self.gains });
         let mut rows = Vec::new();
         let mut bands: Vec<Band> = (0..2)
-            .map(|k| Band { label: format!("admissible ϖ, {}", self.p[k].0), points: vec![], colour: colour(k) })
+            .map(|k| Band {
+                label: format!("admissible ϖ, {}", self.p[k].0),
+                points: vec![],
+                colour: colour(k),
+            })
             .collect();
         for &kc2 in &kc2s {
             let mut row = vec![kc2];
@@ -132,16 +165,26 @@ impl Region {
             }
             rows.push(row);
         }
-        let top = bands.iter().flat_map(|b| b.points.iter().map(|p| p.2)).fold(1.0, f64::max) * 1.05;
+        let top = bands
+            .iter()
+            .flat_map(|b| b.points.iter().map(|p| p.2))
+            .fold(1.0, f64::max)
+            * 1.05;
         let chart = LineChart {
             title: format!("Admissible ϖ against k_c2 at κ = {:.3}", self.gains.kappa),
             x: Axis::linear("k_c2 (1/s)", (0.0, hi)),
             y: Axis::linear("ϖ of V_c, eq. (eq_r2_001) (same units as P)", (0.0, top)),
             bands,
             series: vec![],
-            markers: vec![Marker { label: self.chosen(), at: (self.gains.kc2, 0.0) }],
+            markers: vec![Marker {
+                label: self.chosen(),
+                at: (self.gains.kc2, 0.0),
+            }],
         };
-        let data: Vec<Vec<f64>> = rows.into_iter().filter(|r| r[1..].iter().any(|v| v.is_finite())).collect();
+        let data: Vec<Vec<f64>> = rows
+            .into_iter()
+            .filter(|r| r[1..].iter().any(|v| v.is_finite()))
+            .collect();
         Ok(Figure {
             id: "fig-varpi",
             caption: "The interval of ϖ with α₁ > 0 and α₂ > 0 is empty below the k_c2 bound and widens linearly above it. ϖ scales with P (P → cP scales both ends), so the two P's are not on a common scale; what matters is where each interval opens. Rows where both are empty are left out of the CSV.".into(),
@@ -154,16 +197,29 @@ impl Region {
     fn coupling_figure(&self) -> Result<Figure, ReportError> {
         let now = (self.gains.kc1 - self.gains.ko2).abs();
         let cs = grid((0.0, (2.0 * now).max(10.0)), SAMPLES);
-        let at = |k: usize, c: f64| kc2_bound(&self.p[k].1, self.gains.kappa, self.gains.ko2 + c, self.gains.ko2);
+        let at = |k: usize, c: f64| {
+            kc2_bound(
+                &self.p[k].1,
+                self.gains.kappa,
+                self.gains.ko2 + c,
+                self.gains.ko2,
+            )
+        };
         let rows: Vec<Vec<f64>> = cs.iter().map(|&c| vec![c, at(0, c), at(1, c)]).collect();
         let top = rows.last().map_or(1.0, |r| r[1]) * 1.05;
         let chart = LineChart {
-            title: format!("k_c2 bound against |k_c1 − k_o2| at κ = {:.3}", self.gains.kappa),
+            title: format!(
+                "k_c2 bound against |k_c1 − k_o2| at κ = {:.3}",
+                self.gains.kappa
+            ),
             x: Axis::linear("|k_c1 − k_o2| (1/s)", (0.0, cs[cs.len() - 1])),
             y: Axis::linear("k_c2 lower bound (1/s)", (0.0, top)),
             bands: vec![],
             series: self.curves(&rows),
-            markers: vec![Marker { label: format!("chosen: |k_c1 − k_o2| = {}", figures::short_number(now)), at: (now, at(0, now)) }],
+            markers: vec![Marker {
+                label: format!("chosen: |k_c1 − k_o2| = {}", figures::short_number(now)),
+                at: (now, at(0, now)),
+            }],
         };
         Ok(Figure {
             id: "fig-bound-coupling",
@@ -178,5 +234,7 @@ impl Region {
 /// `n` evenly spaced points from `range.0` to `range.1` inclusive.
 #[must_use]
 pub fn grid(range: (f64, f64), n: usize) -> Vec<f64> {
-    (0..n).map(|i| range.0 + (range.1 - range.0) * i as f64 / (n - 1) as f64).collect()
+    (0..n)
+        .map(|i| range.0 + (range.1 - range.0) * i as f64 / (n - 1) as f64)
+        .collect()
 }

@@ -25,7 +25,12 @@ impl TimeSeries {
     /// ([`ReportError::Figure`] naming the row).
     pub fn parse(csv: &str) -> Result<Self, ReportError> {
         let mut lines = csv.lines();
-        let header: Vec<String> = lines.next().unwrap_or("").split(',').map(String::from).collect();
+        let header: Vec<String> = lines
+            .next()
+            .unwrap_or("")
+            .split(',')
+            .map(String::from)
+            .collect();
         let rows = lines
             .enumerate()
             .map(|(k, line)| {
@@ -43,12 +48,21 @@ impl TimeSeries {
 
     /// (t, value) of a column, thinned to at most [`MAX_POINTS`].
     fn column(&self, name: &str) -> Result<Vec<(f64, f64)>, ReportError> {
-        let k = self.header.iter().position(|h| h == name).ok_or_else(|| ReportError::Figure {
-            figure: "time series",
-            detail: format!("no CSV column `{name}`"),
-        })?;
+        let k = self
+            .header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| ReportError::Figure {
+                figure: "time series",
+                detail: format!("no CSV column `{name}`"),
+            })?;
         let stride = self.rows.len().div_ceil(MAX_POINTS).max(1);
-        Ok(self.rows.iter().step_by(stride).map(|r| (r[0], r[k])).collect())
+        Ok(self
+            .rows
+            .iter()
+            .step_by(stride)
+            .map(|r| (r[0], r[k]))
+            .collect())
     }
 
     fn horizon(&self) -> f64 {
@@ -123,7 +137,10 @@ const SPECS: [Spec; 6] = [
 /// # Errors
 /// [`ReportError::Figure`].
 pub fn figures(ts: &TimeSeries, ids: &[String], csv: &str) -> Result<Vec<Figure>, ReportError> {
-    SPECS.iter().map(|spec| figure(ts, ids, spec, csv)).collect()
+    SPECS
+        .iter()
+        .map(|spec| figure(ts, ids, spec, csv))
+        .collect()
 }
 
 fn figure(ts: &TimeSeries, ids: &[String], spec: &Spec, csv: &str) -> Result<Figure, ReportError> {
@@ -139,7 +156,9 @@ fn figure(ts: &TimeSeries, ids: &[String], spec: &Spec, csv: &str) -> Result<Fig
         }
     }
     let values = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
     let y = if spec.log {
         Axis::log(spec.y_label, (lo.max(LOG_FLOOR), hi.max(LOG_FLOOR * 10.0)))
     } else {

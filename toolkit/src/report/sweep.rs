@@ -114,13 +114,18 @@ pub fn kc2_range(region: &Region) -> (f64, f64) {
 
 /// Centres of `n` equal cells tiling `range`.
 fn cell_centres(range: (f64, f64), n: usize) -> Vec<f64> {
-    (0..n).map(|i| range.0 + (range.1 - range.0) * (i as f64 + 0.5) / n as f64).collect()
+    (0..n)
+        .map(|i| range.0 + (range.1 - range.0) * (i as f64 + 0.5) / n as f64)
+        .collect()
 }
 
 /// k_c2 cell centres: equal cells in log k_c2 over [`kc2_range`].
 fn kc2_axis(region: &Region, n: usize) -> Vec<f64> {
     let (lo, hi) = kc2_range(region);
-    cell_centres((lo.ln(), hi.ln()), n).into_iter().map(f64::exp).collect()
+    cell_centres((lo.ln(), hi.ln()), n)
+        .into_iter()
+        .map(f64::exp)
+        .collect()
 }
 
 /// Runs the sweep; `on_cell` after each finished cell.
@@ -135,7 +140,10 @@ pub fn run(
 ) -> Result<SweepResult, ReportError> {
     let kc2 = kc2_axis(region, config.size);
     let kappa = cell_centres(KAPPA_RANGE, config.size);
-    let pairs: Vec<(f64, f64)> = kappa.iter().flat_map(|&k| kc2.iter().map(move |&c| (c, k))).collect();
+    let pairs: Vec<(f64, f64)> = kappa
+        .iter()
+        .flat_map(|&k| kc2.iter().map(move |&c| (c, k)))
+        .collect();
     let cells = pairs
         .par_iter()
         .map(|&(c, k)| {
@@ -153,7 +161,13 @@ pub fn run(
 }
 
 /// The scenario of one run: the base with (k_c2, κ), seed, and the sweep's integrator.
-fn cell_scenario(base: &Scenario, config: &SweepConfig, kc2: f64, kappa: f64, seed: u64) -> Scenario {
+fn cell_scenario(
+    base: &Scenario,
+    config: &SweepConfig,
+    kc2: f64,
+    kappa: f64,
+    seed: u64,
+) -> Scenario {
     let mut s = base.clone();
     s.gains.kc2 = kc2;
     s.gains.kappa = kappa;
@@ -176,9 +190,21 @@ fn cell_scenario(base: &Scenario, config: &SweepConfig, kc2: f64, kappa: f64, se
     s
 }
 
-fn run_cell(base: &Scenario, config: &SweepConfig, region: &Region, kc2: f64, kappa: f64) -> Result<Cell, ReportError> {
+fn run_cell(
+    base: &Scenario,
+    config: &SweepConfig,
+    region: &Region,
+    kc2: f64,
+    kappa: f64,
+) -> Result<Cell, ReportError> {
     let runs = (1..=config.initial_conditions)
-        .map(|seed| outcome(&cell_scenario(base, config, kc2, kappa, seed), seed, config.threshold))
+        .map(|seed| {
+            outcome(
+                &cell_scenario(base, config, kc2, kappa, seed),
+                seed,
+                config.threshold,
+            )
+        })
         .collect::<Result<_, _>>()?;
     Ok(Cell {
         kc2,
@@ -207,13 +233,15 @@ fn outcome(s: &Scenario, seed: u64, threshold: f64) -> Result<RunOutcome, Report
                 worst_position_tail: Some(worst(&["position"])),
             })
         }
-        Err(simulate::SimulateError::Diverged { .. } | simulate::SimulateError::Integrator(_)) => Ok(RunOutcome {
-            seed,
-            converged: false,
-            diverged: true,
-            worst_tail: None,
-            worst_position_tail: None,
-        }),
+        Err(simulate::SimulateError::Diverged { .. } | simulate::SimulateError::Integrator(_)) => {
+            Ok(RunOutcome {
+                seed,
+                converged: false,
+                diverged: true,
+                worst_tail: None,
+                worst_position_tail: None,
+            })
+        }
         Err(e) => Err(e.into()),
     }
 }

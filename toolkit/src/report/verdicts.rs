@@ -40,7 +40,11 @@ impl Verdict {
     #[must_use]
     pub fn explanation(&self) -> Option<String> {
         let c = self.counterexample.as_ref()?;
-        let point: Vec<String> = c.point.iter().map(|(k, v)| format!("{k} = {v:.4}")).collect();
+        let point: Vec<String> = c
+            .point
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.4}"))
+            .collect();
         let diff: Vec<String> = c.lhs_minus_rhs.iter().map(|v| format!("{v:.4}")).collect();
         Some(format!(
             "The claim does not hold as stated: at {} its two sides differ by [{}], {:.1}% relative.",

@@ -46,7 +46,10 @@ fn arrow(a: (f64, f64), b: (f64, f64), offset: f64) -> (Vec<(i32, i32)>, Vec<(i3
     let (ux, uy) = (dx / len, dy / len);
     let (nx, ny) = (-uy * offset, ux * offset);
     let start = (a.0 + ux * RADIUS + nx, a.1 + uy * RADIUS + ny);
-    let tip = (b.0 - ux * (RADIUS + 2.0) + nx, b.1 - uy * (RADIUS + 2.0) + ny);
+    let tip = (
+        b.0 - ux * (RADIUS + 2.0) + nx,
+        b.1 - uy * (RADIUS + 2.0) + ny,
+    );
     let base = (tip.0 - ux * 20.0, tip.1 - uy * 20.0);
     let head = vec![
         px(tip),
@@ -77,12 +80,23 @@ pub fn figure(graph: &Graph, topology_json: String) -> Result<Figure, ReportErro
         for &(from, to, w) in &es {
             let two_way = es.iter().any(|&(f, t, _)| f == to && t == from);
             let (shaft, head) = arrow(at[from], at[to], if two_way { 7.0 } else { 0.0 });
-            let style = if from == 0 { colour(1).stroke_width(3) } else { edge_style };
+            let style = if from == 0 {
+                colour(1).stroke_width(3)
+            } else {
+                edge_style
+            };
             root.draw(&PathElement::new(shaft.clone(), style))?;
             root.draw(&Polygon::new(head, style.color.filled()))?;
             if w != 1.0 {
-                let mid = ((shaft[0].0 + shaft[1].0) / 2 + 6, (shaft[0].1 + shaft[1].1) / 2 - 24);
-                root.draw(&Text::new(format!("w = {}", super::short_number(w)), mid, TICK_FONT))?;
+                let mid = (
+                    (shaft[0].0 + shaft[1].0) / 2 + 6,
+                    (shaft[0].1 + shaft[1].1) / 2 - 24,
+                );
+                root.draw(&Text::new(
+                    format!("w = {}", super::short_number(w)),
+                    mid,
+                    TICK_FONT,
+                ))?;
             }
         }
         for (k, (p, name)) in at.iter().zip(&names).enumerate() {
@@ -97,7 +111,11 @@ pub fn figure(graph: &Graph, topology_json: String) -> Result<Figure, ReportErro
             root.draw(&Text::new(name.clone(), px(*p), label))?;
         }
         let leader = px(at[0]);
-        root.draw(&Text::new("leader", (leader.0 - 34, leader.1 + 40), TICK_FONT))?;
+        root.draw(&Text::new(
+            "leader",
+            (leader.0 - 34, leader.1 + 40),
+            TICK_FONT,
+        ))?;
         let legend = [
             (colour(1), "leader (robot 0); orange arrows: b_i > 0"),
             (colour(0), "followers; grey arrows: a_ij > 0"),

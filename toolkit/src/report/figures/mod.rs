@@ -260,13 +260,22 @@ pub fn line_chart(area: &DrawingArea<SVGBackend, Shift>, c: &LineChart) -> DrawR
         .draw()?;
     let mapped = |p: &(f64, f64)| (c.x.map(p.0), c.y.map(p.1));
     for b in &c.bands {
-        let mut outline: Vec<(f64, f64)> = b.points.iter().map(|&(x, lo, _)| mapped(&(x, lo))).collect();
+        let mut outline: Vec<(f64, f64)> = b
+            .points
+            .iter()
+            .map(|&(x, lo, _)| mapped(&(x, lo)))
+            .collect();
         outline.extend(b.points.iter().rev().map(|&(x, _, hi)| mapped(&(x, hi))));
         let colour = b.colour;
         chart
-            .draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.25).filled())))?
+            .draw_series(std::iter::once(Polygon::new(
+                outline,
+                colour.mix(0.25).filled(),
+            )))?
             .label(&b.label)
-            .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 24, y + 7)], colour.mix(0.25).filled()));
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 7), (x + 24, y + 7)], colour.mix(0.25).filled())
+            });
     }
     for s in &c.series {
         let points: Vec<(f64, f64)> = s.points.iter().map(mapped).collect();
@@ -276,9 +285,9 @@ pub fn line_chart(area: &DrawingArea<SVGBackend, Shift>, c: &LineChart) -> DrawR
             Stroke::Dashed => chart.draw_series(DashedLineSeries::new(points, 10, 6, style))?,
         };
         let colour = s.colour;
-        drawn
-            .label(&s.label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3)));
+        drawn.label(&s.label).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(3))
+        });
     }
     for m in &c.markers {
         let at = mapped(&m.at);

@@ -18,7 +18,9 @@ const LEGEND_WIDTH: i32 = 300;
 
 /// Edges of `n` equal cells tiling `range` (in drawn coordinates).
 fn edges(range: (f64, f64), n: usize) -> Vec<f64> {
-    (0..=n).map(|i| range.0 + (range.1 - range.0) * i as f64 / n as f64).collect()
+    (0..=n)
+        .map(|i| range.0 + (range.1 - range.0) * i as f64 / n as f64)
+        .collect()
 }
 
 fn bound_style(k: usize) -> ShapeStyle {
@@ -78,7 +80,11 @@ fn map(area: &DrawingArea<SVGBackend, Shift>, sweep: &SweepResult, region: &Regi
     Ok(())
 }
 
-fn legend(area: &DrawingArea<SVGBackend, Shift>, sweep: &SweepResult, region: &Region) -> DrawResult {
+fn legend(
+    area: &DrawingArea<SVGBackend, Shift>,
+    sweep: &SweepResult,
+    region: &Region,
+) -> DrawResult {
     let n = sweep.config.initial_conditions;
     let cells = [
         (ALL, format!("all {n} initial conditions converge")),
@@ -94,10 +100,18 @@ fn legend(area: &DrawingArea<SVGBackend, Shift>, sweep: &SweepResult, region: &R
     y += 16;
     for k in 0..2 {
         area.draw(&PathElement::new(vec![(10, y), (40, y)], bound_style(k)))?;
-        area.draw(&Text::new(format!("k_c2 bound, {}", region.p[k].0), (48, y - 9), TICK_FONT))?;
+        area.draw(&Text::new(
+            format!("k_c2 bound, {}", region.p[k].0),
+            (48, y - 9),
+            TICK_FONT,
+        ))?;
         y += 34;
     }
-    area.draw(&Text::new("theorem's region: right of a bound", (10, y), TICK_FONT))?;
+    area.draw(&Text::new(
+        "theorem's region: right of a bound",
+        (10, y),
+        TICK_FONT,
+    ))?;
     area.draw(&Circle::new((25, y + 44), 8, BLACK.filled()))?;
     area.draw(&Text::new("the scenario's gains", (48, y + 35), TICK_FONT))?;
     Ok(())
@@ -109,7 +123,10 @@ fn legend(area: &DrawingArea<SVGBackend, Shift>, sweep: &SweepResult, region: &R
 /// [`ReportError::Figure`].
 pub fn figure(sweep: &SweepResult, region: &Region) -> Result<Figure, ReportError> {
     let svg = render("fig-sweep", SIZE, |root| {
-        let root = root.titled("Empirical convergence map and the theorem's sufficient region", TITLE_FONT)?;
+        let root = root.titled(
+            "Empirical convergence map and the theorem's sufficient region",
+            TITLE_FONT,
+        )?;
         let (chart_area, legend_area) = root.split_horizontally(SIZE.0 as i32 - LEGEND_WIDTH);
         map(&chart_area, sweep, region)?;
         legend(&legend_area, sweep, region)
