@@ -10,6 +10,9 @@ use crate::report::ReportError;
 const SIZE: (u32, u32) = (960, 560);
 const RADIUS: f64 = 28.0;
 
+/// A polyline or polygon in pixels.
+type Pixels = Vec<(i32, i32)>;
+
 /// Pixel positions: leader at index 0, followers after it, in graph order.
 fn layout(n: usize) -> Vec<(f64, f64)> {
     let (cx, cy, r) = (600.0, 300.0, 200.0);
@@ -40,7 +43,7 @@ fn px(p: (f64, f64)) -> (i32, i32) {
 
 /// The arrow from `a` to `b` between the node rims, shifted sideways by `offset` px (so that
 /// the two edges of a 2-cycle do not overlap): the shaft and the head's triangle.
-fn arrow(a: (f64, f64), b: (f64, f64), offset: f64) -> (Vec<(i32, i32)>, Vec<(i32, i32)>) {
+fn arrow(a: (f64, f64), b: (f64, f64), offset: f64) -> (Pixels, Pixels) {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let len = dx.hypot(dy);
     let (ux, uy) = (dx / len, dy / len);
