@@ -18,6 +18,8 @@ struct Cli {
 enum Command {
     /// Gains the theorem guarantees for a communication graph (eq. (eq_r2_them)).
     Gains(cli::gains::Args),
+    /// Simulate the closed loop of a scenario (default: the paper's Section V example).
+    Simulate(cli::simulate::Args),
     /// The HTML report of a scenario: inputs, verdicts, gain regions, simulation, convergence map.
     Report(cli::report::Args),
 }
@@ -26,6 +28,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Gains(args) => cli::gains::run(args),
+        Command::Simulate(args) => cli::simulate::run(args),
         Command::Report(args) => cli::report::run(args),
     };
     match result {

@@ -2,6 +2,7 @@
 
 pub mod gains;
 pub mod report;
+pub mod simulate;
 
 use elsync::input::InputError;
 use elsync_gains::{ComputeError, GainError, TopologyError};
@@ -26,6 +27,12 @@ pub enum CliError {
     /// A request the implementation cannot serve for this input (e.g. too large).
     #[error("{0}")]
     Unsupported(String),
+    /// The scenario is invalid (names the field) or unreadable.
+    #[error(transparent)]
+    Scenario(#[from] elsync::scenario::ScenarioError),
+    /// A simulation diverged (names time and follower) or its integrator failed.
+    #[error(transparent)]
+    Simulation(elsync::simulate::SimulateError),
     /// A numerical step failed on valid input.
     #[error("internal: {0}")]
     Compute(#[from] ComputeError),
@@ -44,9 +51,10 @@ impl CliError {
             CliError::Input(_)
             | CliError::Topology { .. }
             | CliError::Gain(_)
-            | CliError::Unsupported(_) => 2,
+            | CliError::Unsupported(_)
+            | CliError::Scenario(_) => 2,
             CliError::Report(e) => e.exit_code(),
-            CliError::Compute(_) | CliError::Output(_) => 1,
+            CliError::Compute(_) | CliError::Output(_) | CliError::Simulation(_) => 1,
         }
     }
 }
