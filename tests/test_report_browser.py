@@ -38,8 +38,9 @@ FIGURES = [
 # single-colour page has 0. 20 (out of 255) is far from both.
 MIN_STDDEV = 20.0
 
-# Chromium logs every console message (any level) as a line with "CONSOLE(" in it.
-CONSOLE = re.compile(r"CONSOLE\(\d+\)\]")
+# Chromium logs every console message (any level) as "...:INFO:CONSOLE:<line>] ..." (older
+# versions: "CONSOLE(<line>)]").
+CONSOLE = re.compile(r":CONSOLE(?::\d+|\(\d+\))\]")
 
 
 def chromium() -> str:
@@ -81,7 +82,9 @@ def console_messages(stderr: str) -> list[str]:
 def test_report_renders(tmp_path: Path) -> None:
     assert REPORT.is_file(), f"{REPORT} missing: run `elsync report --out reports/paper`"
     shot = tmp_path / "shot.png"
-    result = run_chromium(REPORT, f"--screenshot={shot}", "--window-size=1280,4000", "--hide-scrollbars")
+    result = run_chromium(
+        REPORT, f"--screenshot={shot}", "--window-size=1280,4000", "--hide-scrollbars"
+    )
     assert shot.is_file(), f"no screenshot; chromium said:\n{result.stderr[-2000:]}"
     assert console_messages(result.stderr) == []
     with Image.open(shot) as image:
@@ -108,6 +111,8 @@ def test_every_figure_in_dom() -> None:
 def test_console_detector_sees_errors(tmp_path: Path) -> None:
     """The console check above can fail: a page with a script error is caught."""
     page = tmp_path / "bad.html"
-    page.write_text("<!DOCTYPE html><html><body><script>console.error('boom'); nosuch();</script></body></html>")
+    page.write_text(
+        "<!DOCTYPE html><html><body><script>console.error('boom'); nosuch();</script></body></html>"
+    )
     result = run_chromium(page, "--dump-dom")
     assert any("boom" in line for line in console_messages(result.stderr)), result.stderr[-2000:]

@@ -78,8 +78,9 @@ fn page_has_every_figure_with_svg_text_and_its_data() {
         !html.contains("<script"),
         "the page must need no JavaScript"
     );
+    // No network resources (the SVG namespace URI is an identifier, not a fetch).
     assert!(
-        !html.contains("http://") && !html.contains("https://"),
+        !html.contains("src=\"http") && !html.contains("href=\"http"),
         "no network resources"
     );
 }
@@ -96,6 +97,7 @@ fn no_nan_or_absolute_path_in_any_file() {
             !text.contains("/work/") && !text.contains("/tmp/"),
             "{name} has an absolute path"
         );
+        assert!(!text.contains("time_s\""), "{name} has a wall-clock time");
     }
 }
 
