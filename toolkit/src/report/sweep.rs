@@ -25,7 +25,8 @@ use crate::simulate;
 
 /// The criterion in words, for the page.
 pub const CRITERION: &str = "Each cell re-simulates the scenario with that (k_c2, κ) and the other gains \
-unchanged, for several seeded random initial conditions x_i(0) = 3·U[−1, 1]² (seeds 1, 2, …), over a shorter \
+unchanged, for several seeded random initial conditions x_i(0) = scale·U[−1, 1]² (the scenario's scale, 3 if its \
+initial state is explicit; seeds 1, 2, …), over a shorter \
 horizon with an adaptive Dormand–Prince 5(4) integrator (rtol 1e-6, atol 1e-8). A run converges when it completes \
 without divergence and, for every follower, the largest ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth of the \
 horizon are at most the threshold — what Theorem 1 promises (s → 0, x_r → 0). The joint position error is recorded \
@@ -160,7 +161,8 @@ pub fn run(
     })
 }
 
-/// The scenario of one run: the base with (k_c2, κ), seed, and the sweep's integrator.
+/// The scenario of one run: the base with (k_c2, κ), the sweep's horizon and integrator, and
+/// random x_i(0) with `seed` (the base's scale, or the paper's 3 if the base is explicit).
 fn cell_scenario(
     base: &Scenario,
     config: &SweepConfig,
