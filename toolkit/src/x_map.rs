@@ -7,7 +7,7 @@
 //! computed once per robot by the trapezoid rule on N equispaced points (spectrally accurate
 //! for periodic integrands), and
 //! ∫₀^{q₂} T₂₂ = a₀ q₂ + Σₖ aₖ sin(k q₂)/k,
-//! evaluated with one `sin_cos` and a rotation recurrence for sin(k q₂).
+//! evaluated with one `sin_cos` and Clenshaw's recurrence (see [`X2Map::x2`]).
 //!
 //! **x₁.** The symbolic verification found that the errata's x₁ satisfies ẋ₁ = z₁ only when
 //! ∫ M₁₁(q₂) dq₁ is read as a path (Stieltjes) integral along the trajectory,
@@ -20,12 +20,14 @@
 use crate::model::{generated, ModelParams};
 
 /// Number of equispaced points for the cosine coefficients of T₂₂. With the paper's robot the
-/// series has converged to below 1e-16 by k ≈ 45, so 128 points are far more than enough
+/// series has converged to below 1e-16·a₀ by k ≈ 33, so 128 points are far more than enough
 /// (tested against adaptive quadrature in `tests/sim_x_map.rs`).
 pub const FOURIER_POINTS: usize = 128;
 
-/// Coefficients below this fraction of a₀ are dropped (they are below rounding).
-const TRUNCATION: f64 = 1e-18;
+/// Trailing coefficients below this fraction of a₀ are dropped: they are at the trapezoid
+/// rule's rounding level, and with their geometric decay the dropped tail sums to below
+/// ~1e-16·a₀ (for the paper's robot 33 of 63 coefficients remain).
+const TRUNCATION: f64 = 1e-16;
 
 /// The map q₂ ↦ x₂ = ∫₀^{q₂} T₂₂(s) ds of one robot, errata eq. (15).
 #[derive(Debug, Clone, PartialEq)]
@@ -75,17 +77,29 @@ impl X2Map {
         }
     }
 
-    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15).
+    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15). The sine series Σ bₖ sin kq₂ is split into
+    /// its even and odd terms, each a three-term recurrence in 2q₂ summed by Clenshaw's
+    /// algorithm (βₘ = aₘ + 2cos(2q₂) βₘ₊₁ − βₘ₊₂, S = φ₀a₀ + φ₁β₁ − φ₀β₂): two independent
+    /// dependency chains of half the length, from one `sin_cos`.
     #[must_use]
     pub fn x2(&self, q2: f64) -> f64 {
-        let (s1, c1) = q2.sin_cos();
-        let (mut s, mut c) = (s1, c1);
-        let mut sum = 0.0;
-        for b in &self.sine_coefficients {
-            sum += b * s;
-            (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
+        let (s, c) = q2.sin_cos();
+        let alpha = 2.0 * (c * c - s * s);
+        // Even k = 2m (m ≥ 1, a₀ = 0, φₘ = sin 2mq₂) and odd k = 2m + 1 (φₘ = sin (2m+1)q₂).
+        let b = &self.sine_coefficients;
+        let (mut e1, mut e2, mut o1, mut o2) = (0.0, 0.0, 0.0, 0.0);
+        let mut m = b.len().div_ceil(2);
+        while m >= 1 {
+            let even = b.get(2 * m - 1).copied().unwrap_or(0.0);
+            let odd = b.get(2 * m).copied().unwrap_or(0.0);
+            (e1, e2) = (even + alpha * e1 - e2, e1);
+            (o1, o2) = (odd + alpha * o1 - o2, o1);
+            m -= 1;
         }
-        self.a0 * q2 + sum
+        let sin2 = 2.0 * s * c;
+        let sin3 = s * (4.0 * c * c - 1.0);
+        let odd_sum = s * b.first().copied().unwrap_or(0.0) + sin3 * o1 - s * o2;
+        self.a0 * q2 + sin2 * e1 + odd_sum
     }
 
     /// The q₂ with x₂(q₂) = `x2`. x₂ is strictly increasing (T₂₂ > 0 for a positive definite

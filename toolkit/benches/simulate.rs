@@ -1,0 +1,83 @@
+//! Criterion benchmarks of the simulator (issue 4, item 10). Run with
+//! `cargo bench -p elsync --bench simulate`. Throughput is reported in agent-steps
+//! (followers × integrator steps) per second.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use elsync::integrate::dopri5::Tolerances;
+use elsync::scenario::{Integrator, Scenario};
+use elsync::simulate::{self, ClosedLoop};
+
+/// Integrates `scenario` without recording; returns (final state, steps).
+fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, usize) {
+    let checked = scenario.check().unwrap();
+    let mut sys = ClosedLoop::new(scenario, &checked);
+    let mut y = sys.initial_state(scenario, &checked.ids);
+    let stats = simulate::integrate_continuous(
+        &mut sys,
+        &mut y,
+        scenario.horizon,
+        integrator,
+        |_, _, _| Ok(()),
+    )
+    .unwrap();
+    (y, stats.steps)
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The paper's scenario (4 followers, 20 s, tanh): RK4 with dt = 1e-4, and DoPri5 at the
+/// loosest tolerance whose final state is within 1e-8 of a tight reference (RK4, dt = 2.5e-5).
+fn paper(c: &mut Criterion) {
+    let scenario = Scenario::default();
+    let mut g = c.benchmark_group("paper_20s");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(4 * 200_000));
+    g.bench_function("rk4_dt1e-4", |b| {
+        b.iter(|| integrate(&scenario, Integrator::Rk4 { dt: 1e-4 }))
+    });
+    let (reference, _) = integrate(&scenario, Integrator::Rk4 { dt: 2.5e-5 });
+    for tol in [1e-9, 1e-10, 1e-11] {
+        let integrator = Integrator::Dopri5(Tolerances {
+            rtol: tol,
+            atol: tol,
+            max_steps: 10_000_000,
+        });
+        let (y, steps) = integrate(&scenario, integrator);
+        eprintln!(
+            "dopri5 tol {tol:e}: {steps} steps, final-state error {:e}",
+            max_diff(&y, &reference)
+        );
+        g.throughput(Throughput::Elements(4 * steps as u64));
+        g.bench_with_input(BenchmarkId::new("dopri5", tol), &integrator, |b, i| {
+            b.iter(|| integrate(&scenario, *i))
+        });
+    }
+    g.finish();
+}
+
+/// A directed ring of 10,000 followers (leader → 1, i → i+1, n → 1), 1 s, RK4 dt = 1e-3.
+fn ring(c: &mut Criterion) {
+    let n = 10_000;
+    let mut edges = vec![serde_json::json!({"from": 0, "to": 1})];
+    edges.extend((1..=n).map(|i| serde_json::json!({"from": i, "to": i % n + 1})));
+    let scenario = Scenario {
+        graph: serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges}),
+        horizon: 1.0,
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("ring_10000_1s");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(n as u64 * 1000));
+    g.bench_function("rk4_dt1e-3", |b| {
+        b.iter(|| integrate(&scenario, Integrator::Rk4 { dt: 1e-3 }))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, paper, ring);
+criterion_main!(benches);
