@@ -1,5 +1,5 @@
 //! The scenario file: everything a simulation needs, as JSON (schema:
-//! `toolkit/schemas/scenario.schema.json`, example: `examples/paper_scenario.json`).
+//! `schemas/scenario.schema.json`, example: `examples/paper_scenario.json`).
 //! Every field has a default, and the defaults are the paper's Section V example, so `{}` is
 //! that example.
 //!
