@@ -102,6 +102,7 @@ fn unknown_json_field_is_a_parse_error_with_position() {
 /// The shipped example is exactly the built-in default (so the file documents the default).
 #[test]
 fn example_file_is_the_built_in_default() {
-    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/paper_scenario.json");
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/paper_scenario.json");
     assert_eq!(Scenario::read(&file).unwrap(), Scenario::default());
 }
