@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::measurement::Measurement;
 use crate::model::{generated, ModelParams};
-use crate::observer::{observer_rate, ObserverGains, ObserverState};
+use crate::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
 use crate::x_map::{self, X2Map};
 
 /// The gains of the observers and of the law (eq_r2_in).
@@ -148,8 +148,15 @@ impl Controller {
     /// A controller for a robot with `model`.
     #[must_use]
     pub fn new(model: ModelParams, gains: Gains, switching: Switching) -> Self {
+        Self::with_map(model, X2Map::new(&model), gains, switching)
+    }
+
+    /// As [`Controller::new`] with the robot's x₂ map already computed (`x2_map` must be
+    /// `X2Map::new(&model)`; many identical robots share one computation).
+    #[must_use]
+    pub fn with_map(model: ModelParams, x2_map: X2Map, gains: Gains, switching: Switching) -> Self {
         Self {
-            x2_map: X2Map::new(&model),
+            x2_map,
             model,
             gains,
             switching,
@@ -217,7 +224,8 @@ impl Controller {
     ) -> ControlOutput {
         let (x_ir, z_ir) = local_differences(own, inbox);
         let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
-        let u = self.control_law(&state.observer, &own.x, meas.q[1], &s);
+        let terms = ObserverTerms::at(meas.q[1], &self.model);
+        let u = self.control_law(&state.observer, &own.x, &terms, &s);
         let g = generated::gravity(&meas.q, &self.model.o, self.model.g);
         ControlOutput {
             u,
@@ -226,24 +234,30 @@ impl Controller {
                 &state.observer,
                 &own.x,
                 &u,
-                meas.q[1],
+                &terms,
                 &self.gains.observer(),
-                &self.model,
             ),
             s,
         }
     }
 
     /// eq. (eq_r2_in): u_i = D_i⁻¹(q_i)(k_{c,1} x̃_i − k_{c,2} s_i − k_{c,3} sw(s_i) − f_i(q_i, ẑ_i)),
-    /// with x̃_i = x̂_i − x_i.
-    fn control_law(&self, obs: &ObserverState, x: &[f64; 2], q2: f64, s: &[f64; 2]) -> [f64; 2] {
+    /// with x̃_i = x̂_i − x_i. It reuses the observer's δ and D row: f = [0, δ ẑ₁²] (equ14) and,
+    /// D being lower triangular with D₁₁ = 1, D⁻¹ = [[1, 0], [−D₂₁/D₂₂, 1/D₂₂]] (the generated
+    /// `f_vector` and `d_matrix_inv` compute the same; `tests/sim_one_follower.rs` uses them).
+    fn control_law(
+        &self,
+        obs: &ObserverState,
+        x: &[f64; 2],
+        terms: &ObserverTerms,
+        s: &[f64; 2],
+    ) -> [f64; 2] {
         let g = &self.gains;
-        let f = generated::f_vector(q2, &obs.zhat, &self.model.o);
+        let f = [0.0, terms.delta * obs.zhat[0] * obs.zhat[0]];
         let v: [f64; 2] = std::array::from_fn(|k| {
             g.kc1 * (obs.xhat[k] - x[k]) - g.kc2 * s[k] - g.kc3 * self.switching.apply(s[k]) - f[k]
         });
-        let di = generated::d_matrix_inv(q2, &self.model.o);
-        [di[0] * v[0] + di[2] * v[1], di[1] * v[0] + di[3] * v[1]]
+        [v[0], (v[1] - terms.d21 * v[0]) / terms.d22]
     }
 }
 

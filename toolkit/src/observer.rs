@@ -21,6 +21,31 @@ pub struct ObserverGains {
     pub ko2: f64,
 }
 
+/// The model terms the observer needs at q₂: δ(q₂) of eq. (equ2a-1) and the second row
+/// (D₂₁, D₂₂) of D(q) of eq. (equ14).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObserverTerms {
+    /// δ(q₂).
+    pub delta: f64,
+    /// D₂₁(q₂).
+    pub d21: f64,
+    /// D₂₂(q₂).
+    pub d22: f64,
+}
+
+impl ObserverTerms {
+    /// From the generated `delta` and `d_matrix` at `q2`.
+    #[must_use]
+    pub fn at(q2: f64, model: &ModelParams) -> Self {
+        let d = generated::d_matrix(q2, &model.o);
+        Self {
+            delta: generated::delta(q2, &model.o),
+            d21: d[1],
+            d22: d[3],
+        }
+    }
+}
+
 /// The observer's time derivative (d x̂/dt, d ẑ/dt):
 /// eq. (ob-03): dx̂₁ = −k_{o,1}(x̂₁ − x₁) + ẑ₁, dẑ₁ = −k_{o,2}(x̂₁ − x₁) + u₁;
 /// eq. (ob-08): dx̂₂ = −k_{o,1}(x̂₂ − x₂) + ẑ₂,
@@ -30,13 +55,10 @@ pub fn observer_rate(
     state: &ObserverState,
     x: &[f64; 2],
     u: &[f64; 2],
-    q2: f64,
+    terms: &ObserverTerms,
     gains: &ObserverGains,
-    model: &ModelParams,
 ) -> ObserverState {
-    let d = generated::d_matrix(q2, &model.o);
     let xt = [state.xhat[0] - x[0], state.xhat[1] - x[1]];
-    let delta = generated::delta(q2, &model.o);
     ObserverState {
         xhat: [
             -gains.ko1 * xt[0] + state.zhat[0],
@@ -44,7 +66,10 @@ pub fn observer_rate(
         ],
         zhat: [
             -gains.ko2 * xt[0] + u[0],
-            -gains.ko2 * xt[1] + delta * state.zhat[0] * state.zhat[0] + d[1] * u[0] + d[3] * u[1],
+            -gains.ko2 * xt[1]
+                + terms.delta * state.zhat[0] * state.zhat[0]
+                + terms.d21 * u[0]
+                + terms.d22 * u[1],
         ],
     }
 }

@@ -13,7 +13,7 @@ use crate::leader::LeaderTrajectory;
 use crate::measurement::{Measurement, PositionSensor};
 use crate::model::{generated, ModelParams};
 use crate::network::Network;
-use crate::observer::{observer_rate, ObserverState};
+use crate::observer::{observer_rate, ObserverState, ObserverTerms};
 use crate::plant::{Plant, PlantState};
 use crate::scenario::{Checked, Initial, Integrator, Mode, Scenario, ScenarioError};
 use crate::summary::{Recorder, Summary};
@@ -144,10 +144,16 @@ impl ClosedLoop {
     /// The closed loop of a checked scenario.
     #[must_use]
     pub fn new(scenario: &Scenario, checked: &Checked) -> Self {
+        // One x₂ map per distinct robot (keyed by the bits of O and g).
+        let mut maps: std::collections::HashMap<[u64; 6], X2Map> = std::collections::HashMap::new();
         let controllers = checked
             .models
             .iter()
-            .map(|m| Controller::new(*m, scenario.gains, scenario.switching))
+            .map(|m| {
+                let key = [m.o[0], m.o[1], m.o[2], m.o[3], m.o[4], m.g].map(f64::to_bits);
+                let map = maps.entry(key).or_insert_with(|| X2Map::new(m)).clone();
+                Controller::with_map(*m, map, scenario.gains, scenario.switching)
+            })
             .collect();
         Self {
             plants: checked
@@ -497,7 +503,8 @@ fn advance_observer(
     h: f64,
 ) -> ObserverState {
     let gains = c.gains().observer();
-    let f = |o: &ObserverState| observer_rate(o, x, u, q2, &gains, c.model());
+    let terms = ObserverTerms::at(q2, c.model());
+    let f = |o: &ObserverState| observer_rate(o, x, u, &terms, &gains);
     let add = |o: &ObserverState, d: &ObserverState, a: f64| ObserverState {
         xhat: [o.xhat[0] + a * d.xhat[0], o.xhat[1] + a * d.xhat[1]],
         zhat: [o.zhat[0] + a * d.zhat[0], o.zhat[1] + a * d.zhat[1]],
