@@ -12,6 +12,7 @@ pub mod measurement;
 pub mod network;
 pub mod observer;
 pub mod plant;
+pub mod report;
 pub mod scenario;
 pub mod simulate;
 pub mod summary;

@@ -20,6 +20,8 @@ enum Command {
     Gains(cli::gains::Args),
     /// Simulate the closed loop of a scenario (default: the paper's Section V example).
     Simulate(cli::simulate::Args),
+    /// The HTML report of a scenario: inputs, verdicts, gain regions, simulation, convergence map.
+    Report(cli::report::Args),
 }
 
 fn main() -> ExitCode {
@@ -27,6 +29,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Gains(args) => cli::gains::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
+        Command::Report(args) => cli::report::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,7 @@
 //! Subcommands of `elsync`, one module each, and the error type they share.
 
 pub mod gains;
+pub mod report;
 pub mod simulate;
 
 use elsync::gains_report::GainsError;
@@ -17,6 +18,9 @@ pub enum CliError {
     /// A simulation diverged (names time and follower) or its integrator failed.
     #[error(transparent)]
     Simulation(elsync::simulate::SimulateError),
+    /// The report could not be produced.
+    #[error("{0}")]
+    Report(#[from] elsync::report::ReportError),
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
@@ -28,6 +32,7 @@ impl CliError {
         match self {
             CliError::Gains(e) => e.exit_code(),
             CliError::Scenario(_) => 2,
+            CliError::Report(e) => e.exit_code(),
             CliError::Simulation(_) | CliError::Output(_) => 1,
         }
     }
