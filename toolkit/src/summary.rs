@@ -2,6 +2,13 @@
 //! and peak value, the maximum over the last tenth of the horizon, a fitted exponential decay
 //! rate where the decay is exponential, and a verdict; the peak torque; and the decimated
 //! time series as CSV.
+//!
+//! Reading the verdicts: with the errata's x-maps, x_i → x₀ and z_i → z₀ do **not** imply
+//! q_i → q₀. x₂ is a function of q₂ alone, so q₂ follows; but x₁ contains the path integral
+//! ∫ M₁₁(q₂) dq₁, so once q₂ and q̇ agree, x₁ᵢ − x₁₀ stays constant whatever constant offset
+//! q₁ᵢ − q₁₀ the transient left. In the paper's example `position` therefore settles to a
+//! non-zero constant (mostly in q₁; see the CSV) while `x`, `z` and `velocity` converge (to the
+//! tanh/sat residual, or to the chattering level with sign).
 
 use std::fmt::Write as _;
 
