@@ -29,8 +29,8 @@ pub struct PAnalysis {
     pub p: Vec<f64>,
     /// λ̄_P, the largest p_i.
     pub lambda_max_p: f64,
-    /// λ_min(Q); `None` only if Q is not positive definite and too large for dense methods.
-    pub lambda_min_q: Option<f64>,
+    /// λ_min(Q) (negative if this P fails to make Q positive definite).
+    pub lambda_min_q: f64,
     /// λ̄_P, λ_min(Q), σ̄(L+B) — only if Q ≻ 0; otherwise this P gives no bound at all.
     pub constants: Option<Constants>,
     /// λ_min(Q)/λ̄_P, the figure of merit (the k_c2 bound is inversely proportional to

@@ -20,7 +20,7 @@ use crate::matrices::GraphMatrices;
 
 /// Largest number of followers for which the SDP is attempted (its PSD cone has
 /// n(n+1)/2 entries).
-pub const SDP_LIMIT: usize = 300;
+pub const SDP_LIMIT: usize = 100;
 
 /// Upper limit on ε, the floor on p_i/p_max.
 const EPSILON_MAX: f64 = 1e-4;

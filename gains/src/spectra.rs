@@ -1,7 +1,6 @@
 //! Extreme eigenvalues and singular values: dense faer for n ≤ [`DENSE_LIMIT`], Lanczos
 //! with full reorthogonalisation above it.
 
-use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
 use crate::error::ComputeError;
@@ -15,15 +14,17 @@ pub const DENSE_LIMIT: usize = 1000;
 /// of an eigenvalue).
 const LANCZOS_TOL: f64 = 1e-12;
 
-/// Lanczos steps before giving up.
-const LANCZOS_MAX_STEPS: usize = 300;
+/// Lanczos steps before giving up (memory: this many vectors of length n).
+const LANCZOS_MAX_STEPS: usize = 600;
+
+/// Steps between convergence checks (each solves the k×k tridiagonal eigenproblem).
+const LANCZOS_CHECK_EVERY: usize = 10;
 
 /// The spectrum of a symmetric matrix Q, as far as computed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spectrum {
-    /// Smallest eigenvalue; `None` if Q is not positive definite and n is too large for
-    /// the dense method (the sparse Cholesky failed, so its sign is known but not its value).
-    pub lambda_min: Option<f64>,
+    /// Smallest eigenvalue.
+    pub lambda_min: f64,
     /// All eigenvalues in nondecreasing order, for n ≤ [`DENSE_LIMIT`].
     pub all: Option<Vec<f64>>,
 }
@@ -31,12 +32,12 @@ pub struct Spectrum {
 impl Spectrum {
     /// λ_min(Q) if Q is positive definite.
     pub fn positive_definite(&self) -> Option<f64> {
-        self.lambda_min.filter(|l| *l > 0.0)
+        (self.lambda_min > 0.0).then_some(self.lambda_min)
     }
 }
 
-/// Eigenvalues of the symmetric matrix Q: dense for small n, else λ_min(Q) by Lanczos on
-/// Q⁻¹ (through a sparse Cholesky factorisation, whose failure shows Q is not ≻ 0).
+/// Eigenvalues of the symmetric matrix Q: all of them densely for small n, else λ_min(Q)
+/// by Lanczos.
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`] if an eigensolver fails.
@@ -47,43 +48,34 @@ pub fn spectrum(q: &Sparse) -> Result<Spectrum, ComputeError> {
             .self_adjoint_eigenvalues(Side::Lower)
             .map_err(|e| no_convergence("dense eigenvalues of Q", e))?;
         return Ok(Spectrum {
-            lambda_min: Some(all[0]),
+            lambda_min: all[0],
             all: Some(all),
         });
     }
-    match lambda_min_lanczos(q) {
-        Ok(l) => Ok(Spectrum {
-            lambda_min: Some(l),
-            all: None,
-        }),
-        Err(ComputeError::NotPositiveDefinite { .. }) => Ok(Spectrum {
-            lambda_min: None,
-            all: None,
-        }),
-        Err(e) => Err(e),
-    }
+    Ok(Spectrum {
+        lambda_min: lambda_min_lanczos(q)?,
+        all: None,
+    })
 }
 
-/// λ_min(Q) of a symmetric positive definite Q by Lanczos on Q⁻¹, applied through a sparse
-/// Cholesky factorisation (whose success also proves Q ≻ 0).
+/// λ_min(Q) of a symmetric Q by Lanczos (smallest Ritz value; needs no factorisation, so
+/// it also works, and tells the sign, when Q is indefinite).
 ///
 /// # Errors
-/// [`ComputeError::NotPositiveDefinite`] if the factorisation fails,
 /// [`ComputeError::NoConvergence`] if Lanczos does not converge.
 pub fn lambda_min_lanczos(q: &Sparse) -> Result<f64, ComputeError> {
-    let n = q.nrows();
-    let llt = q
-        .sp_cholesky(Side::Lower)
-        .map_err(|e| ComputeError::NotPositiveDefinite {
-            matrix: "Q",
-            detail: format!("sparse Cholesky failed: {e:?}"),
-        })?;
-    let inverse = |x: &[f64]| {
-        let mut y = Mat::from_fn(n, 1, |i, _| x[i]);
-        llt.solve_in_place(y.as_mut());
-        (0..n).map(|i| y[(i, 0)]).collect()
+    let m = q.as_ref();
+    let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
+    let apply = |x: &[f64]| {
+        let mut y = vec![0.0; x.len()];
+        for j in 0..x.len() {
+            for k in ptr[j]..ptr[j + 1] {
+                y[rows[k]] += vals[k] * x[j];
+            }
+        }
+        y
     };
-    Ok(1.0 / lanczos_largest(n, inverse, "Lanczos for λ_min(Q)")?)
+    lanczos(q.nrows(), apply, Extreme::Smallest, "Lanczos for λ_min(Q)")
 }
 
 /// σ̄(L+B), the largest singular value: dense SVD for small n, else Lanczos on (L+B)ᵀ(L+B).
@@ -110,7 +102,7 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
 /// [`ComputeError::NoConvergence`] if Lanczos does not converge.
 pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
     let gram = |x: &[f64]| m.apply(&m.apply(x, false), true);
-    Ok(lanczos_largest(m.len(), gram, "Lanczos for σ̄(L+B)")?.sqrt())
+    Ok(lanczos(m.len(), gram, Extreme::Largest, "Lanczos for σ̄(L+B)")?.sqrt())
 }
 
 fn no_convergence(what: &'static str, e: impl std::fmt::Debug) -> ComputeError {
@@ -120,11 +112,20 @@ fn no_convergence(what: &'static str, e: impl std::fmt::Debug) -> ComputeError {
     }
 }
 
-/// Largest eigenvalue of the symmetric positive semidefinite operator `op` by Lanczos with
-/// full reorthogonalisation, from a fixed pseudo-random start vector.
-fn lanczos_largest(
+/// Which end of the spectrum.
+#[derive(Clone, Copy)]
+enum Extreme {
+    Smallest,
+    Largest,
+}
+
+/// An extreme eigenvalue of the symmetric operator `op` by Lanczos with full
+/// reorthogonalisation, from a fixed pseudo-random start vector. Convergence is checked
+/// every [`LANCZOS_CHECK_EVERY`] steps.
+fn lanczos(
     n: usize,
     mut op: impl FnMut(&[f64]) -> Vec<f64>,
+    which: Extreme,
     what: &'static str,
 ) -> Result<f64, ComputeError> {
     let mut basis: Vec<Vec<f64>> = vec![normalised(start_vector(n))];
@@ -139,9 +140,11 @@ fn lanczos_largest(
             }
         }
         let b = dot(&w, &w).sqrt();
-        let (theta, last) = largest_ritz(&alpha, &beta)?;
-        if (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n {
-            return Ok(theta);
+        if (k + 1) % LANCZOS_CHECK_EVERY == 0 || k + 1 == steps || b == 0.0 {
+            let (theta, last) = extreme_ritz(&alpha, &beta, which)?;
+            if (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n || b == 0.0 {
+                return Ok(theta);
+            }
         }
         beta.push(b);
         basis.push(w.iter().map(|x| x / b).collect());
@@ -152,9 +155,9 @@ fn lanczos_largest(
     })
 }
 
-/// Largest eigenvalue of the Lanczos tridiagonal matrix and the last component of its
+/// The extreme eigenvalue of the Lanczos tridiagonal matrix and the last component of its
 /// eigenvector.
-fn largest_ritz(alpha: &[f64], beta: &[f64]) -> Result<(f64, f64), ComputeError> {
+fn extreme_ritz(alpha: &[f64], beta: &[f64], which: Extreme) -> Result<(f64, f64), ComputeError> {
     let k = alpha.len();
     let t = Mat::from_fn(k, k, |i, j| match i.abs_diff(j) {
         0 => alpha[i],
@@ -164,7 +167,11 @@ fn largest_ritz(alpha: &[f64], beta: &[f64]) -> Result<(f64, f64), ComputeError>
     let evd = t
         .self_adjoint_eigen(Side::Lower)
         .map_err(|e| no_convergence("tridiagonal eigenproblem", e))?;
-    Ok((evd.S().column_vector()[k - 1], evd.U()[(k - 1, k - 1)]))
+    let index = match which {
+        Extreme::Smallest => 0,
+        Extreme::Largest => k - 1,
+    };
+    Ok((evd.S().column_vector()[index], evd.U()[(k - 1, index)]))
 }
 
 /// A deterministic start vector with no special structure (a fixed linear congruential

@@ -141,7 +141,7 @@ fn lanczos_agrees_with_dense_on_a_random_graph() {
     // Lanczos stops at relative residual 1e-12; allow 1e-10 for rounding in the
     // Cholesky solves.
     let l = spectra::lambda_min_lanczos(&q).unwrap();
-    let dense = optimal.lambda_min_q.unwrap();
+    let dense = optimal.lambda_min_q;
     assert!((l - dense).abs() <= 1e-10 * l, "{l} vs {dense}");
     let s = spectra::sigma_max_lanczos(&a.matrices).unwrap();
     assert!((s - a.sigma_max).abs() <= 1e-10 * s, "{s}");
@@ -165,7 +165,7 @@ fn lemma2_counterexample() {
         - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
         + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
     assert_eq!(det, -144);
-    assert!(a.lemma2.lambda_min_q.unwrap() < 0.0);
+    assert!(a.lemma2.lambda_min_q < 0.0);
     assert!(
         a.lemma2.constants.is_none(),
         "no bound from a P with Q not ≻ 0"
@@ -174,4 +174,21 @@ fn lemma2_counterexample() {
         a.optimal.unwrap().ratio.unwrap() > 0.0,
         "the SDP finds a P with Q ≻ 0"
     );
+}
+
+#[test]
+fn iterative_h_solves_the_system_above_the_direct_limit() {
+    let n = elsync_gains::matrices::DIRECT_LIMIT + 200;
+    let t = elsync_gains::generate::spanning_tree_digraph(n, 5, 3);
+    let m = elsync_gains::matrices::GraphMatrices::new(&t.validate().unwrap());
+    let h = m.h().unwrap();
+    assert!(h.iter().all(|v| *v > 0.0));
+    // The solver stops at normwise backward error 1e-13; ‖L+B‖_∞ ≤ 2·(max in-degree + 1)
+    // and ‖h‖ ≤ √n·h_max, so each residual entry is far below 1e-6 relative to 1.
+    let residual = m
+        .apply(&h, false)
+        .iter()
+        .map(|v| (v - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(residual <= 1e-6, "{residual}");
 }

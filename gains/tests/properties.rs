@@ -92,7 +92,7 @@ proptest! {
         // Interior-point accuracy (gap tolerance 1e-8) on O(1) data: allow 1e-6.
         let sdp = optimal.sdp.unwrap();
         if !sdp.fell_back_to_lemma2 {
-            let lambda = optimal.lambda_min_q.unwrap();
+            let lambda = optimal.lambda_min_q;
             prop_assert!((sdp.solve.t_solver - lambda).abs() <= 1e-6, "{} vs {}", sdp.solve.t_solver, lambda);
         }
     }

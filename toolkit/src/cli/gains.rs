@@ -224,7 +224,7 @@ struct PBlock {
     choice: PChoice,
     p: Vec<f64>,
     lambda_max_p: f64,
-    lambda_min_q: Option<f64>,
+    lambda_min_q: f64,
     q_positive_definite: bool,
     ratio: Option<f64>,
     q_spectrum: Option<Vec<f64>>,
@@ -482,16 +482,12 @@ impl PBlock {
             ("λ̄_P", num(self.lambda_max_p)),
             (
                 "λ_min(Q)",
-                match (self.lambda_min_q, self.q_positive_definite) {
-                    (Some(l), true) => num(l),
-                    (Some(l), false) => format!(
+                match self.q_positive_definite {
+                    true => num(self.lambda_min_q),
+                    false => format!(
                         "{} — Q is NOT positive definite: no bound from this P",
-                        num(l)
+                        num(self.lambda_min_q)
                     ),
-                    (None, _) => {
-                        "Q is NOT positive definite (sparse Cholesky failed): no bound from this P"
-                            .into()
-                    }
                 },
             ),
             ("λ_min(Q)/λ̄_P", opt(self.ratio)),
