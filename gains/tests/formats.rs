@@ -3,7 +3,9 @@
 use elsync_gains::{GraphFile, Topology, TopologyError};
 
 fn parse(text: &str) -> Result<Topology, TopologyError> {
-    serde_json::from_str::<GraphFile>(text).unwrap().into_topology()
+    serde_json::from_str::<GraphFile>(text)
+        .unwrap()
+        .into_topology()
 }
 
 const PAPER_EDGES: &str = r#"[{"source": 0, "target": 1}, {"source": 1, "target": 2},
@@ -19,7 +21,8 @@ fn shipped_example_is_the_built_in_graph() {
 #[test]
 fn networkx_links_and_edges_keys_both_work() {
     for key in ["links", "edges"] {
-        let text = format!(r#"{{"directed": true, "nodes": {PAPER_NODES}, "{key}": {PAPER_EDGES}}}"#);
+        let text =
+            format!(r#"{{"directed": true, "nodes": {PAPER_NODES}, "{key}": {PAPER_EDGES}}}"#);
         assert_eq!(parse(&text).unwrap(), Topology::paper(), "{key}");
     }
 }
@@ -37,8 +40,14 @@ fn networkx_leader_from_graph_attribute() {
 #[test]
 fn networkx_format_errors() {
     let cases = [
-        (r#"{"directed": false, "nodes": [{"id": 0}], "links": []}"#, TopologyError::Undirected),
-        (r#"{"nodes": [{"id": 1}, {"id": 2}], "links": []}"#, TopologyError::MissingLeader),
+        (
+            r#"{"directed": false, "nodes": [{"id": 0}], "links": []}"#,
+            TopologyError::Undirected,
+        ),
+        (
+            r#"{"nodes": [{"id": 1}, {"id": 2}], "links": []}"#,
+            TopologyError::MissingLeader,
+        ),
         (
             r#"{"graph": {"leader": 9}, "nodes": [{"id": 1}], "links": []}"#,
             TopologyError::LeaderNotANode { leader: 9.into() },
@@ -52,7 +61,13 @@ fn networkx_format_errors() {
 #[test]
 fn our_format_needs_leader_and_followers() {
     let err = parse(r#"{"followers": [1], "edges": []}"#).unwrap_err();
-    assert!(matches!(err, TopologyError::UnknownFormat { .. }), "{err:?}");
+    assert!(
+        matches!(err, TopologyError::UnknownFormat { .. }),
+        "{err:?}"
+    );
     let err = parse(r#"{"leader": 0, "followers": [1], "edges": [{"from": 0}]}"#).unwrap_err();
-    assert_eq!(err.to_string(), "unrecognised graph format: edge 0 has no \"to\"");
+    assert_eq!(
+        err.to_string(),
+        "unrecognised graph format: edge 0 has no \"to\""
+    );
 }
