@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use elsync_gains::generate::spanning_tree_digraph;
-use elsync_gains::{assess, optimal_kappa, Gains, GraphAnalysis};
+use elsync_gains::{assess, optimal_kappa, Extra, Gains, GraphAnalysis};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -22,7 +22,13 @@ fn main() {
         .validate()
         .expect("generated with a spanning tree");
     let built = start.elapsed();
-    let analysis = match GraphAnalysis::new(&graph, sdp) {
+    let analysis = match GraphAnalysis::new(
+        &graph,
+        Extra {
+            corrected: true,
+            optimal: sdp,
+        },
+    ) {
         Ok(a) => a,
         Err(e) => {
             eprintln!("error: {e}");
@@ -30,7 +36,8 @@ fn main() {
         }
     };
     let gains = Gains::paper(optimal_kappa());
-    for pa in std::iter::once(&analysis.lemma2).chain(&analysis.optimal) {
+    let others = analysis.corrected.iter().chain(&analysis.optimal);
+    for pa in std::iter::once(&analysis.lemma2).chain(others) {
         let bound = pa
             .constants
             .map(|c| assess(&c, &gains, Some(0.0)).kc2_bound);

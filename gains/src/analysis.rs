@@ -16,6 +16,8 @@ use crate::topology::Graph;
 pub enum PChoice {
     /// Lemma 2's P = diag(1/h_i).
     Lemma2,
+    /// P = diag(y_i/h_i), y = (L+B)⁻ᵀ1: Q ≻ 0 always (see the crate docs).
+    Corrected,
     /// The SDP's optimal positive diagonal P.
     Optimal,
 }
@@ -52,6 +54,24 @@ pub struct SdpReport {
     pub fell_back_to_lemma2: bool,
 }
 
+/// Which P besides Lemma 2's to analyse.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Extra {
+    /// P = diag(y_i/h_i). For large n its λ_min(Q) is small and not well separated, so
+    /// Lanczos may need more than its step limit.
+    pub corrected: bool,
+    /// The SDP's P (n ≤ [`crate::sdp::SDP_LIMIT`] is sensible).
+    pub optimal: bool,
+}
+
+impl Extra {
+    /// Every P.
+    pub const ALL: Extra = Extra {
+        corrected: true,
+        optimal: true,
+    };
+}
+
 /// L+B, H and the analysis for each requested P.
 #[derive(Debug, Clone)]
 pub struct GraphAnalysis {
@@ -63,22 +83,38 @@ pub struct GraphAnalysis {
     pub sigma_max: f64,
     /// With Lemma 2's P.
     pub lemma2: PAnalysis,
+    /// With P = diag(y_i/h_i), which always makes Q ≻ 0, if asked for.
+    pub corrected: Option<PAnalysis>,
     /// With the SDP's P, if asked for.
     pub optimal: Option<PAnalysis>,
 }
 
 impl GraphAnalysis {
-    /// Computes items of Lemma 2 and, if `optimal`, the SDP's P.
+    /// Computes L+B, H, σ̄ and Lemma 2's P, and the other P that `extra` asks for.
     ///
     /// # Errors
     /// A [`ComputeError`] if a numerical step fails.
-    pub fn new(graph: &Graph, optimal: bool) -> Result<Self, ComputeError> {
+    pub fn new(graph: &Graph, extra: Extra) -> Result<Self, ComputeError> {
         let matrices = GraphMatrices::new(graph);
         let h = matrices.h()?;
         let sigma_max = spectra::sigma_max(&matrices)?;
         let p = h.iter().map(|x| 1.0 / x).collect();
         let lemma2 = analyse_p(&matrices, PChoice::Lemma2, p, sigma_max, None)?;
-        let optimal = match optimal {
+        let corrected = match extra.corrected {
+            true => {
+                let y = matrices.left_h()?;
+                let p = y.iter().zip(&h).map(|(y, h)| y / h).collect();
+                Some(analyse_p(
+                    &matrices,
+                    PChoice::Corrected,
+                    p,
+                    sigma_max,
+                    None,
+                )?)
+            }
+            false => None,
+        };
+        let optimal = match extra.optimal {
             true => Some(optimise(&matrices, &h, sigma_max, &lemma2)?),
             false => None,
         };
@@ -87,6 +123,7 @@ impl GraphAnalysis {
             h,
             sigma_max,
             lemma2,
+            corrected,
             optimal,
         })
     }

@@ -40,7 +40,8 @@
 //! M-matrix A is P = diag(y_i/x_i) with x = A⁻¹1, y = A⁻ᵀ1: Q x = y/x + 1 > 0 with Q a
 //! symmetric Z-matrix, so Q is a nonsingular M-matrix and positive definite. This crate
 //! reports Lemma 2's P as the paper defines it, says when its Q is not positive definite
-//! (it then gives no bound), and the SDP finds a P with Q ≻ 0 whenever Assumption 2 holds.
+//! (it then gives no bound), and also reports this corrected P ([`PChoice::Corrected`]),
+//! which gives a bound at any n; the SDP finds the best diagonal P for small n.
 
 pub mod analysis;
 pub mod bounds;
@@ -52,7 +53,7 @@ pub mod sdp;
 pub mod spectra;
 pub mod topology;
 
-pub use analysis::{assess, Assessment, GraphAnalysis, PAnalysis, PChoice, RATE_NOTE};
+pub use analysis::{assess, Assessment, Extra, GraphAnalysis, PAnalysis, PChoice, RATE_NOTE};
 pub use bounds::{optimal_kappa, Alphas, Constants, Gains};
 pub use error::{ComputeError, GainError, TopologyError};
 pub use format::GraphFile;

@@ -106,9 +106,23 @@ impl GraphMatrices {
     /// [`ComputeError::Singular`], [`ComputeError::NoConvergence`] or
     /// [`ComputeError::NotMMatrix`].
     pub fn h(&self) -> Result<Vec<f64>, ComputeError> {
+        self.solve_ones(false)
+    }
+
+    /// Y = (L+B)⁻ᵀ 1, for the P = diag(y_i/h_i) that always makes Q ≻ 0 (see the crate
+    /// docs). Same methods and errors as [`GraphMatrices::h`].
+    ///
+    /// # Errors
+    /// As [`GraphMatrices::h`].
+    pub fn left_h(&self) -> Result<Vec<f64>, ComputeError> {
+        self.solve_ones(true)
+    }
+
+    /// Solves (L+B) x = 1 or (L+B)ᵀ x = 1 and checks x > 0.
+    fn solve_ones(&self, transpose: bool) -> Result<Vec<f64>, ComputeError> {
         let h = match self.len() <= DIRECT_LIMIT {
-            true => self.solve_direct()?,
-            false => self.solve_iterative()?,
+            true => self.solve_direct(transpose)?,
+            false => self.solve_iterative(transpose)?,
         };
         match h.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
             Some(index) => Err(ComputeError::NotMMatrix {
@@ -119,21 +133,24 @@ impl GraphMatrices {
         }
     }
 
-    fn solve_direct(&self) -> Result<Vec<f64>, ComputeError> {
+    fn solve_direct(&self, transpose: bool) -> Result<Vec<f64>, ComputeError> {
         let lu = self.l_plus_b.sp_lu().map_err(|e| ComputeError::Singular {
             detail: format!("{e:?}"),
         })?;
         let mut rhs = Mat::<f64>::ones(self.len(), 1);
-        lu.solve_in_place(rhs.as_mut());
+        match transpose {
+            false => lu.solve_in_place(rhs.as_mut()),
+            true => lu.solve_transpose_in_place(rhs.as_mut()),
+        }
         Ok((0..self.len()).map(|i| rhs[(i, 0)]).collect())
     }
 
-    /// BiCGSTAB for (L+B) h = 1, right-preconditioned by the diagonal plus a coarse
+    /// BiCGSTAB for (L+B) h = 1 (or its transpose), right-preconditioned by the diagonal plus a coarse
     /// correction on the constant vector (the near-null vector of L+B when few followers
-    /// see the leader: 1ᵀ(L+B)1 = Σ b_i), until the normwise backward error
+    /// see the leader: 1ᵀ(L+B)1 = 1ᵀ(L+B)ᵀ1 = Σ b_i), until the normwise backward error
     /// ‖1 − (L+B)h‖ / (‖L+B‖_∞‖h‖ + ‖1‖) of the recomputed true residual is at most
     /// [`ITERATIVE_TOL`].
-    fn solve_iterative(&self) -> Result<Vec<f64>, ComputeError> {
+    fn solve_iterative(&self, transpose: bool) -> Result<Vec<f64>, ComputeError> {
         let n = self.len();
         let diag = self.diagonal();
         let coarse = 1.0 / self.pinning.iter().sum::<f64>();
@@ -145,8 +162,7 @@ impl GraphMatrices {
                 .collect::<Vec<_>>()
         };
         let b_norm = (n as f64).sqrt();
-        // ‖L+B‖_∞ = max_i 2(d_i + b_i) − b_i ≤ 2 max diagonal.
-        let a_norm = 2.0 * diag.iter().copied().fold(0.0, f64::max);
+        let a_norm = self.norm_bound();
         let mut x = vec![0.0; n];
         let mut r = vec![1.0; n];
         let r_hat = r.clone();
@@ -159,11 +175,11 @@ impl GraphMatrices {
                 p[i] = r[i] + beta * (p[i] - omega * v[i]);
             }
             let y = precond(&p);
-            v = self.apply(&y, false);
+            v = self.apply(&y, transpose);
             alpha = rho_new / dot(&r_hat, &v);
             let s: Vec<f64> = r.iter().zip(&v).map(|(r, v)| r - alpha * v).collect();
             let z = precond(&s);
-            let t = self.apply(&z, false);
+            let t = self.apply(&z, transpose);
             omega = dot(&t, &s) / dot(&t, &t);
             for i in 0..n {
                 x[i] += alpha * y[i] + omega * z[i];
@@ -172,7 +188,7 @@ impl GraphMatrices {
             rho = rho_new;
             let scale = a_norm * dot(&x, &x).sqrt() + b_norm;
             if dot(&r, &r).sqrt() <= ITERATIVE_TOL * scale {
-                let ax = self.apply(&x, false);
+                let ax = self.apply(&x, transpose);
                 let true_residual: f64 = ax.iter().map(|v| (1.0 - v).powi(2)).sum::<f64>().sqrt();
                 if true_residual <= ITERATIVE_TOL * scale {
                     return Ok(x);
@@ -184,11 +200,28 @@ impl GraphMatrices {
             }
         }
         Err(ComputeError::NoConvergence {
-            what: "BiCGSTAB for H = (L+B)^-1 1",
+            what: "BiCGSTAB for (L+B)^-1 1 or (L+B)^-T 1",
             detail: format!(
                 "backward error above {ITERATIVE_TOL:e} after at most {ITERATIVE_MAX_STEPS} steps"
             ),
         })
+    }
+
+    /// max(‖L+B‖₁, ‖L+B‖_∞), a bound on the norm of L+B and of its transpose.
+    fn norm_bound(&self) -> f64 {
+        let m = self.l_plus_b.as_ref();
+        let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
+        let mut row_sums = vec![0.0; self.len()];
+        let mut max_col: f64 = 0.0;
+        for j in 0..self.len() {
+            let mut col = 0.0;
+            for k in ptr[j]..ptr[j + 1] {
+                row_sums[rows[k]] += vals[k].abs();
+                col += vals[k].abs();
+            }
+            max_col = max_col.max(col);
+        }
+        row_sums.into_iter().fold(max_col, f64::max)
     }
 
     /// The diagonal of L+B, d_i + b_i > 0.

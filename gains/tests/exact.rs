@@ -2,7 +2,7 @@
 
 use elsync_gains::bounds::{self, kappa_part, Constants};
 use elsync_gains::spectra;
-use elsync_gains::{Edge, GraphAnalysis, NodeId, Topology};
+use elsync_gains::{Edge, Extra, GraphAnalysis, NodeId, Topology};
 
 fn graph(n: i64, edges: &[(i64, i64)]) -> Topology {
     Topology {
@@ -20,7 +20,11 @@ fn graph(n: i64, edges: &[(i64, i64)]) -> Topology {
 }
 
 fn analyse(t: &Topology, optimal: bool) -> GraphAnalysis {
-    GraphAnalysis::new(&t.validate().unwrap(), optimal).unwrap()
+    let extra = Extra {
+        corrected: true,
+        optimal,
+    };
+    GraphAnalysis::new(&t.validate().unwrap(), extra).unwrap()
 }
 
 /// Relative agreement to 1e-12: dense eigen/SVD of tiny matrices is backward stable to a
@@ -169,6 +173,10 @@ fn lemma2_counterexample() {
     assert!(
         a.lemma2.constants.is_none(),
         "no bound from a P with Q not ≻ 0"
+    );
+    assert!(
+        a.corrected.unwrap().lambda_min_q > 0.0,
+        "diag(y_i/h_i) makes Q ≻ 0"
     );
     assert!(
         a.optimal.unwrap().ratio.unwrap() > 0.0,

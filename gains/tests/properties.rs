@@ -1,6 +1,6 @@
 //! Property tests on random digraphs (fixed seed, moderate case count).
 
-use elsync_gains::{Edge, GraphAnalysis, NodeId, Topology, TopologyError};
+use elsync_gains::{Edge, Extra, GraphAnalysis, NodeId, Topology, TopologyError};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -78,11 +78,15 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn spanning_tree_gives_positive_p_and_an_sdp_no_worse_than_lemma2(t in with_spanning_tree()) {
+    fn spanning_tree_gives_positive_p_q_and_an_sdp_no_worse_than_lemma2(t in with_spanning_tree()) {
         let graph = t.validate().unwrap();
-        let a = GraphAnalysis::new(&graph, true).unwrap();
+        let a = GraphAnalysis::new(&graph, Extra::ALL).unwrap();
         prop_assert!(a.h.iter().all(|h| *h > 0.0));
         prop_assert!(a.lemma2.p.iter().all(|p| *p > 0.0));
+        // diag(y_i/h_i) always gives Q ≻ 0 (Lemma 2's diag(1/h_i) need not).
+        let corrected = a.corrected.unwrap();
+        prop_assert!(corrected.p.iter().all(|p| *p > 0.0));
+        prop_assert!(corrected.lambda_min_q > 0.0, "{}", corrected.lambda_min_q);
         let optimal = a.optimal.unwrap();
         let ratio = optimal.ratio.unwrap();
         prop_assert!(ratio > 0.0, "the SDP's Q must be positive definite");

@@ -238,3 +238,19 @@ fn json_has_the_schema_keys_and_only_finite_numbers() {
     assert_eq!(v["p"][0]["theorem_satisfied"], true);
     assert_eq!(v["schema"], schema["properties"]["schema"]["const"]);
 }
+
+#[test]
+fn p_all_reports_three_choices_and_the_corrected_p_gives_a_bound() {
+    let out = elsync(&["gains", "--json", "--p", "all"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let choices: Vec<&str> = v["p"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["choice"].as_str().unwrap())
+        .collect();
+    assert_eq!(choices, ["lemma2", "corrected", "optimal"]);
+    assert_eq!(v["p"][1]["q_positive_definite"], true);
+    assert!(v["p"][1]["kc2_bound"].as_f64().unwrap() > 0.0);
+}

@@ -9,7 +9,7 @@ use elsync_gains::bounds::{self, check_kappa};
 use elsync_gains::error::GainError;
 use elsync_gains::sdp::SDP_LIMIT;
 use elsync_gains::{
-    assess, Alphas, Assessment, Gains, Graph, GraphAnalysis, GraphFile, PAnalysis, PChoice,
+    assess, Alphas, Assessment, Extra, Gains, Graph, GraphAnalysis, GraphFile, PAnalysis, PChoice,
     Topology, RATE_NOTE,
 };
 use serde::Serialize;
@@ -74,7 +74,7 @@ pub struct Args {
     /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     zbar0: Option<f64>,
-    /// Which diagonal P: Lemma 2's, the SDP's optimum, or both
+    /// Which diagonal P
     #[arg(long, value_enum, default_value_t = PArg::Both)]
     p: PArg,
     /// Print one JSON object (schemas/gains.schema.json) instead of a table
@@ -102,9 +102,23 @@ fn parse_kappa(text: &str) -> Result<Kappa, String> {
 /// `--p`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum PArg {
+    /// Lemma 2's P = diag(1/h_i)
     Lemma2,
+    /// P = diag(y_i/h_i) with y = (L+B)^-T 1, which always makes Q positive definite
+    Corrected,
+    /// The SDP's optimal diagonal P
     Optimal,
+    /// Lemma 2's and the optimal P
     Both,
+    /// All three
+    All,
+}
+
+impl PArg {
+    /// Whether the SDP is needed.
+    fn needs_sdp(self) -> bool {
+        matches!(self, PArg::Optimal | PArg::Both | PArg::All)
+    }
 }
 
 /// Runs `elsync gains`, printing to stdout.
@@ -119,14 +133,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         source_name: source.clone(),
         error,
     })?;
-    if args.p != PArg::Lemma2 && graph.len() > SDP_LIMIT {
+    if args.p.needs_sdp() && graph.len() > SDP_LIMIT {
         return Err(CliError::Unsupported(format!(
             "the SDP for the optimal P is limited to {SDP_LIMIT} followers (this graph has {}); \
-             use --p lemma2",
+             use --p lemma2 or --p corrected",
             graph.len()
         )));
     }
-    let analysis = GraphAnalysis::new(&graph, args.p != PArg::Lemma2)?;
+    let extra = Extra {
+        corrected: matches!(args.p, PArg::Corrected | PArg::All),
+        optimal: args.p.needs_sdp(),
+    };
+    let analysis = GraphAnalysis::new(&graph, extra)?;
     let report = Report::new(&source, &graph, &analysis, &gains, zbar0, args);
     let text = match args.json {
         true => {
@@ -262,25 +280,30 @@ impl Report {
         zbar0: Option<f64>,
         args: &Args,
     ) -> Self {
-        let chosen: Vec<&PAnalysis> = match args.p {
-            PArg::Lemma2 => vec![&analysis.lemma2],
-            PArg::Optimal => analysis.optimal.iter().collect(),
-            PArg::Both => std::iter::once(&analysis.lemma2)
-                .chain(&analysis.optimal)
-                .collect(),
-        };
+        // GraphAnalysis holds exactly the extra P that args.p asked for.
+        let lemma2 = !matches!(args.p, PArg::Corrected | PArg::Optimal);
+        let chosen: Vec<&PAnalysis> = lemma2
+            .then_some(&analysis.lemma2)
+            .into_iter()
+            .chain(&analysis.corrected)
+            .chain(&analysis.optimal)
+            .collect();
         let p: Vec<PBlock> = chosen
             .iter()
             .map(|pa| PBlock::new(pa, gains, zbar0))
             .collect();
-        let improvement = match p.as_slice() {
-            [l, o] => l.kc2_bound.zip(o.kc2_bound).map(|(l, o)| Improvement {
+        let bound = |choice| {
+            p.iter()
+                .find(|b| b.choice == choice)
+                .and_then(|b| b.kc2_bound)
+        };
+        let improvement = bound(PChoice::Lemma2)
+            .zip(bound(PChoice::Optimal))
+            .map(|(l, o)| Improvement {
                 kc2_bound_lemma2: l,
                 kc2_bound_optimal: o,
                 relative_reduction: 1.0 - o / l,
-            }),
-            _ => None,
-        };
+            });
         Report {
             schema: SCHEMA,
             graph: GraphInfo {
@@ -459,6 +482,7 @@ impl PBlock {
     fn write(&self, out: &mut String, gains: &Gains, zbar0: Option<f64>) {
         let title = match self.choice {
             PChoice::Lemma2 => "Lemma 2's P = diag(1/h_i)",
+            PChoice::Corrected => "corrected P = diag(y_i/h_i), y = (L+B)^-T 1 (Q ≻ 0 always)",
             PChoice::Optimal => "optimal diagonal P (SDP, clarabel)",
         };
         let _ = writeln!(out, "\n== {title}");
