@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use elsync_gains::generate::spanning_tree_digraph;
-use elsync_gains::{assess, optimal_kappa, Extra, Gains, GraphAnalysis};
+use elsync_gains::{assess, optimal_kappa, Gains, GraphAnalysis};
 
 /// Random digraph with a spanning tree and about 5 in-edges per follower (fixed seed).
 const IN_DEGREE: usize = 5;
@@ -17,8 +17,7 @@ fn everything(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::from_parameter(n), &topology, |b, t| {
             b.iter(|| {
                 let graph = t.validate().expect("spanning tree by construction");
-                let analysis =
-                    GraphAnalysis::new(&graph, Extra::default()).expect("numerics succeed");
+                let analysis = GraphAnalysis::new(&graph, false).expect("numerics succeed");
                 let gains = Gains::paper(optimal_kappa());
                 analysis
                     .lemma2
@@ -38,17 +37,7 @@ fn sdp(c: &mut Criterion) {
             .validate()
             .expect("spanning tree");
         group.bench_with_input(BenchmarkId::from_parameter(n), &graph, |b, g| {
-            b.iter(|| {
-                GraphAnalysis::new(
-                    g,
-                    Extra {
-                        corrected: false,
-                        optimal: true,
-                    },
-                )
-                .expect("SDP succeeds")
-                .optimal
-            })
+            b.iter(|| GraphAnalysis::new(g, true).expect("SDP succeeds").optimal)
         });
     }
     group.finish();

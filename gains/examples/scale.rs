@@ -22,7 +22,7 @@ fn main() {
         .validate()
         .expect("generated with a spanning tree");
     let built = start.elapsed();
-    let analysis = match GraphAnalysis::new(
+    let analysis = match GraphAnalysis::with_extra(
         &graph,
         Extra {
             corrected: true,

@@ -90,11 +90,23 @@ pub struct GraphAnalysis {
 }
 
 impl GraphAnalysis {
+    /// Computes L+B, H, σ̄, Lemma 2's P and, if `optimal`, the SDP's P.
+    ///
+    /// # Errors
+    /// A [`ComputeError`] if a numerical step fails.
+    pub fn new(graph: &Graph, optimal: bool) -> Result<Self, ComputeError> {
+        let extra = Extra {
+            corrected: false,
+            optimal,
+        };
+        Self::with_extra(graph, extra)
+    }
+
     /// Computes L+B, H, σ̄ and Lemma 2's P, and the other P that `extra` asks for.
     ///
     /// # Errors
     /// A [`ComputeError`] if a numerical step fails.
-    pub fn new(graph: &Graph, extra: Extra) -> Result<Self, ComputeError> {
+    pub fn with_extra(graph: &Graph, extra: Extra) -> Result<Self, ComputeError> {
         let matrices = GraphMatrices::new(graph);
         let h = matrices.h()?;
         let sigma_max = spectra::sigma_max(&matrices)?;

@@ -24,7 +24,7 @@ fn analyse(t: &Topology, optimal: bool) -> GraphAnalysis {
         corrected: true,
         optimal,
     };
-    GraphAnalysis::new(&t.validate().unwrap(), extra).unwrap()
+    GraphAnalysis::with_extra(&t.validate().unwrap(), extra).unwrap()
 }
 
 /// Relative agreement to 1e-12: dense eigen/SVD of tiny matrices is backward stable to a

@@ -80,7 +80,7 @@ proptest! {
     #[test]
     fn spanning_tree_gives_positive_p_q_and_an_sdp_no_worse_than_lemma2(t in with_spanning_tree()) {
         let graph = t.validate().unwrap();
-        let a = GraphAnalysis::new(&graph, Extra::ALL).unwrap();
+        let a = GraphAnalysis::with_extra(&graph, Extra::ALL).unwrap();
         prop_assert!(a.h.iter().all(|h| *h > 0.0));
         prop_assert!(a.lemma2.p.iter().all(|p| *p > 0.0));
         // diag(y_i/h_i) always gives Q ≻ 0 (Lemma 2's diag(1/h_i) need not).

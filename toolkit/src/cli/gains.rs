@@ -144,7 +144,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         corrected: matches!(args.p, PArg::Corrected | PArg::All),
         optimal: args.p.needs_sdp(),
     };
-    let analysis = GraphAnalysis::new(&graph, extra)?;
+    let analysis = GraphAnalysis::with_extra(&graph, extra)?;
     let report = Report::new(&source, &graph, &analysis, &gains, zbar0, args);
     let text = match args.json {
         true => {
