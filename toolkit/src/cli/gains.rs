@@ -535,11 +535,11 @@ impl PBlock {
             ),
             (
                 "admissible ϖ",
-                self.varpi_interval
-                    .as_ref()
-                    .map_or("empty (k_c2 below the bound)".into(), |i| {
-                        format!("({}, {})", num(i.low), num(i.high))
-                    }),
+                match (&self.varpi_interval, self.q_positive_definite) {
+                    (Some(i), _) => format!("({}, {})", num(i.low), num(i.high)),
+                    (None, true) => "empty (k_c2 below the bound)".into(),
+                    (None, false) => "—".into(),
+                },
             ),
             ("ϖ maximising ᾱ", opt(self.varpi)),
             (
