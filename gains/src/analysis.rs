@@ -16,6 +16,8 @@ use crate::topology::Graph;
 pub enum PChoice {
     /// Lemma 2's P = diag(1/h_i).
     Lemma2,
+    /// P = diag(y_i/h_i), y = (L+B)⁻ᵀ1: Q ≻ 0 always (see the crate docs).
+    Corrected,
     /// The SDP's optimal positive diagonal P.
     Optimal,
 }
@@ -29,8 +31,8 @@ pub struct PAnalysis {
     pub p: Vec<f64>,
     /// λ̄_P, the largest p_i.
     pub lambda_max_p: f64,
-    /// λ_min(Q); `None` only if Q is not positive definite and too large for dense methods.
-    pub lambda_min_q: Option<f64>,
+    /// λ_min(Q) (negative if this P fails to make Q positive definite).
+    pub lambda_min_q: f64,
     /// λ̄_P, λ_min(Q), σ̄(L+B) — only if Q ≻ 0; otherwise this P gives no bound at all.
     pub constants: Option<Constants>,
     /// λ_min(Q)/λ̄_P, the figure of merit (the k_c2 bound is inversely proportional to
@@ -52,6 +54,24 @@ pub struct SdpReport {
     pub fell_back_to_lemma2: bool,
 }
 
+/// Which P besides Lemma 2's to analyse.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Extra {
+    /// P = diag(y_i/h_i). For large n its λ_min(Q) is small and not well separated, so
+    /// Lanczos may need more than its step limit.
+    pub corrected: bool,
+    /// The SDP's P (n ≤ [`crate::sdp::SDP_LIMIT`] is sensible).
+    pub optimal: bool,
+}
+
+impl Extra {
+    /// Every P.
+    pub const ALL: Extra = Extra {
+        corrected: true,
+        optimal: true,
+    };
+}
+
 /// L+B, H and the analysis for each requested P.
 #[derive(Debug, Clone)]
 pub struct GraphAnalysis {
@@ -63,22 +83,50 @@ pub struct GraphAnalysis {
     pub sigma_max: f64,
     /// With Lemma 2's P.
     pub lemma2: PAnalysis,
+    /// With P = diag(y_i/h_i), which always makes Q ≻ 0, if asked for.
+    pub corrected: Option<PAnalysis>,
     /// With the SDP's P, if asked for.
     pub optimal: Option<PAnalysis>,
 }
 
 impl GraphAnalysis {
-    /// Computes items of Lemma 2 and, if `optimal`, the SDP's P.
+    /// Computes L+B, H, σ̄, Lemma 2's P and, if `optimal`, the SDP's P.
     ///
     /// # Errors
     /// A [`ComputeError`] if a numerical step fails.
     pub fn new(graph: &Graph, optimal: bool) -> Result<Self, ComputeError> {
+        let extra = Extra {
+            corrected: false,
+            optimal,
+        };
+        Self::with_extra(graph, extra)
+    }
+
+    /// Computes L+B, H, σ̄ and Lemma 2's P, and the other P that `extra` asks for.
+    ///
+    /// # Errors
+    /// A [`ComputeError`] if a numerical step fails.
+    pub fn with_extra(graph: &Graph, extra: Extra) -> Result<Self, ComputeError> {
         let matrices = GraphMatrices::new(graph);
         let h = matrices.h()?;
         let sigma_max = spectra::sigma_max(&matrices)?;
         let p = h.iter().map(|x| 1.0 / x).collect();
         let lemma2 = analyse_p(&matrices, PChoice::Lemma2, p, sigma_max, None)?;
-        let optimal = match optimal {
+        let corrected = match extra.corrected {
+            true => {
+                let y = matrices.left_h()?;
+                let p = y.iter().zip(&h).map(|(y, h)| y / h).collect();
+                Some(analyse_p(
+                    &matrices,
+                    PChoice::Corrected,
+                    p,
+                    sigma_max,
+                    None,
+                )?)
+            }
+            false => None,
+        };
+        let optimal = match extra.optimal {
             true => Some(optimise(&matrices, &h, sigma_max, &lemma2)?),
             false => None,
         };
@@ -87,6 +135,7 @@ impl GraphAnalysis {
             h,
             sigma_max,
             lemma2,
+            corrected,
             optimal,
         })
     }

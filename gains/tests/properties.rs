@@ -1,6 +1,6 @@
 //! Property tests on random digraphs (fixed seed, moderate case count).
 
-use elsync_gains::{Edge, GraphAnalysis, NodeId, Topology, TopologyError};
+use elsync_gains::{Edge, Extra, GraphAnalysis, NodeId, Topology, TopologyError};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -78,11 +78,15 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn spanning_tree_gives_positive_p_and_an_sdp_no_worse_than_lemma2(t in with_spanning_tree()) {
+    fn spanning_tree_gives_positive_p_q_and_an_sdp_no_worse_than_lemma2(t in with_spanning_tree()) {
         let graph = t.validate().unwrap();
-        let a = GraphAnalysis::new(&graph, true).unwrap();
+        let a = GraphAnalysis::with_extra(&graph, Extra::ALL).unwrap();
         prop_assert!(a.h.iter().all(|h| *h > 0.0));
         prop_assert!(a.lemma2.p.iter().all(|p| *p > 0.0));
+        // diag(y_i/h_i) always gives Q ≻ 0 (Lemma 2's diag(1/h_i) need not).
+        let corrected = a.corrected.unwrap();
+        prop_assert!(corrected.p.iter().all(|p| *p > 0.0));
+        prop_assert!(corrected.lambda_min_q > 0.0, "{}", corrected.lambda_min_q);
         let optimal = a.optimal.unwrap();
         let ratio = optimal.ratio.unwrap();
         prop_assert!(ratio > 0.0, "the SDP's Q must be positive definite");
@@ -92,7 +96,7 @@ proptest! {
         // Interior-point accuracy (gap tolerance 1e-8) on O(1) data: allow 1e-6.
         let sdp = optimal.sdp.unwrap();
         if !sdp.fell_back_to_lemma2 {
-            let lambda = optimal.lambda_min_q.unwrap();
+            let lambda = optimal.lambda_min_q;
             prop_assert!((sdp.solve.t_solver - lambda).abs() <= 1e-6, "{} vs {}", sdp.solve.t_solver, lambda);
         }
     }

@@ -19,8 +19,8 @@ use elsync_gains::analysis::SdpReport;
 use elsync_gains::bounds::{self, check_kappa};
 use elsync_gains::sdp::SDP_LIMIT;
 use elsync_gains::{
-    assess, Alphas, Assessment, ComputeError, GainError, Gains, Graph, GraphAnalysis, GraphFile,
-    PAnalysis, PChoice, Topology, TopologyError, RATE_NOTE,
+    assess, Alphas, Assessment, ComputeError, Extra, GainError, Gains, Graph, GraphAnalysis,
+    GraphFile, PAnalysis, PChoice, Topology, TopologyError, RATE_NOTE,
 };
 use serde::Serialize;
 
@@ -53,10 +53,37 @@ pub enum GraphInput<'a> {
 pub enum PSelection {
     /// Lemma 2's P = diag(1/h_i) only.
     Lemma2,
+    /// P = diag(y_i/h_i) with y = (L+B)^-T 1, which always makes Q positive definite.
+    Corrected,
     /// The SDP's optimal P only.
     Optimal,
-    /// Both, with the improvement of the optimal P over Lemma 2's.
+    /// Lemma 2's and the optimal P, with the improvement of the optimal P over Lemma 2's.
     Both,
+    /// All three.
+    All,
+}
+
+impl PSelection {
+    /// Whether the SDP is needed.
+    fn needs_sdp(self) -> bool {
+        matches!(
+            self,
+            PSelection::Optimal | PSelection::Both | PSelection::All
+        )
+    }
+
+    /// Which extra P the graph analysis must compute besides Lemma 2's.
+    fn extra(self) -> Extra {
+        Extra {
+            corrected: matches!(self, PSelection::Corrected | PSelection::All),
+            optimal: self.needs_sdp(),
+        }
+    }
+
+    /// Whether Lemma 2's P is reported.
+    fn lemma2(self) -> bool {
+        !matches!(self, PSelection::Corrected | PSelection::Optimal)
+    }
 }
 
 /// Everything `elsync gains` takes. Gains default to the paper's Sec. V values.
@@ -76,7 +103,8 @@ pub struct GainsRequest<'a> {
     pub ko1: f64,
     /// k_o2 > 0.
     pub ko2: f64,
-    /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
+    /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1; `None` for the paper's leader
+    /// q₀(t) = [2t, sin t] on the paper's robot ([`crate::leader::paper_zbar0`]).
     pub zbar0: Option<f64>,
     /// Which P.
     pub p: PSelection,
@@ -120,7 +148,7 @@ pub enum GainsError {
     /// The SDP for the optimal P was asked for a graph larger than it supports.
     #[error(
         "the SDP for the optimal P is limited to {limit} followers (this graph has {followers}); \
-         use --p lemma2"
+         use --p lemma2 or --p corrected"
     )]
     TooLargeForSdp {
         /// Followers in the graph.
@@ -156,13 +184,13 @@ pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
         source_name: source.clone(),
         error,
     })?;
-    if request.p != PSelection::Lemma2 && graph.len() > SDP_LIMIT {
+    if request.p.needs_sdp() && graph.len() > SDP_LIMIT {
         return Err(GainsError::TooLargeForSdp {
             followers: graph.len(),
             limit: SDP_LIMIT,
         });
     }
-    let analysis = GraphAnalysis::new(&graph, request.p != PSelection::Lemma2)?;
+    let analysis = GraphAnalysis::with_extra(&graph, request.p.extra())?;
     Ok(Report::new(
         &source, &graph, &analysis, &gains, zbar0, request,
     ))
@@ -183,12 +211,13 @@ fn gains_from(request: &GainsRequest) -> Result<Gains, GainsError> {
     Ok(gains)
 }
 
-fn zbar0_from(zbar0: Option<f64>) -> Result<Option<f64>, GainsError> {
+fn zbar0_from(zbar0: Option<f64>) -> Result<f64, GainsError> {
     match zbar0 {
         Some(value) if !(value.is_finite() && value >= 0.0) => {
             Err(GainError::NegativeZbar0 { value }.into())
         }
-        z => Ok(z),
+        Some(value) => Ok(value),
+        None => Ok(crate::leader::paper_zbar0()),
     }
 }
 
@@ -229,8 +258,8 @@ pub struct Report {
     pub kappa: KappaInfo,
     /// The gains assessed.
     pub gains: Gains,
-    /// z̄₀, if given.
-    pub zbar0: Option<f64>,
+    /// z̄₀, given or the paper leader's.
+    pub zbar0: f64,
     /// One block per P asked for.
     pub p: Vec<PBlock>,
     /// With both P, if both give a bound: how much lower the optimal P's k_c2 bound is.
@@ -285,8 +314,8 @@ pub struct PBlock {
     pub p: Vec<f64>,
     /// λ̄_P.
     pub lambda_max_p: f64,
-    /// λ_min(Q); `None` only if Q is not positive definite and too large for dense methods.
-    pub lambda_min_q: Option<f64>,
+    /// λ_min(Q); ≤ 0 means this P gives no bound.
+    pub lambda_min_q: f64,
     /// Whether Q ≻ 0 (Lemma 2's P can fail it; then this P gives no bound).
     pub q_positive_definite: bool,
     /// λ_min(Q)/λ̄_P, if Q ≻ 0.
@@ -308,7 +337,7 @@ pub struct PBlock {
     /// ᾱ, the decay constant of V_c.
     pub alpha_bar: Option<f64>,
     /// k_c3 > z̄₀, if z̄₀ is known.
-    pub kc3_satisfied: Option<bool>,
+    pub kc3_satisfied: bool,
     /// All conditions, if decidable.
     pub theorem_satisfied: Option<bool>,
     /// For the optimal P: the SDP's report.
@@ -341,28 +370,34 @@ impl Report {
         graph: &Graph,
         analysis: &GraphAnalysis,
         gains: &Gains,
-        zbar0: Option<f64>,
+        zbar0: f64,
         request: &GainsRequest,
     ) -> Self {
-        let chosen: Vec<&PAnalysis> = match request.p {
-            PSelection::Lemma2 => vec![&analysis.lemma2],
-            PSelection::Optimal => analysis.optimal.iter().collect(),
-            PSelection::Both => std::iter::once(&analysis.lemma2)
-                .chain(&analysis.optimal)
-                .collect(),
-        };
+        // The analysis holds exactly the extra P that request.p asked for.
+        let chosen: Vec<&PAnalysis> = request
+            .p
+            .lemma2()
+            .then_some(&analysis.lemma2)
+            .into_iter()
+            .chain(&analysis.corrected)
+            .chain(&analysis.optimal)
+            .collect();
         let p: Vec<PBlock> = chosen
             .iter()
             .map(|pa| PBlock::new(pa, gains, zbar0))
             .collect();
-        let improvement = match p.as_slice() {
-            [l, o] => l.kc2_bound.zip(o.kc2_bound).map(|(l, o)| Improvement {
+        let bound = |choice| {
+            p.iter()
+                .find(|b| b.choice == choice)
+                .and_then(|b| b.kc2_bound)
+        };
+        let improvement = bound(PChoice::Lemma2)
+            .zip(bound(PChoice::Optimal))
+            .map(|(l, o)| Improvement {
                 kc2_bound_lemma2: l,
                 kc2_bound_optimal: o,
                 relative_reduction: 1.0 - o / l,
-            }),
-            _ => None,
-        };
+            });
         Report {
             schema: SCHEMA,
             graph: GraphInfo {
@@ -406,8 +441,8 @@ impl Matrices {
 }
 
 impl PBlock {
-    fn new(pa: &PAnalysis, gains: &Gains, zbar0: Option<f64>) -> Self {
-        let a: Option<Assessment> = pa.constants.map(|c| assess(&c, gains, zbar0));
+    fn new(pa: &PAnalysis, gains: &Gains, zbar0: f64) -> Self {
+        let a: Option<Assessment> = pa.constants.map(|c| assess(&c, gains, Some(zbar0)));
         let a = a.as_ref();
         PBlock {
             choice: pa.choice,
@@ -428,7 +463,7 @@ impl PBlock {
             varpi: a.and_then(|a| a.varpi),
             alphas: a.and_then(|a| a.alphas),
             alpha_bar: a.and_then(|a| a.alpha_bar),
-            kc3_satisfied: zbar0.map(|z| gains.kc3 > z),
+            kc3_satisfied: gains.kc3 > zbar0,
             theorem_satisfied: a.map_or(Some(false), |a| a.satisfied),
             sdp: pa.sdp.clone(),
         }

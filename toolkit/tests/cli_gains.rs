@@ -176,7 +176,8 @@ fn paper_graph_table_shows_both_p_and_the_verdict() {
         "== Lemma 2's P",
         "== optimal diagonal P",
         "k_c2 = 6 ≤ bound",
-        "k_c3 > z̄0 (pass --zbar0)",
+        // z̄0 of the paper's leader on the paper's robot (toolkit/tests/sim_leader.rs pins it).
+        "k_c3 = 3 > z̄0 = 0.0908",
         "theorem satisfied",
     ] {
         assert!(text.contains(needle), "missing {needle:?} in\n{text}");
@@ -237,4 +238,20 @@ fn json_has_the_schema_keys_and_only_finite_numbers() {
     assert_eq!(found, vec!["/p/0/sdp".to_string()]);
     assert_eq!(v["p"][0]["theorem_satisfied"], true);
     assert_eq!(v["schema"], schema["properties"]["schema"]["const"]);
+}
+
+#[test]
+fn p_all_reports_three_choices_and_the_corrected_p_gives_a_bound() {
+    let out = elsync(&["gains", "--json", "--p", "all"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let choices: Vec<&str> = v["p"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["choice"].as_str().unwrap())
+        .collect();
+    assert_eq!(choices, ["lemma2", "corrected", "optimal"]);
+    assert_eq!(v["p"][1]["q_positive_definite"], true);
+    assert!(v["p"][1]["kc2_bound"].as_f64().unwrap() > 0.0);
 }

@@ -190,7 +190,7 @@ fn table(report: &Report) -> String {
         gs.kc3,
         gs.ko1,
         gs.ko2,
-        report.zbar0.map_or("unknown (pass --zbar0)".into(), num)
+        num(report.zbar0)
     );
     for block in &report.p {
         write_block(block, &mut out, gs, report.zbar0);
@@ -218,9 +218,10 @@ fn write_matrices(m: &Matrices, out: &mut String, ids: &[String]) {
     let _ = writeln!(out, "B = diag{}", nums(&m.pinning));
 }
 
-fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: Option<f64>) {
+fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: f64) {
     let title = match block.choice {
         PChoice::Lemma2 => "Lemma 2's P = diag(1/h_i)",
+        PChoice::Corrected => "corrected P = diag(y_i/h_i), y = (L+B)^-T 1 (Q ≻ 0 always)",
         PChoice::Optimal => "optimal diagonal P (SDP, clarabel)",
     };
     let _ = writeln!(out, "\n== {title}");
@@ -244,16 +245,12 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: Option<f6
         ("λ̄_P", num(block.lambda_max_p)),
         (
             "λ_min(Q)",
-            match (block.lambda_min_q, block.q_positive_definite) {
-                (Some(l), true) => num(l),
-                (Some(l), false) => format!(
+            match block.q_positive_definite {
+                true => num(block.lambda_min_q),
+                false => format!(
                     "{} — Q is NOT positive definite: no bound from this P",
-                    num(l)
+                    num(block.lambda_min_q)
                 ),
-                (None, _) => {
-                    "Q is NOT positive definite (sparse Cholesky failed): no bound from this P"
-                        .into()
-                }
             },
         ),
         ("λ_min(Q)/λ̄_P", opt(block.ratio)),
@@ -278,12 +275,11 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: Option<f6
         ),
         (
             "admissible ϖ",
-            block
-                .varpi_interval
-                .as_ref()
-                .map_or("empty (k_c2 below the bound)".into(), |i| {
-                    format!("({}, {})", num(i.low), num(i.high))
-                }),
+            match (&block.varpi_interval, block.q_positive_definite) {
+                (Some(i), _) => format!("({}, {})", num(i.low), num(i.high)),
+                (None, true) => "empty (k_c2 below the bound)".into(),
+                (None, false) => "—".into(),
+            },
         ),
         ("ϖ maximising ᾱ", opt(block.varpi)),
         (
@@ -295,15 +291,12 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: Option<f6
         ("ᾱ (V_c decay constant)", opt(block.alpha_bar)),
         (
             "k_c3 condition",
-            match zbar0 {
-                Some(z) => format!(
-                    "k_c3 = {} > z̄0 = {}: {}",
-                    gains.kc3,
-                    num(z),
-                    yes_no(block.kc3_satisfied, "")
-                ),
-                None => "k_c3 > z̄0 (pass --zbar0)".into(),
-            },
+            format!(
+                "k_c3 = {} > z̄0 = {}: {}",
+                gains.kc3,
+                num(zbar0),
+                yes_no(Some(block.kc3_satisfied), "")
+            ),
         ),
         (
             "theorem satisfied",

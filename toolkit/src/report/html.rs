@@ -292,7 +292,7 @@ fn p_rows(p: &PAnalysis, a: Option<&Assessment>) -> Vec<(String, String)> {
     let mut rows = vec![
         ("p_i".to_string(), vector(&p.p)),
         ("λ̄_P".into(), num(p.lambda_max_p)),
-        ("λ_min(Q)".into(), p.lambda_min_q.map_or("—".into(), num)),
+        ("λ_min(Q)".into(), num(p.lambda_min_q)),
         (
             "spectrum of Q".into(),
             p.q_spectrum.as_deref().map_or("—".into(), vector),
