@@ -43,47 +43,14 @@ def rows(data):
             1,
         )
     )
-    g = data["gains"]
-    out.append(
-        (
-            "gains n = 2,000",
-            "numpy dense",
-            g["n=2000"]["numpy dense"]["median_s"],
-            "elsync",
-            g["n=2000"]["elsync"]["median_s"],
-            5,
-        )
-    )
-    out.append(
-        (
-            "gains n = 2,000",
-            "scipy.sparse",
-            g["n=2000"]["scipy.sparse"]["median_s"],
-            "elsync",
-            g["n=2000"]["elsync"]["median_s"],
-            None,
-        )
-    )
-    out.append(
-        (
-            "gains n = 100,000",
-            "scipy.sparse",
-            g["n=100000"]["scipy.sparse"]["median_s"],
-            "elsync",
-            g["n=100000"]["elsync"]["median_s"],
-            1,
-        )
-    )
-    out.append(
-        (
-            "SDP n = 200",
-            "CVXPY+Clarabel",
-            g["SDP n=200"]["CVXPY+Clarabel"]["median_s"],
-            "elsync",
-            g["SDP n=200"]["elsync"]["median_s"],
-            1,
-        )
-    )
+    targets = {"numpy dense": 5, "scipy.sparse iterative": 1, "CVXPY+Clarabel": 1}
+    for key, cases in data["gains"].items():
+        for peer, c in cases.items():
+            if peer == "elsync":
+                continue
+            target = targets.get(peer) if key != "n=2000" or peer == "numpy dense" else None
+            label = f"gains {key}" if key.startswith("n=") else key
+            out.append((label, peer, c["median_s"], "elsync", cases["elsync"]["median_s"], target))
     return out
 
 
@@ -114,17 +81,20 @@ def write(data, out):
         f"DoPri5 1e-13, agreeing with scipy DOP853 1e-13 to {sim['reference_agreement']:.1e}. "
         "Tolerance = the loosest rtol = atol of 1e-7 … 1e-12 reaching 1e-8.",
         "",
-        "| method | tolerance | error | RHS evaluations | median (s) | peak RSS (MiB) |",
-        "|---|---|---|---|---|---|",
+        "| method | tolerance | error | RHS evaluations | µs per RHS evaluation | median (s) |"
+        " peak RSS (MiB) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for k, v in sim["paper"].items():
         tol = "fixed step" if v["tolerance"] is None else f"{v['tolerance']:g}"
         lines.append(
             f"| {k} | {tol} | {v['error']:.2e} | {v['rhs_evaluations']} | "
+            f"{1e6 * v['median_s'] / v['rhs_evaluations']:.3g} | "
             f"{v['median_s']:.4g} | {v['peak_rss_mib']:.0f} |"
         )
     ring = sim["ring_10000"]
     gn = data["gains"]
+    peer_rss = gn["n=100000"]["scipy.sparse iterative"]["peak_rss_mib"]
     lines += [
         "",
         "## Memory (target ≤ 1 GiB each)",
@@ -133,7 +103,7 @@ def write(data, out):
         f"{ring['agent_steps_per_s']:.3g} agent-steps/s, peak RSS "
         f"{ring['peak_rss_mib']:.0f} MiB ({'met' if ring['peak_rss_mib'] <= GIB else 'NOT met'}).",
         f"- gains n = 100,000: elsync peak RSS {gn['n=100000']['elsync']['peak_rss_mib']:.0f} MiB"
-        f", scipy.sparse {gn['n=100000']['scipy.sparse']['peak_rss_mib']:.0f} MiB.",
+        f", scipy.sparse iterative {peer_rss:.0f} MiB.",
         "",
         "## Gains results (elsync vs peers agree to 1e-6 relative, checked by the script)",
         "",

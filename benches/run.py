@@ -142,23 +142,32 @@ def simulation(log):
     return {"reference_agreement": agree, "paper": results, "ring_10000": r}
 
 
+GAINS_SEED = 1  # the gains crate's own benchmark graphs (gains/benches/README.md)
+GAINS_CASES = {
+    "n=2000": (["gains", "2000"], ["numpy dense", "scipy.sparse", "scipy.sparse iterative"]),
+    # spsolve / shift-invert eigsh at n = 100,000: SuperLU's fill-in on these random digraphs
+    # did not finish in 7 minutes (benches/README.md), so only the iterative peer runs there.
+    "n=100000": (["gains", "100000"], ["scipy.sparse iterative"]),
+    # elsync's SDP is limited to 100 followers (gains/src/sdp.rs); n = 50 takes about 0.5 s.
+    "SDP n=50": (["sdp", "50"], ["CVXPY+Clarabel"]),
+}
+PEER_KIND = {
+    "numpy dense": "dense",
+    "scipy.sparse": "sparse",
+    "scipy.sparse iterative": "iterative",
+    "CVXPY+Clarabel": "sdp",
+}
+
+
 def gains(log):
-    out = {}
-    for n, peer in ((2000, "dense"), (2000, "sparse"), (100_000, "sparse")):
-        graph = WORK / f"graph_{n}.json"
-        key = f"n={n}"
-        if key not in out:
-            cmd = [BENCH, "gains", str(n), "7", "1", graph]
-            out[key] = {"elsync": (cmd, run(cmd))}
-        cmd = [PY, PEERS / "gains.py", graph, peer]
-        out[key]["scipy.sparse" if peer == "sparse" else "numpy dense"] = (cmd, run(cmd))
-    graph = WORK / "graph_200.json"
-    cmd = [BENCH, "sdp", "200", "7", "1", graph]
-    out["SDP n=200"] = {"elsync": (cmd, run(cmd))}
-    cmd = [PY, PEERS / "gains.py", graph, "sdp"]
-    out["SDP n=200"]["CVXPY+Clarabel"] = (cmd, run(cmd))
     results = {}
-    for key, cases in out.items():
+    for key, (elsync_args, peers) in GAINS_CASES.items():
+        graph = WORK / f"graph_{elsync_args[1]}.json"
+        cmd = [BENCH, *elsync_args, str(GAINS_SEED), "1", graph]
+        cases = {"elsync": (cmd, run(cmd))}
+        for peer in peers:
+            cmd = [PY, PEERS / "gains.py", graph, PEER_KIND[peer]]
+            cases[peer] = (cmd, run(cmd))
         log(key)
         results[key] = interleave(cases, log)
         check_gains(key, results[key])
@@ -194,7 +203,7 @@ def main():
         "simulation": sim,
         "gains": gn,
         "wall_s": total,
-        "machine": os.uname()._asdict(),
+        "machine": {"release": os.uname().release, "machine": os.uname().machine},
         "cpus": os.cpu_count(),
         "target_error": TARGET,
         "rounds": ROUNDS,

@@ -1,10 +1,11 @@
-"""The gains crate's quantities with numpy/scipy: `gains.py GRAPH dense|sparse|sdp` prints
+"""The gains crate's quantities with numpy/scipy: `gains.py GRAPH dense|sparse|iterative|sdp` prints
 JSON with the wall time and the results. Same graph file as elsync's (`bench gains`).
 
 dense:  L+B dense; H = solve(L+B, 1); P = diag(1/h); Q = P(L+B) + (L+B)ᵀP;
         eigvalsh(Q) (whole spectrum); σ̄ = svd(L+B)[0] — numpy.linalg.
 sparse: the same with scipy.sparse: spsolve for H, eigsh shift-invert at 0 for λ_min(Q),
-        svds for σ̄(L+B).
+        svds for σ̄(L+B) (SuperLU's fill-in makes this impractical at n = 100,000).
+iterative: scipy.sparse without factorisations (see `iterative`).
 sdp:    maximise t s.t. P(L+B) + (L+B)ᵀP ⪰ tI, ε ≤ p ≤ 1 (ε as elsync's sdp.rs) with CVXPY
         and its Clarabel backend."""
 
@@ -55,6 +56,22 @@ def sparse(lb):
     return h, p, lam, sigma
 
 
+def iterative(lb):
+    """What a user does when spsolve's fill-in is too large: BiCGSTAB (Jacobi) for H,
+    Lanczos (eigsh, smallest algebraic) on Q, svds for σ̄."""
+    n = lb.shape[0]
+    jacobi = sp.diags(1 / lb.diagonal())
+    h, info = spla.bicgstab(lb, np.ones(n), M=jacobi, rtol=1e-13, maxiter=10_000)
+    if info != 0:
+        raise SystemExit(f"bicgstab did not converge: info {info}")
+    p = 1 / h
+    pl = sp.diags(p) @ lb
+    q = (pl + pl.T).tocsr()
+    lam = spla.eigsh(q, k=1, which="SA", tol=1e-12, return_eigenvectors=False)[0]
+    sigma = spla.svds(lb, k=1, return_singular_vectors=False)[0]
+    return h, p, lam, sigma
+
+
 def sdp(lb):
     import cvxpy as cp
 
@@ -78,7 +95,7 @@ def main():
     if kind == "sdp":
         result = {"t": sdp(lb)}
     else:
-        h, p, lam, sigma = {"dense": dense, "sparse": sparse}[kind](lb)
+        h, p, lam, sigma = {"dense": dense, "sparse": sparse, "iterative": iterative}[kind](lb)
         result = {
             "h_min": h.min(),
             "h_max": h.max(),
