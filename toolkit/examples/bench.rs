@@ -27,7 +27,12 @@ const IN_DEGREE: usize = 5;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let out = match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+    let out = match args
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
         ["scenario"] => serde_json::to_value(Scenario::default()).expect("serialises"),
         ["problem", scenario] => problem(&read_scenario(scenario)),
         ["sim", scenario, integrator, reps] => sim(
@@ -38,7 +43,9 @@ fn main() {
         ["gains", n, seed, reps, graph_out] => {
             gains(parse(n), parse(seed), parse(reps), graph_out, false)
         }
-        ["sdp", n, seed, reps, graph_out] => gains(parse(n), parse(seed), parse(reps), graph_out, true),
+        ["sdp", n, seed, reps, graph_out] => {
+            gains(parse(n), parse(seed), parse(reps), graph_out, true)
+        }
         _ => usage("unknown command"),
     };
     println!("{out}");
@@ -50,7 +57,8 @@ fn usage(why: &str) -> ! {
 }
 
 fn parse<T: std::str::FromStr>(s: &str) -> T {
-    s.parse().unwrap_or_else(|_| usage(&format!("not a number: {s}")))
+    s.parse()
+        .unwrap_or_else(|_| usage(&format!("not a number: {s}")))
 }
 
 fn read_scenario(file: &str) -> Scenario {
@@ -97,13 +105,14 @@ fn sim(scenario: &Scenario, integrator: Integrator, reps: usize) -> Value {
         let mut sys = ClosedLoop::new(scenario, &checked);
         let mut y = sys.initial_state(scenario, &checked.ids);
         let start = Instant::now();
-        let stats = integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |_, _, _| {
-            Ok(())
-        })
-        .unwrap_or_else(|e| {
-            eprintln!("bench: {e}");
-            std::process::exit(1)
-        });
+        let stats =
+            integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |_, _, _| {
+                Ok(())
+            })
+            .unwrap_or_else(|e| {
+                eprintln!("bench: {e}");
+                std::process::exit(1)
+            });
         times.push(start.elapsed().as_secs_f64());
         last = Some((stats, y));
     }
@@ -117,9 +126,14 @@ fn sim(scenario: &Scenario, integrator: Integrator, reps: usize) -> Value {
 
 fn gains(n: usize, seed: u64, reps: usize, graph_out: &str, sdp_only: bool) -> Value {
     let topology = spanning_tree_digraph(n, IN_DEGREE, seed);
-    std::fs::write(graph_out, serde_json::to_string(&topology).expect("serialises"))
-        .unwrap_or_else(|e| usage(&format!("{graph_out}: {e}")));
-    let graph = topology.validate().unwrap_or_else(|e| usage(&e.to_string()));
+    std::fs::write(
+        graph_out,
+        serde_json::to_string(&topology).expect("serialises"),
+    )
+    .unwrap_or_else(|e| usage(&format!("{graph_out}: {e}")));
+    let graph = topology
+        .validate()
+        .unwrap_or_else(|e| usage(&e.to_string()));
     let mut times = Vec::with_capacity(reps);
     let mut result = Value::Null;
     for _ in 0..reps.max(1) {

@@ -3,6 +3,7 @@
 
 pub mod input;
 pub mod model;
+
 pub mod controller;
 pub mod integrate;
 pub mod leader;
