@@ -62,7 +62,9 @@ def write(data, out):
         "",
         "Written by `scripts/bench` (do not edit by hand). Raw data: `results.json`. "
         f"Machine: {data['cpus']} CPUs, {data['machine']['release']}; medians of "
-        f"{data['rounds']} interleaved runs, each its own process; total {data['wall_s']:.0f} s.",
+        f"{data['rounds']} interleaved runs, each its own process; total {data['wall_s']:.0f} s; "
+        f"1-min load average {data['load_average_1min'][0]:.1f} at start, "
+        f"{data['load_average_1min'][1]:.1f} at end (the machine is shared).",
         "",
         "| comparison | peer | peer time (s) | elsync | elsync time (s) | ratio peer/elsync"
         " | target | met |",

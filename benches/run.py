@@ -188,8 +188,9 @@ def check_gains(key, cases):
 
 def main():
     WORK.mkdir(parents=True, exist_ok=True)
-    (WORK / "paper_scenario.json").write_text((ROOT / "benches/scenarios/paper.json").read_text())
+    (WORK / "paper_scenario.json").write_text((ROOT / "examples/paper_scenario.json").read_text())
     start = time.time()
+    load_before = os.getloadavg()[0]
     lines = []
 
     def log(s):
@@ -207,6 +208,7 @@ def main():
         "cpus": os.cpu_count(),
         "target_error": TARGET,
         "rounds": ROUNDS,
+        "load_average_1min": [load_before, os.getloadavg()[0]],
     }
     (OUT / "results.json").write_text(json.dumps(data, indent=1, default=str))
     import report
