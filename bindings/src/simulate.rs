@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use elsync::input;
 use elsync::scenario::{Scenario, ScenarioError};
 use elsync::simulate::{run, SimulateError};
-use elsync::summary::ERROR_NAMES;
+use elsync::summary::{ERROR_NAMES, FOLLOWER_COLUMNS, LEADER_COLUMNS};
 use numpy::ndarray::{Array1, Array2, Array3, Axis};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -20,25 +20,15 @@ pub const DICT_SOURCE: &str = "<scenario dict>";
 
 /// The per-follower columns of the time series that form 2-vectors, by result key.
 const VECTORS: [(&str, [&str; 2]); 3] = [
-    ("q", ["q1_rad", "q2_rad"]),
-    ("qd", ["qd1_rad_per_s", "qd2_rad_per_s"]),
-    ("tau", ["tau1_N_m", "tau2_N_m"]),
-];
-
-/// The per-follower error-norm columns, in the order of [`ERROR_NAMES`].
-const ERROR_COLUMNS: [&str; 6] = [
-    "err_q_rad",
-    "err_qd_rad_per_s",
-    "err_x",
-    "err_z",
-    "err_xhat",
-    "err_zhat",
+    ("q", [FOLLOWER_COLUMNS[0], FOLLOWER_COLUMNS[1]]),
+    ("qd", [FOLLOWER_COLUMNS[2], FOLLOWER_COLUMNS[3]]),
+    ("tau", [FOLLOWER_COLUMNS[4], FOLLOWER_COLUMNS[5]]),
 ];
 
 /// The leader's columns, by result key.
 const LEADER: [(&str, [&str; 2]); 2] = [
-    ("q", ["leader_q1_rad", "leader_q2_rad"]),
-    ("qd", ["leader_qd1_rad_per_s", "leader_qd2_rad_per_s"]),
+    ("q", [LEADER_COLUMNS[0], LEADER_COLUMNS[1]]),
+    ("qd", [LEADER_COLUMNS[2], LEADER_COLUMNS[3]]),
 ];
 
 fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
@@ -171,7 +161,8 @@ pub fn simulate<'py>(
         out.set_item(key, values.into_pyarray(py))?;
     }
     let errors = PyDict::new(py);
-    for (name, suffix) in ERROR_NAMES.into_iter().zip(ERROR_COLUMNS) {
+    // The error-norm columns follow q, q̇ and τ, in the order of ERROR_NAMES.
+    for (name, suffix) in ERROR_NAMES.into_iter().zip(&FOLLOWER_COLUMNS[6..]) {
         errors.set_item(name, table.per_follower(&ids, suffix)?.into_pyarray(py))?;
     }
     out.set_item("errors", errors)?;

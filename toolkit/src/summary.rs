@@ -258,25 +258,38 @@ pub fn fit_decay(samples: &[(f64, f64)], floor: f64) -> Option<f64> {
     (slope < 0.0 && r2 >= MIN_R2).then_some(-slope)
 }
 
-/// Column names with units: x₁ is in kg·m² (∫M₁₁ dq₁), x₂ in kg^½·m (∫T₂₂ dq₂), z = ẋ.
+/// The leader's time-series columns (after `t_s`), with units.
+pub const LEADER_COLUMNS: [&str; 4] = [
+    "leader_q1_rad",
+    "leader_q2_rad",
+    "leader_qd1_rad_per_s",
+    "leader_qd2_rad_per_s",
+];
+
+/// Each follower's time-series columns, prefixed `{id}_`: q, q̇, τ, then the error norms in
+/// the order of [`ERROR_NAMES`]. x₁ is in kg·m² (∫M₁₁ dq₁), x₂ in kg^½·m (∫T₂₂ dq₂), z = ẋ.
+pub const FOLLOWER_COLUMNS: [&str; 12] = [
+    "q1_rad",
+    "q2_rad",
+    "qd1_rad_per_s",
+    "qd2_rad_per_s",
+    "tau1_N_m",
+    "tau2_N_m",
+    "err_q_rad",
+    "err_qd_rad_per_s",
+    "err_x",
+    "err_z",
+    "err_xhat",
+    "err_zhat",
+];
+
 fn csv_header(ids: &[String]) -> String {
-    let mut h =
-        String::from("t_s,leader_q1_rad,leader_q2_rad,leader_qd1_rad_per_s,leader_qd2_rad_per_s");
+    let mut h = String::from("t_s");
+    for col in LEADER_COLUMNS {
+        let _ = write!(h, ",{col}");
+    }
     for id in ids {
-        for col in [
-            "q1_rad",
-            "q2_rad",
-            "qd1_rad_per_s",
-            "qd2_rad_per_s",
-            "tau1_N_m",
-            "tau2_N_m",
-            "err_q_rad",
-            "err_qd_rad_per_s",
-            "err_x",
-            "err_z",
-            "err_xhat",
-            "err_zhat",
-        ] {
+        for col in FOLLOWER_COLUMNS {
             let _ = write!(h, ",{id}_{col}");
         }
     }
