@@ -4,11 +4,12 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use elsync::integrate::dopri5::Tolerances;
+use elsync::integrate::Stats;
 use elsync::scenario::{Integrator, Scenario};
 use elsync::simulate::{self, ClosedLoop};
 
-/// Integrates `scenario` without recording; returns (final state, steps).
-fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, usize) {
+/// Integrates `scenario` without recording; returns (final state, integrator work).
+fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, Stats) {
     let checked = scenario.check().unwrap();
     let mut sys = ClosedLoop::new(scenario, &checked);
     let mut y = sys.initial_state(scenario, &checked.ids);
@@ -20,7 +21,7 @@ fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, usize) {
         |_, _, _| Ok(()),
     )
     .unwrap();
-    (y, stats.steps)
+    (y, stats)
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -47,7 +48,7 @@ fn paper(c: &mut Criterion) {
             atol: tol,
             max_steps: 10_000_000,
         });
-        let (y, steps) = integrate(&scenario, integrator);
+        let (y, Stats { steps, .. }) = integrate(&scenario, integrator);
         eprintln!(
             "dopri5 tol {tol:e}: {steps} steps, final-state error {:e}",
             max_diff(&y, &reference)
@@ -58,6 +59,49 @@ fn paper(c: &mut Criterion) {
         });
     }
     g.finish();
+}
+
+/// The same scenario with diffsol's stiff BDF and ESDIRK3(4) (finite-difference Jacobian) at
+/// the tolerances around the loosest reaching a final-state error ≤ 1e-8 against DoPri5 at
+/// rtol = atol = 1e-13 (the reference of benches/run.py): measured, BDF 1.0e-8 at 1e-12 and
+/// 6.4e-9 at 5e-13 (38,000 RHS evaluations); ESDIRK3(4) 2.0e-8 and 1.2e-8. Throughput is
+/// agent-RHS-evaluations.
+fn paper_stiff(c: &mut Criterion) {
+    let scenario = Scenario::default();
+    let mut g = c.benchmark_group("paper_20s_stiff");
+    g.sample_size(10);
+    let (reference, _) = integrate(&scenario, Integrator::Dopri5(tolerances(1e-13)));
+    let methods: [(&str, fn(Tolerances) -> Integrator); 2] =
+        [("bdf", Integrator::Bdf), ("esdirk34", Integrator::Esdirk34)];
+    for (name, make) in methods {
+        for tol in STIFF_TOLERANCES {
+            let integrator = make(tolerances(tol));
+            let (y, stats) = integrate(&scenario, integrator);
+            eprintln!(
+                "{name} tol {tol:e}: {} steps, {} rejected, {} RHS evaluations, final-state error {:e}",
+                stats.steps,
+                stats.rejected,
+                stats.rhs_evaluations,
+                max_diff(&y, &reference)
+            );
+            g.throughput(Throughput::Elements(4 * stats.rhs_evaluations as u64));
+            g.bench_with_input(BenchmarkId::new(name, tol), &integrator, |b, i| {
+                b.iter(|| integrate(&scenario, *i))
+            });
+        }
+    }
+    g.finish();
+}
+
+/// Tolerances of the stiff entries (see `paper_stiff`).
+const STIFF_TOLERANCES: [f64; 2] = [1e-12, 5e-13];
+
+fn tolerances(tol: f64) -> Tolerances {
+    Tolerances {
+        rtol: tol,
+        atol: tol,
+        max_steps: 10_000_000,
+    }
 }
 
 /// A directed ring of 10,000 followers (leader → 1, i → i+1, n → 1), 1 s, RK4 dt = 1e-3.
@@ -79,5 +123,5 @@ fn ring(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, paper, ring);
+criterion_group!(benches, paper, paper_stiff, ring);
 criterion_main!(benches);

@@ -150,6 +150,10 @@ pub enum Integrator {
     },
     /// Dormand–Prince 5(4) with error control.
     Dopri5(Tolerances),
+    /// diffsol's variable-order BDF (stiff, implicit) with error control.
+    Bdf(Tolerances),
+    /// diffsol's ESDIRK3(4) (stiff, implicit) with error control.
+    Esdirk34(Tolerances),
 }
 
 /// Output options.
@@ -401,7 +405,8 @@ impl Scenario {
                 integrator: Integrator::Rk4 { dt },
             } => positive("mode.integrator.dt", dt),
             Mode::Continuous {
-                integrator: Integrator::Dopri5(tol),
+                integrator:
+                    Integrator::Dopri5(tol) | Integrator::Bdf(tol) | Integrator::Esdirk34(tol),
             } => {
                 positive("mode.integrator.rtol", tol.rtol)?;
                 positive("mode.integrator.atol", tol.atol)

@@ -8,7 +8,7 @@
 //! at the end holds the leader's own path integral P₀ (the leader knows its trajectory).
 
 use crate::controller::{ControlOutput, Controller, ControllerState, Message, NeighbourMessages};
-use crate::integrate::{dopri5, rk4, IntegrateError, OdeSystem, Stats};
+use crate::integrate::{dopri5, implicit, rk4, IntegrateError, OdeSystem, Stats};
 use crate::leader::LeaderTrajectory;
 use crate::measurement::{Measurement, PositionSensor};
 use crate::model::{generated, ModelParams};
@@ -418,6 +418,12 @@ pub fn integrate_continuous(
     let result = match integrator {
         Integrator::Rk4 { dt } => rk4::integrate(sys, y, 0.0, horizon, dt, hook),
         Integrator::Dopri5(tol) => dopri5::integrate(sys, y, 0.0, horizon, &tol, hook),
+        Integrator::Bdf(tol) => {
+            implicit::integrate(sys, y, 0.0, horizon, &tol, implicit::Method::Bdf, hook)
+        }
+        Integrator::Esdirk34(tol) => {
+            implicit::integrate(sys, y, 0.0, horizon, &tol, implicit::Method::Esdirk34, hook)
+        }
     };
     result.map_err(|e| match e {
         IntegrateError::Stopped(e) => e,

@@ -1,7 +1,9 @@
-//! Time integrators for the continuous mode: fixed-step classical RK4 ([`rk4`]) and the
-//! adaptive embedded Dormand–Prince 5(4) pair with error control ([`dopri5`]).
+//! Time integrators for the continuous mode: fixed-step classical RK4 ([`rk4`]), the
+//! adaptive embedded Dormand–Prince 5(4) pair with error control ([`dopri5`]) and diffsol's
+//! stiff implicit BDF and ESDIRK3(4) methods ([`implicit`]).
 
 pub mod dopri5;
+pub mod implicit;
 pub mod rk4;
 
 /// An ODE y' = f(t, y). `rhs` takes `&mut self` so systems can keep scratch buffers.
@@ -42,6 +44,14 @@ pub enum IntegrateError<E> {
         max_steps: usize,
         /// Where it stopped (s).
         t: f64,
+    },
+    /// The implicit solver (diffsol) reported a failure.
+    #[error("implicit solver failed at t = {t} s: {message}")]
+    Implicit {
+        /// The solver time when it failed (s).
+        t: f64,
+        /// diffsol's message.
+        message: String,
     },
 }
 

@@ -1,0 +1,207 @@
+//! Stiff implicit integrators from the `diffsol` crate: variable-order BDF and the ESDIRK3(4)
+//! singly diagonally implicit Runge–Kutta pair, both with error control, dense nalgebra
+//! matrices and an LU linear solver.
+//!
+//! The Jacobian–vector product diffsol asks for (it assembles the dense Jacobian from it, one
+//! column per product) is a forward difference of the same right-hand side, J v ≈
+//! (f(y + δv) − f(y))/δ with δ = √ε·(1 + ‖y‖∞)/‖v‖∞; f(y) is cached for the columns of one
+//! Jacobian. Every evaluation, the difference ones included, counts in
+//! [`Stats::rhs_evaluations`].
+
+use std::cell::{Cell, RefCell};
+
+use diffsol::{
+    NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Vector,
+};
+
+use super::dopri5::Tolerances;
+use super::{IntegrateError, OdeSystem, Stats};
+
+/// Which diffsol method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Variable-order (1–5) backward differentiation formulae.
+    Bdf,
+    /// ESDIRK3(4), an L-stable singly diagonally implicit Runge–Kutta pair.
+    Esdirk34,
+}
+
+/// The right-hand side shared by the solver's closures: the system, the evaluation count and
+/// the cached base point (t, y, f(t, y)) of the difference quotients.
+struct Shared<'s, S> {
+    sys: RefCell<&'s mut S>,
+    evaluations: Cell<usize>,
+    base: RefCell<(f64, Vec<f64>, Vec<f64>)>,
+}
+
+impl<S: OdeSystem> Shared<'_, S> {
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.evaluations.set(self.evaluations.get() + 1);
+        self.sys.borrow_mut().rhs(t, y, dy);
+    }
+
+    /// J(t, y)·v by a forward difference.
+    fn jac_mul(&self, t: f64, y: &[f64], v: &[f64], jv: &mut [f64]) {
+        let vmax = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if vmax == 0.0 {
+            jv.fill(0.0);
+            return;
+        }
+        let mut base = self.base.borrow_mut();
+        if base.0 != t || base.1 != y {
+            base.0 = t;
+            base.1.copy_from_slice(y);
+            let mut f0 = std::mem::take(&mut base.2);
+            self.rhs(t, y, &mut f0);
+            base.2 = f0;
+        }
+        let ymax = y.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        let delta = f64::EPSILON.sqrt() * (1.0 + ymax) / vmax;
+        let shifted: Vec<f64> = y.iter().zip(v).map(|(yi, vi)| yi + delta * vi).collect();
+        self.rhs(t, &shifted, jv);
+        for (o, f0) in jv.iter_mut().zip(&base.2) {
+            *o = (*o - f0) / delta;
+        }
+    }
+}
+
+/// Integrates `sys` from `t0` to `t1` with `method`, calling `after_step(sys, t, y)` after
+/// every accepted step (the last one lands on t1).
+///
+/// # Errors
+/// [`IntegrateError::Stopped`] from the callback, [`IntegrateError::TooManySteps`],
+/// [`IntegrateError::Implicit`] when diffsol fails.
+pub fn integrate<S: OdeSystem, E>(
+    sys: &mut S,
+    y: &mut [f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+    method: Method,
+    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+) -> Result<Stats, IntegrateError<E>> {
+    let n = sys.dim();
+    let shared = Shared {
+        sys: RefCell::new(sys),
+        evaluations: Cell::new(0),
+        base: RefCell::new((f64::NAN, vec![0.0; n], vec![0.0; n])),
+    };
+    let y0 = y.to_vec();
+    let failed = |e: diffsol::DiffsolError| IntegrateError::Implicit {
+        t: t0,
+        message: e.to_string(),
+    };
+    let mut problem = OdeBuilder::<NalgebraMat<f64>>::new()
+        .t0(t0)
+        .rtol(tol.rtol)
+        .atol([tol.atol])
+        .rhs_implicit(
+            |x, _p, t, dy| shared.rhs(t, x, dy),
+            |x, _p, t, v, jv| shared.jac_mul(t, x, v, jv),
+        )
+        .init(|_p, _t, y| y.copy_from_slice(&y0), n)
+        .build()
+        .map_err(failed)?;
+    problem.ode_options.max_number_timesteps = tol.max_steps;
+    let mut hook = |t: f64, state: &[f64]| -> Result<(), E> {
+        let mut sys = shared.sys.borrow_mut();
+        after_step(&mut sys, t, state)
+    };
+    let steps = match method {
+        Method::Bdf => drive(
+            problem.bdf::<NalgebraLU<f64>>().map_err(failed)?,
+            t1,
+            y,
+            &mut hook,
+        ),
+        Method::Esdirk34 => drive(
+            problem.esdirk34::<NalgebraLU<f64>>().map_err(failed)?,
+            t1,
+            y,
+            &mut hook,
+        ),
+    }?;
+    Ok(Stats {
+        rhs_evaluations: shared.evaluations.get(),
+        ..steps
+    })
+}
+
+/// Steps `solver` to `t1`, copying each accepted state into `y` and handing it to `hook`;
+/// returns steps and rejected steps (error-test failures).
+fn drive<'a, Eqn, Sv, E>(
+    mut solver: Sv,
+    t1: f64,
+    y: &mut [f64],
+    hook: &mut impl FnMut(f64, &[f64]) -> Result<(), E>,
+) -> Result<Stats, IntegrateError<E>>
+where
+    Eqn: OdeEquations<T = f64> + 'a,
+    Sv: OdeSolverMethod<'a, Eqn>,
+{
+    let failed = |t: f64, e: diffsol::DiffsolError| IntegrateError::Implicit {
+        t,
+        message: e.to_string(),
+    };
+    solver
+        .set_stop_time(t1)
+        .map_err(|e| failed(solver.state().t, e))?;
+    loop {
+        let reason = solver.step().map_err(|e| failed(solver.state().t, e))?;
+        let state = solver.state();
+        y.copy_from_slice(&state.y.clone_as_vec());
+        hook(state.t, y).map_err(IntegrateError::Stopped)?;
+        if matches!(reason, OdeSolverStopReason::TstopReached) {
+            break;
+        }
+    }
+    let stats = solver.get_statistics();
+    Ok(Stats {
+        steps: stats.number_of_steps,
+        rejected: stats.number_of_error_test_failures,
+        rhs_evaluations: 0,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = A y with A = [[-1000, 1], [0, -1]]: eigenvalues −1000 and −1.
+    struct Stiff;
+
+    impl OdeSystem for Stiff {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy[0] = -1000.0 * y[0] + y[1];
+            dy[1] = -y[1];
+        }
+    }
+
+    #[test]
+    fn difference_jacobian_matches_the_matrix() {
+        let mut sys = Stiff;
+        let shared = Shared {
+            sys: RefCell::new(&mut sys),
+            evaluations: Cell::new(0),
+            base: RefCell::new((f64::NAN, vec![0.0; 2], vec![0.0; 2])),
+        };
+        let mut jv = [0.0; 2];
+        shared.jac_mul(0.0, &[0.3, -0.7], &[1.0, 0.0], &mut jv);
+        // Linear f: the difference quotient is exact up to rounding of δ ≈ 1.5e-8 (≈ 1e-5
+        // relative on the 1000 entry).
+        assert!(
+            (jv[0] + 1000.0).abs() < 1e-4 && jv[1].abs() < 1e-9,
+            "{jv:?}"
+        );
+        shared.jac_mul(0.0, &[0.3, -0.7], &[0.0, 1.0], &mut jv);
+        assert!(
+            (jv[0] - 1.0).abs() < 1e-4 && (jv[1] + 1.0).abs() < 1e-6,
+            "{jv:?}"
+        );
+        // The base f(y) was evaluated once for both columns.
+        assert_eq!(shared.evaluations.get(), 3);
+    }
+}
