@@ -109,7 +109,6 @@ def simulation(log):
         raise SystemExit(f"bench: references disagree by {agree:.2e} > {REF_AGREE}")
     methods = {
         "elsync DoPri5": lambda tol: elsync_sim(scen, {"kind": "dopri5", "rtol": tol, "atol": tol}),
-        "elsync BDF": lambda tol: elsync_sim(scen, {"kind": "bdf", "rtol": tol, "atol": tol}),
         "scipy RK45": lambda tol: peer_sim(problem, "scipy-RK45", tol),
         "scipy DOP853": lambda tol: peer_sim(problem, "scipy-DOP853", tol),
         "CasADi cvodes (BDF)": lambda tol: peer_sim(problem, "casadi-cvodes", tol),

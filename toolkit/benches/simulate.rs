@@ -24,6 +24,9 @@ fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, Stats) {
     (y, stats)
 }
 
+/// A stiff integrator kind from its tolerances.
+type MakeIntegrator = fn(Tolerances) -> Integrator;
+
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
@@ -71,7 +74,7 @@ fn paper_stiff(c: &mut Criterion) {
     let mut g = c.benchmark_group("paper_20s_stiff");
     g.sample_size(10);
     let (reference, _) = integrate(&scenario, Integrator::Dopri5(tolerances(1e-13)));
-    let methods: [(&str, fn(Tolerances) -> Integrator); 2] =
+    let methods: [(&str, MakeIntegrator); 2] =
         [("bdf", Integrator::Bdf), ("esdirk34", Integrator::Esdirk34)];
     for (name, make) in methods {
         for tol in STIFF_TOLERANCES {

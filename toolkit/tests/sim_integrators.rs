@@ -17,6 +17,9 @@ fn tol(t: f64) -> Tolerances {
     }
 }
 
+/// A stiff integrator kind from its tolerances.
+type MakeIntegrator = fn(Tolerances) -> Integrator;
+
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
@@ -107,7 +110,7 @@ fn paper_2s(integrator: Integrator) -> Vec<f64> {
 #[test]
 fn stiff_methods_agree_with_dopri5_on_the_paper_loop() {
     let reference = paper_2s(Integrator::Dopri5(tol(1e-13)));
-    let methods: [(&str, fn(Tolerances) -> Integrator); 2] =
+    let methods: [(&str, MakeIntegrator); 2] =
         [("bdf", Integrator::Bdf), ("esdirk34", Integrator::Esdirk34)];
     for (name, make) in methods {
         let loose = max_diff(&paper_2s(make(tol(1e-10))), &reference);

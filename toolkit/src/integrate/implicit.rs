@@ -66,11 +66,12 @@ impl<S: OdeSystem> Shared<'_, S> {
 }
 
 /// Integrates `sys` from `t0` to `t1` with `method`, calling `after_step(sys, t, y)` after
-/// every accepted step (the last one lands on t1).
+/// every accepted step (the last one lands on t1). `tol.max_steps` bounds the accepted steps
+/// (diffsol's `max_number_timesteps`).
 ///
 /// # Errors
-/// [`IntegrateError::Stopped`] from the callback, [`IntegrateError::TooManySteps`],
-/// [`IntegrateError::Implicit`] when diffsol fails.
+/// [`IntegrateError::Stopped`] from the callback, [`IntegrateError::Implicit`] when diffsol
+/// fails (including more than `tol.max_steps` steps).
 pub fn integrate<S: OdeSystem, E>(
     sys: &mut S,
     y: &mut [f64],
