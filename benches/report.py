@@ -8,24 +8,46 @@ import matplotlib.pyplot as plt  # noqa: E402
 GIB = 1024.0
 
 
-def _best(cases, prefix, matched=True):
-    c = {k: v for k, v in cases.items() if k.startswith(prefix)}
-    if matched:
-        c = {k: v for k, v in c.items() if v["error"] <= 1e-8}
+def _tol(x):
+    """1e-10, 5e-13 (not 1e-010 or 5e-13 with a padded exponent)."""
+    return f"{x:g}".replace("e-0", "e-")
+
+
+def _best(cases, prefix, target):
+    """The fastest adaptive method of `prefix` whose error is ≤ target."""
+    c = {
+        k: v
+        for k, v in cases.items()
+        if k.startswith(prefix) and v["tolerance"] is not None and v["error"] <= target
+    }
     k = min(c, key=lambda k: c[k]["median_s"])
-    return k, c[k]
+    return f"{k} (rtol = atol = {_tol(c[k]['tolerance'])})", c[k]
+
+
+OWN_RK4 = "elsync RK4 dt=1e-4"
+
+
+def _rk4_peers(sim):
+    """The peers' fixed-step RK4 runs (compared with OWN_RK4, method to method)."""
+    return [k for k, v in sim.items() if v["tolerance"] is None and not k.startswith("elsync")]
+
+
+def _c_peer(sim):
+    """(name, case) of the generated-C peer, the one run that records compiler flags."""
+    return next((k, v) for k, v in sim.items() if "cflags" in v)
 
 
 def rows(data):
-    """(comparison, peer, peer s, elsync, elsync s, ratio, target ratio)."""
+    """(comparison, peer, peer s, elsync, elsync s, target ratio)."""
     sim = data["simulation"]["paper"]
-    en, el = _best(sim, "elsync")
+    target_error = data["target_error"]
+    en, el = _best(sim, "elsync", target_error)
     out = []
     for prefix, target in (("scipy", 200), ("CasADi", 10)):
-        pn, p = _best(sim, prefix)
+        pn, p = _best(sim, prefix, target_error)
         out.append(
             (
-                "closed loop to error ≤ 1e-8, best vs best",
+                f"closed loop to error ≤ {_tol(target_error)}, best vs best",
                 pn,
                 p["median_s"],
                 en,
@@ -33,16 +55,18 @@ def rows(data):
                 target,
             )
         )
-    out.append(
-        (
-            "closed loop, RK4 dt = 1e-4 (own method)",
-            "CasADi RK4 dt=1e-4",
-            sim["CasADi RK4 dt=1e-4"]["median_s"],
-            "elsync RK4 dt=1e-4",
-            sim["elsync RK4 dt=1e-4"]["median_s"],
-            1,
+    own = sim[OWN_RK4]
+    for peer in _rk4_peers(sim):
+        out.append(
+            (
+                "closed loop, RK4 dt = 1e-4 (own method)",
+                f"{peer} (gcc {sim[peer]['cflags']})" if "cflags" in sim[peer] else peer,
+                sim[peer]["median_s"],
+                OWN_RK4,
+                own["median_s"],
+                1,
+            )
         )
-    )
     targets = {"numpy dense": 5, "scipy.sparse iterative": 1, "CVXPY+Clarabel": 1}
     for key, cases in data["gains"].items():
         for peer, c in cases.items():
@@ -52,6 +76,26 @@ def rows(data):
             label = f"gains {key}" if key.startswith("n=") else key
             out.append((label, peer, c["median_s"], "elsync", cases["elsync"]["median_s"], target))
     return out
+
+
+def _sdp_200(r):
+    """The SDP at n = 200: elsync does not solve it; CVXPY+Clarabel alone, as measured."""
+    head = (
+        "- SDP n = 200: elsync's SDP stops at 100 followers (`SDP_LIMIT` in gains/src/sdp.rs; "
+        "clarabel's PSD-cone block grows like n⁴), so there is no elsync time and no ratio. "
+        "CVXPY+Clarabel "
+        f"alone on the same n = 200 digraph, one run, limits {r['limits']['wall_s']:g} s wall "
+        f"time and {r['limits']['rss_mib'] / GIB:g} GiB RSS: "
+    )
+    if r["finished"]:
+        return head + (
+            f"finished, {r['median_s']:.1f} s solve ({r['wall_s']:.1f} s for the process), "
+            f"peak RSS {r['peak_rss_mib']:.0f} MiB, t = {r['result']['t']:.6g}."
+        )
+    return head + (
+        f"did **not** finish: stopped after {r['wall_s']:.0f} s ({r['stopped_by']}), peak RSS "
+        f"{r['peak_rss_mib']:.0f} MiB by then."
+    )
 
 
 def write(data, out):
@@ -81,19 +125,41 @@ def write(data, out):
         "",
         f"Error = max over the final ODE state of |y − y_ref| at t = 20 s; reference elsync "
         f"DoPri5 1e-13, agreeing with scipy DOP853 1e-13 to {sim['reference_agreement']:.1e}. "
-        "Tolerance = the loosest rtol = atol of 1e-7 … 1e-12 reaching 1e-8.",
+        "Tolerance: the same rule for every adaptive method, elsync's and the peers': rtol = "
+        "atol on the ladder 1e-7, 5e-8, 2e-8, 1e-8, …, 2e-13, 1e-13 (1, 2, 5 per decade), "
+        "searched coarse to fine: the decades 1e-7, 1e-8, … in turn down to the first, d, whose "
+        f"error is ≤ {_tol(data['target_error'])}; then 5d and 2d, looser first; the first of 5d, "
+        "2d, d reaching the target is timed. The best-vs-best rows take the fastest elsync "
+        "method (DoPri5 or BDF) against each peer's fastest, all at their chosen tolerances.",
         "",
         "| method | tolerance | error | RHS evaluations | µs per RHS evaluation | median (s) |"
         " peak RSS (MiB) |",
         "|---|---|---|---|---|---|---|",
     ]
     for k, v in sim["paper"].items():
-        tol = "fixed step" if v["tolerance"] is None else f"{v['tolerance']:g}"
+        tol = "fixed step" if v["tolerance"] is None else _tol(v["tolerance"])
         lines.append(
             f"| {k} | {tol} | {v['error']:.2e} | {v['rhs_evaluations']} | "
             f"{1e6 * v['median_s'] / v['rhs_evaluations']:.3g} | "
             f"{v['median_s']:.4g} | {v['peak_rss_mib']:.0f} |"
         )
+    lines += ["", "Tolerance search (rtol = atol → error):", ""]
+    for k, v in sim["paper"].items():
+        if v["tolerance"] is not None:
+            tried = ", ".join(f"{_tol(float(t))} → {e:.2e}" for t, e in v["ladder_tried"].items())
+            lines.append(f"- {k}: {tried}")
+    cn, c = _c_peer(sim["paper"])
+    rk4_diffs = ", ".join(
+        f"{k} {sim['paper'][k]['max_diff_from_elsync_rk4']:.1e}" for k in _rk4_peers(sim["paper"])
+    )
+    lines += [
+        "",
+        f"{cn}: CasADi's CodeGenerator writes C for the SX right-hand side of "
+        "`benches/peers/casadi_loop.py`; the hand-written driver `benches/peers/rk4.c` runs the "
+        f"RK4 loop (timed with clock_gettime); both compiled with `gcc {c['cflags']}` (no "
+        "-march=native) into a temporary directory on every run. Final states against elsync's "
+        f"RK4 dt = 1e-4 (run.py's RK4_AGREE: ≤ 1e-10): {rk4_diffs}.",
+    ]
     ring = sim["ring_10000"]
     gn = data["gains"]
     peer_rss = gn["n=100000"]["scipy.sparse iterative"]["peak_rss_mib"]
@@ -116,8 +182,13 @@ def write(data, out):
                 f"- {key}, {name}: {c['median_s']:.4g} s, "
                 f"{c['peak_rss_mib']:.0f} MiB, {c['result']}"
             )
+    lines += ["", "## Not compared (and why)", "", _sdp_200(data["sdp_n200_peer_alone"])]
+    lines.append(
+        "- spsolve / shift-invert eigsh at n = 100,000: not run; SuperLU's fill-in on these "
+        "digraphs did not finish in 7 minutes when run by hand (benches/README.md)."
+    )
     (out / "results.md").write_text("\n".join(lines) + "\n")
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = plt.subplots(figsize=(9, 1 + 0.5 * len(table)))
     labels = [f"{c}\n{p}" for c, p, *_ in table]
     ratios = [ps / es for _, _, ps, _, es, _ in table]
     ax.barh(labels, ratios, color="tab:blue")

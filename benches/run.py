@@ -3,15 +3,18 @@ results.json, ratios.svg). Started by scripts/bench; see benches/README.md.
 
 Accuracy: error = max_k |y_k(20 s) − y_ref,k| over the whole final ODE state (absolute;
 entries are O(1)–O(50)); the reference is elsync's DoPri5 at rtol = atol = 1e-13, checked
-against scipy's DOP853 at 1e-13 (they must agree to REF_AGREE). For each adaptive method the
-loosest tolerance of LADDER whose error is ≤ TARGET is timed ("matched accuracy").
-Every run is its own process (peak RSS from os.wait4); timed runs are interleaved over
-ROUNDS rounds and the median is reported."""
+against scipy's DOP853 at 1e-13 (they must agree to REF_AGREE). Every adaptive method, elsync's
+and the peers' alike, is timed at a tolerance rtol = atol of LADDER (1, 2, 5 per decade,
+1e-7 … 1e-13) reaching error ≤ TARGET ("matched accuracy"), found by match_accuracy's
+coarse-to-fine rule. RK4 dt = 1e-4 is compared method to method; the peers' final states must
+equal elsync's to RK4_AGREE. Every run is its own process (peak RSS from os.wait4); timed runs
+are interleaved over ROUNDS rounds and the median is reported."""
 
 import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -26,8 +29,16 @@ PEERS = ROOT / "benches/peers"
 ENV = {**os.environ, "PYTHONPATH": f"{PEERS}:{ROOT / 'symbolic'}"}
 TARGET = 1e-8
 REF_AGREE = 1e-9  # two tight references from different methods must agree this well
-LADDER = [1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12]
+# 1e-7, then 5, 2, 1 × 10^-e for e = 8 … 13, loosest first (decimal literals, not products)
+LADDER = [1e-7] + [float(f"{m}e-{e}") for e in range(8, 14) for m in (5, 2, 1)]
+# Same method on the same grid: the final states differ by rounding only (measured ≈ 3e-13
+# over 800,000 evaluations); RK4's own error here is 3e-8, so a different method or grid
+# would show far above this.
+RK4_AGREE = 1e-10
 ROUNDS = 3
+# CVXPY+Clarabel alone at n = 200 (elsync's SDP stops at 100 followers): stopped beyond these.
+SDP_200_LIMIT_S = 120.0
+SDP_200_LIMIT_MIB = 4096.0
 
 
 def run(cmd):
@@ -43,6 +54,45 @@ def run(cmd):
     return result
 
 
+def rss_mib(pid):
+    """Current resident set of a running process (MiB), 0 once it is gone."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1]) / 1024
+    except FileNotFoundError:
+        pass
+    return 0.0
+
+
+def run_limited(cmd, limit_s, limit_mib):
+    """One process stopped (SIGKILL) beyond limit_s of wall time or limit_mib of RSS (polled
+    every 0.2 s): {"finished": True, **its JSON} or {"finished": False, "stopped_by": ...};
+    wall_s and peak_rss_mib (os.wait4) either way."""
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=ENV, text=True)
+    stopped_by = None
+    while proc.poll() is None and stopped_by is None:
+        if time.perf_counter() - start > limit_s:
+            stopped_by = f"wall time > {limit_s:g} s"
+        elif rss_mib(proc.pid) > limit_mib:
+            stopped_by = f"RSS > {limit_mib:g} MiB"
+        else:
+            time.sleep(0.2)
+    if stopped_by:
+        proc.kill()
+    out = proc.stdout.read()
+    _, status, usage = os.wait4(proc.pid, 0)
+    wall = time.perf_counter() - start
+    base = {"wall_s": wall, "peak_rss_mib": usage.ru_maxrss / 1024}
+    if stopped_by:
+        return {"finished": False, "stopped_by": stopped_by, **base}
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise SystemExit(f"bench: {' '.join(map(str, cmd))} exited with status {status}")
+    return {"finished": True, **json.loads(out), **base}
+
+
 def elsync_sim(scenario, integrator):
     return [BENCH, "sim", scenario, json.dumps(integrator), "1"]
 
@@ -56,13 +106,27 @@ def error(r, ref):
 
 
 def match_accuracy(name, make, ref, log):
-    """The loosest tolerance of LADDER reaching TARGET, with its first run."""
-    for tol in LADDER:
+    """A tolerance of LADDER reaching TARGET, coarse to fine: the decades 1e-7, 1e-8, … in turn
+    down to the first, d, whose error is ≤ TARGET; then 5d and 2d, looser first; the first of
+    5d, 2d, d that reaches TARGET is taken (d alone if d = 1e-7). Returns the tolerance, its
+    run and every tolerance tried with its error."""
+    tried = {}
+
+    def attempt(tol):
         r = run(make(tol))
-        e = error(r, ref)
+        tried[tol] = e = error(r, ref)
         log(f"  {name} tol={tol:g}: error {e:.2e}, {r['median_s']:.4f} s")
-        if e <= TARGET:
-            return tol, r
+        return r if e <= TARGET else None
+
+    for i in range(0, len(LADDER), 3):  # the decades sit at 0, 3, 6, …
+        hit = attempt(LADDER[i])
+        if hit is None:
+            continue
+        for looser in LADDER[max(i - 2, 0) : i]:  # 5d, 2d
+            r = attempt(looser)
+            if r is not None:
+                return looser, r, tried
+        return LADDER[i], hit, tried
     raise SystemExit(f"bench: {name} never reached error {TARGET} on {LADDER}")
 
 
@@ -95,7 +159,8 @@ def ring_scenario(n, path):
         json.dump(s, f)
 
 
-def simulation(log):
+def simulation(log, build):
+    """The closed loop; `build` is a scratch directory for the generated C peer."""
     scen = WORK / "paper_scenario.json"
     problem = WORK / "paper_problem.json"
     problem.write_text(json.dumps(run([BENCH, "problem", scen])))
@@ -107,31 +172,42 @@ def simulation(log):
     log(f"  references agree to {agree:.2e}")
     if agree > REF_AGREE:
         raise SystemExit(f"bench: references disagree by {agree:.2e} > {REF_AGREE}")
+
+    def elsync_adaptive(kind):
+        return lambda tol: elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol})
+
     methods = {
-        "elsync DoPri5": lambda tol: elsync_sim(scen, {"kind": "dopri5", "rtol": tol, "atol": tol}),
+        "elsync DoPri5": elsync_adaptive("dopri5"),
+        "elsync BDF": elsync_adaptive("bdf"),
         "scipy RK45": lambda tol: peer_sim(problem, "scipy-RK45", tol),
         "scipy DOP853": lambda tol: peer_sim(problem, "scipy-DOP853", tol),
         "CasADi cvodes (BDF)": lambda tol: peer_sim(problem, "casadi-cvodes", tol),
     }
-    cases, tols = {}, {}
+    cases, extra = {}, {}
     for name, make in methods.items():
-        tol, first = match_accuracy(name, make, ref, log)
+        tol, first, tried = match_accuracy(name, make, ref, log)
         cases[name] = (make(tol), first)
-        tols[name] = tol
+        extra[name] = {"tolerance": tol, "ladder_tried": tried}
+    log("CasADi-generated C + C RK4 loop: generating and compiling")
+    c_build = run([PY, PEERS / "casadi_c.py", problem, build])
     rk4 = {
         "elsync RK4 dt=1e-4": elsync_sim(scen, {"kind": "rk4", "dt": 1e-4}),
         "CasADi RK4 dt=1e-4": peer_sim(problem, "casadi-rk4", 1e-4),
+        C_RK4: [*c_build["command"], "1e-4"],
     }
     for name, cmd in rk4.items():
         cases[name] = (cmd, run(cmd))
-        tols[name] = None
+        extra[name] = {"tolerance": None}
+    extra[C_RK4]["cflags"] = c_build["cflags"]
     results = interleave(cases, log)
+    own = np.array(results["elsync RK4 dt=1e-4"]["final_state"])
+    for name in ("CasADi RK4 dt=1e-4", C_RK4):
+        check_rk4(name, results[name], results["elsync RK4 dt=1e-4"], log)
+        extra[name]["max_diff_from_elsync_rk4"] = error(results[name], own)
     for name, r in results.items():
         r["error"] = error(r, ref)
-        r["tolerance"] = tols[name]
+        r.update(extra[name])
         del r["final_state"]
-    e = abs(results["elsync RK4 dt=1e-4"]["error"] - results["CasADi RK4 dt=1e-4"]["error"])
-    log(f"  RK4 dt=1e-4: elsync and CasADi errors differ by {e:.2e}")
     ring = WORK / "ring_10000.json"
     ring_scenario(10_000, ring)
     log("10,000-follower ring, 1 s, RK4 dt=1e-3")
@@ -140,6 +216,21 @@ def simulation(log):
     r["agent_steps_per_s"] = 10_000 * 1000 / r["median_s"]
     log(f"  {r['median_s']:.3f} s, {r['peak_rss_mib']:.0f} MiB")
     return {"reference_agreement": agree, "paper": results, "ring_10000": r}
+
+
+C_RK4 = "CasADi-generated C + C RK4 loop dt=1e-4"
+
+
+def check_rk4(name, peer, own, log):
+    """A peer's RK4 is elsync's method on elsync's grid: same evaluation count, final states
+    equal to RK4_AGREE."""
+    d = error(peer, np.array(own["final_state"]))
+    log(f"  {name}: final state differs from elsync RK4's by {d:.2e}")
+    if peer["rhs_evaluations"] != own["rhs_evaluations"] or d > RK4_AGREE:
+        raise SystemExit(
+            f"bench: {name} is not elsync's RK4: {peer['rhs_evaluations']} evaluations "
+            f"(elsync {own['rhs_evaluations']}), final states differ by {d:.2e} > {RK4_AGREE}"
+        )
 
 
 GAINS_SEED = 1  # the gains crate's own benchmark graphs (gains/benches/README.md)
@@ -174,6 +265,21 @@ def gains(log):
     return results
 
 
+def sdp_200_peer_alone(log):
+    """CVXPY+Clarabel at n = 200, one run within SDP_200_LIMIT_S and SDP_200_LIMIT_MIB; elsync
+    is not run (its SDP stops at 100 followers, gains/src/sdp.rs), so there is no ratio."""
+    graph = WORK / "graph_200.json"
+    run([BENCH, "gains", "200", str(GAINS_SEED), "1", graph])  # writes the same digraph
+    log("SDP n=200, CVXPY+Clarabel alone")
+    r = run_limited([PY, PEERS / "gains.py", graph, "sdp"], SDP_200_LIMIT_S, SDP_200_LIMIT_MIB)
+    r["limits"] = {"wall_s": SDP_200_LIMIT_S, "rss_mib": SDP_200_LIMIT_MIB}
+    if r["finished"]:
+        log(f"  {r['median_s']:.1f} s (solve), {r['peak_rss_mib']:.0f} MiB, t = {r['result']}")
+    else:
+        log(f"  stopped after {r['wall_s']:.0f} s ({r['stopped_by']}), {r['peak_rss_mib']:.0f} MiB")
+    return r
+
+
 def check_gains(key, cases):
     """Every peer's numbers agree with elsync's (relative 1e-6: iterative eigensolvers and
     an interior-point SDP are converged to about that)."""
@@ -197,12 +303,15 @@ def main():
         print(s, flush=True)
         lines.append(s)
 
-    sim = simulation(log)
+    with tempfile.TemporaryDirectory(prefix="elsync-bench-") as build:
+        sim = simulation(log, Path(build))
     gn = gains(log)
+    sdp_200 = sdp_200_peer_alone(log)
     total = time.time() - start
     data = {
         "simulation": sim,
         "gains": gn,
+        "sdp_n200_peer_alone": sdp_200,
         "wall_s": total,
         "machine": {"release": os.uname().release, "machine": os.uname().machine},
         "cpus": os.cpu_count(),
