@@ -7,6 +7,12 @@
 //! (f(y + δv) − f(y))/δ with δ = √ε·(1 + ‖y‖∞)/‖v‖∞; f(y) is cached for the columns of one
 //! Jacobian. Every evaluation, the difference ones included, counts in
 //! [`Stats::rhs_evaluations`].
+//!
+//! A Jacobian therefore costs n + 1 evaluations (38 on the paper's loop, where a BDF step
+//! needs ≈ 1.25 Newton iterations of one evaluation each). BDF re-evaluates it every
+//! [`BDF_JACOBIAN_STEPS`] steps instead of diffsol's default 50 (CVODE's MSBJ); diffsol still
+//! re-evaluates it when Newton fails to converge, and refactorises the Newton matrix I − hγJ
+//! as before (every 20 steps, after step-size changes over 30 % and error-test failures).
 
 use std::cell::{Cell, RefCell};
 
@@ -16,6 +22,15 @@ use diffsol::{
 
 use super::dopri5::Tolerances;
 use super::{IntegrateError, OdeSystem, Stats};
+
+/// Steps between BDF's scheduled Jacobian re-evaluations. On the paper's loop (tanh,
+/// ε = 0.01, 20 s, rtol = atol = 1e-12) diffsol's default of 50 spends 13,110 of 34,290
+/// evaluations on 345 Jacobians; at 200 the run takes 24,876 evaluations (86 Jacobians) with
+/// the same final error (1.10e-8 against 1.02e-8) and Newton iterations per step (1.26
+/// against 1.23). Not applied to ESDIRK3(4), whose stage iterations then fail to converge and
+/// shrink the step: at rtol = atol = 1e-10 its 140,554 evaluations become 154,336 at 200 and
+/// 469,363 with no scheduled re-evaluation at all.
+pub const BDF_JACOBIAN_STEPS: usize = 200;
 
 /// Which diffsol method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,6 +119,9 @@ pub fn integrate<S: OdeSystem, E>(
         .build()
         .map_err(failed)?;
     problem.ode_options.max_number_timesteps = tol.max_steps;
+    if method == Method::Bdf {
+        problem.ode_options.update_rhs_jacobian_after_steps = BDF_JACOBIAN_STEPS;
+    }
     let mut hook = |t: f64, state: &[f64]| -> Result<(), E> {
         let mut sys = shared.sys.borrow_mut();
         after_step(&mut sys, t, state)
