@@ -17,7 +17,7 @@ pub struct Tolerances {
     pub max_steps: usize,
 }
 
-fn default_max_steps() -> usize {
+pub(super) fn default_max_steps() -> usize {
     10_000_000
 }
 
@@ -141,7 +141,7 @@ fn error_norm(y: &[f64], ynew: &[f64], k: &[Vec<f64>; 7], h: f64, tol: &Toleranc
 }
 
 /// A first step from the size of y and f (Hairer–Wanner's simple estimate).
-fn initial_step(y: &[f64], f: &[f64], tol: &Tolerances, span: f64) -> f64 {
+pub(super) fn initial_step(y: &[f64], f: &[f64], tol: &Tolerances, span: f64) -> f64 {
     let scale = |v: f64| tol.atol + tol.rtol * v.abs();
     let d0 = rms(y.iter().map(|&v| v / scale(v)));
     let d1 = rms(y.iter().zip(f).map(|(&v, &fv)| fv / scale(v)));

@@ -1,10 +1,13 @@
 //! Time integrators for the continuous mode: fixed-step classical RK4 ([`rk4`]), the
-//! adaptive embedded Dormand–Prince 5(4) pair with error control ([`dopri5`]) and diffsol's
-//! stiff implicit BDF and ESDIRK3(4) methods ([`implicit`]).
+//! adaptive embedded Dormand–Prince pairs 5(4) ([`dopri5`]) and 8(5,3) ([`dop853`]) with
+//! error control, diffsol's stiff implicit BDF and ESDIRK3(4) methods ([`implicit`]), and
+//! DOP853 followed by BDF from a given time ([`switched`]).
 
+pub mod dop853;
 pub mod dopri5;
 pub mod implicit;
 pub mod rk4;
+pub mod switched;
 
 /// An ODE y' = f(t, y). `rhs` takes `&mut self` so systems can keep scratch buffers.
 pub trait OdeSystem {
