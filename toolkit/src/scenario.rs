@@ -21,6 +21,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::controller::{Gains, Switching};
 use crate::integrate::dopri5::Tolerances;
+use crate::integrate::switched::Switched;
 use crate::leader::LeaderTrajectory;
 use crate::model::RobotParams;
 
@@ -154,6 +155,9 @@ pub enum Integrator {
     Bdf(Tolerances),
     /// diffsol's ESDIRK3(4) (stiff, implicit) with error control.
     Esdirk34(Tolerances),
+    /// DOP853 (explicit, order 8) up to `switch_at`, diffsol's BDF after it, both with error
+    /// control at the same tolerances.
+    Dop853Bdf(Switched),
 }
 
 /// Output options.
@@ -410,6 +414,13 @@ impl Scenario {
             } => {
                 positive("mode.integrator.rtol", tol.rtol)?;
                 positive("mode.integrator.atol", tol.atol)
+            }
+            Mode::Continuous {
+                integrator: Integrator::Dop853Bdf(opts),
+            } => {
+                positive("mode.integrator.rtol", opts.rtol)?;
+                positive("mode.integrator.atol", opts.atol)?;
+                non_negative("mode.integrator.switch_at", opts.switch_at)
             }
             Mode::Sampled {
                 h,

@@ -424,6 +424,9 @@ pub fn integrate_continuous(
         Integrator::Esdirk34(tol) => {
             implicit::integrate(sys, y, 0.0, horizon, &tol, implicit::Method::Esdirk34, hook)
         }
+        Integrator::Dop853Bdf(opts) => {
+            crate::integrate::switched::integrate(sys, y, 0.0, horizon, &opts, hook)
+        }
     };
     result.map_err(|e| match e {
         IntegrateError::Stopped(e) => e,

@@ -1,9 +1,11 @@
-//! The stiff implicit integrators (diffsol's BDF and ESDIRK3(4)): a linear stiff ODE with a
-//! known solution, and agreement with DoPri5 on the paper's closed loop.
+//! The stiff implicit integrators (diffsol's BDF and ESDIRK3(4)) and the DOP853-then-BDF
+//! combination: a linear stiff ODE with a known solution, and agreement with DoPri5 on the
+//! paper's closed loop.
 
 use elsync::integrate::dopri5::{self, Tolerances};
 use elsync::integrate::implicit::{self, Method};
-use elsync::integrate::OdeSystem;
+use elsync::integrate::switched::{self, Switched};
+use elsync::integrate::{dop853, OdeSystem};
 use elsync::scenario::{Integrator, Mode, Scenario};
 use elsync::simulate;
 
@@ -101,17 +103,32 @@ fn paper_2s(integrator: Integrator) -> Vec<f64> {
     simulate::run(&s).unwrap().final_state
 }
 
-/// On the paper's closed loop (tanh, ε = 0.01) over 2 s, BDF and ESDIRK3(4) at
-/// rtol = atol = 1e-12 reach DoPri5's final state at 1e-13 to 1e-6 (the bound of the
-/// DoPri5-vs-RK4 test in sim_modes.rs; measured: 6e-8 and 2e-7 — the implicit methods' global
-/// error on this loop is 1e4–1e5 × their tolerance), and tightening the tolerance from 1e-10
-/// to 1e-12 shrinks the difference at least tenfold (measured: 3.5e-6 → 6e-8 for BDF), so the
-/// agreement is convergence, not coincidence.
+/// DOP853 for the first second, BDF after it.
+fn switched_at_1s(t: Tolerances) -> Integrator {
+    Integrator::Dop853Bdf(Switched {
+        rtol: t.rtol,
+        atol: t.atol,
+        max_steps: t.max_steps,
+        switch_at: 1.0,
+    })
+}
+
+/// On the paper's closed loop (tanh, ε = 0.01) over 2 s, BDF, ESDIRK3(4) and DOP853-then-BDF
+/// (hand-over at 1 s) at rtol = atol = 1e-12 reach DoPri5's final state at 1e-13 to 1e-6 (the
+/// bound of the DoPri5-vs-RK4 test in sim_modes.rs; measured: 7e-8, 2e-7 and 1e-9 — the
+/// implicit methods' global error on this loop is 1e3–1e5 × their tolerance), and tightening
+/// the tolerance from 1e-10 to 1e-12 shrinks the difference at least tenfold (measured:
+/// 3.2e-6 → 7e-8 for BDF, 5.6e-5 → 1e-9 for DOP853-then-BDF, whose BDF phase at 1e-10
+/// starts in the transient's last switching layer), so the agreement is convergence, not
+/// coincidence.
 #[test]
 fn stiff_methods_agree_with_dopri5_on_the_paper_loop() {
     let reference = paper_2s(Integrator::Dopri5(tol(1e-13)));
-    let methods: [(&str, MakeIntegrator); 2] =
-        [("bdf", Integrator::Bdf), ("esdirk34", Integrator::Esdirk34)];
+    let methods: [(&str, MakeIntegrator); 3] = [
+        ("bdf", Integrator::Bdf),
+        ("esdirk34", Integrator::Esdirk34),
+        ("dop853_bdf", switched_at_1s),
+    ];
     for (name, make) in methods {
         let loose = max_diff(&paper_2s(make(tol(1e-10))), &reference);
         let tight = max_diff(&paper_2s(make(tol(1e-12))), &reference);
@@ -150,4 +167,146 @@ fn scenario_selects_the_stiff_methods() {
         let err = s.check().unwrap_err().to_string();
         assert!(err.contains("mode.integrator.rtol"), "{err}");
     }
+}
+
+/// DOP853-then-BDF on the linear stiff ODE, hand-over at 0.05 s (when the e^{−1000t} mode has
+/// decayed): within 1e-7 of the exact solution at 1e-10 like the implicit methods, fewer
+/// evaluations than DoPri5, every step reported once and in order, and the counts are the
+/// sums of the two phases run by themselves.
+#[test]
+fn switched_is_dop853_then_bdf() {
+    let (t1, switch_at) = (10.0, 0.05);
+    let opts = Switched {
+        rtol: 1e-10,
+        atol: 1e-10,
+        max_steps: 1_000_000,
+        switch_at,
+    };
+    let mut y = [1.0, 1.0];
+    let mut times = Vec::new();
+    let stats = switched::integrate(&mut Stiff, &mut y, 0.0, t1, &opts, |_, t, _| {
+        times.push(t);
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    assert_eq!(times.last(), Some(&t1));
+    assert!(times.contains(&switch_at), "a step lands on the hand-over");
+    assert!(times.windows(2).all(|w| w[0] < w[1]), "steps in order");
+    assert_eq!(times.len(), stats.steps);
+    let err = max_diff(&y, &exact(t1));
+    assert!(err < 1e-7, "error {err:e}");
+
+    let mut first = [1.0, 1.0];
+    let explicit = dop853::integrate(
+        &mut Stiff,
+        &mut first,
+        0.0,
+        switch_at,
+        &tol(1e-10),
+        |_, _, _| Ok::<(), ()>(()),
+    )
+    .unwrap();
+    let stiff = implicit::integrate(
+        &mut Stiff,
+        &mut first,
+        switch_at,
+        t1,
+        &tol(1e-10),
+        Method::Bdf,
+        |_, _, _| Ok::<(), ()>(()),
+    )
+    .unwrap();
+    assert_eq!(first, y);
+    assert_eq!(
+        stats.rhs_evaluations,
+        explicit.rhs_evaluations + stiff.rhs_evaluations
+    );
+    let mut yd = [1.0, 1.0];
+    let dopri = dopri5::integrate(&mut Stiff, &mut yd, 0.0, t1, &tol(1e-10), |_, _, _| {
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    assert!(stats.rhs_evaluations < dopri.rhs_evaluations);
+
+    // A hand-over at or after t1 is DOP853 alone; at t0, BDF alone.
+    for (at, expected) in [(t1, None), (20.0, None), (0.0, Some(Method::Bdf))] {
+        let mut a = [1.0, 1.0];
+        let sa = switched::integrate(
+            &mut Stiff,
+            &mut a,
+            0.0,
+            t1,
+            &Switched {
+                switch_at: at,
+                ..opts
+            },
+            |_, _, _| Ok::<(), ()>(()),
+        )
+        .unwrap();
+        let mut b = [1.0, 1.0];
+        let sb = match expected {
+            None => dop853::integrate(&mut Stiff, &mut b, 0.0, t1, &tol(1e-10), |_, _, _| {
+                Ok::<(), ()>(())
+            }),
+            Some(m) => {
+                implicit::integrate(&mut Stiff, &mut b, 0.0, t1, &tol(1e-10), m, |_, _, _| {
+                    Ok::<(), ()>(())
+                })
+            }
+        }
+        .unwrap();
+        assert_eq!((a, sa), (b, sb), "switch_at = {at}");
+    }
+}
+
+/// The benchmark configuration on the paper's loop over the full 20 s: DOP853 to 1 s, then
+/// BDF, at rtol = atol = 5e-12, ends within 1e-8 of DoPri5 at 1e-13 (measured 4.8e-9; 4.5e-9
+/// to 5.5e-9 under 1-ulp perturbations of the initial state, 3.9e-9 to 6.2e-9 for hand-overs
+/// at 0.9 and 1.1 s) with fewer evaluations than BDF alone needs for that (rtol = atol =
+/// 5e-13; measured 19,422 against 27,709).
+#[test]
+fn switched_reaches_1e_8_on_the_paper_loop() {
+    let run = |integrator| {
+        let s = Scenario {
+            mode: Mode::Continuous { integrator },
+            ..Default::default()
+        };
+        simulate::run(&s).unwrap()
+    };
+    let reference = run(Integrator::Dopri5(tol(1e-13)));
+    let switched = run(switched_at_1s(tol(5e-12)));
+    let bdf = run(Integrator::Bdf(tol(5e-13)));
+    let err = max_diff(&switched.final_state, &reference.final_state);
+    assert!(err <= 1e-8, "error {err:e}");
+    assert!(switched.stats.rhs_evaluations < bdf.stats.rhs_evaluations);
+}
+
+/// The scenario parses the combination, requires its hand-over time and rejects a negative
+/// one.
+#[test]
+fn scenario_selects_dop853_bdf() {
+    let json =
+        serde_json::json!({"kind": "dop853_bdf", "rtol": 1e-8, "atol": 1e-9, "switch_at": 1.5});
+    let parsed: Integrator = serde_json::from_value(json).unwrap();
+    assert_eq!(
+        parsed,
+        Integrator::Dop853Bdf(Switched {
+            rtol: 1e-8,
+            atol: 1e-9,
+            max_steps: 10_000_000,
+            switch_at: 1.5,
+        })
+    );
+    let missing = serde_json::json!({"kind": "dop853_bdf", "rtol": 1e-8, "atol": 1e-9});
+    assert!(serde_json::from_value::<Integrator>(missing).is_err());
+    let bad =
+        serde_json::json!({"kind": "dop853_bdf", "rtol": 1e-8, "atol": 1e-9, "switch_at": -1.0});
+    let s = Scenario {
+        mode: Mode::Continuous {
+            integrator: serde_json::from_value(bad).unwrap(),
+        },
+        ..Default::default()
+    };
+    let err = s.check().unwrap_err().to_string();
+    assert!(err.contains("mode.integrator.switch_at"), "{err}");
 }
