@@ -118,7 +118,7 @@ fn switched_at_1s(t: Tolerances) -> Integrator {
 /// bound of the DoPri5-vs-RK4 test in sim_modes.rs; measured: 7e-8, 2e-7 and 1e-9 — the
 /// implicit methods' global error on this loop is 1e3–1e5 × their tolerance), and tightening
 /// the tolerance from 1e-10 to 1e-12 shrinks the difference at least tenfold (measured:
-/// 3.2e-6 → 7e-8 for BDF, 5.6e-5 → 1e-9 for DOP853-then-BDF, whose BDF phase at 1e-10
+/// 2.9e-6 → 7e-8 for BDF, 5.6e-5 → 1e-9 for DOP853-then-BDF, whose BDF phase at 1e-10
 /// starts in the transient's last switching layer), so the agreement is convergence, not
 /// coincidence.
 #[test]
@@ -260,10 +260,10 @@ fn switched_is_dop853_then_bdf() {
 }
 
 /// The benchmark configuration on the paper's loop over the full 20 s: DOP853 to 1 s, then
-/// BDF, at rtol = atol = 5e-12, ends within 1e-8 of DoPri5 at 1e-13 (measured 4.8e-9; 4.5e-9
-/// to 5.5e-9 under 1-ulp perturbations of the initial state, 3.9e-9 to 6.2e-9 for hand-overs
+/// BDF, at rtol = atol = 5e-12, ends within 1e-8 of DoPri5 at 1e-13 (measured 4.9e-9; 4.9e-9
+/// to 5.9e-9 under 1-ulp perturbations of the initial state, 3.4e-9 to 6.9e-9 with hand-overs
 /// at 0.9 and 1.1 s) with fewer evaluations than BDF alone needs for that (rtol = atol =
-/// 5e-13; measured 19,422 against 27,709).
+/// 5e-13; measured 19,367 against 27,433).
 #[test]
 fn switched_reaches_1e_8_on_the_paper_loop() {
     let run = |integrator| {

@@ -9,10 +9,12 @@
 //! [`Stats::rhs_evaluations`].
 //!
 //! A Jacobian therefore costs n + 1 evaluations (38 on the paper's loop, where a BDF step
-//! needs ≈ 1.25 Newton iterations of one evaluation each). BDF re-evaluates it every
-//! [`BDF_JACOBIAN_STEPS`] steps instead of diffsol's default 50 (CVODE's MSBJ); diffsol still
-//! re-evaluates it when Newton fails to converge, and refactorises the Newton matrix I − hγJ
-//! as before (every 20 steps, after step-size changes over 30 % and error-test failures).
+//! needs ≈ 1.25 Newton iterations of one evaluation each), and a dense LU of the Newton
+//! matrix I − hγJ about as many instructions as 9 evaluations there. BDF re-evaluates the
+//! Jacobian every [`BDF_JACOBIAN_STEPS`] steps instead of diffsol's default 50 (CVODE's
+//! MSBJ) and refactorises the Newton matrix every [`BDF_NEWTON_MATRIX_STEPS`] steps instead
+//! of 20 (CVODE's MSBP); diffsol still does both when Newton fails to converge, and
+//! refactorises after error-test failures and step-size changes over 30 %.
 
 use std::cell::{Cell, RefCell};
 
@@ -25,12 +27,18 @@ use super::{IntegrateError, OdeSystem, Stats};
 
 /// Steps between BDF's scheduled Jacobian re-evaluations. On the paper's loop (tanh,
 /// ε = 0.01, 20 s, rtol = atol = 1e-12) diffsol's default of 50 spends 13,110 of 34,290
-/// evaluations on 345 Jacobians; at 200 the run takes 24,876 evaluations (86 Jacobians) with
-/// the same final error (1.10e-8 against 1.02e-8) and Newton iterations per step (1.26
+/// evaluations on 345 Jacobians; at 200 (Newton matrix still refactorised every 20 steps) the
+/// run takes 24,876 evaluations (86 Jacobians) with the same final error (1.10e-8 against 1.02e-8) and Newton iterations per step (1.26
 /// against 1.23). Not applied to ESDIRK3(4), whose stage iterations then fail to converge and
 /// shrink the step: at rtol = atol = 1e-10 its 140,554 evaluations become 154,336 at 200 and
 /// 469,363 with no scheduled re-evaluation at all.
 pub const BDF_JACOBIAN_STEPS: usize = 200;
+
+/// Steps between BDF's scheduled refactorisations of the Newton matrix. On the paper's loop
+/// at rtol = atol = 5e-13 (with [`BDF_JACOBIAN_STEPS`]) the default of 20 executes 712 M
+/// instructions, 100 executes 645 M for 27,433 instead of 27,709 evaluations and a final error
+/// of 7.3e-9 instead of 6.4e-9.
+pub const BDF_NEWTON_MATRIX_STEPS: usize = 100;
 
 /// Which diffsol method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -121,6 +129,7 @@ pub fn integrate<S: OdeSystem, E>(
     problem.ode_options.max_number_timesteps = tol.max_steps;
     if method == Method::Bdf {
         problem.ode_options.update_rhs_jacobian_after_steps = BDF_JACOBIAN_STEPS;
+        problem.ode_options.update_jacobian_after_steps = BDF_NEWTON_MATRIX_STEPS;
     }
     let mut hook = |t: f64, state: &[f64]| -> Result<(), E> {
         let mut sys = shared.sys.borrow_mut();
