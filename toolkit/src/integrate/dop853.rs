@@ -4,7 +4,7 @@
 //! the coefficients of Hairer's `dop853.f`, rounded to the nearest f64).
 //!
 //! Error norm as in `dop853.f`: with sᵢ = atol + rtol·max(|yᵢ|, |ŷᵢ|), e₅ = Σ (E5·k)ᵢ²/sᵢ²
-//! and e₃ = Σ (E3·k)ᵢ²/sᵢ², ‖e‖ = h e₅ / √(n (e₅ + 0.01 e₃)); a step is accepted when
+//! and e₃ = Σ (E3·k)ᵢ²/sᵢ² (E3: the 8th-order weights minus BHH), ‖e‖ = h e₅ / √(n (e₅ + 0.01 e₃)); a step is accepted when
 //! ‖e‖ ≤ 1, then h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 
 use super::dopri5::{initial_step, Tolerances};
