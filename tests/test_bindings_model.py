@@ -25,7 +25,7 @@ HAND_RTOL = 4 * np.finfo(float).eps
 
 def test_every_generated_function_is_bound():
     rust = re.findall(r"^pub fn (\w+)\(", GENERATED_RS.read_text(), flags=re.MULTILINE)
-    assert len(rust) == 19
+    assert len(rust) == 21
     assert sorted(elsync.model.GENERATED) == sorted(rust)
     for name in rust:
         assert callable(getattr(elsync.model, name))

@@ -228,6 +228,18 @@ model_function! {
     |p| generated::z_dot(p[0][0], &fixed(p[1]), &fixed(p[2]), &fixed(p[3]))
 }
 model_function! {
+    /// [q̈1, q̈2, M11(q2) q̇1]: forward_dynamics and the path rate of the errata's x1, sharing
+    /// the trigonometric terms: q, qd, tau (..., 2), O (..., 5), g (...) -> (..., 3).
+    plant_rates(q: 2, qd: 2, tau: 2, O: 5, g: 0) -> Output::Vector(3),
+    |p| generated::plant_rates(&fixed(p[0]), &fixed(p[1]), &fixed(p[2]), &fixed(p[3]), p[4][0])
+}
+model_function! {
+    /// [∫_0^q2 M12, δ(q2), D21(q2), D22(q2), G1(q), G2(q)], sharing the trigonometric terms:
+    /// q (..., 2), O (..., 5), g (...) -> (..., 6).
+    controller_terms(q: 2, O: 5, g: 0) -> Output::Vector(6),
+    |p| generated::controller_terms(&fixed(p[0]), &fixed(p[1]), p[2][0])
+}
+model_function! {
     /// ½ q̇ᵀ M q̇ + g (O4 sin q1 + O5 sin(q1 + q2)): q, qd (..., 2), O (..., 5), g (...)
     /// -> (...).
     energy(q: 2, qd: 2, O: 5, g: 0) -> S,
@@ -255,6 +267,8 @@ pub fn module(py: Python<'_>) -> PyResult<Bound<'_, PyModule>> {
     m.add_function(wrap_pyfunction!(forward_dynamics_jac, &m)?)?;
     m.add_function(wrap_pyfunction!(z_from_qd, &m)?)?;
     m.add_function(wrap_pyfunction!(z_dot, &m)?)?;
+    m.add_function(wrap_pyfunction!(plant_rates, &m)?)?;
+    m.add_function(wrap_pyfunction!(controller_terms, &m)?)?;
     m.add_function(wrap_pyfunction!(energy, &m)?)?;
     Ok(m)
 }

@@ -42,6 +42,23 @@ def z_dot(s: Symbols) -> ca.SX:
     return t_dot @ s.qd + t @ s.qdd
 
 
+def plant_rates(s: Symbols) -> ca.SX:
+    """[q̈; M11(q2) q̇1]: `forward_dynamics` and the path rate at one (q, q̇, τ)."""
+    return ca.vertcat(forward_dynamics(s), model.mass_matrix(s.q2, s.O)[0, 0] * s.qd1)
+
+
+def controller_terms(s: Symbols) -> ca.SX:
+    """[∫₀^q2 M12, δ(q2), D21(q2), D22(q2), G1(q), G2(q)] at one q."""
+    d = model.d_matrix(s.q2, s.O)
+    return ca.vertcat(
+        model.int_m12(s.q2, s.O),
+        model.delta(s.q2, s.O),
+        d[1, 0],
+        d[1, 1],
+        model.gravity(s.q, s.O, s.g),
+    )
+
+
 def energy(s: Symbols) -> ca.SX:
     """½ q̇ᵀ M q̇ + g (O4 sin q1 + O5 sin(q1 + q2))."""
     kinetic = 0.5 * ca.dot(s.qd, model.mass_matrix(s.q2, s.O) @ s.qd)
@@ -123,6 +140,26 @@ SPECS: tuple[Spec, ...] = (
         lambda s: model.transform(s.q2, s.O) @ s.qd,
     ),
     Spec("z_dot", ("q2", "qd", "qdd", "o"), ("ż = Ṫ q̇ + T q̈ (z = T q̇, eq. (equ02)).",), z_dot),
+    Spec(
+        "plant_rates",
+        ("q", "qd", "tau", "o", "g"),
+        (
+            "[q̈₁, q̈₂, M11(q2) q̇₁]: q̈ of `forward_dynamics` (eq. (equ01)) and the rate of the",
+            "path integral P = ∫ M11(q2) dq1 (errata eq. (15)), sharing one evaluation of the",
+            "trigonometric terms (the plant's side of the closed loop).",
+        ),
+        plant_rates,
+    ),
+    Spec(
+        "controller_terms",
+        ("q", "o", "g"),
+        (
+            "[∫₀^q2 M12, δ(q2), D21(q2), D22(q2), G1(q), G2(q)]: `int_m12`, `delta`, the second",
+            "row of `d_matrix` and `gravity` (eqs. (15), (equ2a-1), (equ14), (equ01)), sharing one",
+            "evaluation of the trigonometric terms (the controller's side, at its measured q).",
+        ),
+        controller_terms,
+    ),
     Spec(
         "energy",
         ("q", "qd", "o", "g"),

@@ -122,6 +122,19 @@ pub struct ControllerState {
     pub sampled_path: Option<(f64, [f64; 2])>,
 }
 
+/// What the controller derives from one measurement: x_i and the model terms at the measured
+/// q, from one evaluation of the generated `controller_terms` (whose sine and cosine of q₂
+/// the x₂ map shares once inlined).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensed {
+    /// x_i, errata eq. (15).
+    pub x: [f64; 2],
+    /// δ, D₂₁, D₂₂ at the measured q₂ (the observer's and the law's).
+    pub terms: ObserverTerms,
+    /// G_i(q_i) at the measured q, eq. (equ01).
+    pub gravity: [f64; 2],
+}
+
 /// The controller's output at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput {
@@ -181,18 +194,24 @@ impl Controller {
         &self.x2_map
     }
 
-    /// x_i from measured positions, errata eq. (15): P from the continuous sensor or from the
-    /// sampled accumulation.
+    /// x_i from measured positions, errata eq. (15) (P from the continuous sensor or from the
+    /// sampled accumulation), and the model terms at the measured q.
     ///
     /// # Panics
     /// If neither the measurement nor the state carries P (a wiring error of the simulator).
     #[must_use]
-    pub fn x(&self, state: &ControllerState, meas: &Measurement) -> [f64; 2] {
+    pub fn sense(&self, state: &ControllerState, meas: &Measurement) -> Sensed {
         let path = meas
             .path
             .or(state.sampled_path.map(|(p, _)| p))
             .expect("either the sensor or the sampled accumulator provides P");
-        x_map::x_of(meas.q, path, &self.x2_map, &self.model)
+        let [int_m12, delta, d21, d22, g1, g2] =
+            generated::controller_terms(&meas.q, &self.model.o, self.model.g);
+        Sensed {
+            x: x_map::x_from_parts(path, int_m12, meas.q[1], &self.x2_map),
+            terms: ObserverTerms { delta, d21, d22 },
+            gravity: [g1, g2],
+        }
     }
 
     /// Sampled mode: adds the trapezoidal Stieltjes increment of P from the previous sample to
@@ -206,35 +225,34 @@ impl Controller {
 
     /// The message (x_i, ẑ_i) sent to out-neighbours.
     #[must_use]
-    pub fn message(&self, state: &ControllerState, meas: &Measurement) -> Message {
+    pub fn message(&self, state: &ControllerState, sensed: &Sensed) -> Message {
         Message {
-            x: self.x(state, meas),
+            x: sensed.x,
             zhat: state.observer.zhat,
         }
     }
 
-    /// u_i, τ_i and the observer rate, given the follower's own message `own`.
+    /// u_i, τ_i and the observer rate, from what the controller sensed this instant and its
+    /// inbox.
     #[must_use]
     pub fn output(
         &self,
         state: &ControllerState,
-        meas: &Measurement,
-        own: &Message,
+        sensed: &Sensed,
         inbox: &NeighbourMessages,
     ) -> ControlOutput {
-        let (x_ir, z_ir) = local_differences(own, inbox);
+        let (x_ir, z_ir) = local_differences(&self.message(state, sensed), inbox);
         let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
-        let terms = ObserverTerms::at(meas.q[1], &self.model);
-        let u = self.control_law(&state.observer, &own.x, &terms, &s);
-        let g = generated::gravity(&meas.q, &self.model.o, self.model.g);
+        let u = self.control_law(&state.observer, &sensed.x, &sensed.terms, &s);
+        let g = sensed.gravity;
         ControlOutput {
             u,
             tau: [u[0] + g[0], u[1] + g[1]],
             observer_rate: observer_rate(
                 &state.observer,
-                &own.x,
+                &sensed.x,
                 &u,
-                &terms,
+                &sensed.terms,
                 &self.gains.observer(),
             ),
             s,

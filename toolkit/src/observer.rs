@@ -1,8 +1,6 @@
 //! The velocity observers of follower i: eq. (ob-03) for (x₁, z₁) and eq. (ob-08) for
 //! (x₂, z₂). They use only the measured x (from positions), the applied u and q₂.
 
-use crate::model::{generated, ModelParams};
-
 /// Observer state (x̂ᵢ, ẑᵢ).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ObserverState {
@@ -22,7 +20,8 @@ pub struct ObserverGains {
 }
 
 /// The model terms the observer needs at q₂: δ(q₂) of eq. (equ2a-1) and the second row
-/// (D₂₁, D₂₂) of D(q) of eq. (equ14).
+/// (D₂₁, D₂₂) of D(q) of eq. (equ14). The controller evaluates them at its measured q₂
+/// together with its other model terms ([`crate::controller::Controller::sense`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ObserverTerms {
     /// δ(q₂).
@@ -31,19 +30,6 @@ pub struct ObserverTerms {
     pub d21: f64,
     /// D₂₂(q₂).
     pub d22: f64,
-}
-
-impl ObserverTerms {
-    /// From the generated `delta` and `d_matrix` at `q2`.
-    #[must_use]
-    pub fn at(q2: f64, model: &ModelParams) -> Self {
-        let d = generated::d_matrix(q2, &model.o);
-        Self {
-            delta: generated::delta(q2, &model.o),
-            d21: d[1],
-            d22: d[3],
-        }
-    }
 }
 
 /// The observer's time derivative (d x̂/dt, d ẑ/dt):

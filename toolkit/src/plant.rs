@@ -14,6 +14,16 @@ pub struct PlantState {
     pub qd: [f64; 2],
 }
 
+/// The rates of one arm's true state that the closed loop integrates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantRates {
+    /// q̈ = M⁻¹(τ − C q̇ − G), eq. (equ01).
+    pub qdd: [f64; 2],
+    /// Ṗ = M₁₁(q₂) q̇₁: the rate of the path integral P of errata eq. (15), which the
+    /// continuous sensor integrates from the true motion (see [`crate::measurement`]).
+    pub path_rate: f64,
+}
+
 /// One arm with its own physical parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plant {
@@ -22,10 +32,16 @@ pub struct Plant {
 }
 
 impl Plant {
-    /// q̈ = M⁻¹(τ − C q̇ − G), eq. (equ01).
+    /// q̈ (eq. (equ01)) and Ṗ at `state` under `tau`, from one evaluation of the generated
+    /// `plant_rates` (M, C, G and M₁₁ share their sines and cosines).
     #[must_use]
-    pub fn acceleration(&self, state: &PlantState, tau: &[f64; 2]) -> [f64; 2] {
-        generated::forward_dynamics(&state.q, &state.qd, tau, &self.model.o, self.model.g)
+    pub fn rates(&self, state: &PlantState, tau: &[f64; 2]) -> PlantRates {
+        let [qdd1, qdd2, path_rate] =
+            generated::plant_rates(&state.q, &state.qd, tau, &self.model.o, self.model.g);
+        PlantRates {
+            qdd: [qdd1, qdd2],
+            path_rate,
+        }
     }
 
     /// Total energy ½ q̇ᵀ M q̇ + U(q) (J).

@@ -7,13 +7,15 @@
 //! continuous position sensor's path integral (see [`crate::measurement`]). One more entry
 //! at the end holds the leader's own path integral P₀ (the leader knows its trajectory).
 
-use crate::controller::{ControlOutput, Controller, ControllerState, Message, NeighbourMessages};
+use crate::controller::{
+    ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
+};
 use crate::integrate::{dopri5, implicit, rk4, IntegrateError, OdeSystem, Stats};
-use crate::leader::LeaderTrajectory;
+use crate::leader::{Kinematics, LeaderTrajectory};
 use crate::measurement::{Measurement, PositionSensor};
 use crate::model::{generated, ModelParams};
 use crate::network::Network;
-use crate::observer::{observer_rate, ObserverState, ObserverTerms};
+use crate::observer::{observer_rate, ObserverState};
 use crate::plant::{Plant, PlantState};
 use crate::scenario::{Checked, Initial, Integrator, Mode, Scenario, ScenarioError};
 use crate::summary::{Recorder, Summary};
@@ -50,6 +52,19 @@ pub struct LeaderState {
     pub x: [f64; 2],
     /// z₀ = T(q₀) q̇₀.
     pub z: [f64; 2],
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    pub path_rate: f64,
+}
+
+impl LeaderState {
+    /// What the leader sends its out-neighbours: (x₀, z₀).
+    #[must_use]
+    pub fn message(&self) -> Message {
+        Message {
+            x: self.x,
+            zhat: self.z,
+        }
+    }
 }
 
 impl Leader {
@@ -63,7 +78,7 @@ impl Leader {
         }
     }
 
-    /// Its state at `t` given its path integral P₀(t).
+    /// Its state at `t` given its path integral P₀(t), from one evaluation of q₀(t).
     #[must_use]
     pub fn state(&self, t: f64, path: f64) -> LeaderState {
         let k = self.trajectory.eval(t);
@@ -71,13 +86,17 @@ impl Leader {
             plant: PlantState { q: k.q, qd: k.qd },
             x: x_map::x_of(k.q, path, &self.x2_map, &self.model),
             z: generated::z_from_qd(k.q[1], &k.qd, &self.model.o),
+            path_rate: self.path_rate_of(&k),
         }
     }
 
-    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁ at `t` (alone, for the sampled mode's plant steps).
     #[must_use]
     pub fn path_rate(&self, t: f64) -> f64 {
-        let k = self.trajectory.eval(t);
+        self.path_rate_of(&self.trajectory.eval(t))
+    }
+
+    fn path_rate_of(&self, k: &Kinematics<[f64; 2]>) -> f64 {
         x_map::m11(k.q[1], &self.model) * k.qd[0]
     }
 
@@ -100,6 +119,8 @@ pub struct ClosedLoop {
     /// The leader.
     pub leader: Leader,
     messages: Vec<Message>,
+    /// What each controller sensed at the instant being evaluated (a scratch buffer).
+    sensed: Vec<Sensed>,
     /// Sampled mode: the torques held between samples (then the observer is frozen in the
     /// ODE and advanced by the controller at the samples).
     held_torques: Option<Vec<[f64; 2]>>,
@@ -165,6 +186,7 @@ impl ClosedLoop {
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
             messages: vec![Message::default(); checked.models.len()],
+            sensed: Vec::with_capacity(checked.models.len()),
             held_torques: None,
         }
     }
@@ -181,11 +203,6 @@ impl ClosedLoop {
         self.controllers.is_empty()
     }
 
-    fn leader_message(&self, t: f64, y: &[f64]) -> Message {
-        let s = self.leader.state(t, y[self.len() * STRIDE]);
-        Message { x: s.x, zhat: s.z }
-    }
-
     fn inbox<'a>(&'a self, i: usize, leader: &'a Message) -> NeighbourMessages<'a> {
         let b = self.network.leader_weight(i);
         NeighbourMessages {
@@ -195,30 +212,29 @@ impl ClosedLoop {
         }
     }
 
-    /// Continuous mode: every controller's output at (t, y). Fills the message buffer first.
+    /// Continuous mode: every controller's output at y, given the leader's message. Every
+    /// controller senses and fills the message buffer first.
     fn continuous_outputs(
         &mut self,
-        t: f64,
         y: &[f64],
+        leader: &Message,
         mut each: impl FnMut(usize, &ControlOutput),
     ) {
-        let lm = self.leader_message(t, y);
-        for i in 0..self.len() {
-            let st = ControllerState {
-                observer: observer_state(y, i),
-                sampled_path: None,
-            };
-            self.messages[i] = self.controllers[i].message(&st, &continuous_measurement(y, i));
+        let state = |i| ControllerState {
+            observer: observer_state(y, i),
+            sampled_path: None,
+        };
+        self.sensed.clear();
+        for (i, c) in self.controllers.iter().enumerate() {
+            let sensed = c.sense(&state(i), &continuous_measurement(y, i));
+            self.messages[i] = c.message(&state(i), &sensed);
+            self.sensed.push(sensed);
         }
-        for i in 0..self.len() {
-            let st = ControllerState {
-                observer: observer_state(y, i),
-                sampled_path: None,
-            };
-            let meas = continuous_measurement(y, i);
-            let out =
-                self.controllers[i].output(&st, &meas, &self.messages[i], &self.inbox(i, &lm));
-            each(i, &out);
+        for (i, c) in self.controllers.iter().enumerate() {
+            each(
+                i,
+                &c.output(&state(i), &self.sensed[i], &self.inbox(i, leader)),
+            );
         }
     }
 
@@ -227,8 +243,9 @@ impl ClosedLoop {
         if let Some(h) = &self.held_torques {
             return h.clone();
         }
+        let leader = self.leader.state(t, y[self.len() * STRIDE]).message();
         let mut taus = vec![[0.0; 2]; self.len()];
-        self.continuous_outputs(t, y, |i, out| taus[i] = out.tau);
+        self.continuous_outputs(y, &leader, |i, out| taus[i] = out.tau);
         taus
     }
 
@@ -290,27 +307,29 @@ impl OdeSystem for ClosedLoop {
         let mut rate = |i: usize, tau: &[f64; 2], obs: Option<&ObserverState>, plants: &[Plant]| {
             let b = i * STRIDE;
             let ps = plant_state(y, i);
-            let acc = plants[i].acceleration(&ps, tau);
+            let r = plants[i].rates(&ps, tau);
             dy[b + Q..b + Q + 2].copy_from_slice(&ps.qd);
-            dy[b + QD..b + QD + 2].copy_from_slice(&acc);
+            dy[b + QD..b + QD + 2].copy_from_slice(&r.qdd);
             let o = obs.copied().unwrap_or_default();
             dy[b + XHAT..b + XHAT + 2].copy_from_slice(&o.xhat);
             dy[b + ZHAT..b + ZHAT + 2].copy_from_slice(&o.zhat);
-            dy[b + PATH] = x_map::m11(ps.q[1], &plants[i].model) * ps.qd[0];
+            dy[b + PATH] = r.path_rate;
         };
         if let Some(held) = self.held_torques.take() {
             for (i, tau) in held.iter().enumerate() {
                 rate(i, tau, None, &self.plants);
             }
             self.held_torques = Some(held);
+            dy[n * STRIDE] = self.leader.path_rate(t);
         } else {
+            let leader = self.leader.state(t, y[n * STRIDE]);
             let plants = std::mem::take(&mut self.plants);
-            self.continuous_outputs(t, y, |i, out| {
+            self.continuous_outputs(y, &leader.message(), |i, out| {
                 rate(i, &out.tau, Some(&out.observer_rate), &plants)
             });
             self.plants = plants;
+            dy[n * STRIDE] = leader.path_rate;
         }
-        dy[n * STRIDE] = self.leader.path_rate(t);
     }
 }
 
@@ -460,25 +479,27 @@ pub fn run_sampled(
     let mut stats = Stats::default();
     for k in 0..samples {
         let t = h * k as f64;
-        let meas: Vec<Measurement> = (0..n).map(|i| sensor.sample(plant_state(y, i).q)).collect();
-        for (i, m) in meas.iter().enumerate() {
+        sys.sensed.clear();
+        for (i, st) in states.iter_mut().enumerate() {
+            let m = sensor.sample(plant_state(y, i).q);
             let c = &sys.controllers[i];
-            match states[i].sampled_path {
-                None => states[i].sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
-                Some(_) => c.accumulate_path(&mut states[i], m),
+            match st.sampled_path {
+                None => st.sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
+                Some(_) => c.accumulate_path(st, &m),
             }
-            sys.messages[i] = c.message(&states[i], m);
+            let sensed = c.sense(st, &m);
+            sys.messages[i] = c.message(st, &sensed);
+            sys.sensed.push(sensed);
         }
         sys.held_torques = None;
-        let lm = sys.leader_message(t, y);
+        let leader = sys.leader.state(t, y[n * STRIDE]).message();
         let mut taus = vec![[0.0; 2]; n];
         for i in 0..n {
             let c = &sys.controllers[i];
-            let own = sys.messages[i];
-            let out = c.output(&states[i], &meas[i], &own, &sys.inbox(i, &lm));
+            let sensed = &sys.sensed[i];
+            let out = c.output(&states[i], sensed, &sys.inbox(i, &leader));
             taus[i] = out.tau;
-            states[i].observer =
-                advance_observer(c, &states[i].observer, &own.x, &out.u, meas[i].q[1], h);
+            states[i].observer = advance_observer(c, &states[i].observer, sensed, &out.u, h);
         }
         sys.held_torques = Some(taus);
         for j in 0..substeps {
@@ -499,18 +520,17 @@ pub fn run_sampled(
     Ok(stats)
 }
 
-/// One RK4 step of the observer ODE (ob-03)/(ob-08) over `h` with x, u and q₂ held.
+/// One RK4 step of the observer ODE (ob-03)/(ob-08) over `h` with x, u and the model terms
+/// at q₂ held (as sensed at the sample).
 fn advance_observer(
     c: &Controller,
     obs: &ObserverState,
-    x: &[f64; 2],
+    sensed: &Sensed,
     u: &[f64; 2],
-    q2: f64,
     h: f64,
 ) -> ObserverState {
     let gains = c.gains().observer();
-    let terms = ObserverTerms::at(q2, c.model());
-    let f = |o: &ObserverState| observer_rate(o, x, u, &terms, &gains);
+    let f = |o: &ObserverState| observer_rate(o, &sensed.x, u, &sensed.terms, &gains);
     let add = |o: &ObserverState, d: &ObserverState, a: f64| ObserverState {
         xhat: [o.xhat[0] + a * d.xhat[0], o.xhat[1] + a * d.xhat[1]],
         zhat: [o.zhat[0] + a * d.zhat[0], o.zhat[1] + a * d.zhat[1]],

@@ -164,6 +164,13 @@ pub fn x_of(q: [f64; 2], path: f64, map: &X2Map, model: &ModelParams) -> [f64; 2
     [x1(path, q[1], model), map.x2(q[1])]
 }
 
+/// [`x_of`] from its parts: the path integral, ∫₀^{q₂} M₁₂ = `int_m12` already evaluated (the
+/// controller takes it from the generated `controller_terms`) and q₂.
+#[must_use]
+pub fn x_from_parts(path: f64, int_m12: f64, q2: f64, map: &X2Map) -> [f64; 2] {
+    [path + int_m12, map.x2(q2)]
+}
+
 /// The configuration q (with the path convention of [`path_from_rest`]) whose errata x is
 /// `x`: q₂ from x₂ by [`X2Map::inverse`], then x₁ = M₁₁(q₂) q₁ + ∫₀^{q₂} M₁₂ is linear in q₁.
 #[must_use]

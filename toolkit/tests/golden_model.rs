@@ -93,6 +93,12 @@ const FUNCTIONS: &[(&str, Eval)] = &[
     ("z_dot", |x| {
         model::z_dot(x[0][0], &a(&x[1]), &a(&x[2]), &a(&x[3])).to_vec()
     }),
+    ("plant_rates", |x| {
+        model::plant_rates(&a(&x[0]), &a(&x[1]), &a(&x[2]), &a(&x[3]), x[4][0]).to_vec()
+    }),
+    ("controller_terms", |x| {
+        model::controller_terms(&a(&x[0]), &a(&x[1]), x[2][0]).to_vec()
+    }),
     ("energy", |x| {
         vec![model::energy(&a(&x[0]), &a(&x[1]), &a(&x[2]), x[3][0])]
     }),

@@ -24,7 +24,7 @@ impl OdeSystem for Free {
             self.gravity_compensation * g[0],
             self.gravity_compensation * g[1],
         ];
-        let a = self.plant.acceleration(&s, &tau);
+        let a = self.plant.rates(&s, &tau).qdd;
         dy.copy_from_slice(&[s.qd[0], s.qd[1], a[0], a[1]]);
     }
 }

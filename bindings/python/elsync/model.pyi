@@ -64,6 +64,12 @@ def z_from_qd(q2: ArrayLike, qd: ArrayLike, O: ArrayLike) -> _F:
 def z_dot(q2: ArrayLike, qd: ArrayLike, qdd: ArrayLike, O: ArrayLike) -> _F:
     """ż = Ṫ q̇ + T q̈: q2 (...), qd, qdd (..., 2), O (..., 5) -> (..., 2)."""
 
+def plant_rates(q: ArrayLike, qd: ArrayLike, tau: ArrayLike, O: ArrayLike, g: ArrayLike) -> _F:
+    """[q̈1, q̈2, M11(q2) q̇1]: q, qd, tau (..., 2), O (..., 5), g (...) -> (..., 3)."""
+
+def controller_terms(q: ArrayLike, O: ArrayLike, g: ArrayLike) -> _F:
+    """[∫_0^q2 M12, δ, D21, D22, G1, G2]: q (..., 2), O (..., 5), g (...) -> (..., 6)."""
+
 def energy(q: ArrayLike, qd: ArrayLike, O: ArrayLike, g: ArrayLike) -> _F:
     """½ q̇ᵀ M q̇ + g (O4 sin q1 + O5 sin(q1 + q2)): q, qd (..., 2), O (..., 5), g (...) -> (...)."""
 

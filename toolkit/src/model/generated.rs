@@ -464,6 +464,91 @@ pub fn z_dot(q2: f64, qd: &[f64; 2], qdd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     [w17, w36]
 }
 
+/// [q̈₁, q̈₂, M11(q2) q̇₁]: q̈ of `forward_dynamics` (eq. (equ01)) and the rate of the
+/// path integral P = ∫ M11(q2) dq1 (errata eq. (15)), sharing one evaluation of the
+/// trigonometric terms (the plant's side of the closed loop).
+pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 3] {
+    let w0 = 2.0 * o[1];
+    let w1 = q[1].cos();
+    let w2 = w0 * w1;
+    let w3 = o[0] + w2;
+    let w4 = w3 * o[2];
+    let w5 = o[1] * w1;
+    let w6 = o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = o[2] / w8;
+    let w10 = q[1].sin();
+    let w11 = o[1] * w10;
+    let w12 = w11 * qd[1];
+    let w13 = w12 * qd[0];
+    let w14 = qd[0] + qd[1];
+    let w15 = w11 * w14;
+    let w16 = w15 * qd[1];
+    let w17 = w13 + w16;
+    let w18 = tau[0] + w17;
+    let w19 = o[3] * g;
+    let w20 = q[0].cos();
+    let w21 = w19 * w20;
+    let w22 = o[4] * g;
+    let w23 = q[0] + q[1];
+    let w24 = w23.cos();
+    let w25 = w22 * w24;
+    let w26 = w21 + w25;
+    let w27 = w18 - w26;
+    let w28 = w9 * w27;
+    let w29 = w6 / w8;
+    let w30 = w11 * qd[0];
+    let w31 = w30 * qd[0];
+    let w32 = tau[1] - w31;
+    let w33 = w32 - w25;
+    let w34 = w29 * w33;
+    let w35 = w28 - w34;
+    let w36 = w3 / w8;
+    let w37 = w36 * w33;
+    let w38 = w29 * w27;
+    let w39 = w37 - w38;
+    let w40 = w3 * qd[0];
+    [w35, w39, w40]
+}
+
+/// [∫₀^q2 M12, δ(q2), D21(q2), D22(q2), G1(q), G2(q)]: `int_m12`, `delta`, the second
+/// row of `d_matrix` and `gravity` (eqs. (15), (equ2a-1), (equ14), (equ01)), sharing one
+/// evaluation of the trigonometric terms (the controller's side, at its measured q).
+pub fn controller_terms(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 6] {
+    let w0 = o[2] * q[1];
+    let w1 = q[1].sin();
+    let w2 = o[1] * w1;
+    let w3 = w0 + w2;
+    let w4 = 2.0 * o[1];
+    let w5 = q[1].cos();
+    let w6 = w4 * w5;
+    let w7 = o[0] + w6;
+    let w8 = w7 * o[2];
+    let w9 = o[1] * w5;
+    let w10 = o[2] + w9;
+    let w11 = w10 * w10;
+    let w12 = w8 - w11;
+    let w13 = w7 * w12;
+    let w14 = w13.sqrt();
+    let w15 = w14 * w7;
+    let w16 = w2 / w15;
+    let w17 = -w16;
+    let w18 = w10 / w14;
+    let w19 = -w18;
+    let w20 = w7 / w12;
+    let w21 = w20.sqrt();
+    let w22 = o[3] * g;
+    let w23 = q[0].cos();
+    let w24 = w22 * w23;
+    let w25 = o[4] * g;
+    let w26 = q[0] + q[1];
+    let w27 = w26.cos();
+    let w28 = w25 * w27;
+    let w29 = w24 + w28;
+    [w3, w17, w19, w21, w29, w28]
+}
+
 /// ½ q̇ᵀ M q̇ + g (O4 sin q1 + O5 sin(q1 + q2)): kinetic plus potential energy.
 pub fn energy(q: &[f64; 2], qd: &[f64; 2], o: &[f64; 5], g: f64) -> f64 {
     let w0 = 2.0 * o[1];
