@@ -29,10 +29,20 @@ def inv2(a: ca.SX) -> ca.SX:
     return ca.blockcat([[a[1, 1], -a[0, 1]], [-a[1, 0], a[0, 0]]]) / det
 
 
-def forward_dynamics(s: Symbols) -> ca.SX:
-    """q̈ = M⁻¹ (τ − C q̇ − G), eq. (equ01) solved for q̈."""
-    rhs = s.u - model.coriolis_matrix(s.q2, s.qd, s.O) @ s.qd - model.gravity(s.q, s.O, s.g)
+def forward_dynamics(s: Symbols, gravity: ca.SX | None = None) -> ca.SX:
+    """q̈ = M⁻¹ (τ − C q̇ − G), eq. (equ01) solved for q̈ (G = `model.gravity` by default)."""
+    g = model.gravity(s.q, s.O, s.g) if gravity is None else gravity
+    rhs = s.u - model.coriolis_matrix(s.q2, s.qd, s.O) @ s.qd - g
     return inv2(model.mass_matrix(s.q2, s.O)) @ rhs
+
+
+def gravity_by_angle_sum(s: Symbols) -> ca.SX:
+    """G(q) of eq. (equ01) with cos(q1 + q2) = cos q1 cos q2 − sin q1 sin q2, for the fused
+    functions: their sin and cos of q1 and q2 are then one `sin_cos` each (the printed form
+    costs two more cosines). It differs from `model.gravity` by rounding only (it avoids
+    rounding q1 + q2; tests/test_emit.py compares the two)."""
+    c12 = ca.cos(s.q1) * ca.cos(s.q2) - ca.sin(s.q1) * ca.sin(s.q2)
+    return ca.vertcat(s.O[3] * s.g * ca.cos(s.q1) + s.O[4] * s.g * c12, s.O[4] * s.g * c12)
 
 
 def z_dot(s: Symbols) -> ca.SX:
@@ -44,7 +54,8 @@ def z_dot(s: Symbols) -> ca.SX:
 
 def plant_rates(s: Symbols) -> ca.SX:
     """[q̈; M11(q2) q̇1]: `forward_dynamics` and the path rate at one (q, q̇, τ)."""
-    return ca.vertcat(forward_dynamics(s), model.mass_matrix(s.q2, s.O)[0, 0] * s.qd1)
+    qdd = forward_dynamics(s, gravity_by_angle_sum(s))
+    return ca.vertcat(qdd, model.mass_matrix(s.q2, s.O)[0, 0] * s.qd1)
 
 
 def controller_terms(s: Symbols) -> ca.SX:
@@ -55,7 +66,7 @@ def controller_terms(s: Symbols) -> ca.SX:
         model.delta(s.q2, s.O),
         d[1, 0],
         d[1, 1],
-        model.gravity(s.q, s.O, s.g),
+        gravity_by_angle_sum(s),
     )
 
 
@@ -146,7 +157,8 @@ SPECS: tuple[Spec, ...] = (
         (
             "[q̈₁, q̈₂, M11(q2) q̇₁]: q̈ of `forward_dynamics` (eq. (equ01)) and the rate of the",
             "path integral P = ∫ M11(q2) dq1 (errata eq. (15)), sharing one evaluation of the",
-            "trigonometric terms (the plant's side of the closed loop).",
+            "trigonometric terms (the plant's side of the closed loop); G with cos(q1 + q2) by",
+            "the angle sum, so the same up to rounding.",
         ),
         plant_rates,
     ),
@@ -156,7 +168,8 @@ SPECS: tuple[Spec, ...] = (
         (
             "[∫₀^q2 M12, δ(q2), D21(q2), D22(q2), G1(q), G2(q)]: `int_m12`, `delta`, the second",
             "row of `d_matrix` and `gravity` (eqs. (15), (equ2a-1), (equ14), (equ01)), sharing one",
-            "evaluation of the trigonometric terms (the controller's side, at its measured q).",
+            "evaluation of the trigonometric terms (the controller's side, at its measured q); G",
+            "with cos(q1 + q2) by the angle sum, so the same up to rounding.",
         ),
         controller_terms,
     ),

@@ -315,3 +315,37 @@ def test_golden_comparison_tolerates_last_ulps_only():
     assert not golden.same_vectors(variant("scale", 2.0), fresh)
     assert not golden.same_vectors(variant("in", 1 + 2.2e-16), fresh)  # inputs are exact
     assert not golden.same_vectors(fresh[:-5], fresh)
+
+
+def _evaluate(name: str, args: list[list[float]]) -> np.ndarray:
+    spec = next(s for s in emit_functions.SPECS if s.name == name)
+    return np.asarray(emit_functions.function(spec)(*args)).ravel(order="F")
+
+
+def test_fused_functions_equal_the_functions_they_combine():
+    # plant_rates = [forward_dynamics, M11 q̇1], controller_terms = [int_m12, delta, D21, D22,
+    # gravity], at golden's points (random robots, angles up to ±1e3 rad). The fused G takes
+    # cos(q1 + q2) by the angle sum, which avoids rounding q1 + q2: at |q| = 1e3 that moves
+    # G by ~ulp(1e3) ≈ 1e-13 of its terms; everything else is the same operations.
+    for name in ("plant_rates", "controller_terms"):
+        spec = next(s for s in emit_functions.SPECS if s.name == name)
+        for case in golden.cases(spec):
+            args = case["in"]
+            if name == "plant_rates":
+                q, qd, _tau, o, g = args
+                parts = [
+                    _evaluate("forward_dynamics", args),
+                    _evaluate("mass_matrix", [[q[1]], o])[:1] * qd[0],
+                ]
+            else:
+                q, o, g = args
+                d = _evaluate("d_matrix", [[q[1]], o])
+                parts = [
+                    _evaluate("int_m12", [[q[1]], o]),
+                    _evaluate("delta", [[q[1]], o]),
+                    d[[1, 3]],
+                    _evaluate("gravity", args),
+                ]
+            expected = np.concatenate(parts)
+            size = np.maximum(np.abs(expected), np.asarray(case["scale"]))
+            np.testing.assert_array_less(np.abs(case["out"] - expected), 1e-12 * size + 1e-300)

@@ -466,7 +466,8 @@ pub fn z_dot(q2: f64, qd: &[f64; 2], qdd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
 
 /// [q̈₁, q̈₂, M11(q2) q̇₁]: q̈ of `forward_dynamics` (eq. (equ01)) and the rate of the
 /// path integral P = ∫ M11(q2) dq1 (errata eq. (15)), sharing one evaluation of the
-/// trigonometric terms (the plant's side of the closed loop).
+/// trigonometric terms (the plant's side of the closed loop); G with cos(q1 + q2) by
+/// the angle sum, so the same up to rounding.
 pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 3] {
     let w0 = 2.0 * o[1];
     let w1 = q[1].cos();
@@ -491,30 +492,33 @@ pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g:
     let w20 = q[0].cos();
     let w21 = w19 * w20;
     let w22 = o[4] * g;
-    let w23 = q[0] + q[1];
-    let w24 = w23.cos();
-    let w25 = w22 * w24;
-    let w26 = w21 + w25;
-    let w27 = w18 - w26;
-    let w28 = w9 * w27;
-    let w29 = w6 / w8;
-    let w30 = w11 * qd[0];
-    let w31 = w30 * qd[0];
-    let w32 = tau[1] - w31;
-    let w33 = w32 - w25;
-    let w34 = w29 * w33;
-    let w35 = w28 - w34;
-    let w36 = w3 / w8;
-    let w37 = w36 * w33;
-    let w38 = w29 * w27;
-    let w39 = w37 - w38;
-    let w40 = w3 * qd[0];
-    [w35, w39, w40]
+    let w23 = w20 * w1;
+    let w24 = q[0].sin();
+    let w25 = w24 * w10;
+    let w26 = w23 - w25;
+    let w27 = w22 * w26;
+    let w28 = w21 + w27;
+    let w29 = w18 - w28;
+    let w30 = w9 * w29;
+    let w31 = w6 / w8;
+    let w32 = w11 * qd[0];
+    let w33 = w32 * qd[0];
+    let w34 = tau[1] - w33;
+    let w35 = w34 - w27;
+    let w36 = w31 * w35;
+    let w37 = w30 - w36;
+    let w38 = w3 / w8;
+    let w39 = w38 * w35;
+    let w40 = w31 * w29;
+    let w41 = w39 - w40;
+    let w42 = w3 * qd[0];
+    [w37, w41, w42]
 }
 
 /// [∫₀^q2 M12, δ(q2), D21(q2), D22(q2), G1(q), G2(q)]: `int_m12`, `delta`, the second
 /// row of `d_matrix` and `gravity` (eqs. (15), (equ2a-1), (equ14), (equ01)), sharing one
-/// evaluation of the trigonometric terms (the controller's side, at its measured q).
+/// evaluation of the trigonometric terms (the controller's side, at its measured q); G
+/// with cos(q1 + q2) by the angle sum, so the same up to rounding.
 pub fn controller_terms(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 6] {
     let w0 = o[2] * q[1];
     let w1 = q[1].sin();
@@ -542,11 +546,13 @@ pub fn controller_terms(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 6] {
     let w23 = q[0].cos();
     let w24 = w22 * w23;
     let w25 = o[4] * g;
-    let w26 = q[0] + q[1];
-    let w27 = w26.cos();
-    let w28 = w25 * w27;
-    let w29 = w24 + w28;
-    [w3, w17, w19, w21, w29, w28]
+    let w26 = w23 * w5;
+    let w27 = q[0].sin();
+    let w28 = w27 * w1;
+    let w29 = w26 - w28;
+    let w30 = w25 * w29;
+    let w31 = w24 + w30;
+    [w3, w17, w19, w21, w31, w30]
 }
 
 /// ½ q̇ᵀ M q̇ + g (O4 sin q1 + O5 sin(q1 + q2)): kinetic plus potential energy.
