@@ -125,7 +125,7 @@ pub struct ControllerState {
 /// What the controller derives from one measurement: x_i and the model terms at the measured
 /// q, from one evaluation of the generated `controller_terms` (whose sine and cosine of q₂
 /// the x₂ map shares once inlined).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sensed {
     /// x_i, errata eq. (15).
     pub x: [f64; 2],
@@ -208,7 +208,7 @@ impl Controller {
         let [int_m12, delta, d21, d22, g1, g2] =
             generated::controller_terms(&meas.q, &self.model.o, self.model.g);
         Sensed {
-            x: x_map::x_from_parts(path, int_m12, meas.q[1], &self.x2_map),
+            x: x_map::x_from_parts(path, int_m12, self.x2_map.x2(meas.q[1])),
             terms: ObserverTerms { delta, d21, d22 },
             gravity: [g1, g2],
         }

@@ -56,6 +56,33 @@ pub struct LeaderState {
     pub path_rate: f64,
 }
 
+/// The leader's quantities at time `t` that do not depend on its path integral P₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LeaderAt {
+    t: f64,
+    plant: PlantState,
+    /// ∫₀^{q₀₂} M₁₂, so that x₀₁ = P₀ + int_m12.
+    int_m12: f64,
+    /// x₀₂.
+    x2: f64,
+    /// z₀ = T(q₀) q̇₀.
+    z: [f64; 2],
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    path_rate: f64,
+}
+
+impl LeaderAt {
+    /// The leader's state with path integral `path`.
+    fn state(&self, path: f64) -> LeaderState {
+        LeaderState {
+            plant: self.plant,
+            x: x_map::x_from_parts(path, self.int_m12, self.x2),
+            z: self.z,
+            path_rate: self.path_rate,
+        }
+    }
+}
+
 impl LeaderState {
     /// What the leader sends its out-neighbours: (x₀, z₀).
     #[must_use]
@@ -78,13 +105,20 @@ impl Leader {
         }
     }
 
-    /// Its state at `t` given its path integral P₀(t), from one evaluation of q₀(t).
+    /// Its state at `t` given its path integral P₀(t).
     #[must_use]
     pub fn state(&self, t: f64, path: f64) -> LeaderState {
+        self.at(t).state(path)
+    }
+
+    /// What its state at `t` does not take from P₀, from one evaluation of q₀(t).
+    fn at(&self, t: f64) -> LeaderAt {
         let k = self.trajectory.eval(t);
-        LeaderState {
+        LeaderAt {
+            t,
             plant: PlantState { q: k.q, qd: k.qd },
-            x: x_map::x_of(k.q, path, &self.x2_map, &self.model),
+            int_m12: generated::int_m12(k.q[1], &self.model.o),
+            x2: self.x2_map.x2(k.q[1]),
             z: generated::z_from_qd(k.q[1], &k.qd, &self.model.o),
             path_rate: self.path_rate_of(&k),
         }
@@ -116,8 +150,12 @@ pub struct ClosedLoop {
     pub controllers: Vec<Controller>,
     /// Who receives whom.
     pub network: Network,
-    /// The leader.
-    pub leader: Leader,
+    /// The leader (private: `leader_at` memoises it).
+    leader: Leader,
+    /// The leader's quantities at the time of the last evaluation, reused when the next one
+    /// is at the same time (RK4's two midpoint stages, DoPri5's last stage and the next
+    /// step's first): only P₀ differs between them.
+    leader_at: Option<LeaderAt>,
     messages: Vec<Message>,
     /// What each controller sensed at the instant being evaluated (a scratch buffer).
     sensed: Vec<Sensed>,
@@ -185,8 +223,9 @@ impl ClosedLoop {
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
+            leader_at: None,
             messages: vec![Message::default(); checked.models.len()],
-            sensed: Vec::with_capacity(checked.models.len()),
+            sensed: vec![Sensed::default(); checked.models.len()],
             held_torques: None,
         }
     }
@@ -201,6 +240,15 @@ impl ClosedLoop {
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.controllers.is_empty()
+    }
+
+    /// The leader's state at (t, y), through the `leader_at` memo.
+    fn leader_state(&mut self, t: f64, y: &[f64]) -> LeaderState {
+        let at = match self.leader_at {
+            Some(at) if at.t == t => at,
+            _ => *self.leader_at.insert(self.leader.at(t)),
+        };
+        at.state(y[self.len() * STRIDE])
     }
 
     fn inbox<'a>(&'a self, i: usize, leader: &'a Message) -> NeighbourMessages<'a> {
@@ -224,11 +272,9 @@ impl ClosedLoop {
             observer: observer_state(y, i),
             sampled_path: None,
         };
-        self.sensed.clear();
         for (i, c) in self.controllers.iter().enumerate() {
-            let sensed = c.sense(&state(i), &continuous_measurement(y, i));
-            self.messages[i] = c.message(&state(i), &sensed);
-            self.sensed.push(sensed);
+            self.sensed[i] = c.sense(&state(i), &continuous_measurement(y, i));
+            self.messages[i] = c.message(&state(i), &self.sensed[i]);
         }
         for (i, c) in self.controllers.iter().enumerate() {
             each(
@@ -243,7 +289,7 @@ impl ClosedLoop {
         if let Some(h) = &self.held_torques {
             return h.clone();
         }
-        let leader = self.leader.state(t, y[self.len() * STRIDE]).message();
+        let leader = self.leader_state(t, y).message();
         let mut taus = vec![[0.0; 2]; self.len()];
         self.continuous_outputs(y, &leader, |i, out| taus[i] = out.tau);
         taus
@@ -322,7 +368,7 @@ impl OdeSystem for ClosedLoop {
             self.held_torques = Some(held);
             dy[n * STRIDE] = self.leader.path_rate(t);
         } else {
-            let leader = self.leader.state(t, y[n * STRIDE]);
+            let leader = self.leader_state(t, y);
             let plants = std::mem::take(&mut self.plants);
             self.continuous_outputs(y, &leader.message(), |i, out| {
                 rate(i, &out.tau, Some(&out.observer_rate), &plants)
@@ -479,7 +525,6 @@ pub fn run_sampled(
     let mut stats = Stats::default();
     for k in 0..samples {
         let t = h * k as f64;
-        sys.sensed.clear();
         for (i, st) in states.iter_mut().enumerate() {
             let m = sensor.sample(plant_state(y, i).q);
             let c = &sys.controllers[i];
@@ -487,12 +532,11 @@ pub fn run_sampled(
                 None => st.sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
                 Some(_) => c.accumulate_path(st, &m),
             }
-            let sensed = c.sense(st, &m);
-            sys.messages[i] = c.message(st, &sensed);
-            sys.sensed.push(sensed);
+            sys.sensed[i] = c.sense(st, &m);
+            sys.messages[i] = c.message(st, &sys.sensed[i]);
         }
         sys.held_torques = None;
-        let leader = sys.leader.state(t, y[n * STRIDE]).message();
+        let leader = sys.leader_state(t, y).message();
         let mut taus = vec![[0.0; 2]; n];
         for i in 0..n {
             let c = &sys.controllers[i];

@@ -34,8 +34,9 @@ const TRUNCATION: f64 = 1e-16;
 pub struct X2Map {
     /// Mean value a₀ of T₂₂ over a period.
     a0: f64,
-    /// aₖ / k for k = 1, 2, …
-    sine_coefficients: Vec<f64>,
+    /// bₖ = aₖ / k for k = 1, 2, … in groups of four, [b₄ₘ₊₁, b₄ₘ₊₂, b₄ₘ₊₃, b₄ₘ₊₄] for
+    /// m = 0, 1, …, the last group padded with zeros (see [`X2Map::x2`]).
+    sine_coefficients: Vec<[f64; 4]>,
 }
 
 impl X2Map {
@@ -73,33 +74,40 @@ impl X2Map {
         }
         Self {
             a0,
-            sine_coefficients,
+            sine_coefficients: sine_coefficients
+                .chunks(4)
+                .map(|c| std::array::from_fn(|r| c.get(r).copied().unwrap_or(0.0)))
+                .collect(),
         }
     }
 
-    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15). The sine series Σ bₖ sin kq₂ is split into
-    /// its even and odd terms, each a three-term recurrence in 2q₂ summed by Clenshaw's
-    /// algorithm (βₘ = aₘ + 2cos(2q₂) βₘ₊₁ − βₘ₊₂, S = φ₀a₀ + φ₁β₁ − φ₀β₂): two independent
-    /// dependency chains of half the length, from one `sin_cos`.
+    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15). The sine series Σ bₖ sin kq₂ is split by
+    /// k mod 4 into four series Σₘ b₄ₘ₊ᵣ φₘ, r = 1…4, with φₘ = sin((4m + r)q₂), which obeys
+    /// the three-term recurrence φₘ₊₁ = α φₘ − φₘ₋₁, α = 2cos 4q₂. Each is summed by Clenshaw's
+    /// algorithm, βₘ = b₄ₘ₊ᵣ + α βₘ₊₁ − βₘ₊₂ (added as (b₄ₘ₊ᵣ − βₘ₊₂) + α βₘ₊₁, so that a
+    /// step waits for one product and one sum), Sᵣ = φ₀β₀ − φ₋₁β₁ with φ₋₁ = −sin((4 − r)q₂):
+    /// four independent dependency chains of a quarter of the series' length, from one
+    /// `sin_cos` (the multiple angles by the double- and triple-angle formulas).
     #[must_use]
     pub fn x2(&self, q2: f64) -> f64 {
-        let (s, c) = q2.sin_cos();
-        let alpha = 2.0 * (c * c - s * s);
-        // Even k = 2m (m ≥ 1, a₀ = 0, φₘ = sin 2mq₂) and odd k = 2m + 1 (φₘ = sin (2m+1)q₂).
-        let b = &self.sine_coefficients;
-        let (mut e1, mut e2, mut o1, mut o2) = (0.0, 0.0, 0.0, 0.0);
-        let mut m = b.len().div_ceil(2);
-        while m >= 1 {
-            let even = b.get(2 * m - 1).copied().unwrap_or(0.0);
-            let odd = b.get(2 * m).copied().unwrap_or(0.0);
-            (e1, e2) = (even + alpha * e1 - e2, e1);
-            (o1, o2) = (odd + alpha * o1 - o2, o1);
-            m -= 1;
+        let (s1, c1) = q2.sin_cos();
+        let s2 = 2.0 * s1 * c1;
+        let c2 = (c1 - s1) * (c1 + s1);
+        let s3 = s1 * (3.0 - 4.0 * s1 * s1);
+        let s4 = 2.0 * s2 * c2;
+        let alpha = 2.0 * ((c2 - s2) * (c2 + s2));
+        // After the loop, beta0 = β₀ and beta1 = β₁ of each of the four series.
+        let (mut beta0, mut beta1) = ([0.0; 4], [0.0; 4]);
+        for b in self.sine_coefficients.iter().rev() {
+            for r in 0..4 {
+                (beta0[r], beta1[r]) = ((b[r] - beta1[r]) + alpha * beta0[r], beta0[r]);
+            }
         }
-        let sin2 = 2.0 * s * c;
-        let sin3 = s * (4.0 * c * c - 1.0);
-        let odd_sum = s * b.first().copied().unwrap_or(0.0) + sin3 * o1 - s * o2;
-        self.a0 * q2 + sin2 * e1 + odd_sum
+        let series = (s1 * beta0[0] + s3 * beta1[0])
+            + s2 * (beta0[1] + beta1[1])
+            + (s3 * beta0[2] + s1 * beta1[2])
+            + s4 * beta0[3];
+        self.a0 * q2 + series
     }
 
     /// The q₂ with x₂(q₂) = `x2`. x₂ is strictly increasing (T₂₂ > 0 for a positive definite
@@ -108,7 +116,12 @@ impl X2Map {
     pub fn inverse(&self, x2: f64, model: &ModelParams) -> f64 {
         let period_gain = self.a0 * std::f64::consts::TAU;
         // x₂(q + 2π) = x₂(q) + 2π a₀, and |x₂(q) − a₀q| ≤ Σ|bₖ|, which brackets the root.
-        let wobble: f64 = self.sine_coefficients.iter().map(|b| b.abs()).sum();
+        let wobble: f64 = self
+            .sine_coefficients
+            .iter()
+            .flatten()
+            .map(|b| b.abs())
+            .sum();
         let (mut lo, mut hi) = ((x2 - wobble) / self.a0, (x2 + wobble) / self.a0);
         let mut q = x2 / self.a0;
         for _ in 0..100 {
@@ -164,11 +177,11 @@ pub fn x_of(q: [f64; 2], path: f64, map: &X2Map, model: &ModelParams) -> [f64; 2
     [x1(path, q[1], model), map.x2(q[1])]
 }
 
-/// [`x_of`] from its parts: the path integral, ∫₀^{q₂} M₁₂ = `int_m12` already evaluated (the
-/// controller takes it from the generated `controller_terms`) and q₂.
+/// [`x_of`] from its parts: the path integral P, ∫₀^{q₂} M₁₂ and x₂(q₂) already evaluated (the
+/// controller takes ∫₀^{q₂} M₁₂ from the generated `controller_terms`).
 #[must_use]
-pub fn x_from_parts(path: f64, int_m12: f64, q2: f64, map: &X2Map) -> [f64; 2] {
-    [path + int_m12, map.x2(q2)]
+pub fn x_from_parts(path: f64, int_m12: f64, x2: f64) -> [f64; 2] {
+    [path + int_m12, x2]
 }
 
 /// The configuration q (with the path convention of [`path_from_rest`]) whose errata x is
@@ -178,4 +191,30 @@ pub fn q_from_x(x: [f64; 2], map: &X2Map, model: &ModelParams) -> [f64; 2] {
     let q2 = map.inverse(x[1], model);
     let q1 = (x[0] - generated::int_m12(q2, &model.o)) / m11(q2, model);
     [q1, q2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::RobotParams;
+
+    /// Clenshaw's four chains against the plain sum a₀q₂ + Σ bₖ sin kq₂ (whose own rounding is
+    /// ~ε·Σ|bₖ| plus ε·|a₀q₂| ≈ 5e-16 here): the recurrence adds no error beyond rounding.
+    #[test]
+    fn x2_recurrence_equals_the_plain_sine_sum() {
+        let model = RobotParams::paper().model().unwrap();
+        let map = X2Map::new(&model);
+        let b: Vec<f64> = map.sine_coefficients.iter().flatten().copied().collect();
+        let mut worst: f64 = 0.0;
+        for j in -2000..=2000 {
+            let q2 = 0.01 * j as f64 + 1.2345e-3;
+            let plain = map.a0 * q2
+                + b.iter()
+                    .enumerate()
+                    .map(|(k, bk)| bk * ((k + 1) as f64 * q2).sin())
+                    .sum::<f64>();
+            worst = worst.max((map.x2(q2) - plain).abs());
+        }
+        assert!(worst < 2e-15, "worst |x2 - plain sum| = {worst:e}");
+    }
 }
