@@ -7,13 +7,15 @@
 //! continuous position sensor's path integral (see [`crate::measurement`]). One more entry
 //! at the end holds the leader's own path integral P₀ (the leader knows its trajectory).
 
-use crate::controller::{ControlOutput, Controller, ControllerState, Message, NeighbourMessages};
+use crate::controller::{
+    ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
+};
 use crate::integrate::{dopri5, implicit, rk4, IntegrateError, OdeSystem, Stats};
-use crate::leader::LeaderTrajectory;
+use crate::leader::{Kinematics, LeaderTrajectory};
 use crate::measurement::{Measurement, PositionSensor};
 use crate::model::{generated, ModelParams};
 use crate::network::Network;
-use crate::observer::{observer_rate, ObserverState, ObserverTerms};
+use crate::observer::{observer_rate, ObserverState};
 use crate::plant::{Plant, PlantState};
 use crate::scenario::{Checked, Initial, Integrator, Mode, Scenario, ScenarioError};
 use crate::summary::{Recorder, Summary};
@@ -50,6 +52,46 @@ pub struct LeaderState {
     pub x: [f64; 2],
     /// z₀ = T(q₀) q̇₀.
     pub z: [f64; 2],
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    pub path_rate: f64,
+}
+
+/// The leader's quantities at time `t` that do not depend on its path integral P₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LeaderAt {
+    t: f64,
+    plant: PlantState,
+    /// ∫₀^{q₀₂} M₁₂, so that x₀₁ = P₀ + int_m12.
+    int_m12: f64,
+    /// x₀₂.
+    x2: f64,
+    /// z₀ = T(q₀) q̇₀.
+    z: [f64; 2],
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    path_rate: f64,
+}
+
+impl LeaderAt {
+    /// The leader's state with path integral `path`.
+    fn state(&self, path: f64) -> LeaderState {
+        LeaderState {
+            plant: self.plant,
+            x: x_map::x_from_parts(path, self.int_m12, self.x2),
+            z: self.z,
+            path_rate: self.path_rate,
+        }
+    }
+}
+
+impl LeaderState {
+    /// What the leader sends its out-neighbours: (x₀, z₀).
+    #[must_use]
+    pub fn message(&self) -> Message {
+        Message {
+            x: self.x,
+            zhat: self.z,
+        }
+    }
 }
 
 impl Leader {
@@ -66,18 +108,29 @@ impl Leader {
     /// Its state at `t` given its path integral P₀(t).
     #[must_use]
     pub fn state(&self, t: f64, path: f64) -> LeaderState {
+        self.at(t).state(path)
+    }
+
+    /// What its state at `t` does not take from P₀, from one evaluation of q₀(t).
+    fn at(&self, t: f64) -> LeaderAt {
         let k = self.trajectory.eval(t);
-        LeaderState {
+        LeaderAt {
+            t,
             plant: PlantState { q: k.q, qd: k.qd },
-            x: x_map::x_of(k.q, path, &self.x2_map, &self.model),
+            int_m12: generated::int_m12(k.q[1], &self.model.o),
+            x2: self.x2_map.x2(k.q[1]),
             z: generated::z_from_qd(k.q[1], &k.qd, &self.model.o),
+            path_rate: self.path_rate_of(&k),
         }
     }
 
-    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁ at `t` (alone, for the sampled mode's plant steps).
     #[must_use]
     pub fn path_rate(&self, t: f64) -> f64 {
-        let k = self.trajectory.eval(t);
+        self.path_rate_of(&self.trajectory.eval(t))
+    }
+
+    fn path_rate_of(&self, k: &Kinematics<[f64; 2]>) -> f64 {
         x_map::m11(k.q[1], &self.model) * k.qd[0]
     }
 
@@ -97,9 +150,15 @@ pub struct ClosedLoop {
     pub controllers: Vec<Controller>,
     /// Who receives whom.
     pub network: Network,
-    /// The leader.
-    pub leader: Leader,
+    /// The leader (private: `leader_at` memoises it).
+    leader: Leader,
+    /// The leader's quantities at the time of the last evaluation, reused when the next one
+    /// is at the same time (RK4's two midpoint stages, DoPri5's last stage and the next
+    /// step's first): only P₀ differs between them.
+    leader_at: Option<LeaderAt>,
     messages: Vec<Message>,
+    /// What each controller sensed at the instant being evaluated (a scratch buffer).
+    sensed: Vec<Sensed>,
     /// Sampled mode: the torques held between samples (then the observer is frozen in the
     /// ODE and advanced by the controller at the samples).
     held_torques: Option<Vec<[f64; 2]>>,
@@ -164,7 +223,9 @@ impl ClosedLoop {
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
+            leader_at: None,
             messages: vec![Message::default(); checked.models.len()],
+            sensed: vec![Sensed::default(); checked.models.len()],
             held_torques: None,
         }
     }
@@ -181,9 +242,13 @@ impl ClosedLoop {
         self.controllers.is_empty()
     }
 
-    fn leader_message(&self, t: f64, y: &[f64]) -> Message {
-        let s = self.leader.state(t, y[self.len() * STRIDE]);
-        Message { x: s.x, zhat: s.z }
+    /// The leader's state at (t, y), through the `leader_at` memo.
+    fn leader_state(&mut self, t: f64, y: &[f64]) -> LeaderState {
+        let at = match self.leader_at {
+            Some(at) if at.t == t => at,
+            _ => *self.leader_at.insert(self.leader.at(t)),
+        };
+        at.state(y[self.len() * STRIDE])
     }
 
     fn inbox<'a>(&'a self, i: usize, leader: &'a Message) -> NeighbourMessages<'a> {
@@ -195,30 +260,27 @@ impl ClosedLoop {
         }
     }
 
-    /// Continuous mode: every controller's output at (t, y). Fills the message buffer first.
+    /// Continuous mode: every controller's output at y, given the leader's message. Every
+    /// controller senses and fills the message buffer first.
     fn continuous_outputs(
         &mut self,
-        t: f64,
         y: &[f64],
+        leader: &Message,
         mut each: impl FnMut(usize, &ControlOutput),
     ) {
-        let lm = self.leader_message(t, y);
-        for i in 0..self.len() {
-            let st = ControllerState {
-                observer: observer_state(y, i),
-                sampled_path: None,
-            };
-            self.messages[i] = self.controllers[i].message(&st, &continuous_measurement(y, i));
+        let state = |i| ControllerState {
+            observer: observer_state(y, i),
+            sampled_path: None,
+        };
+        for (i, c) in self.controllers.iter().enumerate() {
+            self.sensed[i] = c.sense(&state(i), &continuous_measurement(y, i));
+            self.messages[i] = c.message(&state(i), &self.sensed[i]);
         }
-        for i in 0..self.len() {
-            let st = ControllerState {
-                observer: observer_state(y, i),
-                sampled_path: None,
-            };
-            let meas = continuous_measurement(y, i);
-            let out =
-                self.controllers[i].output(&st, &meas, &self.messages[i], &self.inbox(i, &lm));
-            each(i, &out);
+        for (i, c) in self.controllers.iter().enumerate() {
+            each(
+                i,
+                &c.output(&state(i), &self.sensed[i], &self.inbox(i, leader)),
+            );
         }
     }
 
@@ -227,8 +289,9 @@ impl ClosedLoop {
         if let Some(h) = &self.held_torques {
             return h.clone();
         }
+        let leader = self.leader_state(t, y).message();
         let mut taus = vec![[0.0; 2]; self.len()];
-        self.continuous_outputs(t, y, |i, out| taus[i] = out.tau);
+        self.continuous_outputs(y, &leader, |i, out| taus[i] = out.tau);
         taus
     }
 
@@ -290,27 +353,29 @@ impl OdeSystem for ClosedLoop {
         let mut rate = |i: usize, tau: &[f64; 2], obs: Option<&ObserverState>, plants: &[Plant]| {
             let b = i * STRIDE;
             let ps = plant_state(y, i);
-            let acc = plants[i].acceleration(&ps, tau);
+            let r = plants[i].rates(&ps, tau);
             dy[b + Q..b + Q + 2].copy_from_slice(&ps.qd);
-            dy[b + QD..b + QD + 2].copy_from_slice(&acc);
+            dy[b + QD..b + QD + 2].copy_from_slice(&r.qdd);
             let o = obs.copied().unwrap_or_default();
             dy[b + XHAT..b + XHAT + 2].copy_from_slice(&o.xhat);
             dy[b + ZHAT..b + ZHAT + 2].copy_from_slice(&o.zhat);
-            dy[b + PATH] = x_map::m11(ps.q[1], &plants[i].model) * ps.qd[0];
+            dy[b + PATH] = r.path_rate;
         };
         if let Some(held) = self.held_torques.take() {
             for (i, tau) in held.iter().enumerate() {
                 rate(i, tau, None, &self.plants);
             }
             self.held_torques = Some(held);
+            dy[n * STRIDE] = self.leader.path_rate(t);
         } else {
+            let leader = self.leader_state(t, y);
             let plants = std::mem::take(&mut self.plants);
-            self.continuous_outputs(t, y, |i, out| {
+            self.continuous_outputs(y, &leader.message(), |i, out| {
                 rate(i, &out.tau, Some(&out.observer_rate), &plants)
             });
             self.plants = plants;
+            dy[n * STRIDE] = leader.path_rate;
         }
-        dy[n * STRIDE] = self.leader.path_rate(t);
     }
 }
 
@@ -463,25 +528,25 @@ pub fn run_sampled(
     let mut stats = Stats::default();
     for k in 0..samples {
         let t = h * k as f64;
-        let meas: Vec<Measurement> = (0..n).map(|i| sensor.sample(plant_state(y, i).q)).collect();
-        for (i, m) in meas.iter().enumerate() {
+        for (i, st) in states.iter_mut().enumerate() {
+            let m = sensor.sample(plant_state(y, i).q);
             let c = &sys.controllers[i];
-            match states[i].sampled_path {
-                None => states[i].sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
-                Some(_) => c.accumulate_path(&mut states[i], m),
+            match st.sampled_path {
+                None => st.sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
+                Some(_) => c.accumulate_path(st, &m),
             }
-            sys.messages[i] = c.message(&states[i], m);
+            sys.sensed[i] = c.sense(st, &m);
+            sys.messages[i] = c.message(st, &sys.sensed[i]);
         }
         sys.held_torques = None;
-        let lm = sys.leader_message(t, y);
+        let leader = sys.leader_state(t, y).message();
         let mut taus = vec![[0.0; 2]; n];
         for i in 0..n {
             let c = &sys.controllers[i];
-            let own = sys.messages[i];
-            let out = c.output(&states[i], &meas[i], &own, &sys.inbox(i, &lm));
+            let sensed = &sys.sensed[i];
+            let out = c.output(&states[i], sensed, &sys.inbox(i, &leader));
             taus[i] = out.tau;
-            states[i].observer =
-                advance_observer(c, &states[i].observer, &own.x, &out.u, meas[i].q[1], h);
+            states[i].observer = advance_observer(c, &states[i].observer, sensed, &out.u, h);
         }
         sys.held_torques = Some(taus);
         for j in 0..substeps {
@@ -502,18 +567,17 @@ pub fn run_sampled(
     Ok(stats)
 }
 
-/// One RK4 step of the observer ODE (ob-03)/(ob-08) over `h` with x, u and q₂ held.
+/// One RK4 step of the observer ODE (ob-03)/(ob-08) over `h` with x, u and the model terms
+/// at q₂ held (as sensed at the sample).
 fn advance_observer(
     c: &Controller,
     obs: &ObserverState,
-    x: &[f64; 2],
+    sensed: &Sensed,
     u: &[f64; 2],
-    q2: f64,
     h: f64,
 ) -> ObserverState {
     let gains = c.gains().observer();
-    let terms = ObserverTerms::at(q2, c.model());
-    let f = |o: &ObserverState| observer_rate(o, x, u, &terms, &gains);
+    let f = |o: &ObserverState| observer_rate(o, &sensed.x, u, &sensed.terms, &gains);
     let add = |o: &ObserverState, d: &ObserverState, a: f64| ObserverState {
         xhat: [o.xhat[0] + a * d.xhat[0], o.xhat[1] + a * d.xhat[1]],
         zhat: [o.zhat[0] + a * d.zhat[0], o.zhat[1] + a * d.zhat[1]],
