@@ -13,15 +13,22 @@ def _tol(x):
     return f"{x:g}".replace("e-0", "e-")
 
 
-def _best(cases, prefix, target):
-    """The fastest adaptive method of `prefix` whose error is ≤ target."""
+def _best(cases, prefix, target, tuned=False):
+    """The fastest adaptive method of `prefix` whose error is ≤ target, among the methods with
+    (tuned) or without a setting picked for this scenario; None if there is none."""
     c = {
         k: v
         for k, v in cases.items()
-        if k.startswith(prefix) and v["tolerance"] is not None and v["error"] <= target
+        if k.startswith(prefix)
+        and v["tolerance"] is not None
+        and v["error"] <= target
+        and v.get("tuned", False) == tuned
     }
+    if not c:
+        return None
     k = min(c, key=lambda k: c[k]["median_s"])
-    return f"{k} (rtol = atol = {_tol(c[k]['tolerance'])})", c[k]
+    setting = f", switch_at = {c[k]['switch_at_s']:g} s" if tuned else ""
+    return f"{k} (rtol = atol = {_tol(c[k]['tolerance'])}{setting})", c[k]
 
 
 OWN_RK4 = "elsync RK4 dt=1e-4"
@@ -41,20 +48,20 @@ def rows(data):
     """(comparison, peer, peer s, elsync, elsync s, target ratio)."""
     sim = data["simulation"]["paper"]
     target_error = data["target_error"]
-    en, el = _best(sim, "elsync", target_error)
+    own_best = {
+        "best vs best": _best(sim, "elsync", target_error),
+        "best vs elsync's hand-over tuned to this scenario": _best(
+            sim, "elsync", target_error, tuned=True
+        ),
+    }
     out = []
     for prefix, target in (("scipy", 200), ("CasADi", 10)):
         pn, p = _best(sim, prefix, target_error)
-        out.append(
-            (
-                f"closed loop to error ≤ {_tol(target_error)}, best vs best",
-                pn,
-                p["median_s"],
-                en,
-                el["median_s"],
-                target,
-            )
-        )
+        for how, own in own_best.items():
+            if own is not None:
+                en, el = own
+                comparison = f"closed loop to error ≤ {_tol(target_error)}, {how}"
+                out.append((comparison, pn, p["median_s"], en, el["median_s"], target))
     own = sim[OWN_RK4]
     for peer in _rk4_peers(sim):
         out.append(
@@ -130,7 +137,10 @@ def write(data, out):
         "searched coarse to fine: the decades 1e-7, 1e-8, … in turn down to the first, d, whose "
         f"error is ≤ {_tol(data['target_error'])}; then 5d and 2d, looser first; the first of 5d, "
         "2d, d reaching the target is timed. The best-vs-best rows take the fastest elsync "
-        "method (DoPri5 or BDF) against each peer's fastest, all at their chosen tolerances.",
+        "method without a scenario-specific setting (DoPri5 or BDF) against each peer's "
+        "fastest, all at their chosen tolerances; the rows marked 'hand-over tuned' take "
+        "elsync's DOP853→BDF, whose hand-over time (DOP853 until then, BDF after) was picked "
+        "by looking at this scenario's transient (about 1 s), so it is shown apart.",
         "",
         "| method | tolerance | error | RHS evaluations | µs per RHS evaluation | median (s) |"
         " peak RSS (MiB) |",

@@ -27,6 +27,13 @@ WORK = OUT / "inputs"
 PY = sys.executable
 PEERS = ROOT / "benches/peers"
 ENV = {**os.environ, "PYTHONPATH": f"{PEERS}:{ROOT / 'symbolic'}"}
+# elsync is single-threaded; clarabel links OpenBLAS, whose idle worker thread would otherwise
+# compete with the timed thread on a 2-core machine. The peers keep their default threading.
+ELSYNC_ENV = {**ENV, "OPENBLAS_NUM_THREADS": "1"}
+# DOP853 up to this time, BDF after it: the hand-over is picked for this scenario's transient
+# (toolkit/src/integrate/switched.rs), so the method is reported apart from the untuned ones.
+SWITCH_AT_S = 1.0
+TUNED = "elsync DOP853→BDF"
 TARGET = 1e-8
 REF_AGREE = 1e-9  # two tight references from different methods must agree this well
 # 1e-7, then 5, 2, 1 × 10^-e for e = 8 … 13, loosest first (decimal literals, not products)
@@ -43,7 +50,8 @@ SDP_200_LIMIT_MIB = 4096.0
 
 def run(cmd):
     """(parsed JSON stdout, peak RSS in MiB) of one process; fails loudly."""
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=ENV, text=True)
+    env = ELSYNC_ENV if cmd[0] == BENCH else ENV
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=env, text=True)
     out = proc.stdout.read()
     _, status, usage = os.wait4(proc.pid, 0)
     proc.returncode = os.waitstatus_to_exitcode(status)
@@ -173,12 +181,13 @@ def simulation(log, build):
     if agree > REF_AGREE:
         raise SystemExit(f"bench: references disagree by {agree:.2e} > {REF_AGREE}")
 
-    def elsync_adaptive(kind):
-        return lambda tol: elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol})
+    def elsync_adaptive(kind, **extra):
+        return lambda tol: elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol, **extra})
 
     methods = {
         "elsync DoPri5": elsync_adaptive("dopri5"),
         "elsync BDF": elsync_adaptive("bdf"),
+        TUNED: elsync_adaptive("dop853_bdf", switch_at=SWITCH_AT_S),
         "scipy RK45": lambda tol: peer_sim(problem, "scipy-RK45", tol),
         "scipy DOP853": lambda tol: peer_sim(problem, "scipy-DOP853", tol),
         "CasADi cvodes (BDF)": lambda tol: peer_sim(problem, "casadi-cvodes", tol),
@@ -187,7 +196,8 @@ def simulation(log, build):
     for name, make in methods.items():
         tol, first, tried = match_accuracy(name, make, ref, log)
         cases[name] = (make(tol), first)
-        extra[name] = {"tolerance": tol, "ladder_tried": tried}
+        extra[name] = {"tolerance": tol, "ladder_tried": tried, "tuned": name == TUNED}
+    extra[TUNED]["switch_at_s"] = SWITCH_AT_S
     log("CasADi-generated C + C RK4 loop: generating and compiling")
     c_build = run([PY, PEERS / "casadi_c.py", problem, build])
     rk4 = {
@@ -197,7 +207,7 @@ def simulation(log, build):
     }
     for name, cmd in rk4.items():
         cases[name] = (cmd, run(cmd))
-        extra[name] = {"tolerance": None}
+        extra[name] = {"tolerance": None, "tuned": False}
     extra[C_RK4]["cflags"] = c_build["cflags"]
     results = interleave(cases, log)
     own = np.array(results["elsync RK4 dt=1e-4"]["final_state"])
