@@ -154,7 +154,7 @@ fn analyse_p(
             detail: format!("p_{} = {}", i + 1, p[i]),
         });
     }
-    let spectrum = spectra::spectrum(&m.q(&p))?;
+    let spectrum = spectra::spectrum(m, &p)?;
     let lambda_max_p = p.iter().copied().fold(0.0, f64::max);
     let constants = spectrum.positive_definite().map(|lambda_min_q| Constants {
         lambda_max_p,

@@ -1,7 +1,7 @@
 //! L, B, L+B, H and Q of Lemma 2 (eqs. (eq_lem2), (eq_lem2_1)), stored sparse.
 
 use faer::prelude::*;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
 use faer::Mat;
 
 use crate::error::ComputeError;
@@ -17,12 +17,69 @@ const ITERATIVE_TOL: f64 = 1e-13;
 /// BiCGSTAB iterations before giving up.
 const ITERATIVE_MAX_STEPS: usize = 5000;
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// Independent partial sums in [`dot`]: enough to hide the latency of floating-point
+/// addition and to let the compiler use SIMD (a single running sum cannot be reordered).
+const LANES: usize = 8;
+
+/// aᵀb, accumulated in [`LANES`] interleaved partial sums (a fixed order, so deterministic).
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (a_chunks, b_chunks) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let tail: f64 = a_chunks
+        .remainder()
+        .iter()
+        .zip(b_chunks.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; LANES];
+    for (x, y) in a_chunks.zip(b_chunks) {
+        for l in 0..LANES {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// A sparse square matrix in faer's compressed-column form.
 pub type Sparse = SparseColMat<usize, f64>;
+
+/// y = Mᵀx for M in compressed columns: y_j is the dot product of column j with x, in
+/// increasing row order (every write sequential, every read of x a gather).
+fn gather(m: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
+    let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
+    for (j, yj) in y.iter_mut().enumerate() {
+        let range = ptr[j]..ptr[j + 1];
+        *yj = rows[range.clone()]
+            .iter()
+            .zip(&vals[range])
+            .fold(0.0, |acc, (&i, v)| acc + v * x[i]);
+    }
+}
+
+/// The transpose of the n×n matrix with compressed columns (ptr, idx, val), by counting
+/// sort in O(n + nnz). Column j of the result is row j of the input with its entries in
+/// increasing column order, whether or not the input's columns were sorted.
+fn transpose(n: usize, ptr: &[usize], idx: &[usize], val: &[f64]) -> Sparse {
+    let mut t_ptr = vec![0usize; n + 1];
+    for &i in idx {
+        t_ptr[i + 1] += 1;
+    }
+    for i in 0..n {
+        t_ptr[i + 1] += t_ptr[i];
+    }
+    let mut next = t_ptr[..n].to_vec();
+    let (mut t_idx, mut t_val) = (vec![0usize; idx.len()], vec![0.0; idx.len()]);
+    for j in 0..n {
+        for k in ptr[j]..ptr[j + 1] {
+            let slot = &mut next[idx[k]];
+            (t_idx[*slot], t_val[*slot]) = (j, val[k]);
+            *slot += 1;
+        }
+    }
+    Sparse::new(
+        SymbolicSparseColMat::new_checked(n, n, t_ptr, None, t_idx),
+        t_val,
+    )
+}
 
 /// The graph matrices: L (Laplacian of the follower digraph) and B = diag(b_i).
 #[derive(Debug, Clone)]
@@ -31,23 +88,42 @@ pub struct GraphMatrices {
     pinning: Vec<f64>,
     /// The entries of L+B: -a_ij off the diagonal, d_i + b_i on it.
     l_plus_b: Sparse,
+    /// (L+B)ᵀ in compressed columns (i.e. L+B by rows), for (L+B) x by [`gather`].
+    transpose: Sparse,
 }
 
 impl GraphMatrices {
     /// Builds L+B from a validated graph: (L+B)_ii = Σ_j a_ij + b_i, (L+B)_ij = -a_ij.
+    /// The links are bucketed by row (the columns of (L+B)ᵀ, unsorted), and two
+    /// counting-sort transposes give both compressed forms sorted, all in O(n + links).
     pub fn new(graph: &Graph) -> Self {
         let n = graph.len();
         let mut diag = graph.pinning.clone();
-        let mut entries = Vec::with_capacity(graph.links.len() + n);
+        let mut ptr = vec![0usize; n + 1];
         for link in &graph.links {
             diag[link.to] += link.weight;
-            entries.push(Triplet::new(link.to, link.from, -link.weight));
+            ptr[link.to + 1] += 1;
         }
-        entries.extend(diag.iter().enumerate().map(|(i, &d)| Triplet::new(i, i, d)));
-        let l_plus_b = Sparse::try_new_from_triplets(n, n, &entries)
-            .expect("indices are in range and each (i, j) occurs once");
+        for i in 0..n {
+            ptr[i + 1] += ptr[i] + 1;
+        }
+        let nnz = ptr[n];
+        let (mut idx, mut vals) = (vec![0usize; nnz], vec![0.0; nnz]);
+        let mut next: Vec<usize> = ptr[..n].to_vec();
+        for (i, &d) in diag.iter().enumerate() {
+            (idx[next[i]], vals[next[i]]) = (i, d);
+            next[i] += 1;
+        }
+        for link in &graph.links {
+            let k = &mut next[link.to];
+            (idx[*k], vals[*k]) = (link.from, -link.weight);
+            *k += 1;
+        }
+        let l_plus_b = transpose(n, &ptr, &idx, &vals);
+        let (ptr, idx) = (l_plus_b.symbolic().col_ptr(), l_plus_b.symbolic().row_idx());
         GraphMatrices {
             pinning: graph.pinning.clone(),
+            transpose: transpose(n, ptr, idx, l_plus_b.val()),
             l_plus_b,
         }
     }
@@ -83,18 +159,54 @@ impl GraphMatrices {
 
     /// y = (L+B) x if `transpose` is false, else y = (L+B)ᵀ x.
     pub fn apply(&self, x: &[f64], transpose: bool) -> Vec<f64> {
-        let m = self.l_plus_b.as_ref();
-        let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
         let mut y = vec![0.0; x.len()];
-        for j in 0..x.len() {
-            for k in ptr[j]..ptr[j + 1] {
-                match transpose {
-                    false => y[rows[k]] += vals[k] * x[j],
-                    true => y[j] += vals[k] * x[rows[k]],
-                }
+        self.apply_into(x, transpose, &mut y);
+        y
+    }
+
+    /// [`GraphMatrices::apply`] into `y`, without allocating.
+    pub fn apply_into(&self, x: &[f64], transpose: bool, y: &mut [f64]) {
+        match transpose {
+            false => gather(self.transpose.as_ref(), x, y),
+            true => gather(self.l_plus_b.as_ref(), x, y),
+        }
+    }
+
+    /// y = (L+B)ᵀ(L+B) x in one sweep over the rows of L+B: row i gives
+    /// u_i = Σ_j m_ij x_j and adds m_ij u_i to y_j. Each y_j receives its terms in
+    /// increasing i, so y equals `apply(&apply(x, false), true)` exactly, but L+B is read
+    /// once instead of twice.
+    pub fn gram_into(&self, x: &[f64], y: &mut [f64]) {
+        let m = self.transpose.as_ref();
+        let (ptr, cols, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
+        y.fill(0.0);
+        for i in 0..x.len() {
+            let range = ptr[i]..ptr[i + 1];
+            let row = cols[range.clone()].iter().zip(&vals[range]);
+            let u = row.clone().fold(0.0, |acc, (&j, v)| acc + v * x[j]);
+            for (&j, v) in row {
+                y[j] += v * u;
             }
         }
-        y
+    }
+
+    /// y = Q x for Q = P(L+B) + (L+B)ᵀP, P = diag(p) (eq. (eq_lem2_1)), without forming Q:
+    /// one sweep over the rows of L+B, in which row i adds p_i Σ_j m_ij x_j to y_i and
+    /// m_ij p_i x_i to each y_j.
+    pub fn q_apply_into(&self, p: &[f64], x: &[f64], y: &mut [f64]) {
+        let m = self.transpose.as_ref();
+        let (ptr, cols, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
+        y.fill(0.0);
+        for i in 0..x.len() {
+            let range = ptr[i]..ptr[i + 1];
+            let row = cols[range.clone()].iter().zip(&vals[range]);
+            let u = row.clone().fold(0.0, |acc, (&j, v)| acc + v * x[j]);
+            let s = p[i] * x[i];
+            for (&j, v) in row {
+                y[j] += v * s;
+            }
+            y[i] += p[i] * u;
+        }
     }
 
     /// H = (L+B)⁻¹ 1 (eq. (eq_lem2)): by a sparse LU for n ≤ [`DIRECT_LIMIT`], else by
@@ -154,12 +266,11 @@ impl GraphMatrices {
         let n = self.len();
         let diag = self.diagonal();
         let coarse = 1.0 / self.pinning.iter().sum::<f64>();
-        let precond = |v: &[f64]| {
+        let precond = |v: &[f64], out: &mut [f64]| {
             let c = coarse * v.iter().sum::<f64>();
-            v.iter()
-                .zip(&diag)
-                .map(|(x, d)| x / d + c)
-                .collect::<Vec<_>>()
+            for ((o, x), d) in out.iter_mut().zip(v).zip(&diag) {
+                *o = x / d + c;
+            }
         };
         let b_norm = (n as f64).sqrt();
         let a_norm = self.norm_bound();
@@ -167,19 +278,21 @@ impl GraphMatrices {
         let mut r = vec![1.0; n];
         let r_hat = r.clone();
         let (mut rho, mut alpha, mut omega) = (1.0, 1.0, 1.0);
-        let (mut v, mut p) = (vec![0.0; n], vec![0.0; n]);
+        let [mut v, mut p, mut y, mut s, mut z, mut t] = std::array::from_fn(|_| vec![0.0; n]);
         for _ in 0..ITERATIVE_MAX_STEPS {
             let rho_new = dot(&r_hat, &r);
             let beta = (rho_new / rho) * (alpha / omega);
             for i in 0..n {
                 p[i] = r[i] + beta * (p[i] - omega * v[i]);
             }
-            let y = precond(&p);
-            v = self.apply(&y, transpose);
+            precond(&p, &mut y);
+            self.apply_into(&y, transpose, &mut v);
             alpha = rho_new / dot(&r_hat, &v);
-            let s: Vec<f64> = r.iter().zip(&v).map(|(r, v)| r - alpha * v).collect();
-            let z = precond(&s);
-            let t = self.apply(&z, transpose);
+            for i in 0..n {
+                s[i] = r[i] - alpha * v[i];
+            }
+            precond(&s, &mut z);
+            self.apply_into(&z, transpose, &mut t);
             omega = dot(&t, &s) / dot(&t, &t);
             for i in 0..n {
                 x[i] += alpha * y[i] + omega * z[i];
@@ -188,12 +301,14 @@ impl GraphMatrices {
             rho = rho_new;
             let scale = a_norm * dot(&x, &x).sqrt() + b_norm;
             if dot(&r, &r).sqrt() <= ITERATIVE_TOL * scale {
-                let ax = self.apply(&x, transpose);
-                let true_residual: f64 = ax.iter().map(|v| (1.0 - v).powi(2)).sum::<f64>().sqrt();
-                if true_residual <= ITERATIVE_TOL * scale {
+                // The recurrence's r drifts from 1 − (L+B)x; decide on the true residual.
+                self.apply_into(&x, transpose, &mut t);
+                for (ri, ax) in r.iter_mut().zip(&t) {
+                    *ri = 1.0 - ax;
+                }
+                if dot(&r, &r).sqrt() <= ITERATIVE_TOL * scale {
                     return Ok(x);
                 }
-                r = ax.iter().map(|v| 1.0 - v).collect();
             }
             if !(omega.is_finite() && alpha.is_finite()) || omega == 0.0 {
                 break;

@@ -1,10 +1,10 @@
 //! Extreme eigenvalues and singular values: dense faer for n ≤ [`DENSE_LIMIT`], Lanczos
-//! with full reorthogonalisation above it.
+//! with partial reorthogonalisation (Simon 1984) above it.
 
 use faer::{Mat, Side};
 
 use crate::error::ComputeError;
-use crate::matrices::{GraphMatrices, Sparse};
+use crate::matrices::{dot, GraphMatrices};
 
 /// Largest n for which dense decompositions (and the whole spectrum of Q) are computed.
 pub const DENSE_LIMIT: usize = 1000;
@@ -18,7 +18,7 @@ const LANCZOS_TOL: f64 = 1e-12;
 const LANCZOS_MAX_STEPS: usize = 600;
 
 /// Steps between convergence checks (each solves the k×k tridiagonal eigenproblem).
-const LANCZOS_CHECK_EVERY: usize = 10;
+const LANCZOS_CHECK_EVERY: usize = 5;
 
 /// The spectrum of a symmetric matrix Q, as far as computed.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,14 +36,15 @@ impl Spectrum {
     }
 }
 
-/// Eigenvalues of the symmetric matrix Q: all of them densely for small n, else λ_min(Q)
-/// by Lanczos.
+/// Eigenvalues of Q = P(L+B) + (L+B)ᵀP, P = diag(p): all of them densely for small n,
+/// else λ_min(Q) by Lanczos.
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`] if an eigensolver fails.
-pub fn spectrum(q: &Sparse) -> Result<Spectrum, ComputeError> {
-    if q.nrows() <= DENSE_LIMIT {
-        let all = q
+pub fn spectrum(m: &GraphMatrices, p: &[f64]) -> Result<Spectrum, ComputeError> {
+    if m.len() <= DENSE_LIMIT {
+        let all = m
+            .q(p)
             .to_dense()
             .self_adjoint_eigenvalues(Side::Lower)
             .map_err(|e| no_convergence("dense eigenvalues of Q", e))?;
@@ -53,29 +54,20 @@ pub fn spectrum(q: &Sparse) -> Result<Spectrum, ComputeError> {
         });
     }
     Ok(Spectrum {
-        lambda_min: lambda_min_lanczos(q)?,
+        lambda_min: lambda_min_lanczos(m, p)?,
         all: None,
     })
 }
 
-/// λ_min(Q) of a symmetric Q by Lanczos (smallest Ritz value; needs no factorisation, so
-/// it also works, and tells the sign, when Q is indefinite).
+/// λ_min(Q) of Q = P(L+B) + (L+B)ᵀP by Lanczos on Q x (formed row by row,
+/// [`GraphMatrices::q_apply_into`]); the smallest Ritz value needs no factorisation, so it
+/// also works, and tells the sign, when Q is indefinite.
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`] if Lanczos does not converge.
-pub fn lambda_min_lanczos(q: &Sparse) -> Result<f64, ComputeError> {
-    let m = q.as_ref();
-    let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
-    let apply = |x: &[f64]| {
-        let mut y = vec![0.0; x.len()];
-        for j in 0..x.len() {
-            for k in ptr[j]..ptr[j + 1] {
-                y[rows[k]] += vals[k] * x[j];
-            }
-        }
-        y
-    };
-    lanczos(q.nrows(), apply, Extreme::Smallest, "Lanczos for λ_min(Q)")
+pub fn lambda_min_lanczos(m: &GraphMatrices, p: &[f64]) -> Result<f64, ComputeError> {
+    let apply = |x: &[f64], y: &mut [f64]| m.q_apply_into(p, x, y);
+    lanczos(m.len(), apply, Extreme::Smallest, "Lanczos for λ_min(Q)")
 }
 
 /// σ̄(L+B), the largest singular value: dense SVD for small n, else Lanczos on (L+B)ᵀ(L+B).
@@ -101,7 +93,7 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
 /// # Errors
 /// [`ComputeError::NoConvergence`] if Lanczos does not converge.
 pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
-    let gram = |x: &[f64]| m.apply(&m.apply(x, false), true);
+    let gram = |x: &[f64], y: &mut [f64]| m.gram_into(x, y);
     Ok(lanczos(m.len(), gram, Extreme::Largest, "Lanczos for σ̄(L+B)")?.sqrt())
 }
 
@@ -119,27 +111,90 @@ enum Extreme {
     Largest,
 }
 
-/// An extreme eigenvalue of the symmetric operator `op` by Lanczos with full
-/// reorthogonalisation, from a fixed pseudo-random start vector. Convergence is checked
-/// every [`LANCZOS_CHECK_EVERY`] steps.
+/// An extreme eigenvalue of the symmetric operator `op` (`op(x, y)` sets y = A x) by
+/// Lanczos with partial reorthogonalisation (H. D. Simon, "The Lanczos algorithm with
+/// partial reorthogonalization", Math. Comp. 42 (1984), 115–142), from a fixed
+/// pseudo-random start vector; convergence is checked every [`LANCZOS_CHECK_EVERY`] steps.
+///
+/// Each step subtracts β_{k−1}q_{k−1} from A q_k and projects out q_k twice (the
+/// three-term recurrence with local reorthogonalisation). Simon's recurrence then
+/// estimates ω_j ≈ q_{k+1}ᵀq_j for the older vectors, with a rounding term ε₁‖A‖ of the
+/// sign that increases |ω_j|, ε₁ = √n ε/2 and ‖A‖ estimated by max |α_k| + β_k + β_{k−1}
+/// (the choices of PROPACK and SLEPc). When some |ω_j| exceeds δ = √(ε/steps), q_{k+1}
+/// and then q_{k+2} are orthogonalised against the whole basis (modified Gram–Schmidt,
+/// a second pass if the first removed more than 1 − 1/√2 of the norm: the criterion of
+/// Daniel, Gragg, Kaufman and Stewart). The basis so stays semi-orthogonal
+/// (|q_iᵀq_j| ≤ δ ≤ √(ε/k)), and Simon proves that then the tridiagonal matrix is, up to
+/// O(ε‖A‖), the projection of A onto an orthonormal basis of the Krylov space: its Ritz
+/// values and residual bounds are as good as with full reorthogonalisation, which costs
+/// O(k n) at every step instead of only at the few steps where ω_j reaches δ. If β_k gets
+/// so small that the estimates mean nothing (δβ_k < ε₁‖A‖), every later step is
+/// orthogonalised against the whole basis.
 fn lanczos(
     n: usize,
-    mut op: impl FnMut(&[f64]) -> Vec<f64>,
+    mut op: impl FnMut(&[f64], &mut [f64]),
     which: Extreme,
     what: &'static str,
 ) -> Result<f64, ComputeError> {
+    let steps = LANCZOS_MAX_STEPS.min(n);
+    let eps1 = (n as f64).sqrt() * f64::EPSILON / 2.0;
+    let delta = (f64::EPSILON / steps as f64).sqrt();
     let mut basis: Vec<Vec<f64>> = vec![normalised(start_vector(n))];
     let (mut alpha, mut beta) = (Vec::new(), Vec::new());
-    let steps = LANCZOS_MAX_STEPS.min(n);
+    // ω estimates for the current vector q_k (ω[k] = 1) and for q_{k−1}.
+    let (mut omega, mut omega_prev) = (vec![1.0], Vec::new());
+    let mut a_norm: f64 = 0.0;
+    let (mut again, mut full) = (false, false);
     for k in 0..steps {
-        let mut w = op(&basis[k]);
-        alpha.push(dot(&w, &basis[k]));
-        for _ in 0..2 {
-            for v in &basis {
-                axpy(-dot(&w, v), v, &mut w);
-            }
+        let mut w = vec![0.0; n];
+        op(&basis[k], &mut w);
+        let b_prev = match k {
+            0 => 0.0,
+            _ => beta[k - 1],
+        };
+        if k > 0 {
+            axpy(-b_prev, &basis[k - 1], &mut w);
         }
-        let b = dot(&w, &w).sqrt();
+        let mut a = 0.0;
+        for _ in 0..2 {
+            let c = dot(&w, &basis[k]);
+            axpy(-c, &basis[k], &mut w);
+            a += c;
+        }
+        alpha.push(a);
+        let mut b = dot(&w, &w).sqrt();
+        a_norm = a_norm.max(a.abs() + b + b_prev);
+        full |= delta * b < eps1 * a_norm;
+        let rounding = eps1 * a_norm;
+        let mut next = vec![0.0; k + 2];
+        if b > 0.0 {
+            for j in 0..k {
+                let mut t =
+                    beta[j] * omega[j + 1] + (alpha[j] - a) * omega[j] - b_prev * omega_prev[j];
+                if j > 0 {
+                    t += beta[j - 1] * omega[j - 1];
+                }
+                next[j] = (t + rounding.copysign(t)) / b;
+            }
+            next[k] = rounding / b;
+        }
+        next[k + 1] = 1.0;
+        if full || again || next[..k].iter().any(|x| x.abs() > delta) {
+            // The next vector too: q_{k+1}'s remaining components of size ε would
+            // otherwise grow back at once through the recurrence.
+            again = !again && !full;
+            for _ in 0..2 {
+                for v in &basis {
+                    axpy(-dot(&w, v), v, &mut w);
+                }
+                let before = b;
+                b = dot(&w, &w).sqrt();
+                if b >= before * std::f64::consts::FRAC_1_SQRT_2 {
+                    break;
+                }
+            }
+            next[..=k].fill(eps1);
+        }
         if (k + 1) % LANCZOS_CHECK_EVERY == 0 || k + 1 == steps || b == 0.0 {
             let (theta, last) = extreme_ritz(&alpha, &beta, which)?;
             if (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n || b == 0.0 {
@@ -147,7 +202,9 @@ fn lanczos(
             }
         }
         beta.push(b);
-        basis.push(w.iter().map(|x| x / b).collect());
+        w.iter_mut().for_each(|x| *x /= b);
+        basis.push(w);
+        omega_prev = std::mem::replace(&mut omega, next);
     }
     Err(ComputeError::NoConvergence {
         what,
@@ -191,10 +248,6 @@ fn start_vector(n: usize) -> Vec<f64> {
 fn normalised(v: Vec<f64>) -> Vec<f64> {
     let norm = dot(&v, &v).sqrt();
     v.into_iter().map(|x| x / norm).collect()
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 fn axpy(a: f64, x: &[f64], y: &mut [f64]) {

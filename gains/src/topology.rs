@@ -166,10 +166,16 @@ impl Topology {
             links: Vec::new(),
             pinning: vec![0.0; n],
         };
-        let mut seen = HashSet::new();
+        // Edges by (sender, receiver) slot, the leader as n: the same pairs as by id, since
+        // ids and slots correspond one to one, without copying any id.
+        let mut seen = HashSet::with_capacity(self.edges.len());
         for edge in &self.edges {
             let (from, to) = self.check_edge(edge, &index)?;
-            if !seen.insert((edge.from.clone(), edge.to.clone())) {
+            let sender = match from {
+                Slot::Leader => n,
+                Slot::Follower(j) => j,
+            };
+            if !seen.insert((sender, to)) {
                 return Err(TopologyError::DuplicateEdge {
                     from: edge.from.clone(),
                     to: edge.to.clone(),
@@ -250,9 +256,19 @@ impl Topology {
 /// the direction of information flow), in input order.
 fn unreachable_followers(graph: &Graph) -> Vec<NodeId> {
     let n = graph.len();
-    let mut out_links = vec![Vec::new(); n];
+    // Receivers grouped by sender (compressed: receivers[start[j]..start[j + 1]]).
+    let mut start = vec![0usize; n + 1];
     for link in &graph.links {
-        out_links[link.from].push(link.to);
+        start[link.from + 1] += 1;
+    }
+    for j in 0..n {
+        start[j + 1] += start[j];
+    }
+    let mut receivers = vec![0usize; graph.links.len()];
+    let mut next = start.clone();
+    for link in &graph.links {
+        receivers[next[link.from]] = link.to;
+        next[link.from] += 1;
     }
     let mut reached = vec![false; n];
     let mut queue: VecDeque<usize> = (0..n).filter(|&i| graph.pinning[i] > 0.0).collect();
@@ -260,7 +276,7 @@ fn unreachable_followers(graph: &Graph) -> Vec<NodeId> {
         reached[i] = true;
     }
     while let Some(j) = queue.pop_front() {
-        for &i in &out_links[j] {
+        for &i in &receivers[start[j]..start[j + 1]] {
             if !reached[i] {
                 reached[i] = true;
                 queue.push_back(i);

@@ -141,14 +141,57 @@ fn lanczos_agrees_with_dense_on_a_random_graph() {
     let t = elsync_gains::generate::spanning_tree_digraph(60, 4, 7);
     let a = analyse(&t, true);
     let optimal = a.optimal.unwrap();
-    let q = a.matrices.q(&optimal.p);
     // Lanczos stops at relative residual 1e-12; allow 1e-10 for rounding in the
     // Cholesky solves.
-    let l = spectra::lambda_min_lanczos(&q).unwrap();
+    let l = spectra::lambda_min_lanczos(&a.matrices, &optimal.p).unwrap();
     let dense = optimal.lambda_min_q;
     assert!((l - dense).abs() <= 1e-10 * l, "{l} vs {dense}");
     let s = spectra::sigma_max_lanczos(&a.matrices).unwrap();
     assert!((s - a.sigma_max).abs() <= 1e-10 * s, "{s}");
+}
+
+#[test]
+fn lanczos_agrees_with_dense_over_many_steps() {
+    // At n = 800 Lanczos takes tens of steps, so partial reorthogonalisation does its
+    // occasional full passes; the dense values are those of the analysis (n ≤ 1000).
+    let t = elsync_gains::generate::spanning_tree_digraph(800, 5, 2);
+    let a = analyse(&t, false);
+    for pa in [&a.lemma2, a.corrected.as_ref().unwrap()] {
+        let l = spectra::lambda_min_lanczos(&a.matrices, &pa.p).unwrap();
+        let dense = pa.lambda_min_q;
+        assert!((l - dense).abs() <= 1e-10 * dense.abs(), "{l} vs {dense}");
+    }
+    let s = spectra::sigma_max_lanczos(&a.matrices).unwrap();
+    assert!(
+        (s - a.sigma_max).abs() <= 1e-10 * s,
+        "{s} vs {}",
+        a.sigma_max
+    );
+}
+
+#[test]
+fn matrix_free_products_match_the_matrices() {
+    let t = elsync_gains::generate::spanning_tree_digraph(300, 4, 5);
+    let a = analyse(&t, false);
+    let m = &a.matrices;
+    let x: Vec<f64> = (0..m.len()).map(|i| (i as f64 * 0.7).sin() + 0.1).collect();
+    // (L+B)ᵀ(L+B)x adds the same products in the same order as two separate products.
+    let mut gram = vec![0.0; m.len()];
+    m.gram_into(&x, &mut gram);
+    assert_eq!(gram, m.apply(&m.apply(&x, false), true));
+    // Q x without Q sums the same products in another order: equal to rounding.
+    let p = &a.lemma2.p;
+    let mut qx = vec![0.0; m.len()];
+    m.q_apply_into(p, &x, &mut qx);
+    let q = m.q(p).to_dense();
+    for (i, v) in qx.iter().enumerate() {
+        let exact: f64 = (0..m.len()).map(|j| q[(i, j)] * x[j]).sum();
+        let scale: f64 = (0..m.len()).map(|j| (q[(i, j)] * x[j]).abs()).sum();
+        assert!(
+            (v - exact).abs() <= 1e-14 * scale,
+            "row {i}: {v} vs {exact}"
+        );
+    }
 }
 
 #[test]
