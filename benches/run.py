@@ -26,10 +26,15 @@ OUT = ROOT / "reports/bench"
 WORK = OUT / "inputs"
 PY = sys.executable
 PEERS = ROOT / "benches/peers"
-ENV = {**os.environ, "PYTHONPATH": f"{PEERS}:{ROOT / 'symbolic'}"}
-# elsync is single-threaded; clarabel links OpenBLAS, whose idle worker thread would otherwise
-# compete with the timed thread on a 2-core machine. The peers keep their default threading.
-ELSYNC_ENV = {**ENV, "OPENBLAS_NUM_THREADS": "1"}
+# One BLAS thread for every process, elsync's and the peers': elsync is single-threaded, and on
+# this shared 2-core machine the peers' default BLAS threads made their times swing (scipy
+# iterative at n = 100,000: 2.9-6.6 s with the default against 1.1-1.4 s with one thread).
+ENV = {
+    **os.environ,
+    "PYTHONPATH": f"{PEERS}:{ROOT / 'symbolic'}",
+    "OPENBLAS_NUM_THREADS": "1",
+    "OMP_NUM_THREADS": "1",
+}
 # DOP853 up to this time, BDF after it: the hand-over is picked for this scenario's transient
 # (toolkit/src/integrate/switched.rs), so the method is reported apart from the untuned ones.
 SWITCH_AT_S = 1.0
@@ -50,8 +55,7 @@ SDP_200_LIMIT_MIB = 4096.0
 
 def run(cmd):
     """(parsed JSON stdout, peak RSS in MiB) of one process; fails loudly."""
-    env = ELSYNC_ENV if cmd[0] == BENCH else ENV
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=env, text=True)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=ENV, text=True)
     out = proc.stdout.read()
     _, status, usage = os.wait4(proc.pid, 0)
     proc.returncode = os.waitstatus_to_exitcode(status)

@@ -1,8 +1,9 @@
 """The Python bindings against the `elsync` CLI: the same input gives the same JSON, and the
 same bad input the same message (as `elsync.InputError`, a ValueError, where the CLI exits 2).
 
-The CLI is the built binary at $ELSYNC_BIN (default <repo>/target/release/elsync; build it
-with `cargo build --release -p elsync`).
+The CLI is the built binary at $ELSYNC_BIN (default $CARGO_TARGET_DIR/release/elsync, with
+CARGO_TARGET_DIR defaulting to <repo>/target as cargo's; build it with
+`cargo build --release -p elsync`).
 """
 
 import json
@@ -24,7 +25,8 @@ TIMING_KEYS = {"solve_time_s"}
 
 @pytest.fixture(scope="module")
 def cli() -> Path:
-    path = Path(os.environ.get("ELSYNC_BIN", ROOT / "target" / "release" / "elsync"))
+    target = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    path = Path(os.environ.get("ELSYNC_BIN", target / "release" / "elsync"))
     if not (path.is_file() and os.access(path, os.X_OK)):
         pytest.fail(
             f"the elsync CLI is not at {path}: build it with `cargo build --release -p elsync` "
