@@ -177,23 +177,19 @@ impl GraphMatrices {
     /// increasing i, so y equals `apply(&apply(x, false), true)` exactly, but L+B is read
     /// once instead of twice.
     pub fn gram_into(&self, x: &[f64], y: &mut [f64]) {
-        let m = self.transpose.as_ref();
-        let (ptr, cols, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
-        y.fill(0.0);
-        for i in 0..x.len() {
-            let range = ptr[i]..ptr[i + 1];
-            let row = cols[range.clone()].iter().zip(&vals[range]);
-            let u = row.clone().fold(0.0, |acc, (&j, v)| acc + v * x[j]);
-            for (&j, v) in row {
-                y[j] += v * u;
-            }
-        }
+        self.sweep_rows(x, y, |_, u| (u, 0.0));
     }
 
     /// y = Q x for Q = P(L+B) + (L+B)ᵀP, P = diag(p) (eq. (eq_lem2_1)), without forming Q:
     /// one sweep over the rows of L+B, in which row i adds p_i Σ_j m_ij x_j to y_i and
     /// m_ij p_i x_i to each y_j.
     pub fn q_apply_into(&self, p: &[f64], x: &[f64], y: &mut [f64]) {
+        self.sweep_rows(x, y, |i, u| (p[i] * x[i], p[i] * u));
+    }
+
+    /// y = 0, then one pass over the rows of L+B: for row i, with u_i = Σ_j m_ij x_j,
+    /// `row_terms(i, u_i)` = (a_i, d_i) adds a_i m_ij to each y_j and then d_i to y_i.
+    fn sweep_rows(&self, x: &[f64], y: &mut [f64], row_terms: impl Fn(usize, f64) -> (f64, f64)) {
         let m = self.transpose.as_ref();
         let (ptr, cols, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
         y.fill(0.0);
@@ -201,11 +197,11 @@ impl GraphMatrices {
             let range = ptr[i]..ptr[i + 1];
             let row = cols[range.clone()].iter().zip(&vals[range]);
             let u = row.clone().fold(0.0, |acc, (&j, v)| acc + v * x[j]);
-            let s = p[i] * x[i];
+            let (a, d) = row_terms(i, u);
             for (&j, v) in row {
-                y[j] += v * s;
+                y[j] += v * a;
             }
-            y[i] += p[i] * u;
+            y[i] += d;
         }
     }
 

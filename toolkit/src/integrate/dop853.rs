@@ -8,7 +8,7 @@
 //! ‖e‖ ≤ 1, then h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 
 use super::dopri5::{initial_step, Tolerances};
-use super::{axpy, IntegrateError, OdeSystem, Stats};
+use super::{axpy, next_step, IntegrateError, OdeSystem, Stats};
 
 /// Nodes c_i of the 12 stages.
 const C: [f64; 12] = [
@@ -243,18 +243,7 @@ pub fn integrate<S: OdeSystem, E>(
     let mut h = initial_step(y, &k[0], tol, t1 - t0);
     let mut just_rejected = false;
     while t < t1 {
-        if stats.steps + stats.rejected >= tol.max_steps {
-            return Err(IntegrateError::TooManySteps {
-                max_steps: tol.max_steps,
-                t,
-            });
-        }
-        if t + h > t1 {
-            h = t1 - t;
-        }
-        if h <= 1e-14 * t.abs().max(1.0) {
-            return Err(IntegrateError::StepSizeUnderflow { t });
-        }
+        h = next_step(t, h, t1, &stats, tol.max_steps)?;
         step(sys, t, y, h, &mut k, &mut ynew);
         stats.rhs_evaluations += 11;
         let err = error_norm(y, &ynew, &k, h, tol);

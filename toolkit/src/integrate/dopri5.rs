@@ -2,7 +2,7 @@
 //! the mixed error norm ‖e‖ = RMS(eᵢ / (atol + rtol·max(|yᵢ|, |ŷᵢ|))), accept when ‖e‖ ≤ 1,
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
-use super::{axpy, IntegrateError, OdeSystem, Stats};
+use super::{axpy, next_step, IntegrateError, OdeSystem, Stats};
 
 /// Tolerances and limits of an adaptive integration.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -86,18 +86,7 @@ pub fn integrate<S: OdeSystem, E2>(
     stats.rhs_evaluations += 1;
     let mut h = initial_step(y, &k[0], tol, t1 - t0);
     while t < t1 {
-        if stats.steps + stats.rejected >= tol.max_steps {
-            return Err(IntegrateError::TooManySteps {
-                max_steps: tol.max_steps,
-                t,
-            });
-        }
-        if t + h > t1 {
-            h = t1 - t;
-        }
-        if h <= 1e-14 * t.abs().max(1.0) {
-            return Err(IntegrateError::StepSizeUnderflow { t });
-        }
+        h = next_step(t, h, t1, &stats, tol.max_steps)?;
         for s in 1..7 {
             ynew.copy_from_slice(y);
             for (j, a) in A[s][..s].iter().enumerate() {
