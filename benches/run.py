@@ -175,7 +175,9 @@ def simulation(log, build):
     """The closed loop; `build` is a scratch directory for the generated C peer."""
     scen = WORK / "paper_scenario.json"
     problem = WORK / "paper_problem.json"
-    problem.write_text(json.dumps(run([BENCH, "problem", scen])))
+    resolved = run([BENCH, "problem", scen])
+    del resolved["peak_rss_mib"]  # a measurement of the dump, not part of the problem
+    problem.write_text(json.dumps(resolved))
     log("reference: elsync DoPri5 1e-13 vs scipy DOP853 1e-13")
     ref_run = run(elsync_sim(scen, {"kind": "dopri5", "rtol": 1e-13, "atol": 1e-13}))
     ref = np.array(ref_run["final_state"])
