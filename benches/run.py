@@ -197,6 +197,7 @@ def simulation(log, build):
         "scipy RK45": lambda tol: peer_sim(problem, "scipy-RK45", tol),
         "scipy DOP853": lambda tol: peer_sim(problem, "scipy-DOP853", tol),
         "CasADi cvodes (BDF)": lambda tol: peer_sim(problem, "casadi-cvodes", tol),
+        "CasADi cvodes (BDF, JIT gcc -O3)": lambda tol: peer_sim(problem, "casadi-cvodes-jit", tol),
     }
     cases, extra = {}, {}
     for name, make in methods.items():

@@ -2,7 +2,9 @@
 wall time of the integration alone, the final state and the number of RHS evaluations.
 
 METHOD: scipy-RK45 | scipy-DOP853 (PARAM = rtol = atol; numpy RHS of closed_loop.py),
-casadi-cvodes (PARAM = reltol = abstol; BDF), casadi-rk4 (PARAM = dt; a CasADi RK4 step
+casadi-cvodes (PARAM = reltol = abstol; BDF; CasADi's SX virtual machine evaluates the RHS),
+casadi-cvodes-jit (the same with CasADi's JIT: RHS and Jacobian compiled by `gcc JIT_FLAGS`
+when the integrator is built, outside the timed call), casadi-rk4 (PARAM = dt; a CasADi RK4 step
 Function iterated with mapaccum)."""
 
 import json
@@ -33,16 +35,15 @@ def scipy_run(problem, method, tol):
     return seconds, sol.y[:, -1], sol.nfev
 
 
-def cvodes_run(problem, tol):
+JIT_FLAGS = ["-O3"]
+
+
+def cvodes_run(problem, tol, jit):
     t, y, dy = casadi_loop.build(problem)
-    f = ca.integrator(
-        "F",
-        "cvodes",
-        {"t": t, "x": y, "ode": dy},
-        0.0,
-        problem["horizon"],
-        {"abstol": tol, "reltol": tol, "max_num_steps": 10**7},
-    )
+    opts = {"abstol": tol, "reltol": tol, "max_num_steps": 10**7}
+    if jit:
+        opts |= {"jit": True, "compiler": "shell", "jit_options": {"flags": JIT_FLAGS}}
+    f = ca.integrator("F", "cvodes", {"t": t, "x": y, "ode": dy}, 0.0, problem["horizon"], opts)
     start = time.perf_counter()
     out = f(x0=problem["y0"])
     seconds = time.perf_counter() - start
@@ -72,8 +73,8 @@ def main():
     problem = closed_loop.load(problem_file)
     if method.startswith("scipy-"):
         seconds, yf, nfev = scipy_run(problem, method.removeprefix("scipy-"), param)
-    elif method == "casadi-cvodes":
-        seconds, yf, nfev = cvodes_run(problem, param)
+    elif method in ("casadi-cvodes", "casadi-cvodes-jit"):
+        seconds, yf, nfev = cvodes_run(problem, param, jit=method.endswith("-jit"))
     elif method == "casadi-rk4":
         seconds, yf, nfev = casadi_rk4_run(problem, param)
     else:
