@@ -85,23 +85,27 @@ def run_limited(cmd, limit_s, limit_mib):
     start = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=ENV, text=True)
     stopped_by = None
-    while proc.poll() is None and stopped_by is None:
+    # os.wait4 with WNOHANG both polls and reaps (Popen.poll would reap first and leave
+    # wait4 without a child, and without the peak RSS).
+    while not (waited := os.wait4(proc.pid, os.WNOHANG))[0]:
         if time.perf_counter() - start > limit_s:
             stopped_by = f"wall time > {limit_s:g} s"
         elif rss_mib(proc.pid) > limit_mib:
             stopped_by = f"RSS > {limit_mib:g} MiB"
-        else:
-            time.sleep(0.2)
-    if stopped_by:
-        proc.kill()
+        if stopped_by:
+            proc.kill()
+            waited = os.wait4(proc.pid, 0)
+            break
+        time.sleep(0.2)
+    _, status, usage = waited
+    proc.returncode = os.waitstatus_to_exitcode(status)
     out = proc.stdout.read()
-    _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - start
     base = {"wall_s": wall, "peak_rss_mib": usage.ru_maxrss / 1024}
     if stopped_by:
         return {"finished": False, "stopped_by": stopped_by, **base}
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"bench: {' '.join(map(str, cmd))} exited with status {status}")
+    if proc.returncode != 0:
+        raise SystemExit(f"bench: {' '.join(map(str, cmd))} exited with {proc.returncode}")
     return {"finished": True, **json.loads(out), **base}
 
 
