@@ -263,6 +263,12 @@ fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     }
 }
 
+/// An adaptive integrator's rtol and atol must be finite and > 0.
+fn check_tolerances(tol: &Tolerances) -> Result<(), ScenarioError> {
+    positive("mode.integrator.rtol", tol.rtol)?;
+    positive("mode.integrator.atol", tol.atol)
+}
+
 /// `v` must be finite and ≥ 0.
 fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v >= 0.0 {
@@ -411,15 +417,11 @@ impl Scenario {
             Mode::Continuous {
                 integrator:
                     Integrator::Dopri5(tol) | Integrator::Bdf(tol) | Integrator::Esdirk34(tol),
-            } => {
-                positive("mode.integrator.rtol", tol.rtol)?;
-                positive("mode.integrator.atol", tol.atol)
-            }
+            } => check_tolerances(&tol),
             Mode::Continuous {
                 integrator: Integrator::Dop853Bdf(opts),
             } => {
-                positive("mode.integrator.rtol", opts.rtol)?;
-                positive("mode.integrator.atol", opts.atol)?;
+                check_tolerances(&opts.tolerances())?;
                 non_negative("mode.integrator.switch_at", opts.switch_at)
             }
             Mode::Sampled {

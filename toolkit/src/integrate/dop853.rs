@@ -8,7 +8,7 @@
 //! ‖e‖ ≤ 1, then h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 
 use super::dopri5::{initial_step, Tolerances};
-use super::{axpy, next_step, IntegrateError, OdeSystem, Stats};
+use super::{combine, next_step, IntegrateError, OdeSystem, Stats};
 
 /// Nodes c_i of the 12 stages.
 const C: [f64; 12] = [
@@ -288,16 +288,6 @@ fn step<S: OdeSystem>(
         sys.rhs(t + C[s] * h, ynew, &mut k[s]);
     }
     combine(ynew, y, h, &A[12], k);
-}
-
-/// out ← y + h Σⱼ aⱼ kⱼ.
-fn combine(out: &mut [f64], y: &[f64], h: f64, a: &[f64], k: &[Vec<f64>; 12]) {
-    out.copy_from_slice(y);
-    for (aj, kj) in a.iter().zip(k) {
-        if *aj != 0.0 {
-            axpy(out, h * aj, kj);
-        }
-    }
 }
 
 /// `dop853.f`'s scaled error norm, combining the 5th-order estimate (weights E5) and the

@@ -2,7 +2,7 @@
 //! the mixed error norm ‖e‖ = RMS(eᵢ / (atol + rtol·max(|yᵢ|, |ŷᵢ|))), accept when ‖e‖ ≤ 1,
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
-use super::{axpy, next_step, IntegrateError, OdeSystem, Stats};
+use super::{combine, next_step, IntegrateError, OdeSystem, Stats};
 
 /// Tolerances and limits of an adaptive integration.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -88,12 +88,7 @@ pub fn integrate<S: OdeSystem, E2>(
     while t < t1 {
         h = next_step(t, h, t1, &stats, tol.max_steps)?;
         for s in 1..7 {
-            ynew.copy_from_slice(y);
-            for (j, a) in A[s][..s].iter().enumerate() {
-                if *a != 0.0 {
-                    axpy(&mut ynew, h * a, &k[j]);
-                }
-            }
+            combine(&mut ynew, y, h, &A[s][..s], &k);
             sys.rhs(t + C[s] * h, &ynew, &mut k[s]);
         }
         stats.rhs_evaluations += 6;

@@ -80,6 +80,16 @@ pub(crate) fn next_step<E>(
     Ok(h)
 }
 
+/// out ← y + h Σⱼ aⱼ kⱼ over the stages kⱼ of an explicit Runge–Kutta step (zero aⱼ skipped).
+pub(crate) fn combine(out: &mut [f64], y: &[f64], h: f64, a: &[f64], k: &[Vec<f64>]) {
+    out.copy_from_slice(y);
+    for (aj, kj) in a.iter().zip(k) {
+        if *aj != 0.0 {
+            axpy(out, h * aj, kj);
+        }
+    }
+}
+
 /// y ← y + a·x.
 pub(crate) fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
