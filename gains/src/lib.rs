@@ -48,6 +48,7 @@ pub mod bounds;
 pub mod error;
 pub mod format;
 pub mod generate;
+mod grouping;
 pub mod matrices;
 pub mod sdp;
 pub mod spectra;

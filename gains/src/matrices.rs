@@ -5,6 +5,7 @@ use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet}
 use faer::Mat;
 
 use crate::error::ComputeError;
+use crate::grouping::group_by_key;
 use crate::topology::Graph;
 
 /// Largest n for which H is computed by a sparse LU; above it, by BiCGSTAB.
@@ -59,26 +60,29 @@ fn gather(m: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
 /// sort in O(n + nnz). Column j of the result is row j of the input with its entries in
 /// increasing column order, whether or not the input's columns were sorted.
 fn transpose(n: usize, ptr: &[usize], idx: &[usize], val: &[f64]) -> Sparse {
-    let mut t_ptr = vec![0usize; n + 1];
-    for &i in idx {
-        t_ptr[i + 1] += 1;
-    }
-    for i in 0..n {
-        t_ptr[i + 1] += t_ptr[i];
-    }
-    let mut next = t_ptr[..n].to_vec();
-    let (mut t_idx, mut t_val) = (vec![0usize; idx.len()], vec![0.0; idx.len()]);
-    for j in 0..n {
-        for k in ptr[j]..ptr[j + 1] {
-            let slot = &mut next[idx[k]];
-            (t_idx[*slot], t_val[*slot]) = (j, val[k]);
-            *slot += 1;
-        }
-    }
+    let col: Vec<usize> = (0..n)
+        .flat_map(|j| std::iter::repeat_n(j, ptr[j + 1] - ptr[j]))
+        .collect();
+    let (t_ptr, t_idx, t_val) = compress(n, idx, &col, val);
     Sparse::new(
         SymbolicSparseColMat::new_checked(n, n, t_ptr, None, t_idx),
         t_val,
     )
+}
+
+/// The entries (`key`ₑ, `other`ₑ, `val`ₑ) of an n×n matrix compressed along `key`:
+/// (ptr, idx, val) with group g = ptr[g]..ptr[g + 1] holding the entries of key g in input
+/// order, by their `other` index.
+fn compress(
+    n: usize,
+    key: &[usize],
+    other: &[usize],
+    val: &[f64],
+) -> (Vec<usize>, Vec<usize>, Vec<f64>) {
+    let g = group_by_key(n, key);
+    let idx = g.order.iter().map(|&e| other[e]).collect();
+    let vals = g.order.iter().map(|&e| val[e]).collect();
+    (g.start, idx, vals)
 }
 
 /// The graph matrices: L (Laplacian of the follower digraph) and B = diag(b_i).
@@ -99,27 +103,19 @@ impl GraphMatrices {
     pub fn new(graph: &Graph) -> Self {
         let n = graph.len();
         let mut diag = graph.pinning.clone();
-        let mut ptr = vec![0usize; n + 1];
         for link in &graph.links {
             diag[link.to] += link.weight;
-            ptr[link.to + 1] += 1;
         }
-        for i in 0..n {
-            ptr[i + 1] += ptr[i] + 1;
-        }
-        let nnz = ptr[n];
-        let (mut idx, mut vals) = (vec![0usize; nnz], vec![0.0; nnz]);
-        let mut next: Vec<usize> = ptr[..n].to_vec();
-        for (i, &d) in diag.iter().enumerate() {
-            (idx[next[i]], vals[next[i]]) = (i, d);
-            next[i] += 1;
-        }
-        for link in &graph.links {
-            let k = &mut next[link.to];
-            (idx[*k], vals[*k]) = (link.from, -link.weight);
-            *k += 1;
-        }
-        let l_plus_b = transpose(n, &ptr, &idx, &vals);
+        // The diagonal, then the links: by row, (L+B)ᵀ in compressed columns, unsorted.
+        let rows: Vec<usize> = (0..n).chain(graph.links.iter().map(|l| l.to)).collect();
+        let cols: Vec<usize> = (0..n).chain(graph.links.iter().map(|l| l.from)).collect();
+        let vals: Vec<f64> = diag
+            .iter()
+            .copied()
+            .chain(graph.links.iter().map(|l| -l.weight))
+            .collect();
+        let (ptr, idx, by_row) = compress(n, &rows, &cols, &vals);
+        let l_plus_b = transpose(n, &ptr, &idx, &by_row);
         let (ptr, idx) = (l_plus_b.symbolic().col_ptr(), l_plus_b.symbolic().row_idx());
         GraphMatrices {
             pinning: graph.pinning.clone(),

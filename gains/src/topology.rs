@@ -14,6 +14,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::TopologyError;
+use crate::grouping::group_by_key;
 
 /// A node's name. JSON integers and strings are both accepted; an id is its text, so the
 /// integer `1` and the string `"1"` name the same node.
@@ -256,27 +257,16 @@ impl Topology {
 /// the direction of information flow), in input order.
 fn unreachable_followers(graph: &Graph) -> Vec<NodeId> {
     let n = graph.len();
-    // Receivers grouped by sender (compressed: receivers[start[j]..start[j + 1]]).
-    let mut start = vec![0usize; n + 1];
-    for link in &graph.links {
-        start[link.from + 1] += 1;
-    }
-    for j in 0..n {
-        start[j + 1] += start[j];
-    }
-    let mut receivers = vec![0usize; graph.links.len()];
-    let mut next = start.clone();
-    for link in &graph.links {
-        receivers[next[link.from]] = link.to;
-        next[link.from] += 1;
-    }
+    let senders: Vec<usize> = graph.links.iter().map(|link| link.from).collect();
+    let by_sender = group_by_key(n, &senders);
     let mut reached = vec![false; n];
     let mut queue: VecDeque<usize> = (0..n).filter(|&i| graph.pinning[i] > 0.0).collect();
     for &i in &queue {
         reached[i] = true;
     }
     while let Some(j) = queue.pop_front() {
-        for &i in &receivers[start[j]..start[j + 1]] {
+        for &e in &by_sender.order[by_sender.start[j]..by_sender.start[j + 1]] {
+            let i = graph.links[e].to;
             if !reached[i] {
                 reached[i] = true;
                 queue.push_back(i);
