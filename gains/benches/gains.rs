@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use elsync_gains::generate::spanning_tree_digraph;
-use elsync_gains::{assess, optimal_kappa, Gains, GraphAnalysis};
+use elsync_gains::{assess, Gains, GraphAnalysis};
 
 /// Random digraph with a spanning tree and about 5 in-edges per follower (fixed seed).
 const IN_DEGREE: usize = 5;
@@ -18,7 +18,7 @@ fn everything(c: &mut Criterion) {
             b.iter(|| {
                 let graph = t.validate().expect("spanning tree by construction");
                 let analysis = GraphAnalysis::new(&graph, false).expect("numerics succeed");
-                let gains = Gains::paper(optimal_kappa());
+                let gains = Gains::default();
                 analysis
                     .lemma2
                     .constants

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use elsync_gains::generate::spanning_tree_digraph;
-use elsync_gains::{assess, optimal_kappa, Extra, Gains, GraphAnalysis};
+use elsync_gains::{assess, Extra, Gains, GraphAnalysis};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -35,7 +35,7 @@ fn main() {
             std::process::exit(1);
         }
     };
-    let gains = Gains::paper(optimal_kappa());
+    let gains = Gains::default();
     let others = analysis.corrected.iter().chain(&analysis.optimal);
     for pa in std::iter::once(&analysis.lemma2).chain(others) {
         let bound = pa

@@ -5,7 +5,7 @@
 //! k_c2 > (λ̄_P / λ_Q) (g(κ) + c σ̄(L+B)),  g(κ) = 3κ + κ² + κ²/(2(κ−1)).
 //! Only g depends on κ, so the minimising κ is the same for every graph and every P.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::GainError;
 
@@ -20,54 +20,87 @@ pub struct Constants {
     pub sigma_max: f64,
 }
 
-/// A complete gain set of the observer (ob-03), (ob-08) and control law (eq_r2_in).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// A complete gain set of the observer (ob-03), (ob-08) and control law (eq_r2_in): the one
+/// gain type of the workspace (the scenario file's `gains`, the simulator's controllers,
+/// `elsync gains` and the Python bindings all use it).
+///
+/// [`Gains::default`] is the paper's Sec. V set, k_o1 = 3, k_o2 = 5, k_c1 = 5, k_c2 = 6,
+/// k_c3 = 3, with κ = [`optimal_kappa`] ≈ 1.287 (the paper does not state κ; this κ minimises
+/// the k_c2 bound for every graph and every P). In JSON every field is required except
+/// `kappa`, which defaults to [`optimal_kappa`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Gains {
-    /// κ > 1 of eq. (cd-02).
-    pub kappa: f64,
-    /// k_c1 > 0.
-    pub kc1: f64,
-    /// k_c2 > 0.
-    pub kc2: f64,
-    /// k_c3 > 0.
-    pub kc3: f64,
-    /// k_o1 > 0 (any positive value works).
+    /// k_o1 > 0 of (ob-03)/(ob-08) (any positive value works).
     pub ko1: f64,
-    /// k_o2 > 0 (any positive value works; enters through |k_c1 − k_o2|).
+    /// k_o2 > 0 of (ob-03)/(ob-08) (any positive value works; enters through |k_c1 − k_o2|).
     pub ko2: f64,
+    /// k_c1 > 0 of (eq_r2_in).
+    pub kc1: f64,
+    /// k_c2 > 0 of (eq_r2_in), checked against the bound of eq. (eq_r2_them).
+    pub kc2: f64,
+    /// k_c3 > 0 of (eq_r2_in), checked against z̄₀.
+    pub kc3: f64,
+    /// κ > 1 of eq. (cd-02).
+    #[serde(default = "optimal_kappa")]
+    pub kappa: f64,
 }
 
-impl Gains {
-    /// The paper's simulation gains (Sec. V) with the given κ (the paper does not state κ).
-    pub fn paper(kappa: f64) -> Self {
+impl Default for Gains {
+    /// The paper's simulation gains (Sec. V) with κ = [`optimal_kappa`].
+    fn default() -> Self {
         Gains {
-            kappa,
+            ko1: 3.0,
+            ko2: 5.0,
             kc1: 5.0,
             kc2: 6.0,
             kc3: 3.0,
-            ko1: 3.0,
-            ko2: 5.0,
+            kappa: optimal_kappa(),
         }
     }
+}
 
-    /// Checks κ > 1 and every gain positive and finite.
+/// The gains that must be positive: (serde field, name in messages, value).
+fn positive_gains(g: &Gains) -> [(&'static str, &'static str, f64); 5] {
+    [
+        ("kc1", "k_c1", g.kc1),
+        ("kc2", "k_c2", g.kc2),
+        ("kc3", "k_c3", g.kc3),
+        ("ko1", "k_o1", g.ko1),
+        ("ko2", "k_o2", g.ko2),
+    ]
+}
+
+impl Gains {
+    /// Checks κ > 1 and every gain positive and finite: the one validator of a gain set.
     ///
     /// # Errors
-    /// The first [`GainError`] found.
+    /// The first [`GainError`] found (κ first, then k_c1 … k_o2).
     pub fn validate(&self) -> Result<(), GainError> {
         check_kappa(self.kappa)?;
-        for (name, value) in [
-            ("k_c1", self.kc1),
-            ("k_c2", self.kc2),
-            ("k_c3", self.kc3),
-            ("k_o1", self.ko1),
-            ("k_o2", self.ko2),
-        ] {
+        for (_, name, value) in positive_gains(self) {
             if !(value.is_finite() && value > 0.0) {
                 return Err(GainError::NotPositive { name, value });
             }
         }
         Ok(())
+    }
+}
+
+impl GainError {
+    /// The [`Gains`] field the error is about (its serde name, e.g. `kc2`), so that a caller
+    /// can name the field path in its own input (`gains.kc2` of a scenario); `None` for z̄₀,
+    /// which is not a gain.
+    #[must_use]
+    pub fn field(&self) -> Option<&'static str> {
+        match self {
+            GainError::KappaNotAboveOne { .. } => Some("kappa"),
+            GainError::NotPositive { name, .. } => positive_gains(&Gains::default())
+                .into_iter()
+                .find(|(_, label, _)| label == name)
+                .map(|(field, _, _)| field),
+            GainError::NegativeZbar0 { .. } => None,
+        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! Errors of the gains crate: bad graphs and bad gains (the user's fault, exit code 2) and
 //! numerical failures (ours, exit code 1).
 
-use crate::topology::NodeId;
+use crate::node::NodeId;
 
 /// Joins ids for messages: `1, 2, 3`.
 fn list(ids: &[NodeId]) -> String {
