@@ -1,13 +1,13 @@
-//! `elsync.simulate`: [`elsync::simulate::run`], the function behind `elsync simulate`,
+//! `elsync.simulate`: [`elsync::sim::closed_loop::run`], the function behind `elsync simulate`,
 //! returning its summary (the dict `elsync simulate --json` prints) and its time series
 //! (the rows of `--out`'s timeseries.csv) as numpy arrays.
 
 use std::path::{Path, PathBuf};
 
 use elsync::input;
-use elsync::scenario::{Scenario, ScenarioError};
-use elsync::simulate::{run, SimulateError};
-use elsync::summary::{ERROR_NAMES, FOLLOWER_COLUMNS, LEADER_COLUMNS};
+use elsync::sim::scenario::{Scenario, ScenarioError};
+use elsync::sim::closed_loop::{run, SimulateError};
+use elsync::sim::summary::{ERROR_NAMES, FOLLOWER_COLUMNS, LEADER_COLUMNS};
 use numpy::ndarray::{Array1, Array2, Array3, Axis};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;

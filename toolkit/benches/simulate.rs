@@ -5,15 +5,15 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use elsync::integrate::dopri5::Tolerances;
 use elsync::integrate::Stats;
-use elsync::scenario::{Integrator, Scenario};
-use elsync::simulate::{self, ClosedLoop};
+use elsync::sim::scenario::{Integrator, Scenario};
+use elsync::sim::closed_loop::{self, ClosedLoop};
 
 /// Integrates `scenario` without recording; returns (final state, integrator work).
 fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, Stats) {
     let checked = scenario.check().unwrap();
     let mut sys = ClosedLoop::new(scenario, &checked);
     let mut y = sys.initial_state(scenario, &checked.ids);
-    let stats = simulate::integrate_continuous(
+    let stats = closed_loop::integrate_continuous(
         &mut sys,
         &mut y,
         scenario.horizon,

@@ -6,13 +6,13 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use elsync::report::region::Region;
 use elsync::report::{sweep, SweepConfig};
-use elsync::scenario::Scenario;
+use elsync::sim::scenario::Scenario;
 
 fn bench(c: &mut Criterion) {
     let scenario = Scenario::default();
     let graph = scenario.graph().expect("paper graph");
     let analysis = elsync_gains::GraphAnalysis::new(&graph, true).expect("analysis");
-    let zbar0 = elsync::simulate::run(&scenario)
+    let zbar0 = elsync::sim::closed_loop::run(&scenario)
         .expect("paper run")
         .summary
         .theorem

@@ -15,8 +15,8 @@
 use std::path::Path;
 use std::time::Instant;
 
-use elsync::scenario::{Integrator, Scenario};
-use elsync::simulate::{integrate_continuous, ClosedLoop};
+use elsync::sim::scenario::{Integrator, Scenario};
+use elsync::sim::closed_loop::{integrate_continuous, ClosedLoop};
 use elsync_gains::generate::spanning_tree_digraph;
 use elsync_gains::matrices::GraphMatrices;
 use elsync_gains::{sdp, GraphAnalysis};
@@ -71,7 +71,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// The closed loop as the peers need it: initial ODE state (elsync's layout, see
-/// `elsync::simulate`), every arm's O and g, the in-edges, b_i, leader trajectory, gains.
+/// `elsync::sim::closed_loop`), every arm's O and g, the in-edges, b_i, leader trajectory, gains.
 fn problem(scenario: &Scenario) -> Value {
     let checked = scenario.check().unwrap_or_else(|e| usage(&e.to_string()));
     let sys = ClosedLoop::new(scenario, &checked);
@@ -93,7 +93,7 @@ fn problem(scenario: &Scenario) -> Value {
                    "trajectory": scenario.leader.trajectory},
         "gains": scenario.gains,
         "switching": scenario.switching,
-        "stride": elsync::simulate::STRIDE,
+        "stride": elsync::sim::closed_loop::STRIDE,
     })
 }
 

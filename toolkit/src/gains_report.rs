@@ -104,7 +104,7 @@ pub struct GainsRequest<'a> {
     /// k_o2 > 0.
     pub ko2: f64,
     /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1; `None` for the paper's leader
-    /// q₀(t) = [2t, sin t] on the paper's robot ([`crate::leader::paper_zbar0`]).
+    /// q₀(t) = [2t, sin t] on the paper's robot ([`crate::sim::leader::paper_zbar0`]).
     pub zbar0: Option<f64>,
     /// Which P.
     pub p: PSelection,
@@ -217,7 +217,7 @@ fn zbar0_from(zbar0: Option<f64>) -> Result<f64, GainsError> {
             Err(GainError::NegativeZbar0 { value }.into())
         }
         Some(value) => Ok(value),
-        None => Ok(crate::leader::paper_zbar0()),
+        None => Ok(crate::sim::leader::paper_zbar0()),
     }
 }
 

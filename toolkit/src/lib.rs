@@ -3,18 +3,7 @@
 
 pub mod gains_report;
 pub mod input;
-pub mod model;
-
-pub mod controller;
 pub mod integrate;
-pub mod leader;
-pub mod measurement;
-pub mod network;
-pub mod observer;
-pub mod plant;
+pub mod model;
 pub mod report;
-pub mod scenario;
-pub mod simulate;
-pub mod summary;
-pub mod theorem;
-pub mod x_map;
+pub mod sim;

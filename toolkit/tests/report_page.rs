@@ -3,7 +3,7 @@
 //! criterion. Small sweeps and short horizons keep it fast.
 
 use elsync::report::{self, Report, SweepConfig};
-use elsync::scenario::Scenario;
+use elsync::sim::scenario::Scenario;
 
 const FIGURES: [&str; 11] = [
     "fig-graph",

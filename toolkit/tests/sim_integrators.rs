@@ -6,8 +6,8 @@ use elsync::integrate::dopri5::{self, Tolerances};
 use elsync::integrate::implicit::{self, Method};
 use elsync::integrate::switched::{self, Switched};
 use elsync::integrate::{dop853, OdeSystem};
-use elsync::scenario::{Integrator, Mode, Scenario};
-use elsync::simulate;
+use elsync::sim::scenario::{Integrator, Mode, Scenario};
+use elsync::sim::closed_loop;
 
 const METHODS: [Method; 2] = [Method::Bdf, Method::Esdirk34];
 
@@ -100,7 +100,7 @@ fn paper_2s(integrator: Integrator) -> Vec<f64> {
         mode: Mode::Continuous { integrator },
         ..Default::default()
     };
-    simulate::run(&s).unwrap().final_state
+    closed_loop::run(&s).unwrap().final_state
 }
 
 /// DOP853 for the first second, BDF after it.
@@ -271,7 +271,7 @@ fn switched_reaches_1e_8_on_the_paper_loop() {
             mode: Mode::Continuous { integrator },
             ..Default::default()
         };
-        simulate::run(&s).unwrap()
+        closed_loop::run(&s).unwrap()
     };
     let reference = run(Integrator::Dopri5(tol(1e-13)));
     let switched = run(switched_at_1s(tol(5e-12)));

@@ -1,6 +1,6 @@
 //! The leader's trajectory and z̄₀ = sup ‖ż₀‖.
 
-use elsync::leader::{golden_max, paper_zbar0, zbar0_with_grid, LeaderTrajectory};
+use elsync::sim::leader::{golden_max, paper_zbar0, zbar0_with_grid, LeaderTrajectory};
 use elsync::model::RobotParams;
 
 /// The refined maximum must not depend on the grid: a 10× finer grid gives the same value to

@@ -2,8 +2,8 @@
 //! against fixed-step RK4.
 
 use elsync::integrate::dopri5::Tolerances;
-use elsync::scenario::{Integrator, Mode, Scenario};
-use elsync::simulate;
+use elsync::sim::scenario::{Integrator, Mode, Scenario};
+use elsync::sim::closed_loop;
 
 fn short() -> Scenario {
     Scenario {
@@ -27,8 +27,8 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn sampled_mode_converges_to_continuous() {
     let mut base = short();
-    base.switching = elsync::controller::Switching::Tanh { epsilon: 0.1 };
-    let reference = simulate::run(&base).unwrap().final_state;
+    base.switching = elsync::sim::controller::Switching::Tanh { epsilon: 0.1 };
+    let reference = closed_loop::run(&base).unwrap().final_state;
     let diff = |h: f64| {
         let mut s = base.clone();
         s.mode = Mode::Sampled {
@@ -38,7 +38,7 @@ fn sampled_mode_converges_to_continuous() {
             quantum: 0.0,
             seed: 0,
         };
-        max_diff(&simulate::run(&s).unwrap().final_state, &reference)
+        max_diff(&closed_loop::run(&s).unwrap().final_state, &reference)
     };
     let (d1, d2, d3) = (diff(2e-3), diff(1e-3), diff(5e-4));
     for ratio in [d1 / d2, d2 / d3] {
@@ -51,7 +51,7 @@ fn sampled_mode_converges_to_continuous() {
 /// for error accumulation of the adaptive method over 2 s).
 #[test]
 fn adaptive_pair_agrees_with_rk4() {
-    let reference = simulate::run(&short()).unwrap().final_state;
+    let reference = closed_loop::run(&short()).unwrap().final_state;
     let mut s = short();
     s.mode = Mode::Continuous {
         integrator: Integrator::Dopri5(Tolerances {
@@ -60,7 +60,7 @@ fn adaptive_pair_agrees_with_rk4() {
             max_steps: 1_000_000,
         }),
     };
-    let run = simulate::run(&s).unwrap();
+    let run = closed_loop::run(&s).unwrap();
     assert!(max_diff(&run.final_state, &reference) < 1e-6);
     assert!(run.stats.rejected < run.stats.steps);
 }
@@ -77,7 +77,7 @@ fn sampled_noise_is_reproducible() {
             quantum: 1e-5,
             seed,
         };
-        simulate::run(&s).unwrap().final_state
+        closed_loop::run(&s).unwrap().final_state
     };
     assert_eq!(noisy(7), noisy(7));
     assert!(max_diff(&noisy(7), &noisy(8)) > 0.0);

@@ -2,9 +2,9 @@
 //! controller does; sub-system 2's decays at the same rate (ob-12).
 
 use elsync::model::generated;
-use elsync::scenario::{Integrator, Scenario};
-use elsync::simulate::{self, ClosedLoop};
-use elsync::x_map;
+use elsync::sim::scenario::{Integrator, Scenario};
+use elsync::sim::closed_loop::{self, ClosedLoop};
+use elsync::sim::x_map;
 
 /// e^{Ãt} for Ã = [[−k₁, 1], [−k₂, 0]] of (ob-05), by the 2×2 formula
 /// e^{At} = e^{μt}(c(t) I + s(t)(A − μI)), μ = tr/2, d² = μ² − det.
@@ -40,10 +40,10 @@ fn subsystem_one_error_is_exactly_linear() {
     let mut y = sys.initial_state(&scenario, &checked.ids);
     let (k1, k2) = (scenario.gains.ko1, scenario.gains.ko2);
     let error = |sys: &ClosedLoop, y: &[f64], i: usize| {
-        let p = simulate::plant_state(y, i);
-        let o = simulate::observer_state(y, i);
+        let p = closed_loop::plant_state(y, i);
+        let o = closed_loop::observer_state(y, i);
         let model = sys.controllers[i].model();
-        let x1 = x_map::x1(simulate::path(y, i), p.q[1], model);
+        let x1 = x_map::x1(closed_loop::path(y, i), p.q[1], model);
         let z1 = generated::z_from_qd(p.q[1], &p.qd, &model.o)[0];
         [o.xhat[0] - x1, o.zhat[0] - z1]
     };
@@ -53,7 +53,7 @@ fn subsystem_one_error_is_exactly_linear() {
         "non-trivial initial errors"
     );
     let mut worst: f64 = 0.0;
-    simulate::integrate_continuous(
+    closed_loop::integrate_continuous(
         &mut sys,
         &mut y,
         6.0,
@@ -83,7 +83,7 @@ fn subsystem_one_error_is_exactly_linear() {
 /// t e^{−1.5t} whose log-slope over the fitted window is somewhat below 1.5.
 #[test]
 fn observer_errors_decay_at_the_ob05_rate() {
-    let run = simulate::run(&Scenario::default()).unwrap();
+    let run = closed_loop::run(&Scenario::default()).unwrap();
     for a in &run.summary.agents {
         for name in ["x_observer", "z_observer"] {
             let e = &a.errors[name];

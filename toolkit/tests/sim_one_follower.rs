@@ -2,9 +2,9 @@
 //! implementation of the paper's equations (its own state layout, its own RK4 loop).
 
 use elsync::model::{generated, ModelParams, RobotParams};
-use elsync::scenario::{AgentInitial, Initial, Scenario};
-use elsync::simulate;
-use elsync::x_map::{self, X2Map};
+use elsync::sim::scenario::{AgentInitial, Initial, Scenario};
+use elsync::sim::closed_loop;
+use elsync::sim::x_map::{self, X2Map};
 
 fn scenario() -> Scenario {
     Scenario {
@@ -73,7 +73,7 @@ fn one_follower_matches_an_independent_implementation() {
     let s = scenario();
     let m = RobotParams::paper().model().unwrap();
     let map = X2Map::new(&m);
-    let run = simulate::run(&s).unwrap();
+    let run = closed_loop::run(&s).unwrap();
     let l0 = s.leader.trajectory.eval(0.0);
     let q = [0.7, -1.2];
     let mut y = [

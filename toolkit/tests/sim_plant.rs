@@ -2,7 +2,7 @@
 
 use elsync::integrate::{rk4, OdeSystem};
 use elsync::model::{generated, RobotParams};
-use elsync::plant::{Plant, PlantState};
+use elsync::sim::plant::{Plant, PlantState};
 
 /// One free arm with τ = `gravity_compensation`·G(q) (1: τ = G, 0: τ = 0).
 struct Free {

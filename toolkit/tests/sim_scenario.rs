@@ -1,6 +1,6 @@
 //! Scenario validation: every invalid field is named.
 
-use elsync::scenario::{AgentInitial, Initial, Scenario, ScenarioError};
+use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioError};
 
 fn field_of(s: &Scenario) -> String {
     match s.check() {
@@ -73,7 +73,7 @@ fn unknown_robot_id_is_named() {
 #[test]
 fn sampled_step_must_divide_the_period() {
     let s = Scenario {
-        mode: elsync::scenario::Mode::Sampled {
+        mode: elsync::sim::scenario::Mode::Sampled {
             h: 1e-3,
             dt: 3e-4,
             noise_std: 0.0,

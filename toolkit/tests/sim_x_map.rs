@@ -2,7 +2,7 @@
 //! and the path convention that recovers q from x at rest.
 
 use elsync::model::{generated, ModelParams, RobotParams};
-use elsync::x_map::{self, X2Map};
+use elsync::sim::x_map::{self, X2Map};
 
 fn paper() -> ModelParams {
     RobotParams::paper().model().unwrap()

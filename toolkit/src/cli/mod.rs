@@ -14,10 +14,10 @@ pub enum CliError {
     Gains(#[from] GainsError),
     /// The scenario is invalid (names the field) or unreadable.
     #[error(transparent)]
-    Scenario(#[from] elsync::scenario::ScenarioError),
+    Scenario(#[from] elsync::sim::scenario::ScenarioError),
     /// A simulation diverged (names time and follower) or its integrator failed.
     #[error(transparent)]
-    Simulation(elsync::simulate::SimulateError),
+    Simulation(elsync::sim::closed_loop::SimulateError),
     /// The report could not be produced.
     #[error("{0}")]
     Report(#[from] elsync::report::ReportError),

@@ -5,9 +5,9 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use elsync::scenario::Scenario;
-use elsync::simulate::{self, SimulateError};
-use elsync::summary::{Summary, ERROR_NAMES};
+use elsync::sim::scenario::Scenario;
+use elsync::sim::closed_loop::{self, SimulateError};
+use elsync::sim::summary::{Summary, ERROR_NAMES};
 
 use super::CliError;
 
@@ -35,7 +35,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(path) => Scenario::read(path)?,
         None => Scenario::default(),
     };
-    let run = simulate::run(&scenario).map_err(|e| match e {
+    let run = closed_loop::run(&scenario).map_err(|e| match e {
         SimulateError::Scenario(e) => CliError::Scenario(e),
         other => CliError::Simulation(other),
     })?;

@@ -13,7 +13,7 @@ use super::sweep::SweepResult;
 use super::verdicts::{self, Verdict};
 use super::{Inputs, Report, ReportError};
 use crate::model::RobotParams;
-use crate::summary::ERROR_NAMES;
+use crate::sim::summary::ERROR_NAMES;
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;\
 line-height:1.45;color:#222}h1{font-size:1.9em}h2{border-bottom:2px solid #ccc;margin-top:2em}\

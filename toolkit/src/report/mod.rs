@@ -18,8 +18,8 @@ use std::path::Path;
 
 use elsync_gains::GraphAnalysis;
 
-use crate::scenario::{Scenario, ScenarioError};
-use crate::simulate::{self, SimulateError};
+use crate::sim::scenario::{Scenario, ScenarioError};
+use crate::sim::closed_loop::{self, SimulateError};
 
 pub use sweep::{SweepConfig, SweepResult};
 
@@ -119,7 +119,7 @@ pub struct Inputs<'a> {
     /// The gains crate's analysis with both P's.
     pub analysis: GraphAnalysis,
     /// The scenario's run.
-    pub run: simulate::Run,
+    pub run: closed_loop::Run,
     /// The convergence sweep.
     pub sweep: SweepResult,
 }
@@ -145,7 +145,7 @@ pub fn generate(
 ) -> Result<Report, ReportError> {
     let graph = scenario.graph()?;
     let analysis = GraphAnalysis::new(&graph, true)?;
-    let run = simulate::run(&plotted(scenario))?;
+    let run = closed_loop::run(&plotted(scenario))?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
     let sweep = sweep::run(scenario, sweep, &region, on_cell)?;
     let inputs = Inputs {

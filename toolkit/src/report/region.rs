@@ -7,7 +7,7 @@ use elsync_gains::{Constants, Gains, GraphAnalysis};
 
 use super::figures::{self, colour, Axis, Band, Figure, LineChart, Marker, Series, Stroke};
 use super::ReportError;
-use crate::scenario::Scenario;
+use crate::sim::scenario::Scenario;
 
 /// Points per curve.
 const SAMPLES: usize = 200;

@@ -20,8 +20,8 @@ use serde::Serialize;
 use super::region::{Region, KAPPA_RANGE};
 use super::ReportError;
 use crate::integrate::dopri5::Tolerances;
-use crate::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
-use crate::simulate;
+use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
+use crate::sim::closed_loop;
 
 /// The criterion in words, for the page.
 pub const CRITERION: &str = "Each cell re-simulates the scenario with that (k_c2, κ) and the other gains \
@@ -217,7 +217,7 @@ fn run_cell(
 }
 
 fn outcome(s: &Scenario, seed: u64, threshold: f64) -> Result<RunOutcome, ReportError> {
-    match simulate::run(s) {
+    match closed_loop::run(s) {
         Ok(run) => {
             let worst = |names: &[&str]| {
                 run.summary
@@ -235,7 +235,7 @@ fn outcome(s: &Scenario, seed: u64, threshold: f64) -> Result<RunOutcome, Report
                 worst_position_tail: Some(worst(&["position"])),
             })
         }
-        Err(simulate::SimulateError::Diverged { .. } | simulate::SimulateError::Integrator(_)) => {
+        Err(closed_loop::SimulateError::Diverged { .. } | closed_loop::SimulateError::Integrator(_)) => {
             Ok(RunOutcome {
                 seed,
                 converged: false,

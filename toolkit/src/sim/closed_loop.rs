@@ -4,23 +4,23 @@
 //!
 //! State layout of the continuous ODE, per follower i (in graph order), [`STRIDE`] entries:
 //! q (2), q̇ (2) — the plant —; x̂ (2), ẑ (2) — the controller's observer —; P (1) — the
-//! continuous position sensor's path integral (see [`crate::measurement`]). One more entry
+//! continuous position sensor's path integral (see [`crate::sim::measurement`]). One more entry
 //! at the end holds the leader's own path integral P₀ (the leader knows its trajectory).
 
-use crate::controller::{
+use crate::sim::controller::{
     ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
 };
 use crate::integrate::{dopri5, implicit, rk4, IntegrateError, OdeSystem, Stats};
-use crate::leader::{Kinematics, LeaderTrajectory};
-use crate::measurement::{Measurement, PositionSensor};
+use crate::sim::leader::{Kinematics, LeaderTrajectory};
+use crate::sim::measurement::{Measurement, PositionSensor};
 use crate::model::{generated, ModelParams};
-use crate::network::Network;
-use crate::observer::{observer_rate, ObserverState};
-use crate::plant::{Plant, PlantState};
-use crate::scenario::{Checked, Initial, Integrator, Mode, Scenario, ScenarioError};
-use crate::summary::{Recorder, Summary};
-use crate::theorem::{self, LyapunovTracker};
-use crate::x_map::{self, X2Map};
+use crate::sim::network::Network;
+use crate::sim::observer::{observer_rate, ObserverState};
+use crate::sim::plant::{Plant, PlantState};
+use crate::sim::scenario::{Checked, Initial, Integrator, Mode, Scenario, ScenarioError};
+use crate::sim::summary::{Recorder, Summary};
+use crate::sim::theorem::{self, LyapunovTracker};
+use crate::sim::x_map::{self, X2Map};
 
 /// ODE entries per follower.
 pub const STRIDE: usize = 9;
@@ -295,7 +295,7 @@ impl ClosedLoop {
         taus
     }
 
-    /// The initial ODE state of a scenario (see [`crate::scenario`] for the conventions).
+    /// The initial ODE state of a scenario (see [`crate::sim::scenario`] for the conventions).
     #[must_use]
     pub fn initial_state(&self, scenario: &Scenario, ids: &[String]) -> Vec<f64> {
         let n = self.len();

@@ -7,10 +7,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::measurement::Measurement;
+use crate::sim::measurement::Measurement;
 use crate::model::{generated, ModelParams};
-use crate::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
-use crate::x_map::{self, X2Map};
+use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
+use crate::sim::x_map::{self, X2Map};
 
 /// The gains of the observers and of the law (eq_r2_in).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -26,8 +26,8 @@ pub struct Gains {
     pub kc2: f64,
     /// k_{c,3} > 0 of (eq_r2_in).
     pub kc3: f64,
-    /// κ > 1 of (cd-02); default [`crate::scenario::default_kappa`].
-    #[serde(default = "crate::scenario::default_kappa")]
+    /// κ > 1 of (cd-02); default [`crate::sim::scenario::default_kappa`].
+    #[serde(default = "crate::sim::scenario::default_kappa")]
     pub kappa: f64,
 }
 
@@ -215,7 +215,7 @@ impl Controller {
     }
 
     /// Sampled mode: adds the trapezoidal Stieltjes increment of P from the previous sample to
-    /// `meas` (see [`crate::measurement`]).
+    /// `meas` (see [`crate::sim::measurement`]).
     pub fn accumulate_path(&self, state: &mut ControllerState, meas: &Measurement) {
         if let Some((p, last)) = &mut state.sampled_path {
             *p += x_map::path_increment(*last, meas.q, &self.model);

@@ -1,6 +1,6 @@
 //! What a follower's controller is given: its own joint positions, nothing else of the plant.
 //!
-//! **The path integral P = ∫ M₁₁(q₂) dq₁ of x₁** (errata eq. (15), see [`crate::x_map`]) is a
+//! **The path integral P = ∫ M₁₁(q₂) dq₁ of x₁** (errata eq. (15), see [`crate::sim::x_map`]) is a
 //! Stieltjes integral along the trajectory. It cannot be formed from one position sample, and
 //! forming it as ∫ M₁₁ q̇₁ dt would read q̇. We therefore obtain it in two documented ways:
 //!
@@ -11,7 +11,7 @@
 //! - *sampled-data mode*: the controller accumulates P from successive samples only, by the
 //!   trapezoidal Stieltjes sum P ← P + ½(M₁₁(q₂ₖ) + M₁₁(q₂ₖ₊₁))(q₁ₖ₊₁ − q₁ₖ), which is
 //!   second-order accurate in h and uses nothing but measured positions
-//!   ([`crate::x_map::path_increment`]).
+//!   ([`crate::sim::x_map::path_increment`]).
 //!
 //! Sampled positions may carry seeded Gaussian noise and quantisation ([`PositionSensor`]);
 //! the continuous mode is noise-free (a noisy signal is not an ODE right-hand side).

@@ -5,7 +5,7 @@
 use crate::model::{generated, ModelParams};
 
 /// The true state of one arm. Only the simulator and the summary read it; controllers receive
-/// a [`crate::measurement::Measurement`] instead.
+/// a [`crate::sim::measurement::Measurement`] instead.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantState {
     /// Joint angles q (rad).
@@ -20,7 +20,7 @@ pub struct PlantRates {
     /// q̈ = M⁻¹(τ − C q̇ − G), eq. (equ01).
     pub qdd: [f64; 2],
     /// Ṗ = M₁₁(q₂) q̇₁: the rate of the path integral P of errata eq. (15), which the
-    /// continuous sensor integrates from the true motion (see [`crate::measurement`]).
+    /// continuous sensor integrates from the true motion (see [`crate::sim::measurement`]).
     pub path_rate: f64,
 }
 

@@ -10,7 +10,7 @@
 //! - initial state, paper style ([`Initial::RandomX`]): x_i(0) = scale·U[−1, 1]² (MATLAB's
 //!   `rands`) drawn per follower in graph order from a ChaCha8 generator seeded by `seed`;
 //!   q̇_i(0) = 0, so z_i(0) = 0; q_i(0) solves x(q) = x_i(0) for the errata's maps at rest with
-//!   the path convention of [`crate::x_map::path_from_rest`] (Newton on x₂ for q₂, then x₁ is
+//!   the path convention of [`crate::sim::x_map::path_from_rest`] (Newton on x₂ for q₂, then x₁ is
 //!   linear in q₁); ẑ_i(0) = 0 as the paper says, and x̂_i(0) = 0, the zero initial state of
 //!   an observer (the paper does not say; with x̂_i(0) = x_i(0) and q̇_i(0) = 0 the observer
 //!   would start exact and stay exact, and its Fig. 4 shows non-trivial observation errors).
@@ -19,10 +19,10 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::controller::{Gains, Switching};
+use crate::sim::controller::{Gains, Switching};
 use crate::integrate::dopri5::Tolerances;
 use crate::integrate::switched::Switched;
-use crate::leader::LeaderTrajectory;
+use crate::sim::leader::LeaderTrajectory;
 use crate::model::RobotParams;
 
 /// The κ used when the scenario gives none: the gains crate's bound-minimising κ* ≈ 1.287
@@ -240,7 +240,7 @@ pub struct Checked {
     /// Follower ids in graph order.
     pub ids: Vec<String>,
     /// The graph.
-    pub network: crate::network::Network,
+    pub network: crate::sim::network::Network,
     /// Each follower's model, in graph order.
     pub models: Vec<crate::model::ModelParams>,
     /// The leader's model.
@@ -315,7 +315,7 @@ impl Scenario {
     pub fn check(&self) -> Result<Checked, ScenarioError> {
         let graph = self.graph()?;
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
-        let network = crate::network::Network::from_graph(&graph);
+        let network = crate::sim::network::Network::from_graph(&graph);
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
         let default_model = model_of("robot", &self.robot)?;

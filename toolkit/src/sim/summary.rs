@@ -15,9 +15,9 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::integrate::Stats;
-use crate::scenario::{Checked, Scenario};
-use crate::simulate::{AgentSnapshot, LeaderState};
-use crate::theorem::{LyapunovTracker, TheoremCheck};
+use crate::sim::scenario::{Checked, Scenario};
+use crate::sim::closed_loop::{AgentSnapshot, LeaderState};
+use crate::sim::theorem::{LyapunovTracker, TheoremCheck};
 
 /// The errors tracked per follower, in summary and CSV order.
 pub const ERROR_NAMES: [&str; 6] = ["position", "velocity", "x", "z", "x_observer", "z_observer"];

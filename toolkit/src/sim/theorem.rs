@@ -13,10 +13,10 @@
 
 use serde::Serialize;
 
-use crate::leader::zbar0;
-use crate::network::Network;
-use crate::scenario::{Checked, Scenario, ScenarioError};
-use crate::simulate::{AgentSnapshot, LeaderState};
+use crate::sim::leader::zbar0;
+use crate::sim::network::Network;
+use crate::sim::scenario::{Checked, Scenario, ScenarioError};
+use crate::sim::closed_loop::{AgentSnapshot, LeaderState};
 
 /// What the theorem says about the scenario, and what the trajectory did.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -15,7 +15,7 @@
 //! q = 0 along the path that first moves q₂ (with q₁ = 0, contributing nothing) and then q₁,
 //! so that at a configuration q reached this way P = M₁₁(q₂) q₁ ([`path_from_rest`]).
 //! How P is obtained without reading q̇ is the measurement layer's business
-//! ([`crate::measurement`]).
+//! ([`crate::sim::measurement`]).
 
 use crate::model::{generated, ModelParams};
 
