@@ -250,6 +250,28 @@ def test_simulate_arrays_are_the_csv_columns(cli, tmp_path):
     assert run["errors"]["velocity"][-1, 1] == final
 
 
+def test_simulate_gives_the_observer_states_and_their_errors():
+    run = elsync.simulate(SHORT)
+    n_rows = len(run["t"])
+    for name in ("x", "z", "xhat", "zhat"):
+        assert run[name].shape == (n_rows, 4, 2), name
+        assert name in run["units"]
+    assert run["leader"]["x"].shape == run["leader"]["z"].shape == (n_rows, 2)
+    # The error norms are recomputed from the arrays: ‖x̂ − x‖, ‖ẑ − z‖ and ‖x − x₀‖ (both
+    # sides take the hypotenuse of the same doubles, so they agree to rounding: 1e-15
+    # relative, plus 1e-300 for exact zeros).
+    pairs = {
+        "x_observer": run["xhat"] - run["x"],
+        "z_observer": run["zhat"] - run["z"],
+        "x": run["x"] - run["leader"]["x"][:, None, :],
+    }
+    for name, diff in pairs.items():
+        norm = np.hypot(diff[..., 0], diff[..., 1])
+        np.testing.assert_allclose(run["errors"][name], norm, rtol=1e-15, atol=1e-300)
+    assert run["units"]["q"] == ["rad", "rad"]
+    assert run["units"]["errors"]["position"] == "rad"
+
+
 @pytest.mark.parametrize(
     "scenario",
     [{"horizon": -1.0}, {"horizonx": 1.0}, {"gains": {"kc1": 0.0}}],

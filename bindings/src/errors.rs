@@ -1,8 +1,10 @@
-//! The Python exceptions of `elsync` and how the Rust errors map onto them: the user's
-//! input (the CLI's exit code 2) raises `InputError`, a `ValueError`; an internal failure
-//! (exit code 1) raises `InternalError`, a `RuntimeError`. The message is the CLI's.
+//! The Python exceptions of `elsync` and how the Rust errors map onto them, by the kind the
+//! library gives each error ([`ErrorKind`]): bad input raises `InputError`, a `ValueError`;
+//! an internal failure raises `InternalError`, a `RuntimeError`. The message is the CLI's.
 
+use elsync::error::ErrorKind;
 use elsync::gains_report::GainsError;
+use elsync::sim::run::SimulateError;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::PyErr;
@@ -27,11 +29,11 @@ pub fn input_error(message: String) -> PyErr {
     InputError::new_err(message)
 }
 
-/// The exception for an error whose CLI exit code is `code`.
-fn by_exit_code(code: u8, message: String) -> PyErr {
-    match code {
-        2 => InputError::new_err(message),
-        _ => InternalError::new_err(message),
+/// The exception for an error of `kind`.
+fn by_kind(kind: ErrorKind, message: String) -> PyErr {
+    match kind {
+        ErrorKind::Input => InputError::new_err(message),
+        ErrorKind::Internal => InternalError::new_err(message),
     }
 }
 
@@ -40,7 +42,16 @@ pub struct GainsFailure(pub GainsError);
 
 impl From<GainsFailure> for PyErr {
     fn from(GainsFailure(e): GainsFailure) -> Self {
-        by_exit_code(e.exit_code(), e.to_string())
+        by_kind(e.kind(), e.to_string())
+    }
+}
+
+/// A failed simulation (a newtype for the same reason).
+pub struct SimulateFailure(pub SimulateError);
+
+impl From<SimulateFailure> for PyErr {
+    fn from(SimulateFailure(e): SimulateFailure) -> Self {
+        by_kind(e.kind(), e.to_string())
     }
 }
 

@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use elsync::gains_report::{report, GainsRequest, GraphInput, PSelection};
+use elsync_gains::Gains;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -56,7 +57,7 @@ fn kappa_arg(kappa: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
 }
 
 fn p_arg(p: &str) -> PyResult<PSelection> {
-    <PSelection as clap::ValueEnum>::from_str(p, false).map_err(|_| {
+    PSelection::from_name(p).ok_or_else(|| {
         input_error(format!(
             "p must be \"lemma2\", \"optimal\" or \"both\", got \"{p}\""
         ))
@@ -70,7 +71,7 @@ fn p_arg(p: &str) -> PyResult<PSelection> {
 /// graph: None (the paper's Fig. 1), a path to a JSON graph file, or a dict in our format
 /// or networkx's node-link format (`networkx.node_link_data(G)` of a DiGraph).
 /// kappa: κ > 1 of eq. (cd-02), or None / "auto" for the κ minimising the k_c2 bound.
-/// kc1, kc2, kc3, ko1, ko2: the gains (default: the paper's Sec. V values).
+/// kc1, kc2, kc3, ko1, ko2: the gains (None: the paper's Sec. V values, `Gains::default()`).
 /// zbar0: z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
 /// p: "lemma2", "optimal" or "both".
 ///
@@ -78,7 +79,7 @@ fn p_arg(p: &str) -> PyResult<PSelection> {
 /// gains, elsync.InternalError for a numerical failure.
 #[pyfunction]
 #[pyo3(signature = (
-    graph=None, *, kappa=None, kc1=5.0, kc2=6.0, kc3=3.0, ko1=3.0, ko2=5.0, zbar0=None,
+    graph=None, *, kappa=None, kc1=None, kc2=None, kc3=None, ko1=None, ko2=None, zbar0=None,
     p="both"
 ))]
 #[allow(clippy::too_many_arguments)]
@@ -86,15 +87,17 @@ pub fn gains<'py>(
     py: Python<'py>,
     graph: Option<&Bound<'py, PyAny>>,
     kappa: Option<&Bound<'py, PyAny>>,
-    kc1: f64,
-    kc2: f64,
-    kc3: f64,
-    ko1: f64,
-    ko2: f64,
+    kc1: Option<f64>,
+    kc2: Option<f64>,
+    kc3: Option<f64>,
+    ko1: Option<f64>,
+    ko2: Option<f64>,
     zbar0: Option<f64>,
     p: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     let graph = graph_arg(py, graph)?;
+    let kappa = kappa_arg(kappa)?;
+    let paper = Gains::default();
     let request = GainsRequest {
         graph: match &graph {
             GraphArg::Paper => GraphInput::Paper,
@@ -104,12 +107,15 @@ pub fn gains<'py>(
                 name: DICT_SOURCE,
             },
         },
-        kappa: kappa_arg(kappa)?,
-        kc1,
-        kc2,
-        kc3,
-        ko1,
-        ko2,
+        gains: Gains {
+            ko1: ko1.unwrap_or(paper.ko1),
+            ko2: ko2.unwrap_or(paper.ko2),
+            kc1: kc1.unwrap_or(paper.kc1),
+            kc2: kc2.unwrap_or(paper.kc2),
+            kc3: kc3.unwrap_or(paper.kc3),
+            kappa: kappa.unwrap_or(paper.kappa),
+        },
+        kappa_auto: kappa.is_none(),
         zbar0,
         p: p_arg(p)?,
     };

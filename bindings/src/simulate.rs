@@ -1,35 +1,22 @@
-//! `elsync.simulate`: [`elsync::sim::closed_loop::run`], the function behind `elsync simulate`,
-//! returning its summary (the dict `elsync simulate --json` prints) and its time series
-//! (the rows of `--out`'s timeseries.csv) as numpy arrays.
+//! `elsync.simulate`: [`elsync::sim::run::run_scenario`], the function behind
+//! `elsync simulate`, returning its summary (the dict `elsync simulate --json` prints) and
+//! every recorded quantity of its time series as numpy arrays.
 
 use std::path::{Path, PathBuf};
 
 use elsync::input;
+use elsync::sim::run::run_scenario;
 use elsync::sim::scenario::{Scenario, ScenarioError};
-use elsync::sim::closed_loop::{run, SimulateError};
-use elsync::sim::summary::{ERROR_NAMES, FOLLOWER_COLUMNS, LEADER_COLUMNS};
-use numpy::ndarray::{Array1, Array2, Array3, Axis};
+use elsync::sim::series::{TimeSeries, Vector};
+use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
-use crate::errors::{input_error, InputError, InternalError};
+use crate::errors::{input_error, InputError, SimulateFailure};
 
 /// What stands for a scenario given as a dict in messages.
 pub const DICT_SOURCE: &str = "<scenario dict>";
-
-/// The per-follower columns of the time series that form 2-vectors, by result key.
-const VECTORS: [(&str, [&str; 2]); 3] = [
-    ("q", [FOLLOWER_COLUMNS[0], FOLLOWER_COLUMNS[1]]),
-    ("qd", [FOLLOWER_COLUMNS[2], FOLLOWER_COLUMNS[3]]),
-    ("tau", [FOLLOWER_COLUMNS[4], FOLLOWER_COLUMNS[5]]),
-];
-
-/// The leader's columns, by result key.
-const LEADER: [(&str, [&str; 2]); 2] = [
-    ("q", [LEADER_COLUMNS[0], LEADER_COLUMNS[1]]),
-    ("qd", [LEADER_COLUMNS[2], LEADER_COLUMNS[3]]),
-];
 
 fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
     let Some(scenario) = scenario else {
@@ -52,70 +39,24 @@ fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult
     parsed.map_err(|e| InputError::new_err(e.to_string()))
 }
 
-/// The time series: its column names and its rows.
-struct Table {
-    header: Vec<String>,
-    rows: Array2<f64>,
+/// One vector quantity over time: shape (T, 2).
+fn over_time(v: &Vector) -> Array2<f64> {
+    Array2::from_shape_fn((v.values.len(), 2), |(k, c)| v.values[k][c])
 }
 
-impl Table {
-    fn parse(csv: &str) -> PyResult<Self> {
-        let bad = |what: String| InternalError::new_err(format!("internal: time series: {what}"));
-        let mut lines = csv.lines();
-        let header: Vec<String> = lines
-            .next()
-            .ok_or_else(|| bad("empty".into()))?
-            .split(',')
-            .map(str::to_string)
-            .collect();
-        let mut values = Vec::new();
-        let mut n_rows = 0;
-        for (k, line) in lines.enumerate() {
-            let row: Vec<f64> = line
-                .split(',')
-                .map(str::parse)
-                .collect::<Result<_, _>>()
-                .map_err(|e| bad(format!("row {}: {e}", k + 1)))?;
-            if row.len() != header.len() {
-                return Err(bad(format!("row {} has {} fields", k + 1, row.len())));
-            }
-            values.extend(row);
-            n_rows += 1;
-        }
-        let rows = Array2::from_shape_vec((n_rows, header.len()), values)
-            .expect("every row has the header's length");
-        Ok(Table { header, rows })
-    }
+/// Quantity `index` of [`elsync::sim::series::FollowerSeries::vectors`] of every follower:
+/// shape (T, N, 2).
+fn per_follower(ts: &TimeSeries, index: usize) -> Array3<f64> {
+    Array3::from_shape_fn((ts.len(), ts.followers.len(), 2), |(k, i, c)| {
+        ts.followers[i].vectors()[index].values[k][c]
+    })
+}
 
-    fn column(&self, name: &str) -> PyResult<Array1<f64>> {
-        let j = self.header.iter().position(|h| h == name).ok_or_else(|| {
-            InternalError::new_err(format!("internal: time series has no column `{name}`"))
-        })?;
-        Ok(self.rows.column(j).to_owned())
-    }
-
-    /// Columns `{id}_{suffix}` for every follower: shape (rows, followers).
-    fn per_follower(&self, ids: &[String], suffix: &str) -> PyResult<Array2<f64>> {
-        let columns = ids
-            .iter()
-            .map(|id| self.column(&format!("{id}_{suffix}")))
-            .collect::<PyResult<Vec<_>>>()?;
-        let views: Vec<_> = columns.iter().map(|c| c.view()).collect();
-        Ok(numpy::ndarray::stack(Axis(1), &views).expect("columns of one table"))
-    }
-
-    /// Two per-follower columns as a vector: shape (rows, followers, 2).
-    fn per_follower_vector(&self, ids: &[String], suffixes: [&str; 2]) -> PyResult<Array3<f64>> {
-        let a = self.per_follower(ids, suffixes[0])?;
-        let b = self.per_follower(ids, suffixes[1])?;
-        Ok(numpy::ndarray::stack(Axis(2), &[a.view(), b.view()]).expect("same shapes"))
-    }
-
-    fn vector(&self, names: [&str; 2]) -> PyResult<Array2<f64>> {
-        let a = self.column(names[0])?;
-        let b = self.column(names[1])?;
-        Ok(numpy::ndarray::stack(Axis(1), &[a.view(), b.view()]).expect("same lengths"))
-    }
+/// Error norm `index` (of `ERROR_NAMES`) of every follower: shape (T, N).
+fn error_norms(ts: &TimeSeries, index: usize) -> Array2<f64> {
+    Array2::from_shape_fn((ts.len(), ts.followers.len()), |(k, i)| {
+        ts.followers[i].errors[index].values[k]
+    })
 }
 
 /// Simulates the closed loop of a scenario (default: the paper's Section V example), as
@@ -126,11 +67,12 @@ impl Table {
 /// example).
 ///
 /// Returns a dict: "summary" (the dict `elsync simulate --json` prints), "ids" (follower
-/// ids, in the order of the arrays), "t" (T,), "leader" {"q", "qd": (T, 2)}, "q", "qd",
-/// "tau" (T, N, 2), "errors" {name: (T, N)} with the summary's error names (position,
-/// velocity, x, z, x_observer, z_observer; norms of the errors), and "csv" (the text of
-/// timeseries.csv). The arrays hold the rows of timeseries.csv (every
-/// output.csv_interval seconds).
+/// ids, in the order of the arrays), "t" (T,), "leader" {"q", "qd", "x", "z": (T, 2)},
+/// "q", "qd", "x", "z", "xhat", "zhat", "tau" (T, N, 2) (x and z from the true states, x̂
+/// and ẑ the observers' estimates), "errors" {name: (T, N)} with the summary's error names
+/// (position, velocity, x, z, x_observer, z_observer; norms of the errors), "units"
+/// {name: unit} of every array, and "csv" (the text of timeseries.csv). The arrays hold
+/// the recorded instants (every output.csv_interval seconds).
 ///
 /// Raises elsync.InputError (a ValueError) with the CLI's message for a bad scenario,
 /// elsync.InternalError if the run diverges or its integrator fails.
@@ -141,31 +83,38 @@ pub fn simulate<'py>(
     scenario: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = scenario_arg(py, scenario)?;
-    let result = py.detach(|| run(&scenario)).map_err(|e| match e {
-        SimulateError::Scenario(e) => InputError::new_err(e.to_string()),
-        other => InternalError::new_err(other.to_string()),
-    })?;
-    let ids: Vec<String> = result.summary.agents.iter().map(|a| a.id.clone()).collect();
-    let table = Table::parse(&result.csv)?;
+    let result = py
+        .detach(|| run_scenario(&scenario))
+        .map_err(SimulateFailure)?;
+    let ts = &result.series;
+    let ids: Vec<&str> = ts.followers.iter().map(|f| f.id.as_str()).collect();
     let out = PyDict::new(py);
+    let units = PyDict::new(py);
     out.set_item("summary", crate::json::to_python(py, &result.summary)?)?;
     out.set_item("ids", &ids)?;
-    out.set_item("t", table.column("t_s")?.into_pyarray(py))?;
+    out.set_item("t", Array1::from(ts.t.values.clone()).into_pyarray(py))?;
+    units.set_item("t", ts.t.unit)?;
     let leader = PyDict::new(py);
-    for (key, names) in LEADER {
-        leader.set_item(key, table.vector(names)?.into_pyarray(py))?;
+    let l = &ts.leader;
+    for v in [&l.q, &l.qd, &l.x, &l.z] {
+        leader.set_item(v.name, over_time(v).into_pyarray(py))?;
     }
     out.set_item("leader", leader)?;
-    for (key, suffixes) in VECTORS {
-        let values = table.per_follower_vector(&ids, suffixes)?;
-        out.set_item(key, values.into_pyarray(py))?;
+    if let Some(first) = ts.followers.first() {
+        for (index, v) in first.vectors().iter().enumerate() {
+            out.set_item(v.name, per_follower(ts, index).into_pyarray(py))?;
+            units.set_item(v.name, v.units)?;
+        }
     }
     let errors = PyDict::new(py);
-    // The error-norm columns follow q, q̇ and τ, in the order of ERROR_NAMES.
-    for (name, suffix) in ERROR_NAMES.into_iter().zip(&FOLLOWER_COLUMNS[6..]) {
-        errors.set_item(name, table.per_follower(&ids, suffix)?.into_pyarray(py))?;
+    let error_units = PyDict::new(py);
+    for (index, e) in ts.followers.first().map_or(&[][..], |f| &f.errors[..]).iter().enumerate() {
+        errors.set_item(e.name, error_norms(ts, index).into_pyarray(py))?;
+        error_units.set_item(e.name, e.unit)?;
     }
     out.set_item("errors", errors)?;
-    out.set_item("csv", PyString::new(py, &result.csv))?;
+    units.set_item("errors", error_units)?;
+    out.set_item("units", units)?;
+    out.set_item("csv", PyString::new(py, &ts.to_csv()))?;
     Ok(out)
 }

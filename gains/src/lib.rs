@@ -6,6 +6,24 @@
 //! [`GraphAnalysis`] (L+B, H, P, Q, λ̄_P, λ_min(Q), σ̄(L+B), optionally the SDP's P) →
 //! [`assess`] a [`Gains`] set against eq. (eq_r2_them) and the proof's α₁…α₄.
 //!
+//! In the workspace: `symbolic/` (the model, checked) → `elsync::model` (generated) →
+//! this crate (the graph side, knows nothing of robots) and `elsync::sim` (the closed loop)
+//! → `elsync::report` → the CLI and the Python bindings.
+//!
+//! # Modules
+//!
+//! - [`node`]: node ids (a leaf: shared by graphs, formats and errors).
+//! - [`topology`]: graphs, edges and the checks of Assumption 2.
+//! - [`format`]: the graph file formats.
+//! - [`generate`]: graph families for tests and benchmarks.
+//! - [`matrices`]: L+B and its products (sparse).
+//! - [`spectra`]: eigenvalues and singular values (dense and Lanczos).
+//! - [`analysis`]: Lemma 2's, the corrected and the SDP's P, with their constants.
+//! - [`sdp`]: the SDP for the optimal diagonal P.
+//! - [`bounds`]: [`Gains`] (the one gain type, the paper's values as its `Default`), the
+//!   bound of eq. (eq_r2_them), α₁…α₄, κ*.
+//! - [`error`]: what can go wrong, by kind (bad graph, bad gains, numerical failure).
+//!
 //! # Edge direction
 //! An edge `from: j, to: i` means **i receives j's information**: a_ij = weight, and an
 //! edge from the leader to i sets b_i = weight. In the paper's Fig. 1, the arrow 3 → 1

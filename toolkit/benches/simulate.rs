@@ -3,17 +3,18 @@
 //! (followers × integrator steps) per second.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use elsync::integrate::dopri5::Tolerances;
+use elsync::integrate::Tolerances;
 use elsync::integrate::Stats;
 use elsync::sim::scenario::{Integrator, Scenario};
-use elsync::sim::closed_loop::{self, ClosedLoop};
+use elsync::sim::closed_loop::ClosedLoop;
+use elsync::sim::run;
 
 /// Integrates `scenario` without recording; returns (final state, integrator work).
 fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, Stats) {
-    let checked = scenario.check().unwrap();
-    let mut sys = ClosedLoop::new(scenario, &checked);
-    let mut y = sys.initial_state(scenario, &checked.ids);
-    let stats = closed_loop::integrate_continuous(
+    let prepared = scenario.prepare().unwrap();
+    let mut sys = ClosedLoop::new(&prepared);
+    let mut y = sys.agents.initial_state(&prepared);
+    let stats = run::integrate_continuous(
         &mut sys,
         &mut y,
         scenario.horizon,

@@ -10,9 +10,10 @@ use elsync::sim::scenario::Scenario;
 
 fn bench(c: &mut Criterion) {
     let scenario = Scenario::default();
-    let graph = scenario.graph().expect("paper graph");
-    let analysis = elsync_gains::GraphAnalysis::new(&graph, true).expect("analysis");
-    let zbar0 = elsync::sim::closed_loop::run(&scenario)
+    let prepared = scenario.prepare().expect("paper scenario");
+    let analysis =
+        elsync_gains::GraphAnalysis::new(&prepared.checked().graph, true).expect("analysis");
+    let zbar0 = elsync::sim::run::run(&prepared)
         .expect("paper run")
         .summary
         .theorem
@@ -25,7 +26,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("paper_5x5x4_runs_of_10s", |b| {
-        b.iter(|| sweep::run(&scenario, &config, &region, || {}).expect("sweep"));
+        b.iter(|| sweep::run(&prepared, &config, &region, || {}).expect("sweep"));
     });
     group.finish();
 }

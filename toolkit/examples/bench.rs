@@ -16,7 +16,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use elsync::sim::scenario::{Integrator, Scenario};
-use elsync::sim::closed_loop::{integrate_continuous, ClosedLoop};
+use elsync::sim::closed_loop::ClosedLoop;
+use elsync::sim::run::integrate_continuous;
 use elsync_gains::generate::spanning_tree_digraph;
 use elsync_gains::matrices::GraphMatrices;
 use elsync_gains::{sdp, GraphAnalysis};
@@ -73,8 +74,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// The closed loop as the peers need it: initial ODE state (elsync's layout, see
 /// `elsync::sim::closed_loop`), every arm's O and g, the in-edges, b_i, leader trajectory, gains.
 fn problem(scenario: &Scenario) -> Value {
-    let checked = scenario.check().unwrap_or_else(|e| usage(&e.to_string()));
-    let sys = ClosedLoop::new(scenario, &checked);
+    let prepared = scenario.prepare().unwrap_or_else(|e| usage(&e.to_string()));
+    let checked = prepared.checked();
+    let sys = ClosedLoop::new(&prepared);
     let followers: Vec<Value> = (0..sys.len())
         .map(|i| {
             json!({
@@ -86,24 +88,25 @@ fn problem(scenario: &Scenario) -> Value {
         })
         .collect();
     json!({
-        "y0": sys.initial_state(scenario, &checked.ids),
+        "y0": sys.agents.initial_state(&prepared),
         "horizon": scenario.horizon,
         "followers": followers,
         "leader": {"o": checked.leader_model.o, "g": checked.leader_model.g,
                    "trajectory": scenario.leader.trajectory},
         "gains": scenario.gains,
         "switching": scenario.switching,
-        "stride": elsync::sim::closed_loop::STRIDE,
+        "stride": elsync::sim::layout::STRIDE,
     })
 }
 
 fn sim(scenario: &Scenario, integrator: Integrator, reps: usize) -> Value {
-    let checked = scenario.check().unwrap_or_else(|e| usage(&e.to_string()));
+    let prepared = scenario.prepare().unwrap_or_else(|e| usage(&e.to_string()));
+    let checked = prepared.checked();
     let mut times = Vec::with_capacity(reps);
     let mut last = None;
     for _ in 0..reps.max(1) {
-        let mut sys = ClosedLoop::new(scenario, &checked);
-        let mut y = sys.initial_state(scenario, &checked.ids);
+        let mut sys = ClosedLoop::new(&prepared);
+        let mut y = sys.agents.initial_state(&prepared);
         let start = Instant::now();
         let stats =
             integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |_, _, _| {

@@ -16,7 +16,7 @@
 use std::path::Path;
 
 use elsync_gains::analysis::SdpReport;
-use elsync_gains::bounds::{self, check_kappa};
+use elsync_gains::bounds;
 use elsync_gains::sdp::SDP_LIMIT;
 use elsync_gains::{
     assess, Alphas, Assessment, ComputeError, Extra, GainError, Gains, Graph, GraphAnalysis,
@@ -24,6 +24,7 @@ use elsync_gains::{
 };
 use serde::Serialize;
 
+use crate::error::ErrorKind;
 use crate::input::{self, InputError};
 
 /// Graphs up to this many followers have their matrices in the report.
@@ -49,7 +50,7 @@ pub enum GraphInput<'a> {
 }
 
 /// Which diagonal P the report covers (`--p`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PSelection {
     /// Lemma 2's P = diag(1/h_i) only.
     Lemma2,
@@ -64,6 +65,24 @@ pub enum PSelection {
 }
 
 impl PSelection {
+    /// Every selection with its name (the `--p` values, `p=` of the bindings).
+    pub const NAMES: [(&'static str, PSelection); 5] = [
+        ("lemma2", PSelection::Lemma2),
+        ("corrected", PSelection::Corrected),
+        ("optimal", PSelection::Optimal),
+        ("both", PSelection::Both),
+        ("all", PSelection::All),
+    ];
+
+    /// The selection called `name` (one of [`PSelection::NAMES`]).
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, p)| p)
+    }
+
     /// Whether the SDP is needed.
     fn needs_sdp(self) -> bool {
         matches!(
@@ -86,23 +105,17 @@ impl PSelection {
     }
 }
 
-/// Everything `elsync gains` takes. Gains default to the paper's Sec. V values.
+/// Everything `elsync gains` takes.
 #[derive(Debug, Clone, Copy)]
 pub struct GainsRequest<'a> {
     /// The graph.
     pub graph: GraphInput<'a>,
-    /// κ > 1 of eq. (cd-02); `None` for the κ minimising the k_c2 bound.
-    pub kappa: Option<f64>,
-    /// k_c1 > 0.
-    pub kc1: f64,
-    /// k_c2 > 0, checked against the bound.
-    pub kc2: f64,
-    /// k_c3 > 0, checked against z̄₀.
-    pub kc3: f64,
-    /// k_o1 > 0.
-    pub ko1: f64,
-    /// k_o2 > 0.
-    pub ko2: f64,
+    /// The gain set (default: the paper's, [`Gains::default`]); k_c2 is checked against
+    /// the bound and k_c3 against z̄₀.
+    pub gains: Gains,
+    /// True when the caller gave no κ and `gains.kappa` is the bound-minimising κ*
+    /// (reported as `kappa.auto`).
+    pub kappa_auto: bool,
     /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1; `None` for the paper's leader
     /// q₀(t) = [2t, sin t] on the paper's robot ([`crate::sim::leader::paper_zbar0`]).
     pub zbar0: Option<f64>,
@@ -113,22 +126,17 @@ pub struct GainsRequest<'a> {
 impl<'a> GainsRequest<'a> {
     /// The paper's gains, automatic κ, unknown z̄₀ and both P, for `graph`.
     pub fn paper(graph: GraphInput<'a>) -> Self {
-        let g = Gains::paper(bounds::optimal_kappa());
         GainsRequest {
             graph,
-            kappa: None,
-            kc1: g.kc1,
-            kc2: g.kc2,
-            kc3: g.kc3,
-            ko1: g.ko1,
-            ko2: g.ko2,
+            gains: Gains::default(),
+            kappa_auto: true,
             zbar0: None,
             p: PSelection::Both,
         }
     }
 }
 
-/// Why no report could be made; [`GainsError::exit_code`] says whose fault it is.
+/// Why no report could be made; [`GainsError::kind`] says whose fault it is.
 #[derive(Debug, thiserror::Error)]
 pub enum GainsError {
     /// The graph file could not be read or is malformed JSON.
@@ -162,11 +170,12 @@ pub enum GainsError {
 }
 
 impl GainsError {
-    /// 2 for the user's input, 1 for internal failures.
-    pub fn exit_code(&self) -> u8 {
+    /// Bad input, except a numerical failure on valid input.
+    #[must_use]
+    pub fn kind(&self) -> ErrorKind {
         match self {
-            GainsError::Compute(_) => 1,
-            _ => 2,
+            GainsError::Compute(_) => ErrorKind::Internal,
+            _ => ErrorKind::Input,
         }
     }
 }
@@ -177,7 +186,8 @@ impl GainsError {
 /// [`GainsError`] for a bad graph, bad gains, a graph too large for the SDP, or a
 /// numerical failure.
 pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
-    let gains = gains_from(request)?;
+    let gains = request.gains;
+    gains.validate()?;
     let zbar0 = zbar0_from(request.zbar0)?;
     let (source, topology) = load(request.graph)?;
     let graph = topology.validate().map_err(|error| GainsError::Topology {
@@ -194,21 +204,6 @@ pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
     Ok(Report::new(
         &source, &graph, &analysis, &gains, zbar0, request,
     ))
-}
-
-fn gains_from(request: &GainsRequest) -> Result<Gains, GainsError> {
-    let kappa = request.kappa.unwrap_or_else(bounds::optimal_kappa);
-    check_kappa(kappa)?;
-    let gains = Gains {
-        kappa,
-        kc1: request.kc1,
-        kc2: request.kc2,
-        kc3: request.kc3,
-        ko1: request.ko1,
-        ko2: request.ko2,
-    };
-    gains.validate()?;
-    Ok(gains)
 }
 
 fn zbar0_from(zbar0: Option<f64>) -> Result<f64, GainsError> {
@@ -412,7 +407,7 @@ impl Report {
             sigma_max: analysis.sigma_max,
             kappa: KappaInfo {
                 value: gains.kappa,
-                auto: request.kappa.is_none(),
+                auto: request.kappa_auto,
                 optimal: bounds::optimal_kappa(),
                 g: bounds::kappa_part(gains.kappa),
             },
@@ -481,7 +476,7 @@ mod tests {
             name: "<graph dict>",
         });
         let err = report(&request).unwrap_err();
-        assert_eq!(err.exit_code(), 2);
+        assert_eq!(err.kind(), ErrorKind::Input);
         let text = err.to_string();
         assert!(
             text.starts_with("<graph dict>: Assumption 2 fails"),
@@ -510,19 +505,21 @@ mod tests {
     #[test]
     fn bad_gain_and_zbar0_are_input_errors() {
         let mut request = GainsRequest::paper(GraphInput::Paper);
-        request.kappa = Some(1.0);
+        request.gains.kappa = 1.0;
+        request.kappa_auto = false;
         let err = report(&request).unwrap_err();
         assert!(matches!(
             err,
             GainsError::Gain(GainError::KappaNotAboveOne { .. })
         ));
-        request.kappa = None;
+        request.gains = Gains::default();
+        request.kappa_auto = true;
         request.zbar0 = Some(f64::NAN);
         let err = report(&request).unwrap_err();
         assert!(matches!(
             err,
             GainsError::Gain(GainError::NegativeZbar0 { .. })
         ));
-        assert_eq!(err.exit_code(), 2);
+        assert_eq!(err.kind(), ErrorKind::Input);
     }
 }

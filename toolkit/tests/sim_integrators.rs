@@ -2,12 +2,12 @@
 //! combination: a linear stiff ODE with a known solution, and agreement with DoPri5 on the
 //! paper's closed loop.
 
-use elsync::integrate::dopri5::{self, Tolerances};
+use elsync::integrate::{dopri5, Tolerances};
 use elsync::integrate::implicit::{self, Method};
 use elsync::integrate::switched::{self, Switched};
 use elsync::integrate::{dop853, OdeSystem};
 use elsync::sim::scenario::{Integrator, Mode, Scenario};
-use elsync::sim::closed_loop;
+use elsync::sim::run;
 
 const METHODS: [Method; 2] = [Method::Bdf, Method::Esdirk34];
 
@@ -100,7 +100,7 @@ fn paper_2s(integrator: Integrator) -> Vec<f64> {
         mode: Mode::Continuous { integrator },
         ..Default::default()
     };
-    closed_loop::run(&s).unwrap().final_state
+    run::run_scenario(&s).unwrap().final_state
 }
 
 /// DOP853 for the first second, BDF after it.
@@ -164,7 +164,7 @@ fn scenario_selects_the_stiff_methods() {
             },
             ..Default::default()
         };
-        let err = s.check().unwrap_err().to_string();
+        let err = s.prepare().unwrap_err().to_string();
         assert!(err.contains("mode.integrator.rtol"), "{err}");
     }
 }
@@ -271,7 +271,7 @@ fn switched_reaches_1e_8_on_the_paper_loop() {
             mode: Mode::Continuous { integrator },
             ..Default::default()
         };
-        closed_loop::run(&s).unwrap()
+        run::run_scenario(&s).unwrap()
     };
     let reference = run(Integrator::Dopri5(tol(1e-13)));
     let switched = run(switched_at_1s(tol(5e-12)));
@@ -307,6 +307,6 @@ fn scenario_selects_dop853_bdf() {
         },
         ..Default::default()
     };
-    let err = s.check().unwrap_err().to_string();
+    let err = s.prepare().unwrap_err().to_string();
     assert!(err.contains("mode.integrator.switch_at"), "{err}");
 }

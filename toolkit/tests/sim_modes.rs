@@ -1,9 +1,9 @@
 //! The execution modes agree: sampled-data → continuous as h → 0, and the adaptive pair
 //! against fixed-step RK4.
 
-use elsync::integrate::dopri5::Tolerances;
+use elsync::integrate::Tolerances;
 use elsync::sim::scenario::{Integrator, Mode, Scenario};
-use elsync::sim::closed_loop;
+use elsync::sim::run;
 
 fn short() -> Scenario {
     Scenario {
@@ -28,7 +28,7 @@ fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 fn sampled_mode_converges_to_continuous() {
     let mut base = short();
     base.switching = elsync::sim::controller::Switching::Tanh { epsilon: 0.1 };
-    let reference = closed_loop::run(&base).unwrap().final_state;
+    let reference = run::run_scenario(&base).unwrap().final_state;
     let diff = |h: f64| {
         let mut s = base.clone();
         s.mode = Mode::Sampled {
@@ -38,7 +38,7 @@ fn sampled_mode_converges_to_continuous() {
             quantum: 0.0,
             seed: 0,
         };
-        max_diff(&closed_loop::run(&s).unwrap().final_state, &reference)
+        max_diff(&run::run_scenario(&s).unwrap().final_state, &reference)
     };
     let (d1, d2, d3) = (diff(2e-3), diff(1e-3), diff(5e-4));
     for ratio in [d1 / d2, d2 / d3] {
@@ -51,7 +51,7 @@ fn sampled_mode_converges_to_continuous() {
 /// for error accumulation of the adaptive method over 2 s).
 #[test]
 fn adaptive_pair_agrees_with_rk4() {
-    let reference = closed_loop::run(&short()).unwrap().final_state;
+    let reference = run::run_scenario(&short()).unwrap().final_state;
     let mut s = short();
     s.mode = Mode::Continuous {
         integrator: Integrator::Dopri5(Tolerances {
@@ -60,7 +60,7 @@ fn adaptive_pair_agrees_with_rk4() {
             max_steps: 1_000_000,
         }),
     };
-    let run = closed_loop::run(&s).unwrap();
+    let run = run::run_scenario(&s).unwrap();
     assert!(max_diff(&run.final_state, &reference) < 1e-6);
     assert!(run.stats.rejected < run.stats.steps);
 }
@@ -77,7 +77,7 @@ fn sampled_noise_is_reproducible() {
             quantum: 1e-5,
             seed,
         };
-        closed_loop::run(&s).unwrap().final_state
+        run::run_scenario(&s).unwrap().final_state
     };
     assert_eq!(noisy(7), noisy(7));
     assert!(max_diff(&noisy(7), &noisy(8)) > 0.0);

@@ -3,7 +3,9 @@
 
 use elsync::model::generated;
 use elsync::sim::scenario::{Integrator, Scenario};
-use elsync::sim::closed_loop::{self, ClosedLoop};
+use elsync::sim::closed_loop::ClosedLoop;
+use elsync::sim::run;
+use elsync::sim::layout;
 use elsync::sim::x_map;
 
 /// e^{Ãt} for Ã = [[−k₁, 1], [−k₂, 0]] of (ob-05), by the 2×2 formula
@@ -35,15 +37,15 @@ fn subsystem_one_error_is_exactly_linear() {
         horizon: 6.0,
         ..Default::default()
     };
-    let checked = scenario.check().unwrap();
-    let mut sys = ClosedLoop::new(&scenario, &checked);
-    let mut y = sys.initial_state(&scenario, &checked.ids);
+    let prepared = scenario.prepare().unwrap();
+    let mut sys = ClosedLoop::new(&prepared);
+    let mut y = sys.agents.initial_state(&prepared);
     let (k1, k2) = (scenario.gains.ko1, scenario.gains.ko2);
     let error = |sys: &ClosedLoop, y: &[f64], i: usize| {
-        let p = closed_loop::plant_state(y, i);
-        let o = closed_loop::observer_state(y, i);
+        let p = layout::plant_state(y, i);
+        let o = layout::observer_state(y, i);
         let model = sys.controllers[i].model();
-        let x1 = x_map::x1(closed_loop::path(y, i), p.q[1], model);
+        let x1 = x_map::x1(layout::path(y, i), p.q[1], model);
         let z1 = generated::z_from_qd(p.q[1], &p.qd, &model.o)[0];
         [o.xhat[0] - x1, o.zhat[0] - z1]
     };
@@ -53,7 +55,7 @@ fn subsystem_one_error_is_exactly_linear() {
         "non-trivial initial errors"
     );
     let mut worst: f64 = 0.0;
-    closed_loop::integrate_continuous(
+    run::integrate_continuous(
         &mut sys,
         &mut y,
         6.0,
@@ -83,7 +85,7 @@ fn subsystem_one_error_is_exactly_linear() {
 /// t e^{−1.5t} whose log-slope over the fitted window is somewhat below 1.5.
 #[test]
 fn observer_errors_decay_at_the_ob05_rate() {
-    let run = closed_loop::run(&Scenario::default()).unwrap();
+    let run = run::run_scenario(&Scenario::default()).unwrap();
     for a in &run.summary.agents {
         for name in ["x_observer", "z_observer"] {
             let e = &a.errors[name];

@@ -3,7 +3,7 @@
 
 use elsync::model::{generated, ModelParams, RobotParams};
 use elsync::sim::scenario::{AgentInitial, Initial, Scenario};
-use elsync::sim::closed_loop;
+use elsync::sim::run;
 use elsync::sim::x_map::{self, X2Map};
 
 fn scenario() -> Scenario {
@@ -73,7 +73,7 @@ fn one_follower_matches_an_independent_implementation() {
     let s = scenario();
     let m = RobotParams::paper().model().unwrap();
     let map = X2Map::new(&m);
-    let run = closed_loop::run(&s).unwrap();
+    let run = run::run_scenario(&s).unwrap();
     let l0 = s.leader.trajectory.eval(0.0);
     let q = [0.7, -1.2];
     let mut y = [

@@ -3,7 +3,7 @@
 use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioError};
 
 fn field_of(s: &Scenario) -> String {
-    match s.check() {
+    match s.prepare() {
         Err(ScenarioError::Invalid { field, .. }) => field,
         other => panic!("expected an invalid field, got {other:?}"),
     }
@@ -11,8 +11,8 @@ fn field_of(s: &Scenario) -> String {
 
 #[test]
 fn the_default_is_valid_and_is_the_paper() {
-    let c = Scenario::default().check().unwrap();
-    assert_eq!(c.ids, ["1", "2", "3", "4"]);
+    let c = Scenario::default().prepare().unwrap();
+    assert_eq!(c.checked().ids, ["1", "2", "3", "4"]);
     let parsed: Scenario = serde_json::from_str("{}").unwrap();
     assert_eq!(parsed, Scenario::default());
 }
@@ -59,7 +59,7 @@ fn graph_errors_come_from_the_gains_crate() {
         graph: serde_json::json!({"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}),
         ..Default::default()
     };
-    let err = s.check().unwrap_err().to_string();
+    let err = s.prepare().unwrap_err().to_string();
     assert!(err.contains("graph") && err.contains('2'), "{err}");
 }
 

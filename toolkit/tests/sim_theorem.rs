@@ -1,7 +1,7 @@
 //! Theorem 1 along simulated trajectories.
 
 use elsync::sim::scenario::Scenario;
-use elsync::sim::closed_loop;
+use elsync::sim::run;
 
 /// The paper's k_c2 = 6 is below the theorem's bound (≈ 39.1 on its graph with κ*), so no
 /// V_c check is made — and the run still completes.
@@ -11,7 +11,7 @@ fn the_papers_gains_do_not_satisfy_the_theorem() {
         horizon: 1.0,
         ..Default::default()
     };
-    let t = closed_loop::run(&s).unwrap().summary.theorem;
+    let t = run::run_scenario(&s).unwrap().summary.theorem;
     let a = t.assessment.unwrap();
     assert_eq!(a.satisfied, Some(false));
     assert!(a.kc2_bound > 6.0);
@@ -30,7 +30,7 @@ fn v_c_obeys_the_proofs_inequality_when_the_gains_satisfy_it() {
         ..Default::default()
     };
     s.gains.kc2 = 40.0;
-    let t = closed_loop::run(&s).unwrap().summary.theorem;
+    let t = run::run_scenario(&s).unwrap().summary.theorem;
     assert_eq!(t.assessment.unwrap().satisfied, Some(true));
     let l = t.lyapunov.expect("checked when satisfied");
     assert!(l.final_value < 1e-6 * l.initial, "{l:?}");

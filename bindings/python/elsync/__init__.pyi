@@ -21,15 +21,18 @@ def gains(
     graph: dict[str, Any] | str | os.PathLike[str] | None = None,
     *,
     kappa: float | Literal["auto"] | None = None,
-    kc1: float = 5.0,
-    kc2: float = 6.0,
-    kc3: float = 3.0,
-    ko1: float = 3.0,
-    ko2: float = 5.0,
+    kc1: float | None = None,
+    kc2: float | None = None,
+    kc3: float | None = None,
+    ko1: float | None = None,
+    ko2: float | None = None,
     zbar0: float | None = None,
     p: Literal["lemma2", "optimal", "both"] = "both",
 ) -> dict[str, Any]:
     """The dict `elsync gains --json` prints for the same input (schema "elsync-gains/1").
+
+    A gain left at None is the paper's Sec. V value (k_c1 = 5, k_c2 = 6, k_c3 = 3, k_o1 = 3,
+    k_o2 = 5, the Rust `Gains::default()`).
 
     Raises InputError (a ValueError) with the CLI's message for a bad graph or bad gains,
     InternalError for a numerical failure.
@@ -38,6 +41,8 @@ def gains(
 class LeaderSeries(TypedDict):
     q: NDArray[np.float64]  # (T, 2)
     qd: NDArray[np.float64]  # (T, 2)
+    x: NDArray[np.float64]  # (T, 2)
+    z: NDArray[np.float64]  # (T, 2)
 
 class Simulation(TypedDict):
     summary: dict[str, Any]
@@ -46,17 +51,22 @@ class Simulation(TypedDict):
     leader: LeaderSeries
     q: NDArray[np.float64]  # (T, N, 2)
     qd: NDArray[np.float64]  # (T, N, 2)
+    x: NDArray[np.float64]  # (T, N, 2)
+    z: NDArray[np.float64]  # (T, N, 2)
+    xhat: NDArray[np.float64]  # (T, N, 2)
+    zhat: NDArray[np.float64]  # (T, N, 2)
     tau: NDArray[np.float64]  # (T, N, 2)
     errors: dict[str, NDArray[np.float64]]  # name -> (T, N)
+    units: dict[str, Any]  # array name -> unit per component; "errors" -> {name: unit}
     csv: str
 
 def simulate(scenario: dict[str, Any] | str | os.PathLike[str] | None = None) -> Simulation:
     """Runs `elsync simulate` on the scenario (None: the paper's Section V example).
 
-    Returns the summary (the dict `elsync simulate --json` prints) and the rows of
-    timeseries.csv as arrays: t (T,), leader q/qd (T, 2), q, qd, tau (T, N, 2) in the order
-    of ids, errors {position, velocity, x, z, x_observer, z_observer: (T, N)}, and the csv
-    text. Raises InputError (a ValueError) with the CLI's message for a bad scenario,
+    Returns the summary (the dict `elsync simulate --json` prints) and every recorded
+    quantity as arrays: t (T,), leader q/qd/x/z (T, 2), q, qd, x, z, xhat, zhat, tau
+    (T, N, 2) in the order of ids, errors {position, velocity, x, z, x_observer,
+    z_observer: (T, N)}, their units, and the csv text (timeseries.csv). Raises InputError (a ValueError) with the CLI's message for a bad scenario,
     InternalError if the run diverges.
     """
 

@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "X",
-        default_value_t = 5.0,
+        default_value_t = Gains::default().kc1,
         allow_negative_numbers = true
     )]
     kc1: f64,
@@ -31,7 +31,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "X",
-        default_value_t = 6.0,
+        default_value_t = Gains::default().kc2,
         allow_negative_numbers = true
     )]
     kc2: f64,
@@ -39,7 +39,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "X",
-        default_value_t = 3.0,
+        default_value_t = Gains::default().kc3,
         allow_negative_numbers = true
     )]
     kc3: f64,
@@ -47,7 +47,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "X",
-        default_value_t = 3.0,
+        default_value_t = Gains::default().ko1,
         allow_negative_numbers = true
     )]
     ko1: f64,
@@ -55,7 +55,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "X",
-        default_value_t = 5.0,
+        default_value_t = Gains::default().ko2,
         allow_negative_numbers = true
     )]
     ko2: f64,
@@ -63,7 +63,7 @@ pub struct Args {
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     zbar0: Option<f64>,
     /// Which diagonal P: Lemma 2's, the SDP's optimum, or both
-    #[arg(long, value_enum, default_value_t = PSelection::Both)]
+    #[arg(long, default_value = "both", value_parser = parse_p)]
     p: PSelection,
     /// Print one JSON object (schemas/gains.schema.json) instead of a table
     #[arg(long)]
@@ -87,6 +87,14 @@ fn parse_kappa(text: &str) -> Result<Kappa, String> {
     }
 }
 
+/// `--p`: one of [`PSelection::NAMES`].
+fn parse_p(text: &str) -> Result<PSelection, String> {
+    PSelection::from_name(text).ok_or_else(|| {
+        let names: Vec<&str> = PSelection::NAMES.iter().map(|(n, _)| *n).collect();
+        format!("expected one of {}, got `{text}`", names.join(", "))
+    })
+}
+
 /// Runs `elsync gains`, printing to stdout.
 ///
 /// # Errors
@@ -97,15 +105,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             .graph
             .as_deref()
             .map_or(GraphInput::Paper, GraphInput::File),
-        kappa: match args.kappa {
-            Kappa::Auto => None,
-            Kappa::Value(k) => Some(k),
+        gains: Gains {
+            ko1: args.ko1,
+            ko2: args.ko2,
+            kc1: args.kc1,
+            kc2: args.kc2,
+            kc3: args.kc3,
+            kappa: match args.kappa {
+                Kappa::Auto => Gains::default().kappa,
+                Kappa::Value(k) => k,
+            },
         },
-        kc1: args.kc1,
-        kc2: args.kc2,
-        kc3: args.kc3,
-        ko1: args.ko1,
-        ko2: args.ko2,
+        kappa_auto: matches!(args.kappa, Kappa::Auto),
         zbar0: args.zbar0,
         p: args.p,
     };

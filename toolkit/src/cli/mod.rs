@@ -4,9 +4,11 @@ pub mod gains;
 pub mod report;
 pub mod simulate;
 
+use elsync::error::ErrorKind;
 use elsync::gains_report::GainsError;
 
-/// Why a subcommand failed; [`CliError::exit_code`] maps it to 2 (the user's input) or 1 (ours).
+/// Why a subcommand failed; [`CliError::exit_code`] maps its kind to 2 (the user's input) or
+/// 1 (ours).
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// `elsync gains` could not make its report (bad graph, bad gains, numerical failure).
@@ -17,7 +19,7 @@ pub enum CliError {
     Scenario(#[from] elsync::sim::scenario::ScenarioError),
     /// A simulation diverged (names time and follower) or its integrator failed.
     #[error(transparent)]
-    Simulation(elsync::sim::closed_loop::SimulateError),
+    Simulation(#[from] elsync::sim::run::SimulateError),
     /// The report could not be produced.
     #[error("{0}")]
     Report(#[from] elsync::report::ReportError),
@@ -27,13 +29,22 @@ pub enum CliError {
 }
 
 impl CliError {
+    /// Bad input or an internal failure, as the library says.
+    fn kind(&self) -> ErrorKind {
+        match self {
+            CliError::Gains(e) => e.kind(),
+            CliError::Scenario(_) => ErrorKind::Input,
+            CliError::Simulation(e) => e.kind(),
+            CliError::Report(e) => e.kind(),
+            CliError::Output(_) => ErrorKind::Internal,
+        }
+    }
+
     /// 2 for usage and input errors, 1 for internal failures.
     pub fn exit_code(&self) -> u8 {
-        match self {
-            CliError::Gains(e) => e.exit_code(),
-            CliError::Scenario(_) => 2,
-            CliError::Report(e) => e.exit_code(),
-            CliError::Simulation(_) | CliError::Output(_) => 1,
+        match self.kind() {
+            ErrorKind::Input => 2,
+            ErrorKind::Internal => 1,
         }
     }
 }

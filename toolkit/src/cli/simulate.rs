@@ -5,9 +5,10 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use elsync::sim::run::run_scenario;
 use elsync::sim::scenario::Scenario;
-use elsync::sim::closed_loop::{self, SimulateError};
-use elsync::sim::summary::{Summary, ERROR_NAMES};
+use elsync::sim::series::ERROR_NAMES;
+use elsync::sim::summary::Summary;
 
 use super::CliError;
 
@@ -35,10 +36,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(path) => Scenario::read(path)?,
         None => Scenario::default(),
     };
-    let run = closed_loop::run(&scenario).map_err(|e| match e {
-        SimulateError::Scenario(e) => CliError::Scenario(e),
-        other => CliError::Simulation(other),
-    })?;
+    let run = run_scenario(&scenario)?;
     let json =
         serde_json::to_string_pretty(&run.summary).map_err(|e| CliError::Output(e.to_string()))?;
     if let Some(dir) = &args.out {
@@ -49,7 +47,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError::Output(format!("{}: {e}", dir.display())))?;
         write("summary.json", &json)?;
-        write("timeseries.csv", &run.csv)?;
+        write("timeseries.csv", &run.series.to_csv())?;
     }
     if args.json {
         println!("{json}");

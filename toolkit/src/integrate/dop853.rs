@@ -7,7 +7,8 @@
 //! and e₃ = Σ (E3·k)ᵢ²/sᵢ² (E3: the 8th-order weights minus BHH), ‖e‖ = h e₅ / √(n (e₅ + 0.01 e₃)); a step is accepted when
 //! ‖e‖ ≤ 1, then h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 
-use super::dopri5::{initial_step, Tolerances};
+use super::dopri5::initial_step;
+use super::Tolerances;
 use super::{combine, next_step, IntegrateError, OdeSystem, Stats};
 
 /// Nodes c_i of the 12 stages.

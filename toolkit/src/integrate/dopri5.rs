@@ -2,24 +2,7 @@
 //! the mixed error norm ‖e‖ = RMS(eᵢ / (atol + rtol·max(|yᵢ|, |ŷᵢ|))), accept when ‖e‖ ≤ 1,
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
-use super::{combine, next_step, IntegrateError, OdeSystem, Stats};
-
-/// Tolerances and limits of an adaptive integration.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Tolerances {
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance.
-    pub atol: f64,
-    /// Upper bound on the number of accepted plus rejected steps.
-    #[serde(default = "default_max_steps")]
-    pub max_steps: usize,
-}
-
-pub(super) fn default_max_steps() -> usize {
-    10_000_000
-}
+use super::{combine, next_step, IntegrateError, OdeSystem, Stats, Tolerances};
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [

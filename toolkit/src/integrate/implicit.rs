@@ -22,7 +22,7 @@ use diffsol::{
     NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Vector,
 };
 
-use super::dopri5::Tolerances;
+use super::Tolerances;
 use super::{IntegrateError, OdeSystem, Stats};
 
 /// Steps between BDF's scheduled Jacobian re-evaluations. On the paper's loop (tanh,

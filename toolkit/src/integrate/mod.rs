@@ -9,6 +9,24 @@ pub mod implicit;
 pub mod rk4;
 pub mod switched;
 
+/// Tolerances and limits of an adaptive integration (every adaptive method takes them:
+/// [`dopri5`], [`dop853`], [`implicit`], [`switched`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Upper bound on the number of accepted plus rejected steps.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: usize,
+}
+
+pub(crate) fn default_max_steps() -> usize {
+    10_000_000
+}
+
 /// An ODE y' = f(t, y). `rhs` takes `&mut self` so systems can keep scratch buffers.
 pub trait OdeSystem {
     /// The length of y.

@@ -8,12 +8,12 @@ use elsync_gains::{Assessment, PAnalysis};
 
 use super::figures::{self, Figure};
 use super::region::Region;
-use super::series::{self, TimeSeries};
+use super::series;
 use super::sweep::SweepResult;
 use super::verdicts::{self, Verdict};
 use super::{Inputs, Report, ReportError};
 use crate::model::RobotParams;
-use crate::sim::summary::ERROR_NAMES;
+use crate::sim::series::ERROR_NAMES;
 
 const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;\
 line-height:1.45;color:#222}h1{font-size:1.9em}h2{border-bottom:2px solid #ccc;margin-top:2em}\
@@ -88,12 +88,11 @@ fn table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
 /// [`ReportError`] from a figure or the verdicts.
 pub fn page(inp: &Inputs, region: &Region) -> Result<Report, ReportError> {
     let s = inp.scenario;
-    let ts = TimeSeries::parse(&inp.run.csv)?;
-    let ids: Vec<String> = inp.graph.followers.iter().map(|f| f.0.clone()).collect();
+    let csv = inp.run.series.to_csv();
     let topology = json(&s.graph, "graph")?;
     let graph_fig = figures::graph::figure(&inp.graph, topology)?;
     let region_figs = region.figures()?;
-    let series_figs = series::figures(&ts, &ids, &inp.run.csv)?;
+    let series_figs = series::figures(&inp.run.series, &csv)?;
     let mut sweep_fig = figures::sweep_map::figure(&inp.sweep, region)?;
     sweep_fig.caption = sweep_caption(&inp.sweep, region);
     let verdicts = verdicts::load()?;
@@ -365,7 +364,7 @@ fn gains_section(o: &mut String, inp: &Inputs) {
         num(a.sigma_max)
     );
     let zbar0 = Some(inp.run.summary.theorem.zbar0);
-    let gains = inp.scenario.gains.to_gains_crate();
+    let gains = inp.scenario.gains;
     let assess = |p: &PAnalysis| p.constants.map(|c| elsync_gains::assess(&c, &gains, zbar0));
     let lemma = p_rows(&a.lemma2, assess(&a.lemma2).as_ref());
     let optimal = a

@@ -18,15 +18,16 @@ use std::path::Path;
 
 use elsync_gains::GraphAnalysis;
 
+use crate::error::ErrorKind;
+use crate::sim::run::{self, SimulateError};
 use crate::sim::scenario::{Scenario, ScenarioError};
-use crate::sim::closed_loop::{self, SimulateError};
 
 pub use sweep::{SweepConfig, SweepResult};
 
 /// Why a report could not be produced.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
-    /// The scenario is invalid (exit code 2).
+    /// The scenario is invalid.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
     /// The scenario's own simulation failed (diverged or the integrator gave up).
@@ -64,12 +65,13 @@ pub enum ReportError {
 }
 
 impl ReportError {
-    /// 2 when the user's scenario is at fault, 1 otherwise.
+    /// Bad input when the user's scenario is at fault, else internal.
     #[must_use]
-    pub fn exit_code(&self) -> u8 {
+    pub fn kind(&self) -> ErrorKind {
         match self {
-            ReportError::Scenario(_) | ReportError::Simulate(SimulateError::Scenario(_)) => 2,
-            _ => 1,
+            ReportError::Scenario(_) => ErrorKind::Input,
+            ReportError::Simulate(e) => e.kind(),
+            _ => ErrorKind::Internal,
         }
     }
 }
@@ -119,18 +121,16 @@ pub struct Inputs<'a> {
     /// The gains crate's analysis with both P's.
     pub analysis: GraphAnalysis,
     /// The scenario's run.
-    pub run: closed_loop::Run,
+    pub run: run::Run,
     /// The convergence sweep.
     pub sweep: SweepResult,
 }
 
-/// The scenario with its CSV interval coarsened to at most [`series::MAX_POINTS`] rows, the
-/// points the figures draw (the summary's statistics are taken at every step regardless).
-fn plotted(scenario: &Scenario) -> Scenario {
-    let mut s = scenario.clone();
+/// Coarsens the scenario's CSV interval to at most [`series::MAX_POINTS`] rows, the points
+/// the figures draw (the summary's statistics are taken at every step regardless).
+fn plotted(s: &mut Scenario) {
     let interval = s.horizon / series::MAX_POINTS as f64;
     s.output.csv_interval = s.output.csv_interval.max(interval);
-    s
 }
 
 /// Builds the report of `scenario`; `on_cell` is called once per finished sweep cell (for a
@@ -143,11 +143,12 @@ pub fn generate(
     sweep: &SweepConfig,
     on_cell: impl Fn() + Sync,
 ) -> Result<Report, ReportError> {
-    let graph = scenario.graph()?;
+    let prepared = scenario.prepare()?;
+    let graph = prepared.checked().graph.clone();
     let analysis = GraphAnalysis::new(&graph, true)?;
-    let run = closed_loop::run(&plotted(scenario))?;
+    let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
-    let sweep = sweep::run(scenario, sweep, &region, on_cell)?;
+    let sweep = sweep::run(&prepared, sweep, &region, on_cell)?;
     let inputs = Inputs {
         scenario,
         graph,

@@ -47,7 +47,7 @@ impl Region {
                     })?,
                 ),
             ],
-            gains: scenario.gains.to_gains_crate(),
+            gains: scenario.gains,
             zbar0,
         })
     }

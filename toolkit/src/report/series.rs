@@ -4,79 +4,33 @@
 
 use super::figures::{self, colour, Axis, Figure, LineChart, Series, Stroke};
 use super::ReportError;
+use crate::sim::series::{FollowerSeries, TimeSeries};
 
 /// At most this many points per plotted curve.
 pub const MAX_POINTS: usize = 1000;
 /// Errors are plotted down to this floor on log axes (below it they are rounding noise).
 const LOG_FLOOR: f64 = 1e-12;
 
-/// The simulator's CSV, parsed.
-#[derive(Debug, Clone)]
-pub struct TimeSeries {
-    header: Vec<String>,
-    rows: Vec<Vec<f64>>,
+/// (t, value) pairs of one column, thinned to at most [`MAX_POINTS`].
+fn thinned(t: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
+    let stride = t.len().div_ceil(MAX_POINTS).max(1);
+    t.iter()
+        .zip(values)
+        .step_by(stride)
+        .map(|(&t, &v)| (t, v))
+        .collect()
 }
 
-impl TimeSeries {
-    /// Parses the simulator's CSV text.
-    ///
-    /// # Errors
-    /// [`ReportError::Simulate`]-free: a malformed CSV is an internal error
-    /// ([`ReportError::Figure`] naming the row).
-    pub fn parse(csv: &str) -> Result<Self, ReportError> {
-        let mut lines = csv.lines();
-        let header: Vec<String> = lines
-            .next()
-            .unwrap_or("")
-            .split(',')
-            .map(String::from)
-            .collect();
-        let rows = lines
-            .enumerate()
-            .map(|(k, line)| {
-                line.split(',')
-                    .map(|v| v.parse::<f64>())
-                    .collect::<Result<Vec<f64>, _>>()
-                    .map_err(|e| ReportError::Figure {
-                        figure: "time series",
-                        detail: format!("CSV row {}: {e}", k + 2),
-                    })
-            })
-            .collect::<Result<_, _>>()?;
-        Ok(TimeSeries { header, rows })
-    }
+/// One plotted quantity of a follower.
+type Column = fn(&FollowerSeries) -> Vec<f64>;
 
-    /// (t, value) of a column, thinned to at most [`MAX_POINTS`].
-    fn column(&self, name: &str) -> Result<Vec<(f64, f64)>, ReportError> {
-        let k = self
-            .header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| ReportError::Figure {
-                figure: "time series",
-                detail: format!("no CSV column `{name}`"),
-            })?;
-        let stride = self.rows.len().div_ceil(MAX_POINTS).max(1);
-        Ok(self
-            .rows
-            .iter()
-            .step_by(stride)
-            .map(|r| (r[0], r[k]))
-            .collect())
-    }
-
-    fn horizon(&self) -> f64 {
-        self.rows.last().map_or(1.0, |r| r[0])
-    }
-}
-
-/// One figure: a column suffix per follower (and optionally per joint) on one chart.
+/// One figure: a column per follower (and optionally per joint) on one chart.
 struct Spec {
     id: &'static str,
     title: &'static str,
     y_label: &'static str,
-    /// (column suffix, legend suffix, stroke).
-    columns: &'static [(&'static str, &'static str, Stroke)],
+    /// (column, legend suffix, stroke).
+    columns: &'static [(Column, &'static str, Stroke)],
     log: bool,
     caption: &'static str,
 }
@@ -86,7 +40,7 @@ const SPECS: [Spec; 6] = [
         id: "fig-position",
         title: "Position tracking errors (paper's Fig. 2)",
         y_label: "‖q_i − q_0‖ (rad)",
-        columns: &[("err_q_rad", "", Stroke::Solid)],
+        columns: &[(|f| f.errors[0].values.clone(), "", Stroke::Solid)],
         log: true,
         caption: "‖q_i(t) − q_0(t)‖ from the true plant states.",
     },
@@ -94,7 +48,7 @@ const SPECS: [Spec; 6] = [
         id: "fig-velocity",
         title: "Velocity tracking errors (paper's Fig. 3)",
         y_label: "‖q̇_i − q̇_0‖ (rad/s)",
-        columns: &[("err_qd_rad_per_s", "", Stroke::Solid)],
+        columns: &[(|f| f.errors[1].values.clone(), "", Stroke::Solid)],
         log: true,
         caption: "‖q̇_i(t) − q̇_0(t)‖ from the true plant states.",
     },
@@ -102,7 +56,7 @@ const SPECS: [Spec; 6] = [
         id: "fig-observer",
         title: "Velocity observation errors (paper's Fig. 4)",
         y_label: "‖ẑ_i − z_i‖ (model units)",
-        columns: &[("err_zhat", "", Stroke::Solid)],
+        columns: &[(|f| f.errors[5].values.clone(), "", Stroke::Solid)],
         log: true,
         caption: "‖ẑ_i − z_i‖: the observer's error in the velocity coordinates z = T(q)q̇ (eq. (equ02)); z₁ in kg·m²/s, z₂ in √kg·m/s.",
     },
@@ -110,7 +64,7 @@ const SPECS: [Spec; 6] = [
         id: "fig-x",
         title: "Tracking errors in the transformed positions x",
         y_label: "‖x_i − x_0‖ (model units)",
-        columns: &[("err_x", "", Stroke::Solid)],
+        columns: &[(|f| f.errors[2].values.clone(), "", Stroke::Solid)],
         log: true,
         caption: "‖x_i − x_0‖, x of the errata's eq. (15): what Theorem 1 is about, with ‖z_i − z_0‖ below; x₁ in kg·m², x₂ in √kg·m.",
     },
@@ -118,7 +72,7 @@ const SPECS: [Spec; 6] = [
         id: "fig-z",
         title: "Tracking errors in the transformed velocities z",
         y_label: "‖z_i − z_0‖ (model units)",
-        columns: &[("err_z", "", Stroke::Solid)],
+        columns: &[(|f| f.errors[3].values.clone(), "", Stroke::Solid)],
         log: true,
         caption: "‖z_i − z_0‖, z = T(q)q̇; z₁ in kg·m²/s, z₂ in √kg·m/s.",
     },
@@ -126,30 +80,31 @@ const SPECS: [Spec; 6] = [
         id: "fig-torque",
         title: "Joint torques",
         y_label: "τ_i (N·m)",
-        columns: &[("tau1_N_m", ", joint 1", Stroke::Solid), ("tau2_N_m", ", joint 2", Stroke::Dashed)],
+        columns: &[
+            (|f| f.tau.component(0), ", joint 1", Stroke::Solid),
+            (|f| f.tau.component(1), ", joint 2", Stroke::Dashed),
+        ],
         log: false,
         caption: "τ_i = u_i + G_i(q_i): joint 1 solid, joint 2 dashed.",
     },
 ];
 
-/// The six time-series figures; the data of all of them is `timeseries.csv`.
+/// The six time-series figures; the data of all of them is `timeseries.csv` (`csv`, the
+/// series' [`TimeSeries::to_csv`]).
 ///
 /// # Errors
 /// [`ReportError::Figure`].
-pub fn figures(ts: &TimeSeries, ids: &[String], csv: &str) -> Result<Vec<Figure>, ReportError> {
-    SPECS
-        .iter()
-        .map(|spec| figure(ts, ids, spec, csv))
-        .collect()
+pub fn figures(ts: &TimeSeries, csv: &str) -> Result<Vec<Figure>, ReportError> {
+    SPECS.iter().map(|spec| figure(ts, spec, csv)).collect()
 }
 
-fn figure(ts: &TimeSeries, ids: &[String], spec: &Spec, csv: &str) -> Result<Figure, ReportError> {
+fn figure(ts: &TimeSeries, spec: &Spec, csv: &str) -> Result<Figure, ReportError> {
     let mut series = Vec::new();
-    for (i, id) in ids.iter().enumerate() {
-        for (suffix, legend, stroke) in spec.columns {
+    for (i, f) in ts.followers.iter().enumerate() {
+        for (column, legend, stroke) in spec.columns {
             series.push(Series {
-                label: format!("follower {id}{legend}"),
-                points: ts.column(&format!("{id}_{suffix}"))?,
+                label: format!("follower {}{legend}", f.id),
+                points: thinned(&ts.t.values, &column(f)),
                 colour: colour(i),
                 stroke: *stroke,
             });
@@ -167,7 +122,7 @@ fn figure(ts: &TimeSeries, ids: &[String], spec: &Spec, csv: &str) -> Result<Fig
     };
     let chart = LineChart {
         title: spec.title.into(),
-        x: Axis::linear("time t (s)", (0.0, ts.horizon())),
+        x: Axis::linear("time t (s)", (0.0, ts.t.values.last().copied().unwrap_or(1.0))),
         y,
         bands: vec![],
         series,

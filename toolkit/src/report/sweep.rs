@@ -19,9 +19,9 @@ use serde::Serialize;
 
 use super::region::{Region, KAPPA_RANGE};
 use super::ReportError;
-use crate::integrate::dopri5::Tolerances;
-use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
-use crate::sim::closed_loop;
+use crate::integrate::Tolerances;
+use crate::sim::run::{self, SimulateError};
+use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Prepared, Scenario};
 
 /// The criterion in words, for the page.
 pub const CRITERION: &str = "Each cell re-simulates the scenario with that (k_c2, κ) and the other gains \
@@ -129,12 +129,13 @@ fn kc2_axis(region: &Region, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Runs the sweep; `on_cell` after each finished cell.
+/// Runs the sweep on the prepared base scenario (its graph and graph analysis are reused by
+/// every run); `on_cell` after each finished cell.
 ///
 /// # Errors
 /// [`ReportError::Scenario`] if a cell's scenario is invalid (only if the base one is).
 pub fn run(
-    base: &Scenario,
+    base: &Prepared,
     config: &SweepConfig,
     region: &Region,
     on_cell: impl Fn() + Sync,
@@ -163,14 +164,7 @@ pub fn run(
 
 /// The scenario of one run: the base with (k_c2, κ), the sweep's horizon and integrator, and
 /// random x_i(0) with `seed` (the base's scale, or the paper's 3 if the base is explicit).
-fn cell_scenario(
-    base: &Scenario,
-    config: &SweepConfig,
-    kc2: f64,
-    kappa: f64,
-    seed: u64,
-) -> Scenario {
-    let mut s = base.clone();
+fn cell_scenario(s: &mut Scenario, config: &SweepConfig, kc2: f64, kappa: f64, seed: u64) {
     s.gains.kc2 = kc2;
     s.gains.kappa = kappa;
     s.horizon = config.horizon;
@@ -181,7 +175,7 @@ fn cell_scenario(
             max_steps: 2_000_000,
         }),
     };
-    s.initial = match base.initial {
+    s.initial = match s.initial {
         Initial::RandomX { scale, .. } => Initial::RandomX { scale, seed },
         Initial::Explicit { .. } => Initial::RandomX { scale: 3.0, seed },
     };
@@ -189,11 +183,10 @@ fn cell_scenario(
         csv_interval: config.horizon,
         converged_threshold: config.threshold,
     };
-    s
 }
 
 fn run_cell(
-    base: &Scenario,
+    base: &Prepared,
     config: &SweepConfig,
     region: &Region,
     kc2: f64,
@@ -201,11 +194,8 @@ fn run_cell(
 ) -> Result<Cell, ReportError> {
     let runs = (1..=config.initial_conditions)
         .map(|seed| {
-            outcome(
-                &cell_scenario(base, config, kc2, kappa, seed),
-                seed,
-                config.threshold,
-            )
+            let cell = base.vary(|s| cell_scenario(s, config, kc2, kappa, seed))?;
+            outcome(&cell, seed, config.threshold)
         })
         .collect::<Result<_, _>>()?;
     Ok(Cell {
@@ -216,8 +206,8 @@ fn run_cell(
     })
 }
 
-fn outcome(s: &Scenario, seed: u64, threshold: f64) -> Result<RunOutcome, ReportError> {
-    match closed_loop::run(s) {
+fn outcome(cell: &Prepared, seed: u64, threshold: f64) -> Result<RunOutcome, ReportError> {
+    match run::run(cell) {
         Ok(run) => {
             let worst = |names: &[&str]| {
                 run.summary
@@ -235,7 +225,7 @@ fn outcome(s: &Scenario, seed: u64, threshold: f64) -> Result<RunOutcome, Report
                 worst_position_tail: Some(worst(&["position"])),
             })
         }
-        Err(closed_loop::SimulateError::Diverged { .. } | closed_loop::SimulateError::Integrator(_)) => {
+        Err(SimulateError::Diverged { .. } | SimulateError::Integrator(_)) => {
             Ok(RunOutcome {
                 seed,
                 converged: false,

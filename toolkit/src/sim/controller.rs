@@ -7,53 +7,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use elsync_gains::Gains;
+
 use crate::sim::measurement::Measurement;
 use crate::model::{generated, ModelParams};
 use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
+use crate::sim::vec2;
 use crate::sim::x_map::{self, X2Map};
-
-/// The gains of the observers and of the law (eq_r2_in).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Gains {
-    /// k_{o,1} > 0 of (ob-03)/(ob-08).
-    pub ko1: f64,
-    /// k_{o,2} > 0 of (ob-03)/(ob-08).
-    pub ko2: f64,
-    /// k_{c,1} > 0 of (eq_r2_in).
-    pub kc1: f64,
-    /// k_{c,2} > 0 of (eq_r2_in).
-    pub kc2: f64,
-    /// k_{c,3} > 0 of (eq_r2_in).
-    pub kc3: f64,
-    /// κ > 1 of (cd-02); default [`crate::sim::scenario::default_kappa`].
-    #[serde(default = "crate::sim::scenario::default_kappa")]
-    pub kappa: f64,
-}
-
-impl Gains {
-    /// The same gains as the gains crate's type.
-    #[must_use]
-    pub fn to_gains_crate(&self) -> elsync_gains::Gains {
-        elsync_gains::Gains {
-            kappa: self.kappa,
-            kc1: self.kc1,
-            kc2: self.kc2,
-            kc3: self.kc3,
-            ko1: self.ko1,
-            ko2: self.ko2,
-        }
-    }
-
-    /// The observer part.
-    #[must_use]
-    pub fn observer(&self) -> ObserverGains {
-        ObserverGains {
-            ko1: self.ko1,
-            ko2: self.ko2,
-        }
-    }
-}
 
 /// The switching function applied to each component of s_i in (eq_r2_in).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -247,13 +207,13 @@ impl Controller {
         let g = sensed.gravity;
         ControlOutput {
             u,
-            tau: [u[0] + g[0], u[1] + g[1]],
+            tau: vec2::add(&u, &g),
             observer_rate: observer_rate(
                 &state.observer,
                 &sensed.x,
                 &u,
                 &sensed.terms,
-                &self.gains.observer(),
+                &ObserverGains::from(&self.gains),
             ),
             s,
         }
@@ -303,5 +263,5 @@ pub fn local_differences(own: &Message, inbox: &NeighbourMessages) -> ([f64; 2],
 /// ξ_i = ẑ_i − z₀ + κ (x_i − x₀) of (cd-02)).
 #[must_use]
 pub fn sliding_variable(x_ir: &[f64; 2], z_ir: &[f64; 2], kappa: f64) -> [f64; 2] {
-    [z_ir[0] + kappa * x_ir[0], z_ir[1] + kappa * x_ir[1]]
+    vec2::add_scaled(z_ir, kappa, x_ir)
 }

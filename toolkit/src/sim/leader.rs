@@ -1,9 +1,13 @@
 //! The leader: a prescribed joint trajectory q₀(t) of an arm with the followers' dynamics,
-//! its (x₀, z₀) and the bound z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1.
+//! its (x₀, z₀) and the bound z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1; [`Leader`], its state in the
+//! closed loop ([`LeaderState`]) and what it sends its out-neighbours.
 
 use serde::{Deserialize, Serialize};
 
 use crate::model::{generated, ModelParams, RobotParams};
+use crate::sim::controller::Message;
+use crate::sim::plant::PlantState;
+use crate::sim::x_map::{self, X2Map};
 
 /// One sinusoid A sin(ω t + φ).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -212,4 +216,112 @@ pub fn paper_zbar0() -> f64 {
         0.0,
         std::f64::consts::TAU,
     )
+}
+
+/// The leader: its arm, trajectory and x₂ map.
+#[derive(Debug, Clone)]
+pub struct Leader {
+    /// Its model.
+    pub model: ModelParams,
+    /// q₀(t).
+    pub trajectory: LeaderTrajectory,
+    x2_map: X2Map,
+}
+
+/// The leader's state at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeaderState {
+    /// q₀, q̇₀.
+    pub plant: PlantState,
+    /// x₀ (errata eq. (15)).
+    pub x: [f64; 2],
+    /// z₀ = T(q₀) q̇₀.
+    pub z: [f64; 2],
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    pub path_rate: f64,
+}
+
+/// The leader's quantities at time `t` that do not depend on its path integral P₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LeaderAt {
+    pub(crate) t: f64,
+    plant: PlantState,
+    /// ∫₀^{q₀₂} M₁₂, so that x₀₁ = P₀ + int_m12.
+    int_m12: f64,
+    /// x₀₂.
+    x2: f64,
+    /// z₀ = T(q₀) q̇₀.
+    z: [f64; 2],
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁.
+    path_rate: f64,
+}
+
+impl LeaderAt {
+    /// The leader's state with path integral `path`.
+    pub(crate) fn state(&self, path: f64) -> LeaderState {
+        LeaderState {
+            plant: self.plant,
+            x: x_map::x_from_parts(path, self.int_m12, self.x2),
+            z: self.z,
+            path_rate: self.path_rate,
+        }
+    }
+}
+
+impl LeaderState {
+    /// What the leader sends its out-neighbours: (x₀, z₀).
+    #[must_use]
+    pub fn message(&self) -> Message {
+        Message {
+            x: self.x,
+            zhat: self.z,
+        }
+    }
+}
+
+impl Leader {
+    /// A leader with `model` following `trajectory`.
+    #[must_use]
+    pub fn new(model: ModelParams, trajectory: LeaderTrajectory) -> Self {
+        Self {
+            x2_map: X2Map::new(&model),
+            model,
+            trajectory,
+        }
+    }
+
+    /// Its state at `t` given its path integral P₀(t).
+    #[must_use]
+    pub fn state(&self, t: f64, path: f64) -> LeaderState {
+        self.at(t).state(path)
+    }
+
+    /// What its state at `t` does not take from P₀, from one evaluation of q₀(t).
+    pub(crate) fn at(&self, t: f64) -> LeaderAt {
+        let k = self.trajectory.eval(t);
+        LeaderAt {
+            t,
+            plant: PlantState { q: k.q, qd: k.qd },
+            int_m12: generated::int_m12(k.q[1], &self.model.o),
+            x2: self.x2_map.x2(k.q[1]),
+            z: generated::z_from_qd(k.q[1], &k.qd, &self.model.o),
+            path_rate: self.path_rate_of(&k),
+        }
+    }
+
+    /// dP₀/dt = M₁₁(q₀₂) q̇₀₁ at `t` (alone, for the sampled mode's plant steps).
+    #[must_use]
+    pub fn path_rate(&self, t: f64) -> f64 {
+        self.path_rate_of(&self.trajectory.eval(t))
+    }
+
+    fn path_rate_of(&self, k: &Kinematics<[f64; 2]>) -> f64 {
+        x_map::m11(k.q[1], &self.model) * k.qd[0]
+    }
+
+    /// P₀(0) with the path convention of [`x_map::path_from_rest`].
+    #[must_use]
+    pub fn initial_path(&self) -> f64 {
+        x_map::path_from_rest(self.trajectory.eval(0.0).q, &self.model)
+    }
 }

@@ -1,13 +1,49 @@
-//! The closed loop and its parts.
+//! The closed loop of the paper, one concept per module. Data flows one way:
+//!
+//! ```text
+//! scenario ──prepare──▶ Prepared (graph, models, ProofP)
+//!     │
+//!     ▼
+//! closed_loop::Agents: plant (equ01) · measurement · controller (x-map (15), observer
+//!                      (ob-03)/(ob-08), law (eq_r2_in)) · network (cd-03) · leader
+//!     │  continuous: closed_loop::ClosedLoop (an ODE, layout in `layout`)
+//!     │  sampled:    sampled::SampledLoop (owns the controllers' states)
+//!     ▼
+//! run ──snapshots──▶ summary (Summary) + series (TimeSeries) + theorem (V_c of eq_r2_001)
+//! ```
+//!
+//! - [`scenario`]: the scenario file, its checks, [`scenario::Prepared`].
+//! - [`layout`]: where each state lives in the ODE vector.
+//! - [`plant`]: the arm, eq. (equ01), from the true state.
+//! - [`measurement`]: what a controller may read (positions; the path integral P).
+//! - [`x_map`]: x of the errata's eq. (15) and its inverse.
+//! - [`observer`]: (ob-03)/(ob-08).
+//! - [`controller`]: (cd-02)–(cd-05) and the law (eq_r2_in); messages and inboxes.
+//! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
+//! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
+//! - [`closed_loop`]: the agents together; the continuous-mode ODE.
+//! - [`sampled`]: the sampled-data mode.
+//! - [`snapshot`]: the true quantities of every agent at one instant.
+//! - [`series`]: the typed time series and its CSV form.
+//! - [`summary`]: per-error statistics and verdicts.
+//! - [`theorem`]: eq. (eq_r2_them) for the scenario's gains, the V_c check of (eq_r2_16).
+//! - [`run`]: one run end to end.
+//! - [`vec2`]: arithmetic on 2-vectors.
 
 pub mod closed_loop;
 pub mod controller;
+pub mod layout;
 pub mod leader;
 pub mod measurement;
 pub mod network;
 pub mod observer;
 pub mod plant;
+pub mod run;
+pub mod sampled;
 pub mod scenario;
+pub mod series;
+pub mod snapshot;
 pub mod summary;
 pub mod theorem;
+pub mod vec2;
 pub mod x_map;

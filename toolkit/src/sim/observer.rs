@@ -19,6 +19,16 @@ pub struct ObserverGains {
     pub ko2: f64,
 }
 
+impl From<&elsync_gains::Gains> for ObserverGains {
+    /// The observer part of a gain set.
+    fn from(g: &elsync_gains::Gains) -> Self {
+        ObserverGains {
+            ko1: g.ko1,
+            ko2: g.ko2,
+        }
+    }
+}
+
 /// The model terms the observer needs at q₂: δ(q₂) of eq. (equ2a-1) and the second row
 /// (D₂₁, D₂₂) of D(q) of eq. (equ14). The controller evaluates them at its measured q₂
 /// together with its other model terms ([`crate::sim::controller::Controller::sense`]).
@@ -44,7 +54,7 @@ pub fn observer_rate(
     terms: &ObserverTerms,
     gains: &ObserverGains,
 ) -> ObserverState {
-    let xt = [state.xhat[0] - x[0], state.xhat[1] - x[1]];
+    let xt = crate::sim::vec2::sub(&state.xhat, x);
     ObserverState {
         xhat: [
             -gains.ko1 * xt[0] + state.zhat[0],

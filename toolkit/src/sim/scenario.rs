@@ -4,8 +4,9 @@
 //! that example.
 //!
 //! Choices the paper leaves open, documented here:
-//! - κ (the paper gives none): [`default_kappa`], the gains crate's κ* ≈ 1.287 that minimises
-//!   the theorem's k_{c,2} bound (it is the same for every graph and every P).
+//! - gains: [`elsync_gains::Gains::default`], the paper's k_o1 = 3, k_o2 = 5, k_c1 = 5,
+//!   k_c2 = 6, k_c3 = 3, and for κ (the paper gives none) the gains crate's κ* ≈ 1.287 that
+//!   minimises the theorem's k_{c,2} bound (it is the same for every graph and every P).
 //! - switching: tanh(s/ε) with ε = 0.01 (k_{c,3}/ε = 300, the stiff case of the issue).
 //! - initial state, paper style ([`Initial::RandomX`]): x_i(0) = scale·U[−1, 1]² (MATLAB's
 //!   `rands`) drawn per follower in graph order from a ChaCha8 generator seeded by `seed`;
@@ -14,23 +15,26 @@
 //!   linear in q₁); ẑ_i(0) = 0 as the paper says, and x̂_i(0) = 0, the zero initial state of
 //!   an observer (the paper does not say; with x̂_i(0) = x_i(0) and q̇_i(0) = 0 the observer
 //!   would start exact and stay exact, and its Fig. 4 shows non-trivial observation errors).
+//!
+//! Prepare once, run many: [`Scenario::prepare`] checks every field and parses the graph and
+//! its analysis once ([`Prepared`]); [`Prepared::vary`] changes other fields (a sweep's gains,
+//! seed, horizon or integrator) and re-checks them while reusing the graph's.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::sim::controller::{Gains, Switching};
-use crate::integrate::dopri5::Tolerances;
-use crate::integrate::switched::Switched;
-use crate::sim::leader::LeaderTrajectory;
-use crate::model::RobotParams;
+use std::sync::Arc;
 
-/// The κ used when the scenario gives none: the gains crate's bound-minimising κ* ≈ 1.287
-/// (see the module docs).
-#[must_use]
-pub fn default_kappa() -> f64 {
-    elsync_gains::optimal_kappa()
-}
+use elsync_gains::Gains;
+
+use crate::integrate::switched::Switched;
+use crate::integrate::Tolerances;
+use crate::model::{ModelParams, RobotParams};
+use crate::sim::controller::Switching;
+use crate::sim::leader::LeaderTrajectory;
+use crate::sim::network::Network;
+use crate::sim::theorem::ProofP;
 
 /// A complete simulation scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -44,7 +48,7 @@ pub struct Scenario {
     pub graph: serde_json::Value,
     /// The leader.
     pub leader: LeaderSpec,
-    /// Observer and controller gains.
+    /// Observer and controller gains (κ defaults to the gains crate's κ*).
     pub gains: Gains,
     /// Switching function of (eq_r2_in).
     pub switching: Switching,
@@ -187,14 +191,7 @@ impl Default for Scenario {
             robots: BTreeMap::new(),
             graph: paper_graph(),
             leader: LeaderSpec::default(),
-            gains: Gains {
-                ko1: 3.0,
-                ko2: 5.0,
-                kc1: 5.0,
-                kc2: 6.0,
-                kc3: 3.0,
-                kappa: default_kappa(),
-            },
+            gains: Gains::default(),
             switching: Switching::Tanh { epsilon: 0.01 },
             initial: Initial::RandomX {
                 scale: 3.0,
@@ -218,7 +215,7 @@ pub fn paper_graph() -> serde_json::Value {
     serde_json::to_value(elsync_gains::Topology::paper()).expect("a Topology serialises")
 }
 
-/// A scenario field is invalid. Maps to exit code 2.
+/// A scenario that cannot be used: always the input's fault ([`crate::error::ErrorKind::Input`]).
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// The file could not be read or is not valid JSON of the scenario's shape.
@@ -234,17 +231,67 @@ pub enum ScenarioError {
     },
 }
 
-/// The checked, derived parts of a scenario that the simulator needs.
+/// The checked, derived parts of a scenario that the simulator needs, computed once.
 #[derive(Debug, Clone)]
 pub struct Checked {
     /// Follower ids in graph order.
     pub ids: Vec<String>,
-    /// The graph.
-    pub network: crate::sim::network::Network,
+    /// The validated graph.
+    pub graph: elsync_gains::Graph,
+    /// The graph as the simulator uses it.
+    pub network: Network,
     /// Each follower's model, in graph order.
-    pub models: Vec<crate::model::ModelParams>,
+    pub models: Vec<ModelParams>,
     /// The leader's model.
-    pub leader_model: crate::model::ModelParams,
+    pub leader_model: ModelParams,
+    /// The P of the theorem's check for this graph (see [`ProofP::choose`]).
+    pub proof_p: Option<ProofP>,
+}
+
+/// A checked scenario with its parsed graph, models and graph analysis: prepare once, run
+/// many.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    scenario: Scenario,
+    checked: Arc<Checked>,
+}
+
+impl Prepared {
+    /// The scenario.
+    #[must_use]
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// What was derived from it.
+    #[must_use]
+    pub fn checked(&self) -> &Checked {
+        &self.checked
+    }
+
+    /// The scenario changed by `change`, checked again. The parsed graph, the models and the
+    /// graph analysis are reused when `change` leaves `graph`, `robot`, `robots` and
+    /// `leader.robot` as they were (else everything is prepared again).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] naming the first invalid field.
+    pub fn vary(&self, change: impl FnOnce(&mut Scenario)) -> Result<Prepared, ScenarioError> {
+        let mut scenario = self.scenario.clone();
+        change(&mut scenario);
+        let old = &self.scenario;
+        let same_parts = scenario.graph == old.graph
+            && scenario.robot == old.robot
+            && scenario.robots == old.robots
+            && scenario.leader.robot == old.leader.robot;
+        if !same_parts {
+            return scenario.prepare();
+        }
+        scenario.check_fields(&self.checked.ids)?;
+        Ok(Prepared {
+            scenario,
+            checked: Arc::clone(&self.checked),
+        })
+    }
 }
 
 fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioError {
@@ -296,11 +343,9 @@ impl Scenario {
         Ok(crate::input::read_json(file)?)
     }
 
-    /// The graph, parsed and validated by the gains crate (the format of `elsync gains`).
-    ///
-    /// # Errors
-    /// [`ScenarioError::Invalid`] for the field `graph` with the gains crate's message.
-    pub fn graph(&self) -> Result<elsync_gains::Graph, ScenarioError> {
+    /// The graph, parsed and validated by the gains crate (the format of `elsync gains`):
+    /// the one place a scenario's graph is parsed.
+    fn parse_graph(&self) -> Result<elsync_gains::Graph, ScenarioError> {
         let file: elsync_gains::GraphFile = serde_json::from_value(self.graph.clone())
             .map_err(|e| invalid("graph", e.to_string()))?;
         file.into_topology()
@@ -308,14 +353,14 @@ impl Scenario {
             .map_err(|e| invalid("graph", e.to_string()))
     }
 
-    /// Checks every field and derives the graph and the models.
+    /// Checks every field, parses the graph and computes what the simulator needs.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] naming the first invalid field.
-    pub fn check(&self) -> Result<Checked, ScenarioError> {
-        let graph = self.graph()?;
+    pub fn prepare(&self) -> Result<Prepared, ScenarioError> {
+        let graph = self.parse_graph()?;
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
-        let network = crate::sim::network::Network::from_graph(&graph);
+        let network = Network::from_graph(&graph);
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
         let default_model = model_of("robot", &self.robot)?;
@@ -336,6 +381,23 @@ impl Scenario {
             Some(r) => model_of("leader.robot", r)?,
             None => default_model,
         };
+        self.check_fields(&ids)?;
+        let proof_p = ProofP::choose(&graph).map_err(|e| invalid("graph", e.to_string()))?;
+        Ok(Prepared {
+            scenario: self.clone(),
+            checked: Arc::new(Checked {
+                ids,
+                graph,
+                network,
+                models,
+                leader_model,
+                proof_p,
+            }),
+        })
+    }
+
+    /// Checks the fields that do not depend on the graph's analysis, for followers `ids`.
+    fn check_fields(&self, ids: &[String]) -> Result<(), ScenarioError> {
         if !(self.leader.trajectory.q1.is_finite() && self.leader.trajectory.q2.is_finite()) {
             return Err(invalid(
                 "leader.trajectory",
@@ -343,39 +405,23 @@ impl Scenario {
             ));
         }
         self.check_gains()?;
-        self.check_initial(&ids)?;
+        self.check_initial(ids)?;
         positive("horizon", self.horizon)?;
         self.check_mode()?;
         positive("output.csv_interval", self.output.csv_interval)?;
         positive(
             "output.converged_threshold",
             self.output.converged_threshold,
-        )?;
-        Ok(Checked {
-            ids,
-            network,
-            models,
-            leader_model,
-        })
+        )
     }
 
     fn check_gains(&self) -> Result<(), ScenarioError> {
-        let g = &self.gains;
-        for (name, v) in [
-            ("ko1", g.ko1),
-            ("ko2", g.ko2),
-            ("kc1", g.kc1),
-            ("kc2", g.kc2),
-            ("kc3", g.kc3),
-        ] {
-            positive(&format!("gains.{name}"), v)?;
-        }
-        if !(g.kappa.is_finite() && g.kappa > 1.0) {
-            return Err(invalid(
-                "gains.kappa",
-                format!("must be finite and > 1 (cd-02), got {}", g.kappa),
-            ));
-        }
+        self.gains.validate().map_err(|e| {
+            invalid(
+                format!("gains.{}", e.field().unwrap_or("kappa")),
+                e.to_string(),
+            )
+        })?;
         match self.switching {
             Switching::Sign => Ok(()),
             Switching::Tanh { epsilon } | Switching::Sat { epsilon } => {

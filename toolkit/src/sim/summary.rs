@@ -1,26 +1,22 @@
 //! The summary of a run, from the true plant states: per follower and per error, the final
 //! and peak value, the maximum over the last tenth of the horizon, a fitted exponential decay
 //! rate where the decay is exponential, and a verdict; the peak torque; and the decimated
-//! time series as CSV.
+//! time series ([`TimeSeries`]).
 //!
 //! Reading the verdicts: with the errata's x-maps, x_i → x₀ and z_i → z₀ do **not** imply
 //! q_i → q₀. x₂ is a function of q₂ alone, so q₂ follows; but x₁ contains the path integral
 //! ∫ M₁₁(q₂) dq₁, so once q₂ and q̇ agree, x₁ᵢ − x₁₀ stays constant whatever constant offset
 //! q₁ᵢ − q₁₀ the transient left. In the paper's example `position` therefore settles to a
-//! non-zero constant (mostly in q₁; see the CSV) while `x`, `z` and `velocity` converge (to the
+//! non-zero constant (mostly in q₁; see the time series) while `x`, `z` and `velocity` converge (to the
 //! tanh/sat residual, or to the chattering level with sign).
-
-use std::fmt::Write as _;
 
 use serde::Serialize;
 
 use crate::integrate::Stats;
-use crate::sim::scenario::{Checked, Scenario};
-use crate::sim::closed_loop::{AgentSnapshot, LeaderState};
+use crate::sim::scenario::Prepared;
+use crate::sim::series::{error_norms, TimeSeries, ERROR_NAMES};
+use crate::sim::snapshot::{AgentSnapshot, LeaderState};
 use crate::sim::theorem::{LyapunovTracker, TheoremCheck};
-
-/// The errors tracked per follower, in summary and CSV order.
-pub const ERROR_NAMES: [&str; 6] = ["position", "velocity", "x", "z", "x_observer", "z_observer"];
 
 /// The fraction of the horizon at its end over which convergence is judged.
 pub const TAIL_FRACTION: f64 = 0.1;
@@ -40,7 +36,7 @@ pub struct ErrorStats {
     pub peak: f64,
     /// Largest value over the last [`TAIL_FRACTION`] of the horizon.
     pub tail_max: f64,
-    /// λ (1/s) of an exponential fit to the error's upper envelope over the CSV samples,
+    /// λ (1/s) of an exponential fit to the error's upper envelope over the time series' samples,
     /// from the peak until the error first falls below max(1e-10, 10·`tail_max`) (the
     /// rounding floor or the residual it settles to); `None` where the decay is not
     /// exponential or not a decay (see [`fit_decay`]).
@@ -84,7 +80,7 @@ struct Track {
     samples: Vec<(f64, f64)>,
 }
 
-/// Accumulates statistics at every step and CSV rows every `csv_interval`.
+/// Accumulates statistics at every step and a time-series row every `csv_interval`.
 #[derive(Debug, Clone)]
 pub struct Recorder {
     ids: Vec<String>,
@@ -93,14 +89,15 @@ pub struct Recorder {
     tail_start: f64,
     csv_interval: f64,
     next_row: f64,
-    csv: String,
+    series: TimeSeries,
     lyapunov: Option<LyapunovTracker>,
 }
 
 impl Recorder {
-    /// A recorder for a checked scenario, with a V_c tracker when the theorem applies.
+    /// A recorder for a prepared scenario, with a V_c tracker when the theorem applies.
     #[must_use]
-    pub fn new(scenario: &Scenario, checked: &Checked, lyapunov: Option<LyapunovTracker>) -> Self {
+    pub fn new(prepared: &Prepared, lyapunov: Option<LyapunovTracker>) -> Self {
+        let (scenario, checked) = (prepared.scenario(), prepared.checked());
         let n = checked.ids.len();
         Self {
             ids: checked.ids.clone(),
@@ -109,7 +106,7 @@ impl Recorder {
             tail_start: scenario.horizon * (1.0 - TAIL_FRACTION),
             csv_interval: scenario.output.csv_interval,
             next_row: 0.0,
-            csv: csv_header(&checked.ids),
+            series: TimeSeries::new(&checked.ids),
             lyapunov,
         }
     }
@@ -120,9 +117,9 @@ impl Recorder {
         if let Some(l) = &mut self.lyapunov {
             l.record(t, leader, agents);
         }
+        let errors: Vec<[f64; 6]> = agents.iter().map(|a| error_norms(leader, a)).collect();
         for (i, a) in agents.iter().enumerate() {
-            let errors = error_norms(leader, a);
-            for (track, e) in self.tracks[i].iter_mut().zip(errors) {
+            for (track, &e) in self.tracks[i].iter_mut().zip(&errors[i]) {
                 track.last = e;
                 track.peak = track.peak.max(e);
                 if t >= self.tail_start {
@@ -135,7 +132,7 @@ impl Recorder {
             self.peak_torque[i] = self.peak_torque[i].max(a.tau[0].hypot(a.tau[1]));
         }
         if row {
-            csv_row(&mut self.csv, t, leader, agents);
+            self.series.push(t, leader, agents, &errors);
             self.next_row += self.csv_interval
                 * ((t - self.next_row) / self.csv_interval + 1.0)
                     .floor()
@@ -143,14 +140,15 @@ impl Recorder {
         }
     }
 
-    /// The summary and the CSV text.
+    /// The summary and the time series.
     #[must_use]
     pub fn finish(
         self,
-        scenario: &Scenario,
+        prepared: &Prepared,
         stats: Stats,
         mut theorem: TheoremCheck,
-    ) -> (Summary, String) {
+    ) -> (Summary, TimeSeries) {
+        let scenario = prepared.scenario();
         theorem.lyapunov = self.lyapunov.as_ref().map(LyapunovTracker::finish);
         let threshold = scenario.output.converged_threshold;
         let agents = self
@@ -175,7 +173,7 @@ impl Recorder {
             agents,
             theorem,
         };
-        (summary, self.csv)
+        (summary, self.series)
     }
 }
 
@@ -187,22 +185,6 @@ fn stats_of(tr: &Track, threshold: f64) -> ErrorStats {
         decay_rate: fit_decay(&tr.samples, FIT_FLOOR.max(10.0 * tr.tail_max)),
         converged: tr.tail_max <= threshold,
     }
-}
-
-fn dist(a: &[f64; 2], b: &[f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-
-/// The six errors of [`ERROR_NAMES`] from the true states.
-fn error_norms(l: &LeaderState, a: &AgentSnapshot) -> [f64; 6] {
-    [
-        dist(&a.plant.q, &l.plant.q),
-        dist(&a.plant.qd, &l.plant.qd),
-        dist(&a.x, &l.x),
-        dist(&a.z, &l.z),
-        dist(&a.observer.xhat, &a.x),
-        dist(&a.observer.zhat, &a.z),
-    ]
 }
 
 /// λ of a least-squares fit of ln ē = c − λ t, where ē(t) = max_{s ≥ t} e(s) is the upper
@@ -256,57 +238,4 @@ pub fn fit_decay(samples: &[(f64, f64)], floor: f64) -> Option<f64> {
     let slope = stl / stt;
     let r2 = stl * stl / (stt * sll);
     (slope < 0.0 && r2 >= MIN_R2).then_some(-slope)
-}
-
-/// The leader's time-series columns (after `t_s`), with units.
-pub const LEADER_COLUMNS: [&str; 4] = [
-    "leader_q1_rad",
-    "leader_q2_rad",
-    "leader_qd1_rad_per_s",
-    "leader_qd2_rad_per_s",
-];
-
-/// Each follower's time-series columns, prefixed `{id}_`: q, q̇, τ, then the error norms in
-/// the order of [`ERROR_NAMES`]. x₁ is in kg·m² (∫M₁₁ dq₁), x₂ in kg^½·m (∫T₂₂ dq₂), z = ẋ.
-pub const FOLLOWER_COLUMNS: [&str; 12] = [
-    "q1_rad",
-    "q2_rad",
-    "qd1_rad_per_s",
-    "qd2_rad_per_s",
-    "tau1_N_m",
-    "tau2_N_m",
-    "err_q_rad",
-    "err_qd_rad_per_s",
-    "err_x",
-    "err_z",
-    "err_xhat",
-    "err_zhat",
-];
-
-fn csv_header(ids: &[String]) -> String {
-    let mut h = String::from("t_s");
-    for col in LEADER_COLUMNS {
-        let _ = write!(h, ",{col}");
-    }
-    for id in ids {
-        for col in FOLLOWER_COLUMNS {
-            let _ = write!(h, ",{id}_{col}");
-        }
-    }
-    h.push('\n');
-    h
-}
-
-fn csv_row(out: &mut String, t: f64, l: &LeaderState, agents: &[AgentSnapshot]) {
-    let _ = write!(out, "{t}");
-    for v in l.plant.q.iter().chain(&l.plant.qd) {
-        let _ = write!(out, ",{v:e}");
-    }
-    for a in agents {
-        let e = error_norms(l, a);
-        for v in a.plant.q.iter().chain(&a.plant.qd).chain(&a.tau).chain(&e) {
-            let _ = write!(out, ",{v:e}");
-        }
-    }
-    out.push('\n');
 }

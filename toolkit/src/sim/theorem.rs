@@ -13,10 +13,11 @@
 
 use serde::Serialize;
 
-use crate::sim::leader::zbar0;
+use elsync_gains::{Gains, Graph, GraphAnalysis};
+
 use crate::sim::network::Network;
-use crate::sim::scenario::{Checked, Scenario, ScenarioError};
-use crate::sim::closed_loop::{AgentSnapshot, LeaderState};
+use crate::sim::snapshot::{AgentSnapshot, LeaderState};
+use crate::sim::vec2;
 
 /// What the theorem says about the scenario, and what the trajectory did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -50,45 +51,53 @@ pub struct LyapunovCheck {
     pub worst_time: f64,
 }
 
-/// The gains crate's verdict for a checked scenario, and the P it used.
-///
-/// # Errors
-/// [`ScenarioError::Invalid`] for `graph` if the gains crate cannot analyse it.
-pub fn assess(
-    scenario: &Scenario,
-    checked: &Checked,
-) -> Result<(TheoremCheck, Vec<f64>), ScenarioError> {
-    let graph = scenario.graph()?;
-    let analyse = |optimal| {
-        elsync_gains::GraphAnalysis::new(&graph, optimal).map_err(|e| ScenarioError::Invalid {
-            field: "graph".into(),
-            problem: e.to_string(),
-        })
-    };
-    let mut analysis = analyse(false)?;
-    if analysis.lemma2.constants.is_none() && graph.len() <= elsync_gains::sdp::SDP_LIMIT {
-        analysis = analyse(true)?;
+/// The diagonal P the theorem's check uses for a graph, with the three numbers of the bound:
+/// Lemma 2's P when its Q is positive definite, else the SDP's optimal P (for graphs of at
+/// most [`elsync_gains::sdp::SDP_LIMIT`] followers). It depends on the graph alone, so a
+/// prepared scenario computes it once for every run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProofP {
+    /// Which P.
+    pub choice: elsync_gains::PChoice,
+    /// λ̄_P, λ_min(Q), σ̄(L+B).
+    pub constants: elsync_gains::Constants,
+    /// Its diagonal, in graph order.
+    pub p: Vec<f64>,
+}
+
+impl ProofP {
+    /// The P for `graph`, or `None` if neither Lemma 2's nor (for small graphs) the SDP's P
+    /// gives a bound.
+    ///
+    /// # Errors
+    /// The gains crate's [`elsync_gains::ComputeError`].
+    pub fn choose(graph: &Graph) -> Result<Option<Self>, elsync_gains::ComputeError> {
+        let mut analysis = GraphAnalysis::new(graph, false)?;
+        if analysis.lemma2.constants.is_none() && graph.len() <= elsync_gains::sdp::SDP_LIMIT {
+            analysis = GraphAnalysis::new(graph, true)?;
+        }
+        Ok([Some(&analysis.lemma2), analysis.optimal.as_ref()]
+            .into_iter()
+            .flatten()
+            .find_map(|pa| {
+                pa.constants.map(|constants| ProofP {
+                    choice: pa.choice,
+                    constants,
+                    p: pa.p.clone(),
+                })
+            }))
     }
-    let chosen = [Some(&analysis.lemma2), analysis.optimal.as_ref()]
-        .into_iter()
-        .flatten()
-        .find(|pa| pa.constants.is_some());
-    let z = zbar0(
-        &scenario.leader.trajectory,
-        &checked.leader_model,
-        0.0,
-        scenario.horizon,
-    );
-    let gains = scenario.gains.to_gains_crate();
-    let check = TheoremCheck {
-        zbar0: z,
-        p_choice: chosen.map(|pa| pa.choice),
-        assessment: chosen
-            .and_then(|pa| pa.constants)
-            .map(|c| elsync_gains::assess(&c, &gains, Some(z))),
+}
+
+/// The gains crate's verdict for `gains` with the graph's [`ProofP`] and the leader's z̄₀.
+#[must_use]
+pub fn assess(proof_p: Option<&ProofP>, gains: &Gains, zbar0: f64) -> TheoremCheck {
+    TheoremCheck {
+        zbar0,
+        p_choice: proof_p.map(|pp| pp.choice),
+        assessment: proof_p.map(|pp| elsync_gains::assess(&pp.constants, gains, Some(zbar0))),
         lyapunov: None,
-    };
-    Ok((check, chosen.map(|pa| pa.p.clone()).unwrap_or_default()))
+    }
 }
 
 /// Evaluates V_c and the bound of (eq_r2_16) at every step.
@@ -137,13 +146,7 @@ impl LyapunovTracker {
     /// (V_c, bound on V̇_c) at one instant.
     fn evaluate(&self, leader: &LeaderState, agents: &[AgentSnapshot]) -> (f64, f64) {
         let rel = |f: &dyn Fn(&AgentSnapshot) -> [f64; 2], r: [f64; 2]| -> Vec<[f64; 2]> {
-            agents
-                .iter()
-                .map(|a| {
-                    let v = f(a);
-                    [v[0] - r[0], v[1] - r[1]]
-                })
-                .collect()
+            agents.iter().map(|a| vec2::sub(&f(a), &r)).collect()
         };
         let x_r = self.network.apply_l_plus_b(&rel(&|a| a.x, leader.x));
         let z_r = self
@@ -152,22 +155,18 @@ impl LyapunovTracker {
         let zt_r = self.network.apply_l_plus_b(
             &agents
                 .iter()
-                .map(|a| [a.observer.zhat[0] - a.z[0], a.observer.zhat[1] - a.z[1]])
+                .map(|a| vec2::sub(&a.observer.zhat, &a.z))
                 .collect::<Vec<_>>(),
         );
-        let sq = |v: &[f64; 2]| v[0] * v[0] + v[1] * v[1];
         let mut vc = 0.0;
         for i in 0..agents.len() {
-            let s = [
-                z_r[i][0] + self.kappa * x_r[i][0],
-                z_r[i][1] + self.kappa * x_r[i][1],
-            ];
-            vc += 0.5 * self.p[i] * sq(&s) + 0.5 * self.varpi * sq(&x_r[i]);
+            let s = vec2::add_scaled(&z_r[i], self.kappa, &x_r[i]);
+            vc += 0.5 * self.p[i] * vec2::norm_sq(&s) + 0.5 * self.varpi * vec2::norm_sq(&x_r[i]);
         }
-        let zt: f64 = zt_r.iter().map(sq).sum();
+        let zt: f64 = zt_r.iter().map(vec2::norm_sq).sum();
         let xt: f64 = agents
             .iter()
-            .map(|a| sq(&[a.observer.xhat[0] - a.x[0], a.observer.xhat[1] - a.x[1]]))
+            .map(|a| vec2::norm_sq(&vec2::sub(&a.observer.xhat, &a.x)))
             .sum();
         (
             vc,

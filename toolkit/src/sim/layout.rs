@@ -1,0 +1,103 @@
+//! The state layout of the continuous ODE, in one place.
+//!
+//! Per follower i (in graph order), [`STRIDE`] entries: q (2), q̇ (2) — the plant —; x̂ (2),
+//! ẑ (2) — the controller's observer —; P (1) — the continuous position sensor's path
+//! integral (see [`crate::sim::measurement`]). One more entry at the end holds the leader's
+//! own path integral P₀ (the leader knows its trajectory). A new state (e.g. a controller's
+//! extra states) is added here: a new offset, a larger [`STRIDE`], a name in [`NAMES`].
+
+use crate::sim::measurement::Measurement;
+use crate::sim::observer::ObserverState;
+use crate::sim::plant::PlantState;
+
+/// ODE entries per follower.
+pub const STRIDE: usize = 9;
+/// Offset of q.
+pub const Q: usize = 0;
+/// Offset of q̇.
+pub const QD: usize = 2;
+/// Offset of x̂.
+pub const XHAT: usize = 4;
+/// Offset of ẑ.
+pub const ZHAT: usize = 6;
+/// Offset of P.
+pub const PATH: usize = 8;
+
+/// The name of each entry of a follower's block (in messages).
+pub const NAMES: [&str; STRIDE] = [
+    "q1", "q2", "qd1", "qd2", "xhat1", "xhat2", "zhat1", "zhat2", "P",
+];
+
+/// Length of the ODE state of `n` followers.
+#[must_use]
+pub fn dim(n: usize) -> usize {
+    n * STRIDE + 1
+}
+
+/// Index of the leader's path integral P₀ for `n` followers.
+#[must_use]
+pub fn leader_path_index(n: usize) -> usize {
+    n * STRIDE
+}
+
+/// Follower i's true plant state in the ODE state `y`.
+#[must_use]
+pub fn plant_state(y: &[f64], i: usize) -> PlantState {
+    let b = i * STRIDE;
+    PlantState {
+        q: [y[b + Q], y[b + Q + 1]],
+        qd: [y[b + QD], y[b + QD + 1]],
+    }
+}
+
+/// Follower i's observer state in `y`.
+#[must_use]
+pub fn observer_state(y: &[f64], i: usize) -> ObserverState {
+    let b = i * STRIDE;
+    ObserverState {
+        xhat: [y[b + XHAT], y[b + XHAT + 1]],
+        zhat: [y[b + ZHAT], y[b + ZHAT + 1]],
+    }
+}
+
+/// Follower i's true path integral P in `y` (the continuous sensor's value).
+#[must_use]
+pub fn path(y: &[f64], i: usize) -> f64 {
+    y[i * STRIDE + PATH]
+}
+
+/// What the continuous sensor of follower i delivers: q and P, nothing else.
+#[must_use]
+pub fn continuous_measurement(y: &[f64], i: usize) -> Measurement {
+    let b = i * STRIDE;
+    Measurement {
+        q: [y[b + Q], y[b + Q + 1]],
+        path: Some(y[b + PATH]),
+    }
+}
+
+/// Writes follower i's plant state, observer state and path integral into `y`.
+pub fn set_follower(y: &mut [f64], i: usize, plant: &PlantState, obs: &ObserverState, path: f64) {
+    let b = i * STRIDE;
+    y[b + Q..b + Q + 2].copy_from_slice(&plant.q);
+    y[b + QD..b + QD + 2].copy_from_slice(&plant.qd);
+    set_observer(y, i, obs);
+    y[b + PATH] = path;
+}
+
+/// Writes follower i's observer state into `y`.
+pub fn set_observer(y: &mut [f64], i: usize, obs: &ObserverState) {
+    let b = i * STRIDE;
+    y[b + XHAT..b + XHAT + 2].copy_from_slice(&obs.xhat);
+    y[b + ZHAT..b + ZHAT + 2].copy_from_slice(&obs.zhat);
+}
+
+/// The name of entry `k` of the state of followers `ids` (`None` for the leader's P₀): the
+/// follower's id and the entry's name.
+#[must_use]
+pub fn describe(k: usize, ids: &[String]) -> (String, &'static str) {
+    match ids.get(k / STRIDE) {
+        Some(id) => (id.clone(), NAMES[k % STRIDE]),
+        None => ("leader".to_string(), "P0"),
+    }
+}

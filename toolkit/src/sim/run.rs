@@ -1,0 +1,183 @@
+//! Running a prepared scenario end to end: the initial state, the mode's integration, a
+//! summary and a time series recorded after every step, and a clear error on divergence.
+
+use crate::error::ErrorKind;
+use crate::integrate::{dopri5, implicit, rk4, switched, IntegrateError, Stats};
+use crate::sim::closed_loop::{Agents, ClosedLoop};
+use crate::sim::layout;
+use crate::sim::measurement::PositionSensor;
+use crate::sim::sampled::SampledLoop;
+use crate::sim::scenario::{Integrator, Mode, Prepared, Scenario, ScenarioError};
+use crate::sim::series::TimeSeries;
+use crate::sim::summary::{Recorder, Summary};
+use crate::sim::theorem::{self, LyapunovTracker};
+
+/// Largest magnitude of a state entry before a run is declared divergent.
+pub const BLOW_UP: f64 = 1e8;
+
+/// A run that could not be completed.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The state of a follower became non-finite or exceeded [`BLOW_UP`].
+    #[error("simulation diverged at t = {t:.6} s: follower `{agent}` has {what}")]
+    Diverged {
+        /// Time (s).
+        t: f64,
+        /// Follower id.
+        agent: String,
+        /// What was found (a NaN, an infinity or a blow-up, and where).
+        what: String,
+    },
+    /// The adaptive integrator failed.
+    #[error("integrator failed: {0}")]
+    Integrator(String),
+}
+
+impl SimulateError {
+    /// Bad input (an invalid scenario) or an internal failure (divergence, integrator).
+    #[must_use]
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            SimulateError::Scenario(_) => ErrorKind::Input,
+            SimulateError::Diverged { .. } | SimulateError::Integrator(_) => ErrorKind::Internal,
+        }
+    }
+}
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The summary.
+    pub summary: Summary,
+    /// The decimated time series (every `output.csv_interval`).
+    pub series: TimeSeries,
+    /// Integrator work.
+    pub stats: Stats,
+    /// The final ODE state (layout: [`crate::sim::layout`]).
+    pub final_state: Vec<f64>,
+}
+
+/// Checks and runs a scenario (for one run; a sweep prepares once and calls [`run`]).
+///
+/// # Errors
+/// As [`run`], and [`SimulateError::Scenario`] for invalid input.
+pub fn run_scenario(scenario: &Scenario) -> Result<Run, SimulateError> {
+    run(&scenario.prepare()?)
+}
+
+/// Runs a prepared scenario end to end.
+///
+/// # Errors
+/// [`SimulateError::Diverged`] naming time and follower, [`SimulateError::Integrator`].
+pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
+    let (scenario, checked) = (prepared.scenario(), prepared.checked());
+    let mut sys = ClosedLoop::new(prepared);
+    let mut y = sys.agents.initial_state(prepared);
+    let zbar0 = crate::sim::leader::zbar0(
+        &scenario.leader.trajectory,
+        &checked.leader_model,
+        0.0,
+        scenario.horizon,
+    );
+    let theorem = theorem::assess(checked.proof_p.as_ref(), &scenario.gains, zbar0);
+    let p = checked.proof_p.as_ref().map(|pp| pp.p.clone()).unwrap_or_default();
+    let tracker = LyapunovTracker::new(&theorem, p, checked.network.clone(), scenario.gains.kappa);
+    let mut rec = Recorder::new(prepared, tracker);
+    let ids = &checked.ids;
+    // Every recorded instant: stop on divergence first, then the true quantities.
+    let mut record = |agents: &Agents, t: f64, y: &[f64], taus: &[[f64; 2]]| {
+        let (leader, snapshots) = agents.snapshot(t, y, taus);
+        rec.record(t, &leader, &snapshots);
+    };
+    check_finite(0.0, &y, ids)?;
+    let taus = sys.torques(0.0, &y);
+    record(&sys.agents, 0.0, &y, &taus);
+    let stats = match scenario.mode {
+        Mode::Continuous { integrator } => {
+            integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |sys, t, y| {
+                check_finite(t, y, ids)?;
+                let taus = sys.torques(t, y);
+                record(&sys.agents, t, y, &taus);
+                Ok(())
+            })?
+        }
+        Mode::Sampled {
+            h,
+            dt,
+            noise_std,
+            quantum,
+            seed,
+        } => {
+            let sensor = PositionSensor::new(noise_std, quantum, seed);
+            SampledLoop::new(&sys.agents, &y, sensor).run(
+                &mut y,
+                scenario.horizon,
+                h,
+                dt,
+                |t, y, taus| {
+                    check_finite(t, y, ids)?;
+                    record(&sys.agents, t, y, taus);
+                    Ok::<(), SimulateError>(())
+                },
+            )?
+        }
+    };
+    let (summary, series) = rec.finish(prepared, stats, theorem);
+    Ok(Run {
+        summary,
+        series,
+        stats,
+        final_state: y,
+    })
+}
+
+/// The continuous mode with the chosen integrator; `hook` after every step.
+///
+/// # Errors
+/// The hook's error, or [`SimulateError::Integrator`].
+pub fn integrate_continuous(
+    sys: &mut ClosedLoop,
+    y: &mut [f64],
+    horizon: f64,
+    integrator: Integrator,
+    hook: impl FnMut(&mut ClosedLoop, f64, &[f64]) -> Result<(), SimulateError>,
+) -> Result<Stats, SimulateError> {
+    let result = match integrator {
+        Integrator::Rk4 { dt } => rk4::integrate(sys, y, 0.0, horizon, dt, hook),
+        Integrator::Dopri5(tol) => dopri5::integrate(sys, y, 0.0, horizon, &tol, hook),
+        Integrator::Bdf(tol) => {
+            implicit::integrate(sys, y, 0.0, horizon, &tol, implicit::Method::Bdf, hook)
+        }
+        Integrator::Esdirk34(tol) => {
+            implicit::integrate(sys, y, 0.0, horizon, &tol, implicit::Method::Esdirk34, hook)
+        }
+        Integrator::Dop853Bdf(opts) => switched::integrate(sys, y, 0.0, horizon, &opts, hook),
+    };
+    result.map_err(|e| match e {
+        IntegrateError::Stopped(e) => e,
+        other => SimulateError::Integrator(other.to_string()),
+    })
+}
+
+/// Stops a run whose state is non-finite or beyond [`BLOW_UP`], naming time and follower.
+fn check_finite(t: f64, y: &[f64], ids: &[String]) -> Result<(), SimulateError> {
+    for (k, v) in y.iter().enumerate() {
+        if !v.is_finite() || v.abs() > BLOW_UP {
+            let (agent, what) = layout::describe(k, ids);
+            let kind = if v.is_nan() {
+                "NaN".to_string()
+            } else {
+                format!("|value| > {BLOW_UP:e}")
+            };
+            return Err(SimulateError::Diverged {
+                t,
+                agent,
+                what: format!("{kind} in {what}"),
+            });
+        }
+    }
+    Ok(())
+}

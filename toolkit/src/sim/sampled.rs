@@ -1,0 +1,185 @@
+//! The sampled-data mode: at t_k = k h every controller samples its positions (through a
+//! [`PositionSensor`]), accumulates P, exchanges messages, computes u and τ, and advances its
+//! observer over [t_k, t_k + h] by one RK4 step with x, u and q₂ held; the plant is
+//! integrated by RK4 with step `dt` under the held τ (zero-order hold).
+//!
+//! [`SampledLoop`] owns the controllers' states, what they sensed and sent, and the held
+//! torques; in the ODE state the observer entries are frozen between samples and written
+//! back at each sample's end, so the summary and the time series read them as in the
+//! continuous mode.
+
+use crate::integrate::rk4::Rk4;
+use crate::integrate::{OdeSystem, Stats};
+use crate::sim::closed_loop::Agents;
+use crate::sim::controller::{Controller, ControllerState, Message, Sensed};
+use crate::sim::layout;
+use crate::sim::measurement::PositionSensor;
+use crate::sim::observer::{observer_rate, ObserverGains, ObserverState};
+use crate::sim::x_map;
+
+/// The sampled-data closed loop: the agents and the controllers' own state between samples.
+#[derive(Debug, Clone)]
+pub struct SampledLoop<'a> {
+    agents: &'a Agents,
+    sensor: PositionSensor,
+    /// Each controller's state (observer, accumulated P).
+    states: Vec<ControllerState>,
+    messages: Vec<Message>,
+    sensed: Vec<Sensed>,
+    /// The torques held since the last sample.
+    held: Vec<[f64; 2]>,
+}
+
+impl<'a> SampledLoop<'a> {
+    /// The sampled loop of `agents` from the ODE state `y` (the observers' initial states).
+    #[must_use]
+    pub fn new(agents: &'a Agents, y: &[f64], sensor: PositionSensor) -> Self {
+        let n = agents.len();
+        Self {
+            agents,
+            sensor,
+            states: (0..n)
+                .map(|i| ControllerState {
+                    observer: layout::observer_state(y, i),
+                    sampled_path: None,
+                })
+                .collect(),
+            messages: vec![Message::default(); n],
+            sensed: vec![Sensed::default(); n],
+            held: vec![[0.0; 2]; n],
+        }
+    }
+
+    /// The controllers' step at the sample time `t`: sense, exchange, compute the torques to
+    /// hold and advance every observer over `h`.
+    fn sample(&mut self, t: f64, y: &[f64], h: f64) {
+        let agents = self.agents;
+        for (i, st) in self.states.iter_mut().enumerate() {
+            let m = self.sensor.sample(layout::plant_state(y, i).q);
+            let c = &agents.controllers[i];
+            match st.sampled_path {
+                None => st.sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
+                Some(_) => c.accumulate_path(st, &m),
+            }
+            self.sensed[i] = c.sense(st, &m);
+            self.messages[i] = c.message(st, &self.sensed[i]);
+        }
+        let n = agents.len();
+        let leader = agents
+            .leader
+            .state(t, y[layout::leader_path_index(n)])
+            .message();
+        for (i, c) in agents.controllers.iter().enumerate() {
+            let sensed = &self.sensed[i];
+            let inbox = agents.inbox(i, &leader, &self.messages);
+            let out = c.output(&self.states[i], sensed, &inbox);
+            self.held[i] = out.tau;
+            self.states[i].observer =
+                advance_observer(c, &self.states[i].observer, sensed, &out.u, h);
+        }
+    }
+
+    /// Runs from 0 to `horizon` with sampling period `h` and plant step `dt`, calling
+    /// `hook(t, y, held torques)` after every plant step.
+    ///
+    /// # Errors
+    /// The hook's error.
+    pub fn run<E>(
+        &mut self,
+        y: &mut [f64],
+        horizon: f64,
+        h: f64,
+        dt: f64,
+        mut hook: impl FnMut(f64, &[f64], &[[f64; 2]]) -> Result<(), E>,
+    ) -> Result<Stats, E> {
+        let samples = ((horizon / h) - 1e-9).ceil().max(1.0) as usize;
+        let substeps = (h / dt).round().max(1.0) as usize;
+        let mut stepper = Rk4::new(layout::dim(self.agents.len()));
+        let mut stats = Stats::default();
+        for k in 0..samples {
+            let t = h * k as f64;
+            self.sample(t, y, h);
+            let mut held = HeldTorques {
+                agents: self.agents,
+                taus: &self.held,
+            };
+            for j in 0..substeps {
+                stepper.step(&mut held, t + dt * j as f64, y, dt);
+                stats.steps += 1;
+                stats.rhs_evaluations += 4;
+                if j + 1 == substeps {
+                    for (i, st) in self.states.iter().enumerate() {
+                        layout::set_observer(y, i, &st.observer);
+                    }
+                }
+                hook(t + dt * (j + 1) as f64, y, &self.held)?;
+            }
+        }
+        Ok(stats)
+    }
+}
+
+/// The plant ODE between samples: every follower under its held torque, the observers
+/// frozen (zero rate), the true path integrals and the leader's P₀ moving.
+struct HeldTorques<'a> {
+    agents: &'a Agents,
+    taus: &'a [[f64; 2]],
+}
+
+impl OdeSystem for HeldTorques<'_> {
+    fn dim(&self) -> usize {
+        layout::dim(self.agents.len())
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        for (i, tau) in self.taus.iter().enumerate() {
+            self.agents
+                .follower_rates(y, dy, i, tau, &ObserverState::default());
+        }
+        dy[layout::leader_path_index(self.agents.len())] = self.agents.leader.path_rate(t);
+    }
+}
+
+/// The observer ODE (ob-03)/(ob-08) with x, u and the model terms at q₂ held, as a system
+/// of dimension 4 (x̂, ẑ) for the RK4 stepper.
+struct HeldObserver<'a> {
+    sensed: &'a Sensed,
+    u: &'a [f64; 2],
+    gains: ObserverGains,
+}
+
+impl OdeSystem for HeldObserver<'_> {
+    fn dim(&self) -> usize {
+        4
+    }
+
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        let o = ObserverState {
+            xhat: [y[0], y[1]],
+            zhat: [y[2], y[3]],
+        };
+        let r = observer_rate(&o, &self.sensed.x, self.u, &self.sensed.terms, &self.gains);
+        dy.copy_from_slice(&[r.xhat[0], r.xhat[1], r.zhat[0], r.zhat[1]]);
+    }
+}
+
+/// One RK4 step of the observer ODE over `h` (as sensed at the sample).
+fn advance_observer(
+    c: &Controller,
+    obs: &ObserverState,
+    sensed: &Sensed,
+    u: &[f64; 2],
+    h: f64,
+) -> ObserverState {
+    let mut sys = HeldObserver {
+        sensed,
+        u,
+        gains: ObserverGains::from(c.gains()),
+    };
+    let mut y = [obs.xhat[0], obs.xhat[1], obs.zhat[0], obs.zhat[1]];
+    Rk4::new(4).step(&mut sys, 0.0, &mut y, h);
+    ObserverState {
+        xhat: [y[0], y[1]],
+        zhat: [y[2], y[3]],
+    }
+}

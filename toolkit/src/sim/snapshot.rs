@@ -1,0 +1,22 @@
+//! The true quantities of every agent at one instant: what the summary, the time series and
+//! the theorem's V_c check read (a leaf module: the run produces snapshots, they consume them).
+
+use crate::sim::observer::ObserverState;
+use crate::sim::plant::PlantState;
+
+pub use crate::sim::leader::LeaderState;
+
+/// The true quantities of one follower at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AgentSnapshot {
+    /// True plant state.
+    pub plant: PlantState,
+    /// True x (errata eq. (15), with the true path integral).
+    pub x: [f64; 2],
+    /// True z = T q̇.
+    pub z: [f64; 2],
+    /// Observer state.
+    pub observer: ObserverState,
+    /// Applied torque.
+    pub tau: [f64; 2],
+}
