@@ -108,7 +108,13 @@ pub fn simulate<'py>(
     }
     let errors = PyDict::new(py);
     let error_units = PyDict::new(py);
-    for (index, e) in ts.followers.first().map_or(&[][..], |f| &f.errors[..]).iter().enumerate() {
+    for (index, e) in ts
+        .followers
+        .first()
+        .map_or(&[][..], |f| &f.errors[..])
+        .iter()
+        .enumerate()
+    {
         errors.set_item(e.name, error_norms(ts, index).into_pyarray(py))?;
         error_units.set_item(e.name, e.unit)?;
     }

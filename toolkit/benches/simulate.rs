@@ -3,25 +3,22 @@
 //! (followers × integrator steps) per second.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use elsync::integrate::Tolerances;
 use elsync::integrate::Stats;
-use elsync::sim::scenario::{Integrator, Scenario};
+use elsync::integrate::Tolerances;
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::run;
+use elsync::sim::scenario::{Integrator, Scenario};
 
 /// Integrates `scenario` without recording; returns (final state, integrator work).
 fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, Stats) {
     let prepared = scenario.prepare().unwrap();
     let mut sys = ClosedLoop::new(&prepared);
     let mut y = sys.agents.initial_state(&prepared);
-    let stats = run::integrate_continuous(
-        &mut sys,
-        &mut y,
-        scenario.horizon,
-        integrator,
-        |_, _, _| Ok(()),
-    )
-    .unwrap();
+    let stats =
+        run::integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |_, _, _| {
+            Ok(())
+        })
+        .unwrap();
     (y, stats)
 }
 

@@ -15,9 +15,9 @@
 use std::path::Path;
 use std::time::Instant;
 
-use elsync::sim::scenario::{Integrator, Scenario};
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::run::integrate_continuous;
+use elsync::sim::scenario::{Integrator, Scenario};
 use elsync_gains::generate::spanning_tree_digraph;
 use elsync_gains::matrices::GraphMatrices;
 use elsync_gains::{sdp, GraphAnalysis};

@@ -52,10 +52,16 @@ fn read(path: &str) -> Value {
 fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
     let s = schema.as_object().expect("a schema is an object");
     if let Some(k) = s.keys().find(|k| !KNOWN.contains(&k.as_str())) {
-        return vec![format!("{path}: schema keyword `{k}` is not checked by this test")];
+        return vec![format!(
+            "{path}: schema keyword `{k}` is not checked by this test"
+        )];
     }
     if let Some(r) = s.get("$ref") {
-        let name = r.as_str().unwrap().strip_prefix("#/$defs/").expect("a $defs ref");
+        let name = r
+            .as_str()
+            .unwrap()
+            .strip_prefix("#/$defs/")
+            .expect("a $defs ref");
         return check(root, &root["$defs"][name], v, path);
     }
     let mut problems = Vec::new();
@@ -93,7 +99,10 @@ fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
             problems.push(format!("{path}: {x} < {min}"));
         }
     }
-    if let (Some(x), Some(min)) = (v.as_f64(), s.get("exclusiveMinimum").and_then(Value::as_f64)) {
+    if let (Some(x), Some(min)) = (
+        v.as_f64(),
+        s.get("exclusiveMinimum").and_then(Value::as_f64),
+    ) {
         if x <= min {
             problems.push(format!("{path}: {x} <= {min}"));
         }
@@ -109,7 +118,12 @@ fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
     }
     if let Value::Object(obj) = v {
         let props = s.get("properties").and_then(Value::as_object);
-        for r in s.get("required").and_then(Value::as_array).into_iter().flatten() {
+        for r in s
+            .get("required")
+            .and_then(Value::as_array)
+            .into_iter()
+            .flatten()
+        {
             if !obj.contains_key(r.as_str().unwrap()) {
                 problems.push(format!("{path}: missing required `{r}`"));
             }
@@ -130,10 +144,16 @@ fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
     }
     if let Value::Array(items) = v {
         let len = items.len() as u64;
-        if s.get("minItems").and_then(Value::as_u64).is_some_and(|m| len < m) {
+        if s.get("minItems")
+            .and_then(Value::as_u64)
+            .is_some_and(|m| len < m)
+        {
             problems.push(format!("{path}: fewer than minItems"));
         }
-        if s.get("maxItems").and_then(Value::as_u64).is_some_and(|m| len > m) {
+        if s.get("maxItems")
+            .and_then(Value::as_u64)
+            .is_some_and(|m| len > m)
+        {
             problems.push(format!("{path}: more than maxItems"));
         }
         if let Some(item) = s.get("items") {
@@ -148,7 +168,10 @@ fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
 fn assert_valid(schema_file: &str, v: &Value, what: &str) {
     let schema = read(schema_file);
     let problems = check(&schema, &schema, v, "");
-    assert!(problems.is_empty(), "{what} against {schema_file}: {problems:#?}");
+    assert!(
+        problems.is_empty(),
+        "{what} against {schema_file}: {problems:#?}"
+    );
 }
 
 /// A scenario serialised from the Rust types.
@@ -158,8 +181,16 @@ fn json(s: &Scenario) -> Value {
 
 #[test]
 fn the_example_scenario_and_the_default_validate() {
-    assert_valid("schemas/scenario.schema.json", &read("examples/paper_scenario.json"), "example");
-    assert_valid("schemas/scenario.schema.json", &json(&Scenario::default()), "default");
+    assert_valid(
+        "schemas/scenario.schema.json",
+        &read("examples/paper_scenario.json"),
+        "example",
+    );
+    assert_valid(
+        "schemas/scenario.schema.json",
+        &json(&Scenario::default()),
+        "default",
+    );
 }
 
 #[test]
@@ -211,7 +242,9 @@ fn every_variant_of_the_scenario_types_validates() {
     };
     let mut with_robots = Scenario {
         initial: Initial::Explicit {
-            agents: ["1", "2", "3", "4"].map(|id| (id.to_string(), agent)).into(),
+            agents: ["1", "2", "3", "4"]
+                .map(|id| (id.to_string(), agent))
+                .into(),
         },
         ..Scenario::default()
     };
@@ -220,7 +253,11 @@ fn every_variant_of_the_scenario_types_validates() {
     variants.push(with_robots);
     for (k, s) in variants.iter().enumerate() {
         assert!(s.prepare().is_ok(), "variant {k} is a valid scenario");
-        assert_valid("schemas/scenario.schema.json", &json(s), &format!("variant {k}"));
+        assert_valid(
+            "schemas/scenario.schema.json",
+            &json(s),
+            &format!("variant {k}"),
+        );
     }
 }
 

@@ -2,12 +2,12 @@
 //! combination: a linear stiff ODE with a known solution, and agreement with DoPri5 on the
 //! paper's closed loop.
 
-use elsync::integrate::{dopri5, Tolerances};
 use elsync::integrate::implicit::{self, Method};
 use elsync::integrate::switched::{self, Switched};
 use elsync::integrate::{dop853, OdeSystem};
-use elsync::sim::scenario::{Integrator, Mode, Scenario};
+use elsync::integrate::{dopri5, Tolerances};
 use elsync::sim::run;
+use elsync::sim::scenario::{Integrator, Mode, Scenario};
 
 const METHODS: [Method; 2] = [Method::Bdf, Method::Esdirk34];
 

@@ -1,7 +1,7 @@
 //! The leader's trajectory and z̄₀ = sup ‖ż₀‖.
 
-use elsync::sim::leader::{golden_max, paper_zbar0, zbar0_with_grid, LeaderTrajectory};
 use elsync::model::RobotParams;
+use elsync::sim::leader::{golden_max, paper_zbar0, zbar0_with_grid, LeaderTrajectory};
 
 /// The refined maximum must not depend on the grid: a 10× finer grid gives the same value to
 /// 1e-12 relative (golden section stops at a bracket of 1e-12, where a smooth maximum is

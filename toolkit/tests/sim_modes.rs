@@ -2,8 +2,8 @@
 //! against fixed-step RK4.
 
 use elsync::integrate::Tolerances;
-use elsync::sim::scenario::{Integrator, Mode, Scenario};
 use elsync::sim::run;
+use elsync::sim::scenario::{Integrator, Mode, Scenario};
 
 fn short() -> Scenario {
     Scenario {

@@ -2,10 +2,10 @@
 //! controller does; sub-system 2's decays at the same rate (ob-12).
 
 use elsync::model::generated;
-use elsync::sim::scenario::{Integrator, Scenario};
 use elsync::sim::closed_loop::ClosedLoop;
-use elsync::sim::run;
 use elsync::sim::layout;
+use elsync::sim::run;
+use elsync::sim::scenario::{Integrator, Scenario};
 use elsync::sim::x_map;
 
 /// e^{Ãt} for Ã = [[−k₁, 1], [−k₂, 0]] of (ob-05), by the 2×2 formula

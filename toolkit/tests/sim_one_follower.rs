@@ -2,8 +2,8 @@
 //! implementation of the paper's equations (its own state layout, its own RK4 loop).
 
 use elsync::model::{generated, ModelParams, RobotParams};
-use elsync::sim::scenario::{AgentInitial, Initial, Scenario};
 use elsync::sim::run;
+use elsync::sim::scenario::{AgentInitial, Initial, Scenario};
 use elsync::sim::x_map::{self, X2Map};
 
 fn scenario() -> Scenario {

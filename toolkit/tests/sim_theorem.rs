@@ -1,7 +1,7 @@
 //! Theorem 1 along simulated trajectories.
 
-use elsync::sim::scenario::Scenario;
 use elsync::sim::run;
+use elsync::sim::scenario::Scenario;
 
 /// The paper's k_c2 = 6 is below the theorem's bound (≈ 39.1 on its graph with κ*), so no
 /// V_c check is made — and the run still completes.

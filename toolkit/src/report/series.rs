@@ -122,7 +122,10 @@ fn figure(ts: &TimeSeries, spec: &Spec, csv: &str) -> Result<Figure, ReportError
     };
     let chart = LineChart {
         title: spec.title.into(),
-        x: Axis::linear("time t (s)", (0.0, ts.t.values.last().copied().unwrap_or(1.0))),
+        x: Axis::linear(
+            "time t (s)",
+            (0.0, ts.t.values.last().copied().unwrap_or(1.0)),
+        ),
         y,
         bands: vec![],
         series,

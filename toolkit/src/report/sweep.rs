@@ -225,15 +225,13 @@ fn outcome(cell: &Prepared, seed: u64, threshold: f64) -> Result<RunOutcome, Rep
                 worst_position_tail: Some(worst(&["position"])),
             })
         }
-        Err(SimulateError::Diverged { .. } | SimulateError::Integrator(_)) => {
-            Ok(RunOutcome {
-                seed,
-                converged: false,
-                diverged: true,
-                worst_tail: None,
-                worst_position_tail: None,
-            })
-        }
+        Err(SimulateError::Diverged { .. } | SimulateError::Integrator(_)) => Ok(RunOutcome {
+            seed,
+            converged: false,
+            diverged: true,
+            worst_tail: None,
+            worst_position_tail: None,
+        }),
         Err(e) => Err(e.into()),
     }
 }

@@ -6,7 +6,9 @@
 use std::collections::HashMap;
 
 use crate::integrate::OdeSystem;
-use crate::sim::controller::{ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed};
+use crate::sim::controller::{
+    ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
+};
 use crate::sim::layout;
 use crate::sim::leader::{Leader, LeaderAt, LeaderState};
 use crate::sim::network::Network;
@@ -47,7 +49,11 @@ impl Agents {
             })
             .collect();
         Self {
-            plants: checked.models.iter().map(|&model| Plant { model }).collect(),
+            plants: checked
+                .models
+                .iter()
+                .map(|&model| Plant { model })
+                .collect(),
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
@@ -94,7 +100,16 @@ impl Agents {
     ) {
         let ps = layout::plant_state(y, i);
         let r = self.plants[i].rates(&ps, tau);
-        layout::set_follower(dy, i, &PlantState { q: ps.qd, qd: r.qdd }, obs, r.path_rate);
+        layout::set_follower(
+            dy,
+            i,
+            &PlantState {
+                q: ps.qd,
+                qd: r.qdd,
+            },
+            obs,
+            r.path_rate,
+        );
     }
 
     /// The initial ODE state of a prepared scenario (see [`crate::sim::scenario`] for the
@@ -129,7 +144,12 @@ impl Agents {
 
     /// The leader's and every follower's true quantities at (t, y) under torques `taus`.
     #[must_use]
-    pub fn snapshot(&self, t: f64, y: &[f64], taus: &[[f64; 2]]) -> (LeaderState, Vec<AgentSnapshot>) {
+    pub fn snapshot(
+        &self,
+        t: f64,
+        y: &[f64],
+        taus: &[[f64; 2]],
+    ) -> (LeaderState, Vec<AgentSnapshot>) {
         let n = self.len();
         let leader = self.leader.state(t, y[layout::leader_path_index(n)]);
         let agents = (0..n)
@@ -219,8 +239,15 @@ impl ClosedLoop {
     pub fn torques(&mut self, t: f64, y: &[f64]) -> Vec<[f64; 2]> {
         let leader = self.leader_state(t, y).message();
         let mut taus = vec![[0.0; 2]; self.len()];
-        let Self { agents, messages, sensed, .. } = self;
-        outputs(agents, sensed, messages, y, &leader, |i, out| taus[i] = out.tau);
+        let Self {
+            agents,
+            messages,
+            sensed,
+            ..
+        } = self;
+        outputs(agents, sensed, messages, y, &leader, |i, out| {
+            taus[i] = out.tau
+        });
         taus
     }
 }
@@ -232,7 +259,12 @@ impl OdeSystem for ClosedLoop {
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
         let leader = self.leader_state(t, y);
-        let Self { agents, messages, sensed, .. } = self;
+        let Self {
+            agents,
+            messages,
+            sensed,
+            ..
+        } = self;
         outputs(agents, sensed, messages, y, &leader.message(), |i, out| {
             agents.follower_rates(y, dy, i, &out.tau, &out.observer_rate);
         });

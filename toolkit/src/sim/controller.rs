@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use elsync_gains::Gains;
 
-use crate::sim::measurement::Measurement;
 use crate::model::{generated, ModelParams};
+use crate::sim::measurement::Measurement;
 use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
 use crate::sim::vec2;
 use crate::sim::x_map::{self, X2Map};

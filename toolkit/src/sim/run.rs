@@ -83,7 +83,11 @@ pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
         scenario.horizon,
     );
     let theorem = theorem::assess(checked.proof_p.as_ref(), &scenario.gains, zbar0);
-    let p = checked.proof_p.as_ref().map(|pp| pp.p.clone()).unwrap_or_default();
+    let p = checked
+        .proof_p
+        .as_ref()
+        .map(|pp| pp.p.clone())
+        .unwrap_or_default();
     let tracker = LyapunovTracker::new(&theorem, p, checked.network.clone(), scenario.gains.kappa);
     let mut rec = Recorder::new(prepared, tracker);
     let ids = &checked.ids;
@@ -96,14 +100,18 @@ pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
     let taus = sys.torques(0.0, &y);
     record(&sys.agents, 0.0, &y, &taus);
     let stats = match scenario.mode {
-        Mode::Continuous { integrator } => {
-            integrate_continuous(&mut sys, &mut y, scenario.horizon, integrator, |sys, t, y| {
+        Mode::Continuous { integrator } => integrate_continuous(
+            &mut sys,
+            &mut y,
+            scenario.horizon,
+            integrator,
+            |sys, t, y| {
                 check_finite(t, y, ids)?;
                 let taus = sys.torques(t, y);
                 record(&sys.agents, t, y, &taus);
                 Ok(())
-            })?
-        }
+            },
+        )?,
         Mode::Sampled {
             h,
             dt,

@@ -219,7 +219,13 @@ impl TimeSeries {
     }
 
     /// Records one instant (`errors[i]` are follower i's [`error_norms`]).
-    pub fn push(&mut self, t: f64, leader: &LeaderState, agents: &[AgentSnapshot], errors: &[[f64; 6]]) {
+    pub fn push(
+        &mut self,
+        t: f64,
+        leader: &LeaderState,
+        agents: &[AgentSnapshot],
+        errors: &[[f64; 6]],
+    ) {
         self.t.values.push(t);
         let l = &mut self.leader;
         l.q.values.push(leader.plant.q);

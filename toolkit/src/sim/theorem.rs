@@ -76,7 +76,7 @@ impl ProofP {
         if analysis.lemma2.constants.is_none() && graph.len() <= elsync_gains::sdp::SDP_LIMIT {
             analysis = GraphAnalysis::new(graph, true)?;
         }
-        Ok([Some(&analysis.lemma2), analysis.optimal.as_ref()]
+        let chosen = [Some(&analysis.lemma2), analysis.optimal.as_ref()]
             .into_iter()
             .flatten()
             .find_map(|pa| {
@@ -85,7 +85,8 @@ impl ProofP {
                     constants,
                     p: pa.p.clone(),
                 })
-            }))
+            });
+        Ok(chosen)
     }
 }
 
