@@ -18,8 +18,9 @@ use elsync::sim::controller::Switching;
 use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
 use serde_json::Value;
 
-const KNOWN: [&str; 18] = [
+const KNOWN: [&str; 19] = [
     "$schema",
+    "default",
     "$id",
     "$defs",
     "title",
