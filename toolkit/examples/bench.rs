@@ -101,7 +101,6 @@ fn problem(scenario: &Scenario) -> Value {
 
 fn sim(scenario: &Scenario, integrator: Integrator, reps: usize) -> Value {
     let prepared = scenario.prepare().unwrap_or_else(|e| usage(&e.to_string()));
-    let checked = prepared.checked();
     let mut times = Vec::with_capacity(reps);
     let mut last = None;
     for _ in 0..reps.max(1) {

@@ -44,7 +44,7 @@ fn subsystem_one_error_is_exactly_linear() {
     let error = |sys: &ClosedLoop, y: &[f64], i: usize| {
         let p = layout::plant_state(y, i);
         let o = layout::observer_state(y, i);
-        let model = sys.controllers[i].model();
+        let model = sys.agents.controllers[i].model();
         let x1 = x_map::x1(layout::path(y, i), p.q[1], model);
         let z1 = generated::z_from_qd(p.q[1], &p.qd, &model.o)[0];
         [o.xhat[0] - x1, o.zhat[0] - z1]
