@@ -3,8 +3,8 @@
 //! SDP for the optimal P. Figures: gains/benches/README.md.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use elsync_gains::generate::spanning_tree_digraph;
-use elsync_gains::{assess, optimal_kappa, Gains, GraphAnalysis};
+use elsync_gains::generate::{spanning_tree_digraph, with_random_weights, Family};
+use elsync_gains::{assess, optimal_kappa, Extra, Gains, GraphAnalysis};
 
 /// Random digraph with a spanning tree and about 5 in-edges per follower (fixed seed).
 const IN_DEGREE: usize = 5;
@@ -43,5 +43,31 @@ fn sdp(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, everything, sdp);
+/// Issue 12, item 1: each family at n = 100,000, unit weights and weights over six
+/// decades, with Lemma 2's and the corrected P (target: each ≤ 5 s, ≤ 1 GiB).
+fn families(c: &mut Criterion) {
+    let mut group = c.benchmark_group("families_100000");
+    group.sample_size(10);
+    let n = 100_000;
+    for family in Family::ALL {
+        for weighted in [false, true] {
+            let t = match weighted {
+                true => with_random_weights(family.topology(n, 1), 6.0, 1),
+                false => family.topology(n, 1),
+            };
+            let graph = t.validate().expect("every family has a spanning tree");
+            let id = format!("{}{}", family.name(), if weighted { "-weights" } else { "" });
+            group.bench_with_input(BenchmarkId::from_parameter(id), &graph, |b, g| {
+                let extra = Extra {
+                    corrected: true,
+                    optimal: false,
+                };
+                b.iter(|| GraphAnalysis::with_extra(g, extra).expect("numerics succeed"))
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, everything, sdp, families);
 criterion_main!(benches);

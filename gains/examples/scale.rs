@@ -1,26 +1,42 @@
-//! Times every quantity of `elsync gains` on a random digraph with a spanning tree:
-//! `cargo run --release -p elsync-gains --example scale -- N [sdp]`. Run it under
-//! `/usr/bin/time -v` to see peak memory (see gains/benches/README.md).
+//! Times every quantity of `elsync gains` (with Lemma 2's and the corrected P) on one of
+//! the graph families: `cargo run --release -p elsync-gains --example scale -- N [FAMILY]
+//! [sdp]`, FAMILY one of star, path, binary-tree, ring, random (default), or
+//! random-weights-FAMILY for weights over six decades. Run it under `/usr/bin/time -v` to
+//! see peak memory (see gains/benches/README.md).
 
 use std::time::Instant;
 
-use elsync_gains::generate::spanning_tree_digraph;
+use elsync_gains::generate::{with_random_weights, Family};
 use elsync_gains::{assess, optimal_kappa, Extra, Gains, GraphAnalysis};
+
+const USAGE: &str = "usage: scale N [FAMILY | random-weights-FAMILY] [sdp]   (N > 1 followers; \
+FAMILY: star, path, binary-tree, ring, random)";
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = match args.next().map(|a| a.parse()) {
         Some(Ok(n)) if n > 1 => n,
         _ => {
-            eprintln!("usage: scale N [sdp]   (N > 1 followers)");
+            eprintln!("{USAGE}");
             std::process::exit(2);
         }
     };
+    let name = args.next().unwrap_or_else(|| "random".into());
+    let (base, weighted) = match name.strip_prefix("random-weights-") {
+        Some(base) => (base, true),
+        None => (name.as_str(), false),
+    };
+    let Some(family) = Family::ALL.into_iter().find(|f| f.name() == base) else {
+        eprintln!("{USAGE}");
+        std::process::exit(2);
+    };
     let sdp = args.next().as_deref() == Some("sdp");
     let start = Instant::now();
-    let graph = spanning_tree_digraph(n, 5, 1)
-        .validate()
-        .expect("generated with a spanning tree");
+    let topology = match weighted {
+        true => with_random_weights(family.topology(n, 1), 6.0, 1),
+        false => family.topology(n, 1),
+    };
+    let graph = topology.validate().expect("every family has a spanning tree");
     let built = start.elapsed();
     let analysis = match GraphAnalysis::with_extra(
         &graph,
@@ -47,7 +63,7 @@ fn main() {
         );
     }
     println!(
-        "n = {n}: graph {built:?}, everything {:?}; h_max = {:.3}, σ̄ = {:.6}",
+        "{name}, n = {n}: graph {built:?}, everything {:?}; h_max = {:.3}, σ̄ = {:.6}",
         start.elapsed(),
         analysis.h.iter().copied().fold(0.0, f64::max),
         analysis.sigma_max

@@ -104,30 +104,47 @@ impl GraphAnalysis {
 
     /// Computes L+B, H, σ̄ and Lemma 2's P, and the other P that `extra` asks for.
     ///
+    /// The numerics run on c(L+B), c = [`GraphMatrices::normalising_scale`] (scaling all
+    /// weights by c scales h by 1/c, Lemma 2's P by c, σ̄ by c and its Q by c², and leaves
+    /// every verdict unchanged), and each reported number is unscaled and checked finite.
+    ///
     /// # Errors
-    /// A [`ComputeError`] if a numerical step fails.
+    /// A [`ComputeError`] if a numerical step fails, [`ComputeError::OutOfRange`] if a
+    /// reported number is not finite (or is zero where it must be positive) once unscaled.
     pub fn with_extra(graph: &Graph, extra: Extra) -> Result<Self, ComputeError> {
         let matrices = GraphMatrices::new(graph);
-        let h = matrices.h()?;
-        let sigma_max = spectra::sigma_max(&matrices)?;
-        let p = h.iter().map(|x| 1.0 / x).collect();
-        let lemma2 = analyse_p(&matrices, PChoice::Lemma2, p, sigma_max, None)?;
+        let c = matrices.normalising_scale();
+        let work = matrices.scaled(c);
+        let h_work = work.h()?;
+        let h = unscaled("h", &h_work, c)?;
+        let sigma_max = in_range("σ̄(L+B)", spectra::sigma_max(&work)? / c)?;
+        let lemma2 = analyse_p(
+            &work,
+            Scaled {
+                choice: PChoice::Lemma2,
+                p: h_work.iter().map(|x| 1.0 / x).collect(),
+                p_factor: 1.0 / c,
+                q_factor: 1.0 / (c * c),
+            },
+            sigma_max,
+            None,
+        )?;
         let corrected = match extra.corrected {
             true => {
-                let y = matrices.left_h()?;
-                let p = y.iter().zip(&h).map(|(y, h)| y / h).collect();
-                Some(analyse_p(
-                    &matrices,
-                    PChoice::Corrected,
+                let y = work.left_h()?;
+                let p = y.iter().zip(&h_work).map(|(y, h)| y / h).collect();
+                let scaled = Scaled {
+                    choice: PChoice::Corrected,
                     p,
-                    sigma_max,
-                    None,
-                )?)
+                    p_factor: 1.0,
+                    q_factor: 1.0 / c,
+                };
+                Some(analyse_p(&work, scaled, sigma_max, None)?)
             }
             false => None,
         };
         let optimal = match extra.optimal {
-            true => Some(optimise(&matrices, &h, sigma_max, &lemma2)?),
+            true => Some(optimise(&matrices, &work, c, &h, sigma_max, &lemma2)?),
             false => None,
         };
         Ok(GraphAnalysis {
@@ -141,33 +158,94 @@ impl GraphAnalysis {
     }
 }
 
-fn analyse_p(
-    m: &GraphMatrices,
+/// `value` if it is finite, else [`ComputeError::OutOfRange`] naming `quantity`.
+fn in_range(quantity: &str, value: f64) -> Result<f64, ComputeError> {
+    match value.is_finite() {
+        true => Ok(value),
+        false => Err(ComputeError::OutOfRange {
+            quantity: quantity.into(),
+            value,
+        }),
+    }
+}
+
+/// c·x_i for each i, each checked finite and positive (named `name_i`, 1-based).
+fn unscaled(name: &str, x: &[f64], c: f64) -> Result<Vec<f64>, ComputeError> {
+    x.iter()
+        .enumerate()
+        .map(|(i, v)| match c * v {
+            u if u.is_finite() && u > 0.0 => Ok(u),
+            u => Err(ComputeError::OutOfRange {
+                quantity: format!("{name}_{}", i + 1),
+                value: u,
+            }),
+        })
+        .collect()
+}
+
+/// A diagonal P for the scaled matrices c(L+B), and the factors that turn its p and its
+/// Q into those of the unscaled L+B.
+struct Scaled {
     choice: PChoice,
+    /// p_i for c(L+B).
     p: Vec<f64>,
+    /// The unscaled p is p_factor·p.
+    p_factor: f64,
+    /// The unscaled Q is q_factor·Q.
+    q_factor: f64,
+}
+
+fn analyse_p(
+    work: &GraphMatrices,
+    scaled: Scaled,
     sigma_max: f64,
     sdp: Option<SdpReport>,
 ) -> Result<PAnalysis, ComputeError> {
-    if let Some(i) = p.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+    if let Some(i) = scaled.p.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
         return Err(ComputeError::NotPositiveDefinite {
             matrix: "P",
-            detail: format!("p_{} = {}", i + 1, p[i]),
+            detail: format!("p_{} = {}", i + 1, scaled.p[i]),
         });
     }
-    let spectrum = spectra::spectrum(m, &p)?;
+    let spectrum = spectra::spectrum(work, &scaled.p)?;
+    let choice = format!("{:?}", scaled.choice).to_lowercase();
+    let name = |what: &str| format!("{what} for the {choice} P");
+    let p = unscaled(&name("p"), &scaled.p, scaled.p_factor)?;
     let lambda_max_p = p.iter().copied().fold(0.0, f64::max);
-    let constants = spectrum.positive_definite().map(|lambda_min_q| Constants {
+    let lambda_min_q = in_range(&name("λ_min(Q)"), spectrum.lambda_min * scaled.q_factor)?;
+    let constants = match spectrum.positive_definite() {
+        Some(_) if lambda_min_q == 0.0 => {
+            return Err(ComputeError::OutOfRange {
+                quantity: name("λ_min(Q)"),
+                value: lambda_min_q,
+            })
+        }
+        Some(_) => Some(Constants {
+            lambda_max_p,
+            lambda_min_q,
+            sigma_max,
+        }),
+        None => None,
+    };
+    let ratio = match constants {
+        Some(c) => Some(in_range(&name("λ_min(Q)/λ̄_P"), c.lambda_min_q / c.lambda_max_p)?),
+        None => None,
+    };
+    let q_spectrum = match spectrum.all {
+        Some(all) => Some(
+            all.iter()
+                .map(|v| in_range(&name("an eigenvalue of Q"), v * scaled.q_factor))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+        None => None,
+    };
+    Ok(PAnalysis {
+        choice: scaled.choice,
         lambda_max_p,
         lambda_min_q,
-        sigma_max,
-    });
-    Ok(PAnalysis {
-        choice,
-        lambda_max_p,
-        lambda_min_q: spectrum.lambda_min,
-        ratio: constants.map(|c| c.lambda_min_q / c.lambda_max_p),
+        ratio,
         constants,
-        q_spectrum: spectrum.all,
+        q_spectrum,
         p,
         sdp,
     })
@@ -177,17 +255,24 @@ fn analyse_p(
 /// (Lemma 2's P can fail to make Q ≻ 0, see the crate docs; then any SDP P with Q ≻ 0 wins).
 fn optimise(
     m: &GraphMatrices,
+    work: &GraphMatrices,
+    c: f64,
     h: &[f64],
     sigma_max: f64,
     lemma2: &PAnalysis,
 ) -> Result<PAnalysis, ComputeError> {
     let solve = sdp::optimal_p(m, h)?;
-    let p = solve.p.clone();
+    let scaled = Scaled {
+        choice: PChoice::Optimal,
+        p: solve.p.clone(),
+        p_factor: 1.0,
+        q_factor: 1.0 / c,
+    };
     let report = |fell_back| SdpReport {
         solve: solve.clone(),
         fell_back_to_lemma2: fell_back,
     };
-    let candidate = analyse_p(m, PChoice::Optimal, p, sigma_max, Some(report(false)));
+    let candidate = analyse_p(work, scaled, sigma_max, Some(report(false)));
     match candidate {
         Ok(c) if c.ratio.is_some() && c.ratio >= lemma2.ratio => Ok(c),
         _ if lemma2.ratio.is_none() => Err(ComputeError::Sdp {

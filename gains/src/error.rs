@@ -63,6 +63,15 @@ pub enum TopologyError {
         /// The offending weight.
         weight: f64,
     },
+    /// The weights into one follower (its in-degree plus pinning, the diagonal of L+B) sum
+    /// beyond the largest finite number; named at the edge where the sum overflows.
+    #[error("edge {from} -> {to}: the weights into {to} sum beyond the largest finite number")]
+    WeightSumOverflow {
+        /// The edge's source.
+        from: NodeId,
+        /// The receiving follower.
+        to: NodeId,
+    },
     /// An edge into the leader: the leader receives no information from followers.
     #[error("edge {from} -> {leader} goes into the leader; the leader listens to no one")]
     EdgeIntoLeader {
@@ -91,11 +100,6 @@ pub enum TopologyError {
         /// The leader named in `graph.leader`.
         leader: NodeId,
     },
-    /// A networkx node-link graph with `"directed": false`: directions are the whole point.
-    #[error(
-        "node-link graph is undirected; set \"directed\": true and list each direction as a link"
-    )]
-    Undirected,
     /// A file that mixes our format's keys with networkx's, or has neither.
     #[error("unrecognised graph format: {reason}")]
     UnknownFormat {
@@ -141,7 +145,7 @@ pub enum ComputeError {
     /// Some h_i = ((L+B)^{-1} 1)_i is not positive: L+B is not a nonsingular M-matrix numerically.
     #[error("h_{index} = {value} is not positive; L+B is not numerically a nonsingular M-matrix")]
     NotMMatrix {
-        /// 0-based follower index.
+        /// 1-based follower number (row of L+B).
         index: usize,
         /// The computed h_i.
         value: f64,
@@ -161,6 +165,16 @@ pub enum ComputeError {
         what: &'static str,
         /// Details.
         detail: String,
+    },
+    /// A computed quantity, once the weight scaling is undone, is not a finite number (or
+    /// underflows to zero where it must be positive): the graph's weights put it beyond
+    /// the range of f64. The verdicts do not depend on this (they are computed scaled).
+    #[error("{quantity} = {value:e} is outside the range of f64 numbers (extreme edge weights)")]
+    OutOfRange {
+        /// Which quantity (`h_3`, `λ_min(Q) for lemma2's P`, ...).
+        quantity: String,
+        /// The value as computed (infinite, NaN or zero).
+        value: f64,
     },
     /// The SDP solver failed or returned something unusable.
     #[error("SDP for the optimal P failed: {detail}")]

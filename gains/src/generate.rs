@@ -48,3 +48,76 @@ pub fn spanning_tree_digraph(n: usize, in_degree: usize, seed: u64) -> Topology 
         edges,
     }
 }
+
+/// The graph families of the scale tests and benchmarks (leader 0, followers 1..=n).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    /// The leader sends to every follower: L+B = I.
+    Star,
+    /// 0 → 1 → 2 → … → n: h_k = k.
+    Path,
+    /// 0 → 1, and follower k receives from ⌊k/2⌋: h_k = ⌊log₂ k⌋ + 1.
+    BinaryTree,
+    /// 0 → 1 → 2 → … → n → 1: h_k = n + k − 1.
+    Ring,
+    /// [`spanning_tree_digraph`] with 5 in-edges per follower.
+    Random,
+}
+
+impl Family {
+    /// Every family, in a fixed order.
+    pub const ALL: [Family; 5] = [
+        Family::Star,
+        Family::Path,
+        Family::BinaryTree,
+        Family::Ring,
+        Family::Random,
+    ];
+
+    /// The family's name in benchmark ids and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Family::Star => "star",
+            Family::Path => "path",
+            Family::BinaryTree => "binary-tree",
+            Family::Ring => "ring",
+            Family::Random => "random",
+        }
+    }
+
+    /// The family's graph with n followers and unit weights (`seed` only matters for
+    /// [`Family::Random`]).
+    pub fn topology(self, n: usize, seed: u64) -> Topology {
+        let senders: Vec<(usize, usize)> = match self {
+            Family::Star => (1..=n).map(|k| (0, k)).collect(),
+            Family::Path => (1..=n).map(|k| (k - 1, k)).collect(),
+            Family::BinaryTree => (1..=n).map(|k| (k / 2, k)).collect(),
+            Family::Ring => (1..=n).map(|k| (k - 1, k)).chain([(n, 1)]).collect(),
+            Family::Random => return spanning_tree_digraph(n, 5, seed),
+        };
+        Topology {
+            leader: NodeId::from(0),
+            followers: (1..=n as i64).map(NodeId::from).collect(),
+            edges: senders
+                .into_iter()
+                .filter(|(from, to)| from != to)
+                .map(|(from, to)| Edge {
+                    from: NodeId::from(from as i64),
+                    to: NodeId::from(to as i64),
+                    weight: 1.0,
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The same graph with each weight replaced by 10^u, u uniform in [0, `decades`) from a
+/// fixed sequence (`decades` = 6 spreads the weights over six orders of magnitude).
+pub fn with_random_weights(mut t: Topology, decades: f64, seed: u64) -> Topology {
+    let mut rng = SplitMix(seed);
+    for edge in &mut t.edges {
+        let u = (rng.next() >> 11) as f64 / (1u64 << 53) as f64;
+        edge.weight = 10f64.powf(decades * u);
+    }
+    t
+}

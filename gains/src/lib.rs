@@ -45,6 +45,7 @@
 
 pub mod analysis;
 pub mod bounds;
+mod cholesky;
 pub mod error;
 pub mod format;
 pub mod generate;

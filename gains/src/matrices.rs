@@ -8,15 +8,18 @@ use crate::error::ComputeError;
 use crate::grouping::group_by_key;
 use crate::topology::Graph;
 
-/// Largest n for which H is computed by a sparse LU; above it, by BiCGSTAB.
+/// Largest n for which H of a graph with cycles is computed by a sparse LU at once; above
+/// it BiCGSTAB is tried first (an LU of a random expander-like digraph fills in
+/// catastrophically) and the LU is its fallback.
 pub const DIRECT_LIMIT: usize = 1000;
 
 /// Normwise backward error at which BiCGSTAB stops (a few hundred ulps): h then has
 /// relative error at most about cond(L+B) times this.
 const ITERATIVE_TOL: f64 = 1e-13;
 
-/// BiCGSTAB iterations before giving up.
-const ITERATIVE_MAX_STEPS: usize = 5000;
+/// BiCGSTAB iterations before the sparse LU takes over (it needs 16 on the benchmark's
+/// random digraph at n = 100,000; a long ring would need thousands).
+const ITERATIVE_MAX_STEPS: usize = 300;
 
 /// Independent partial sums in [`dot`]: enough to hide the latency of floating-point
 /// addition and to let the compiler use SIMD (a single running sum cannot be reordered).
@@ -124,6 +127,30 @@ impl GraphMatrices {
         }
     }
 
+    /// The power of two c with c·max_i (L+B)_ii in [1, 2) (clamped to f64's normal
+    /// range), by which [`GraphMatrices::scaled`] makes the numerics independent of the
+    /// weights' overall size: multiplying by a power of two is exact, so results on
+    /// ordinary weights are bit-identical, and on extreme ones nothing under- or overflows.
+    pub fn normalising_scale(&self) -> f64 {
+        let top = self.diagonal().into_iter().fold(0.0, f64::max);
+        let exponent = (top.log2().floor() as i32).clamp(-1022, 1022);
+        2f64.powi(-exponent)
+    }
+
+    /// c·(L+B) and c·B.
+    pub fn scaled(&self, c: f64) -> GraphMatrices {
+        let scale = |m: &Sparse| {
+            let mut m = m.clone();
+            m.val_mut().iter_mut().for_each(|v| *v *= c);
+            m
+        };
+        GraphMatrices {
+            pinning: self.pinning.iter().map(|b| c * b).collect(),
+            l_plus_b: scale(&self.l_plus_b),
+            transpose: scale(&self.transpose),
+        }
+    }
+
     /// Number of followers n.
     pub fn len(&self) -> usize {
         self.pinning.len()
@@ -201,10 +228,13 @@ impl GraphMatrices {
         }
     }
 
-    /// H = (L+B)⁻¹ 1 (eq. (eq_lem2)): by a sparse LU for n ≤ [`DIRECT_LIMIT`], else by
-    /// Jacobi-preconditioned BiCGSTAB (an LU of a random expander-like digraph fills in
-    /// catastrophically). All h_i > 0 certifies that the Z-matrix L+B is a nonsingular
-    /// M-matrix (a Z-matrix A with A x > 0 for some x > 0 is one).
+    /// H = (L+B)⁻¹ 1 (eq. (eq_lem2)). If the follower digraph has no cycle (stars, paths,
+    /// trees), L+B is triangular in a topological order and substitution gives h with
+    /// only sums of positive terms (h_i = (1 + Σ_j a_ij h_j)/(L+B)_ii), so to a few ulps
+    /// whatever its conditioning. Otherwise by a sparse LU for n ≤ [`DIRECT_LIMIT`], and
+    /// above it by BiCGSTAB with the sparse LU as the fallback. All h_i > 0 certifies
+    /// that the Z-matrix L+B is a nonsingular M-matrix (a Z-matrix A with A x > 0 for
+    /// some x > 0 is one).
     ///
     /// # Errors
     /// [`ComputeError::Singular`], [`ComputeError::NoConvergence`] or
@@ -224,17 +254,78 @@ impl GraphMatrices {
 
     /// Solves (L+B) x = 1 or (L+B)ᵀ x = 1 and checks x > 0.
     fn solve_ones(&self, transpose: bool) -> Result<Vec<f64>, ComputeError> {
-        let h = match self.len() <= DIRECT_LIMIT {
-            true => self.solve_direct(transpose)?,
-            false => self.solve_iterative(transpose)?,
+        let h = match self.topological_order() {
+            Some(order) if transpose => self.substitute(self.l_plus_b.as_ref(), order.rev()),
+            Some(order) => self.substitute(self.transpose.as_ref(), order),
+            None if self.len() <= DIRECT_LIMIT => self.solve_direct(transpose)?,
+            None => match self.solve_iterative(transpose) {
+                Ok(h) => h,
+                Err(iterative) => self.solve_direct(transpose).map_err(|lu| {
+                    ComputeError::NoConvergence {
+                        what: "(L+B)^-1 1 or (L+B)^-T 1",
+                        detail: format!("{iterative}, and then {lu}"),
+                    }
+                })?,
+            },
         };
         match h.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
             Some(index) => Err(ComputeError::NotMMatrix {
-                index,
+                index: index + 1,
                 value: h[index],
             }),
             None => Ok(h),
         }
+    }
+
+    /// The followers in an order in which every sender comes before its receivers
+    /// (Kahn's algorithm on the links), or `None` if the links have a cycle.
+    fn topological_order(&self) -> Option<std::vec::IntoIter<usize>> {
+        let n = self.len();
+        let by_row = self.transpose.as_ref();
+        let (row_ptr, cols) = (by_row.symbolic().col_ptr(), by_row.symbolic().row_idx());
+        let mut senders: Vec<usize> = (0..n)
+            .map(|i| cols[row_ptr[i]..row_ptr[i + 1]].iter().filter(|&&j| j != i).count())
+            .collect();
+        let by_col = self.l_plus_b.symbolic();
+        let (col_ptr, rows) = (by_col.col_ptr(), by_col.row_idx());
+        let mut order: Vec<usize> = (0..n).filter(|&i| senders[i] == 0).collect();
+        let mut next = 0;
+        while next < order.len() {
+            let j = order[next];
+            next += 1;
+            for &i in &rows[col_ptr[j]..col_ptr[j + 1]] {
+                if i != j {
+                    senders[i] -= 1;
+                    if senders[i] == 0 {
+                        order.push(i);
+                    }
+                }
+            }
+        }
+        (order.len() == n).then(|| order.into_iter())
+    }
+
+    /// x with Σ_k m_ik x_k = 1 for each line i of `lines` (compressed: line i holds the
+    /// entries m_ik), visiting lines in `order`, in which every line's off-diagonal
+    /// entries refer to lines already visited.
+    fn substitute(
+        &self,
+        lines: SparseColMatRef<'_, usize, f64>,
+        order: impl Iterator<Item = usize>,
+    ) -> Vec<f64> {
+        let (ptr, idx, vals) = (lines.symbolic().col_ptr(), lines.symbolic().row_idx(), lines.val());
+        let mut x = vec![0.0; self.len()];
+        for i in order {
+            let (mut diagonal, mut rhs) = (0.0, 1.0);
+            for k in ptr[i]..ptr[i + 1] {
+                match idx[k] == i {
+                    true => diagonal += vals[k],
+                    false => rhs -= vals[k] * x[idx[k]],
+                }
+            }
+            x[i] = rhs / diagonal;
+        }
+        x
     }
 
     fn solve_direct(&self, transpose: bool) -> Result<Vec<f64>, ComputeError> {
@@ -316,6 +407,18 @@ impl GraphMatrices {
 
     /// max(‖L+B‖₁, ‖L+B‖_∞), a bound on the norm of L+B and of its transpose.
     fn norm_bound(&self) -> f64 {
+        let (one, inf) = self.norms();
+        one.max(inf)
+    }
+
+    /// ‖L+B‖₁‖L+B‖_∞, an upper bound on σ̄(L+B)².
+    pub(crate) fn norm_product_bound(&self) -> f64 {
+        let (one, inf) = self.norms();
+        one * inf
+    }
+
+    /// (‖L+B‖₁, ‖L+B‖_∞): the largest absolute column and row sums.
+    fn norms(&self) -> (f64, f64) {
         let m = self.l_plus_b.as_ref();
         let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
         let mut row_sums = vec![0.0; self.len()];
@@ -328,7 +431,7 @@ impl GraphMatrices {
             }
             max_col = max_col.max(col);
         }
-        row_sums.into_iter().fold(max_col, f64::max)
+        (max_col, row_sums.into_iter().fold(0.0, f64::max))
     }
 
     /// The diagonal of L+B, d_i + b_i > 0.

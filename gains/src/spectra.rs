@@ -1,10 +1,12 @@
-//! Extreme eigenvalues and singular values: dense faer for n ≤ [`DENSE_LIMIT`], Lanczos
-//! with partial reorthogonalisation (Simon 1984) above it.
+//! Extreme eigenvalues and singular values: dense faer for n ≤ [`DENSE_LIMIT`]; above it
+//! λ_min(Q) by Noda's shift-and-invert iteration with a guaranteed enclosure, and σ̄(L+B)
+//! by Lanczos with partial reorthogonalisation (Simon 1984).
 
 use faer::{Mat, Side};
 
+use crate::cholesky::ShiftedCholesky;
 use crate::error::ComputeError;
-use crate::matrices::{dot, GraphMatrices};
+use crate::matrices::{dot, GraphMatrices, Sparse};
 
 /// Largest n for which dense decompositions (and the whole spectrum of Q) are computed.
 pub const DENSE_LIMIT: usize = 1000;
@@ -19,6 +21,26 @@ const LANCZOS_MAX_STEPS: usize = 600;
 
 /// Steps between convergence checks (each solves the k×k tridiagonal eigenproblem).
 const LANCZOS_CHECK_EVERY: usize = 5;
+
+/// Relative width of the enclosure of λ_min(Q) at which Noda's iteration stops (on top of
+/// the width that rounding in Q x allows, see [`lambda_min_noda`]).
+const NODA_TOL: f64 = 1e-10;
+
+/// Noda steps before giving up; the iteration converges quadratically, so a handful of
+/// steps suffice once the shift is near λ_min.
+const NODA_MAX_STEPS: usize = 40;
+
+/// Conjugate-gradient iterations per inner solve when Q − σI cannot be factorised.
+const CG_MAX_STEPS: usize = 3000;
+
+/// Relative residual at which an inner conjugate-gradient solve stops: the iteration only
+/// needs the direction of (Q − σI)⁻¹x, and its enclosure is rigorous whatever x is.
+const CG_TOL: f64 = 1e-10;
+
+/// σ̄(L+B) is reported as the upper bound √(‖L+B‖₁‖L+B‖_∞) when Lanczos cannot resolve
+/// the top of the spectrum (a long path clusters it within 1/n² of the top) but its
+/// Ritz value, a lower bound, is within this relative distance of that upper bound.
+const SIGMA_BRACKET_TOL: f64 = 1e-6;
 
 /// The spectrum of a symmetric matrix Q, as far as computed.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,7 +59,7 @@ impl Spectrum {
 }
 
 /// Eigenvalues of Q = P(L+B) + (L+B)ᵀP, P = diag(p): all of them densely for small n,
-/// else λ_min(Q) by Lanczos.
+/// else λ_min(Q) by [`lambda_min_noda`].
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`] if an eigensolver fails.
@@ -54,9 +76,176 @@ pub fn spectrum(m: &GraphMatrices, p: &[f64]) -> Result<Spectrum, ComputeError> 
         });
     }
     Ok(Spectrum {
-        lambda_min: lambda_min_lanczos(m, p)?,
+        lambda_min: lambda_min_noda(&m.q(p))?.lower,
         all: None,
     })
+}
+
+/// A guaranteed interval [lower, upper] ∋ λ_min.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Enclosure {
+    /// A lower bound on λ_min (the value reported: it never overstates Q's definiteness).
+    pub lower: f64,
+    /// An upper bound on λ_min.
+    pub upper: f64,
+}
+
+/// λ_min of a symmetric Z-matrix Q (off-diagonal entries ≤ 0, as Q = P(L+B) + (L+B)ᵀP is
+/// for positive diagonal P), with an enclosure that holds whatever its conditioning and
+/// sign, by Noda's iteration (T. Noda, "Note on the computation of the maximal eigenvalue
+/// of a non-negative irreducible matrix", Numer. Math. 17 (1971), 382–386) applied to
+/// sI − Q.
+///
+/// For any x > 0, Collatz–Wielandt's bounds for the non-negative matrix sI − Q
+/// (s ≥ max Q_ii) give min_i (Qx)_i/x_i ≤ λ_min(Q), and the Rayleigh quotient
+/// xᵀQx/xᵀx ≥ λ_min(Q). Rounding in Qx is accounted for: each (Qx)_i is within
+/// γ (|Q|x)_i, γ = (row length + 2)ε, with |Q|x = 2 diag(Q)∘x − Qx. Noda's step sets
+/// σ to the lower bound (so Q − σI is a nonsingular M-matrix with (Q − σI)⁻¹ ≥ 0) and
+/// x ← (Q − σI)⁻¹x, which stays positive; the bounds then close quadratically. The
+/// solves use a sparse Cholesky factor of Q − σI when its fill is affordable
+/// ([`ShiftedCholesky`]), else Jacobi-preconditioned conjugate gradients (any inexact
+/// solve only slows the iteration: the bounds hold for every positive x). The iteration
+/// stops when upper − lower ≤ [`NODA_TOL`]·|λ| plus twice the rounding term.
+///
+/// # Errors
+/// [`ComputeError::NoConvergence`], with the enclosure reached, after [`NODA_MAX_STEPS`]
+/// steps or when no shift can be factorised.
+pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
+    let n = q.nrows();
+    let (ptr, rows, vals) = (q.symbolic().col_ptr(), q.symbolic().row_idx(), q.val());
+    let longest = (0..n).map(|j| ptr[j + 1] - ptr[j]).max().unwrap_or(0);
+    let gamma = (longest + 2) as f64 * f64::EPSILON;
+    let diag: Vec<f64> = (0..n)
+        .map(|j| {
+            (ptr[j]..ptr[j + 1])
+                .filter(|&k| rows[k] == j)
+                .map(|k| vals[k])
+                .sum()
+        })
+        .collect();
+    let direct = ShiftedCholesky::new(q.clone());
+    let mut x = normalised(vec![1.0; n]);
+    let (mut y, mut abs) = (vec![0.0; n], vec![0.0; n]);
+    let mut enclosure = Enclosure {
+        lower: f64::NEG_INFINITY,
+        upper: f64::INFINITY,
+    };
+    for _ in 0..NODA_MAX_STEPS {
+        symmetric_apply(q, &x, &mut y);
+        for i in 0..n {
+            abs[i] = 2.0 * diag[i] * x[i] - y[i];
+        }
+        let noise = (0..n).map(|i| gamma * abs[i] / x[i]).fold(0.0, f64::max);
+        let lower = (0..n)
+            .map(|i| (y[i] - gamma * abs[i]) / x[i])
+            .fold(f64::INFINITY, f64::min);
+        let upper = dot(&x, &y) + gamma * dot(&x, &abs);
+        enclosure = Enclosure {
+            lower: lower.max(enclosure.lower),
+            upper: upper.min(enclosure.upper),
+        };
+        let width = enclosure.upper - enclosure.lower;
+        let scale = enclosure.upper.abs().max(enclosure.lower.abs());
+        if width <= NODA_TOL * scale + 2.0 * noise {
+            return Ok(enclosure);
+        }
+        let shifts = [enclosure.lower, enclosure.lower - width];
+        let Some(z) = shifts.iter().find_map(|&sigma| match &direct {
+            Some(chol) => chol.factor(sigma).map(|f| {
+                let mut z = x.clone();
+                f.solve_in_place(&mut z);
+                z
+            }),
+            None => Some(shifted_cg(q, &diag, sigma, &x)),
+        }) else {
+            break;
+        };
+        x = positive_normalised(z);
+    }
+    Err(ComputeError::NoConvergence {
+        what: "Noda's iteration for λ_min(Q)",
+        detail: format!(
+            "λ_min(Q) is only known to lie in [{:e}, {:e}] (inner solves by {})",
+            enclosure.lower,
+            enclosure.upper,
+            match direct {
+                Some(_) => "sparse Cholesky",
+                None => "conjugate gradients",
+            }
+        ),
+    })
+}
+
+/// y = Q x for a symmetric Q in compressed columns (column j dotted with x is (Qx)_j).
+fn symmetric_apply(q: &Sparse, x: &[f64], y: &mut [f64]) {
+    let (ptr, rows, vals) = (q.symbolic().col_ptr(), q.symbolic().row_idx(), q.val());
+    for (j, yj) in y.iter_mut().enumerate() {
+        *yj = (ptr[j]..ptr[j + 1]).fold(0.0, |acc, k| acc + vals[k] * x[rows[k]]);
+    }
+}
+
+/// z ≈ (Q − σI)⁻¹ b by Jacobi-preconditioned conjugate gradients (Q − σI is symmetric
+/// positive definite for σ < λ_min(Q)), stopping at relative residual [`CG_TOL`] or after
+/// [`CG_MAX_STEPS`] iterations, whichever comes first.
+fn shifted_cg(q: &Sparse, diag: &[f64], sigma: f64, b: &[f64]) -> Vec<f64> {
+    let n = b.len();
+    let apply = |v: &[f64], out: &mut [f64]| {
+        symmetric_apply(q, v, out);
+        for (o, vi) in out.iter_mut().zip(v) {
+            *o -= sigma * vi;
+        }
+    };
+    let inv: Vec<f64> = diag.iter().map(|d| 1.0 / (d - sigma)).collect();
+    let mut x = vec![0.0; n];
+    let mut r = b.to_vec();
+    let mut z: Vec<f64> = r.iter().zip(&inv).map(|(r, d)| r * d).collect();
+    let mut p = z.clone();
+    let mut ap = vec![0.0; n];
+    let mut rz = dot(&r, &z);
+    let stop = CG_TOL * dot(b, b).sqrt();
+    for _ in 0..CG_MAX_STEPS {
+        apply(&p, &mut ap);
+        let alpha = rz / dot(&p, &ap);
+        if !alpha.is_finite() {
+            break;
+        }
+        axpy(alpha, &p, &mut x);
+        axpy(-alpha, &ap, &mut r);
+        if dot(&r, &r).sqrt() <= stop {
+            break;
+        }
+        for ((zi, ri), d) in z.iter_mut().zip(&r).zip(&inv) {
+            *zi = ri * d;
+        }
+        let rz_new = dot(&r, &z);
+        for (pi, zi) in p.iter_mut().zip(&z) {
+            *pi = zi + (rz_new / rz) * *pi;
+        }
+        rz = rz_new;
+    }
+    x
+}
+
+/// z normalised, with entries that an inexact solve left non-positive (or non-finite)
+/// raised to a tiny positive value, so that the Collatz–Wielandt bounds apply.
+fn positive_normalised(z: Vec<f64>) -> Vec<f64> {
+    let top = z
+        .iter()
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let floor = match top > 0.0 {
+        true => top * f64::EPSILON,
+        false => 1.0,
+    };
+    normalised(
+        z.into_iter()
+            .map(|v| match v.is_finite() && v > 0.0 {
+                true => v,
+                false => floor,
+            })
+            .collect(),
+    )
 }
 
 /// λ_min(Q) of Q = P(L+B) + (L+B)ᵀP by Lanczos on Q x (formed row by row,
@@ -67,7 +256,7 @@ pub fn spectrum(m: &GraphMatrices, p: &[f64]) -> Result<Spectrum, ComputeError> 
 /// [`ComputeError::NoConvergence`] if Lanczos does not converge.
 pub fn lambda_min_lanczos(m: &GraphMatrices, p: &[f64]) -> Result<f64, ComputeError> {
     let apply = |x: &[f64], y: &mut [f64]| m.q_apply_into(p, x, y);
-    lanczos(m.len(), apply, Extreme::Smallest, "Lanczos for λ_min(Q)")
+    lanczos(m.len(), apply, Extreme::Smallest)?.converged("Lanczos for λ_min(Q)")
 }
 
 /// σ̄(L+B), the largest singular value: dense SVD for small n, else Lanczos on (L+B)ᵀ(L+B).
@@ -88,13 +277,50 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
     }
 }
 
-/// σ̄(L+B) by Lanczos on (L+B)ᵀ(L+B).
+/// σ̄(L+B) by Lanczos on (L+B)ᵀ(L+B); if its residual test fails but the Ritz value
+/// (a lower bound) is within [`SIGMA_BRACKET_TOL`] of the upper bound √(‖L+B‖₁‖L+B‖_∞),
+/// that upper bound (conservative in the k_c2 bound, which grows with σ̄).
 ///
 /// # Errors
-/// [`ComputeError::NoConvergence`] if Lanczos does not converge.
+/// [`ComputeError::NoConvergence`] with both bounds if they are further apart.
 pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
     let gram = |x: &[f64], y: &mut [f64]| m.gram_into(x, y);
-    Ok(lanczos(m.len(), gram, Extreme::Largest, "Lanczos for σ̄(L+B)")?.sqrt())
+    let ritz = lanczos(m.len(), gram, Extreme::Largest)?;
+    let (below, above) = (ritz.value.sqrt(), m.norm_product_bound().sqrt());
+    if ritz.converged {
+        return Ok(below);
+    }
+    if above - below <= SIGMA_BRACKET_TOL * above {
+        return Ok(above);
+    }
+    Err(ComputeError::NoConvergence {
+        what: "Lanczos for σ̄(L+B)",
+        detail: format!(
+            "σ̄(L+B) is only known to lie in [{below:e}, {above:e}] after {LANCZOS_MAX_STEPS} steps"
+        ),
+    })
+}
+
+/// A Ritz value of [`lanczos`] and whether its residual bound met [`LANCZOS_TOL`].
+struct Ritz {
+    value: f64,
+    converged: bool,
+}
+
+impl Ritz {
+    /// The value if it converged, else [`ComputeError::NoConvergence`] naming `what`.
+    fn converged(self, what: &'static str) -> Result<f64, ComputeError> {
+        match self.converged {
+            true => Ok(self.value),
+            false => Err(ComputeError::NoConvergence {
+                what,
+                detail: format!(
+                    "residual above {LANCZOS_TOL:e} after {LANCZOS_MAX_STEPS} steps (last Ritz value {:e})",
+                    self.value
+                ),
+            }),
+        }
+    }
 }
 
 fn no_convergence(what: &'static str, e: impl std::fmt::Debug) -> ComputeError {
@@ -134,8 +360,7 @@ fn lanczos(
     n: usize,
     mut op: impl FnMut(&[f64], &mut [f64]),
     which: Extreme,
-    what: &'static str,
-) -> Result<f64, ComputeError> {
+) -> Result<Ritz, ComputeError> {
     let steps = LANCZOS_MAX_STEPS.min(n);
     let eps1 = (n as f64).sqrt() * f64::EPSILON / 2.0;
     let delta = (f64::EPSILON / steps as f64).sqrt();
@@ -197,8 +422,12 @@ fn lanczos(
         }
         if (k + 1) % LANCZOS_CHECK_EVERY == 0 || k + 1 == steps || b == 0.0 {
             let (theta, last) = extreme_ritz(&alpha, &beta, which)?;
-            if (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n || b == 0.0 {
-                return Ok(theta);
+            let converged = (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n || b == 0.0;
+            if converged || k + 1 == steps {
+                return Ok(Ritz {
+                    value: theta,
+                    converged,
+                });
             }
         }
         beta.push(b);
@@ -207,8 +436,8 @@ fn lanczos(
         omega_prev = std::mem::replace(&mut omega, next);
     }
     Err(ComputeError::NoConvergence {
-        what,
-        detail: format!("no convergence in {steps} steps"),
+        what: "Lanczos",
+        detail: "no step was taken (an empty matrix)".into(),
     })
 }
 

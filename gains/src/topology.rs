@@ -22,9 +22,14 @@ use crate::grouping::group_by_key;
 #[serde(transparent)]
 pub struct NodeId(pub String);
 
+/// The id as written, or, if it contains control characters, quoted with Rust's Debug
+/// escapes (`"a\u{1b}[31m"`), so that a message never sends raw control codes to a terminal.
 impl fmt::Display for NodeId {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        match self.0.chars().any(char::is_control) {
+            true => write!(f, "{:?}", self.0),
+            false => f.write_str(&self.0),
+        }
     }
 }
 
@@ -40,22 +45,34 @@ impl From<&str> for NodeId {
     }
 }
 
+/// A JSON integer (in the range of i64 or u64) or string; anything else is refused with
+/// a message that says what was found, including integers beyond 64 bits (which JSON
+/// parsers read as floating-point numbers).
 impl<'de> Deserialize<'de> for NodeId {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Raw {
-            Int(i64),
-            Str(String),
+        struct Id;
+        impl serde::de::Visitor<'_> for Id {
+            type Value = NodeId;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a node id (an integer or a string)")
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<NodeId, E> {
+                Ok(NodeId(v.to_string()))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<NodeId, E> {
+                Ok(NodeId(v.to_string()))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<NodeId, E> {
+                Err(E::custom(format!(
+                    "node id {v} is not an integer within 64 bits (-2^63 to 2^64 - 1); \
+                     write it as a string to use it"
+                )))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<NodeId, E> {
+                Ok(NodeId(v.to_string()))
+            }
         }
-        Ok(
-            match Raw::deserialize(d)
-                .map_err(|_| serde::de::Error::custom("a node id must be an integer or a string"))?
-            {
-                Raw::Int(i) => NodeId::from(i),
-                Raw::Str(s) => NodeId(s),
-            },
-        )
+        d.deserialize_any(Id)
     }
 }
 
@@ -149,7 +166,8 @@ impl Topology {
 
     /// Checks every condition of a usable graph, in this order: followers exist and are
     /// distinct, edges exist, each edge names known distinct nodes, does not enter the
-    /// leader, has a positive finite weight and is not repeated; finally Assumption 2.
+    /// leader, has a positive finite weight, does not make the weights into its receiver
+    /// sum beyond f64's range, and is not repeated; finally Assumption 2.
     ///
     /// # Errors
     /// The first [`TopologyError`] found.
@@ -170,8 +188,16 @@ impl Topology {
         // Edges by (sender, receiver) slot, the leader as n: the same pairs as by id, since
         // ids and slots correspond one to one, without copying any id.
         let mut seen = HashSet::with_capacity(self.edges.len());
+        let mut weight_into = vec![0.0; n];
         for edge in &self.edges {
             let (from, to) = self.check_edge(edge, &index)?;
+            weight_into[to] += edge.weight;
+            if weight_into[to] == f64::INFINITY {
+                return Err(TopologyError::WeightSumOverflow {
+                    from: edge.from.clone(),
+                    to: edge.to.clone(),
+                });
+            }
             let sender = match from {
                 Slot::Leader => n,
                 Slot::Follower(j) => j,
