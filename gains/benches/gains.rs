@@ -56,7 +56,11 @@ fn families(c: &mut Criterion) {
                 false => family.topology(n, 1),
             };
             let graph = t.validate().expect("every family has a spanning tree");
-            let id = format!("{}{}", family.name(), if weighted { "-weights" } else { "" });
+            let id = format!(
+                "{}{}",
+                family.name(),
+                if weighted { "-weights" } else { "" }
+            );
             group.bench_with_input(BenchmarkId::from_parameter(id), &graph, |b, g| {
                 let extra = Extra {
                     corrected: true,

@@ -36,7 +36,9 @@ fn main() {
         true => with_random_weights(family.topology(n, 1), 6.0, 1),
         false => family.topology(n, 1),
     };
-    let graph = topology.validate().expect("every family has a spanning tree");
+    let graph = topology
+        .validate()
+        .expect("every family has a spanning tree");
     let built = start.elapsed();
     let analysis = match GraphAnalysis::with_extra(
         &graph,

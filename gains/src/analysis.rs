@@ -228,7 +228,10 @@ fn analyse_p(
         None => None,
     };
     let ratio = match constants {
-        Some(c) => Some(in_range(&name("λ_min(Q)/λ̄_P"), c.lambda_min_q / c.lambda_max_p)?),
+        Some(c) => Some(in_range(
+            &name("λ_min(Q)/λ̄_P"),
+            c.lambda_min_q / c.lambda_max_p,
+        )?),
         None => None,
     };
     let q_spectrum = match spectrum.all {

@@ -122,8 +122,18 @@ impl AnyEdge {
     /// should not have.
     fn endpoints(self, k: usize, networkx: bool) -> Result<Edge, TopologyError> {
         let (from, to, keys, other) = match networkx {
-            true => (self.source, self.target, ["source", "target"], [self.from, self.to]),
-            false => (self.from, self.to, ["from", "to"], [self.source, self.target]),
+            true => (
+                self.source,
+                self.target,
+                ["source", "target"],
+                [self.from, self.to],
+            ),
+            false => (
+                self.from,
+                self.to,
+                ["from", "to"],
+                [self.source, self.target],
+            ),
         };
         let format = |reason: String| TopologyError::UnknownFormat { reason };
         if other.iter().any(Option::is_some) {
@@ -208,7 +218,9 @@ impl Fields {
             ));
         }
         if self.multigraph == Some(true) {
-            return Err(format("a multigraph (parallel edges) is not a weighted digraph"));
+            return Err(format(
+                "a multigraph (parallel edges) is not a weighted digraph",
+            ));
         }
         let links = match (self.links, self.edges) {
             (Some(_), Some(_)) => return Err(format("both \"links\" and \"edges\"")),
@@ -253,7 +265,9 @@ fn both_ways(links: Vec<Edge>, leader: &NodeId) -> Vec<Edge> {
                 weight: e.weight,
             };
             let forward = (e.to != *leader).then_some(e);
-            forward.into_iter().chain((back.to != *leader).then_some(back))
+            forward
+                .into_iter()
+                .chain((back.to != *leader).then_some(back))
         })
         .collect()
 }

@@ -260,12 +260,13 @@ impl GraphMatrices {
             None if self.len() <= DIRECT_LIMIT => self.solve_direct(transpose)?,
             None => match self.solve_iterative(transpose) {
                 Ok(h) => h,
-                Err(iterative) => self.solve_direct(transpose).map_err(|lu| {
-                    ComputeError::NoConvergence {
-                        what: "(L+B)^-1 1 or (L+B)^-T 1",
-                        detail: format!("{iterative}, and then {lu}"),
-                    }
-                })?,
+                Err(iterative) => {
+                    self.solve_direct(transpose)
+                        .map_err(|lu| ComputeError::NoConvergence {
+                            what: "(L+B)^-1 1 or (L+B)^-T 1",
+                            detail: format!("{iterative}, and then {lu}"),
+                        })?
+                }
             },
         };
         match h.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
@@ -284,7 +285,12 @@ impl GraphMatrices {
         let by_row = self.transpose.as_ref();
         let (row_ptr, cols) = (by_row.symbolic().col_ptr(), by_row.symbolic().row_idx());
         let mut senders: Vec<usize> = (0..n)
-            .map(|i| cols[row_ptr[i]..row_ptr[i + 1]].iter().filter(|&&j| j != i).count())
+            .map(|i| {
+                cols[row_ptr[i]..row_ptr[i + 1]]
+                    .iter()
+                    .filter(|&&j| j != i)
+                    .count()
+            })
             .collect();
         let by_col = self.l_plus_b.symbolic();
         let (col_ptr, rows) = (by_col.col_ptr(), by_col.row_idx());
@@ -313,7 +319,11 @@ impl GraphMatrices {
         lines: SparseColMatRef<'_, usize, f64>,
         order: impl Iterator<Item = usize>,
     ) -> Vec<f64> {
-        let (ptr, idx, vals) = (lines.symbolic().col_ptr(), lines.symbolic().row_idx(), lines.val());
+        let (ptr, idx, vals) = (
+            lines.symbolic().col_ptr(),
+            lines.symbolic().row_idx(),
+            lines.val(),
+        );
         let mut x = vec![0.0; self.len()];
         for i in order {
             let (mut diagonal, mut rhs) = (0.0, 1.0);

@@ -23,24 +23,30 @@ const LANCZOS_MAX_STEPS: usize = 600;
 const LANCZOS_CHECK_EVERY: usize = 5;
 
 /// Relative width of the enclosure of λ_min(Q) at which Noda's iteration stops (on top of
-/// the width that rounding in Q x allows, see [`lambda_min_noda`]).
-const NODA_TOL: f64 = 1e-10;
+/// the width that rounding in Q x allows, see [`lambda_min_noda`]). Solves with a nearly
+/// singular Q − σI limit the lower bound's accuracy (on a tree with weights over six
+/// decades, λ_min ≈ 4e-10 ‖Q‖, it stalls at 2e-9 relative); eight digits are far more
+/// than the k_c2 bound, proportional to 1/λ_min, needs.
+const NODA_TOL: f64 = 1e-8;
 
 /// Noda steps before giving up; the iteration converges quadratically, so a handful of
 /// steps suffice once the shift is near λ_min.
 const NODA_MAX_STEPS: usize = 40;
 
 /// Conjugate-gradient iterations per inner solve when Q − σI cannot be factorised.
-const CG_MAX_STEPS: usize = 3000;
+const CG_MAX_STEPS: usize = 500;
 
 /// Relative residual at which an inner conjugate-gradient solve stops: the iteration only
 /// needs the direction of (Q − σI)⁻¹x, and its enclosure is rigorous whatever x is.
-const CG_TOL: f64 = 1e-10;
+const CG_TOL: f64 = 1e-6;
 
 /// σ̄(L+B) is reported as the upper bound √(‖L+B‖₁‖L+B‖_∞) when Lanczos cannot resolve
-/// the top of the spectrum (a long path clusters it within 1/n² of the top) but its
-/// Ritz value, a lower bound, is within this relative distance of that upper bound.
-const SIGMA_BRACKET_TOL: f64 = 1e-6;
+/// the top of the spectrum (a long path or ring clusters it within 1/n² of the top; at
+/// n = 1,500 the Ritz value after 600 steps is still 2.5e-6 below) but its Ritz value, a
+/// lower bound, is within this relative distance of that upper bound. The reported σ̄ is
+/// then at most this fraction too large, in the direction that keeps the k_c2 bound valid
+/// (the bound grows with σ̄), and the bound moves by at most this fraction.
+const SIGMA_BRACKET_TOL: f64 = 1e-4;
 
 /// The spectrum of a symmetric matrix Q, as far as computed.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,7 +111,8 @@ pub struct Enclosure {
 /// solves use a sparse Cholesky factor of Q − σI when its fill is affordable
 /// ([`ShiftedCholesky`]), else Jacobi-preconditioned conjugate gradients (any inexact
 /// solve only slows the iteration: the bounds hold for every positive x). The iteration
-/// stops when upper − lower ≤ [`NODA_TOL`]·|λ| plus twice the rounding term.
+/// stops when upper − lower ≤ [`NODA_TOL`]·|λ| plus twice the rounding term plus 16ε‖Q‖_∞
+/// (Q's own rounding determines λ_min only to about ε‖Q‖).
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`], with the enclosure reached, after [`NODA_MAX_STEPS`]
@@ -123,6 +130,9 @@ pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
                 .sum()
         })
         .collect();
+    // λ_min of Q is determined only to about ε‖Q‖ by Q's own rounding (Weyl): the floor
+    // of the enclosure's width.
+    let floor = 16.0 * f64::EPSILON * infinity_norm(q);
     let direct = ShiftedCholesky::new(q.clone());
     let mut x = normalised(vec![1.0; n]);
     let (mut y, mut abs) = (vec![0.0; n], vec![0.0; n]);
@@ -146,7 +156,7 @@ pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
         };
         let width = enclosure.upper - enclosure.lower;
         let scale = enclosure.upper.abs().max(enclosure.lower.abs());
-        if width <= NODA_TOL * scale + 2.0 * noise {
+        if width <= NODA_TOL * scale + 2.0 * noise + floor {
             return Ok(enclosure);
         }
         let shifts = [enclosure.lower, enclosure.lower - width];
@@ -174,6 +184,19 @@ pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
             }
         ),
     })
+}
+
+/// ‖Q‖_∞ = ‖Q‖₁ of a symmetric Q, the largest absolute column sum.
+fn infinity_norm(q: &Sparse) -> f64 {
+    let ptr = q.symbolic().col_ptr();
+    (0..q.ncols())
+        .map(|j| {
+            q.val()[ptr[j]..ptr[j + 1]]
+                .iter()
+                .map(|v| v.abs())
+                .sum::<f64>()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// y = Q x for a symmetric Q in compressed columns (column j dotted with x is (Qx)_j).
@@ -256,7 +279,7 @@ fn positive_normalised(z: Vec<f64>) -> Vec<f64> {
 /// [`ComputeError::NoConvergence`] if Lanczos does not converge.
 pub fn lambda_min_lanczos(m: &GraphMatrices, p: &[f64]) -> Result<f64, ComputeError> {
     let apply = |x: &[f64], y: &mut [f64]| m.q_apply_into(p, x, y);
-    lanczos(m.len(), apply, Extreme::Smallest)?.converged("Lanczos for λ_min(Q)")
+    lanczos(m.len(), apply, Extreme::Smallest, |_| false)?.converged("Lanczos for λ_min(Q)")
 }
 
 /// σ̄(L+B), the largest singular value: dense SVD for small n, else Lanczos on (L+B)ᵀ(L+B).
@@ -285,8 +308,10 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
 /// [`ComputeError::NoConvergence`] with both bounds if they are further apart.
 pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
     let gram = |x: &[f64], y: &mut [f64]| m.gram_into(x, y);
-    let ritz = lanczos(m.len(), gram, Extreme::Largest)?;
-    let (below, above) = (ritz.value.sqrt(), m.norm_product_bound().sqrt());
+    let above = m.norm_product_bound().sqrt();
+    let bracketed = |theta: f64| above - theta.sqrt() <= SIGMA_BRACKET_TOL * above;
+    let ritz = lanczos(m.len(), gram, Extreme::Largest, bracketed)?;
+    let below = ritz.value.sqrt();
     if ritz.converged {
         return Ok(below);
     }
@@ -355,11 +380,13 @@ enum Extreme {
 /// values and residual bounds are as good as with full reorthogonalisation, which costs
 /// O(k n) at every step instead of only at the few steps where ω_j reaches δ. If β_k gets
 /// so small that the estimates mean nothing (δβ_k < ε₁‖A‖), every later step is
-/// orthogonalised against the whole basis.
+/// orthogonalised against the whole basis. It also stops, unconverged, as soon as
+/// `good_enough` accepts the Ritz value.
 fn lanczos(
     n: usize,
     mut op: impl FnMut(&[f64], &mut [f64]),
     which: Extreme,
+    good_enough: impl Fn(f64) -> bool,
 ) -> Result<Ritz, ComputeError> {
     let steps = LANCZOS_MAX_STEPS.min(n);
     let eps1 = (n as f64).sqrt() * f64::EPSILON / 2.0;
@@ -423,7 +450,7 @@ fn lanczos(
         if (k + 1) % LANCZOS_CHECK_EVERY == 0 || k + 1 == steps || b == 0.0 {
             let (theta, last) = extreme_ritz(&alpha, &beta, which)?;
             let converged = (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n || b == 0.0;
-            if converged || k + 1 == steps {
+            if converged || k + 1 == steps || good_enough(theta) {
                 return Ok(Ritz {
                     value: theta,
                     converged,

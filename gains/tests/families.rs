@@ -30,7 +30,13 @@ fn h_of_stars_paths_trees_and_rings_is_the_closed_form() {
     // Triangular substitution adds positive terms only: h is exact for integer h.
     let star = analyse(&Family::Star.topology(n, 0));
     assert!(star.h.iter().all(|&h| h == 1.0));
-    assert_eq!(star.lemma2.lambda_min_q, 2.0, "L+B = I, P = I, Q = 2I");
+    // L+B = I, P = I, Q = 2I: Noda's lower bound is 2 less its rounding allowance
+    // (row length + 2)ε·2 = 6ε.
+    let lambda = star.lemma2.lambda_min_q;
+    assert!(
+        lambda <= 2.0 && 2.0 - lambda <= 8.0 * f64::EPSILON,
+        "{lambda}"
+    );
     let path = analyse(&Family::Path.topology(n, 0));
     assert!(path.h.iter().enumerate().all(|(i, &h)| h == (i + 1) as f64));
     let tree = analyse(&Family::BinaryTree.topology(n, 0));
@@ -53,7 +59,7 @@ fn h_of_stars_paths_trees_and_rings_is_the_closed_form() {
 fn sigma_max_of_a_long_path_is_the_closed_form() {
     // L+B = I − S (S the shift): σ̄ = 2 cos(π/(2n+1)). Its top singular values cluster
     // within 1/n², so the result may be the upper bound ‖L+B‖₁ = ‖L+B‖_∞ = 2, which is
-    // within 1e-6 (the bracket tolerance) of the truth.
+    // 2.5e-9 relative above the truth here; 1e-6 would catch any other answer.
     let n = 20_000;
     let m = GraphMatrices::new(&Family::Path.topology(n, 0).validate().unwrap());
     let exact = 2.0 * (std::f64::consts::PI / (2 * n + 1) as f64).cos();
@@ -70,10 +76,10 @@ fn check_against_dense(t: &Topology) {
         let q = a.matrices.q(&pa.p).to_dense();
         let dense = q.self_adjoint_eigenvalues(Side::Lower).unwrap()[0];
         // The dense solver is backward stable: its λ_min is within a few ulps of ‖Q‖
-        // (≤ 4 max Q_ii); Noda's lower bound is within 1e-10 relative plus the rounding of
-        // Q x. 1e-12 ‖Q‖ + 1e-9 |λ| covers both with margin.
+        // (≤ 4 max Q_ii); Noda's lower bound is within 1e-8 relative plus the rounding of
+        // Q x. 1e-12 ‖Q‖ + 2e-8 |λ| covers both.
         let norm = (0..q.nrows()).map(|i| q[(i, i)]).fold(0.0, f64::max) * 4.0;
-        let tol = 1e-12 * norm + 1e-9 * dense.abs();
+        let tol = 1e-12 * norm + 2e-8 * dense.abs();
         assert!(
             (pa.lambda_min_q - dense).abs() <= tol,
             "{:?}: {} vs dense {dense}",

@@ -70,7 +70,9 @@ fn our_format_needs_leader_and_followers() {
 
 /// The serde error of a text that is not a graph file.
 fn rejected(text: &str) -> String {
-    serde_json::from_str::<GraphFile>(text).unwrap_err().to_string()
+    serde_json::from_str::<GraphFile>(text)
+        .unwrap_err()
+        .to_string()
 }
 
 #[test]
@@ -101,24 +103,43 @@ fn node_link_without_directed_is_undirected_as_in_networkx() {
 #[test]
 fn unknown_keys_are_refused_in_every_object() {
     let cases = [
-        (r#"{"leader": 0, "followers": [1], "edges": [{"from": 0, "to": 1, "wieght": 50}]}"#, "wieght"),
-        (r#"{"leader": 0, "followers": [1], "edges": [], "extra": 1}"#, "extra"),
-        (r#"{"directed": true, "nodes": [{"id": 0, "colour": "red"}], "links": []}"#, "colour"),
-        (r#"{"directed": true, "graph": {"name": "g"}, "nodes": [{"id": 0}], "links": []}"#, "name"),
+        (
+            r#"{"leader": 0, "followers": [1], "edges": [{"from": 0, "to": 1, "wieght": 50}]}"#,
+            "wieght",
+        ),
+        (
+            r#"{"leader": 0, "followers": [1], "edges": [], "extra": 1}"#,
+            "extra",
+        ),
+        (
+            r#"{"directed": true, "nodes": [{"id": 0, "colour": "red"}], "links": []}"#,
+            "colour",
+        ),
+        (
+            r#"{"directed": true, "graph": {"name": "g"}, "nodes": [{"id": 0}], "links": []}"#,
+            "name",
+        ),
     ];
     for (text, key) in cases {
         let message = rejected(text);
-        assert!(message.contains(&format!("unknown field `{key}`")), "{message}");
+        assert!(
+            message.contains(&format!("unknown field `{key}`")),
+            "{message}"
+        );
     }
 }
 
 #[test]
 fn null_and_arrays_are_refused_where_values_and_objects_are_due() {
-    let null_weight = r#"{"leader": 0, "followers": [1], "edges": [{"from": 0, "to": 1, "weight": null}]}"#;
+    let null_weight =
+        r#"{"leader": 0, "followers": [1], "edges": [{"from": 0, "to": 1, "weight": null}]}"#;
     assert!(rejected(null_weight).contains("invalid type: null, expected f64"));
     let null_leader = r#"{"leader": null, "followers": [1], "edges": []}"#;
     assert!(rejected(null_leader).contains("invalid type: null"));
-    for text in [r#"["0", [1], []]"#, r#"{"leader": 0, "followers": [1], "edges": [[0, 1, 2.0]]}"#] {
+    for text in [
+        r#"["0", [1], []]"#,
+        r#"{"leader": 0, "followers": [1], "edges": [[0, 1, 2.0]]}"#,
+    ] {
         let message = rejected(text);
         assert!(message.contains("expected a JSON object"), "{message}");
     }
@@ -133,7 +154,10 @@ fn null_and_arrays_are_refused_where_values_and_objects_are_due() {
 fn node_ids_out_of_range_or_nested_say_so() {
     let big = r#"{"leader": 18446744073709551616, "followers": [1], "edges": []}"#;
     let message = rejected(big);
-    assert!(message.contains("is not an integer within 64 bits"), "{message}");
+    assert!(
+        message.contains("is not an integer within 64 bits"),
+        "{message}"
+    );
     // The largest u64 and the smallest i64 are ids.
     let edge = r#"{"from": -9223372036854775808, "to": 18446744073709551615}"#;
     let text = format!(
@@ -146,12 +170,16 @@ fn node_ids_out_of_range_or_nested_say_so() {
         "]".repeat(500)
     );
     let message = rejected(&deep);
-    assert!(message.contains("invalid type: sequence, expected a node id"), "{message}");
+    assert!(
+        message.contains("invalid type: sequence, expected a node id"),
+        "{message}"
+    );
 }
 
 #[test]
 fn control_characters_in_ids_are_escaped_in_messages() {
-    let text = "{\"leader\": 0, \"followers\": [\"a\\u001b[31m\", \"a\\u001b[31m\"], \"edges\": []}";
+    let text =
+        "{\"leader\": 0, \"followers\": [\"a\\u001b[31m\", \"a\\u001b[31m\"], \"edges\": []}";
     let t = parse(text).unwrap();
     let message = t.validate().unwrap_err().to_string();
     assert_eq!(message, "node \"a\\u{1b}[31m\" is listed twice");

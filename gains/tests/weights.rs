@@ -48,8 +48,18 @@ fn scaling_every_weight_changes_no_verdict_and_scales_every_number() {
         let unit = analyse(&t).unwrap();
         for c in [1e-150, 1e-100, 1e100, 1e150] {
             let a = analyse(&scaled(&t, c)).unwrap();
-            for (u, s) in [(&unit.lemma2, &a.lemma2), (unit.corrected.as_ref().unwrap(), a.corrected.as_ref().unwrap())] {
-                assert_eq!(u.constants.is_some(), s.constants.is_some(), "verdict at c = {c:e}");
+            for (u, s) in [
+                (&unit.lemma2, &a.lemma2),
+                (
+                    unit.corrected.as_ref().unwrap(),
+                    a.corrected.as_ref().unwrap(),
+                ),
+            ] {
+                assert_eq!(
+                    u.constants.is_some(),
+                    s.constants.is_some(),
+                    "verdict at c = {c:e}"
+                );
                 // Lemma 2's Q scales by c² (h by 1/c, P by c), the corrected one by c.
                 let power = match u.choice {
                     elsync_gains::PChoice::Lemma2 => 2,
