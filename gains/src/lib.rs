@@ -63,6 +63,7 @@
 
 pub mod analysis;
 pub mod bounds;
+mod cholesky;
 pub mod error;
 pub mod format;
 pub mod generate;

@@ -106,7 +106,8 @@ impl Topology {
 
     /// Checks every condition of a usable graph, in this order: followers exist and are
     /// distinct, edges exist, each edge names known distinct nodes, does not enter the
-    /// leader, has a positive finite weight and is not repeated; finally Assumption 2.
+    /// leader, has a positive finite weight, does not make the weights into its receiver
+    /// sum beyond f64's range, and is not repeated; finally Assumption 2.
     ///
     /// # Errors
     /// The first [`TopologyError`] found.
@@ -127,8 +128,16 @@ impl Topology {
         // Edges by (sender, receiver) slot, the leader as n: the same pairs as by id, since
         // ids and slots correspond one to one, without copying any id.
         let mut seen = HashSet::with_capacity(self.edges.len());
+        let mut weight_into = vec![0.0; n];
         for edge in &self.edges {
             let (from, to) = self.check_edge(edge, &index)?;
+            weight_into[to] += edge.weight;
+            if weight_into[to] == f64::INFINITY {
+                return Err(TopologyError::WeightSumOverflow {
+                    from: edge.from.clone(),
+                    to: edge.to.clone(),
+                });
+            }
             let sender = match from {
                 Slot::Leader => n,
                 Slot::Follower(j) => j,
