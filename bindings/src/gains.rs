@@ -65,7 +65,7 @@ fn p_arg(p: &str) -> PyResult<PSelection> {
 
 /// The gains Theorem 1 guarantees for a communication graph (eq. (eq_r2_them)), for Lemma
 /// 2's P and the SDP's optimal P: the dict `elsync gains --json` prints for the same input
-/// (schema "elsync-gains/1").
+/// (schema "elsync-gains/2").
 ///
 /// graph: None (the paper's Fig. 1), a path to a JSON graph file, or a dict in our format
 /// or networkx's node-link format (`networkx.node_link_data(G)` of a DiGraph).

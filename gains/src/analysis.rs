@@ -4,9 +4,9 @@
 use serde::Serialize;
 
 use crate::bounds::{self, Alphas, Constants, Gains};
+use crate::eigopt::{self, EigOptSolve, Progress, Settings};
 use crate::error::ComputeError;
 use crate::matrices::GraphMatrices;
-use crate::sdp::{self, SdpSolve};
 use crate::spectra;
 use crate::topology::Graph;
 
@@ -18,7 +18,7 @@ pub enum PChoice {
     Lemma2,
     /// P = diag(y_i/h_i), y = (L+B)⁻ᵀ1: Q ≻ 0 always (see the crate docs).
     Corrected,
-    /// The SDP's optimal positive diagonal P.
+    /// The optimal positive diagonal P ([`crate::eigopt`]).
     Optimal,
 }
 
@@ -44,12 +44,12 @@ pub struct PAnalysis {
     pub sdp: Option<SdpReport>,
 }
 
-/// The SDP's solution as checked independently.
+/// The optimiser's solution as checked independently.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SdpReport {
-    /// What clarabel returned.
-    pub solve: SdpSolve,
-    /// True if the SDP's P was worse than Lemma 2's (by the independent eigenvalue check)
+    /// What the bundle method returned (value, bound, gap).
+    pub solve: EigOptSolve,
+    /// True if its P was worse than Lemma 2's (by the independent eigenvalue check)
     /// and Lemma 2's P is used instead.
     pub fell_back_to_lemma2: bool,
 }
@@ -60,7 +60,7 @@ pub struct Extra {
     /// P = diag(y_i/h_i). For large n its λ_min(Q) is small and not well separated, so
     /// Lanczos may need more than its step limit.
     pub corrected: bool,
-    /// The SDP's P (n ≤ [`crate::sdp::SDP_LIMIT`] is sensible).
+    /// The optimal P by [`crate::eigopt`].
     pub optimal: bool,
 }
 
@@ -107,28 +107,48 @@ impl GraphAnalysis {
     /// # Errors
     /// A [`ComputeError`] if a numerical step fails.
     pub fn with_extra(graph: &Graph, extra: Extra) -> Result<Self, ComputeError> {
+        Self::with_progress(graph, extra, Settings::default(), &mut |_| {})
+    }
+
+    /// As [`GraphAnalysis::with_extra`], with the optimiser's `settings` and a `progress`
+    /// callback called after each of its iterations.
+    ///
+    /// # Errors
+    /// A [`ComputeError`] if a numerical step fails.
+    pub fn with_progress(
+        graph: &Graph,
+        extra: Extra,
+        settings: Settings,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Self, ComputeError> {
         let matrices = GraphMatrices::new(graph);
         let h = matrices.h()?;
         let sigma_max = spectra::sigma_max(&matrices)?;
         let p = h.iter().map(|x| 1.0 / x).collect();
         let lemma2 = analyse_p(&matrices, PChoice::Lemma2, p, sigma_max, None)?;
-        let corrected = match extra.corrected {
+        let corrected_p = match extra.corrected || extra.optimal {
             true => {
                 let y = matrices.left_h()?;
-                let p = y.iter().zip(&h).map(|(y, h)| y / h).collect();
-                Some(analyse_p(
-                    &matrices,
-                    PChoice::Corrected,
-                    p,
-                    sigma_max,
-                    None,
-                )?)
+                Some(y.iter().zip(&h).map(|(y, h)| y / h).collect::<Vec<f64>>())
             }
             false => None,
         };
-        let optimal = match extra.optimal {
-            true => Some(optimise(&matrices, &h, sigma_max, &lemma2)?),
-            false => None,
+        let corrected = match (extra.corrected, &corrected_p) {
+            (true, Some(p)) => Some(analyse_p(
+                &matrices,
+                PChoice::Corrected,
+                p.clone(),
+                sigma_max,
+                None,
+            )?),
+            _ => None,
+        };
+        let optimal = match (extra.optimal, &corrected_p) {
+            (true, Some(warm)) => {
+                let solve = eigopt::optimal_p(&matrices, &h, warm, settings, progress)?;
+                Some(optimise(&matrices, solve, sigma_max, &lemma2)?)
+            }
+            _ => None,
         };
         Ok(GraphAnalysis {
             matrices,
@@ -173,15 +193,14 @@ fn analyse_p(
     })
 }
 
-/// The SDP's P, re-evaluated by [`spectra::spectrum`]; Lemma 2's P if that is better
-/// (Lemma 2's P can fail to make Q ≻ 0, see the crate docs; then any SDP P with Q ≻ 0 wins).
+/// The optimiser's P, re-evaluated by [`spectra::spectrum`]; Lemma 2's P if that is better
+/// (Lemma 2's P can fail to make Q ≻ 0, see the crate docs; then any P with Q ≻ 0 wins).
 fn optimise(
     m: &GraphMatrices,
-    h: &[f64],
+    solve: EigOptSolve,
     sigma_max: f64,
     lemma2: &PAnalysis,
 ) -> Result<PAnalysis, ComputeError> {
-    let solve = sdp::optimal_p(m, h)?;
     let p = solve.p.clone();
     let report = |fell_back| SdpReport {
         solve: solve.clone(),
@@ -191,7 +210,7 @@ fn optimise(
     match candidate {
         Ok(c) if c.ratio.is_some() && c.ratio >= lemma2.ratio => Ok(c),
         _ if lemma2.ratio.is_none() => Err(ComputeError::Sdp {
-            detail: "the SDP's P does not make Q positive definite".into(),
+            detail: "the optimiser's P does not make Q positive definite".into(),
         }),
         _ => Ok(PAnalysis {
             choice: PChoice::Optimal,

@@ -41,10 +41,12 @@
 //! symmetric Z-matrix, so Q is a nonsingular M-matrix and positive definite. This crate
 //! reports Lemma 2's P as the paper defines it, says when its Q is not positive definite
 //! (it then gives no bound), and also reports this corrected P ([`PChoice::Corrected`]),
-//! which gives a bound at any n; the SDP finds the best diagonal P for small n.
+//! which gives a bound at any n; [`eigopt`] finds the best diagonal P from it (the SDP
+//! of [`sdp`] is its dense reference for small n).
 
 pub mod analysis;
 pub mod bounds;
+pub mod eigopt;
 pub mod error;
 pub mod format;
 pub mod generate;

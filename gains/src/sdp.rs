@@ -8,6 +8,9 @@
 //! the SDP optimum has λ̄_P ≤ 1, so r(P*) ≥ t*. Hence P* maximises r among positive
 //! diagonal P with p_min/p_max ≥ ε. ε is chosen below Lemma 2's h_min/h_max so that
 //! Lemma 2's P is feasible and the optimum can never be worse than it.
+//!
+//! clarabel carries the PSD block densely (time about n⁶, memory n⁴), so this is the
+//! reference for small n; `elsync gains --p optimal` uses [`crate::eigopt`].
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -21,9 +24,6 @@ use crate::matrices::GraphMatrices;
 /// Largest number of followers for which the SDP is attempted (its PSD cone has
 /// n(n+1)/2 entries).
 pub const SDP_LIMIT: usize = 100;
-
-/// Upper limit on ε, the floor on p_i/p_max.
-const EPSILON_MAX: f64 = 1e-4;
 
 /// What the solver did.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -42,17 +42,15 @@ pub struct SdpSolve {
     pub solve_time_s: f64,
 }
 
-/// Solves the SDP for the graph, with ε = min(10⁻⁴, ½ h_min/h_max).
+/// Solves the SDP for the graph with floor `epsilon` on p_i (the bundle method's
+/// [`crate::eigopt::floor`], so that the two solve the same problem). This is the dense
+/// reference for [`crate::eigopt`], sensible for n ≤ [`SDP_LIMIT`].
 ///
 /// # Errors
 /// [`ComputeError::Sdp`] if clarabel rejects the problem or does not report `Solved`
 /// or `AlmostSolved`.
-pub fn optimal_p(m: &GraphMatrices, h: &[f64]) -> Result<SdpSolve, ComputeError> {
+pub fn optimal_p(m: &GraphMatrices, epsilon: f64) -> Result<SdpSolve, ComputeError> {
     let n = m.len();
-    let (h_min, h_max) = h.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| {
-        (lo.min(v), hi.max(v))
-    });
-    let epsilon = EPSILON_MAX.min(0.5 * h_min / h_max);
     let a = constraint_matrix(m);
     let nvec = n * (n + 1) / 2;
     let mut b = vec![0.0; nvec];

@@ -78,7 +78,7 @@ proptest! {
     #![proptest_config(config())]
 
     #[test]
-    fn spanning_tree_gives_positive_p_q_and_an_sdp_no_worse_than_lemma2(t in with_spanning_tree()) {
+    fn spanning_tree_gives_positive_p_q_and_an_optimal_p_no_worse_than_lemma2(t in with_spanning_tree()) {
         let graph = t.validate().unwrap();
         let a = GraphAnalysis::with_extra(&graph, Extra::ALL).unwrap();
         prop_assert!(a.h.iter().all(|h| *h > 0.0));
@@ -93,11 +93,11 @@ proptest! {
         prop_assert!(Some(ratio) >= a.lemma2.ratio);
         prop_assert!(optimal.p.iter().all(|p| *p > 0.0));
         // Independent check of the solver's t: λ_min(Q) recomputed densely from its P.
-        // Interior-point accuracy (gap tolerance 1e-8) on O(1) data: allow 1e-6.
+        // The oracle is the same dense eigensolver here, so this is rounding only; allow 1e-6.
         let sdp = optimal.sdp.unwrap();
         if !sdp.fell_back_to_lemma2 {
             let lambda = optimal.lambda_min_q;
-            prop_assert!((sdp.solve.t_solver - lambda).abs() <= 1e-6, "{} vs {}", sdp.solve.t_solver, lambda);
+            prop_assert!((sdp.solve.value - lambda).abs() <= 1e-6, "{} vs {}", sdp.solve.value, lambda);
         }
     }
 

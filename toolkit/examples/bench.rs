@@ -19,7 +19,7 @@ use elsync::scenario::{Integrator, Scenario};
 use elsync::simulate::{integrate_continuous, ClosedLoop};
 use elsync_gains::generate::spanning_tree_digraph;
 use elsync_gains::matrices::GraphMatrices;
-use elsync_gains::{sdp, GraphAnalysis};
+use elsync_gains::{eigopt, sdp, GraphAnalysis};
 use serde_json::{json, Value};
 
 /// In-degree of the benchmark digraphs (the gains issue's "about 5 in-edges per node").
@@ -141,7 +141,9 @@ fn gains(n: usize, seed: u64, reps: usize, graph_out: &str, sdp_only: bool) -> V
         result = if sdp_only {
             let m = GraphMatrices::new(&graph);
             let h = m.h().unwrap_or_else(|e| fail(&e));
-            let s = sdp::optimal_p(&m, &h).unwrap_or_else(|e| fail(&e));
+            let y = m.left_h().unwrap_or_else(|e| fail(&e));
+            let warm: Vec<f64> = y.iter().zip(&h).map(|(y, h)| y / h).collect();
+            let s = sdp::optimal_p(&m, eigopt::floor(&h, &warm)).unwrap_or_else(|e| fail(&e));
             json!({"t": s.t_solver, "iterations": s.iterations, "epsilon": s.epsilon})
         } else {
             let a = GraphAnalysis::new(&graph, false).unwrap_or_else(|e| fail(&e));

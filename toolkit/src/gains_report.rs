@@ -1,5 +1,5 @@
 //! The gain report of `elsync gains` (schemas/gains.schema.json): a graph's matrices and the
-//! gain conditions of Theorem 1 (eq. (eq_r2_them)), for Lemma 2's P and the SDP's optimal P.
+//! gain conditions of Theorem 1 (eq. (eq_r2_them)), for Lemma 2's P and the optimal P.
 //!
 //! [`report`] is the one function behind both the CLI (`elsync gains --json`, which also
 //! prints it as a table) and the Python bindings (`elsync.gains`), so both give the same
@@ -9,7 +9,7 @@
 //! use elsync::gains_report::{report, GainsRequest, GraphInput};
 //! let r = report(&GainsRequest::paper(GraphInput::Paper))?;
 //! assert_eq!(r.graph.followers, ["1", "2", "3", "4"]);
-//! assert_eq!(r.p.len(), 2); // Lemma 2's P and the SDP's
+//! assert_eq!(r.p.len(), 2); // Lemma 2's P and the optimal one
 //! # Ok::<(), elsync::gains_report::GainsError>(())
 //! ```
 
@@ -17,7 +17,7 @@ use std::path::Path;
 
 use elsync_gains::analysis::SdpReport;
 use elsync_gains::bounds::{self, check_kappa};
-use elsync_gains::sdp::SDP_LIMIT;
+use elsync_gains::eigopt::{Progress, Settings};
 use elsync_gains::{
     assess, Alphas, Assessment, ComputeError, Extra, GainError, Gains, Graph, GraphAnalysis,
     GraphFile, PAnalysis, PChoice, Topology, TopologyError, RATE_NOTE,
@@ -30,7 +30,7 @@ use crate::input::{self, InputError};
 pub const MATRIX_PRINT_LIMIT: usize = 12;
 
 /// Version tag of the JSON output; bump on any incompatible change of the schema.
-pub const SCHEMA: &str = "elsync-gains/1";
+pub const SCHEMA: &str = "elsync-gains/2";
 
 /// Where the communication graph comes from.
 #[derive(Debug, Clone, Copy)]
@@ -55,7 +55,7 @@ pub enum PSelection {
     Lemma2,
     /// P = diag(y_i/h_i) with y = (L+B)^-T 1, which always makes Q positive definite.
     Corrected,
-    /// The SDP's optimal P only.
+    /// The optimal P only (elsync_gains::eigopt).
     Optimal,
     /// Lemma 2's and the optimal P, with the improvement of the optimal P over Lemma 2's.
     Both,
@@ -145,17 +145,6 @@ pub enum GainsError {
     /// A gain or constant is out of range.
     #[error(transparent)]
     Gain(#[from] GainError),
-    /// The SDP for the optimal P was asked for a graph larger than it supports.
-    #[error(
-        "the SDP for the optimal P is limited to {limit} followers (this graph has {followers}); \
-         use --p lemma2 or --p corrected"
-    )]
-    TooLargeForSdp {
-        /// Followers in the graph.
-        followers: usize,
-        /// [`SDP_LIMIT`].
-        limit: usize,
-    },
     /// A numerical step failed on valid input.
     #[error("internal: {0}")]
     Compute(#[from] ComputeError),
@@ -171,12 +160,24 @@ impl GainsError {
     }
 }
 
-/// The report for `request`.
+/// The report for `request`, with the optimiser's default settings.
 ///
 /// # Errors
-/// [`GainsError`] for a bad graph, bad gains, a graph too large for the SDP, or a
-/// numerical failure.
+/// [`GainsError`] for a bad graph, bad gains, or a numerical failure.
 pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
+    report_with(request, Settings::default(), &mut |_| {})
+}
+
+/// The report for `request`; the optimal P (if asked for) stops at `settings` and calls
+/// `progress` after each iteration.
+///
+/// # Errors
+/// As [`report`].
+pub fn report_with(
+    request: &GainsRequest,
+    settings: Settings,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Report, GainsError> {
     let gains = gains_from(request)?;
     let zbar0 = zbar0_from(request.zbar0)?;
     let (source, topology) = load(request.graph)?;
@@ -184,13 +185,7 @@ pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
         source_name: source.clone(),
         error,
     })?;
-    if request.p.needs_sdp() && graph.len() > SDP_LIMIT {
-        return Err(GainsError::TooLargeForSdp {
-            followers: graph.len(),
-            limit: SDP_LIMIT,
-        });
-    }
-    let analysis = GraphAnalysis::with_extra(&graph, request.p.extra())?;
+    let analysis = GraphAnalysis::with_progress(&graph, request.p.extra(), settings, progress)?;
     Ok(Report::new(
         &source, &graph, &analysis, &gains, zbar0, request,
     ))
@@ -340,7 +335,7 @@ pub struct PBlock {
     pub kc3_satisfied: bool,
     /// All conditions, if decidable.
     pub theorem_satisfied: Option<bool>,
-    /// For the optimal P: the SDP's report.
+    /// For the optimal P: the optimiser's report (value, bound, gap).
     pub sdp: Option<SdpReport>,
 }
 

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use elsync::gains_report::{self, GainsRequest, GraphInput, Matrices, PBlock, PSelection, Report};
+use elsync_gains::eigopt::{Progress, Settings, Stop};
 use elsync_gains::{Gains, PChoice};
 
 use super::CliError;
@@ -62,9 +63,18 @@ pub struct Args {
     /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1
     #[arg(long, value_name = "X", allow_negative_numbers = true)]
     zbar0: Option<f64>,
-    /// Which diagonal P: Lemma 2's, the SDP's optimum, or both
+    /// Which diagonal P: Lemma 2's, the optimum, or both
     #[arg(long, value_enum, default_value_t = PSelection::Both)]
     p: PSelection,
+    /// Relative gap (bound − value)/value at which the optimal P's search stops
+    #[arg(long, value_name = "X", default_value_t = Settings::default().gap_tolerance,
+          value_parser = parse_positive)]
+    gap: f64,
+    /// Wall-time budget in seconds of the optimal P's search (its result is certified
+    /// whenever it stops)
+    #[arg(long, value_name = "S", default_value_t = Settings::default().max_seconds,
+          value_parser = parse_positive)]
+    max_seconds: f64,
     /// Print one JSON object (schemas/gains.schema.json) instead of a table
     #[arg(long)]
     json: bool,
@@ -75,6 +85,13 @@ pub struct Args {
 enum Kappa {
     Auto,
     Value(f64),
+}
+
+fn parse_positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(g) if g.is_finite() && g > 0.0 => Ok(g),
+        _ => Err(format!("expected a positive number, got `{text}`")),
+    }
 }
 
 fn parse_kappa(text: &str) -> Result<Kappa, String> {
@@ -109,7 +126,18 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         zbar0: args.zbar0,
         p: args.p,
     };
-    let report = gains_report::report(&request)?;
+    let settings = Settings {
+        gap_tolerance: args.gap,
+        max_seconds: args.max_seconds,
+        ..Settings::default()
+    };
+    let mut progress = progress_printer();
+    let report = gains_report::report_with(&request, settings, &mut progress)?;
+    progress(&Progress {
+        iteration: 0,
+        value: f64::NAN,
+        bound: f64::NAN,
+    });
     let text = match args.json {
         true => {
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
@@ -118,6 +146,39 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     };
     println!("{text}");
     Ok(())
+}
+
+/// On a terminal, a one-line progress report of the optimal P's search, shown once it runs
+/// longer than a second; a call with iteration 0 ends the line.
+fn progress_printer() -> impl FnMut(&Progress) {
+    use std::io::{IsTerminal, Write};
+    let start = std::time::Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    let mut shown = false;
+    move |p: &Progress| {
+        if !terminal || (p.iteration > 0 && start.elapsed().as_secs_f64() < 1.0) {
+            return;
+        }
+        let mut err = std::io::stderr().lock();
+        match p.iteration {
+            0 if shown => {
+                let _ = writeln!(err);
+            }
+            0 => {}
+            _ => {
+                shown = true;
+                let _ = write!(
+                    err,
+                    "\roptimal P: iteration {}, λ_min(Q) {:.6e}, bound {:.6e}, gap {:.1e}   ",
+                    p.iteration,
+                    p.value,
+                    p.bound,
+                    p.gap()
+                );
+                let _ = err.flush();
+            }
+        }
+    }
 }
 
 /// Formats a number compactly for the table.
@@ -222,16 +283,24 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: f64) {
     let title = match block.choice {
         PChoice::Lemma2 => "Lemma 2's P = diag(1/h_i)",
         PChoice::Corrected => "corrected P = diag(y_i/h_i), y = (L+B)^-T 1 (Q ≻ 0 always)",
-        PChoice::Optimal => "optimal diagonal P (SDP, clarabel)",
+        PChoice::Optimal => "optimal diagonal P (spectral bundle method, certified)",
     };
     let _ = writeln!(out, "\n== {title}");
     if let Some(sdp) = &block.sdp {
         let _ = writeln!(
             out,
-            "  SDP: {} in {} iterations, t = {}, ε = {:e}{}",
-            sdp.solve.status,
+            "  {} in {} iterations ({} eigen-solver): λ_min(Q) = {}, upper bound {}, gap {:.1e}, ε = {:e}{}",
+            match sdp.solve.stop {
+                Stop::Gap => "converged",
+                Stop::IterationLimit => "stopped at the iteration limit",
+                Stop::TimeLimit => "stopped at the time limit",
+                Stop::Accuracy => "stopped at the subproblem's accuracy",
+            },
             sdp.solve.iterations,
-            num(sdp.solve.t_solver),
+            sdp.solve.eigen_solver,
+            num(sdp.solve.value),
+            num(sdp.solve.bound),
+            sdp.solve.gap,
             sdp.solve.epsilon,
             if sdp.fell_back_to_lemma2 {
                 "; worse than Lemma 2's P, which is used instead"

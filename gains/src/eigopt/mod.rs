@@ -1,0 +1,411 @@
+//! The best positive diagonal P at scale: a proximal spectral bundle method (C. Helmberg and
+//! F. Rendl, "A spectral bundle method for semidefinite programming", SIAM J. Optim. 10
+//! (2000) 673–696) for
+//!
+//! f* = max { f(p) = λ_min(Q(p)) : ε ≤ p_i ≤ 1 },  Q(p) = P(L+B) + (L+B)ᵀP = Σ_i p_i A_i,
+//!
+//! A_i = e_i a_iᵀ + a_i e_iᵀ with a_i row i of L+B. f is concave; for a unit eigenvector v of
+//! λ_min, g_i = ⟨A_i, v vᵀ⟩ = 2 v_i ((L+B)v)_i is a supergradient. As for the SDP
+//! ([`crate::sdp`]), the bound depends on P only through λ_min(Q)/λ̄_P, and the box
+//! normalises λ̄_P ≤ 1, so f* is the best ratio among P with p_min/p_max ≥ ε.
+//!
+//! # Certificate
+//! λ_min(X) = min { ⟨X, W⟩ : W ⪰ 0, tr W = 1 }, so for any such W,
+//! f* ≤ max_p ⟨Q(p), W⟩ = Σ_i max(g_i(W), ε g_i(W)) with g_i(W) = ⟨A_i, W⟩ (the box is
+//! separable). Every subproblem's dual gives a W = V Z Vᵀ + α W̄ (trace one, PSD by
+//! construction), whatever the accuracy of the eigenvectors in V; the smallest such bound and
+//! the best f(p) seen make the reported gap.
+//!
+//! # Warm start
+//! P = diag(y_i/h_i), y = (L+B)⁻ᵀ1, makes Q ≻ 0 on every graph (crate docs), so every
+//! iterate is at least as good and an early stop still has a positive value and a bound.
+
+mod oracle;
+mod subproblem;
+
+use faer::Side;
+use serde::Serialize;
+
+use crate::error::ComputeError;
+use crate::matrices::{dot, GraphMatrices};
+use oracle::{axpy, normalised, Eigenpairs};
+use subproblem::{Model, Step};
+
+pub use oracle::DENSE_EIGEN_LIMIT;
+
+/// Eigenvectors taken from each trial point into the bundle.
+const NEW_VECTORS: usize = 4;
+
+/// Bundle vectors kept from one model to the next (the dominant part of the dual Z).
+const KEPT_VECTORS: usize = 8;
+
+/// A dual eigenvalue of Z below this fraction of the largest is aggregated, not kept.
+const KEEP_FRACTION: f64 = 1e-3;
+
+/// Serious-step test: the step is taken if f rises by at least this fraction of the rise the
+/// model predicted (the usual Armijo-like constant of bundle methods).
+const SERIOUS: f64 = 0.1;
+
+/// A predicted rise below this fraction of the value is within clarabel's accuracy
+/// (its default tolerances are 10⁻⁸ on O(1) data).
+const STALL: f64 = 1e-10;
+
+/// The first trial step changes p by about this much (in the largest coordinate).
+const FIRST_STEP: f64 = 0.2;
+
+/// When to stop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Stop when (bound − value)/value is at most this.
+    pub gap_tolerance: f64,
+    /// Stop after this many subproblems whatever the gap (the result is still certified).
+    pub max_iterations: usize,
+    /// Stop after this much wall time in seconds (checked after each iteration; the result
+    /// is still certified), so that no default run hangs on a large graph.
+    pub max_seconds: f64,
+}
+
+impl Default for Settings {
+    /// Relative gap 10⁻⁶, at most 300 iterations and 10 s.
+    fn default() -> Self {
+        Settings {
+            gap_tolerance: 1e-6,
+            max_iterations: 300,
+            max_seconds: 10.0,
+        }
+    }
+}
+
+/// The state after one iteration, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Iterations so far.
+    pub iteration: usize,
+    /// The best λ_min(Q(p)) so far (at the centre, max p_i = 1).
+    pub value: f64,
+    /// The best upper bound on f* so far.
+    pub bound: f64,
+}
+
+impl Progress {
+    /// (bound − value)/|value|.
+    pub fn gap(&self) -> f64 {
+        (self.bound - self.value) / self.value.abs()
+    }
+}
+
+/// Why the bundle method stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stop {
+    /// The relative gap reached the tolerance.
+    Gap,
+    /// [`Settings::max_iterations`] subproblems were solved.
+    IterationLimit,
+    /// [`Settings::max_seconds`] passed.
+    TimeLimit,
+    /// The subproblem cannot resolve further progress: clarabel failed on it, or the rise
+    /// it predicts is below [`STALL`] relative (its own accuracy); the best point and bound
+    /// so far are returned.
+    Accuracy,
+}
+
+/// What the bundle method found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EigOptSolve {
+    /// The best diagonal of P found, scaled to max p_i = 1.
+    pub p: Vec<f64>,
+    /// λ_min(Q(p)) by the eigen-oracle (the primal value).
+    pub value: f64,
+    /// An upper bound on f* from a dual W (see the module docs).
+    pub bound: f64,
+    /// (bound − value)/value.
+    pub gap: f64,
+    /// Why it stopped.
+    pub stop: Stop,
+    /// Subproblems solved.
+    pub iterations: usize,
+    /// Iterations that moved the centre.
+    pub serious_steps: usize,
+    /// The floor ε on p_i.
+    pub epsilon: f64,
+    /// λ_min(Q) of the warm start P = diag(y_i/h_i), scaled to max p_i = 1.
+    pub warm_start_value: f64,
+    /// `dense` or `lanczos`.
+    pub eigen_solver: &'static str,
+    /// Whether every Lanczos call met its residual tolerance (always true for dense).
+    pub eigen_converged: bool,
+    /// Wall time in seconds.
+    pub solve_time_s: f64,
+}
+
+/// The floor ε = min(10⁻⁴, ½ h_min/h_max, ½ w_min/w_max): small enough that Lemma 2's P and
+/// the warm start `w` are feasible, so the optimum is never worse than either.
+pub fn floor(h: &[f64], warm: &[f64]) -> f64 {
+    const EPSILON_MAX: f64 = 1e-4;
+    EPSILON_MAX.min(0.5 * spread(h)).min(0.5 * spread(warm))
+}
+
+/// min/max of positive numbers.
+fn spread(x: &[f64]) -> f64 {
+    let (lo, hi) = x.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| {
+        (lo.min(v), hi.max(v))
+    });
+    lo / hi
+}
+
+/// The bundle: orthonormal vectors and their images under L+B.
+struct Bundle {
+    v: Vec<Vec<f64>>,
+    av: Vec<Vec<f64>>,
+}
+
+impl Bundle {
+    /// Orthonormalises `vectors` (two Gram–Schmidt passes; nearly dependent ones dropped).
+    fn new(m: &GraphMatrices, vectors: Vec<Vec<f64>>) -> Self {
+        let mut v: Vec<Vec<f64>> = Vec::with_capacity(vectors.len());
+        for mut x in vectors {
+            let before = dot(&x, &x).sqrt();
+            for _ in 0..2 {
+                for q in &v {
+                    axpy(-dot(&x, q), q, &mut x);
+                }
+            }
+            if dot(&x, &x).sqrt() > 1e-8 * before {
+                v.push(normalised(x));
+            }
+        }
+        let av = v.iter().map(|x| m.apply(x, false)).collect();
+        Bundle { v, av }
+    }
+
+    fn model<'a>(&'a self, aggregate: Option<&'a [f64]>) -> Model<'a> {
+        Model {
+            v: &self.v,
+            av: &self.av,
+            aggregate,
+        }
+    }
+}
+
+/// g(w wᵀ)_i = 2 w_i ((L+B)w)_i added to `g` with weight `s`.
+fn add_rank_one(g: &mut [f64], s: f64, w: &[f64], aw: &[f64]) {
+    for ((gi, wi), awi) in g.iter_mut().zip(w).zip(aw) {
+        *gi += 2.0 * s * wi * awi;
+    }
+}
+
+/// max over the box of ⟨g, p⟩: Σ_i max(g_i, ε g_i).
+fn box_max(g: &[f64], epsilon: f64) -> f64 {
+    g.iter().map(|&x| x.max(epsilon * x)).sum()
+}
+
+/// The subproblem's dual split into the part kept in the bundle and the rest.
+struct Split {
+    /// Columns V z_j of the dominant dual eigenvectors.
+    kept: Vec<Vec<f64>>,
+    /// The upper bound from the whole W.
+    bound: f64,
+    /// g(W_rest)/tr W_rest, the new aggregate, if the rest has weight.
+    aggregate: Option<Vec<f64>>,
+}
+
+/// Splits W = V Z Vᵀ + α W̄ by the eigendecomposition of Z (negative eigenvalues, rounding
+/// of the interior-point dual, are set to zero, so W is PSD exactly as used).
+fn split(
+    bundle: &Bundle,
+    step: &Step,
+    aggregate: Option<&[f64]>,
+    epsilon: f64,
+) -> Result<Split, ComputeError> {
+    let n = bundle.v[0].len();
+    let evd = step
+        .z
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| ComputeError::NoConvergence {
+            what: "eigendecomposition of the bundle dual",
+            detail: format!("{e:?}"),
+        })?;
+    let (s, z) = (evd.S().column_vector(), evd.U());
+    let k = bundle.v.len();
+    let sigma_max = (0..k).fold(0.0_f64, |x, j| x.max(s[j]));
+    let (mut g_all, mut g_rest) = (vec![0.0; n], vec![0.0; n]);
+    let (mut trace_all, mut trace_rest) = (0.0, 0.0);
+    if let Some(a) = aggregate {
+        let alpha = step.alpha.max(0.0);
+        axpy(alpha, a, &mut g_all);
+        axpy(alpha, a, &mut g_rest);
+        trace_all += alpha;
+        trace_rest += alpha;
+    }
+    let mut kept = Vec::new();
+    // faer orders eigenvalues ascending: the dominant ones are last.
+    for j in (0..k).rev() {
+        let sj = s[j].max(0.0);
+        let (mut w, mut aw) = (vec![0.0; n], vec![0.0; n]);
+        for a in 0..k {
+            axpy(z[(a, j)], &bundle.v[a], &mut w);
+            axpy(z[(a, j)], &bundle.av[a], &mut aw);
+        }
+        let weight = sj * dot(&w, &w);
+        add_rank_one(&mut g_all, sj, &w, &aw);
+        trace_all += weight;
+        if kept.len() < KEPT_VECTORS && sj > KEEP_FRACTION * sigma_max {
+            kept.push(w);
+        } else {
+            add_rank_one(&mut g_rest, sj, &w, &aw);
+            trace_rest += weight;
+        }
+    }
+    let bound = box_max(&g_all, epsilon) / trace_all;
+    let aggregate = (trace_rest > 1e-12 * trace_all)
+        .then(|| g_rest.iter().map(|g| g / trace_rest).collect())
+        .or_else(|| aggregate.map(<[f64]>::to_vec));
+    Ok(Split {
+        kept,
+        bound,
+        aggregate,
+    })
+}
+
+/// The bound U(W) of the dual W of `step` (see [`split`]).
+fn split_bound(
+    bundle: &Bundle,
+    step: &Step,
+    aggregate: Option<&[f64]>,
+    epsilon: f64,
+) -> Result<f64, ComputeError> {
+    Ok(split(bundle, step, aggregate, epsilon)?.bound)
+}
+
+/// A start vector for Lanczos: the given one plus a small Weyl-sequence perturbation (so the
+/// Krylov space is never trapped in an invariant subspace of an exact eigenvector).
+fn start_from(v: &[f64]) -> Vec<f64> {
+    let golden = 0.618_033_988_749_894_9;
+    let scale = 1e-2 / (v.len() as f64).sqrt();
+    v.iter()
+        .enumerate()
+        .map(|(i, x)| x + scale * (((i + 1) as f64 * golden).fract() - 0.5))
+        .collect()
+}
+
+/// The best diagonal P by the proximal spectral bundle method, from the warm start
+/// `warm` (positive; P = diag(y_i/h_i) in [`crate::analysis`]), with floor [`floor`]`(h, warm)`.
+/// `progress` is called after every iteration.
+///
+/// # Errors
+/// [`ComputeError::NoConvergence`] if an eigensolver fails, [`ComputeError::Sdp`] if a
+/// subproblem fails.
+pub fn optimal_p(
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    mut progress: impl FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    let clock = std::time::Instant::now();
+    let epsilon = floor(h, warm);
+    let top = warm.iter().copied().fold(0.0, f64::max);
+    let mut centre: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let ones = vec![1.0; m.len()];
+    let first = oracle::smallest(m, &centre, NEW_VECTORS, &start_from(&ones))?;
+    let mut eigen_converged = first.converged;
+    let mut value = first.values[0];
+    let warm_start_value = value;
+    let mut lead = first.vectors[0].clone();
+    let mut bundle = Bundle::new(m, first.vectors);
+    let mut u = initial_weight(&bundle);
+    let mut aggregate: Option<Vec<f64>> = None;
+    let mut state = Progress {
+        iteration: 0,
+        value,
+        bound: rank_one_bound(&bundle, epsilon),
+    };
+    let mut serious_steps = 0;
+    let mut stop = Stop::IterationLimit;
+    while state.iteration < settings.max_iterations {
+        let model = bundle.model(aggregate.as_deref());
+        let step = match subproblem::solve(&model, &centre, u, epsilon) {
+            Ok(step) => step,
+            Err(_) if state.iteration > 0 => {
+                stop = Stop::Accuracy;
+                break;
+            }
+            Err(e) => return Err(e),
+        };
+        let split = split(&bundle, &step, aggregate.as_deref(), epsilon)?;
+        state.iteration += 1;
+        state.bound = state.bound.min(split.bound);
+        if let Ok(top) = subproblem::solve(&model, &centre, 0.0, epsilon) {
+            state.bound =
+                state
+                    .bound
+                    .min(split_bound(&bundle, &top, aggregate.as_deref(), epsilon)?);
+        }
+        progress(&state);
+        if state.gap() <= settings.gap_tolerance {
+            stop = Stop::Gap;
+            break;
+        }
+        if clock.elapsed().as_secs_f64() > settings.max_seconds {
+            stop = Stop::TimeLimit;
+            break;
+        }
+        let trial: Eigenpairs = oracle::smallest(m, &step.p, NEW_VECTORS, &start_from(&lead))?;
+        eigen_converged &= trial.converged;
+        let predicted = step.model_value - value;
+        if predicted <= STALL * value.abs() {
+            stop = Stop::Accuracy;
+            break;
+        }
+        let rise = trial.values[0] - value;
+        if rise > 0.0 && rise >= SERIOUS * predicted {
+            // f(cp) = c f(p): rescale the centre to max p_i = 1.
+            let top = step.p.iter().copied().fold(0.0, f64::max);
+            centre = step.p.iter().map(|x| x / top).collect();
+            value = trial.values[0] / top;
+            state.value = value;
+            serious_steps += 1;
+            lead = trial.vectors[0].clone();
+            if rise >= 0.5 * predicted {
+                u *= 0.5;
+            }
+        } else if rise < 0.0 {
+            u *= 1.5;
+        }
+        aggregate = split.aggregate;
+        let mut vectors = split.kept;
+        vectors.extend(trial.vectors);
+        bundle = Bundle::new(m, vectors);
+    }
+    Ok(EigOptSolve {
+        p: centre,
+        value,
+        bound: state.bound,
+        gap: state.gap(),
+        stop,
+        iterations: state.iteration,
+        serious_steps,
+        epsilon,
+        warm_start_value,
+        eigen_solver: oracle::solver_name(m.len()),
+        eigen_converged,
+        solve_time_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// The bound from W = v₁v₁ᵀ, v₁ the first bundle vector: finite from the start.
+fn rank_one_bound(bundle: &Bundle, epsilon: f64) -> f64 {
+    let mut g = vec![0.0; bundle.v[0].len()];
+    add_rank_one(&mut g, 1.0, &bundle.v[0], &bundle.av[0]);
+    box_max(&g, epsilon)
+}
+
+/// u such that the first step, p − p̂ ≈ g/u, moves the largest coordinate by [`FIRST_STEP`]
+/// (g the supergradient of the first eigenvector).
+fn initial_weight(bundle: &Bundle) -> f64 {
+    let mut g = vec![0.0; bundle.v[0].len()];
+    add_rank_one(&mut g, 1.0, &bundle.v[0], &bundle.av[0]);
+    let top = g.iter().fold(0.0_f64, |x, y| x.max(y.abs()));
+    top.max(f64::MIN_POSITIVE) / FIRST_STEP
+}
