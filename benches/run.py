@@ -22,6 +22,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 BENCH = Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release/examples/bench"
+OPTIMAL_P = BENCH.parent / "optimal_p"
 OUT = ROOT / "reports/bench"
 WORK = OUT / "inputs"
 PY = sys.executable
@@ -301,6 +302,43 @@ def sdp_200_peer_alone(log):
     return r
 
 
+# The optimal diagonal P (gains/src/eigopt): elsync alone at scale, targets of issue 15.
+OPTIMAL_P_CASES = [(f, n) for n in (1_000, 10_000) for f in ("bench", "ring", "random")] + [
+    ("complete", n) for n in (100, 300, 1_000)
+]
+OPTIMAL_P_GAP = 1e-4
+OPTIMAL_P_LIMIT_S = {1_000: 10.0, 10_000: 120.0}  # elsync's own budget (--max-seconds)
+OPTIMAL_P_LIMIT_MIB = 2048.0
+# The same SDP by the peers, against elsync's bundle method on the bench family.
+OPTIMAL_P_PEER_N = (50, 100, 200)
+PEER_LIMIT_S, PEER_LIMIT_MIB = 300.0, 4096.0
+
+
+def optimal_p(log):
+    """elsync's optimal P at scale (time, memory, certified gap), then the SDP peers."""
+    out = {"elsync": {}, "peers": {}}
+    for family, n in OPTIMAL_P_CASES:
+        budget = OPTIMAL_P_LIMIT_S.get(n, 10.0)
+        cmd = [OPTIMAL_P, family, str(n), str(OPTIMAL_P_GAP), str(budget)]
+        r = run_limited(cmd, budget + 60.0, OPTIMAL_P_LIMIT_MIB)
+        out["elsync"][f"{family} n={n}"] = r
+        log(
+            f"optimal P {family} n={n}: {r.get('wall_s'):.1f} s, {r['peak_rss_mib']:.0f} MiB, "
+            f"gap {r.get('gap')}"
+        )
+    for n in OPTIMAL_P_PEER_N:
+        graph = WORK / f"graph_{n}.json"
+        run([BENCH, "gains", str(n), str(GAINS_SEED), "1", graph])
+        cases = {"elsync": [OPTIMAL_P, "bench", str(n), "1e-6", "60"]}
+        for kind, name in (("sdp", "CVXPY+Clarabel"), ("scs", "CVXPY+SCS")):
+            cases[name] = [PY, PEERS / "gains.py", graph, kind]
+        out["peers"][f"n={n}"] = {
+            name: run_limited(cmd, PEER_LIMIT_S, PEER_LIMIT_MIB) for name, cmd in cases.items()
+        }
+        log(f"optimal P peers n={n}: done")
+    return out
+
+
 def check_gains(key, cases):
     """Every peer's numbers agree with elsync's (relative 1e-6: iterative eigensolvers and
     an interior-point SDP are converged to about that)."""
@@ -328,11 +366,13 @@ def main():
         sim = simulation(log, Path(build))
     gn = gains(log)
     sdp_200 = sdp_200_peer_alone(log)
+    opt_p = optimal_p(log)
     total = time.time() - start
     data = {
         "simulation": sim,
         "gains": gn,
         "sdp_n200_peer_alone": sdp_200,
+        "optimal_p": opt_p,
         "wall_s": total,
         "machine": {"release": os.uname().release, "machine": os.uname().machine},
         "cpus": os.cpu_count(),

@@ -6,8 +6,9 @@ dense:  L+B dense; H = solve(L+B, 1); P = diag(1/h); Q = P(L+B) + (L+B)ᵀP;
 sparse: the same with scipy.sparse: spsolve for H, eigsh shift-invert at 0 for λ_min(Q),
         svds for σ̄(L+B) (SuperLU's fill-in makes this impractical at n = 100,000).
 iterative: scipy.sparse without factorisations (see `iterative`).
-sdp:    maximise t s.t. P(L+B) + (L+B)ᵀP ⪰ tI, ε ≤ p ≤ 1 (ε as elsync's sdp.rs) with CVXPY
-        and its Clarabel backend."""
+sdp:    maximise t s.t. P(L+B) + (L+B)ᵀP ⪰ tI, ε ≤ p ≤ 1 (ε as elsync's eigopt::floor) with
+        CVXPY and its Clarabel backend.
+scs:    the same with CVXPY and SCS (eps 1e-6)."""
 
 import json
 import sys
@@ -72,18 +73,22 @@ def iterative(lb):
     return h, p, lam, sigma
 
 
-def sdp(lb):
+def sdp(lb, solver="CLARABEL"):
     import cvxpy as cp
 
     a = lb.toarray()
     n = len(a)
     h = np.linalg.solve(a, np.ones(n))
-    eps = min(1e-4, 0.5 * h.min() / h.max())
+    w = np.linalg.solve(a.T, np.ones(n)) / h  # the warm start diag(y/h) of eigopt
+    eps = min(1e-4, 0.5 * h.min() / h.max(), 0.5 * w.min() / w.max())
     p, t = cp.Variable(n), cp.Variable()
     pa = cp.diag(p) @ a
     q = pa + pa.T
     prob = cp.Problem(cp.Maximize(t), [(q + q.T) / 2 - t * np.eye(n) >> 0, p <= 1, p >= eps])
-    prob.solve(solver=cp.CLARABEL)
+    if solver == "SCS":
+        prob.solve(solver=cp.SCS, eps=1e-6)
+    else:
+        prob.solve(solver=cp.CLARABEL)
     return prob.value
 
 
@@ -92,8 +97,8 @@ def main():
         lb = l_plus_b(json.load(f))
     kind = sys.argv[2]
     start = time.perf_counter()
-    if kind == "sdp":
-        result = {"t": sdp(lb)}
+    if kind in ("sdp", "scs"):
+        result = {"t": sdp(lb, "SCS" if kind == "scs" else "CLARABEL")}
     else:
         h, p, lam, sigma = {"dense": dense, "sparse": sparse, "iterative": iterative}[kind](lb)
         result = {
