@@ -36,17 +36,9 @@ pub fn spanning_tree_digraph(n: usize, in_degree: usize, seed: u64) -> Topology 
                 sources.push(from);
             }
         }
-        edges.extend(sources.into_iter().map(|from| Edge {
-            from: NodeId::from(from as i64),
-            to: NodeId::from(to as i64),
-            weight: 1.0,
-        }));
+        edges.extend(sources.into_iter().map(|from| weighted_edge(from, to, 1.0)));
     }
-    Topology {
-        leader: NodeId::from(0),
-        followers: (1..=n as i64).map(NodeId::from).collect(),
-        edges,
-    }
+    topology(n, edges)
 }
 
 /// The graph families of the scale tests and benchmarks (leader 0, followers 1..=n).
@@ -58,7 +50,7 @@ pub enum Family {
     Path,
     /// 0 → 1, and follower k receives from ⌊k/2⌋: h_k = ⌊log₂ k⌋ + 1.
     BinaryTree,
-    /// 0 → 1 → 2 → … → n → 1: h_k = n + k − 1.
+    /// The directed ring 1 → 2 → … → n → 1, the leader pinning follower 1: h_k = n + k − 1.
     Ring,
     /// [`spanning_tree_digraph`] with 5 in-edges per follower.
     Random,
@@ -95,19 +87,12 @@ impl Family {
             Family::Ring => (1..=n).map(|k| (k - 1, k)).chain([(n, 1)]).collect(),
             Family::Random => return spanning_tree_digraph(n, 5, seed),
         };
-        Topology {
-            leader: NodeId::from(0),
-            followers: (1..=n as i64).map(NodeId::from).collect(),
-            edges: senders
-                .into_iter()
-                .filter(|(from, to)| from != to)
-                .map(|(from, to)| Edge {
-                    from: NodeId::from(from as i64),
-                    to: NodeId::from(to as i64),
-                    weight: 1.0,
-                })
-                .collect(),
-        }
+        let edges = senders
+            .into_iter()
+            .filter(|(from, to)| from != to)
+            .map(|(from, to)| weighted_edge(from, to, 1.0))
+            .collect();
+        topology(n, edges)
     }
 }
 
@@ -120,4 +105,59 @@ pub fn with_random_weights(mut t: Topology, decades: f64, seed: u64) -> Topology
         edge.weight = 10f64.powf(decades * u);
     }
     t
+}
+
+/// The edge `from → to` with this weight.
+fn weighted_edge(from: usize, to: usize, weight: f64) -> Edge {
+    Edge {
+        from: NodeId::from(from as i64),
+        to: NodeId::from(to as i64),
+        weight,
+    }
+}
+
+/// Leader 0, followers 1..=n, these edges.
+fn topology(n: usize, edges: Vec<Edge>) -> Topology {
+    Topology {
+        leader: NodeId::from(0),
+        followers: (1..=n as i64).map(NodeId::from).collect(),
+        edges,
+    }
+}
+
+/// Every ordered pair of followers linked, the leader pinning follower 1. Unit weights.
+pub fn complete_digraph(n: usize) -> Topology {
+    let links = (1..=n).flat_map(|i| {
+        (1..=n)
+            .filter(move |&j| j != i)
+            .map(move |j| weighted_edge(j, i, 1.0))
+    });
+    topology(
+        n,
+        std::iter::once(weighted_edge(0, 1, 1.0)).chain(links).collect(),
+    )
+}
+
+/// A random sparse weighted digraph: follower k receives from a uniformly chosen earlier
+/// node (a spanning tree from the leader), then each ordered follower pair is linked with
+/// probability about `mean_degree`/n (drawn as `mean_degree` random sources per follower,
+/// repeats and self-loops skipped); weights uniform in [0.5, 2).
+pub fn random_sparse_digraph(n: usize, mean_degree: usize, seed: u64) -> Topology {
+    let mut rng = SplitMix(seed);
+    let weight = |rng: &mut SplitMix| 0.5 + 1.5 * (rng.next() >> 11) as f64 / (1u64 << 53) as f64;
+    let mut edges = Vec::with_capacity(n * (mean_degree + 1));
+    for to in 1..=n {
+        let mut sources = vec![rng.below(to)];
+        for _ in 0..mean_degree {
+            let from = 1 + rng.below(n);
+            if from != to && !sources.contains(&from) {
+                sources.push(from);
+            }
+        }
+        for from in sources {
+            let w = weight(&mut rng);
+            edges.push(weighted_edge(from, to, w));
+        }
+    }
+    topology(n, edges)
 }
