@@ -1,0 +1,39 @@
+"""Tests of the repaired design's claims (repair_checks, docs/repaired_design.md): the true ones
+are proven, the deliberately false one and injected mistakes fail with a real gap."""
+
+import json
+
+import pytest
+
+from elsync_symbolic import repair_checks, verdict, verify
+
+
+@pytest.mark.parametrize(
+    "identity",
+    [c for c in repair_checks.identities() if c.label != "rp-11.none"],
+    ids=lambda c: c.label,
+)
+def test_repair_identity_is_exact(identity):
+    assert verdict.judge(identity).verdict == "exact"
+
+
+@pytest.mark.parametrize(
+    "identity",
+    [
+        repair_checks.heterogeneous_no_forcing(),
+        repair_checks.observer_with_correction(known_term=False),
+        repair_checks.outer_rate_joint1(sign=1.0),
+    ],
+    ids=["heterogeneous-no-forcing", "observer-without-known-term", "correction-wrong-sign"],
+)
+def test_wrong_repair_claim_fails(identity):
+    v = verdict.judge(identity)
+    assert v.verdict == "fails"
+    # A gross gap, not rounding: the judge's relative residual is far above NUMERIC_TOL (1e-10).
+    assert v.residual["max_relative"] > 1e-6
+
+
+def test_committed_verdicts_hold_the_repair_labels():
+    committed = {v["label"]: v["verdict"] for v in json.loads(verify.JSON_PATH.read_text())}
+    for label in repair_checks.ORDER:
+        assert committed[label] == ("fails" if label == "rp-11.none" else "exact"), label
