@@ -50,6 +50,7 @@ pub mod format;
 pub mod generate;
 mod grouping;
 pub mod matrices;
+pub mod repair;
 pub mod sdp;
 pub mod spectra;
 pub mod topology;
