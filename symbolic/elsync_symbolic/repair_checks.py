@@ -43,53 +43,40 @@ def offset_at_consensus() -> Identity:
     )
 
 
-def observer_with_correction(known_term: bool = True) -> Identity:
-    """(rp-04): the observer fed x' with the known −ẇ term has the error dynamics of
-    (ob-05)/(ob-12) exactly, and ẑ' = ẑ − ẇ estimates ẋ' with error z̃."""
-    xh, zh, x = ca.SX.sym("xh", 2), ca.SX.sym("zh", 2), ca.SX.sym("x", 2)
-    w = ca.SX.sym("w", 2)
+def observer_with_correction(joint: int, known_term: bool = True) -> Identity:
+    """(rp-04) for sub-system `joint` (0: (ob-03)/(ob-05), 1: (ob-08)/(ob-12)): the observer
+    fed x' = x − w with the known −ẇ term has the paper's error dynamics exactly, and
+    ẑ' = ẑ − ẇ estimates ẋ' with error z̃."""
+    k = joint
+    xh, zh, x, w = ca.SX.sym("xh"), ca.SX.sym("zh"), ca.SX.sym("x"), ca.SX.sym("w")
+    zh1 = ca.SX.sym("zh1") if k == 1 else zh  # ẑ1 enters (ob-08) through δ ẑ1²
     x_rate, z_dot = _plant_xz_rates(S.O)
     xp, xhp = x - w, xh - w  # x' = x − w, x̂' = x̂ − w
-    D = model.d_matrix(S.q2, S.O)
-    d = model.delta(S.q2, S.O)
-    xhp_dot = -KO[0] * (xhp - xp) + zh - (WD if known_term else 0)  # (rp-04)
-    zh_dot = ca.vertcat(
-        -KO[1] * (xhp[0] - xp[0]) + S.u1,
-        -KO[1] * (xhp[1] - xp[1]) + d * zh[0] ** 2 + D[1, 0] * S.u1 + D[1, 1] * S.u2,
-    )
-    xp_rate = x_rate - WD
-    a = _a_tilde()
-    zt = zh - S.z
-    h = d * (zt[0] + 2 * S.z1)
-    lhs = ca.vertcat(xhp_dot[0] - xp_rate[0], zh_dot[0] - z_dot[0],
-                     xhp_dot[1] - xp_rate[1], zh_dot[1] - z_dot[1],
-                     (zh - WD) - xp_rate)  # fmt: skip
-    err = lambda k: ca.vertcat(xhp[k] - xp[k], zt[k])  # noqa: E731
-    rhs = ca.vertcat(a @ err(0), a @ err(1) + ca.vertcat(0, h * zt[0]), zt)
-    states = ca.vertcat(xh, zh, x, w)
+    xhp_dot = -KO[0] * (xhp - xp) + zh - (WD[k] if known_term else 0)  # (rp-04)
+    if k == 0:
+        zh_dot = -KO[1] * (xhp - xp) + S.u1  # (ob-03) fed x̂' − x'
+        forcing = 0
+    else:
+        D = model.d_matrix(S.q2, S.O)
+        d = model.delta(S.q2, S.O)
+        zh_dot = -KO[1] * (xhp - xp) + d * zh1**2 + D[1, 0] * S.u1 + D[1, 1] * S.u2  # (ob-08)
+        forcing = d * (zh1 - S.z1 + 2 * S.z1) * (zh1 - S.z1)  # h z̃1 of (ob-12)
+    xp_rate = x_rate[k] - WD[k]
+    zt = zh - S.z[k]
+    lhs = ca.vertcat(xhp_dot - xp_rate, zh_dot - z_dot[k], (zh - WD[k]) - xp_rate)
+    rhs = ca.vertcat(_a_tilde() @ ca.vertcat(xhp - xp, zt) + ca.vertcat(0, forcing), zt)
+    states = ca.vertcat(xh, zh, x, w, *([zh1] if k == 1 else []))
+    state_names = ("xh", "zh", "x", "w", *(("zh1",) if k == 1 else ()))
+    paper = ("(ob-03)", "(ob-05)") if k == 0 else ("(ob-08)", "(ob-12)")
     return Identity(
-        "rp-04",
-        "x' = x − w, x̂' = x̂ − w with dx̂'/dt = −k_o1(x̂' − x') + ẑ − ẇ and ẑ of (ob-03)/(ob-08) "
-        "fed x̂' − x': [x̃'_k, z̃_k]' equal (ob-05) and (ob-12) exactly (x̃' = x̃), and "
+        f"rp-04.{k + 1}",
+        f"x' = x − w, x̂' = x̂ − w with dx̂'/dt = −k_o1(x̂' − x') + ẑ − ẇ and ẑ of {paper[0]} fed "
+        f"x̂' − x' (component {k + 1}): [x̃', z̃]' equals {paper[1]} exactly (x̃' = x̃), and "
         "ẑ' − ẋ' = z̃ for ẑ' = ẑ − ẇ",
         lhs,
         rhs,
         domain(
-            [
-                O,
-                Q,
-                Z,
-                U,
-                GAINS,
-                RATES,
-                box(
-                    states,
-                    ("xh1", "xh2", "zh1", "zh2", "x1", "x2", "w1", "w2"),
-                    -10,
-                    10,
-                    "observer, x and w",
-                ),
-            ]
+            [O, Q, Z, U, GAINS, RATES, box(states, state_names, -10, 10, "observer, x and w")]
         ),  # fmt: skip
     )
 
@@ -251,13 +238,13 @@ def heterogeneous_no_forcing() -> Identity:
     )
 
 
-ORDER = ["rp-04", "rp-05", "rp-06", "rp-07", "rp-08", "rp-11", "rp-11.none"]
+ORDER = ["rp-04.1", "rp-04.2", "rp-05", "rp-06", "rp-07", "rp-08", "rp-11", "rp-11.none"]
 
 
 def identities() -> list[Identity]:
     """Every identity of the repaired design (`verify.run_all` appends them in `ORDER`)."""
     return [
-        observer_with_correction(), offset_at_consensus(), inner_loop_decoupled(),
-        outer_rate_joint1(), outer_rate_joint2(), heterogeneous_forcing(),
+        observer_with_correction(0), observer_with_correction(1), offset_at_consensus(),
+        inner_loop_decoupled(), outer_rate_joint1(), outer_rate_joint2(), heterogeneous_forcing(),
         heterogeneous_no_forcing(),
     ]  # fmt: skip

@@ -21,10 +21,16 @@ def test_repair_identity_is_exact(identity):
     "identity",
     [
         repair_checks.heterogeneous_no_forcing(),
-        repair_checks.observer_with_correction(known_term=False),
+        repair_checks.observer_with_correction(0, known_term=False),
+        repair_checks.observer_with_correction(1, known_term=False),
         repair_checks.outer_rate_joint1(sign=1.0),
     ],
-    ids=["heterogeneous-no-forcing", "observer-without-known-term", "correction-wrong-sign"],
+    ids=[
+        "heterogeneous-no-forcing",
+        "observer1-without-term",
+        "observer2-without-term",
+        "wrong-sign",
+    ],
 )
 def test_wrong_repair_claim_fails(identity):
     v = verdict.judge(identity)
