@@ -23,12 +23,14 @@ use crate::matrices::GraphMatrices;
 use crate::spectra::DENSE_LIMIT;
 
 /// γ · min Re λ(L+B) is proposed as this fraction of κ (the inner loop's rate on its sliding
-/// set, (rp-06)). Observed: on the paper's example 0.4κ/min Re λ = 2.85 decays at 0.39 s⁻¹
-/// (predicted 0.52) and every seeded identical-arm case converged.
-pub const RATE_FRACTION: f64 = 0.4;
+/// set, (rp-06)). Observed on the paper's example (prototype, 30 s, tanh ε = 0.01): γ = 2.85
+/// (fraction 0.4) leaves tail errors up to 1.3e-2, γ = 6 (fraction 0.84) at most 8.8e-3; 0.8
+/// gives γ = 5.69 there.
+pub const RATE_FRACTION: f64 = 0.8;
 
-/// γ · max |λ(L+B)| (the fastest outer mode) is kept at most this multiple of κ. Observed.
-pub const FAST_MODE_LIMIT: f64 = 6.0;
+/// γ · max |λ(L+B)| (the fastest outer mode) is kept at most this multiple of κ. Observed:
+/// γ = 6 on the paper's graph (γ max |λ| = 14.3 = 11.1κ) still converges.
+pub const FAST_MODE_LIMIT: f64 = 12.0;
 
 /// What the repair's gain rule uses of L+B, and whether it is exact or a bound.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -165,8 +167,8 @@ mod tests {
         assert!((s.min_re - root(0.0, 0.5)).abs() < 1e-12, "{s:?}");
         assert!((s.max_abs - root(2.0, 3.0)).abs() < 1e-12, "{s:?}");
         let g = propose(&m, 1.286915).unwrap();
-        assert!((g.gamma - 0.4 * 1.286915 / s.min_re).abs() < 1e-12);
-        assert!((g.predicted_rate - 0.4 * 1.286915).abs() < 1e-12);
+        assert!((g.gamma - RATE_FRACTION * 1.286915 / s.min_re).abs() < 1e-12);
+        assert!((g.predicted_rate - RATE_FRACTION * 1.286915).abs() < 1e-12);
     }
 
     /// A directed path from the leader: L+B is lower bidiagonal with unit diagonal, so every
