@@ -19,7 +19,9 @@
 //! - [`matrices`]: L+B and its products (sparse).
 //! - [`spectra`]: eigenvalues and singular values (dense and Lanczos).
 //! - [`analysis`]: Lemma 2's, the corrected and the SDP's P, with their constants.
-//! - [`sdp`]: the SDP for the optimal diagonal P.
+//! - [`eigopt`]: the spectral bundle method for the optimal diagonal P (any n).
+//! - [`sdp`]: the SDP for the optimal diagonal P (the dense reference for small n).
+//! - [`repair`]: the repaired design's graph quantities and correction gain γ.
 //! - [`bounds`]: [`Gains`] (the one gain type, the paper's values as its `Default`), the
 //!   bound of eq. (eq_r2_them), α₁…α₄, κ*.
 //! - [`error`]: what can go wrong, by kind (bad graph, bad gains, numerical failure).
@@ -72,6 +74,7 @@ pub mod generate;
 mod grouping;
 pub mod matrices;
 pub mod node;
+pub mod repair;
 pub mod sdp;
 pub mod spectra;
 pub mod topology;
