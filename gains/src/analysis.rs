@@ -147,7 +147,12 @@ impl GraphAnalysis {
         let corrected_p = match extra.corrected || extra.optimal {
             true => {
                 let y = work.left_h()?;
-                Some(y.iter().zip(&h_work).map(|(y, h)| y / h).collect::<Vec<f64>>())
+                Some(
+                    y.iter()
+                        .zip(&h_work)
+                        .map(|(y, h)| y / h)
+                        .collect::<Vec<f64>>(),
+                )
             }
             false => None,
         };

@@ -134,7 +134,9 @@ pub fn complete_digraph(n: usize) -> Topology {
     });
     topology(
         n,
-        std::iter::once(weighted_edge(0, 1, 1.0)).chain(links).collect(),
+        std::iter::once(weighted_edge(0, 1, 1.0))
+            .chain(links)
+            .collect(),
     )
 }
 
