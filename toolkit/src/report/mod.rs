@@ -16,7 +16,8 @@ pub mod verdicts;
 
 use std::path::Path;
 
-use elsync_gains::GraphAnalysis;
+use elsync_gains::eigopt::Settings;
+use elsync_gains::{Extra, GraphAnalysis};
 
 use crate::error::ErrorKind;
 use crate::sim::run::{self, SimulateError};
@@ -133,6 +134,17 @@ fn plotted(s: &mut Scenario) {
     s.output.csv_interval = s.output.csv_interval.max(interval);
 }
 
+/// The optimal P's search settings of the report: relative gap 10⁻⁹. The page prints the
+/// k_c2 bound (∝ λ̄_P/λ_min(Q)) with 6 decimals (~28 on the paper's graph, so 4·10⁻⁸
+/// relative), which the default gap 10⁻⁶ does not resolve (27.975425 instead of clarabel's
+/// 27.975421); 10⁻⁹ does, and still stops on the paper's graph in 8 iterations.
+fn printed_precision() -> Settings {
+    Settings {
+        gap_tolerance: 1e-9,
+        ..Settings::default()
+    }
+}
+
 /// Builds the report of `scenario`; `on_cell` is called once per finished sweep cell (for a
 /// progress bar).
 ///
@@ -145,7 +157,11 @@ pub fn generate(
 ) -> Result<Report, ReportError> {
     let prepared = scenario.prepare()?;
     let graph = prepared.checked().graph.clone();
-    let analysis = GraphAnalysis::new(&graph, true)?;
+    let extra = Extra {
+        corrected: false,
+        optimal: true,
+    };
+    let analysis = GraphAnalysis::with_progress(&graph, extra, printed_precision(), &mut |_| {})?;
     let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
     let sweep = sweep::run(&prepared, sweep, &region, on_cell)?;
