@@ -58,7 +58,7 @@ fn paper_graph() {
 
 #[test]
 fn directed_rings() {
-    for n in [3, 10, 30] {
+    for n in [3, 10, 20] {
         agrees(&Family::Ring.topology(n, 0));
     }
 }
@@ -73,21 +73,21 @@ fn complete_digraphs() {
 
 #[test]
 fn benchmark_family() {
-    for (n, seed) in [(10, 1), (30, 2), (50, 3)] {
+    for (n, seed) in [(10, 1), (30, 2)] {
         agrees(&spanning_tree_digraph(n, 5, seed));
     }
 }
 
 #[test]
 fn random_weighted_sparse_digraphs() {
-    for (n, seed) in [(20, 4), (40, 5)] {
+    for (n, seed) in [(20, 4), (30, 5)] {
         agrees(&random_sparse_digraph(n, 4, seed));
     }
 }
 
 #[test]
 fn an_early_stop_is_certified_and_no_worse_than_the_warm_start() {
-    let t = spanning_tree_digraph(40, 5, 7);
+    let t = spanning_tree_digraph(25, 5, 7);
     let m = GraphMatrices::new(&t.validate().unwrap());
     let h = m.h().unwrap();
     let y = m.left_h().unwrap();

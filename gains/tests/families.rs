@@ -26,7 +26,7 @@ fn max_relative(a: &[f64], b: impl IntoIterator<Item = f64>) -> f64 {
 
 #[test]
 fn h_of_stars_paths_trees_and_rings_is_the_closed_form() {
-    let n = 20_000;
+    let n = 5_000;
     // Triangular substitution adds positive terms only: h is exact for integer h.
     let star = analyse(&Family::Star.topology(n, 0));
     assert!(star.h.iter().all(|&h| h == 1.0));
@@ -92,7 +92,7 @@ fn check_against_dense(t: &Topology) {
 
 #[test]
 fn lambda_min_matches_dense_for_every_family_just_above_the_dense_limit() {
-    let n = 1_200;
+    let n = DENSE_LIMIT + 20;
     for family in Family::ALL {
         check_against_dense(&family.topology(n, 3));
     }
@@ -100,16 +100,18 @@ fn lambda_min_matches_dense_for_every_family_just_above_the_dense_limit() {
 
 #[test]
 fn lambda_min_matches_dense_with_weights_over_six_decades() {
-    let n = 1_100;
+    let n = DENSE_LIMIT + 10;
     for (k, family) in Family::ALL.into_iter().enumerate() {
         check_against_dense(&with_random_weights(family.topology(n, 4), 6.0, k as u64));
     }
 }
 
 #[test]
-fn every_family_works_at_twenty_thousand() {
+fn every_family_works_at_five_thousand() {
+    // 20,000 and more: the scale example (gains/benches/README.md); 5,000 keeps this file
+    // near 10 s in release.
     for family in Family::ALL {
-        let t = with_random_weights(family.topology(20_000, 5), 6.0, 9);
+        let t = with_random_weights(family.topology(5_000, 5), 6.0, 9);
         let a = analyse(&t);
         assert!(a.h.iter().all(|h| *h > 0.0 && h.is_finite()), "{family:?}");
         let corrected = a.corrected.unwrap();
