@@ -69,6 +69,7 @@ pub mod generate;
 mod grouping;
 pub mod matrices;
 pub mod node;
+pub mod repair;
 pub mod sdp;
 pub mod spectra;
 pub mod topology;

@@ -30,6 +30,8 @@ pub struct Agents {
     pub network: Network,
     /// The leader.
     pub leader: Leader,
+    /// True with the repaired design: the ODE state has the correction block.
+    pub corrected: bool,
 }
 
 impl Agents {
@@ -45,7 +47,11 @@ impl Agents {
             .map(|m| {
                 let key = [m.o[0], m.o[1], m.o[2], m.o[3], m.o[4], m.g].map(f64::to_bits);
                 let map = maps.entry(key).or_insert_with(|| X2Map::new(m)).clone();
-                Controller::with_map(*m, map, scenario.gains, scenario.switching)
+                let c = Controller::with_map(*m, map, scenario.gains, scenario.switching);
+                match prepared.correction() {
+                    Some(correction) => c.with_correction(correction),
+                    None => c,
+                }
             })
             .collect();
         Self {
@@ -57,6 +63,7 @@ impl Agents {
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
+            corrected: prepared.correction().is_some(),
         }
     }
 
@@ -118,7 +125,7 @@ impl Agents {
     pub fn initial_state(&self, prepared: &Prepared) -> Vec<f64> {
         let (scenario, ids) = (prepared.scenario(), &prepared.checked().ids);
         let n = self.len();
-        let mut y = vec![0.0; layout::dim(n)];
+        let mut y = vec![0.0; layout::dim(n, self.corrected)];
         let mut draw = uniform_draws(&scenario.initial);
         for (i, c) in self.controllers.iter().enumerate() {
             let (q, qd, observer) = match &scenario.initial {
@@ -193,6 +200,8 @@ pub struct ClosedLoop {
     messages: Vec<Message>,
     /// What each controller sensed at the instant being evaluated (a scratch buffer).
     sensed: Vec<Sensed>,
+    /// Each controller's ẇ at the instant being evaluated (a scratch buffer).
+    rates: Vec<[f64; 2]>,
 }
 
 impl ClosedLoop {
@@ -211,6 +220,7 @@ impl ClosedLoop {
             leader_at: None,
             messages: vec![Message::default(); n],
             sensed: vec![Sensed::default(); n],
+            rates: vec![[0.0; 2]; n],
         }
     }
 
@@ -243,18 +253,22 @@ impl ClosedLoop {
             agents,
             messages,
             sensed,
+            rates,
             ..
         } = self;
-        outputs(agents, sensed, messages, y, &leader, |i, out| {
-            taus[i] = out.tau
-        });
+        let mut scratch = Scratch {
+            sensed,
+            messages,
+            rates,
+        };
+        outputs(agents, &mut scratch, y, &leader, |i, out| taus[i] = out.tau);
         taus
     }
 }
 
 impl OdeSystem for ClosedLoop {
     fn dim(&self) -> usize {
-        layout::dim(self.len())
+        layout::dim(self.len(), self.agents.corrected)
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
@@ -263,35 +277,82 @@ impl OdeSystem for ClosedLoop {
             agents,
             messages,
             sensed,
+            rates,
             ..
         } = self;
-        outputs(agents, sensed, messages, y, &leader.message(), |i, out| {
+        let mut scratch = Scratch {
+            sensed,
+            messages,
+            rates,
+        };
+        let n = agents.len();
+        outputs(agents, &mut scratch, y, &leader.message(), |i, out| {
             agents.follower_rates(y, dy, i, &out.tau, &out.observer_rate);
+            if agents.corrected {
+                layout::set_correction(dy, n, i, &out.correction_rate);
+            }
         });
         dy[layout::leader_path_index(agents.len())] = leader.path_rate;
     }
 }
 
-/// Every controller's output at y, given the leader's message: every controller senses and
-/// fills the message buffer first, then `each` receives the outputs in graph order.
-fn outputs(
+/// The per-instant buffers of one evaluation of every controller.
+pub(crate) struct Scratch<'a> {
+    /// What each controller sensed.
+    pub(crate) sensed: &'a mut [Sensed],
+    /// What each sends.
+    pub(crate) messages: &'a mut [Message],
+    /// Each ẇ_i (rp-02).
+    pub(crate) rates: &'a mut [[f64; 2]],
+}
+
+/// The exchange of one instant, for controllers in `states`: every controller senses
+/// (`measure(i)`) and sends its angles; every controller computes ẇ_i from the received
+/// angles (rp-03); every controller sends (x', ẑ', q) (rp-01, rp-04). Then `each` receives
+/// the outputs in graph order.
+pub(crate) fn exchange(
     agents: &Agents,
-    sensed: &mut [Sensed],
-    messages: &mut [Message],
-    y: &[f64],
+    scratch: &mut Scratch,
+    states: impl Fn(usize) -> ControllerState,
+    measure: impl Fn(usize) -> crate::sim::measurement::Measurement,
     leader: &Message,
     mut each: impl FnMut(usize, &ControlOutput),
 ) {
-    let state = |i| ControllerState {
-        observer: layout::observer_state(y, i),
-        sampled_path: None,
-    };
+    let Scratch {
+        sensed,
+        messages,
+        rates,
+    } = scratch;
     for (i, c) in agents.controllers.iter().enumerate() {
-        sensed[i] = c.sense(&state(i), &layout::continuous_measurement(y, i));
-        messages[i] = c.message(&state(i), &sensed[i]);
+        sensed[i] = c.sense(&states(i), &measure(i));
+        messages[i].q = sensed[i].q;
+    }
+    for (i, c) in agents.controllers.iter().enumerate() {
+        rates[i] = c.correction_rate(&sensed[i], &agents.inbox(i, leader, messages));
+    }
+    for (i, c) in agents.controllers.iter().enumerate() {
+        messages[i] = c.message(&states(i), &sensed[i], &rates[i]);
     }
     for (i, c) in agents.controllers.iter().enumerate() {
         let inbox = agents.inbox(i, leader, messages);
-        each(i, &c.output(&state(i), &sensed[i], &inbox));
+        each(i, &c.output(&states(i), &sensed[i], &rates[i], &inbox));
     }
+}
+
+/// Every controller's output at y of the continuous mode, given the leader's message.
+fn outputs(
+    agents: &Agents,
+    scratch: &mut Scratch,
+    y: &[f64],
+    leader: &Message,
+    each: impl FnMut(usize, &ControlOutput),
+) {
+    let n = agents.len();
+    let states = |i| ControllerState {
+        observer: layout::observer_state(y, i),
+        correction: layout::correction(y, n, i),
+        sampled_path: None,
+    };
+    let measure = |i| layout::continuous_measurement(y, i);
+    exchange(agents, scratch, states, measure, leader, each);
 }

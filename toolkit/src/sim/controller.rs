@@ -3,13 +3,15 @@
 //! (cd-02 … cd-05), the law (eq_r2_in) and τ = u + G(q).
 //!
 //! Its inputs are a [`Measurement`], its own [`ControllerState`] and [`NeighbourMessages`]:
-//! nothing here can read q̇ or a true z.
+//! nothing here can read q̇ or a true z. With the repaired design ([`Correction`]) the same
+//! law runs on x' = x − w and ẑ' = ẑ − ẇ (rp-01), (rp-04).
 
 use serde::{Deserialize, Serialize};
 
 use elsync_gains::Gains;
 
 use crate::model::{generated, ModelParams};
+use crate::sim::correction::Correction;
 use crate::sim::measurement::Measurement;
 use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
 use crate::sim::vec2;
@@ -51,13 +53,15 @@ impl Switching {
     }
 }
 
-/// What follower j sends to its out-neighbours, and what the leader sends (x₀, z₀).
+/// What follower j sends to its out-neighbours, and what the leader sends (x₀, z₀, q₀).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Message {
-    /// x_j (x₀ from the leader).
+    /// x'_j = x_j − w_j (rp-01; x_j in the paper's design, x₀ from the leader).
     pub x: [f64; 2],
-    /// ẑ_j (z₀ from the leader).
+    /// ẑ'_j = ẑ_j − ẇ_j (rp-04; ẑ_j in the paper's design, z₀ from the leader).
     pub zhat: [f64; 2],
+    /// q_j as measured (q₀ from the leader): only the correction (rp-03) reads it.
+    pub q: [f64; 2],
 }
 
 /// Follower i's inbox: the leader's message weighted by b_i (when b_i > 0) and the messages of
@@ -72,12 +76,14 @@ pub struct NeighbourMessages<'a> {
     pub messages: &'a [Message],
 }
 
-/// The controller's own state: the observer and, in the sampled mode, the accumulated path
-/// integral P with the previous position sample.
+/// The controller's own state: the observer, the correction w and, in the sampled mode, the
+/// accumulated path integral P with the previous position sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerState {
     /// (x̂ᵢ, ẑᵢ).
     pub observer: ObserverState,
+    /// w_i of (rp-01), zero in the paper's design.
+    pub correction: [f64; 2],
     /// Sampled mode only: (P, previous sample q).
     pub sampled_path: Option<(f64, [f64; 2])>,
 }
@@ -87,6 +93,8 @@ pub struct ControllerState {
 /// the x₂ map shares once inlined).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sensed {
+    /// q_i as measured.
+    pub q: [f64; 2],
     /// x_i, errata eq. (15).
     pub x: [f64; 2],
     /// δ, D₂₁, D₂₂ at the measured q₂ (the observer's and the law's).
@@ -104,8 +112,10 @@ pub struct ControlOutput {
     pub tau: [f64; 2],
     /// The observer's time derivative (ob-03)/(ob-08).
     pub observer_rate: ObserverState,
-    /// s_i of (cd-04).
+    /// s_i of (cd-04) (s'_i with the repaired design).
     pub s: [f64; 2],
+    /// ẇ_i of (rp-02), zero in the paper's design.
+    pub correction_rate: [f64; 2],
 }
 
 /// Follower i's controller: its robot model (exact knowledge, Remark 3), gains and switching.
@@ -115,6 +125,7 @@ pub struct Controller {
     x2_map: X2Map,
     gains: Gains,
     switching: Switching,
+    correction: Option<Correction>,
 }
 
 impl Controller {
@@ -133,7 +144,15 @@ impl Controller {
             model,
             gains,
             switching,
+            correction: None,
         }
+    }
+
+    /// The same controller running the repaired design with `correction` (rp-01…rp-04).
+    #[must_use]
+    pub fn with_correction(mut self, correction: Correction) -> Self {
+        self.correction = Some(correction);
+        self
     }
 
     /// The robot model the controller uses.
@@ -168,6 +187,7 @@ impl Controller {
         let [int_m12, delta, d21, d22, g1, g2] =
             generated::controller_terms(&meas.q, &self.model.o, self.model.g);
         Sensed {
+            q: meas.q,
             x: x_map::x_from_parts(path, int_m12, self.x2_map.x2(meas.q[1])),
             terms: ObserverTerms { delta, d21, d22 },
             gravity: [g1, g2],
@@ -183,25 +203,58 @@ impl Controller {
         }
     }
 
-    /// The message (x_i, ẑ_i) sent to out-neighbours.
+    /// ẇ_i of (rp-02)/(rp-03)/(rp-12) from the measured q_i and the angles q_j, q₀ of the
+    /// inbox (nothing else of the messages); zero in the paper's design. Only the `q` fields of
+    /// `inbox.messages` are read, so they may be filled before the rest of the messages.
     #[must_use]
-    pub fn message(&self, state: &ControllerState, sensed: &Sensed) -> Message {
+    pub fn correction_rate(&self, sensed: &Sensed, inbox: &NeighbourMessages) -> [f64; 2] {
+        let Some(correction) = &self.correction else {
+            return [0.0; 2];
+        };
+        let q2 = sensed.q[1];
+        let senders = inbox
+            .edges
+            .iter()
+            .map(|&(j, a)| (a, inbox.messages[j].q))
+            .chain(inbox.leader.map(|(b, m)| (b, m.q)));
+        correction.rate(
+            &sensed.q,
+            x_map::m11(q2, &self.model),
+            generated::t22(q2, &self.model.o),
+            &self.x2_map,
+            senders,
+        )
+    }
+
+    /// The message (x'_i, ẑ'_i, q_i) sent to out-neighbours, eqs. (rp-01), (rp-04), with
+    /// ẇ_i = `correction_rate` (x' = x and ẑ' = ẑ exactly in the paper's design, w = ẇ = 0).
+    #[must_use]
+    pub fn message(
+        &self,
+        state: &ControllerState,
+        sensed: &Sensed,
+        correction_rate: &[f64; 2],
+    ) -> Message {
         Message {
-            x: sensed.x,
-            zhat: state.observer.zhat,
+            x: vec2::sub(&sensed.x, &state.correction),
+            zhat: vec2::sub(&state.observer.zhat, correction_rate),
+            q: sensed.q,
         }
     }
 
-    /// u_i, τ_i and the observer rate, from what the controller sensed this instant and its
-    /// inbox.
+    /// u_i, τ_i and the observer rate, from what the controller sensed this instant, its
+    /// correction rate ẇ_i and its inbox. The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ)
+    /// of the law and the observer use the uncorrected x and ẑ (rp-04).
     #[must_use]
     pub fn output(
         &self,
         state: &ControllerState,
         sensed: &Sensed,
+        correction_rate: &[f64; 2],
         inbox: &NeighbourMessages,
     ) -> ControlOutput {
-        let (x_ir, z_ir) = local_differences(&self.message(state, sensed), inbox);
+        let own = self.message(state, sensed, correction_rate);
+        let (x_ir, z_ir) = local_differences(&own, inbox);
         let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
         let u = self.control_law(&state.observer, &sensed.x, &sensed.terms, &s);
         let g = sensed.gravity;
@@ -216,6 +269,7 @@ impl Controller {
                 &ObserverGains::from(&self.gains),
             ),
             s,
+            correction_rate: *correction_rate,
         }
     }
 

@@ -3,8 +3,10 @@
 //! Per follower i (in graph order), [`STRIDE`] entries: q (2), q̇ (2) — the plant —; x̂ (2),
 //! ẑ (2) — the controller's observer —; P (1) — the continuous position sensor's path
 //! integral (see [`crate::sim::measurement`]). One more entry at the end holds the leader's
-//! own path integral P₀ (the leader knows its trajectory). A new state (e.g. a controller's
-//! extra states) is added here: a new offset, a larger [`STRIDE`], a name in [`NAMES`].
+//! own path integral P₀ (the leader knows its trajectory). With the repaired design
+//! ([`crate::sim::correction`]) each follower's correction w_i (2 entries, `w1`, `w2`) follows,
+//! in graph order, after P₀; the paper's design has no such block, so its layout is unchanged.
+//! A new state (e.g. a controller's extra states) is added here.
 
 use crate::sim::measurement::Measurement;
 use crate::sim::observer::ObserverState;
@@ -28,10 +30,30 @@ pub const NAMES: [&str; STRIDE] = [
     "q1", "q2", "qd1", "qd2", "xhat1", "xhat2", "zhat1", "zhat2", "P",
 ];
 
-/// Length of the ODE state of `n` followers.
+/// Length of the ODE state of `n` followers, with the correction block when `corrected`.
 #[must_use]
-pub fn dim(n: usize) -> usize {
-    n * STRIDE + 1
+pub fn dim(n: usize, corrected: bool) -> usize {
+    n * STRIDE + 1 + if corrected { 2 * n } else { 0 }
+}
+
+/// Index of follower i's w_i in the correction block of `n` followers.
+fn correction_index(n: usize, i: usize) -> usize {
+    n * STRIDE + 1 + 2 * i
+}
+
+/// Follower i's correction w_i in `y` of `n` followers (zero when `y` has no correction
+/// block: the paper's design).
+#[must_use]
+pub fn correction(y: &[f64], n: usize, i: usize) -> [f64; 2] {
+    let k = correction_index(n, i);
+    y.get(k..k + 2).map_or([0.0; 2], |w| [w[0], w[1]])
+}
+
+/// Writes follower i's correction entries (w_i or its rate) into `y` of `n` followers, which
+/// must have the correction block.
+pub fn set_correction(y: &mut [f64], n: usize, i: usize, w: &[f64; 2]) {
+    let k = correction_index(n, i);
+    y[k..k + 2].copy_from_slice(w);
 }
 
 /// Index of the leader's path integral P₀ for `n` followers.
@@ -92,12 +114,17 @@ pub fn set_observer(y: &mut [f64], i: usize, obs: &ObserverState) {
     y[b + ZHAT..b + ZHAT + 2].copy_from_slice(&obs.zhat);
 }
 
-/// The name of entry `k` of the state of followers `ids` (`None` for the leader's P₀): the
-/// follower's id and the entry's name.
+/// The name of entry `k` of the state of followers `ids`: the follower's id (`leader` for
+/// P₀) and the entry's name.
 #[must_use]
 pub fn describe(k: usize, ids: &[String]) -> (String, &'static str) {
-    match ids.get(k / STRIDE) {
-        Some(id) => (id.clone(), NAMES[k % STRIDE]),
-        None => ("leader".to_string(), "P0"),
+    let n = ids.len();
+    match k.cmp(&(n * STRIDE)) {
+        std::cmp::Ordering::Less => (ids[k / STRIDE].clone(), NAMES[k % STRIDE]),
+        std::cmp::Ordering::Equal => ("leader".to_string(), "P0"),
+        std::cmp::Ordering::Greater => {
+            let c = k - n * STRIDE - 1;
+            (ids[c / 2].clone(), ["w1", "w2"][c % 2])
+        }
     }
 }

@@ -269,12 +269,13 @@ impl LeaderAt {
 }
 
 impl LeaderState {
-    /// What the leader sends its out-neighbours: (x₀, z₀).
+    /// What the leader sends its out-neighbours: (x₀, z₀, q₀).
     #[must_use]
     pub fn message(&self) -> Message {
         Message {
             x: self.x,
             zhat: self.z,
+            q: self.plant.q,
         }
     }
 }

@@ -19,6 +19,7 @@
 //! - [`x_map`]: x of the errata's eq. (15) and its inverse.
 //! - [`observer`]: (ob-03)/(ob-08).
 //! - [`controller`]: (cd-02)–(cd-05) and the law (eq_r2_in); messages and inboxes.
+//! - [`correction`]: the repaired design of issue 16 (rp-01…rp-12), the correction w.
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
 //! - [`closed_loop`]: the agents together; the continuous-mode ODE.
@@ -32,6 +33,7 @@
 
 pub mod closed_loop;
 pub mod controller;
+pub mod correction;
 pub mod layout;
 pub mod leader;
 pub mod measurement;

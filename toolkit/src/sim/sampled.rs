@@ -3,19 +3,22 @@
 //! observer over [t_k, t_k + h] by one RK4 step with x, u and q₂ held; the plant is
 //! integrated by RK4 with step `dt` under the held τ (zero-order hold).
 //!
+//! With the repaired design ẇ_k is computed from the sampled angles and held: w is advanced
+//! by h ẇ_k over the sample, and ẑ' = ẑ − ẇ_k is used at the sample (design doc §4).
+//!
 //! [`SampledLoop`] owns the controllers' states, what they sensed and sent, and the held
-//! torques; in the ODE state the observer entries are frozen between samples and written
-//! back at each sample's end, so the summary and the time series read them as in the
-//! continuous mode.
+//! torques; in the ODE state the observer (and correction) entries are frozen between
+//! samples and written back at each sample's end, so the summary and the time series read
+//! them as in the continuous mode.
 
 use crate::integrate::rk4::Rk4;
 use crate::integrate::{OdeSystem, Stats};
-use crate::sim::closed_loop::Agents;
+use crate::sim::closed_loop::{exchange, Agents, Scratch};
 use crate::sim::controller::{Controller, ControllerState, Message, Sensed};
 use crate::sim::layout;
 use crate::sim::measurement::PositionSensor;
 use crate::sim::observer::{observer_rate, ObserverGains, ObserverState};
-use crate::sim::x_map;
+use crate::sim::{vec2, x_map};
 
 /// The sampled-data closed loop: the agents and the controllers' own state between samples.
 #[derive(Debug, Clone)]
@@ -26,6 +29,7 @@ pub struct SampledLoop<'a> {
     states: Vec<ControllerState>,
     messages: Vec<Message>,
     sensed: Vec<Sensed>,
+    rates: Vec<[f64; 2]>,
     /// The torques held since the last sample.
     held: Vec<[f64; 2]>,
 }
@@ -41,19 +45,22 @@ impl<'a> SampledLoop<'a> {
             states: (0..n)
                 .map(|i| ControllerState {
                     observer: layout::observer_state(y, i),
+                    correction: layout::correction(y, n, i),
                     sampled_path: None,
                 })
                 .collect(),
             messages: vec![Message::default(); n],
             sensed: vec![Sensed::default(); n],
+            rates: vec![[0.0; 2]; n],
             held: vec![[0.0; 2]; n],
         }
     }
 
     /// The controllers' step at the sample time `t`: sense, exchange, compute the torques to
-    /// hold and advance every observer over `h`.
+    /// hold, advance every observer over `h` and every correction by h ẇ_k.
     fn sample(&mut self, t: f64, y: &[f64], h: f64) {
         let agents = self.agents;
+        let mut measured = Vec::with_capacity(agents.len());
         for (i, st) in self.states.iter_mut().enumerate() {
             let m = self.sensor.sample(layout::plant_state(y, i).q);
             let c = &agents.controllers[i];
@@ -61,21 +68,33 @@ impl<'a> SampledLoop<'a> {
                 None => st.sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
                 Some(_) => c.accumulate_path(st, &m),
             }
-            self.sensed[i] = c.sense(st, &m);
-            self.messages[i] = c.message(st, &self.sensed[i]);
+            measured.push(m);
         }
         let n = agents.len();
         let leader = agents
             .leader
             .state(t, y[layout::leader_path_index(n)])
             .message();
-        for (i, c) in agents.controllers.iter().enumerate() {
-            let sensed = &self.sensed[i];
-            let inbox = agents.inbox(i, &leader, &self.messages);
-            let out = c.output(&self.states[i], sensed, &inbox);
+        let mut scratch = Scratch {
+            sensed: &mut self.sensed,
+            messages: &mut self.messages,
+            rates: &mut self.rates,
+        };
+        let states = &self.states;
+        let mut outs = Vec::with_capacity(n);
+        exchange(
+            agents,
+            &mut scratch,
+            |i| states[i],
+            |i| measured[i],
+            &leader,
+            |_, out| outs.push(*out),
+        );
+        for (i, (c, out)) in agents.controllers.iter().zip(&outs).enumerate() {
             self.held[i] = out.tau;
-            self.states[i].observer =
-                advance_observer(c, &self.states[i].observer, sensed, &out.u, h);
+            let st = &mut self.states[i];
+            st.observer = advance_observer(c, &st.observer, &self.sensed[i], &out.u, h);
+            st.correction = vec2::add_scaled(&st.correction, h, &out.correction_rate);
         }
     }
 
@@ -94,7 +113,8 @@ impl<'a> SampledLoop<'a> {
     ) -> Result<Stats, E> {
         let samples = ((horizon / h) - 1e-9).ceil().max(1.0) as usize;
         let substeps = (h / dt).round().max(1.0) as usize;
-        let mut stepper = Rk4::new(layout::dim(self.agents.len()));
+        let n = self.agents.len();
+        let mut stepper = Rk4::new(layout::dim(n, self.agents.corrected));
         let mut stats = Stats::default();
         for k in 0..samples {
             let t = h * k as f64;
@@ -110,6 +130,9 @@ impl<'a> SampledLoop<'a> {
                 if j + 1 == substeps {
                     for (i, st) in self.states.iter().enumerate() {
                         layout::set_observer(y, i, &st.observer);
+                        if self.agents.corrected {
+                            layout::set_correction(y, n, i, &st.correction);
+                        }
                     }
                 }
                 hook(t + dt * (j + 1) as f64, y, &self.held)?;
@@ -119,8 +142,8 @@ impl<'a> SampledLoop<'a> {
     }
 }
 
-/// The plant ODE between samples: every follower under its held torque, the observers
-/// frozen (zero rate), the true path integrals and the leader's P₀ moving.
+/// The plant ODE between samples: every follower under its held torque, the observers and
+/// corrections frozen (zero rate), the true path integrals and the leader's P₀ moving.
 struct HeldTorques<'a> {
     agents: &'a Agents,
     taus: &'a [[f64; 2]],
@@ -128,13 +151,17 @@ struct HeldTorques<'a> {
 
 impl OdeSystem for HeldTorques<'_> {
     fn dim(&self) -> usize {
-        layout::dim(self.agents.len())
+        layout::dim(self.agents.len(), self.agents.corrected)
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        let n = self.agents.len();
         for (i, tau) in self.taus.iter().enumerate() {
             self.agents
                 .follower_rates(y, dy, i, tau, &ObserverState::default());
+            if self.agents.corrected {
+                layout::set_correction(dy, n, i, &[0.0; 2]);
+            }
         }
         dy[layout::leader_path_index(self.agents.len())] = self.agents.leader.path_rate(t);
     }

@@ -32,6 +32,7 @@ use crate::integrate::switched::Switched;
 use crate::integrate::Tolerances;
 use crate::model::{ModelParams, RobotParams};
 use crate::sim::controller::Switching;
+use crate::sim::correction::{Correction, Design, GammaSpec};
 use crate::sim::leader::LeaderTrajectory;
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
@@ -52,6 +53,10 @@ pub struct Scenario {
     pub gains: Gains,
     /// Switching function of (eq_r2_in).
     pub switching: Switching,
+    /// The paper's law (default) or the repaired design of issue 16 (not written when it is
+    /// the paper's, so the paper's scenarios serialise as before).
+    #[serde(skip_serializing_if = "Design::is_paper")]
+    pub design: Design,
     /// Initial conditions.
     pub initial: Initial,
     /// Simulated time span (s).
@@ -193,6 +198,7 @@ impl Default for Scenario {
             leader: LeaderSpec::default(),
             gains: Gains::default(),
             switching: Switching::Tanh { epsilon: 0.01 },
+            design: Design::Paper,
             initial: Initial::RandomX {
                 scale: 3.0,
                 seed: 1,
@@ -254,6 +260,7 @@ pub struct Checked {
 pub struct Prepared {
     scenario: Scenario,
     checked: Arc<Checked>,
+    correction: Option<Correction>,
 }
 
 impl Prepared {
@@ -267,6 +274,12 @@ impl Prepared {
     #[must_use]
     pub fn checked(&self) -> &Checked {
         &self.checked
+    }
+
+    /// The repaired design's correction with γ resolved, `None` for the paper's design.
+    #[must_use]
+    pub fn correction(&self) -> Option<Correction> {
+        self.correction
     }
 
     /// The scenario changed by `change`, checked again. The parsed graph, the models and the
@@ -287,9 +300,11 @@ impl Prepared {
             return scenario.prepare();
         }
         scenario.check_fields(&self.checked.ids)?;
+        let correction = scenario.resolve_design(&self.checked.graph)?;
         Ok(Prepared {
             scenario,
             checked: Arc::clone(&self.checked),
+            correction,
         })
     }
 }
@@ -383,8 +398,10 @@ impl Scenario {
         };
         self.check_fields(&ids)?;
         let proof_p = ProofP::choose(&graph).map_err(|e| invalid("graph", e.to_string()))?;
+        let correction = self.resolve_design(&graph)?;
         Ok(Prepared {
             scenario: self.clone(),
+            correction,
             checked: Arc::new(Checked {
                 ids,
                 graph,
@@ -413,6 +430,33 @@ impl Scenario {
             "output.converged_threshold",
             self.output.converged_threshold,
         )
+    }
+
+    /// The repaired design's correction: γ checked (finite, > 0) or proposed for `graph` and
+    /// κ by (rp-09), the saturation checked (finite, > 0).
+    fn resolve_design(
+        &self,
+        graph: &elsync_gains::Graph,
+    ) -> Result<Option<Correction>, ScenarioError> {
+        let Design::Repaired { gamma, saturation } = self.design else {
+            return Ok(None);
+        };
+        if let Some(c) = saturation {
+            positive("design.saturation", c)?;
+        }
+        let gamma = match gamma {
+            GammaSpec::Value(g) => {
+                positive("design.gamma", g)?;
+                g
+            }
+            GammaSpec::Auto(_) => {
+                let m = elsync_gains::matrices::GraphMatrices::new(graph);
+                elsync_gains::repair::propose(&m, self.gains.kappa)
+                    .map_err(|e| invalid("design.gamma", e.to_string()))?
+                    .gamma
+            }
+        };
+        Ok(Some(Correction { gamma, saturation }))
     }
 
     fn check_gains(&self) -> Result<(), ScenarioError> {

@@ -1,0 +1,327 @@
+//! The repaired design of issue 16 (`docs/repaired_design.md`, rp-01…rp-12) in the closed
+//! loop: convergence of q_i → q₀ on the paper's example, the outer loop's rate (rp-07), seeded
+//! random graphs, the paper's design unchanged, the sampled mode, and the scenario checks.
+//!
+//! The tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which the position
+//! error stops decaying (design doc §5): the convergence thresholds below are stated against it.
+
+use elsync::integrate::Tolerances;
+use elsync::sim::controller::{Controller, NeighbourMessages, Sensed};
+use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::run::{self, Run};
+use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
+use elsync_gains::Gains;
+use rand::{Rng, SeedableRng};
+
+/// The repaired design with the proposed γ (rp-09) and saturation 0.5 rad (rp-12).
+fn repaired() -> Design {
+    Design::Repaired {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        saturation: Some(0.5),
+    }
+}
+
+/// DoPri5 at rtol 1e-6: the closed loop's error control (the tail errors are ~1e-2, far above
+/// the integration error).
+fn dopri5() -> Mode {
+    Mode::Continuous {
+        integrator: Integrator::Dopri5(Tolerances {
+            rtol: 1e-6,
+            atol: 1e-8,
+            max_steps: 10_000_000,
+        }),
+    }
+}
+
+/// The paper's example with k_c2 = 40, tanh ε = 0.01 (the default), 30 s.
+fn paper_example(design: Design) -> Scenario {
+    Scenario {
+        gains: Gains {
+            kc2: 40.0,
+            ..Gains::default()
+        },
+        horizon: 30.0,
+        design,
+        mode: dopri5(),
+        ..Default::default()
+    }
+}
+
+/// Per follower, max over the last tenth of ‖q_i − q₀‖ (rad).
+fn position_tails(r: &Run) -> Vec<f64> {
+    r.summary
+        .agents
+        .iter()
+        .map(|a| a.errors["position"].tail_max)
+        .collect()
+}
+
+fn peak_torque(r: &Run) -> f64 {
+    r.summary
+        .agents
+        .iter()
+        .map(|a| a.peak_torque)
+        .fold(0.0, f64::max)
+}
+
+/// (a) Every follower's position error over the last tenth ≤ 1e-2 rad, the issue's target with
+/// ε = 0.01 (prototype: 0.0050–0.0091).
+#[test]
+fn paper_example_positions_converge() {
+    let r = run::run_scenario(&paper_example(repaired())).unwrap();
+    let tails = position_tails(&r);
+    println!(
+        "repaired: position tails {tails:?}, peak torque {}",
+        peak_torque(&r)
+    );
+    assert!(tails.iter().all(|&e| e <= 1e-2), "{tails:?}");
+}
+
+/// (b) The measured decay rate of max_i |q_i1 − q_01| is within a factor 2 of the predicted
+/// γ·min Re λ(L+B) (rp-07; prototype: 0.91 against 1.03). The fit is least squares on ln e over
+/// [2 s, first time e < 5e-2]: after the initial transient, above 5× the tanh floor.
+#[test]
+fn outer_loop_rate_matches_prediction() {
+    let prepared = paper_example(repaired()).prepare().unwrap();
+    let gamma = prepared.correction().unwrap().gamma;
+    let m = elsync_gains::matrices::GraphMatrices::new(&prepared.checked().graph);
+    let min_re = elsync_gains::repair::outer_spectrum(&m).unwrap().min_re;
+    let predicted = gamma * min_re;
+    let r = run::run(&prepared).unwrap();
+    let s = &r.series;
+    let e: Vec<(f64, f64)> =
+        s.t.values
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                let q01 = s.leader.q.values[k][0];
+                let worst = s
+                    .followers
+                    .iter()
+                    .map(|f| (f.q.values[k][0] - q01).abs())
+                    .fold(0.0, f64::max);
+                (t, worst)
+            })
+            .collect();
+    let window: Vec<(f64, f64)> = e
+        .iter()
+        .filter(|&&(t, _)| t >= 2.0)
+        .take_while(|&&(_, v)| v >= 5e-2)
+        .map(|&(t, v)| (t, v.ln()))
+        .collect();
+    assert!(window.len() > 100, "window too short: {}", window.len());
+    let measured = -slope(&window);
+    println!(
+        "gamma {gamma}, predicted rate {predicted}, measured {measured} over [{}, {}] s",
+        window[0].0,
+        window.last().unwrap().0
+    );
+    let ratio = measured / predicted;
+    assert!((0.5..=2.0).contains(&ratio), "ratio {ratio}");
+}
+
+/// Least-squares slope of y over t.
+fn slope(p: &[(f64, f64)]) -> f64 {
+    let n = p.len() as f64;
+    let (mt, my) = p
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(t, y)| (a + t / n, b + y / n));
+    let (sty, stt) = p.iter().fold((0.0, 0.0), |(a, b), &(t, y)| {
+        (a + (t - mt) * (y - my), b + (t - mt) * (t - mt))
+    });
+    sty / stt
+}
+
+/// (d) The paper's design on the same scenario keeps its q₁ offsets (the defect being
+/// repaired: some follower ends ≥ 0.1 rad away), and `{"kind": "paper"}` is bit for bit the
+/// default.
+#[test]
+fn paper_design_unchanged_keeps_offsets() {
+    let r = run::run_scenario(&paper_example(Design::Paper)).unwrap();
+    let tails = position_tails(&r);
+    println!(
+        "paper: position tails {tails:?}, peak torque {}",
+        peak_torque(&r)
+    );
+    assert!(tails.iter().any(|&e| e >= 0.1), "{tails:?}");
+    let explicit: Scenario = serde_json::from_str(r#"{"design": {"kind": "paper"}}"#).unwrap();
+    let short = |s: Scenario| {
+        run::run_scenario(&Scenario { horizon: 0.5, ..s })
+            .unwrap()
+            .final_state
+    };
+    assert_eq!(short(explicit), short(Scenario::default()));
+}
+
+/// (e) The sampled mode (h = 1e-3, plant RK4 step 1e-4) with the repair: observed tails
+/// 0.042–0.072 rad, NOT the continuous run's ≤ 1e-2 (with ε = 0.01, h·k_c3/ε·λ(L+B) ~ 1, see
+/// `sim_modes.rs`: the sampled tanh layer, not the correction, is the suspect; not analysed).
+/// Pinned: every tail < 0.1 rad, far below the paper's design's offsets (≥ 0.2 rad).
+#[test]
+fn sampled_repaired_converges() {
+    let s = Scenario {
+        mode: Mode::Sampled {
+            h: 1e-3,
+            dt: 1e-4,
+            noise_std: 0.0,
+            quantum: 0.0,
+            seed: 0,
+        },
+        ..paper_example(repaired())
+    };
+    let r = run::run_scenario(&s).unwrap();
+    let tails = position_tails(&r);
+    println!("sampled repaired: position tails {tails:?}");
+    assert!(tails.iter().all(|&e| e < 0.1), "{tails:?}");
+}
+
+/// (f) Output feedback: the correction rate is a function of what the controller sensed (from
+/// a `Measurement`: positions and P) and of the messages only.
+#[test]
+fn correction_takes_only_measurements_and_messages() {
+    let _: fn(&Controller, &Sensed, &NeighbourMessages) -> [f64; 2] = Controller::correction_rate;
+}
+
+/// A seeded random case: `n` followers (3–10), a random spanning tree from the leader plus
+/// extra edges (probability 0.15), q(0) ∈ U[−π, π]², q̇(0) ∈ U[−1, 1]², x̂(0) = ẑ(0) = 0;
+/// arms identical or ±20 % per physical parameter.
+fn random_case(seed: u64, heterogeneous: bool) -> Scenario {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let n = rng.random_range(3..=10usize);
+    let mut edges = Vec::new();
+    for k in 1..=n {
+        let parent = rng.random_range(0..k);
+        edges.push((parent, k));
+    }
+    for from in 1..=n {
+        for to in 1..=n {
+            if from != to && !edges.contains(&(from, to)) && rng.random_bool(0.15) {
+                edges.push((from, to));
+            }
+        }
+    }
+    let graph = serde_json::json!({
+        "leader": "0",
+        "followers": (1..=n).map(|k| k.to_string()).collect::<Vec<_>>(),
+        "edges": edges.iter().map(|&(f, t)| serde_json::json!(
+            {"from": f.to_string(), "to": t.to_string(), "weight": 1.0})).collect::<Vec<_>>(),
+    });
+    let pi = std::f64::consts::PI;
+    let mut agents = std::collections::BTreeMap::new();
+    let mut robots = std::collections::BTreeMap::new();
+    for k in 1..=n {
+        let q = [rng.random_range(-pi..pi), rng.random_range(-pi..pi)];
+        let qd = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+        let initial = AgentInitial {
+            q,
+            qd,
+            xhat: Some([0.0; 2]),
+            zhat: [0.0; 2],
+        };
+        agents.insert(k.to_string(), initial);
+        if heterogeneous {
+            let mut r = elsync::model::RobotParams::paper();
+            let mut vary = |v: &mut f64| *v *= rng.random_range(0.8..1.2);
+            for v in [
+                &mut r.m1, &mut r.m2, &mut r.l1, &mut r.l2, &mut r.lc1, &mut r.lc2, &mut r.j1,
+                &mut r.j2,
+            ] {
+                vary(v);
+            }
+            robots.insert(k.to_string(), r);
+        }
+    }
+    let mut s = Scenario {
+        graph,
+        robots,
+        initial: Initial::Explicit { agents },
+        gains: Gains {
+            kc2: 40.0,
+            ..Gains::default()
+        },
+        design: repaired(),
+        mode: dopri5(),
+        ..Default::default()
+    };
+    s.horizon = horizon_for(&s);
+    s
+}
+
+/// max(20 s, 12 / (γ min Re λ(L+B))): long enough for the predicted outer-loop decay (rp-07)
+/// to reach e^{−12} of the initial error (the rule rp-09 gives a rate 0.8κ ≈ 1.03/s unless
+/// its fast-mode limit 12κ/max|λ| binds, on dense graphs).
+fn horizon_for(s: &Scenario) -> f64 {
+    let prepared = s.prepare().unwrap();
+    let m = elsync_gains::matrices::GraphMatrices::new(&prepared.checked().graph);
+    let rate = elsync_gains::repair::propose(&m, s.gains.kappa)
+        .unwrap()
+        .predicted_rate;
+    (12.0 / rate).max(20.0)
+}
+
+/// The worst follower's position tail of each of `cases` random cases (seeds 1000 + k).
+fn random_tails(cases: u64, heterogeneous: bool) -> Vec<f64> {
+    let run_one = move |k: u64| {
+        let r = run::run_scenario(&random_case(1000 + k, heterogeneous)).unwrap();
+        position_tails(&r).into_iter().fold(0.0, f64::max)
+    };
+    let (even, odd): (Vec<u64>, Vec<u64>) = (0..cases).partition(|k| k % 2 == 0);
+    let other = std::thread::spawn(move || odd.into_iter().map(run_one).collect::<Vec<_>>());
+    let mut tails: Vec<f64> = even.into_iter().map(run_one).collect();
+    tails.extend(other.join().unwrap());
+    tails
+}
+
+/// (c) 50 seeded random cases with identical arms: every follower's position error over the
+/// last tenth of the horizon ([`horizon_for`]) ≤ 2e-2 rad except the pinned [`KNOWN_ABOVE`] (twice the tanh floor ~1e-2, which oscillates between ~1e-3
+/// and ~1e-2; the prototype's worst identical case ended at 1.01e-2).
+#[test]
+fn random_identical_arms_converge() {
+    let tails = random_tails(50, false);
+    let worst = tails.iter().copied().fold(0.0, f64::max);
+    println!("identical arms: worst tail {worst}, tails {tails:?}");
+    let above: Vec<u64> = (0..50).filter(|&k| tails[k as usize] > 2e-2).collect();
+    assert_eq!(above, KNOWN_ABOVE, "{tails:?}");
+}
+
+/// Seed 1000 + 11 ends at 2.6e-2 rad (2.4e-2 with a 20 s horizon: it is not decaying further),
+/// above the 2e-2 threshold; not analysed yet (a residual that grows with the graph, or a
+/// case that does not converge). Pinned so that any change is noticed.
+const KNOWN_ABOVE: &[u64] = &[11];
+
+/// (c) Heterogeneous arms (±20 %) are known not to converge with this design (rp-11: a forcing
+/// ∝ the leader's velocity). Pinned verdict, so that a fix is noticed: every run completes
+/// (the simulator stops a diverging run with an error) with a bounded residual (< 100 rad; the
+/// q₁ error is not wrapped, observed up to 14 rad) and every case ends above 1e-2 (observed:
+/// 20 of 20, 0.19–14 rad).
+#[test]
+fn random_heterogeneous_arms_pinned_verdict() {
+    let tails = random_tails(20, true);
+    let above = tails.iter().filter(|&&e| e > 1e-2).count();
+    println!(
+        "heterogeneous arms: {above} of {} above 1e-2, tails {tails:?}",
+        tails.len()
+    );
+    assert!(tails.iter().all(|&e| e < 100.0), "{tails:?}");
+    assert_eq!(above, tails.len(), "{tails:?}");
+}
+
+/// Bad designs are rejected naming the field.
+#[test]
+fn bad_design_fields_are_named() {
+    let err = |json: &str| {
+        let s: Scenario = serde_json::from_str(json).unwrap();
+        s.prepare().unwrap_err().to_string()
+    };
+    let g = err(r#"{"design": {"kind": "repaired", "gamma": -1.0, "saturation": 0.5}}"#);
+    assert!(g.contains("design.gamma"), "{g}");
+    let c = err(r#"{"design": {"kind": "repaired", "gamma": 2.0, "saturation": 0.0}}"#);
+    assert!(c.contains("design.saturation"), "{c}");
+    let unknown = serde_json::from_str::<Scenario>(
+        r#"{"design": {"kind": "repaired", "gamma": 2.0, "beta": 1.0}}"#,
+    );
+    assert!(unknown.is_err());
+    let word =
+        serde_json::from_str::<Scenario>(r#"{"design": {"kind": "repaired", "gamma": "fast"}}"#);
+    assert!(word.is_err());
+}
