@@ -16,6 +16,7 @@ use elsync::integrate::switched::Switched;
 use elsync::integrate::Tolerances;
 use elsync::sim::controller::Switching;
 use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
+use elsync::sim::correction::{Auto, Design, GammaSpec};
 use serde_json::Value;
 
 const KNOWN: [&str; 19] = [
@@ -229,6 +230,21 @@ fn every_variant_of_the_scenario_types_validates() {
         },
         ..Scenario::default()
     });
+    for design in [
+        Design::Repaired {
+            gamma: GammaSpec::Auto(Auto::Auto),
+            saturation: Some(0.5),
+        },
+        Design::Repaired {
+            gamma: GammaSpec::Value(2.0),
+            saturation: None,
+        },
+    ] {
+        variants.push(Scenario {
+            design,
+            ..Scenario::default()
+        });
+    }
     for switching in [Switching::Sign, Switching::Sat { epsilon: 0.1 }] {
         variants.push(Scenario {
             switching,
