@@ -17,8 +17,8 @@
 //! - [`plant`]: the arm, eq. (equ01), from the true state.
 //! - [`measurement`]: what a controller may read (positions; the path integral P).
 //! - [`x_map`]: x of the errata's eq. (15) and its inverse.
-//! - [`observer`]: (ob-03)/(ob-08).
-//! - [`controller`]: (cd-02)–(cd-05) and the law (eq_r2_in); messages and inboxes.
+//! - [`observer`]: the observers (ob-03)/(ob-08).
+//! - [`controller`]: the law (cd-02)–(cd-05), (eq_r2_in); messages and inboxes.
 //! - [`correction`]: the repaired design of issue 16 (rp-01…rp-12), the correction w.
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
