@@ -201,9 +201,13 @@ pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
         });
     }
     let analysis = GraphAnalysis::with_extra(&graph, request.p.extra())?;
-    Ok(Report::new(
-        &source, &graph, &analysis, &gains, zbar0, request,
-    ))
+    let repair = RepairInfo::from(elsync_gains::repair::propose(
+        &analysis.matrices,
+        gains.kappa,
+    )?);
+    let mut report = Report::new(&source, &graph, &analysis, &gains, zbar0, request);
+    report.repair = repair;
+    Ok(report)
 }
 
 fn zbar0_from(zbar0: Option<f64>) -> Result<f64, GainsError> {
@@ -261,6 +265,35 @@ pub struct Report {
     pub improvement: Option<Improvement>,
     /// What the decay rate of the theorem means.
     pub rate_note: &'static str,
+    /// The repaired design's proposed γ (issue 16, rp-09) for this graph and κ.
+    pub repair: RepairInfo,
+}
+
+/// The repaired design's proposal (`elsync_gains::repair::propose`, rp-07, rp-09).
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct RepairInfo {
+    /// min Re λ(L+B) (exact, or a lower bound when `exact` is false).
+    pub min_re_lambda: f64,
+    /// max |λ(L+B)| (exact, or an upper bound when `exact` is false).
+    pub max_abs_lambda: f64,
+    /// Whether both come from the dense eigenvalues.
+    pub exact: bool,
+    /// γ = min(0.8 κ / min Re λ, 12 κ / max |λ|) (rp-09).
+    pub gamma: f64,
+    /// γ · min Re λ(L+B) (1/s), the reduced outer loop's rate (rp-07).
+    pub predicted_rate: f64,
+}
+
+impl From<elsync_gains::repair::RepairGain> for RepairInfo {
+    fn from(r: elsync_gains::repair::RepairGain) -> Self {
+        Self {
+            min_re_lambda: r.spectrum.min_re,
+            max_abs_lambda: r.spectrum.max_abs,
+            exact: r.spectrum.exact,
+            gamma: r.gamma,
+            predicted_rate: r.predicted_rate,
+        }
+    }
 }
 
 /// The graph's ids and size.
@@ -416,6 +449,7 @@ impl Report {
             p,
             improvement,
             rate_note: RATE_NOTE,
+            repair: RepairInfo::default(),
         }
     }
 }

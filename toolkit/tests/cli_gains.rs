@@ -255,3 +255,37 @@ fn p_all_reports_three_choices_and_the_corrected_p_gives_a_bound() {
     assert_eq!(v["p"][1]["q_positive_definite"], true);
     assert!(v["p"][1]["kc2_bound"].as_f64().unwrap() > 0.0);
 }
+
+/// The repaired design's γ (rp-09) for the paper's graph: min Re λ(L+B) is the smallest real
+/// root of (2 − λ)(1 − λ)³ − 1 (design doc §3), found here by bisection on [0, 0.5]
+/// independently of the eigen-solver; γ = 0.8 κ / min Re λ (the first term binds: 12κ/max|λ|
+/// is 6.49). Tolerance 1e-9 relative: bisection to 1e-15 against a dense eigen-solver.
+#[test]
+fn json_proposes_the_repairs_gamma() {
+    let out = elsync(&["gains", "--json"]);
+    assert_eq!(out.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["repair"];
+    let p = |l: f64| (2.0 - l) * (1.0 - l).powi(3) - 1.0;
+    let (mut lo, mut hi) = (0.0, 0.5);
+    while hi - lo > 1e-15 {
+        let mid = 0.5 * (lo + hi);
+        if p(lo) * p(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let min_re = 0.5 * (lo + hi);
+    let kappa = v["kappa"]["value"].as_f64().unwrap();
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(
+        rel(r["min_re_lambda"].as_f64().unwrap(), min_re) < 1e-9,
+        "{r}"
+    );
+    assert!(
+        rel(r["gamma"].as_f64().unwrap(), 0.8 * kappa / min_re) < 1e-9,
+        "{r}"
+    );
+    assert_eq!(r["exact"], serde_json::Value::Bool(true));
+}

@@ -15,8 +15,8 @@ use elsync::gains_report::{report, GainsRequest, GraphInput, PSelection};
 use elsync::integrate::switched::Switched;
 use elsync::integrate::Tolerances;
 use elsync::sim::controller::Switching;
-use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
 use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
 use serde_json::Value;
 
 const KNOWN: [&str; 19] = [

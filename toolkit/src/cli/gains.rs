@@ -216,6 +216,16 @@ fn table(report: &Report) -> String {
         );
     }
     let _ = writeln!(out, "\nrate: {}", report.rate_note);
+    let r = &report.repair;
+    let _ = writeln!(
+        out,
+        "repaired design (issue 16): γ = {} (rp-09), predicted rate γ·min Re λ(L+B) = {} 1/s; min Re λ = {}, max |λ| = {}{}",
+        num(r.gamma),
+        num(r.predicted_rate),
+        num(r.min_re_lambda),
+        num(r.max_abs_lambda),
+        if r.exact { "" } else { " (bounds)" }
+    );
     out.trim_end().to_string()
 }
 
