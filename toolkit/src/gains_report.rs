@@ -167,6 +167,42 @@ pub enum GainsError {
     /// A numerical step failed on valid input.
     #[error("internal: {0}")]
     Compute(#[from] ComputeError),
+    /// A gain is larger than [`GAIN_LIMIT`], beyond which the report's numbers overflow.
+    #[error("gain `{name}` (--{name}) = {value:e} exceeds the limit {GAIN_LIMIT:e}")]
+    GainTooLarge {
+        /// The gain's field name (and CLI flag).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A number of the report came out NaN or infinite (never written out).
+    #[error("the report's `{field}` is not finite for these gains: {value}")]
+    NonFinite {
+        /// Which number.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// The largest gain (κ, k_c1, k_c2, k_c3, k_o1, k_o2) a report accepts: κ² and the α's stay
+/// far from overflow below it, and no tuning needs a gain near it.
+pub const GAIN_LIMIT: f64 = 1e6;
+
+/// Every gain must be at most [`GAIN_LIMIT`].
+fn check_gain_limits(gains: &Gains) -> Result<(), GainsError> {
+    let named = [
+        ("kappa", gains.kappa),
+        ("kc1", gains.kc1),
+        ("kc2", gains.kc2),
+        ("kc3", gains.kc3),
+        ("ko1", gains.ko1),
+        ("ko2", gains.ko2),
+    ];
+    match named.into_iter().find(|(_, v)| v.abs() > GAIN_LIMIT) {
+        Some((name, value)) => Err(GainsError::GainTooLarge { name, value }),
+        None => Ok(()),
+    }
 }
 
 impl GainsError {
@@ -174,7 +210,7 @@ impl GainsError {
     #[must_use]
     pub fn kind(&self) -> ErrorKind {
         match self {
-            GainsError::Compute(_) => ErrorKind::Internal,
+            GainsError::Compute(_) | GainsError::NonFinite { .. } => ErrorKind::Internal,
             _ => ErrorKind::Input,
         }
     }
@@ -188,6 +224,7 @@ impl GainsError {
 pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
     let gains = request.gains;
     gains.validate()?;
+    check_gain_limits(&gains)?;
     let zbar0 = zbar0_from(request.zbar0)?;
     let (source, topology) = load(request.graph)?;
     let graph = topology.validate().map_err(|error| GainsError::Topology {
@@ -201,9 +238,9 @@ pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
         });
     }
     let analysis = GraphAnalysis::with_extra(&graph, request.p.extra())?;
-    Ok(Report::new(
-        &source, &graph, &analysis, &gains, zbar0, request,
-    ))
+    let report = Report::new(&source, &graph, &analysis, &gains, zbar0, request);
+    report.check_finite()?;
+    Ok(report)
 }
 
 fn zbar0_from(zbar0: Option<f64>) -> Result<f64, GainsError> {
@@ -261,6 +298,75 @@ pub struct Report {
     pub improvement: Option<Improvement>,
     /// What the decay rate of the theorem means.
     pub rate_note: &'static str,
+}
+
+impl Report {
+    /// Every computed number must be finite (the JSON schema has no NaN or ∞).
+    fn check_finite(&self) -> Result<(), GainsError> {
+        let mut numbers: Vec<(&'static str, f64)> = vec![
+            ("sigma_max", self.sigma_max),
+            ("kappa.optimal", self.kappa.optimal),
+            ("kappa.g", self.kappa.g),
+            ("zbar0", self.zbar0),
+        ];
+        numbers.extend(self.h.iter().map(|x| ("h", *x)));
+        for b in &self.p {
+            b.numbers(&mut numbers);
+        }
+        if let Some(i) = &self.improvement {
+            numbers.extend([
+                ("improvement.kc2_bound_lemma2", i.kc2_bound_lemma2),
+                ("improvement.kc2_bound_optimal", i.kc2_bound_optimal),
+                ("improvement.relative_reduction", i.relative_reduction),
+            ]);
+        }
+        match numbers.into_iter().find(|(_, v)| !v.is_finite()) {
+            Some((field, value)) => Err(GainsError::NonFinite { field, value }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl PBlock {
+    /// The block's computed numbers, named by their JSON field.
+    fn numbers(&self, out: &mut Vec<(&'static str, f64)>) {
+        out.extend(self.p.iter().map(|x| ("p.p", *x)));
+        out.extend([
+            ("p.lambda_max_p", self.lambda_max_p),
+            ("p.lambda_min_q", self.lambda_min_q),
+        ]);
+        let optional = [
+            ("p.ratio", self.ratio),
+            ("p.kc2_bound", self.kc2_bound),
+            (
+                "p.kc2_bound_at_optimal_kappa",
+                self.kc2_bound_at_optimal_kappa,
+            ),
+            ("p.kc2_margin", self.kc2_margin),
+            ("p.varpi", self.varpi),
+            ("p.alpha_bar", self.alpha_bar),
+            (
+                "p.varpi_interval.low",
+                self.varpi_interval.as_ref().map(|i| i.low),
+            ),
+            (
+                "p.varpi_interval.high",
+                self.varpi_interval.as_ref().map(|i| i.high),
+            ),
+        ];
+        out.extend(optional.into_iter().filter_map(|(n, v)| v.map(|v| (n, v))));
+        if let Some(a) = &self.alphas {
+            out.extend([
+                ("p.alphas.alpha1", a.alpha1),
+                ("p.alphas.alpha2", a.alpha2),
+                ("p.alphas.alpha3", a.alpha3),
+                ("p.alphas.alpha4", a.alpha4),
+            ]);
+        }
+        if let Some(q) = &self.q_spectrum {
+            out.extend(q.iter().map(|x| ("p.q_spectrum", *x)));
+        }
+    }
 }
 
 /// The graph's ids and size.

@@ -45,8 +45,19 @@ pub fn read_json<T: DeserializeOwned>(file: &Path) -> Result<T, InputError> {
 /// Deserialises `text`, naming `file` in the error.
 ///
 /// # Errors
-/// [`InputError::Json`] with the line and column of the first problem.
+/// [`InputError::Json`] with the line and column of the first problem (a leading byte order
+/// mark is named as such).
 pub fn parse_json<T: DeserializeOwned>(text: &str, file: &Path) -> Result<T, InputError> {
+    if text.starts_with('\u{feff}') {
+        return Err(InputError::Json {
+            file: file.to_path_buf(),
+            line: 1,
+            column: 1,
+            message: "the file starts with a UTF-8 byte order mark (BOM), which JSON does not \
+                      allow; save it without the BOM"
+                .into(),
+        });
+    }
     serde_json::from_str(text).map_err(|e| InputError::Json {
         file: file.to_path_buf(),
         line: e.line(),
@@ -81,6 +92,12 @@ mod tests {
             other => panic!("unexpected {other:?}"),
         }
         assert!(err.to_string().starts_with("p.json:2:10: "), "{err}");
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_named() {
+        let err = parse_json::<Point>("\u{feff}{\"x\": 1}", Path::new("p.json")).unwrap_err();
+        assert!(err.to_string().contains("byte order mark"), "{err}");
     }
 
     #[test]

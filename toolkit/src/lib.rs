@@ -40,6 +40,7 @@
 //! - [`gains_report`]: the report of `elsync gains` (the same for the CLI and Python).
 //! - `report` (feature `report`): the HTML report of `elsync report`.
 //! - [`input`]: reading JSON input with file, line and column in errors.
+//! - [`output`]: writing an output directory's files all together or not at all.
 //! - [`error`]: [`error::ErrorKind`], what kind of failure a library error is.
 
 pub mod error;
@@ -47,6 +48,7 @@ pub mod gains_report;
 pub mod input;
 pub mod integrate;
 pub mod model;
+pub mod output;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod sim;

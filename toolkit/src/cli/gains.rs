@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     graph: Option<PathBuf>,
     /// κ > 1 of eq. (cd-02), or `auto` for the κ minimising the k_c2 bound
-    #[arg(long, value_name = "K|auto", default_value = "auto", value_parser = parse_kappa)]
+    #[arg(long, value_name = "K|auto", default_value = "auto", value_parser = parse_kappa, allow_negative_numbers = true)]
     kappa: Kappa,
     /// k_c1 > 0
     #[arg(
@@ -127,8 +127,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         }
         false => table(&report),
     };
-    println!("{text}");
-    Ok(())
+    super::print(&format!("{text}\n"))
 }
 
 /// Formats a number compactly for the table.

@@ -26,6 +26,44 @@ pub enum CliError {
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
+    /// The `--out` directory cannot be created or written (the user's path).
+    #[error("--out {}: {message}", dir.display())]
+    OutDir {
+        /// The directory the user named.
+        dir: std::path::PathBuf,
+        /// What failed.
+        message: String,
+    },
+}
+
+/// Writes `text` to stdout. A closed pipe (`elsync … | head`) is not an error: the reader
+/// has all it wants, so the command ends quietly with success; any other failure (a full
+/// disk) is [`CliError::Output`].
+///
+/// # Errors
+/// [`CliError::Output`] if stdout cannot be written for another reason than a closed pipe.
+pub fn print(text: &str) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::Output(format!("stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `text` with control characters (other than newline) escaped as `\u{..}`, so that an id
+/// or key from a file cannot drive the terminal when an error message echoes it.
+#[must_use]
+pub fn escape_controls(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            '\n' => c.to_string(),
+            c if c.is_control() => c.escape_unicode().to_string(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 impl CliError {
@@ -37,6 +75,7 @@ impl CliError {
             CliError::Simulation(e) => e.kind(),
             CliError::Report(e) => e.kind(),
             CliError::Output(_) => ErrorKind::Internal,
+            CliError::OutDir { .. } => ErrorKind::Input,
         }
     }
 

@@ -60,6 +60,8 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let result = report::generate(&scenario, &config, || bar.inc(1));
     bar.finish_and_clear();
     result?.write(&args.out)?;
-    println!("wrote {}", args.out.join("index.html").display());
-    Ok(())
+    super::print(&format!(
+        "wrote {}\n",
+        args.out.join("index.html").display()
+    ))
 }

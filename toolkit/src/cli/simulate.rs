@@ -40,21 +40,20 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let json =
         serde_json::to_string_pretty(&run.summary).map_err(|e| CliError::Output(e.to_string()))?;
     if let Some(dir) = &args.out {
-        let write = |name: &str, text: &str| {
-            std::fs::write(dir.join(name), text)
-                .map_err(|e| CliError::Output(format!("{}: {e}", dir.join(name).display())))
-        };
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Output(format!("{}: {e}", dir.display())))?;
-        write("summary.json", &json)?;
-        write("timeseries.csv", &run.series.to_csv())?;
+        let csv = run.series.to_csv();
+        let files: [(&str, &[u8]); 2] = [
+            ("summary.json", json.as_bytes()),
+            ("timeseries.csv", csv.as_bytes()),
+        ];
+        elsync::output::write_all(dir, &files).map_err(|e| CliError::OutDir {
+            dir: dir.clone(),
+            message: e.to_string(),
+        })?;
     }
-    if args.json {
-        println!("{json}");
-    } else {
-        print!("{}", table(&run.summary));
+    match args.json {
+        true => super::print(&format!("{json}\n")),
+        false => super::print(&table(&run.summary)),
     }
-    Ok(())
 }
 
 /// The summary as plain text.

@@ -54,7 +54,7 @@ pub enum ReportError {
         /// plotters' message.
         detail: String,
     },
-    /// The output directory could not be written.
+    /// The output directory could not be written (the user's `--out`: bad input).
     #[error("cannot write {path}: {detail}")]
     Write {
         /// The file.
@@ -65,11 +65,11 @@ pub enum ReportError {
 }
 
 impl ReportError {
-    /// Bad input when the user's scenario is at fault, else internal.
+    /// Bad input when the user's scenario or output directory is at fault, else internal.
     #[must_use]
     pub fn kind(&self) -> ErrorKind {
         match self {
-            ReportError::Scenario(_) => ErrorKind::Input,
+            ReportError::Scenario(_) | ReportError::Write { .. } => ErrorKind::Input,
             ReportError::Simulate(e) => e.kind(),
             _ => ErrorKind::Internal,
         }
@@ -93,21 +93,20 @@ pub struct Report {
 }
 
 impl Report {
-    /// Writes every file into `dir` (created if needed).
+    /// Writes every file into `dir` (created if needed), all or none ([`crate::output`]).
     ///
     /// # Errors
     /// [`ReportError::Write`] naming the file.
     pub fn write(&self, dir: &Path) -> Result<(), ReportError> {
-        let fail = |path: &Path, e: std::io::Error| ReportError::Write {
-            path: path.display().to_string(),
-            detail: e.to_string(),
-        };
-        std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
-        for (name, text) in &self.files {
-            let path = dir.join(name);
-            std::fs::write(&path, text).map_err(|e| fail(&path, e))?;
-        }
-        Ok(())
+        let files: Vec<(&str, &[u8])> = self
+            .files
+            .iter()
+            .map(|(name, text)| (name.as_str(), text.as_bytes()))
+            .collect();
+        crate::output::write_all(dir, &files).map_err(|e| ReportError::Write {
+            path: e.path.display().to_string(),
+            detail: e.source.to_string(),
+        })
     }
 }
 

@@ -313,7 +313,11 @@ fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
 /// An adaptive integrator's rtol and atol must be finite and > 0.
 fn check_tolerances(tol: &Tolerances) -> Result<(), ScenarioError> {
     positive("mode.integrator.rtol", tol.rtol)?;
-    positive("mode.integrator.atol", tol.atol)
+    positive("mode.integrator.atol", tol.atol)?;
+    match tol.max_steps {
+        0 => Err(invalid("mode.integrator.max_steps", "must be ≥ 1, got 0")),
+        _ => Ok(()),
+    }
 }
 
 /// `v` must be finite and ≥ 0.
@@ -334,13 +338,99 @@ fn finite(field: &str, v: &[f64]) -> Result<(), ScenarioError> {
     }
 }
 
+/// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale): two
+/// orders below the divergence threshold [`crate::sim::run::BLOW_UP`].
+pub const INITIAL_LIMIT: f64 = 1e6;
+
+/// The most integration steps a fixed-step run (RK4 `dt`, sampled `dt`) may need.
+pub const MAX_STEPS: f64 = 1e8;
+
+/// The most rows the time series (CSV) of a run may have.
+pub const MAX_CSV_ROWS: f64 = 1e7;
+
+/// `given` (the file's JSON) against `kept` (the parsed scenario written back): where
+/// `kept` has an object, `given` must have one, and every key of it must be kept.
+fn same_shape(
+    given: &serde_json::Value,
+    kept: &serde_json::Value,
+    path: &str,
+) -> Result<(), ScenarioError> {
+    use serde_json::Value;
+    let name = |key: &str| match path {
+        "" => key.to_string(),
+        _ => format!("{path}.{key}"),
+    };
+    match (given, kept) {
+        (Value::Object(g), Value::Object(k)) => {
+            for (key, value) in g {
+                match k.get(key) {
+                    Some(kept_value) => same_shape(value, kept_value, &name(key))?,
+                    None => return Err(invalid(name(key), "unknown field for this kind")),
+                }
+            }
+            Ok(())
+        }
+        (_, Value::Object(_)) => Err(invalid(
+            if path.is_empty() { "(scenario)" } else { path },
+            format!("expected an object, got {given}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The steps or rows `span / step` would need must stay within `limit`.
+fn within(field: &str, what: &str, span: f64, step: f64, limit: f64) -> Result<(), ScenarioError> {
+    let count = (span / step).ceil();
+    if count <= limit {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            format!("{span} s / {step} s needs {count:e} {what}, more than the limit {limit:e}"),
+        ))
+    }
+}
+
+/// Every entry of `v` must be at most [`INITIAL_LIMIT`] in magnitude.
+fn bounded(field: &str, v: &[f64]) -> Result<(), ScenarioError> {
+    finite(field, v)?;
+    match v.iter().any(|x| x.abs() > INITIAL_LIMIT) {
+        true => Err(invalid(
+            field,
+            format!("entries must be at most {INITIAL_LIMIT:e} in magnitude, got {v:?}"),
+        )),
+        false => Ok(()),
+    }
+}
+
 impl Scenario {
     /// Reads a scenario file.
     ///
     /// # Errors
     /// [`ScenarioError::Input`] with file, line and column.
     pub fn read(file: &std::path::Path) -> Result<Self, ScenarioError> {
-        Ok(crate::input::read_json(file)?)
+        let text =
+            std::fs::read_to_string(file).map_err(|source| crate::input::InputError::Read {
+                file: file.to_path_buf(),
+                source,
+            })?;
+        Self::parse(&text, file)
+    }
+
+    /// Parses the scenario text of `file`, strictly: besides serde's checks (unknown keys,
+    /// types, nulls where a number is due), an array where an object is due and a key that
+    /// the scenario does not keep (such as an `epsilon` of `{"kind": "sign"}`) are refused.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Input`] with line and column, or [`ScenarioError::Invalid`] naming
+    /// the field.
+    pub fn parse(text: &str, file: &std::path::Path) -> Result<Self, ScenarioError> {
+        let scenario: Scenario = crate::input::parse_json(text, file)?;
+        let given: serde_json::Value = crate::input::parse_json(text, file)?;
+        let kept = serde_json::to_value(&scenario)
+            .map_err(|e| invalid("(scenario)", format!("cannot be serialised: {e}")))?;
+        same_shape(&given, &kept, "")?;
+        Ok(scenario)
     }
 
     /// The graph, parsed and validated by the gains crate (the format of `elsync gains`):
@@ -409,6 +499,13 @@ impl Scenario {
         positive("horizon", self.horizon)?;
         self.check_mode()?;
         positive("output.csv_interval", self.output.csv_interval)?;
+        within(
+            "output.csv_interval",
+            "CSV rows",
+            self.horizon,
+            self.output.csv_interval,
+            MAX_CSV_ROWS,
+        )?;
         positive(
             "output.converged_threshold",
             self.output.converged_threshold,
@@ -432,7 +529,10 @@ impl Scenario {
 
     fn check_initial(&self, ids: &[String]) -> Result<(), ScenarioError> {
         match &self.initial {
-            Initial::RandomX { scale, .. } => non_negative("initial.scale", *scale),
+            Initial::RandomX { scale, .. } => {
+                non_negative("initial.scale", *scale)?;
+                bounded("initial.scale", &[*scale])
+            }
             Initial::Explicit { agents } => {
                 if let Some(id) = agents.keys().find(|id| !ids.contains(id)) {
                     return Err(invalid(
@@ -445,10 +545,10 @@ impl Scenario {
                         invalid(format!("initial.agents.{id}"), "missing initial state")
                     })?;
                     let f = |name: &str| format!("initial.agents.{id}.{name}");
-                    finite(&f("q"), &a.q)?;
-                    finite(&f("qd"), &a.qd)?;
-                    finite(&f("xhat"), &a.xhat.unwrap_or_default())?;
-                    finite(&f("zhat"), &a.zhat)?;
+                    bounded(&f("q"), &a.q)?;
+                    bounded(&f("qd"), &a.qd)?;
+                    bounded(&f("xhat"), &a.xhat.unwrap_or_default())?;
+                    bounded(&f("zhat"), &a.zhat)?;
                 }
                 Ok(())
             }
@@ -459,7 +559,10 @@ impl Scenario {
         match self.mode {
             Mode::Continuous {
                 integrator: Integrator::Rk4 { dt },
-            } => positive("mode.integrator.dt", dt),
+            } => {
+                positive("mode.integrator.dt", dt)?;
+                within("mode.integrator.dt", "steps", self.horizon, dt, MAX_STEPS)
+            }
             Mode::Continuous {
                 integrator:
                     Integrator::Dopri5(tol) | Integrator::Bdf(tol) | Integrator::Esdirk34(tol),
@@ -479,6 +582,13 @@ impl Scenario {
             } => {
                 positive("mode.h", h)?;
                 positive("mode.dt", dt)?;
+                if h > self.horizon {
+                    return Err(invalid(
+                        "mode.h",
+                        format!("h = {h} must not exceed the horizon {}", self.horizon),
+                    ));
+                }
+                within("mode.dt", "steps", self.horizon, dt, MAX_STEPS)?;
                 let ratio = h / dt;
                 if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
                     return Err(invalid(
