@@ -16,7 +16,7 @@ pub mod verdicts;
 
 use std::path::Path;
 
-use elsync_gains::GraphAnalysis;
+use elsync_gains::{Extra, GraphAnalysis};
 
 use crate::error::ErrorKind;
 use crate::sim::run::{self, SimulateError};
@@ -144,7 +144,15 @@ pub fn generate(
 ) -> Result<Report, ReportError> {
     let prepared = scenario.prepare()?;
     let graph = prepared.checked().graph.clone();
-    let analysis = GraphAnalysis::new(&graph, true)?;
+    let mut analysis = GraphAnalysis::new(&graph, true)?;
+    if analysis.lemma2.constants.is_none() {
+        // Lemma 2's P gives no bound for this graph: the corrected P (Q ≻ 0 always) does.
+        let extra = Extra {
+            corrected: true,
+            optimal: true,
+        };
+        analysis = GraphAnalysis::with_extra(&graph, extra)?;
+    }
     let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
     let sweep = sweep::run(&prepared, sweep, &region, on_cell)?;

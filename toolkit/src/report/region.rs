@@ -17,7 +17,8 @@ pub const KAPPA_RANGE: (f64, f64) = (1.05, 4.0);
 /// The two P's and the scenario's gains.
 #[derive(Debug, Clone)]
 pub struct Region {
-    /// (name, constants) for Lemma 2's P, then the SDP's P.
+    /// (name, constants) for Lemma 2's P (or the corrected P where Lemma 2's Q is not
+    /// positive definite), then the SDP's P.
     pub p: [(&'static str, Constants); 2],
     /// The scenario's gain set.
     pub gains: Gains,
@@ -26,20 +27,27 @@ pub struct Region {
 }
 
 impl Region {
-    /// The constants of both P's.
+    /// The constants of both P's; where Lemma 2's P fails (its Q is not positive definite,
+    /// as for the counterexample of the gains crate's docs) the corrected P of `a` stands in.
     ///
     /// # Errors
-    /// [`ReportError::NoBound`] if a P's Q is not positive definite.
+    /// [`ReportError::NoBound`] if neither Lemma 2's nor the corrected P, or the SDP's P,
+    /// gives a bound.
     pub fn new(a: &GraphAnalysis, scenario: &Scenario, zbar0: f64) -> Result<Self, ReportError> {
         let optimal = a.optimal.as_ref().and_then(|o| o.constants);
+        let corrected = a.corrected.as_ref().and_then(|c| c.constants);
+        let first = match (a.lemma2.constants, corrected) {
+            (Some(c), _) => ("Lemma 2's P", c),
+            (None, Some(c)) => ("corrected P", c),
+            (None, None) => {
+                return Err(ReportError::NoBound {
+                    which: "Lemma 2's P",
+                })
+            }
+        };
         Ok(Region {
             p: [
-                (
-                    "Lemma 2's P",
-                    a.lemma2.constants.ok_or(ReportError::NoBound {
-                        which: "Lemma 2's P",
-                    })?,
-                ),
+                first,
                 (
                     "optimal P (SDP)",
                     optimal.ok_or(ReportError::NoBound {
@@ -111,9 +119,10 @@ impl Region {
         Ok(Figure {
             id: "fig-bound-kappa",
             caption: format!(
-                "The theorem needs k_c2 above the curve (and k_c3 > z̄₀). Minimum over κ at κ* = {:.4} for both P: {:.3} (Lemma 2's P), {:.3} (optimal P). The other gains are the scenario's (k_c1 = {}, k_o2 = {}).",
+                "The theorem needs k_c2 above the curve (and k_c3 > z̄₀). Minimum over κ at κ* = {:.4} for both P: {:.3} ({}), {:.3} (optimal P). The other gains are the scenario's (k_c1 = {}, k_o2 = {}).",
                 elsync_gains::optimal_kappa(),
                 self.bound(0, elsync_gains::optimal_kappa()),
+                self.p[0].0,
                 self.bound(1, elsync_gains::optimal_kappa()),
                 figures::short_number(self.gains.kc1),
                 figures::short_number(self.gains.ko2),
