@@ -100,7 +100,19 @@ fn parse_p(text: &str) -> Result<PSelection, String> {
 /// # Errors
 /// [`CliError`] for a bad graph file, bad gains, or a numerical failure.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let request = GainsRequest {
+    let report = gains_report::report(&request(args))?;
+    let text = match args.json {
+        true => {
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
+        }
+        false => table(&report),
+    };
+    super::print(&format!("{text}\n"))
+}
+
+/// What the report is asked for: the flags, with κ = `auto` resolved.
+pub fn request(args: &Args) -> GainsRequest<'_> {
+    GainsRequest {
         graph: args
             .graph
             .as_deref()
@@ -119,15 +131,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         kappa_auto: matches!(args.kappa, Kappa::Auto),
         zbar0: args.zbar0,
         p: args.p,
-    };
-    let report = gains_report::report(&request)?;
-    let text = match args.json {
-        true => {
-            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
-        }
-        false => table(&report),
-    };
-    super::print(&format!("{text}\n"))
+    }
 }
 
 /// Formats a number compactly for the table.
