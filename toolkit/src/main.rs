@@ -39,3 +39,90 @@ fn main() -> ExitCode {
         }
     }
 }
+
+/// Fuzzing the argument handling in-process (issue 12): random argument lists from the
+/// flags, near-misses and extreme numbers are parsed by clap and, for `elsync gains`,
+/// validated and reported on the paper's graph. No input may panic; every report is finite.
+/// `cargo test` runs 10⁴ cases, `scripts/fuzz` `ELSYNC_FUZZ_CASES`.
+#[cfg(test)]
+mod fuzz {
+    use clap::Parser as _;
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngSeed};
+
+    use super::{Cli, Command};
+
+    fn config() -> Config {
+        let cases = std::env::var("ELSYNC_FUZZ_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(10_000);
+        Config {
+            cases,
+            rng_seed: RngSeed::Fixed(12),
+            failure_persistence: None,
+            ..Config::default()
+        }
+    }
+
+    const TOKENS: &[&str] = &[
+        "gains",
+        "simulate",
+        "report",
+        "--kappa",
+        "--kc1",
+        "--kc2",
+        "--kc3",
+        "--ko1",
+        "--ko2",
+        "--zbar0",
+        "--json",
+        "--p",
+        "lemma2",
+        "corrected",
+        "auto",
+        "--grid",
+        "--out",
+        "-1",
+        "0",
+        "1",
+        "1.5",
+        "40",
+        "1e6",
+        "1e154",
+        "1e308",
+        "-1e308",
+        "nan",
+        "inf",
+        "-inf",
+        "5e-324",
+        "1e-300",
+        "--",
+        "-",
+        "--kapa",
+        "=",
+        "--kappa=2",
+        "\u{1b}[31m",
+        "",
+    ];
+
+    proptest! {
+        #![proptest_config(config())]
+
+        #[test]
+        fn arguments_never_panic_and_reports_are_finite(
+            words in prop::collection::vec(prop::sample::select(TOKENS.to_vec()), 0..8)
+        ) {
+            let mut argv = vec!["elsync"];
+            argv.extend(words.iter().copied());
+            let Ok(cli) = Cli::try_parse_from(&argv) else { return Ok(()) };
+            let Command::Gains(args) = &cli.command else { return Ok(()) };
+            let mut request = super::cli::gains::request(args);
+            // Lemma 2's P only: the SDP is the gains crate's and is fuzzed there.
+            request.p = elsync::gains_report::PSelection::from_name("lemma2").unwrap();
+            if let Ok(report) = elsync::gains_report::report(&request) {
+                prop_assert!(report.sigma_max.is_finite() && report.h.iter().all(|x| x.is_finite()));
+            }
+        }
+    }
+}
