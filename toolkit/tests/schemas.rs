@@ -6,7 +6,7 @@
 //!
 //! The checker implements the subset of JSON Schema 2020-12 that schemas/ uses (`type`,
 //! `properties`, `required`, `additionalProperties`, `items`, `minItems`, `maxItems`,
-//! `enum`, `const`, `oneOf`, `$ref` into `$defs`, `minimum`, `exclusiveMinimum`), and
+//! `enum`, `const`, `oneOf`, `$ref` into `$defs`, `minimum`, `maximum`, `exclusiveMinimum`), and
 //! refuses any other keyword, so a schema that starts using one cannot pass unchecked.
 
 use std::path::{Path, PathBuf};
@@ -18,7 +18,7 @@ use elsync::sim::controller::Switching;
 use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
 use serde_json::Value;
 
-const KNOWN: [&str; 19] = [
+const KNOWN: [&str; 20] = [
     "$schema",
     "default",
     "$id",
@@ -37,6 +37,7 @@ const KNOWN: [&str; 19] = [
     "oneOf",
     "$ref",
     "minimum",
+    "maximum",
     "exclusiveMinimum",
 ];
 
@@ -98,6 +99,11 @@ fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
     if let (Some(x), Some(min)) = (v.as_f64(), s.get("minimum").and_then(Value::as_f64)) {
         if x < min {
             problems.push(format!("{path}: {x} < {min}"));
+        }
+    }
+    if let (Some(x), Some(max)) = (v.as_f64(), s.get("maximum").and_then(Value::as_f64)) {
+        if x > max {
+            problems.push(format!("{path}: {x} > {max}"));
         }
     }
     if let (Some(x), Some(min)) = (
@@ -281,4 +287,35 @@ fn the_gain_report_validates_for_every_p_selection() {
         let v = serde_json::to_value(report(&request).unwrap()).unwrap();
         assert_valid("schemas/gains.schema.json", &v, name);
     }
+}
+
+#[test]
+fn schema_and_validation_agree_on_the_initial_state_limit() {
+    let schema = read("schemas/scenario.schema.json");
+    for (scale, ok) in [(1e6, true), (1.5e6, false)] {
+        let s = Scenario {
+            initial: Initial::RandomX { scale, seed: 1 },
+            ..Scenario::default()
+        };
+        let schema_ok = check(&schema, &schema, &json(&s), "").is_empty();
+        let code_ok = s.prepare().is_ok();
+        assert_eq!((schema_ok, code_ok), (ok, ok), "scale {scale}");
+    }
+    let mut agents = std::collections::BTreeMap::new();
+    for id in ["1", "2", "3", "4"] {
+        let q = if id == "3" { [2e6, 0.0] } else { [0.0, 0.0] };
+        let a = AgentInitial {
+            q,
+            qd: [0.0; 2],
+            xhat: Some([0.0; 2]),
+            zhat: [0.0; 2],
+        };
+        agents.insert(id.to_string(), a);
+    }
+    let s = Scenario {
+        initial: Initial::Explicit { agents },
+        ..Scenario::default()
+    };
+    assert!(!check(&schema, &schema, &json(&s), "").is_empty());
+    assert!(s.prepare().is_err());
 }
