@@ -17,7 +17,7 @@
 //! - [`plant`]: the arm, eq. (equ01), from the true state.
 //! - [`measurement`]: what a controller may read (positions; the path integral P).
 //! - [`x_map`]: x of the errata's eq. (15) and its inverse.
-//! - [`observer`]: (ob-03)/(ob-08).
+//! - [`observer`]: the observers, (ob-03) and (ob-08).
 //! - [`controller`]: (cd-02)–(cd-05) and the law (eq_r2_in); messages and inboxes.
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
