@@ -156,6 +156,42 @@ pub enum GainsError {
     /// A numerical step failed on valid input.
     #[error("internal: {0}")]
     Compute(#[from] ComputeError),
+    /// A gain is larger than [`GAIN_LIMIT`], beyond which the report's numbers overflow.
+    #[error("gain `{name}` (--{name}) = {value:e} exceeds the limit {GAIN_LIMIT:e}")]
+    GainTooLarge {
+        /// The gain's field name (and CLI flag).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A number of the report came out NaN or infinite (never written out).
+    #[error("the report's `{field}` is not finite for these gains: {value}")]
+    NonFinite {
+        /// Which number.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// The largest gain (κ, k_c1, k_c2, k_c3, k_o1, k_o2) a report accepts: κ² and the α's stay
+/// far from overflow below it, and no tuning needs a gain near it.
+pub const GAIN_LIMIT: f64 = 1e6;
+
+/// Every gain must be at most [`GAIN_LIMIT`].
+fn check_gain_limits(gains: &Gains) -> Result<(), GainsError> {
+    let named = [
+        ("kappa", gains.kappa),
+        ("kc1", gains.kc1),
+        ("kc2", gains.kc2),
+        ("kc3", gains.kc3),
+        ("ko1", gains.ko1),
+        ("ko2", gains.ko2),
+    ];
+    match named.into_iter().find(|(_, v)| v.abs() > GAIN_LIMIT) {
+        Some((name, value)) => Err(GainsError::GainTooLarge { name, value }),
+        None => Ok(()),
+    }
 }
 
 impl GainsError {
@@ -163,7 +199,7 @@ impl GainsError {
     #[must_use]
     pub fn kind(&self) -> ErrorKind {
         match self {
-            GainsError::Compute(_) => ErrorKind::Internal,
+            GainsError::Compute(_) | GainsError::NonFinite { .. } => ErrorKind::Internal,
             _ => ErrorKind::Input,
         }
     }
@@ -189,6 +225,7 @@ pub fn report_with(
 ) -> Result<Report, GainsError> {
     let gains = request.gains;
     gains.validate()?;
+    check_gain_limits(&gains)?;
     let zbar0 = zbar0_from(request.zbar0)?;
     let (source, topology) = load(request.graph)?;
     let graph = topology.validate().map_err(|error| GainsError::Topology {
@@ -196,9 +233,14 @@ pub fn report_with(
         error,
     })?;
     let analysis = GraphAnalysis::with_progress(&graph, request.p.extra(), settings, progress)?;
-    Ok(Report::new(
-        &source, &graph, &analysis, &gains, zbar0, request,
-    ))
+    let repair = RepairInfo::from(elsync_gains::repair::propose(
+        &analysis.matrices,
+        gains.kappa,
+    )?);
+    let mut report = Report::new(&source, &graph, &analysis, &gains, zbar0, request);
+    report.repair = repair;
+    report.check_finite()?;
+    Ok(report)
 }
 
 fn zbar0_from(zbar0: Option<f64>) -> Result<f64, GainsError> {
@@ -256,6 +298,108 @@ pub struct Report {
     pub improvement: Option<Improvement>,
     /// What the decay rate of the theorem means.
     pub rate_note: &'static str,
+    /// The repaired design's proposed γ (issue 16, rp-09) for this graph and κ.
+    pub repair: RepairInfo,
+}
+
+/// The repaired design's proposal (`elsync_gains::repair::propose`, rp-07, rp-09).
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct RepairInfo {
+    /// min Re λ(L+B) (exact, or a lower bound when `exact` is false).
+    pub min_re_lambda: f64,
+    /// max |λ(L+B)| (exact, or an upper bound when `exact` is false).
+    pub max_abs_lambda: f64,
+    /// Whether both come from the dense eigenvalues.
+    pub exact: bool,
+    /// γ = min(0.8 κ / min Re λ, 12 κ / max |λ|) (rp-09).
+    pub gamma: f64,
+    /// γ · min Re λ(L+B) (1/s), the reduced outer loop's rate (rp-07).
+    pub predicted_rate: f64,
+}
+
+impl From<elsync_gains::repair::RepairGain> for RepairInfo {
+    fn from(r: elsync_gains::repair::RepairGain) -> Self {
+        Self {
+            min_re_lambda: r.spectrum.min_re,
+            max_abs_lambda: r.spectrum.max_abs,
+            exact: r.spectrum.exact,
+            gamma: r.gamma,
+            predicted_rate: r.predicted_rate,
+        }
+    }
+}
+
+impl Report {
+    /// Every computed number must be finite (the JSON schema has no NaN or ∞).
+    fn check_finite(&self) -> Result<(), GainsError> {
+        let mut numbers: Vec<(&'static str, f64)> = vec![
+            ("sigma_max", self.sigma_max),
+            ("kappa.optimal", self.kappa.optimal),
+            ("kappa.g", self.kappa.g),
+            ("zbar0", self.zbar0),
+            ("repair.min_re_lambda", self.repair.min_re_lambda),
+            ("repair.max_abs_lambda", self.repair.max_abs_lambda),
+            ("repair.gamma", self.repair.gamma),
+            ("repair.predicted_rate", self.repair.predicted_rate),
+        ];
+        numbers.extend(self.h.iter().map(|x| ("h", *x)));
+        for b in &self.p {
+            b.numbers(&mut numbers);
+        }
+        if let Some(i) = &self.improvement {
+            numbers.extend([
+                ("improvement.kc2_bound_lemma2", i.kc2_bound_lemma2),
+                ("improvement.kc2_bound_optimal", i.kc2_bound_optimal),
+                ("improvement.relative_reduction", i.relative_reduction),
+            ]);
+        }
+        match numbers.into_iter().find(|(_, v)| !v.is_finite()) {
+            Some((field, value)) => Err(GainsError::NonFinite { field, value }),
+            None => Ok(()),
+        }
+    }
+}
+
+impl PBlock {
+    /// The block's computed numbers, named by their JSON field.
+    fn numbers(&self, out: &mut Vec<(&'static str, f64)>) {
+        out.extend(self.p.iter().map(|x| ("p.p", *x)));
+        out.extend([
+            ("p.lambda_max_p", self.lambda_max_p),
+            ("p.lambda_min_q", self.lambda_min_q),
+        ]);
+        let optional = [
+            ("p.ratio", self.ratio),
+            ("p.kc2_bound", self.kc2_bound),
+            (
+                "p.kc2_bound_at_optimal_kappa",
+                self.kc2_bound_at_optimal_kappa,
+            ),
+            ("p.kc2_margin", self.kc2_margin),
+            ("p.varpi", self.varpi),
+            ("p.alpha_bar", self.alpha_bar),
+            (
+                "p.varpi_interval.low",
+                self.varpi_interval.as_ref().map(|i| i.low),
+            ),
+            (
+                "p.varpi_interval.high",
+                self.varpi_interval.as_ref().map(|i| i.high),
+            ),
+        ];
+        out.extend(optional.into_iter().filter_map(|(n, v)| v.map(|v| (n, v))));
+        if let Some(a) = &self.alphas {
+            out.extend([
+                ("p.alphas.alpha1", a.alpha1),
+                ("p.alphas.alpha2", a.alpha2),
+                ("p.alphas.alpha3", a.alpha3),
+                ("p.alphas.alpha4", a.alpha4),
+            ]);
+        }
+        if let Some(q) = &self.q_spectrum {
+            out.extend(q.iter().map(|x| ("p.q_spectrum", *x)));
+        }
+    }
 }
 
 /// The graph's ids and size.
@@ -411,6 +555,7 @@ impl Report {
             p,
             improvement,
             rate_note: RATE_NOTE,
+            repair: RepairInfo::default(),
         }
     }
 }

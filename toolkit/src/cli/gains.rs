@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     graph: Option<PathBuf>,
     /// κ > 1 of eq. (cd-02), or `auto` for the κ minimising the k_c2 bound
-    #[arg(long, value_name = "K|auto", default_value = "auto", value_parser = parse_kappa)]
+    #[arg(long, value_name = "K|auto", default_value = "auto", value_parser = parse_kappa, allow_negative_numbers = true)]
     kappa: Kappa,
     /// k_c1 > 0
     #[arg(
@@ -117,7 +117,30 @@ fn parse_p(text: &str) -> Result<PSelection, String> {
 /// # Errors
 /// [`CliError`] for a bad graph file, bad gains, or a numerical failure.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let request = GainsRequest {
+    let settings = Settings {
+        gap_tolerance: args.gap,
+        max_seconds: args.max_seconds,
+        ..Settings::default()
+    };
+    let mut progress = progress_printer();
+    let report = gains_report::report_with(&request(args), settings, &mut progress)?;
+    progress(&Progress {
+        iteration: 0,
+        value: f64::NAN,
+        bound: f64::NAN,
+    });
+    let text = match args.json {
+        true => {
+            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
+        }
+        false => table(&report),
+    };
+    super::print(&format!("{text}\n"))
+}
+
+/// What the report is asked for: the flags, with κ = `auto` resolved.
+pub fn request(args: &Args) -> GainsRequest<'_> {
+    GainsRequest {
         graph: args
             .graph
             .as_deref()
@@ -136,27 +159,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         kappa_auto: matches!(args.kappa, Kappa::Auto),
         zbar0: args.zbar0,
         p: args.p,
-    };
-    let settings = Settings {
-        gap_tolerance: args.gap,
-        max_seconds: args.max_seconds,
-        ..Settings::default()
-    };
-    let mut progress = progress_printer();
-    let report = gains_report::report_with(&request, settings, &mut progress)?;
-    progress(&Progress {
-        iteration: 0,
-        value: f64::NAN,
-        bound: f64::NAN,
-    });
-    let text = match args.json {
-        true => {
-            serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
-        }
-        false => table(&report),
-    };
-    println!("{text}");
-    Ok(())
+    }
 }
 
 /// On a terminal, a one-line progress report of the optimal P's search, shown once it runs
@@ -277,6 +280,16 @@ fn table(report: &Report) -> String {
         );
     }
     let _ = writeln!(out, "\nrate: {}", report.rate_note);
+    let r = &report.repair;
+    let _ = writeln!(
+        out,
+        "repaired design (issue 16): γ = {} (rp-09), predicted rate γ·min Re λ(L+B) = {} 1/s; min Re λ = {}, max |λ| = {}{}",
+        num(r.gamma),
+        num(r.predicted_rate),
+        num(r.min_re_lambda),
+        num(r.max_abs_lambda),
+        if r.exact { "" } else { " (bounds)" }
+    );
     out.trim_end().to_string()
 }
 
