@@ -107,3 +107,21 @@ fn an_early_stop_is_certified_and_no_worse_than_the_warm_start() {
     assert!(s.value <= reference * (1.0 + 1e-7) && s.bound >= reference * (1.0 - 1e-7));
     assert!((s.gap - (s.bound - s.value) / s.value).abs() <= 1e-12);
 }
+
+/// A directed ring of 1,000 followers (leader → 1): clarabel fails on the first bundle
+/// subproblem here (found by a hostile-input run: `elsync gains` exited 1 on this valid
+/// graph). The search must still return a certified answer no worse than the warm start.
+#[test]
+fn a_failing_subproblem_still_returns_a_certified_point() {
+    let t = Family::Ring.topology(1000, 0);
+    let m = GraphMatrices::new(&t.validate().unwrap());
+    let h = m.h().unwrap();
+    let y = m.left_h().unwrap();
+    let warm: Vec<f64> = y.iter().zip(&h).map(|(y, h)| y / h).collect();
+    let s = eigopt::optimal_p(&m, &h, &warm, Settings::default(), |_| {}).unwrap();
+    assert!(s.value >= s.warm_start_value && s.value > 0.0);
+    // The bound is certified up to the eigensolver's rounding (dense, relative 1e-12).
+    assert!(s.bound >= s.value * (1.0 - 1e-12));
+    let check = spectra::spectrum(&m, &s.p).unwrap().lambda_min;
+    assert!((check - s.value).abs() <= 1e-12 * check.abs().max(1.0));
+}

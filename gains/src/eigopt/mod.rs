@@ -294,8 +294,8 @@ fn start_from(v: &[f64]) -> Vec<f64> {
 /// `progress` is called after every iteration.
 ///
 /// # Errors
-/// [`ComputeError::NoConvergence`] if an eigensolver fails, [`ComputeError::Sdp`] if a
-/// subproblem fails.
+/// [`ComputeError::NoConvergence`] if an eigensolver fails (a failing subproblem ends the
+/// search with [`Stop::Accuracy`] and the best certified point so far, the warm start at worst).
 pub fn optimal_p(
     m: &GraphMatrices,
     h: &[f64],
@@ -327,11 +327,12 @@ pub fn optimal_p(
         let model = bundle.model(aggregate.as_deref());
         let step = match subproblem::solve(&model, &centre, u, epsilon) {
             Ok(step) => step,
-            Err(_) if state.iteration > 0 => {
+            // Even a failure of the first subproblem leaves a certified answer: the warm
+            // start with the bound of its own eigenvector.
+            Err(_) => {
                 stop = Stop::Accuracy;
                 break;
             }
-            Err(e) => return Err(e),
         };
         let split = split(&bundle, &step, aggregate.as_deref(), epsilon)?;
         state.iteration += 1;
