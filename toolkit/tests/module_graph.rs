@@ -40,7 +40,10 @@ fn doc_links(text: &str) -> Vec<Vec<String>> {
             Some(t) => t.split(')').next().unwrap_or(""),
             None => label,
         };
-        let target = target.trim_matches('`').trim_end_matches("()").trim_end_matches('!');
+        let target = target
+            .trim_matches('`')
+            .trim_end_matches("()")
+            .trim_end_matches('!');
         let is_path = !target.is_empty()
             && target.contains("::") == target.contains(':')
             && target
@@ -74,7 +77,11 @@ fn tokenize(src: &str) -> Vec<(Tok, usize)> {
             }
             let text: String = c[start..i].iter().collect();
             if text.starts_with("///") || text.starts_with("//!") {
-                out.extend(doc_links(&text).into_iter().map(|p| (Tok::DocLink(p), line)));
+                out.extend(
+                    doc_links(&text)
+                        .into_iter()
+                        .map(|p| (Tok::DocLink(p), line)),
+                );
             }
         } else if ch == '/' && at(i + 1) == '*' {
             let mut depth = 0;
@@ -428,7 +435,11 @@ fn module_graph(krate: &Crate) -> Graph {
             add(resolve(krate, module, inline, path, &aliases), *line, "");
         }
         for (inline, path, line) in &facts.docs {
-            add(resolve(krate, module, inline, path, &aliases), *line, " (doc link)");
+            add(
+                resolve(krate, module, inline, path, &aliases),
+                *line,
+                " (doc link)",
+            );
         }
     }
     graph
@@ -448,7 +459,12 @@ fn circles(graph: &Graph) -> Vec<Circle> {
     let index: HashMap<&ModPath, usize> = nodes.iter().enumerate().map(|(k, n)| (*n, k)).collect();
     let succ: Vec<Vec<usize>> = nodes
         .iter()
-        .map(|n| graph[*n].keys().filter_map(|t| index.get(t).copied()).collect())
+        .map(|n| {
+            graph[*n]
+                .keys()
+                .filter_map(|t| index.get(t).copied())
+                .collect()
+        })
         .collect();
     tarjan(&succ)
         .into_iter()
@@ -594,7 +610,10 @@ fn workspace_crates() -> Vec<Crate> {
         .skip(1)
         .step_by(2)
         .collect::<Vec<_>>();
-    assert!(!members.is_empty(), "no workspace members in {members_line}");
+    assert!(
+        !members.is_empty(),
+        "no workspace members in {members_line}"
+    );
     let read = |p: &Path| std::fs::read_to_string(p).ok();
     let mut crates = Vec::new();
     for member in members {
@@ -604,7 +623,10 @@ fn workspace_crates() -> Vec<Crate> {
             roots.extend(bins.filter_map(|e| e.ok()).map(|e| e.path()));
         }
         for file in roots.into_iter().filter(|f| f.is_file()) {
-            let name = format!("{member}/{}", file.strip_prefix(&src).unwrap_or(&file).display());
+            let name = format!(
+                "{member}/{}",
+                file.strip_prefix(&src).unwrap_or(&file).display()
+            );
             crates.push(load_crate(&name, &file, &read));
         }
     }
@@ -614,10 +636,18 @@ fn workspace_crates() -> Vec<Crate> {
 #[test]
 fn no_module_of_the_workspace_imports_itself_through_others() {
     let crates = workspace_crates();
-    assert!(crates.len() >= 4, "expected gains, toolkit (lib, bin), bindings: {}", crates.len());
+    assert!(
+        crates.len() >= 4,
+        "expected gains, toolkit (lib, bin), bindings: {}",
+        crates.len()
+    );
     let mut report = Vec::new();
     for krate in &crates {
-        assert!(krate.modules.len() > 1 || krate.name.contains("bin"), "{}", krate.name);
+        assert!(
+            krate.modules.len() > 1 || krate.name.contains("bin"),
+            "{}",
+            krate.name
+        );
         let graph = module_graph(krate);
         for circle in circles(&graph) {
             report.push(show(krate, &graph, &circle));
@@ -636,13 +666,18 @@ mod finder {
             .iter()
             .map(|(p, t)| (PathBuf::from(p), t.to_string()))
             .collect();
-        let krate = load_crate("synthetic", Path::new("src/lib.rs"), &|p| map.get(p).cloned());
+        let krate = load_crate("synthetic", Path::new("src/lib.rs"), &|p| {
+            map.get(p).cloned()
+        });
         let graph = module_graph(&krate);
         (krate, graph)
     }
 
     fn m(path: &str) -> ModPath {
-        path.split("::").filter(|s| !s.is_empty()).map(str::to_string).collect()
+        path.split("::")
+            .filter(|s| !s.is_empty())
+            .map(str::to_string)
+            .collect()
     }
 
     fn edges(graph: &Graph, from: &str) -> Vec<String> {
@@ -663,8 +698,14 @@ mod finder {
         assert_eq!(found[0].members, [m("sim::a"), m("sim::b"), m("sim::c")]);
         assert_eq!(found[0].cycle, [m("sim::a"), m("sim::b"), m("sim::c")]);
         let text = show(&krate, &graph, &found[0]);
-        assert!(text.contains("sim::a -> sim::b   (src/sim/a.rs:1)"), "{text}");
-        assert!(text.contains("sim::c -> sim::a   (src/sim/c.rs:1)"), "{text}");
+        assert!(
+            text.contains("sim::a -> sim::b   (src/sim/a.rs:1)"),
+            "{text}"
+        );
+        assert!(
+            text.contains("sim::c -> sim::a   (src/sim/c.rs:1)"),
+            "{text}"
+        );
     }
 
     #[test]
@@ -711,7 +752,10 @@ mod finder {
     fn a_use_bound_module_name_and_a_child_name_resolve() {
         let (_, graph) = synthetic(&[
             ("src/lib.rs", "pub mod sim;\npub mod report;"),
-            ("src/sim/mod.rs", "pub mod run;\npub mod plant;\npub fn f() { run::go(); }"),
+            (
+                "src/sim/mod.rs",
+                "pub mod run;\npub mod plant;\npub fn f() { run::go(); }",
+            ),
             ("src/sim/run.rs", "pub fn go() {}"),
             ("src/sim/plant.rs", "pub struct P;"),
             (
@@ -727,7 +771,10 @@ mod finder {
     fn a_child_that_reaches_back_into_its_parent_is_a_circle() {
         let (_, graph) = synthetic(&[
             ("src/lib.rs", "pub mod sim;"),
-            ("src/sim/mod.rs", "pub mod run;\npub use run::Run;\npub struct Shared;"),
+            (
+                "src/sim/mod.rs",
+                "pub mod run;\npub use run::Run;\npub struct Shared;",
+            ),
             ("src/sim/run.rs", "use super::Shared;\npub struct Run;"),
         ]);
         assert_eq!(circles(&graph)[0].members, [m("sim"), m("sim::run")]);
@@ -738,7 +785,10 @@ mod finder {
         let (krate, graph) = synthetic(&[
             ("src/lib.rs", "pub mod a;\npub mod b;\npub mod c;"),
             ("src/a.rs", "//! See [`crate::b::limit`].\npub struct A;"),
-            ("src/b.rs", "/// Named after [the limit](`super::c::C`) of [`crate::a::A`]\nfn f() {}"),
+            (
+                "src/b.rs",
+                "/// Named after [the limit](`super::c::C`) of [`crate::a::A`]\nfn f() {}",
+            ),
             ("src/c.rs", "/// [`C`]: [`Vec`], [x](b::B)\npub struct C;"),
         ]);
         assert_eq!(edges(&graph, "a"), ["b"]);

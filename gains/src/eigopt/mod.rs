@@ -5,8 +5,9 @@
 //! f* = max { f(p) = λ_min(Q(p)) : ε ≤ p_i ≤ 1 },  Q(p) = P(L+B) + (L+B)ᵀP = Σ_i p_i A_i,
 //!
 //! A_i = e_i a_iᵀ + a_i e_iᵀ with a_i row i of L+B. f is concave; for a unit eigenvector v of
-//! λ_min, g_i = ⟨A_i, v vᵀ⟩ = 2 v_i ((L+B)v)_i is a supergradient. As for the SDP
-//! ([`crate::sdp`]), the bound depends on P only through λ_min(Q)/λ̄_P, and the box
+//! λ_min, g_i = ⟨A_i, v vᵀ⟩ = 2 v_i ((L+B)v)_i is a supergradient. As for the SDP (the
+//! crate docs, "Which P the proof needs"), the bound depends on P only through
+//! λ_min(Q)/λ̄_P, and the box
 //! normalises λ̄_P ≤ 1, so f* is the best ratio among P with p_min/p_max ≥ ε.
 //!
 //! # Certificate
@@ -290,7 +291,7 @@ fn start_from(v: &[f64]) -> Vec<f64> {
 }
 
 /// The best diagonal P by the proximal spectral bundle method, from the warm start
-/// `warm` (positive; P = diag(y_i/h_i) in [`crate::analysis`]), with floor [`floor`]`(h, warm)`.
+/// `warm` (positive, e.g. the corrected P = diag(y_i/h_i)), with floor [`floor`]`(h, warm)`.
 /// `progress` is called after every iteration.
 ///
 /// # Errors

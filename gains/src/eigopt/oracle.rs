@@ -1,7 +1,7 @@
 //! The eigen-oracle of the bundle method: the r smallest eigenpairs of Q(p) = P(L+B) +
 //! (L+B)ᵀP, dense for n ≤ [`DENSE_EIGEN_LIMIT`], else Lanczos on Q x with full
 //! reorthogonalisation from a warm start. This one function is the only eigen-solver call of
-//! [`crate::eigopt`], so a better sparse solver can replace it in one place.
+//! the bundle method, so a better sparse solver can replace it in one place.
 
 use faer::{Mat, Side};
 

@@ -8,8 +8,8 @@
 //! ‖e‖ ≤ 1, then h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 
 use super::dopri5::initial_step;
-use super::Tolerances;
-use super::{combine, next_step, IntegrateError, OdeSystem, Stats};
+use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
+use super::step::{combine, next_step};
 
 /// Nodes c_i of the 12 stages.
 const C: [f64; 12] = [

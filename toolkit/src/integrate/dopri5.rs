@@ -2,7 +2,8 @@
 //! the mixed error norm ‖e‖ = RMS(eᵢ / (atol + rtol·max(|yᵢ|, |ŷᵢ|))), accept when ‖e‖ ≤ 1,
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
-use super::{combine, next_step, IntegrateError, OdeSystem, Stats, Tolerances};
+use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
+use super::step::{combine, next_step};
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [

@@ -22,8 +22,7 @@ use diffsol::{
     NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Vector,
 };
 
-use super::Tolerances;
-use super::{IntegrateError, OdeSystem, Stats};
+use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
 
 /// Steps between BDF's scheduled Jacobian re-evaluations. On the paper's loop (tanh,
 /// ε = 0.01, 20 s, rtol = atol = 1e-12) diffsol's default of 50 spends 13,110 of 34,290

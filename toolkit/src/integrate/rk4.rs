@@ -1,6 +1,6 @@
 //! The classical fourth-order Runge–Kutta method with a fixed step.
 
-use super::{IntegrateError, OdeSystem, Stats};
+use super::ode::{IntegrateError, OdeSystem, Stats};
 
 /// Integrates `sys` from `t0` to `t1` in ⌈(t1 − t0)/dt⌉ equal steps (the last step lands
 /// exactly on t1), calling `after_step(sys, t, y)` after every step; an `Err` from it stops the

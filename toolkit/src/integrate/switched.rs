@@ -14,9 +14,9 @@
 //! stiffness test, h·ρ > 6.1 for DOP853, never fires on that loop: h·ρ stays below 2 at
 //! rtol = atol = 1e-11).
 
+use super::dop853;
 use super::implicit::{self, Method};
-use super::{default_max_steps, Tolerances};
-use super::{dop853, IntegrateError, OdeSystem, Stats};
+use super::ode::{default_max_steps, IntegrateError, OdeSystem, Stats, Tolerances};
 
 /// Tolerances of both phases and the hand-over time.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

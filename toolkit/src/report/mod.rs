@@ -7,6 +7,7 @@
 //! The output is deterministic: fixed seeds, no timestamps or paths, floats printed with fixed
 //! formats, and the sweep's cells collected in grid order whatever the thread schedule.
 
+pub mod error;
 pub mod figures;
 pub mod html;
 pub mod region;
@@ -19,72 +20,11 @@ use std::path::Path;
 use elsync_gains::eigopt::Settings;
 use elsync_gains::{Extra, GraphAnalysis};
 
-use crate::error::ErrorKind;
-use crate::sim::run::{self, SimulateError};
-use crate::sim::scenario::{Scenario, ScenarioError};
+use crate::sim::run;
+use crate::sim::scenario::Scenario;
 
+pub use error::ReportError;
 pub use sweep::{SweepConfig, SweepResult};
-
-/// Why a report could not be produced.
-#[derive(Debug, thiserror::Error)]
-pub enum ReportError {
-    /// The scenario is invalid.
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// The scenario's own simulation failed (diverged or the integrator gave up).
-    #[error("simulation of the scenario: {0}")]
-    Simulate(SimulateError),
-    /// The gains crate could not analyse the graph.
-    #[error("gain analysis: {0}")]
-    Gains(#[from] elsync_gains::ComputeError),
-    /// Lemma 2's P gives no bound for this graph (its Q is not positive definite) and the
-    /// report needs one to draw the admissible region.
-    #[error("{which}'s Q is not positive definite for this graph: no admissible region")]
-    NoBound {
-        /// Which P ("Lemma 2's P" or "the SDP's P").
-        which: &'static str,
-    },
-    /// The committed verdicts file is malformed.
-    #[error("symbolic/verdicts.json: {0}")]
-    Verdicts(String),
-    /// A figure could not be drawn.
-    #[error("figure `{figure}`: {detail}")]
-    Figure {
-        /// The figure's id.
-        figure: &'static str,
-        /// plotters' message.
-        detail: String,
-    },
-    /// The output directory could not be written (the user's `--out`: bad input).
-    #[error("cannot write {path}: {detail}")]
-    Write {
-        /// The file.
-        path: String,
-        /// The OS error.
-        detail: String,
-    },
-}
-
-impl ReportError {
-    /// Bad input when the user's scenario or output directory is at fault, else internal.
-    #[must_use]
-    pub fn kind(&self) -> ErrorKind {
-        match self {
-            ReportError::Scenario(_) | ReportError::Write { .. } => ErrorKind::Input,
-            ReportError::Simulate(e) => e.kind(),
-            _ => ErrorKind::Internal,
-        }
-    }
-}
-
-impl From<SimulateError> for ReportError {
-    fn from(e: SimulateError) -> Self {
-        match e {
-            SimulateError::Scenario(s) => ReportError::Scenario(s),
-            other => ReportError::Simulate(other),
-        }
-    }
-}
 
 /// The files of a report: `index.html` and the data beside it, as (file name, contents).
 #[derive(Debug, Clone)]
@@ -109,21 +49,6 @@ impl Report {
             detail: e.source.to_string(),
         })
     }
-}
-
-/// Everything the page shows, computed.
-#[derive(Debug)]
-pub struct Inputs<'a> {
-    /// The scenario.
-    pub scenario: &'a Scenario,
-    /// The validated graph.
-    pub graph: elsync_gains::Graph,
-    /// The gains crate's analysis with both P's.
-    pub analysis: GraphAnalysis,
-    /// The scenario's run.
-    pub run: run::Run,
-    /// The convergence sweep.
-    pub sweep: SweepResult,
 }
 
 /// Coarsens the scenario's CSV interval to at most [`series::MAX_POINTS`] rows, the points
@@ -171,12 +96,14 @@ pub fn generate(
     let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
     let sweep = sweep::run(&prepared, sweep, &region, on_cell)?;
-    let inputs = Inputs {
+    let inputs = html::Inputs {
         scenario,
         graph,
         analysis,
         run,
         sweep,
     };
-    html::page(&inputs, &region)
+    Ok(Report {
+        files: html::page(&inputs, &region)?,
+    })
 }

@@ -5,8 +5,8 @@
 use elsync_gains::bounds::{kc2_bound, varpi_interval};
 use elsync_gains::{Constants, Gains, GraphAnalysis};
 
+use super::error::ReportError;
 use super::figures::{self, colour, Axis, Band, Figure, LineChart, Marker, Series, Stroke};
-use super::ReportError;
 use crate::sim::scenario::Scenario;
 
 /// Points per curve.

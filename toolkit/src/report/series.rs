@@ -2,8 +2,8 @@
 //! tracking errors, velocity observation errors, per follower, log scale), the tracking
 //! errors in the transformed coordinates x and z that the theorem is about, and the torques.
 
+use super::error::ReportError;
 use super::figures::{self, colour, Axis, Figure, LineChart, Series, Stroke};
-use super::ReportError;
 use crate::sim::series::{FollowerSeries, TimeSeries};
 
 /// At most this many points per plotted curve.

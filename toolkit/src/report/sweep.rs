@@ -17,8 +17,8 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use super::error::ReportError;
 use super::region::{Region, KAPPA_RANGE};
-use super::ReportError;
 use crate::integrate::Tolerances;
 use crate::sim::run::{self, SimulateError};
 use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Prepared, Scenario};

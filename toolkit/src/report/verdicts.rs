@@ -4,7 +4,7 @@
 
 use serde::Deserialize;
 
-use super::ReportError;
+use super::error::ReportError;
 
 /// The verdicts file as committed.
 const VERDICTS_JSON: &str = include_str!("../../../symbolic/verdicts.json");

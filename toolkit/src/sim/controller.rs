@@ -174,7 +174,8 @@ impl Controller {
     }
 
     /// x_i from measured positions, errata eq. (15) (P from the continuous sensor or from the
-    /// sampled accumulation), and the model terms at the measured q.
+    /// sampled accumulation), and the model terms at the measured q (the observer's
+    /// [`ObserverTerms`] among them).
     ///
     /// # Panics
     /// If neither the measurement nor the state carries P (a wiring error of the simulator).

@@ -22,6 +22,7 @@
 //! - [`correction`]: the repaired design of issue 16 (rp-01…rp-12), the correction w.
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
+//! - [`limits`]: the divergence threshold and the limits on initial states, steps and rows.
 //! - [`closed_loop`]: the agents together; the continuous-mode ODE.
 //! - [`sampled`]: the sampled-data mode.
 //! - [`snapshot`]: the true quantities of every agent at one instant.
@@ -36,6 +37,7 @@ pub mod controller;
 pub mod correction;
 pub mod layout;
 pub mod leader;
+pub mod limits;
 pub mod measurement;
 pub mod network;
 pub mod observer;

@@ -31,7 +31,7 @@ impl From<&elsync_gains::Gains> for ObserverGains {
 
 /// The model terms the observer needs at q₂: δ(q₂) of eq. (equ2a-1) and the second row
 /// (D₂₁, D₂₂) of D(q) of eq. (equ14). The controller evaluates them at its measured q₂
-/// together with its other model terms ([`crate::sim::controller::Controller::sense`]).
+/// together with its other model terms.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ObserverTerms {
     /// δ(q₂).

@@ -5,15 +5,13 @@ use crate::error::ErrorKind;
 use crate::integrate::{dopri5, implicit, rk4, switched, IntegrateError, Stats};
 use crate::sim::closed_loop::{Agents, ClosedLoop};
 use crate::sim::layout;
+use crate::sim::limits::BLOW_UP;
 use crate::sim::measurement::PositionSensor;
 use crate::sim::sampled::SampledLoop;
 use crate::sim::scenario::{Integrator, Mode, Prepared, Scenario, ScenarioError};
 use crate::sim::series::TimeSeries;
 use crate::sim::summary::{Recorder, Summary};
 use crate::sim::theorem::{self, LyapunovTracker};
-
-/// Largest magnitude of a state entry before a run is declared divergent.
-pub const BLOW_UP: f64 = 1e8;
 
 /// A run that could not be completed.
 #[derive(Debug, thiserror::Error)]

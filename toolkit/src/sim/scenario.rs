@@ -34,6 +34,7 @@ use crate::model::{ModelParams, RobotParams};
 use crate::sim::controller::Switching;
 use crate::sim::correction::{Correction, Design, GammaSpec};
 use crate::sim::leader::LeaderTrajectory;
+use crate::sim::limits::{INITIAL_LIMIT, MAX_CSV_ROWS, MAX_STEPS};
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
 
@@ -352,16 +353,6 @@ fn finite(field: &str, v: &[f64]) -> Result<(), ScenarioError> {
         Err(invalid(field, format!("must be finite, got {v:?}")))
     }
 }
-
-/// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale): two
-/// orders below the divergence threshold [`crate::sim::run::BLOW_UP`].
-pub const INITIAL_LIMIT: f64 = 1e6;
-
-/// The most integration steps a fixed-step run (RK4 `dt`, sampled `dt`) may need.
-pub const MAX_STEPS: f64 = 1e8;
-
-/// The most rows the time series (CSV) of a run may have.
-pub const MAX_CSV_ROWS: f64 = 1e7;
 
 /// `given` (the file's JSON) against `kept` (the parsed scenario written back): where
 /// `kept` has an object, `given` must have one, and every key of it must be kept.

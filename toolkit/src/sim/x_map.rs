@@ -14,8 +14,7 @@
 //! P(t) = P(0) + ∫₀ᵗ M₁₁(q₂(τ)) q̇₁(τ) dτ. We define it from the reference configuration
 //! q = 0 along the path that first moves q₂ (with q₁ = 0, contributing nothing) and then q₁,
 //! so that at a configuration q reached this way P = M₁₁(q₂) q₁ ([`path_from_rest`]).
-//! How P is obtained without reading q̇ is the measurement layer's business
-//! ([`crate::sim::measurement`]).
+//! How P is obtained without reading q̇ is the measurement layer's business.
 
 use crate::model::{generated, ModelParams};
 

@@ -5,7 +5,7 @@ use elsync_gains::Graph;
 use plotters::prelude::*;
 
 use super::{colour, render, Figure, TICK_FONT, TITLE_FONT};
-use crate::report::ReportError;
+use crate::report::error::ReportError;
 
 const SIZE: (u32, u32) = (960, 560);
 const RADIUS: f64 = 28.0;

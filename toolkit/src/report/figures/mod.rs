@@ -11,7 +11,7 @@ pub mod sweep_map;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::ReportError;
+use super::error::ReportError;
 
 /// Width and height of a full-width figure (px); the page scales it to the column width.
 pub const SIZE: (u32, u32) = (960, 540);

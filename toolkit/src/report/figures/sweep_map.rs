@@ -6,9 +6,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{colour, render, Axis, DrawResult, Figure, AXIS_FONT, SIZE, TICK_FONT, TITLE_FONT};
+use crate::report::error::ReportError;
 use crate::report::region::{Region, KAPPA_RANGE};
 use crate::report::sweep::{kc2_range, SweepResult};
-use crate::report::ReportError;
 
 const ALL: RGBColor = RGBColor(120, 200, 160);
 const SOME: RGBColor = RGBColor(240, 200, 110);

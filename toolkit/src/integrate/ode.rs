@@ -1,0 +1,69 @@
+//! What every integrator shares: the ODE interface [`OdeSystem`], the [`Tolerances`] of the
+//! adaptive methods, the work done ([`Stats`]) and why an integration stopped
+//! ([`IntegrateError`]).
+
+/// Tolerances and limits of an adaptive integration (every adaptive method takes them).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Upper bound on the number of accepted plus rejected steps.
+    #[serde(default = "default_max_steps")]
+    pub max_steps: usize,
+}
+
+pub(crate) fn default_max_steps() -> usize {
+    10_000_000
+}
+
+/// An ODE y' = f(t, y). `rhs` takes `&mut self` so systems can keep scratch buffers.
+pub trait OdeSystem {
+    /// The length of y.
+    fn dim(&self) -> usize;
+    /// Writes f(t, y) into `dy`.
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+/// Work done by an integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps (adaptive methods).
+    pub rejected: usize,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: usize,
+}
+
+/// Why an integration stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum IntegrateError<E> {
+    /// The per-step callback asked to stop (e.g. a diverging state).
+    #[error(transparent)]
+    Stopped(E),
+    /// The adaptive step size fell below the smallest representable step at time `t`.
+    #[error("step size underflow at t = {t} s (the solution is not smooth enough here)")]
+    StepSizeUnderflow {
+        /// Where it happened (s).
+        t: f64,
+    },
+    /// More than the allowed number of steps were needed.
+    #[error("more than {max_steps} steps needed (stopped at t = {t} s)")]
+    TooManySteps {
+        /// The limit.
+        max_steps: usize,
+        /// Where it stopped (s).
+        t: f64,
+    },
+    /// The implicit solver (diffsol) reported a failure.
+    #[error("implicit solver failed at t = {t} s: {message}")]
+    Implicit {
+        /// The solver time when it failed (s).
+        t: f64,
+        /// diffsol's message.
+        message: String,
+    },
+}

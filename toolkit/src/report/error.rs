@@ -1,0 +1,66 @@
+//! Why a report could not be produced, and what kind of failure that is.
+
+use crate::error::ErrorKind;
+use crate::sim::run::SimulateError;
+use crate::sim::scenario::ScenarioError;
+
+/// Why a report could not be produced.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// The scenario is invalid.
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The scenario's own simulation failed (diverged or the integrator gave up).
+    #[error("simulation of the scenario: {0}")]
+    Simulate(SimulateError),
+    /// The gains crate could not analyse the graph.
+    #[error("gain analysis: {0}")]
+    Gains(#[from] elsync_gains::ComputeError),
+    /// Lemma 2's P gives no bound for this graph (its Q is not positive definite) and the
+    /// report needs one to draw the admissible region.
+    #[error("{which}'s Q is not positive definite for this graph: no admissible region")]
+    NoBound {
+        /// Which P ("Lemma 2's P" or "the SDP's P").
+        which: &'static str,
+    },
+    /// The committed verdicts file is malformed.
+    #[error("symbolic/verdicts.json: {0}")]
+    Verdicts(String),
+    /// A figure could not be drawn.
+    #[error("figure `{figure}`: {detail}")]
+    Figure {
+        /// The figure's id.
+        figure: &'static str,
+        /// plotters' message.
+        detail: String,
+    },
+    /// The output directory could not be written (the user's `--out`: bad input).
+    #[error("cannot write {path}: {detail}")]
+    Write {
+        /// The file.
+        path: String,
+        /// The OS error.
+        detail: String,
+    },
+}
+
+impl ReportError {
+    /// Bad input when the user's scenario or output directory is at fault, else internal.
+    #[must_use]
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            ReportError::Scenario(_) | ReportError::Write { .. } => ErrorKind::Input,
+            ReportError::Simulate(e) => e.kind(),
+            _ => ErrorKind::Internal,
+        }
+    }
+}
+
+impl From<SimulateError> for ReportError {
+    fn from(e: SimulateError) -> Self {
+        match e {
+            SimulateError::Scenario(s) => ReportError::Scenario(s),
+            other => ReportError::Simulate(other),
+        }
+    }
+}
