@@ -7,6 +7,7 @@ mod errors;
 mod gains;
 mod json;
 mod model;
+mod model_table;
 mod points;
 mod simulate;
 
@@ -22,6 +23,6 @@ fn _elsync(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SCENARIO_DICT_SOURCE", simulate::DICT_SOURCE)?;
     m.add_function(wrap_pyfunction!(gains::gains, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
-    m.add_submodule(&model::module(py)?)?;
+    m.add_submodule(&model_table::module(py)?)?;
     Ok(())
 }

@@ -1,7 +1,10 @@
-"""`python -m elsync_symbolic emit [--check]`: the Rust model module and its golden vectors.
+"""`python -m elsync_symbolic emit [--check]`: the Rust model module, its golden vectors and
+what the Python bindings need to expose it.
 
 Writes toolkit/src/model/generated.rs (every function of `emit_functions.SPECS`, walked
-instruction by instruction after CSE) and toolkit/tests/golden/*.json. With `--check`,
+instruction by instruction after CSE), toolkit/tests/golden/*.json, and, from the same specs
+(see `emit_bindings`), bindings/src/model_table.rs (the pyo3 wrappers and the module table of
+`elsync.model`) and bindings/python/elsync/model.pyi (its stubs). With `--check`,
 writes nothing and exits 1 naming each file that differs from a fresh emission (golden
 outputs may differ in the last ulps that another platform's libm changes; see `golden`).
 """
@@ -10,13 +13,15 @@ import argparse
 import sys
 from pathlib import Path
 
-from . import emit_functions, golden
+from . import emit_bindings, emit_functions, golden
 from .rust_codegen import Signature, render_function, rustfmt
 from .sx_walk import UnsupportedOpError, walk
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = Path("toolkit/src/model/generated.rs")
 GOLDEN_DIR = Path("toolkit/tests/golden")
+BINDINGS_TABLE = Path("bindings/src/model_table.rs")
+BINDINGS_STUBS = Path("bindings/python/elsync/model.pyi")
 COMMAND = "PYTHONPATH=symbolic python -m elsync_symbolic emit"
 
 HEADER = f"""\
@@ -40,7 +45,11 @@ def rust_module() -> str:
 
 def emission() -> dict[Path, str]:
     """Every emitted file (relative to the repository root) and its content."""
-    files = {GENERATED: rust_module()}
+    files = {
+        GENERATED: rust_module(),
+        BINDINGS_TABLE: rustfmt(emit_bindings.rust_table(COMMAND), cwd=str(ROOT)),
+        BINDINGS_STUBS: emit_bindings.python_stub(COMMAND, ROOT),
+    }
     for spec in emit_functions.SPECS:
         files[GOLDEN_DIR / f"{spec.name}.json"] = golden.vectors(spec)
     return files

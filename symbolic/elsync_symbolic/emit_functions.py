@@ -15,12 +15,14 @@ INPUT_LEN = {"phys": 9, "q2": 1, "q": 2, "qd": 2, "qdd": 2, "tau": 2, "z": 2, "o
 
 @dataclass(frozen=True)
 class Spec:
-    """One emitted function: its Rust name, input names, doc lines and expression."""
+    """One emitted function: its Rust name, input names, doc lines and expression, and the
+    paper's symbol for it (an alias in the Python module `elsync.model`), if any."""
 
     name: str
     inputs: tuple[str, ...]
     doc: tuple[str, ...]
     build: Callable[[Symbols], ca.SX]
+    symbol: str | None = None
 
 
 def inv2(a: ca.SX) -> ca.SX:
@@ -84,7 +86,11 @@ SPECS: tuple[Spec, ...] = (
         lambda s: model.o_from_physical(s.phys),
     ),
     Spec(
-        "mass_matrix", ("q2", "o"), ("M(q), eq. (equ01).",), lambda s: model.mass_matrix(s.q2, s.O)
+        "mass_matrix",
+        ("q2", "o"),
+        ("M(q), eq. (equ01).",),
+        lambda s: model.mass_matrix(s.q2, s.O),
+        symbol="M",
     ),
     Spec(
         "mass_matrix_inv",
@@ -94,7 +100,11 @@ SPECS: tuple[Spec, ...] = (
     ),
     Spec("mass_det", ("q2", "o"), ("|M(q)|, eq. (equ01).",), lambda s: model.mass_det(s.q2, s.O)),
     Spec(
-        "gravity", ("q", "o", "g"), ("G(q), eq. (equ01).",), lambda s: model.gravity(s.q, s.O, s.g)
+        "gravity",
+        ("q", "o", "g"),
+        ("G(q), eq. (equ01).",),
+        lambda s: model.gravity(s.q, s.O, s.g),
+        symbol="G",
     ),
     Spec(
         "coriolis_qd",
@@ -103,15 +113,26 @@ SPECS: tuple[Spec, ...] = (
         lambda s: model.coriolis_matrix(s.q2, s.qd, s.O) @ s.qd,
     ),
     Spec(
-        "transform", ("q2", "o"), ("T(q), eq. (equaa-100).",), lambda s: model.transform(s.q2, s.O)
+        "transform",
+        ("q2", "o"),
+        ("T(q), eq. (equaa-100).",),
+        lambda s: model.transform(s.q2, s.O),
+        symbol="T",
     ),
     Spec(
         "a_matrix",
         ("q2", "o"),
         ("A(q) = T(q)⁻¹ as printed in the errata's eq. (10).",),
         lambda s: model.a_matrix_errata(s.q2, s.O),
+        symbol="A",
     ),
-    Spec("d_matrix", ("q2", "o"), ("D(q), eq. (equ14).",), lambda s: model.d_matrix(s.q2, s.O)),
+    Spec(
+        "d_matrix",
+        ("q2", "o"),
+        ("D(q), eq. (equ14).",),
+        lambda s: model.d_matrix(s.q2, s.O),
+        symbol="D",
+    ),
     Spec(
         "d_matrix_inv",
         ("q2", "o"),
@@ -124,6 +145,7 @@ SPECS: tuple[Spec, ...] = (
         ("q2", "z", "o"),
         ("f(q, z) = [0, δ(q2) z1²], eq. (equ14).",),
         lambda s: model.f_vector(s.q2, s.z, s.O),
+        symbol="f",
     ),
     Spec("t22", ("q2", "o"), ("T22 = √(|M| / M11), eq. (equ12).",), lambda s: model.t22(s.q2, s.O)),
     Spec(
@@ -141,7 +163,10 @@ SPECS: tuple[Spec, ...] = (
     Spec(
         "forward_dynamics_jac",
         ("q", "qd", "tau", "o", "g"),
-        ("∂q̈/∂(q, q̇) of `forward_dynamics`: 2x4, column-major (for implicit integrators).",),
+        (
+            "∂q̈/∂(q, q̇) of `forward_dynamics`: 2x4, entry (i, j) = ∂q̈_i/∂x_j with",
+            "x = (q1, q2, q̇1, q̇2) (for implicit integrators).",
+        ),
         lambda s: ca.jacobian(forward_dynamics(s), ca.vertcat(s.q, s.qd)),
     ),
     Spec(

@@ -9,7 +9,8 @@ with `M[..., i, j]` = M_ij: `mass_matrix(q2, O)[..., 0, 1]` is M12 = O3 + O2 cos
 Parameters are checked first (finite entries, M(q) positive definite for every O row,
 g > 0, physical robots for phys), raising `elsync.InputError` with the offending index.
 
-The paper's symbols are aliases: `M`, `G`, `T`, `A`, `D`, `f`.
+The paper's symbols are aliases: `M`, `G`, `T`, `A`, `D`, `f`. Functions, aliases and the
+stubs (model.pyi) all come from symbolic/elsync_symbolic/emit_functions.py (`emit`).
 """
 
 from ._elsync import model as _native
@@ -17,12 +18,6 @@ from ._elsync import model as _native
 #: The generated functions, by their Rust names (toolkit/src/model/generated.rs).
 GENERATED: tuple[str, ...] = tuple(_native.__all__)
 globals().update({name: getattr(_native, name) for name in GENERATED})
+globals().update({symbol: getattr(_native, name) for symbol, name in _native.SYMBOLS})
 
-M = _native.mass_matrix
-G = _native.gravity
-T = _native.transform
-A = _native.a_matrix
-D = _native.d_matrix
-f = _native.f_vector
-
-__all__ = [*GENERATED, "GENERATED", "M", "G", "T", "A", "D", "f"]
+__all__ = [*GENERATED, "GENERATED", *(symbol for symbol, _ in _native.SYMBOLS)]

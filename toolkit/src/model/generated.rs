@@ -292,7 +292,8 @@ pub fn forward_dynamics(
     [w35, w39]
 }
 
-/// ∂q̈/∂(q, q̇) of `forward_dynamics`: 2x4, column-major (for implicit integrators).
+/// ∂q̈/∂(q, q̇) of `forward_dynamics`: 2x4, entry (i, j) = ∂q̈_i/∂x_j with
+/// x = (q1, q2, q̇1, q̇2) (for implicit integrators).
 pub fn forward_dynamics_jac(
     q: &[f64; 2],
     qd: &[f64; 2],
