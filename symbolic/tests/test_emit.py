@@ -22,7 +22,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from elsync_symbolic import emit, emit_functions, golden, model
+from elsync_symbolic import emit, emit_bindings, emit_functions, golden, model
 from elsync_symbolic.error_bound import evaluate
 from elsync_symbolic.rust_codegen import Signature, float_literal, render_function
 from elsync_symbolic.sx_walk import OP_NAMES, UnsupportedOpError, walk
@@ -266,13 +266,34 @@ def test_emit_check_detects_a_modified_and_an_extra_file(tmp_path, capsys):
     assert emit.main(["--check", "--root", str(tmp_path)]) == 0
     generated = tmp_path / emit.GENERATED
     generated.write_text(generated.read_text().replace("w1", "w2", 1), encoding="utf-8")
+    table = tmp_path / emit.BINDINGS_TABLE
+    table.write_text(table.read_text().replace("p[0][0]", "p[1][0]", 1), encoding="utf-8")
     stray = tmp_path / emit.GOLDEN_DIR / "removed_function.json"
     stray.write_text("{}", encoding="utf-8")
     capsys.readouterr()
     assert emit.main(["--check", "--root", str(tmp_path)]) == 1
     err = capsys.readouterr().err
     assert str(emit.GENERATED) in err and "removed_function.json" in err
+    assert str(emit.BINDINGS_TABLE) in err and str(emit.BINDINGS_STUBS) not in err
     assert "mass_matrix.json" not in err
+
+
+def test_every_spec_has_a_wrapper_a_table_entry_and_a_stub():
+    table = emit_bindings.rust_table(emit.COMMAND)
+    stubs = emit_bindings.python_stub(emit.COMMAND, emit.ROOT)
+    for spec in emit_functions.SPECS:
+        assert f"    {spec.name}(" in table and f"wrap_pyfunction!({spec.name}, &m)" in table
+        assert f"def {spec.name}(" in stubs
+        if spec.symbol:
+            assert f'("{spec.symbol}", "{spec.name}")' in table
+            assert f"{spec.symbol} = {spec.name}\n" in stubs
+    by_name = {s.name: emit_bindings.binding(s) for s in emit_functions.SPECS}
+    mass = by_name["mass_matrix"]
+    assert (mass.args, mass.output()) == ((("q2", 0), ("O", 5)), "Output::Matrix(2, 2)")
+    assert by_name["forward_dynamics_jac"].output() == "Output::Matrix(2, 4)"
+    assert by_name["controller_terms"].output() == "Output::Vector(6)"
+    assert by_name["delta"].output() == "Output::Scalar"
+    assert by_name["o_from_physical"].args == (("phys", 9),)
 
 
 def test_golden_cases_cover_extreme_angles_and_random_robots():
