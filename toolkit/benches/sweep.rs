@@ -6,6 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use elsync::report::region::Region;
 use elsync::report::{sweep, SweepConfig};
+use elsync::sim::correction::Design;
 use elsync::sim::scenario::Scenario;
 
 fn bench(c: &mut Criterion) {
@@ -26,7 +27,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("paper_5x5x4_runs_of_10s", |b| {
-        b.iter(|| sweep::run(&prepared, &config, &region, || {}).expect("sweep"));
+        b.iter(|| sweep::run(&prepared, &config, &region, Design::Paper, || {}).expect("sweep"));
     });
     group.finish();
 }

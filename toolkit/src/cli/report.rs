@@ -56,7 +56,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         initial_conditions: args.initial_conditions,
         ..SweepConfig::default()
     };
-    let bar = progress(args.grid * args.grid);
+    let bar = progress(report::sweep::total_cells(&config));
     let result = report::generate(&scenario, &config, || bar.inc(1));
     bar.finish_and_clear();
     result?.write(&args.out)?;

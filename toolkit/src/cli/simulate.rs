@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use elsync::sim::run::run_scenario;
 use elsync::sim::scenario::Scenario;
 use elsync::sim::series::ERROR_NAMES;
-use elsync::sim::summary::Summary;
+use elsync::sim::summary::{DesignRecord, Summary};
 
 use super::CliError;
 
@@ -56,6 +56,23 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
 }
 
+/// The design and its `x` criterion in one line.
+fn design_line(d: &DesignRecord) -> String {
+    match d {
+        DesignRecord::Paper { x_error } => format!("design: the paper's; x error = {x_error}"),
+        DesignRecord::Repaired {
+            gamma,
+            gamma_auto,
+            saturation,
+            x_error,
+        } => format!(
+            "design: repaired, gamma = {gamma:.6}{}, saturation {}; x error = {x_error}",
+            if *gamma_auto { " (auto)" } else { "" },
+            saturation.map_or("none".to_string(), |c| format!("{c} rad")),
+        ),
+    }
+}
+
 /// The summary as plain text.
 fn table(s: &Summary) -> String {
     let mut out = String::new();
@@ -64,6 +81,7 @@ fn table(s: &Summary) -> String {
         "horizon {} s, {} steps, {} right-hand-side evaluations; converged = max over the last 10% ≤ {:e}",
         s.horizon, s.stats.steps, s.stats.rhs_evaluations, s.converged_threshold
     );
+    let _ = writeln!(out, "{}", design_line(&s.design));
     for a in &s.agents {
         let _ = writeln!(
             out,

@@ -1,12 +1,14 @@
 //! `elsync report`: one self-contained HTML page (inline SVG, no JavaScript) with the inputs,
 //! the symbolic verification's verdicts, the gains crate's matrices and bounds, plots of the
 //! admissible gain region, the closed-loop simulation (the paper's Figs. 2–4 and torques),
-//! and an empirical convergence map beside the theorem's sufficient region; the data behind
-//! every figure is written beside the page.
+//! an empirical convergence map beside the theorem's sufficient region with position maps of
+//! both designs, and the paper's and the repaired design side by side ([`designs`]); the
+//! data behind every figure is written beside the page.
 //!
 //! The output is deterministic: fixed seeds, no timestamps or paths, floats printed with fixed
 //! formats, and the sweep's cells collected in grid order whatever the thread schedule.
 
+pub mod designs;
 pub mod figures;
 pub mod html;
 pub mod region;
@@ -20,6 +22,7 @@ use elsync_gains::eigopt::Settings;
 use elsync_gains::{Extra, GraphAnalysis};
 
 use crate::error::ErrorKind;
+use crate::sim::correction::Design;
 use crate::sim::run::{self, SimulateError};
 use crate::sim::scenario::{Scenario, ScenarioError};
 
@@ -122,8 +125,12 @@ pub struct Inputs<'a> {
     pub analysis: GraphAnalysis,
     /// The scenario's run.
     pub run: run::Run,
-    /// The convergence sweep.
+    /// The convergence sweep (the paper's design).
     pub sweep: SweepResult,
+    /// The repaired design's sweep (coarser grid, [`sweep::repaired_size`]).
+    pub repaired_sweep: SweepResult,
+    /// The two designs side by side.
+    pub comparison: designs::Comparison,
 }
 
 /// Coarsens the scenario's CSV interval to at most [`series::MAX_POINTS`] rows, the points
@@ -144,8 +151,8 @@ fn printed_precision() -> Settings {
     }
 }
 
-/// Builds the report of `scenario`; `on_cell` is called once per finished sweep cell (for a
-/// progress bar).
+/// Builds the report of `scenario`; `on_cell` is called once per finished sweep cell of
+/// either map ([`sweep::total_cells`] in all, for a progress bar).
 ///
 /// # Errors
 /// [`ReportError`] naming what failed.
@@ -170,13 +177,17 @@ pub fn generate(
     }
     let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
-    let sweep = sweep::run(&prepared, sweep, &region, on_cell)?;
+    let comparison = designs::run(&prepared, &region)?;
+    let repaired_sweep = sweep::run(&prepared, sweep, &region, sweep::REPAIRED, &on_cell)?;
+    let sweep = sweep::run(&prepared, sweep, &region, Design::Paper, &on_cell)?;
     let inputs = Inputs {
         scenario,
         graph,
         analysis,
         run,
         sweep,
+        repaired_sweep,
+        comparison,
     };
     html::page(&inputs, &region)
 }

@@ -12,7 +12,7 @@ pub const MAX_POINTS: usize = 1000;
 const LOG_FLOOR: f64 = 1e-12;
 
 /// (t, value) pairs of one column, thinned to at most [`MAX_POINTS`].
-fn thinned(t: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
+pub(super) fn thinned(t: &[f64], values: &[f64]) -> Vec<(f64, f64)> {
     let stride = t.len().div_ceil(MAX_POINTS).max(1);
     t.iter()
         .zip(values)
@@ -110,32 +110,60 @@ fn figure(ts: &TimeSeries, spec: &Spec, csv: &str) -> Result<Figure, ReportError
             });
         }
     }
+    let text = Text {
+        id: spec.id,
+        title: spec.title,
+        y_label: spec.y_label,
+        caption: spec.caption.into(),
+    };
+    let t_end = ts.t.values.last().copied().unwrap_or(1.0);
+    time_figure(&text, spec.log, series, t_end, ("timeseries.csv", csv))
+}
+
+/// A time figure's words.
+pub(super) struct Text {
+    /// Element id.
+    pub id: &'static str,
+    /// Title.
+    pub title: &'static str,
+    /// Vertical axis label.
+    pub y_label: &'static str,
+    /// Caption.
+    pub caption: String,
+}
+
+/// A chart of `series` over [0, `t_end`] s (log or linear y fitted to the data), with its
+/// data file (name, contents).
+pub(super) fn time_figure(
+    text: &Text,
+    log: bool,
+    series: Vec<Series>,
+    t_end: f64,
+    (data_file, data): (&str, &str),
+) -> Result<Figure, ReportError> {
     let values = series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
     });
-    let y = if spec.log {
-        Axis::log(spec.y_label, (lo.max(LOG_FLOOR), hi.max(LOG_FLOOR * 10.0)))
+    let y = if log {
+        Axis::log(text.y_label, (lo.max(LOG_FLOOR), hi.max(LOG_FLOOR * 10.0)))
     } else {
         let pad = 0.05 * (hi - lo).max(1e-9);
-        Axis::linear(spec.y_label, (lo - pad, hi + pad))
+        Axis::linear(text.y_label, (lo - pad, hi + pad))
     };
     let chart = LineChart {
-        title: spec.title.into(),
-        x: Axis::linear(
-            "time t (s)",
-            (0.0, ts.t.values.last().copied().unwrap_or(1.0)),
-        ),
+        title: text.title.into(),
+        x: Axis::linear("time t (s)", (0.0, t_end)),
         y,
         bands: vec![],
         series,
         markers: vec![],
     };
     Ok(Figure {
-        id: spec.id,
-        caption: spec.caption.into(),
-        svg: figures::render(spec.id, figures::SIZE, |a| figures::line_chart(a, &chart))?,
-        data_file: "timeseries.csv".into(),
-        data: csv.into(),
+        id: text.id,
+        caption: text.caption.clone(),
+        svg: figures::render(text.id, figures::SIZE, |a| figures::line_chart(a, &chart))?,
+        data_file: data_file.into(),
+        data: data.into(),
     })
 }

@@ -13,6 +13,12 @@
 //! misjudged by a fixed step that is unstable for it; the tolerance is four orders below the
 //! threshold. Horizon 10 s by default: long enough for the paper's example to settle below
 //! 1e-2 in x and z (its errors there are about 1e-3), short enough for the time budget.
+//!
+//! Position convergence ([`Criterion::Position`], issue 16): every follower's largest
+//! ‖q_i − q_0‖ over the last tenth at most the threshold. It is counted for the paper's design
+//! on the same runs, and for the repaired design ([`crate::sim::correction`], γ `"auto"`,
+//! saturation 0.5 rad) on a coarser grid of its own: half the cells per axis
+//! ([`repaired_size`]), a quarter of the runs, to keep the report's time.
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -20,6 +26,7 @@ use serde::Serialize;
 use super::region::{Region, KAPPA_RANGE};
 use super::ReportError;
 use crate::integrate::Tolerances;
+use crate::sim::correction::{Auto, Design, GammaSpec};
 use crate::sim::run::{self, SimulateError};
 use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Prepared, Scenario};
 
@@ -31,6 +38,37 @@ horizon with an adaptive Dormand–Prince 5(4) integrator (rtol 1e-6, atol 1e-8)
 without divergence and, for every follower, the largest ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth of the \
 horizon are at most the threshold — what Theorem 1 promises (s → 0, x_r → 0). The joint position error is recorded \
 in sweep.json but is not part of the criterion (x₁ is a path integral, so x_i = x_0 does not force q_i = q_0).";
+
+/// The position criterion in words, for the page.
+pub const POSITION_CRITERION: &str = "Position convergence: a run counts when it completes without divergence and, for every follower, the largest ‖q_i − q_0‖ over the last tenth of the horizon is at most the same threshold. For the paper's design it is read off the runs of the map above; the repaired design (γ = \"auto\", saturation 0.5 rad) is run on a coarser grid, half the cells per axis over the same ranges (a quarter of the runs, to keep the report's time), with the same seeds, horizon and integrator.";
+
+/// What a cell's colour counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Criterion {
+    /// x and z, what Theorem 1 promises ([`RunOutcome::converged`]).
+    Theorem,
+    /// The joint positions q ([`RunOutcome::position_converged`]).
+    Position,
+}
+
+/// The design the repaired map runs: γ `"auto"` (rp-09), saturation 0.5 rad (rp-12).
+pub const REPAIRED: Design = Design::Repaired {
+    gamma: GammaSpec::Auto(Auto::Auto),
+    saturation: Some(0.5),
+};
+
+/// Cells per axis of the repaired design's map: half the paper's, rounded up.
+#[must_use]
+pub fn repaired_size(config: &SweepConfig) -> usize {
+    config.size.div_ceil(2)
+}
+
+/// Cells of both maps (for a progress bar).
+#[must_use]
+pub fn total_cells(config: &SweepConfig) -> u64 {
+    let (a, b) = (config.size as u64, repaired_size(config) as u64);
+    a * a + b * b
+}
 
 /// The grid and the criterion.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -68,8 +106,10 @@ pub struct RunOutcome {
     pub diverged: bool,
     /// Worst tail max of ‖x_i − x_0‖ and ‖z_i − z_0‖ over followers (absent if diverged).
     pub worst_tail: Option<f64>,
-    /// Worst tail max of ‖q_i − q_0‖ (rad), for information.
+    /// Worst tail max of ‖q_i − q_0‖ (rad).
     pub worst_position_tail: Option<f64>,
+    /// `worst_position_tail` ≤ the threshold ([`Criterion::Position`]).
+    pub position_converged: bool,
 }
 
 /// One cell.
@@ -86,10 +126,22 @@ pub struct Cell {
 }
 
 impl Cell {
-    /// How many runs converged.
+    /// How many runs converged (x and z, [`Criterion::Theorem`]).
     #[must_use]
     pub fn converged(&self) -> usize {
-        self.runs.iter().filter(|r| r.converged).count()
+        self.count(Criterion::Theorem)
+    }
+
+    /// How many runs meet `criterion`.
+    #[must_use]
+    pub fn count(&self, criterion: Criterion) -> usize {
+        self.runs
+            .iter()
+            .filter(|r| match criterion {
+                Criterion::Theorem => r.converged,
+                Criterion::Position => r.position_converged,
+            })
+            .count()
     }
 }
 
@@ -98,6 +150,8 @@ impl Cell {
 pub struct SweepResult {
     /// The configuration.
     pub config: SweepConfig,
+    /// The design every run used.
+    pub design: Design,
     /// k_c2 values (cell centres, log-spaced).
     pub kc2: Vec<f64>,
     /// κ values (cell centres).
@@ -130,7 +184,8 @@ fn kc2_axis(region: &Region, n: usize) -> Vec<f64> {
 }
 
 /// Runs the sweep on the prepared base scenario (its graph and graph analysis are reused by
-/// every run); `on_cell` after each finished cell.
+/// every run) with `design` (the paper's on `config.size` cells per axis, the repaired on
+/// [`repaired_size`]); `on_cell` after each finished cell.
 ///
 /// # Errors
 /// [`ReportError::Scenario`] if a cell's scenario is invalid (only if the base one is).
@@ -138,10 +193,15 @@ pub fn run(
     base: &Prepared,
     config: &SweepConfig,
     region: &Region,
+    design: Design,
     on_cell: impl Fn() + Sync,
 ) -> Result<SweepResult, ReportError> {
-    let kc2 = kc2_axis(region, config.size);
-    let kappa = cell_centres(KAPPA_RANGE, config.size);
+    let size = match design {
+        Design::Paper => config.size,
+        Design::Repaired { .. } => repaired_size(config),
+    };
+    let kc2 = kc2_axis(region, size);
+    let kappa = cell_centres(KAPPA_RANGE, size);
     let pairs: Vec<(f64, f64)> = kappa
         .iter()
         .flat_map(|&k| kc2.iter().map(move |&c| (c, k)))
@@ -149,22 +209,31 @@ pub fn run(
     let cells = pairs
         .par_iter()
         .map(|&(c, k)| {
-            let cell = run_cell(base, config, region, c, k);
+            let cell = run_cell(base, config, region, design, (c, k));
             on_cell();
             cell
         })
         .collect::<Result<Vec<Cell>, ReportError>>()?;
     Ok(SweepResult {
         config: *config,
+        design,
         kc2,
         kappa,
         cells,
     })
 }
 
-/// The scenario of one run: the base with (k_c2, κ), the sweep's horizon and integrator, and
-/// random x_i(0) with `seed` (the base's scale, or the paper's 3 if the base is explicit).
-fn cell_scenario(s: &mut Scenario, config: &SweepConfig, kc2: f64, kappa: f64, seed: u64) {
+/// The scenario of one run: the base with `design` and (k_c2, κ), the sweep's horizon and
+/// integrator, and random x_i(0) with `seed` (the base's scale, or the paper's 3 if the base
+/// is explicit).
+fn cell_scenario(
+    s: &mut Scenario,
+    config: &SweepConfig,
+    design: Design,
+    (kc2, kappa): (f64, f64),
+    seed: u64,
+) {
+    s.design = design;
     s.gains.kc2 = kc2;
     s.gains.kappa = kappa;
     s.horizon = config.horizon;
@@ -189,12 +258,12 @@ fn run_cell(
     base: &Prepared,
     config: &SweepConfig,
     region: &Region,
-    kc2: f64,
-    kappa: f64,
+    design: Design,
+    (kc2, kappa): (f64, f64),
 ) -> Result<Cell, ReportError> {
     let runs = (1..=config.initial_conditions)
         .map(|seed| {
-            let cell = base.vary(|s| cell_scenario(s, config, kc2, kappa, seed))?;
+            let cell = base.vary(|s| cell_scenario(s, config, design, (kc2, kappa), seed))?;
             outcome(&cell, seed, config.threshold)
         })
         .collect::<Result<_, _>>()?;
@@ -217,12 +286,14 @@ fn outcome(cell: &Prepared, seed: u64, threshold: f64) -> Result<RunOutcome, Rep
                     .fold(0.0, f64::max)
             };
             let tail = worst(&["x", "z"]);
+            let position = worst(&["position"]);
             Ok(RunOutcome {
                 seed,
                 converged: tail <= threshold,
                 diverged: false,
                 worst_tail: Some(tail),
-                worst_position_tail: Some(worst(&["position"])),
+                worst_position_tail: Some(position),
+                position_converged: position <= threshold,
             })
         }
         Err(SimulateError::Diverged { .. } | SimulateError::Integrator(_)) => Ok(RunOutcome {
@@ -231,6 +302,7 @@ fn outcome(cell: &Prepared, seed: u64, threshold: f64) -> Result<RunOutcome, Rep
             diverged: true,
             worst_tail: None,
             worst_position_tail: None,
+            position_converged: false,
         }),
         Err(e) => Err(e.into()),
     }

@@ -169,6 +169,7 @@ impl Agents {
                     z: self.plants[i].z(&plant),
                     observer: layout::observer_state(y, i),
                     tau: taus[i],
+                    correction: layout::correction(y, n, i),
                 }
             })
             .collect();

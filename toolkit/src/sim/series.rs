@@ -5,13 +5,18 @@
 //! the Python bindings read the columns directly.
 //!
 //! Units: q in rad, q̇ in rad/s, τ in N·m; x₁ in kg·m² (∫M₁₁ dq₁), x₂ in kg^½·m (∫T₂₂ dq₂),
-//! z = ẋ in the same per second. The error norms mix the units of their components where x
-//! or z are concerned ("model units").
+//! z = ẋ in the same per second; the repaired design's correction w in the units of x. The
+//! error norms mix the units of their components where x or z are concerned ("model units").
+//!
+//! The `x` error is what each design's controller drives to zero: ‖x_i − x₀‖ in the paper's
+//! design, ‖x'_i − x₀‖ with x' = x − w (rp-01) in the repaired one, whose true x_i keeps the
+//! offset w_i (it is x' that the law makes track x₀, while q_i → q₀). With w ≡ 0 the two are
+//! the same number, so the paper's design is unchanged.
 
 use std::fmt::Write as _;
 
 use crate::sim::snapshot::{AgentSnapshot, LeaderState};
-use crate::sim::vec2::dist;
+use crate::sim::vec2::{self, dist};
 
 /// The errors tracked per follower, in summary, series and CSV order.
 pub const ERROR_NAMES: [&str; 6] = ["position", "velocity", "x", "z", "x_observer", "z_observer"];
@@ -29,7 +34,7 @@ pub const ERROR_UNITS: [&str; 6] = [
 /// A recorded two-component quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vector {
-    /// Its name (`q`, `qd`, `x`, `z`, `xhat`, `zhat`, `tau`).
+    /// Its name (`q`, `qd`, `x`, `z`, `xhat`, `zhat`, `tau`, `w`).
     pub name: &'static str,
     /// The unit of each component.
     pub units: [&'static str; 2],
@@ -112,13 +117,15 @@ pub struct FollowerSeries {
     pub zhat: Vector,
     /// τ_i.
     pub tau: Vector,
-    /// ‖q_i − q₀‖, ‖q̇_i − q̇₀‖, ‖x_i − x₀‖, ‖z_i − z₀‖, ‖x̂_i − x_i‖, ‖ẑ_i − z_i‖, named by
-    /// [`ERROR_NAMES`].
+    /// w_i of (rp-01), the repaired design's correction; `None` in the paper's design.
+    pub correction: Option<Vector>,
+    /// ‖q_i − q₀‖, ‖q̇_i − q̇₀‖, ‖x'_i − x₀‖ (x' = x − w, = x in the paper's design),
+    /// ‖z_i − z₀‖, ‖x̂_i − x_i‖, ‖ẑ_i − z_i‖, named by [`ERROR_NAMES`].
     pub errors: [Scalar; 6],
 }
 
 impl FollowerSeries {
-    fn new(id: &str) -> Self {
+    fn new(id: &str, corrected: bool) -> Self {
         Self {
             id: id.to_string(),
             q: Vector::new("q", RAD),
@@ -128,11 +135,13 @@ impl FollowerSeries {
             xhat: Vector::new("xhat", X_UNITS),
             zhat: Vector::new("zhat", Z_UNITS),
             tau: Vector::new("tau", ["N·m", "N·m"]),
+            correction: corrected.then(|| Vector::new("w", X_UNITS)),
             errors: std::array::from_fn(|k| Scalar::new(ERROR_NAMES[k], ERROR_UNITS[k])),
         }
     }
 
-    /// Every two-component quantity, in a fixed order.
+    /// Every two-component quantity of both designs, in a fixed order (w, of the repaired
+    /// design only, is [`FollowerSeries::correction`]).
     #[must_use]
     pub fn vectors(&self) -> [&Vector; 7] {
         [
@@ -152,13 +161,15 @@ pub struct TimeSeries {
     pub followers: Vec<FollowerSeries>,
 }
 
-/// The six error norms of [`ERROR_NAMES`] from the true states.
+/// The six error norms of [`ERROR_NAMES`] from the true states (the `x` error of x' = x − w,
+/// see the module doc).
 #[must_use]
 pub fn error_norms(l: &LeaderState, a: &AgentSnapshot) -> [f64; 6] {
+    let x_corrected = vec2::sub(&a.x, &a.correction);
     [
         dist(&a.plant.q, &l.plant.q),
         dist(&a.plant.qd, &l.plant.qd),
-        dist(&a.x, &l.x),
+        dist(&x_corrected, &l.x),
         dist(&a.z, &l.z),
         dist(&a.observer.xhat, &a.x),
         dist(&a.observer.zhat, &a.z),
@@ -174,7 +185,7 @@ const LEADER_CSV: [&str; 4] = [
 ];
 
 /// Each follower's CSV columns, prefixed `{id}_`: q, q̇, τ, then the error norms in the
-/// order of [`ERROR_NAMES`].
+/// order of [`ERROR_NAMES`] (then [`CORRECTION_CSV`] with the repaired design).
 const FOLLOWER_CSV: [&str; 12] = [
     "q1_rad",
     "q2_rad",
@@ -190,10 +201,13 @@ const FOLLOWER_CSV: [&str; 12] = [
     "err_zhat",
 ];
 
+/// The repaired design's extra columns per follower, prefixed `{id}_`: w₁ (kg·m²), w₂ (kg^½·m).
+const CORRECTION_CSV: [&str; 2] = ["w1_kg_m2", "w2_kg_sqrt_m"];
+
 impl TimeSeries {
-    /// An empty series for followers `ids`.
+    /// An empty series for followers `ids`, with the correction w when `corrected`.
     #[must_use]
-    pub fn new(ids: &[String]) -> Self {
+    pub fn new(ids: &[String], corrected: bool) -> Self {
         Self {
             t: Scalar::new("t", "s"),
             leader: LeaderSeries {
@@ -202,7 +216,10 @@ impl TimeSeries {
                 x: Vector::new("x", X_UNITS),
                 z: Vector::new("z", Z_UNITS),
             },
-            followers: ids.iter().map(|id| FollowerSeries::new(id)).collect(),
+            followers: ids
+                .iter()
+                .map(|id| FollowerSeries::new(id, corrected))
+                .collect(),
         }
     }
 
@@ -240,6 +257,9 @@ impl TimeSeries {
             f.xhat.values.push(a.observer.xhat);
             f.zhat.values.push(a.observer.zhat);
             f.tau.values.push(a.tau);
+            if let Some(w) = &mut f.correction {
+                w.values.push(a.correction);
+            }
             for (col, v) in f.errors.iter_mut().zip(e) {
                 col.values.push(*v);
             }
@@ -247,8 +267,8 @@ impl TimeSeries {
     }
 
     /// The series as CSV text, header first: `t_s`, the leader's q and q̇, then per follower
-    /// `{id}_` q, q̇, τ and the error norms (x, z, x̂ and ẑ themselves are in the columns,
-    /// not in the CSV). Time is written in Rust's shortest round-trip form, the rest in `e`
+    /// `{id}_` q, q̇, τ, the error norms and, with the repaired design, w (x, z, x̂ and ẑ
+    /// themselves are in the columns, not in the CSV). Time is written in Rust's shortest round-trip form, the rest in `e`
     /// notation.
     #[must_use]
     pub fn to_csv(&self) -> String {
@@ -257,7 +277,11 @@ impl TimeSeries {
             let _ = write!(out, ",{col}");
         }
         for f in &self.followers {
-            for col in FOLLOWER_CSV {
+            let extra = f
+                .correction
+                .as_ref()
+                .map_or(&[][..], |_| &CORRECTION_CSV[..]);
+            for col in FOLLOWER_CSV.iter().chain(extra) {
                 let _ = write!(out, ",{}_{col}", f.id);
             }
         }
@@ -271,7 +295,8 @@ impl TimeSeries {
             for f in &self.followers {
                 let vectors = [&f.q, &f.qd, &f.tau].map(|c| c.values[k]);
                 let errors = f.errors.iter().map(|c| c.values[k]);
-                for v in vectors.iter().flatten().copied().chain(errors) {
+                let w = f.correction.iter().flat_map(|w| w.values[k]);
+                for v in vectors.iter().flatten().copied().chain(errors).chain(w) {
                     let _ = write!(out, ",{v:e}");
                 }
             }

@@ -19,4 +19,6 @@ pub struct AgentSnapshot {
     pub observer: ObserverState,
     /// Applied torque.
     pub tau: [f64; 2],
+    /// The correction w_i of the repaired design (rp-01), zero in the paper's design.
+    pub correction: [f64; 2],
 }

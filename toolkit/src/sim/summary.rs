@@ -9,10 +9,16 @@
 //! q₁ᵢ − q₁₀ the transient left. In the paper's example `position` therefore settles to a
 //! non-zero constant (mostly in q₁; see the time series) while `x`, `z` and `velocity` converge (to the
 //! tanh/sat residual, or to the chattering level with sign).
+//!
+//! Each design has its own `x` criterion, the coordinates its law drives to x₀ (recorded in
+//! [`Summary::design`]): ‖x_i − x₀‖ for the paper's design; ‖x'_i − x₀‖, x' = x − w (rp-01), for
+//! the repaired design, whose true x_i ends at x₀ + w_i (w_i absorbs the path integral's
+//! offset, so that q_i → q₀; design doc §2). Every other error is the same quantity in both.
 
 use serde::Serialize;
 
 use crate::integrate::Stats;
+use crate::sim::correction::{Design, GammaSpec};
 use crate::sim::scenario::Prepared;
 use crate::sim::series::{error_norms, TimeSeries, ERROR_NAMES};
 use crate::sim::snapshot::{AgentSnapshot, LeaderState};
@@ -70,6 +76,54 @@ pub struct Summary {
     pub agents: Vec<AgentSummary>,
     /// Theorem 1: the gains crate's verdict and, when it holds, the V_c check.
     pub theorem: TheoremCheck,
+    /// The design the followers ran, with γ resolved.
+    pub design: DesignRecord,
+}
+
+/// The `x` criterion of the paper's design.
+pub const PAPER_X_ERROR: &str = "‖x_i − x_0‖";
+/// The `x` criterion of the repaired design.
+pub const REPAIRED_X_ERROR: &str = "‖x_i − w_i − x_0‖ (x' of rp-01)";
+
+/// The design of a run as the summary records it: γ resolved (`"auto"` → its value) and the
+/// quantity its `x` error measures.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum DesignRecord {
+    /// The paper's law.
+    Paper {
+        /// [`PAPER_X_ERROR`].
+        x_error: &'static str,
+    },
+    /// The repaired design (rp-01…rp-04).
+    Repaired {
+        /// γ of (rp-02) used.
+        gamma: f64,
+        /// γ was `"auto"` in the scenario (the proposal rp-09).
+        gamma_auto: bool,
+        /// c of (rp-12) (rad), `None` for none.
+        saturation: Option<f64>,
+        /// [`REPAIRED_X_ERROR`].
+        x_error: &'static str,
+    },
+}
+
+impl DesignRecord {
+    /// The record of a prepared scenario's design.
+    #[must_use]
+    pub fn of(prepared: &Prepared) -> Self {
+        match (prepared.scenario().design, prepared.correction()) {
+            (Design::Repaired { gamma, .. }, Some(c)) => Self::Repaired {
+                gamma: c.gamma,
+                gamma_auto: matches!(gamma, GammaSpec::Auto(_)),
+                saturation: c.saturation,
+                x_error: REPAIRED_X_ERROR,
+            },
+            _ => Self::Paper {
+                x_error: PAPER_X_ERROR,
+            },
+        }
+    }
 }
 
 #[derive(Debug, Clone, Default)]
@@ -106,7 +160,7 @@ impl Recorder {
             tail_start: scenario.horizon * (1.0 - TAIL_FRACTION),
             csv_interval: scenario.output.csv_interval,
             next_row: 0.0,
-            series: TimeSeries::new(&checked.ids),
+            series: TimeSeries::new(&checked.ids, prepared.correction().is_some()),
             lyapunov,
         }
     }
@@ -172,6 +226,7 @@ impl Recorder {
             stats,
             agents,
             theorem,
+            design: DesignRecord::of(prepared),
         };
         (summary, self.series)
     }

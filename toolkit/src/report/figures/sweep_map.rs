@@ -1,14 +1,16 @@
 //! The empirical convergence map: one rectangle per (k_c2, κ) cell, coloured by how many of
-//! its initial conditions converged, with the theorem's sufficient region (k_c2 above the
-//! bound) drawn on top for both P's, and the legend in a panel to the right.
+//! its initial conditions converged (by a [`Criterion`]: x and z, or the positions q), with
+//! the theorem's sufficient region (k_c2 above the bound) drawn on top for both P's, and the
+//! legend in a panel to the right.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{colour, render, Axis, DrawResult, Figure, AXIS_FONT, SIZE, TICK_FONT, TITLE_FONT};
 use crate::report::region::{Region, KAPPA_RANGE};
-use crate::report::sweep::{kc2_range, SweepResult};
+use crate::report::sweep::{kc2_range, Criterion, SweepResult};
 use crate::report::ReportError;
+use crate::sim::correction::Design;
 
 const ALL: RGBColor = RGBColor(120, 200, 160);
 const SOME: RGBColor = RGBColor(240, 200, 110);
@@ -27,7 +29,12 @@ fn bound_style(k: usize) -> ShapeStyle {
     ShapeStyle::from(colour(if k == 0 { 0 } else { 6 })).stroke_width(4)
 }
 
-fn map(area: &DrawingArea<SVGBackend, Shift>, sweep: &SweepResult, region: &Region) -> DrawResult {
+fn map(
+    area: &DrawingArea<SVGBackend, Shift>,
+    sweep: &SweepResult,
+    region: &Region,
+    criterion: Criterion,
+) -> DrawResult {
     let (lo, hi) = kc2_range(region);
     let x = Axis::log_exact("k_c2 (1/s), log scale", (lo, hi));
     let y = Axis::linear("κ (dimensionless)", KAPPA_RANGE);
@@ -53,7 +60,7 @@ fn map(area: &DrawingArea<SVGBackend, Shift>, sweep: &SweepResult, region: &Regi
     let n = sweep.config.initial_conditions as usize;
     chart.draw_series(sweep.cells.iter().enumerate().map(|(k, cell)| {
         let (i, j) = (k % nk, k / nk);
-        let fill = match cell.converged() {
+        let fill = match cell.count(criterion) {
             c if c == n => ALL,
             0 => NONE,
             _ => SOME,
@@ -84,12 +91,17 @@ fn legend(
     area: &DrawingArea<SVGBackend, Shift>,
     sweep: &SweepResult,
     region: &Region,
+    criterion: Criterion,
 ) -> DrawResult {
     let n = sweep.config.initial_conditions;
+    let what = match criterion {
+        Criterion::Theorem => "",
+        Criterion::Position => " in q",
+    };
     let cells = [
-        (ALL, format!("all {n} initial conditions converge")),
-        (SOME, "some converge".to_string()),
-        (NONE, "none converge".to_string()),
+        (ALL, format!("all {n} initial conditions converge{what}")),
+        (SOME, format!("some converge{what}")),
+        (NONE, format!("none converge{what}")),
     ];
     let mut y = 80;
     for (fill, text) in &cells {
@@ -117,29 +129,50 @@ fn legend(
     Ok(())
 }
 
-/// The map figure and its data (JSON of every run).
+/// The map of `sweep` by `criterion` and its data (JSON of every run): `fig-sweep`
+/// (`sweep.json`) for the paper's design by the theorem's criterion, `fig-sweep-position` for
+/// the same runs by position, `fig-sweep-repaired` (`sweep_repaired.json`) for the repaired
+/// design.
 ///
 /// # Errors
 /// [`ReportError::Figure`].
-pub fn figure(sweep: &SweepResult, region: &Region) -> Result<Figure, ReportError> {
-    let svg = render("fig-sweep", SIZE, |root| {
-        let root = root.titled(
+pub fn figure(
+    sweep: &SweepResult,
+    region: &Region,
+    criterion: Criterion,
+) -> Result<Figure, ReportError> {
+    let (id, title, data_file) = match (sweep.design, criterion) {
+        (Design::Paper, Criterion::Theorem) => (
+            "fig-sweep",
             "Empirical convergence map and the theorem's sufficient region",
-            TITLE_FONT,
-        )?;
+            "sweep.json",
+        ),
+        (Design::Paper, Criterion::Position) => (
+            "fig-sweep-position",
+            "Position convergence q_i → q_0, the paper's design",
+            "sweep.json",
+        ),
+        (Design::Repaired { .. }, _) => (
+            "fig-sweep-repaired",
+            "Position convergence q_i → q_0, the repaired design (coarser grid)",
+            "sweep_repaired.json",
+        ),
+    };
+    let svg = render(id, SIZE, |root| {
+        let root = root.titled(title, TITLE_FONT)?;
         let (chart_area, legend_area) = root.split_horizontally(SIZE.0 as i32 - LEGEND_WIDTH);
-        map(&chart_area, sweep, region)?;
-        legend(&legend_area, sweep, region)
+        map(&chart_area, sweep, region, criterion)?;
+        legend(&legend_area, sweep, region, criterion)
     })?;
     let data = serde_json::to_string_pretty(sweep).map_err(|e| ReportError::Figure {
-        figure: "fig-sweep",
+        figure: id,
         detail: e.to_string(),
     })?;
     Ok(Figure {
-        id: "fig-sweep",
+        id,
         caption: String::new(),
         svg,
-        data_file: "sweep.json".into(),
+        data_file: data_file.into(),
         data: data + "\n",
     })
 }
