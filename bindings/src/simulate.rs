@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use elsync::input;
 use elsync::sim::run::run_scenario;
 use elsync::sim::scenario::{Scenario, ScenarioError};
-use elsync::sim::series::{TimeSeries, Vector};
+use elsync::sim::series::{FollowerSeries, TimeSeries, Vector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
@@ -44,11 +44,10 @@ fn over_time(v: &Vector) -> Array2<f64> {
     Array2::from_shape_fn((v.values.len(), 2), |(k, c)| v.values[k][c])
 }
 
-/// Quantity `index` of [`elsync::sim::series::FollowerSeries::vectors`] of every follower:
-/// shape (T, N, 2).
-fn per_follower(ts: &TimeSeries, index: usize) -> Array3<f64> {
+/// Quantity `pick` of every follower: shape (T, N, 2).
+fn per_follower(ts: &TimeSeries, pick: impl Fn(&FollowerSeries) -> &Vector) -> Array3<f64> {
     Array3::from_shape_fn((ts.len(), ts.followers.len(), 2), |(k, i, c)| {
-        ts.followers[i].vectors()[index].values[k][c]
+        pick(&ts.followers[i]).values[k][c]
     })
 }
 
@@ -69,8 +68,10 @@ fn error_norms(ts: &TimeSeries, index: usize) -> Array2<f64> {
 /// Returns a dict: "summary" (the dict `elsync simulate --json` prints), "ids" (follower
 /// ids, in the order of the arrays), "t" (T,), "leader" {"q", "qd", "x", "z": (T, 2)},
 /// "q", "qd", "x", "z", "xhat", "zhat", "tau" (T, N, 2) (x and z from the true states, x̂
-/// and ẑ the observers' estimates), "errors" {name: (T, N)} with the summary's error names
-/// (position, velocity, x, z, x_observer, z_observer; norms of the errors), "units"
+/// and ẑ the observers' estimates), with the repaired design also "w" (T, N, 2) (the
+/// correction of rp-01; summary["design"] gives γ), "errors" {name: (T, N)} with the
+/// summary's error names (position, velocity, x, z, x_observer, z_observer; norms of the
+/// errors; x is ‖x − w − x₀‖ with the repaired design), "units"
 /// {name: unit} of every array, and "csv" (the text of timeseries.csv). The arrays hold
 /// the recorded instants (every output.csv_interval seconds).
 ///
@@ -102,8 +103,15 @@ pub fn simulate<'py>(
     out.set_item("leader", leader)?;
     if let Some(first) = ts.followers.first() {
         for (index, v) in first.vectors().iter().enumerate() {
-            out.set_item(v.name, per_follower(ts, index).into_pyarray(py))?;
+            let array = per_follower(ts, |f| f.vectors()[index]);
+            out.set_item(v.name, array.into_pyarray(py))?;
             units.set_item(v.name, v.units)?;
+        }
+        if let Some(w) = &first.correction {
+            // Every follower has w when the first has (one design for all).
+            let array = per_follower(ts, |f| f.correction.as_ref().unwrap_or(w));
+            out.set_item(w.name, array.into_pyarray(py))?;
+            units.set_item(w.name, w.units)?;
         }
     }
     let errors = PyDict::new(py);

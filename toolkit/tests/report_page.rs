@@ -5,7 +5,7 @@
 use elsync::report::{self, Report, SweepConfig};
 use elsync::sim::scenario::Scenario;
 
-const FIGURES: [&str; 11] = [
+const FIGURES: [&str; 19] = [
     "fig-graph",
     "fig-bound-kappa",
     "fig-varpi",
@@ -17,6 +17,14 @@ const FIGURES: [&str; 11] = [
     "fig-z",
     "fig-torque",
     "fig-sweep",
+    "fig-sweep-position",
+    "fig-sweep-repaired",
+    "fig-designs-position",
+    "fig-designs-x",
+    "fig-designs-z",
+    "fig-designs-xhat",
+    "fig-designs-zhat",
+    "fig-designs-torque",
 ];
 
 fn short() -> Scenario {
@@ -31,6 +39,7 @@ fn small() -> SweepConfig {
         size: 3,
         initial_conditions: 2,
         horizon: 2.0,
+        comparison_horizon: 2.0,
         ..SweepConfig::default()
     }
 }
@@ -114,18 +123,32 @@ fn output_is_identical_for_one_and_two_threads() {
 #[test]
 fn sweep_cells_follow_the_stated_criterion() {
     let r = generate(2);
-    let sweep: serde_json::Value = serde_json::from_str(file(&r, "sweep.json")).expect("JSON");
-    let threshold = sweep["config"]["threshold"].as_f64().expect("threshold");
-    let cells = sweep["cells"].as_array().expect("cells");
-    assert_eq!(cells.len(), 9);
-    for cell in cells {
-        let runs = cell["runs"].as_array().expect("runs");
-        assert_eq!(runs.len(), 2);
-        for run in runs {
-            let converged = run["converged"].as_bool().expect("bool");
-            match run["worst_tail"].as_f64() {
-                Some(tail) => assert_eq!(converged, tail <= threshold, "{run}"),
-                None => assert!(!converged && run["diverged"].as_bool() == Some(true)),
+    // The paper's design on the 3 × 3 grid, the repaired design on half of it rounded up (2 × 2).
+    for (name, design, n_cells) in [
+        ("sweep.json", "paper", 9),
+        ("sweep_repaired.json", "repaired", 4),
+    ] {
+        let sweep: serde_json::Value = serde_json::from_str(file(&r, name)).expect("JSON");
+        assert_eq!(sweep["design"]["kind"], design);
+        let threshold = sweep["config"]["threshold"].as_f64().expect("threshold");
+        let cells = sweep["cells"].as_array().expect("cells");
+        assert_eq!(cells.len(), n_cells);
+        for cell in cells {
+            let runs = cell["runs"].as_array().expect("runs");
+            assert_eq!(runs.len(), 2);
+            for run in runs {
+                let converged = run["converged"].as_bool().expect("bool");
+                let in_q = run["position_converged"].as_bool().expect("bool");
+                match (
+                    run["worst_tail"].as_f64(),
+                    run["worst_position_tail"].as_f64(),
+                ) {
+                    (Some(tail), Some(q)) => {
+                        assert_eq!(converged, tail <= threshold, "{run}");
+                        assert_eq!(in_q, q <= threshold, "{run}");
+                    }
+                    _ => assert!(!converged && !in_q && run["diverged"].as_bool() == Some(true)),
+                }
             }
         }
     }

@@ -2,6 +2,10 @@
 //! loop: convergence of q_i → q₀ on the paper's example, the outer loop's rate (rp-07), seeded
 //! random graphs, the paper's design unchanged, the sampled mode, and the scenario checks.
 //!
+//! The default tests run a few of the seeded random cases; the full sets (50 identical-arm and
+//! 20 heterogeneous cases) are the `#[ignore]`d `*_full` tests, run by `scripts/repair-evidence`,
+//! which commits their printed figures to `reports/repair/random_cases.txt`.
+//!
 //! The tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which the position
 //! error stops decaying (design doc §5): the convergence thresholds below are stated against it.
 
@@ -65,29 +69,24 @@ fn peak_torque(r: &Run) -> f64 {
 }
 
 /// (a) Every follower's position error over the last tenth ≤ 1e-2 rad, the target with
-/// ε = 0.01 (prototype: 0.0050–0.0091).
+/// ε = 0.01 (prototype: 0.0050–0.0091); and (b) on the same run, the measured decay rate of
+/// max_i |q_i1 − q_01| is within a factor 2 of the predicted γ·min Re λ(L+B) (rp-07; prototype:
+/// 0.91 against 1.03). The fit is least squares on ln e over [2 s, first time e < 5e-2]: after
+/// the initial transient, above 5× the tanh floor.
 #[test]
-fn paper_example_positions_converge() {
-    let r = run::run_scenario(&paper_example(repaired())).unwrap();
-    let tails = position_tails(&r);
-    println!(
-        "repaired: position tails {tails:?}, peak torque {}",
-        peak_torque(&r)
-    );
-    assert!(tails.iter().all(|&e| e <= 1e-2), "{tails:?}");
-}
-
-/// (b) The measured decay rate of max_i |q_i1 − q_01| is within a factor 2 of the predicted
-/// γ·min Re λ(L+B) (rp-07; prototype: 0.91 against 1.03). The fit is least squares on ln e over
-/// [2 s, first time e < 5e-2]: after the initial transient, above 5× the tanh floor.
-#[test]
-fn outer_loop_rate_matches_prediction() {
+fn paper_example_positions_converge_at_the_predicted_rate() {
     let prepared = paper_example(repaired()).prepare().unwrap();
     let gamma = prepared.correction().unwrap().gamma;
     let m = elsync_gains::matrices::GraphMatrices::new(&prepared.checked().graph);
     let min_re = elsync_gains::repair::outer_spectrum(&m).unwrap().min_re;
     let predicted = gamma * min_re;
     let r = run::run(&prepared).unwrap();
+    let tails = position_tails(&r);
+    println!(
+        "repaired: position tails {tails:?}, peak torque {}",
+        peak_torque(&r)
+    );
+    assert!(tails.iter().all(|&e| e <= 1e-2), "{tails:?}");
     let s = &r.series;
     let e: Vec<(f64, f64)> =
         s.t.values
@@ -133,11 +132,16 @@ fn slope(p: &[(f64, f64)]) -> f64 {
 }
 
 /// (d) The paper's design on the same scenario keeps its q₁ offsets (the defect being
-/// repaired: some follower ends ≥ 0.1 rad away), and `{"kind": "paper"}` is bit for bit the
+/// repaired: some follower ends ≥ 0.1 rad away; 10 s suffice, the offsets are constant once x
+/// and z have converged, observed 0.5–5.6 rad), and `{"kind": "paper"}` is bit for bit the
 /// default.
 #[test]
 fn paper_design_unchanged_keeps_offsets() {
-    let r = run::run_scenario(&paper_example(Design::Paper)).unwrap();
+    let s = Scenario {
+        horizon: 10.0,
+        ..paper_example(Design::Paper)
+    };
+    let r = run::run_scenario(&s).unwrap();
     let tails = position_tails(&r);
     println!(
         "paper: position tails {tails:?}, peak torque {}",
@@ -154,12 +158,15 @@ fn paper_design_unchanged_keeps_offsets() {
 }
 
 /// (e) The sampled mode (h = 1e-3, plant RK4 step 1e-4) with the repair: observed tails
-/// 0.042–0.072 rad, NOT the continuous run's ≤ 1e-2 (with ε = 0.01, h·k_c3/ε·λ(L+B) ~ 1, see
-/// `sim_modes.rs`: the sampled tanh layer, not the correction, is the suspect; not analysed).
-/// Pinned: every tail < 0.1 rad, far below the paper's design's offsets (≥ 0.2 rad).
+/// 0.042–0.072 rad over 30 s, NOT the continuous run's ≤ 1e-2 (with ε = 0.01,
+/// h·k_c3/ε·λ(L+B) ~ 1, see `sim_modes.rs`: the sampled tanh layer, not the correction, is the
+/// suspect; not analysed). Pinned: every tail < 0.1 rad, far below the paper's design's
+/// offsets (≥ 0.2 rad). 15 s: at the predicted rate ~1/s the initial ~3 rad error is below
+/// 1e-5 of itself by 12 s, so the last tenth is on the floor, as over 30 s.
 #[test]
 fn sampled_repaired_converges() {
     let s = Scenario {
+        horizon: 15.0,
         mode: Mode::Sampled {
             h: 1e-3,
             dt: 1e-4,
@@ -272,16 +279,34 @@ fn random_tails(cases: u64, heterogeneous: bool) -> Vec<f64> {
     tails
 }
 
-/// (c) 50 seeded random cases with identical arms: every follower's position error over the
-/// last tenth of the horizon ([`horizon_for`]) ≤ 2e-2 rad except the pinned [`KNOWN_ABOVE`] (twice the tanh floor ~1e-2, which oscillates between ~1e-3
-/// and ~1e-2; the prototype's worst identical case ended at 1.01e-2).
+/// (c) `cases` seeded random cases with identical arms: every follower's position error over
+/// the last tenth of the horizon ([`horizon_for`]) ≤ 2e-2 rad except the pinned
+/// [`KNOWN_ABOVE`] (twice the tanh floor ~1e-2, which oscillates between ~1e-3 and ~1e-2; the
+/// prototype's worst identical case ended at 1.01e-2).
+fn identical_arms_converge(cases: u64) {
+    let tails = random_tails(cases, false);
+    let worst = tails.iter().copied().fold(0.0, f64::max);
+    let above: Vec<u64> = (0..cases).filter(|&k| tails[k as usize] > 2e-2).collect();
+    println!(
+        "identical arms: {cases} cases (seeds 1000..{}), {} with tail ≤ 2e-2, above: {above:?}, worst tail {worst}, tails {tails:?}",
+        1000 + cases - 1,
+        cases as usize - above.len()
+    );
+    let known: Vec<u64> = KNOWN_ABOVE.iter().copied().filter(|&k| k < cases).collect();
+    assert_eq!(above, known, "{tails:?}");
+}
+
+/// (c) The first 12 random identical-arm cases (seeds 1000–1011, the known case 11 included).
 #[test]
 fn random_identical_arms_converge() {
-    let tails = random_tails(50, false);
-    let worst = tails.iter().copied().fold(0.0, f64::max);
-    println!("identical arms: worst tail {worst}, tails {tails:?}");
-    let above: Vec<u64> = (0..50).filter(|&k| tails[k as usize] > 2e-2).collect();
-    assert_eq!(above, KNOWN_ABOVE, "{tails:?}");
+    identical_arms_converge(12);
+}
+
+/// (c) All 50 random identical-arm cases (`scripts/repair-evidence`).
+#[test]
+#[ignore = "the full evidence, ~50 runs: scripts/repair-evidence"]
+fn random_identical_arms_converge_full() {
+    identical_arms_converge(50);
 }
 
 /// Seed 1000 + 11 ends at 2.6e-2 rad (2.4e-2 with a 20 s horizon: it is not decaying further),
@@ -294,9 +319,8 @@ const KNOWN_ABOVE: &[u64] = &[11];
 /// (the simulator stops a diverging run with an error) with a bounded residual (< 100 rad; the
 /// q₁ error is not wrapped, observed up to 14 rad) and every case ends above 1e-2 (observed:
 /// 20 of 20, 0.19–14 rad).
-#[test]
-fn random_heterogeneous_arms_pinned_verdict() {
-    let tails = random_tails(20, true);
+fn heterogeneous_arms_pinned_verdict(cases: u64) {
+    let tails = random_tails(cases, true);
     let above = tails.iter().filter(|&&e| e > 1e-2).count();
     println!(
         "heterogeneous arms: {above} of {} above 1e-2, tails {tails:?}",
@@ -304,6 +328,19 @@ fn random_heterogeneous_arms_pinned_verdict() {
     );
     assert!(tails.iter().all(|&e| e < 100.0), "{tails:?}");
     assert_eq!(above, tails.len(), "{tails:?}");
+}
+
+/// (c) The first 4 heterogeneous cases.
+#[test]
+fn random_heterogeneous_arms_pinned_verdict() {
+    heterogeneous_arms_pinned_verdict(4);
+}
+
+/// (c) All 20 heterogeneous cases (`scripts/repair-evidence`).
+#[test]
+#[ignore = "the full evidence, 20 runs: scripts/repair-evidence"]
+fn random_heterogeneous_arms_pinned_verdict_full() {
+    heterogeneous_arms_pinned_verdict(20);
 }
 
 /// Bad designs are rejected naming the field.

@@ -1,7 +1,7 @@
 """Type stubs of `elsync` (the functions live in the native module elsync._elsync)."""
 
 import os
-from typing import Any, Literal, TypedDict
+from typing import Any, Literal, NotRequired, TypedDict
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,6 +56,7 @@ class Simulation(TypedDict):
     xhat: NDArray[np.float64]  # (T, N, 2)
     zhat: NDArray[np.float64]  # (T, N, 2)
     tau: NDArray[np.float64]  # (T, N, 2)
+    w: NotRequired[NDArray[np.float64]]  # (T, N, 2), the repaired design only
     errors: dict[str, NDArray[np.float64]]  # name -> (T, N)
     units: dict[str, Any]  # array name -> unit per component; "errors" -> {name: unit}
     csv: str
@@ -65,7 +66,7 @@ def simulate(scenario: dict[str, Any] | str | os.PathLike[str] | None = None) ->
 
     Returns the summary (the dict `elsync simulate --json` prints) and every recorded
     quantity as arrays: t (T,), leader q/qd/x/z (T, 2), q, qd, x, z, xhat, zhat, tau
-    (T, N, 2) in the order of ids, errors {position, velocity, x, z, x_observer,
+    (T, N, 2) in the order of ids (and w, the correction, with the repaired design), errors {position, velocity, x, z, x_observer,
     z_observer: (T, N)}, their units, and the csv text (timeseries.csv). Raises InputError
     (a ValueError) with the CLI's message for a bad scenario, InternalError if the run
     diverges.

@@ -1,5 +1,6 @@
 //! The two designs side by side (issue 16): the report's scenario with gains that satisfy
-//! Theorem 1 ([`comparison_kc2`]), simulated for [`HORIZON`] s with the paper's design and
+//! Theorem 1 ([`comparison_kc2`]), simulated for [`HORIZON`] s (the report's default,
+//! `SweepConfig::comparison_horizon`) with the paper's design and
 //! with the repaired one (`docs/repaired_design.md`: γ `"auto"` of rp-09, saturation 0.5 rad
 //! of rp-12), both by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors judged are ~1e-2, four
 //! orders above the integration error). Figures of the position, x, z and observer errors
@@ -21,7 +22,7 @@ use crate::sim::run::{self, Run};
 use crate::sim::scenario::{Integrator, Mode, OutputSpec, Prepared};
 use crate::sim::series::{FollowerSeries, TimeSeries};
 
-/// Simulated time of both runs (s): the issue's 30 s.
+/// Simulated time of both runs by default (s): the issue's 30 s.
 pub const HORIZON: f64 = 30.0;
 /// The position target over the last tenth (rad), the issue's 1e-2 with tanh ε = 0.01.
 pub const THRESHOLD: f64 = 1e-2;
@@ -87,17 +88,18 @@ pub struct Comparison {
     pub data: ComparisonData,
 }
 
-/// Runs both designs on the base scenario's graph, robots, leader and initial state.
+/// Runs both designs on the base scenario's graph, robots, leader and initial state, over
+/// `horizon` s.
 ///
 /// # Errors
 /// [`ReportError`] if a run or the spectrum fails.
-pub fn run(base: &Prepared, region: &Region) -> Result<Comparison, ReportError> {
+pub fn run(base: &Prepared, region: &Region, horizon: f64) -> Result<Comparison, ReportError> {
     let kc2 = comparison_kc2(base, region);
     let with = |design: Design| {
         base.vary(|s| {
             s.design = design;
             s.gains.kc2 = kc2;
-            s.horizon = HORIZON;
+            s.horizon = horizon;
             s.mode = Mode::Continuous {
                 integrator: Integrator::Dopri5(Tolerances {
                     rtol: 1e-6,
@@ -106,7 +108,7 @@ pub fn run(base: &Prepared, region: &Region) -> Result<Comparison, ReportError> 
                 }),
             };
             s.output = OutputSpec {
-                csv_interval: HORIZON / series::MAX_POINTS as f64,
+                csv_interval: horizon / series::MAX_POINTS as f64,
                 converged_threshold: THRESHOLD,
             };
         })
@@ -125,7 +127,7 @@ pub fn run(base: &Prepared, region: &Region) -> Result<Comparison, ReportError> 
     let (paper, repaired) = (paper?, repaired?);
     let data = ComparisonData {
         kc2,
-        horizon: HORIZON,
+        horizon,
         gamma,
         min_re_lambda: spectrum.min_re,
         predicted_rate: gamma * spectrum.min_re,
@@ -243,10 +245,10 @@ pub fn figures(c: &Comparison, csv: &str) -> Result<Vec<Figure>, ReportError> {
                 caption: format!(
                     "{caption} Paper's design dashed, repaired solid; k_c2 = {}, {} s.",
                     super::html::num(c.data.kc2),
-                    super::html::num(HORIZON)
+                    super::html::num(c.data.horizon)
                 ),
             };
-            time_figure(&text, true, curves, HORIZON, ("designs.csv", csv))
+            time_figure(&text, true, curves, c.data.horizon, ("designs.csv", csv))
         })
         .collect()
 }

@@ -177,7 +177,7 @@ pub fn generate(
     }
     let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
-    let comparison = designs::run(&prepared, &region)?;
+    let comparison = designs::run(&prepared, &region, sweep.comparison_horizon)?;
     let repaired_sweep = sweep::run(&prepared, sweep, &region, sweep::REPAIRED, &on_cell)?;
     let sweep = sweep::run(&prepared, sweep, &region, Design::Paper, &on_cell)?;
     let inputs = Inputs {

@@ -82,6 +82,11 @@ pub struct SweepConfig {
     pub horizon: f64,
     /// Convergence threshold on ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth.
     pub threshold: f64,
+    /// Horizon (s) of the report's two-design comparison ([`crate::report::designs`]),
+    /// default [`crate::report::designs::HORIZON`]; not a sweep setting (not in sweep.json),
+    /// carried here as the report's one settings struct.
+    #[serde(skip)]
+    pub comparison_horizon: f64,
 }
 
 impl Default for SweepConfig {
@@ -91,6 +96,7 @@ impl Default for SweepConfig {
             initial_conditions: 4,
             horizon: 10.0,
             threshold: 1e-2,
+            comparison_horizon: crate::report::designs::HORIZON,
         }
     }
 }
