@@ -45,7 +45,10 @@ fn over_time(v: &Vector) -> Array2<f64> {
 }
 
 /// Quantity `pick` of every follower: shape (T, N, 2).
-fn per_follower(ts: &TimeSeries, pick: impl Fn(&FollowerSeries) -> &Vector) -> Array3<f64> {
+fn per_follower<'a>(
+    ts: &'a TimeSeries,
+    pick: impl Fn(&'a FollowerSeries) -> &'a Vector,
+) -> Array3<f64> {
     Array3::from_shape_fn((ts.len(), ts.followers.len(), 2), |(k, i, c)| {
         pick(&ts.followers[i]).values[k][c]
     })

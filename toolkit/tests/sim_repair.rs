@@ -162,7 +162,7 @@ fn paper_design_unchanged_keeps_offsets() {
 /// h·k_c3/ε·λ(L+B) ~ 1, see `sim_modes.rs`: the sampled tanh layer, not the correction, is the
 /// suspect; not analysed). Pinned: every tail < 0.1 rad, far below the paper's design's
 /// offsets (≥ 0.2 rad). 15 s: at the predicted rate ~1/s the initial ~3 rad error is below
-/// 1e-5 of itself by 12 s, so the last tenth is on the floor, as over 30 s.
+/// 1e-5 of itself by 12 s, so the last tenth is on the floor (observed 0.020–0.036 rad).
 #[test]
 fn sampled_repaired_converges() {
     let s = Scenario {
@@ -266,7 +266,8 @@ fn horizon_for(s: &Scenario) -> f64 {
     (12.0 / rate).max(20.0)
 }
 
-/// The worst follower's position tail of each of `cases` random cases (seeds 1000 + k).
+/// The worst follower's position tail of each of `cases` random cases (seeds 1000 + k), in the
+/// order of k.
 fn random_tails(cases: u64, heterogeneous: bool) -> Vec<f64> {
     let run_one = move |k: u64| {
         let r = run::run_scenario(&random_case(1000 + k, heterogeneous)).unwrap();
@@ -274,9 +275,12 @@ fn random_tails(cases: u64, heterogeneous: bool) -> Vec<f64> {
     };
     let (even, odd): (Vec<u64>, Vec<u64>) = (0..cases).partition(|k| k % 2 == 0);
     let other = std::thread::spawn(move || odd.into_iter().map(run_one).collect::<Vec<_>>());
-    let mut tails: Vec<f64> = even.into_iter().map(run_one).collect();
-    tails.extend(other.join().unwrap());
-    tails
+    let even: Vec<f64> = even.into_iter().map(run_one).collect();
+    let odd = other.join().unwrap();
+    // Interleave back into case order: k = 0, 1, 2, … (even k from this thread, odd from the other).
+    (0..cases as usize)
+        .map(|k| if k % 2 == 0 { even[k / 2] } else { odd[k / 2] })
+        .collect()
 }
 
 /// (c) `cases` seeded random cases with identical arms: every follower's position error over
@@ -296,7 +300,7 @@ fn identical_arms_converge(cases: u64) {
     assert_eq!(above, known, "{tails:?}");
 }
 
-/// (c) The first 12 random identical-arm cases (seeds 1000–1011, the known case 11 included).
+/// (c) The first 12 random identical-arm cases (seeds 1000–1011).
 #[test]
 fn random_identical_arms_converge() {
     identical_arms_converge(12);
@@ -309,10 +313,11 @@ fn random_identical_arms_converge_full() {
     identical_arms_converge(50);
 }
 
-/// Seed 1000 + 11 ends at 2.6e-2 rad (2.4e-2 with a 20 s horizon: it is not decaying further),
+/// Seed 1000 + 22 ends at 2.6e-2 rad (2.4e-2 with a 20 s horizon: it is not decaying further),
 /// above the 2e-2 threshold; not analysed yet (a residual that grows with the graph, or a
-/// case that does not converge). Pinned so that any change is noticed.
-const KNOWN_ABOVE: &[u64] = &[11];
+/// case that does not converge). Pinned so that any change is noticed. (Earlier pinned as
+/// "11": its index in a list that held the even cases first, then the odd ones.)
+const KNOWN_ABOVE: &[u64] = &[22];
 
 /// (c) Heterogeneous arms (±20 %) are known not to converge with this design (rp-11: a forcing
 /// ∝ the leader's velocity). Pinned verdict, so that a fix is noticed: every run completes
