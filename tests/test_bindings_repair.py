@@ -15,7 +15,12 @@ DOPRI5 = {
 }
 REPAIRED = {"kind": "repaired", "gamma": "auto", "saturation": 0.5}
 #: The paper's example with gains satisfying the theorem (k_c2 = 40), tanh ε = 0.01, 30 s.
-PAPER_EXAMPLE = {"gains": {"kc2": 40.0}, "horizon": 30.0, "mode": DOPRI5, "output": {"csv_interval": 0.03}}
+PAPER_EXAMPLE = {
+    "gains": {"kc2": 40.0},
+    "horizon": 30.0,
+    "mode": DOPRI5,
+    "output": {"csv_interval": 0.03},
+}
 SHORT = {"horizon": 2.0, "mode": {"kind": "continuous", "integrator": {"kind": "rk4", "dt": 1e-3}}}
 
 

@@ -66,10 +66,10 @@ def simulate(scenario: dict[str, Any] | str | os.PathLike[str] | None = None) ->
 
     Returns the summary (the dict `elsync simulate --json` prints) and every recorded
     quantity as arrays: t (T,), leader q/qd/x/z (T, 2), q, qd, x, z, xhat, zhat, tau
-    (T, N, 2) in the order of ids (and w, the correction, with the repaired design), errors {position, velocity, x, z, x_observer,
-    z_observer: (T, N)}, their units, and the csv text (timeseries.csv). Raises InputError
-    (a ValueError) with the CLI's message for a bad scenario, InternalError if the run
-    diverges.
+    (T, N, 2) in the order of ids (and w, the correction, with the repaired design),
+    errors {position, velocity, x, z, x_observer, z_observer: (T, N)}, their units, and the
+    csv text (timeseries.csv). Raises InputError (a ValueError) with the CLI's message for a
+    bad scenario, InternalError if the run diverges.
     """
 
 __all__ = [
