@@ -16,7 +16,7 @@ DOPRI5 = {
 REPAIRED = {"kind": "repaired", "gamma": "auto", "saturation": 0.5}
 #: The paper's example with gains satisfying the theorem (k_c2 = 40), tanh ε = 0.01, 30 s.
 PAPER_EXAMPLE = {
-    "gains": {"kc2": 40.0},
+    "gains": {"ko1": 3.0, "ko2": 5.0, "kc1": 5.0, "kc2": 40.0, "kc3": 3.0},  # κ: κ*
     "horizon": 30.0,
     "mode": DOPRI5,
     "output": {"csv_interval": 0.03},
