@@ -20,6 +20,9 @@
 //! P = diag(y_i/h_i), y = (L+B)⁻ᵀ1, makes Q ≻ 0 on every graph (crate docs), so every
 //! iterate is at least as good and an early stop still has a positive value and a bound.
 
+mod boundary;
+mod ipm;
+mod operator;
 mod oracle;
 mod subproblem;
 
@@ -31,6 +34,7 @@ use crate::matrices::{dot, GraphMatrices};
 use oracle::{axpy, normalised, Eigenpairs};
 use subproblem::{Model, Step};
 
+pub use ipm::IPM_LIMIT;
 pub use oracle::DENSE_EIGEN_LIMIT;
 
 /// Eigenvectors taken from each trial point into the bundle.
@@ -110,7 +114,17 @@ pub enum Stop {
     Accuracy,
 }
 
-/// What the bundle method found.
+/// Which method solved it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The dense primal–dual interior-point method (n ≤ [`IPM_LIMIT`]).
+    InteriorPoint,
+    /// The spectral bundle method (larger n).
+    Bundle,
+}
+
+/// What the optimiser found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EigOptSolve {
     /// The best diagonal of P found, scaled to max p_i = 1.
@@ -123,9 +137,11 @@ pub struct EigOptSolve {
     pub gap: f64,
     /// Why it stopped.
     pub stop: Stop,
-    /// Subproblems solved.
+    /// Which method.
+    pub method: Method,
+    /// Iterations (bundle subproblems or interior-point steps).
     pub iterations: usize,
-    /// Iterations that moved the centre.
+    /// Bundle iterations that moved the centre (0 for the interior-point method).
     pub serious_steps: usize,
     /// The floor ε on p_i.
     pub epsilon: f64,
@@ -289,14 +305,79 @@ fn start_from(v: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// The best diagonal P by the proximal spectral bundle method, from the warm start
-/// `warm` (positive; P = diag(y_i/h_i) in [`crate::analysis`]), with floor [`floor`]`(h, warm)`.
-/// `progress` is called after every iteration.
+/// The best diagonal P from the warm start `warm` (positive; P = diag(y_i/h_i) in
+/// [`crate::analysis`]), with floor [`floor`]`(h, warm)`: by the interior-point method
+/// for n ≤ [`IPM_LIMIT`] (dense O(n²) memory, O(n³) per iteration), else by the
+/// bundle method (O(n) memory per bundle vector). `progress` is called after every
+/// iteration.
 ///
 /// # Errors
-/// [`ComputeError::NoConvergence`] if an eigensolver fails (a failing subproblem ends the
-/// search with [`Stop::Accuracy`] and the best certified point so far, the warm start at worst).
+/// [`ComputeError::NoConvergence`] if an eigensolver fails (a failing subproblem or step
+/// ends the search with [`Stop::Accuracy`] and the best certified point so far, the warm
+/// start at worst).
 pub fn optimal_p(
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    mut progress: impl FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    match m.len() <= IPM_LIMIT {
+        true => interior_point(m, h, warm, settings, &mut progress),
+        false => bundle(m, h, warm, settings, progress),
+    }
+}
+
+/// [`optimal_p`] by [`ipm`]; the value is λ_min(Q(p)) of the returned p by a dense
+/// eigensolver (the warm start's if the search found nothing better).
+fn interior_point(
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    let clock = std::time::Instant::now();
+    let epsilon = floor(h, warm);
+    let top = warm.iter().copied().fold(0.0, f64::max);
+    let start: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let warm_start_value = dense_lambda_min(m, &start)?;
+    let found = ipm::solve(m, &start, warm_start_value, epsilon, settings, progress)?;
+    let value = dense_lambda_min(m, &found.p)?;
+    let (p, value) = match value >= warm_start_value {
+        true => (found.p, value),
+        false => (start, warm_start_value),
+    };
+    Ok(EigOptSolve {
+        p,
+        value,
+        bound: found.bound,
+        gap: (found.bound - value) / value,
+        stop: found.stop,
+        method: Method::InteriorPoint,
+        iterations: found.iterations,
+        serious_steps: 0,
+        epsilon,
+        warm_start_value,
+        eigen_solver: "dense",
+        eigen_converged: true,
+        solve_time_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// λ_min(Q(p)) by a dense symmetric eigensolver (eigenvalues only).
+fn dense_lambda_min(m: &GraphMatrices, p: &[f64]) -> Result<f64, ComputeError> {
+    operator::slack_dense(m, p, 0.0)
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map(|s| s[0])
+        .map_err(|e| ComputeError::NoConvergence {
+            what: "dense eigenvalues of Q",
+            detail: format!("{e:?}"),
+        })
+}
+
+/// [`optimal_p`] by the proximal spectral bundle method.
+fn bundle(
     m: &GraphMatrices,
     h: &[f64],
     warm: &[f64],
@@ -385,6 +466,7 @@ pub fn optimal_p(
         bound: state.bound,
         gap: state.gap(),
         stop,
+        method: Method::Bundle,
         iterations: state.iteration,
         serious_steps,
         epsilon,
