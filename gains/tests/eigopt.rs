@@ -1,59 +1,84 @@
-//! The spectral bundle method against the clarabel SDP (the reference) on small graphs of
-//! several shapes, and its certificate.
+//! The optimal diagonal P by both methods (the interior-point method, the spectral bundle
+//! method) against the clarabel SDP (the reference) on small graphs of several shapes, and
+//! their certificates.
 
-use elsync_gains::eigopt::{self, EigOptSolve, Settings, Stop};
+use elsync_gains::eigopt::{self, EigOptSolve, Method, Settings, Stop};
 use elsync_gains::generate::{
     complete_digraph, random_sparse_digraph, spanning_tree_digraph, Family,
 };
 use elsync_gains::matrices::GraphMatrices;
 use elsync_gains::{sdp, spectra, Topology};
 
-/// Solves with the bundle method at relative gap 1e-8, and the SDP with the same floor ε.
-fn both(t: &Topology) -> (EigOptSolve, f64) {
+/// The matrices, h and the warm start diag(y_i/h_i) of a graph.
+fn setup(t: &Topology) -> (GraphMatrices, Vec<f64>, Vec<f64>) {
     let m = GraphMatrices::new(&t.validate().unwrap());
     let h = m.h().unwrap();
     let y = m.left_h().unwrap();
     let warm: Vec<f64> = y.iter().zip(&h).map(|(y, h)| y / h).collect();
+    (m, h, warm)
+}
+
+/// Solves with `method` at relative gap 1e-8, and the SDP with the same floor ε.
+fn solve(method: Method, m: &GraphMatrices, h: &[f64], warm: &[f64]) -> EigOptSolve {
     let settings = Settings {
         gap_tolerance: 1e-8,
         max_iterations: 500,
         max_seconds: 60.0,
     };
-    let solve = eigopt::optimal_p(&m, &h, &warm, settings, |_| {}).unwrap();
-    let reference = sdp::optimal_p(&m, solve.epsilon).unwrap().t_solver;
+    let solve = eigopt::optimal_p_by(method, m, h, warm, settings, |_| {}).unwrap();
+    assert_eq!(solve.method, method);
     // The reported value is λ_min(Q) of the reported P, recomputed independently.
-    let check = spectra::spectrum(&m, &solve.p).unwrap().lambda_min;
+    let check = spectra::spectrum(m, &solve.p).unwrap().lambda_min;
     assert!((check - solve.value).abs() <= 1e-12 * check.abs().max(1.0));
-    (solve, reference)
+    solve
 }
 
-/// The bundle method's value agrees with clarabel's t to 1e-6 relative (the issue's
-/// cross-check; clarabel's own tolerances are 1e-8), it stops on its own (not at a limit),
-/// the value is at least the warm start's, the bound is a bound (at least clarabel's t up
-/// to clarabel's accuracy) and the reported gap is (bound − value)/value. The gap itself is
-/// not asserted small: the bound converges only like ‖p − p*‖ (see reports/bench).
+/// Both methods' values agree with clarabel's t to 1e-6 relative (the cross-check;
+/// clarabel's own tolerances are 1e-8), they stop on their own (not at a limit; the
+/// interior-point method at the gap), each value is at least the warm start's, each bound
+/// is a bound (at least clarabel's t up to clarabel's accuracy, 1e-7 relative) and at
+/// least the value up to rounding (1e-12 relative: the value is a dense eigenvalue of an
+/// O(1) matrix, the bound a sum of n products), and the reported gap is (bound − value)/value.
+/// The bundle method's gap itself is not asserted small: its bound converges only like
+/// ‖p − p*‖ (see reports/bench); the interior-point method's is at most 1e-8.
 fn agrees(t: &Topology) {
-    let (s, reference) = both(t);
-    assert!(
-        s.stop != Stop::TimeLimit && s.stop != Stop::IterationLimit,
-        "{:?}",
-        s.stop
-    );
-    let rel = |x: f64| (x - reference).abs() / reference.abs();
-    assert!(rel(s.value) <= 1e-6, "value {} vs SDP {reference}", s.value);
-    assert!((s.gap - (s.bound - s.value) / s.value).abs() <= 1e-12);
-    assert!(
-        s.bound >= reference * (1.0 - 1e-7),
-        "bound {} below SDP {reference}",
-        s.bound
-    );
-    assert!(s.value >= s.warm_start_value);
-    assert!(s.p.iter().all(|&p| p >= s.epsilon && p <= 1.0));
+    let (m, h, warm) = setup(t);
+    let ipm = solve(Method::InteriorPoint, &m, &h, &warm);
+    let bundle = solve(Method::Bundle, &m, &h, &warm);
+    assert_eq!(ipm.stop, Stop::Gap);
+    assert!(ipm.gap <= 1e-8, "interior-point gap {}", ipm.gap);
+    let reference = sdp::optimal_p(&m, ipm.epsilon).unwrap().t_solver;
+    for s in [ipm, bundle] {
+        assert!(
+            s.stop != Stop::TimeLimit && s.stop != Stop::IterationLimit,
+            "{:?}",
+            s.stop
+        );
+        let rel = |x: f64| (x - reference).abs() / reference.abs();
+        assert!(rel(s.value) <= 1e-6, "value {} vs SDP {reference}", s.value);
+        assert!((s.gap - (s.bound - s.value) / s.value).abs() <= 1e-12);
+        assert!(
+            s.bound >= reference * (1.0 - 1e-7),
+            "bound {} below SDP {reference}",
+            s.bound
+        );
+        assert!(s.gap >= -1e-12, "negative gap {}", s.gap);
+        assert!(s.value >= s.warm_start_value);
+        assert!(s.p.iter().all(|&p| p >= s.epsilon && p <= 1.0));
+    }
 }
 
 #[test]
 fn paper_graph() {
     agrees(&Topology::paper());
+}
+
+#[test]
+fn paths_and_stars() {
+    for n in [2, 20] {
+        agrees(&Family::Path.topology(n, 0));
+        agrees(&Family::Star.topology(n, 0));
+    }
 }
 
 #[test]
@@ -66,7 +91,7 @@ fn directed_rings() {
 #[test]
 fn complete_digraphs() {
     // Highly multiple λ_min at the optimum (the followers other than 1 are symmetric).
-    for n in [5, 15] {
+    for n in [5, 15, 30] {
         agrees(&complete_digraph(n));
     }
 }
@@ -80,7 +105,7 @@ fn benchmark_family() {
 
 #[test]
 fn random_weighted_sparse_digraphs() {
-    for (n, seed) in [(20, 4), (30, 5)] {
+    for (n, seed) in [(20, 4), (30, 5), (40, 6)] {
         agrees(&random_sparse_digraph(n, 4, seed));
     }
 }
@@ -88,24 +113,29 @@ fn random_weighted_sparse_digraphs() {
 #[test]
 fn an_early_stop_is_certified_and_no_worse_than_the_warm_start() {
     let t = spanning_tree_digraph(25, 5, 7);
-    let m = GraphMatrices::new(&t.validate().unwrap());
-    let h = m.h().unwrap();
-    let y = m.left_h().unwrap();
-    let warm: Vec<f64> = y.iter().zip(&h).map(|(y, h)| y / h).collect();
+    let (m, h, warm) = setup(&t);
     let settings = Settings {
         gap_tolerance: 1e-12,
         max_iterations: 3,
         max_seconds: 60.0,
     };
-    let mut seen = Vec::new();
-    let s = eigopt::optimal_p(&m, &h, &warm, settings, |p| seen.push(*p)).unwrap();
-    assert_eq!(s.iterations, 3);
-    assert_eq!(seen.len(), 3);
-    assert_eq!(s.stop, Stop::IterationLimit);
-    assert!(s.value >= s.warm_start_value && s.value > 0.0);
-    let reference = sdp::optimal_p(&m, s.epsilon).unwrap().t_solver;
-    assert!(s.value <= reference * (1.0 + 1e-7) && s.bound >= reference * (1.0 - 1e-7));
-    assert!((s.gap - (s.bound - s.value) / s.value).abs() <= 1e-12);
+    let reference = sdp::optimal_p(&m, eigopt::floor(&h, &warm))
+        .unwrap()
+        .t_solver;
+    for method in [Method::InteriorPoint, Method::Bundle] {
+        let mut seen = Vec::new();
+        let s = eigopt::optimal_p_by(method, &m, &h, &warm, settings, |p| seen.push(*p)).unwrap();
+        assert_eq!(s.iterations, 3);
+        assert_eq!(seen.len(), 3);
+        assert_eq!(s.stop, Stop::IterationLimit);
+        assert!(s.value >= s.warm_start_value && s.value > 0.0);
+        assert!(s.value <= reference * (1.0 + 1e-7) && s.bound >= reference * (1.0 - 1e-7));
+        assert!((s.gap - (s.bound - s.value) / s.value).abs() <= 1e-12);
+        // Progress reports certified numbers too: each value ≤ f* ≤ each bound.
+        assert!(seen
+            .iter()
+            .all(|p| p.value <= reference * (1.0 + 1e-7) && p.bound >= reference * (1.0 - 1e-7)));
+    }
 }
 
 /// A directed ring of 1,000 followers (leader → 1): clarabel fails on the first bundle
@@ -118,7 +148,8 @@ fn a_failing_subproblem_still_returns_a_certified_point() {
     let h = m.h().unwrap();
     let y = m.left_h().unwrap();
     let warm: Vec<f64> = y.iter().zip(&h).map(|(y, h)| y / h).collect();
-    let s = eigopt::optimal_p(&m, &h, &warm, Settings::default(), |_| {}).unwrap();
+    let s =
+        eigopt::optimal_p_by(Method::Bundle, &m, &h, &warm, Settings::default(), |_| {}).unwrap();
     assert!(s.value >= s.warm_start_value && s.value > 0.0);
     // The bound is certified up to the eigensolver's rounding (dense, relative 1e-12).
     assert!(s.bound >= s.value * (1.0 - 1e-12));

@@ -124,6 +124,16 @@ pub enum Method {
     Bundle,
 }
 
+impl Method {
+    /// The method [`optimal_p`] uses for n followers: interior point up to [`IPM_LIMIT`].
+    pub fn for_size(n: usize) -> Method {
+        match n <= IPM_LIMIT {
+            true => Method::InteriorPoint,
+            false => Method::Bundle,
+        }
+    }
+}
+
 /// What the optimiser found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EigOptSolve {
@@ -320,11 +330,26 @@ pub fn optimal_p(
     h: &[f64],
     warm: &[f64],
     settings: Settings,
+    progress: impl FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    optimal_p_by(Method::for_size(m.len()), m, h, warm, settings, progress)
+}
+
+/// [`optimal_p`] by the given method, whatever n (to cross-check the two).
+///
+/// # Errors
+/// As [`optimal_p`].
+pub fn optimal_p_by(
+    method: Method,
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
     mut progress: impl FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
-    match m.len() <= IPM_LIMIT {
-        true => interior_point(m, h, warm, settings, &mut progress),
-        false => bundle(m, h, warm, settings, progress),
+    match method {
+        Method::InteriorPoint => interior_point(m, h, warm, settings, &mut progress),
+        Method::Bundle => bundle(m, h, warm, settings, progress),
     }
 }
 
