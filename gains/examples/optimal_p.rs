@@ -66,7 +66,7 @@ fn main() {
     let out = json!({
         "family": family, "n": n, "nnz": m.l_plus_b().compute_nnz(), "wall_s": seconds,
         "value": solve.value, "bound": solve.bound, "gap": solve.gap, "stop": solve.stop,
-        "iterations": solve.iterations, "serious_steps": solve.serious_steps,
+        "method": solve.method, "iterations": solve.iterations, "serious_steps": solve.serious_steps,
         "warm_start_value": solve.warm_start_value, "eigen_solver": solve.eigen_solver,
         "eigen_converged": solve.eigen_converged, "lambda_min_check": check, "lowest_eigenvalues": lowest,
         "sdp_t": reference,

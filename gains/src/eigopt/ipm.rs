@@ -238,7 +238,7 @@ impl Problem {
             h[(n, i)] = -hi;
         }
         h[(n, n)] = inner(y.as_ref(), w.as_ref());
-        let schur = h.llt(Side::Lower).ok()?;
+        let schur = regularised_llt(h)?;
         Some(Factored {
             w,
             ay,
@@ -437,6 +437,29 @@ impl Problem {
         }
         None
     }
+}
+
+/// The Cholesky factor of the Schur complement M. Near the optimum M is ill-conditioned
+/// (W = S⁻¹ grows like 1/μ in the directions of λ_min); if the factorisation fails, δI is
+/// added with δ from 1e-14 of the largest diagonal entry up by factors of 100 (the
+/// direction is then slightly inexact, which the step-length safeguards and the certificate
+/// do not depend on). None if even δ = 1e-4 of it fails.
+fn regularised_llt(mut h: Mat<f64>) -> Option<Llt<f64>> {
+    if let Ok(llt) = h.llt(Side::Lower) {
+        return Some(llt);
+    }
+    let top = (0..h.nrows()).fold(0.0_f64, |m, i| m.max(h[(i, i)]));
+    let mut delta = 1e-14 * top;
+    for _ in 0..6 {
+        for i in 0..h.nrows() {
+            h[(i, i)] += delta;
+        }
+        if let Ok(llt) = h.llt(Side::Lower) {
+            return Some(llt);
+        }
+        delta *= 100.0;
+    }
+    None
 }
 
 /// The largest α ≥ 0 with v + α dv ≥ 0 (v > 0).
