@@ -77,7 +77,7 @@ struct Factored {
     aw: Mat<f64>,
     u: Vec<f64>,
     l: Vec<f64>,
-    schur: Llt<f64>,
+    schur: Schur,
 }
 
 /// A Newton direction.
@@ -238,7 +238,7 @@ impl Problem {
             h[(n, i)] = -hi;
         }
         h[(n, n)] = inner(y.as_ref(), w.as_ref());
-        let schur = regularised_llt(h)?;
+        let schur = Schur::new(h)?;
         Some(Factored {
             w,
             ay,
@@ -292,7 +292,7 @@ impl Problem {
             }
             false => 1.0 - target * (0..n).map(|k| w[(k, k)]).sum::<f64>() + trc,
         });
-        f.schur.solve_in_place(rhs.as_mut());
+        f.schur.solve_in_place(&mut rhs);
         let dp: Vec<f64> = (0..n).map(|i| rhs[(i, 0)]).collect();
         let dt = rhs[(n, 0)];
         let ds = self.a.slack_like(&self.m, &dp, dt);
@@ -439,27 +439,48 @@ impl Problem {
     }
 }
 
-/// The Cholesky factor of the Schur complement M. Near the optimum M is ill-conditioned
-/// (W = S⁻¹ grows like 1/μ in the directions of λ_min); if the factorisation fails, δI is
-/// added with δ from 1e-14 of the largest diagonal entry up by factors of 100 (the
-/// direction is then slightly inexact, which the step-length safeguards and the certificate
-/// do not depend on). None if even δ = 1e-4 of it fails.
-fn regularised_llt(mut h: Mat<f64>) -> Option<Llt<f64>> {
-    if let Ok(llt) = h.llt(Side::Lower) {
-        return Some(llt);
-    }
-    let top = (0..h.nrows()).fold(0.0_f64, |m, i| m.max(h[(i, i)]));
-    let mut delta = 1e-14 * top;
-    for _ in 0..6 {
-        for i in 0..h.nrows() {
-            h[(i, i)] += delta;
+/// The Schur complement M, factored as D M D = LLᵀ with D = diag(M_ii^(−1/2)): near the
+/// optimum the p-block and the t-entry of M differ by many orders of magnitude (W = S⁻¹
+/// grows like 1/μ in the directions of λ_min), and the equilibration keeps the
+/// factorisation from failing on scaling alone.
+struct Schur {
+    llt: Llt<f64>,
+    d: Vec<f64>,
+}
+
+impl Schur {
+    /// Factors M; if even the equilibrated M fails, δI is added with δ from 1e-14 up by
+    /// factors of 100 (the direction is then slightly inexact, which the step-length
+    /// safeguards and the certificate do not depend on). None if δ = 1e-4 fails too.
+    fn new(h: Mat<f64>) -> Option<Schur> {
+        let n = h.nrows();
+        let d: Vec<f64> = (0..n)
+            .map(|i| 1.0 / h[(i, i)].max(f64::MIN_POSITIVE).sqrt())
+            .collect();
+        let mut scaled = Mat::from_fn(n, n, |i, j| d[i] * h[(i, j)] * d[j]);
+        let mut delta = 1e-14;
+        for _ in 0..7 {
+            if let Ok(llt) = scaled.llt(Side::Lower) {
+                return Some(Schur { llt, d });
+            }
+            for i in 0..n {
+                scaled[(i, i)] += delta;
+            }
+            delta *= 100.0;
         }
-        if let Ok(llt) = h.llt(Side::Lower) {
-            return Some(llt);
-        }
-        delta *= 100.0;
+        None
     }
-    None
+
+    /// Solves M x = b in place.
+    fn solve_in_place(&self, b: &mut Mat<f64>) {
+        for (i, di) in self.d.iter().enumerate() {
+            b[(i, 0)] *= di;
+        }
+        self.llt.solve_in_place(b.as_mut());
+        for (i, di) in self.d.iter().enumerate() {
+            b[(i, 0)] *= di;
+        }
+    }
 }
 
 /// The largest α ≥ 0 with v + α dv ≥ 0 (v > 0).

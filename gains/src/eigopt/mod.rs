@@ -458,7 +458,11 @@ fn bundle(
             stop = Stop::TimeLimit;
             break;
         }
-        let trial: Eigenpairs = oracle::smallest(m, &step.p, NEW_VECTORS, &start_from(&lead))?;
+        // clarabel's trial point may leave the box by its feasibility tolerance (~1e-8);
+        // a value outside it is not certified by the bound (which assumes ε ≤ p ≤ 1), and
+        // this was the likely cause of the negative gaps (≈ −5e-9) once seen.
+        let trial_p: Vec<f64> = step.p.iter().map(|x| x.clamp(epsilon, 1.0)).collect();
+        let trial: Eigenpairs = oracle::smallest(m, &trial_p, NEW_VECTORS, &start_from(&lead))?;
         eigen_converged &= trial.converged;
         let predicted = step.model_value - value;
         if predicted <= STALL * value.abs() {
@@ -468,8 +472,8 @@ fn bundle(
         let rise = trial.values[0] - value;
         if rise > 0.0 && rise >= SERIOUS * predicted {
             // f(cp) = c f(p): rescale the centre to max p_i = 1.
-            let top = step.p.iter().copied().fold(0.0, f64::max);
-            centre = step.p.iter().map(|x| x / top).collect();
+            let top = trial_p.iter().copied().fold(0.0, f64::max);
+            centre = trial_p.iter().map(|x| x / top).collect();
             value = trial.values[0] / top;
             state.value = value;
             serious_steps += 1;
