@@ -369,6 +369,7 @@ fn interior_point(
     let warm_start_value = dense_lambda_min(m, &start)?;
     let found = ipm::solve(m, &start, warm_start_value, epsilon, settings, progress)?;
     let value = dense_lambda_min(m, &found.p)?;
+    let bound = found.bound.min(eigenvector_bound(m, &found.p, epsilon)?);
     let (p, value) = match value >= warm_start_value {
         true => (found.p, value),
         false => (start, warm_start_value),
@@ -376,8 +377,8 @@ fn interior_point(
     Ok(EigOptSolve {
         p,
         value,
-        bound: found.bound,
-        gap: (found.bound - value) / value,
+        bound,
+        gap: (bound - value) / value,
         stop: found.stop,
         method: Method::InteriorPoint,
         iterations: found.iterations,
@@ -388,6 +389,22 @@ fn interior_point(
         eigen_converged: true,
         solve_time_s: clock.elapsed().as_secs_f64(),
     })
+}
+
+/// The bound U(W) of the best W = V Z Vᵀ on the span V of the [`KEPT_VECTORS`] smallest
+/// eigenvectors of Q(p) (the bundle subproblem without its proximal term, and W = v₁v₁ᵀ).
+/// At the optimum Y* lives in the eigenspace of λ_min (S*Y* = 0), so near it this bound
+/// is accurate to the eigenvectors' accuracy, whereas the interior-point Y's bound is
+/// limited by the method's absolute accuracy, about 1e-9·‖Q‖ (a problem whose λ_min is
+/// 1e-6·‖Q‖, as the complete digraph of 1,000, then stalls at a relative gap of 1e-3).
+fn eigenvector_bound(m: &GraphMatrices, p: &[f64], epsilon: f64) -> Result<f64, ComputeError> {
+    let pairs = oracle::smallest(m, p, KEPT_VECTORS, &start_from(&vec![1.0; m.len()]))?;
+    let bundle = Bundle::new(m, pairs.vectors);
+    let rank_one = rank_one_bound(&bundle, epsilon);
+    match subproblem::solve(&bundle.model(None), p, 0.0, epsilon) {
+        Ok(top) => Ok(rank_one.min(split_bound(&bundle, &top, None, epsilon)?)),
+        Err(_) => Ok(rank_one),
+    }
 }
 
 /// λ_min(Q(p)) by a dense symmetric eigensolver (eigenvalues only).
