@@ -16,6 +16,12 @@
 //! construction), whatever the accuracy of the eigenvectors in V; the smallest such bound and
 //! the best f(p) seen make the reported gap.
 //!
+//! Rounding: the bound sums n terms g_i = 2 w_i((L+B)w)_i of size up to ‖Q‖/n that cancel
+//! down to about λ_min, so its floating-point error is about n·u·‖Q‖ (u = 2⁻⁵³), and
+//! the reported gap is ≥ −n·u·‖Q‖/value rather than ≥ 0. This is the negative gap seen on
+//! complete digraphs: at n = 1,000, λ_min = 2.0e-3 against ‖Q‖ ≈ 4,000, the eigenvector
+//! bound came out 2.2e-9 (relative) below the value, within n·u·‖Q‖/value ≈ 2e-7.
+//!
 //! # Warm start
 //! P = diag(y_i/h_i), y = (L+B)⁻ᵀ1, makes Q ≻ 0 on every graph (crate docs), so every
 //! iterate is at least as good and an early stop still has a positive value and a bound.
@@ -476,8 +482,7 @@ fn bundle(
             break;
         }
         // clarabel's trial point may leave the box by its feasibility tolerance (~1e-8);
-        // a value outside it is not certified by the bound (which assumes ε ≤ p ≤ 1), and
-        // this was the likely cause of the negative gaps (≈ −5e-9) once seen.
+        // a value outside it is not covered by the bound (which assumes ε ≤ p ≤ 1).
         let trial_p: Vec<f64> = step.p.iter().map(|x| x.clamp(epsilon, 1.0)).collect();
         let trial: Eigenpairs = oracle::smallest(m, &trial_p, NEW_VECTORS, &start_from(&lead))?;
         eigen_converged &= trial.converged;
