@@ -17,10 +17,19 @@
 //! construction), whatever the accuracy of the eigenvectors in V; the smallest such bound and
 //! the best f(p) seen make the reported gap.
 //!
+//! Rounding: the bound sums n terms g_i = 2 w_i((L+B)w)_i of size up to ‖Q‖/n that cancel
+//! down to about λ_min, so its floating-point error is about n·u·‖Q‖ (u = 2⁻⁵³), and
+//! the reported gap is ≥ −n·u·‖Q‖/value rather than ≥ 0. This is the negative gap seen on
+//! complete digraphs: at n = 1,000, λ_min = 2.0e-3 against ‖Q‖ ≈ 4,000, the eigenvector
+//! bound came out 2.2e-9 (relative) below the value, within n·u·‖Q‖/value ≈ 2e-7.
+//!
 //! # Warm start
 //! P = diag(y_i/h_i), y = (L+B)⁻ᵀ1, makes Q ≻ 0 on every graph (crate docs), so every
 //! iterate is at least as good and an early stop still has a positive value and a bound.
 
+mod boundary;
+mod ipm;
+mod operator;
 mod oracle;
 mod subproblem;
 
@@ -32,6 +41,7 @@ use crate::matrices::{dot, GraphMatrices};
 use oracle::{axpy, normalised, Eigenpairs};
 use subproblem::{Model, Step};
 
+pub use ipm::IPM_LIMIT;
 pub use oracle::DENSE_EIGEN_LIMIT;
 
 /// Eigenvectors taken from each trial point into the bundle.
@@ -111,7 +121,27 @@ pub enum Stop {
     Accuracy,
 }
 
-/// What the bundle method found.
+/// Which method solved it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The dense primal–dual interior-point method (n ≤ [`IPM_LIMIT`]).
+    InteriorPoint,
+    /// The spectral bundle method (larger n).
+    Bundle,
+}
+
+impl Method {
+    /// The method [`optimal_p`] uses for n followers: interior point up to [`IPM_LIMIT`].
+    pub fn for_size(n: usize) -> Method {
+        match n <= IPM_LIMIT {
+            true => Method::InteriorPoint,
+            false => Method::Bundle,
+        }
+    }
+}
+
+/// What the optimiser found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EigOptSolve {
     /// The best diagonal of P found, scaled to max p_i = 1.
@@ -124,9 +154,11 @@ pub struct EigOptSolve {
     pub gap: f64,
     /// Why it stopped.
     pub stop: Stop,
-    /// Subproblems solved.
+    /// Which method.
+    pub method: Method,
+    /// Iterations (bundle subproblems or interior-point steps).
     pub iterations: usize,
-    /// Iterations that moved the centre.
+    /// Bundle iterations that moved the centre (0 for the interior-point method).
     pub serious_steps: usize,
     /// The floor ε on p_i.
     pub epsilon: f64,
@@ -290,14 +322,111 @@ fn start_from(v: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// The best diagonal P by the proximal spectral bundle method, from the warm start
-/// `warm` (positive, e.g. the corrected P = diag(y_i/h_i)), with floor [`floor`]`(h, warm)`.
-/// `progress` is called after every iteration.
+/// The best diagonal P from the warm start `warm` (positive; P = diag(y_i/h_i) in
+/// the gains analysis), with floor [`floor`]`(h, warm)`: by the interior-point method
+/// for n ≤ [`IPM_LIMIT`] (dense O(n²) memory, O(n³) per iteration), else by the
+/// bundle method (O(n) memory per bundle vector). `progress` is called after every
+/// iteration.
 ///
 /// # Errors
-/// [`ComputeError::NoConvergence`] if an eigensolver fails (a failing subproblem ends the
-/// search with [`Stop::Accuracy`] and the best certified point so far, the warm start at worst).
+/// [`ComputeError::NoConvergence`] if an eigensolver fails (a failing subproblem or step
+/// ends the search with [`Stop::Accuracy`] and the best certified point so far, the warm
+/// start at worst).
 pub fn optimal_p(
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    progress: impl FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    optimal_p_by(Method::for_size(m.len()), m, h, warm, settings, progress)
+}
+
+/// [`optimal_p`] by the given method, whatever n (to cross-check the two).
+///
+/// # Errors
+/// As [`optimal_p`].
+pub fn optimal_p_by(
+    method: Method,
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    mut progress: impl FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    match method {
+        Method::InteriorPoint => interior_point(m, h, warm, settings, &mut progress),
+        Method::Bundle => bundle(m, h, warm, settings, progress),
+    }
+}
+
+/// [`optimal_p`] by [`ipm`]; the value is λ_min(Q(p)) of the returned p by a dense
+/// eigensolver (the warm start's if the search found nothing better).
+fn interior_point(
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    let clock = std::time::Instant::now();
+    let epsilon = floor(h, warm);
+    let top = warm.iter().copied().fold(0.0, f64::max);
+    let start: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let warm_start_value = dense_lambda_min(m, &start)?;
+    let found = ipm::solve(m, &start, warm_start_value, epsilon, settings, progress)?;
+    let value = dense_lambda_min(m, &found.p)?;
+    let bound = found.bound.min(eigenvector_bound(m, &found.p, epsilon)?);
+    let (p, value) = match value >= warm_start_value {
+        true => (found.p, value),
+        false => (start, warm_start_value),
+    };
+    Ok(EigOptSolve {
+        p,
+        value,
+        bound,
+        gap: (bound - value) / value,
+        stop: found.stop,
+        method: Method::InteriorPoint,
+        iterations: found.iterations,
+        serious_steps: 0,
+        epsilon,
+        warm_start_value,
+        eigen_solver: "dense",
+        eigen_converged: true,
+        solve_time_s: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// The bound U(W) of the best W = V Z Vᵀ on the span V of the [`KEPT_VECTORS`] smallest
+/// eigenvectors of Q(p) (the bundle subproblem without its proximal term, and W = v₁v₁ᵀ).
+/// At the optimum Y* lives in the eigenspace of λ_min (S*Y* = 0), so near it this bound
+/// is accurate to the eigenvectors' accuracy, whereas the interior-point Y's bound is
+/// limited by the method's absolute accuracy, about 1e-9·‖Q‖ (a problem whose λ_min is
+/// 1e-6·‖Q‖, as the complete digraph of 1,000, then stalls at a relative gap of 1e-3).
+fn eigenvector_bound(m: &GraphMatrices, p: &[f64], epsilon: f64) -> Result<f64, ComputeError> {
+    let pairs = oracle::smallest(m, p, KEPT_VECTORS, &start_from(&vec![1.0; m.len()]))?;
+    let bundle = Bundle::new(m, pairs.vectors);
+    let rank_one = rank_one_bound(&bundle, epsilon);
+    match subproblem::solve(&bundle.model(None), p, 0.0, epsilon) {
+        Ok(top) => Ok(rank_one.min(split_bound(&bundle, &top, None, epsilon)?)),
+        Err(_) => Ok(rank_one),
+    }
+}
+
+/// λ_min(Q(p)) by a dense symmetric eigensolver (eigenvalues only).
+fn dense_lambda_min(m: &GraphMatrices, p: &[f64]) -> Result<f64, ComputeError> {
+    operator::slack_dense(m, p, 0.0)
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map(|s| s[0])
+        .map_err(|e| ComputeError::NoConvergence {
+            what: "dense eigenvalues of Q",
+            detail: format!("{e:?}"),
+        })
+}
+
+/// [`optimal_p`] by the proximal spectral bundle method.
+fn bundle(
     m: &GraphMatrices,
     h: &[f64],
     warm: &[f64],
@@ -353,7 +482,10 @@ pub fn optimal_p(
             stop = Stop::TimeLimit;
             break;
         }
-        let trial: Eigenpairs = oracle::smallest(m, &step.p, NEW_VECTORS, &start_from(&lead))?;
+        // clarabel's trial point may leave the box by its feasibility tolerance (~1e-8);
+        // a value outside it is not covered by the bound (which assumes ε ≤ p ≤ 1).
+        let trial_p: Vec<f64> = step.p.iter().map(|x| x.clamp(epsilon, 1.0)).collect();
+        let trial: Eigenpairs = oracle::smallest(m, &trial_p, NEW_VECTORS, &start_from(&lead))?;
         eigen_converged &= trial.converged;
         let predicted = step.model_value - value;
         if predicted <= STALL * value.abs() {
@@ -363,8 +495,8 @@ pub fn optimal_p(
         let rise = trial.values[0] - value;
         if rise > 0.0 && rise >= SERIOUS * predicted {
             // f(cp) = c f(p): rescale the centre to max p_i = 1.
-            let top = step.p.iter().copied().fold(0.0, f64::max);
-            centre = step.p.iter().map(|x| x / top).collect();
+            let top = trial_p.iter().copied().fold(0.0, f64::max);
+            centre = trial_p.iter().map(|x| x / top).collect();
             value = trial.values[0] / top;
             state.value = value;
             serious_steps += 1;
@@ -386,6 +518,7 @@ pub fn optimal_p(
         bound: state.bound,
         gap: state.gap(),
         stop,
+        method: Method::Bundle,
         iterations: state.iteration,
         serious_steps,
         epsilon,
