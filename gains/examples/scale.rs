@@ -1,15 +1,17 @@
 //! Times every quantity of `elsync gains` (with Lemma 2's and the corrected P) on one of
 //! the graph families: `cargo run --release -p elsync-gains --example scale -- N [FAMILY]
-//! [sdp]`, FAMILY one of star, path, binary-tree, ring, random (default), or
+//! [sdp|json]`, FAMILY one of star, path, binary-tree, ring, random (default), or
 //! random-weights-FAMILY for weights over six decades. Run it under `/usr/bin/time -v` to
-//! see peak memory (see gains/benches/README.md).
+//! see peak memory (see gains/benches/README.md). With `json` it only prints the graph as
+//! an `elsync gains --graph` file (for `scripts/gains-scale`).
 
 use std::time::Instant;
 
 use elsync_gains::generate::{with_random_weights, Family};
 use elsync_gains::{assess, Extra, Gains, GraphAnalysis};
 
-const USAGE: &str = "usage: scale N [FAMILY | random-weights-FAMILY] [sdp]   (N > 1 followers; \
+const USAGE: &str =
+    "usage: scale N [FAMILY | random-weights-FAMILY] [sdp | json]   (N > 1 followers; \
 FAMILY: star, path, binary-tree, ring, random)";
 
 fn main() {
@@ -30,12 +32,20 @@ fn main() {
         eprintln!("{USAGE}");
         std::process::exit(2);
     };
-    let sdp = args.next().as_deref() == Some("sdp");
+    let mode = args.next();
+    let sdp = mode.as_deref() == Some("sdp");
     let start = Instant::now();
     let topology = match weighted {
         true => with_random_weights(family.topology(n, 1), 6.0, 1),
         false => family.topology(n, 1),
     };
+    if mode.as_deref() == Some("json") {
+        println!(
+            "{}",
+            serde_json::to_string(&topology).expect("a topology serialises")
+        );
+        return;
+    }
     let graph = topology
         .validate()
         .expect("every family has a spanning tree");

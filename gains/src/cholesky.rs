@@ -33,8 +33,13 @@ pub(crate) struct Factor<'a> {
 impl ShiftedCholesky {
     /// The symbolic analysis of A, or `None` if its factor would have more than
     /// [`FILL_LIMIT`] times the entries of A (or the analysis fails for lack of memory).
-    /// A must store every diagonal entry.
+    /// A must store every diagonal entry. [`low_fill`] is asked first, so that a graph
+    /// whose factor would fill in is refused before the ordering and the symbolic
+    /// factorisation, whose cost grows with the fill, are attempted.
     pub fn new(a: Sparse) -> Option<Self> {
+        if !low_fill(&a) {
+            return None;
+        }
         let symbolic = factorize_symbolic_cholesky(
             a.symbolic(),
             Side::Lower,
@@ -85,6 +90,53 @@ impl ShiftedCholesky {
     }
 }
 
+/// Whether the symmetric pattern A (both triangles stored) has a Cholesky factor with at
+/// most [`FILL_LIMIT`] times A's entries under some elimination order, decided cheaply
+/// and conservatively: nodes of degree ≤ 2 are eliminated while there are any (a leaf
+/// creates no fill, a node of degree 2 at most one entry, joining its two neighbours),
+/// and the rest, the core, is counted as a dense block. Trees, paths, stars and rings
+/// reduce to nothing in O(n); a random digraph has no node of degree ≤ 2 and is refused
+/// at once, where AMD itself would spend seconds (at n = 100,000: ≈ 15 s) working out
+/// its fill.
+pub(crate) fn low_fill(a: &Sparse) -> bool {
+    let n = a.nrows();
+    let limit = FILL_LIMIT * a.compute_nnz();
+    let (ptr, rows) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+    let degree = |j: usize| rows[ptr[j]..ptr[j + 1]].iter().filter(|&&i| i != j).count();
+    if n + n * (n + 1) / 2 > limit && (0..n).all(|j| degree(j) > 2) {
+        return false;
+    }
+    let mut adjacent: Vec<std::collections::BTreeSet<usize>> = (0..n)
+        .map(|j| {
+            rows[ptr[j]..ptr[j + 1]]
+                .iter()
+                .copied()
+                .filter(|&i| i != j)
+                .collect()
+        })
+        .collect();
+    let mut pending: Vec<usize> = (0..n).filter(|&j| adjacent[j].len() <= 2).collect();
+    let (mut eliminated, mut fill) = (vec![false; n], n);
+    while let Some(j) = pending.pop() {
+        if eliminated[j] || adjacent[j].len() > 2 {
+            continue;
+        }
+        eliminated[j] = true;
+        let neighbours: Vec<usize> = std::mem::take(&mut adjacent[j]).into_iter().collect();
+        fill += neighbours.len();
+        for &k in &neighbours {
+            adjacent[k].remove(&j);
+        }
+        if let [u, v] = neighbours[..] {
+            adjacent[u].insert(v);
+            adjacent[v].insert(u);
+        }
+        pending.extend(neighbours.into_iter().filter(|&k| adjacent[k].len() <= 2));
+    }
+    let core = eliminated.iter().filter(|&&e| !e).count();
+    fill + core * (core + 1) / 2 <= limit
+}
+
 impl Factor<'_> {
     /// x ← (A − σI)⁻¹ x.
     pub fn solve_in_place(&self, x: &mut [f64]) {
@@ -96,5 +148,30 @@ impl Factor<'_> {
             Par::Seq,
             MemStack::new(&mut MemBuffer::new(scratch)),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{spanning_tree_digraph, Family};
+    use crate::matrices::GraphMatrices;
+
+    fn pattern(t: crate::Topology) -> Sparse {
+        let m = GraphMatrices::new(&t.validate().unwrap());
+        m.q(&vec![1.0; m.len()])
+    }
+
+    /// Stars, paths, trees and rings eliminate with no fill beyond one entry per node;
+    /// a random digraph with five in-edges per follower has no node of degree ≤ 2.
+    #[test]
+    fn low_fill_accepts_tree_like_graphs_and_refuses_random_ones() {
+        for family in [Family::Star, Family::Path, Family::BinaryTree, Family::Ring] {
+            assert!(low_fill(&pattern(family.topology(3_000, 0))), "{family:?}");
+        }
+        assert!(!low_fill(&pattern(spanning_tree_digraph(3_000, 5, 1))));
+        // A small dense core is affordable: the complete digraph on 30 followers has
+        // 900 stored entries and a dense factor of 465 ≤ 8·900.
+        assert!(low_fill(&pattern(crate::generate::complete_digraph(30))));
     }
 }

@@ -257,7 +257,9 @@ impl GraphMatrices {
         let h = match self.topological_order() {
             Some(order) if transpose => self.substitute(self.l_plus_b.as_ref(), order.rev()),
             Some(order) => self.substitute(self.transpose.as_ref(), order),
-            None if self.len() <= DIRECT_LIMIT => self.solve_direct(transpose)?,
+            None if self.len() <= DIRECT_LIMIT || self.sparse_fill() => {
+                self.solve_direct(transpose)?
+            }
             None => match self.solve_iterative(transpose) {
                 Ok(h) => h,
                 Err(iterative) => {
@@ -336,6 +338,13 @@ impl GraphMatrices {
             x[i] = rhs / diagonal;
         }
         x
+    }
+
+    /// Whether the symmetrised pattern of L+B (that of Q) can be eliminated with little
+    /// fill ([`crate::cholesky::low_fill`]: rings, trees with a few extra links), so that
+    /// a sparse LU is cheap and exact where BiCGSTAB would need thousands of steps.
+    fn sparse_fill(&self) -> bool {
+        crate::cholesky::low_fill(&self.q(&vec![1.0; self.len()]))
     }
 
     fn solve_direct(&self, transpose: bool) -> Result<Vec<f64>, ComputeError> {

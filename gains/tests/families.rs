@@ -56,6 +56,33 @@ fn h_of_stars_paths_trees_and_rings_is_the_closed_form() {
 }
 
 #[test]
+fn h_of_long_rings_is_the_closed_form_by_the_sparse_lu() {
+    // A ring's symmetrised pattern eliminates without fill, so h and y come from the
+    // sparse LU at once (BiCGSTAB would need thousands of steps): relative error at most
+    // cond(L+B) (≈ n² = 4e10 for the ring's h growing from n to 2n − 1, far less in
+    // practice) times a few ulps; 1e-6 is a real check of the closed form.
+    for n in [1_001, 200_000] {
+        let m = GraphMatrices::new(&Family::Ring.topology(n, 0).validate().unwrap());
+        let exact = (1..=n).map(|k| (n + k - 1) as f64);
+        let error = max_relative(&m.h().unwrap(), exact);
+        assert!(error <= 1e-6, "n = {n}: {error}");
+        // y = (L+B)⁻ᵀ1 by its normwise backward error ‖1 − (L+B)ᵀy‖∞ / (‖L+B‖∞‖y‖∞),
+        // ‖L+B‖∞ ≤ 2: a backward-stable LU gives a few ulps; 1e-13 is ≈ 500 ulps.
+        let y = m.left_h().unwrap();
+        let residual = m
+            .apply(&y, true)
+            .iter()
+            .map(|r| (r - 1.0).abs())
+            .fold(0.0, f64::max);
+        let scale = 2.0 * y.iter().copied().fold(0.0, f64::max);
+        assert!(
+            residual <= 1e-13 * scale,
+            "n = {n}: ‖1 − (L+B)ᵀy‖∞ = {residual}"
+        );
+    }
+}
+
+#[test]
 fn sigma_max_of_a_long_path_is_the_closed_form() {
     // L+B = I − S (S the shift): σ̄ = 2 cos(π/(2n+1)). Its top singular values cluster
     // within 1/n², so the result may be the upper bound ‖L+B‖₁ = ‖L+B‖_∞ = 2, which is
@@ -103,6 +130,20 @@ fn lambda_min_matches_dense_with_weights_over_six_decades() {
     let n = DENSE_LIMIT + 10;
     for (k, family) in Family::ALL.into_iter().enumerate() {
         check_against_dense(&with_random_weights(family.topology(n, 4), 6.0, k as u64));
+    }
+}
+
+#[test]
+fn lambda_min_matches_dense_at_one_thousand_and_one() {
+    // The smallest n above the dense limit: Noda's iteration with the sparse Cholesky
+    // (star, path, tree, ring) or conjugate gradients (random), unit and spread weights.
+    for (k, family) in Family::ALL.into_iter().enumerate() {
+        check_against_dense(&family.topology(1_001, 7));
+        check_against_dense(&with_random_weights(
+            family.topology(1_001, 8),
+            6.0,
+            k as u64,
+        ));
     }
 }
 
