@@ -43,31 +43,33 @@ fn sdp(c: &mut Criterion) {
     group.finish();
 }
 
-/// Issue 12, item 1: each family at n = 100,000, unit weights and weights over six
-/// decades, with Lemma 2's and the corrected P (target: each ≤ 5 s, ≤ 1 GiB).
+/// Issue 12, item 1: each family at n = 100,000 and 200,000, unit weights and weights
+/// over six decades, with Lemma 2's and the corrected P (target at 100,000: each ≤ 5 s,
+/// ≤ 1 GiB). `scripts/gains-scale` runs the same graphs through the CLI with peak RSS.
 fn families(c: &mut Criterion) {
-    let mut group = c.benchmark_group("families_100000");
+    let mut group = c.benchmark_group("families");
     group.sample_size(10);
-    let n = 100_000;
-    for family in Family::ALL {
-        for weighted in [false, true] {
-            let t = match weighted {
-                true => with_random_weights(family.topology(n, 1), 6.0, 1),
-                false => family.topology(n, 1),
-            };
-            let graph = t.validate().expect("every family has a spanning tree");
-            let id = format!(
-                "{}{}",
-                family.name(),
-                if weighted { "-weights" } else { "" }
-            );
-            group.bench_with_input(BenchmarkId::from_parameter(id), &graph, |b, g| {
-                let extra = Extra {
-                    corrected: true,
-                    optimal: false,
+    for n in [100_000, 200_000] {
+        for family in Family::ALL {
+            for weighted in [false, true] {
+                let t = match weighted {
+                    true => with_random_weights(family.topology(n, 1), 6.0, 1),
+                    false => family.topology(n, 1),
                 };
-                b.iter(|| GraphAnalysis::with_extra(g, extra).expect("numerics succeed"))
-            });
+                let graph = t.validate().expect("every family has a spanning tree");
+                let id = format!(
+                    "{}{}/{n}",
+                    family.name(),
+                    if weighted { "-weights" } else { "" }
+                );
+                group.bench_with_input(BenchmarkId::from_parameter(id), &graph, |b, g| {
+                    let extra = Extra {
+                        corrected: true,
+                        optimal: false,
+                    };
+                    b.iter(|| GraphAnalysis::with_extra(g, extra).expect("numerics succeed"))
+                });
+            }
         }
     }
     group.finish();
