@@ -39,6 +39,7 @@
 //! - [`integrate`]: ODE integrators (RK4, DoPri5, DOP853, BDF, ESDIRK) and their tolerances.
 //! - [`gains_report`]: the report of `elsync gains` (the same for the CLI and Python).
 //! - `report` (feature `report`): the HTML report of `elsync report`.
+//! - `sweep` (feature `sweep`): design sweeps, cells in parallel (rayon), their tidy table.
 //! - [`input`]: reading JSON input with file, line and column in errors.
 //! - [`output`]: writing an output directory's files all together or not at all.
 //! - [`error`]: [`error::ErrorKind`], what kind of failure a library error is.
@@ -52,3 +53,5 @@ pub mod output;
 #[cfg(feature = "report")]
 pub mod report;
 pub mod sim;
+#[cfg(feature = "sweep")]
+pub mod sweep;

@@ -22,6 +22,8 @@ enum Command {
     Simulate(cli::simulate::Args),
     /// The HTML report of a scenario: inputs, verdicts, gain regions, simulation, convergence map.
     Report(cli::report::Args),
+    /// Run a design sweep (schemas/sweep.schema.json) in parallel, resumably with --out.
+    Sweep(cli::sweep::Args),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +32,7 @@ fn main() -> ExitCode {
         Command::Gains(args) => cli::gains::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
         Command::Report(args) => cli::report::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,6 +3,7 @@
 pub mod gains;
 pub mod report;
 pub mod simulate;
+pub mod sweep;
 
 use elsync::error::ErrorKind;
 use elsync::gains_report::GainsError;
@@ -23,6 +24,9 @@ pub enum CliError {
     /// The report could not be produced.
     #[error("{0}")]
     Report(#[from] elsync::report::ReportError),
+    /// A sweep's spec, a cell or its output directory is bad, or a sweep failed.
+    #[error(transparent)]
+    Sweep(#[from] elsync::sweep::SweepError),
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
@@ -74,6 +78,7 @@ impl CliError {
             CliError::Scenario(_) => ErrorKind::Input,
             CliError::Simulation(e) => e.kind(),
             CliError::Report(e) => e.kind(),
+            CliError::Sweep(e) => e.kind(),
             CliError::Output(_) => ErrorKind::Internal,
             CliError::OutDir { .. } => ErrorKind::Input,
         }

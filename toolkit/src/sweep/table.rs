@@ -1,0 +1,136 @@
+//! The tidy table of a sweep: one row per cell, the union of the rows' columns (in the
+//! order they first appear, cells in index order), and its CSV form.
+
+use std::collections::HashMap;
+use std::fmt::Write as _;
+
+use super::row::{Datum, Row};
+
+/// A sweep's results, column names and rows of values (missing values are [`Datum::Null`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Table {
+    /// Column names.
+    pub columns: Vec<String>,
+    /// One row per cell, in index order, one value per column.
+    pub rows: Vec<Vec<Datum>>,
+}
+
+/// The type a column holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    /// Floats (integers in a float column are widened).
+    Float,
+    /// Integers only.
+    Int,
+    /// Booleans only.
+    Bool,
+    /// Text, or values of mixed kinds (written as their CSV text).
+    Text,
+}
+
+impl Table {
+    /// The table of `rows` (sorted here by cell index).
+    #[must_use]
+    pub fn new(mut rows: Vec<Row>) -> Self {
+        rows.sort_by_key(|r| r.cell);
+        let mut columns: Vec<String> = Vec::new();
+        let mut position: HashMap<String, usize> = HashMap::new();
+        for row in &rows {
+            for (name, _) in &row.columns {
+                if !position.contains_key(name) {
+                    position.insert(name.clone(), columns.len());
+                    columns.push(name.clone());
+                }
+            }
+        }
+        let rows = rows
+            .into_iter()
+            .map(|row| {
+                let mut values = vec![Datum::Null; columns.len()];
+                for (name, datum) in row.columns {
+                    values[position[&name]] = datum;
+                }
+                values
+            })
+            .collect();
+        Self { columns, rows }
+    }
+
+    /// The rows again, every column of the table in each (a missing value as null), to
+    /// merge the tables of consecutive chunks: `Table::new` of the merged rows is the table
+    /// of all the original rows.
+    #[must_use]
+    pub fn into_rows(self, first_cell: usize) -> Vec<Row> {
+        let columns = self.columns;
+        self.rows
+            .into_iter()
+            .enumerate()
+            .map(|(k, values)| Row {
+                cell: first_cell + k,
+                columns: columns.iter().cloned().zip(values).collect(),
+            })
+            .collect()
+    }
+
+    /// The values of column `c`.
+    pub fn column(&self, c: usize) -> impl Iterator<Item = &Datum> {
+        self.rows.iter().map(move |r| &r[c])
+    }
+
+    /// The type of column `c` (ignoring nulls; a column of nulls only is text).
+    #[must_use]
+    pub fn column_type(&self, c: usize) -> ColumnType {
+        let mut kind = None;
+        for d in self.column(c) {
+            let k = match d {
+                Datum::Null => continue,
+                Datum::Float(_) => ColumnType::Float,
+                Datum::Int(_) => ColumnType::Int,
+                Datum::Bool(_) => ColumnType::Bool,
+                Datum::Text(_) => ColumnType::Text,
+            };
+            kind = Some(match (kind, k) {
+                (None, k) => k,
+                (Some(a), b) if a == b => a,
+                (Some(ColumnType::Int), ColumnType::Float)
+                | (Some(ColumnType::Float), ColumnType::Int) => ColumnType::Float,
+                _ => ColumnType::Text,
+            });
+        }
+        kind.unwrap_or(ColumnType::Text)
+    }
+
+    /// The CSV text: a header of column names, then one line per cell; floats in Rust's
+    /// shortest round-trip form, booleans `true`/`false`, a missing value empty, text quoted
+    /// where it holds a comma, a quote or a line break.
+    #[must_use]
+    pub fn to_csv(&self) -> String {
+        let mut out = String::new();
+        let header: Vec<String> = self.columns.iter().map(|c| quote(c)).collect();
+        let _ = writeln!(out, "{}", header.join(","));
+        for row in &self.rows {
+            let line: Vec<String> = row.iter().map(csv_text).collect();
+            let _ = writeln!(out, "{}", line.join(","));
+        }
+        out
+    }
+}
+
+/// A value as CSV text.
+#[must_use]
+pub fn csv_text(d: &Datum) -> String {
+    match d {
+        Datum::Float(x) => format!("{x:?}"),
+        Datum::Int(i) => i.to_string(),
+        Datum::Bool(b) => b.to_string(),
+        Datum::Text(s) => quote(s),
+        Datum::Null => String::new(),
+    }
+}
+
+fn quote(s: &str) -> String {
+    match s.contains([',', '"', '\n', '\r']) {
+        true => format!("\"{}\"", s.replace('"', "\"\"")),
+        false => s.to_string(),
+    }
+}

@@ -1,0 +1,241 @@
+//! Sweep specs: how many cells each sampling makes, that cell k is the same scenario however
+//! it is reached, the samples' distributions (Latin hypercube strata), and that a bad spec
+//! or a bad cell is named (index, parameters, field) before anything runs.
+
+use std::path::Path;
+
+use elsync::sweep::expand::Expansion;
+use elsync::sweep::spec::SweepSpec;
+use elsync::sweep::SweepError;
+use serde_json::{json, Value};
+
+/// A short base scenario (0.05 s of RK4 at 1 ms: 50 steps, fast in tests).
+fn base() -> Value {
+    json!({"horizon": 0.05, "mode": {"kind": "continuous", "integrator": {"kind": "rk4", "dt": 1e-3}},
+           "output": {"csv_interval": 0.01}})
+}
+
+fn expansion(spec: Value) -> Result<Expansion, SweepError> {
+    let spec = SweepSpec::parse(&spec.to_string(), Path::new("spec.json"))?;
+    Expansion::new(spec, Path::new("spec.json"))
+}
+
+fn value(e: &Expansion, k: usize) -> Vec<Value> {
+    e.params(k)
+}
+
+#[test]
+fn a_grid_is_the_product_with_the_first_axis_slowest() {
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "gains.kc2", "range": {"low": 10, "high": 1000, "count": 3, "scale": "log"}},
+        {"path": "/switching/epsilon", "values": [0.01, 0.1]},
+        {"path": "initial.seed", "values": [1, 2, 3, 4]}]}))
+    .unwrap();
+    assert_eq!(e.len(), 3 * 2 * 4);
+    assert_eq!(value(&e, 0), [json!(10.0), json!(0.01), json!(1)]);
+    assert_eq!(value(&e, 1), [json!(10.0), json!(0.01), json!(2)]);
+    assert_eq!(value(&e, 4), [json!(10.0), json!(0.1), json!(1)]);
+    // Log spacing: the middle point is the geometric mean (to rounding of exp∘ln, 1e-12);
+    // the ends are exact.
+    let mid = value(&e, 8)[0].as_f64().unwrap();
+    assert!((mid - 100.0).abs() < 1e-12 * 100.0, "{mid}");
+    assert_eq!(value(&e, 23), [json!(1000.0), json!(0.1), json!(4)]);
+    let cell = e.cell(5).unwrap();
+    let s = cell.prepared.scenario();
+    assert_eq!(s.gains.kc2, 10.0);
+    assert_eq!(
+        s.switching,
+        elsync::sim::controller::Switching::Tanh { epsilon: 0.1 }
+    );
+    assert!(matches!(
+        s.initial,
+        elsync::sim::scenario::Initial::RandomX { seed: 2, .. }
+    ));
+}
+
+#[test]
+fn a_list_zips_the_axes_and_checks_their_lengths() {
+    let e = expansion(
+        json!({"base": base(), "sampling": {"kind": "list"}, "axes": [
+        {"path": "gains.kc2", "values": [10, 20, 30]},
+        {"path": "gains.kappa", "values": [1.5, 2.0, 2.5]}]}),
+    )
+    .unwrap();
+    assert_eq!(e.len(), 3);
+    assert_eq!(value(&e, 2), [json!(30), json!(2.5)]);
+    let err = expansion(
+        json!({"base": base(), "sampling": {"kind": "list"}, "axes": [
+        {"path": "gains.kc2", "values": [10, 20, 30]},
+        {"path": "gains.kappa", "values": [1.5]}]}),
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("axes[1].values"), "{err}");
+}
+
+#[test]
+fn random_samples_are_reproducible_and_inside_their_ranges() {
+    let spec = json!({"base": base(), "sampling": {"kind": "random", "cells": 200}, "seed": 7,
+        "axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 100, "scale": "log"}},
+                 {"path": "initial.seed", "values": [1, 2, 3]}]});
+    let (a, b) = (expansion(spec.clone()).unwrap(), expansion(spec).unwrap());
+    assert_eq!(a.len(), 200);
+    let mut seen = [0; 3];
+    for k in 0..200 {
+        assert_eq!(value(&a, k), value(&b, k), "cell {k}");
+        let kc2 = value(&a, k)[0].as_f64().unwrap();
+        assert!((1.0..=100.0).contains(&kc2), "{kc2}");
+        seen[value(&a, k)[1].as_u64().unwrap() as usize - 1] += 1;
+    }
+    // Each of 3 values drawn 200/3 ≈ 67 times; ≥ 40 each fails with probability < 1e-4.
+    assert!(seen.iter().all(|&n| n >= 40), "{seen:?}");
+    // Another seed, another sample.
+    let c = expansion(
+        json!({"base": base(), "sampling": {"kind": "random", "cells": 200}, "seed": 8,
+        "axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 100, "scale": "log"}},
+                 {"path": "initial.seed", "values": [1, 2, 3]}]}),
+    )
+    .unwrap();
+    assert_ne!(value(&a, 0), value(&c, 0));
+}
+
+#[test]
+fn a_latin_hypercube_uses_every_stratum_of_every_axis_once() {
+    let n = 50;
+    let e = expansion(
+        json!({"base": base(), "sampling": {"kind": "latin_hypercube", "cells": n},
+        "axes": [{"path": "gains.kc2", "range": {"low": 0, "high": 50}},
+                 {"path": "gains.kappa", "range": {"low": 1.1, "high": 6.1}}]}),
+    )
+    .unwrap();
+    assert_eq!(e.len(), n);
+    for (axis, (low, width)) in [(0, (0.0, 1.0)), (1, (1.1, 0.1))] {
+        let mut strata: Vec<usize> = (0..n)
+            .map(|k| ((value(&e, k)[axis].as_f64().unwrap() - low) / width).floor() as usize)
+            .collect();
+        strata.sort_unstable();
+        assert_eq!(strata, (0..n).collect::<Vec<_>>(), "axis {axis}");
+    }
+}
+
+#[test]
+fn per_cell_seeds_differ_between_cells_and_depend_on_the_spec_seed_only() {
+    let spec = |seed: u64| {
+        json!({"base": base(), "seed": seed, "per_cell_seeds": true,
+               "axes": [{"path": "gains.kc2", "values": [10, 20, 30, 40]}]})
+    };
+    let seed_of = |e: &Expansion, k: usize| match e.cell(k).unwrap().prepared.scenario().initial {
+        elsync::sim::scenario::Initial::RandomX { seed, .. } => seed,
+        _ => unreachable!("the base is random_x"),
+    };
+    let (a, b, c) = (
+        expansion(spec(3)).unwrap(),
+        expansion(spec(3)).unwrap(),
+        expansion(spec(4)).unwrap(),
+    );
+    let seeds: Vec<u64> = (0..4).map(|k| seed_of(&a, k)).collect();
+    assert_eq!(
+        seeds,
+        (0..4).rev().map(|k| seed_of(&b, 3 - k)).collect::<Vec<_>>()
+    );
+    assert!(seeds.windows(2).all(|w| w[0] != w[1]), "{seeds:?}");
+    assert_ne!(seeds[0], seed_of(&c, 0));
+}
+
+#[test]
+fn per_follower_robots_leader_parameters_and_graphs_are_axes() {
+    let path_graph = json!({"leader": 0, "followers": [1, 2],
+        "edges": [{"from": 0, "to": 1}, {"from": 1, "to": 2}]});
+    let star = json!({"leader": 0, "followers": [1, 2, 3],
+        "edges": [{"from": 0, "to": 1}, {"from": 0, "to": 2}, {"from": 0, "to": 3}]});
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "graph", "values": [path_graph, star]},
+        {"path": "robots.2.m2", "values": [0.4, 1.4]},
+        {"path": "leader.trajectory.q2.sinusoids.0.amplitude", "values": [0.5]}]}))
+    .unwrap();
+    assert_eq!(e.len(), 4);
+    let cell = e.cell(3).unwrap();
+    let s = cell.prepared.scenario();
+    assert_eq!(cell.prepared.checked().ids, ["1", "2", "3"]);
+    assert_eq!(s.robots["2"].m2, 1.4);
+    assert_eq!(
+        s.robots["2"].m1, s.robot.m1,
+        "an override starts from `robot`"
+    );
+    assert_eq!(s.leader.trajectory.q2.sinusoids[0].amplitude, 0.5);
+}
+
+#[test]
+fn the_first_bad_cell_is_named_with_its_index_parameters_and_field() {
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "gains.kc2", "values": [10, 20]},
+        {"path": "switching.epsilon", "values": [0.1, 0.0, -1.0]}]}))
+    .unwrap();
+    let err = e.check_all().unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, SweepError::Cell { index: 1, .. }), "{err:?}");
+    assert!(
+        text.contains("cell 1 (gains.kc2 = 10, switching.epsilon = 0.0)"),
+        "{text}"
+    );
+    assert!(text.contains("`switching.epsilon`"), "{text}");
+    assert_eq!(err.kind(), elsync::error::ErrorKind::Input);
+}
+
+#[test]
+fn a_field_the_scenario_does_not_have_is_named_by_its_axis() {
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "gains.kc2", "values": [10]},
+        {"path": "gains.kc9", "values": [1]}]}))
+    .unwrap();
+    let err = e.check_all().unwrap_err().to_string();
+    assert!(
+        err.contains("cell 0") && err.contains("field `gains.kc9`"),
+        "{err}"
+    );
+    assert!(err.contains("unknown field"), "{err}");
+    // A path through a number.
+    let e =
+        expansion(json!({"base": base(), "axes": [{"path": "horizon.x", "values": [1]}]})).unwrap();
+    let err = e.check_all().unwrap_err().to_string();
+    assert!(
+        err.contains("field `horizon.x`") && err.contains("not an object"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_specs_name_the_spec_field() {
+    for (spec, needle) in [
+        (json!({"axes": []}), "`axes`"),
+        (json!({"axes": [{"path": "gains.kc2"}]}), "axes[0].values"),
+        (
+            json!({"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2}}]}),
+            "axes[0].range.count",
+        ),
+        (
+            json!({"axes": [{"path": "gains.kc2", "range": {"low": 0, "high": 2, "count": 2, "scale": "log"}}]}),
+            "axes[0].range.low",
+        ),
+        (
+            json!({"axes": [{"path": "gains.kc2", "values": [1]}, {"path": "/gains/kc2", "values": [2]}]}),
+            "axes[1].path",
+        ),
+        (
+            json!({"sampling": {"kind": "random", "cells": 0}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
+            "`sampling`",
+        ),
+        (
+            json!({"axes": [{"path": "gains..kc2", "values": [1]}]}),
+            "axes[0].path",
+        ),
+        (
+            json!({"base": {"horizon": -1}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
+            "`base`",
+        ),
+    ] {
+        let err = expansion(spec.clone()).unwrap_err().to_string();
+        assert!(err.contains(needle), "{spec}: {err}");
+    }
+    let err = SweepSpec::parse("{\"axes\": [], \"sed\": 1}", Path::new("s.json")).unwrap_err();
+    assert!(err.to_string().starts_with("s.json:1:"), "{err}");
+}
