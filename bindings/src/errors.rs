@@ -55,6 +55,15 @@ impl From<SimulateFailure> for PyErr {
     }
 }
 
+/// A failed sweep (a newtype for the same reason).
+pub struct SweepFailure(pub elsync::sweep::SweepError);
+
+impl From<SweepFailure> for PyErr {
+    fn from(SweepFailure(e): SweepFailure) -> Self {
+        by_kind(e.kind(), e.to_string())
+    }
+}
+
 impl From<ModelError> for PyErr {
     fn from(e: ModelError) -> Self {
         InputError::new_err(e.to_string())

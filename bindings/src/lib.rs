@@ -1,7 +1,9 @@
 //! `elsync._elsync`, the native module of the Python package `elsync` (python/elsync):
 //! `gains` (the report of `elsync gains --json`), `simulate` (the run of `elsync simulate`
-//! with numpy time series), the vectorised model functions in `model`, and the exceptions
-//! `InputError` (a `ValueError`) and `InternalError`.
+//! with numpy time series), `sweep_size` and `sweep_table` (the batch runner of
+//! `elsync sweep`, behind `elsync.sweep` and `elsync.dask.sweep`), the vectorised model
+//! functions in `model`, and the exceptions `InputError` (a `ValueError`) and
+//! `InternalError`.
 
 mod errors;
 mod gains;
@@ -9,6 +11,7 @@ mod json;
 mod model;
 mod points;
 mod simulate;
+mod sweep;
 
 use pyo3::prelude::*;
 
@@ -22,6 +25,8 @@ fn _elsync(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SCENARIO_DICT_SOURCE", simulate::DICT_SOURCE)?;
     m.add_function(wrap_pyfunction!(gains::gains, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_size, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_table, m)?)?;
     m.add_submodule(&model::module(py)?)?;
     Ok(())
 }

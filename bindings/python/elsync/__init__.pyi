@@ -71,6 +71,15 @@ def simulate(scenario: dict[str, Any] | str | os.PathLike[str] | None = None) ->
     diverges.
     """
 
+def sweep(spec: dict[str, Any] | str | os.PathLike[str]) -> Any:
+    """Runs the sweep spec (schemas/sweep.schema.json) locally, every cell checked first.
+
+    Returns a pandas.DataFrame, one row per cell: cell, status, error, param.<path>, and
+    the summary of `elsync simulate --json` flattened (agents.<id>.errors.<name>.tail_max,
+    theorem.assessment.kc2_margin, stats.steps, ...). Raises InputError naming the cell and
+    field for a bad cell.
+    """
+
 __all__ = [
     "GRAPH_DICT_SOURCE",
     "SCENARIO_DICT_SOURCE",
@@ -79,4 +88,5 @@ __all__ = [
     "gains",
     "model",
     "simulate",
+    "sweep",
 ]

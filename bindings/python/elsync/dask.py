@@ -1,0 +1,43 @@
+"""`elsync.dask.sweep`: a sweep on a Dask cluster (`pip install elsync[dask]`).
+
+The cells are split into chunks of consecutive indices; `client.map` runs the module-level
+function `run_chunk` on each (on a worker, the Rust batch runner with the GIL released), and
+the gathered tables make the same DataFrame as `elsync.sweep(spec)`, bit for bit: a cell's
+scenario and seeds depend on (spec, cell index) only, never on the worker.
+"""
+
+import os
+from typing import Any
+
+from . import _elsync
+from ._frame import frame, spec_text
+
+
+def run_chunk(text: str, source: str, start: int, stop: int) -> dict[str, Any]:
+    """The table of cells start..stop of the spec text (what a Dask task runs)."""
+    return _elsync.sweep_table(text, source, start, stop)
+
+
+def sweep(
+    spec: dict[str, Any] | str | os.PathLike[str],
+    client: Any,
+    chunk: int = 64,
+    progress: bool = False,
+) -> Any:
+    """Runs the sweep spec (a dict or a path, schemas/sweep.schema.json) on the Dask
+    `client`, `chunk` cells per task; every cell is checked here first (InputError naming
+    the cell and field, nothing submitted). With progress=True, Dask's progress display
+    (a bar in a notebook). Returns the pandas DataFrame of `elsync.sweep(spec)`."""
+    if chunk < 1:
+        raise _elsync.InputError(f"chunk must be ≥ 1, got {chunk}")
+    text, source = spec_text(spec)
+    cells = _elsync.sweep_size(text, source)
+    starts = list(range(0, cells, chunk))
+    stops = [min(s + chunk, cells) for s in starts]
+    n = len(starts)
+    futures = client.map(run_chunk, [text] * n, [source] * n, starts, stops, pure=False)
+    if progress:
+        from distributed import progress as show
+
+        show(futures)
+    return frame(client.gather(futures))

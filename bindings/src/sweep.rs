@@ -1,0 +1,77 @@
+//! `elsync.sweep` and `elsync.dask.sweep`'s chunks: [`elsync::sweep`]'s batch runner on the
+//! text of a sweep spec, with the GIL released while rayon runs the cells.
+
+use std::path::Path;
+
+use elsync::sweep::expand::Expansion;
+use elsync::sweep::row::Datum;
+use elsync::sweep::spec::SweepSpec;
+use elsync::sweep::table::Table;
+use elsync::sweep::SweepError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::errors::SweepFailure;
+
+fn expansion(text: &str, source: &str) -> Result<Expansion, SweepError> {
+    let file = Path::new(source);
+    Expansion::new(SweepSpec::parse(text, file)?, file)
+}
+
+/// The number of cells of the sweep spec `text` (named `source` in messages), after
+/// checking every cell.
+///
+/// Raises elsync.InputError naming the cell, its parameters and the field for a bad cell.
+#[pyfunction]
+pub fn sweep_size(py: Python<'_>, text: &str, source: &str) -> PyResult<usize> {
+    py.detach(|| {
+        let e = expansion(text, source)?;
+        e.check_all()?;
+        Ok::<_, SweepError>(e.len())
+    })
+    .map_err(|e| SweepFailure(e).into())
+}
+
+/// Runs cells start..stop (default: all, each checked first) of the sweep spec `text`.
+///
+/// Returns {"columns": [name, ...], "data": {name: [value or None per cell]}, "cells":
+/// number of rows}: the table of those cells, the same rows as `elsync sweep`.
+#[pyfunction]
+#[pyo3(signature = (text, source, start=None, stop=None))]
+pub fn sweep_table<'py>(
+    py: Python<'py>,
+    text: &str,
+    source: &str,
+    start: Option<usize>,
+    stop: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let table = py
+        .detach(|| {
+            let e = expansion(text, source)?;
+            let (start, stop) = (start.unwrap_or(0), stop.unwrap_or(e.len()).min(e.len()));
+            if start == 0 && stop == e.len() {
+                e.check_all()?;
+            }
+            elsync::sweep::run::run_cells(&e, start..stop.max(start), || {}).map(Table::new)
+        })
+        .map_err(SweepFailure)?;
+    let out = PyDict::new(py);
+    let data = PyDict::new(py);
+    for (c, name) in table.columns.iter().enumerate() {
+        let values = PyList::empty(py);
+        for d in table.column(c) {
+            match d {
+                Datum::Float(x) => values.append(*x)?,
+                Datum::Int(i) => values.append(*i)?,
+                Datum::Bool(b) => values.append(*b)?,
+                Datum::Text(s) => values.append(s)?,
+                Datum::Null => values.append(py.None())?,
+            }
+        }
+        data.set_item(name, values)?;
+    }
+    out.set_item("columns", &table.columns)?;
+    out.set_item("data", data)?;
+    out.set_item("cells", table.rows.len())?;
+    Ok(out)
+}
