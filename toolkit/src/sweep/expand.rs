@@ -313,7 +313,8 @@ fn permutation(seed: u64, axis: usize, cells: usize) -> Vec<u32> {
 fn grid_value(domain: &Domain, j: usize, n: usize) -> Value {
     match domain {
         Domain::Values(v) => v[j].clone(),
-        Domain::Range(r) if j + 1 == n && n > 1 => number(r.high),
+        Domain::Range(r) if j == 0 => number(r.low),
+        Domain::Range(r) if j + 1 == n => number(r.high),
         Domain::Range(r) => number(on_scale(r, j as f64 / (n.max(2) - 1) as f64)),
     }
 }
