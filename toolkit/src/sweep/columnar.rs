@@ -135,10 +135,7 @@ impl Zip {
             .ok_or_else(|| SweepError::Internal("more than 65535 columns".into()))?;
         let crc = crc32(data);
         let name_len = name.len() as u16;
-        let mut local = Vec::new();
-        for v in [0x0403_4b50_u32] {
-            local.extend(v.to_le_bytes());
-        }
+        let mut local = 0x0403_4b50_u32.to_le_bytes().to_vec();
         for v in [20_u16, 0, 0, 0, DOS_DATE] {
             local.extend(v.to_le_bytes());
         }
