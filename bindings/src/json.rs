@@ -7,7 +7,7 @@
 
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::IntoPyDict;
+use pyo3::types::{IntoPyDict, PyDict, PyFloat, PyList, PyString, PyTuple};
 use serde::Serialize;
 
 use crate::errors::{input_error, InternalError};
@@ -31,9 +31,43 @@ fn numpy_to_json<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> 
     }
 }
 
-/// The JSON text of the dict `value`, given as `what`; `InputError` if it has something
-/// JSON cannot hold.
+/// The path (`gains.kc2`, `initial.agents.1.q[0]`) of the first NaN or infinity in
+/// `value`, whose dicts, lists and tuples are searched (numpy arrays through `tolist`).
+fn non_finite_path(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Option<String>> {
+    let child = |key: &str| match path {
+        "" => key.to_string(),
+        _ => format!("{path}.{key}"),
+    };
+    if let Ok(dict) = value.cast::<PyDict>() {
+        for (key, item) in dict.iter() {
+            if let Some(found) = non_finite_path(&item, &child(&key.str()?.to_string()))? {
+                return Ok(Some(found));
+            }
+        }
+    } else if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
+        for (k, item) in value.try_iter()?.enumerate() {
+            if let Some(found) = non_finite_path(&item?, &format!("{path}[{k}]"))? {
+                return Ok(Some(found));
+            }
+        }
+    } else if value.is_instance_of::<PyFloat>() {
+        if !value.extract::<f64>()?.is_finite() {
+            return Ok(Some(path.to_string()));
+        }
+    } else if value.hasattr("tolist")? && !value.is_instance_of::<PyString>() {
+        return non_finite_path(&value.call_method0("tolist")?, path);
+    }
+    Ok(None)
+}
+
+/// The JSON text of the dict `value`, given as `what`; `InputError` naming the field path
+/// of a NaN or infinity (JSON has neither) or whatever else JSON cannot hold.
 pub fn from_python(py: Python<'_>, value: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
+    if let Some(path) = non_finite_path(value, "")? {
+        return Err(input_error(format!(
+            "{what}: field `{path}` is not a finite number (NaN or infinity)"
+        )));
+    }
     let kwargs = [("default", wrap_pyfunction!(numpy_to_json, py)?)].into_py_dict(py)?;
     py.import("json")?
         .call_method("dumps", (value,), Some(&kwargs))

@@ -3,10 +3,11 @@
 //! every recorded quantity of its time series as numpy arrays.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use elsync::input;
-use elsync::sim::run::run_scenario;
-use elsync::sim::scenario::{Scenario, ScenarioError};
+use elsync::sim::run::{run_cancellable, Run};
+use elsync::sim::scenario::{Prepared, Scenario, ScenarioError};
 use elsync::sim::series::{TimeSeries, Vector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
@@ -37,6 +38,31 @@ fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult
         )));
     };
     parsed.map_err(|e| InputError::new_err(e.to_string()))
+}
+
+/// How often the waiting Python thread looks for a signal (Ctrl-C) while a run works.
+const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(20);
+
+/// Runs `prepared` on a worker thread while this one, without the GIL, wakes every
+/// [`SIGNAL_POLL`] to run Python's signal handlers: on Ctrl-C the run is cancelled (it stops
+/// at its next step) and the `KeyboardInterrupt` is raised.
+fn run_interruptible(py: Python<'_>, prepared: &Prepared) -> PyResult<Run> {
+    let cancel = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let worker = scope.spawn(|| run_cancellable(prepared, &cancel));
+        while !worker.is_finished() {
+            py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
+            if let Err(interrupt) = py.check_signals() {
+                cancel.store(true, Ordering::Relaxed);
+                let _ = worker.join();
+                return Err(interrupt);
+            }
+        }
+        match worker.join() {
+            Ok(result) => result.map_err(|e| SimulateFailure(e).into()),
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
+    })
 }
 
 /// One vector quantity over time: shape (T, 2).
@@ -75,7 +101,8 @@ fn error_norms(ts: &TimeSeries, index: usize) -> Array2<f64> {
 /// the recorded instants (every output.csv_interval seconds).
 ///
 /// Raises elsync.InputError (a ValueError) with the CLI's message for a bad scenario,
-/// elsync.InternalError if the run diverges or its integrator fails.
+/// elsync.InternalError if the run diverges or its integrator fails, KeyboardInterrupt
+/// on Ctrl-C (the run stops at its next step).
 #[pyfunction]
 #[pyo3(signature = (scenario=None))]
 pub fn simulate<'py>(
@@ -83,9 +110,10 @@ pub fn simulate<'py>(
     scenario: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = scenario_arg(py, scenario)?;
-    let result = py
-        .detach(|| run_scenario(&scenario))
-        .map_err(SimulateFailure)?;
+    let prepared = scenario
+        .prepare()
+        .map_err(|e| InputError::new_err(e.to_string()))?;
+    let result = run_interruptible(py, &prepared)?;
     let ts = &result.series;
     let ids: Vec<&str> = ts.followers.iter().map(|f| f.id.as_str()).collect();
     let out = PyDict::new(py);

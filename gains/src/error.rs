@@ -72,6 +72,25 @@ pub enum TopologyError {
         /// The receiving follower.
         to: NodeId,
     },
+    /// The largest weight is more than [`crate::topology::WEIGHT_RATIO_LIMIT`] times the
+    /// smallest: L+B is then too ill-conditioned for its verdicts to mean anything (scaling
+    /// every weight by one factor changes nothing, so only the ratio is limited).
+    #[error(
+        "edge weights span a ratio of {ratio:e} (smallest {smallest_from} -> {smallest_to}, largest {largest_from} -> {largest_to}), more than the limit {limit:e}",
+        limit = crate::topology::WEIGHT_RATIO_LIMIT
+    )]
+    WeightRange {
+        /// Source of the edge with the smallest weight.
+        smallest_from: NodeId,
+        /// Target of the edge with the smallest weight.
+        smallest_to: NodeId,
+        /// Source of the edge with the largest weight.
+        largest_from: NodeId,
+        /// Target of the edge with the largest weight.
+        largest_to: NodeId,
+        /// Largest weight / smallest weight.
+        ratio: f64,
+    },
     /// An edge into the leader: the leader receives no information from followers.
     #[error("edge {from} -> {leader} goes into the leader; the leader listens to no one")]
     EdgeIntoLeader {

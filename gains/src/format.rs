@@ -11,10 +11,13 @@
 //! an edge from the leader into i sets b_i. `weight` defaults to 1.
 //!
 //! networkx (`networkx.node_link_data(G)`): keys `directed`, `multigraph`, `graph`,
-//! `nodes` (objects with an `id` only) and the edges under `links` (networkx < 3.4 default)
-//! or `edges` (`edges="edges"`), each with `source`, `target` and an optional `weight`;
+//! `nodes` (objects with an `id`; networkx's `name`, `pos` and `label` attributes are
+//! ignored) and the edges under `links` (networkx < 3.4 default) or `edges`
+//! (`edges="edges"`), each with `source`, `target` and an optional `weight` (and the
+//! ignored `key`, `name`, `label`; `graph` may hold `leader` and an ignored `name`);
 //! `source → target` has the same meaning as `from → to`. The leader is `graph.leader` if
-//! present, else the node with id 0. As in networkx, a graph without `"directed": true`
+//! present, else the node with id 0 (a documented choice: networkx has no leader; a graph
+//! with neither is [`TopologyError::MissingLeader`]). As in networkx, a graph without `"directed": true`
 //! is undirected: each link then carries information both ways, except into the leader
 //! (a link between the leader and i is the edge leader → i). Multigraphs are refused.
 
@@ -99,6 +102,17 @@ impl<'de, T: Deserialize<'de>> Deserialize<'de> for Object<T> {
 #[serde(deny_unknown_fields)]
 struct NodeLinkNode {
     id: NodeId,
+    /// networkx attributes that carry no weight here (`G.add_node(1, name=…, pos=…)`),
+    /// accepted and ignored; any other key is refused as a typo.
+    #[serde(default)]
+    #[allow(dead_code)]
+    name: Option<serde::de::IgnoredAny>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    pos: Option<serde::de::IgnoredAny>,
+    #[serde(default)]
+    #[allow(dead_code)]
+    label: Option<serde::de::IgnoredAny>,
 }
 
 /// An edge of either format.
@@ -115,6 +129,14 @@ struct AnyEdge {
     target: Option<NodeId>,
     #[serde(default, deserialize_with = "present")]
     weight: Option<f64>,
+    /// networkx link attributes ignored here: a multigraph's `key`, a `name` or `label`
+    /// (refused in our format, which has no such keys).
+    #[serde(default, deserialize_with = "present")]
+    key: Option<serde::de::IgnoredAny>,
+    #[serde(default, deserialize_with = "present")]
+    name: Option<serde::de::IgnoredAny>,
+    #[serde(default, deserialize_with = "present")]
+    label: Option<serde::de::IgnoredAny>,
 }
 
 impl AnyEdge {
@@ -136,6 +158,16 @@ impl AnyEdge {
             ),
         };
         let format = |reason: String| TopologyError::UnknownFormat { reason };
+        let attributes = [
+            ("key", self.key.is_some()),
+            ("name", self.name.is_some()),
+            ("label", self.label.is_some()),
+        ];
+        if let Some((key, _)) = attributes.iter().find(|(_, given)| *given && !networkx) {
+            return Err(format(format!(
+                "edge {k} has \"{key}\", a networkx attribute, in our format"
+            )));
+        }
         if other.iter().any(Option::is_some) {
             return Err(format(format!(
                 "edge {k} mixes \"from\"/\"to\" with \"source\"/\"target\""
@@ -163,6 +195,10 @@ fn convert(edges: Vec<Object<AnyEdge>>, networkx: bool) -> Result<Vec<Edge>, Top
 struct NodeLinkAttrs {
     #[serde(default, deserialize_with = "present")]
     leader: Option<NodeId>,
+    /// networkx's graph name (`nx.DiGraph(name=…)`), ignored.
+    #[serde(default)]
+    #[allow(dead_code)]
+    name: Option<serde::de::IgnoredAny>,
 }
 
 impl GraphFile {

@@ -16,6 +16,11 @@ use crate::error::TopologyError;
 use crate::grouping::group_by_key;
 pub use crate::node::NodeId;
 
+/// The largest ratio of two edge weights of one graph (10⁸): weights over eight orders of
+/// magnitude are accepted; beyond, the extreme entries of H, Q and λ_min(Q) leave f64's
+/// useful range (a ratio of 10²⁰⁰ made them infinite, an internal failure).
+pub const WEIGHT_RATIO_LIMIT: f64 = 1e8;
+
 /// One directed edge as given: `to` receives `from`'s information with this weight.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -157,6 +162,7 @@ impl Topology {
                 }),
             }
         }
+        self.check_weight_range()?;
         let unreachable = unreachable_followers(&graph);
         if !unreachable.is_empty() {
             return Err(TopologyError::UnreachableFollowers {
@@ -165,6 +171,29 @@ impl Topology {
             });
         }
         Ok(graph)
+    }
+
+    /// The largest weight must be at most [`WEIGHT_RATIO_LIMIT`] times the smallest (run
+    /// after every weight is known to be positive and finite).
+    fn check_weight_range(&self) -> Result<(), TopologyError> {
+        let by_weight = |a: &&Edge, b: &&Edge| a.weight.total_cmp(&b.weight);
+        let (Some(small), Some(large)) = (
+            self.edges.iter().min_by(by_weight),
+            self.edges.iter().max_by(by_weight),
+        ) else {
+            return Ok(());
+        };
+        let ratio = large.weight / small.weight;
+        match ratio <= WEIGHT_RATIO_LIMIT {
+            true => Ok(()),
+            false => Err(TopologyError::WeightRange {
+                smallest_from: small.from.clone(),
+                smallest_to: small.to.clone(),
+                largest_from: large.from.clone(),
+                largest_to: large.to.clone(),
+                ratio,
+            }),
+        }
     }
 
     fn index_nodes(&self) -> Result<HashMap<&NodeId, Slot>, TopologyError> {

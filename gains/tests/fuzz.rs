@@ -140,7 +140,7 @@ fn check_no_panic(text: &str) -> Result<(), TestCaseError> {
 }
 
 /// Valid graphs: distinct ids (integers or strings, some with control characters),
-/// edges from a spanning tree plus random extras, weights over many decades.
+/// edges from a spanning tree plus random extras, weights over eight decades at any scale.
 fn valid_topology() -> impl Strategy<Value = Topology> {
     (1usize..8).prop_flat_map(|n| {
         let ids = prop::collection::vec(
@@ -151,25 +151,31 @@ fn valid_topology() -> impl Strategy<Value = Topology> {
             n + 1,
         );
         let parents = prop::collection::vec(any::<prop::sample::Index>(), n);
-        let weights = prop::collection::vec(-30i32..30, n);
-        (ids, parents, weights).prop_filter_map("distinct ids", move |(ids, parents, w)| {
-            let mut seen = std::collections::HashSet::new();
-            if !ids.iter().all(|id| seen.insert(id.clone())) {
-                return None;
-            }
-            let edges = (1..=n)
-                .map(|k| Edge {
-                    from: ids[parents[k - 1].index(k)].clone(),
-                    to: ids[k].clone(),
-                    weight: 10f64.powi(w[k - 1]),
+        // Weights over eight decades (the limit of one graph's ratio, WEIGHT_RATIO_LIMIT)
+        // around a common scale anywhere in 10^-30 … 10^30.
+        let weights = prop::collection::vec(-4i32..=4, n);
+        let scale = -26i32..26;
+        (ids, parents, weights, scale).prop_filter_map(
+            "distinct ids",
+            move |(ids, parents, w, s)| {
+                let mut seen = std::collections::HashSet::new();
+                if !ids.iter().all(|id| seen.insert(id.clone())) {
+                    return None;
+                }
+                let edges = (1..=n)
+                    .map(|k| Edge {
+                        from: ids[parents[k - 1].index(k)].clone(),
+                        to: ids[k].clone(),
+                        weight: 10f64.powi(w[k - 1] + s),
+                    })
+                    .collect();
+                Some(Topology {
+                    leader: ids[0].clone(),
+                    followers: ids[1..].to_vec(),
+                    edges,
                 })
-                .collect();
-            Some(Topology {
-                leader: ids[0].clone(),
-                followers: ids[1..].to_vec(),
-                edges,
-            })
-        })
+            },
+        )
     })
 }
 

@@ -9,3 +9,31 @@ pub enum ErrorKind {
     /// A computation failed on valid input (divergence, a numerical failure, I/O).
     Internal,
 }
+
+/// `v` for a message: the shortest decimal that reads back as `v`, in exponent form when
+/// plain digits would be long (Rust's `{}` writes 1e300 as 301 digits), so at most 17
+/// significant digits.
+#[must_use]
+pub fn short_number(v: f64) -> String {
+    let a = v.abs();
+    match a != 0.0 && !(1e-4..1e16).contains(&a) && a.is_finite() {
+        true => format!("{v:e}"),
+        false => format!("{v}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_number;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        assert_eq!(short_number(1e300), "1e300");
+        assert_eq!(short_number(-2.5e-300), "-2.5e-300");
+        assert_eq!(short_number(20.0), "20");
+        assert_eq!(short_number(0.01), "0.01");
+        assert_eq!(short_number(f64::INFINITY), "inf");
+        let long = short_number(0.1 + 0.2);
+        assert!(long.len() <= 20, "{long}");
+    }
+}

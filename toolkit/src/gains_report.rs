@@ -176,7 +176,7 @@ pub enum GainsError {
 
 /// The largest gain (κ, k_c1, k_c2, k_c3, k_o1, k_o2) a report accepts: κ² and the α's stay
 /// far from overflow below it, and no tuning needs a gain near it.
-pub const GAIN_LIMIT: f64 = 1e6;
+pub const GAIN_LIMIT: f64 = crate::sim::scenario::MAGNITUDE_LIMIT;
 
 /// Every gain must be at most [`GAIN_LIMIT`].
 fn check_gain_limits(gains: &Gains) -> Result<(), GainsError> {
@@ -536,8 +536,10 @@ impl Report {
             schema: SCHEMA,
             graph: GraphInfo {
                 source: source.to_string(),
-                leader: graph.leader.to_string(),
-                followers: graph.followers.iter().map(ToString::to_string).collect(),
+                // The ids as given (Display quotes ids with control characters for
+                // messages; JSON escapes them itself and the table escapes them on output).
+                leader: graph.leader.0.clone(),
+                followers: graph.followers.iter().map(|id| id.0.clone()).collect(),
                 edges: graph.links.len() + graph.pinning.iter().filter(|b| **b > 0.0).count(),
             },
             matrices: (graph.len() <= MATRIX_PRINT_LIMIT).then(|| Matrices::new(analysis)),

@@ -15,6 +15,18 @@ pub enum InputError {
         /// What the operating system said.
         source: std::io::Error,
     },
+    /// The path is not a regular file (a directory, a device such as `/dev/zero`, a FIFO).
+    #[error("cannot read {}: not a regular file", file.display())]
+    NotAFile {
+        /// The file the user named.
+        file: PathBuf,
+    },
+    /// The file is larger than [`MAX_INPUT_BYTES`].
+    #[error("cannot read {}: larger than the limit of {} MiB for an input file", file.display(), MAX_INPUT_BYTES >> 20)]
+    TooLarge {
+        /// The file the user named.
+        file: PathBuf,
+    },
     /// The file is not valid JSON, or does not have the expected fields and types.
     #[error("{}:{line}:{column}: {message}", file.display())]
     Json {
@@ -29,17 +41,52 @@ pub enum InputError {
     },
 }
 
+/// The largest input file read (64 MiB): far above any graph or scenario a run can use
+/// (a graph of 10⁶ edges is about 40 MiB), and a bound on the memory a bad path can take.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// The text of the input file `file`: a regular file of at most [`MAX_INPUT_BYTES`]
+/// (checked before and while reading, so a growing file cannot pass either).
+///
+/// # Errors
+/// [`InputError::NotAFile`], [`InputError::TooLarge`], or [`InputError::Read`].
+pub fn read_text(file: &Path) -> Result<String, InputError> {
+    use std::io::Read as _;
+    let read_error = |source| InputError::Read {
+        file: file.to_path_buf(),
+        source,
+    };
+    let handle = std::fs::File::open(file).map_err(read_error)?;
+    let metadata = handle.metadata().map_err(read_error)?;
+    if !metadata.is_file() {
+        return Err(InputError::NotAFile {
+            file: file.to_path_buf(),
+        });
+    }
+    let too_large = || InputError::TooLarge {
+        file: file.to_path_buf(),
+    };
+    if metadata.len() > MAX_INPUT_BYTES {
+        return Err(too_large());
+    }
+    let mut text = String::new();
+    handle
+        .take(MAX_INPUT_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(read_error)?;
+    match text.len() as u64 > MAX_INPUT_BYTES {
+        true => Err(too_large()),
+        false => Ok(text),
+    }
+}
+
 /// Reads and deserialises the JSON file `file`.
 ///
 /// # Errors
-/// [`InputError::Read`] if the file cannot be read, [`InputError::Json`] with the
-/// line and column if it is malformed or does not match `T`.
+/// As [`read_text`], and [`InputError::Json`] with the line and column if it is malformed
+/// or does not match `T`.
 pub fn read_json<T: DeserializeOwned>(file: &Path) -> Result<T, InputError> {
-    let text = std::fs::read_to_string(file).map_err(|source| InputError::Read {
-        file: file.to_path_buf(),
-        source,
-    })?;
-    parse_json(&text, file)
+    parse_json(&read_text(file)?, file)
 }
 
 /// Deserialises `text`, naming `file` in the error.
@@ -58,12 +105,71 @@ pub fn parse_json<T: DeserializeOwned>(text: &str, file: &Path) -> Result<T, Inp
                 .into(),
         });
     }
-    serde_json::from_str(text).map_err(|e| InputError::Json {
+    let at = |e: serde_json::Error| InputError::Json {
         file: file.to_path_buf(),
         line: e.line(),
         column: e.column(),
         message: strip_position(&e.to_string()),
-    })
+    };
+    serde_json::from_str::<UniqueKeys>(text).map_err(at)?;
+    serde_json::from_str(text).map_err(at)
+}
+
+/// Any JSON value whose objects each have every key at most once: serde_json (and so a
+/// map such as `initial.agents`) silently keeps the last of two equal keys.
+struct UniqueKeys;
+
+impl<'de> serde::Deserialize<'de> for UniqueKeys {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(UniqueKeysVisitor)
+    }
+}
+
+struct UniqueKeysVisitor;
+
+impl<'de> serde::de::Visitor<'de> for UniqueKeysVisitor {
+    type Value = UniqueKeys;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, _: bool) -> Result<UniqueKeys, E> {
+        Ok(UniqueKeys)
+    }
+    fn visit_i64<E>(self, _: i64) -> Result<UniqueKeys, E> {
+        Ok(UniqueKeys)
+    }
+    fn visit_u64<E>(self, _: u64) -> Result<UniqueKeys, E> {
+        Ok(UniqueKeys)
+    }
+    fn visit_f64<E>(self, _: f64) -> Result<UniqueKeys, E> {
+        Ok(UniqueKeys)
+    }
+    fn visit_str<E>(self, _: &str) -> Result<UniqueKeys, E> {
+        Ok(UniqueKeys)
+    }
+    fn visit_unit<E>(self) -> Result<UniqueKeys, E> {
+        Ok(UniqueKeys)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<UniqueKeys, A::Error> {
+        while seq.next_element::<UniqueKeys>()?.is_some() {}
+        Ok(UniqueKeys)
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<UniqueKeys, A::Error> {
+        let mut seen = std::collections::HashSet::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if !seen.insert(key.clone()) {
+                return Err(serde::de::Error::custom(format!(
+                    "duplicate key `{key}` in an object"
+                )));
+            }
+            map.next_value::<UniqueKeys>()?;
+        }
+        Ok(UniqueKeys)
+    }
 }
 
 /// serde_json appends " at line L column C"; the error reports those as fields.
@@ -98,6 +204,23 @@ mod tests {
     fn a_byte_order_mark_is_named() {
         let err = parse_json::<Point>("\u{feff}{\"x\": 1}", Path::new("p.json")).unwrap_err();
         assert!(err.to_string().contains("byte order mark"), "{err}");
+    }
+
+    #[test]
+    fn a_duplicate_key_is_named_with_its_line_and_column() {
+        let text = "{\"a\": {\"x\": 1,\n \"x\": 2}}";
+        let err = parse_json::<serde_json::Value>(text, Path::new("p.json")).unwrap_err();
+        let message = err.to_string();
+        assert!(
+            message.starts_with("p.json:2:") && message.contains("duplicate key `x`"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn a_device_is_not_a_file() {
+        let err = read_text(Path::new("/dev/zero")).unwrap_err();
+        assert!(matches!(err, InputError::NotAFile { .. }), "{err:?}");
     }
 
     #[test]

@@ -25,7 +25,10 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
     let result = match &cli.command {
         Command::Gains(args) => cli::gains::run(args),
         Command::Simulate(args) => cli::simulate::run(args),
@@ -36,6 +39,22 @@ fn main() -> ExitCode {
         Err(e) => {
             eprintln!("error: {}", cli::escape_controls(&e.to_string()));
             ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// clap's own exit, except that help and version text that cannot be written to stdout (a
+/// full disk) is exit 1 with a message, as for every other output; usage errors are exit 2.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    if e.use_stderr() {
+        let _ = e.print();
+        return ExitCode::from(2);
+    }
+    match cli::print(&e.render().to_string()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err}");
+            ExitCode::from(err.exit_code())
         }
     }
 }

@@ -25,6 +25,26 @@ fn at(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     }
 }
 
+/// Checks before any work that `dir` can be written (or created): a probe file is created
+/// and removed in `dir`, or, if it does not exist yet, in its nearest existing ancestor, so
+/// the check leaves nothing behind.
+///
+/// # Errors
+/// [`OutputError`] naming the directory or the probe that failed.
+pub fn check_writable(dir: &Path) -> Result<(), OutputError> {
+    let existing = dir
+        .ancestors()
+        .find(|a| a.as_os_str().is_empty() || a.symlink_metadata().is_ok())
+        .filter(|a| !a.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !existing.is_dir() {
+        return Err(at(existing)(std::io::Error::other("not a directory")));
+    }
+    let probe = existing.join(format!(".elsync-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(at(&probe))?;
+    std::fs::remove_file(&probe).map_err(at(&probe))
+}
+
 /// Writes every `(name, contents)` of `files` into `dir` (created if missing); `name` is a
 /// plain file name.
 ///
@@ -86,6 +106,18 @@ mod tests {
             "no staging left"
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn the_writability_check_leaves_nothing_behind() {
+        let dir = scratch("probe");
+        check_writable(&dir.join("a/b")).unwrap();
+        assert!(!dir.exists(), "nothing was created");
+        let file = scratch("probe-file");
+        std::fs::write(&file, b"x").unwrap();
+        let err = check_writable(&file.join("out")).unwrap_err();
+        assert!(err.to_string().contains("not a directory"), "{err}");
+        std::fs::remove_file(&file).unwrap();
     }
 
     #[cfg(unix)]

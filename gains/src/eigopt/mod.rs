@@ -323,6 +323,7 @@ pub fn optimal_p(
     };
     let mut serious_steps = 0;
     let mut stop = Stop::IterationLimit;
+    let loop_start = clock.elapsed().as_secs_f64();
     while state.iteration < settings.max_iterations {
         let model = bundle.model(aggregate.as_deref());
         let step = match subproblem::solve(&model, &centre, u, epsilon) {
@@ -348,7 +349,12 @@ pub fn optimal_p(
             stop = Stop::Gap;
             break;
         }
-        if clock.elapsed().as_secs_f64() > settings.max_seconds {
+        // Stop when the next iteration, as long as the mean one so far, would end past the
+        // budget: checking only after an iteration overshot by a whole iteration (11.6 s for
+        // 5 s at n = 20,000).
+        let spent = clock.elapsed().as_secs_f64();
+        let per_iteration = (spent - loop_start) / state.iteration as f64;
+        if spent + per_iteration > settings.max_seconds {
             stop = Stop::TimeLimit;
             break;
         }

@@ -18,14 +18,14 @@ pub struct Args {
     #[arg(long, value_name = "FILE")]
     graph: Option<PathBuf>,
     /// κ > 1 of eq. (cd-02), or `auto` for the κ minimising the k_c2 bound
-    #[arg(long, value_name = "K|auto", default_value = "auto", value_parser = parse_kappa, allow_negative_numbers = true)]
+    #[arg(long, value_name = "K|auto", default_value = "auto", value_parser = parse_kappa, allow_hyphen_values = true)]
     kappa: Kappa,
     /// k_c1 > 0
     #[arg(
         long,
         value_name = "X",
         default_value_t = Gains::default().kc1,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     kc1: f64,
     /// k_c2 > 0, checked against the bound
@@ -33,7 +33,7 @@ pub struct Args {
         long,
         value_name = "X",
         default_value_t = Gains::default().kc2,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     kc2: f64,
     /// k_c3 > 0, checked against z̄₀
@@ -41,7 +41,7 @@ pub struct Args {
         long,
         value_name = "X",
         default_value_t = Gains::default().kc3,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     kc3: f64,
     /// k_o1 > 0 (any positive value satisfies the theorem)
@@ -49,7 +49,7 @@ pub struct Args {
         long,
         value_name = "X",
         default_value_t = Gains::default().ko1,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     ko1: f64,
     /// k_o2 > 0
@@ -57,23 +57,23 @@ pub struct Args {
         long,
         value_name = "X",
         default_value_t = Gains::default().ko2,
-        allow_negative_numbers = true
+        allow_hyphen_values = true
     )]
     ko2: f64,
     /// z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
     zbar0: Option<f64>,
     /// Which diagonal P: Lemma 2's, the optimum, or both
     #[arg(long, default_value = "both", value_parser = parse_p)]
     p: PSelection,
     /// Relative gap (bound − value)/value at which the optimal P's search stops
     #[arg(long, value_name = "X", default_value_t = Settings::default().gap_tolerance,
-          value_parser = parse_positive)]
+          allow_hyphen_values = true, value_parser = parse_positive)]
     gap: f64,
     /// Wall-time budget in seconds of the optimal P's search (its result is certified
     /// whenever it stops)
     #[arg(long, value_name = "S", default_value_t = Settings::default().max_seconds,
-          value_parser = parse_positive)]
+          allow_hyphen_values = true, value_parser = parse_positive)]
     max_seconds: f64,
     /// Print one JSON object (schemas/gains.schema.json) instead of a table
     #[arg(long)]
@@ -133,7 +133,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         true => {
             serde_json::to_string_pretty(&report).map_err(|e| CliError::Output(e.to_string()))?
         }
-        false => table(&report),
+        false => super::escape_controls(&table(&report)),
     };
     super::print(&format!("{text}\n"))
 }

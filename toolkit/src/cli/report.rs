@@ -20,10 +20,10 @@ pub struct Args {
     #[arg(long, value_name = "DIR", default_value = "reports/paper")]
     out: PathBuf,
     /// Cells per axis of the convergence map (k_c2 × κ)
-    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=200))]
+    #[arg(long, value_name = "N", default_value_t = 20, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=200))]
     grid: u64,
     /// Seeded initial conditions per cell
-    #[arg(long, value_name = "N", default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..=64))]
+    #[arg(long, value_name = "N", default_value_t = 4, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=64))]
     initial_conditions: u64,
 }
 
@@ -51,6 +51,10 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(file) => Scenario::read(file).map_err(report::ReportError::from)?,
         None => Scenario::default(),
     };
+    elsync::output::check_writable(&args.out).map_err(|e| CliError::OutDir {
+        dir: args.out.clone(),
+        message: e.to_string(),
+    })?;
     let config = SweepConfig {
         size: args.grid as usize,
         initial_conditions: args.initial_conditions,

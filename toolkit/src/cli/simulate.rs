@@ -36,6 +36,12 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         Some(path) => Scenario::read(path)?,
         None => Scenario::default(),
     };
+    if let Some(dir) = &args.out {
+        elsync::output::check_writable(dir).map_err(|e| CliError::OutDir {
+            dir: dir.clone(),
+            message: e.to_string(),
+        })?;
+    }
     let run = run_scenario(&scenario)?;
     let json =
         serde_json::to_string_pretty(&run.summary).map_err(|e| CliError::Output(e.to_string()))?;
@@ -52,7 +58,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     }
     match args.json {
         true => super::print(&format!("{json}\n")),
-        false => super::print(&table(&run.summary)),
+        false => super::print(&super::escape_controls(&table(&run.summary))),
     }
 }
 

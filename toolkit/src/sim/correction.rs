@@ -33,13 +33,43 @@ impl Design {
 }
 
 /// γ as the scenario gives it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum GammaSpec {
     /// `"auto"`: `elsync_gains::repair::propose` for the scenario's graph and κ.
     Auto(Auto),
     /// An explicit γ > 0.
     Value(f64),
+}
+
+/// A number or `"auto"`, with a message that says so (serde's untagged enums name the Rust
+/// type instead).
+impl<'de> Deserialize<'de> for GammaSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Spec;
+        impl serde::de::Visitor<'_> for Spec {
+            type Value = GammaSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a number > 0 or \"auto\"")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<GammaSpec, E> {
+                Ok(GammaSpec::Value(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<GammaSpec, E> {
+                Ok(GammaSpec::Value(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<GammaSpec, E> {
+                Ok(GammaSpec::Value(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<GammaSpec, E> {
+                match v {
+                    "auto" => Ok(GammaSpec::Auto(Auto::Auto)),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
+                }
+            }
+        }
+        d.deserialize_any(Spec)
+    }
 }
 
 /// The string `"auto"`.

@@ -1,6 +1,8 @@
 //! Running a prepared scenario end to end: the initial state, the mode's integration, a
 //! summary and a time series recorded after every step, and a clear error on divergence.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::error::ErrorKind;
 use crate::integrate::{dopri5, implicit, rk4, switched, IntegrateError, Stats};
 use crate::sim::closed_loop::{Agents, ClosedLoop};
@@ -34,6 +36,12 @@ pub enum SimulateError {
     /// The adaptive integrator failed.
     #[error("integrator failed: {0}")]
     Integrator(String),
+    /// The caller's cancel flag was set (Ctrl-C in Python), seen at this recorded instant.
+    #[error("simulation cancelled at t = {t:.6} s")]
+    Cancelled {
+        /// Time (s).
+        t: f64,
+    },
 }
 
 impl SimulateError {
@@ -42,7 +50,9 @@ impl SimulateError {
     pub fn kind(&self) -> ErrorKind {
         match self {
             SimulateError::Scenario(_) => ErrorKind::Input,
-            SimulateError::Diverged { .. } | SimulateError::Integrator(_) => ErrorKind::Internal,
+            SimulateError::Diverged { .. }
+            | SimulateError::Integrator(_)
+            | SimulateError::Cancelled { .. } => ErrorKind::Internal,
         }
     }
 }
@@ -73,6 +83,15 @@ pub fn run_scenario(scenario: &Scenario) -> Result<Run, SimulateError> {
 /// # Errors
 /// [`SimulateError::Diverged`] naming time and follower, [`SimulateError::Integrator`].
 pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
+    run_cancellable(prepared, &AtomicBool::new(false))
+}
+
+/// [`run`], stopping with [`SimulateError::Cancelled`] at the first recorded instant after
+/// `cancel` is set (by another thread).
+///
+/// # Errors
+/// As [`run`], and [`SimulateError::Cancelled`].
+pub fn run_cancellable(prepared: &Prepared, cancel: &AtomicBool) -> Result<Run, SimulateError> {
     let (scenario, checked) = (prepared.scenario(), prepared.checked());
     let mut sys = ClosedLoop::new(prepared);
     let mut y = sys.agents.initial_state(prepared);
@@ -106,6 +125,7 @@ pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
             scenario.horizon,
             integrator,
             |sys, t, y| {
+                check_cancel(t, cancel)?;
                 check_finite(t, y, ids)?;
                 let taus = sys.torques(t, y);
                 record(&sys.agents, t, y, &taus);
@@ -126,6 +146,7 @@ pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
                 h,
                 dt,
                 |t, y, taus| {
+                    check_cancel(t, cancel)?;
                     check_finite(t, y, ids)?;
                     record(&sys.agents, t, y, taus);
                     Ok::<(), SimulateError>(())
@@ -140,6 +161,13 @@ pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
         stats,
         final_state: y,
     })
+}
+
+fn check_cancel(t: f64, cancel: &AtomicBool) -> Result<(), SimulateError> {
+    match cancel.load(Ordering::Relaxed) {
+        true => Err(SimulateError::Cancelled { t }),
+        false => Ok(()),
+    }
 }
 
 /// The continuous mode with the chosen integrator; `hook` after every step.
@@ -188,4 +216,19 @@ fn check_finite(t: f64, y: &[f64], ids: &[String]) -> Result<(), SimulateError> 
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_set_cancel_flag_stops_the_run_at_its_first_step() {
+        let prepared = Scenario::default().prepare().unwrap();
+        let err = run_cancellable(&prepared, &AtomicBool::new(true)).unwrap_err();
+        assert!(
+            matches!(err, SimulateError::Cancelled { t } if t > 0.0 && t <= 1e-3),
+            "{err:?}"
+        );
+    }
 }

@@ -321,7 +321,10 @@ fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(invalid(field, format!("must be finite and > 0, got {v}")))
+        Err(invalid(
+            field,
+            format!("must be finite and > 0, got {}", short(v)),
+        ))
     }
 }
 
@@ -340,7 +343,10 @@ fn non_negative(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(invalid(field, format!("must be finite and ≥ 0, got {v}")))
+        Err(invalid(
+            field,
+            format!("must be finite and ≥ 0, got {}", short(v)),
+        ))
     }
 }
 
@@ -349,13 +355,45 @@ fn finite(field: &str, v: &[f64]) -> Result<(), ScenarioError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(invalid(field, format!("must be finite, got {v:?}")))
+        Err(invalid(field, format!("must be finite, got {}", shorts(v))))
     }
 }
 
-/// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale): two
-/// orders below the divergence threshold [`crate::sim::run::BLOW_UP`].
-pub const INITIAL_LIMIT: f64 = 1e6;
+/// The largest magnitude of any number of a scenario outside its graph, seeds and step
+/// counts (gains, γ, saturation, leader coefficients, robot parameters, initial states,
+/// noise, times): two orders below the divergence threshold [`crate::sim::run::BLOW_UP`],
+/// and the limit of `elsync gains` on gains.
+pub const MAGNITUDE_LIMIT: f64 = 1e6;
+
+/// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale).
+pub const INITIAL_LIMIT: f64 = MAGNITUDE_LIMIT;
+
+/// The shortest horizon (s): below it z̄₀ = sup ‖ż₀‖ over the horizon and the summary's
+/// tail statistics lose their meaning (a horizon of 1e-300 s made z̄₀ vanish).
+pub const MIN_HORIZON: f64 = 1e-3;
+
+/// The shortest fixed step `dt` (s) of RK4 and of the sampled mode's plant.
+pub const MIN_STEP: f64 = 1e-9;
+
+/// The most follower-state-entry updates a fixed-step run may need: followers ×
+/// [`crate::sim::layout::STRIDE`] × steps (the paper's example needs 7.2e6; 20,000 followers
+/// at its step need 3.6e10, which ran for more than a minute).
+pub const MAX_STATE_STEPS: f64 = 1e10;
+
+/// The most numbers a run's time series may hold: rows × followers × the recorded values
+/// of a follower ([`SERIES_VALUES_PER_FOLLOWER`]); 1.25e8 f64 are 1 GiB.
+pub const MAX_SERIES_VALUES: f64 = 1.25e8;
+
+/// The numbers a time series records per follower and row: 7 vectors of 2 and 6 errors.
+const SERIES_VALUES_PER_FOLLOWER: f64 = 20.0;
+
+use crate::error::short_number as short;
+
+/// `v` for a message, each entry shortened.
+fn shorts(v: &[f64]) -> String {
+    let entries: Vec<String> = v.iter().map(|x| short(*x)).collect();
+    format!("[{}]", entries.join(", "))
+}
 
 /// The most integration steps a fixed-step run (RK4 `dt`, sampled `dt`) may need.
 pub const MAX_STEPS: f64 = 1e8;
@@ -401,7 +439,11 @@ fn within(field: &str, what: &str, span: f64, step: f64, limit: f64) -> Result<(
     } else {
         Err(invalid(
             field,
-            format!("{span} s / {step} s needs {count:e} {what}, more than the limit {limit:e}"),
+            format!(
+                "{} s / {} s needs {count:e} {what}, more than the limit {limit:e}",
+                short(span),
+                short(step)
+            ),
         ))
     }
 }
@@ -412,10 +454,73 @@ fn bounded(field: &str, v: &[f64]) -> Result<(), ScenarioError> {
     match v.iter().any(|x| x.abs() > INITIAL_LIMIT) {
         true => Err(invalid(
             field,
-            format!("entries must be at most {INITIAL_LIMIT:e} in magnitude, got {v:?}"),
+            format!(
+                "entries must be at most {INITIAL_LIMIT:e} in magnitude, got {}",
+                shorts(v)
+            ),
         )),
         false => Ok(()),
     }
+}
+
+/// Every number in `value` (the scenario written as JSON) must be at most
+/// [`MAGNITUDE_LIMIT`] in magnitude, except under the keys of [`UNLIMITED`]; the error
+/// names the field path.
+fn check_magnitudes(value: &serde_json::Value, path: &str) -> Result<(), ScenarioError> {
+    use serde_json::Value;
+    let child = |key: &str| match path {
+        "" => key.to_string(),
+        _ => format!("{path}.{key}"),
+    };
+    match value {
+        Value::Number(n) => match n.as_f64() {
+            Some(v) if v.abs() > MAGNITUDE_LIMIT => Err(invalid(
+                path,
+                format!(
+                    "must be at most {MAGNITUDE_LIMIT:e} in magnitude, got {}",
+                    short(v)
+                ),
+            )),
+            _ => Ok(()),
+        },
+        Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .try_for_each(|(k, v)| check_magnitudes(v, &format!("{path}[{k}]"))),
+        Value::Object(map) => map
+            .iter()
+            .filter(|(key, _)| !(path.is_empty() && UNLIMITED.contains(&key.as_str())))
+            .filter(|(key, _)| !matches!(key.as_str(), "seed" | "max_steps"))
+            .try_for_each(|(key, v)| check_magnitudes(v, &child(key))),
+        _ => Ok(()),
+    }
+}
+
+/// Top-level keys whose numbers have their own limits: the graph's ids and weights
+/// (checked by the gains crate) and the horizon (checked by the step and row limits).
+const UNLIMITED: [&str; 2] = ["graph", "horizon"];
+
+/// Upper bounds of |q₀|, |q̇₀| and |q̈₀| of one leader joint over [0, `horizon`], from the
+/// absolute values of its coefficients.
+fn joint_peak(joint: &crate::sim::leader::JointTrajectory, horizon: f64) -> [f64; 3] {
+    let mut peak = [0.0; 3];
+    for (k, c) in joint.polynomial.iter().enumerate() {
+        let (kf, c) = (k as f64, c.abs());
+        peak[0] += c * horizon.powi(k as i32);
+        if k >= 1 {
+            peak[1] += kf * c * horizon.powi(k as i32 - 1);
+        }
+        if k >= 2 {
+            peak[2] += kf * (kf - 1.0) * c * horizon.powi(k as i32 - 2);
+        }
+    }
+    for s in &joint.sinusoids {
+        let (a, w) = (s.amplitude.abs(), s.omega.abs());
+        peak[0] += a;
+        peak[1] += a * w;
+        peak[2] += a * w * w;
+    }
+    peak
 }
 
 impl Scenario {
@@ -424,12 +529,7 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError::Input`] with file, line and column.
     pub fn read(file: &std::path::Path) -> Result<Self, ScenarioError> {
-        let text =
-            std::fs::read_to_string(file).map_err(|source| crate::input::InputError::Read {
-                file: file.to_path_buf(),
-                source,
-            })?;
-        Self::parse(&text, file)
+        Self::parse(&crate::input::read_text(file)?, file)
     }
 
     /// Parses the scenario text of `file`, strictly: besides serde's checks (unknown keys,
@@ -465,6 +565,7 @@ impl Scenario {
     pub fn prepare(&self) -> Result<Prepared, ScenarioError> {
         let graph = self.parse_graph()?;
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
+        self.check_fields(&ids)?;
         let network = Network::from_graph(&graph);
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
@@ -486,7 +587,6 @@ impl Scenario {
             Some(r) => model_of("leader.robot", r)?,
             None => default_model,
         };
-        self.check_fields(&ids)?;
         let proof_p = ProofP::choose(&graph).map_err(|e| invalid("graph", e.to_string()))?;
         let correction = self.resolve_design(&graph)?;
         Ok(Prepared {
@@ -514,7 +614,21 @@ impl Scenario {
         self.check_gains()?;
         self.check_initial(ids)?;
         positive("horizon", self.horizon)?;
+        if self.horizon < MIN_HORIZON {
+            return Err(invalid(
+                "horizon",
+                format!(
+                    "must be at least {MIN_HORIZON:e} s, got {}",
+                    short(self.horizon)
+                ),
+            ));
+        }
+        let written = serde_json::to_value(self)
+            .map_err(|e| invalid("(scenario)", format!("cannot be serialised: {e}")))?;
+        check_magnitudes(&written, "")?;
         self.check_mode()?;
+        self.check_work(ids.len())?;
+        self.check_leader_peak()?;
         positive("output.csv_interval", self.output.csv_interval)?;
         within(
             "output.csv_interval",
@@ -523,6 +637,17 @@ impl Scenario {
             self.output.csv_interval,
             MAX_CSV_ROWS,
         )?;
+        let rows = (self.horizon / self.output.csv_interval).ceil() + 1.0;
+        let values = rows * ids.len() as f64 * SERIES_VALUES_PER_FOLLOWER;
+        if values > MAX_SERIES_VALUES {
+            return Err(invalid(
+                "output.csv_interval",
+                format!(
+                    "{rows:e} rows × {} followers × {SERIES_VALUES_PER_FOLLOWER} values need {values:e} numbers in memory, more than the limit {MAX_SERIES_VALUES:e}",
+                    ids.len()
+                ),
+            ));
+        }
         positive(
             "output.converged_threshold",
             self.output.converged_threshold,
@@ -554,6 +679,55 @@ impl Scenario {
             }
         };
         Ok(Some(Correction { gamma, saturation }))
+    }
+
+    /// The leader's position, velocity and acceleration stay within [`MAGNITUDE_LIMIT`] over
+    /// the horizon (a bound from the coefficients; a polynomial of high degree can pass the
+    /// per-coefficient limit and still reach 1e19 rad at 20 s).
+    fn check_leader_peak(&self) -> Result<(), ScenarioError> {
+        let t = &self.leader.trajectory;
+        for (name, joint) in [("q1", &t.q1), ("q2", &t.q2)] {
+            let peak = joint_peak(joint, self.horizon);
+            if let Some((what, p)) = ["position", "velocity", "acceleration"]
+                .into_iter()
+                .zip(peak)
+                .find(|(_, p)| *p > MAGNITUDE_LIMIT)
+            {
+                return Err(invalid(
+                    format!("leader.trajectory.{name}"),
+                    format!(
+                        "its {what} can reach {} over the horizon of {} s, more than the limit {MAGNITUDE_LIMIT:e}",
+                        short(p),
+                        short(self.horizon)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A fixed-step run's work, followers × state entries × steps, stays within
+    /// [`MAX_STATE_STEPS`] (refused before the run, with the numbers).
+    fn check_work(&self, followers: usize) -> Result<(), ScenarioError> {
+        let (field, dt) = match self.mode {
+            Mode::Continuous {
+                integrator: Integrator::Rk4 { dt },
+            } => ("mode.integrator.dt", dt),
+            Mode::Sampled { dt, .. } => ("mode.dt", dt),
+            Mode::Continuous { .. } => return Ok(()),
+        };
+        let steps = (self.horizon / dt).ceil();
+        let stride = crate::sim::layout::STRIDE;
+        let work = steps * followers as f64 * stride as f64;
+        match work <= MAX_STATE_STEPS {
+            true => Ok(()),
+            false => Err(invalid(
+                field,
+                format!(
+                    "{steps:e} steps × {followers} followers × {stride} state entries need {work:e} updates, more than the limit {MAX_STATE_STEPS:e}; use fewer steps or followers"
+                ),
+            )),
+        }
     }
 
     fn check_gains(&self) -> Result<(), ScenarioError> {
@@ -599,12 +773,34 @@ impl Scenario {
         }
     }
 
+    /// A fixed step `dt` is finite, at least [`MIN_STEP`] and at most the horizon.
+    fn check_step(&self, field: &str, dt: f64) -> Result<(), ScenarioError> {
+        positive(field, dt)?;
+        if dt < MIN_STEP {
+            return Err(invalid(
+                field,
+                format!("must be at least {MIN_STEP:e} s, got {}", short(dt)),
+            ));
+        }
+        match dt <= self.horizon {
+            true => Ok(()),
+            false => Err(invalid(
+                field,
+                format!(
+                    "dt = {} must not exceed the horizon {}",
+                    short(dt),
+                    short(self.horizon)
+                ),
+            )),
+        }
+    }
+
     fn check_mode(&self) -> Result<(), ScenarioError> {
         match self.mode {
             Mode::Continuous {
                 integrator: Integrator::Rk4 { dt },
             } => {
-                positive("mode.integrator.dt", dt)?;
+                self.check_step("mode.integrator.dt", dt)?;
                 within("mode.integrator.dt", "steps", self.horizon, dt, MAX_STEPS)
             }
             Mode::Continuous {
@@ -625,11 +821,15 @@ impl Scenario {
                 ..
             } => {
                 positive("mode.h", h)?;
-                positive("mode.dt", dt)?;
+                self.check_step("mode.dt", dt)?;
                 if h > self.horizon {
                     return Err(invalid(
                         "mode.h",
-                        format!("h = {h} must not exceed the horizon {}", self.horizon),
+                        format!(
+                            "h = {} must not exceed the horizon {}",
+                            short(h),
+                            short(self.horizon)
+                        ),
                     ));
                 }
                 within("mode.dt", "steps", self.horizon, dt, MAX_STEPS)?;
@@ -637,7 +837,11 @@ impl Scenario {
                 if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
                     return Err(invalid(
                         "mode.dt",
-                        format!("h = {h} must be an integer multiple of dt = {dt}"),
+                        format!(
+                            "h = {} must be an integer multiple of dt = {}",
+                            short(h),
+                            short(dt)
+                        ),
                     ));
                 }
                 non_negative("mode.noise_std", noise_std)?;

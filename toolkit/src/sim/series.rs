@@ -258,7 +258,7 @@ impl TimeSeries {
         }
         for f in &self.followers {
             for col in FOLLOWER_CSV {
-                let _ = write!(out, ",{}_{col}", f.id);
+                let _ = write!(out, ",{}", csv_field(&format!("{}_{col}", f.id)));
             }
         }
         out.push('\n');
@@ -278,5 +278,14 @@ impl TimeSeries {
             out.push('\n');
         }
         out
+    }
+}
+
+/// One CSV field per RFC 4180: quoted (with `"` doubled) when it holds a comma, a quote or
+/// a line break, as a follower id may.
+fn csv_field(text: &str) -> std::borrow::Cow<'_, str> {
+    match text.contains([',', '"', '\n', '\r']) {
+        true => format!("\"{}\"", text.replace('"', "\"\"")).into(),
+        false => text.into(),
     }
 }
