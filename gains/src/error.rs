@@ -76,18 +76,14 @@ pub enum TopologyError {
     /// smallest: L+B is then too ill-conditioned for its verdicts to mean anything (scaling
     /// every weight by one factor changes nothing, so only the ratio is limited).
     #[error(
-        "edge weights span a ratio of {ratio:e} (smallest {smallest_from} -> {smallest_to}, largest {largest_from} -> {largest_to}), more than the limit {limit:e}",
+        "edge weights span a ratio of {ratio:e} (smallest {smallest}, largest {largest}), more than the limit {limit:e}",
         limit = crate::topology::WEIGHT_RATIO_LIMIT
     )]
     WeightRange {
-        /// Source of the edge with the smallest weight.
-        smallest_from: NodeId,
-        /// Target of the edge with the smallest weight.
-        smallest_to: NodeId,
-        /// Source of the edge with the largest weight.
-        largest_from: NodeId,
-        /// Target of the edge with the largest weight.
-        largest_to: NodeId,
+        /// The edge with the smallest weight, as `from -> to`.
+        smallest: String,
+        /// The edge with the largest weight, as `from -> to`.
+        largest: String,
         /// Largest weight / smallest weight.
         ratio: f64,
     },

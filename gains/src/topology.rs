@@ -187,10 +187,8 @@ impl Topology {
         match ratio <= WEIGHT_RATIO_LIMIT {
             true => Ok(()),
             false => Err(TopologyError::WeightRange {
-                smallest_from: small.from.clone(),
-                smallest_to: small.to.clone(),
-                largest_from: large.from.clone(),
-                largest_to: large.to.clone(),
+                smallest: format!("{} -> {}", small.from, small.to),
+                largest: format!("{} -> {}", large.from, large.to),
                 ratio,
             }),
         }
