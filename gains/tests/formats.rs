@@ -116,8 +116,9 @@ fn unknown_keys_are_refused_in_every_object() {
             "colour",
         ),
         (
-            r#"{"directed": true, "graph": {"name": "g"}, "nodes": [{"id": 0}], "links": []}"#,
-            "name",
+            // networkx's own `name` is accepted and ignored; a typo is not.
+            r#"{"directed": true, "graph": {"name": "g", "leadr": 0}, "nodes": [{"id": 0}], "links": []}"#,
+            "leadr",
         ),
     ];
     for (text, key) in cases {
