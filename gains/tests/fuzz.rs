@@ -140,7 +140,7 @@ fn check_no_panic(text: &str) -> Result<(), TestCaseError> {
 }
 
 /// Valid graphs: distinct ids (integers or strings, some with control characters),
-/// edges from a spanning tree plus random extras, weights over eight decades at any scale.
+/// edges from a spanning tree plus random extras, weights over six decades at any scale.
 fn valid_topology() -> impl Strategy<Value = Topology> {
     (1usize..8).prop_flat_map(|n| {
         let ids = prop::collection::vec(
@@ -151,9 +151,9 @@ fn valid_topology() -> impl Strategy<Value = Topology> {
             n + 1,
         );
         let parents = prop::collection::vec(any::<prop::sample::Index>(), n);
-        // Weights over eight decades (the limit of one graph's ratio, WEIGHT_RATIO_LIMIT)
+        // Weights over six decades (within WEIGHT_RATIO_LIMIT, 1e8, with room for powi rounding)
         // around a common scale anywhere in 10^-30 … 10^30.
-        let weights = prop::collection::vec(-4i32..=4, n);
+        let weights = prop::collection::vec(-3i32..=3, n);
         let scale = -26i32..26;
         (ids, parents, weights, scale).prop_filter_map(
             "distinct ids",
