@@ -1,13 +1,38 @@
 //! The magnitudes a run may reach and the sizes a scenario may ask for: the divergence
-//! threshold of a run and, two orders below it, the largest initial state; the most steps and
-//! time-series rows a scenario may need (checked before a run starts).
+//! threshold of a run and, two orders below it, the largest number a scenario may hold; the
+//! shortest horizon and step; the most steps, state updates and time-series values a scenario
+//! may need (checked before a run starts).
 
 /// Largest magnitude of a state entry before a run is declared divergent.
 pub const BLOW_UP: f64 = 1e8;
 
-/// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale): two
-/// orders below the divergence threshold [`BLOW_UP`].
-pub const INITIAL_LIMIT: f64 = 1e6;
+/// The largest magnitude of any number of a scenario outside its graph, seeds and step
+/// counts (gains, γ, saturation, leader coefficients, robot parameters, initial states,
+/// noise, times): two orders below the divergence threshold [`BLOW_UP`], and the limit of
+/// `elsync gains` on gains.
+pub const MAGNITUDE_LIMIT: f64 = 1e6;
+
+/// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale).
+pub const INITIAL_LIMIT: f64 = MAGNITUDE_LIMIT;
+
+/// The shortest horizon (s): below it z̄₀ = sup ‖ż₀‖ over the horizon and the summary's
+/// tail statistics lose their meaning (a horizon of 1e-300 s made z̄₀ vanish).
+pub const MIN_HORIZON: f64 = 1e-3;
+
+/// The shortest fixed step `dt` (s) of RK4 and of the sampled mode's plant.
+pub const MIN_STEP: f64 = 1e-9;
+
+/// The most follower-state-entry updates a fixed-step run may need: followers × the state
+/// entries of a follower × steps (the paper's example needs 7.2e6; 20,000 followers at its
+/// step need 3.6e10, which ran for more than a minute).
+pub const MAX_STATE_STEPS: f64 = 1e10;
+
+/// The most numbers a run's time series may hold: rows × followers × the recorded values
+/// of a follower ([`SERIES_VALUES_PER_FOLLOWER`]); 1.25e8 f64 are 1 GiB.
+pub const MAX_SERIES_VALUES: f64 = 1.25e8;
+
+/// The numbers a time series records per follower and row: 7 vectors of 2 and 6 errors.
+pub const SERIES_VALUES_PER_FOLLOWER: f64 = 20.0;
 
 /// The most integration steps a fixed-step run (RK4 `dt`, sampled `dt`) may need.
 pub const MAX_STEPS: f64 = 1e8;

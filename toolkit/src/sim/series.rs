@@ -282,7 +282,7 @@ impl TimeSeries {
                 .as_ref()
                 .map_or(&[][..], |_| &CORRECTION_CSV[..]);
             for col in FOLLOWER_CSV.iter().chain(extra) {
-                let _ = write!(out, ",{}_{col}", f.id);
+                let _ = write!(out, ",{}", csv_field(&format!("{}_{col}", f.id)));
             }
         }
         out.push('\n');
@@ -303,5 +303,14 @@ impl TimeSeries {
             out.push('\n');
         }
         out
+    }
+}
+
+/// One CSV field per RFC 4180: quoted (with `"` doubled) when it holds a comma, a quote or
+/// a line break, as a follower id may.
+fn csv_field(text: &str) -> std::borrow::Cow<'_, str> {
+    match text.contains([',', '"', '\n', '\r']) {
+        true => format!("\"{}\"", text.replace('"', "\"\"")).into(),
+        false => text.into(),
     }
 }
