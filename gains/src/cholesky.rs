@@ -7,7 +7,11 @@ use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, Symbol
 use faer::sparse::SparseColMatRef;
 use faer::{Conj, MatMut, Par, Side};
 
-use crate::matrices::Sparse;
+use faer::sparse::SparseColMat;
+
+/// A sparse matrix in compressed columns (the same type as the matrices module's `Sparse`;
+/// named here so that this module needs nothing of the modules that use it).
+type Sparse = SparseColMat<usize, f64>;
 
 /// A factor is built only if it has at most this many entries per stored entry of A: the
 /// graphs with a tree-like symmetric pattern (stars, paths, trees, rings) need about one
@@ -148,30 +152,5 @@ impl Factor<'_> {
             Par::Seq,
             MemStack::new(&mut MemBuffer::new(scratch)),
         );
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::generate::{spanning_tree_digraph, Family};
-    use crate::matrices::GraphMatrices;
-
-    fn pattern(t: crate::Topology) -> Sparse {
-        let m = GraphMatrices::new(&t.validate().unwrap());
-        m.q(&vec![1.0; m.len()])
-    }
-
-    /// Stars, paths, trees and rings eliminate with no fill beyond one entry per node;
-    /// a random digraph with five in-edges per follower has no node of degree ≤ 2.
-    #[test]
-    fn low_fill_accepts_tree_like_graphs_and_refuses_random_ones() {
-        for family in [Family::Star, Family::Path, Family::BinaryTree, Family::Ring] {
-            assert!(low_fill(&pattern(family.topology(3_000, 0))), "{family:?}");
-        }
-        assert!(!low_fill(&pattern(spanning_tree_digraph(3_000, 5, 1))));
-        // A small dense core is affordable: the complete digraph on 30 followers has
-        // 900 stored entries and a dense factor of 465 ≤ 8·900.
-        assert!(low_fill(&pattern(crate::generate::complete_digraph(30))));
     }
 }

@@ -3,6 +3,11 @@
 
 use crate::node::NodeId;
 
+/// The largest ratio of two edge weights of one graph (10⁸): weights over eight orders of
+/// magnitude are accepted; beyond, the extreme entries of H, Q and λ_min(Q) leave f64's
+/// useful range (a ratio of 10²⁰⁰ made them infinite, an internal failure).
+pub const WEIGHT_RATIO_LIMIT: f64 = 1e8;
+
 /// Joins ids for messages: `1, 2, 3`.
 fn list(ids: &[NodeId]) -> String {
     ids.iter()
@@ -72,12 +77,12 @@ pub enum TopologyError {
         /// The receiving follower.
         to: NodeId,
     },
-    /// The largest weight is more than [`crate::topology::WEIGHT_RATIO_LIMIT`] times the
+    /// The largest weight is more than [`WEIGHT_RATIO_LIMIT`] times the
     /// smallest: L+B is then too ill-conditioned for its verdicts to mean anything (scaling
     /// every weight by one factor changes nothing, so only the ratio is limited).
     #[error(
         "edge weights span a ratio of {ratio:e} (smallest {smallest}, largest {largest}), more than the limit {limit:e}",
-        limit = crate::topology::WEIGHT_RATIO_LIMIT
+        limit = WEIGHT_RATIO_LIMIT
     )]
     WeightRange {
         /// The edge with the smallest weight, as `from -> to`.

@@ -485,3 +485,29 @@ impl GraphMatrices {
             .expect("indices are in range")
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cholesky::low_fill;
+    use crate::generate::{complete_digraph, spanning_tree_digraph, Family};
+
+    /// The pattern of Q for unit P (that of sym(L+B)), which `low_fill` is asked about.
+    fn pattern(t: crate::topology::Topology) -> Sparse {
+        let m = GraphMatrices::new(&t.validate().unwrap());
+        m.q(&vec![1.0; m.len()])
+    }
+
+    /// Stars, paths, trees and rings eliminate with no fill beyond one entry per node;
+    /// a random digraph with five in-edges per follower has no node of degree ≤ 2.
+    #[test]
+    fn low_fill_accepts_tree_like_graphs_and_refuses_random_ones() {
+        for family in [Family::Star, Family::Path, Family::BinaryTree, Family::Ring] {
+            assert!(low_fill(&pattern(family.topology(3_000, 0))), "{family:?}");
+        }
+        assert!(!low_fill(&pattern(spanning_tree_digraph(3_000, 5, 1))));
+        // A small dense core is affordable: the complete digraph on 30 followers has
+        // 900 stored entries and a dense factor of 465 ≤ 8·900.
+        assert!(low_fill(&pattern(complete_digraph(30))));
+    }
+}

@@ -10,7 +10,7 @@
 //! Lemma 2's P is feasible and the optimum can never be worse than it.
 //!
 //! clarabel carries the PSD block densely (time about n⁶, memory n⁴), so this is the
-//! reference for small n; `elsync gains --p optimal` uses [`crate::eigopt`].
+//! reference for small n; `elsync gains --p optimal` uses the eigopt module.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{

@@ -12,14 +12,9 @@ use std::collections::{HashMap, HashSet, VecDeque};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::TopologyError;
+use crate::error::{TopologyError, WEIGHT_RATIO_LIMIT};
 use crate::grouping::group_by_key;
 pub use crate::node::NodeId;
-
-/// The largest ratio of two edge weights of one graph (10⁸): weights over eight orders of
-/// magnitude are accepted; beyond, the extreme entries of H, Q and λ_min(Q) leave f64's
-/// useful range (a ratio of 10²⁰⁰ made them infinite, an internal failure).
-pub const WEIGHT_RATIO_LIMIT: f64 = 1e8;
 
 /// One directed edge as given: `to` receives `from`'s information with this weight.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

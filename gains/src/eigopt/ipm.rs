@@ -20,19 +20,20 @@
 //!
 //! # Certificate
 //! Every iterate's Y is positive definite (its Cholesky factorisation succeeds), so
-//! U(Y) = Σ_i max(g_i(Y), ε g_i(Y))/tr Y ≥ f*, whatever the dual residual (module docs of
-//! [`crate::eigopt`]); every primal iterate has S ⪰ 0, so t/max p ≤ f(p/max p) ≤ f*.
+//! U(Y) = Σ_i max(g_i(Y), ε g_i(Y))/tr Y ≥ f*, whatever the dual residual (the eigopt
+//! module's docs); every primal iterate has S ⪰ 0, so t/max p ≤ f(p/max p) ≤ f*.
 
 use faer::linalg::solvers::{DenseSolveCore, Llt, Solve};
 use faer::{get_global_parallelism, Accum, Mat, MatRef, Side};
 
 use super::boundary::max_step;
+use super::certificate::box_max;
 use super::operator::{for_each_entry, slack_dense, Operator};
-use super::{box_max, Progress, Settings, Stop};
+use super::settings::{Progress, Settings, Stop};
 use crate::error::ComputeError;
 use crate::matrices::{dot, GraphMatrices};
 
-/// Largest n for which [`crate::eigopt::optimal_p`] uses this method (dense n×n matrices:
+/// Largest n for which the eigopt module's `optimal_p` uses this method (dense n×n matrices:
 /// about fifteen of them, 480 MB at n = 2,000; above it the bundle method runs).
 pub const IPM_LIMIT: usize = 2000;
 

@@ -28,9 +28,11 @@
 //! iterate is at least as good and an early stop still has a positive value and a bound.
 
 mod boundary;
+mod certificate;
 mod ipm;
 mod operator;
 mod oracle;
+mod settings;
 mod subproblem;
 
 use faer::Side;
@@ -38,11 +40,13 @@ use serde::Serialize;
 
 use crate::error::ComputeError;
 use crate::matrices::{dot, GraphMatrices};
+use certificate::box_max;
 use oracle::{axpy, normalised, Eigenpairs};
 use subproblem::{Model, Step};
 
 pub use ipm::IPM_LIMIT;
 pub use oracle::DENSE_EIGEN_LIMIT;
+pub use settings::{Progress, Settings, Stop};
 
 /// Eigenvectors taken from each trial point into the bundle.
 const NEW_VECTORS: usize = 4;
@@ -63,63 +67,6 @@ const STALL: f64 = 1e-10;
 
 /// The first trial step changes p by about this much (in the largest coordinate).
 const FIRST_STEP: f64 = 0.2;
-
-/// When to stop.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
-    /// Stop when (bound − value)/value is at most this.
-    pub gap_tolerance: f64,
-    /// Stop after this many subproblems whatever the gap (the result is still certified).
-    pub max_iterations: usize,
-    /// Stop after this much wall time in seconds (checked after each iteration; the result
-    /// is still certified), so that no default run hangs on a large graph.
-    pub max_seconds: f64,
-}
-
-impl Default for Settings {
-    /// Relative gap 10⁻⁶, at most 300 iterations and 10 s.
-    fn default() -> Self {
-        Settings {
-            gap_tolerance: 1e-6,
-            max_iterations: 300,
-            max_seconds: 10.0,
-        }
-    }
-}
-
-/// The state after one iteration, for progress reports.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Progress {
-    /// Iterations so far.
-    pub iteration: usize,
-    /// The best λ_min(Q(p)) so far (at the centre, max p_i = 1).
-    pub value: f64,
-    /// The best upper bound on f* so far.
-    pub bound: f64,
-}
-
-impl Progress {
-    /// (bound − value)/|value|.
-    pub fn gap(&self) -> f64 {
-        (self.bound - self.value) / self.value.abs()
-    }
-}
-
-/// Why the bundle method stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Stop {
-    /// The relative gap reached the tolerance.
-    Gap,
-    /// [`Settings::max_iterations`] subproblems were solved.
-    IterationLimit,
-    /// [`Settings::max_seconds`] passed.
-    TimeLimit,
-    /// The subproblem cannot resolve further progress: clarabel failed on it, or the rise
-    /// it predicts is below [`STALL`] relative (its own accuracy); the best point and bound
-    /// so far are returned.
-    Accuracy,
-}
 
 /// Which method solved it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -226,11 +173,6 @@ fn add_rank_one(g: &mut [f64], s: f64, w: &[f64], aw: &[f64]) {
     for ((gi, wi), awi) in g.iter_mut().zip(w).zip(aw) {
         *gi += 2.0 * s * wi * awi;
     }
-}
-
-/// max over the box of ⟨g, p⟩: Σ_i max(g_i, ε g_i).
-fn box_max(g: &[f64], epsilon: f64) -> f64 {
-    g.iter().map(|&x| x.max(epsilon * x)).sum()
 }
 
 /// The subproblem's dual split into the part kept in the bundle and the rest.

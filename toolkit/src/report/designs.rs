@@ -1,6 +1,6 @@
 //! The two designs side by side (issue 16): the report's scenario with gains that satisfy
-//! Theorem 1 ([`comparison_kc2`]), simulated for [`HORIZON`] s (the report's default,
-//! `SweepConfig::comparison_horizon`) with the paper's design and
+//! Theorem 1 ([`comparison_kc2`]), simulated for `SweepConfig::comparison_horizon` s (default
+//! [`super::sweep::COMPARISON_HORIZON`]) with the paper's design and
 //! with the repaired one (`docs/repaired_design.md`: γ `"auto"` of rp-09, saturation 0.5 rad
 //! of rp-12), both by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors judged are ~1e-2, four
 //! orders above the integration error). Figures of the position, x, z and observer errors
@@ -11,19 +11,17 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::error::ReportError;
 use super::figures::{colour, Figure, Series, Stroke};
 use super::region::Region;
 use super::series::{self, thinned, time_figure};
 use super::sweep::REPAIRED;
-use super::ReportError;
 use crate::integrate::Tolerances;
 use crate::sim::correction::Design;
 use crate::sim::run::{self, Run};
 use crate::sim::scenario::{Integrator, Mode, OutputSpec, Prepared};
 use crate::sim::series::{FollowerSeries, TimeSeries};
 
-/// Simulated time of both runs by default (s): the issue's 30 s.
-pub const HORIZON: f64 = 30.0;
 /// The position target over the last tenth (rad), the issue's 1e-2 with tanh ε = 0.01.
 pub const THRESHOLD: f64 = 1e-2;
 /// The issue's k_c2 for the paper's example (its theorem bound is 27.98 with the optimal P).
@@ -244,8 +242,8 @@ pub fn figures(c: &Comparison, csv: &str) -> Result<Vec<Figure>, ReportError> {
                 y_label,
                 caption: format!(
                     "{caption} Paper's design dashed, repaired solid; k_c2 = {}, {} s.",
-                    super::html::num(c.data.kc2),
-                    super::html::num(c.data.horizon)
+                    super::figures::num(c.data.kc2),
+                    super::figures::num(c.data.horizon)
                 ),
             };
             time_figure(&text, true, curves, c.data.horizon, ("designs.csv", csv))

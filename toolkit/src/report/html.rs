@@ -8,7 +8,7 @@ use elsync_gains::{Assessment, GraphAnalysis, PAnalysis};
 
 use super::designs::{self, Comparison};
 use super::error::ReportError;
-use super::figures::{self, Figure};
+use super::figures::{self, num, Figure};
 use super::region::Region;
 use super::series;
 use super::sweep::{Criterion, SweepResult};
@@ -33,14 +33,6 @@ fn esc(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// A number for a table: 6 significant decimals, or scientific when tiny or huge.
-pub(super) fn num(v: f64) -> String {
-    match v.abs() {
-        a if a != 0.0 && !(1e-3..1e6).contains(&a) => format!("{v:.3e}"),
-        _ => figures::short_number(v),
-    }
 }
 
 fn vector(v: &[f64]) -> String {

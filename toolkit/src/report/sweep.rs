@@ -82,12 +82,16 @@ pub struct SweepConfig {
     pub horizon: f64,
     /// Convergence threshold on ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth.
     pub threshold: f64,
-    /// Horizon (s) of the report's two-design comparison ([`crate::report::designs`]),
-    /// default [`crate::report::designs::HORIZON`]; not a sweep setting (not in sweep.json),
+    /// Horizon (s) of the report's two-design comparison (the report's section 8),
+    /// default [`COMPARISON_HORIZON`]; not a sweep setting (not in sweep.json),
     /// carried here as the report's one settings struct.
     #[serde(skip)]
     pub comparison_horizon: f64,
 }
+
+/// Simulated time (s) of both runs of the report's two-design comparison by default: the
+/// issue's 30 s.
+pub const COMPARISON_HORIZON: f64 = 30.0;
 
 impl Default for SweepConfig {
     fn default() -> Self {
@@ -96,7 +100,7 @@ impl Default for SweepConfig {
             initial_conditions: 4,
             horizon: 10.0,
             threshold: 1e-2,
-            comparison_horizon: crate::report::designs::HORIZON,
+            comparison_horizon: COMPARISON_HORIZON,
         }
     }
 }

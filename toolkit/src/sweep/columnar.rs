@@ -16,9 +16,9 @@
 //! convention: a float or integer column with a missing value is `<f8` with NaN there, a
 //! boolean column with one is `<f8` (1, 0, NaN), a text column has "" there.
 
+use super::error::SweepError;
 use super::row::Datum;
 use super::table::{ColumnType, Table};
-use super::SweepError;
 
 /// The `.npz` bytes of `table`.
 ///

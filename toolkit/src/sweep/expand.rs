@@ -17,8 +17,8 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde_json::Value;
 
+use super::error::SweepError;
 use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
-use super::SweepError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError};
 
 /// A spec with its base scenario prepared: expands any cell on demand.

@@ -4,9 +4,9 @@
 
 use rayon::prelude::*;
 
+use super::error::SweepError;
 use super::expand::Expansion;
 use super::row::{Outcome, Row};
-use super::SweepError;
 
 /// Runs cells `cells` of the sweep; `on_cell` after each finished one. A run that diverges
 /// or whose integrator fails is a row with that status, not an error.

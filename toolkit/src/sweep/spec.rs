@@ -3,8 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::error::SweepError;
 use super::path::FieldPath;
-use super::SweepError;
 
 /// The most cells a sweep may have (a grid's product of axis sizes, or a sample's `cells`).
 pub const MAX_CELLS: usize = 100_000_000;

@@ -14,11 +14,11 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::error::SweepError;
 use super::expand::Expansion;
 use super::run::run_cells;
 use super::spec::SweepSpec;
 use super::table::Table;
-use super::SweepError;
 
 /// Cells per chunk file.
 pub const CHUNK_CELLS: usize = 64;

@@ -165,6 +165,14 @@ fn power_of_ten(v: f64) -> String {
     }
 }
 
+/// A number for a table: 6 significant decimals, or scientific when tiny or huge.
+pub(crate) fn num(v: f64) -> String {
+    match v.abs() {
+        a if a != 0.0 && !(1e-3..1e6).contains(&a) => format!("{v:.3e}"),
+        _ => short_number(v),
+    }
+}
+
 /// A tick label without trailing zeros (plotters' default prints e.g. "2.0000000000000004").
 #[must_use]
 pub fn short_number(v: f64) -> String {
