@@ -258,24 +258,47 @@ fn random_case(seed: u64, heterogeneous: bool) -> Scenario {
 /// to reach e^{−12} of the initial error (the rule rp-09 gives a rate 0.8κ ≈ 1.03/s unless
 /// its fast-mode limit 12κ/max|λ| binds, on dense graphs).
 fn horizon_for(s: &Scenario) -> f64 {
-    let prepared = s.prepare().unwrap();
-    let m = elsync_gains::matrices::GraphMatrices::new(&prepared.checked().graph);
-    let rate = elsync_gains::repair::propose(&m, s.gains.kappa)
-        .unwrap()
-        .predicted_rate;
-    (12.0 / rate).max(20.0)
+    (12.0 / predicted_rate(s)).max(20.0)
 }
 
-/// The worst follower's position tail of each of `cases` random cases (seeds 1000 + k), in the
-/// order of k.
-fn random_tails(cases: u64, heterogeneous: bool) -> Vec<f64> {
+/// γ min Re λ(L+B) (rp-07) of the scenario's graph, with γ of (rp-09).
+fn predicted_rate(s: &Scenario) -> f64 {
+    let prepared = s.prepare().unwrap();
+    let m = elsync_gains::matrices::GraphMatrices::new(&prepared.checked().graph);
+    elsync_gains::repair::propose(&m, s.gains.kappa)
+        .unwrap()
+        .predicted_rate
+}
+
+/// One random case's worst follower (largest position tail).
+#[derive(Debug, Clone, Copy)]
+struct Worst {
+    /// Its position tail (rad).
+    tail: f64,
+    /// The summary's fitted decay rate of its position error (1/s), `None` where the fit is
+    /// not an exponential decay.
+    fitted_rate: Option<f64>,
+}
+
+/// The worst follower of each of `cases` random cases (seeds 1000 + k), in the order of k.
+fn random_worst(cases: u64, heterogeneous: bool) -> Vec<Worst> {
     let run_one = move |k: u64| {
         let r = run::run_scenario(&random_case(1000 + k, heterogeneous)).unwrap();
-        position_tails(&r).into_iter().fold(0.0, f64::max)
+        let e = r
+            .summary
+            .agents
+            .iter()
+            .map(|a| a.errors["position"])
+            .max_by(|a, b| a.tail_max.total_cmp(&b.tail_max))
+            .unwrap();
+        Worst {
+            tail: e.tail_max,
+            fitted_rate: e.decay_rate,
+        }
     };
     let (even, odd): (Vec<u64>, Vec<u64>) = (0..cases).partition(|k| k % 2 == 0);
     let other = std::thread::spawn(move || odd.into_iter().map(run_one).collect::<Vec<_>>());
-    let even: Vec<f64> = even.into_iter().map(run_one).collect();
+    let even: Vec<Worst> = even.into_iter().map(run_one).collect();
     let odd = other.join().unwrap();
     // Interleave back into case order: k = 0, 1, 2, … (even k from this thread, odd from the other).
     (0..cases as usize)
@@ -286,9 +309,11 @@ fn random_tails(cases: u64, heterogeneous: bool) -> Vec<f64> {
 /// (c) `cases` seeded random cases with identical arms: every follower's position error over
 /// the last tenth of the horizon ([`horizon_for`]) ≤ 2e-2 rad except the pinned
 /// [`KNOWN_ABOVE`] (twice the tanh floor ~1e-2, which oscillates between ~1e-3 and ~1e-2; the
-/// prototype's worst identical case ended at 1.01e-2).
+/// prototype's worst identical case ended at 1.01e-2). Each case above is printed with its
+/// predicted rate, e-foldings over the horizon and fitted rate (slow or stuck).
 fn identical_arms_converge(cases: u64) {
-    let tails = random_tails(cases, false);
+    let worst_followers = random_worst(cases, false);
+    let tails: Vec<f64> = worst_followers.iter().map(|w| w.tail).collect();
     let worst = tails.iter().copied().fold(0.0, f64::max);
     let above: Vec<u64> = (0..cases).filter(|&k| tails[k as usize] > 2e-2).collect();
     println!(
@@ -296,6 +321,19 @@ fn identical_arms_converge(cases: u64) {
         1000 + cases - 1,
         cases as usize - above.len()
     );
+    for &k in &above {
+        let s = random_case(1000 + k, false);
+        let rate = predicted_rate(&s);
+        let w = worst_followers[k as usize];
+        println!(
+            "identical arms: above 2e-2: case {k} (seed {}), tail {}, predicted rate γ·min Re λ {rate} 1/s, {} e-foldings over the {} s horizon, fitted rate {:?} 1/s",
+            1000 + k,
+            w.tail,
+            rate * s.horizon,
+            s.horizon,
+            w.fitted_rate
+        );
+    }
     let known: Vec<u64> = KNOWN_ABOVE.iter().copied().filter(|&k| k < cases).collect();
     assert_eq!(above, known, "{tails:?}");
 }
@@ -313,10 +351,15 @@ fn random_identical_arms_converge_full() {
     identical_arms_converge(50);
 }
 
-/// Seed 1000 + 22 ends at 2.6e-2 rad (2.4e-2 with a 20 s horizon: it is not decaying further),
-/// above the 2e-2 threshold; not analysed yet (a residual that grows with the graph, or a
-/// case that does not converge). Pinned so that any change is noticed. (Earlier pinned as
-/// "11": its index in a list that held the even cases first, then the odd ones.)
+/// Seed 1000 + 22 ends at 2.6e-2 rad (2.4e-2 with a 20 s horizon), above the 2e-2 threshold:
+/// a residual floor, not a slow decay (observed: its error decays at 0.39/s, predicted 0.415/s,
+/// over 2–12 s, then oscillates between 0.7e-2 and 2.6e-2 from 15 s to 90 s, the same tail
+/// at 90 s). Its graph has the largest max_i h_i, h = (L+B)⁻¹1, of the 50 (12.8; min Re λ =
+/// 0.092), and over the 50 cases ln tail correlates with ln max h_i (r = 0.94, tail/max h
+/// 1.2e-3–3.5e-3); within the case each follower's tail is (1.94–2.05)e-3·h_i: a common
+/// residual in the local disagreements, mapped through (L+B)⁻¹, so the tanh floor grows with
+/// the graph's depth. Pinned so that any change is noticed. (Earlier pinned as "11": its
+/// index in a list that held the even cases first, then the odd ones.)
 const KNOWN_ABOVE: &[u64] = &[22];
 
 /// (c) Heterogeneous arms (±20 %) are known not to converge with this design (rp-11: a forcing
@@ -325,7 +368,7 @@ const KNOWN_ABOVE: &[u64] = &[22];
 /// q₁ error is not wrapped, observed up to 14 rad) and every case ends above 1e-2 (observed:
 /// 20 of 20, 0.19–14 rad).
 fn heterogeneous_arms_pinned_verdict(cases: u64) {
-    let tails = random_tails(cases, true);
+    let tails: Vec<f64> = random_worst(cases, true).iter().map(|w| w.tail).collect();
     let above = tails.iter().filter(|&&e| e > 1e-2).count();
     println!(
         "heterogeneous arms: {above} of {} above 1e-2, tails {tails:?}",
