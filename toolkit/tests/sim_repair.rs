@@ -358,7 +358,8 @@ fn random_identical_arms_converge_full() {
 /// 0.092), and over the 50 cases ln tail correlates with ln max h_i (r = 0.94, tail/max h
 /// 1.2e-3–3.5e-3); within the case each follower's tail is (1.94–2.05)e-3·h_i: a common
 /// residual in the local disagreements, mapped through (L+B)⁻¹, so the tanh floor grows with
-/// the graph's depth. Pinned so that any change is noticed. (Earlier pinned as "11": its
+/// the graph's depth (ε = 0.005 halves it: worst tail 1.38e-2). Pinned so that any change is
+/// noticed. (Earlier pinned as "11": its
 /// index in a list that held the even cases first, then the odd ones.)
 const KNOWN_ABOVE: &[u64] = &[22];
 
