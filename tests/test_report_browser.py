@@ -32,6 +32,14 @@ FIGURES = [
     "fig-z",
     "fig-torque",
     "fig-sweep",
+    "fig-sweep-position",
+    "fig-sweep-repaired",
+    "fig-designs-position",
+    "fig-designs-x",
+    "fig-designs-z",
+    "fig-designs-xhat",
+    "fig-designs-zhat",
+    "fig-designs-torque",
 ]
 
 # A page of text, tables and plots has a grey-level standard deviation of tens; a blank or

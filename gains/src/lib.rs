@@ -14,7 +14,7 @@
 //!
 //! - [`node`]: node ids (a leaf: shared by graphs, formats and errors).
 //! - [`topology`]: graphs, edges and the checks of Assumption 2.
-//! - [`format`]: the graph file formats.
+//! - [`format`](mod@format): the graph file formats.
 //! - [`generate`]: graph families for tests and benchmarks.
 //! - [`matrices`]: L+B and its products (sparse).
 //! - [`spectra`]: eigenvalues and singular values (dense and Lanczos).

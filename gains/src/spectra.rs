@@ -109,13 +109,13 @@ pub struct Enclosure {
 /// σ to the lower bound (so Q − σI is a nonsingular M-matrix with (Q − σI)⁻¹ ≥ 0) and
 /// x ← (Q − σI)⁻¹x, which stays positive; the bounds then close quadratically. The
 /// solves use a sparse Cholesky factor of Q − σI when its fill is affordable
-/// ([`ShiftedCholesky`]), else Jacobi-preconditioned conjugate gradients (any inexact
+/// (`cholesky::ShiftedCholesky`), else Jacobi-preconditioned conjugate gradients (any inexact
 /// solve only slows the iteration: the bounds hold for every positive x). The iteration
-/// stops when upper − lower ≤ [`NODA_TOL`]·|λ| plus twice the rounding term plus 16ε‖Q‖_∞
+/// stops when upper − lower ≤ `NODA_TOL` (1e-8)·|λ| plus twice the rounding term plus 16ε‖Q‖_∞
 /// (Q's own rounding determines λ_min only to about ε‖Q‖).
 ///
 /// # Errors
-/// [`ComputeError::NoConvergence`], with the enclosure reached, after [`NODA_MAX_STEPS`]
+/// [`ComputeError::NoConvergence`], with the enclosure reached, after `NODA_MAX_STEPS` (40)
 /// steps or when no shift can be factorised.
 pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
     let n = q.nrows();
@@ -301,7 +301,7 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
 }
 
 /// σ̄(L+B) by Lanczos on (L+B)ᵀ(L+B); if its residual test fails but the Ritz value
-/// (a lower bound) is within [`SIGMA_BRACKET_TOL`] of the upper bound √(‖L+B‖₁‖L+B‖_∞),
+/// (a lower bound) is within `SIGMA_BRACKET_TOL` (1e-4) of the upper bound √(‖L+B‖₁‖L+B‖_∞),
 /// that upper bound (conservative in the k_c2 bound, which grows with σ̄).
 ///
 /// # Errors

@@ -326,12 +326,13 @@ fn identical_arms_converge(cases: u64) {
         let rate = predicted_rate(&s);
         let w = worst_followers[k as usize];
         println!(
-            "identical arms: above 2e-2: case {k} (seed {}), tail {}, predicted rate γ·min Re λ {rate} 1/s, {} e-foldings over the {} s horizon, fitted rate {:?} 1/s",
+            "identical arms: above 2e-2: case {k} (seed {}), tail {}, predicted rate γ·min Re λ {rate} 1/s, {} e-foldings over the {} s horizon, fitted rate {} 1/s",
             1000 + k,
             w.tail,
             rate * s.horizon,
             s.horizon,
             w.fitted_rate
+                .map_or("none (no decay to fit)".to_string(), |r| r.to_string())
         );
     }
     let known: Vec<u64> = KNOWN_ABOVE.iter().copied().filter(|&k| k < cases).collect();

@@ -252,7 +252,7 @@ pub fn figures(c: &Comparison, csv: &str) -> Result<Vec<Figure>, ReportError> {
 }
 
 /// The plotted quantities of both runs as one long-form CSV: `design,t_s,follower` and the
-/// columns of [`QUANTITIES`] (units in the header).
+/// columns of `QUANTITIES` (units in the header).
 #[must_use]
 pub fn csv(c: &Comparison) -> String {
     let mut out =
