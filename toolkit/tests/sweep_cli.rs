@@ -212,3 +212,22 @@ fn bad_input_exits_2_and_writes_nothing() {
     assert!(err.contains("another sweep"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A `chunks` symlink inside `--out` is refused (exit 2): no chunk is written through it.
+#[test]
+fn a_symlinked_chunks_directory_is_refused() {
+    let dir = scratch("symlink");
+    let mut small = spec();
+    small["axes"][0]["range"]["count"] = json!(2);
+    small["axes"][1]["values"] = json!([0.1]);
+    let file = write_spec(&dir, &small);
+    let (out, outside) = (dir.join("out"), dir.join("outside"));
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::create_dir_all(&outside).unwrap();
+    std::os::unix::fs::symlink(&outside, out.join("chunks")).unwrap();
+    let (code, _, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("symbolic link"), "{err}");
+    assert_eq!(std::fs::read_dir(&outside).unwrap().count(), 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

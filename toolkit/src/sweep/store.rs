@@ -74,6 +74,7 @@ impl Store {
             cells: expansion.len(),
             writing: Mutex::new(()),
         };
+        store.refuse_symlinked_chunks()?;
         let path = dir.join(MANIFEST_FILE);
         match std::fs::read_to_string(&path) {
             Ok(text) => match serde_json::from_str::<Manifest>(&text) {
@@ -106,6 +107,18 @@ impl Store {
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         crate::output::write_all(dir, &[(name, bytes)]).map_err(|e| self.error(e.to_string()))
+    }
+
+    /// A `chunks` entry that is a symbolic link would make every chunk be written through it,
+    /// outside the output directory: refused, whatever it points to.
+    fn refuse_symlinked_chunks(&self) -> Result<(), SweepError> {
+        match std::fs::symlink_metadata(self.chunks_dir()) {
+            Ok(m) if m.file_type().is_symlink() => Err(self.error(format!(
+                "{} is a symbolic link; refusing to write the chunks through it",
+                self.chunks_dir().display()
+            ))),
+            _ => Ok(()),
+        }
     }
 
     fn chunks_dir(&self) -> PathBuf {
