@@ -2,12 +2,14 @@
 //! adaptive embedded Dormand–Prince pairs 5(4) ([`dopri5`]) and 8(5,3) ([`dop853`]) with
 //! error control, diffsol's stiff implicit BDF and ESDIRK3(4) methods ([`implicit`]), and
 //! DOP853 followed by BDF from a given time ([`switched`]). What they share: [`ode`] (the ODE
-//! interface, tolerances, statistics, errors; re-exported here) and `step` (the explicit
-//! methods' step arithmetic).
+//! interface, tolerances, statistics, errors; re-exported here), [`jacobian`] (a sparse
+//! Jacobian and its pattern, for the stiff methods) and `step` (the explicit methods' step
+//! arithmetic).
 
 pub mod dop853;
 pub mod dopri5;
 pub mod implicit;
+pub mod jacobian;
 pub mod ode;
 pub mod rk4;
 mod step;
