@@ -21,7 +21,17 @@ LINE = re.compile(r"^(\S+) (v\S+)(?: \(.*?\))? \[(.*)\]$")
 def features(*selection: str) -> dict[tuple[str, str], frozenset[str]]:
     """Package (name, version) → its resolved features, from `cargo tree`."""
     out = subprocess.run(
-        ["cargo", "tree", "--offline", "--locked", "--prefix", "none", "-f", "{p} [{f}]", *selection],
+        [
+            "cargo",
+            "tree",
+            "--offline",
+            "--locked",
+            "--prefix",
+            "none",
+            "-f",
+            "{p} [{f}]",
+            *selection,
+        ],
         cwd=ROOT,
         check=True,
         capture_output=True,
