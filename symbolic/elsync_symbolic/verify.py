@@ -106,8 +106,11 @@ def _same(a, b, deterministic: bool) -> bool:
 def differences(fresh: list[dict], committed: list[dict]) -> list[str]:
     """Labels (with the differing field) where `fresh` and `committed` disagree.
 
-    Exact string comparison everywhere except a `numeric` verdict's residual expression (a
-    time-bounded sympy form, which may legitimately differ between machines).
+    Exact string comparison everywhere except the residual expression of a `numeric` or
+    `fails` verdict: it is the best form the sympy strategies reached within their wall-clock
+    bound (`verdict.SYMPY_SECONDS` each), so on a slower or loaded machine it may be another
+    form of the same residual (seen: rp-11.none at load 18). Its sampled `max_relative` and
+    the verdict itself are still compared.
     """
     by_label = {v.get("label"): v for v in committed if isinstance(v, dict)}
     fresh_labels = {v["label"] for v in fresh}
@@ -118,7 +121,7 @@ def differences(fresh: list[dict], committed: list[dict]) -> list[str]:
             problems.append(f"{v['label']}: not in committed verdicts")
             continue
         for key, value in v.items():
-            deterministic = not (key == "residual" and v["verdict"] == "numeric")
+            deterministic = not (key == "residual" and v["verdict"] in ("numeric", "fails"))
             if key not in old or not _same(value, old[key], deterministic):
                 problems.append(f"{v['label']}: {key} differs")
     return problems

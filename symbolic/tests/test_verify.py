@@ -150,6 +150,24 @@ def test_check_float_tolerance(tmp_path, monkeypatch, capsys):
     assert "errata-15.x1-potential: counterexample differs" in capsys.readouterr().err
 
 
+def test_check_accepts_another_form_of_a_failing_residual_but_not_another_size(
+    tmp_path, monkeypatch, capsys
+):
+    monkeypatch.setattr(verify, "run_all", _fast_run)
+    path = tmp_path / "v.json"
+    assert verify.main(["--json", str(path), "--md", str(tmp_path / "v.md")]) == 0
+    data = json.loads(path.read_text())
+    assert data[0]["verdict"] == "fails"
+    residual = data[0]["residual"]
+    residual["expression"] = "another form of the same residual (a sympy timeout)"
+    path.write_text(json.dumps(data))
+    assert verify.main(["--check", "--json", str(path)]) == 0
+    residual["max_relative"] *= 1.01
+    path.write_text(json.dumps(data))
+    assert verify.main(["--check", "--json", str(path)]) == 1
+    assert "errata-15.x1-potential: residual differs" in capsys.readouterr().err
+
+
 def test_usage_and_input_errors_exit_2(tmp_path):
     assert verify.main(["--bogus"]) == 2
     assert verify.main(["--check", "--print"]) == 2
