@@ -23,6 +23,10 @@ class Spec:
     doc: tuple[str, ...]
     build: Callable[[Symbols], ca.SX]
     symbol: str | None = None
+    #: The symbols `build` takes, with a `named(input)` method (the model's by default).
+    symbols: Callable[[], object] = model.symbols
+    #: Golden cases of this function (`golden.N_CASES` if None).
+    cases: int | None = None
 
 
 def inv2(a: ca.SX) -> ca.SX:
@@ -207,23 +211,9 @@ SPECS: tuple[Spec, ...] = (
 )
 
 
-def _input_symbol(s: Symbols, name: str) -> ca.SX:
-    return {
-        "q2": s.q2,
-        "q": s.q,
-        "qd": s.qd,
-        "qdd": s.qdd,
-        "tau": s.u,
-        "z": s.z,
-        "o": s.O,
-        "g": s.g,
-        "phys": s.phys,
-    }[name]
-
-
 def function(spec: Spec) -> ca.Function:
     """The CasADi Function of `spec`, after common-subexpression elimination."""
-    s = model.symbols()
+    s = spec.symbols()
     expr = ca.cse(spec.build(s))
-    args = [_input_symbol(s, n) for n in spec.inputs]
+    args = [s.named(n) for n in spec.inputs]
     return ca.Function(spec.name, args, [expr], list(spec.inputs), ["out"], {"cse": True})

@@ -16,8 +16,8 @@ import numpy as np
 from .sx_walk import Program, fold
 
 
-def _zero(*_args):
-    return (0.0, 0.0)
+def _zero(*args):
+    return (0.0,) * len(args)
 
 
 #: op name -> (value, partial derivatives with respect to each argument).

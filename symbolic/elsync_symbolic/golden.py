@@ -15,7 +15,7 @@ import zlib
 import casadi as ca
 import numpy as np
 
-from . import model
+from . import follower, model
 from .emit_functions import INPUT_LEN, Spec, function
 from .error_bound import evaluate
 from .sx_walk import walk
@@ -64,12 +64,39 @@ def _angle(rng: np.random.Generator, k: int) -> float:
     return float(rng.uniform(-math.pi, math.pi))
 
 
+def _follower_input(name: str, rng: np.random.Generator, k: int) -> list[float] | None:
+    """A closed-loop input (`follower.INPUT_LEN`), or None for a model input: gains in
+    0.5..50 with κ in 1..5; γ and c, ε log-uniform so that both sides of the kinks of sat
+    and of the correction's clamp are reached; γ = 0 (the paper's design) every sixth case
+    and no saturation (c = f64::MAX) every fourth."""
+    log = lambda lo, hi: float(10.0 ** rng.uniform(lo, hi))  # noqa: E731
+    if name == "y":
+        return [_angle(rng, k), _angle(rng, k + 1), *(float(x) for x in rng.uniform(-10, 10, 7))]
+    if name == "gains":
+        return [*(float(x) for x in rng.uniform(0.5, 50.0, 5)), float(rng.uniform(1.0, 5.0))]
+    if name == "corr":
+        gamma = 0.0 if k % 6 == 0 else log(-2.0, 0.5)
+        return [gamma, float(np.finfo(float).max) if k % 4 == 0 else log(-1.0, 2.5)]
+    if name == "eps":
+        return [log(-2.0, 2.5)]
+    if name == "weight":
+        return [float(rng.uniform(0.5, 4.0))]
+    ranges = {"w": 3.0, "x2": 10.0, "recv": 40.0}
+    if name in ranges:
+        n = follower.INPUT_LEN[name]
+        return [float(x) for x in rng.uniform(-ranges[name], ranges[name], n)]
+    return None
+
+
 def _inputs(spec: Spec, rng: np.random.Generator, k: int) -> list[list[float]]:
     phys = list(model.PAPER_PHYSICAL) if k < N_PAPER else _physical(rng)
     o, g = o_and_g(phys)
     inputs = []
     for name in spec.inputs:
-        if name == "phys":
+        loop_input = _follower_input(name, rng, k)
+        if loop_input is not None:
+            inputs.append(loop_input)
+        elif name == "phys":
             inputs.append(phys)
         elif name == "o":
             inputs.append(o)
@@ -89,7 +116,7 @@ def cases(spec: Spec) -> list[dict]:
     program = walk(f)
     rng = np.random.default_rng([SEED, zlib.crc32(spec.name.encode())])
     result = []
-    for k in range(N_CASES):
+    for k in range(N_CASES if spec.cases is None else spec.cases):
         inputs = _inputs(spec, rng, k)
         expected = [float(x) for x in np.asarray(f(*inputs)).ravel(order="F")]
         approx, scale = evaluate(program, inputs)

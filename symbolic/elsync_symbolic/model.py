@@ -43,6 +43,20 @@ class Symbols:
     def q(self) -> ca.SX:
         return ca.vertcat(self.q1, self.q2)
 
+    def named(self, name: str) -> ca.SX:
+        """The input of an emitted function called `name` (emit_functions.INPUT_LEN)."""
+        return {
+            "q2": self.q2,
+            "q": self.q,
+            "qd": self.qd,
+            "qdd": self.qdd,
+            "tau": self.u,
+            "z": self.z,
+            "o": self.O,
+            "g": self.g,
+            "phys": self.phys,
+        }[name]
+
     @property
     def qd(self) -> ca.SX:
         return ca.vertcat(self.qd1, self.qd2)

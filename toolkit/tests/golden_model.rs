@@ -1,6 +1,8 @@
 //! Golden vectors: every generated model function against CasADi's own numeric evaluation
 //! of the same SX Function, at the seeded points of `toolkit/tests/golden/*.json` (written
-//! by `python -m elsync_symbolic emit`, which also checks them with `emit --check`).
+//! by `python -m elsync_symbolic emit`, which also checks them with `emit --check`), and
+//! likewise the closed loop's per-follower functions of `elsync::sim::jacobian::generated`
+//! (rhs and Jacobian blocks, issue 13) at those of `toolkit/tests/golden_loop/*.json`.
 //!
 //! Tolerance: an entry passes when |rust − casadi| ≤ 1e-13 · max(|casadi|, scale, MIN_POSITIVE).
 //! `scale` (stored per entry by the emitter, symbolic/elsync_symbolic/error_bound.py) is a
@@ -25,6 +27,9 @@ use std::path::PathBuf;
 const RELATIVE_TOLERANCE: f64 = 1e-13;
 /// The issue asks for at least this many golden points per function.
 const MIN_CASES: usize = 200;
+/// The closed-loop functions have 60 (`follower.GOLDEN_CASES`: a Jacobian case holds up to
+/// 187 outputs), sampled so that both sides of every kink of sat and of the clamp are hit.
+const MIN_LOOP_CASES: usize = 60;
 
 #[derive(Deserialize)]
 struct Golden {
@@ -104,12 +109,60 @@ const FUNCTIONS: &[(&str, Eval)] = &[
     }),
 ];
 
+/// One closed-loop function's ten inputs (y, w, x2, recv, weight, gains, corr, eps, o, g).
+macro_rules! follower_fn {
+    ($f:path) => {
+        |x: &[Vec<f64>]| {
+            $f(
+                &a(&x[0]),
+                &a(&x[1]),
+                x[2][0],
+                &a(&x[3]),
+                x[4][0],
+                &a(&x[5]),
+                &a(&x[6]),
+                x[7][0],
+                &a(&x[8]),
+                x[9][0],
+            )
+            .to_vec()
+        }
+    };
+}
+
+/// Every generated closed-loop function.
+const LOOP_FUNCTIONS: &[(&str, Eval)] = {
+    use elsync::sim::jacobian::generated as f;
+    &[
+        ("follower_rhs_tanh", follower_fn!(f::follower_rhs_tanh)),
+        ("follower_rhs_sat", follower_fn!(f::follower_rhs_sat)),
+        ("follower_rhs_sign", follower_fn!(f::follower_rhs_sign)),
+        (
+            "follower_jacobian_tanh",
+            follower_fn!(f::follower_jacobian_tanh),
+        ),
+        ("follower_jacobian_sat", follower_fn!(f::follower_jacobian_sat)),
+        (
+            "follower_jacobian_sign",
+            follower_fn!(f::follower_jacobian_sign),
+        ),
+        (
+            "follower_message_jacobian",
+            follower_fn!(f::follower_message_jacobian),
+        ),
+    ]
+};
+
 fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn load(name: &str) -> Golden {
-    let path = golden_dir().join(format!("{name}.json"));
+fn loop_golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden_loop")
+}
+
+fn load_from(dir: &std::path::Path, name: &str) -> Golden {
+    let path = dir.join(format!("{name}.json"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path:?}: {e}"))
 }
@@ -121,10 +174,20 @@ fn relative_error(got: f64, expected: f64, scale: f64) -> f64 {
 
 #[test]
 fn every_generated_function_matches_casadi() {
-    for (name, eval) in FUNCTIONS {
-        let golden = load(name);
+    check(&golden_dir(), FUNCTIONS, MIN_CASES);
+}
+
+#[test]
+fn every_generated_closed_loop_function_matches_casadi() {
+    check(&loop_golden_dir(), LOOP_FUNCTIONS, MIN_LOOP_CASES);
+}
+
+/// Every function of `functions` against its golden file in `dir`.
+fn check(dir: &std::path::Path, functions: &[(&str, Eval)], min_cases: usize) {
+    for (name, eval) in functions {
+        let golden = load_from(dir, name);
         assert_eq!(golden.function, *name);
-        assert!(golden.cases.len() >= MIN_CASES, "{name}: too few cases");
+        assert!(golden.cases.len() >= min_cases, "{name}: too few cases");
         let mut worst = 0.0_f64;
         for case in &golden.cases {
             assert_eq!(case.inputs.len(), golden.inputs.len(), "{name}: arity");
@@ -151,16 +214,29 @@ fn every_generated_function_matches_casadi() {
 
 #[test]
 fn every_golden_file_is_tested() {
-    let mut files: Vec<String> = std::fs::read_dir(golden_dir())
+    for (dir, functions) in [
+        (golden_dir(), FUNCTIONS),
+        (loop_golden_dir(), LOOP_FUNCTIONS),
+    ] {
+        assert_eq!(golden_files(&dir), names(functions), "{dir:?}");
+    }
+}
+
+fn names(functions: &[(&str, Eval)]) -> Vec<String> {
+    let mut tested: Vec<String> = functions.iter().map(|(n, _)| n.to_string()).collect();
+    tested.sort();
+    tested
+}
+
+fn golden_files(dir: &std::path::Path) -> Vec<String> {
+    let mut files: Vec<String> = std::fs::read_dir(dir)
         .expect("golden directory")
         .map(|e| e.expect("entry").path())
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .map(|p| p.file_stem().expect("stem").to_string_lossy().into_owned())
         .collect();
     files.sort();
-    let mut tested: Vec<String> = FUNCTIONS.iter().map(|(n, _)| n.to_string()).collect();
-    tested.sort();
-    assert_eq!(files, tested);
+    files
 }
 
 #[test]

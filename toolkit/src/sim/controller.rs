@@ -173,6 +173,18 @@ impl Controller {
         &self.x2_map
     }
 
+    /// Its switching function.
+    #[must_use]
+    pub fn switching(&self) -> Switching {
+        self.switching
+    }
+
+    /// Its correction law (the repaired design), `None` in the paper's design.
+    #[must_use]
+    pub fn correction(&self) -> Option<Correction> {
+        self.correction
+    }
+
     /// x_i from measured positions, errata eq. (15) (P from the continuous sensor or from the
     /// sampled accumulation), and the model terms at the measured q (the observer's
     /// [`ObserverTerms`] among them).

@@ -37,7 +37,8 @@ pub fn dim(n: usize, corrected: bool) -> usize {
 }
 
 /// Index of follower i's w_i in the correction block of `n` followers.
-fn correction_index(n: usize, i: usize) -> usize {
+#[must_use]
+pub fn correction_index(n: usize, i: usize) -> usize {
     n * STRIDE + 1 + 2 * i
 }
 

@@ -24,6 +24,8 @@
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
 //! - [`limits`]: the divergence threshold and the limits on initial states, steps and rows.
 //! - [`closed_loop`]: the agents together; the continuous-mode ODE.
+//! - [`jacobian`]: the continuous-mode ODE's analytic Jacobian, assembled over the graph from
+//!   the per-follower blocks emitted from CasADi.
 //! - [`sampled`]: the sampled-data mode.
 //! - [`snapshot`]: the true quantities of every agent at one instant.
 //! - [`series`]: the typed time series and its CSV form.
@@ -35,6 +37,7 @@
 pub mod closed_loop;
 pub mod controller;
 pub mod correction;
+pub mod jacobian;
 pub mod layout;
 pub mod leader;
 pub mod limits;

@@ -1,0 +1,255 @@
+"""The closed loop of one follower as CasADi expressions (issue 13): its right-hand side in
+its own ODE block and in what it receives, its message, and their exact Jacobian blocks, from
+which toolkit/src/sim/jacobian assembles the network's Jacobian by the chain rule over the
+graph.
+
+This is toolkit/src/sim/{controller,observer,plant,correction}.rs operation for operation (the
+Rust test `sim_jacobian` evaluates both at random points). Follower i's inputs:
+
+- `y` (9): its ODE block q, q̇, x̂, ẑ, P (toolkit/src/sim/layout.rs);
+- `w` (2): its correction w_i of the repaired design (zero in the paper's design);
+- `x2` (1): X₂ᵢ(q_i2) = ∫₀^{q_i2} T₂₂ᵢ, errata eq. (15), the value of its x₂ map (the Rust
+  cosine series; the map itself is no CasADi expression, but its derivative is T₂₂ᵢ(q_i2),
+  which is how the series enters every Jacobian below);
+- `recv` (6): what it receives, summed over its in-neighbours j (weights a_ij) and the leader
+  (weight b_i): X = Σ a_ij x'_j + b_i x₀ (2), Z = Σ a_ij ẑ'_j + b_i z₀ (2),
+  E = Σ a_ij q_j1 + b_i q₀1 and Ξ = Σ a_ij X₂ᵢ(q_j2) + b_i X₂ᵢ(q₀2) (the angles of rp-03);
+- `weight` (1): d_i = Σ_j a_ij + b_i, so x_ir = d_i x'_i − X and z_ir = d_i ẑ'_i − Z (cd-03);
+- `gains` (6): k_c1, k_c2, k_c3, k_o1, k_o2, κ; `corr` (2): γ and c of (rp-02), (rp-12) (the
+  paper's design is γ = 0, and no saturation is c = f64::MAX); `eps` (1): ε of the switching
+  function; `o` (5), `g` (1): the robot.
+
+The rhs depends on the messages only through these sums, linearly, so ∂f_i/∂(message of j)
+= a_ij ∂f_i/∂recv · ∂ρᵢ/∂m, with ρᵢ(x', ẑ', q) = (x', ẑ', q₁, X₂ᵢ(q₂)) and
+∂ρᵢ/∂m = diag(1, 1, 1, 1, 1, T₂₂ᵢ(q_j2)).
+
+Switching functions and the derivative convention at their kinks: tanh(s/ε) is smooth;
+sat(s/ε) = clamp(s/ε, −1, 1) has derivative 1/ε for |s| ≤ ε and 0 for |s| > ε; sign(s)
+(sign 0 = 0) has derivative 0 everywhere (its jump at 0 has none). The correction's clamp at
+±c (rp-12) likewise has derivative 1 for |v| ≤ c and 0 outside.
+"""
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from . import model
+from .emit_functions import Spec, gravity_by_angle_sum, plant_rates
+
+#: The switching functions of (eq_r2_in), as toolkit/src/sim/controller.rs names them.
+SWITCHINGS = ("tanh", "sat", "sign")
+#: Rows of the follower's rhs and columns of its own block: y (9) then w (2).
+OWN = 11
+#: Entries of a message (x', ẑ', q) and of the received sums (X, Z, E, Ξ).
+MESSAGE = 6
+
+#: Length of each input, by name.
+INPUT_LEN = {
+    "y": 9,
+    "w": 2,
+    "x2": 1,
+    "recv": 6,
+    "weight": 1,
+    "gains": 6,
+    "corr": 2,
+    "eps": 1,
+    "o": 5,
+    "g": 1,
+}
+
+
+@dataclass(frozen=True)
+class FollowerSymbols:
+    """The SX symbols of one follower's inputs (see the module doc)."""
+
+    y: ca.SX
+    w: ca.SX
+    x2: ca.SX
+    recv: ca.SX
+    weight: ca.SX
+    gains: ca.SX
+    corr: ca.SX
+    eps: ca.SX
+    o: ca.SX
+    g: ca.SX
+
+    def named(self, name: str) -> ca.SX:
+        """The input called `name`."""
+        return getattr(self, name)
+
+
+def symbols() -> FollowerSymbols:
+    return FollowerSymbols(**{n: ca.SX.sym(n, k) for n, k in INPUT_LEN.items()})
+
+
+def switching(kind: str, s: ca.SX, eps: ca.SX) -> ca.SX:
+    """sw(s) of (eq_r2_in): tanh(s/ε), sat(s/ε) or sign(s) (conventions in the module doc)."""
+    if kind == "tanh":
+        return ca.tanh(s / eps)
+    if kind == "sat":
+        return clamp(s / eps, 1.0)
+    if kind == "sign":
+        return ca.sign(s)
+    raise ValueError(f"unknown switching function {kind!r} (expected one of {SWITCHINGS})")
+
+
+def clamp(v: ca.SX, c) -> ca.SX:
+    """clamp(v, −c, c) as v inside and c sign(v) outside, so that its derivative is 1 on
+    |v| ≤ c and 0 outside (the values equal Rust's f64::clamp)."""
+    return ca.if_else(ca.fabs(v) <= c, v, c * ca.sign(v))
+
+
+def _plant_symbols(q, qd, tau, o, g) -> model.Symbols:
+    zero = ca.SX(0)
+    return model.Symbols(
+        q1=q[0],
+        q2=q[1],
+        qd1=qd[0],
+        qd2=qd[1],
+        qdd1=zero,
+        qdd2=zero,
+        z1=zero,
+        z2=zero,
+        u1=tau[0],
+        u2=tau[1],
+        O=o,
+        g=g,
+        phys=ca.SX.zeros(9),
+    )
+
+
+def correction_rate(s: FollowerSymbols) -> ca.SX:
+    """ẇ_i of (rp-02), (rp-03), (rp-12) from the measured q_i, X₂ᵢ(q_i2) and the received
+    angle sums E, Ξ: −γ [M₁₁ sat_c(d q_i1 − E), T₂₂ sat_c((d X₂ᵢ(q_i2) − Ξ)/T₂₂)]."""
+    q1, q2 = s.y[0], s.y[1]
+    gamma, c = s.corr[0], s.corr[1]
+    m11 = model.mass_matrix(q2, s.o)[0, 0]
+    t22 = model.t22(q2, s.o)
+    e1 = s.weight * q1 - s.recv[4]
+    zeta = s.weight * s.x2 - s.recv[5]
+    return ca.vertcat(-gamma * m11 * clamp(e1, c), -gamma * t22 * clamp(zeta / t22, c))
+
+
+def own_x(s: FollowerSymbols) -> ca.SX:
+    """x_i of errata eq. (15) from P, ∫₀^{q2} M₁₂ and X₂ᵢ(q_i2)."""
+    return ca.vertcat(s.y[8] + model.int_m12(s.y[1], s.o), s.x2)
+
+
+def message(s: FollowerSymbols) -> ca.SX:
+    """What follower i sends, (x'_i, ẑ'_i, q_i) = (x_i − w_i, ẑ_i − ẇ_i, q_i), (rp-01), (rp-04)."""
+    return ca.vertcat(own_x(s) - s.w, s.y[6:8] - correction_rate(s), s.y[0:2])
+
+
+def rhs(kind: str, s: FollowerSymbols) -> ca.SX:
+    """Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] (11) under switching `kind`: the
+    controller's output (cd-03), (cd-04), (eq_r2_in), the observer (ob-03)/(ob-08) and the
+    plant (equ01) under τ = u + G(q), as in ClosedLoop::rhs."""
+    q, qd, xhat, zhat = s.y[0:2], s.y[2:4], s.y[4:6], s.y[6:8]
+    kc1, kc2, kc3, ko1, ko2, kappa = (s.gains[k] for k in range(6))
+    d = model.d_matrix(q[1], s.o)
+    d21, d22 = d[1, 0], d[1, 1]
+    delta = model.delta(q[1], s.o)
+    x = own_x(s)
+    wdot = correction_rate(s)
+    sent = message(s)
+    x_ir = s.weight * sent[0:2] - s.recv[0:2]
+    z_ir = s.weight * sent[2:4] - s.recv[2:4]
+    sliding = z_ir + kappa * x_ir
+    f = [0, delta * zhat[0] * zhat[0]]
+    v = [
+        kc1 * (xhat[k] - x[k]) - kc2 * sliding[k] - kc3 * switching(kind, sliding[k], s.eps) - f[k]
+        for k in range(2)
+    ]
+    u = ca.vertcat(v[0], (v[1] - d21 * v[0]) / d22)
+    tau = u + gravity_by_angle_sum(_plant_symbols(q, qd, u, s.o, s.g))
+    xt = xhat - x
+    observer = ca.vertcat(
+        -ko1 * xt[0] + zhat[0],
+        -ko1 * xt[1] + zhat[1],
+        -ko2 * xt[0] + u[0],
+        -ko2 * xt[1] + delta * zhat[0] * zhat[0] + d21 * u[0] + d22 * u[1],
+    )
+    plant = plant_rates(_plant_symbols(q, qd, tau, s.o, s.g))
+    return ca.vertcat(qd, plant[0:2], observer, plant[2], wdot)
+
+
+def _own_jacobian(expr: ca.SX, s: FollowerSymbols) -> ca.SX:
+    """∂expr/∂(y, w) with X₂ᵢ(q_i2) differentiated through: ∂X₂ᵢ/∂q_i2 = T₂₂ᵢ(q_i2)."""
+    own = ca.vertcat(s.y, s.w)
+    dx2 = ca.SX.zeros(1, OWN)
+    dx2[0, 1] = model.t22(s.y[1], s.o)
+    return ca.jacobian(expr, own) + ca.jacobian(expr, s.x2) @ dx2
+
+
+def rhs_jacobian(kind: str, s: FollowerSymbols) -> ca.SX:
+    """[∂f_i/∂(y_i, w_i) | ∂f_i/∂recv_i] (11 × 17) under switching `kind`."""
+    f = rhs(kind, s)
+    return ca.horzcat(_own_jacobian(f, s), ca.jacobian(f, s.recv))
+
+
+def message_jacobian(s: FollowerSymbols) -> ca.SX:
+    """[∂m_i/∂(y_i, w_i) | ∂m_i/∂recv_i] (6 × 17): only the angle sums E, Ξ of recv enter
+    (through ẇ_i in ẑ'_i)."""
+    m = message(s)
+    return ca.horzcat(_own_jacobian(m, s), ca.jacobian(m, s.recv))
+
+
+#: Golden cases per closed-loop function: fewer than the model's (each case of a Jacobian
+#: holds 100–190 outputs), enough to reach both sides of every kink (see `golden`).
+GOLDEN_CASES = 60
+
+_INPUTS = ("y", "w", "x2", "recv", "weight", "gains", "corr", "eps", "o", "g")
+_RHS_DOC = (
+    "rhs of follower i's closed loop (switching {kind}), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]:",
+    "eqs. (cd-03), (cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12),",
+    "in its block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂) and the received sums `recv` =",
+    "(X, Z, E, Ξ) with `weight` = Σ a_ij + b_i (symbolic/elsync_symbolic/follower.py).",
+)
+_JAC_DOC = (
+    "[∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs_{kind}` (11 × 17, column-major; X₂ᵢ",
+    "differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂); derivative conventions at the kinks in",
+    "symbolic/elsync_symbolic/follower.py).",
+)
+
+
+def _specs() -> tuple[Spec, ...]:
+    specs = []
+    for kind in SWITCHINGS:
+        specs.append(
+            Spec(
+                f"follower_rhs_{kind}",
+                _INPUTS,
+                tuple(line.format(kind=kind) for line in _RHS_DOC),
+                lambda s, kind=kind: rhs(kind, s),
+                symbols=symbols,
+                cases=GOLDEN_CASES,
+            )
+        )
+        specs.append(
+            Spec(
+                f"follower_jacobian_{kind}",
+                _INPUTS,
+                tuple(line.format(kind=kind) for line in _JAC_DOC),
+                lambda s, kind=kind: rhs_jacobian(kind, s),
+                symbols=symbols,
+                cases=GOLDEN_CASES,
+            )
+        )
+    specs.append(
+        Spec(
+            "follower_message_jacobian",
+            _INPUTS,
+            (
+                "[∂m_i/∂(y, w) | ∂m_i/∂recv] of follower i's message m_i = (x'_i, ẑ'_i, q_i),",
+                "(rp-01), (rp-04) (6 × 17, column-major; X₂ᵢ differentiated through).",
+            ),
+            message_jacobian,
+            symbols=symbols,
+            cases=GOLDEN_CASES,
+        )
+    )
+    return tuple(specs)
+
+
+#: The closed-loop functions emitted to toolkit/src/sim/jacobian/generated.rs.
+LOOP_SPECS: tuple[Spec, ...] = _specs()

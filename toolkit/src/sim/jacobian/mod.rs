@@ -1,0 +1,346 @@
+//! The continuous-mode closed loop's analytic Jacobian ∂f/∂y (issue 13), assembled by the
+//! chain rule over the graph from the per-follower blocks that the symbolic side emits
+//! ([`generated`], from `symbolic/elsync_symbolic/follower.py`).
+//!
+//! # The chain rule over the graph
+//!
+//! Follower i's rates f_i (its ODE block y_i = (q, q̇, x̂, ẑ, P) and, with the repaired design,
+//! w_i) depend on y_i, w_i and on what it receives only through the sums
+//! r_i = Σ_j a_ij ρᵢ(m_j) + b_i ρᵢ(m₀), ρᵢ(x', ẑ', q) = (x', ẑ', q₁, X₂ᵢ(q₂)) (cd-03), (rp-03).
+//! Follower j's message m_j = (x'_j, ẑ'_j, q_j) depends on y_j, w_j and, through ẇ_j in
+//! ẑ'_j = ẑ_j − ẇ_j (rp-04), on the angle sums (E_j, Ξ_j) of r_j. Hence, with F_i = f_i as a
+//! function of (y_i, w_i, r_i) and M_j = m_j as one of (y_j, w_j, r_j):
+//!
+//! ```text
+//! ∂f_i/∂y_k = δ_ik ∂F_i/∂y_i
+//!           + Σ_j a_ij ∂F_i/∂r_i · Rᵢ(q_j) · (δ_jk ∂M_j/∂y_j + a_jk ∂M_j/∂(E, Ξ)_j · Sⱼ(q_k))
+//! ```
+//!
+//! with Rᵢ(q_j) = ∂ρᵢ/∂m = diag(1, 1, 1, 1, 1, T₂₂ᵢ(q_j2)) (the x₂ map's derivative, errata
+//! eq. (15)) and Sⱼ(q_k) = ∂(q_k1, X₂ⱼ(q_k2))/∂y_k = [e_q1; T₂₂ⱼ(q_k2) e_q2]. The leader's
+//! message depends on y only through x₀₁ = P₀ + ∫₀^{q₀₂} M₁₂: column P₀ gets b_i ∂F_i/∂X₁.
+//! The second term reaches two hops (k an in-neighbour of an in-neighbour) in the repaired
+//! design only; in the paper's design w ≡ 0, γ = 0 and ∂M_j/∂(E, Ξ) = 0. Rows of P₀ are zero
+//! (its rate depends on t only).
+
+pub mod generated;
+
+use crate::model::ModelParams;
+use crate::sim::closed_loop::Agents;
+use crate::sim::controller::{ControllerState, Message, Sensed, Switching};
+use crate::sim::layout;
+
+/// Rows of a follower's rates and columns of its own block in the emitted functions:
+/// y (9), then w (2).
+const OWN: usize = 11;
+/// Entries of a message (x', ẑ', q) and of the received sums r = (X, Z, E, Ξ).
+const MESSAGE: usize = 6;
+/// Columns of an emitted Jacobian: (y, w), then r.
+const COLUMNS: usize = OWN + MESSAGE;
+/// Where E and Ξ (the angle sums of rp-03) are in r.
+const ANGLE_SUMS: usize = 4;
+
+/// One follower's inputs to the emitted functions at one (t, y).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FollowerPoint {
+    /// Its ODE block (q, q̇, x̂, ẑ, P).
+    pub y: [f64; layout::STRIDE],
+    /// Its correction w_i (zero in the paper's design).
+    pub w: [f64; 2],
+    /// X₂ᵢ(q_i2), its x₂ map at its measured q₂.
+    pub x2: f64,
+    /// r_i = (X, Z, E, Ξ): the weighted sums of what it receives (Ξ = 0 in the paper's
+    /// design, where nothing reads it).
+    pub recv: [f64; MESSAGE],
+    /// d_i = Σ_j a_ij + b_i.
+    pub weight: f64,
+}
+
+/// One follower's constant inputs to the emitted functions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FollowerParams {
+    /// (k_c1, k_c2, k_c3, k_o1, k_o2, κ).
+    gains: [f64; 6],
+    /// (γ, c): γ = 0 in the paper's design, c = f64::MAX without saturation.
+    corr: [f64; 2],
+    switching: Switching,
+    model: ModelParams,
+}
+
+impl FollowerParams {
+    fn new(c: &crate::sim::controller::Controller) -> Self {
+        let g = c.gains();
+        let corr = c.correction().map_or([0.0, f64::MAX], |k| {
+            [k.gamma, k.saturation.unwrap_or(f64::MAX)]
+        });
+        Self {
+            gains: [g.kc1, g.kc2, g.kc3, g.ko1, g.ko2, g.kappa],
+            corr,
+            switching: c.switching(),
+            model: *c.model(),
+        }
+    }
+
+    /// ε of the switching function (sign has none: 1, unread).
+    fn eps(&self) -> f64 {
+        match self.switching {
+            Switching::Sign => 1.0,
+            Switching::Tanh { epsilon } | Switching::Sat { epsilon } => epsilon,
+        }
+    }
+
+    fn rhs(&self, p: &FollowerPoint) -> [f64; OWN] {
+        let (o, g, eps) = (&self.model.o, self.model.g, self.eps());
+        let f = match self.switching {
+            Switching::Tanh { .. } => generated::follower_rhs_tanh,
+            Switching::Sat { .. } => generated::follower_rhs_sat,
+            Switching::Sign => generated::follower_rhs_sign,
+        };
+        f(
+            &p.y,
+            &p.w,
+            p.x2,
+            &p.recv,
+            p.weight,
+            &self.gains,
+            &self.corr,
+            eps,
+            o,
+            g,
+        )
+    }
+
+    fn jacobian(&self, p: &FollowerPoint) -> [f64; OWN * COLUMNS] {
+        let (o, g, eps) = (&self.model.o, self.model.g, self.eps());
+        let f = match self.switching {
+            Switching::Tanh { .. } => generated::follower_jacobian_tanh,
+            Switching::Sat { .. } => generated::follower_jacobian_sat,
+            Switching::Sign => generated::follower_jacobian_sign,
+        };
+        f(
+            &p.y,
+            &p.w,
+            p.x2,
+            &p.recv,
+            p.weight,
+            &self.gains,
+            &self.corr,
+            eps,
+            o,
+            g,
+        )
+    }
+
+    fn message_jacobian(&self, p: &FollowerPoint) -> [f64; MESSAGE * COLUMNS] {
+        generated::follower_message_jacobian(
+            &p.y,
+            &p.w,
+            p.x2,
+            &p.recv,
+            p.weight,
+            &self.gains,
+            &self.corr,
+            self.eps(),
+            &self.model.o,
+            self.model.g,
+        )
+    }
+}
+
+/// One entry (row, column, value) of the Jacobian; entries with the same (row, column) add.
+pub type Triplet = (usize, usize, f64);
+
+/// The closed loop's analytic Jacobian: the followers' constant inputs and the buffers of one
+/// evaluation, reused across evaluations.
+#[derive(Debug, Clone)]
+pub struct LoopJacobian {
+    params: Vec<FollowerParams>,
+    sensed: Vec<Sensed>,
+    messages: Vec<Message>,
+    points: Vec<FollowerPoint>,
+    rhs_blocks: Vec<[f64; OWN * COLUMNS]>,
+    message_blocks: Vec<[f64; MESSAGE * COLUMNS]>,
+}
+
+impl LoopJacobian {
+    /// The Jacobian of the closed loop of `agents` (continuous mode).
+    #[must_use]
+    pub fn new(agents: &Agents) -> Self {
+        let n = agents.len();
+        Self {
+            params: agents.controllers.iter().map(FollowerParams::new).collect(),
+            sensed: vec![Sensed::default(); n],
+            messages: vec![Message::default(); n],
+            points: vec![FollowerPoint::default(); n],
+            rhs_blocks: vec![[0.0; OWN * COLUMNS]; n],
+            message_blocks: vec![[0.0; MESSAGE * COLUMNS]; n],
+        }
+    }
+
+    /// Every follower's inputs to the emitted functions at (t, y): the controllers sense and
+    /// exchange as in [`crate::sim::closed_loop::ClosedLoop`]'s rhs (angles first, then ẇ,
+    /// then the messages (rp-01), (rp-04)), and each follower's inbox is summed into r_i.
+    pub fn points(&mut self, agents: &Agents, t: f64, y: &[f64]) -> &[FollowerPoint] {
+        let n = agents.len();
+        let leader = agents
+            .leader
+            .state(t, y[layout::leader_path_index(n)])
+            .message();
+        let state = |i| ControllerState {
+            observer: layout::observer_state(y, i),
+            correction: layout::correction(y, n, i),
+            sampled_path: None,
+        };
+        for (i, c) in agents.controllers.iter().enumerate() {
+            self.sensed[i] = c.sense(&state(i), &layout::continuous_measurement(y, i));
+            self.messages[i].q = self.sensed[i].q;
+        }
+        let rates: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let inbox = agents.inbox(i, &leader, &self.messages);
+                agents.controllers[i].correction_rate(&self.sensed[i], &inbox)
+            })
+            .collect();
+        for (i, c) in agents.controllers.iter().enumerate() {
+            self.messages[i] = c.message(&state(i), &self.sensed[i], &rates[i]);
+        }
+        for i in 0..n {
+            let x2_map = agents.controllers[i].x2_map();
+            let senders = agents
+                .network
+                .in_edges(i)
+                .iter()
+                .map(|&(j, a)| (a, &self.messages[j]))
+                .chain(Some((agents.network.leader_weight(i), &leader)));
+            let (mut recv, mut weight) = ([0.0; MESSAGE], 0.0);
+            for (a, m) in senders.filter(|(a, _)| *a > 0.0) {
+                weight += a;
+                let received = [m.x[0], m.x[1], m.zhat[0], m.zhat[1], m.q[0]];
+                for (r, v) in recv.iter_mut().zip(received) {
+                    *r += a * v;
+                }
+                if agents.corrected {
+                    recv[ANGLE_SUMS + 1] += a * x2_map.x2(m.q[1]);
+                }
+            }
+            let b = i * layout::STRIDE;
+            self.points[i] = FollowerPoint {
+                y: std::array::from_fn(|k| y[b + k]),
+                w: layout::correction(y, n, i),
+                x2: self.sensed[i].x[1],
+                recv,
+                weight,
+            };
+        }
+        &self.points
+    }
+
+    /// Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] at `point` from the emitted rhs (the
+    /// expression the Jacobian blocks are derived from; `tests/sim_jacobian.rs` checks it
+    /// against [`crate::sim::closed_loop::ClosedLoop`]'s rhs).
+    #[must_use]
+    pub fn follower_rhs(&self, i: usize, point: &FollowerPoint) -> [f64; OWN] {
+        self.params[i].rhs(point)
+    }
+
+    /// ∂f/∂y at (t, y) as triplets in `out` (cleared first; entries with the same row and
+    /// column add), by the chain rule of the module documentation.
+    pub fn triplets(&mut self, agents: &Agents, t: f64, y: &[f64], out: &mut Vec<Triplet>) {
+        self.points(agents, t, y);
+        for i in 0..agents.len() {
+            self.rhs_blocks[i] = self.params[i].jacobian(&self.points[i]);
+            self.message_blocks[i] = self.params[i].message_jacobian(&self.points[i]);
+        }
+        out.clear();
+        for i in 0..agents.len() {
+            self.follower_rows(agents, i, out);
+        }
+    }
+
+    /// ∂f/∂y at (t, y) as a dense row-major matrix (for small n).
+    pub fn dense(&mut self, agents: &Agents, t: f64, y: &[f64]) -> Vec<f64> {
+        let dim = layout::dim(agents.len(), agents.corrected);
+        let mut entries = Vec::new();
+        self.triplets(agents, t, y, &mut entries);
+        let mut j = vec![0.0; dim * dim];
+        for (r, c, v) in entries {
+            j[r * dim + c] += v;
+        }
+        j
+    }
+
+    /// The rows of follower i's rates (its block and w_i): its own block, each in-neighbour's
+    /// and, in the repaired design, each in-neighbour's in-neighbours', and the leader's P₀.
+    fn follower_rows(&self, agents: &Agents, i: usize, out: &mut Vec<Triplet>) {
+        let n = agents.len();
+        let own = own_len(agents.corrected);
+        let index = |agent: usize, k: usize| entry_index(n, agent, k);
+        let rhs = &self.rhs_blocks[i];
+        let at = |r: usize, c: usize| rhs[c * OWN + r];
+        for c in 0..own {
+            for r in 0..own {
+                out.push((index(i, r), index(i, c), at(r, c)));
+            }
+        }
+        let o_i = &self.params[i].model.o;
+        for &(j, a) in agents.network.in_edges(i) {
+            // ∂f_i/∂m_j = a_ij ∂F_i/∂r_i · Rᵢ(q_j).
+            let t22 = crate::model::generated::t22(self.messages[j].q[1], o_i);
+            let d: [[f64; MESSAGE]; OWN] = std::array::from_fn(|r| {
+                std::array::from_fn(|m| {
+                    a * at(r, OWN + m) * if m == MESSAGE - 1 { t22 } else { 1.0 }
+                })
+            });
+            let mj = &self.message_blocks[j];
+            let msg = |m: usize, c: usize| mj[c * MESSAGE + m];
+            for c in 0..own {
+                for (r, dr) in d.iter().enumerate().take(own) {
+                    let v: f64 = (0..MESSAGE).map(|m| dr[m] * msg(m, c)).sum();
+                    out.push((index(i, r), index(j, c), v));
+                }
+            }
+            if !agents.corrected {
+                continue; // γ = 0: m_j does not depend on the angle sums.
+            }
+            let o_j = &self.params[j].model.o;
+            for &(k, a_jk) in agents.network.in_edges(j) {
+                let t22_k = crate::model::generated::t22(self.messages[k].q[1], o_j);
+                for (r, dr) in d.iter().enumerate().take(own) {
+                    let via = |e: usize| -> f64 {
+                        (0..MESSAGE)
+                            .map(|m| dr[m] * msg(m, OWN + ANGLE_SUMS + e))
+                            .sum()
+                    };
+                    out.push((index(i, r), index(k, 0), a_jk * via(0)));
+                    out.push((index(i, r), index(k, 1), a_jk * via(1) * t22_k));
+                }
+            }
+        }
+        let b = agents.network.leader_weight(i);
+        if b > 0.0 {
+            let p0 = layout::leader_path_index(n);
+            for r in 0..own {
+                out.push((index(i, r), p0, b * at(r, OWN)));
+            }
+        }
+    }
+
+}
+
+/// Entries of a follower's rows and columns: its ODE block, and w_i when `corrected`.
+fn own_len(corrected: bool) -> usize {
+    if corrected {
+        OWN
+    } else {
+        layout::STRIDE
+    }
+}
+
+/// The ODE index of entry k of follower i's extended block (y_i, then w_i) of `n` followers.
+fn entry_index(n: usize, i: usize, k: usize) -> usize {
+    if k < layout::STRIDE {
+        i * layout::STRIDE + k
+    } else {
+        layout::correction_index(n, i) + k - layout::STRIDE
+    }
+}

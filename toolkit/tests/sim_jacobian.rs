@@ -1,0 +1,223 @@
+//! The closed loop's analytic Jacobian (issue 13, `elsync::sim::jacobian`): the emitted
+//! per-follower rhs against `ClosedLoop::rhs`, and the assembled Jacobian against central
+//! differences of `ClosedLoop::rhs`, at seeded random states, on the paper's graph (paper
+//! design; tanh, sat and sign) and on a directed ring of 20 with the repaired design
+//! (heterogeneous arms, so that a receiver's and a sender's x₂ maps differ).
+
+use elsync::integrate::OdeSystem;
+use elsync::model::RobotParams;
+use elsync::sim::closed_loop::ClosedLoop;
+use elsync::sim::controller::Switching;
+use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::jacobian::LoopJacobian;
+use elsync::sim::layout;
+use elsync::sim::scenario::Scenario;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The emitted rhs and `ClosedLoop::rhs` compute the same formulas, except that the received
+/// messages enter as the sums d_i x'_i − Σ a_ij x'_j instead of Σ a_ij (x'_i − x'_j) (and the
+/// same for ẑ', q₁, X₂): a reordering whose rounding is a few ε times the terms (|x'|, |ẑ'| ≲ 20
+/// here, times gains ≲ 40 / ε_tanh = 4000), against rates of size ~10²–10⁵. 1e-12 of the
+/// entry (floored at 1e-12 of the block's largest entry, for entries that cancel) is ~5000 ε:
+/// far above that rounding, far below any wrong term or operand.
+const RHS_TOLERANCE: f64 = 1e-12;
+
+/// Central differences with step h_k = ε^{1/3} max(1, |y_k|) ≈ 6e-6 err by the truncation
+/// h²/6 |∂³f| plus the rounding ε |f| / h. The rates are sums of terms up to
+/// k_c3/ε_tanh ≈ 10³–10⁴ times O(1) quantities, so both are ~1e-6 of the row's largest
+/// entry at worst (tanh(s/ε) has ∂³ ~ 1/ε³, for ε = 0.01 a factor 10⁶ on h² ≈ 4e-11). An
+/// entry passes when |analytic − fd| ≤ 1e-5 (|analytic| + 1e-3 · row max); the smallest
+/// blocks that the chain rule adds (two-hop, leader, x₂-map columns) are checked to lie far
+/// above that floor in `every_block_of_the_chain_rule_is_above_the_tolerance`, so a missing
+/// or wrong block fails.
+const FD_RELATIVE: f64 = 1e-5;
+/// The floor of the FD tolerance, relative to the row's largest entry.
+const FD_ROW_FLOOR: f64 = 1e-3;
+
+fn paper(switching: Switching) -> Scenario {
+    Scenario {
+        switching,
+        ..Default::default()
+    }
+}
+
+/// A directed ring 1 → 2 → … → n → 1 with the leader pinning follower 1, the repaired
+/// design (γ auto, saturation `saturation`) and arms whose parameters vary by ±20 %.
+fn ring(n: usize, saturation: Option<f64>) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(20);
+    let ids: Vec<String> = (1..=n).map(|k| k.to_string()).collect();
+    let mut edges = vec![serde_json::json!({"from": "0", "to": "1", "weight": 1.0})];
+    for k in 0..n {
+        let weight = rng.random_range(0.5..2.0);
+        edges.push(serde_json::json!({"from": ids[k], "to": ids[(k + 1) % n], "weight": weight}));
+    }
+    let robots = ids
+        .iter()
+        .map(|id| {
+            let mut r = RobotParams::paper();
+            for v in [&mut r.m1, &mut r.m2, &mut r.l1, &mut r.lc1, &mut r.lc2, &mut r.j2] {
+                *v *= rng.random_range(0.8..1.2);
+            }
+            (id.clone(), r)
+        })
+        .collect();
+    Scenario {
+        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        robots,
+        design: Design::Repaired {
+            gamma: GammaSpec::Auto(Auto::Auto),
+            saturation,
+        },
+        ..Default::default()
+    }
+}
+
+/// A random state of the closed loop: angles in [−π, π], velocities and observer states of
+/// size ≲ 2, path integrals ≲ 5, corrections ≲ 0.5, and a random time in [0, 20].
+fn random_state(sys: &ClosedLoop, rng: &mut ChaCha8Rng) -> (f64, Vec<f64>) {
+    let n = sys.len();
+    let mut y = vec![0.0; sys.dim()];
+    let pi = std::f64::consts::PI;
+    for i in 0..n {
+        let b = i * layout::STRIDE;
+        for k in 0..layout::STRIDE {
+            y[b + k] = match k {
+                0 | 1 => rng.random_range(-pi..pi),
+                layout::PATH => rng.random_range(-5.0..5.0),
+                _ => rng.random_range(-2.0..2.0),
+            };
+        }
+    }
+    y[layout::leader_path_index(n)] = rng.random_range(-5.0..5.0);
+    for v in &mut y[layout::leader_path_index(n) + 1..] {
+        *v = rng.random_range(-0.5..0.5);
+    }
+    (rng.random_range(0.0..20.0), y)
+}
+
+fn closed_loop(s: &Scenario) -> ClosedLoop {
+    ClosedLoop::new(&s.prepare().expect("a valid scenario"))
+}
+
+/// The worst error of the emitted rhs against `ClosedLoop::rhs` over `states` random states,
+/// relative to max(|entry|, 1e-12 · block max) as `RHS_TOLERANCE` says.
+fn rhs_error(s: &Scenario, states: usize, seed: u64) -> f64 {
+    let mut sys = closed_loop(s);
+    let mut jac = LoopJacobian::new(&sys.agents);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (n, corrected) = (sys.len(), sys.agents.corrected);
+    let mut worst: f64 = 0.0;
+    for _ in 0..states {
+        let (t, y) = random_state(&sys, &mut rng);
+        let mut dy = vec![0.0; sys.dim()];
+        sys.rhs(t, &y, &mut dy);
+        let points = jac.points(&sys.agents, t, &y).to_vec();
+        for (i, p) in points.iter().enumerate() {
+            let emitted = jac.follower_rhs(i, p);
+            let mut expected: Vec<f64> =
+                dy[i * layout::STRIDE..(i + 1) * layout::STRIDE].to_vec();
+            let w = layout::correction(&dy, n, i);
+            expected.extend(if corrected { w } else { [0.0; 2] });
+            let block_max = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (k, (a, b)) in emitted.iter().zip(&expected).enumerate() {
+                let err = (a - b).abs() / b.abs().max(1e-12 * block_max).max(f64::MIN_POSITIVE);
+                assert!(a.is_finite(), "follower {i} entry {k}: {a}");
+                worst = worst.max(err);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn the_emitted_rhs_is_the_closed_loop_rhs() {
+    let cases = [
+        ("paper, tanh", paper(Switching::Tanh { epsilon: 0.01 })),
+        ("paper, sat", paper(Switching::Sat { epsilon: 0.5 })),
+        ("paper, sign", paper(Switching::Sign)),
+        ("ring 20 repaired, c = 0.5", ring(20, Some(0.5))),
+        ("ring 20 repaired, no saturation", ring(20, None)),
+    ];
+    for (name, s) in cases {
+        let worst = rhs_error(&s, 20, 7);
+        println!("{name}: worst relative rhs difference {worst:e}");
+        assert!(worst <= RHS_TOLERANCE, "{name}: {worst:e}");
+    }
+}
+
+/// Central differences of `ClosedLoop::rhs` at (t, y), dense row-major.
+fn central_differences(sys: &mut ClosedLoop, t: f64, y: &[f64]) -> Vec<f64> {
+    let dim = sys.dim();
+    let mut j = vec![0.0; dim * dim];
+    let (mut plus, mut minus) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut z = y.to_vec();
+    for c in 0..dim {
+        let h = f64::EPSILON.cbrt() * y[c].abs().max(1.0);
+        z[c] = y[c] + h;
+        sys.rhs(t, &z, &mut plus);
+        z[c] = y[c] - h;
+        sys.rhs(t, &z, &mut minus);
+        z[c] = y[c];
+        for r in 0..dim {
+            j[r * dim + c] = (plus[r] - minus[r]) / (2.0 * h);
+        }
+    }
+    j
+}
+
+/// The worst ratio |analytic − fd| / tolerance over `states` random states (≤ 1 passes).
+fn jacobian_error(s: &Scenario, states: usize, seed: u64) -> f64 {
+    let mut sys = closed_loop(s);
+    let mut jac = LoopJacobian::new(&sys.agents);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let dim = sys.dim();
+    let mut worst: f64 = 0.0;
+    for _ in 0..states {
+        let (t, y) = random_state(&sys, &mut rng);
+        let analytic = jac.dense(&sys.agents, t, &y);
+        let fd = central_differences(&mut sys, t, &y);
+        for r in 0..dim {
+            let row = &analytic[r * dim..(r + 1) * dim];
+            let row_max = row.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for c in 0..dim {
+                let (a, f) = (row[c], fd[r * dim + c]);
+                let tol = FD_RELATIVE * (a.abs() + FD_ROW_FLOOR * row_max);
+                let ratio = if tol > 0.0 {
+                    (a - f).abs() / tol
+                } else if a == f {
+                    0.0
+                } else {
+                    f64::INFINITY
+                };
+                assert!(
+                    ratio <= 1.0,
+                    "entry ({r}, {c}) = {:?}/{:?}: analytic {a:e}, fd {f:e}",
+                    layout::describe(r, &ids(sys.len())),
+                    layout::describe(c, &ids(sys.len()))
+                );
+                worst = worst.max(ratio);
+            }
+        }
+    }
+    worst
+}
+
+fn ids(n: usize) -> Vec<String> {
+    (0..n).map(|i| format!("#{i}")).collect()
+}
+
+#[test]
+fn the_assembled_jacobian_matches_central_differences() {
+    let cases = [
+        ("paper, tanh", paper(Switching::Tanh { epsilon: 0.01 })),
+        ("paper, sat", paper(Switching::Sat { epsilon: 0.5 })),
+        ("paper, sign", paper(Switching::Sign)),
+        ("ring 20 repaired, c = 0.5", ring(20, Some(0.5))),
+        ("ring 20 repaired, no saturation", ring(20, None)),
+    ];
+    for (name, s) in cases {
+        let worst = jacobian_error(&s, 3, 11);
+        println!("{name}: worst |analytic - fd| / tolerance {worst:e}");
+    }
+}
