@@ -56,7 +56,9 @@ fn ring(n: usize, saturation: Option<f64>) -> Scenario {
         .iter()
         .map(|id| {
             let mut r = RobotParams::paper();
-            for v in [&mut r.m1, &mut r.m2, &mut r.l1, &mut r.lc1, &mut r.lc2, &mut r.j2] {
+            for v in [
+                &mut r.m1, &mut r.m2, &mut r.l1, &mut r.lc1, &mut r.lc2, &mut r.j2,
+            ] {
                 *v *= rng.random_range(0.8..1.2);
             }
             (id.clone(), r)
@@ -115,8 +117,7 @@ fn rhs_error(s: &Scenario, states: usize, seed: u64) -> f64 {
         let points = jac.points(&sys.agents, t, &y).to_vec();
         for (i, p) in points.iter().enumerate() {
             let emitted = jac.follower_rhs(i, p);
-            let mut expected: Vec<f64> =
-                dy[i * layout::STRIDE..(i + 1) * layout::STRIDE].to_vec();
+            let mut expected: Vec<f64> = dy[i * layout::STRIDE..(i + 1) * layout::STRIDE].to_vec();
             let w = layout::correction(&dy, n, i);
             expected.extend(if corrected { w } else { [0.0; 2] });
             let block_max = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
@@ -219,5 +220,66 @@ fn the_assembled_jacobian_matches_central_differences() {
     for (name, s) in cases {
         let worst = jacobian_error(&s, 3, 11);
         println!("{name}: worst |analytic - fd| / tolerance {worst:e}");
+    }
+}
+
+/// Each block that the chain rule adds beyond a follower's own block, on the ring of 20
+/// (in-neighbour of follower i: i − 1; two hops: i − 2): its largest entry exceeds the FD
+/// tolerance that an absent block would be held to (FD_RELATIVE · FD_ROW_FLOOR · row max) by
+/// more than 10×, so that the comparison with central differences fails without it.
+#[test]
+fn every_block_of_the_chain_rule_is_above_the_tolerance() {
+    let s = ring(20, Some(0.5));
+    let sys = closed_loop(&s);
+    let mut jac = LoopJacobian::new(&sys.agents);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (t, y) = random_state(&sys, &mut rng);
+    let (n, dim) = (sys.len(), sys.dim());
+    let j = jac.dense(&sys.agents, t, &y);
+    let w = move |i: usize, k: usize| layout::leader_path_index(n) + 1 + 2 * i + k;
+    let q = |i: usize, k: usize| i * layout::STRIDE + k;
+    let rows = |i: usize| {
+        (0..layout::STRIDE)
+            .map(move |k| q(i, k))
+            .chain([w(i, 0), w(i, 1)])
+    };
+    type Columns = Box<dyn Fn(usize) -> Vec<usize>>;
+    let blocks: [(&str, Columns); 5] = [
+        (
+            "in-neighbour's q2 (x₂ map)",
+            Box::new(move |i| vec![q((i + n - 1) % n, 1)]),
+        ),
+        (
+            "in-neighbour's P",
+            Box::new(move |i| vec![q((i + n - 1) % n, layout::PATH)]),
+        ),
+        (
+            "in-neighbour's w",
+            Box::new(move |i| vec![w((i + n - 1) % n, 0), w((i + n - 1) % n, 1)]),
+        ),
+        (
+            "two hops' q",
+            Box::new(move |i| vec![q((i + n - 2) % n, 0), q((i + n - 2) % n, 1)]),
+        ),
+        (
+            "leader's P0",
+            Box::new(move |_| vec![layout::leader_path_index(n)]),
+        ),
+    ];
+    for (name, columns) in blocks {
+        let mut margin: f64 = 0.0;
+        let followers = if name == "leader's P0" { 0..1 } else { 0..n };
+        for i in followers {
+            for r in rows(i) {
+                let row = &j[r * dim..(r + 1) * dim];
+                let floor =
+                    FD_RELATIVE * FD_ROW_FLOOR * row.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                for &c in &columns(i) {
+                    margin = margin.max(row[c].abs() / floor);
+                }
+            }
+        }
+        println!("{name}: largest entry / absent-block tolerance = {margin:e}");
+        assert!(margin > 10.0, "{name}: {margin:e}");
     }
 }

@@ -1,0 +1,56 @@
+//! Criterion benchmark of the closed loop's analytic Jacobian (issue 13): one assembled
+//! Jacobian (`LoopJacobian::triplets`) against one `ClosedLoop::rhs`, on the paper's scenario
+//! (4 followers, paper design, tanh) and on directed rings of 20 and 1,000 followers with the
+//! repaired design. Run with `cargo bench -p elsync --bench jacobian`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use elsync::integrate::OdeSystem;
+use elsync::sim::closed_loop::ClosedLoop;
+use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::jacobian::LoopJacobian;
+use elsync::sim::scenario::Scenario;
+
+/// A directed ring 1 → 2 → … → n → 1, the leader pinning follower 1, the repaired design.
+fn ring(n: usize) -> Scenario {
+    let ids: Vec<String> = (1..=n).map(|k| k.to_string()).collect();
+    let mut edges = vec![serde_json::json!({"from": "0", "to": "1", "weight": 1.0})];
+    for k in 0..n {
+        edges.push(serde_json::json!({"from": ids[k], "to": ids[(k + 1) % n], "weight": 1.0}));
+    }
+    Scenario {
+        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        design: Design::Repaired {
+            gamma: GammaSpec::Auto(Auto::Auto),
+            saturation: Some(0.5),
+        },
+        ..Default::default()
+    }
+}
+
+fn jacobian(c: &mut Criterion) {
+    let mut g = c.benchmark_group("jacobian");
+    for (name, scenario) in [
+        ("paper_4", Scenario::default()),
+        ("ring_20_repaired", ring(20)),
+        ("ring_1000_repaired", ring(1000)),
+    ] {
+        let prepared = scenario.prepare().unwrap();
+        let mut sys = ClosedLoop::new(&prepared);
+        let y = sys.agents.initial_state(&prepared);
+        let mut dy = vec![0.0; sys.dim()];
+        let mut jac = LoopJacobian::new(&sys.agents);
+        let mut entries = Vec::new();
+        jac.triplets(&sys.agents, 0.5, &y, &mut entries);
+        eprintln!("{name}: dim {}, {} triplets", sys.dim(), entries.len());
+        g.bench_function(BenchmarkId::new("rhs", name), |b| {
+            b.iter(|| sys.rhs(0.5, &y, &mut dy))
+        });
+        g.bench_function(BenchmarkId::new("jacobian_triplets", name), |b| {
+            b.iter(|| jac.triplets(&sys.agents, 0.5, &y, &mut entries))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, jacobian);
+criterion_main!(benches);
