@@ -141,7 +141,10 @@ const LOOP_FUNCTIONS: &[(&str, Eval)] = {
             "follower_jacobian_tanh",
             follower_fn!(f::follower_jacobian_tanh),
         ),
-        ("follower_jacobian_sat", follower_fn!(f::follower_jacobian_sat)),
+        (
+            "follower_jacobian_sat",
+            follower_fn!(f::follower_jacobian_sat),
+        ),
         (
             "follower_jacobian_sign",
             follower_fn!(f::follower_jacobian_sign),

@@ -324,7 +324,6 @@ impl LoopJacobian {
             }
         }
     }
-
 }
 
 /// Entries of a follower's rows and columns: its ODE block, and w_i when `corrected`.
