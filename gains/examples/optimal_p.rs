@@ -4,11 +4,12 @@
 //! (random sparse weighted digraph, mean in-degree 4, seed 1) or `complete`; GAP the relative
 //! gap tolerance (default 1e-6), SECONDS the time budget (default 120). Run it under
 //! `/usr/bin/time -v` for peak memory. With `sdp` as a fifth argument the clarabel SDP is
-//! also solved (small n only).
+//! also solved (small n only); with `ipm`, `bundle` or `ascent` that method is used
+//! whatever n (default: [`eigopt::Method::for_size`]).
 
 use std::time::Instant;
 
-use elsync_gains::eigopt::{self, Settings};
+use elsync_gains::eigopt::{self, Method, Settings};
 use elsync_gains::generate::{
     complete_digraph, random_sparse_digraph, spanning_tree_digraph, Family,
 };
@@ -45,7 +46,13 @@ fn main() {
             .map_or(120.0, |t| t.parse().unwrap_or_else(|_| usage())),
         ..Settings::default()
     };
-    let solve = eigopt::optimal_p(&m, &h, &warm, settings, |s| {
+    let method = match args.get(4).map(String::as_str) {
+        Some("ipm") => Method::InteriorPoint,
+        Some("bundle") => Method::Bundle,
+        Some("ascent") => Method::Ascent,
+        _ => Method::for_size(n),
+    };
+    let solve = eigopt::optimal_p_by(method, &m, &h, &warm, settings, |s| {
         eprintln!(
             "{:4} value {:.9e} bound {:.9e} gap {:.2e}",
             s.iteration,
@@ -75,6 +82,8 @@ fn main() {
 }
 
 fn usage() -> ! {
-    eprintln!("usage: optimal_p bench|ring|random|complete N [GAP] [SECONDS] [sdp]");
+    eprintln!(
+        "usage: optimal_p bench|ring|random|complete N [GAP] [SECONDS] [sdp|ipm|bundle|ascent]"
+    );
     std::process::exit(2)
 }

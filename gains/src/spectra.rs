@@ -118,6 +118,25 @@ pub struct Enclosure {
 /// [`ComputeError::NoConvergence`], with the enclosure reached, after `NODA_MAX_STEPS` (40)
 /// steps or when no shift can be factorised.
 pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
+    Ok(perron_noda(q, &vec![1.0; q.nrows()])?.enclosure)
+}
+
+/// The enclosure of λ_min and the last positive iterate of Noda's iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Perron {
+    /// [lower, upper] ∋ λ_min(Q).
+    pub enclosure: Enclosure,
+    /// The last positive unit vector x (an approximate eigenvector of λ_min).
+    pub vector: Vec<f64>,
+}
+
+/// [`lambda_min_noda`] from the start vector `start` (non-positive entries raised to a tiny
+/// positive value), also returning the last iterate: a warm start from a nearby Q's
+/// eigenvector closes the enclosure in fewer steps.
+///
+/// # Errors
+/// As [`lambda_min_noda`].
+pub fn perron_noda(q: &Sparse, start: &[f64]) -> Result<Perron, ComputeError> {
     let n = q.nrows();
     let (ptr, rows, vals) = (q.symbolic().col_ptr(), q.symbolic().row_idx(), q.val());
     let longest = (0..n).map(|j| ptr[j + 1] - ptr[j]).max().unwrap_or(0);
@@ -134,7 +153,7 @@ pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
     // of the enclosure's width.
     let floor = 16.0 * f64::EPSILON * infinity_norm(q);
     let direct = ShiftedCholesky::new(q.clone());
-    let mut x = normalised(vec![1.0; n]);
+    let mut x = positive_normalised(start.to_vec());
     let (mut y, mut abs) = (vec![0.0; n], vec![0.0; n]);
     let mut enclosure = Enclosure {
         lower: f64::NEG_INFINITY,
@@ -157,7 +176,10 @@ pub fn lambda_min_noda(q: &Sparse) -> Result<Enclosure, ComputeError> {
         let width = enclosure.upper - enclosure.lower;
         let scale = enclosure.upper.abs().max(enclosure.lower.abs());
         if width <= NODA_TOL * scale + 2.0 * noise + floor {
-            return Ok(enclosure);
+            return Ok(Perron {
+                enclosure,
+                vector: x,
+            });
         }
         let shifts = [enclosure.lower, enclosure.lower - width];
         let Some(z) = shifts.iter().find_map(|&sigma| match &direct {

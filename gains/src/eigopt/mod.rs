@@ -27,6 +27,7 @@
 //! P = diag(y_i/h_i), y = (L+B)⁻ᵀ1, makes Q ≻ 0 on every graph (crate docs), so every
 //! iterate is at least as good and an early stop still has a positive value and a bound.
 
+mod ascent;
 mod boundary;
 mod certificate;
 mod ipm;
@@ -74,16 +75,20 @@ const FIRST_STEP: f64 = 0.2;
 pub enum Method {
     /// The dense primal–dual interior-point method (n ≤ [`IPM_LIMIT`]).
     InteriorPoint,
-    /// The spectral bundle method (larger n).
+    /// The spectral bundle method (kept as a cross-check; [`Method::Ascent`] replaces it
+    /// above [`IPM_LIMIT`]).
     Bundle,
+    /// Projected L-BFGS ascent with Noda's eigen-oracle (larger n, [`ascent`]).
+    Ascent,
 }
 
 impl Method {
-    /// The method [`optimal_p`] uses for n followers: interior point up to [`IPM_LIMIT`].
+    /// The method [`optimal_p`] uses for n followers: interior point up to [`IPM_LIMIT`],
+    /// the ascent above.
     pub fn for_size(n: usize) -> Method {
         match n <= IPM_LIMIT {
             true => Method::InteriorPoint,
-            false => Method::Bundle,
+            false => Method::Ascent,
         }
     }
 }
@@ -105,7 +110,8 @@ pub struct EigOptSolve {
     pub method: Method,
     /// Iterations (bundle subproblems or interior-point steps).
     pub iterations: usize,
-    /// Bundle iterations that moved the centre (0 for the interior-point method).
+    /// Iterations that moved the point: the bundle method's serious steps, every step of
+    /// the ascent, 0 for the interior-point method.
     pub serious_steps: usize,
     /// The floor ε on p_i.
     pub epsilon: f64,
@@ -299,7 +305,39 @@ pub fn optimal_p_by(
     match method {
         Method::InteriorPoint => interior_point(m, h, warm, settings, &mut progress),
         Method::Bundle => bundle(m, h, warm, settings, progress),
+        Method::Ascent => by_ascent(m, h, warm, settings, &mut progress),
     }
+}
+
+/// [`optimal_p`] by [`ascent`]: the value is the lower end of Noda's enclosure at the
+/// returned p, the bound the best rank-one certificate of the iterates.
+fn by_ascent(
+    m: &GraphMatrices,
+    h: &[f64],
+    warm: &[f64],
+    settings: Settings,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<EigOptSolve, ComputeError> {
+    let clock = std::time::Instant::now();
+    let epsilon = floor(h, warm);
+    let top = warm.iter().copied().fold(0.0, f64::max);
+    let start: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let (found, warm_start_value) = ascent::solve(m, &start, epsilon, settings, progress)?;
+    Ok(EigOptSolve {
+        gap: (found.bound - found.value) / found.value,
+        p: found.p,
+        value: found.value,
+        bound: found.bound,
+        stop: found.stop,
+        method: Method::Ascent,
+        iterations: found.iterations,
+        serious_steps: found.iterations,
+        epsilon,
+        warm_start_value,
+        eigen_solver: "noda",
+        eigen_converged: true,
+        solve_time_s: clock.elapsed().as_secs_f64(),
+    })
 }
 
 /// [`optimal_p`] by [`ipm`]; the value is λ_min(Q(p)) of the returned p by a dense
