@@ -156,3 +156,70 @@ fn a_failing_subproblem_still_returns_a_certified_point() {
     let check = spectra::spectrum(&m, &s.p).unwrap().lambda_min;
     assert!((check - s.value).abs() <= 1e-12 * check.abs().max(1.0));
 }
+
+/// The large-n method (the L-BFGS ascent with Noda's oracle) against the interior-point
+/// method on a sparse graph of a few hundred followers: the ascent reaches the relative gap
+/// 1e-4 (the target) on its own; its value is at most its bound; each method's
+/// value is at most the other's bound (both bounds are certified upper bounds on f*, both
+/// values λ_min of a feasible P; allowance 1e-12 relative for the rounding of a bound, a
+/// sum of n products of O(1) numbers); and the values agree to the two gaps. The
+/// interior-point method runs to gap 1e-6 or 200 steps (on rings it converges slowly;
+/// whatever it reaches is certified, so the comparison holds).
+fn ascent_agrees_with_the_interior_point_method(t: &Topology) {
+    let (m, h, warm) = setup(t);
+    let reference = Settings {
+        gap_tolerance: 1e-6,
+        max_iterations: 200,
+        max_seconds: 30.0,
+    };
+    let ipm =
+        eigopt::optimal_p_by(Method::InteriorPoint, &m, &h, &warm, reference, |_| {}).unwrap();
+    let settings = Settings {
+        gap_tolerance: 1e-4,
+        max_iterations: 1000,
+        max_seconds: 60.0,
+    };
+    let s = eigopt::optimal_p_by(Method::Ascent, &m, &h, &warm, settings, |_| {}).unwrap();
+    assert_eq!(s.method, Method::Ascent);
+    assert_eq!(s.stop, Stop::Gap, "gap {}", s.gap);
+    assert!(s.gap <= 1e-4 && s.gap >= -1e-12, "gap {}", s.gap);
+    assert!(s.value >= s.warm_start_value && s.value > 0.0);
+    assert!(s.p.iter().all(|&p| p >= s.epsilon && p <= 1.0));
+    // The value is that of the reported P: recomputed by a dense eigensolver, the
+    // ascent's (Noda's lower end, 1e-8 relative) is never above it.
+    let check = spectra::spectrum(&m, &s.p).unwrap().lambda_min;
+    assert!(s.value <= check * (1.0 + 1e-12) && s.value >= check * (1.0 - 1e-7));
+    assert!(
+        s.value <= ipm.bound * (1.0 + 1e-12),
+        "{} > {}",
+        s.value,
+        ipm.bound
+    );
+    assert!(
+        ipm.value <= s.bound * (1.0 + 1e-12),
+        "{} > {}",
+        ipm.value,
+        s.bound
+    );
+    assert!((s.value - ipm.value).abs() <= (1e-4 + ipm.gap.max(0.0)) * ipm.value);
+}
+
+#[test]
+fn ascent_on_the_benchmark_family() {
+    ascent_agrees_with_the_interior_point_method(&spanning_tree_digraph(300, 5, 1));
+}
+
+#[test]
+fn ascent_on_a_directed_ring() {
+    ascent_agrees_with_the_interior_point_method(&Family::Ring.topology(300, 0));
+}
+
+#[test]
+fn ascent_on_a_random_sparse_digraph() {
+    ascent_agrees_with_the_interior_point_method(&random_sparse_digraph(300, 4, 1));
+}
+
+#[test]
+fn ascent_on_a_directed_path() {
+    ascent_agrees_with_the_interior_point_method(&Family::Path.topology(200, 0));
+}

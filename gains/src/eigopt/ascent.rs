@@ -112,7 +112,7 @@ fn direction(point: &Point, memory: &[(Vec<f64>, Vec<f64>)], epsilon: f64) -> Ve
             .map(|(&x, &f)| if f { x } else { 0.0 })
             .collect()
     };
-    let mut q = mask(&point.g);
+    let mut q = mask(&log_gradient(point));
     let pairs: Vec<(Vec<f64>, Vec<f64>, f64)> = memory
         .iter()
         .filter_map(|(s, y)| {
@@ -130,7 +130,9 @@ fn direction(point: &Point, memory: &[(Vec<f64>, Vec<f64>)], epsilon: f64) -> Ve
     let gamma = match pairs.last() {
         Some((_, y, rho)) => 1.0 / (rho * dot(y, y)),
         None => {
-            let top = point.g.iter().fold(0.0_f64, |x, g| x.max(g.abs()));
+            let top = log_gradient(point)
+                .iter()
+                .fold(0.0_f64, |x, g| x.max(g.abs()));
             FIRST_STEP / top.max(f64::MIN_POSITIVE)
         }
     };
@@ -142,11 +144,17 @@ fn direction(point: &Point, memory: &[(Vec<f64>, Vec<f64>)], epsilon: f64) -> Ve
     mask(&q)
 }
 
-/// p + α d projected onto the box.
+/// ∂f/∂(ln p_i) = p_i g_i: the ascent runs in π = ln p, where the p_i, spread over
+/// orders of magnitude, are equally well scaled.
+fn log_gradient(point: &Point) -> Vec<f64> {
+    point.p.iter().zip(&point.g).map(|(p, g)| p * g).collect()
+}
+
+/// p·exp(α d) projected onto the box.
 fn projected(p: &[f64], d: &[f64], alpha: f64, epsilon: f64) -> Vec<f64> {
     p.iter()
         .zip(d)
-        .map(|(p, d)| (p + alpha * d).clamp(epsilon, 1.0))
+        .map(|(p, d)| (p * (alpha * d).exp()).clamp(epsilon, 1.0))
         .collect()
 }
 
@@ -224,7 +232,7 @@ pub(super) fn solve(
             break;
         }
         let mut d = direction(&point, &memory, epsilon);
-        if dot(&d, &point.g) <= 0.0 {
+        if dot(&d, &log_gradient(&point)) <= 0.0 {
             memory.clear();
             d = direction(&point, &memory, epsilon);
         }
@@ -242,8 +250,14 @@ pub(super) fn solve(
             break;
         };
         let rise = next.rayleigh - point.rayleigh;
-        let s: Vec<f64> = next.p.iter().zip(&point.p).map(|(a, b)| a - b).collect();
-        let y: Vec<f64> = point.g.iter().zip(&next.g).map(|(a, b)| a - b).collect();
+        let s: Vec<f64> = next
+            .p
+            .iter()
+            .zip(&point.p)
+            .map(|(a, b)| (a / b).ln())
+            .collect();
+        let (old, new) = (log_gradient(&point), log_gradient(&next));
+        let y: Vec<f64> = old.iter().zip(&new).map(|(a, b)| a - b).collect();
         if memory.len() == MEMORY {
             memory.remove(0);
         }
