@@ -1,6 +1,9 @@
 //! The large-n method: projected quasi-Newton (L-BFGS) ascent on f(p) = λ_min(Q(p)) over
-//! the box ε ≤ p_i ≤ 1, with Noda's iteration as the eigen-oracle, warm-started from the
-//! previous eigenvector.
+//! the box ε ≤ p_i ≤ 1, in the variables π_i = ln p_i (the p_i spread over orders of
+//! magnitude; the log scaling cut the iterations 3–4 times at n = 300), with Noda's
+//! iteration as the eigen-oracle, warm-started from the previous eigenvector. Each
+//! iteration costs one oracle call per line-search trial (usually one): O(nnz) per inner
+//! solve, O(n) memory per L-BFGS pair.
 //!
 //! # Why f is smooth here
 //! For p > 0, Q(p) = P(L+B) + (L+B)ᵀP is a symmetric Z-matrix (Q_ik = p_i m_ik + p_k m_ki

@@ -1,6 +1,9 @@
-//! The best positive diagonal P at scale: a proximal spectral bundle method (C. Helmberg and
-//! F. Rendl, "A spectral bundle method for semidefinite programming", SIAM J. Optim. 10
-//! (2000) 673–696) for
+//! The best positive diagonal P at scale, by three methods: the dense interior-point method
+//! (`ipm`, n ≤ [`IPM_LIMIT`]), the projected L-BFGS ascent with Noda's eigen-oracle
+//! (`ascent`, above; its certificate and why f is smooth there are in its docs) and a
+//! proximal spectral bundle method (C. Helmberg and F. Rendl, "A spectral bundle method
+//! for semidefinite programming", SIAM J. Optim. 10 (2000) 673–696; kept as a
+//! cross-check: at n = 10,000 it ended at relative gap 8.9 after 120 s) for
 //!
 //! f* = max { f(p) = λ_min(Q(p)) : ε ≤ p_i ≤ 1 },  Q(p) = P(L+B) + (L+B)ᵀP = Σ_i p_i A_i,
 //!
@@ -78,7 +81,7 @@ pub enum Method {
     /// The spectral bundle method (kept as a cross-check; [`Method::Ascent`] replaces it
     /// above [`IPM_LIMIT`]).
     Bundle,
-    /// Projected L-BFGS ascent with Noda's eigen-oracle (larger n, [`ascent`]).
+    /// Projected L-BFGS ascent with Noda's eigen-oracle (n above [`IPM_LIMIT`]).
     Ascent,
 }
 

@@ -16,11 +16,12 @@ pub struct Settings {
 }
 
 impl Default for Settings {
-    /// Relative gap 10⁻⁶, at most 300 iterations and 10 s.
+    /// Relative gap 10⁻⁶, at most 5,000 iterations and 10 s (the time limit is the usual
+    /// stop: the ascent at n = 10,000 needs several hundred iterations of ~0.1 s each).
     fn default() -> Self {
         Settings {
             gap_tolerance: 1e-6,
-            max_iterations: 300,
+            max_iterations: 5000,
             max_seconds: 10.0,
         }
     }
@@ -50,7 +51,7 @@ impl Progress {
 pub enum Stop {
     /// The relative gap reached the tolerance.
     Gap,
-    /// [`Settings::max_iterations`] subproblems were solved.
+    /// [`Settings::max_iterations`] iterations were made.
     IterationLimit,
     /// [`Settings::max_seconds`] passed.
     TimeLimit,
