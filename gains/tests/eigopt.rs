@@ -122,7 +122,7 @@ fn an_early_stop_is_certified_and_no_worse_than_the_warm_start() {
     let reference = sdp::optimal_p(&m, eigopt::floor(&h, &warm))
         .unwrap()
         .t_solver;
-    for method in [Method::InteriorPoint, Method::Bundle] {
+    for method in [Method::InteriorPoint, Method::Bundle, Method::Ascent] {
         let mut seen = Vec::new();
         let s = eigopt::optimal_p_by(method, &m, &h, &warm, settings, |p| seen.push(*p)).unwrap();
         assert_eq!(s.iterations, 3);
