@@ -4,12 +4,12 @@
 //! not to its schema (every object of the schemas has `additionalProperties: false` where
 //! the type has `deny_unknown_fields`) fails here.
 //!
-//! The checker implements the subset of JSON Schema 2020-12 that schemas/ uses (`type`,
-//! `properties`, `required`, `additionalProperties`, `items`, `minItems`, `maxItems`,
-//! `enum`, `const`, `oneOf`, `$ref` into `$defs`, `minimum`, `maximum`, `exclusiveMinimum`), and
-//! refuses any other keyword, so a schema that starts using one cannot pass unchecked.
-
-use std::path::{Path, PathBuf};
+//! Sweep specs: every example spec validates and expands, and the specs the CLI refuses for
+//! their shape fail the schema too (the specs of the sweep tests are validated where they
+//! are used, `sweep_expand.rs` and `sweep_cli.rs`).
+//!
+//! The checker (`common/json_schema.rs`) implements the subset of JSON Schema 2020-12 that
+//! schemas/ uses and refuses any other keyword.
 
 use elsync::gains_report::{report, GainsRequest, GraphInput, PSelection};
 use elsync::integrate::switched::Switched;
@@ -19,168 +19,9 @@ use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
 use serde_json::Value;
 
-const KNOWN: [&str; 20] = [
-    "$schema",
-    "default",
-    "$id",
-    "$defs",
-    "title",
-    "description",
-    "type",
-    "properties",
-    "required",
-    "additionalProperties",
-    "items",
-    "minItems",
-    "maxItems",
-    "enum",
-    "const",
-    "oneOf",
-    "$ref",
-    "minimum",
-    "maximum",
-    "exclusiveMinimum",
-];
+mod common;
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn read(path: &str) -> Value {
-    let text = std::fs::read_to_string(root().join(path)).unwrap();
-    serde_json::from_str(&text).unwrap()
-}
-
-/// The problems of `v` against `schema` (empty if it validates), each with its JSON path.
-fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String> {
-    let s = schema.as_object().expect("a schema is an object");
-    if let Some(k) = s.keys().find(|k| !KNOWN.contains(&k.as_str())) {
-        return vec![format!(
-            "{path}: schema keyword `{k}` is not checked by this test"
-        )];
-    }
-    if let Some(r) = s.get("$ref") {
-        let name = r
-            .as_str()
-            .unwrap()
-            .strip_prefix("#/$defs/")
-            .expect("a $defs ref");
-        return check(root, &root["$defs"][name], v, path);
-    }
-    let mut problems = Vec::new();
-    if let Some(t) = s.get("type") {
-        let types: Vec<&str> = match t {
-            Value::Array(a) => a.iter().map(|x| x.as_str().unwrap()).collect(),
-            t => vec![t.as_str().unwrap()],
-        };
-        let ok = types.iter().any(|t| match *t {
-            "object" => v.is_object(),
-            "array" => v.is_array(),
-            "string" => v.is_string(),
-            "number" => v.is_number(),
-            "integer" => v.is_u64() || v.is_i64(),
-            "boolean" => v.is_boolean(),
-            "null" => v.is_null(),
-            other => panic!("unknown type {other}"),
-        });
-        if !ok {
-            return vec![format!("{path}: expected {t}, got {v}")];
-        }
-    }
-    if let Some(c) = s.get("const") {
-        if c != v {
-            problems.push(format!("{path}: expected {c}, got {v}"));
-        }
-    }
-    if let Some(Value::Array(e)) = s.get("enum") {
-        if !e.contains(v) {
-            problems.push(format!("{path}: {v} not in {e:?}"));
-        }
-    }
-    if let (Some(x), Some(min)) = (v.as_f64(), s.get("minimum").and_then(Value::as_f64)) {
-        if x < min {
-            problems.push(format!("{path}: {x} < {min}"));
-        }
-    }
-    if let (Some(x), Some(max)) = (v.as_f64(), s.get("maximum").and_then(Value::as_f64)) {
-        if x > max {
-            problems.push(format!("{path}: {x} > {max}"));
-        }
-    }
-    if let (Some(x), Some(min)) = (
-        v.as_f64(),
-        s.get("exclusiveMinimum").and_then(Value::as_f64),
-    ) {
-        if x <= min {
-            problems.push(format!("{path}: {x} <= {min}"));
-        }
-    }
-    if let Some(Value::Array(options)) = s.get("oneOf") {
-        let matching = options
-            .iter()
-            .filter(|o| check(root, o, v, path).is_empty())
-            .count();
-        if matching != 1 {
-            problems.push(format!("{path}: {matching} of oneOf's options match {v}"));
-        }
-    }
-    if let Value::Object(obj) = v {
-        let props = s.get("properties").and_then(Value::as_object);
-        for r in s
-            .get("required")
-            .and_then(Value::as_array)
-            .into_iter()
-            .flatten()
-        {
-            if !obj.contains_key(r.as_str().unwrap()) {
-                problems.push(format!("{path}: missing required `{r}`"));
-            }
-        }
-        for (k, x) in obj {
-            let sub = format!("{path}/{k}");
-            match (props.and_then(|p| p.get(k)), s.get("additionalProperties")) {
-                (Some(p), _) => problems.extend(check(root, p, x, &sub)),
-                (None, Some(Value::Bool(false))) => {
-                    problems.push(format!("{sub}: not in the schema"));
-                }
-                (None, Some(extra @ Value::Object(_))) => {
-                    problems.extend(check(root, extra, x, &sub));
-                }
-                (None, _) => {}
-            }
-        }
-    }
-    if let Value::Array(items) = v {
-        let len = items.len() as u64;
-        if s.get("minItems")
-            .and_then(Value::as_u64)
-            .is_some_and(|m| len < m)
-        {
-            problems.push(format!("{path}: fewer than minItems"));
-        }
-        if s.get("maxItems")
-            .and_then(Value::as_u64)
-            .is_some_and(|m| len > m)
-        {
-            problems.push(format!("{path}: more than maxItems"));
-        }
-        if let Some(item) = s.get("items") {
-            for (k, x) in items.iter().enumerate() {
-                problems.extend(check(root, item, x, &format!("{path}/{k}")));
-            }
-        }
-    }
-    problems
-}
-
-fn assert_valid(schema_file: &str, v: &Value, what: &str) {
-    let schema = read(schema_file);
-    let problems = check(&schema, &schema, v, "");
-    assert!(
-        problems.is_empty(),
-        "{what} against {schema_file}: {problems:#?}"
-    );
-}
+use common::json_schema::{assert_valid, check, read};
 
 /// A scenario serialised from the Rust types.
 fn json(s: &Scenario) -> Value {
@@ -334,4 +175,58 @@ fn schema_and_validation_agree_on_the_initial_state_limit() {
     };
     assert!(!check(&schema, &schema, &json(&s), "").is_empty());
     assert!(s.prepare().is_err());
+}
+
+#[test]
+fn every_example_sweep_spec_validates_and_expands() {
+    let dir = common::json_schema::root().join("examples");
+    let mut found = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        if !(name.starts_with("sweep") && name.ends_with(".json")) {
+            continue;
+        }
+        found += 1;
+        assert_valid("schemas/sweep.schema.json", &read(&format!("examples/{name}")), &name);
+        elsync::sweep::expand::Expansion::read(&path).unwrap();
+    }
+    assert!(found >= 1, "no examples/sweep*.json");
+}
+
+/// Specs refused for their shape (not for a value only the code can judge, such as a log
+/// range through 0 or two axes on one field): the schema refuses them as well.
+#[test]
+fn specs_refused_for_their_shape_fail_the_schema() {
+    let axis = serde_json::json!({"path": "gains.kc2", "values": [1]});
+    for spec in [
+        serde_json::json!([]),
+        serde_json::json!({}),
+        serde_json::json!({"axes": []}),
+        serde_json::json!({"axes": [axis], "sed": 1}),
+        serde_json::json!({"axes": [{"path": "gains.kc2"}]}),
+        serde_json::json!({"axes": [{"path": "gains.kc2", "values": [1], "range": {"low": 0, "high": 1}}]}),
+        serde_json::json!({"axes": [{"path": "gains.kc2", "values": []}]}),
+        serde_json::json!({"axes": [{"path": "gains.kc2", "range": {"low": 0, "high": 1, "count": 0}}]}),
+        serde_json::json!({"axes": [axis], "sampling": {"kind": "grid", "cells": 3}}),
+        serde_json::json!({"axes": [axis], "sampling": {"kind": "list", "cells": 3}}),
+        serde_json::json!({"axes": [axis], "sampling": {"kind": "random"}}),
+        serde_json::json!({"axes": [axis], "sampling": {"kind": "random", "cells": 0}}),
+        serde_json::json!({"axes": [axis], "budget": {"steps": 0}}),
+        serde_json::json!({"axes": [axis], "budget": {"seconds": 0}}),
+        serde_json::json!({"axes": [axis], "budget": {"minutes": 1}}),
+        serde_json::json!({"axes": [{"path": "graph", "family": {"kind": "drop_two_edges"}}]}),
+        serde_json::json!({"axes": [{"path": "graph", "family": {"of": {}}}]}),
+    ] {
+        let schema = read("schemas/sweep.schema.json");
+        assert!(
+            !check(&schema, &schema, &spec, "").is_empty(),
+            "the schema takes {spec}"
+        );
+        let refused = elsync::sweep::expand::Expansion::parse(
+            &spec.to_string(),
+            std::path::Path::new("spec.json"),
+        );
+        assert!(refused.is_err(), "the CLI takes {spec}");
+    }
 }

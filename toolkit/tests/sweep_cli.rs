@@ -1,7 +1,10 @@
 //! `elsync sweep` through the binary: exit codes, the output directory, resuming after an
-//! interruption (simulated by a directory that holds only some chunk files, one of them
-//! tampered with to prove it is not rerun), and that a bad cell stops everything before
-//! anything runs.
+//! interruption (simulated by a directory that holds only some chunk files; a tampered chunk
+//! is found and rerun), that a bad cell stops everything before anything runs, and the
+//! findings of a hostile pass (a foreign directory, a closed stdout, a corrupt manifest,
+//! stdin as the spec, error positions inside `base`).
+
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -36,7 +39,10 @@ fn spec() -> Value {
                     {"path": "switching.epsilon", "values": [0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 1.0]}]})
 }
 
+/// Writes a test's spec (which the schema must take: the tests' bad specs are bad in their
+/// values, not their shape).
 fn write_spec(dir: &Path, spec: &Value) -> String {
+    common::json_schema::assert_valid("schemas/sweep.schema.json", spec, "a test's spec");
     let file = dir.join("spec.json");
     std::fs::write(&file, spec.to_string()).unwrap();
     file.to_str().unwrap().to_string()
@@ -81,8 +87,8 @@ fn a_sweep_writes_one_row_per_cell_and_resumes_without_rerunning_done_chunks() {
     assert!(lines[1].starts_with("0,ok,"), "{}", lines[1]);
     assert!(lines[150].starts_with("149,ok,"), "{}", lines[150]);
 
-    // An interrupted run: the first chunk is done (tampered with so that rerunning it would
-    // show), the second was never written, the third is done.
+    // An interrupted run: the first and third chunks are done, the second was never
+    // written; the first's modification time shows it is not rewritten.
     let chunks = part.join("chunks");
     std::fs::create_dir_all(&chunks).unwrap();
     std::fs::copy(
@@ -90,23 +96,26 @@ fn a_sweep_writes_one_row_per_cell_and_resumes_without_rerunning_done_chunks() {
         part.join("sweep-manifest.json"),
     )
     .unwrap();
-    let first = String::from_utf8(read(full.join("chunks/chunk-000000000.json"))).unwrap();
-    assert!(first.contains("[\"ok\"]"), "{first:.200}");
-    let tampered = first.replacen("[\"ok\"]", "[\"ok-resumed\"]", 1);
-    std::fs::write(chunks.join("chunk-000000000.json"), tampered).unwrap();
-    std::fs::copy(
-        full.join("chunks/chunk-000000128.json"),
-        chunks.join("chunk-000000128.json"),
-    )
-    .unwrap();
+    for name in ["chunk-000000000.json", "chunk-000000128.json"] {
+        std::fs::copy(full.join("chunks").join(name), chunks.join(name)).unwrap();
+    }
+    let before = std::fs::metadata(chunks.join("chunk-000000000.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
     let (code, out, err) = elsync(&["sweep", &file, "--out", part.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("150 cells (64 run, 86 already done)"), "{out}");
-    let resumed = String::from_utf8(read(part.join("sweep.csv"))).unwrap();
-    assert!(resumed.lines().nth(1).unwrap().starts_with("0,ok-resumed,"));
     assert_eq!(
-        resumed.replacen("ok-resumed", "ok", 1),
-        csv,
+        std::fs::metadata(chunks.join("chunk-000000000.json"))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        before
+    );
+    assert_eq!(
+        read(part.join("sweep.csv")),
+        csv.as_bytes(),
         "a resumed sweep has the bytes of an uninterrupted one"
     );
     assert_eq!(
@@ -168,7 +177,7 @@ fn bad_input_exits_2_and_writes_nothing() {
     let (code, _, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
     assert_eq!(code, 2, "{err}");
     assert!(
-        err.contains("cell 1 (gains.kc2 = 5.0, switching.epsilon = -0.5)"),
+        err.contains("cell 1 (gains.kc2 = 5, switching.epsilon = -0.5)"),
         "{err}"
     );
     assert!(err.contains("`switching.epsilon`"), "{err}");
@@ -229,5 +238,169 @@ fn a_symlinked_chunks_directory_is_refused() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("symbolic link"), "{err}");
     assert_eq!(std::fs::read_dir(&outside).unwrap().count(), 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A chunk whose values were edited (a NaN, a changed number, a changed status) fails its
+/// check and is rerun, with a warning naming it; the result is the uninterrupted one.
+#[test]
+fn a_tampered_chunk_is_found_and_rerun() {
+    let dir = scratch("tampered");
+    let mut small = spec();
+    small["axes"][1]["values"] = json!([0.1, 0.2, 0.3, 0.4, 0.5]);
+    let file = write_spec(&dir, &small);
+    let out = dir.join("out");
+    let (code, _, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let csv = read(out.join("sweep.csv"));
+    let chunk = out.join("chunks/chunk-000000000.json");
+    let original = String::from_utf8(read(chunk.clone())).unwrap();
+    let number = original.find("\"0.").expect("a float in the chunk");
+    let end = number + 1 + original[number + 1..].find('"').unwrap();
+    for tampered in [
+        format!("{}\"NaN\"{}", &original[..number], &original[end + 1..]),
+        format!("{}\"9.{}", &original[..number], &original[number + 3..]),
+        original.replacen("[\"ok\"]", "[\"ok-forged\"]", 1),
+    ] {
+        std::fs::write(&chunk, &tampered).unwrap();
+        let (code, out_text, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out_text.contains("(64 run, 11 already done)"), "{out_text}");
+        assert!(
+            err.contains("chunk chunk-000000000.json failed its check"),
+            "{err}"
+        );
+        assert_eq!(read(out.join("sweep.csv")), csv);
+        assert_eq!(read(chunk.clone()), original.as_bytes());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A directory with files but no manifest is not a sweep's: refused, its files untouched.
+#[test]
+fn a_foreign_directory_is_refused_and_left_as_it_was() {
+    let dir = scratch("foreign");
+    let file = write_spec(&dir, &tiny());
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("sweep.csv"), "precious\n").unwrap();
+    let (code, _, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no sweep-manifest.json"), "{err}");
+    assert_eq!(read(out.join("sweep.csv")), b"precious\n");
+    assert_eq!(std::fs::read_dir(&out).unwrap().count(), 1);
+    // An empty directory is fine.
+    let empty = dir.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (code, _, err) = elsync(&["sweep", &file, "--out", empty.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A manifest that does not parse is named corrupt, with its line and column.
+#[test]
+fn a_corrupt_manifest_is_named_corrupt() {
+    let dir = scratch("corrupt");
+    let file = write_spec(&dir, &tiny());
+    let out = dir.join("out");
+    let (code, _, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::write(out.join("sweep-manifest.json"), "{\n  \"format\": ,").unwrap();
+    let (code, _, err) = elsync(&["sweep", &file, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("sweep-manifest.json:2:13: corrupt sweep manifest"),
+        "{err}"
+    );
+    assert!(!err.contains("another sweep"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// 2 cells of 10 RK4 steps.
+fn tiny() -> Value {
+    let mut small = spec();
+    small["axes"][0]["range"]["count"] = json!(2);
+    small["axes"][1]["values"] = json!([0.1]);
+    small
+}
+
+/// A closed stdout is an error (exit 1, a message), not a silent success; `> /dev/null`
+/// is not.
+#[test]
+fn a_closed_stdout_is_an_error() {
+    let dir = scratch("closed");
+    let file = write_spec(&dir, &tiny());
+    for (redirect, want) in [(">&-", 1), (">/dev/null", 0)] {
+        let out = Command::new("sh")
+            .arg("-c")
+            .arg(format!("exec \"$0\" sweep \"$1\" {redirect}"))
+            .arg(env!("CARGO_BIN_EXE_elsync"))
+            .arg(&file)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(want), "{redirect}: {err}");
+        if want == 1 {
+            assert!(err.contains("stdout: closed"), "{err}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `-` reads the spec from stdin; a spec that is not an object says what a spec is; an
+/// error inside `base` is at its line and column in the file; nothing is printed before
+/// the run when stderr is not a terminal.
+#[test]
+fn stdin_specs_and_error_positions() {
+    use std::io::Write as _;
+    let run_stdin = |text: &str| {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_elsync"))
+            .args(["sweep", "-"])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(text.as_bytes())
+            .unwrap();
+        let out = child.wait_with_output().unwrap();
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, out, err) = run_stdin(&tiny().to_string());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 3);
+    assert_eq!(err, "", "no plan or progress on a pipe");
+    let (code, _, err) = run_stdin("  []");
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("<stdin>:1:3: a sweep spec must be a JSON object with `axes`"),
+        "{err}"
+    );
+    let dir = scratch("positions");
+    let file = dir.join("spec.json");
+    std::fs::write(
+        &file,
+        "{\"axes\": [{\"path\": \"gains.kc2\", \"values\": [1]}],\n \"base\": {\"horizon\": 1,\n   \"horizn\": 1}}",
+    )
+    .unwrap();
+    let (code, _, err) = elsync(&["sweep", file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("spec.json:3:11: unknown field `horizn`"), "{err}");
+    std::fs::write(
+        &file,
+        "{\"base\": {\"horizon\": [1]}, \"axes\": [{\"path\": \"gains.kc2\", \"values\": [1]}]}",
+    )
+    .unwrap();
+    let (code, _, err) = elsync(&["sweep", file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("spec.json:1:23: invalid type"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

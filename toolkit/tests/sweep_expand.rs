@@ -1,11 +1,15 @@
 //! Sweep specs: how many cells each sampling makes, that cell k is the same scenario however
-//! it is reached, the samples' distributions (Latin hypercube strata), and that a bad spec
-//! or a bad cell is named (index, parameters, field) before anything runs.
+//! it is reached, the samples' distributions (Latin hypercube strata), that a bad spec or a
+//! bad cell is named (index, parameters, field) before anything runs, generated graph
+//! families, the budget, and that the table's columns depend on the spec alone.
 
 use std::path::Path;
 
+mod common;
+
 use elsync::sweep::expand::Expansion;
 use elsync::sweep::spec::SweepSpec;
+use elsync::sweep::row::Datum;
 use elsync::sweep::SweepError;
 use serde_json::{json, Value};
 
@@ -15,9 +19,11 @@ fn base() -> Value {
            "output": {"csv_interval": 0.01}})
 }
 
+/// The expansion of `spec`; a spec that expands must validate against the schema.
 fn expansion(spec: Value) -> Result<Expansion, SweepError> {
-    let spec = SweepSpec::parse(&spec.to_string(), Path::new("spec.json"))?;
-    Expansion::new(spec, Path::new("spec.json"))
+    let e = Expansion::parse(&spec.to_string(), Path::new("spec.json"))?;
+    common::json_schema::assert_valid("schemas/sweep.schema.json", &spec, "a test's spec");
+    Ok(e)
 }
 
 fn value(e: &Expansion, k: usize) -> Vec<Value> {
@@ -41,7 +47,7 @@ fn a_grid_is_the_product_with_the_first_axis_slowest() {
     assert!((mid - 100.0).abs() < 1e-12 * 100.0, "{mid}");
     assert_eq!(value(&e, 23), [json!(1000.0), json!(0.1), json!(4)]);
     let cell = e.cell(5).unwrap();
-    let s = cell.prepared.scenario();
+    let s = cell.prepared().unwrap().scenario();
     assert_eq!(s.gains.kc2, 10.0);
     assert_eq!(
         s.switching,
@@ -123,7 +129,7 @@ fn per_cell_seeds_differ_between_cells_and_depend_on_the_spec_seed_only() {
         json!({"base": base(), "seed": seed, "per_cell_seeds": true,
                "axes": [{"path": "gains.kc2", "values": [10, 20, 30, 40]}]})
     };
-    let seed_of = |e: &Expansion, k: usize| match e.cell(k).unwrap().prepared.scenario().initial {
+    let seed_of = |e: &Expansion, k: usize| match e.cell(k).unwrap().prepared().unwrap().scenario().initial {
         elsync::sim::scenario::Initial::RandomX { seed, .. } => seed,
         _ => unreachable!("the base is random_x"),
     };
@@ -154,8 +160,8 @@ fn per_follower_robots_leader_parameters_and_graphs_are_axes() {
     .unwrap();
     assert_eq!(e.len(), 4);
     let cell = e.cell(3).unwrap();
-    let s = cell.prepared.scenario();
-    assert_eq!(cell.prepared.checked().ids, ["1", "2", "3"]);
+    let s = cell.prepared().unwrap().scenario();
+    assert_eq!(cell.prepared().unwrap().checked().ids, ["1", "2", "3"]);
     assert_eq!(s.robots["2"].m2, 1.4);
     assert_eq!(
         s.robots["2"].m1, s.robot.m1,
@@ -174,7 +180,7 @@ fn the_first_bad_cell_is_named_with_its_index_parameters_and_field() {
     let text = err.to_string();
     assert!(matches!(err, SweepError::Cell { index: 1, .. }), "{err:?}");
     assert!(
-        text.contains("cell 1 (gains.kc2 = 10, switching.epsilon = 0.0)"),
+        text.contains("cell 1 (gains.kc2 = 10, switching.epsilon = 0)"),
         "{text}"
     );
     assert!(text.contains("`switching.epsilon`"), "{text}");
@@ -222,7 +228,36 @@ fn bad_specs_name_the_spec_field() {
         ),
         (
             json!({"sampling": {"kind": "random", "cells": 0}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
-            "`sampling`",
+            "`sampling.cells`: must be between 1 and 100000000, got 0",
+        ),
+        (
+            json!({"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 100000}},
+                            {"path": "gains.kc1", "range": {"low": 1, "high": 2, "count": 2000}}]}),
+            "a grid of 100000 (axes[0]) × 2000 (axes[1]) = 200000000 cells is more than the limit of 100000000",
+        ),
+        (
+            json!({"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 1}}]}),
+            "`axes[0].range.count`: count 1 is one point, but low 1 ≠ high 2",
+        ),
+        (
+            json!({"axes": [{"path": "gains.kc2", "range": {"low": -1e308, "high": -1e307, "count": 2, "scale": "log"}}]}),
+            "a log range needs low > 0, got -1e308",
+        ),
+        (
+            json!({"axes": [{"path": "gains.kc2", "family": {"kind": "drop_one_edge"}}]}),
+            "`axes[0].family`: a graph family varies `graph`",
+        ),
+        (
+            json!({"axes": [{"path": "graph", "values": [1], "family": {"kind": "drop_one_edge"}}]}),
+            "exactly one of `values`, `range` and `family`",
+        ),
+        (
+            json!({"budget": {"steps": 0}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
+            "`budget.steps`",
+        ),
+        (
+            json!({"budget": {"seconds": -1}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
+            "`budget.seconds`",
         ),
         (
             json!({"axes": [{"path": "gains..kc2", "values": [1]}]}),
@@ -238,4 +273,122 @@ fn bad_specs_name_the_spec_field() {
     }
     let err = SweepSpec::parse("{\"axes\": [], \"sed\": 1}", Path::new("s.json")).unwrap_err();
     assert!(err.to_string().starts_with("s.json:1:"), "{err}");
+    // `cells` means nothing in a grid or a list: refused, naming it.
+    for kind in ["grid", "list"] {
+        let text = format!("{{\"sampling\": {{\"kind\": \"{kind}\", \"cells\": 3}}, \"axes\": []}}");
+        let err = SweepSpec::parse(&text, Path::new("s.json")).unwrap_err().to_string();
+        assert!(err.contains("`sampling.cells`: a grid or a list takes no `cells`"), "{err}");
+    }
+    let err = SweepSpec::parse("[]", Path::new("s.json")).unwrap_err().to_string();
+    assert!(err.contains("s.json:1:1: a sweep spec must be a JSON object"), "{err}");
+}
+
+const PAPER_EDGES: usize = 5;
+
+#[test]
+fn a_dropped_edge_family_has_one_cell_per_edge_and_rows_for_lost_spanning_trees() {
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "graph", "family": {"kind": "drop_one_edge"}},
+        {"path": "gains.kc2", "values": [10, 40]}]}))
+    .unwrap();
+    assert_eq!(e.len(), PAPER_EDGES * 2);
+    e.check_all().unwrap();
+    let rows = elsync::sweep::run::run_cells(&e, 0..e.len(), || {}).unwrap();
+    let table = elsync::sweep::table::Table::new(e.columns().to_vec(), rows).unwrap();
+    let col = |name: &str| table.columns.iter().position(|c| c == name).unwrap();
+    let text = |r: usize, c: usize| match &table.rows[r][c] {
+        Datum::Text(t) => t.clone(),
+        other => panic!("{other:?}"),
+    };
+    // Only 3→1 can go: the cycle 1→2→4→3 stays reachable from 0→1.
+    let statuses: Vec<String> = (0..e.len()).map(|r| text(r, col("status"))).collect();
+    let ok = [false, false, true, false, false];
+    for (r, status) in statuses.iter().enumerate() {
+        let want = if ok[r / 2] { "ok" } else { "no spanning tree" };
+        assert_eq!(status, want, "row {r}");
+    }
+    assert_eq!(text(4, col("param.graph")), "drop 3->1");
+    assert!(text(0, col("error")).contains("cannot reach follower(s) 1, 2, 3, 4"));
+    assert_eq!(
+        table.rows[0][col("theorem.assessment.kc2_bound")],
+        Datum::Null,
+        "no verdict without a spanning tree"
+    );
+    assert!(matches!(table.rows[4][col("theorem.assessment.kc2_bound")], Datum::Float(_)));
+    // The family can name its own graph (a ring of 3: dropping any edge breaks it).
+    let ring = json!({"leader": 0, "followers": [1, 2, 3], "edges": [
+        {"from": 0, "to": 1}, {"from": 1, "to": 2}, {"from": 2, "to": 3}, {"from": 3, "to": 1}]});
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "graph", "family": {"kind": "drop_one_edge", "of": ring}}]}))
+    .unwrap();
+    assert_eq!(e.len(), 4);
+    assert!(e.cell(3).unwrap().prepared().is_some(), "3→1 is redundant");
+    assert!(e.cell(1).unwrap().prepared().is_none());
+}
+
+#[test]
+fn a_new_follower_family_adds_its_columns() {
+    let e = expansion(json!({"base": base(), "sampling": {"kind": "random", "cells": 3},
+        "axes": [{"path": "graph", "family": {"kind": "add_one_follower"}}]}))
+    .unwrap();
+    assert!(e.columns().iter().any(|c| c == "agents.5.peak_torque"));
+    let cell = e.cell(0).unwrap();
+    assert_eq!(cell.prepared().unwrap().checked().ids, ["1", "2", "3", "4", "5"]);
+    assert!(matches!(&cell.columns[0].1, Datum::Text(t) if t.starts_with("add ")));
+}
+
+/// The columns are a function of the spec: the same whatever the cells' outcomes (all
+/// run, all over budget, diverged), with no column for an absent part as a whole.
+#[test]
+fn the_columns_do_not_depend_on_the_outcomes() {
+    let spec = |budget: usize| {
+        json!({"base": base(), "budget": {"steps": budget},
+               "axes": [{"path": "gains.kc2", "values": [10, 1e6]},
+                        {"path": "initial.scale", "values": [0.5, 1e6]}]})
+    };
+    let mut headers = Vec::new();
+    for budget in [1_000_000, 10] {
+        let e = expansion(spec(budget)).unwrap();
+        let rows = elsync::sweep::run::run_cells(&e, 0..e.len(), || {}).unwrap();
+        let table = elsync::sweep::table::Table::new(e.columns().to_vec(), rows).unwrap();
+        let status = table.column(1).cloned().collect::<Vec<_>>();
+        if budget == 10 {
+            assert!(status.iter().all(|s| *s == Datum::Text("over budget".into())), "{status:?}");
+        } else {
+            assert!(status.contains(&Datum::Text("ok".into())), "{status:?}");
+        }
+        headers.push(table.to_csv().lines().next().unwrap().to_string());
+    }
+    assert_eq!(headers[0], headers[1]);
+    for parent in [",theorem.assessment,", ",theorem.lyapunov,"] {
+        assert!(!headers[0].contains(parent), "{parent}");
+    }
+    assert!(headers[0].contains(",theorem.lyapunov.violations,"));
+}
+
+/// A default budget is always there; a fixed-step cell over it is a row "over budget"
+/// without running, an adaptive one is stopped at the budget's steps.
+#[test]
+fn cells_over_the_budget_are_rows_not_hangs() {
+    let e = expansion(json!({"base": base(), "axes": [{"path": "gains.kc2", "values": [10]}]}))
+        .unwrap();
+    assert_eq!(e.budget().steps, elsync::sweep::spec::DEFAULT_BUDGET_STEPS);
+    assert!(e.plan().contains("1 cells (a grid of 1)"), "{}", e.plan());
+    let over = |spec: Value| {
+        let e = expansion(spec).unwrap();
+        let rows = elsync::sweep::run::run_cells(&e, 0..1, || {}).unwrap();
+        rows[0].columns.clone()
+    };
+    // RK4 at 1 ns over 0.05 s: 5e7 steps, more than the default 1e6.
+    let mut fine = base();
+    fine["mode"]["integrator"]["dt"] = json!(1e-9);
+    let row = over(json!({"base": fine, "axes": [{"path": "gains.kc2", "values": [10]}]}));
+    assert_eq!(row[1].1, Datum::Text("over budget".into()));
+    assert!(matches!(&row[2].1, Datum::Text(t) if t.contains("needs 50000000 fixed steps")));
+    let tight = json!({"horizon": 0.05, "mode": {"kind": "continuous",
+        "integrator": {"kind": "dopri5", "rtol": 1e-12, "atol": 1e-14}}});
+    let row = over(json!({"base": tight, "budget": {"steps": 5},
+        "axes": [{"path": "gains.kc2", "values": [10]}]}));
+    assert_eq!(row[1].1, Datum::Text("over budget".into()));
+    assert!(matches!(&row[2].1, Datum::Text(t) if t.contains("budget of 5 steps")), "{row:?}");
 }

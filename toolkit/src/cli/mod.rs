@@ -48,10 +48,40 @@ pub enum CliError {
 /// [`CliError::Output`] if stdout cannot be written for another reason than a closed pipe.
 pub fn print(text: &str) -> Result<(), CliError> {
     use std::io::Write as _;
+    check_stdout()?;
     let mut out = std::io::stdout().lock();
     match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
             Err(CliError::Output(format!("stdout: {e}")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Fails if stdout was closed (`elsync … >&-`). Rust's runtime reopens a closed descriptor
+/// 1 as `/dev/null` (read-write) before `main`, so every write would vanish with success;
+/// that reopened descriptor is recognised on Linux by `/proc/self/fd/1` → `/dev/null` open
+/// read-write (a shell's `> /dev/null` opens it write-only and is not an error). Where
+/// `/proc` cannot be read, stdout is taken to be open.
+///
+/// # Errors
+/// [`CliError::Output`] naming stdout.
+pub fn check_stdout() -> Result<(), CliError> {
+    const O_ACCMODE: u32 = 0o3;
+    const O_RDWR: u32 = 0o2;
+    let target = std::fs::read_link("/proc/self/fd/1").ok();
+    let flags = std::fs::read_to_string("/proc/self/fdinfo/1")
+        .ok()
+        .and_then(|info| {
+            info.lines()
+                .find_map(|l| l.strip_prefix("flags:"))
+                .and_then(|f| u32::from_str_radix(f.trim(), 8).ok())
+        });
+    match (target, flags) {
+        (Some(t), Some(f)) if t == std::path::Path::new("/dev/null") && f & O_ACCMODE == O_RDWR => {
+            Err(CliError::Output(
+                "stdout: closed (nothing could be written)".into(),
+            ))
         }
         _ => Ok(()),
     }

@@ -1,14 +1,14 @@
 //! `elsync sweep SPEC`: checks every cell of a sweep spec, runs them in parallel with a
 //! progress bar on a terminal, and writes the table: with `--out DIR` resumably into DIR
 //! (`sweep.csv`, `sweep.npz`, the chunk files; see [`elsync::sweep::store`]), else as CSV
-//! on stdout.
+//! on stdout. `-` as SPEC reads the spec from stdin.
 
-use std::io::IsTerminal as _;
-use std::path::PathBuf;
+use std::io::{IsTerminal as _, Read as _};
+use std::path::{Path, PathBuf};
 
+use elsync::input::{InputError, MAX_INPUT_BYTES};
 use elsync::sweep::expand::Expansion;
-use elsync::sweep::spec::SweepSpec;
-use elsync::sweep::store::Store;
+use elsync::sweep::store::{Progress, Store};
 use elsync::sweep::table::Table;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -17,17 +17,21 @@ use super::CliError;
 /// Arguments of `elsync sweep`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Sweep spec (schemas/sweep.schema.json)
+    /// Sweep spec (schemas/sweep.schema.json); `-` reads it from stdin
     #[arg(value_name = "SPEC")]
     spec: PathBuf,
     /// Output directory (created if needed; a sweep interrupted there resumes where it
-    /// stopped) [default: the CSV on stdout, nothing kept]
+    /// stopped; a directory with other files is refused) [default: the CSV on stdout,
+    /// nothing kept]
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
     /// Worker threads [default: one per core]
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..=1024))]
     jobs: Option<u16>,
 }
+
+/// The name of stdin in messages.
+const STDIN: &str = "<stdin>";
 
 fn progress(cells: usize) -> ProgressBar {
     let target = match std::io::stderr().is_terminal() {
@@ -44,14 +48,41 @@ fn progress(cells: usize) -> ProgressBar {
     bar
 }
 
+/// The spec named by SPEC: a file, or stdin for `-` (at most [`MAX_INPUT_BYTES`]).
+fn expansion(spec: &Path) -> Result<Expansion, CliError> {
+    if spec != Path::new("-") {
+        return Ok(Expansion::read(spec)?);
+    }
+    let file = Path::new(STDIN);
+    let mut text = String::new();
+    std::io::stdin()
+        .take(MAX_INPUT_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(|source| InputError::Read {
+            file: file.to_path_buf(),
+            source,
+        })
+        .map_err(elsync::sweep::SweepError::from)?;
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        let too_large = InputError::TooLarge {
+            file: file.to_path_buf(),
+        };
+        return Err(elsync::sweep::SweepError::from(too_large).into());
+    }
+    Ok(Expansion::parse(&text, file)?)
+}
+
 /// Runs `elsync sweep`.
 ///
 /// # Errors
 /// [`CliError::Sweep`]: exit 2 for a bad spec, a bad cell (nothing runs) or an unusable
-/// `--out`, 1 for an internal failure.
+/// `--out`, 1 for an internal failure or a closed stdout.
 pub fn run(args: &Args) -> Result<(), CliError> {
-    let spec = SweepSpec::read(&args.spec)?;
-    let expansion = Expansion::new(spec, &args.spec)?;
+    super::check_stdout()?;
+    let expansion = expansion(&args.spec)?;
+    if std::io::stderr().is_terminal() {
+        eprintln!("{}", expansion.plan());
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.map_or(0, usize::from))
         .build()
@@ -71,10 +102,14 @@ fn run_in_pool(args: &Args, expansion: &Expansion) -> Result<(), CliError> {
             store.run(expansion, on_resumed, || bar.inc(1))
         }),
         None => elsync::sweep::run::run_cells(expansion, 0..expansion.len(), || bar.inc(1))
-            .map(|rows| (Table::new(rows), Default::default())),
+            .and_then(|rows| Table::new(expansion.columns().to_vec(), rows))
+            .map(|table| (table, Progress::default())),
     };
     bar.finish_and_clear();
-    let (table, progress): (Table, elsync::sweep::store::Progress) = result?;
+    let (table, progress) = result?;
+    for (file, why) in &progress.rejected {
+        eprintln!("warning: chunk {file} failed its check ({why}); its cells were run again");
+    }
     match &args.out {
         Some(dir) => super::print(&format!(
             "{} cells ({} run, {} already done): wrote {} and {}\n",

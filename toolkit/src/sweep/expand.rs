@@ -18,7 +18,10 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use super::error::SweepError;
+use super::number::{json_number, shortest};
+use super::row::Datum;
 use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
+use crate::input::InputError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError};
 
 /// A spec with its base scenario prepared: expands any cell on demand.
@@ -31,6 +34,7 @@ pub struct Expansion {
     base: Prepared,
     strata: Vec<Vec<u32>>,
     by_graph: Mutex<HashMap<String, Prepared>>,
+    columns: Vec<String>,
 }
 
 /// One cell, ready to run.
@@ -40,8 +44,48 @@ pub struct Cell {
     pub index: usize,
     /// The value of each axis, in the spec's order.
     pub params: Vec<Value>,
+    /// Its parameter columns (`param.<path>`, value): a scalar as it is, another value of a
+    /// `values` axis as its index there, a family's graph as its label.
+    pub columns: Vec<(String, Datum)>,
+    /// What running it means.
+    pub work: Work,
+}
+
+/// What running a cell means.
+#[derive(Debug, Clone)]
+pub enum Work {
     /// Its scenario, checked.
-    pub prepared: Prepared,
+    Run(Prepared),
+    /// Its graph (of a family) has no spanning tree from the leader: a row with that
+    /// verdict (the message), not run. The rest of its scenario was checked with the
+    /// family's original graph.
+    NoSpanningTree(String),
+}
+
+impl Cell {
+    /// Its checked scenario, if it runs.
+    #[must_use]
+    pub fn prepared(&self) -> Option<&Prepared> {
+        match &self.work {
+            Work::Run(p) => Some(p),
+            Work::NoSpanningTree(_) => None,
+        }
+    }
+}
+
+/// An axis's value at one cell: a point of a range, or the index of a value or a graph.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Choice {
+    Point(f64),
+    Pick(usize),
+}
+
+/// Where the spec's `base` is in its file: its text and the line and column it starts at.
+#[derive(Debug, Clone, Copy)]
+struct Origin<'a> {
+    text: &'a str,
+    line: usize,
+    column: usize,
 }
 
 impl Expansion {
@@ -51,18 +95,50 @@ impl Expansion {
     /// [`SweepError::Spec`] for a bad axis or sampling, [`SweepError::Base`] for a bad base
     /// scenario.
     pub fn new(spec: SweepSpec, file: &Path) -> Result<Self, SweepError> {
-        let (axes, cells) = spec.check()?;
-        let base = Scenario::parse(&spec.base.to_string(), file)
+        Self::build(spec, file, None)
+    }
+
+    /// Parses the spec text of `file` and checks it as [`Expansion::new`]; an error inside
+    /// `base` is reported at its line and column in `text`.
+    ///
+    /// # Errors
+    /// As [`SweepSpec::parse`] and [`Expansion::new`].
+    pub fn parse(text: &str, file: &Path) -> Result<Self, SweepError> {
+        let spec = SweepSpec::parse(text, file)?;
+        let origin = super::span::top_level_value(text, "base").map(|r| {
+            let (line, column) = super::span::line_column(text, r.start);
+            Origin {
+                text: &text[r],
+                line,
+                column,
+            }
+        });
+        Self::build(spec, file, origin)
+    }
+
+    /// Reads a spec file and checks it as [`Expansion::parse`].
+    ///
+    /// # Errors
+    /// As [`Expansion::parse`], and [`SweepError::Input`] if the file cannot be read.
+    pub fn read(file: &Path) -> Result<Self, SweepError> {
+        Self::parse(&crate::input::read_text(file)?, file)
+    }
+
+    fn build(spec: SweepSpec, file: &Path, origin: Option<Origin<'_>>) -> Result<Self, SweepError> {
+        let base_text = origin.map_or_else(|| spec.base.to_string(), |o| o.text.to_string());
+        let base = Scenario::parse(&base_text, file)
             .and_then(|s| s.prepare())
-            .map_err(SweepError::Base)?;
+            .map_err(|e| SweepError::Base(shifted(e, origin)))?;
         let base_json = serde_json::to_value(base.scenario())
             .map_err(|e| SweepError::Internal(format!("the base scenario: {e}")))?;
+        let (axes, cells) = spec.check(&base_json["graph"])?;
         let strata = match spec.sampling {
             Sampling::LatinHypercube { .. } => (0..axes.len())
                 .map(|a| permutation(spec.seed, a, cells))
                 .collect(),
             _ => Vec::new(),
         };
+        let columns = columns(&axes, &base_json);
         Ok(Self {
             spec,
             axes,
@@ -71,7 +147,48 @@ impl Expansion {
             base,
             strata,
             by_graph: Mutex::new(HashMap::new()),
+            columns,
         })
+    }
+
+    /// The table's columns, a function of the spec alone: `cell`, `status`, `error`,
+    /// `param.<path>` per axis, then the summary's columns for every follower id of the
+    /// spec's graphs (the base's first, then new ones in axis and value order).
+    #[must_use]
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
+    /// What the sweep will do, before anything is expanded: the cells, how they arise, and
+    /// the work per cell of the base scenario within the budget.
+    #[must_use]
+    pub fn plan(&self) -> String {
+        let sizes: Vec<String> = self
+            .axes
+            .iter()
+            .map(|a| super::spec::axis_len(&a.domain).map_or("·".into(), |n| n.to_string()))
+            .collect();
+        let how = match self.spec.sampling {
+            Sampling::Grid => format!("a grid of {}", sizes.join(" × ")),
+            Sampling::Random { .. } => "a random sample".into(),
+            Sampling::LatinHypercube { .. } => "a Latin hypercube".into(),
+            Sampling::List => "a list".into(),
+        };
+        let budget = self.spec.budget;
+        let steps = match super::budget::fixed_steps(self.base.scenario()) {
+            Some(n) => format!(
+                "{} fixed steps",
+                shortest(n.min(budget.steps as f64 + 1.0))
+            ),
+            None => format!("adaptive steps, at most {}", budget.steps),
+        };
+        format!(
+            "sweep: {} cells ({how}); each cell of the base scenario: {steps}, at most {} s \
+             (budget); total up to {} steps",
+            self.cells,
+            shortest(budget.seconds),
+            shortest(self.cells as f64 * budget.steps as f64),
+        )
     }
 
     /// The spec.
@@ -101,11 +218,20 @@ impl Expansion {
     /// The value of every axis at cell `index` (< [`Self::len`]).
     #[must_use]
     pub fn params(&self, index: usize) -> Vec<Value> {
+        self.axes
+            .iter()
+            .zip(self.choices(index))
+            .map(|(a, c)| value(&a.domain, c))
+            .collect()
+    }
+
+    /// Each axis's choice at cell `index`.
+    fn choices(&self, index: usize) -> Vec<Choice> {
         let mut rng = cell_rng(self.spec.seed, index);
         match self.spec.sampling {
             Sampling::Grid => {
                 let mut rest = index;
-                let mut params: Vec<Value> = self
+                let mut choices: Vec<Choice> = self
                     .axes
                     .iter()
                     .rev()
@@ -113,21 +239,17 @@ impl Expansion {
                         let n = super::spec::axis_len(&a.domain).unwrap_or(1);
                         let (j, r) = (rest % n, rest / n);
                         rest = r;
-                        grid_value(&a.domain, j, n)
+                        grid_choice(&a.domain, j, n)
                     })
                     .collect();
-                params.reverse();
-                params
+                choices.reverse();
+                choices
             }
-            Sampling::List => self
-                .axes
-                .iter()
-                .map(|a| grid_value(&a.domain, index, self.cells))
-                .collect(),
+            Sampling::List => vec![Choice::Pick(index); self.axes.len()],
             Sampling::Random { .. } => self
                 .axes
                 .iter()
-                .map(|a| drawn_value(&a.domain, rng.random::<f64>()))
+                .map(|a| drawn_choice(&a.domain, rng.random::<f64>()))
                 .collect(),
             Sampling::LatinHypercube { .. } => self
                 .axes
@@ -135,49 +257,49 @@ impl Expansion {
                 .zip(&self.strata)
                 .map(|(a, perm)| {
                     let u = (f64::from(perm[index]) + rng.random::<f64>()) / self.cells as f64;
-                    drawn_value(&a.domain, u.min(1.0 - f64::EPSILON / 2.0))
+                    drawn_choice(&a.domain, u.min(1.0 - f64::EPSILON / 2.0))
                 })
                 .collect(),
         }
     }
 
-    /// The parameter columns of a cell: name, value, and the value's index for a values axis.
-    #[must_use]
-    pub fn param_columns(&self, cell: &Cell) -> Vec<super::row::Param> {
+    /// The parameter columns of `choices`.
+    fn param_columns(&self, choices: &[Choice]) -> Vec<(String, Datum)> {
         self.axes
             .iter()
-            .zip(&cell.params)
-            .map(|(a, v)| {
-                let position = match &a.domain {
-                    Domain::Values(values) => values.iter().position(|x| x == v),
-                    Domain::Range(_) => None,
-                };
-                (a.path.to_string(), v.clone(), position)
-            })
+            .zip(choices)
+            .map(|(a, &c)| (format!("param.{}", a.path), datum(&a.domain, c)))
             .collect()
     }
 
-    /// `params` as `path = value` pairs, for messages.
-    fn describe(&self, params: &[Value]) -> String {
+    /// `choices` as `path = value` pairs, for messages.
+    fn describe(&self, choices: &[Choice]) -> String {
         self.axes
             .iter()
-            .zip(params)
-            .map(|(a, v)| format!("{} = {}", a.path, short(v)))
+            .zip(choices)
+            .map(|(a, &c)| format!("{} = {}", a.path, shown(&a.domain, c)))
             .collect::<Vec<_>>()
             .join(", ")
     }
 
-    /// The scenario JSON of cell `index` with its `params`.
-    fn cell_json(&self, index: usize, params: &[Value]) -> Result<Value, SweepError> {
+    /// The scenario JSON of cell `index` with its `params` (an adaptive integrator's
+    /// `max_steps` capped at the budget).
+    fn cell_json(
+        &self,
+        index: usize,
+        params: &[Value],
+        choices: &[Choice],
+    ) -> Result<Value, SweepError> {
         let mut json = self.base_json.clone();
         if self.spec.per_cell_seeds {
             self.seed_cell(index, &mut json);
         }
         for (axis, value) in self.axes.iter().zip(params) {
             axis.path.set(&mut json, value.clone()).map_err(|problem| {
-                self.cell_error(index, params, axis.path.to_string(), problem)
+                self.cell_error(index, choices, axis.path.to_string(), problem)
             })?;
         }
+        super::budget::cap_max_steps(&mut json, self.spec.budget.steps);
         Ok(json)
     }
 
@@ -199,13 +321,13 @@ impl Expansion {
     fn cell_error(
         &self,
         index: usize,
-        params: &[Value],
+        choices: &[Choice],
         field: String,
         problem: String,
     ) -> SweepError {
         SweepError::Cell {
             index,
-            params: self.describe(params),
+            params: self.describe(choices),
             field,
             problem,
         }
@@ -230,26 +352,53 @@ impl Expansion {
     /// # Errors
     /// [`SweepError::Cell`] naming the index, its parameters and the field.
     pub fn cell(&self, index: usize) -> Result<Cell, SweepError> {
+        let choices = self.choices(index);
         let params = self.params(index);
-        let json = self.cell_json(index, &params)?;
+        // A family graph without a spanning tree: the rest is checked with the original.
+        let lost = self.axes.iter().zip(&choices).find_map(|(a, c)| match (&a.domain, c) {
+            (Domain::Family { members, .. }, Choice::Pick(j)) => {
+                members[*j].no_spanning_tree.clone()
+            }
+            _ => None,
+        });
+        let checked: Vec<Value> = self
+            .axes
+            .iter()
+            .zip(&params)
+            .map(|(a, v)| match (&a.domain, &lost) {
+                (Domain::Family { of, .. }, Some(_)) => of.clone(),
+                _ => v.clone(),
+            })
+            .collect();
+        let json = self.cell_json(index, &checked, &choices)?;
         let scenario = Scenario::parse(&json.to_string(), Path::new("")).map_err(|e| {
             let problem = match e {
-                ScenarioError::Input(crate::input::InputError::Json { message, .. }) => message,
+                ScenarioError::Input(InputError::Json { message, .. }) => message,
                 other => other.to_string(),
             };
-            self.cell_error(index, &params, self.culprit(&params), problem)
+            self.cell_error(index, &choices, self.culprit(&checked), problem)
         })?;
         let prepared = self.prepare(scenario).map_err(|e| match e {
             ScenarioError::Invalid { field, problem } => {
-                self.cell_error(index, &params, field, problem)
+                self.cell_error(index, &choices, field, problem)
             }
-            other => self.cell_error(index, &params, "(scenario)".into(), other.to_string()),
+            other => self.cell_error(index, &choices, "(scenario)".into(), other.to_string()),
         })?;
         Ok(Cell {
             index,
             params,
-            prepared,
+            columns: self.param_columns(&choices),
+            work: match lost {
+                Some(why) => Work::NoSpanningTree(why),
+                None => Work::Run(prepared),
+            },
         })
+    }
+
+    /// The budget of every cell.
+    #[must_use]
+    pub fn budget(&self) -> super::spec::Budget {
+        self.spec.budget
     }
 
     /// Prepares `scenario` by varying the base, or the first prepared scenario with its graph.
@@ -308,22 +457,124 @@ fn permutation(seed: u64, axis: usize, cells: usize) -> Vec<u32> {
     perm
 }
 
-/// Point `j` of `n` of a domain: the j-th value, or the j-th of n equally spaced points of
-/// a range (its ends exactly).
-fn grid_value(domain: &Domain, j: usize, n: usize) -> Value {
+/// Point `j` of `n` of a domain: the j-th value or graph, or the j-th of n equally spaced
+/// points of a range (its ends exactly).
+fn grid_choice(domain: &Domain, j: usize, n: usize) -> Choice {
     match domain {
-        Domain::Values(v) => v[j].clone(),
-        Domain::Range(r) if j == 0 => number(r.low),
-        Domain::Range(r) if j + 1 == n => number(r.high),
-        Domain::Range(r) => number(on_scale(r, j as f64 / (n.max(2) - 1) as f64)),
+        Domain::Values(_) | Domain::Family { .. } => Choice::Pick(j),
+        Domain::Range(r) if j == 0 => Choice::Point(r.low),
+        Domain::Range(r) if j + 1 == n => Choice::Point(r.high),
+        Domain::Range(r) => Choice::Point(on_scale(r, j as f64 / (n.max(2) - 1) as f64)),
     }
 }
 
-/// The value at `u` ∈ [0, 1) of a domain: on a range's scale, or the ⌊u·len⌋-th value.
-fn drawn_value(domain: &Domain, u: f64) -> Value {
+/// The choice at `u` ∈ [0, 1) of a domain: on a range's scale, or the ⌊u·len⌋-th value.
+fn drawn_choice(domain: &Domain, u: f64) -> Choice {
     match domain {
-        Domain::Values(v) => v[((u * v.len() as f64) as usize).min(v.len() - 1)].clone(),
-        Domain::Range(r) => number(on_scale(r, u)),
+        Domain::Range(r) => Choice::Point(on_scale(r, u)),
+        other => {
+            let n = super::spec::axis_len(other).unwrap_or(1);
+            Choice::Pick(((u * n as f64) as usize).min(n - 1))
+        }
+    }
+}
+
+/// The value a choice sets.
+fn value(domain: &Domain, c: Choice) -> Value {
+    match (domain, c) {
+        (Domain::Values(v), Choice::Pick(j)) => v[j].clone(),
+        (Domain::Family { members, .. }, Choice::Pick(j)) => members[j].graph.clone(),
+        (_, Choice::Point(x)) => number(x),
+        (Domain::Range(r), Choice::Pick(_)) => number(r.low),
+    }
+}
+
+/// The table's value of a choice.
+fn datum(domain: &Domain, c: Choice) -> Datum {
+    match (domain, c) {
+        (Domain::Values(v), Choice::Pick(j)) => {
+            Datum::from_scalar(&v[j]).unwrap_or(Datum::Int(j as i64))
+        }
+        (Domain::Family { members, .. }, Choice::Pick(j)) => Datum::Text(members[j].label.clone()),
+        (_, Choice::Point(x)) => Datum::Float(x),
+        (Domain::Range(r), Choice::Pick(_)) => Datum::Float(r.low),
+    }
+}
+
+/// A choice for a message: numbers in the one format, a family's graph by its label,
+/// objects and arrays shortened.
+fn shown(domain: &Domain, c: Choice) -> String {
+    match (domain, c) {
+        (Domain::Family { members, .. }, Choice::Pick(j)) => members[j].label.clone(),
+        (_, Choice::Point(x)) => shortest(x),
+        _ => match value(domain, c) {
+            Value::Number(n) => json_number(&n),
+            v => short(&v),
+        },
+    }
+}
+
+/// The columns of a sweep over `axes` from `base` (see [`Expansion::columns`]).
+fn columns(axes: &[CheckedAxis], base: &Value) -> Vec<String> {
+    let mut ids: Vec<String> = Vec::new();
+    let mut add = |graph: &Value| {
+        for id in follower_ids(graph).unwrap_or_default() {
+            if !ids.contains(&id) {
+                ids.push(id);
+            }
+        }
+    };
+    add(&base["graph"]);
+    for axis in axes.iter().filter(|a| a.path.first() == Some("graph")) {
+        let values: Vec<&Value> = match &axis.domain {
+            Domain::Values(v) => v.iter().collect(),
+            Domain::Family { members, .. } => members.iter().map(|m| &m.graph).collect(),
+            Domain::Range(_) => Vec::new(),
+        };
+        for v in values {
+            let mut json = base.clone();
+            if axis.path.set(&mut json, v.clone()).is_ok() {
+                add(&json["graph"]);
+            }
+        }
+    }
+    super::row::LEADING
+        .iter()
+        .map(|c| c.to_string())
+        .chain(axes.iter().map(|a| format!("param.{}", a.path)))
+        .chain(super::row::summary_columns(&ids))
+        .collect()
+}
+
+/// The follower ids of a graph in either format, `None` if it is not one.
+fn follower_ids(graph: &Value) -> Option<Vec<String>> {
+    let file: elsync_gains::GraphFile = serde_json::from_value(graph.clone()).ok()?;
+    let topology = file.into_topology().ok()?;
+    Some(topology.followers.into_iter().map(|id| id.0).collect())
+}
+
+/// A scenario error at a position inside the spec's `base`, moved to its position in the
+/// spec file.
+fn shifted(e: ScenarioError, origin: Option<Origin<'_>>) -> ScenarioError {
+    match (e, origin) {
+        (
+            ScenarioError::Input(InputError::Json {
+                file,
+                line,
+                column,
+                message,
+            }),
+            Some(o),
+        ) => ScenarioError::Input(InputError::Json {
+            file,
+            line: o.line + line - 1,
+            column: match line {
+                1 => o.column + column - 1,
+                _ => column,
+            },
+            message,
+        }),
+        (e, _) => e,
     }
 }
 
@@ -340,7 +591,7 @@ fn number(x: f64) -> Value {
     serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)
 }
 
-/// A value for a message: scalars as they are, objects and arrays shortened.
+/// A value for a message: objects and arrays shortened.
 fn short(v: &Value) -> String {
     let text = v.to_string();
     match text.chars().count() > 40 {

@@ -11,7 +11,11 @@
 //! table (CSV) · columnar (NumPy .npz) · store (resumable output directory, per chunk)
 //! ```
 //!
-//! - [`spec`]: the spec file, its axes and sampling, their checks.
+//! - [`spec`]: the spec file, its axes and sampling, the budget, their checks.
+//! - [`family`]: generated graph families (a dropped link, a new robot).
+//! - [`span`]: where `base` is in the spec file, for error positions.
+//! - [`number`]: the one number format of tables and messages.
+//! - [`budget`]: every cell's work limit (steps, seconds).
 //! - [`path`]: a field path (JSON pointer or dotted) and setting it in the scenario.
 //! - [`expand`]: cells from a spec; every cell checked before anything runs.
 //! - [`run`]: the batch runner.
@@ -21,12 +25,16 @@
 //! - [`error`]: why a sweep cannot be run or written.
 //! - [`store`]: the output directory, one file per chunk of cells, resumable.
 
+pub mod budget;
 pub mod columnar;
 pub mod error;
 pub mod expand;
+pub mod family;
+pub mod number;
 pub mod path;
 pub mod row;
 pub mod run;
+pub mod span;
 pub mod spec;
 pub mod store;
 pub mod table;

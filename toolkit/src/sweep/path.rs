@@ -35,6 +35,12 @@ impl FieldPath {
         Ok(Self { keys })
     }
 
+    /// The first key (`graph` of `graph.edges.0.weight`).
+    #[must_use]
+    pub fn first(&self) -> Option<&str> {
+        self.keys.first().map(String::as_str)
+    }
+
     /// Sets the field in `root` (the whole scenario as JSON) to `value`. A missing or null
     /// object on the way is created: a follower's override `robots.<id>` and `leader.robot`
     /// start as a copy of `robot`, anything else as `{}`. A key that the scenario does not

@@ -1,6 +1,8 @@
 //! One cell's result as a flat row: its index and status, its parameters, and the
 //! [`Summary`] of `elsync simulate --json` flattened to dotted column names
 //! (`agents.<id>.errors.position.tail_max`, `theorem.assessment.kc2_margin`, `stats.steps`).
+//! The columns are a function of the spec alone ([`summary_columns`] of every follower id
+//! the spec's graphs have): a value a run does not have is an empty cell.
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -25,8 +27,9 @@ pub enum Datum {
 }
 
 /// A datum in a chunk file: a float as the text of its shortest round-trip decimal (read
-/// back with Rust's exact parser, so a resumed sweep has the bits of an uninterrupted one),
-/// an integer as a number, text as a one-element array.
+/// back with Rust's exact parser, so a resumed sweep has the bits of an uninterrupted one;
+/// a non-finite float is refused, as no row holds one), an integer as a number, text as a
+/// one-element array.
 #[derive(Serialize, Deserialize)]
 #[serde(untagged)]
 enum Wire {
@@ -50,11 +53,14 @@ impl From<Datum> for Wire {
 }
 
 impl TryFrom<Wire> for Datum {
-    type Error = std::num::ParseFloatError;
+    type Error = String;
 
-    fn try_from(w: Wire) -> Result<Self, Self::Error> {
+    fn try_from(w: Wire) -> Result<Self, String> {
         Ok(match w {
-            Wire::Float(x) => Datum::Float(x.parse()?),
+            Wire::Float(text) => match text.parse::<f64>() {
+                Ok(x) if x.is_finite() => Datum::Float(x),
+                _ => return Err(format!("`{text}` is not a finite number")),
+            },
             Wire::Int(i) => Datum::Int(i),
             Wire::Bool(b) => Datum::Bool(b),
             Wire::Text([t]) => Datum::Text(t),
@@ -102,7 +108,14 @@ pub enum Outcome {
     Diverged(String),
     /// Its integrator or the summary's serialisation failed.
     Failed(String),
+    /// It needed more work than the spec's budget allows (not run, or stopped).
+    OverBudget(String),
+    /// Its graph (of a generated family) has no spanning tree from the leader: not run.
+    NoSpanningTree(String),
 }
+
+/// The statuses of a row, one per [`Outcome`] variant.
+pub const STATUSES: [&str; 5] = ["ok", "diverged", "failed", "over budget", "no spanning tree"];
 
 impl Outcome {
     /// The outcome of a run's result.
@@ -117,32 +130,35 @@ impl Outcome {
             Err(e) => Outcome::Failed(e.to_string()),
         }
     }
+
+    /// Its status and error message.
+    fn status(&self) -> (&'static str, Datum) {
+        let (k, message) = match self {
+            Outcome::Finished(_) => return (STATUSES[0], Datum::Null),
+            Outcome::Diverged(m) => (1, m),
+            Outcome::Failed(m) => (2, m),
+            Outcome::OverBudget(m) => (3, m),
+            Outcome::NoSpanningTree(m) => (4, m),
+        };
+        (STATUSES[k], Datum::Text(message.clone()))
+    }
 }
 
-/// One axis value of a cell: the column's name (the dotted path), the value, and its index
-/// in the axis's list of values (for a values axis).
-pub type Param = (String, Value, Option<usize>);
+/// The columns before the parameters.
+pub const LEADING: [&str; 3] = ["cell", STATUS, "error"];
 
 impl Row {
-    /// The row of cell `index` with its axis values and its run's outcome. A value that is
-    /// not a scalar (a graph) is recorded as its index in the axis's list.
+    /// The row of cell `index` with its parameter columns (`param.<path>`, value) and its
+    /// run's outcome.
     #[must_use]
-    pub fn new(index: usize, params: &[Param], outcome: &Outcome) -> Self {
-        let (status, error) = match outcome {
-            Outcome::Finished(_) => ("ok", Datum::Null),
-            Outcome::Diverged(m) => ("diverged", Datum::Text(m.clone())),
-            Outcome::Failed(m) => ("failed", Datum::Text(m.clone())),
-        };
+    pub fn new(index: usize, params: Vec<(String, Datum)>, outcome: &Outcome) -> Self {
+        let (status, error) = outcome.status();
         let mut columns = vec![
-            ("cell".to_string(), Datum::Int(index as i64)),
-            (STATUS.into(), Datum::Text(status.into())),
-            ("error".into(), error),
+            (LEADING[0].to_string(), Datum::Int(index as i64)),
+            (LEADING[1].into(), Datum::Text(status.into())),
+            (LEADING[2].into(), error),
         ];
-        for (name, value, position) in params {
-            let datum = Datum::from_scalar(value)
-                .unwrap_or_else(|| Datum::Int(position.map_or(-1, |p| p as i64)));
-            columns.push((format!("param.{name}"), datum));
-        }
+        columns.extend(params);
         if let Outcome::Finished(summary) = outcome {
             flatten(summary, String::new(), &mut columns);
         }
@@ -153,6 +169,84 @@ impl Row {
     }
 }
 
+/// The summary's columns for followers `ids`: those of a summary in which every optional
+/// part is present (the theorem's assessment and V_c check, the repaired design's fields),
+/// so that every run's columns are among them. A part that is absent from a run leaves its
+/// columns empty.
+#[must_use]
+pub fn summary_columns(ids: &[String]) -> Vec<String> {
+    let mut columns = Vec::new();
+    let prototype = serde_json::to_value(prototype(ids)).unwrap_or(Value::Null);
+    flatten(&prototype, String::new(), &mut columns);
+    columns.into_iter().map(|(name, _)| name).collect()
+}
+
+/// A summary with every option present (its numbers mean nothing: only its shape is used).
+fn prototype(ids: &[String]) -> Summary {
+    use crate::sim::summary::{AgentSummary, DesignRecord, ErrorStats, REPAIRED_X_ERROR};
+    use crate::sim::theorem::{LyapunovCheck, TheoremCheck};
+    let stats = ErrorStats {
+        final_value: 0.0,
+        peak: 0.0,
+        tail_max: 0.0,
+        decay_rate: Some(0.0),
+        converged: true,
+    };
+    let agents = ids
+        .iter()
+        .map(|id| AgentSummary {
+            id: id.clone(),
+            errors: crate::sim::series::ERROR_NAMES
+                .iter()
+                .map(|name| (name.to_string(), stats))
+                .collect(),
+            peak_torque: 0.0,
+        })
+        .collect();
+    let assessment = elsync_gains::Assessment {
+        kc2_bound: 0.0,
+        kc2_margin: 0.0,
+        varpi_interval: Some((0.0, 0.0)),
+        varpi: Some(0.0),
+        alphas: Some(elsync_gains::Alphas {
+            alpha1: 0.0,
+            alpha2: 0.0,
+            alpha3: 0.0,
+            alpha4: 0.0,
+        }),
+        alpha_bar: Some(0.0),
+        kc3: elsync_gains::analysis::Kc3Condition {
+            zbar0: Some(0.0),
+            satisfied: Some(true),
+        },
+        satisfied: Some(true),
+    };
+    Summary {
+        horizon: 0.0,
+        converged_threshold: 0.0,
+        stats: Default::default(),
+        agents,
+        theorem: TheoremCheck {
+            zbar0: 0.0,
+            p_choice: Some(elsync_gains::PChoice::Lemma2),
+            assessment: Some(assessment),
+            lyapunov: Some(LyapunovCheck {
+                initial: 0.0,
+                final_value: 0.0,
+                intervals: 0,
+                violations: 0,
+                worst_excess: 0.0,
+                worst_time: 0.0,
+            }),
+        },
+        design: DesignRecord::Repaired {
+            gamma: 0.0,
+            gamma_auto: false,
+            saturation: Some(0.0),
+            x_error: REPAIRED_X_ERROR,
+        },
+    }
+}
 /// Appends the scalars of `v` under dotted names; an array of objects with an `id` is keyed
 /// by the ids, any other array by position.
 fn flatten(v: &Value, prefix: String, out: &mut Vec<(String, Datum)>) {

@@ -1,15 +1,22 @@
 //! The batch runner: cells in parallel (rayon, on the current thread pool), one [`Row`] per
 //! cell in index order. A cell's row depends on (spec, index) only, so any split of the
-//! cells into chunks, threads or Dask workers gives the same rows.
+//! cells into chunks, threads or Dask workers gives the same rows (except a cell stopped by
+//! the budget's seconds, which depends on the machine's speed).
 
 use rayon::prelude::*;
 
+use super::budget::{fixed_steps, stopped_by_steps, Deadlines};
 use super::error::SweepError;
-use super::expand::Expansion;
+use super::expand::{Expansion, Work};
+use super::number::shortest;
 use super::row::{Outcome, Row};
+use super::spec::Budget;
+use crate::sim::run::SimulateError;
+use crate::sim::scenario::Prepared;
 
-/// Runs cells `cells` of the sweep; `on_cell` after each finished one. A run that diverges
-/// or whose integrator fails is a row with that status, not an error.
+/// Runs cells `cells` of the sweep; `on_cell` after each finished one. A run that diverges,
+/// whose integrator fails or that exceeds the budget, and a cell whose graph has no
+/// spanning tree, is a row with that status, not an error.
 ///
 /// # Errors
 /// [`SweepError::Cell`] if a cell is invalid (never after [`Expansion::check_all`]).
@@ -18,14 +25,46 @@ pub fn run_cells(
     cells: std::ops::Range<usize>,
     on_cell: impl Fn() + Sync,
 ) -> Result<Vec<Row>, SweepError> {
-    cells
-        .into_par_iter()
-        .map(|index| {
-            let cell = expansion.cell(index)?;
-            let run = crate::sim::run::run(&cell.prepared);
-            let outcome = Outcome::of(run.as_ref().map(|r| &r.summary));
-            on_cell();
-            Ok(Row::new(index, &expansion.param_columns(&cell), &outcome))
-        })
-        .collect()
+    let budget = expansion.budget();
+    Deadlines::watch(&budget, |deadlines| {
+        cells
+            .into_par_iter()
+            .map(|index| {
+                let cell = expansion.cell(index)?;
+                let outcome = match &cell.work {
+                    Work::Run(prepared) => run_one(prepared, &budget, deadlines),
+                    Work::NoSpanningTree(why) => Outcome::NoSpanningTree(why.clone()),
+                };
+                on_cell();
+                Ok(Row::new(index, cell.columns, &outcome))
+            })
+            .collect()
+    })
+}
+
+/// One cell's run within the budget.
+fn run_one(prepared: &Prepared, budget: &Budget, deadlines: &Deadlines) -> Outcome {
+    if let Some(steps) = fixed_steps(prepared.scenario()).filter(|&n| n > budget.steps as f64) {
+        return Outcome::OverBudget(format!(
+            "needs {} fixed steps, more than the budget of {} steps per cell (budget.steps)",
+            shortest(steps),
+            budget.steps
+        ));
+    }
+    let cancel = deadlines.start(budget.seconds);
+    let run = crate::sim::run::run_cancellable(prepared, &cancel);
+    match run.as_ref().map(|r| &r.summary) {
+        Err(SimulateError::Cancelled { t }) => Outcome::OverBudget(format!(
+            "stopped at t = {} s: over the budget of {} s per cell (budget.seconds)",
+            shortest(*t),
+            shortest(budget.seconds)
+        )),
+        Err(SimulateError::Integrator(m)) if stopped_by_steps(m, budget.steps) => {
+            Outcome::OverBudget(format!(
+                "over the budget of {} steps per cell (budget.steps): {m}",
+                budget.steps
+            ))
+        }
+        result => Outcome::of(result),
+    }
 }

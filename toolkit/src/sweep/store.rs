@@ -1,12 +1,21 @@
 //! The output directory of `elsync sweep --out DIR`, resumable:
 //!
 //! - `DIR/sweep-manifest.json`: the spec, the number of cells and the chunk size; a run
-//!   into a directory whose manifest differs is refused (it holds another sweep);
-//! - `DIR/chunks/chunk-<first cell>.json`: the table of [`CHUNK_CELLS`] consecutive cells,
-//!   each written all at once by [`crate::output::write_all`] when its cells are done, so an
-//!   interruption loses at most the chunks in flight; a chunk already there is not rerun;
+//!   into a directory whose manifest differs is refused (it holds another sweep), a
+//!   manifest that does not parse is named corrupt (file:line:column), and a non-empty
+//!   directory without a manifest is refused (its files are not a sweep's: nothing of them
+//!   is overwritten);
+//! - `DIR/chunks/chunk-<first cell>.json`: the table of [`CHUNK_CELLS`] consecutive cells
+//!   and a digest of it and of the manifest (64-bit FNV-1a: it detects corruption and
+//!   edits, it is not a signature), each written all at once by [`crate::output::write_all`]
+//!   when its cells are done, so an interruption loses at most the chunks in flight; a
+//!   chunk already there is not rerun if it passes its check (digest, columns, one row per
+//!   cell, finite numbers), and is rerun, with the reason reported, if it does not;
 //! - `DIR/sweep.csv` and `DIR/sweep.npz`: the whole table, written once every chunk is
 //!   there, from the chunk files (so a resumed sweep writes the same bytes).
+//!
+//! A run that fails before any chunk is written leaves nothing behind: the manifest, and
+//! the directories it created, are removed.
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -16,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SweepError;
 use super::expand::Expansion;
+use super::row::Datum;
 use super::run::run_cells;
 use super::spec::SweepSpec;
 use super::table::Table;
@@ -28,6 +38,7 @@ pub const CSV_FILE: &str = "sweep.csv";
 /// The columnar file (NumPy `.npz`, see [`super::columnar`]).
 pub const NPZ_FILE: &str = "sweep.npz";
 const MANIFEST_FILE: &str = "sweep-manifest.json";
+const CHUNK_FORMAT: &str = "elsync-sweep-chunk/1";
 
 /// What identifies a sweep's output directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,29 +50,53 @@ struct Manifest {
     spec: SweepSpec,
 }
 
+/// A chunk file.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Chunk {
+    format: String,
+    first: usize,
+    digest: String,
+    table: Table,
+}
+
 /// A sweep's output directory.
 #[derive(Debug)]
 pub struct Store {
     dir: PathBuf,
     cells: usize,
+    columns: Vec<String>,
+    /// The manifest's text: the key of every chunk's digest.
+    manifest: String,
+    /// What this run created (for the clean-up after a failure): the manifest, and the
+    /// directory itself if it did not exist.
+    created: Option<Created>,
     /// One writer at a time: [`crate::output::write_all`] stages in a directory per process.
     writing: Mutex<()>,
 }
 
+#[derive(Debug, Clone, Copy)]
+struct Created {
+    dir: bool,
+}
+
 /// How much work a call of [`Store::run`] did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Progress {
     /// Cells run now.
     pub ran: usize,
     /// Cells found done in the directory.
     pub resumed: usize,
+    /// Chunk files that failed their check and were rerun: (file, why).
+    pub rejected: Vec<(String, String)>,
 }
 
 impl Store {
     /// Opens (or starts) the output directory of the sweep `expansion`.
     ///
     /// # Errors
-    /// [`SweepError::OutDir`] if it cannot be written or holds another sweep.
+    /// [`SweepError::OutDir`] if it cannot be written, holds another sweep or files that
+    /// are not a sweep's, or its manifest is corrupt.
     pub fn open(dir: &Path, expansion: &Expansion) -> Result<Self, SweepError> {
         let manifest = Manifest {
             format: "elsync-sweep-out/1".into(),
@@ -69,9 +104,14 @@ impl Store {
             chunk_cells: CHUNK_CELLS,
             spec: expansion.spec().clone(),
         };
-        let store = Self {
+        let text = serde_json::to_string_pretty(&manifest)
+            .map_err(|e| SweepError::Internal(e.to_string()))?;
+        let mut store = Self {
             dir: dir.to_path_buf(),
             cells: expansion.len(),
+            columns: expansion.columns().to_vec(),
+            manifest: text,
+            created: None,
             writing: Mutex::new(()),
         };
         store.refuse_symlinked_chunks()?;
@@ -79,15 +119,29 @@ impl Store {
         match std::fs::read_to_string(&path) {
             Ok(text) => match serde_json::from_str::<Manifest>(&text) {
                 Ok(found) if found == manifest => Ok(store),
-                _ => Err(store.error(format!(
+                Ok(_) => Err(store.error(format!(
                     "{} describes another sweep (a different spec); use another directory",
                     path.display()
                 ))),
+                Err(e) => Err(store.error(format!(
+                    "{}:{}:{}: corrupt sweep manifest ({}); remove the directory or use \
+                     another",
+                    path.display(),
+                    e.line(),
+                    e.column(),
+                    crate::input::strip_position(&e.to_string())
+                ))),
             },
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                let text = serde_json::to_string_pretty(&manifest)
-                    .map_err(|e| SweepError::Internal(e.to_string()))?;
-                store.write(dir, MANIFEST_FILE, text.as_bytes())?;
+                store.refuse_foreign_files()?;
+                store.created = Some(Created {
+                    dir: std::fs::symlink_metadata(dir).is_err(),
+                });
+                let manifest = store.manifest.clone();
+                if let Err(e) = store.write(dir, MANIFEST_FILE, manifest.as_bytes()) {
+                    store.clean_up();
+                    return Err(e);
+                }
                 Ok(store)
             }
             Err(e) => Err(store.error(format!("cannot read {}: {e}", path.display()))),
@@ -121,6 +175,47 @@ impl Store {
         }
     }
 
+    /// A directory without a manifest must be new or empty: its files are not a sweep's.
+    fn refuse_foreign_files(&self) -> Result<(), SweepError> {
+        let Ok(entries) = std::fs::read_dir(&self.dir) else {
+            return Ok(());
+        };
+        let mut names: Vec<String> = entries
+            .filter_map(Result::ok)
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        match names.first() {
+            None => Ok(()),
+            Some(first) => Err(self.error(format!(
+                "holds {} file(s) ({first}{}) but no {MANIFEST_FILE}: not a sweep's output; \
+                 refusing to overwrite them (use a new or empty directory)",
+                names.len(),
+                if names.len() > 1 { ", …" } else { "" }
+            ))),
+        }
+    }
+
+    /// After a failure of a new directory's run with no chunk written: removes the
+    /// manifest, an empty `chunks`, and the directory if this run created it and it is
+    /// empty (never anything else).
+    fn clean_up(&self) {
+        let Some(created) = self.created else {
+            return;
+        };
+        let has_chunk = std::fs::read_dir(self.chunks_dir())
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(false);
+        if has_chunk {
+            return;
+        }
+        let _ = std::fs::remove_file(self.dir.join(MANIFEST_FILE));
+        let _ = std::fs::remove_dir(self.chunks_dir());
+        if created.dir {
+            let _ = std::fs::remove_dir(&self.dir);
+        }
+    }
+
     fn chunks_dir(&self) -> PathBuf {
         self.dir.join("chunks")
     }
@@ -134,18 +229,59 @@ impl Store {
         k * CHUNK_CELLS..((k + 1) * CHUNK_CELLS).min(self.cells)
     }
 
-    /// The table of chunk `k` if its file is there and complete.
-    fn done(&self, k: usize) -> Option<Table> {
+    /// The digest of chunk `first`'s table text, keyed by the manifest.
+    fn digest(&self, first: usize, table: &str) -> String {
+        let key = format!("{}\n{first}\n", self.manifest);
+        format!("{:016x}", fnv1a(key.bytes().chain(table.bytes())))
+    }
+
+    /// The text of chunk `first`'s file.
+    fn chunk_text(&self, first: usize, table: Table) -> Result<String, SweepError> {
+        let internal = |e: serde_json::Error| SweepError::Internal(e.to_string());
+        let digest = self.digest(first, &serde_json::to_string(&table).map_err(internal)?);
+        let chunk = Chunk {
+            format: CHUNK_FORMAT.into(),
+            first,
+            digest,
+            table,
+        };
+        serde_json::to_string(&chunk).map_err(internal)
+    }
+
+    /// The table of chunk `k`: `None` if its file is absent, `Err(why)` if it fails its
+    /// check.
+    fn done(&self, k: usize) -> Option<Result<Table, String>> {
         let cells = self.chunk_cells(k);
         let text =
             std::fs::read_to_string(self.chunks_dir().join(Self::chunk_name(cells.start))).ok()?;
-        let table: Table = serde_json::from_str(&text).ok()?;
-        (table.rows.len() == cells.len()).then_some(table)
+        Some(self.verify(cells, &text))
+    }
+
+    fn verify(&self, cells: std::ops::Range<usize>, text: &str) -> Result<Table, String> {
+        let chunk: Chunk = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        let table_text = serde_json::to_string(&chunk.table).map_err(|e| e.to_string())?;
+        if chunk.format != CHUNK_FORMAT || chunk.first != cells.start {
+            return Err(format!("not the chunk of cells {cells:?}"));
+        }
+        if chunk.digest != self.digest(cells.start, &table_text) {
+            return Err("its digest does not match its contents and this sweep".into());
+        }
+        if chunk.table.columns != self.columns {
+            return Err("its columns are not this sweep's".into());
+        }
+        let indices: Vec<Datum> = cells.map(|c| Datum::Int(c as i64)).collect();
+        if chunk.table.rows.iter().map(|r| r.first()).ne(indices.iter().map(Some))
+            || chunk.table.rows.iter().any(|r| r.len() != self.columns.len())
+        {
+            return Err("it does not have one row per cell".into());
+        }
+        Ok(chunk.table)
     }
 
     /// Runs every chunk not yet in the directory (in parallel), then writes the CSV and the
     /// `.npz` of the whole sweep; `on_resumed(n)` once, with the number of cells found
-    /// done, then `on_cell()` after each cell run.
+    /// done, then `on_cell()` after each cell run. A failure before any chunk is written
+    /// leaves nothing of a new directory.
     ///
     /// # Errors
     /// [`SweepError::OutDir`] if a file cannot be written, [`SweepError::Cell`] for a bad
@@ -156,29 +292,51 @@ impl Store {
         on_resumed: impl FnOnce(usize),
         on_cell: impl Fn() + Sync,
     ) -> Result<(Table, Progress), SweepError> {
+        let result = self.run_chunks(expansion, on_resumed, on_cell);
+        if result.is_err() {
+            self.clean_up();
+        }
+        result
+    }
+
+    fn run_chunks(
+        &self,
+        expansion: &Expansion,
+        on_resumed: impl FnOnce(usize),
+        on_cell: impl Fn() + Sync,
+    ) -> Result<(Table, Progress), SweepError> {
         let chunks = self.cells.div_ceil(CHUNK_CELLS);
-        let pending: Vec<usize> = (0..chunks).filter(|&k| self.done(k).is_none()).collect();
+        let mut rejected = Vec::new();
+        let mut pending = Vec::new();
+        for k in 0..chunks {
+            match self.done(k) {
+                Some(Ok(_)) => {}
+                Some(Err(why)) => {
+                    rejected.push((Self::chunk_name(self.chunk_cells(k).start), why));
+                    pending.push(k);
+                }
+                None => pending.push(k),
+            }
+        }
         let ran: usize = pending.iter().map(|&k| self.chunk_cells(k).len()).sum();
         on_resumed(self.cells - ran);
         pending.par_iter().try_for_each(|&k| {
             let cells = self.chunk_cells(k);
-            let table = Table::new(run_cells(expansion, cells.clone(), &on_cell)?);
-            let text =
-                serde_json::to_string(&table).map_err(|e| SweepError::Internal(e.to_string()))?;
+            let rows = run_cells(expansion, cells.clone(), &on_cell)?;
+            let text = self.chunk_text(cells.start, Table::new(self.columns.clone(), rows)?)?;
             self.write(
                 &self.chunks_dir(),
                 &Self::chunk_name(cells.start),
                 text.as_bytes(),
             )
         })?;
-        let mut rows = Vec::with_capacity(self.cells);
+        let mut table = Table::new(self.columns.clone(), Vec::new())?;
         for k in 0..chunks {
-            let table = self
-                .done(k)
-                .ok_or_else(|| self.error(format!("chunk {k} vanished while the sweep ran")))?;
-            rows.extend(table.into_rows(self.chunk_cells(k).start));
+            let chunk = self.done(k).and_then(Result::ok).ok_or_else(|| {
+                self.error(format!("chunk {k} vanished or changed while the sweep ran"))
+            })?;
+            table.rows.extend(chunk.rows);
         }
-        let table = Table::new(rows);
         let csv = table.to_csv();
         let npz = super::columnar::to_npz(&table)?;
         let _one = self
@@ -190,7 +348,27 @@ impl Store {
         let progress = Progress {
             ran,
             resumed: self.cells - ran,
+            rejected,
         };
         Ok((table, progress))
+    }
+}
+
+/// 64-bit FNV-1a of `bytes`.
+fn fnv1a(bytes: impl Iterator<Item = u8>) -> u64 {
+    bytes.fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a_of_known_strings() {
+        // The published FNV-1a 64 test vectors.
+        assert_eq!(fnv1a("".bytes()), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a("a".bytes()), 0xaf63_dc4c_8601_ec8c);
     }
 }

@@ -1,9 +1,11 @@
-//! The tidy table of a sweep: one row per cell, the union of the rows' columns (in the
-//! order they first appear, cells in index order), and its CSV form.
+//! The tidy table of a sweep: one row per cell in index order, in columns that depend on
+//! the spec alone ([`super::expand::Expansion::columns`]), and its CSV form.
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
+use super::error::SweepError;
+use super::number::shortest;
 use super::row::{Datum, Row};
 
 /// A sweep's results, column names and rows of values (missing values are [`Datum::Null`]).
@@ -29,47 +31,38 @@ pub enum ColumnType {
 }
 
 impl Table {
-    /// The table of `rows` (sorted here by cell index).
-    #[must_use]
-    pub fn new(mut rows: Vec<Row>) -> Self {
+    /// The table of `rows` (sorted here by cell index) in the fixed `columns`: a value whose
+    /// column is absent is null (an optional part a run does not have) or a failure of ours.
+    ///
+    /// # Errors
+    /// [`SweepError::Internal`] for a non-null value of a column not in `columns`.
+    pub fn new(columns: Vec<String>, mut rows: Vec<Row>) -> Result<Self, SweepError> {
         rows.sort_by_key(|r| r.cell);
-        let mut columns: Vec<String> = Vec::new();
-        let mut position: HashMap<String, usize> = HashMap::new();
-        for row in &rows {
-            for (name, _) in &row.columns {
-                if !position.contains_key(name) {
-                    position.insert(name.clone(), columns.len());
-                    columns.push(name.clone());
-                }
-            }
-        }
+        let position: HashMap<&str, usize> = columns
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (c.as_str(), k))
+            .collect();
         let rows = rows
             .into_iter()
             .map(|row| {
                 let mut values = vec![Datum::Null; columns.len()];
                 for (name, datum) in row.columns {
-                    values[position[&name]] = datum;
+                    match position.get(name.as_str()) {
+                        Some(&k) => values[k] = datum,
+                        None if datum == Datum::Null => {}
+                        None => {
+                            return Err(SweepError::Internal(format!(
+                                "cell {}: column `{name}` is not among the sweep's columns",
+                                row.cell
+                            )))
+                        }
+                    }
                 }
-                values
+                Ok(values)
             })
-            .collect();
-        Self { columns, rows }
-    }
-
-    /// The rows again, every column of the table in each (a missing value as null), to
-    /// merge the tables of consecutive chunks: `Table::new` of the merged rows is the table
-    /// of all the original rows.
-    #[must_use]
-    pub fn into_rows(self, first_cell: usize) -> Vec<Row> {
-        let columns = self.columns;
-        self.rows
-            .into_iter()
-            .enumerate()
-            .map(|(k, values)| Row {
-                cell: first_cell + k,
-                columns: columns.iter().cloned().zip(values).collect(),
-            })
-            .collect()
+            .collect::<Result<_, _>>()?;
+        Ok(Self { columns, rows })
     }
 
     /// The values of column `c`.
@@ -100,8 +93,8 @@ impl Table {
         kind.unwrap_or(ColumnType::Text)
     }
 
-    /// The CSV text: a header of column names, then one line per cell; floats in Rust's
-    /// shortest round-trip form, booleans `true`/`false`, a missing value empty, text quoted
+    /// The CSV text: a header of column names, then one line per cell; floats in their
+    /// shortest round-trip form ([`shortest`]: `10`, `0.1`, `-1e308`), booleans `true`/`false`, a missing value empty, text quoted
     /// where it holds a comma, a quote or a line break.
     #[must_use]
     pub fn to_csv(&self) -> String {
@@ -120,7 +113,7 @@ impl Table {
 #[must_use]
 pub fn csv_text(d: &Datum) -> String {
     match d {
-        Datum::Float(x) => format!("{x:?}"),
+        Datum::Float(x) => shortest(*x),
         Datum::Int(i) => i.to_string(),
         Datum::Bool(b) => b.to_string(),
         Datum::Text(s) => quote(s),

@@ -1,0 +1,139 @@
+//! Every cell's work limit ([`Budget`]): the steps a fixed-step cell needs, known before it
+//! runs; an adaptive integrator's `max_steps` capped at the budget; and a watchdog thread
+//! that sets a running cell's cancel flag once its seconds are spent, so that no cell can
+//! hang a sweep.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
+
+use serde_json::Value;
+
+use super::spec::Budget;
+use crate::sim::scenario::{Integrator, Mode, Scenario};
+
+/// The steps of a fixed-step cell (RK4, or the sampled mode's plant steps): horizon / dt;
+/// `None` for an adaptive integrator.
+#[must_use]
+pub fn fixed_steps(s: &Scenario) -> Option<f64> {
+    match s.mode {
+        Mode::Continuous {
+            integrator: Integrator::Rk4 { dt },
+        }
+        | Mode::Sampled { dt, .. } => Some((s.horizon / dt).ceil()),
+        Mode::Continuous { .. } => None,
+    }
+}
+
+/// Caps the `max_steps` of an adaptive integrator in a scenario's JSON at `steps`.
+pub fn cap_max_steps(scenario: &mut Value, steps: usize) {
+    if let Some(max) = scenario
+        .pointer_mut("/mode/integrator/max_steps")
+        .filter(|m| m.as_u64().is_none_or(|m| m > steps as u64))
+    {
+        *max = steps.into();
+    }
+}
+
+/// Whether an integrator's failure `message` is that of a step limit of `steps`, as the
+/// integrators word it ([`crate::integrate::IntegrateError::TooManySteps`]).
+#[must_use]
+pub fn stopped_by_steps(message: &str, steps: usize) -> bool {
+    let limit: crate::integrate::IntegrateError<std::convert::Infallible> =
+        crate::integrate::IntegrateError::TooManySteps {
+            max_steps: steps,
+            t: 0.0,
+        };
+    let text = limit.to_string();
+    let prefix = text.split(" (").next().unwrap_or(&text);
+    message.starts_with(prefix)
+}
+
+/// The running cells' deadlines, watched by one thread.
+#[derive(Debug, Default)]
+pub struct Deadlines {
+    running: Mutex<(bool, Vec<(Instant, Arc<AtomicBool>)>)>,
+    wake: Condvar,
+}
+
+impl Deadlines {
+    /// Runs `body` with a watchdog: a flag from [`Deadlines::start`] is set once its
+    /// deadline passes (checked every 50 ms, or a tenth of the budget if shorter).
+    pub fn watch<R>(budget: &Budget, body: impl FnOnce(&Deadlines) -> R) -> R {
+        let deadlines = Deadlines::default();
+        let tick = Duration::from_secs_f64((budget.seconds / 10.0).min(0.05));
+        std::thread::scope(|scope| {
+            scope.spawn(|| deadlines.patrol(tick));
+            let result = body(&deadlines);
+            deadlines.lock().0 = true;
+            deadlines.wake.notify_all();
+            result
+        })
+    }
+
+    /// A cancel flag that is set `seconds` from now.
+    pub fn start(&self, seconds: f64) -> Arc<AtomicBool> {
+        let flag = Arc::new(AtomicBool::new(false));
+        let deadline = Instant::now() + Duration::from_secs_f64(seconds);
+        self.lock().1.push((deadline, flag.clone()));
+        flag
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, (bool, Vec<(Instant, Arc<AtomicBool>)>)> {
+        // Every update is one push, one retain or one store: never half-done.
+        self.running
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    fn patrol(&self, tick: Duration) {
+        let mut state = self.lock();
+        while !state.0 {
+            let now = Instant::now();
+            // A flag only the watchdog still holds belongs to a finished cell.
+            state.1.retain(|(deadline, flag)| {
+                if now >= *deadline {
+                    flag.store(true, Ordering::Relaxed);
+                }
+                now < *deadline && Arc::strong_count(flag) > 1
+            });
+            state = self
+                .wake
+                .wait_timeout(state, tick)
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn max_steps_is_capped_not_raised() {
+        let mut s = json!({"mode": {"integrator": {"kind": "dopri5", "max_steps": 10_000_000}}});
+        cap_max_steps(&mut s, 1000);
+        assert_eq!(s["mode"]["integrator"]["max_steps"], json!(1000));
+        cap_max_steps(&mut s, 5000);
+        assert_eq!(s["mode"]["integrator"]["max_steps"], json!(1000));
+        let mut rk4 = json!({"mode": {"integrator": {"kind": "rk4", "dt": 0.001}}});
+        cap_max_steps(&mut rk4, 10);
+        assert_eq!(rk4["mode"]["integrator"].get("max_steps"), None);
+    }
+
+    #[test]
+    fn a_flag_is_set_after_its_deadline_only() {
+        let budget = Budget {
+            steps: 1,
+            seconds: 0.05,
+        };
+        Deadlines::watch(&budget, |d| {
+            let (late, early) = (d.start(0.05), d.start(60.0));
+            std::thread::sleep(Duration::from_millis(300));
+            assert!(late.load(Ordering::Relaxed));
+            assert!(!early.load(Ordering::Relaxed));
+        });
+    }
+}

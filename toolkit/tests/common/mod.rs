@@ -1,0 +1,5 @@
+//! Helpers shared by integration tests (each test file that needs them declares `mod common;`).
+
+#![allow(dead_code)]
+
+pub mod json_schema;
