@@ -5,7 +5,6 @@ use std::path::Path;
 
 use elsync::sweep::expand::Expansion;
 use elsync::sweep::row::Datum;
-use elsync::sweep::spec::SweepSpec;
 use elsync::sweep::table::Table;
 use elsync::sweep::SweepError;
 use pyo3::prelude::*;
@@ -14,8 +13,7 @@ use pyo3::types::{PyDict, PyList};
 use crate::errors::SweepFailure;
 
 fn expansion(text: &str, source: &str) -> Result<Expansion, SweepError> {
-    let file = Path::new(source);
-    Expansion::new(SweepSpec::parse(text, file)?, file)
+    Expansion::parse(text, Path::new(source))
 }
 
 /// The number of cells of the sweep spec `text` (named `source` in messages), after
@@ -52,7 +50,8 @@ pub fn sweep_table<'py>(
             if start == 0 && stop == e.len() {
                 e.check_all()?;
             }
-            elsync::sweep::run::run_cells(&e, start..stop.max(start), || {}).map(Table::new)
+            let rows = elsync::sweep::run::run_cells(&e, start..stop.max(start), || {})?;
+            Table::new(e.columns().to_vec(), rows)
         })
         .map_err(SweepFailure)?;
     let out = PyDict::new(py);

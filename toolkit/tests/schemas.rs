@@ -188,7 +188,11 @@ fn every_example_sweep_spec_validates_and_expands() {
             continue;
         }
         found += 1;
-        assert_valid("schemas/sweep.schema.json", &read(&format!("examples/{name}")), &name);
+        assert_valid(
+            "schemas/sweep.schema.json",
+            &read(&format!("examples/{name}")),
+            &name,
+        );
         elsync::sweep::expand::Expansion::read(&path).unwrap();
     }
     assert!(found >= 1, "no examples/sweep*.json");

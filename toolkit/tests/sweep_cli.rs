@@ -393,7 +393,10 @@ fn stdin_specs_and_error_positions() {
     .unwrap();
     let (code, _, err) = elsync(&["sweep", file.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("spec.json:3:11: unknown field `horizn`"), "{err}");
+    assert!(
+        err.contains("spec.json:3:11: unknown field `horizn`"),
+        "{err}"
+    );
     std::fs::write(
         &file,
         "{\"base\": {\"horizon\": [1]}, \"axes\": [{\"path\": \"gains.kc2\", \"values\": [1]}]}",
@@ -401,6 +404,33 @@ fn stdin_specs_and_error_positions() {
     .unwrap();
     let (code, _, err) = elsync(&["sweep", file.to_str().unwrap()]);
     assert_eq!(code, 2);
-    assert!(err.contains("spec.json:1:23: invalid type"), "{err}");
+    assert!(err.contains("spec.json:1:21: invalid type"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A new directory whose run fails before any chunk is written keeps no manifest (here the
+/// chunks cannot be written: `chunks` became a file, which is not ours and stays).
+#[test]
+fn a_failed_new_directory_keeps_no_manifest() {
+    use elsync::sweep::expand::Expansion;
+    use elsync::sweep::store::Store;
+    let dir = scratch("failed");
+    let e = Expansion::parse(&tiny().to_string(), Path::new("spec.json")).unwrap();
+    let out = dir.join("new");
+    let store = Store::open(&out, &e).unwrap();
+    assert!(out.join("sweep-manifest.json").exists());
+    std::fs::write(out.join("chunks"), "not a directory").unwrap();
+    let err = store.run(&e, |_| {}, || {}).unwrap_err();
+    assert_eq!(err.kind(), elsync::error::ErrorKind::Input, "{err}");
+    assert!(!out.join("sweep-manifest.json").exists());
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["chunks"]);
+    // An unwritable path leaves nothing either.
+    let blocked = dir.join("file");
+    std::fs::write(&blocked, "").unwrap();
+    assert!(Store::open(&blocked.join("out"), &e).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }

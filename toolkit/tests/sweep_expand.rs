@@ -8,8 +8,8 @@ use std::path::Path;
 mod common;
 
 use elsync::sweep::expand::Expansion;
-use elsync::sweep::spec::SweepSpec;
 use elsync::sweep::row::Datum;
+use elsync::sweep::spec::SweepSpec;
 use elsync::sweep::SweepError;
 use serde_json::{json, Value};
 
@@ -129,10 +129,11 @@ fn per_cell_seeds_differ_between_cells_and_depend_on_the_spec_seed_only() {
         json!({"base": base(), "seed": seed, "per_cell_seeds": true,
                "axes": [{"path": "gains.kc2", "values": [10, 20, 30, 40]}]})
     };
-    let seed_of = |e: &Expansion, k: usize| match e.cell(k).unwrap().prepared().unwrap().scenario().initial {
-        elsync::sim::scenario::Initial::RandomX { seed, .. } => seed,
-        _ => unreachable!("the base is random_x"),
-    };
+    let seed_of =
+        |e: &Expansion, k: usize| match e.cell(k).unwrap().prepared().unwrap().scenario().initial {
+            elsync::sim::scenario::Initial::RandomX { seed, .. } => seed,
+            _ => unreachable!("the base is random_x"),
+        };
     let (a, b, c) = (
         expansion(spec(3)).unwrap(),
         expansion(spec(3)).unwrap(),
@@ -275,12 +276,23 @@ fn bad_specs_name_the_spec_field() {
     assert!(err.to_string().starts_with("s.json:1:"), "{err}");
     // `cells` means nothing in a grid or a list: refused, naming it.
     for kind in ["grid", "list"] {
-        let text = format!("{{\"sampling\": {{\"kind\": \"{kind}\", \"cells\": 3}}, \"axes\": []}}");
-        let err = SweepSpec::parse(&text, Path::new("s.json")).unwrap_err().to_string();
-        assert!(err.contains("`sampling.cells`: a grid or a list takes no `cells`"), "{err}");
+        let text =
+            format!("{{\"sampling\": {{\"kind\": \"{kind}\", \"cells\": 3}}, \"axes\": []}}");
+        let err = SweepSpec::parse(&text, Path::new("s.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("`sampling.cells`: a grid or a list takes no `cells`"),
+            "{err}"
+        );
     }
-    let err = SweepSpec::parse("[]", Path::new("s.json")).unwrap_err().to_string();
-    assert!(err.contains("s.json:1:1: a sweep spec must be a JSON object"), "{err}");
+    let err = SweepSpec::parse("[]", Path::new("s.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("s.json:1:1: a sweep spec must be a JSON object"),
+        "{err}"
+    );
 }
 
 const PAPER_EDGES: usize = 5;
@@ -314,7 +326,10 @@ fn a_dropped_edge_family_has_one_cell_per_edge_and_rows_for_lost_spanning_trees(
         Datum::Null,
         "no verdict without a spanning tree"
     );
-    assert!(matches!(table.rows[4][col("theorem.assessment.kc2_bound")], Datum::Float(_)));
+    assert!(matches!(
+        table.rows[4][col("theorem.assessment.kc2_bound")],
+        Datum::Float(_)
+    ));
     // The family can name its own graph (a ring of 3: dropping any edge breaks it).
     let ring = json!({"leader": 0, "followers": [1, 2, 3], "edges": [
         {"from": 0, "to": 1}, {"from": 1, "to": 2}, {"from": 2, "to": 3}, {"from": 3, "to": 1}]});
@@ -328,12 +343,17 @@ fn a_dropped_edge_family_has_one_cell_per_edge_and_rows_for_lost_spanning_trees(
 
 #[test]
 fn a_new_follower_family_adds_its_columns() {
-    let e = expansion(json!({"base": base(), "sampling": {"kind": "random", "cells": 3},
-        "axes": [{"path": "graph", "family": {"kind": "add_one_follower"}}]}))
+    let e = expansion(
+        json!({"base": base(), "sampling": {"kind": "random", "cells": 3},
+        "axes": [{"path": "graph", "family": {"kind": "add_one_follower"}}]}),
+    )
     .unwrap();
     assert!(e.columns().iter().any(|c| c == "agents.5.peak_torque"));
     let cell = e.cell(0).unwrap();
-    assert_eq!(cell.prepared().unwrap().checked().ids, ["1", "2", "3", "4", "5"]);
+    assert_eq!(
+        cell.prepared().unwrap().checked().ids,
+        ["1", "2", "3", "4", "5"]
+    );
     assert!(matches!(&cell.columns[0].1, Datum::Text(t) if t.starts_with("add ")));
 }
 
@@ -353,7 +373,12 @@ fn the_columns_do_not_depend_on_the_outcomes() {
         let table = elsync::sweep::table::Table::new(e.columns().to_vec(), rows).unwrap();
         let status = table.column(1).cloned().collect::<Vec<_>>();
         if budget == 10 {
-            assert!(status.iter().all(|s| *s == Datum::Text("over budget".into())), "{status:?}");
+            assert!(
+                status
+                    .iter()
+                    .all(|s| *s == Datum::Text("over budget".into())),
+                "{status:?}"
+            );
         } else {
             assert!(status.contains(&Datum::Text("ok".into())), "{status:?}");
         }
@@ -390,5 +415,8 @@ fn cells_over_the_budget_are_rows_not_hangs() {
     let row = over(json!({"base": tight, "budget": {"steps": 5},
         "axes": [{"path": "gains.kc2", "values": [10]}]}));
     assert_eq!(row[1].1, Datum::Text("over budget".into()));
-    assert!(matches!(&row[2].1, Datum::Text(t) if t.contains("budget of 5 steps")), "{row:?}");
+    assert!(
+        matches!(&row[2].1, Datum::Text(t) if t.contains("budget of 5 steps")),
+        "{row:?}"
+    );
 }

@@ -176,10 +176,7 @@ impl Expansion {
         };
         let budget = self.spec.budget;
         let steps = match super::budget::fixed_steps(self.base.scenario()) {
-            Some(n) => format!(
-                "{} fixed steps",
-                shortest(n.min(budget.steps as f64 + 1.0))
-            ),
+            Some(n) => format!("{} fixed steps", shortest(n)),
             None => format!("adaptive steps, at most {}", budget.steps),
         };
         format!(
@@ -355,12 +352,16 @@ impl Expansion {
         let choices = self.choices(index);
         let params = self.params(index);
         // A family graph without a spanning tree: the rest is checked with the original.
-        let lost = self.axes.iter().zip(&choices).find_map(|(a, c)| match (&a.domain, c) {
-            (Domain::Family { members, .. }, Choice::Pick(j)) => {
-                members[*j].no_spanning_tree.clone()
-            }
-            _ => None,
-        });
+        let lost = self
+            .axes
+            .iter()
+            .zip(&choices)
+            .find_map(|(a, c)| match (&a.domain, c) {
+                (Domain::Family { members, .. }, Choice::Pick(j)) => {
+                    members[*j].no_spanning_tree.clone()
+                }
+                _ => None,
+            });
         let checked: Vec<Value> = self
             .axes
             .iter()

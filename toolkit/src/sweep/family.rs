@@ -68,9 +68,9 @@ fn topology(graph: &Value) -> Result<Topology, String> {
 fn member(label: String, topology: &Topology) -> Result<Member, String> {
     let no_spanning_tree = match topology.validate() {
         Ok(_) => None,
-        Err(
-            e @ (TopologyError::UnreachableFollowers { .. } | TopologyError::NoEdges { .. }),
-        ) => Some(e.to_string()),
+        Err(e @ (TopologyError::UnreachableFollowers { .. } | TopologyError::NoEdges { .. })) => {
+            Some(e.to_string())
+        }
         Err(e) => return Err(format!("{label}: {e}")),
     };
     let graph = serde_json::to_value(topology).map_err(|e| format!("internal: {e}"))?;
@@ -144,12 +144,22 @@ mod tests {
         let labels: Vec<&str> = m.iter().map(|m| m.label.as_str()).collect();
         assert_eq!(
             labels,
-            ["drop 0->1", "drop 1->2", "drop 3->1", "drop 2->4", "drop 4->3"]
+            [
+                "drop 0->1",
+                "drop 1->2",
+                "drop 3->1",
+                "drop 2->4",
+                "drop 4->3"
+            ]
         );
         // The paper's graph is a cycle 1→2→4→3→1 fed at 1: only 3→1 can go.
         let lost: Vec<bool> = m.iter().map(|m| m.no_spanning_tree.is_some()).collect();
         assert_eq!(lost, [true, true, false, true, true]);
-        assert!(m[0].no_spanning_tree.as_ref().unwrap().contains("cannot reach"));
+        assert!(m[0]
+            .no_spanning_tree
+            .as_ref()
+            .unwrap()
+            .contains("cannot reach"));
         assert_eq!(m[2].graph["edges"].as_array().unwrap().len(), 4);
     }
 
@@ -170,7 +180,7 @@ mod tests {
     #[test]
     fn a_bad_or_edgeless_graph_is_refused() {
         let err = members(FamilyKind::DropOneEdge, &json!({"leader": 0})).unwrap_err();
-        assert!(err.contains("missing field"), "{err}");
+        assert!(err.contains("followers"), "{err}");
         let lonely = json!({"leader": 0, "followers": [1], "edges": []});
         let err = members(FamilyKind::DropOneEdge, &lonely).unwrap_err();
         assert!(err.contains("the family's graph"), "{err}");

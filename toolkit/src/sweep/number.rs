@@ -33,7 +33,13 @@ mod tests {
         assert_eq!(shortest(1e-7), "1e-7");
         assert_eq!(shortest(2.5e16), "2.5e16");
         assert_eq!(shortest(-0.0), "-0");
-        for x in [0.1 + 0.2, 1.0 / 3.0, 123_456_789.0, f64::MIN_POSITIVE, -1e308] {
+        for x in [
+            0.1 + 0.2,
+            1.0 / 3.0,
+            123_456_789.0,
+            f64::MIN_POSITIVE,
+            -1e308,
+        ] {
             assert_eq!(shortest(x).parse::<f64>().unwrap().to_bits(), x.to_bits());
         }
         let n = serde_json::Number::from_f64(10.0).unwrap();

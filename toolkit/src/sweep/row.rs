@@ -115,7 +115,13 @@ pub enum Outcome {
 }
 
 /// The statuses of a row, one per [`Outcome`] variant.
-pub const STATUSES: [&str; 5] = ["ok", "diverged", "failed", "over budget", "no spanning tree"];
+pub const STATUSES: [&str; 5] = [
+    "ok",
+    "diverged",
+    "failed",
+    "over budget",
+    "no spanning tree",
+];
 
 impl Outcome {
     /// The outcome of a run's result.

@@ -287,7 +287,10 @@ impl SweepSpec {
     fn cell_count(&self, axes: &[CheckedAxis]) -> Result<usize, SweepError> {
         let cells = match self.sampling {
             Sampling::Grid => {
-                let sizes: Vec<usize> = axes.iter().map(|a| axis_len(&a.domain).unwrap_or(0)).collect();
+                let sizes: Vec<usize> = axes
+                    .iter()
+                    .map(|a| axis_len(&a.domain).unwrap_or(0))
+                    .collect();
                 let product = sizes.iter().map(|&n| n as f64).product::<f64>();
                 if product > MAX_CELLS as f64 {
                     let factors: Vec<String> = sizes

@@ -270,8 +270,17 @@ impl Store {
             return Err("its columns are not this sweep's".into());
         }
         let indices: Vec<Datum> = cells.map(|c| Datum::Int(c as i64)).collect();
-        if chunk.table.rows.iter().map(|r| r.first()).ne(indices.iter().map(Some))
-            || chunk.table.rows.iter().any(|r| r.len() != self.columns.len())
+        if chunk
+            .table
+            .rows
+            .iter()
+            .map(|r| r.first())
+            .ne(indices.iter().map(Some))
+            || chunk
+                .table
+                .rows
+                .iter()
+                .any(|r| r.len() != self.columns.len())
         {
             return Err("it does not have one row per cell".into());
         }

@@ -170,4 +170,3 @@ pub fn assert_valid(schema_file: &str, v: &Value, what: &str) {
         "{what} against {schema_file}: {problems:#?}"
     );
 }
-
