@@ -49,10 +49,13 @@ pub fn stopped_by_steps(message: &str, steps: usize) -> bool {
     message.starts_with(prefix)
 }
 
+/// Whether the watched body is done, and each running cell's deadline and cancel flag.
+type Watched = (bool, Vec<(Instant, Arc<AtomicBool>)>);
+
 /// The running cells' deadlines, watched by one thread.
 #[derive(Debug, Default)]
 pub struct Deadlines {
-    running: Mutex<(bool, Vec<(Instant, Arc<AtomicBool>)>)>,
+    running: Mutex<Watched>,
     wake: Condvar,
 }
 
@@ -79,7 +82,7 @@ impl Deadlines {
         flag
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, (bool, Vec<(Instant, Arc<AtomicBool>)>)> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Watched> {
         // Every update is one push, one retain or one store: never half-done.
         self.running
             .lock()

@@ -55,7 +55,7 @@ pub struct Cell {
 #[derive(Debug, Clone)]
 pub enum Work {
     /// Its scenario, checked.
-    Run(Prepared),
+    Run(Box<Prepared>),
     /// Its graph (of a family) has no spanning tree from the leader: a row with that
     /// verdict (the message), not run. The rest of its scenario was checked with the
     /// family's original graph.
@@ -67,7 +67,7 @@ impl Cell {
     #[must_use]
     pub fn prepared(&self) -> Option<&Prepared> {
         match &self.work {
-            Work::Run(p) => Some(p),
+            Work::Run(p) => Some(p.as_ref()),
             Work::NoSpanningTree(_) => None,
         }
     }
@@ -391,7 +391,7 @@ impl Expansion {
             columns: self.param_columns(&choices),
             work: match lost {
                 Some(why) => Work::NoSpanningTree(why),
-                None => Work::Run(prepared),
+                None => Work::Run(Box::new(prepared)),
             },
         })
     }
