@@ -42,6 +42,13 @@ pub struct PAnalysis {
     pub q_spectrum: Option<Vec<f64>>,
     /// For the optimal P: the solver's report.
     pub sdp: Option<SdpReport>,
+    /// The reported p, λ̄_P, λ_min(Q), ratio and spectrum of Q are those of p_scale·P, P
+    /// the one `choice` names: 1, unless the numbers of P itself would under- or overflow
+    /// (Lemma 2's Q scales with the square of the weights: weights of 1e-200 give
+    /// λ_min(Q) ≈ 1e-400), and then the power of two c of
+    /// [`GraphMatrices::normalising_scale`]. Any positive multiple of P gives the same
+    /// verdict (Q ≻ 0 or not) and the same k_c2 bound (through λ_min(Q)/λ̄_P).
+    pub p_scale: f64,
 }
 
 /// The optimiser's solution as checked independently.
@@ -223,6 +230,8 @@ struct Scaled {
     q_factor: f64,
 }
 
+/// The analysis of one P: its spectrum on the scaled matrices, reported for P itself, or
+/// for p_scale·P (see [`PAnalysis::p_scale`]) if a number of P itself is out of range.
 fn analyse_p(
     work: &GraphMatrices,
     scaled: Scaled,
@@ -236,6 +245,29 @@ fn analyse_p(
         });
     }
     let spectrum = spectra::spectrum(work, &scaled.p)?;
+    match report_p(&spectrum, &scaled, 1.0, sigma_max, sdp.clone()) {
+        Err(ComputeError::OutOfRange { .. }) if scaled.p_factor != 1.0 => {
+            let p_scale = 1.0 / scaled.p_factor;
+            let rescaled = Scaled {
+                p_factor: 1.0,
+                q_factor: scaled.q_factor * p_scale,
+                ..scaled
+            };
+            report_p(&spectrum, &rescaled, p_scale, sigma_max, sdp)
+        }
+        other => other,
+    }
+}
+
+/// The numbers of one P (that of `scaled` times `p_scale`) from the spectrum of its Q on
+/// the scaled matrices.
+fn report_p(
+    spectrum: &spectra::Spectrum,
+    scaled: &Scaled,
+    p_scale: f64,
+    sigma_max: f64,
+    sdp: Option<SdpReport>,
+) -> Result<PAnalysis, ComputeError> {
     let choice = format!("{:?}", scaled.choice).to_lowercase();
     let name = |what: &str| format!("{what} for the {choice} P");
     let p = unscaled(&name("p"), &scaled.p, scaled.p_factor)?;
@@ -262,7 +294,7 @@ fn analyse_p(
         )?),
         None => None,
     };
-    let q_spectrum = match spectrum.all {
+    let q_spectrum = match &spectrum.all {
         Some(all) => Some(
             all.iter()
                 .map(|v| in_range(&name("an eigenvalue of Q"), v * scaled.q_factor))
@@ -279,6 +311,7 @@ fn analyse_p(
         q_spectrum,
         p,
         sdp,
+        p_scale,
     })
 }
 

@@ -72,6 +72,7 @@ pub mod error;
 pub mod format;
 pub mod generate;
 mod grouping;
+mod incomplete;
 pub mod matrices;
 pub mod node;
 pub mod repair;

@@ -484,6 +484,34 @@ impl GraphMatrices {
         Sparse::try_new_from_triplets(self.len(), self.len(), &entries)
             .expect("indices are in range")
     }
+
+    /// −|L+B|ᵀ|L+B| (|·| entrywise), both triangles stored: a symmetric Z-matrix whose
+    /// −λ_min is σ̄(|L+B|)² ≥ σ̄(L+B)². Row i of L+B adds |m_ij m_ik| to entry (j, k).
+    /// `None` if that would be more than 4n entries (a row of r entries adds r²; every
+    /// row of a star, path, tree or ring has r ≤ 2), which a random digraph's five
+    /// in-links per follower exceed at once: such a matrix is not wanted (its Cholesky
+    /// factor fills in) and would cost a few hundred MB of triplets at n = 200,000.
+    pub fn negated_abs_gram(&self) -> Option<Sparse> {
+        let m = self.transpose.as_ref();
+        let (ptr, cols, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
+        let count: usize = (0..self.len()).map(|i| (ptr[i + 1] - ptr[i]).pow(2)).sum();
+        if count > 4 * self.len() {
+            return None;
+        }
+        let mut entries = Vec::with_capacity(count);
+        for i in 0..self.len() {
+            for a in ptr[i]..ptr[i + 1] {
+                for b in ptr[i]..ptr[i + 1] {
+                    let w = -(vals[a] * vals[b]).abs();
+                    entries.push(Triplet::new(cols[a], cols[b], w));
+                }
+            }
+        }
+        Some(
+            Sparse::try_new_from_triplets(self.len(), self.len(), &entries)
+                .expect("indices are in range"),
+        )
+    }
 }
 
 #[cfg(test)]

@@ -4,8 +4,9 @@
 
 use faer::{Mat, Side};
 
-use crate::cholesky::ShiftedCholesky;
+use crate::cholesky::{low_fill, ShiftedCholesky};
 use crate::error::ComputeError;
+use crate::incomplete::IncompleteCholesky;
 use crate::matrices::{dot, GraphMatrices, Sparse};
 
 /// Largest n for which dense decompositions (and the whole spectrum of Q) are computed.
@@ -109,7 +110,8 @@ pub struct Enclosure {
 /// σ to the lower bound (so Q − σI is a nonsingular M-matrix with (Q − σI)⁻¹ ≥ 0) and
 /// x ← (Q − σI)⁻¹x, which stays positive; the bounds then close quadratically. The
 /// solves use a sparse Cholesky factor of Q − σI when its fill is affordable
-/// (`cholesky::ShiftedCholesky`), else Jacobi-preconditioned conjugate gradients (any inexact
+/// (`cholesky::ShiftedCholesky`), else conjugate gradients preconditioned by an incomplete
+/// Cholesky factor (`incomplete::IncompleteCholesky`; any inexact
 /// solve only slows the iteration: the bounds hold for every positive x). The iteration
 /// stops when upper − lower ≤ `NODA_TOL` (1e-8)·|λ| plus twice the rounding term plus 16ε‖Q‖_∞
 /// (Q's own rounding determines λ_min only to about ε‖Q‖).
@@ -207,9 +209,15 @@ fn symmetric_apply(q: &Sparse, x: &[f64], y: &mut [f64]) {
     }
 }
 
-/// z ≈ (Q − σI)⁻¹ b by Jacobi-preconditioned conjugate gradients (Q − σI is symmetric
-/// positive definite for σ < λ_min(Q)), stopping at relative residual [`CG_TOL`] or after
-/// [`CG_MAX_STEPS`] iterations, whichever comes first.
+/// z ≈ (Q − σI)⁻¹ b by conjugate gradients (Q − σI is symmetric positive definite for
+/// σ < λ_min(Q)) preconditioned by the incomplete Cholesky factor IC(0) of Q − σI, or by
+/// its diagonal (Jacobi) if that factor has a pivot that is not positive; stopping at
+/// relative residual [`CG_TOL`] or after [`CG_MAX_STEPS`] iterations, whichever comes
+/// first. Jacobi alone is not enough on a random digraph of 100,000 followers with
+/// weights over six decades: its solves stop at the step limit and leave the smallest
+/// components of x, which bound λ_min from below, inaccurate (Noda's enclosure stalled at
+/// a relative width of 7e-6 after 40 steps and 68 s); IC(0) keeps the strong couplings
+/// that the weights spread over six decades create.
 fn shifted_cg(q: &Sparse, diag: &[f64], sigma: f64, b: &[f64]) -> Vec<f64> {
     let n = b.len();
     let apply = |v: &[f64], out: &mut [f64]| {
@@ -218,10 +226,23 @@ fn shifted_cg(q: &Sparse, diag: &[f64], sigma: f64, b: &[f64]) -> Vec<f64> {
             *o -= sigma * vi;
         }
     };
+    let incomplete = IncompleteCholesky::new(q, sigma);
     let inv: Vec<f64> = diag.iter().map(|d| 1.0 / (d - sigma)).collect();
+    let precondition = |r: &[f64], z: &mut [f64]| match &incomplete {
+        Some(ic) => {
+            z.copy_from_slice(r);
+            ic.solve_in_place(z);
+        }
+        None => {
+            for ((zi, ri), d) in z.iter_mut().zip(r).zip(&inv) {
+                *zi = ri * d;
+            }
+        }
+    };
     let mut x = vec![0.0; n];
     let mut r = b.to_vec();
-    let mut z: Vec<f64> = r.iter().zip(&inv).map(|(r, d)| r * d).collect();
+    let mut z = vec![0.0; n];
+    precondition(&r, &mut z);
     let mut p = z.clone();
     let mut ap = vec![0.0; n];
     let mut rz = dot(&r, &z);
@@ -237,9 +258,7 @@ fn shifted_cg(q: &Sparse, diag: &[f64], sigma: f64, b: &[f64]) -> Vec<f64> {
         if dot(&r, &r).sqrt() <= stop {
             break;
         }
-        for ((zi, ri), d) in z.iter_mut().zip(&r).zip(&inv) {
-            *zi = ri * d;
-        }
+        precondition(&r, &mut z);
         let rz_new = dot(&r, &z);
         for (pi, zi) in p.iter_mut().zip(&z) {
             *pi = zi + (rz_new / rz) * *pi;
@@ -301,14 +320,19 @@ pub fn sigma_max(m: &GraphMatrices) -> Result<f64, ComputeError> {
 }
 
 /// σ̄(L+B) by Lanczos on (L+B)ᵀ(L+B); if its residual test fails but the Ritz value
-/// (a lower bound) is within `SIGMA_BRACKET_TOL` (1e-4) of the upper bound √(‖L+B‖₁‖L+B‖_∞),
-/// that upper bound (conservative in the k_c2 bound, which grows with σ̄).
+/// (a lower bound) is within `SIGMA_BRACKET_TOL` (1e-4) of an upper bound, that upper bound
+/// (conservative in the k_c2 bound, which grows with σ̄). The upper bound is
+/// √(‖L+B‖₁‖L+B‖_∞), or the tighter [`sigma_abs_upper`] where that is cheap; Lanczos stops
+/// as soon as its Ritz value is that close to it (on a binary tree of 100,000 followers the
+/// top of the spectrum clusters and the residual test would need more than
+/// `LANCZOS_MAX_STEPS` (600) steps, while the Ritz value meets the tight bound early).
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`] with both bounds if they are further apart.
 pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
     let gram = |x: &[f64], y: &mut [f64]| m.gram_into(x, y);
-    let above = m.norm_product_bound().sqrt();
+    let norms = m.norm_product_bound().sqrt();
+    let above = sigma_abs_upper(m).map_or(norms, |s| s.min(norms));
     let bracketed = |theta: f64| above - theta.sqrt() <= SIGMA_BRACKET_TOL * above;
     let ritz = lanczos(m.len(), gram, Extreme::Largest, bracketed)?;
     let below = ritz.value.sqrt();
@@ -324,6 +348,23 @@ pub fn sigma_max_lanczos(m: &GraphMatrices) -> Result<f64, ComputeError> {
             "σ̄(L+B) is only known to lie in [{below:e}, {above:e}] after {LANCZOS_MAX_STEPS} steps"
         ),
     })
+}
+
+/// An upper bound on σ̄(L+B): σ̄(|L+B|) (|Ax| ≤ |A||x| entrywise, so σ̄(A) ≤ σ̄(|A|)),
+/// the square root of −λ_min of the Z-matrix −|L+B|ᵀ|L+B| by [`lambda_min_noda`] (its
+/// guaranteed lower bound, so an upper bound on σ̄(|L+B|)²). Computed only when that matrix
+/// is small and has a sparse Cholesky factor without much fill (stars, paths, trees, rings: the
+/// families whose clustered spectra slow Lanczos down), else `None`. It equals σ̄(L+B)
+/// when L+B's sign pattern is balanced, D₁(L+B)D₂ = |L+B| for diagonal signs D₁, D₂: a
+/// directed forest (each follower hearing one sender) with signs alternating by depth.
+fn sigma_abs_upper(m: &GraphMatrices) -> Option<f64> {
+    let gram = m.negated_abs_gram()?;
+    if !low_fill(&gram) {
+        return None;
+    }
+    let enclosure = lambda_min_noda(&gram).ok()?;
+    let s = (-enclosure.lower).sqrt();
+    s.is_finite().then_some(s)
 }
 
 /// A Ritz value of [`lanczos`] and whether its residual bound met [`LANCZOS_TOL`].

@@ -95,10 +95,20 @@ fn sigma_max_of_a_long_path_is_the_closed_form() {
 }
 
 /// λ_min(Q) of the analysis (Noda's iteration above the dense limit) against faer's dense
-/// symmetric eigensolver on the same Q, for Lemma 2's and the corrected P.
+/// symmetric eigensolver on the same Q, for Lemma 2's and the corrected P; σ̄(L+B)
+/// (Lanczos, or an upper bound it brackets) against the dense SVD.
 fn check_against_dense(t: &Topology) {
     let a = analyse(t);
     assert!(a.matrices.len() > DENSE_LIMIT);
+    let dense = a.matrices.l_plus_b().to_dense().singular_values().unwrap()[0];
+    // Either a Ritz value whose residual met 1e-12 (relative error ≤ 1e-12 in σ̄², so
+    // ≤ 1e-12 in σ̄ with room for the SVD's few ulps), or an upper bound that the Ritz
+    // value, a lower bound, is within 1e-4 of (SIGMA_BRACKET_TOL of spectra.rs).
+    assert!(
+        a.sigma_max >= dense * (1.0 - 1e-12) && a.sigma_max <= dense * (1.0 + 1e-4),
+        "σ̄ = {} vs dense {dense}",
+        a.sigma_max
+    );
     for pa in [&a.lemma2, a.corrected.as_ref().unwrap()] {
         let q = a.matrices.q(&pa.p).to_dense();
         let dense = q.self_adjoint_eigenvalues(Side::Lower).unwrap()[0];

@@ -80,15 +80,29 @@ fn scaling_every_weight_changes_no_verdict_and_scales_every_number() {
 }
 
 #[test]
-fn weights_beyond_f64_give_a_named_error_never_a_flipped_verdict() {
-    // Lemma 2's λ_min(Q) of the star with weights 1e-200 is 2e-400: not a double.
-    let t = scaled(&Family::Star.topology(5, 0), 1e-200);
-    match analyse(&t) {
-        Err(ComputeError::OutOfRange { quantity, .. }) => {
-            assert_eq!(quantity, "λ_min(Q) for the lemma2 P")
-        }
-        other => panic!("{other:?}"),
-    }
+fn weights_beyond_f64_are_reported_for_a_scaled_p_never_a_flipped_verdict() {
+    // Lemma 2's λ_min(Q) of the star with weights w = 1e-200 is 2w² = 2e-400: not a double.
+    // It is reported for p_scale·P, p_scale = c the normalising power of two (c·w ∈ [1, 2)),
+    // whose Q is c times P's; the verdict and λ_min(Q)/λ̄_P = 2w are those of P itself.
+    let w = 1e-200;
+    let t = scaled(&Family::Star.topology(5, 0), w);
+    let a = analyse(&t).unwrap();
+    let c = a.matrices.normalising_scale();
+    assert_eq!(c.log2().fract(), 0.0, "a power of two");
+    assert_eq!(a.lemma2.p_scale, c);
+    assert!(a.lemma2.constants.is_some(), "Q = 2w²I ≻ 0");
+    // P = wI exactly (h = 1/w by substitution); Q's λ_min is Noda's lower bound, within
+    // its rounding allowance (8ε relative, as for the unit star of families.rs).
+    let ratio = a.lemma2.ratio.unwrap();
+    assert!(
+        (ratio - 2.0 * w).abs() <= 8.0 * f64::EPSILON * 2.0 * w,
+        "{ratio:e}"
+    );
+    assert_eq!(
+        a.corrected.as_ref().unwrap().p_scale,
+        1.0,
+        "representable as it is"
+    );
     // The corrected P is scale-free, its Q scales by 1e-200: representable, and ≻ 0.
     let t = scaled(&Family::Path.topology(1_200, 0), 1e-200);
     let m = elsync_gains::matrices::GraphMatrices::new(&t.validate().unwrap());
