@@ -456,6 +456,10 @@ pub struct PBlock {
     pub ratio: Option<f64>,
     /// Spectrum of Q for small graphs.
     pub q_spectrum: Option<Vec<f64>>,
+    /// p, λ̄_P, λ_min(Q), the ratio and the spectrum are those of p_scale·P: 1 unless
+    /// those of P would under- or overflow (extreme edge weights; see
+    /// [`elsync_gains::PAnalysis::p_scale`]). The verdict and the bounds are the same.
+    pub p_scale: f64,
     /// The k_c2 bound of eq. (eq_r2_them) at the κ used, if Q ≻ 0.
     pub kc2_bound: Option<f64>,
     /// The k_c2 bound at the optimal κ, if Q ≻ 0.
@@ -589,6 +593,7 @@ impl PBlock {
             q_positive_definite: pa.constants.is_some(),
             ratio: pa.ratio,
             q_spectrum: pa.q_spectrum.clone(),
+            p_scale: pa.p_scale,
             kc2_bound: a.map(|a| a.kc2_bound),
             kc2_bound_at_optimal_kappa: pa
                 .constants

@@ -289,3 +289,47 @@ fn json_proposes_the_repairs_gamma() {
     );
     assert_eq!(r["exact"], serde_json::Value::Bool(true));
 }
+
+#[test]
+fn extreme_weights_on_the_papers_graph_give_the_verdicts_of_weight_one() {
+    // Scaling every weight by w cannot change whether Q ≻ 0 for a P (issue 12): Lemma 2's Q
+    // scales by w², 1e-400 or 1e600 here, so its numbers are reported for p_scale·P.
+    let verdicts = |w: f64| {
+        let graph: serde_json::Value =
+            serde_json::from_str(include_str!("../../examples/paper_graph.json")).unwrap();
+        let mut graph = graph;
+        for edge in graph["edges"].as_array_mut().unwrap() {
+            edge["weight"] = serde_json::json!(w);
+        }
+        let path = graph_file(&format!("weights-{w:e}.json"), &graph.to_string());
+        let out = elsync(&[
+            "gains",
+            "--graph",
+            path.to_str().unwrap(),
+            "--p",
+            "all",
+            "--json",
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "w = {w:e}: {stderr}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let blocks = v["p"].as_array().unwrap().clone();
+        let found: Vec<(String, bool)> = blocks
+            .iter()
+            .map(|b| {
+                let scale = b["p_scale"].as_f64().unwrap();
+                assert!(scale > 0.0 && scale.is_finite(), "w = {w:e}: {scale}");
+                (
+                    b["choice"].as_str().unwrap().to_string(),
+                    b["q_positive_definite"].as_bool().unwrap(),
+                )
+            })
+            .collect();
+        found
+    };
+    let unit = verdicts(1.0);
+    assert_eq!(unit.len(), 3);
+    for w in [1e-200, 3e-200, 1e-300, 1e300] {
+        assert_eq!(verdicts(w), unit, "w = {w:e}");
+    }
+}

@@ -106,3 +106,45 @@ fn example_file_is_the_built_in_default() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/paper_scenario.json");
     assert_eq!(Scenario::read(&file).unwrap(), Scenario::default());
 }
+
+/// The `max_steps` that `prepare` keeps for an adaptive integrator on `followers`
+/// followers (a star from the leader), given `max_steps` in the file.
+fn kept_max_steps(followers: usize, max_steps: usize) -> usize {
+    use elsync::sim::scenario::{Integrator, Mode};
+    let edges: Vec<String> = (1..=followers)
+        .map(|k| format!(r#"{{"from": 0, "to": {k}}}"#))
+        .collect();
+    let ids: Vec<String> = (1..=followers).map(|k| k.to_string()).collect();
+    let text = format!(
+        r#"{{"graph": {{"leader": 0, "followers": [{}], "edges": [{}]}},
+            "horizon": 1, "output": {{"csv_interval": 0.5}},
+            "mode": {{"kind": "continuous", "integrator":
+                {{"kind": "dopri5", "rtol": 1e-6, "atol": 1e-8, "max_steps": {max_steps}}}}}}}"#,
+        ids.join(", "),
+        edges.join(", ")
+    );
+    let s = Scenario::parse(&text, std::path::Path::new("s.json")).unwrap();
+    match s.prepare().unwrap().scenario().mode {
+        Mode::Continuous {
+            integrator: Integrator::Dopri5(tol),
+        } => tol.max_steps,
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn an_adaptive_integrators_steps_are_bounded_by_the_work_limit() {
+    // 1e10 state updates over followers × 9 state entries (toolkit/src/sim/limits.rs).
+    assert_eq!(kept_max_steps(4, 10_000_000), 10_000_000);
+    assert_eq!(kept_max_steps(4, 123), 123);
+    assert_eq!(kept_max_steps(2_000, 10_000_000), 555_555);
+}
+
+#[test]
+fn a_key_the_papers_design_lacks_is_named_by_its_path() {
+    let text = r#"{"design": {"kind": "paper", "gamma": 1}}"#;
+    match Scenario::parse(text, std::path::Path::new("s.json")) {
+        Err(ScenarioError::Invalid { field, .. }) => assert_eq!(field, "design.gamma"),
+        other => panic!("expected an invalid field, got {other:?}"),
+    }
+}

@@ -310,6 +310,13 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: f64) {
         PChoice::Optimal => "optimal diagonal P (spectral bundle method, certified)",
     };
     let _ = writeln!(out, "\n== {title}");
+    if block.p_scale != 1.0 {
+        let _ = writeln!(
+            out,
+            "  (P itself under- or overflows at these weights: p, λ̄_P and Q are shown for {:e}·P; the verdict and the bounds are the same)",
+            block.p_scale
+        );
+    }
     if let Some(sdp) = &block.sdp {
         let _ = writeln!(
             out,

@@ -24,7 +24,10 @@ pub const MIN_STEP: f64 = 1e-9;
 
 /// The most follower-state-entry updates a fixed-step run may need: followers × the state
 /// entries of a follower × steps (the paper's example needs 7.2e6; 20,000 followers at its
-/// step need 3.6e10, which ran for more than a minute).
+/// step need 3.6e10, which ran for more than a minute). An adaptive integrator's
+/// `max_steps` (default 10,000,000 accepted plus rejected steps) is lowered to this over
+/// followers × 9 state entries, so that no run does more work however stiff it is (the
+/// paper's 4 followers keep 1e7 steps, 1,000 followers get 1,111,111).
 pub const MAX_STATE_STEPS: f64 = 1e10;
 
 /// The most numbers a run's time series may hold: rows × followers × the recorded values

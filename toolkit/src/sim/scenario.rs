@@ -306,6 +306,7 @@ impl Prepared {
         }
         scenario.check_fields(&self.checked.ids)?;
         let correction = scenario.resolve_design(&self.checked.graph)?;
+        scenario.bound_adaptive_steps(self.checked.ids.len());
         Ok(Prepared {
             scenario,
             checked: Arc::clone(&self.checked),
@@ -469,6 +470,13 @@ fn check_magnitudes(value: &serde_json::Value, path: &str) -> Result<(), Scenari
 /// (checked by the gains crate) and the horizon (checked by the step and row limits).
 const UNLIMITED: [&str; 2] = ["graph", "horizon"];
 
+/// The most steps an adaptive integrator may take for this many followers: the work limit
+/// [`MAX_STATE_STEPS`] over followers × state entries.
+fn adaptive_step_limit(followers: usize) -> usize {
+    let per_step = (followers.max(1) * crate::sim::layout::STRIDE) as f64;
+    (MAX_STATE_STEPS / per_step).floor() as usize
+}
+
 /// Upper bounds of |q₀|, |q̇₀| and |q̈₀| of one leader joint over [0, `horizon`], from the
 /// absolute values of its coefficients.
 fn joint_peak(joint: &crate::sim::leader::JointTrajectory, horizon: f64) -> [f64; 3] {
@@ -511,8 +519,15 @@ impl Scenario {
     pub fn parse(text: &str, file: &std::path::Path) -> Result<Self, ScenarioError> {
         let scenario: Scenario = crate::input::parse_json(text, file)?;
         let given: serde_json::Value = crate::input::parse_json(text, file)?;
-        let kept = serde_json::to_value(&scenario)
+        let mut kept = serde_json::to_value(&scenario)
             .map_err(|e| invalid("(scenario)", format!("cannot be serialised: {e}")))?;
+        // The paper's design is not written back; compare against it all the same, so that
+        // a key it lacks (`design.gamma` of `{"kind": "paper"}`) is named by its path.
+        if let (serde_json::Value::Object(map), Ok(design)) =
+            (&mut kept, serde_json::to_value(scenario.design))
+        {
+            map.entry("design").or_insert(design);
+        }
         same_shape(&given, &kept, "")?;
         Ok(scenario)
     }
@@ -558,8 +573,10 @@ impl Scenario {
         };
         let proof_p = ProofP::choose(&graph).map_err(|e| invalid("graph", e.to_string()))?;
         let correction = self.resolve_design(&graph)?;
+        let mut scenario = self.clone();
+        scenario.bound_adaptive_steps(ids.len());
         Ok(Prepared {
-            scenario: self.clone(),
+            scenario,
             correction,
             checked: Arc::new(Checked {
                 ids,
@@ -673,6 +690,28 @@ impl Scenario {
             }
         }
         Ok(())
+    }
+
+    /// An adaptive integrator's `max_steps` lowered to [`adaptive_step_limit`] for this many
+    /// followers, so that its work (followers × state entries × steps) stays within the
+    /// limit of a fixed-step run however stiff the run turns out to be: a run that would
+    /// need more steps stops with the integrator's "more than N steps needed" instead of
+    /// running on.
+    fn bound_adaptive_steps(&mut self, followers: usize) {
+        let limit = adaptive_step_limit(followers);
+        match &mut self.mode {
+            Mode::Continuous {
+                integrator:
+                    Integrator::Dopri5(tol) | Integrator::Bdf(tol) | Integrator::Esdirk34(tol),
+            } => tol.max_steps = tol.max_steps.min(limit),
+            Mode::Continuous {
+                integrator: Integrator::Dop853Bdf(opts),
+            } => opts.max_steps = opts.max_steps.min(limit),
+            Mode::Continuous {
+                integrator: Integrator::Rk4 { .. },
+            }
+            | Mode::Sampled { .. } => {}
+        }
     }
 
     /// A fixed-step run's work, followers × state entries × steps, stays within
