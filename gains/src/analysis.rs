@@ -145,7 +145,7 @@ impl GraphAnalysis {
                 choice: PChoice::Lemma2,
                 p: h_work.iter().map(|x| 1.0 / x).collect(),
                 p_factor: 1.0 / c,
-                q_factor: 1.0 / (c * c),
+                c,
             },
             sigma_max,
             None,
@@ -169,7 +169,7 @@ impl GraphAnalysis {
                     choice: PChoice::Corrected,
                     p: p.clone(),
                     p_factor: 1.0,
-                    q_factor: 1.0 / c,
+                    c,
                 };
                 Some(analyse_p(&work, scaled, sigma_max, None)?)
             }
@@ -226,8 +226,10 @@ struct Scaled {
     p: Vec<f64>,
     /// The unscaled p is p_factor·p.
     p_factor: f64,
-    /// The unscaled Q is q_factor·Q.
-    q_factor: f64,
+    /// The scale of the matrices: the unscaled Q is (p_factor/c)·Q, computed as
+    /// (x·p_factor)/c so that only a result that is itself out of range under- or
+    /// overflows (1/c² underflows for weights of 1e-200).
+    c: f64,
 }
 
 /// The analysis of one P: its spectrum on the scaled matrices, reported for P itself, or
@@ -250,7 +252,6 @@ fn analyse_p(
             let p_scale = 1.0 / scaled.p_factor;
             let rescaled = Scaled {
                 p_factor: 1.0,
-                q_factor: scaled.q_factor * p_scale,
                 ..scaled
             };
             report_p(&spectrum, &rescaled, p_scale, sigma_max, sdp)
@@ -272,7 +273,10 @@ fn report_p(
     let name = |what: &str| format!("{what} for the {choice} P");
     let p = unscaled(&name("p"), &scaled.p, scaled.p_factor)?;
     let lambda_max_p = p.iter().copied().fold(0.0, f64::max);
-    let lambda_min_q = in_range(&name("λ_min(Q)"), spectrum.lambda_min * scaled.q_factor)?;
+    let lambda_min_q = in_range(
+        &name("λ_min(Q)"),
+        spectrum.lambda_min * scaled.p_factor / scaled.c,
+    )?;
     let constants = match spectrum.positive_definite() {
         Some(_) if lambda_min_q == 0.0 => {
             return Err(ComputeError::OutOfRange {
@@ -297,7 +301,7 @@ fn report_p(
     let q_spectrum = match &spectrum.all {
         Some(all) => Some(
             all.iter()
-                .map(|v| in_range(&name("an eigenvalue of Q"), v * scaled.q_factor))
+                .map(|v| in_range(&name("an eigenvalue of Q"), v * scaled.p_factor / scaled.c))
                 .collect::<Result<Vec<_>, _>>()?,
         ),
         None => None,
@@ -328,7 +332,7 @@ fn optimise(
         choice: PChoice::Optimal,
         p: solve.p.clone(),
         p_factor: 1.0,
-        q_factor: 1.0 / c,
+        c,
     };
     let report = |fell_back| SdpReport {
         solve: solve.clone(),
