@@ -3,7 +3,8 @@
 
 use std::path::PathBuf;
 
-use elsync::gains_report::{report, GainsRequest, GraphInput, PSelection};
+use elsync::gains_report::{report_with, GainsRequest, GraphInput, PSelection};
+use elsync_gains::eigopt::Settings;
 use elsync_gains::Gains;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
@@ -64,6 +65,18 @@ fn p_arg(p: &str) -> PyResult<PSelection> {
     })
 }
 
+/// A positive finite number for `name`, or the default if None (as the CLI's `--gap` and
+/// `--max-seconds`).
+fn positive_arg(name: &str, value: Option<f64>, default: f64) -> PyResult<f64> {
+    match value {
+        None => Ok(default),
+        Some(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Some(v) => Err(input_error(format!(
+            "{name}: expected a positive finite number, got {v}"
+        ))),
+    }
+}
+
 /// The gains Theorem 1 guarantees for a communication graph (eq. (eq_r2_them)), for Lemma
 /// 2's P and the SDP's optimal P: the dict `elsync gains --json` prints for the same input
 /// (schema "elsync-gains/2").
@@ -74,13 +87,16 @@ fn p_arg(p: &str) -> PyResult<PSelection> {
 /// kc1, kc2, kc3, ko1, ko2: the gains (None: the paper's Sec. V values, `Gains::default()`).
 /// zbar0: z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
 /// p: "lemma2", "optimal" or "both".
+/// gap: the relative gap (bound − value)/value at which the optimal P's search stops
+/// (`--gap`); max_seconds: its wall-time budget (`--max-seconds`); None: the CLI's defaults.
+/// The optimal P's value, certified upper bound and gap are in `optimal["solve"]`.
 ///
 /// Raises elsync.InputError (a ValueError) with the CLI's message for a bad graph or bad
 /// gains, elsync.InternalError for a numerical failure.
 #[pyfunction]
 #[pyo3(signature = (
     graph=None, *, kappa=None, kc1=None, kc2=None, kc3=None, ko1=None, ko2=None, zbar0=None,
-    p="both"
+    p="both", gap=None, max_seconds=None
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn gains<'py>(
@@ -94,7 +110,15 @@ pub fn gains<'py>(
     ko2: Option<f64>,
     zbar0: Option<f64>,
     p: &str,
+    gap: Option<f64>,
+    max_seconds: Option<f64>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    let defaults = Settings::default();
+    let settings = Settings {
+        gap_tolerance: positive_arg("gap", gap, defaults.gap_tolerance)?,
+        max_seconds: positive_arg("max_seconds", max_seconds, defaults.max_seconds)?,
+        ..defaults
+    };
     let graph = graph_arg(py, graph)?;
     let kappa = kappa_arg(kappa)?;
     let paper = Gains::default();
@@ -119,6 +143,6 @@ pub fn gains<'py>(
         zbar0,
         p: p_arg(p)?,
     };
-    let report = py.detach(|| report(&request)).map_err(GainsFailure)?;
+    let report = py.detach(|| report_with(&request, settings, &mut |_| {})).map_err(GainsFailure)?;
     crate::json::to_python(py, &report)
 }

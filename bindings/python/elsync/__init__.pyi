@@ -28,8 +28,14 @@ def gains(
     ko2: float | None = None,
     zbar0: float | None = None,
     p: Literal["lemma2", "optimal", "both"] = "both",
+    gap: float | None = None,
+    max_seconds: float | None = None,
 ) -> dict[str, Any]:
     """The dict `elsync gains --json` prints for the same input (schema "elsync-gains/1").
+
+    gap, max_seconds: the optimal P's relative gap tolerance and wall-time budget (the CLI's
+    `--gap`, `--max-seconds`; None: its defaults); its value, certified upper bound and gap
+    are in `result["optimal"]["solve"]`.
 
     A gain left at None is the paper's Sec. V value (k_c1 = 5, k_c2 = 6, k_c3 = 3, k_o1 = 3,
     k_o2 = 5, the Rust `Gains::default()`).

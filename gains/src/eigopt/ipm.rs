@@ -21,13 +21,20 @@
 //! # Certificate
 //! Every iterate's Y is positive definite (its Cholesky factorisation succeeds), so
 //! U(Y) = Σ_i max(g_i(Y), ε g_i(Y))/tr Y ≥ f*, whatever the dual residual (the eigopt
-//! module's docs); every primal iterate has S ⪰ 0, so t/max p ≤ f(p/max p) ≤ f*.
+//! module's docs). But U(Y) − f* is about the duality gap 3nμ, and on a problem whose f* is
+//! small against ‖Q‖ (the complete digraph of 1,000: f* = 2.0e-3, ‖Q‖ ≈ 4,000) the relative
+//! gap 1e-4 needs μ ≈ 1e-14·‖Q‖, beyond what the Schur complement resolves in double
+//! precision (the loop stalled near 3e-3). So each primal iterate p is also certified by the
+//! caller from the eigenvectors of its smallest eigenvalues (shift-invert Lanczos with the
+//! Cholesky factor of S, [`smallest_vectors`]): that bound's error is first order in
+//! ‖p − p*‖, not in μ, and the value second order, so the loop stops as soon as the primal
+//! iterate is good enough — at the warm start itself on a complete digraph.
 
 use faer::linalg::solvers::{DenseSolveCore, Llt, Solve};
 use faer::{get_global_parallelism, Accum, Mat, MatRef, Side};
 
 use super::boundary::max_step;
-use super::certificate::box_max;
+use super::certificate::{box_max, smallest_vectors, Certificate};
 use super::operator::{for_each_entry, slack_dense, Operator};
 use super::settings::{Progress, Settings, Stop};
 use crate::error::ComputeError;
@@ -36,6 +43,10 @@ use crate::matrices::{dot, GraphMatrices};
 /// Largest n for which the eigopt module's `optimal_p` uses this method (dense n×n matrices:
 /// about fifteen of them, 480 MB at n = 2,000; above it the bundle method runs).
 pub const IPM_LIMIT: usize = 2000;
+
+/// Eigenvectors of the smallest eigenvalues of Q(p) handed to the certificate at each
+/// iterate (the multiplicity of λ_min at the optimum that the bound can resolve).
+pub const CERTIFICATE_VECTORS: usize = 8;
 
 /// Fraction of the step to the boundary taken.
 const FRACTION: f64 = 0.95;
@@ -49,7 +60,7 @@ const MIN_STEP: f64 = 1e-10;
 
 /// What the interior-point method found (in the units of the given L+B).
 pub struct Found {
-    /// The best p, clamped into [ε, 1] and scaled to max p_i = 1.
+    /// The certified iterate of largest value, clamped into [ε, 1] and scaled to max p_i = 1.
     pub p: Vec<f64>,
     /// The smallest certified upper bound on f*.
     pub bound: f64,
@@ -98,18 +109,27 @@ struct Problem {
     epsilon: f64,
 }
 
+/// What certifies an iterate: from a point p (scaled to max p_i = 1) and unit vectors
+/// spanning the eigenspace of its smallest eigenvalues, the value and an upper bound on f*,
+/// in the units of the caller's L+B.
+pub type Certify<'a> = dyn FnMut(&[f64], Vec<Vec<f64>>) -> Result<Certificate, ComputeError> + 'a;
+
 /// Runs the method from the warm start `warm` (positive, with λ_min(Q(warm)) = `warm_value`
-/// > 0 at max warm_i = 1) with floor `epsilon`; `progress` is called after each iteration.
+/// > 0 at max warm_i = 1) with floor `epsilon`; `certify` is called at every primal iterate
+/// (the warm start first) with the eigenvectors of its [`CERTIFICATE_VECTORS`] smallest
+/// eigenvalues, and the method stops as soon as the certified gap meets the tolerance;
+/// `progress` is called after each iteration.
 ///
 /// # Errors
 /// [`ComputeError::NotPositiveDefinite`] if the start is not interior (a warm start
-/// with Q ⪯ 0).
+/// with Q ⪯ 0); what `certify` returns.
 pub fn solve(
     m: &GraphMatrices,
     warm: &[f64],
     warm_value: f64,
     epsilon: f64,
     settings: Settings,
+    certify: &mut Certify<'_>,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Found, ComputeError> {
     let clock = std::time::Instant::now();
@@ -130,23 +150,36 @@ pub fn solve(
     let mut stop = Stop::IterationLimit;
     while state.iteration < settings.max_iterations {
         let top = point.p.iter().copied().fold(0.0, f64::max);
-        if point.t / top > best.0 {
-            best = (point.t / top, point.p.clone());
+        let scaled: Vec<f64> = point.p.iter().map(|x| (x / top).clamp(epsilon, 1.0)).collect();
+        let vectors = smallest_vectors(&point.s_llt, CERTIFICATE_VECTORS);
+        let certificate = certify(&scaled, vectors)?;
+        if certificate.value > best.0 {
+            best = (certificate.value, scaled);
         }
-        let Some(f) = problem.factor(&point) else {
-            stop = Stop::Accuracy;
-            break;
-        };
-        let g: Vec<f64> = (0..point.p.len()).map(|i| 2.0 * f.ay[(i, i)]).collect();
-        let trace = (0..point.p.len()).map(|i| point.y[(i, i)]).sum::<f64>();
-        state.bound = state.bound.min(box_max(&g, epsilon) / trace / c);
-        state.value = best.0 / c;
+        state.value = best.0;
+        state.bound = state.bound.min(certificate.bound);
         state.iteration += 1;
+        // The certified gap may already be met (at the warm start, on a complete digraph):
+        // then the O(n³) factorisation below is not needed.
+        let factored = match state.gap() <= settings.gap_tolerance {
+            true => None,
+            false => problem.factor(&point),
+        };
+        let g = factored.as_ref().map(|f| {
+            let g: Vec<f64> = (0..point.p.len()).map(|i| 2.0 * f.ay[(i, i)]).collect();
+            let trace = (0..point.p.len()).map(|i| point.y[(i, i)]).sum::<f64>();
+            state.bound = state.bound.min(box_max(&g, epsilon) / trace / c);
+            g
+        });
         progress(&state);
         if state.gap() <= settings.gap_tolerance {
             stop = Stop::Gap;
             break;
         }
+        let (Some(f), Some(g)) = (factored, g) else {
+            stop = Stop::Accuracy;
+            break;
+        };
         if clock.elapsed().as_secs_f64() > settings.max_seconds {
             stop = Stop::TimeLimit;
             break;
@@ -159,13 +192,8 @@ pub fn solve(
             }
         }
     }
-    let top = best.1.iter().copied().fold(0.0, f64::max);
     Ok(Found {
-        p: best
-            .1
-            .iter()
-            .map(|x| (x / top).clamp(epsilon, 1.0))
-            .collect(),
+        p: best.1,
         bound: state.bound,
         iterations: state.iteration,
         stop,

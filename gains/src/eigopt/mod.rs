@@ -1,6 +1,7 @@
-//! The best positive diagonal P at scale: a proximal spectral bundle method (C. Helmberg and
-//! F. Rendl, "A spectral bundle method for semidefinite programming", SIAM J. Optim. 10
-//! (2000) 673–696) for
+//! The best positive diagonal P at scale: a certified primal–dual interior-point method
+//! (module `ipm`, dense, up to [`IPM_LIMIT`] = 2,000 followers) and above it a proximal spectral
+//! bundle method (C. Helmberg and F. Rendl, "A spectral bundle method for semidefinite
+//! programming", SIAM J. Optim. 10 (2000) 673–696), both for
 //!
 //! f* = max { f(p) = λ_min(Q(p)) : ε ≤ p_i ≤ 1 },  Q(p) = P(L+B) + (L+B)ᵀP = Σ_i p_i A_i,
 //!
@@ -40,7 +41,7 @@ use serde::Serialize;
 
 use crate::error::ComputeError;
 use crate::matrices::{dot, GraphMatrices};
-use certificate::box_max;
+use certificate::{box_max, Certificate};
 use oracle::{axpy, normalised, Eigenpairs};
 use subproblem::{Model, Step};
 
@@ -302,8 +303,9 @@ pub fn optimal_p_by(
     }
 }
 
-/// [`optimal_p`] by [`ipm`]; the value is λ_min(Q(p)) of the returned p by a dense
-/// eigensolver (the warm start's if the search found nothing better).
+/// [`optimal_p`] by [`ipm`], every iterate certified by [`subspace_certificate`]; the value
+/// is λ_min(Q(p)) of the returned p by a dense eigensolver (the warm start's if the search
+/// found nothing better).
 fn interior_point(
     m: &GraphMatrices,
     h: &[f64],
@@ -316,9 +318,17 @@ fn interior_point(
     let top = warm.iter().copied().fold(0.0, f64::max);
     let start: Vec<f64> = warm.iter().map(|w| w / top).collect();
     let warm_start_value = dense_lambda_min(m, &start)?;
-    let found = ipm::solve(m, &start, warm_start_value, epsilon, settings, progress)?;
+    let mut certify = |p: &[f64], vectors| subspace_certificate(m, p, vectors, epsilon);
+    let found = ipm::solve(
+        m,
+        &start,
+        warm_start_value,
+        epsilon,
+        settings,
+        &mut certify,
+        progress,
+    )?;
     let value = dense_lambda_min(m, &found.p)?;
-    let bound = found.bound.min(eigenvector_bound(m, &found.p, epsilon)?);
     let (p, value) = match value >= warm_start_value {
         true => (found.p, value),
         false => (start, warm_start_value),
@@ -326,8 +336,8 @@ fn interior_point(
     Ok(EigOptSolve {
         p,
         value,
-        bound,
-        gap: (bound - value) / value,
+        bound: found.bound,
+        gap: (found.bound - value) / value,
         stop: found.stop,
         method: Method::InteriorPoint,
         iterations: found.iterations,
@@ -340,20 +350,31 @@ fn interior_point(
     })
 }
 
-/// The bound U(W) of the best W = V Z Vᵀ on the span V of the [`KEPT_VECTORS`] smallest
-/// eigenvectors of Q(p) (the bundle subproblem without its proximal term, and W = v₁v₁ᵀ).
-/// At the optimum Y* lives in the eigenspace of λ_min (S*Y* = 0), so near it this bound
-/// is accurate to the eigenvectors' accuracy, whereas the interior-point Y's bound is
-/// limited by the method's absolute accuracy, about 1e-9·‖Q‖ (a problem whose λ_min is
-/// 1e-6·‖Q‖, as the complete digraph of 1,000, then stalls at a relative gap of 1e-3).
-fn eigenvector_bound(m: &GraphMatrices, p: &[f64], epsilon: f64) -> Result<f64, ComputeError> {
-    let pairs = oracle::smallest(m, p, KEPT_VECTORS, &start_from(&vec![1.0; m.len()]))?;
-    let bundle = Bundle::new(m, pairs.vectors);
+/// The value (smallest Rayleigh quotient) and the bound U(W) of the best W = V Z Vᵀ on the
+/// span V of `vectors`, eigenvectors of the smallest eigenvalues of Q(p) (the bundle
+/// subproblem without its proximal term, and W = v₁v₁ᵀ). At the optimum Y* lives in the
+/// eigenspace of λ_min (S*Y* = 0), so near it this bound is accurate to the eigenvectors'
+/// accuracy, whereas the interior-point Y's bound is limited by the method's absolute
+/// accuracy (see [`ipm`]).
+fn subspace_certificate(
+    m: &GraphMatrices,
+    p: &[f64],
+    vectors: Vec<Vec<f64>>,
+    epsilon: f64,
+) -> Result<Certificate, ComputeError> {
+    let bundle = Bundle::new(m, vectors);
+    let value = bundle
+        .v
+        .iter()
+        .zip(&bundle.av)
+        .map(|(v, av)| 2.0 * (0..p.len()).map(|i| p[i] * v[i] * av[i]).sum::<f64>())
+        .fold(f64::INFINITY, f64::min);
     let rank_one = rank_one_bound(&bundle, epsilon);
-    match subproblem::solve(&bundle.model(None), p, 0.0, epsilon) {
-        Ok(top) => Ok(rank_one.min(split_bound(&bundle, &top, None, epsilon)?)),
-        Err(_) => Ok(rank_one),
-    }
+    let bound = match subproblem::solve(&bundle.model(None), p, 0.0, epsilon) {
+        Ok(top) => rank_one.min(split_bound(&bundle, &top, None, epsilon)?),
+        Err(_) => rank_one,
+    };
+    Ok(Certificate { value, bound })
 }
 
 /// λ_min(Q(p)) by a dense symmetric eigensolver (eigenvalues only).
