@@ -105,6 +105,67 @@ def _sdp_200(r):
     )
 
 
+def _optimal_p(op):
+    """The optimal diagonal P (issue 15): elsync alone at scale against the targets, then
+    elsync against the CVXPY peers on the same SDP."""
+    tol = op["gap_tolerance"]
+    lines = [
+        "",
+        "## Optimal diagonal P (issue 15: n = 1,000 ≤ 10 s, n = 10,000 ≤ 2 min, ≤ 2 GiB, "
+        f"gap ≤ {tol:g} relative)",
+        "",
+        f"1-min load average {op['load_average_1min_start']:.1f} at the start of this section, "
+        f"{op['load_average_1min_end']:.1f} at its end. Time: elsync's own (graph matrices, "
+        "warm start, search, final check); CPU: user + sys of the process.",
+        "",
+        "| case | method | iterations | wall (s) | CPU (s) | peak RSS (MiB) | value | bound | gap"
+        " | stop | target met |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for case, r in op["elsync"].items():
+        if not r["finished"]:
+            lines.append(
+                f"| {case} | | | > {r['wall_s']:.0f} | {r['cpu_s']:.1f} | "
+                f"{r['peak_rss_mib']:.0f} | | | | {r['stopped_by']} | **no** |"
+            )
+            continue
+        limit = 10.0 if r["n"] <= 1000 else 120.0
+        met = r["wall_s"] <= limit and r["gap"] <= tol and r["peak_rss_mib"] <= 2 * GIB
+        lines.append(
+            f"| {case} | {r['method']} | {r['iterations']} | {r['wall_s']:.2f} | "
+            f"{r['cpu_s']:.1f} | {r['peak_rss_mib']:.0f} | {r['value']:.9g} | {r['bound']:.9g} | "
+            f"{r['gap']:.1e} | {r['stop']} | {'yes' if met else '**no**'} |"
+        )
+    lines += [
+        "",
+        "Against CVXPY on the same SDP (bench graphs, elsync at gap 1e-6; peers' time is their "
+        "solve alone, limits 300 s and 4 GiB):",
+        "",
+        "| n | elsync wall (s) / CPU (s) | peer | peer solve (s) | peer CPU (s) | peer RSS (MiB) "
+        "| peer t − elsync value (relative) | ratio peer/elsync |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for key, row in op["peers"].items():
+        own = row["elsync"]
+        for name, r in row.items():
+            if name == "elsync":
+                continue
+            mine = f"{own['wall_s']:.3g} / {own['cpu_s']:.1f}"
+            if not r["finished"]:
+                ratio = r["wall_s"] / own["wall_s"]
+                lines.append(
+                    f"| {key} | {mine} | {name} | stopped ({r['stopped_by']}) | "
+                    f"{r['cpu_s']:.1f} | {r['peak_rss_mib']:.0f} | | > {ratio:.3g} |"
+                )
+                continue
+            lines.append(
+                f"| {key} | {mine} | {name} | {r['median_s']:.3g} | {r['cpu_s']:.1f} | "
+                f"{r['peak_rss_mib']:.0f} | {r['relative_difference']:.1e} | "
+                f"{r['median_s'] / own['wall_s']:.3g} |"
+            )
+    return lines
+
+
 def write(data, out):
     table = rows(data)
     sim = data["simulation"]
@@ -192,6 +253,8 @@ def write(data, out):
                 f"- {key}, {name}: {c['median_s']:.4g} s, "
                 f"{c['peak_rss_mib']:.0f} MiB, {c['result']}"
             )
+    if "optimal_p" in data:
+        lines += _optimal_p(data["optimal_p"])
     lines += ["", "## Not compared (and why)", "", _sdp_200(data["sdp_n200_peer_alone"])]
     lines.append(
         "- spsolve / shift-invert eigsh at n = 100,000: not run; SuperLU's fill-in on these "

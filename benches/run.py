@@ -102,12 +102,19 @@ def run_limited(cmd, limit_s, limit_mib):
     proc.returncode = os.waitstatus_to_exitcode(status)
     out = proc.stdout.read()
     wall = time.perf_counter() - start
-    base = {"wall_s": wall, "peak_rss_mib": usage.ru_maxrss / 1024}
+    base = {
+        "wall_s": wall,
+        "process_wall_s": wall,
+        "cpu_s": usage.ru_utime + usage.ru_stime,
+        "peak_rss_mib": usage.ru_maxrss / 1024,
+    }
     if stopped_by:
         return {"finished": False, "stopped_by": stopped_by, **base}
     if proc.returncode != 0:
         raise SystemExit(f"bench: {' '.join(map(str, cmd))} exited with {proc.returncode}")
-    return {"finished": True, **json.loads(out), **base}
+    # A program's own wall_s (elsync's optimal_p example: the computation alone) wins over
+    # the process's, which stays in process_wall_s.
+    return {"finished": True, **base, **json.loads(out)}
 
 
 def elsync_sim(scenario, integrator):
@@ -306,6 +313,8 @@ def sdp_200_peer_alone(log):
 OPTIMAL_P_CASES = [(f, n) for n in (1_000, 10_000) for f in ("bench", "ring", "random")] + [
     ("complete", n) for n in (100, 300, 1_000)
 ]
+# Its ordinary section runs every case; `run.py optimal_p --n 1000` only those of that size.
+OPTIMAL_P_N = sorted({n for _, n in OPTIMAL_P_CASES})
 OPTIMAL_P_GAP = 1e-4
 OPTIMAL_P_LIMIT_S = {1_000: 10.0, 10_000: 120.0}  # elsync's own budget (--max-seconds)
 OPTIMAL_P_LIMIT_MIB = 2048.0
@@ -314,10 +323,12 @@ OPTIMAL_P_PEER_N = (50, 100, 200)
 PEER_LIMIT_S, PEER_LIMIT_MIB = 300.0, 4096.0
 
 
-def optimal_p(log):
-    """elsync's optimal P at scale (time, memory, certified gap), then the SDP peers."""
-    out = {"elsync": {}, "peers": {}}
-    for family, n in OPTIMAL_P_CASES:
+def optimal_p(log, sizes=OPTIMAL_P_N):
+    """elsync's optimal P at scale (time, memory, certified gap) for the cases of `sizes`,
+    then the SDP peers (their values checked against elsync's, see check_optimal_p)."""
+    out = {"elsync": {}, "peers": {}, "gap_tolerance": OPTIMAL_P_GAP}
+    out["load_average_1min_start"] = os.getloadavg()[0]
+    for family, n in (c for c in OPTIMAL_P_CASES if c[1] in sizes):
         budget = OPTIMAL_P_LIMIT_S.get(n, 10.0)
         cmd = [OPTIMAL_P, family, str(n), str(OPTIMAL_P_GAP), str(budget)]
         r = run_limited(cmd, budget + 60.0, OPTIMAL_P_LIMIT_MIB)
@@ -332,11 +343,33 @@ def optimal_p(log):
         cases = {"elsync": [OPTIMAL_P, "bench", str(n), "1e-6", "60"]}
         for kind, name in (("sdp", "CVXPY+Clarabel"), ("scs", "CVXPY+SCS")):
             cases[name] = [PY, PEERS / "gains.py", graph, kind]
-        out["peers"][f"n={n}"] = {
-            name: run_limited(cmd, PEER_LIMIT_S, PEER_LIMIT_MIB) for name, cmd in cases.items()
-        }
-        log(f"optimal P peers n={n}: done")
+        row = {name: run_limited(cmd, PEER_LIMIT_S, PEER_LIMIT_MIB) for name, cmd in cases.items()}
+        check_optimal_p(n, row)
+        out["peers"][f"n={n}"] = row
+        log(
+            f"optimal P peers n={n}: "
+            + ", ".join(f"{k} {v['wall_s']:.2f} s (cpu {v['cpu_s']:.1f} s)" for k, v in row.items())
+        )
+    out["load_average_1min_end"] = os.getloadavg()[0]
     return out
+
+
+# CVXPY+Clarabel and elsync solve the same SDP to 1e-6 relative gap or better, so their values
+# agree to that; SCS (first order, eps 1e-6 on its scaled residuals) is only recorded.
+OPTIMAL_P_AGREE = 1e-6
+
+
+def check_optimal_p(n, row):
+    """CVXPY+Clarabel's t equals elsync's certified value to OPTIMAL_P_AGREE relative."""
+    own, peer = row["elsync"], row["CVXPY+Clarabel"]
+    for name, r in row.items():
+        if name != "elsync" and r["finished"]:
+            r["relative_difference"] = abs(r["result"]["t"] - own["value"]) / own["value"]
+    if peer["finished"] and peer["relative_difference"] > OPTIMAL_P_AGREE:
+        raise SystemExit(
+            f"bench: optimal P n={n}: CVXPY+Clarabel t = {peer['result']['t']} "
+            f"but elsync {own['value']}"
+        )
 
 
 def check_gains(key, cases):
@@ -351,7 +384,35 @@ def check_gains(key, cases):
                 raise SystemExit(f"bench: {key} {name} {q} = {v} but elsync {ref[q]}")
 
 
+SECTIONS = ("simulation", "gains", "sdp_200", "optimal_p")
+
+
+def arguments():
+    import argparse
+
+    parser = argparse.ArgumentParser(description="elsync's benchmarks against its peers")
+    parser.add_argument(
+        "sections",
+        nargs="*",
+        help=f"sections to run, of {', '.join(SECTIONS)} (default: all); the others keep "
+        "their last results.json entries",
+    )
+    parser.add_argument(
+        "--n",
+        type=int,
+        action="append",
+        choices=OPTIMAL_P_N,
+        help="optimal_p: only the elsync-alone cases of this size (repeatable)",
+    )
+    args = parser.parse_args()
+    unknown = [s for s in args.sections if s not in SECTIONS]
+    if unknown:
+        parser.error(f"unknown section {unknown[0]!r}, expected one of {', '.join(SECTIONS)}")
+    return args.sections or list(SECTIONS), args.n or OPTIMAL_P_N
+
+
 def main():
+    sections, sizes = arguments()
     WORK.mkdir(parents=True, exist_ok=True)
     (WORK / "paper_scenario.json").write_text((ROOT / "examples/paper_scenario.json").read_text())
     start = time.time()
@@ -362,24 +423,27 @@ def main():
         print(s, flush=True)
         lines.append(s)
 
-    with tempfile.TemporaryDirectory(prefix="elsync-bench-") as build:
-        sim = simulation(log, Path(build))
-    gn = gains(log)
-    sdp_200 = sdp_200_peer_alone(log)
-    opt_p = optimal_p(log)
+    everything = len(sections) == len(SECTIONS)
+    data = {} if everything else json.loads((OUT / "results.json").read_text())
+    if "simulation" in sections:
+        with tempfile.TemporaryDirectory(prefix="elsync-bench-") as build:
+            data["simulation"] = simulation(log, Path(build))
+    if "gains" in sections:
+        data["gains"] = gains(log)
+    if "sdp_200" in sections:
+        data["sdp_n200_peer_alone"] = sdp_200_peer_alone(log)
+    if "optimal_p" in sections:
+        data["optimal_p"] = optimal_p(log, sizes)
     total = time.time() - start
-    data = {
-        "simulation": sim,
-        "gains": gn,
-        "sdp_n200_peer_alone": sdp_200,
-        "optimal_p": opt_p,
-        "wall_s": total,
-        "machine": {"release": os.uname().release, "machine": os.uname().machine},
-        "cpus": os.cpu_count(),
-        "target_error": TARGET,
-        "rounds": ROUNDS,
-        "load_average_1min": [load_before, os.getloadavg()[0]],
-    }
+    if everything:
+        data |= {
+            "wall_s": total,
+            "machine": {"release": os.uname().release, "machine": os.uname().machine},
+            "cpus": os.cpu_count(),
+            "target_error": TARGET,
+            "rounds": ROUNDS,
+            "load_average_1min": [load_before, os.getloadavg()[0]],
+        }
     (OUT / "results.json").write_text(json.dumps(data, indent=1, default=str))
     import report
 
