@@ -421,18 +421,28 @@ impl Problem {
     }
 
     /// p + αΔp, t + αΔt with S recomputed from them and factored, backtracking α until
-    /// the factorisation succeeds.
+    /// the factorisation succeeds at α/[`FRACTION`] too.
+    ///
+    /// The second factorisation keeps the step at most [`FRACTION`] of the way to the
+    /// boundary of S ⪰ 0: the Lanczos estimate of that boundary ([`max_step`]) can overshoot,
+    /// and a step accepted only because S + αΔS still factors could end next to the
+    /// boundary, after which the steps stayed short (0.12–0.37 for eight iterations on the
+    /// bench digraph of 300, measured).
     fn take_primal(
         &self,
         x: &Point,
         d: &Direction,
         mut alpha: f64,
     ) -> Option<(f64, Vec<f64>, f64, Llt<f64>)> {
+        let at = |alpha: f64| -> (Vec<f64>, f64) {
+            let p = x.p.iter().zip(&d.dp).map(|(p, q)| p + alpha * q).collect();
+            (p, x.t + alpha * d.dt)
+        };
         for _ in 0..MAX_BACKTRACKS {
-            let p: Vec<f64> = x.p.iter().zip(&d.dp).map(|(p, q)| p + alpha * q).collect();
-            let t = x.t + alpha * d.dt;
+            let (p, t) = at(alpha);
             let inside = p.iter().all(|&v| v > self.epsilon && v < 1.0);
-            if inside {
+            let (far_p, far_t) = at(alpha / FRACTION);
+            if inside && slack_dense(&self.m, &far_p, far_t).llt(Side::Lower).is_ok() {
                 if let Ok(llt) = slack_dense(&self.m, &p, t).llt(Side::Lower) {
                     return Some((alpha, p, t, llt));
                 }
@@ -442,7 +452,8 @@ impl Problem {
         None
     }
 
-    /// Y + αΔY, z + αΔz, backtracking α until Y + αΔY factors and z stays positive.
+    /// Y + αΔY, z + αΔz, backtracking α until Y + αΔY factors (at α/[`FRACTION`] too, as
+    /// in [`Problem::take_primal`]) and z stays positive.
     #[allow(clippy::type_complexity)]
     fn take_dual(
         &self,
@@ -451,13 +462,15 @@ impl Problem {
         mut alpha: f64,
     ) -> Option<(f64, Mat<f64>, Vec<f64>, Vec<f64>, Llt<f64>)> {
         let n = self.n();
+        let at = |alpha: f64| Mat::from_fn(n, n, |i, j| x.y[(i, j)] + alpha * d.dy[(i, j)]);
         for _ in 0..MAX_BACKTRACKS {
-            let y = Mat::from_fn(n, n, |i, j| x.y[(i, j)] + alpha * d.dy[(i, j)]);
+            let y = at(alpha);
             let step = |z: &[f64], dz: &[f64]| -> Vec<f64> {
                 z.iter().zip(dz).map(|(z, dz)| z + alpha * dz).collect()
             };
             let (zu, zl) = (step(&x.zu, &d.dzu), step(&x.zl, &d.dzl));
-            if zu.iter().chain(&zl).all(|&z| z > 0.0) {
+            let positive = zu.iter().chain(&zl).all(|&z| z > 0.0);
+            if positive && at(alpha / FRACTION).llt(Side::Lower).is_ok() {
                 if let Ok(llt) = y.llt(Side::Lower) {
                     return Some((alpha, y, zu, zl, llt));
                 }
