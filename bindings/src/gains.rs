@@ -143,6 +143,8 @@ pub fn gains<'py>(
         zbar0,
         p: p_arg(p)?,
     };
-    let report = py.detach(|| report_with(&request, settings, &mut |_| {})).map_err(GainsFailure)?;
+    let report = py
+        .detach(|| report_with(&request, settings, &mut |_| {}))
+        .map_err(GainsFailure)?;
     crate::json::to_python(py, &report)
 }

@@ -23,7 +23,13 @@ fn certified(t: &Topology) {
         max_seconds: 120.0,
     };
     let s = eigopt::optimal_p_by(Method::InteriorPoint, &m, &h, &warm, settings, |_| {}).unwrap();
-    assert_eq!(s.stop, Stop::Gap, "stopped by {:?} at gap {}", s.stop, s.gap);
+    assert_eq!(
+        s.stop,
+        Stop::Gap,
+        "stopped by {:?} at gap {}",
+        s.stop,
+        s.gap
+    );
     assert!(s.gap <= GAP, "gap {} above the tolerance {GAP}", s.gap);
     // The value is λ_min(Q) of the returned P, recomputed independently (dense eigenvalues:
     // 1e-12 relative is their rounding on these O(n)-sized matrices).

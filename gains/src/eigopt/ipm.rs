@@ -150,7 +150,11 @@ pub fn solve(
     let mut stop = Stop::IterationLimit;
     while state.iteration < settings.max_iterations {
         let top = point.p.iter().copied().fold(0.0, f64::max);
-        let scaled: Vec<f64> = point.p.iter().map(|x| (x / top).clamp(epsilon, 1.0)).collect();
+        let scaled: Vec<f64> = point
+            .p
+            .iter()
+            .map(|x| (x / top).clamp(epsilon, 1.0))
+            .collect();
         let vectors = smallest_vectors(&point.s_llt, CERTIFICATE_VECTORS);
         let certificate = certify(&scaled, vectors)?;
         if certificate.value > best.0 {
