@@ -17,7 +17,9 @@ RING = {
 
 
 def solve_of(report):
-    return report["optimal"]["sdp"]["solve"]
+    """The optimiser's report of the optimal P's entry of `report["p"]`."""
+    (optimal,) = [p for p in report["p"] if p["sdp"] is not None]
+    return optimal["sdp"]["solve"]
 
 
 @pytest.mark.parametrize("gap", [1e-3, 1e-6])

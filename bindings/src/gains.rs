@@ -89,7 +89,8 @@ fn positive_arg(name: &str, value: Option<f64>, default: f64) -> PyResult<f64> {
 /// p: "lemma2", "optimal" or "both".
 /// gap: the relative gap (bound − value)/value at which the optimal P's search stops
 /// (`--gap`); max_seconds: its wall-time budget (`--max-seconds`); None: the CLI's defaults.
-/// The optimal P's value, certified upper bound and gap are in `optimal["solve"]`.
+/// The optimal P's value, certified upper bound and gap are in its entry of `p`, under
+/// `["sdp"]["solve"]`.
 ///
 /// Raises elsync.InputError (a ValueError) with the CLI's message for a bad graph or bad
 /// gains, elsync.InternalError for a numerical failure.

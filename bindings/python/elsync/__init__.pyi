@@ -35,7 +35,7 @@ def gains(
 
     gap, max_seconds: the optimal P's relative gap tolerance and wall-time budget (the CLI's
     `--gap`, `--max-seconds`; None: its defaults); its value, certified upper bound and gap
-    are in `result["optimal"]["solve"]`.
+    are in the optimal P's entry of `result["p"]`, under `["sdp"]["solve"]`.
 
     A gain left at None is the paper's Sec. V value (k_c1 = 5, k_c2 = 6, k_c3 = 3, k_o1 = 3,
     k_o2 = 5, the Rust `Gains::default()`).
