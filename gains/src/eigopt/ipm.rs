@@ -114,9 +114,9 @@ struct Problem {
 /// in the units of the caller's L+B.
 pub type Certify<'a> = dyn FnMut(&[f64], Vec<Vec<f64>>) -> Result<Certificate, ComputeError> + 'a;
 
-/// Runs the method from the warm start `warm` (positive, with λ_min(Q(warm)) = `warm_value`
-/// > 0 at max warm_i = 1) with floor `epsilon`; `certify` is called at every primal iterate
-/// (the warm start first) with the eigenvectors of its [`CERTIFICATE_VECTORS`] smallest
+/// Runs the method from the warm start `warm` (positive, max warm_i = 1, with
+/// `warm_value` = λ_min(Q(warm)) > 0) with floor `epsilon`; `certify` is called at every
+/// primal iterate (the warm start first) with the eigenvectors of its [`CERTIFICATE_VECTORS`] smallest
 /// eigenvalues, and the method stops as soon as the certified gap meets the tolerance;
 /// `progress` is called after each iteration.
 ///
