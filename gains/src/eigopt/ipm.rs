@@ -116,8 +116,8 @@ pub type Certify<'a> = dyn FnMut(&[f64], Vec<Vec<f64>>) -> Result<Certificate, C
 
 /// Runs the method from the warm start `warm` (positive, max warm_i = 1, with
 /// `warm_value` = λ_min(Q(warm)) > 0) with floor `epsilon`; `certify` is called at every
-/// primal iterate (the warm start first) with the eigenvectors of its [`CERTIFICATE_VECTORS`] smallest
-/// eigenvalues, and the method stops as soon as the certified gap meets the tolerance;
+/// primal iterate (the warm start first) with the eigenvectors of its
+/// [`CERTIFICATE_VECTORS`] smallest eigenvalues, and the method stops as soon as the certified gap meets the tolerance;
 /// `progress` is called after each iteration.
 ///
 /// # Errors
