@@ -27,7 +27,7 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("paper_5x5x4_runs_of_10s", |b| {
-        b.iter(|| sweep::run(&prepared, &config, &region, Design::Paper, || {}).expect("sweep"));
+        b.iter(|| sweep::run(&scenario, &config, &region, Design::Paper, || {}).expect("sweep"));
     });
     group.finish();
 }

@@ -1,5 +1,6 @@
 //! `elsync report`: writes the HTML report of a scenario (default: the paper's Section V
-//! example) into a directory, with a progress bar for the convergence sweep on a terminal.
+//! example) into a directory, with a progress bar for the convergence sweep on a terminal;
+//! with `--sweep DIR`, the page of a finished `elsync sweep --out DIR` instead.
 
 use std::io::IsTerminal as _;
 use std::path::PathBuf;
@@ -16,9 +17,21 @@ pub struct Args {
     /// Scenario file (JSON, see `elsync simulate`) [default: the paper's Section V example]
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
-    /// Output directory (created if needed)
-    #[arg(long, value_name = "DIR", default_value = "reports/paper")]
-    out: PathBuf,
+    /// Output directory (created if needed) [default: reports/paper; with --sweep DIR:
+    /// DIR/report]
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Render the output directory of `elsync sweep --out DIR` (maps and marginal plots of
+    /// its verdicts) instead of a scenario's report
+    #[arg(long, value_name = "DIR", conflicts_with = "scenario")]
+    sweep: Option<PathBuf>,
+    /// The sweep's axis across the maps (a field path of an axis) [default: the first
+    /// varied axis]
+    #[arg(long, value_name = "FIELD", requires = "sweep")]
+    x: Option<String>,
+    /// The sweep's axis up the maps [default: the next varied axis]
+    #[arg(long, value_name = "FIELD", requires = "sweep")]
+    y: Option<String>,
     /// Cells per axis of the convergence map (k_c2 × κ)
     #[arg(long, value_name = "N", default_value_t = 20, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=200))]
     grid: u64,
@@ -35,7 +48,7 @@ fn progress(cells: u64) -> ProgressBar {
     let bar = ProgressBar::with_draw_target(Some(cells), target);
     bar.set_style(
         ProgressStyle::with_template(
-            "convergence map {bar:40} {pos}/{len} cells, {elapsed} elapsed, ETA {eta}",
+            "convergence maps {bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}",
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
@@ -47,25 +60,39 @@ fn progress(cells: u64) -> ProgressBar {
 /// # Errors
 /// [`CliError`]: exit code 2 for a bad scenario, 1 for internal failures.
 pub fn run(args: &Args) -> Result<(), CliError> {
+    if let Some(dir) = &args.sweep {
+        let out = args.out.clone().unwrap_or_else(|| dir.join("report"));
+        let report = report::sweep_report(dir, args.x.as_deref(), args.y.as_deref())?;
+        return write(&report, &out);
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("reports/paper"));
     let scenario = match &args.scenario {
         Some(file) => Scenario::read(file).map_err(report::ReportError::from)?,
         None => Scenario::default(),
     };
-    elsync::output::check_writable(&args.out).map_err(|e| CliError::OutDir {
-        dir: args.out.clone(),
-        message: e.to_string(),
-    })?;
+    check_writable(&out)?;
     let config = SweepConfig {
         size: args.grid as usize,
         initial_conditions: args.initial_conditions,
         ..SweepConfig::default()
     };
-    let bar = progress(report::sweep::total_cells(&config));
+    let bar = progress(report::sweep::total_runs(&config));
     let result = report::generate(&scenario, &config, || bar.inc(1));
     bar.finish_and_clear();
-    result?.write(&args.out)?;
-    super::print(&format!(
-        "wrote {}\n",
-        args.out.join("index.html").display()
-    ))
+    write(&result?, &out)
+}
+
+fn check_writable(out: &std::path::Path) -> Result<(), CliError> {
+    elsync::output::check_writable(out).map_err(|e| CliError::OutDir {
+        dir: out.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+fn write(report: &report::Report, out: &std::path::Path) -> Result<(), CliError> {
+    report.write(out)?;
+    super::print(&format!("wrote {}\n", out.join("index.html").display()))
 }

@@ -34,6 +34,28 @@ pub enum ReportError {
         /// plotters' message.
         detail: String,
     },
+    /// A sweep could not be expanded, run or read (`elsync report --sweep DIR`: a DIR that
+    /// is not a sweep's output, an axis that is not the sweep's).
+    #[error(transparent)]
+    Sweep(#[from] crate::sweep::SweepError),
+    /// `elsync report --sweep DIR`: DIR is not a finished sweep's output directory.
+    #[error("--sweep {}: {problem}", dir.display())]
+    SweepDir {
+        /// The directory.
+        dir: std::path::PathBuf,
+        /// What is wrong.
+        problem: String,
+    },
+    /// `--x` or `--y` names a field that is not an axis of the sweep.
+    #[error("{flag} {field}: not an axis of the sweep (its axes: {axes})")]
+    NotAnAxis {
+        /// `--x` or `--y`.
+        flag: &'static str,
+        /// The field given.
+        field: String,
+        /// The sweep's axes, comma-separated.
+        axes: String,
+    },
     /// The output directory could not be written (the user's `--out`: bad input).
     #[error("cannot write {path}: {detail}")]
     Write {
@@ -49,8 +71,12 @@ impl ReportError {
     #[must_use]
     pub fn kind(&self) -> ErrorKind {
         match self {
-            ReportError::Scenario(_) | ReportError::Write { .. } => ErrorKind::Input,
+            ReportError::Scenario(_)
+            | ReportError::Write { .. }
+            | ReportError::SweepDir { .. }
+            | ReportError::NotAnAxis { .. } => ErrorKind::Input,
             ReportError::Simulate(e) => e.kind(),
+            ReportError::Sweep(e) => e.kind(),
             _ => ErrorKind::Internal,
         }
     }

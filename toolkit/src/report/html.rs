@@ -18,7 +18,8 @@ use crate::sim::run::Run;
 use crate::sim::scenario::Scenario;
 use crate::sim::series::ERROR_NAMES;
 
-const STYLE: &str = "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;\
+pub(crate) const STYLE: &str =
+    "body{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;\
 line-height:1.45;color:#222}h1{font-size:1.9em}h2{border-bottom:2px solid #ccc;margin-top:2em}\
 table{border-collapse:collapse;margin:1em 0;font-size:.92em}td,th{border:1px solid #bbb;\
 padding:.25em .5em;text-align:left;vertical-align:top}th{background:#f0f0f0}\
@@ -28,7 +29,7 @@ figcaption{font-size:.92em;color:#444}.fails{color:#b00;font-weight:bold}\
 font-size:.85em}.num{font-family:monospace}";
 
 /// HTML-escapes text.
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -49,7 +50,8 @@ fn json(value: &impl serde::Serialize, what: &'static str) -> Result<String, Rep
         })
 }
 
-fn figure_html(out: &mut String, f: &Figure) {
+/// A figure with its caption and the link to its data.
+pub(crate) fn figure_html(out: &mut String, f: &Figure) {
     let _ = write!(
         out,
         "<figure id=\"{}\">\n{}\n<figcaption>{} Data: <a href=\"{}\">{}</a>.</figcaption>\n</figure>\n",
@@ -61,7 +63,8 @@ fn figure_html(out: &mut String, f: &Figure) {
     );
 }
 
-fn table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
+/// A table: a header row of escaped text, then rows of HTML cells.
+pub(crate) fn table(out: &mut String, header: &[&str], rows: &[Vec<String>]) {
     out.push_str("<table><tr>");
     for h in header {
         let _ = write!(out, "<th>{}</th>", esc(h));

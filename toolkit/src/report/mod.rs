@@ -15,6 +15,7 @@ pub mod html;
 pub mod region;
 pub mod series;
 pub mod sweep;
+pub mod sweep_page;
 pub mod verdicts;
 
 use std::path::Path;
@@ -72,16 +73,17 @@ fn printed_precision() -> Settings {
     }
 }
 
-/// Builds the report of `scenario`; `on_cell` is called once per finished sweep cell of
-/// either map ([`sweep::total_cells`] in all, for a progress bar).
-///
-/// # Errors
-/// [`ReportError`] naming what failed.
-pub fn generate(
-    scenario: &Scenario,
-    sweep: &SweepConfig,
-    on_cell: impl Fn() + Sync,
-) -> Result<Report, ReportError> {
+/// What the report computes of a scenario before its maps: the graph's analysis with both
+/// P's, the scenario's own run and the admissible region.
+struct Basis {
+    prepared: crate::sim::scenario::Prepared,
+    graph: elsync_gains::Graph,
+    analysis: GraphAnalysis,
+    run: run::Run,
+    region: region::Region,
+}
+
+fn basis(scenario: &Scenario) -> Result<Basis, ReportError> {
     let prepared = scenario.prepare()?;
     let graph = prepared.checked().graph.clone();
     let optimal_with = |corrected| {
@@ -98,9 +100,48 @@ pub fn generate(
     }
     let run = run::run(&prepared.vary(plotted)?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
+    Ok(Basis {
+        prepared,
+        graph,
+        analysis,
+        run,
+        region,
+    })
+}
+
+/// The sweep spec of the report's convergence map of `design` for `scenario`
+/// ([`sweep::spec`]): `elsync sweep` on it runs exactly the map's runs.
+///
+/// # Errors
+/// [`ReportError`] naming what failed.
+pub fn map_spec(
+    scenario: &Scenario,
+    config: &SweepConfig,
+    design: Design,
+) -> Result<crate::sweep::spec::SweepSpec, ReportError> {
+    sweep::spec(scenario, config, &basis(scenario)?.region, design)
+}
+
+/// Builds the report of `scenario`; `on_run` is called once per finished run of either
+/// convergence map ([`sweep::total_runs`] in all, for a progress bar).
+///
+/// # Errors
+/// [`ReportError`] naming what failed.
+pub fn generate(
+    scenario: &Scenario,
+    sweep: &SweepConfig,
+    on_run: impl Fn() + Sync,
+) -> Result<Report, ReportError> {
+    let Basis {
+        prepared,
+        graph,
+        analysis,
+        run,
+        region,
+    } = basis(scenario)?;
     let comparison = designs::run(&prepared, &region, sweep.comparison_horizon)?;
-    let repaired_sweep = sweep::run(&prepared, sweep, &region, sweep::REPAIRED, &on_cell)?;
-    let sweep = sweep::run(&prepared, sweep, &region, Design::Paper, &on_cell)?;
+    let repaired_sweep = sweep::run(scenario, sweep, &region, sweep::REPAIRED, &on_run)?;
+    let sweep = sweep::run(scenario, sweep, &region, Design::Paper, &on_run)?;
     let inputs = html::Inputs {
         scenario,
         graph,
@@ -112,5 +153,17 @@ pub fn generate(
     };
     Ok(Report {
         files: html::page(&inputs, &region)?,
+    })
+}
+
+/// The page of the finished sweep in `dir` (`elsync report --sweep DIR`, [`sweep_page`]):
+/// maps over the axes `x` × `y` and a marginal plot per axis.
+///
+/// # Errors
+/// [`ReportError::SweepDir`] if `dir` is not a finished sweep's output,
+/// [`ReportError::NotAnAxis`] for an `x` or `y` that is not one of its axes.
+pub fn sweep_report(dir: &Path, x: Option<&str>, y: Option<&str>) -> Result<Report, ReportError> {
+    Ok(Report {
+        files: sweep_page::page(dir, x, y)?,
     })
 }

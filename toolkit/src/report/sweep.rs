@@ -1,5 +1,7 @@
 //! The empirical convergence map: the scenario re-simulated on a grid of (k_c2, κ) with
-//! several seeded initial conditions per cell, in parallel (rayon).
+//! several seeded initial conditions per cell. The map is one instance of a general sweep
+//! ([`spec`], committed for the paper's scenario as `examples/sweeps/convergence_map.json`),
+//! run by the sweep's batch runner ([`crate::sweep::run`], cells in parallel with rayon).
 //!
 //! Convergence criterion (what Theorem 1 promises, s → 0 and x_r → 0, i.e. x_i → x_0 and
 //! z_i → z_0): a run converges when it completes without divergence and, for every follower,
@@ -20,15 +22,20 @@
 //! saturation 0.5 rad) on a coarser grid of its own: half the cells per axis
 //! ([`repaired_size`]), a quarter of the runs, to keep the report's time.
 
-use rayon::prelude::*;
+use std::path::Path;
+
 use serde::Serialize;
 
 use super::error::ReportError;
 use super::region::{Region, KAPPA_RANGE};
 use crate::integrate::Tolerances;
 use crate::sim::correction::{Auto, Design, GammaSpec};
-use crate::sim::run::{self, SimulateError};
-use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Prepared, Scenario};
+use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
+use crate::sweep::expand::Expansion;
+use crate::sweep::row::{Datum, Row, STATUS};
+use crate::sweep::run::run_cells;
+use crate::sweep::spec::{Axis, Sampling, SweepSpec};
+use crate::sweep::SweepError;
 
 /// The criterion in words, for the page.
 pub const CRITERION: &str = "Each cell re-simulates the scenario with that (k_c2, κ) and the other gains \
@@ -63,11 +70,11 @@ pub fn repaired_size(config: &SweepConfig) -> usize {
     config.size.div_ceil(2)
 }
 
-/// Cells of both maps (for a progress bar).
+/// Runs of both maps (for a progress bar).
 #[must_use]
-pub fn total_cells(config: &SweepConfig) -> u64 {
+pub fn total_runs(config: &SweepConfig) -> u64 {
     let (a, b) = (config.size as u64, repaired_size(config) as u64);
-    a * a + b * b
+    (a * a + b * b) * config.initial_conditions
 }
 
 /// The grid and the criterion.
@@ -193,43 +200,100 @@ fn kc2_axis(region: &Region, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Runs the sweep on the prepared base scenario (its graph and graph analysis are reused by
-/// every run) with `design` (the paper's on `config.size` cells per axis, the repaired on
-/// [`repaired_size`]); `on_cell` after each finished cell.
+/// Runs the map of `design` (the paper's on `config.size` cells per axis, the repaired on
+/// [`repaired_size`]) as the general sweep [`spec`] of `base` through the sweep's batch
+/// runner (cells in parallel, rayon); `on_run` after each finished run.
 ///
 /// # Errors
-/// [`ReportError::Scenario`] if a cell's scenario is invalid (only if the base one is).
+/// [`ReportError::Sweep`] if a cell's scenario is invalid (only if the base one is).
 pub fn run(
-    base: &Prepared,
+    base: &Scenario,
     config: &SweepConfig,
     region: &Region,
     design: Design,
-    on_cell: impl Fn() + Sync,
+    on_run: impl Fn() + Sync,
 ) -> Result<SweepResult, ReportError> {
-    let size = match design {
-        Design::Paper => config.size,
-        Design::Repaired { .. } => repaired_size(config),
-    };
-    let kc2 = kc2_axis(region, size);
-    let kappa = cell_centres(KAPPA_RANGE, size);
-    let pairs: Vec<(f64, f64)> = kappa
-        .iter()
-        .flat_map(|&k| kc2.iter().map(move |&c| (c, k)))
-        .collect();
-    let cells = pairs
-        .par_iter()
-        .map(|&(c, k)| {
-            let cell = run_cell(base, config, region, design, (c, k));
-            on_cell();
-            cell
+    let spec = spec(base, config, region, design)?;
+    let [kappa, kc2] = [0, 1].map(|a| axis_values(&spec, a));
+    let expansion = Expansion::new(spec, Path::new("(convergence map)"))?;
+    let rows = run_cells(&expansion, 0..expansion.len(), on_run)?;
+    let n = config.initial_conditions as usize;
+    let cells = rows
+        .chunks(n)
+        .enumerate()
+        .map(|(k, runs)| {
+            let (c, kappa) = (kc2[k % kc2.len()], kappa[k / kc2.len()]);
+            Cell {
+                kc2: c,
+                kappa,
+                guaranteed: region.guaranteed(kappa, c),
+                runs: runs.iter().map(|r| outcome(r, config.threshold)).collect(),
+            }
         })
-        .collect::<Result<Vec<Cell>, ReportError>>()?;
+        .collect();
     Ok(SweepResult {
         config: *config,
         design,
         kc2,
         kappa,
         cells,
+    })
+}
+
+/// The numbers of axis `a` of a map's [`spec`].
+fn axis_values(spec: &SweepSpec, a: usize) -> Vec<f64> {
+    spec.axes[a]
+        .values
+        .iter()
+        .flatten()
+        .filter_map(serde_json::Value::as_f64)
+        .collect()
+}
+
+/// The map as a general sweep (`elsync sweep`, `schemas/sweep.schema.json`): the base
+/// scenario with the map's design, horizon, integrator, output and random x_i(0) (seed 1),
+/// and three axes on a grid — `gains.kappa` (the κ cell centres, slowest), `gains.kc2`
+/// (the k_c2 cell centres) and `initial.seed` (1..=n, fastest) — so cell k of the sweep is
+/// run (k mod n) of map cell ⌊k/n⌋ in [`SweepResult::cells`]' order.
+///
+/// # Errors
+/// [`ReportError::Sweep`] if the scenario cannot be written as JSON (never for a checked
+/// one).
+pub fn spec(
+    base: &Scenario,
+    config: &SweepConfig,
+    region: &Region,
+    design: Design,
+) -> Result<SweepSpec, ReportError> {
+    let size = match design {
+        Design::Paper => config.size,
+        Design::Repaired { .. } => repaired_size(config),
+    };
+    let mut scenario = base.clone();
+    let gains = (scenario.gains.kc2, scenario.gains.kappa);
+    cell_scenario(&mut scenario, config, design, gains, 1);
+    let values = |v: Vec<f64>| -> Option<Vec<serde_json::Value>> {
+        Some(v.into_iter().map(serde_json::Value::from).collect())
+    };
+    let axis = |path: &str, values: Option<Vec<serde_json::Value>>| Axis {
+        path: path.into(),
+        values,
+        range: None,
+    };
+    Ok(SweepSpec {
+        base: serde_json::to_value(&scenario)
+            .map_err(|e| SweepError::Internal(format!("the map's base scenario: {e}")))?,
+        axes: vec![
+            axis("gains.kappa", values(cell_centres(KAPPA_RANGE, size))),
+            axis("gains.kc2", values(kc2_axis(region, size))),
+            axis(
+                "initial.seed",
+                Some((1..=config.initial_conditions).map(Into::into).collect()),
+            ),
+        ],
+        sampling: Sampling::Grid,
+        seed: 0,
+        per_cell_seeds: false,
     })
 }
 
@@ -264,56 +328,43 @@ fn cell_scenario(
     };
 }
 
-fn run_cell(
-    base: &Prepared,
-    config: &SweepConfig,
-    region: &Region,
-    design: Design,
-    (kc2, kappa): (f64, f64),
-) -> Result<Cell, ReportError> {
-    let runs = (1..=config.initial_conditions)
-        .map(|seed| {
-            let cell = base.vary(|s| cell_scenario(s, config, design, (kc2, kappa), seed))?;
-            outcome(&cell, seed, config.threshold)
-        })
-        .collect::<Result<_, _>>()?;
-    Ok(Cell {
-        kc2,
-        kappa,
-        guaranteed: region.guaranteed(kappa, kc2),
-        runs,
-    })
-}
-
-fn outcome(cell: &Prepared, seed: u64, threshold: f64) -> Result<RunOutcome, ReportError> {
-    match run::run(cell) {
-        Ok(run) => {
-            let worst = |names: &[&str]| {
-                run.summary
-                    .agents
-                    .iter()
-                    .flat_map(|a| names.iter().map(|n| a.errors[*n].tail_max))
-                    .fold(0.0, f64::max)
-            };
-            let tail = worst(&["x", "z"]);
-            let position = worst(&["position"]);
-            Ok(RunOutcome {
-                seed,
-                converged: tail <= threshold,
-                diverged: false,
-                worst_tail: Some(tail),
-                worst_position_tail: Some(position),
-                position_converged: position <= threshold,
+/// A run's outcome from its sweep row: a run that diverged or whose integrator failed
+/// (status `diverged` or `failed`) has none of the summary's columns and converges by
+/// neither criterion.
+fn outcome(row: &Row, threshold: f64) -> RunOutcome {
+    let seed = row
+        .columns
+        .iter()
+        .find_map(|(name, d)| match (name.as_str(), d) {
+            ("param.initial.seed", Datum::Int(s)) => u64::try_from(*s).ok(),
+            _ => None,
+        });
+    let worst = |names: &[&str]| {
+        row.columns
+            .iter()
+            .filter(|(c, _)| {
+                c.starts_with("agents.")
+                    && names
+                        .iter()
+                        .any(|n| c.ends_with(&format!(".errors.{n}.tail_max")))
             })
-        }
-        Err(SimulateError::Diverged { .. } | SimulateError::Integrator(_)) => Ok(RunOutcome {
-            seed,
-            converged: false,
-            diverged: true,
-            worst_tail: None,
-            worst_position_tail: None,
-            position_converged: false,
-        }),
-        Err(e) => Err(e.into()),
+            .map(|(_, d)| match d {
+                Datum::Float(x) => *x,
+                _ => f64::NAN,
+            })
+            .fold(0.0, f64::max)
+    };
+    let finished = row
+        .columns
+        .iter()
+        .any(|(c, d)| c == STATUS && *d == Datum::Text("ok".into()));
+    let (tail, position) = (worst(&["x", "z"]), worst(&["position"]));
+    RunOutcome {
+        seed: seed.unwrap_or(0),
+        converged: finished && tail <= threshold,
+        diverged: !finished,
+        worst_tail: finished.then_some(tail),
+        worst_position_tail: finished.then_some(position),
+        position_converged: finished && position <= threshold,
     }
 }

@@ -94,6 +94,49 @@ impl Store {
         }
     }
 
+    /// The spec and the whole table of the finished sweep in `dir` (for `elsync report
+    /// --sweep DIR`), from its manifest and chunk files; nothing is written.
+    ///
+    /// # Errors
+    /// [`SweepError::OutDir`] if `dir` is not a sweep's output directory (no readable
+    /// manifest) or the sweep there is not finished (a chunk is missing).
+    pub fn read(dir: &Path) -> Result<(SweepSpec, Table), SweepError> {
+        let path = dir.join(MANIFEST_FILE);
+        let not_a_sweep = |why: String| SweepError::OutDir {
+            dir: dir.to_path_buf(),
+            problem: format!("not the output directory of `elsync sweep --out`: {why}"),
+        };
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| not_a_sweep(format!("cannot read {}: {e}", path.display())))?;
+        let manifest: Manifest = serde_json::from_str(&text)
+            .map_err(|e| not_a_sweep(format!("{} is not a sweep manifest: {e}", path.display())))?;
+        if manifest.chunk_cells != CHUNK_CELLS {
+            return Err(not_a_sweep(format!(
+                "{} has chunks of {} cells, this elsync writes {CHUNK_CELLS}",
+                path.display(),
+                manifest.chunk_cells
+            )));
+        }
+        let store = Self {
+            dir: dir.to_path_buf(),
+            cells: manifest.cells,
+            writing: Mutex::new(()),
+        };
+        let mut rows = Vec::with_capacity(store.cells);
+        for k in 0..store.cells.div_ceil(CHUNK_CELLS) {
+            let cells = store.chunk_cells(k);
+            let table = store.done(k).ok_or_else(|| {
+                store.error(format!(
+                    "the sweep is not finished: cells {}..{} are missing (rerun `elsync sweep` \
+                     with this --out to complete it)",
+                    cells.start, cells.end
+                ))
+            })?;
+            rows.extend(table.into_rows(cells.start));
+        }
+        Ok((manifest.spec, Table::new(rows)))
+    }
+
     fn error(&self, problem: String) -> SweepError {
         SweepError::OutDir {
             dir: self.dir.clone(),

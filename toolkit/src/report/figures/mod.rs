@@ -7,6 +7,7 @@
 
 pub mod graph;
 pub mod sweep_map;
+pub mod sweep_slice;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

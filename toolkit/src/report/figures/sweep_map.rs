@@ -12,20 +12,24 @@ use crate::report::region::{Region, KAPPA_RANGE};
 use crate::report::sweep::{kc2_range, Criterion, SweepResult};
 use crate::sim::correction::Design;
 
-const ALL: RGBColor = RGBColor(120, 200, 160);
-const SOME: RGBColor = RGBColor(240, 200, 110);
-const NONE: RGBColor = RGBColor(225, 120, 100);
+/// Fill of a cell where every run converges.
+pub const ALL: RGBColor = RGBColor(120, 200, 160);
+/// Fill of a cell where some runs converge.
+pub const SOME: RGBColor = RGBColor(240, 200, 110);
+/// Fill of a cell where no run converges.
+pub const NONE: RGBColor = RGBColor(225, 120, 100);
 /// Width of the legend panel (px).
 const LEGEND_WIDTH: i32 = 300;
 
 /// Edges of `n` equal cells tiling `range` (in drawn coordinates).
-fn edges(range: (f64, f64), n: usize) -> Vec<f64> {
+pub fn edges(range: (f64, f64), n: usize) -> Vec<f64> {
     (0..=n)
         .map(|i| range.0 + (range.1 - range.0) * i as f64 / n as f64)
         .collect()
 }
 
-fn bound_style(k: usize) -> ShapeStyle {
+/// The stroke of the k_c2 bound of P number `k` (0: Lemma 2's, 1: the optimal).
+pub fn bound_style(k: usize) -> ShapeStyle {
     ShapeStyle::from(colour(if k == 0 { 0 } else { 6 })).stroke_width(4)
 }
 
