@@ -1,0 +1,31 @@
+"""examples/python/sweep_on_dask.py with its tiny grid (--tiny: 2 graphs × 2 ε × 2 k_c2 over
+1 s) on its LocalCluster: it writes its PNG and reports every graph's cells."""
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("distributed")
+pytest.importorskip("matplotlib")
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples/python/sweep_on_dask.py"
+
+
+def test_sweep_on_dask_example_runs_and_plots(tmp_path):
+    done = subprocess.run(
+        [sys.executable, str(EXAMPLE), str(tmp_path / "out"), "--tiny"],
+        capture_output=True,
+        text=True,
+        timeout=600,  # a LocalCluster of 2 processes starts slowly on a loaded machine
+    )
+    assert done.returncode == 0, done.stderr
+    png = tmp_path / "out" / "sweep_on_dask.png"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert png.stat().st_size > 10_000  # a rendered figure, not an empty canvas
+    lines = re.findall(r"^(.+): (\d+) of (\d+) cells converge", done.stdout, flags=re.MULTILINE)
+    # The paper's graph and its one edge whose loss keeps every follower reachable (3→1).
+    assert [name for name, _, _ in lines] == ["Fig. 1 graph", "without 3→1"]
+    assert all(int(total) == 4 and int(ok) <= 4 for _, ok, total in lines)
