@@ -156,7 +156,7 @@ pub fn integrate<S: OdeSystem, E>(
 
 /// Steps `solver` to `t1`, copying each accepted state into `y` and handing it to `hook`;
 /// returns steps and rejected steps (error-test failures).
-fn drive<'a, Eqn, Sv, E>(
+pub(super) fn drive<'a, Eqn, Sv, E>(
     mut solver: Sv,
     t1: f64,
     y: &mut [f64],

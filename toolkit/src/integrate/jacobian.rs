@@ -22,3 +22,59 @@ pub trait SparseJacobian: OdeSystem {
     /// that order.
     fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]);
 }
+
+/// `pattern` by columns: where each column starts and, column after column, its entries as
+/// (row, position in `pattern.columns`) in increasing row order (compressed sparse column
+/// order).
+#[must_use]
+pub fn by_columns(pattern: &Pattern) -> (Vec<usize>, Vec<(usize, usize)>) {
+    let n = pattern.row_starts.len() - 1;
+    let mut starts = vec![0usize; n + 1];
+    for &c in &pattern.columns {
+        starts[c + 1] += 1;
+    }
+    for j in 0..n {
+        starts[j + 1] += starts[j];
+    }
+    let mut next = starts.clone();
+    let mut entries = vec![(0, 0); pattern.columns.len()];
+    for row in 0..n {
+        for k in pattern.row_starts[row]..pattern.row_starts[row + 1] {
+            let c = pattern.columns[k];
+            entries[next[c]] = (row, k);
+            next[c] += 1;
+        }
+    }
+    (starts, entries)
+}
+
+/// Checks that `pattern` is a valid pattern of dimension `n`: n + 1 nondecreasing row starts
+/// from 0 to the number of entries, columns below n and strictly increasing in each row, the
+/// diagonal present.
+///
+/// # Errors
+/// A message naming the first row that breaks a rule.
+pub fn check(pattern: &Pattern, n: usize) -> Result<(), String> {
+    let starts = &pattern.row_starts;
+    if starts.len() != n + 1 || starts[0] != 0 || starts[n] != pattern.columns.len() {
+        return Err(format!(
+            "the pattern's row starts do not describe {n} rows of {} entries",
+            pattern.columns.len()
+        ));
+    }
+    for r in 0..n {
+        if starts[r] > starts[r + 1] {
+            return Err(format!("row {r} of the pattern ends before it starts"));
+        }
+        let row = &pattern.columns[starts[r]..starts[r + 1]];
+        if row.windows(2).any(|w| w[0] >= w[1]) || row.last().is_some_and(|&c| c >= n) {
+            return Err(format!(
+                "row {r} of the pattern: columns not strictly increasing below {n}"
+            ));
+        }
+        if row.binary_search(&r).is_err() {
+            return Err(format!("row {r} of the pattern lacks the diagonal"));
+        }
+    }
+    Ok(())
+}

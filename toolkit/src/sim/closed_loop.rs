@@ -5,6 +5,8 @@
 
 use std::collections::HashMap;
 
+use crate::integrate::colouring::ColouredDifference;
+use crate::integrate::jacobian::{Pattern, SparseJacobian};
 use crate::integrate::OdeSystem;
 use crate::sim::controller::{
     ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
@@ -16,6 +18,7 @@ use crate::sim::observer::ObserverState;
 use crate::sim::plant::{Plant, PlantState};
 use crate::sim::scenario::{Initial, Prepared};
 use crate::sim::snapshot::AgentSnapshot;
+use crate::sim::sparsity;
 use crate::sim::x_map::{self, X2Map};
 
 /// Followers (plants and controllers), the leader and the graph: the parts of a closed loop
@@ -203,6 +206,8 @@ pub struct ClosedLoop {
     sensed: Vec<Sensed>,
     /// Each controller's ẇ at the instant being evaluated (a scratch buffer).
     rates: Vec<[f64; 2]>,
+    /// The column groups of the coloured-difference Jacobian, made at its first use.
+    difference: Option<Box<ColouredDifference>>,
 }
 
 impl ClosedLoop {
@@ -222,6 +227,7 @@ impl ClosedLoop {
             messages: vec![Message::default(); n],
             sensed: vec![Sensed::default(); n],
             rates: vec![[0.0; 2]; n],
+            difference: None,
         }
     }
 
@@ -294,6 +300,24 @@ impl OdeSystem for ClosedLoop {
             }
         });
         dy[layout::leader_path_index(agents.len())] = leader.path_rate;
+    }
+}
+
+/// The pattern from the graph ([`sparsity`]); the values by coloured finite differences
+/// ([`ColouredDifference`]: one evaluation per column group, 1 + 18 on a directed ring of an
+/// even number of followers with the paper's design).
+impl SparseJacobian for ClosedLoop {
+    fn pattern(&self) -> Pattern {
+        sparsity::pattern(&self.agents.network, self.agents.corrected)
+    }
+
+    fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
+        let mut difference = self
+            .difference
+            .take()
+            .unwrap_or_else(|| Box::new(ColouredDifference::new(&self.pattern())));
+        difference.jacobian(self, t, y, values);
+        self.difference = Some(difference);
     }
 }
 

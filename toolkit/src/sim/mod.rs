@@ -26,6 +26,7 @@
 //! - [`closed_loop`]: the agents together; the continuous-mode ODE.
 //! - [`sampled`]: the sampled-data mode.
 //! - [`snapshot`]: the true quantities of every agent at one instant.
+//! - [`sparsity`]: which entries of the continuous loop's Jacobian can be nonzero.
 //! - [`series`]: the typed time series and its CSV form.
 //! - [`summary`]: per-error statistics and verdicts.
 //! - [`theorem`]: eq. (eq_r2_them) for the scenario's gains, the V_c check of (eq_r2_16).
@@ -47,6 +48,7 @@ pub mod sampled;
 pub mod scenario;
 pub mod series;
 pub mod snapshot;
+pub mod sparsity;
 pub mod summary;
 pub mod theorem;
 pub mod vec2;

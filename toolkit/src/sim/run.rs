@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::ErrorKind;
-use crate::integrate::{dopri5, implicit, rk4, switched, IntegrateError, Stats};
+use crate::integrate::{auto, dopri5, implicit, rk4, sparse_bdf, switched, IntegrateError, Stats};
 use crate::sim::closed_loop::{Agents, ClosedLoop};
 use crate::sim::layout;
 use crate::sim::limits::BLOW_UP;
@@ -189,6 +189,8 @@ pub fn integrate_continuous(
             implicit::integrate(sys, y, 0.0, horizon, &tol, implicit::Method::Esdirk34, hook)
         }
         Integrator::Dop853Bdf(opts) => switched::integrate(sys, y, 0.0, horizon, &opts, hook),
+        Integrator::BdfSparse(tol) => sparse_bdf::integrate(sys, y, 0.0, horizon, &tol, hook),
+        Integrator::Auto(tol) => auto::integrate(sys, y, 0.0, horizon, &tol, hook),
     };
     result.map_err(|e| match e {
         IntegrateError::Stopped(e) => e,

@@ -169,6 +169,12 @@ pub enum Integrator {
     Bdf(Tolerances),
     /// diffsol's ESDIRK3(4) (stiff, implicit) with error control.
     Esdirk34(Tolerances),
+    /// diffsol's variable-order BDF on the loop's sparse Jacobian (pattern from the graph,
+    /// sparse LU): [`crate::integrate::sparse_bdf`].
+    BdfSparse(Tolerances),
+    /// DoPri5/DOP853 or the sparse BDF, chosen at t = 0 by a stiffness estimate:
+    /// [`crate::integrate::auto`].
+    Auto(Tolerances),
     /// DOP853 (explicit, order 8) up to `switch_at`, diffsol's BDF after it, both with error
     /// control at the same tolerances.
     Dop853Bdf(Switched),
@@ -774,7 +780,11 @@ impl Scenario {
             }
             Mode::Continuous {
                 integrator:
-                    Integrator::Dopri5(tol) | Integrator::Bdf(tol) | Integrator::Esdirk34(tol),
+                    Integrator::Dopri5(tol)
+                    | Integrator::Bdf(tol)
+                    | Integrator::Esdirk34(tol)
+                    | Integrator::BdfSparse(tol)
+                    | Integrator::Auto(tol),
             } => check_tolerances(&tol),
             Mode::Continuous {
                 integrator: Integrator::Dop853Bdf(opts),

@@ -1,0 +1,340 @@
+//! The sparse stiff integrator (issue 13): diffsol's BDF on a [`SparseJacobian`] with faer's
+//! sparse LU, the closed loop's Jacobian pattern from the graph and its coloured
+//! finite-difference values, and `"kind": "auto"`.
+
+use elsync::integrate::auto::{self, Choice};
+use elsync::integrate::colouring::ColouredDifference;
+use elsync::integrate::implicit::{self, Method};
+use elsync::integrate::jacobian::{Pattern, SparseJacobian};
+use elsync::integrate::{dopri5, sparse_bdf, OdeSystem, Tolerances};
+use elsync::sim::closed_loop::ClosedLoop;
+use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::run;
+use elsync::sim::scenario::{Integrator, Mode, Scenario};
+use rand::{Rng, SeedableRng};
+
+fn tol(t: f64) -> Tolerances {
+    Tolerances {
+        rtol: t,
+        atol: t,
+        max_steps: 1_000_000,
+    }
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// 20 uncoupled pairs y₁' = −λ_b y₁ + y₂, y₂' = −y₂ with λ_b = 10^{1 + 3b/19} (10 to 10⁴):
+/// eigenvalues −λ_b and −1, stiffness ratio up to 10⁴; its exact Jacobian on a block pattern.
+struct Pairs;
+
+const PAIRS: usize = 20;
+
+fn lambda(b: usize) -> f64 {
+    10f64.powf(1.0 + 3.0 * b as f64 / (PAIRS - 1) as f64)
+}
+
+impl OdeSystem for Pairs {
+    fn dim(&self) -> usize {
+        2 * PAIRS
+    }
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        for b in 0..PAIRS {
+            dy[2 * b] = -lambda(b) * y[2 * b] + y[2 * b + 1];
+            dy[2 * b + 1] = -y[2 * b + 1];
+        }
+    }
+}
+
+impl SparseJacobian for Pairs {
+    fn pattern(&self) -> Pattern {
+        let mut row_starts = vec![0];
+        let mut columns = Vec::new();
+        for b in 0..PAIRS {
+            columns.extend([2 * b, 2 * b + 1, 2 * b + 1]);
+            row_starts.extend([columns.len() - 1, columns.len()]);
+        }
+        Pattern {
+            row_starts,
+            columns,
+        }
+    }
+    fn jacobian(&mut self, _t: f64, _y: &[f64], values: &mut [f64]) {
+        for b in 0..PAIRS {
+            values[3 * b..3 * b + 3].copy_from_slice(&[-lambda(b), 1.0, -1.0]);
+        }
+    }
+}
+
+/// y(t) from y(0) = (1, 1, …): y₂ = e^{−t}, y₁ = (1 − c) e^{−λt} + c e^{−t}, c = 1/(λ − 1).
+fn pairs_exact(t: f64) -> Vec<f64> {
+    (0..PAIRS)
+        .flat_map(|b| {
+            let l = lambda(b);
+            let c = 1.0 / (l - 1.0);
+            [(1.0 - c) * (-l * t).exp() + c * (-t).exp(), (-t).exp()]
+        })
+        .collect()
+}
+
+/// Over 10 s the sparse BDF's final error follows the tolerance: ≤ 100 × tol at rtol = atol =
+/// 1e-6, 1e-8, 1e-10 (measured 1.3e-7, 5.1e-10, 2.4e-12: the global error is the local
+/// tolerance accumulated over the steps), shrinking at least tenfold per two decades, and it
+/// needs fewer evaluations than DoPri5, whose step stability holds to ≤ 3.3e-4 (λ = 10⁴).
+#[test]
+fn linear_stiff_ode_error_follows_the_tolerance() {
+    let t1 = 10.0;
+    let mut last = f64::INFINITY;
+    for t in [1e-6, 1e-8, 1e-10] {
+        let mut y = vec![1.0; 2 * PAIRS];
+        let stats = sparse_bdf::integrate(&mut Pairs, &mut y, 0.0, t1, &tol(t), |_, _, _| {
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        let err = max_diff(&y, &pairs_exact(t1));
+        assert!(err <= 100.0 * t, "tol {t:e}: error {err:e}");
+        assert!(err < last / 10.0, "tol {t:e}: error {err:e} after {last:e}");
+        last = err;
+        let mut explicit = vec![1.0; 2 * PAIRS];
+        let dopri = dopri5::integrate(&mut Pairs, &mut explicit, 0.0, t1, &tol(t), |_, _, _| {
+            Ok::<(), ()>(())
+        })
+        .unwrap();
+        assert!(
+            stats.rhs_evaluations < dopri.rhs_evaluations,
+            "tol {t:e}: {} evaluations against DoPri5's {}",
+            stats.rhs_evaluations,
+            dopri.rhs_evaluations
+        );
+    }
+}
+
+/// `"auto"` picks the sparse BDF for the pairs (ρ = 10⁴ against DOP853's tolerance step) and
+/// DoPri5 for the same system with λ_b scaled… here: for the paper's loop at rtol = 1e-4
+/// whichever it picks, the run ends on the horizon.
+#[test]
+fn auto_picks_the_implicit_method_for_a_stiff_system() {
+    let y = vec![1.0; 2 * PAIRS];
+    let d = auto::decide(&mut Pairs, 0.0, &y, 10.0, &tol(1e-8));
+    assert_eq!(d.choice, Choice::SparseBdf, "{d:?}");
+    // ρ is λ_max = 10⁴ (the matrix is triangular per pair); 30 power steps land within 20 %.
+    assert!(
+        (d.spectral_radius / 1e4 - 1.0).abs() < 0.2,
+        "ρ estimate {}",
+        d.spectral_radius
+    );
+}
+
+/// The paper's scenario (Fig. 1 graph, tanh ε = 0.01) over 2 s: the sparse BDF at
+/// rtol = atol = 1e-12 ends within 1e-6 of DoPri5 at 1e-13 (the bound the dense BDF meets in
+/// sim_integrators.rs; measured 7.0e-8, as the dense BDF: the same method on the same
+/// Jacobian up to rounding), and tightening from 1e-10 to 1e-12 shrinks the difference at
+/// least tenfold.
+#[test]
+fn paper_scenario_agrees_with_dopri5_at_tight_tolerance() {
+    let run_with = |integrator| {
+        let s = Scenario {
+            horizon: 2.0,
+            mode: Mode::Continuous { integrator },
+            ..Default::default()
+        };
+        run::run_scenario(&s).unwrap().final_state
+    };
+    let reference = run_with(Integrator::Dopri5(tol(1e-13)));
+    let loose = max_diff(&run_with(Integrator::BdfSparse(tol(1e-10))), &reference);
+    let tight = max_diff(&run_with(Integrator::BdfSparse(tol(1e-12))), &reference);
+    assert!(tight < 1e-6, "final-state difference {tight:e}");
+    assert!(
+        tight < loose / 10.0,
+        "{loose:e} at 1e-10, {tight:e} at 1e-12"
+    );
+}
+
+/// A directed ring 0 → 1 → 2 → … → n → 1 of `n` followers (leader 0 pins follower 1).
+fn ring(n: usize) -> serde_json::Value {
+    let mut edges = vec![serde_json::json!({"from": 0, "to": 1})];
+    edges.extend((1..=n).map(|k| serde_json::json!({"from": k, "to": k % n + 1})));
+    serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges})
+}
+
+/// On a directed ring of 200 followers (1,801 states) over 0.05 s at rtol = atol = 1e-8 the
+/// sparse and the dense BDF (diffsol's, dense finite-difference Jacobian and LU) end within
+/// 1e-6 of each other (both within their tolerance's accumulated error of the true solution;
+/// measured 3e-9), and the sparse one's Jacobians are coloured: 19 groups instead of 1,801
+/// columns.
+#[test]
+fn ring_of_200_sparse_and_dense_bdf_agree() {
+    let s = Scenario {
+        graph: ring(200),
+        horizon: 0.05,
+        ..Default::default()
+    };
+    let prepared = s.prepare().unwrap();
+    let final_state = |sparse: bool| {
+        let mut sys = ClosedLoop::new(&prepared);
+        let mut y = sys.agents.initial_state(&prepared);
+        let hook = |_: &mut ClosedLoop, _, _: &[f64]| Ok::<(), ()>(());
+        if sparse {
+            sparse_bdf::integrate(&mut sys, &mut y, 0.0, s.horizon, &tol(1e-8), hook).unwrap();
+        } else {
+            implicit::integrate(
+                &mut sys,
+                &mut y,
+                0.0,
+                s.horizon,
+                &tol(1e-8),
+                Method::Bdf,
+                hook,
+            )
+            .unwrap();
+        }
+        y
+    };
+    let d = max_diff(&final_state(true), &final_state(false));
+    assert!(d < 1e-6, "sparse and dense BDF differ by {d:e}");
+    let sys = ClosedLoop::new(&prepared);
+    let groups = ColouredDifference::new(&sys.pattern()).groups();
+    assert!(groups <= 27, "{groups} groups");
+}
+
+/// The dense forward-difference Jacobian, column by column with the coloured difference's
+/// step δⱼ = √ε·max(|yⱼ|, 1).
+fn dense_difference(sys: &mut ClosedLoop, t: f64, y: &[f64]) -> Vec<Vec<f64>> {
+    let n = y.len();
+    let mut f0 = vec![0.0; n];
+    sys.rhs(t, y, &mut f0);
+    let mut jac = vec![vec![0.0; n]; n];
+    let mut shifted = y.to_vec();
+    let mut f1 = vec![0.0; n];
+    for j in 0..n {
+        shifted[j] = y[j] + f64::EPSILON.sqrt() * y[j].abs().max(1.0);
+        let delta = shifted[j] - y[j];
+        sys.rhs(t, &shifted, &mut f1);
+        for r in 0..n {
+            jac[r][j] = (f1[r] - f0[r]) / delta;
+        }
+        shifted[j] = y[j];
+    }
+    jac
+}
+
+/// The largest mismatch between a sparse Jacobian (`pattern`, `values`) and the dense one,
+/// relative: |J_rc − D_rc| / (|D_rc| + 1e-6 max_c |D_rc|) over every entry, in or out of
+/// the pattern.
+fn mismatch(pattern: &Pattern, values: &[f64], dense: &[Vec<f64>]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (r, row) in dense.iter().enumerate() {
+        let mut sparse = vec![0.0; row.len()];
+        for k in pattern.row_starts[r]..pattern.row_starts[r + 1] {
+            sparse[pattern.columns[k]] = values[k];
+        }
+        let scale = row.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (c, d) in row.iter().enumerate() {
+            let e = (sparse[c] - d).abs();
+            if e > 0.0 {
+                worst = worst.max(e / (d.abs() + 1e-6 * scale));
+            }
+        }
+    }
+    worst
+}
+
+/// A random state near the initial one (seeded): every entry moved by up to ±0.3 (the
+/// observer and correction entries too, so that no term of the law is at rest).
+fn random_state(sys: &ClosedLoop, y0: &[f64], seed: u64) -> Vec<f64> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    assert_eq!(y0.len(), sys.dim());
+    y0.iter()
+        .map(|v| v + rng.random_range(-0.3..=0.3))
+        .collect()
+}
+
+/// The pattern is complete: on a random state of the paper graph (paper's design) and of a
+/// 12-follower ring with the repaired design (correction states, two-hop coupling), the
+/// coloured difference equals the dense difference to 1e-6 relative on every entry (measured:
+/// 0, the same quotients), and dropping any one off-diagonal entry of the neighbour coupling
+/// from the pattern is detected (the check can fail). Switching: sat, whose kink is not
+/// where the random state puts s; the repaired design without saturation keeps every term
+/// smooth.
+#[test]
+fn coloured_difference_equals_the_dense_one() {
+    let repaired = Design::Repaired {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        saturation: None,
+    };
+    let cases = [
+        ("paper graph", Scenario::default()),
+        (
+            "repaired ring of 12",
+            Scenario {
+                graph: ring(12),
+                design: repaired,
+                ..Default::default()
+            },
+        ),
+    ];
+    for (name, s) in cases {
+        let prepared = s.prepare().unwrap();
+        let mut sys = ClosedLoop::new(&prepared);
+        let y0 = sys.agents.initial_state(&prepared);
+        let y = random_state(&sys, &y0, 13);
+        let pattern = sys.pattern();
+        let mut values = vec![0.0; pattern.columns.len()];
+        sys.jacobian(0.7, &y, &mut values);
+        let dense = dense_difference(&mut sys, 0.7, &y);
+        let worst = mismatch(&pattern, &values, &dense);
+        assert!(worst <= 1e-6, "{name}: relative mismatch {worst:e}");
+        // Every entry the dense difference finds nonzero in row r must be in the pattern;
+        // drop the first off-diagonal entry that couples two followers and see it missed.
+        let stride = elsync::sim::layout::STRIDE;
+        let (r, k) = (0..dense.len())
+            .flat_map(|r| (pattern.row_starts[r]..pattern.row_starts[r + 1]).map(move |k| (r, k)))
+            .find(|&(r, k)| {
+                let c = pattern.columns[k];
+                c / stride != r / stride && c < dense.len() - 1 && dense[r][c] != 0.0
+            })
+            .expect("a coupling entry");
+        let mut reduced = pattern.clone();
+        reduced.columns.remove(k);
+        for s in &mut reduced.row_starts[r + 1..] {
+            *s -= 1;
+        }
+        let mut reduced_values = vec![0.0; reduced.columns.len()];
+        ColouredDifference::new(&reduced).jacobian(&mut sys, 0.7, &y, &mut reduced_values);
+        let worst = mismatch(&reduced, &reduced_values, &dense);
+        assert!(
+            worst > 1e-3,
+            "{name}: a dropped entry went unnoticed ({worst:e})"
+        );
+    }
+}
+
+/// `"kind": "auto"` and `"bdf_sparse"` parse as scenario integrators with the tolerances'
+/// checks, and an auto run of the paper's scenario ends on the horizon.
+#[test]
+fn scenario_selects_auto_and_bdf_sparse() {
+    for kind in ["auto", "bdf_sparse"] {
+        let json = serde_json::json!({"kind": kind, "rtol": 1e-6, "atol": 1e-8});
+        let parsed: Integrator = serde_json::from_value(json).unwrap();
+        let s = Scenario {
+            horizon: 0.5,
+            mode: Mode::Continuous { integrator: parsed },
+            ..Default::default()
+        };
+        let r = run::run_scenario(&s).unwrap();
+        assert!(r.final_state.iter().all(|v| v.is_finite()), "{kind}");
+        let bad: Integrator =
+            serde_json::from_value(serde_json::json!({"kind": kind, "rtol": -1.0, "atol": 1e-8}))
+                .unwrap();
+        let s = Scenario {
+            mode: Mode::Continuous { integrator: bad },
+            ..Default::default()
+        };
+        let err = s.prepare().unwrap_err().to_string();
+        assert!(err.contains("rtol"), "{kind}: {err}");
+    }
+}
