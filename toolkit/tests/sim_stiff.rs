@@ -113,20 +113,27 @@ fn linear_stiff_ode_error_follows_the_tolerance() {
     }
 }
 
-/// `"auto"` picks the sparse BDF for the pairs (ρ = 10⁴ against DOP853's tolerance step) and
-/// DoPri5 for the same system with λ_b scaled… here: for the paper's loop at rtol = 1e-4
-/// whichever it picks, the run ends on the horizon.
+/// `"auto"` on the pairs: from y(0) = (1, 1, …) the fast modes are excited, DOP853's
+/// tolerance step at rtol = 1e-8 resolves them (measured h = 4.5e-4, ρh = 4.2 < 6.1) and
+/// the explicit method is chosen; from the slow solution (y₁ = c_b, y₂ = 1: no fast
+/// component) the tolerance step is long and stability would hold it, so the sparse BDF is
+/// chosen. ρ is λ_max = 10⁴ (triangular blocks); 30 power steps land within 20 % (measured
+/// 9,205).
 #[test]
 fn auto_picks_the_implicit_method_for_a_stiff_system() {
-    let y = vec![1.0; 2 * PAIRS];
-    let d = auto::decide(&mut Pairs, 0.0, &y, 10.0, &tol(1e-8));
-    assert_eq!(d.choice, Choice::SparseBdf, "{d:?}");
-    // ρ is λ_max = 10⁴ (the matrix is triangular per pair); 30 power steps land within 20 %.
+    let excited = vec![1.0; 2 * PAIRS];
+    let d = auto::decide(&mut Pairs, 0.0, &excited, 10.0, &tol(1e-8));
+    assert_eq!(d.choice, Choice::Dop853, "{d:?}");
     assert!(
         (d.spectral_radius / 1e4 - 1.0).abs() < 0.2,
         "ρ estimate {}",
         d.spectral_radius
     );
+    let slow: Vec<f64> = (0..PAIRS)
+        .flat_map(|b| [1.0 / (lambda(b) - 1.0), 1.0])
+        .collect();
+    let d = auto::decide(&mut Pairs, 0.0, &slow, 10.0, &tol(1e-8));
+    assert_eq!(d.choice, Choice::SparseBdf, "{d:?}");
 }
 
 /// The paper's scenario (Fig. 1 graph, tanh ε = 0.01) over 2 s: the sparse BDF at
@@ -161,15 +168,15 @@ fn ring(n: usize) -> serde_json::Value {
     serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges})
 }
 
-/// On a directed ring of 200 followers (1,801 states) over 0.05 s at rtol = atol = 1e-8 the
-/// sparse and the dense BDF (diffsol's, dense finite-difference Jacobian and LU) end within
-/// 1e-6 of each other (both within their tolerance's accumulated error of the true solution;
-/// measured 3e-9), and the sparse one's Jacobians are coloured: 19 groups instead of 1,801
-/// columns.
-#[test]
-fn ring_of_200_sparse_and_dense_bdf_agree() {
+/// On a directed ring of `n` followers over 0.05 s at rtol = atol = 1e-10 the sparse and the
+/// dense BDF (diffsol's, dense finite-difference Jacobian and LU) end within 1e-6 of each
+/// other (the bound of the paper-loop comparisons; at 1e-8 they differed by 1.6e-6 on 20
+/// followers: their Jacobian-reuse settings differ, so do their step sequences, and on this
+/// loop each one's error is 1e2–1e4 × its tolerance), and the
+/// sparse one's Jacobian takes `groups` coloured evaluations, not one per state.
+fn sparse_and_dense_bdf_agree_on_a_ring(n: usize) {
     let s = Scenario {
-        graph: ring(200),
+        graph: ring(n),
         horizon: 0.05,
         ..Default::default()
     };
@@ -179,14 +186,14 @@ fn ring_of_200_sparse_and_dense_bdf_agree() {
         let mut y = sys.agents.initial_state(&prepared);
         let hook = |_: &mut ClosedLoop, _, _: &[f64]| Ok::<(), ()>(());
         if sparse {
-            sparse_bdf::integrate(&mut sys, &mut y, 0.0, s.horizon, &tol(1e-8), hook).unwrap();
+            sparse_bdf::integrate(&mut sys, &mut y, 0.0, s.horizon, &tol(1e-10), hook).unwrap();
         } else {
             implicit::integrate(
                 &mut sys,
                 &mut y,
                 0.0,
                 s.horizon,
-                &tol(1e-8),
+                &tol(1e-10),
                 Method::Bdf,
                 hook,
             )
@@ -195,10 +202,27 @@ fn ring_of_200_sparse_and_dense_bdf_agree() {
         y
     };
     let d = max_diff(&final_state(true), &final_state(false));
-    assert!(d < 1e-6, "sparse and dense BDF differ by {d:e}");
+    assert!(
+        d < 1e-6,
+        "ring of {n}: sparse and dense BDF differ by {d:e}"
+    );
     let sys = ClosedLoop::new(&prepared);
     let groups = ColouredDifference::new(&sys.pattern()).groups();
-    assert!(groups <= 27, "{groups} groups");
+    assert!(groups <= 27, "ring of {n}: {groups} groups");
+}
+
+/// The ring comparison on 20 followers (181 states).
+#[test]
+fn ring_of_20_sparse_and_dense_bdf_agree() {
+    sparse_and_dense_bdf_agree_on_a_ring(20);
+}
+
+/// The ring comparison on 200 followers (1,801 states): slow, because the dense BDF's
+/// Jacobian takes 1,802 evaluations and its LU ≈ 4e9 flops each time.
+#[test]
+#[ignore = "slow: the dense BDF on 1,801 states"]
+fn ring_of_200_sparse_and_dense_bdf_agree() {
+    sparse_and_dense_bdf_agree_on_a_ring(200);
 }
 
 /// The dense forward-difference Jacobian, column by column with the coloured difference's
