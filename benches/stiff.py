@@ -58,6 +58,7 @@ def rings(log):
         r = run_timed(bench.elsync_sim(path, integ))
         del r["final_state"]
         r["per_follower_us"] = r["median_s"] / n * 1e6
+        r["cpu_per_follower_ms"] = r["cpu_s"] / n * 1e3
         rows[n] = r
         log(
             f"ring {n}: {r['median_s']:.3f} s integration, {r['process_wall_s']:.3f} s process,"

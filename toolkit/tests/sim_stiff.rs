@@ -82,8 +82,8 @@ fn pairs_exact(t: f64) -> Vec<f64> {
 }
 
 /// Over 10 s the sparse BDF's final error follows the tolerance: ≤ 100 × tol at rtol = atol =
-/// 1e-6, 1e-8, 1e-10 (measured 1.3e-7, 5.1e-10, 2.4e-12: the global error is the local
-/// tolerance accumulated over the steps), shrinking at least tenfold per two decades, and it
+/// 1e-6, 1e-8, 1e-10 (the global error is the local tolerance accumulated over the steps;
+/// 100× allows for that accumulation), shrinking at least tenfold per two decades, and it
 /// needs fewer evaluations than DoPri5, whose step stability holds to ≤ 3.3e-4 (λ = 10⁴).
 #[test]
 fn linear_stiff_ode_error_follows_the_tolerance() {
@@ -138,9 +138,8 @@ fn auto_picks_the_implicit_method_for_a_stiff_system() {
 
 /// The paper's scenario (Fig. 1 graph, tanh ε = 0.01) over 2 s: the sparse BDF at
 /// rtol = atol = 1e-12 ends within 1e-6 of DoPri5 at 1e-13 (the bound the dense BDF meets in
-/// sim_integrators.rs; measured 7.0e-8, as the dense BDF: the same method on the same
-/// Jacobian up to rounding), and tightening from 1e-10 to 1e-12 shrinks the difference at
-/// least tenfold.
+/// sim_integrators.rs), and tightening from 1e-10 to 1e-12 shrinks the difference at least
+/// tenfold, so the agreement is convergence.
 #[test]
 fn paper_scenario_agrees_with_dopri5_at_tight_tolerance() {
     let run_with = |integrator| {
@@ -279,11 +278,10 @@ fn random_state(sys: &ClosedLoop, y0: &[f64], seed: u64) -> Vec<f64> {
 
 /// The pattern is complete: on a random state of the paper graph (paper's design) and of a
 /// 12-follower ring with the repaired design (correction states, two-hop coupling), the
-/// coloured difference equals the dense difference to 1e-6 relative on every entry (measured:
-/// 0, the same quotients), and dropping any one off-diagonal entry of the neighbour coupling
-/// from the pattern is detected (the check can fail). Switching: sat, whose kink is not
-/// where the random state puts s; the repaired design without saturation keeps every term
-/// smooth.
+/// coloured difference equals the dense difference to 1e-6 relative on every entry (both use
+/// the same step per column, so only a missing entry can differ), and dropping the first
+/// entry that couples two followers from the pattern is detected (the check can fail). The
+/// repaired design runs without saturation so that every coupling term is active.
 #[test]
 fn coloured_difference_equals_the_dense_one() {
     let repaired = Design::Repaired {

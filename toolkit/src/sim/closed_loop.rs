@@ -304,8 +304,8 @@ impl OdeSystem for ClosedLoop {
 }
 
 /// The pattern from the graph ([`sparsity`]); the values by coloured finite differences
-/// ([`ColouredDifference`]: one evaluation per column group, 1 + 18 on a directed ring of an
-/// even number of followers with the paper's design).
+/// ([`ColouredDifference`]: one evaluation per column group; the number of groups is bounded
+/// by the graph's in-degrees, not by the number of followers).
 impl SparseJacobian for ClosedLoop {
     fn pattern(&self) -> Pattern {
         sparsity::pattern(&self.agents.network, self.agents.corrected)
