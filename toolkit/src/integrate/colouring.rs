@@ -125,7 +125,7 @@ mod tests {
     /// a row.
     #[test]
     fn tridiagonal_needs_three_groups() {
-        let n = 7;
+        let n: usize = 7;
         let mut row_starts = vec![0];
         let mut columns = Vec::new();
         for r in 0..n {
