@@ -34,7 +34,7 @@ use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
 use crate::sweep::expand::Expansion;
 use crate::sweep::row::{Datum, Row, STATUS};
 use crate::sweep::run::run_cells;
-use crate::sweep::spec::{Axis, Sampling, SweepSpec};
+use crate::sweep::spec::{Axis, Budget, Sampling, SweepSpec};
 use crate::sweep::SweepError;
 
 /// The criterion in words, for the page.
@@ -279,6 +279,7 @@ pub fn spec(
         path: path.into(),
         values,
         range: None,
+        family: None,
     };
     Ok(SweepSpec {
         base: serde_json::to_value(&scenario)
@@ -294,6 +295,7 @@ pub fn spec(
         sampling: Sampling::Grid,
         seed: 0,
         per_cell_seeds: false,
+        budget: Budget::default(),
     })
 }
 

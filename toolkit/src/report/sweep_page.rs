@@ -60,12 +60,13 @@ pub fn page(
     x: Option<&str>,
     y: Option<&str>,
 ) -> Result<Vec<(String, String)>, ReportError> {
-    let (spec, table) = Store::read(dir).map_err(|e| match e {
+    let (expansion, table) = Store::read(dir).map_err(|e| match e {
         SweepError::OutDir { dir, problem } => ReportError::SweepDir { dir, problem },
         other => other.into(),
     })?;
-    let (checked, _) = spec.check()?;
-    let axes = checked
+    let spec = expansion.spec();
+    let axes = expansion
+        .axes()
         .iter()
         .map(|a| {
             let name = format!("param.{}", a.path);
@@ -112,7 +113,7 @@ pub fn page(
         }
     }
     figs.push(sweep_slice::marginals(&levels, &verdicts)?);
-    files(&spec, &table, &axes, &levels, &figs)
+    files(spec, &table, &axes, &levels, &figs)
 }
 
 fn find_axis(axes: &[SweepAxis], flag: &'static str, field: &str) -> Result<usize, ReportError> {

@@ -708,7 +708,11 @@ impl Scenario {
         match &mut self.mode {
             Mode::Continuous {
                 integrator:
-                    Integrator::Dopri5(tol) | Integrator::Bdf(tol) | Integrator::Esdirk34(tol),
+                    Integrator::Dopri5(tol)
+                    | Integrator::Bdf(tol)
+                    | Integrator::Esdirk34(tol)
+                    | Integrator::BdfSparse(tol)
+                    | Integrator::Auto(tol),
             } => tol.max_steps = tol.max_steps.min(limit),
             Mode::Continuous {
                 integrator: Integrator::Dop853Bdf(opts),

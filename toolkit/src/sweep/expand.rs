@@ -151,6 +151,12 @@ impl Expansion {
         })
     }
 
+    /// The checked axes, in the spec's order.
+    #[must_use]
+    pub fn axes(&self) -> &[CheckedAxis] {
+        &self.axes
+    }
+
     /// The table's columns, a function of the spec alone: `cell`, `status`, `error`,
     /// `param.<path>` per axis, then the summary's columns for every follower id of the
     /// spec's graphs (the base's first, then new ones in axis and value order).

@@ -148,13 +148,15 @@ impl Store {
         }
     }
 
-    /// The spec and the whole table of the finished sweep in `dir` (for `elsync report
-    /// --sweep DIR`), from its manifest and chunk files; nothing is written.
+    /// The sweep and the whole table of the finished sweep in `dir` (for `elsync report
+    /// --sweep DIR`), from its manifest and chunk files, each chunk checked as on a resume;
+    /// nothing is written.
     ///
     /// # Errors
     /// [`SweepError::OutDir`] if `dir` is not a sweep's output directory (no readable
-    /// manifest) or the sweep there is not finished (a chunk is missing).
-    pub fn read(dir: &Path) -> Result<(SweepSpec, Table), SweepError> {
+    /// manifest), the sweep there is not finished (a chunk is missing) or a chunk fails its
+    /// check; the spec's errors if the manifest's spec no longer checks.
+    pub fn read(dir: &Path) -> Result<(Expansion, Table), SweepError> {
         let path = dir.join(MANIFEST_FILE);
         let not_a_sweep = |why: String| SweepError::OutDir {
             dir: dir.to_path_buf(),
@@ -171,24 +173,31 @@ impl Store {
                 manifest.chunk_cells
             )));
         }
+        let expansion = Expansion::new(manifest.spec.clone(), &path)?;
         let store = Self {
             dir: dir.to_path_buf(),
             cells: manifest.cells,
+            columns: expansion.columns().to_vec(),
+            manifest: serde_json::to_string_pretty(&manifest)
+                .map_err(|e| SweepError::Internal(e.to_string()))?,
+            created: None,
             writing: Mutex::new(()),
         };
-        let mut rows = Vec::with_capacity(store.cells);
+        let mut table = Table::new(store.columns.clone(), Vec::new())?;
         for k in 0..store.cells.div_ceil(CHUNK_CELLS) {
             let cells = store.chunk_cells(k);
-            let table = store.done(k).ok_or_else(|| {
+            let chunk = store.done(k).ok_or_else(|| {
                 store.error(format!(
                     "the sweep is not finished: cells {}..{} are missing (rerun `elsync sweep` \
                      with this --out to complete it)",
                     cells.start, cells.end
                 ))
             })?;
-            rows.extend(table.into_rows(cells.start));
+            let chunk = chunk
+                .map_err(|why| store.error(format!("{}: {why}", Self::chunk_name(cells.start))))?;
+            table.rows.extend(chunk.rows);
         }
-        Ok((manifest.spec, Table::new(rows)))
+        Ok((expansion, table))
     }
 
     fn error(&self, problem: String) -> SweepError {
