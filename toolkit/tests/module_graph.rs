@@ -643,8 +643,12 @@ fn no_module_of_the_workspace_imports_itself_through_others() {
     );
     let mut report = Vec::new();
     for krate in &crates {
+        // A crate whose modules were not followed would show one module; the binary and the
+        // code-free workspace-hack crate have one by design.
         assert!(
-            krate.modules.len() > 1 || krate.name.contains("bin"),
+            krate.modules.len() > 1
+                || krate.name.contains("bin")
+                || krate.name.starts_with("workspace-hack/"),
             "{}",
             krate.name
         );

@@ -19,8 +19,8 @@
 //! Collatz–Wielandt with rounding accounted for), so the value never overstates what the
 //! reported P achieves.
 //!
-//! Bound: for any nonzero x, W = x xᵀ/‖x‖² is PSD with trace one, so (module docs of
-//! [`super`]) f* ≤ U(x) = Σ_i max(g_i, ε g_i), g_i = 2 x_i((L+B)x)_i/‖x‖²: this holds
+//! Bound: for any nonzero x, W = x xᵀ/‖x‖² is PSD with trace one, so (the eigopt module's
+//! docs) f* ≤ U(x) = Σ_i max(g_i, ε g_i), g_i = 2 x_i((L+B)x)_i/‖x‖²: this holds
 //! for every x, however inaccurate as an eigenvector. With x = v(p), Σ_i p_i g_i = vᵀQv =
 //! f(p) (to Noda's accuracy), so U(v) − f(p) = Σ_{g_i>0} (1 − p_i) g_i + Σ_{g_i<0} (p_i − ε)|g_i|
 //! is the projected-gradient (Frank–Wolfe) gap, which vanishes exactly at the KKT points of
