@@ -2,6 +2,7 @@
 path, and Ctrl-C stops a running `elsync.simulate`."""
 
 import _thread
+import signal
 import threading
 
 import pytest
@@ -22,6 +23,10 @@ def test_ctrl_c_stops_a_running_simulation():
     # 2e7 RK4 steps: minutes of work, stopped by the interrupt after 0.2 s. Without the
     # signal check the call would run to its end and only then see the interrupt.
     long = {"horizon": 2000.0, "output": {"csv_interval": 1.0}}
+    # A process started in the background by a non-interactive shell inherits SIGINT
+    # ignored, and Python then installs no handler for it: interrupt_main does nothing there.
+    # Ctrl-C as a user sends it needs Python's handler, so the test installs it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.2, _thread.interrupt_main)
     timer.start()
     result = None
@@ -30,4 +35,5 @@ def test_ctrl_c_stops_a_running_simulation():
             result = elsync.simulate(long)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert result is None, "the run was interrupted, not finished"
