@@ -313,6 +313,13 @@ pub fn optimal_p_by(
     }
 }
 
+/// The lower bound ε of the p_i and the warm start scaled to λ̄_P = 1, which both the
+/// ascent and the interior-point method start from.
+fn normalised_start(h: &[f64], warm: &[f64]) -> (f64, Vec<f64>) {
+    let top = warm.iter().copied().fold(0.0, f64::max);
+    (floor(h, warm), warm.iter().map(|w| w / top).collect())
+}
+
 /// [`optimal_p`] by [`ascent`]: the value is the lower end of Noda's enclosure at the
 /// returned p, the bound the best rank-one certificate of the iterates.
 fn by_ascent(
@@ -323,9 +330,7 @@ fn by_ascent(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
     let clock = std::time::Instant::now();
-    let epsilon = floor(h, warm);
-    let top = warm.iter().copied().fold(0.0, f64::max);
-    let start: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let (epsilon, start) = normalised_start(h, warm);
     let (found, warm_start_value) = ascent::solve(m, &start, epsilon, settings, progress)?;
     Ok(EigOptSolve {
         gap: (found.bound - found.value) / found.value,
@@ -355,9 +360,7 @@ fn interior_point(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
     let clock = std::time::Instant::now();
-    let epsilon = floor(h, warm);
-    let top = warm.iter().copied().fold(0.0, f64::max);
-    let start: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let (epsilon, start) = normalised_start(h, warm);
     let warm_start_value = dense_lambda_min(m, &start)?;
     let mut certify = |p: &[f64], vectors| subspace_certificate(m, p, vectors, epsilon);
     let found = ipm::solve(
