@@ -318,7 +318,7 @@ OPTIMAL_P_N = sorted({n for _, n in OPTIMAL_P_CASES})
 OPTIMAL_P_GAP = 1e-4
 OPTIMAL_P_LIMIT_S = {1_000: 10.0, 10_000: 120.0}  # elsync's own budget (--max-seconds)
 OPTIMAL_P_LIMIT_MIB = 2048.0
-# The same SDP by the peers, against elsync's bundle method on the bench family.
+# The same SDP by the peers, against elsync's optimal P (eigopt) on the bench family.
 OPTIMAL_P_PEER_N = (50, 100, 200)
 PEER_LIMIT_S, PEER_LIMIT_MIB = 300.0, 4096.0
 

@@ -54,7 +54,7 @@ pub struct PAnalysis {
 /// The optimiser's solution as checked independently.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SdpReport {
-    /// What the bundle method returned (value, bound, gap).
+    /// What the optimiser returned (value, bound, gap, method).
     pub solve: EigOptSolve,
     /// True if its P was worse than Lemma 2's (by the independent eigenvalue check)
     /// and Lemma 2's P is used instead.

@@ -40,9 +40,15 @@ use super::settings::{Progress, Settings, Stop};
 use crate::error::ComputeError;
 use crate::matrices::{dot, GraphMatrices};
 
-/// Largest n for which the eigopt module's `optimal_p` uses this method (dense n×n matrices:
-/// about fifteen of them, 480 MB at n = 2,000; above it the bundle method runs).
-pub const IPM_LIMIT: usize = 2000;
+/// Largest n for which the eigopt module's `optimal_p` uses this method; above it the ascent
+/// runs. Measured with `examples/optimal_p FAMILY N 1e-6 120 ipm|ascent` (CPU seconds, bench
+/// and random digraphs; reports/bench/results.md): at n = 200 the interior-point method
+/// reaches gap ≤ 1e-6 in 2.3–2.6 s, the ascent stalls at 2.8e-6 in 0.2 s; at n = 500 7–10 s
+/// against 0.6–0.9 s (gap ≈ 1e-5); at n = 1,000 20–30 s, beyond the default 10 s budget,
+/// against 0.6–2.5 s to gap ≤ 1e-4. The ascent's value is never below the interior-point
+/// method's (it is the bound that is looser), and the dense method's memory (about fifteen
+/// n×n matrices) grows like n².
+pub const IPM_LIMIT: usize = 500;
 
 /// Eigenvectors of the smallest eigenvalues of Q(p) handed to the certificate at each
 /// iterate (the multiplicity of λ_min at the optimum that the bound can resolve).

@@ -1,5 +1,5 @@
 //! The best positive diagonal P at scale, by three methods: a certified primal–dual dense
-//! interior-point method (`ipm`, n ≤ [`IPM_LIMIT`] = 2,000 followers, every iterate certified),
+//! interior-point method (`ipm`, n ≤ [`IPM_LIMIT`] = 500 followers, every iterate certified),
 //! the projected L-BFGS ascent with Noda's eigen-oracle
 //! (`ascent`, above; its certificate and why f is smooth there are in its docs) and a
 //! proximal spectral bundle method (C. Helmberg and F. Rendl, "A spectral bundle method
@@ -277,8 +277,7 @@ fn start_from(v: &[f64]) -> Vec<f64> {
 /// The best diagonal P from the warm start `warm` (positive; P = diag(y_i/h_i) in
 /// the gains analysis), with floor [`floor`]`(h, warm)`: by the interior-point method
 /// for n ≤ [`IPM_LIMIT`] (dense O(n²) memory, O(n³) per iteration), else by the
-/// bundle method (O(n) memory per bundle vector). `progress` is called after every
-/// iteration.
+/// ascent (O(n) memory per L-BFGS pair). `progress` is called after every iteration.
 ///
 /// # Errors
 /// [`ComputeError::NoConvergence`] if an eigensolver fails (a failing subproblem or step
@@ -332,12 +331,18 @@ fn by_ascent(
     let clock = std::time::Instant::now();
     let (epsilon, start) = normalised_start(h, warm);
     let (found, warm_start_value) = ascent::solve(m, &start, epsilon, settings, progress)?;
+    let bound = final_bound(m, &found.p, epsilon).map_or(found.bound, |b| b.min(found.bound));
+    let gap = (bound - found.value) / found.value;
+    let stop = match gap <= settings.gap_tolerance {
+        true => Stop::Gap,
+        false => found.stop,
+    };
     Ok(EigOptSolve {
-        gap: (found.bound - found.value) / found.value,
+        gap,
         p: found.p,
         value: found.value,
-        bound: found.bound,
-        stop: found.stop,
+        bound,
+        stop,
         method: Method::Ascent,
         iterations: found.iterations,
         serious_steps: found.iterations,
@@ -347,6 +352,19 @@ fn by_ascent(
         eigen_converged: true,
         solve_time_s: clock.elapsed().as_secs_f64(),
     })
+}
+
+/// The bound of [`subspace_certificate`] on the [`KEPT_VECTORS`] smallest eigenvectors of
+/// Q(p) at the ascent's final p (one more eigen-solve after the time limit). The rank-one
+/// bounds of the iterates close only linearly in the distance to p*; a W mixing the lowest
+/// eigenvectors does better: at n = 1,000 (`examples/optimal_p`, reports/bench/results.md)
+/// it took the random digraph's gap from 1.22e-4 to 9.3e-5 and the bench graph's from
+/// 9.8e-5 to 4.3e-5. The bound holds for any vectors, however inaccurate; if the eigen-solve
+/// fails, the iterates' bound stands.
+fn final_bound(m: &GraphMatrices, p: &[f64], epsilon: f64) -> Result<f64, ComputeError> {
+    let ones = vec![1.0; p.len()];
+    let pairs = oracle::smallest(m, p, KEPT_VECTORS, &start_from(&ones))?;
+    Ok(subspace_certificate(m, p, pairs.vectors, epsilon)?.bound)
 }
 
 /// [`optimal_p`] by [`ipm`], every iterate certified by [`subspace_certificate`]; the value

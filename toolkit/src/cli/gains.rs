@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use elsync::gains_report::{self, GainsRequest, GraphInput, Matrices, PBlock, PSelection, Report};
-use elsync_gains::eigopt::{Progress, Settings, Stop};
+use elsync_gains::eigopt::{Method, Progress, Settings, Stop};
 use elsync_gains::{Gains, PChoice};
 
 use super::CliError;
@@ -307,7 +307,7 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: f64) {
     let title = match block.choice {
         PChoice::Lemma2 => "Lemma 2's P = diag(1/h_i)",
         PChoice::Corrected => "corrected P = diag(y_i/h_i), y = (L+B)^-T 1 (Q ≻ 0 always)",
-        PChoice::Optimal => "optimal diagonal P (spectral bundle method, certified)",
+        PChoice::Optimal => "optimal diagonal P (certified optimiser)",
     };
     let _ = writeln!(out, "\n== {title}");
     if block.p_scale != 1.0 {
@@ -320,12 +320,17 @@ fn write_block(block: &PBlock, out: &mut String, gains: &Gains, zbar0: f64) {
     if let Some(sdp) = &block.sdp {
         let _ = writeln!(
             out,
-            "  {} in {} iterations ({} eigen-solver): λ_min(Q) = {}, upper bound {}, gap {:.1e}, ε = {:e}{}",
+            "  {} {} in {} iterations ({} eigen-solver): λ_min(Q) = {}, upper bound {}, gap {:.1e}, ε = {:e}{}",
+            match sdp.solve.method {
+                Method::InteriorPoint => "interior-point method",
+                Method::Bundle => "spectral bundle method",
+                Method::Ascent => "L-BFGS ascent",
+            },
             match sdp.solve.stop {
                 Stop::Gap => "converged",
                 Stop::IterationLimit => "stopped at the iteration limit",
                 Stop::TimeLimit => "stopped at the time limit",
-                Stop::Accuracy => "stopped at the subproblem's accuracy",
+                Stop::Accuracy => "stopped at the method's accuracy",
             },
             sdp.solve.iterations,
             sdp.solve.eigen_solver,
