@@ -355,16 +355,22 @@ fn by_ascent(
 }
 
 /// The bound of [`subspace_certificate`] on the [`KEPT_VECTORS`] smallest eigenvectors of
-/// Q(p) at the ascent's final p (one more eigen-solve after the time limit). The rank-one
-/// bounds of the iterates close only linearly in the distance to p*; a W mixing the lowest
-/// eigenvectors does better: at n = 1,000 (`examples/optimal_p`, reports/bench/results.md)
-/// it took the random digraph's gap from 1.22e-4 to 9.3e-5 and the bench graph's from
-/// 9.8e-5 to 4.3e-5. The bound holds for any vectors, however inaccurate; if the eigen-solve
-/// fails, the iterates' bound stands.
-fn final_bound(m: &GraphMatrices, p: &[f64], epsilon: f64) -> Result<f64, ComputeError> {
-    let ones = vec![1.0; p.len()];
-    let pairs = oracle::smallest(m, p, KEPT_VECTORS, &start_from(&ones))?;
-    Ok(subspace_certificate(m, p, pairs.vectors, epsilon)?.bound)
+/// Q(p) at the ascent's final p, for n ≤ [`DENSE_EIGEN_LIMIT`] (one dense eigen-solve after
+/// the search, ≈ 0.4 s of CPU at n = 1,000); `None` above, where the Lanczos solve for eight
+/// clustered eigenvalues took ≈ 8 s of CPU at n = 10,000, beyond any small time budget. The
+/// rank-one bounds of the iterates close only linearly in the distance to p*; a W mixing the
+/// lowest eigenvectors does better: at n = 1,000 (`examples/optimal_p`,
+/// reports/bench/results.md) it took the random digraph's gap from 1.22e-4 to 9.3e-5 and the
+/// bench graph's from 9.8e-5 to 4.3e-5. The bound holds for any vectors, however inaccurate;
+/// if the eigen-solve fails, the iterates' bound stands.
+fn final_bound(m: &GraphMatrices, p: &[f64], epsilon: f64) -> Option<f64> {
+    if m.len() > DENSE_EIGEN_LIMIT {
+        return None;
+    }
+    let pairs = oracle::smallest(m, p, KEPT_VECTORS, p).ok()?;
+    subspace_certificate(m, p, pairs.vectors, epsilon)
+        .ok()
+        .map(|c| c.bound)
 }
 
 /// [`optimal_p`] by [`ipm`], every iterate certified by [`subspace_certificate`]; the value

@@ -10,8 +10,11 @@ pub struct Settings {
     pub gap_tolerance: f64,
     /// Stop after this many subproblems whatever the gap (the result is still certified).
     pub max_iterations: usize,
-    /// Stop after this much wall time in seconds (checked after each iteration; the result
-    /// is still certified), so that no default run hangs on a large graph.
+    /// Stop after this much wall time in seconds, so that no default run hangs on a large
+    /// graph (the result is still certified). Checked before each iteration against the mean
+    /// time of those so far; the first iteration always runs, so a run overshoots by at most
+    /// about one iteration plus the start's eigen-solve (measured, `elsync gains --p optimal
+    /// --max-seconds 1` on a 10,000-follower random digraph: 1.6 s of CPU, one iteration).
     pub max_seconds: f64,
 }
 
