@@ -215,26 +215,17 @@ _JAC_DOC = (
 def _specs() -> tuple[Spec, ...]:
     specs = []
     for kind in SWITCHINGS:
-        specs.append(
-            Spec(
-                f"follower_rhs_{kind}",
-                _INPUTS,
-                tuple(line.format(kind=kind) for line in _RHS_DOC),
-                lambda s, kind=kind: rhs(kind, s),
-                symbols=symbols,
-                cases=GOLDEN_CASES,
+        for name, doc, function in (("rhs", _RHS_DOC, rhs), ("jacobian", _JAC_DOC, rhs_jacobian)):
+            specs.append(
+                Spec(
+                    f"follower_{name}_{kind}",
+                    _INPUTS,
+                    tuple(line.format(kind=kind) for line in doc),
+                    lambda s, kind=kind, function=function: function(kind, s),
+                    symbols=symbols,
+                    cases=GOLDEN_CASES,
+                )
             )
-        )
-        specs.append(
-            Spec(
-                f"follower_jacobian_{kind}",
-                _INPUTS,
-                tuple(line.format(kind=kind) for line in _JAC_DOC),
-                lambda s, kind=kind: rhs_jacobian(kind, s),
-                symbols=symbols,
-                cases=GOLDEN_CASES,
-            )
-        )
     specs.append(
         Spec(
             "follower_message_jacobian",
