@@ -20,27 +20,13 @@ from PIL import Image, ImageStat
 ROOT = Path(__file__).resolve().parent.parent
 REPORT = ROOT / "reports" / "paper" / "index.html"
 
-FIGURES = [
-    "fig-graph",
-    "fig-bound-kappa",
-    "fig-varpi",
-    "fig-bound-coupling",
-    "fig-position",
-    "fig-velocity",
-    "fig-observer",
-    "fig-x",
-    "fig-z",
-    "fig-torque",
-    "fig-sweep",
-    "fig-sweep-position",
-    "fig-sweep-repaired",
-    "fig-designs-position",
-    "fig-designs-x",
-    "fig-designs-z",
-    "fig-designs-xhat",
-    "fig-designs-zhat",
-    "fig-designs-torque",
-]
+
+def figure_ids() -> list[str]:
+    """The figures of the committed page, read from its source. Which figures the report has
+    is toolkit/tests/report_page.rs's check, and that the committed page is the report's is
+    scripts/check-report's; this test checks that the browser draws each of them."""
+    return re.findall(r'<figure id="([^"]+)">', REPORT.read_text(encoding="utf-8"))
+
 
 # A page of text, tables and plots has a grey-level standard deviation of tens; a blank or
 # single-colour page has 0. 20 (out of 255) is far from both.
@@ -105,7 +91,9 @@ def test_every_figure_in_dom() -> None:
     result = run_chromium(REPORT, "--dump-dom")
     dom = result.stdout
     assert console_messages(result.stderr) == []
-    for fig in FIGURES:
+    figures = figure_ids()
+    assert figures, f"{REPORT} has no <figure id=...>"
+    for fig in figures:
         match = re.search(rf'<figure id="{fig}">(.*?)</figure>', dom, re.S)
         assert match, f"figure {fig} missing from the DOM"
         body = match.group(1)
@@ -113,7 +101,7 @@ def test_every_figure_in_dom() -> None:
         drawn = len(re.findall(r"<(?:path|polyline|polygon|rect|circle|line)\b", body))
         assert drawn >= 10, f"figure {fig} draws only {drawn} shapes"
         assert "<text" in body, f"figure {fig} has no text (axis labels, legend)"
-    assert dom.count("<figure id=") == len(FIGURES)
+    assert dom.count("<figure id=") == len(figures)
 
 
 def test_console_detector_sees_errors(tmp_path: Path) -> None:
