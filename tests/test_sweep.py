@@ -19,18 +19,8 @@ BINARY = ROOT / "target" / "release" / "elsync"
 # 24 cells of 0.02 s of RK4 at 2 ms: a random sample of k_c2 × ε, per-cell initial
 # conditions, and a graph axis: the paper's graph and the same without the edge 3→1 (every
 # follower still reachable: 0→1→2→4→3).
-PAPER = {
-    "leader": "0",
-    "followers": ["1", "2", "3", "4"],
-    "edges": [
-        {"from": "0", "to": "1"},
-        {"from": "1", "to": "2"},
-        {"from": "3", "to": "1"},
-        {"from": "2", "to": "4"},
-        {"from": "4", "to": "3"},
-    ],
-}
-DROPPED = {**PAPER, "edges": [e for e in PAPER["edges"] if e != {"from": "3", "to": "1"}]}
+PAPER = json.loads((ROOT / "examples" / "paper_graph.json").read_text())
+DROPPED = {**PAPER, "edges": [e for e in PAPER["edges"] if e != {"from": 3, "to": 1}]}
 SPEC = {
     "base": {
         "horizon": 0.02,

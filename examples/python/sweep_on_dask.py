@@ -14,6 +14,7 @@ OUTPUT_DIR/sweep_on_dask.png (matplotlib's Agg backend) and prints one line per 
 
 # %% Imports
 import argparse
+import json
 import os
 from pathlib import Path
 
@@ -30,17 +31,7 @@ import elsync.dask  # noqa: E402
 THRESHOLD = 1e-2
 
 # %% The graphs: the paper's Fig. 1, and every single-edge drop that keeps it connected
-PAPER = {
-    "leader": "0",
-    "followers": ["1", "2", "3", "4"],
-    "edges": [
-        {"from": "0", "to": "1"},
-        {"from": "1", "to": "2"},
-        {"from": "3", "to": "1"},
-        {"from": "2", "to": "4"},
-        {"from": "4", "to": "3"},
-    ],
-}
+PAPER = json.loads((Path(__file__).resolve().parent.parent / "paper_graph.json").read_text())
 
 
 def reaches_all(graph: dict) -> bool:
