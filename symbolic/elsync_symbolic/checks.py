@@ -60,40 +60,45 @@ def z_rate_of_z(u, O) -> ca.SX:
 # --- model ---------------------------------------------------------------------------
 
 
-def model_m(mass_matrix=model.mass_matrix) -> Identity:
+def against_energy(label: str, claim: str, ours, which: int) -> Identity:
+    """`ours(O)` (O from the physical parameters) against entry `which` of (M, C, G) of the
+    energy-derived model, entry by entry, over the arm's parameters, q and q̇."""
     phys = S.phys
-    M, _, _ = model.energy_model(S.q, S.qd, phys)
+    reference = model.energy_model(S.q, S.qd, phys)[which]
     return Identity(
+        label,
+        claim,
+        vec(ours(model.o_from_physical(phys))),
+        vec(reference),
+        domain([phys_block(phys), Q, QD]),
+    )
+
+
+def model_m(mass_matrix=model.mass_matrix) -> Identity:
+    return against_energy(
         "model-M",
         "M(q) of (equ01) with O(m, l, lc, J) equals ∂²K/∂q̇² of the planar two-link arm "
         "(q1 from the horizontal, q2 relative to link 1, gravity along −y)",
-        vec(mass_matrix(S.q2, model.o_from_physical(phys))),
-        vec(M),
-        domain([phys_block(phys), Q, QD]),
+        lambda O: mass_matrix(S.q2, O),
+        0,
     )
 
 
 def model_c(coriolis_matrix=model.coriolis_matrix) -> Identity:
-    phys = S.phys
-    _, C, _ = model.energy_model(S.q, S.qd, phys)
-    return Identity(
+    return against_energy(
         "model-C",
         "C(q, q̇) of (equ01) equals the Christoffel-symbol matrix of the energy-derived M",
-        vec(coriolis_matrix(S.q2, S.qd, model.o_from_physical(phys))),
-        vec(C),
-        domain([phys_block(phys), Q, QD]),
+        lambda O: coriolis_matrix(S.q2, S.qd, O),
+        1,
     )
 
 
 def model_g(gravity=model.gravity) -> Identity:
-    phys = S.phys
-    _, _, G = model.energy_model(S.q, S.qd, phys)
-    return Identity(
+    return against_energy(
         "model-G",
         "G(q) of (equ01) equals ∂P/∂q of the energy model (g = phys g)",
-        gravity(S.q, model.o_from_physical(phys), phys[8]),
-        G,
-        domain([phys_block(phys), Q, QD]),
+        lambda O: gravity(S.q, O, S.phys[8]),
+        2,
     )
 
 
