@@ -4,9 +4,9 @@
 //! shift-invert Lanczos with the Cholesky factor of S = Q(p) − tI ≻ 0 it already has.
 
 use faer::linalg::solvers::{Llt, Solve};
-use faer::{Mat, MatMut, Side};
+use faer::{MatMut, Side};
 
-use crate::matrices::dot;
+use super::lanczos::Krylov;
 
 /// The primal value and the upper bound certified at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,60 +33,26 @@ const LANCZOS_STEPS: usize = 60;
 /// Krylov space is invariant (a complete digraph's Q has three distinct eigenvalues).
 pub(super) fn smallest_vectors(s: &Llt<f64>, count: usize) -> Vec<Vec<f64>> {
     let n = s.L().nrows();
-    let steps = LANCZOS_STEPS.min(n);
-    let mut basis: Vec<Vec<f64>> = Vec::with_capacity(steps);
-    let (mut alpha, mut beta) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
-    let mut v = weyl(n);
-    for _ in 0..steps {
-        let mut w = v.clone();
-        s.solve_in_place(MatMut::from_column_major_slice_mut(&mut w, n, 1));
-        alpha.push(dot(&v, &w));
-        basis.push(v);
-        for _ in 0..2 {
-            for q in &basis {
-                let c = dot(&w, q);
-                w.iter_mut().zip(q).for_each(|(wi, qi)| *wi -= c * qi);
-            }
-        }
-        let b = dot(&w, &w).sqrt();
-        if b <= 1e-12 * alpha.iter().fold(0.0_f64, |m, a| m.max(a.abs())) {
-            break;
-        }
-        beta.push(b);
-        v = w.iter().map(|x| x / b).collect();
-    }
-    let k = alpha.len();
-    let t = Mat::from_fn(k, k, |i, j| match i.abs_diff(j) {
-        0 => alpha[i],
-        1 => beta[i.min(j)],
-        _ => 0.0,
+    let mut krylov = Krylov::run(n, LANCZOS_STEPS.min(n), |v, w| {
+        w.copy_from_slice(v);
+        s.solve_in_place(MatMut::from_column_major_slice_mut(w, n, 1));
     });
-    let Ok(evd) = t.self_adjoint_eigen(Side::Lower) else {
-        return vec![basis.swap_remove(0)];
+    let Ok(evd) = krylov.tridiagonal().self_adjoint_eigen(Side::Lower) else {
+        return vec![krylov.basis.swap_remove(0)];
     };
     let u = evd.U();
     // Ascending Ritz values of S⁻¹: the largest (smallest eigenvalues of S) are last.
+    let k = krylov.alpha.len();
     (0..k)
         .rev()
         .take(count)
         .map(|j| {
             let mut x = vec![0.0; n];
-            for (a, q) in basis.iter().enumerate() {
+            for (a, q) in krylov.basis.iter().enumerate() {
                 let c = u[(a, j)];
                 x.iter_mut().zip(q).for_each(|(xi, qi)| *xi += c * qi);
             }
             x
         })
         .collect()
-}
-
-/// A unit vector with no special structure (a Weyl sequence), so that it is not orthogonal
-/// to the eigenvectors of a structured matrix.
-fn weyl(n: usize) -> Vec<f64> {
-    let golden = 0.618_033_988_749_894_9;
-    let v: Vec<f64> = (0..n)
-        .map(|i| 1.0 + (((i + 1) as f64 * golden).fract() - 0.5))
-        .collect();
-    let norm = dot(&v, &v).sqrt();
-    v.into_iter().map(|x| x / norm).collect()
 }

@@ -35,6 +35,7 @@ mod ascent;
 mod boundary;
 mod certificate;
 mod ipm;
+mod lanczos;
 mod operator;
 mod oracle;
 mod settings;
