@@ -307,32 +307,51 @@ pub fn optimal_p_by(
     settings: Settings,
     mut progress: impl FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
+    let start = Start::new(m, h, warm, settings);
     match method {
-        Method::InteriorPoint => interior_point(m, h, warm, settings, &mut progress),
-        Method::Bundle => bundle(m, h, warm, settings, progress),
-        Method::Ascent => by_ascent(m, h, warm, settings, &mut progress),
+        Method::InteriorPoint => interior_point(start, &mut progress),
+        Method::Bundle => bundle(start, progress),
+        Method::Ascent => by_ascent(start, &mut progress),
     }
 }
 
-/// The lower bound ε of the p_i and the warm start scaled to λ̄_P = 1, which both the
-/// ascent and the interior-point method start from.
-fn normalised_start(h: &[f64], warm: &[f64]) -> (f64, Vec<f64>) {
-    let top = warm.iter().copied().fold(0.0, f64::max);
-    (floor(h, warm), warm.iter().map(|w| w / top).collect())
+/// What every method starts from.
+struct Start<'a> {
+    /// The graph's matrices.
+    m: &'a GraphMatrices,
+    /// The lower bound ε of the p_i ([`floor`]).
+    epsilon: f64,
+    /// The warm start scaled to λ̄_P = 1.
+    p: Vec<f64>,
+    /// The stopping rules.
+    settings: Settings,
+    /// When the solve began (its `solve_time_s` and time budget count from here).
+    clock: std::time::Instant,
+}
+
+impl<'a> Start<'a> {
+    fn new(m: &'a GraphMatrices, h: &[f64], warm: &[f64], settings: Settings) -> Self {
+        let clock = std::time::Instant::now();
+        let top = warm.iter().copied().fold(0.0, f64::max);
+        Start {
+            m,
+            epsilon: floor(h, warm),
+            p: warm.iter().map(|w| w / top).collect(),
+            settings,
+            clock,
+        }
+    }
 }
 
 /// [`optimal_p`] by [`ascent`]: the value is the lower end of Noda's enclosure at the
 /// returned p, the bound the best rank-one certificate of the iterates.
 fn by_ascent(
-    m: &GraphMatrices,
-    h: &[f64],
-    warm: &[f64],
-    settings: Settings,
+    from: Start<'_>,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
-    let clock = std::time::Instant::now();
-    let (epsilon, start) = normalised_start(h, warm);
-    let (found, warm_start_value) = ascent::solve(m, &start, epsilon, settings, progress)?;
+    let (epsilon, clock) = (from.epsilon, from.clock);
+    let (found, warm_start_value) =
+        ascent::solve(from.m, &from.p, epsilon, from.settings, progress)?;
     Ok(EigOptSolve {
         gap: (found.bound - found.value) / found.value,
         p: found.p,
@@ -354,14 +373,10 @@ fn by_ascent(
 /// is λ_min(Q(p)) of the returned p by a dense eigensolver (the warm start's if the search
 /// found nothing better).
 fn interior_point(
-    m: &GraphMatrices,
-    h: &[f64],
-    warm: &[f64],
-    settings: Settings,
+    from: Start<'_>,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
-    let clock = std::time::Instant::now();
-    let (epsilon, start) = normalised_start(h, warm);
+    let (m, epsilon, clock, start) = (from.m, from.epsilon, from.clock, from.p);
     let warm_start_value = dense_lambda_min(m, &start)?;
     let mut certify = |p: &[f64], vectors| subspace_certificate(m, p, vectors, epsilon);
     let found = ipm::solve(
@@ -369,7 +384,7 @@ fn interior_point(
         &start,
         warm_start_value,
         epsilon,
-        settings,
+        from.settings,
         &mut certify,
         progress,
     )?;
@@ -435,16 +450,11 @@ fn dense_lambda_min(m: &GraphMatrices, p: &[f64]) -> Result<f64, ComputeError> {
 
 /// [`optimal_p`] by the proximal spectral bundle method.
 fn bundle(
-    m: &GraphMatrices,
-    h: &[f64],
-    warm: &[f64],
-    settings: Settings,
+    from: Start<'_>,
     mut progress: impl FnMut(&Progress),
 ) -> Result<EigOptSolve, ComputeError> {
-    let clock = std::time::Instant::now();
-    let epsilon = floor(h, warm);
-    let top = warm.iter().copied().fold(0.0, f64::max);
-    let mut centre: Vec<f64> = warm.iter().map(|w| w / top).collect();
+    let (m, epsilon, settings, clock) = (from.m, from.epsilon, from.settings, from.clock);
+    let mut centre = from.p;
     let ones = vec![1.0; m.len()];
     let first = oracle::smallest(m, &centre, NEW_VECTORS, &start_from(&ones))?;
     let mut eigen_converged = first.converged;
