@@ -67,6 +67,7 @@
 pub mod analysis;
 pub mod bounds;
 mod cholesky;
+mod conic;
 pub mod eigopt;
 pub mod error;
 pub mod format;

@@ -13,11 +13,10 @@
 //! reference for small n; `elsync gains --p optimal` uses the eigopt module.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, PSDTriangleConeT, SolverStatus,
-};
+use clarabel::solver::{NonnegativeConeT, PSDTriangleConeT};
 use serde::Serialize;
 
+use crate::conic;
 use crate::error::ComputeError;
 use crate::matrices::GraphMatrices;
 
@@ -59,28 +58,8 @@ pub fn optimal_p(m: &GraphMatrices, epsilon: f64) -> Result<SdpSolve, ComputeErr
     let mut c = vec![0.0; n + 1];
     c[n] = -1.0;
     let cones = [PSDTriangleConeT(n), NonnegativeConeT(2 * n)];
-    let settings = DefaultSettings {
-        verbose: false,
-        ..DefaultSettings::default()
-    };
-    let fail = |detail: String| ComputeError::Sdp { detail };
-    let mut solver = DefaultSolver::new(
-        &CscMatrix::zeros((n + 1, n + 1)),
-        &c,
-        &a,
-        &b,
-        &cones,
-        settings,
-    )
-    .map_err(|e| fail(format!("{e:?}")))?;
-    solver.solve();
-    let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
-        return Err(fail(format!("clarabel status {:?}", sol.status)));
-    }
+    let sol = conic::solve(&CscMatrix::zeros((n + 1, n + 1)), &c, &a, &b, &cones)
+        .map_err(|detail| ComputeError::Sdp { detail })?;
     Ok(SdpSolve {
         p: sol.x[..n].to_vec(),
         t_solver: sol.x[n],

@@ -8,11 +8,10 @@
 //! new aggregate W = V Z Vᵀ + α W̄. A small SDP with an r×r cone, solved by clarabel.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, PSDTriangleConeT, SolverStatus,
-};
+use clarabel::solver::{NonnegativeConeT, PSDTriangleConeT};
 use faer::Mat;
 
+use crate::conic;
 use crate::error::ComputeError;
 
 /// The cutting-plane model: the bundle and the aggregate.
@@ -99,23 +98,9 @@ pub fn solve(model: &Model, centre: &[f64], u: f64, epsilon: f64) -> Result<Step
     b.extend(std::iter::repeat_n(-epsilon, n));
     b.extend(std::iter::repeat_n(0.0, nvec));
     let cones = [NonnegativeConeT(agg + 2 * n), PSDTriangleConeT(k)];
-    let settings = DefaultSettings {
-        verbose: false,
-        ..DefaultSettings::default()
-    };
-    let fail = |detail: String| ComputeError::Sdp {
+    let sol = conic::solve(&p_mat, &q, &a_mat, &b, &cones).map_err(|detail| ComputeError::Sdp {
         detail: format!("bundle subproblem: {detail}"),
-    };
-    let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings)
-        .map_err(|e| fail(format!("{e:?}")))?;
-    solver.solve();
-    let sol = &solver.solution;
-    if !matches!(
-        sol.status,
-        SolverStatus::Solved | SolverStatus::AlmostSolved
-    ) {
-        return Err(fail(format!("clarabel status {:?}", sol.status)));
-    }
+    })?;
     let z = Mat::from_fn(k, k, |a, b| {
         let (lo, hi) = (a.min(b), a.max(b));
         let scale = if a == b {
