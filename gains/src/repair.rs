@@ -126,21 +126,10 @@ pub fn propose(m: &GraphMatrices, kappa: f64) -> Result<RepairGain, ComputeError
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::topology::{Edge, NodeId, Topology};
+    use crate::topology::Topology;
 
     fn matrices(n: i64, edges: &[(i64, i64)]) -> GraphMatrices {
-        let t = Topology {
-            leader: 0.into(),
-            followers: (1..=n).map(NodeId::from).collect(),
-            edges: edges
-                .iter()
-                .map(|&(from, to)| Edge {
-                    from: from.into(),
-                    to: to.into(),
-                    weight: 1.0,
-                })
-                .collect(),
-        };
+        let t = Topology::numbered(n, edges);
         GraphMatrices::new(&t.validate().expect("valid test graph"))
     }
 

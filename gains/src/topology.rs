@@ -92,15 +92,23 @@ enum Slot {
 impl Topology {
     /// The paper's Fig. 1: leader 0, followers 1..4, edges 0→1, 1→2, 3→1, 2→4, 4→3.
     pub fn paper() -> Self {
-        let edge = |from: i64, to: i64| Edge {
-            from: from.into(),
-            to: to.into(),
-            weight: 1.0,
-        };
+        Topology::numbered(4, &[(0, 1), (1, 2), (3, 1), (2, 4), (4, 3)])
+    }
+
+    /// Leader 0, followers 1..=`followers`, and the edges (from, to), each of weight 1
+    /// (not validated).
+    pub fn numbered(followers: i64, edges: &[(i64, i64)]) -> Self {
         Topology {
             leader: 0.into(),
-            followers: (1..=4).map(NodeId::from).collect(),
-            edges: vec![edge(0, 1), edge(1, 2), edge(3, 1), edge(2, 4), edge(4, 3)],
+            followers: (1..=followers).map(NodeId::from).collect(),
+            edges: edges
+                .iter()
+                .map(|&(from, to)| Edge {
+                    from: from.into(),
+                    to: to.into(),
+                    weight: 1.0,
+                })
+                .collect(),
         }
     }
 

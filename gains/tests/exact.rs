@@ -2,22 +2,7 @@
 
 use elsync_gains::bounds::{self, kappa_part, Constants};
 use elsync_gains::spectra;
-use elsync_gains::{Edge, Extra, GraphAnalysis, NodeId, Topology};
-
-fn graph(n: i64, edges: &[(i64, i64)]) -> Topology {
-    Topology {
-        leader: 0.into(),
-        followers: (1..=n).map(NodeId::from).collect(),
-        edges: edges
-            .iter()
-            .map(|&(from, to)| Edge {
-                from: from.into(),
-                to: to.into(),
-                weight: 1.0,
-            })
-            .collect(),
-    }
-}
+use elsync_gains::{Extra, GraphAnalysis, Topology};
 
 fn analyse(t: &Topology, optimal: bool) -> GraphAnalysis {
     let extra = Extra {
@@ -60,7 +45,7 @@ fn paper_graph_q_is_symmetric_and_matches_hand_entries() {
 fn directed_path_of_two() {
     // L+B = [[1,0],[−1,1]], h = (1,2), P = diag(1, ½), Q = [[2, −½], [−½, 1]]:
     // eigenvalues (3 ± √2)/2; σ̄(L+B) = golden ratio.
-    let a = analyse(&graph(2, &[(0, 1), (1, 2)]), false);
+    let a = analyse(&Topology::numbered(2, &[(0, 1), (1, 2)]), false);
     assert_eq!(a.h, vec![1.0, 2.0]);
     let spectrum = a.lemma2.q_spectrum.unwrap();
     assert!(
@@ -82,7 +67,7 @@ fn directed_path_of_two() {
 fn directed_path_h_is_the_depth() {
     let n = 7;
     let edges: Vec<(i64, i64)> = (0..n).map(|k| (k, k + 1)).collect();
-    let a = analyse(&graph(n, &edges), false);
+    let a = analyse(&Topology::numbered(n, &edges), false);
     assert_eq!(a.h, (1..=n).map(|k| k as f64).collect::<Vec<_>>());
 }
 
@@ -90,7 +75,10 @@ fn directed_path_h_is_the_depth() {
 fn star_gives_identity_and_the_sdp_cannot_beat_ratio_two() {
     // L+B = I: h = 1, P = I, Q = 2I, σ̄ = 1. For any diagonal P, Q = 2P and
     // λ_min(Q)/λ̄_P = 2 p_min/p_max ≤ 2, so the SDP optimum is exactly 2.
-    let a = analyse(&graph(5, &[(0, 1), (0, 2), (0, 3), (0, 4), (0, 5)]), true);
+    let a = analyse(
+        &Topology::numbered(5, &[(0, 1), (0, 2), (0, 3), (0, 4), (0, 5)]),
+        true,
+    );
     assert_eq!(a.h, vec![1.0; 5]);
     assert_eq!(a.lemma2.q_spectrum.clone().unwrap(), vec![2.0; 5]);
     assert!(close(a.sigma_max, 1.0));
@@ -104,7 +92,10 @@ fn star_gives_identity_and_the_sdp_cannot_beat_ratio_two() {
 #[test]
 fn cycle_with_one_leader_edge() {
     // 0→1, 1→2→3→4→1: h_i = h_{i−1} + 1 and 2h_1 − h_4 = 1 ⇒ h = (4, 5, 6, 7).
-    let a = analyse(&graph(4, &[(0, 1), (1, 2), (2, 3), (3, 4), (4, 1)]), false);
+    let a = analyse(
+        &Topology::numbered(4, &[(0, 1), (1, 2), (2, 3), (3, 4), (4, 1)]),
+        false,
+    );
     assert_eq!(a.h, vec![4.0, 5.0, 6.0, 7.0]);
 }
 
@@ -198,7 +189,7 @@ fn matrix_free_products_match_the_matrices() {
 fn lemma2_counterexample() {
     // L+B = [[3,−1,−1],[−1,2,−1],[0,−1,1]], h = (6, 8, 9); 72·Q has determinant −144
     // (computed by hand in the crate docs), so Q has a negative eigenvalue.
-    let t = graph(3, &[(0, 1), (2, 1), (3, 1), (1, 2), (3, 2), (2, 3)]);
+    let t = Topology::numbered(3, &[(0, 1), (2, 1), (3, 1), (1, 2), (3, 2), (2, 3)]);
     let a = analyse(&t, true);
     // The LU pivots through thirds here, so h is exact only to rounding: 1e-14 relative
     // is a few ulps times the condition number (≈ 30) of L+B.
