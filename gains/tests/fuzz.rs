@@ -5,23 +5,9 @@
 //! message carries no raw control character); a valid generated graph round-trips.
 
 use elsync_gains::{Edge, GraphFile, NodeId, Topology};
+use elsync_test_support::fuzz_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use serde_json::{json, Map, Value};
-
-/// Cases per target: `ELSYNC_FUZZ_CASES`, else 10,000.
-fn config() -> Config {
-    let cases = std::env::var("ELSYNC_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10_000);
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(12),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 /// The keys either format uses, plus near-misses and strangers.
 const KEYS: &[&str] = &[
@@ -202,7 +188,7 @@ fn parse(text: &str) -> Topology {
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(fuzz_config())]
 
     #[test]
     fn our_format_never_panics(t in text(graph_like(false))) {

@@ -69,23 +69,10 @@ fn clap_exit(e: &clap::Error) -> ExitCode {
 #[cfg(test)]
 mod fuzz {
     use clap::Parser as _;
+    use elsync_test_support::fuzz_config;
     use proptest::prelude::*;
-    use proptest::test_runner::{Config, RngSeed};
 
     use super::{Cli, Command};
-
-    fn config() -> Config {
-        let cases = std::env::var("ELSYNC_FUZZ_CASES")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(10_000);
-        Config {
-            cases,
-            rng_seed: RngSeed::Fixed(12),
-            failure_persistence: None,
-            ..Config::default()
-        }
-    }
 
     const TOKENS: &[&str] = &[
         "gains",
@@ -129,7 +116,7 @@ mod fuzz {
     ];
 
     proptest! {
-        #![proptest_config(config())]
+        #![proptest_config(fuzz_config())]
 
         #[test]
         fn arguments_never_panic_and_reports_are_finite(

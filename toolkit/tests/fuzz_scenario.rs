@@ -8,23 +8,9 @@
 use std::path::Path;
 
 use elsync::sim::scenario::{Scenario, ScenarioError};
+use elsync_test_support::fuzz_config;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use serde_json::{json, Map, Value};
-
-/// Cases per property: `ELSYNC_FUZZ_CASES`, else 10,000.
-fn config() -> Config {
-    let cases = std::env::var("ELSYNC_FUZZ_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(10_000);
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(12),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 /// Keys of the scenario, near-misses and strangers.
 const KEYS: &[&str] = &[
@@ -135,7 +121,7 @@ fn check(text: &str) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(fuzz_config())]
 
     #[test]
     fn one_value_of_the_default_replaced(pick in any::<prop::sample::Index>(), new in json_like()) {

@@ -638,17 +638,18 @@ fn no_module_of_the_workspace_imports_itself_through_others() {
     let crates = workspace_crates();
     assert!(
         crates.len() >= 4,
-        "expected gains, toolkit (lib, bin), bindings: {}",
+        "expected gains, toolkit (lib, bin), bindings, test-support: {}",
         crates.len()
     );
     let mut report = Vec::new();
     for krate in &crates {
-        // A crate whose modules were not followed would show one module; the binary and the
-        // code-free workspace-hack crate have one by design.
+        // A crate whose modules were not followed would show one module; the binary, the
+        // code-free workspace-hack crate and the one-file test-support crate have one by design.
         assert!(
             krate.modules.len() > 1
                 || krate.name.contains("bin")
-                || krate.name.starts_with("workspace-hack/"),
+                || krate.name.starts_with("workspace-hack/")
+                || krate.name.starts_with("test-support/"),
             "{}",
             krate.name
         );
