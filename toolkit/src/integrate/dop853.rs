@@ -7,9 +7,8 @@
 //! and e₃ = Σ (E3·k)ᵢ²/sᵢ² (E3: the 8th-order weights minus BHH), ‖e‖ = h e₅ / √(n (e₅ + 0.01 e₃)); a step is accepted when
 //! ‖e‖ ≤ 1, then h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 
-use super::dopri5::initial_step;
 use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
-use super::step::{combine, next_step};
+use super::step::{combine, next_step, start};
 
 /// Nodes c_i of the 12 stages.
 const C: [f64; 12] = [
@@ -234,14 +233,8 @@ pub fn integrate<S: OdeSystem, E>(
     tol: &Tolerances,
     mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
-    let n = sys.dim();
-    let mut k: [Vec<f64>; 12] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut ynew = vec![0.0; n];
-    let mut stats = Stats::default();
+    let (mut k, mut ynew, mut stats, mut h) = start::<_, 12>(sys, y, t0, t1, tol);
     let mut t = t0;
-    sys.rhs(t, y, &mut k[0]);
-    stats.rhs_evaluations += 1;
-    let mut h = initial_step(y, &k[0], tol, t1 - t0);
     let mut just_rejected = false;
     while t < t1 {
         h = next_step(t, h, t1, &stats, tol.max_steps)?;

@@ -3,7 +3,7 @@
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
 use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
-use super::step::{combine, next_step};
+use super::step::{combine, next_step, start};
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
 const A: [[f64; 6]; 7] = [
@@ -61,14 +61,8 @@ pub fn integrate<S: OdeSystem, E2>(
     tol: &Tolerances,
     mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
 ) -> Result<Stats, IntegrateError<E2>> {
-    let n = sys.dim();
-    let mut k: [Vec<f64>; 7] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut ynew = vec![0.0; n];
-    let mut stats = Stats::default();
+    let (mut k, mut ynew, mut stats, mut h) = start::<_, 7>(sys, y, t0, t1, tol);
     let mut t = t0;
-    sys.rhs(t, y, &mut k[0]);
-    stats.rhs_evaluations += 1;
-    let mut h = initial_step(y, &k[0], tol, t1 - t0);
     while t < t1 {
         h = next_step(t, h, t1, &stats, tol.max_steps)?;
         for s in 1..7 {
@@ -106,26 +100,4 @@ fn error_norm(y: &[f64], ynew: &[f64], k: &[Vec<f64>; 7], h: f64, tol: &Toleranc
         sum += (e / scale).powi(2);
     }
     (sum / y.len().max(1) as f64).sqrt()
-}
-
-/// A first step from the size of y and f (Hairer–Wanner's simple estimate).
-pub(super) fn initial_step(y: &[f64], f: &[f64], tol: &Tolerances, span: f64) -> f64 {
-    let scale = |v: f64| tol.atol + tol.rtol * v.abs();
-    let d0 = rms(y.iter().map(|&v| v / scale(v)));
-    let d1 = rms(y.iter().zip(f).map(|(&v, &fv)| fv / scale(v)));
-    let h = if d0 < 1e-5 || d1 < 1e-5 {
-        1e-6
-    } else {
-        0.01 * d0 / d1
-    };
-    h.min(span)
-}
-
-fn rms(values: impl Iterator<Item = f64>) -> f64 {
-    let (mut s, mut n) = (0.0, 0usize);
-    for v in values {
-        s += v * v;
-        n += 1;
-    }
-    (s / n.max(1) as f64).sqrt()
 }

@@ -1,7 +1,28 @@
-//! The step arithmetic the explicit Runge–Kutta methods share: the next step size and the
-//! stage combination.
+//! The step arithmetic the explicit Runge–Kutta methods share: the start (first stage and
+//! first step size), the next step size and the stage combination.
 
-use super::ode::{IntegrateError, Stats};
+use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
+
+/// Where an embedded Runge–Kutta pair with `K` stages starts from (t0, y): the stages with
+/// k[0] = f(t0, y) evaluated, a buffer for a step's new solution, the counts so far (that one
+/// evaluation) and the first step size ([`initial_step`] for the span t1 − t0).
+pub(crate) fn start<S: OdeSystem, const K: usize>(
+    sys: &mut S,
+    y: &[f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+) -> ([Vec<f64>; K], Vec<f64>, Stats, f64) {
+    let n = sys.dim();
+    let mut k: [Vec<f64>; K] = std::array::from_fn(|_| vec![0.0; n]);
+    sys.rhs(t0, y, &mut k[0]);
+    let stats = Stats {
+        rhs_evaluations: 1,
+        ..Stats::default()
+    };
+    let h = initial_step(y, &k[0], tol, t1 - t0);
+    (k, vec![0.0; n], stats, h)
+}
 
 /// The step an adaptive method tries from `t`: `h`, shortened to land on `t1`.
 ///
@@ -40,4 +61,26 @@ fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {
         *yi += a * xi;
     }
+}
+
+/// A first step from the size of y and f (Hairer–Wanner's simple estimate).
+fn initial_step(y: &[f64], f: &[f64], tol: &Tolerances, span: f64) -> f64 {
+    let scale = |v: f64| tol.atol + tol.rtol * v.abs();
+    let d0 = rms(y.iter().map(|&v| v / scale(v)));
+    let d1 = rms(y.iter().zip(f).map(|(&v, &fv)| fv / scale(v)));
+    let h = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    h.min(span)
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for v in values {
+        s += v * v;
+        n += 1;
+    }
+    (s / n.max(1) as f64).sqrt()
 }
