@@ -1,18 +1,8 @@
 //! `elsync simulate` through the binary: outputs, exit codes and messages.
 
-use std::process::Command;
+mod common;
 
-fn elsync(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_elsync"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::cli::elsync;
 
 /// Writes `text` to a fresh scenario file and runs `elsync simulate --scenario` on it.
 fn simulate_text(name: &str, text: &str, extra: &[&str]) -> (i32, String, String) {
