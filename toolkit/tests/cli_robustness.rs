@@ -1,8 +1,12 @@
 //! The binary under hostile conditions (issue 12): closed and full stdout, `--out`
 //! directories with symlinks and unwritable entries, extreme gains, Lemma 2's counterexample.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+
+use common::csv::first_record;
 
 fn elsync() -> Command {
     Command::new(env!("CARGO_BIN_EXE_elsync"))
@@ -324,7 +328,7 @@ fn csv_headers_quote_ids_with_commas_quotes_and_newlines() {
         &[],
     );
     let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
-    let header = rfc4180_record(&csv);
+    let header = first_record(&csv);
     for id in ["a,b", "q\"x", "n\nl"] {
         assert!(
             header.contains(&format!("{id}_q1_rad")),
@@ -334,26 +338,6 @@ fn csv_headers_quote_ids_with_commas_quotes_and_newlines() {
     let rows: Vec<&str> = csv.lines().collect();
     let columns = rows.last().unwrap().split(',').count();
     assert_eq!(header.len(), columns, "one header field per column");
-}
-
-/// The first record of `csv`, read per RFC 4180 (quoted fields, doubled quotes).
-fn rfc4180_record(csv: &str) -> Vec<String> {
-    let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
-    let mut chars = csv.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => fields.push(std::mem::take(&mut field)),
-            ('\n', false) => break,
-            (c, _) => field.push(c),
-        }
-    }
-    fields.push(field);
-    fields
 }
 
 #[test]

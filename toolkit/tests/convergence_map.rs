@@ -8,9 +8,12 @@
 //! axis, so every seed, κ and k_c2 column is hit); `scripts/convergence-map-sweep` runs the
 //! whole grid and compares every run.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use common::csv::first_record;
 use elsync::report::{map_spec, SweepConfig};
 use elsync::sim::correction::Design;
 use elsync::sim::scenario::Scenario;
@@ -43,25 +46,6 @@ fn the_committed_spec_is_the_reports_map() {
     assert_eq!(committed["axes"][0]["values"], map["kappa"]);
     assert_eq!(committed["axes"][1]["values"], map["kc2"]);
     assert_eq!(committed["axes"][2]["values"], json!([1, 2, 3, 4]));
-}
-
-/// The fields of one CSV line (RFC 4180 quoting; the sweep's text never spans lines).
-fn fields(line: &str) -> Vec<String> {
-    let (mut out, mut field, mut quoted, mut chars) =
-        (Vec::new(), String::new(), false, line.chars().peekable());
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => out.push(std::mem::take(&mut field)),
-            (c, _) => field.push(c),
-        }
-    }
-    out.push(field);
-    out
 }
 
 /// The largest value of the columns `agents.<id>.errors.<name>.tail_max` for `names`.
@@ -115,11 +99,11 @@ fn elsync_sweep_reproduces_the_committed_maps_verdicts() {
     );
     let csv = String::from_utf8(out.stdout).expect("utf-8");
     let mut lines = csv.lines();
-    let header = fields(lines.next().expect("a header"));
+    let header = first_record(lines.next().expect("a header"));
     let col = |name: &str| header.iter().position(|c| c == name).expect(name);
     let map = read_json(&root().join("reports/paper/sweep.json"));
     let threshold = map["config"]["threshold"].as_f64().expect("threshold");
-    let rows: Vec<Vec<String>> = lines.map(fields).collect();
+    let rows: Vec<Vec<String>> = lines.map(first_record).collect();
     assert_eq!(rows.len(), picked.len());
     for (row, &k) in rows.iter().zip(&picked) {
         let [j, i, s] = index(k);
