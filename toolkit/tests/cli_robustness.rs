@@ -26,6 +26,29 @@ fn short_scenario(dir: &Path, extra: &str) -> PathBuf {
     file
 }
 
+/// One run of each subcommand on a short scenario in `dir`: `gains` and `simulate` with `extra`
+/// flags, `report` into `dir/report` on the smallest grid.
+fn every_subcommand(dir: &Path, extra: &[&str]) -> [Vec<String>; 3] {
+    let scenario = short_scenario(dir, "").to_str().unwrap().to_owned();
+    let out_dir = dir.join("report").to_str().unwrap().to_owned();
+    let owned = |args: &[&str]| args.iter().map(|a| a.to_string()).collect::<Vec<_>>();
+    [
+        owned(&[&["gains"], extra].concat()),
+        owned(&[&["simulate", "--scenario", &scenario], extra].concat()),
+        owned(&[
+            "report",
+            "--scenario",
+            &scenario,
+            "--out",
+            &out_dir,
+            "--grid",
+            "1",
+            "--initial-conditions",
+            "1",
+        ]),
+    ]
+}
+
 fn stderr_of(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
@@ -61,30 +84,7 @@ fn expect_scenario_error(dir: &Path, text: &str, wanted: &[&str]) -> String {
 
 #[test]
 fn a_closed_stdout_ends_every_subcommand_quietly() {
-    let dir = scratch("pipe");
-    let scenario = short_scenario(&dir, "");
-    let out_dir = dir.join("report");
-    let runs: [Vec<&str>; 3] = [
-        vec!["gains", "--json"],
-        vec![
-            "simulate",
-            "--json",
-            "--scenario",
-            scenario.to_str().unwrap(),
-        ],
-        vec![
-            "report",
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--out",
-            out_dir.to_str().unwrap(),
-            "--grid",
-            "1",
-            "--initial-conditions",
-            "1",
-        ],
-    ];
-    for args in runs {
+    for args in every_subcommand(&scratch("pipe"), &["--json"]) {
         let mut child = elsync()
             .args(&args)
             .stdout(Stdio::piped())
@@ -100,25 +100,7 @@ fn a_closed_stdout_ends_every_subcommand_quietly() {
 
 #[test]
 fn a_full_stdout_is_exit_1_with_a_message_for_every_subcommand() {
-    let dir = scratch("full");
-    let scenario = short_scenario(&dir, "");
-    let out_dir = dir.join("report");
-    let runs: [Vec<&str>; 3] = [
-        vec!["gains"],
-        vec!["simulate", "--scenario", scenario.to_str().unwrap()],
-        vec![
-            "report",
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--out",
-            out_dir.to_str().unwrap(),
-            "--grid",
-            "1",
-            "--initial-conditions",
-            "1",
-        ],
-    ];
-    for args in runs {
+    for args in every_subcommand(&scratch("full"), &[]) {
         let full = std::fs::OpenOptions::new()
             .write(true)
             .open("/dev/full")
