@@ -1,8 +1,12 @@
 //! The binary under hostile conditions (issue 12): closed and full stdout, `--out`
 //! directories with symlinks and unwritable entries, extreme gains, Lemma 2's counterexample.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+
+use common::csv::first_record;
 
 fn elsync() -> Command {
     Command::new(env!("CARGO_BIN_EXE_elsync"))
@@ -20,6 +24,29 @@ fn short_scenario(dir: &Path, extra: &str) -> PathBuf {
     let file = dir.join("scenario.json");
     std::fs::write(&file, format!("{{\"horizon\": 0.5{extra}}}")).unwrap();
     file
+}
+
+/// One run of each subcommand on a short scenario in `dir`: `gains` and `simulate` with `extra`
+/// flags, `report` into `dir/report` on the smallest grid.
+fn every_subcommand(dir: &Path, extra: &[&str]) -> [Vec<String>; 3] {
+    let scenario = short_scenario(dir, "").to_str().unwrap().to_owned();
+    let out_dir = dir.join("report").to_str().unwrap().to_owned();
+    let owned = |args: &[&str]| args.iter().map(|a| a.to_string()).collect::<Vec<_>>();
+    [
+        owned(&[&["gains"], extra].concat()),
+        owned(&[&["simulate", "--scenario", &scenario], extra].concat()),
+        owned(&[
+            "report",
+            "--scenario",
+            &scenario,
+            "--out",
+            &out_dir,
+            "--grid",
+            "1",
+            "--initial-conditions",
+            "1",
+        ]),
+    ]
 }
 
 fn stderr_of(out: &std::process::Output) -> String {
@@ -57,30 +84,7 @@ fn expect_scenario_error(dir: &Path, text: &str, wanted: &[&str]) -> String {
 
 #[test]
 fn a_closed_stdout_ends_every_subcommand_quietly() {
-    let dir = scratch("pipe");
-    let scenario = short_scenario(&dir, "");
-    let out_dir = dir.join("report");
-    let runs: [Vec<&str>; 3] = [
-        vec!["gains", "--json"],
-        vec![
-            "simulate",
-            "--json",
-            "--scenario",
-            scenario.to_str().unwrap(),
-        ],
-        vec![
-            "report",
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--out",
-            out_dir.to_str().unwrap(),
-            "--grid",
-            "1",
-            "--initial-conditions",
-            "1",
-        ],
-    ];
-    for args in runs {
+    for args in every_subcommand(&scratch("pipe"), &["--json"]) {
         let mut child = elsync()
             .args(&args)
             .stdout(Stdio::piped())
@@ -96,25 +100,7 @@ fn a_closed_stdout_ends_every_subcommand_quietly() {
 
 #[test]
 fn a_full_stdout_is_exit_1_with_a_message_for_every_subcommand() {
-    let dir = scratch("full");
-    let scenario = short_scenario(&dir, "");
-    let out_dir = dir.join("report");
-    let runs: [Vec<&str>; 3] = [
-        vec!["gains"],
-        vec!["simulate", "--scenario", scenario.to_str().unwrap()],
-        vec![
-            "report",
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--out",
-            out_dir.to_str().unwrap(),
-            "--grid",
-            "1",
-            "--initial-conditions",
-            "1",
-        ],
-    ];
-    for args in runs {
+    for args in every_subcommand(&scratch("full"), &[]) {
         let full = std::fs::OpenOptions::new()
             .write(true)
             .open("/dev/full")
@@ -324,7 +310,7 @@ fn csv_headers_quote_ids_with_commas_quotes_and_newlines() {
         &[],
     );
     let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
-    let header = rfc4180_record(&csv);
+    let header = first_record(&csv);
     for id in ["a,b", "q\"x", "n\nl"] {
         assert!(
             header.contains(&format!("{id}_q1_rad")),
@@ -334,26 +320,6 @@ fn csv_headers_quote_ids_with_commas_quotes_and_newlines() {
     let rows: Vec<&str> = csv.lines().collect();
     let columns = rows.last().unwrap().split(',').count();
     assert_eq!(header.len(), columns, "one header field per column");
-}
-
-/// The first record of `csv`, read per RFC 4180 (quoted fields, doubled quotes).
-fn rfc4180_record(csv: &str) -> Vec<String> {
-    let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
-    let mut chars = csv.chars().peekable();
-    while let Some(c) = chars.next() {
-        match (c, quoted) {
-            ('"', true) if chars.peek() == Some(&'"') => {
-                field.push('"');
-                chars.next();
-            }
-            ('"', _) => quoted = !quoted,
-            (',', false) => fields.push(std::mem::take(&mut field)),
-            ('\n', false) => break,
-            (c, _) => field.push(c),
-        }
-    }
-    fields.push(field);
-    fields
 }
 
 #[test]

@@ -2,4 +2,6 @@
 
 #![allow(dead_code)]
 
+pub mod cli;
+pub mod csv;
 pub mod json_schema;
