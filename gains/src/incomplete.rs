@@ -15,73 +15,110 @@ use faer::sparse::SparseColMat;
 /// named here so that this module needs nothing of the modules that use it).
 type Sparse = SparseColMat<usize, f64>;
 
-/// L with L Lᵀ ≈ A − σI, by rows: row i holds its strictly lower entries in increasing
-/// column order, then its diagonal entry.
-pub(crate) struct IncompleteCholesky {
+/// The pattern of IC(0) of a symmetric A (both triangles and every diagonal entry stored,
+/// no duplicate entries): the lower triangle by rows, worked out once so that each shift σ
+/// costs only the numeric factorisation (Noda's iteration factorises a new shift at every
+/// step; building the rows anew each time took more than half of the factorisation's time).
+pub(crate) struct IncompletePattern<'a> {
+    a: &'a Sparse,
+    /// Row i of L: `ptr[i]..ptr[i + 1]`, its strictly lower entries in increasing column
+    /// order, then its diagonal entry.
     ptr: Vec<usize>,
     cols: Vec<usize>,
+    /// For each entry of L, the position of the same entry of A in `a.val()` (`None` for
+    /// a diagonal entry A does not store).
+    source: Vec<Option<usize>>,
+}
+
+/// L with L Lᵀ ≈ A − σI on the rows of an [`IncompletePattern`].
+pub(crate) struct IncompleteCholesky<'p> {
+    pattern: &'p IncompletePattern<'p>,
     vals: Vec<f64>,
 }
 
-impl IncompleteCholesky {
-    /// IC(0) of A − σI for a symmetric A with both triangles (and every diagonal entry)
-    /// stored, or `None` if a pivot is not positive and finite.
-    pub fn new(a: &Sparse, sigma: f64) -> Option<Self> {
+impl<'a> IncompletePattern<'a> {
+    /// The rows of L for A. Column i of the symmetric A is its row i: its entries above
+    /// row i are row i's strictly lower part.
+    pub fn new(a: &'a Sparse) -> Self {
         let n = a.ncols();
-        let (a_ptr, a_rows, a_vals) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        let (mut ptr, mut cols, mut vals) = (vec![0], Vec::new(), Vec::new());
-        // Column i of the symmetric A is its row i: its entries above row i are row i's
-        // strictly lower part.
+        let (a_ptr, a_rows) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+        let (mut ptr, mut cols, mut source) = (vec![0], Vec::new(), Vec::new());
+        let mut row: Vec<(usize, usize)> = Vec::new();
         for i in 0..n {
-            let mut row: Vec<(usize, f64)> = (a_ptr[i]..a_ptr[i + 1])
-                .filter(|&k| a_rows[k] < i)
-                .map(|k| (a_rows[k], a_vals[k]))
-                .collect();
-            row.sort_unstable_by_key(|&(k, _)| k);
-            let diagonal: f64 = (a_ptr[i]..a_ptr[i + 1])
-                .filter(|&k| a_rows[k] == i)
-                .map(|k| a_vals[k])
-                .sum::<f64>()
-                - sigma;
-            let start = cols.len();
-            for &(k, a_ik) in &row {
+            row.clear();
+            row.extend(
+                (a_ptr[i]..a_ptr[i + 1])
+                    .filter(|&k| a_rows[k] < i)
+                    .map(|k| (a_rows[k], k)),
+            );
+            row.sort_unstable();
+            cols.extend(row.iter().map(|&(k, _)| k));
+            source.extend(row.iter().map(|&(_, e)| Some(e)));
+            cols.push(i);
+            source.push((a_ptr[i]..a_ptr[i + 1]).find(|&k| a_rows[k] == i));
+            ptr.push(cols.len());
+        }
+        IncompletePattern {
+            a,
+            ptr,
+            cols,
+            source,
+        }
+    }
+
+    /// IC(0) of A − σI, or `None` if a pivot is not positive and finite.
+    pub fn factor(&self, sigma: f64) -> Option<IncompleteCholesky<'_>> {
+        let a = self.a.val();
+        let mut vals: Vec<f64> = self
+            .source
+            .iter()
+            .map(|e| e.map_or(0.0, |e| a[e]))
+            .collect();
+        for i in 0..self.ptr.len() - 1 {
+            let (start, diagonal) = (self.ptr[i], self.ptr[i + 1] - 1);
+            let (done, row) = vals.split_at_mut(start);
+            for e in start..diagonal {
                 // L_ik = (a_ik − Σ_{m<k} L_im L_km) / L_kk over the shared pattern.
-                let done = start..cols.len();
-                let above = ptr[k]..ptr[k + 1] - 1;
+                let k = self.cols[e];
+                let above = self.ptr[k]..self.ptr[k + 1] - 1;
                 let shared = sparse_dot(
-                    &cols[done.clone()],
-                    &vals[done],
-                    &cols[above.clone()],
-                    &vals[above],
+                    &self.cols[start..e],
+                    &row[..e - start],
+                    &self.cols[above.clone()],
+                    &done[above],
                 );
-                let l_ik = (a_ik - shared) / vals[ptr[k + 1] - 1];
-                cols.push(k);
-                vals.push(l_ik);
+                row[e - start] = (row[e - start] - shared) / done[self.ptr[k + 1] - 1];
             }
-            let pivot = diagonal - vals[start..].iter().map(|l| l * l).sum::<f64>();
+            let pivot = row[diagonal - start]
+                - sigma
+                - row[..diagonal - start].iter().map(|l| l * l).sum::<f64>();
             if !(pivot.is_finite() && pivot > 0.0) {
                 return None;
             }
-            cols.push(i);
-            vals.push(pivot.sqrt());
-            ptr.push(cols.len());
+            row[diagonal - start] = pivot.sqrt();
         }
-        Some(IncompleteCholesky { ptr, cols, vals })
+        Some(IncompleteCholesky {
+            pattern: self,
+            vals,
+        })
     }
+}
 
+impl IncompleteCholesky<'_> {
     /// x ← (L Lᵀ)⁻¹ x: forward substitution by rows of L, then backward by its columns.
     pub fn solve_in_place(&self, x: &mut [f64]) {
+        let (ptr, cols, vals) = (&self.pattern.ptr, &self.pattern.cols, &self.vals);
         let n = x.len();
         for i in 0..n {
-            let (lower, diagonal) = (self.ptr[i]..self.ptr[i + 1] - 1, self.ptr[i + 1] - 1);
-            let sum: f64 = lower.map(|k| self.vals[k] * x[self.cols[k]]).sum();
-            x[i] = (x[i] - sum) / self.vals[diagonal];
+            let (lower, diagonal) = (ptr[i]..ptr[i + 1] - 1, ptr[i + 1] - 1);
+            let sum: f64 = lower.map(|k| vals[k] * x[cols[k]]).sum();
+            x[i] = (x[i] - sum) / vals[diagonal];
         }
         for i in (0..n).rev() {
-            let (lower, diagonal) = (self.ptr[i]..self.ptr[i + 1] - 1, self.ptr[i + 1] - 1);
-            x[i] /= self.vals[diagonal];
+            let (lower, diagonal) = (ptr[i]..ptr[i + 1] - 1, ptr[i + 1] - 1);
+            x[i] /= vals[diagonal];
             for k in lower {
-                x[self.cols[k]] -= self.vals[k] * x[i];
+                x[cols[k]] -= vals[k] * x[i];
             }
         }
     }
@@ -125,7 +162,8 @@ mod tests {
         }
         let a = Sparse::try_new_from_triplets(n, n, &entries).unwrap();
         let sigma = 0.5;
-        let ic = IncompleteCholesky::new(&a, sigma).unwrap();
+        let pattern = IncompletePattern::new(&a);
+        let ic = pattern.factor(sigma).unwrap();
         let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 7) as f64).collect();
         let mut x = b.clone();
         ic.solve_in_place(&mut x);
@@ -149,6 +187,6 @@ mod tests {
     fn a_shift_above_the_spectrum_is_refused() {
         let entries = [Triplet::new(0, 0, 1.0), Triplet::new(1, 1, 1.0)];
         let a = Sparse::try_new_from_triplets(2, 2, &entries).unwrap();
-        assert!(IncompleteCholesky::new(&a, 2.0).is_none());
+        assert!(IncompletePattern::new(&a).factor(2.0).is_none());
     }
 }

@@ -467,22 +467,54 @@ impl GraphMatrices {
             .collect()
     }
 
-    /// Q = P(L+B) + (L+B)ᵀP for P = diag(p) (eq. (eq_lem2_1)). Each off-diagonal entry is
-    /// the sum of the same two products p_i m_ij and p_j m_ji in either triangle, so Q is
-    /// exactly symmetric.
+    /// Q = P(L+B) + (L+B)ᵀP for P = diag(p) (eq. (eq_lem2_1)), by merging, column by
+    /// column, column j of P(L+B) (entries p_i m_ij) with row j of L+B times p_j (entries
+    /// m_jk p_j of (L+B)ᵀP), both sorted by row, in O(n + links) without a sort. Each
+    /// off-diagonal entry is the sum of the same two products p_i m_ij and p_j m_ji in
+    /// either triangle (floating-point addition is commutative), so Q is exactly symmetric.
     pub fn q(&self, p: &[f64]) -> Sparse {
-        let m = self.l_plus_b.as_ref();
-        let (ptr, rows, vals) = (m.symbolic().col_ptr(), m.symbolic().row_idx(), m.val());
-        let mut entries = Vec::with_capacity(2 * vals.len());
-        for j in 0..self.len() {
-            for k in ptr[j]..ptr[j + 1] {
-                let (i, w) = (rows[k], p[rows[k]] * vals[k]);
-                entries.push(Triplet::new(i, j, w));
-                entries.push(Triplet::new(j, i, w));
+        let n = self.len();
+        let (by_col, by_row) = (self.l_plus_b.as_ref(), self.transpose.as_ref());
+        let col = |j: usize| {
+            let range = by_col.symbolic().col_ptr()[j]..by_col.symbolic().col_ptr()[j + 1];
+            let rows = &by_col.symbolic().row_idx()[range.clone()];
+            rows.iter()
+                .zip(&by_col.val()[range])
+                .map(|(&i, v)| (i, p[i] * v))
+        };
+        let row = |j: usize| {
+            let range = by_row.symbolic().col_ptr()[j]..by_row.symbolic().col_ptr()[j + 1];
+            let cols = &by_row.symbolic().row_idx()[range.clone()];
+            cols.iter()
+                .zip(&by_row.val()[range])
+                .map(move |(&k, v)| (k, v * p[j]))
+        };
+        let capacity = 2 * by_col.val().len();
+        let (mut ptr, mut idx, mut val) = (
+            vec![0],
+            Vec::with_capacity(capacity),
+            Vec::with_capacity(capacity),
+        );
+        for j in 0..n {
+            let (mut a, mut b) = (col(j).peekable(), row(j).peekable());
+            loop {
+                let next = match (a.peek(), b.peek()) {
+                    (Some(&(i, x)), Some(&(k, y))) if i == k => {
+                        a.next();
+                        b.next();
+                        (i, x + y)
+                    }
+                    (Some(&(i, _)), Some(&(k, _))) if k < i => b.next().expect("peeked"),
+                    (Some(_), _) => a.next().expect("peeked"),
+                    (None, Some(_)) => b.next().expect("peeked"),
+                    (None, None) => break,
+                };
+                idx.push(next.0);
+                val.push(next.1);
             }
+            ptr.push(idx.len());
         }
-        Sparse::try_new_from_triplets(self.len(), self.len(), &entries)
-            .expect("indices are in range")
+        Sparse::new(SymbolicSparseColMat::new_checked(n, n, ptr, None, idx), val)
     }
 
     /// −|L+B|ᵀ|L+B| (|·| entrywise), both triangles stored: a symmetric Z-matrix whose

@@ -6,7 +6,7 @@ use faer::{Mat, Side};
 
 use crate::cholesky::{low_fill, ShiftedCholesky};
 use crate::error::ComputeError;
-use crate::incomplete::IncompleteCholesky;
+use crate::incomplete::IncompletePattern;
 use crate::matrices::{dot, GraphMatrices, Sparse};
 
 /// Largest n for which dense decompositions (and the whole spectrum of Q) are computed.
@@ -111,8 +111,8 @@ pub struct Enclosure {
 /// x ← (Q − σI)⁻¹x, which stays positive; the bounds then close quadratically. The
 /// solves use a sparse Cholesky factor of Q − σI when its fill is affordable
 /// (`cholesky::ShiftedCholesky`), else conjugate gradients preconditioned by an incomplete
-/// Cholesky factor (`incomplete::IncompleteCholesky`; any inexact
-/// solve only slows the iteration: the bounds hold for every positive x). The iteration
+/// Cholesky factor (`incomplete::IncompleteCholesky`, its pattern worked out once per Q;
+/// any inexact solve only slows the iteration: the bounds hold for every positive x). The iteration
 /// stops when upper − lower ≤ `NODA_TOL` (1e-8)·|λ| plus twice the rounding term plus 16ε‖Q‖_∞
 /// (Q's own rounding determines λ_min only to about ε‖Q‖).
 ///
@@ -154,7 +154,10 @@ pub fn perron_noda(q: &Sparse, start: &[f64]) -> Result<Perron, ComputeError> {
     // λ_min of Q is determined only to about ε‖Q‖ by Q's own rounding (Weyl): the floor
     // of the enclosure's width.
     let floor = 16.0 * f64::EPSILON * infinity_norm(q);
-    let direct = ShiftedCholesky::new(q.clone());
+    let inner = match ShiftedCholesky::new(q.clone()) {
+        Some(chol) => Inner::Direct(Box::new(chol)),
+        None => Inner::Iterative(IncompletePattern::new(q)),
+    };
     let mut x = positive_normalised(start.to_vec());
     let (mut y, mut abs) = (vec![0.0; n], vec![0.0; n]);
     let mut enclosure = Enclosure {
@@ -184,13 +187,13 @@ pub fn perron_noda(q: &Sparse, start: &[f64]) -> Result<Perron, ComputeError> {
             });
         }
         let shifts = [enclosure.lower, enclosure.lower - width];
-        let Some(z) = shifts.iter().find_map(|&sigma| match &direct {
-            Some(chol) => chol.factor(sigma).map(|f| {
+        let Some(z) = shifts.iter().find_map(|&sigma| match &inner {
+            Inner::Direct(chol) => chol.factor(sigma).map(|f| {
                 let mut z = x.clone();
                 f.solve_in_place(&mut z);
                 z
             }),
-            None => Some(shifted_cg(q, &diag, sigma, &x)),
+            Inner::Iterative(pattern) => Some(shifted_cg(q, pattern, &diag, sigma, &x)),
         }) else {
             break;
         };
@@ -202,12 +205,20 @@ pub fn perron_noda(q: &Sparse, start: &[f64]) -> Result<Perron, ComputeError> {
             "λ_min(Q) is only known to lie in [{:e}, {:e}] (inner solves by {})",
             enclosure.lower,
             enclosure.upper,
-            match direct {
-                Some(_) => "sparse Cholesky",
-                None => "conjugate gradients",
+            match inner {
+                Inner::Direct(_) => "sparse Cholesky",
+                Inner::Iterative(_) => "conjugate gradients",
             }
         ),
     })
+}
+
+/// How Noda's iteration solves with Q − σI.
+enum Inner<'a> {
+    /// A sparse Cholesky factor per shift (its fill is affordable).
+    Direct(Box<ShiftedCholesky>),
+    /// Conjugate gradients preconditioned by IC(0) on this pattern.
+    Iterative(IncompletePattern<'a>),
 }
 
 /// ‖Q‖_∞ = ‖Q‖₁ of a symmetric Q, the largest absolute column sum.
@@ -240,7 +251,13 @@ fn symmetric_apply(q: &Sparse, x: &[f64], y: &mut [f64]) {
 /// components of x, which bound λ_min from below, inaccurate (Noda's enclosure stalled at
 /// a relative width of 7e-6 after 40 steps and 68 s); IC(0) keeps the strong couplings
 /// that the weights spread over six decades create.
-fn shifted_cg(q: &Sparse, diag: &[f64], sigma: f64, b: &[f64]) -> Vec<f64> {
+fn shifted_cg(
+    q: &Sparse,
+    pattern: &IncompletePattern<'_>,
+    diag: &[f64],
+    sigma: f64,
+    b: &[f64],
+) -> Vec<f64> {
     let n = b.len();
     let apply = |v: &[f64], out: &mut [f64]| {
         symmetric_apply(q, v, out);
@@ -248,7 +265,7 @@ fn shifted_cg(q: &Sparse, diag: &[f64], sigma: f64, b: &[f64]) -> Vec<f64> {
             *o -= sigma * vi;
         }
     };
-    let incomplete = IncompleteCholesky::new(q, sigma);
+    let incomplete = pattern.factor(sigma);
     let inv: Vec<f64> = diag.iter().map(|d| 1.0 / (d - sigma)).collect();
     let precondition = |r: &[f64], z: &mut [f64]| match &incomplete {
         Some(ic) => {
