@@ -268,3 +268,47 @@ fn a_directory_that_is_not_a_sweep_and_a_field_that_is_not_an_axis_exit_2() {
     assert!(err.contains("--sweep"), "{err}");
     std::fs::remove_dir_all(&dir).expect("cleanup");
 }
+
+/// A hostile pass over `--sweep` (issue 12): a manifest whose cell count was edited to
+/// disagree with its spec (0 cells panicked on an empty table) is named, and a `report`
+/// entry of the sweep's directory that is a symbolic link (the default output, which wrote
+/// the page into the link's target) is refused; an explicit `--out` is still written.
+#[test]
+fn an_edited_manifest_and_a_symlinked_default_output_are_refused() {
+    let dir = temp("sweep-hostile");
+    let out = small_sweep(&dir);
+    let sweep = out.to_str().expect("utf-8");
+    let manifest = out.join("sweep-manifest.json");
+    let original = std::fs::read_to_string(&manifest).expect("manifest");
+    for cells in ["0", "11", "13"] {
+        let edited = original.replace("\"cells\": 12", &format!("\"cells\": {cells}"));
+        assert_ne!(edited, original, "the manifest states its cells");
+        std::fs::write(&manifest, edited).expect("edit");
+        let (code, err) = report(&["--sweep", sweep]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains(&format!("names {cells} cells but its spec has 12")),
+            "{err}"
+        );
+    }
+    std::fs::write(&manifest, original).expect("restore");
+    let outside = dir.join("outside");
+    std::fs::create_dir_all(&outside).expect("outside");
+    std::os::unix::fs::symlink(&outside, out.join("report")).expect("symlink");
+    let (code, err) = report(&["--sweep", sweep]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("report: a symbolic link inside the sweep's directory"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_dir(&outside).expect("outside").count(),
+        0,
+        "nothing is written through the link"
+    );
+    let page = dir.join("page");
+    let (code, err) = report(&["--sweep", sweep, "--out", page.to_str().expect("utf-8")]);
+    assert_eq!(code, 0, "{err}");
+    assert!(page.join("index.html").exists());
+    std::fs::remove_dir_all(&dir).expect("cleanup");
+}

@@ -61,7 +61,10 @@ fn progress(cells: u64) -> ProgressBar {
 /// [`CliError`]: exit code 2 for a bad scenario, 1 for internal failures.
 pub fn run(args: &Args) -> Result<(), CliError> {
     if let Some(dir) = &args.sweep {
-        let out = args.out.clone().unwrap_or_else(|| dir.join("report"));
+        let out = match &args.out {
+            Some(out) => out.clone(),
+            None => report_in(dir)?,
+        };
         let report = report::sweep_report(dir, args.x.as_deref(), args.y.as_deref())?;
         return write(&report, &out);
     }
@@ -83,6 +86,22 @@ pub fn run(args: &Args) -> Result<(), CliError> {
     let result = report::generate(&scenario, &config, || bar.inc(1));
     bar.finish_and_clear();
     write(&result?, &out)
+}
+
+/// The default output of `--sweep DIR`, `DIR/report`, refused if it is a symbolic link: an
+/// entry of the sweep's directory would send the report out of it (an explicit `--out`
+/// that is a link is the user's choice and followed).
+fn report_in(sweep: &std::path::Path) -> Result<PathBuf, CliError> {
+    let out = sweep.join("report");
+    match out.symlink_metadata() {
+        Ok(m) if m.file_type().is_symlink() => Err(CliError::OutDir {
+            dir: out,
+            message: "a symbolic link inside the sweep's directory; refusing to write the \
+                      report through it (name the output with --out)"
+                .into(),
+        }),
+        _ => Ok(out),
+    }
 }
 
 fn check_writable(out: &std::path::Path) -> Result<(), CliError> {

@@ -174,6 +174,14 @@ impl Store {
             )));
         }
         let expansion = Expansion::new(manifest.spec.clone(), &path)?;
+        if manifest.cells != expansion.len() {
+            return Err(not_a_sweep(format!(
+                "{} names {} cells but its spec has {}",
+                path.display(),
+                manifest.cells,
+                expansion.len()
+            )));
+        }
         let store = Self {
             dir: dir.to_path_buf(),
             cells: manifest.cells,
