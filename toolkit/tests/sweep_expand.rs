@@ -420,3 +420,41 @@ fn cells_over_the_budget_are_rows_not_hangs() {
         "{row:?}"
     );
 }
+
+/// The table is held in memory whole: a sweep whose cells × columns exceed the limit is
+/// refused with the numbers before any cell is expanded (10⁷ cells of the paper's 4
+/// followers were accepted, checked for minutes, and would have needed ≈ 90 GB), also as a
+/// Latin hypercube, whose strata are allocated up front. 10⁵ cells (the benchmark's size)
+/// still expand.
+#[test]
+fn a_table_over_the_memory_limit_is_refused_up_front() {
+    for sampling in [
+        json!({"kind": "grid"}),
+        json!({"kind": "latin_hypercube", "cells": 100_000_000}),
+    ] {
+        let axes = match sampling["kind"] == "grid" {
+            true => json!([{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10000}},
+                           {"path": "gains.kc1", "range": {"low": 1, "high": 2, "count": 1000}}]),
+            false => json!([{"path": "gains.kc2", "range": {"low": 1, "high": 2}}]),
+        };
+        let err = expansion(json!({"base": base(), "sampling": sampling, "axes": axes}))
+            .unwrap_err()
+            .to_string();
+        // 3 + one per axis + the summary's 155 of 4 followers.
+        let (cells, columns) = match sampling["kind"] == "grid" {
+            true => ("10000000", 160),
+            false => ("100000000", 159),
+        };
+        assert!(
+            err.contains(&format!(
+                "sweep spec field `axes`: the table of {cells} cells × {columns} columns"
+            )) && err.contains("more than the limit of 20000000 values"),
+            "{err}"
+        );
+    }
+    let e = expansion(json!({"base": base(), "axes": [
+        {"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 100000}}]}))
+    .unwrap();
+    assert_eq!(e.len(), 100_000);
+    assert_eq!(e.columns().len(), 159);
+}

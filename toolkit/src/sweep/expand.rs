@@ -24,6 +24,16 @@ use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
 use crate::input::InputError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError};
 
+/// The most values (cells × columns) a sweep's table may hold: ≈ 1 GiB at
+/// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (159 columns with one axis)
+/// fit, 10⁷ cells of one follower do not.
+pub const MAX_TABLE_VALUES: f64 = 2e7;
+
+/// The memory of one value of the table while the sweep writes it: the row's datum, its
+/// CSV text and its `.npz` entry (measured: 5,000 cells × 159 columns grew the peak RSS by
+/// 44 MB over 100 cells).
+pub const BYTES_PER_VALUE: usize = 55;
+
 /// A spec with its base scenario prepared: expands any cell on demand.
 #[derive(Debug)]
 pub struct Expansion {
@@ -132,13 +142,14 @@ impl Expansion {
         let base_json = serde_json::to_value(base.scenario())
             .map_err(|e| SweepError::Internal(format!("the base scenario: {e}")))?;
         let (axes, cells) = spec.check(&base_json["graph"])?;
+        let columns = columns(&axes, &base_json);
+        check_table_size(cells, columns.len())?;
         let strata = match spec.sampling {
             Sampling::LatinHypercube { .. } => (0..axes.len())
                 .map(|a| permutation(spec.seed, a, cells))
                 .collect(),
             _ => Vec::new(),
         };
-        let columns = columns(&axes, &base_json);
         Ok(Self {
             spec,
             axes,
@@ -445,6 +456,25 @@ impl Expansion {
             None => Ok(()),
         }
     }
+}
+
+/// The whole table is held in memory (and written as CSV and `.npz` from it): its cells ×
+/// columns must not exceed [`MAX_TABLE_VALUES`], refused before any cell is expanded.
+fn check_table_size(cells: usize, columns: usize) -> Result<(), SweepError> {
+    let values = cells as f64 * columns as f64;
+    if values <= MAX_TABLE_VALUES {
+        return Ok(());
+    }
+    Err(SweepError::Spec {
+        field: "axes".into(),
+        problem: format!(
+            "the table of {cells} cells × {columns} columns = {} values is more than the \
+             limit of {} values (≈ {} bytes in memory each); split the sweep",
+            shortest(values),
+            shortest(MAX_TABLE_VALUES),
+            BYTES_PER_VALUE
+        ),
+    })
 }
 
 /// A cell's random stream.
