@@ -37,6 +37,11 @@ pub const MAX_SERIES_VALUES: f64 = 1.25e8;
 /// The numbers a time series records per follower and row: 7 vectors of 2 and 6 errors.
 pub const SERIES_VALUES_PER_FOLLOWER: f64 = 20.0;
 
+/// The smallest relative tolerance of an adaptive integrator: 10 × the f64 epsilon, the
+/// bound below which Hairer's DOP853 stops with "tolerances are too small" (rounding alone
+/// exceeds it; at rtol = 1e-16 the sparse BDF ran for minutes without finishing).
+pub const MIN_RTOL: f64 = 10.0 * f64::EPSILON;
+
 /// The most integration steps a fixed-step run (RK4 `dt`, sampled `dt`) may need.
 pub const MAX_STEPS: f64 = 1e8;
 

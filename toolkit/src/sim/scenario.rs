@@ -37,7 +37,7 @@ use crate::sim::correction::{Correction, Design, GammaSpec};
 use crate::sim::leader::LeaderTrajectory;
 use crate::sim::limits::{
     INITIAL_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS,
-    MIN_HORIZON, MIN_STEP, SERIES_VALUES_PER_FOLLOWER,
+    MIN_HORIZON, MIN_RTOL, MIN_STEP, SERIES_VALUES_PER_FOLLOWER,
 };
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
@@ -340,9 +340,20 @@ fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     }
 }
 
-/// An adaptive integrator's rtol and atol must be finite and > 0.
+/// An adaptive integrator's rtol and atol must be finite and > 0, and rtol at least
+/// [`MIN_RTOL`].
 fn check_tolerances(tol: &Tolerances) -> Result<(), ScenarioError> {
     positive("mode.integrator.rtol", tol.rtol)?;
+    if tol.rtol < MIN_RTOL {
+        return Err(invalid(
+            "mode.integrator.rtol",
+            format!(
+                "{} is below {} (10 × the f64 epsilon): no step can meet it",
+                short(tol.rtol),
+                short(MIN_RTOL)
+            ),
+        ));
+    }
     positive("mode.integrator.atol", tol.atol)?;
     match tol.max_steps {
         0 => Err(invalid("mode.integrator.max_steps", "must be ≥ 1, got 0")),
