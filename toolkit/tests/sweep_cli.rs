@@ -434,3 +434,21 @@ fn a_failed_new_directory_keeps_no_manifest() {
     assert!(Store::open(&blocked.join("out"), &e).is_err());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A negative `--jobs` is named as the flag's bad value (it was "unexpected argument '-1'",
+/// as `--kappa -1` was before issue 12); 0 and more than 1,024 are out of its range.
+#[test]
+fn a_bad_jobs_count_names_the_flag() {
+    let dir = scratch("jobs");
+    let file = write_spec(&dir, &spec());
+    for (jobs, needle) in [
+        ("-1", "invalid value '-1' for '--jobs <N>'"),
+        ("0", "0 is not in 1..=1024"),
+        ("1025", "1025 is not in 1..=1024"),
+    ] {
+        let (code, _, err) = elsync(&["sweep", &file, "--jobs", jobs]);
+        assert_eq!(code, 2, "{err}");
+        assert!(err.contains(needle), "--jobs {jobs}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
