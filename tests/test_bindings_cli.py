@@ -199,7 +199,10 @@ def test_bad_graph_dict_names_the_problem():
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"p": "best"}, 'p must be "lemma2", "optimal" or "both", got "best"'),
+        (
+            {"p": "best"},
+            'p must be one of "lemma2", "corrected", "optimal", "both", "all", got "best"',
+        ),
         ({"kappa": "big"}, "kappa: expected a number or `auto`, got `big`"),
         ({"kappa": [2.0]}, "kappa: expected a number or `auto`"),
         ({"graph": 3}, "graph must be None, a path or a dict, got int"),

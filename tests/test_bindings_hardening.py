@@ -37,3 +37,35 @@ def test_ctrl_c_stops_a_running_simulation():
         timer.cancel()
         signal.signal(signal.SIGINT, previous)
     assert result is None, "the run was interrupted, not finished"
+
+
+def test_a_sweep_spec_file_is_read_as_the_cli_reads_it(tmp_path):
+    # /dev/zero was read by Python's open().read() until memory ran out.
+    with pytest.raises(elsync.InputError, match=r"cannot read /dev/zero: not a regular file"):
+        elsync.sweep("/dev/zero")
+    with pytest.raises(elsync.InputError, match=r"not a regular file"):
+        elsync.sweep(tmp_path)
+    with pytest.raises(elsync.InputError, match=r"cannot read /no/such/spec\.json"):
+        elsync.sweep("/no/such/spec.json")
+    with pytest.raises(elsync.InputError, match=r"spec must be a dict or a path, got int"):
+        elsync.sweep(3)
+
+
+def test_a_nan_in_a_sweep_dict_names_its_field_path():
+    # json.dumps wrote NaN, and the message was only "<sweep dict>:1:147: expected value".
+    spec = {"axes": [{"path": "gains.kc2", "values": [10.0, float("nan")]}]}
+    with pytest.raises(elsync.InputError, match=r"field `axes\[0\]\.values\[1\]` is not a finite"):
+        elsync.sweep(spec)
+
+
+def test_a_sweep_over_the_table_limit_is_refused_before_it_runs():
+    spec = {"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10**7}}]}
+    with pytest.raises(elsync.InputError, match=r"10000000 cells × 159 columns .* limit"):
+        elsync.sweep(spec)
+
+
+@pytest.mark.parametrize("value", [0.0, -1.0, float("nan"), float("inf"), -float("inf")])
+@pytest.mark.parametrize("name", ["gap", "max_seconds"])
+def test_a_bad_search_setting_raises_input_error(name, value):
+    with pytest.raises(elsync.InputError, match=rf"^{name}: expected a positive finite number"):
+        elsync.gains(p="optimal", **{name: value})

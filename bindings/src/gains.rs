@@ -59,8 +59,13 @@ fn kappa_arg(kappa: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
 
 fn p_arg(p: &str) -> PyResult<PSelection> {
     PSelection::from_name(p).ok_or_else(|| {
+        let names: Vec<String> = PSelection::NAMES
+            .iter()
+            .map(|(n, _)| format!("\"{n}\""))
+            .collect();
         input_error(format!(
-            "p must be \"lemma2\", \"optimal\" or \"both\", got \"{p}\""
+            "p must be one of {}, got \"{p}\"",
+            names.join(", ")
         ))
     })
 }
@@ -86,7 +91,7 @@ fn positive_arg(name: &str, value: Option<f64>, default: f64) -> PyResult<f64> {
 /// kappa: κ > 1 of eq. (cd-02), or None / "auto" for the κ minimising the k_c2 bound.
 /// kc1, kc2, kc3, ko1, ko2: the gains (None: the paper's Sec. V values, `Gains::default()`).
 /// zbar0: z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
-/// p: "lemma2", "optimal" or "both".
+/// p: "lemma2", "corrected", "optimal", "both" or "all" (as `--p`).
 /// gap: the relative gap (bound − value)/value at which the optimal P's search stops
 /// (`--gap`); max_seconds: its wall-time budget (`--max-seconds`); None: the CLI's defaults.
 /// The optimal P's value, certified upper bound and gap are in its entry of `p`, under

@@ -27,6 +27,7 @@ fn _elsync(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gains::gains, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_size, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_spec_text, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep_table, m)?)?;
     m.add_submodule(&model_table::module(py)?)?;
     Ok(())

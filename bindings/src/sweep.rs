@@ -10,7 +10,33 @@ use elsync::sweep::SweepError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::errors::SweepFailure;
+use crate::errors::{input_error, SweepFailure};
+
+/// The name of a dict spec in messages.
+const DICT_SOURCE: &str = "<sweep dict>";
+
+/// The JSON text of a sweep spec and the name messages give it: a dict (a NaN or infinity
+/// named by its field path), or a path read as the CLI reads a spec (a regular file of at
+/// most 64 MiB: `/dev/zero` was read until memory ran out).
+///
+/// Raises elsync.InputError for an unreadable file or a dict JSON cannot hold.
+#[pyfunction]
+pub fn sweep_spec_text(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<(String, String)> {
+    if spec.is_instance_of::<PyDict>() {
+        return Ok((
+            crate::json::from_python(py, spec, DICT_SOURCE)?,
+            DICT_SOURCE.into(),
+        ));
+    }
+    let Ok(path) = spec.extract::<std::path::PathBuf>() else {
+        return Err(input_error(format!(
+            "spec must be a dict or a path, got {}",
+            spec.get_type().name()?
+        )));
+    };
+    let text = elsync::input::read_text(&path).map_err(|e| input_error(e.to_string()))?;
+    Ok((text, path.display().to_string()))
+}
 
 fn expansion(text: &str, source: &str) -> Result<Expansion, SweepError> {
     Expansion::parse(text, Path::new(source))

@@ -84,7 +84,8 @@ def sweep(spec: dict[str, Any] | str | os.PathLike[str]) -> Any:
     Returns a pandas.DataFrame, one row per cell: cell, status, error, param.<path>, and
     the summary of `elsync simulate --json` flattened (agents.<id>.errors.<name>.tail_max,
     theorem.assessment.kc2_margin, stats.steps, ...). Raises InputError naming the cell and
-    field for a bad cell.
+    field for a bad cell, a NaN's field in a dict, a spec file that is not a regular file of
+    at most 64 MiB, or a table over the memory limit (docs/sweep.md).
     """
 
 __all__ = [

@@ -1,19 +1,17 @@
 """The pandas DataFrame of a sweep's tables (one per chunk of cells), shared by
 `elsync.sweep` and `elsync.dask.sweep` so that both build it the same way."""
 
-import json
 import os
 from typing import Any
+
+from . import _elsync
 
 
 def spec_text(spec: dict[str, Any] | str | os.PathLike[str]) -> tuple[str, str]:
     """The spec's JSON text and the name that messages give it: a path is read here (so
-    every worker parses the same text), a dict is serialised once."""
-    if isinstance(spec, dict):
-        return json.dumps(spec), "<sweep dict>"
-    path = os.fspath(spec)
-    with open(path, encoding="utf-8") as f:
-        return f.read(), path
+    every worker parses the same text), a dict is serialised once. InputError for a file
+    that is not a regular file of at most 64 MiB, or a NaN in the dict (its field named)."""
+    return _elsync.sweep_spec_text(spec)
 
 
 def frame(tables: list[dict[str, Any]]) -> Any:
