@@ -37,6 +37,12 @@ pub const MAX_SERIES_VALUES: f64 = 1.25e8;
 /// The numbers a time series records per follower and row: 7 vectors of 2 and 6 errors.
 pub const SERIES_VALUES_PER_FOLLOWER: f64 = 20.0;
 
+/// The most entries of the dense Jacobian of a dense implicit method (`bdf`, `esdirk34`,
+/// `dop853_bdf`): 1.25e8 f64 are 1 GiB for one matrix (diffsol holds the Jacobian and its
+/// LU factors), at 9 state entries a follower 1,242 followers; larger networks need
+/// `bdf_sparse` (a 10,000-follower ring's dense Jacobian would be 65 GB).
+pub const MAX_DENSE_JACOBIAN_ENTRIES: f64 = 1.25e8;
+
 /// The smallest relative tolerance of an adaptive integrator: 10 × the f64 epsilon, the
 /// bound below which Hairer's DOP853 stops with "tolerances are too small" (rounding alone
 /// exceeds it; at rtol = 1e-16 the sparse BDF ran for minutes without finishing).

@@ -36,8 +36,8 @@ use crate::sim::controller::Switching;
 use crate::sim::correction::{Correction, Design, GammaSpec};
 use crate::sim::leader::LeaderTrajectory;
 use crate::sim::limits::{
-    INITIAL_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS,
-    MIN_HORIZON, MIN_RTOL, MIN_STEP, SERIES_VALUES_PER_FOLLOWER,
+    INITIAL_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES, MAX_SERIES_VALUES,
+    MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP, SERIES_VALUES_PER_FOLLOWER,
 };
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
@@ -631,6 +631,7 @@ impl Scenario {
         check_magnitudes(&written, "")?;
         self.check_mode()?;
         self.check_work(ids.len())?;
+        self.check_dense_jacobian(ids.len())?;
         self.check_leader_peak()?;
         positive("output.csv_interval", self.output.csv_interval)?;
         within(
@@ -754,6 +755,31 @@ impl Scenario {
                 field,
                 format!(
                     "{steps:e} steps × {followers} followers × {stride} state entries need {work:e} updates, more than the limit {MAX_STATE_STEPS:e}; use fewer steps or followers"
+                ),
+            )),
+        }
+    }
+
+    /// A dense implicit method (`bdf`, `esdirk34`, `dop853_bdf`) holds the Jacobian of
+    /// followers × state entries as a dense matrix: at most [`MAX_DENSE_JACOBIAN_ENTRIES`]
+    /// (refused before the run, with the numbers; `bdf_sparse` and `auto` have no limit).
+    fn check_dense_jacobian(&self, followers: usize) -> Result<(), ScenarioError> {
+        let Mode::Continuous {
+            integrator: Integrator::Bdf(_) | Integrator::Esdirk34(_) | Integrator::Dop853Bdf(_),
+        } = self.mode
+        else {
+            return Ok(());
+        };
+        let states = followers * crate::sim::layout::STRIDE;
+        let entries = (states as f64).powi(2);
+        match entries <= MAX_DENSE_JACOBIAN_ENTRIES {
+            true => Ok(()),
+            false => Err(invalid(
+                "mode.integrator.kind",
+                format!(
+                    "a dense Jacobian of {states} × {states} states ({followers} followers) has \
+                     {entries:e} entries, more than the limit {MAX_DENSE_JACOBIAN_ENTRIES:e}; \
+                     use \"bdf_sparse\" or \"auto\""
                 ),
             )),
         }
