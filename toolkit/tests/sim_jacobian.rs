@@ -4,6 +4,8 @@
 //! design; tanh, sat and sign) and on a directed ring of 20 with the repaired design
 //! (heterogeneous arms, so that a receiver's and a sender's x₂ maps differ).
 
+use elsync::integrate::colouring::ColouredDifference;
+use elsync::integrate::jacobian::SparseJacobian;
 use elsync::integrate::OdeSystem;
 use elsync::model::RobotParams;
 use elsync::sim::closed_loop::ClosedLoop;
@@ -45,12 +47,58 @@ fn paper(switching: Switching) -> Scenario {
 /// A directed ring 1 → 2 → … → n → 1 with the leader pinning follower 1, the repaired
 /// design (γ auto, saturation `saturation`) and arms whose parameters vary by ±20 %.
 fn ring(n: usize, saturation: Option<f64>) -> Scenario {
+    let design = Design::Repaired {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        saturation,
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(20);
-    let ids: Vec<String> = (1..=n).map(|k| k.to_string()).collect();
-    let mut edges = vec![serde_json::json!({"from": "0", "to": "1", "weight": 1.0})];
+    let edges = (0..n).map(|k| (k, (k + 1) % n)).collect();
+    network(n, edges, &[0], design, &mut rng)
+}
+
+/// A seeded random digraph of `n` followers: follower k > 0 hears one of 0..k (so that every
+/// follower is reachable from the leader, which pins followers 0 and, if it is not 0, one
+/// more), and each follower hears one more random follower with probability 1/2; heterogeneous
+/// arms as in [`ring`].
+fn random_digraph(n: usize, design: Design, seed: u64) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut edges = Vec::new();
+    for k in 1..n {
+        edges.push((rng.random_range(0..k), k));
+    }
     for k in 0..n {
+        let j = rng.random_range(0..n);
+        if rng.random_bool(0.5) && j != k && !edges.contains(&(j, k)) {
+            edges.push((j, k));
+        }
+    }
+    let pinned = [0, rng.random_range(0..n)];
+    let pinned = if pinned[1] == 0 {
+        &pinned[..1]
+    } else {
+        &pinned[..]
+    };
+    network(n, edges, pinned, design, &mut rng)
+}
+
+/// A scenario of `n` followers (ids "1", …), the edges (from, to) between them with random
+/// weights in [0.5, 2], the leader "0" pinning `pinned` with weight 1, arms whose parameters
+/// vary by ±20 %.
+fn network(
+    n: usize,
+    edges: Vec<(usize, usize)>,
+    pinned: &[usize],
+    design: Design,
+    rng: &mut ChaCha8Rng,
+) -> Scenario {
+    let ids: Vec<String> = (1..=n).map(|k| k.to_string()).collect();
+    let mut links: Vec<_> = pinned
+        .iter()
+        .map(|&k| serde_json::json!({"from": "0", "to": ids[k], "weight": 1.0}))
+        .collect();
+    for (from, to) in edges {
         let weight = rng.random_range(0.5..2.0);
-        edges.push(serde_json::json!({"from": ids[k], "to": ids[(k + 1) % n], "weight": weight}));
+        links.push(serde_json::json!({"from": ids[from], "to": ids[to], "weight": weight}));
     }
     let robots = ids
         .iter()
@@ -65,12 +113,9 @@ fn ring(n: usize, saturation: Option<f64>) -> Scenario {
         })
         .collect();
     Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": links}),
         robots,
-        design: Design::Repaired {
-            gamma: GammaSpec::Auto(Auto::Auto),
-            saturation,
-        },
+        design,
         ..Default::default()
     }
 }
@@ -131,16 +176,21 @@ fn rhs_error(s: &Scenario, states: usize, seed: u64) -> f64 {
     worst
 }
 
-#[test]
-fn the_emitted_rhs_is_the_closed_loop_rhs() {
-    let cases = [
+/// The cases of the rhs and central-difference comparisons: the paper's graph and design
+/// with each switching function, and the repaired ring of 20 with and without saturation.
+fn cases() -> [(&'static str, Scenario); 5] {
+    [
         ("paper, tanh", paper(Switching::Tanh { epsilon: 0.01 })),
         ("paper, sat", paper(Switching::Sat { epsilon: 0.5 })),
         ("paper, sign", paper(Switching::Sign)),
         ("ring 20 repaired, c = 0.5", ring(20, Some(0.5))),
         ("ring 20 repaired, no saturation", ring(20, None)),
-    ];
-    for (name, s) in cases {
+    ]
+}
+
+#[test]
+fn the_emitted_rhs_is_the_closed_loop_rhs() {
+    for (name, s) in cases() {
         let worst = rhs_error(&s, 20, 7);
         println!("{name}: worst relative rhs difference {worst:e}");
         assert!(worst <= RHS_TOLERANCE, "{name}: {worst:e}");
@@ -210,14 +260,7 @@ fn ids(n: usize) -> Vec<String> {
 
 #[test]
 fn the_assembled_jacobian_matches_central_differences() {
-    let cases = [
-        ("paper, tanh", paper(Switching::Tanh { epsilon: 0.01 })),
-        ("paper, sat", paper(Switching::Sat { epsilon: 0.5 })),
-        ("paper, sign", paper(Switching::Sign)),
-        ("ring 20 repaired, c = 0.5", ring(20, Some(0.5))),
-        ("ring 20 repaired, no saturation", ring(20, None)),
-    ];
-    for (name, s) in cases {
+    for (name, s) in cases() {
         let worst = jacobian_error(&s, 3, 11);
         println!("{name}: worst |analytic - fd| / tolerance {worst:e}");
     }
@@ -281,5 +324,86 @@ fn every_block_of_the_chain_rule_is_above_the_tolerance() {
         }
         println!("{name}: largest entry / absent-block tolerance = {margin:e}");
         assert!(margin > 10.0, "{name}: {margin:e}");
+    }
+}
+
+/// The forward coloured difference of `ClosedLoop::rhs` (the values the stiff integrator read
+/// before the analytic Jacobian was wired in) at the steps δ_k = √ε max(1, |y_k|) ≈ 1.5e-8
+/// errs by the truncation δ/2 |∂²f| plus the rounding ε |f| / δ ≈ 1.5e-8 |f|. With tanh at
+/// ε = 0.01, ∂² of the k_c3 tanh(s/ε) term is ~ 1/ε² = 10⁴ times its first derivative, so
+/// |analytic − coloured| ≲ 1e-4 of the row's largest entry. An entry passes at
+/// |analytic − coloured| ≤ 1e-3 (|analytic| + 1e-2 row max); measured worst: 0.074 of that.
+/// This catches a value put in the wrong entry or a wrong block of the wiring; the small
+/// coupling blocks are held to the sharper central differences in
+/// `the_assembled_jacobian_matches_central_differences`, and the wired values must equal the
+/// dense analytic Jacobian exactly.
+const COLOURED_RELATIVE: f64 = 1e-3;
+/// The floor of the coloured-difference tolerance, relative to the row's largest entry.
+const COLOURED_ROW_FLOOR: f64 = 1e-2;
+
+/// `ClosedLoop`'s `SparseJacobian::jacobian` (the analytic values in the pattern's order)
+/// against the coloured forward difference on the directed ring of 20 and a random digraph of
+/// 30 followers, each with the paper's and the repaired design, at seeded random states:
+/// within the tolerance of [`COLOURED_RELATIVE`]; and every nonzero of the dense analytic
+/// Jacobian lies in the pattern, with the same value (the triplets outside it are zeros).
+#[test]
+fn the_wired_jacobian_is_the_coloured_difference() {
+    let repaired = Design::Repaired {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        saturation: Some(0.5),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(20);
+    let ring_edges = (0..20).map(|k| (k, (k + 1) % 20)).collect::<Vec<_>>();
+    let cases = [
+        (
+            "ring 20, paper",
+            network(20, ring_edges.clone(), &[0], Design::Paper, &mut rng),
+        ),
+        (
+            "ring 20, repaired",
+            network(20, ring_edges, &[0], repaired, &mut rng),
+        ),
+        ("digraph 30, paper", random_digraph(30, Design::Paper, 5)),
+        ("digraph 30, repaired", random_digraph(30, repaired, 5)),
+    ];
+    for (name, s) in cases {
+        let mut sys = closed_loop(&s);
+        let pattern = sys.pattern();
+        let mut coloured = ColouredDifference::new(&pattern);
+        let mut jac = LoopJacobian::new(&sys.agents);
+        let mut state_rng = ChaCha8Rng::seed_from_u64(17);
+        let dim = sys.dim();
+        let mut worst: f64 = 0.0;
+        for _ in 0..3 {
+            let (t, y) = random_state(&sys, &mut state_rng);
+            let mut wired = vec![0.0; pattern.columns.len()];
+            sys.jacobian(t, &y, &mut wired);
+            let mut fd = vec![0.0; pattern.columns.len()];
+            coloured.jacobian(&mut sys, t, &y, &mut fd);
+            let dense = jac.dense(&sys.agents, t, &y);
+            for r in 0..dim {
+                let range = pattern.row_starts[r]..pattern.row_starts[r + 1];
+                let row_max = wired[range.clone()]
+                    .iter()
+                    .fold(0.0_f64, |m, v| m.max(v.abs()));
+                let mut in_pattern = dense[r * dim..(r + 1) * dim].to_vec();
+                for k in range {
+                    let (c, a, f) = (pattern.columns[k], wired[k], fd[k]);
+                    assert_eq!(a, in_pattern[c], "{name}: entry ({r}, {c})");
+                    in_pattern[c] = 0.0;
+                    let tol = COLOURED_RELATIVE * (a.abs() + COLOURED_ROW_FLOOR * row_max);
+                    let ratio = if tol > 0.0 {
+                        (a - f).abs() / tol
+                    } else {
+                        (a - f).abs()
+                    };
+                    assert!(ratio <= 1.0, "{name}: entry ({r}, {c}): {a:e} vs {f:e}");
+                    worst = worst.max(ratio);
+                }
+                let outside = in_pattern.iter().position(|&v| v != 0.0);
+                assert!(outside.is_none(), "{name}: row {r}: nonzero at {outside:?}");
+            }
+        }
+        println!("{name}: worst |wired - coloured| / tolerance {worst:e}");
     }
 }

@@ -1,6 +1,7 @@
 //! The sparse stiff integrator (issue 13): diffsol's BDF on a [`SparseJacobian`] with faer's
-//! sparse LU, the closed loop's Jacobian pattern from the graph and its coloured
-//! finite-difference values, and `"kind": "auto"`.
+//! sparse LU, the closed loop's Jacobian pattern from the graph (checked by coloured finite
+//! differences), its analytic values against coloured ones in a whole run, and
+//! `"kind": "auto"`.
 
 use elsync::integrate::auto::{self, Choice};
 use elsync::integrate::colouring::ColouredDifference;
@@ -171,8 +172,8 @@ fn ring(n: usize) -> serde_json::Value {
 /// dense BDF (diffsol's, dense finite-difference Jacobian and LU) end within 1e-6 of each
 /// other (the bound of the paper-loop comparisons; at 1e-8 they differed by 1.6e-6 on 20
 /// followers: their Jacobian-reuse settings differ, so do their step sequences, and on this
-/// loop each one's error is 1e2–1e4 × its tolerance), and the
-/// sparse one's Jacobian takes `groups` coloured evaluations, not one per state.
+/// loop each one's error is 1e2–1e4 × its tolerance), and the pattern's coloured difference
+/// takes `groups` evaluations, not one per state.
 fn sparse_and_dense_bdf_agree_on_a_ring(n: usize) {
     let s = Scenario {
         graph: ring(n),
@@ -306,7 +307,7 @@ fn coloured_difference_equals_the_dense_one() {
         let y = random_state(&sys, &y0, 13);
         let pattern = sys.pattern();
         let mut values = vec![0.0; pattern.columns.len()];
-        sys.jacobian(0.7, &y, &mut values);
+        ColouredDifference::new(&pattern).jacobian(&mut sys, 0.7, &y, &mut values);
         let dense = dense_difference(&mut sys, 0.7, &y);
         let worst = mismatch(&pattern, &values, &dense);
         assert!(worst <= 1e-6, "{name}: relative mismatch {worst:e}");
@@ -358,5 +359,88 @@ fn scenario_selects_auto_and_bdf_sparse() {
         };
         let err = s.prepare().unwrap_err().to_string();
         assert!(err.contains("rtol"), "{kind}: {err}");
+    }
+}
+
+/// The closed loop with the coloured forward difference as its Jacobian: the values the sparse
+/// BDF read before the analytic Jacobian was wired in.
+struct Coloured {
+    sys: ClosedLoop,
+    difference: ColouredDifference,
+}
+
+impl OdeSystem for Coloured {
+    fn dim(&self) -> usize {
+        self.sys.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.sys.rhs(t, y, dy);
+    }
+}
+
+impl SparseJacobian for Coloured {
+    fn pattern(&self) -> Pattern {
+        self.sys.pattern()
+    }
+    fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
+        self.difference.jacobian(&mut self.sys, t, y, values);
+    }
+}
+
+/// The state at 1 s from `y0` by the sparse BDF at rtol = atol = 1e-8.
+fn bdf_to_1s<S: SparseJacobian>(mut sys: S, y0: &[f64]) -> Vec<f64> {
+    let mut y = y0.to_vec();
+    sparse_bdf::integrate(&mut sys, &mut y, 0.0, 1.0, &tol(1e-8), |_, _, _| {
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    y
+}
+
+/// bdf_sparse's answer does not depend on where the Jacobian's values come from: on the
+/// directed ring of 20 (paper's design) and of 12 (repaired, saturation 0.5) over 1 s at
+/// rtol = atol = 1e-8, the run with the analytic Jacobian is as close to DoPri5 at 1e-12 as
+/// the one with the coloured difference, to a factor 2. The Jacobian only steers Newton's
+/// iteration, whose result is held to the tolerance either way, but the step sequences
+/// differ once a convergence failure falls differently, and each run's error on this loop is
+/// far above its tolerance (see `sparse_and_dense_bdf_agree_on_a_ring`). Measured: paper ring
+/// errors 4.64e-4 both, runs 1.6e-7 apart; repaired ring 1.19e-3 (analytic) and 8.9e-4
+/// (coloured), 3.0e-4 apart.
+#[test]
+fn analytic_and_coloured_jacobians_give_the_same_run() {
+    let repaired = Design::Repaired {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        saturation: Some(0.5),
+    };
+    for (n, design) in [(20, Design::Paper), (12, repaired)] {
+        let s = Scenario {
+            graph: ring(n),
+            design,
+            horizon: 1.0,
+            ..Default::default()
+        };
+        let prepared = s.prepare().unwrap();
+        let y0 = ClosedLoop::new(&prepared).agents.initial_state(&prepared);
+        let analytic = bdf_to_1s(ClosedLoop::new(&prepared), &y0);
+        let sys = ClosedLoop::new(&prepared);
+        let difference = ColouredDifference::new(&sys.pattern());
+        let coloured = bdf_to_1s(Coloured { sys, difference }, &y0);
+        let mut reference = y0;
+        dopri5::integrate(
+            &mut ClosedLoop::new(&prepared),
+            &mut reference,
+            0.0,
+            1.0,
+            &tol(1e-12),
+            |_, _, _| Ok::<(), ()>(()),
+        )
+        .unwrap();
+        let (e_a, e_c) = (
+            max_diff(&analytic, &reference),
+            max_diff(&coloured, &reference),
+        );
+        let d = max_diff(&analytic, &coloured);
+        println!("ring of {n}: errors {e_a:e} (analytic), {e_c:e} (coloured); {d:e} apart");
+        assert!(e_a <= 2.0 * e_c, "ring of {n}: {e_a:e} against {e_c:e}");
     }
 }

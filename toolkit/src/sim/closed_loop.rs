@@ -1,195 +1,17 @@
-//! The closed loop of the continuous mode: n follower arms (eq. (equ01)) with their
-//! controllers, the leader and the network as one ODE (state layout: [`crate::sim::layout`]).
-//! [`Agents`] holds the parts both modes share; [`ClosedLoop`] adds what the continuous
-//! mode needs to evaluate every controller inside the ODE's right-hand side.
+//! The closed loop of the continuous mode: the [`Agents`] (n follower arms (eq. (equ01)) with
+//! their controllers, the leader and the network) as one ODE (state layout:
+//! [`crate::sim::layout`]), with the scratch space to evaluate every controller inside the
+//! ODE's right-hand side and its analytic Jacobian ([`LoopJacobian`]).
 
-use std::collections::HashMap;
-
-use crate::integrate::colouring::ColouredDifference;
 use crate::integrate::jacobian::{Pattern, SparseJacobian};
 use crate::integrate::OdeSystem;
-use crate::sim::controller::{
-    ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
-};
+use crate::sim::agents::{exchange, Agents, Scratch};
+use crate::sim::controller::{ControlOutput, ControllerState, Message, Sensed};
+use crate::sim::jacobian::PatternJacobian;
 use crate::sim::layout;
-use crate::sim::leader::{Leader, LeaderAt, LeaderState};
-use crate::sim::network::Network;
-use crate::sim::observer::ObserverState;
-use crate::sim::plant::{Plant, PlantState};
-use crate::sim::scenario::{Initial, Prepared};
-use crate::sim::snapshot::AgentSnapshot;
+use crate::sim::leader::{LeaderAt, LeaderState};
+use crate::sim::scenario::Prepared;
 use crate::sim::sparsity;
-use crate::sim::x_map::{self, X2Map};
-
-/// Followers (plants and controllers), the leader and the graph: the parts of a closed loop
-/// that both modes share.
-#[derive(Debug, Clone)]
-pub struct Agents {
-    /// Follower arms, in graph order.
-    pub plants: Vec<Plant>,
-    /// Their controllers.
-    pub controllers: Vec<Controller>,
-    /// Who receives whom.
-    pub network: Network,
-    /// The leader.
-    pub leader: Leader,
-    /// True with the repaired design: the ODE state has the correction block.
-    pub corrected: bool,
-}
-
-impl Agents {
-    /// The agents of a prepared scenario.
-    #[must_use]
-    pub fn new(prepared: &Prepared) -> Self {
-        let (scenario, checked) = (prepared.scenario(), prepared.checked());
-        // One x₂ map per distinct robot (keyed by the bits of O and g).
-        let mut maps: HashMap<[u64; 6], X2Map> = HashMap::new();
-        let controllers = checked
-            .models
-            .iter()
-            .map(|m| {
-                let key = [m.o[0], m.o[1], m.o[2], m.o[3], m.o[4], m.g].map(f64::to_bits);
-                let map = maps.entry(key).or_insert_with(|| X2Map::new(m)).clone();
-                let c = Controller::with_map(*m, map, scenario.gains, scenario.switching);
-                match prepared.correction() {
-                    Some(correction) => c.with_correction(correction),
-                    None => c,
-                }
-            })
-            .collect();
-        Self {
-            plants: checked
-                .models
-                .iter()
-                .map(|&model| Plant { model })
-                .collect(),
-            controllers,
-            network: checked.network.clone(),
-            leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
-            corrected: prepared.correction().is_some(),
-        }
-    }
-
-    /// Number of followers.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.controllers.len()
-    }
-
-    /// True without followers.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.controllers.is_empty()
-    }
-
-    /// Follower i's inbox: the leader's message if b_i > 0 and its in-neighbours' messages.
-    #[must_use]
-    pub fn inbox<'a>(
-        &'a self,
-        i: usize,
-        leader: &'a Message,
-        messages: &'a [Message],
-    ) -> NeighbourMessages<'a> {
-        let b = self.network.leader_weight(i);
-        NeighbourMessages {
-            leader: (b > 0.0).then_some((b, leader)),
-            edges: self.network.in_edges(i),
-            messages,
-        }
-    }
-
-    /// Writes follower i's rates into `dy`: the plant under torque `tau`, the observer's
-    /// rate `obs` (zero when the observer is not part of the ODE) and the true dP/dt.
-    pub fn follower_rates(
-        &self,
-        y: &[f64],
-        dy: &mut [f64],
-        i: usize,
-        tau: &[f64; 2],
-        obs: &ObserverState,
-    ) {
-        let ps = layout::plant_state(y, i);
-        let r = self.plants[i].rates(&ps, tau);
-        layout::set_follower(
-            dy,
-            i,
-            &PlantState {
-                q: ps.qd,
-                qd: r.qdd,
-            },
-            obs,
-            r.path_rate,
-        );
-    }
-
-    /// The initial ODE state of a prepared scenario (see [`crate::sim::scenario`] for the
-    /// conventions).
-    #[must_use]
-    pub fn initial_state(&self, prepared: &Prepared) -> Vec<f64> {
-        let (scenario, ids) = (prepared.scenario(), &prepared.checked().ids);
-        let n = self.len();
-        let mut y = vec![0.0; layout::dim(n, self.corrected)];
-        let mut draw = uniform_draws(&scenario.initial);
-        for (i, c) in self.controllers.iter().enumerate() {
-            let (q, qd, observer) = match &scenario.initial {
-                Initial::RandomX { scale, .. } => {
-                    let x0 = [scale * draw(), scale * draw()];
-                    let q = x_map::q_from_x(x0, c.x2_map(), c.model());
-                    (q, [0.0; 2], ObserverState::default())
-                }
-                Initial::Explicit { agents } => {
-                    let a = &agents[&ids[i]];
-                    let path = x_map::path_from_rest(a.q, c.model());
-                    let x = x_map::x_of(a.q, path, c.x2_map(), c.model());
-                    let xhat = a.xhat.unwrap_or(x);
-                    (a.q, a.qd, ObserverState { xhat, zhat: a.zhat })
-                }
-            };
-            let path = x_map::path_from_rest(q, c.model());
-            layout::set_follower(&mut y, i, &PlantState { q, qd }, &observer, path);
-        }
-        y[layout::leader_path_index(n)] = self.leader.initial_path();
-        y
-    }
-
-    /// The leader's and every follower's true quantities at (t, y) under torques `taus`.
-    #[must_use]
-    pub fn snapshot(
-        &self,
-        t: f64,
-        y: &[f64],
-        taus: &[[f64; 2]],
-    ) -> (LeaderState, Vec<AgentSnapshot>) {
-        let n = self.len();
-        let leader = self.leader.state(t, y[layout::leader_path_index(n)]);
-        let agents = (0..n)
-            .map(|i| {
-                let plant = layout::plant_state(y, i);
-                let c = &self.controllers[i];
-                AgentSnapshot {
-                    plant,
-                    x: x_map::x_of(plant.q, layout::path(y, i), c.x2_map(), c.model()),
-                    z: self.plants[i].z(&plant),
-                    observer: layout::observer_state(y, i),
-                    tau: taus[i],
-                    correction: layout::correction(y, n, i),
-                }
-            })
-            .collect();
-        (leader, agents)
-    }
-}
-
-/// Uniform draws on [−1, 1] (MATLAB's `rands`) from the initial condition's seed.
-fn uniform_draws(initial: &Initial) -> impl FnMut() -> f64 {
-    use rand::{Rng, SeedableRng};
-    let seed = match initial {
-        Initial::RandomX { seed, .. } => *seed,
-        Initial::Explicit { .. } => 0,
-    };
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    move || rng.random_range(-1.0..=1.0)
-}
 
 /// The continuous-mode closed loop: the agents and the scratch space of one evaluation of
 /// every controller.
@@ -206,8 +28,9 @@ pub struct ClosedLoop {
     sensed: Vec<Sensed>,
     /// Each controller's ẇ at the instant being evaluated (a scratch buffer).
     rates: Vec<[f64; 2]>,
-    /// The column groups of the coloured-difference Jacobian, made at its first use.
-    difference: Option<Box<ColouredDifference>>,
+    /// The analytic Jacobian in the pattern's order, made at its first use (only the stiff
+    /// methods ask for it).
+    jacobian: Option<Box<PatternJacobian>>,
 }
 
 impl ClosedLoop {
@@ -227,7 +50,7 @@ impl ClosedLoop {
             messages: vec![Message::default(); n],
             sensed: vec![Sensed::default(); n],
             rates: vec![[0.0; 2]; n],
-            difference: None,
+            jacobian: None,
         }
     }
 
@@ -303,64 +126,26 @@ impl OdeSystem for ClosedLoop {
     }
 }
 
-/// The pattern from the graph ([`sparsity`]); the values by coloured finite differences
-/// ([`ColouredDifference`]: one evaluation per column group; the number of groups is bounded
-/// by the graph's in-degrees, not by the number of followers).
+/// The pattern from the graph ([`sparsity`]); the values from the analytic Jacobian
+/// ([`PatternJacobian`]: the emitted per-follower blocks assembled by the chain rule, no
+/// evaluation of f). It covers every closed loop of the continuous mode: the paper's and the
+/// repaired design, each with tanh, sat and sign switching (the sampled mode is no ODE of
+/// this kind).
 impl SparseJacobian for ClosedLoop {
     fn pattern(&self) -> Pattern {
         sparsity::pattern(&self.agents.network, self.agents.corrected)
     }
 
     fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
-        let mut difference = self
-            .difference
-            .take()
-            .unwrap_or_else(|| Box::new(ColouredDifference::new(&self.pattern())));
-        difference.jacobian(self, t, y, values);
-        self.difference = Some(difference);
-    }
-}
-
-/// The per-instant buffers of one evaluation of every controller.
-pub(crate) struct Scratch<'a> {
-    /// What each controller sensed.
-    pub(crate) sensed: &'a mut [Sensed],
-    /// What each sends.
-    pub(crate) messages: &'a mut [Message],
-    /// Each ẇ_i (rp-02).
-    pub(crate) rates: &'a mut [[f64; 2]],
-}
-
-/// The exchange of one instant, for controllers in `states`: every controller senses
-/// (`measure(i)`) and sends its angles; every controller computes ẇ_i from the received
-/// angles (rp-03); every controller sends (x', ẑ', q) (rp-01, rp-04). Then `each` receives
-/// the outputs in graph order.
-pub(crate) fn exchange(
-    agents: &Agents,
-    scratch: &mut Scratch,
-    states: impl Fn(usize) -> ControllerState,
-    measure: impl Fn(usize) -> crate::sim::measurement::Measurement,
-    leader: &Message,
-    mut each: impl FnMut(usize, &ControlOutput),
-) {
-    let Scratch {
-        sensed,
-        messages,
-        rates,
-    } = scratch;
-    for (i, c) in agents.controllers.iter().enumerate() {
-        sensed[i] = c.sense(&states(i), &measure(i));
-        messages[i].q = sensed[i].q;
-    }
-    for (i, c) in agents.controllers.iter().enumerate() {
-        rates[i] = c.correction_rate(&sensed[i], &agents.inbox(i, leader, messages));
-    }
-    for (i, c) in agents.controllers.iter().enumerate() {
-        messages[i] = c.message(&states(i), &sensed[i], &rates[i]);
-    }
-    for (i, c) in agents.controllers.iter().enumerate() {
-        let inbox = agents.inbox(i, leader, messages);
-        each(i, &c.output(&states(i), &sensed[i], &rates[i], &inbox));
+        let Self {
+            agents, jacobian, ..
+        } = self;
+        jacobian
+            .get_or_insert_with(|| {
+                let pattern = sparsity::pattern(&agents.network, agents.corrected);
+                Box::new(PatternJacobian::new(agents, pattern))
+            })
+            .values(agents, t, y, values);
     }
 }
 

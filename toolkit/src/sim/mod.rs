@@ -4,8 +4,8 @@
 //! scenario ──prepare──▶ Prepared (graph, models, ProofP)
 //!     │
 //!     ▼
-//! closed_loop::Agents: plant (equ01) · measurement · controller (x-map (15), observer
-//!                      (ob-03)/(ob-08), law (eq_r2_in)) · network (cd-03) · leader
+//! agents::Agents: plant (equ01) · measurement · controller (x-map (15), observer
+//!                 (ob-03)/(ob-08), law (eq_r2_in)) · network (cd-03) · leader
 //!     │  continuous: closed_loop::ClosedLoop (an ODE, layout in `layout`)
 //!     │  sampled:    sampled::SampledLoop (owns the controllers' states)
 //!     ▼
@@ -23,7 +23,8 @@
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
 //! - [`limits`]: the divergence threshold and the limits on initial states, steps and rows.
-//! - [`closed_loop`]: the agents together; the continuous-mode ODE.
+//! - [`agents`]: the agents together; one instant's exchange of messages.
+//! - [`closed_loop`]: the continuous-mode ODE.
 //! - [`jacobian`]: the continuous-mode ODE's analytic Jacobian, assembled over the graph from
 //!   the per-follower blocks emitted from CasADi.
 //! - [`sampled`]: the sampled-data mode.
@@ -35,6 +36,7 @@
 //! - [`run`]: one run end to end.
 //! - [`vec2`]: arithmetic on 2-vectors.
 
+pub mod agents;
 pub mod closed_loop;
 pub mod controller;
 pub mod correction;

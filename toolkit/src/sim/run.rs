@@ -5,7 +5,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::ErrorKind;
 use crate::integrate::{auto, dopri5, implicit, rk4, sparse_bdf, switched, IntegrateError, Stats};
-use crate::sim::closed_loop::{Agents, ClosedLoop};
+use crate::sim::agents::Agents;
+use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::layout;
 use crate::sim::limits::BLOW_UP;
 use crate::sim::measurement::PositionSensor;

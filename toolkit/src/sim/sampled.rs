@@ -13,7 +13,7 @@
 
 use crate::integrate::rk4::Rk4;
 use crate::integrate::{OdeSystem, Stats};
-use crate::sim::closed_loop::{exchange, Agents, Scratch};
+use crate::sim::agents::{exchange, Agents, Scratch};
 use crate::sim::controller::{Controller, ControllerState, Message, Sensed};
 use crate::sim::layout;
 use crate::sim::measurement::PositionSensor;

@@ -22,11 +22,15 @@
 //! The second term reaches two hops (k an in-neighbour of an in-neighbour) in the repaired
 //! design only; in the paper's design w ≡ 0, γ = 0 and ∂M_j/∂(E, Ξ) = 0. Rows of P₀ are zero
 //! (its rate depends on t only).
+//!
+//! [`LoopJacobian`] evaluates the blocks and assembles the triplets; [`PatternJacobian`] puts
+//! them in the order of the loop's sparsity pattern, which is what the stiff integrators read.
 
 pub mod generated;
 
+use crate::integrate::jacobian::Pattern;
 use crate::model::ModelParams;
-use crate::sim::closed_loop::Agents;
+use crate::sim::agents::{send_messages, Agents, Scratch};
 use crate::sim::controller::{ControllerState, Message, Sensed, Switching};
 use crate::sim::layout;
 
@@ -89,50 +93,9 @@ impl FollowerParams {
         }
     }
 
-    fn rhs(&self, p: &FollowerPoint) -> [f64; OWN] {
-        let (o, g, eps) = (&self.model.o, self.model.g, self.eps());
-        let f = match self.switching {
-            Switching::Tanh { .. } => generated::follower_rhs_tanh,
-            Switching::Sat { .. } => generated::follower_rhs_sat,
-            Switching::Sign => generated::follower_rhs_sign,
-        };
+    /// `f` (one of the emitted functions) at `p` with these constants.
+    fn call<R>(&self, f: Emitted<R>, p: &FollowerPoint) -> R {
         f(
-            &p.y,
-            &p.w,
-            p.x2,
-            &p.recv,
-            p.weight,
-            &self.gains,
-            &self.corr,
-            eps,
-            o,
-            g,
-        )
-    }
-
-    fn jacobian(&self, p: &FollowerPoint) -> [f64; OWN * COLUMNS] {
-        let (o, g, eps) = (&self.model.o, self.model.g, self.eps());
-        let f = match self.switching {
-            Switching::Tanh { .. } => generated::follower_jacobian_tanh,
-            Switching::Sat { .. } => generated::follower_jacobian_sat,
-            Switching::Sign => generated::follower_jacobian_sign,
-        };
-        f(
-            &p.y,
-            &p.w,
-            p.x2,
-            &p.recv,
-            p.weight,
-            &self.gains,
-            &self.corr,
-            eps,
-            o,
-            g,
-        )
-    }
-
-    fn message_jacobian(&self, p: &FollowerPoint) -> [f64; MESSAGE * COLUMNS] {
-        generated::follower_message_jacobian(
             &p.y,
             &p.w,
             p.x2,
@@ -145,7 +108,43 @@ impl FollowerParams {
             self.model.g,
         )
     }
+
+    fn rhs(&self, p: &FollowerPoint) -> [f64; OWN] {
+        let f: Emitted<_> = match self.switching {
+            Switching::Tanh { .. } => generated::follower_rhs_tanh,
+            Switching::Sat { .. } => generated::follower_rhs_sat,
+            Switching::Sign => generated::follower_rhs_sign,
+        };
+        self.call(f, p)
+    }
+
+    fn jacobian(&self, p: &FollowerPoint) -> [f64; OWN * COLUMNS] {
+        let f: Emitted<_> = match self.switching {
+            Switching::Tanh { .. } => generated::follower_jacobian_tanh,
+            Switching::Sat { .. } => generated::follower_jacobian_sat,
+            Switching::Sign => generated::follower_jacobian_sign,
+        };
+        self.call(f, p)
+    }
+
+    fn message_jacobian(&self, p: &FollowerPoint) -> [f64; MESSAGE * COLUMNS] {
+        self.call(generated::follower_message_jacobian, p)
+    }
 }
+
+/// The signature of the emitted functions: (y, w, x2, recv, weight, gains, corr, eps, o, g).
+type Emitted<R> = fn(
+    &[f64; layout::STRIDE],
+    &[f64; 2],
+    f64,
+    &[f64; MESSAGE],
+    f64,
+    &[f64; 6],
+    &[f64; 2],
+    f64,
+    &[f64; 5],
+    f64,
+) -> R;
 
 /// One entry (row, column, value) of the Jacobian; entries with the same (row, column) add.
 pub type Triplet = (usize, usize, f64);
@@ -157,6 +156,7 @@ pub struct LoopJacobian {
     params: Vec<FollowerParams>,
     sensed: Vec<Sensed>,
     messages: Vec<Message>,
+    rates: Vec<[f64; 2]>,
     points: Vec<FollowerPoint>,
     rhs_blocks: Vec<[f64; OWN * COLUMNS]>,
     message_blocks: Vec<[f64; MESSAGE * COLUMNS]>,
@@ -171,6 +171,7 @@ impl LoopJacobian {
             params: agents.controllers.iter().map(FollowerParams::new).collect(),
             sensed: vec![Sensed::default(); n],
             messages: vec![Message::default(); n],
+            rates: vec![[0.0; 2]; n],
             points: vec![FollowerPoint::default(); n],
             rhs_blocks: vec![[0.0; OWN * COLUMNS]; n],
             message_blocks: vec![[0.0; MESSAGE * COLUMNS]; n],
@@ -178,32 +179,31 @@ impl LoopJacobian {
     }
 
     /// Every follower's inputs to the emitted functions at (t, y): the controllers sense and
-    /// exchange as in [`crate::sim::closed_loop::ClosedLoop`]'s rhs (angles first, then ẇ,
-    /// then the messages (rp-01), (rp-04)), and each follower's inbox is summed into r_i.
+    /// exchange their messages as in `ClosedLoop`'s rhs (the same [`send_messages`]), and
+    /// each follower's inbox is summed into r_i.
     pub fn points(&mut self, agents: &Agents, t: f64, y: &[f64]) -> &[FollowerPoint] {
         let n = agents.len();
         let leader = agents
             .leader
             .state(t, y[layout::leader_path_index(n)])
             .message();
-        let state = |i| ControllerState {
+        let states = |i| ControllerState {
             observer: layout::observer_state(y, i),
             correction: layout::correction(y, n, i),
             sampled_path: None,
         };
-        for (i, c) in agents.controllers.iter().enumerate() {
-            self.sensed[i] = c.sense(&state(i), &layout::continuous_measurement(y, i));
-            self.messages[i].q = self.sensed[i].q;
-        }
-        let rates: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                let inbox = agents.inbox(i, &leader, &self.messages);
-                agents.controllers[i].correction_rate(&self.sensed[i], &inbox)
-            })
-            .collect();
-        for (i, c) in agents.controllers.iter().enumerate() {
-            self.messages[i] = c.message(&state(i), &self.sensed[i], &rates[i]);
-        }
+        let mut scratch = Scratch {
+            sensed: &mut self.sensed,
+            messages: &mut self.messages,
+            rates: &mut self.rates,
+        };
+        send_messages(
+            agents,
+            &mut scratch,
+            &states,
+            |i| layout::continuous_measurement(y, i),
+            &leader,
+        );
         for i in 0..n {
             let x2_map = agents.controllers[i].x2_map();
             let senders = agents
@@ -237,7 +237,7 @@ impl LoopJacobian {
 
     /// Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] at `point` from the emitted rhs (the
     /// expression the Jacobian blocks are derived from; `tests/sim_jacobian.rs` checks it
-    /// against [`crate::sim::closed_loop::ClosedLoop`]'s rhs).
+    /// against `ClosedLoop`'s rhs).
     #[must_use]
     pub fn follower_rhs(&self, i: usize, point: &FollowerPoint) -> [f64; OWN] {
         self.params[i].rhs(point)
@@ -321,6 +321,64 @@ impl LoopJacobian {
             let p0 = layout::leader_path_index(n);
             for r in 0..own {
                 out.push((index(i, r), p0, b * at(r, OWN)));
+            }
+        }
+    }
+}
+
+/// The analytic Jacobian in the order of a [`Pattern`]'s entries, as
+/// [`crate::integrate::jacobian::SparseJacobian`] asks: the triplets of
+/// [`LoopJacobian::triplets`] added into the entry of their (row, column).
+///
+/// Which entry each triplet goes to depends on the graph and the design only, never on the
+/// values, so it is found once (by a search in the triplet's row) at the first evaluation.
+/// Triplets outside the pattern are the structural zeros of the emitted blocks (e.g. ∂q̇/∂x̂)
+/// and are dropped; that the pattern holds every nonzero is tested in `tests/sim_jacobian.rs`.
+#[derive(Debug, Clone)]
+pub struct PatternJacobian {
+    jacobian: LoopJacobian,
+    pattern: Pattern,
+    triplets: Vec<Triplet>,
+    /// The pattern entry of each triplet, [`OUTSIDE`] for a structural zero outside it.
+    slots: Vec<usize>,
+}
+
+/// The slot of a triplet outside the pattern.
+const OUTSIDE: usize = usize::MAX;
+
+impl PatternJacobian {
+    /// The analytic Jacobian of the closed loop of `agents` in the order of `pattern` (the
+    /// loop's [`crate::sim::sparsity::pattern`]).
+    #[must_use]
+    pub fn new(agents: &Agents, pattern: Pattern) -> Self {
+        Self {
+            jacobian: LoopJacobian::new(agents),
+            pattern,
+            triplets: Vec::new(),
+            slots: Vec::new(),
+        }
+    }
+
+    /// Writes ∂f/∂y at (t, y) into `values`, one value per entry of the pattern, in its order.
+    pub fn values(&mut self, agents: &Agents, t: f64, y: &[f64], values: &mut [f64]) {
+        self.jacobian.triplets(agents, t, y, &mut self.triplets);
+        if self.slots.len() != self.triplets.len() {
+            let p = &self.pattern;
+            self.slots = self
+                .triplets
+                .iter()
+                .map(|&(r, c, _)| {
+                    let row = p.row_starts[r]..p.row_starts[r + 1];
+                    p.columns[row.clone()]
+                        .binary_search(&c)
+                        .map_or(OUTSIDE, |k| row.start + k)
+                })
+                .collect();
+        }
+        values.fill(0.0);
+        for (&slot, &(_, _, v)) in self.slots.iter().zip(&self.triplets) {
+            if slot != OUTSIDE {
+                values[slot] += v;
             }
         }
     }

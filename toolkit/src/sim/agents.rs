@@ -1,0 +1,245 @@
+//! The agents of a closed loop, shared by both modes: follower arms (eq. (equ01)) and their
+//! controllers, the leader and the network ([`Agents`]), and one instant's exchange of
+//! messages between the controllers ([`exchange`]), which the continuous loop's rhs, its
+//! Jacobian and the sampled mode all make.
+
+use std::collections::HashMap;
+
+use crate::sim::controller::{
+    ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
+};
+use crate::sim::layout;
+use crate::sim::leader::{Leader, LeaderState};
+use crate::sim::measurement::Measurement;
+use crate::sim::network::Network;
+use crate::sim::observer::ObserverState;
+use crate::sim::plant::{Plant, PlantState};
+use crate::sim::scenario::{Initial, Prepared};
+use crate::sim::snapshot::AgentSnapshot;
+use crate::sim::x_map::{self, X2Map};
+
+/// Followers (plants and controllers), the leader and the graph: the parts of a closed loop
+/// that both modes share.
+#[derive(Debug, Clone)]
+pub struct Agents {
+    /// Follower arms, in graph order.
+    pub plants: Vec<Plant>,
+    /// Their controllers.
+    pub controllers: Vec<Controller>,
+    /// Who receives whom.
+    pub network: Network,
+    /// The leader.
+    pub leader: Leader,
+    /// True with the repaired design: the ODE state has the correction block.
+    pub corrected: bool,
+}
+
+impl Agents {
+    /// The agents of a prepared scenario.
+    #[must_use]
+    pub fn new(prepared: &Prepared) -> Self {
+        let (scenario, checked) = (prepared.scenario(), prepared.checked());
+        // One x₂ map per distinct robot (keyed by the bits of O and g).
+        let mut maps: HashMap<[u64; 6], X2Map> = HashMap::new();
+        let controllers = checked
+            .models
+            .iter()
+            .map(|m| {
+                let key = [m.o[0], m.o[1], m.o[2], m.o[3], m.o[4], m.g].map(f64::to_bits);
+                let map = maps.entry(key).or_insert_with(|| X2Map::new(m)).clone();
+                let c = Controller::with_map(*m, map, scenario.gains, scenario.switching);
+                match prepared.correction() {
+                    Some(correction) => c.with_correction(correction),
+                    None => c,
+                }
+            })
+            .collect();
+        Self {
+            plants: checked
+                .models
+                .iter()
+                .map(|&model| Plant { model })
+                .collect(),
+            controllers,
+            network: checked.network.clone(),
+            leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
+            corrected: prepared.correction().is_some(),
+        }
+    }
+
+    /// Number of followers.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.controllers.len()
+    }
+
+    /// True without followers.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.controllers.is_empty()
+    }
+
+    /// Follower i's inbox: the leader's message if b_i > 0 and its in-neighbours' messages.
+    #[must_use]
+    pub fn inbox<'a>(
+        &'a self,
+        i: usize,
+        leader: &'a Message,
+        messages: &'a [Message],
+    ) -> NeighbourMessages<'a> {
+        let b = self.network.leader_weight(i);
+        NeighbourMessages {
+            leader: (b > 0.0).then_some((b, leader)),
+            edges: self.network.in_edges(i),
+            messages,
+        }
+    }
+
+    /// Writes follower i's rates into `dy`: the plant under torque `tau`, the observer's
+    /// rate `obs` (zero when the observer is not part of the ODE) and the true dP/dt.
+    pub fn follower_rates(
+        &self,
+        y: &[f64],
+        dy: &mut [f64],
+        i: usize,
+        tau: &[f64; 2],
+        obs: &ObserverState,
+    ) {
+        let ps = layout::plant_state(y, i);
+        let r = self.plants[i].rates(&ps, tau);
+        layout::set_follower(
+            dy,
+            i,
+            &PlantState {
+                q: ps.qd,
+                qd: r.qdd,
+            },
+            obs,
+            r.path_rate,
+        );
+    }
+
+    /// The initial ODE state of a prepared scenario (see [`crate::sim::scenario`] for the
+    /// conventions).
+    #[must_use]
+    pub fn initial_state(&self, prepared: &Prepared) -> Vec<f64> {
+        let (scenario, ids) = (prepared.scenario(), &prepared.checked().ids);
+        let n = self.len();
+        let mut y = vec![0.0; layout::dim(n, self.corrected)];
+        let mut draw = uniform_draws(&scenario.initial);
+        for (i, c) in self.controllers.iter().enumerate() {
+            let (q, qd, observer) = match &scenario.initial {
+                Initial::RandomX { scale, .. } => {
+                    let x0 = [scale * draw(), scale * draw()];
+                    let q = x_map::q_from_x(x0, c.x2_map(), c.model());
+                    (q, [0.0; 2], ObserverState::default())
+                }
+                Initial::Explicit { agents } => {
+                    let a = &agents[&ids[i]];
+                    let path = x_map::path_from_rest(a.q, c.model());
+                    let x = x_map::x_of(a.q, path, c.x2_map(), c.model());
+                    let xhat = a.xhat.unwrap_or(x);
+                    (a.q, a.qd, ObserverState { xhat, zhat: a.zhat })
+                }
+            };
+            let path = x_map::path_from_rest(q, c.model());
+            layout::set_follower(&mut y, i, &PlantState { q, qd }, &observer, path);
+        }
+        y[layout::leader_path_index(n)] = self.leader.initial_path();
+        y
+    }
+
+    /// The leader's and every follower's true quantities at (t, y) under torques `taus`.
+    #[must_use]
+    pub fn snapshot(
+        &self,
+        t: f64,
+        y: &[f64],
+        taus: &[[f64; 2]],
+    ) -> (LeaderState, Vec<AgentSnapshot>) {
+        let n = self.len();
+        let leader = self.leader.state(t, y[layout::leader_path_index(n)]);
+        let agents = (0..n)
+            .map(|i| {
+                let plant = layout::plant_state(y, i);
+                let c = &self.controllers[i];
+                AgentSnapshot {
+                    plant,
+                    x: x_map::x_of(plant.q, layout::path(y, i), c.x2_map(), c.model()),
+                    z: self.plants[i].z(&plant),
+                    observer: layout::observer_state(y, i),
+                    tau: taus[i],
+                    correction: layout::correction(y, n, i),
+                }
+            })
+            .collect();
+        (leader, agents)
+    }
+}
+
+/// Uniform draws on [−1, 1] (MATLAB's `rands`) from the initial condition's seed.
+fn uniform_draws(initial: &Initial) -> impl FnMut() -> f64 {
+    use rand::{Rng, SeedableRng};
+    let seed = match initial {
+        Initial::RandomX { seed, .. } => *seed,
+        Initial::Explicit { .. } => 0,
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    move || rng.random_range(-1.0..=1.0)
+}
+
+/// The per-instant buffers of one evaluation of every controller.
+pub(crate) struct Scratch<'a> {
+    /// What each controller sensed.
+    pub(crate) sensed: &'a mut [Sensed],
+    /// What each sends.
+    pub(crate) messages: &'a mut [Message],
+    /// Each ẇ_i (rp-02).
+    pub(crate) rates: &'a mut [[f64; 2]],
+}
+
+/// The messages of one instant, for controllers in `states`: every controller senses
+/// (`measure(i)`) and sends its angles; every controller computes ẇ_i from the received
+/// angles (rp-03); every controller sends (x', ẑ', q) (rp-01, rp-04). `scratch` then holds
+/// what each sensed, its ẇ_i and its message.
+pub(crate) fn send_messages(
+    agents: &Agents,
+    scratch: &mut Scratch,
+    states: &impl Fn(usize) -> ControllerState,
+    measure: impl Fn(usize) -> Measurement,
+    leader: &Message,
+) {
+    let Scratch {
+        sensed,
+        messages,
+        rates,
+    } = scratch;
+    for (i, c) in agents.controllers.iter().enumerate() {
+        sensed[i] = c.sense(&states(i), &measure(i));
+        messages[i].q = sensed[i].q;
+    }
+    for (i, c) in agents.controllers.iter().enumerate() {
+        rates[i] = c.correction_rate(&sensed[i], &agents.inbox(i, leader, messages));
+    }
+    for (i, c) in agents.controllers.iter().enumerate() {
+        messages[i] = c.message(&states(i), &sensed[i], &rates[i]);
+    }
+}
+
+/// The exchange of one instant ([`send_messages`]); then `each` receives every controller's
+/// output in graph order.
+pub(crate) fn exchange(
+    agents: &Agents,
+    scratch: &mut Scratch,
+    states: impl Fn(usize) -> ControllerState,
+    measure: impl Fn(usize) -> Measurement,
+    leader: &Message,
+    mut each: impl FnMut(usize, &ControlOutput),
+) {
+    send_messages(agents, scratch, &states, measure, leader);
+    for (i, c) in agents.controllers.iter().enumerate() {
+        let inbox = agents.inbox(i, leader, scratch.messages);
+        let out = c.output(&states(i), &scratch.sensed[i], &scratch.rates[i], &inbox);
+        each(i, &out);
+    }
+}
