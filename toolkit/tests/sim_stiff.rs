@@ -82,6 +82,50 @@ fn pairs_exact(t: f64) -> Vec<f64> {
         .collect()
 }
 
+/// [`Pairs`] counting its Jacobian evaluations.
+struct CountedPairs(usize);
+
+impl OdeSystem for CountedPairs {
+    fn dim(&self) -> usize {
+        Pairs.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        Pairs.rhs(t, y, dy);
+    }
+}
+
+impl SparseJacobian for CountedPairs {
+    fn pattern(&self) -> Pattern {
+        Pairs.pattern()
+    }
+    fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
+        self.0 += 1;
+        Pairs.jacobian(t, y, values);
+    }
+}
+
+/// The sparse BDF's statistics count every Jacobian evaluation (the system's own count) and
+/// at least one factorisation per Jacobian (each new J is factored into I − hγJ), and the
+/// summary JSON shows both.
+#[test]
+fn sparse_bdf_counts_jacobians_and_factorisations() {
+    let mut sys = CountedPairs(0);
+    let mut y = vec![1.0; 2 * PAIRS];
+    let stats = sparse_bdf::integrate(&mut sys, &mut y, 0.0, 10.0, &tol(1e-8), |_, _, _| {
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    assert!(sys.0 > 0, "{stats:?}");
+    assert_eq!(stats.jacobian_evaluations, sys.0, "{stats:?}");
+    assert!(
+        stats.factorisations >= stats.jacobian_evaluations,
+        "{stats:?}"
+    );
+    let json = serde_json::to_value(stats).unwrap();
+    assert_eq!(json["jacobian_evaluations"], sys.0, "{json}");
+    assert_eq!(json["factorisations"], stats.factorisations, "{json}");
+}
+
 /// Over 10 s the sparse BDF's final error follows the tolerance: ≤ 100 × tol at rtol = atol =
 /// 1e-6, 1e-8, 1e-10 (the global error is the local tolerance accumulated over the steps;
 /// 100× allows for that accumulation), shrinking at least tenfold per two decades, and it

@@ -82,10 +82,22 @@ fn design_line(d: &DesignRecord) -> String {
 /// The summary as plain text.
 fn table(s: &Summary) -> String {
     let mut out = String::new();
+    let _ = write!(
+        out,
+        "horizon {} s, {} steps, {} right-hand-side evaluations",
+        s.horizon, s.stats.steps, s.stats.rhs_evaluations
+    );
+    if s.stats.jacobian_evaluations > 0 {
+        let _ = write!(
+            out,
+            ", {} Jacobians, {} factorisations",
+            s.stats.jacobian_evaluations, s.stats.factorisations
+        );
+    }
     let _ = writeln!(
         out,
-        "horizon {} s, {} steps, {} right-hand-side evaluations; converged = max over the last 10% ≤ {:e}",
-        s.horizon, s.stats.steps, s.stats.rhs_evaluations, s.converged_threshold
+        "; converged = max over the last 10% ≤ {:e}",
+        s.converged_threshold
     );
     let _ = writeln!(out, "{}", design_line(&s.design));
     for a in &s.agents {

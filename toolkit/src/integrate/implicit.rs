@@ -6,7 +6,8 @@
 //! column per product) is a forward difference of the same right-hand side, J v ≈
 //! (f(y + δv) − f(y))/δ with δ = √ε·(1 + ‖y‖∞)/‖v‖∞; f(y) is cached for the columns of one
 //! Jacobian. Every evaluation, the difference ones included, counts in
-//! [`Stats::rhs_evaluations`].
+//! [`Stats::rhs_evaluations`]; a Jacobian (one new base point) counts in
+//! [`Stats::jacobian_evaluations`].
 //!
 //! A Jacobian therefore costs n + 1 evaluations (38 on the paper's loop, where a BDF step
 //! needs ≈ 1.25 Newton iterations of one evaluation each), and a dense LU of the Newton
@@ -48,11 +49,13 @@ pub enum Method {
     Esdirk34,
 }
 
-/// The right-hand side shared by the solver's closures: the system, the evaluation count and
+/// The right-hand side shared by the solver's closures: the system, the evaluation counts and
 /// the cached base point (t, y, f(t, y)) of the difference quotients.
 struct Shared<'s, S> {
     sys: RefCell<&'s mut S>,
     evaluations: Cell<usize>,
+    /// New base points: the Jacobians assembled from the products.
+    jacobians: Cell<usize>,
     base: RefCell<(f64, Vec<f64>, Vec<f64>)>,
 }
 
@@ -71,6 +74,7 @@ impl<S: OdeSystem> Shared<'_, S> {
         }
         let mut base = self.base.borrow_mut();
         if base.0 != t || base.1 != y {
+            self.jacobians.set(self.jacobians.get() + 1);
             base.0 = t;
             base.1.copy_from_slice(y);
             let mut f0 = std::mem::take(&mut base.2);
@@ -107,6 +111,7 @@ pub fn integrate<S: OdeSystem, E>(
     let shared = Shared {
         sys: RefCell::new(sys),
         evaluations: Cell::new(0),
+        jacobians: Cell::new(0),
         base: RefCell::new((f64::NAN, vec![0.0; n], vec![0.0; n])),
     };
     let y0 = y.to_vec();
@@ -150,12 +155,14 @@ pub fn integrate<S: OdeSystem, E>(
     }?;
     Ok(Stats {
         rhs_evaluations: shared.evaluations.get(),
+        jacobian_evaluations: shared.jacobians.get(),
         ..steps
     })
 }
 
 /// Steps `solver` to `t1`, copying each accepted state into `y` and handing it to `hook`;
-/// returns steps and rejected steps (error-test failures).
+/// returns steps, rejected steps (error-test failures) and factorisations (linear solver
+/// setups).
 pub(super) fn drive<'a, Eqn, Sv, E>(
     mut solver: Sv,
     t1: f64,
@@ -186,7 +193,8 @@ where
     Ok(Stats {
         steps: stats.number_of_steps,
         rejected: stats.number_of_error_test_failures,
-        rhs_evaluations: 0,
+        factorisations: stats.number_of_linear_solver_setups,
+        ..Stats::default()
     })
 }
 
@@ -213,6 +221,7 @@ mod tests {
         let shared = Shared {
             sys: RefCell::new(&mut sys),
             evaluations: Cell::new(0),
+            jacobians: Cell::new(0),
             base: RefCell::new((f64::NAN, vec![0.0; 2], vec![0.0; 2])),
         };
         let mut jv = [0.0; 2];

@@ -34,8 +34,22 @@ pub struct Stats {
     pub steps: usize,
     /// Rejected steps (adaptive methods).
     pub rejected: usize,
-    /// Right-hand-side evaluations.
+    /// Right-hand-side evaluations (those of a finite-difference Jacobian included).
     pub rhs_evaluations: usize,
+    /// Jacobian evaluations of the implicit methods (absent from the JSON when zero: the
+    /// explicit methods make none).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub jacobian_evaluations: usize,
+    /// Factorisations of the Newton matrix I − hγJ by the implicit methods (diffsol's linear
+    /// solver setups, CVODE's `nsetups`; absent from the JSON when zero).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub factorisations: usize,
+}
+
+/// True for 0 (a count the method does not make).
+#[allow(clippy::trivially_copy_pass_by_ref)] // serde passes the field by reference
+fn is_zero(count: &usize) -> bool {
+    *count == 0
 }
 
 /// Why an integration stopped early.

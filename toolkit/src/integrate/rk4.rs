@@ -28,6 +28,7 @@ pub fn integrate<S: OdeSystem, E>(
         steps,
         rejected: 0,
         rhs_evaluations: 4 * steps,
+        ..Stats::default()
     })
 }
 

@@ -17,8 +17,11 @@
 //! are O(n²) and are never used here: the pattern comes from [`SparseJacobian::pattern`].
 //!
 //! [`Stats::rhs_evaluations`] counts the evaluations of f the method makes; those a system
-//! makes inside [`SparseJacobian::jacobian`] are its own (none for an analytic Jacobian,
-//! 1 + groups for a coloured difference) and are not included.
+//! makes inside [`SparseJacobian::jacobian`] are its own (none for the closed loop's analytic
+//! Jacobian, 1 + groups for a coloured difference) and are not included.
+//! [`Stats::jacobian_evaluations`] counts the calls of [`SparseJacobian::jacobian`] (for a
+//! Newton matrix or a product J·v), [`Stats::factorisations`] diffsol's numeric
+//! refactorisations of I − hγJ.
 
 use std::cell::{Cell, RefCell};
 
@@ -40,6 +43,8 @@ struct Equations<'s, S> {
     sys: RefCell<&'s mut S>,
     /// Evaluations of f made by diffsol.
     evaluations: Cell<usize>,
+    /// Evaluations of J.
+    jacobians: Cell<usize>,
     sparsity: SymbolicSparseColMat<usize>,
     /// Entry k of the row-wise pattern is entry `to_columns[k]` of the column-wise values.
     to_columns: Vec<usize>,
@@ -67,6 +72,7 @@ impl<'s, S: SparseJacobian> Equations<'s, S> {
         Ok(Self {
             sys: RefCell::new(sys),
             evaluations: Cell::new(0),
+            jacobians: Cell::new(0),
             values: RefCell::new(vec![0.0; pattern.columns.len()]),
             sparsity,
             to_columns,
@@ -84,6 +90,7 @@ impl<'s, S: SparseJacobian> Equations<'s, S> {
 
     /// Fills `values` (row-wise) with J(t, x).
     fn evaluate_jacobian(&self, t: f64, x: &Vec64) {
+        self.jacobians.set(self.jacobians.get() + 1);
         let x = x.clone_as_vec();
         let mut values = self.values.borrow_mut();
         self.sys.borrow_mut().jacobian(t, &x, &mut values);
@@ -241,6 +248,7 @@ pub fn integrate<S: SparseJacobian, E>(
     let steps = drive(solver, t1, y, &mut hook)?;
     Ok(Stats {
         rhs_evaluations: problem.eqn.evaluations.get(),
+        jacobian_evaluations: problem.eqn.jacobians.get(),
         ..steps
     })
 }

@@ -70,6 +70,8 @@ pub fn integrate<S: OdeSystem, E>(
         stats.steps += stiff.steps;
         stats.rejected += stiff.rejected;
         stats.rhs_evaluations += stiff.rhs_evaluations;
+        stats.jacobian_evaluations += stiff.jacobian_evaluations;
+        stats.factorisations += stiff.factorisations;
     }
     Ok(stats)
 }
