@@ -13,7 +13,6 @@ import sys
 import time
 
 import numpy as np
-
 import run as bench
 
 RINGS = [100, 1_000, 10_000]
@@ -78,7 +77,10 @@ def paper(log):
     )
     out = {}
     for kind in ["bdf_sparse", "auto", "bdf"]:
-        make = lambda tol, kind=kind: bench.elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol})
+
+        def make(tol, kind=kind):
+            return bench.elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol})
+
         tol, _, tried = bench.match_accuracy(f"elsync {kind}", make, ref, log)
         runs = [run_timed(make(tol)) for _ in range(bench.ROUNDS)]
         r = runs[-1]
@@ -107,7 +109,10 @@ def write(data):
     flat = max(r["per_follower_us"] for r in rows.values()) / min(
         r["per_follower_us"] for r in rows.values()
     )
-    yes = lambda ok: "yes" if ok else "**no**"
+
+    def yes(ok):
+        return "yes" if ok else "**no**"
+
     lines = [
         "# Sparse stiff integrator (issue 13): rings and the paper's scenario",
         "",
@@ -134,14 +139,16 @@ def write(data):
         "",
         f"- 10,000 followers ≤ {RING_10000_WALL_S:g} s: {yes(big['median_s'] <= RING_10000_WALL_S)}"
         f" ({big['median_s']:.2f} s wall, {big['cpu_s']:.2f} s CPU);"
-        f" ≤ 1 GiB: {yes(big['peak_rss_mib'] <= RING_10000_RSS_MIB)} ({big['peak_rss_mib']:.0f} MiB).",
+        f" ≤ 1 GiB: {yes(big['peak_rss_mib'] <= RING_10000_RSS_MIB)}"
+        f" ({big['peak_rss_mib']:.0f} MiB).",
         f"- cost per follower flat within {FLAT_WITHIN:g}× from {RINGS[0]} to {RINGS[-1]}: "
         f"{yes(flat <= FLAT_WITHIN)} (max/min {flat:.2f}; {small['per_follower_us']:.1f} → "
         f"{big['per_follower_us']:.1f} µs).",
         "",
         "## Paper's scenario to final-state error ≤ 1e-8 (same rule and reference as results.md)",
         "",
-        "| method | tolerance | error | RHS evaluations (w/o Jacobians) | median wall (s) | CPU (s) |",
+        "| method | tolerance | error | RHS evaluations (w/o Jacobians) | median wall (s) "
+        "| CPU (s) |",
         "|---|---|---|---|---|---|",
     ]
     for k, r in data["paper"].items():
@@ -160,7 +167,10 @@ def main():
     bench.WORK.mkdir(parents=True, exist_ok=True)
     load = [os.getloadavg()[0]]
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    log = lambda s: print(s, flush=True)
+
+    def log(s):
+        print(s, flush=True)
+
     which = sys.argv[1:] or ["rings", "paper"]
     data = {"date": date, "rings": {}, "paper": {}, "committed": committed()}
     if "rings" in which:
