@@ -120,8 +120,7 @@ def write(data):
         f"`stiff.json`. Date {data['date']}; 1-min load average {data['load'][0]:.1f} at start, "
         f"{data['load'][1]:.1f} at end, on {os.cpu_count()} CPUs shared with other jobs: wall "
         "times are inflated by the load, CPU time (user + sys of the process) is the steadier "
-        "figure. Jacobian values: coloured finite differences (the analytic Jacobian of issue "
-        "13 item 1 is not wired in yet).",
+        "figure. Jacobian values: the emitted analytic closed-loop Jacobian (sim::jacobian).",
         "",
         f"## Directed ring, 20 s, `bdf_sparse` at rtol = atol = {RING_TOL:g}",
         "",
