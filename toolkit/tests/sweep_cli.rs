@@ -441,3 +441,30 @@ fn a_bad_jobs_count_names_the_flag() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A sweep of an implicit method has the columns of its counts (found: the sparse BDF's
+/// `stats.factorisations` was "not among the sweep's columns", exit 1): they are filled
+/// for `bdf_sparse` and empty for RK4, in one table.
+#[test]
+fn implicit_and_explicit_cells_share_one_table() {
+    let dir = scratch("implicit");
+    let mut spec = tiny();
+    spec["axes"] = json!([{"path": "mode.integrator", "values": [
+        {"kind": "bdf_sparse", "rtol": 1e-6, "atol": 1e-6},
+        {"kind": "rk4", "dt": 2e-3}]}]);
+    let file = write_spec(&dir, &spec);
+    let (code, out, err) = elsync(&["sweep", &file]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    for name in ["stats.jacobian_evaluations", "stats.factorisations"] {
+        let c = header.iter().position(|h| *h == name).expect(name);
+        let implicit: u64 = rows[0][c]
+            .parse()
+            .unwrap_or_else(|_| panic!("{name}: {}", rows[0][c]));
+        assert!(implicit >= 1, "{name} = {implicit}");
+        assert_eq!(rows[1][c], "", "{name} of the RK4 cell");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

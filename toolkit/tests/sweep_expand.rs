@@ -440,10 +440,10 @@ fn a_table_over_the_memory_limit_is_refused_up_front() {
         let err = expansion(json!({"base": base(), "sampling": sampling, "axes": axes}))
             .unwrap_err()
             .to_string();
-        // 3 + one per axis + the summary's 155 of 4 followers.
+        // 3 + one per axis + the summary's 157 of 4 followers.
         let (cells, columns) = match sampling["kind"] == "grid" {
-            true => ("10000000", 160),
-            false => ("100000000", 159),
+            true => ("10000000", 162),
+            false => ("100000000", 161),
         };
         assert!(
             err.contains(&format!(
@@ -456,5 +456,5 @@ fn a_table_over_the_memory_limit_is_refused_up_front() {
         {"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 100000}}]}))
     .unwrap();
     assert_eq!(e.len(), 100_000);
-    assert_eq!(e.columns().len(), 159);
+    assert_eq!(e.columns().len(), 161);
 }

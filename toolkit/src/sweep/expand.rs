@@ -25,7 +25,7 @@ use crate::input::InputError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError};
 
 /// The most values (cells × columns) a sweep's table may hold: ≈ 1 GiB at
-/// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (159 columns with one axis)
+/// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (161 columns with one axis)
 /// fit, 10⁷ cells of one follower do not.
 pub const MAX_TABLE_VALUES: f64 = 2e7;
 

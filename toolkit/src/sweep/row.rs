@@ -230,7 +230,13 @@ fn prototype(ids: &[String]) -> Summary {
     Summary {
         horizon: 0.0,
         converged_threshold: 0.0,
-        stats: Default::default(),
+        // The implicit methods' counts are left out of a summary when zero: nonzero here so
+        // that their columns exist (empty for explicit runs).
+        stats: crate::integrate::Stats {
+            jacobian_evaluations: 1,
+            factorisations: 1,
+            ..Default::default()
+        },
         agents,
         theorem: TheoremCheck {
             zbar0: 0.0,
