@@ -60,7 +60,7 @@ def test_a_nan_in_a_sweep_dict_names_its_field_path():
 
 def test_a_sweep_over_the_table_limit_is_refused_before_it_runs():
     spec = {"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10**7}}]}
-    with pytest.raises(elsync.InputError, match=r"10000000 cells × 159 columns .* limit"):
+    with pytest.raises(elsync.InputError, match=r"10000000 cells × 161 columns .* limit"):
         elsync.sweep(spec)
 
 
