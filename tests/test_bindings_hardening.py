@@ -2,12 +2,14 @@
 path, and Ctrl-C stops a running `elsync.simulate`."""
 
 import _thread
+import json
 import signal
 import threading
 
 import pytest
 
 import elsync
+import elsync.dask
 
 
 def test_a_nan_in_a_dict_names_its_field_path():
@@ -62,6 +64,25 @@ def test_a_sweep_over_the_table_limit_is_refused_before_it_runs():
     spec = {"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10**7}}]}
     with pytest.raises(elsync.InputError, match=r"10000000 cells × 161 columns .* limit"):
         elsync.sweep(spec)
+
+
+def test_a_chunk_of_a_sweep_too_large_to_hold_whole_runs():
+    """What a Dask worker runs (elsync.dask.run_chunk): two cells of a 200,000-cell sweep,
+    whose whole table (3.2e7 values) one machine would refuse."""
+    spec = {
+        "base": {
+            "horizon": 0.02,
+            "output": {"csv_interval": 0.01},
+            "mode": {"kind": "continuous", "integrator": {"kind": "rk4", "dt": 2e-3}},
+        },
+        "axes": [{"path": "gains.kc2", "range": {"low": 5, "high": 80, "count": 200_000}}],
+    }
+    text = json.dumps(spec)
+    with pytest.raises(elsync.InputError, match=r"200000 cells × 161 columns .* limit"):
+        elsync.sweep(spec)
+    table = elsync.dask.run_chunk(text, "<test>", 0, 2)
+    assert table["cells"] == 2
+    assert table["data"]["status"] == ["ok", "ok"]
 
 
 @pytest.mark.parametrize("value", [0.0, -1.0, float("nan"), float("inf"), -float("inf")])

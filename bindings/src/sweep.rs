@@ -73,6 +73,7 @@ pub fn sweep_table<'py>(
         .detach(|| {
             let e = expansion(text, source)?;
             let (start, stop) = (start.unwrap_or(0), stop.unwrap_or(e.len()).min(e.len()));
+            e.check_table(stop.saturating_sub(start))?;
             if start == 0 && stop == e.len() {
                 e.check_all()?;
             }

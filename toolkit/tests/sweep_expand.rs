@@ -421,40 +421,41 @@ fn cells_over_the_budget_are_rows_not_hangs() {
     );
 }
 
-/// The table is held in memory whole: a sweep whose cells × columns exceed the limit is
-/// refused with the numbers before any cell is expanded (10⁷ cells of the paper's 4
-/// followers were accepted, checked for minutes, and would have needed ≈ 90 GB), also as a
-/// Latin hypercube, whose strata are allocated up front. 10⁵ cells (the benchmark's size)
-/// still expand.
+/// A runner that holds the whole table (`elsync sweep`, `elsync.sweep`) refuses a sweep whose
+/// cells × columns exceed the limit, with the numbers, before any cell is checked (10⁷ cells
+/// of the paper's 4 followers were accepted, checked for minutes, and would have needed
+/// ≈ 90 GB); a chunk of the same sweep (what a Dask worker holds) is within it. A Latin
+/// hypercube, whose strata are allocated with the expansion, is refused there already.
+/// 10⁵ cells (the benchmark's size) fit whole.
 #[test]
 fn a_table_over_the_memory_limit_is_refused_up_front() {
-    for sampling in [
-        json!({"kind": "grid"}),
-        json!({"kind": "latin_hypercube", "cells": 100_000_000}),
-    ] {
-        let axes = match sampling["kind"] == "grid" {
-            true => json!([{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10000}},
-                           {"path": "gains.kc1", "range": {"low": 1, "high": 2, "count": 1000}}]),
-            false => json!([{"path": "gains.kc2", "range": {"low": 1, "high": 2}}]),
-        };
-        let err = expansion(json!({"base": base(), "sampling": sampling, "axes": axes}))
-            .unwrap_err()
-            .to_string();
-        // 3 + one per axis + the summary's 157 of 4 followers.
-        let (cells, columns) = match sampling["kind"] == "grid" {
-            true => ("10000000", 162),
-            false => ("100000000", 161),
-        };
+    let limit = |err: String, cells: &str, columns: usize| {
         assert!(
             err.contains(&format!(
                 "sweep spec field `axes`: the table of {cells} cells × {columns} columns"
             )) && err.contains("more than the limit of 20000000 values"),
             "{err}"
         );
-    }
+    };
+    let grid = expansion(json!({"base": base(), "axes": [
+        {"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10000}},
+        {"path": "gains.kc1", "range": {"low": 1, "high": 2, "count": 1000}}]}))
+    .unwrap();
+    // 3 + one per axis + the summary's 157 of 4 followers.
+    limit(
+        grid.check_table(grid.len()).unwrap_err().to_string(),
+        "10000000",
+        162,
+    );
+    assert!(grid.check_table(64).is_ok());
+    let hypercube = expansion(json!({"base": base(),
+        "sampling": {"kind": "latin_hypercube", "cells": 100_000_000},
+        "axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2}}]}));
+    limit(hypercube.unwrap_err().to_string(), "100000000", 161);
     let e = expansion(json!({"base": base(), "axes": [
         {"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 100000}}]}))
     .unwrap();
     assert_eq!(e.len(), 100_000);
     assert_eq!(e.columns().len(), 161);
+    assert!(e.check_table(e.len()).is_ok());
 }

@@ -91,6 +91,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
 }
 
 fn run_in_pool(args: &Args, expansion: &Expansion) -> Result<(), CliError> {
+    expansion.check_table(expansion.len())?;
     expansion.check_all()?;
     let bar = progress(expansion.len());
     let result = match &args.out {

@@ -143,7 +143,10 @@ impl Expansion {
             .map_err(|e| SweepError::Internal(format!("the base scenario: {e}")))?;
         let (axes, cells) = spec.check(&base_json["graph"])?;
         let columns = columns(&axes, &base_json);
-        check_table_size(cells, columns.len())?;
+        if matches!(spec.sampling, Sampling::LatinHypercube { .. }) {
+            // Its strata (cells × axes) are allocated here: bounded as a whole table.
+            check_table_size(cells, columns.len())?;
+        }
         let strata = match spec.sampling {
             Sampling::LatinHypercube { .. } => (0..axes.len())
                 .map(|a| permutation(spec.seed, a, cells))
@@ -160,6 +163,17 @@ impl Expansion {
             by_graph: Mutex::new(HashMap::new()),
             columns,
         })
+    }
+
+    /// Checks that a table of `cells` of this sweep's rows fits in memory (cells × columns ≤
+    /// [`MAX_TABLE_VALUES`]): for a runner that holds them whole, before any cell is checked
+    /// or run. `elsync sweep` and `elsync.sweep` hold the whole sweep; a Dask worker holds
+    /// only its chunk, so a sweep too large for one machine's table still runs in chunks.
+    ///
+    /// # Errors
+    /// [`SweepError::Spec`] naming both sizes and the limit.
+    pub fn check_table(&self, cells: usize) -> Result<(), SweepError> {
+        check_table_size(cells, self.columns.len())
     }
 
     /// The checked axes, in the spec's order.
@@ -458,8 +472,8 @@ impl Expansion {
     }
 }
 
-/// The whole table is held in memory (and written as CSV and `.npz` from it): its cells ×
-/// columns must not exceed [`MAX_TABLE_VALUES`], refused before any cell is expanded.
+/// A table held in memory (and written as CSV and `.npz` from it): its cells × columns must
+/// not exceed [`MAX_TABLE_VALUES`].
 fn check_table_size(cells: usize, columns: usize) -> Result<(), SweepError> {
     let values = cells as f64 * columns as f64;
     if values <= MAX_TABLE_VALUES {
