@@ -19,7 +19,7 @@
 //! appears later (the paper's loop once the sliding variables reach their boundary layer) is
 //! judged by its start.
 
-use super::jacobian::{Pattern, SparseJacobian};
+use super::jacobian::SparseJacobian;
 use super::ode::{IntegrateError, Stats, Tolerances};
 use super::{dop853, dopri5, sparse_bdf};
 
@@ -111,7 +111,7 @@ fn spectral_radius<S: SparseJacobian>(sys: &mut S, t: f64, y: &[f64]) -> f64 {
     let mut next = vec![0.0; y.len()];
     for _ in 0..POWER_STEPS {
         let before = norm(&v);
-        multiply(&pattern, &values, &v, &mut next);
+        pattern.multiply(&values, &v, &mut next);
         let after = norm(&next);
         if !(after > 0.0 && after.is_finite()) {
             return if after == 0.0 { 0.0 } else { f64::INFINITY };
@@ -122,18 +122,6 @@ fn spectral_radius<S: SparseJacobian>(sys: &mut S, t: f64, y: &[f64]) -> f64 {
         }
     }
     (log_growth / POWER_STEPS as f64).exp()
-}
-
-/// out ← J v for J given by `pattern` and `values`.
-fn multiply(pattern: &Pattern, values: &[f64], v: &[f64], out: &mut [f64]) {
-    for (r, o) in out.iter_mut().enumerate() {
-        let range = pattern.row_starts[r]..pattern.row_starts[r + 1];
-        *o = pattern.columns[range.clone()]
-            .iter()
-            .zip(&values[range])
-            .map(|(&c, a)| a * v[c])
-            .sum();
-    }
 }
 
 fn norm(v: &[f64]) -> f64 {

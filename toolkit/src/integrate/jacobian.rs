@@ -14,6 +14,20 @@ pub struct Pattern {
     pub columns: Vec<usize>,
 }
 
+impl Pattern {
+    /// out ← J v for the J whose entries in this pattern are `values`.
+    pub fn multiply(&self, values: &[f64], v: &[f64], out: &mut [f64]) {
+        for (r, o) in out.iter_mut().enumerate() {
+            let range = self.row_starts[r]..self.row_starts[r + 1];
+            *o = self.columns[range.clone()]
+                .iter()
+                .zip(&values[range])
+                .map(|(&c, a)| a * v[c])
+                .sum();
+        }
+    }
+}
+
 /// An ODE whose Jacobian's sparsity is known and whose Jacobian can be evaluated.
 pub trait SparseJacobian: OdeSystem {
     /// Every entry of ∂f/∂y that can be nonzero at some (t, y).

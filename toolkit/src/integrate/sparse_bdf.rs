@@ -138,16 +138,7 @@ impl<S: SparseJacobian> NonLinearOpJacobian for Rhs<'_, '_, S> {
         self.0.evaluate_jacobian(t, x);
         let values = self.0.values.borrow();
         let p = &self.0.pattern;
-        y.for_each_batch_host([v], |jv, [v], _| {
-            for (r, out) in jv.iter_mut().enumerate() {
-                let range = p.row_starts[r]..p.row_starts[r + 1];
-                *out = p.columns[range.clone()]
-                    .iter()
-                    .zip(&values[range])
-                    .map(|(&c, a)| a * v[c])
-                    .sum();
-            }
-        });
+        y.for_each_batch_host([v], |jv, [v], _| p.multiply(&values, v, jv));
     }
 
     fn jacobian_inplace(&self, x: &Vec64, t: f64, y: &mut Mat) {
