@@ -1,5 +1,7 @@
 """reports/bench/results.md and ratios.svg from the data of run.py."""
 
+import json
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -44,10 +46,8 @@ def _c_peer(sim):
     return next((k, v) for k, v in sim.items() if "cflags" in v)
 
 
-def rows(data):
-    """(comparison, peer, peer s, elsync, elsync s, target ratio)."""
-    sim = data["simulation"]["paper"]
-    target_error = data["target_error"]
+def _ladder_rows(sim, target_error, where=""):
+    """The best-vs-best rows of one scenario's ladder (and the tuned rows where it has them)."""
     own_best = {
         "best vs best": _best(sim, "elsync", target_error),
         "best vs elsync's hand-over tuned to this scenario": _best(
@@ -55,13 +55,26 @@ def rows(data):
         ),
     }
     out = []
-    for prefix, target in (("scipy", 200), ("CasADi", 10)):
-        pn, p = _best(sim, prefix, target_error)
+    for prefix, target in (("scipy", 500), ("CasADi", 10)):
+        peer = _best(sim, prefix, target_error)
+        if peer is None:  # no method of this peer reached the target (listed in the section)
+            continue
+        pn, p = peer
         for how, own in own_best.items():
             if own is not None:
                 en, el = own
-                comparison = f"closed loop to error ≤ {_tol(target_error)}, {how}"
+                comparison = f"closed loop{where} to error ≤ {_tol(target_error)}, {how}"
                 out.append((comparison, pn, p["median_s"], en, el["median_s"], target))
+    return out
+
+
+def rows(data):
+    """(comparison, peer, peer s, elsync, elsync s, target ratio)."""
+    sim = data["simulation"]["paper"]
+    target_error = data["target_error"]
+    out = _ladder_rows(sim, target_error)
+    for name, case in data.get("variants", {}).get("cases", {}).items():
+        out += _ladder_rows(case["paper"], target_error, f" ({name})")
     own = sim[OWN_RK4]
     for peer in _rk4_peers(sim):
         out.append(
@@ -166,6 +179,66 @@ def _optimal_p(op):
     return lines
 
 
+def _methods_table(cases):
+    """The table of one scenario's methods and its tolerance search."""
+    lines = []
+    for k, v in cases.items():
+        tol = "fixed step" if v["tolerance"] is None else _tol(v["tolerance"])
+        lines.append(
+            f"| {k} | {tol} | {v['error']:.2e} | {v['rhs_evaluations']} | "
+            f"{1e6 * v['median_s'] / v['rhs_evaluations']:.3g} | "
+            f"{v['median_s']:.4g} | {v['peak_rss_mib']:.0f} |"
+        )
+    lines += ["", "Tolerance search (rtol = atol → error):", ""]
+    for k, v in cases.items():
+        if v["tolerance"] is not None:
+            tried = ", ".join(f"{_tol(float(t))} → {e:.2e}" for t, e in v["ladder_tried"].items())
+            lines.append(f"- {k}: {tried}")
+    return lines
+
+
+def _variants(section):
+    """The paper's scenario with other initial conditions and robots, same rule."""
+    lines = [
+        "",
+        "## Closed loop, other cases of the paper's loop (same graph, gains, leader, 20 s)",
+        "",
+        *_measured(section),
+        "The same tolerance rule and error as above, each against its own reference (elsync "
+        "DoPri5 1e-13, checked against scipy DOP853 at 1e-13, or at its tightest 2.3e-14 where "
+        "1e-13 does not agree to 1e-9); elsync's untuned methods and each "
+        "peer family's fastest on the paper's scenario.",
+    ]
+    for name, case in section["cases"].items():
+        lines += [
+            "",
+            f"### {name}: `{json.dumps(case['change'])}` (reference and scipy DOP853 "
+            f"{_tol(case['reference_check_tolerance'])} agree to "
+            f"{case['reference_agreement']:.1e})",
+            "",
+            "| method | tolerance | error | RHS evaluations | µs per RHS evaluation | median (s) |"
+            " peak RSS (MiB) |",
+            "|---|---|---|---|---|---|---|",
+            *_methods_table(case["paper"]),
+        ]
+        for k, tried in case["unreached"].items():
+            errors = ", ".join(f"{_tol(float(t))} → {e:.2e}" for t, e in tried.items())
+            lines.append(f"- {k}: **never reached the target on the ladder**: {errors}")
+    return lines
+
+
+def _measured(section):
+    """The date and load line of a section that records them (none for older data)."""
+    if "date" not in section:
+        return []
+    before, after = section["load_average_1min"]
+    return [
+        f"Measured {section['date']}, 1-min load average {before:.1f} at the start of this "
+        f"section, {after:.1f} at its end.",
+        "",
+    ]
+
+
 def write(data, out):
     table = rows(data)
     sim = data["simulation"]
@@ -176,7 +249,8 @@ def write(data, out):
         f"Machine: {data['cpus']} CPUs, {data['machine']['release']}; medians of "
         f"{data['rounds']} interleaved runs, each its own process; total {data['wall_s']:.0f} s; "
         f"1-min load average {data['load_average_1min'][0]:.1f} at start, "
-        f"{data['load_average_1min'][1]:.1f} at end (the machine is shared).",
+        f"{data['load_average_1min'][1]:.1f} at end (the machine is shared); a section run "
+        "alone since then states its own date and load.",
         "",
         "| comparison | peer | peer time (s) | elsync | elsync time (s) | ratio peer/elsync"
         " | target | met |",
@@ -191,6 +265,7 @@ def write(data, out):
         "",
         "## Closed loop, paper's scenario (4 followers, 20 s, tanh ε = 0.01)",
         "",
+        *_measured(sim),
         f"Error = max over the final ODE state of |y − y_ref| at t = 20 s; reference elsync "
         f"DoPri5 1e-13, agreeing with scipy DOP853 1e-13 to {sim['reference_agreement']:.1e}. "
         "Tolerance: the same rule for every adaptive method, elsync's and the peers': rtol = "
@@ -198,7 +273,7 @@ def write(data, out):
         "searched coarse to fine: the decades 1e-7, 1e-8, … in turn down to the first, d, whose "
         f"error is ≤ {_tol(data['target_error'])}; then 5d and 2d, looser first; the first of 5d, "
         "2d, d reaching the target is timed. The best-vs-best rows take the fastest elsync "
-        "method without a scenario-specific setting (DoPri5 or BDF) against each peer's "
+        "method without a scenario-specific setting (DoPri5, BDF or auto) against each peer's "
         "fastest, all at their chosen tolerances; the rows marked 'hand-over tuned' take "
         "elsync's DOP853→BDF, whose hand-over time (DOP853 until then, BDF after) was picked "
         "by looking at this scenario's transient (about 1 s), so it is shown apart.",
@@ -207,18 +282,7 @@ def write(data, out):
         " peak RSS (MiB) |",
         "|---|---|---|---|---|---|---|",
     ]
-    for k, v in sim["paper"].items():
-        tol = "fixed step" if v["tolerance"] is None else _tol(v["tolerance"])
-        lines.append(
-            f"| {k} | {tol} | {v['error']:.2e} | {v['rhs_evaluations']} | "
-            f"{1e6 * v['median_s'] / v['rhs_evaluations']:.3g} | "
-            f"{v['median_s']:.4g} | {v['peak_rss_mib']:.0f} |"
-        )
-    lines += ["", "Tolerance search (rtol = atol → error):", ""]
-    for k, v in sim["paper"].items():
-        if v["tolerance"] is not None:
-            tried = ", ".join(f"{_tol(float(t))} → {e:.2e}" for t, e in v["ladder_tried"].items())
-            lines.append(f"- {k}: {tried}")
+    lines += _methods_table(sim["paper"])
     cn, c = _c_peer(sim["paper"])
     rk4_diffs = ", ".join(
         f"{k} {sim['paper'][k]['max_diff_from_elsync_rk4']:.1e}" for k in _rk4_peers(sim["paper"])
@@ -231,6 +295,8 @@ def write(data, out):
         "-march=native) into a temporary directory on every run. Final states against elsync's "
         f"RK4 dt = 1e-4 (run.py's RK4_AGREE: ≤ 1e-10): {rk4_diffs}.",
     ]
+    if "variants" in data:
+        lines += _variants(data["variants"])
     ring = sim["ring_10000"]
     gn = data["gains"]
     peer_rss = gn["n=100000"]["scipy.sparse iterative"]["peak_rss_mib"]

@@ -15,6 +15,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -85,6 +86,11 @@ def run_limited(cmd, limit_s, limit_mib):
     wall_s and peak_rss_mib (os.wait4) either way."""
     start = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=ENV, text=True)
+    # Drained by a thread: a child whose output outgrows the pipe would otherwise block on its
+    # write and be killed as too slow.
+    chunks = []
+    reader = threading.Thread(target=lambda: chunks.append(proc.stdout.read()))
+    reader.start()
     stopped_by = None
     # os.wait4 with WNOHANG both polls and reaps (Popen.poll would reap first and leave
     # wait4 without a child, and without the peak RSS).
@@ -100,7 +106,8 @@ def run_limited(cmd, limit_s, limit_mib):
         time.sleep(0.2)
     _, status, usage = waited
     proc.returncode = os.waitstatus_to_exitcode(status)
-    out = proc.stdout.read()
+    reader.join()
+    out = "".join(chunks)
     wall = time.perf_counter() - start
     base = {
         "wall_s": wall,
@@ -133,7 +140,8 @@ def match_accuracy(name, make, ref, log):
     """A tolerance of LADDER reaching TARGET, coarse to fine: the decades 1e-7, 1e-8, … in turn
     down to the first, d, whose error is ≤ TARGET; then 5d and 2d, looser first; the first of
     5d, 2d, d that reaches TARGET is taken (d alone if d = 1e-7). Returns the tolerance, its
-    run and every tolerance tried with its error."""
+    run and every tolerance tried with its error; (None, None, tried) if no tolerance of the
+    ladder reaches TARGET."""
     tried = {}
 
     def attempt(tol):
@@ -151,7 +159,8 @@ def match_accuracy(name, make, ref, log):
             if r is not None:
                 return looser, r, tried
         return LADDER[i], hit, tried
-    raise SystemExit(f"bench: {name} never reached error {TARGET} on {LADDER}")
+    log(f"  {name} never reached error {TARGET:g} on the ladder")
+    return None, None, tried
 
 
 def interleave(cases, log):
@@ -183,39 +192,82 @@ def ring_scenario(n, path):
         json.dump(s, f)
 
 
-def simulation(log, build):
-    """The closed loop; `build` is a scratch directory for the generated C peer."""
-    scen = WORK / "paper_scenario.json"
-    problem = WORK / "paper_problem.json"
+def resolve(scen, problem):
+    """Writes the resolved closed loop of `scen` for the Python peers to `problem`."""
     resolved = run([BENCH, "problem", scen])
     del resolved["peak_rss_mib"]  # a measurement of the dump, not part of the problem
     problem.write_text(json.dumps(resolved))
-    log("reference: elsync DoPri5 1e-13 vs scipy DOP853 1e-13")
+
+
+# scipy DOP853's tolerances for the check of the reference: 1e-13, then its tightest (scipy
+# raises rtol below 100 ε to 100 ε ≈ 2.2e-14) when 1e-13 does not agree to REF_AGREE.
+REF_CHECK_TOLS = (1e-13, 2.3e-14)
+
+
+def reference(scen, problem, log):
+    """The reference final state (elsync DoPri5 1e-13), checked against scipy DOP853 (at the
+    first of REF_CHECK_TOLS that agrees) to REF_AGREE; returns it, the agreement and the
+    tolerance of the check."""
     ref_run = run(elsync_sim(scen, {"kind": "dopri5", "rtol": 1e-13, "atol": 1e-13}))
     ref = np.array(ref_run["final_state"])
-    check = run(peer_sim(problem, "scipy-DOP853", 1e-13))
-    agree = error(check, ref)
-    log(f"  references agree to {agree:.2e}")
-    if agree > REF_AGREE:
-        raise SystemExit(f"bench: references disagree by {agree:.2e} > {REF_AGREE}")
+    for tol in REF_CHECK_TOLS:
+        agree = error(run(peer_sim(problem, "scipy-DOP853", tol)), ref)
+        log(f"reference: elsync DoPri5 1e-13 and scipy DOP853 {tol:g} agree to {agree:.2e}")
+        if agree <= REF_AGREE:
+            return ref, agree, tol
+    raise SystemExit(f"bench: references disagree by {agree:.2e} > {REF_AGREE}")
+
+
+def adaptive_methods(scen, problem):
+    """Every adaptive method of the ladder: name -> (tolerance -> command)."""
 
     def elsync_adaptive(kind, **extra):
         return lambda tol: elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol, **extra})
 
-    methods = {
+    return {
         "elsync DoPri5": elsync_adaptive("dopri5"),
         "elsync BDF": elsync_adaptive("bdf"),
+        "elsync auto": elsync_adaptive("auto"),
         TUNED: elsync_adaptive("dop853_bdf", switch_at=SWITCH_AT_S),
         "scipy RK45": lambda tol: peer_sim(problem, "scipy-RK45", tol),
         "scipy DOP853": lambda tol: peer_sim(problem, "scipy-DOP853", tol),
         "CasADi cvodes (BDF)": lambda tol: peer_sim(problem, "casadi-cvodes", tol),
         "CasADi cvodes (BDF, JIT gcc -O3)": lambda tol: peer_sim(problem, "casadi-cvodes-jit", tol),
     }
-    cases, extra = {}, {}
+
+
+def ladders(methods, ref, log):
+    """Each method's tolerance by match_accuracy: (cases for interleave, extra fields, the
+    ladders of the methods that never reached TARGET)."""
+    cases, extra, unreached = {}, {}, {}
     for name, make in methods.items():
         tol, first, tried = match_accuracy(name, make, ref, log)
+        if tol is None:
+            unreached[name] = tried
+            continue
         cases[name] = (make(tol), first)
         extra[name] = {"tolerance": tol, "ladder_tried": tried, "tuned": name == TUNED}
+    return cases, extra, unreached
+
+
+def finish(results, extra, ref):
+    """Errors against `ref` and the extra fields in each result; the final states dropped."""
+    for name, r in results.items():
+        r["error"] = error(r, ref)
+        r.update(extra[name])
+        del r["final_state"]
+
+
+def simulation(log, build):
+    """The closed loop; `build` is a scratch directory for the generated C peer."""
+    start, load_start = time.time(), os.getloadavg()[0]
+    scen = WORK / "paper_scenario.json"
+    problem = WORK / "paper_problem.json"
+    resolve(scen, problem)
+    ref, agree, _ = reference(scen, problem, log)
+    cases, extra, unreached = ladders(adaptive_methods(scen, problem), ref, log)
+    if unreached:
+        raise SystemExit(f"bench: {', '.join(unreached)} never reached {TARGET:g}")
     extra[TUNED]["switch_at_s"] = SWITCH_AT_S
     log("CasADi-generated C + C RK4 loop: generating and compiling")
     c_build = run([PY, PEERS / "casadi_c.py", problem, build])
@@ -233,10 +285,7 @@ def simulation(log, build):
     for name in ("CasADi RK4 dt=1e-4", C_RK4):
         check_rk4(name, results[name], results["elsync RK4 dt=1e-4"], log)
         extra[name]["max_diff_from_elsync_rk4"] = error(results[name], own)
-    for name, r in results.items():
-        r["error"] = error(r, ref)
-        r.update(extra[name])
-        del r["final_state"]
+    finish(results, extra, ref)
     ring = WORK / "ring_10000.json"
     ring_scenario(10_000, ring)
     log("10,000-follower ring, 1 s, RK4 dt=1e-3")
@@ -244,7 +293,86 @@ def simulation(log, build):
     del r["final_state"]
     r["agent_steps_per_s"] = 10_000 * 1000 / r["median_s"]
     log(f"  {r['median_s']:.3f} s, {r['peak_rss_mib']:.0f} MiB")
-    return {"reference_agreement": agree, "paper": results, "ring_10000": r}
+    return {
+        "reference_agreement": agree,
+        "paper": results,
+        "ring_10000": r,
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(start)),
+        "load_average_1min": [load_start, os.getloadavg()[0]],
+    }
+
+
+# The paper's scenario with two other initial conditions and with heterogeneous robots (so
+# that the closed loop's speed is not tuned to one case): name -> changes to the scenario.
+VARIANTS = {
+    "initial seed 2": {"initial": {"kind": "random_x", "scale": 3.0, "seed": 2}},
+    "initial seed 3, scale 1.5": {"initial": {"kind": "random_x", "scale": 1.5, "seed": 3}},
+    "heterogeneous robots": {
+        "robots": {
+            "2": {
+                "m1": 0.7,
+                "m2": 0.5,
+                "l1": 0.45,
+                "l2": 0.35,
+                "lc1": 0.22,
+                "lc2": 0.17,
+                "j1": 0.009,
+                "j2": 0.004,
+                "g": 9.8,
+            },
+            "3": {
+                "m1": 0.4,
+                "m2": 0.3,
+                "l1": 0.35,
+                "l2": 0.25,
+                "lc1": 0.18,
+                "lc2": 0.12,
+                "j1": 0.005,
+                "j2": 0.002,
+                "g": 9.8,
+            },
+        }
+    },
+}
+# The methods run on the variants: elsync's untuned ones and each peer family's fastest on
+# the paper's scenario.
+VARIANT_METHODS = [
+    "elsync DoPri5",
+    "elsync BDF",
+    "elsync auto",
+    "scipy DOP853",
+    "CasADi cvodes (BDF, JIT gcc -O3)",
+]
+
+
+def variants(log):
+    """The ladder of VARIANT_METHODS on each of VARIANTS."""
+    start, load_start = time.time(), os.getloadavg()[0]
+    base = json.loads((WORK / "paper_scenario.json").read_text())
+    out = {}
+    for k, (name, change) in enumerate(VARIANTS.items()):
+        log(f"variant: {name}")
+        scen, problem = WORK / f"variant_{k}.json", WORK / f"variant_{k}_problem.json"
+        scen.write_text(json.dumps(base | change))  # a change replaces whole top-level keys
+        resolve(scen, problem)
+        ref, agree, check_tol = reference(scen, problem, log)
+        every = adaptive_methods(scen, problem)
+        methods = {m: every[m] for m in VARIANT_METHODS}
+        cases, extra, unreached = ladders(methods, ref, log)
+        results = interleave(cases, log)
+        finish(results, extra, ref)
+        out[name] = {
+            "change": change,
+            "reference_agreement": agree,
+            "reference_check_tolerance": check_tol,
+            "paper": results,
+            "unreached": unreached,
+        }
+    return {
+        "cases": out,
+        "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(start)),
+        "load_average_1min": [load_start, os.getloadavg()[0]],
+    }
 
 
 C_RK4 = "CasADi-generated C + C RK4 loop dt=1e-4"
@@ -384,7 +512,7 @@ def check_gains(key, cases):
                 raise SystemExit(f"bench: {key} {name} {q} = {v} but elsync {ref[q]}")
 
 
-SECTIONS = ("simulation", "gains", "sdp_200", "optimal_p")
+SECTIONS = ("simulation", "variants", "gains", "sdp_200", "optimal_p")
 
 
 def arguments():
@@ -428,6 +556,8 @@ def main():
     if "simulation" in sections:
         with tempfile.TemporaryDirectory(prefix="elsync-bench-") as build:
             data["simulation"] = simulation(log, Path(build))
+    if "variants" in sections:
+        data["variants"] = variants(log)
     if "gains" in sections:
         data["gains"] = gains(log)
     if "sdp_200" in sections:

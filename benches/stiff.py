@@ -1,15 +1,20 @@
-"""The sparse stiff integrator's rows of issue 13 (item 4, without the analytic Jacobian):
-directed rings of 100, 1,000 and 10,000 followers over 20 s at rtol = atol = 1e-6 with
-`bdf_sparse`, and the paper's scenario to final-state error <= 1e-8 with `bdf_sparse` and
-`auto`, set beside the committed rows of reports/bench/results.json. Started by
-`scripts/bench stiff`; writes reports/bench/stiff.md and stiff.json. Every run is its own
-process; wall (inside the process, integration only) and the process's CPU time (user + sys)
-and peak RSS from os.wait4."""
+"""The stiff integrator's ring rows of issue 13 (item 4): directed rings of 100, 1,000 and
+10,000 followers over 20 s at rtol = atol = 1e-6 with `auto` and `bdf_sparse`, at gains the
+theorem admits for the ring. The paper's scenario ladder (elsync's methods, `auto` among them,
+against CasADi cvodes and scipy) is `scripts/bench simulation` (reports/bench/results.md).
+Started by `scripts/bench stiff`; writes reports/bench/stiff.md and stiff.json. Every run is
+its own process, stopped beyond LIMIT_S of wall time; integration wall time (inside the
+process), the process's CPU time (user + sys) and peak RSS from os.wait4.
+
+Gains: the paper's, except k_c2 = 1.05 × the bound of eq. (eq_r2_them) for the ring at the
+paper's κ with Lemma 2's P (`elsync gains --json`, p[0].kc2_bound), rounded up. With the
+paper's k_c2 = 6 (below the bound for every ring here: 1,853 at 100 followers) the 1,000-ring
+is not a converging loop to time: its states grow along the ring (max |y| ≈ 4e3 at t ≈ 12 s)."""
 
 import json
+import math
 import os
 import subprocess
-import sys
 import time
 
 import numpy as np
@@ -18,147 +23,165 @@ import run as bench
 RINGS = [100, 1_000, 10_000]
 RING_TOL = 1e-6
 RING_HORIZON = 20.0
+KC2_FACTOR = 1.05
+METHODS = {100: ["auto", "bdf_sparse"], 1_000: ["auto", "bdf_sparse"], 10_000: ["auto"]}
+# The peer on the same networks (CasADi's cvodes, BDF, SX virtual machine: its JIT compile of a
+# 1,000-follower expression is not a fair part of a run), up to the size where it stops.
+PEER = "casadi-cvodes"
+PEER_RINGS = [100, 1_000]
+LIMIT_S = 300.0
+LIMIT_MIB = 4096.0
 FLAT_WITHIN = 2.0  # target: cost per follower flat within 2x from 100 to 10,000
 RING_10000_WALL_S = 20.0
 RING_10000_RSS_MIB = 1024.0
+ELSYNC = bench.BENCH.parent.parent / "elsync"
 
 
-def run_timed(cmd):
-    """(parsed JSON stdout, process wall s, CPU s, peak RSS MiB) of one process."""
-    start = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, env=bench.ENV, text=True)
-    out = proc.stdout.read()
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - start
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"stiff: {' '.join(map(str, cmd))} failed")
-    r = json.loads(out)
-    r.update(
-        process_wall_s=wall,
-        cpu_s=usage.ru_utime + usage.ru_stime,
-        peak_rss_mib=usage.ru_maxrss / 1024,
-    )
-    return r
+def kc2_bound(path, kappa):
+    graph = path.with_name(path.stem + "_graph.json")
+    graph.write_text(json.dumps(json.loads(path.read_text())["graph"]))
+    cmd = [ELSYNC, "gains", "--graph", graph, "--kappa", repr(kappa), "--p", "lemma2", "--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    bound = json.loads(out)["p"][0]["kc2_bound"]
+    if bound is None:
+        raise SystemExit(f"stiff: no k_c2 bound for {graph} (Q not positive definite)")
+    return bound
 
 
-def ring(n, path):
+def ring(n):
+    """The ring scenario of n followers over RING_HORIZON with the admitted k_c2."""
+    path = bench.WORK / f"ring_{n}_20s.json"
     bench.ring_scenario(n, path)
     s = json.loads(path.read_text())
+    bound = kc2_bound(path, s["gains"]["kappa"])
     s["horizon"] = RING_HORIZON
+    s["gains"]["kc2"] = float(math.ceil(KC2_FACTOR * bound))
+    s["output"]["csv_interval"] = RING_HORIZON
+    # The scenario's own integrator is checked when it is read (the bench passes its own).
+    integ = {"kind": "auto", "rtol": RING_TOL, "atol": RING_TOL}
+    s["mode"] = {"kind": "continuous", "integrator": integ}
     path.write_text(json.dumps(s))
+    return path, bound, s["gains"]["kc2"]
+
+
+def peer(path, n, answer, log):
+    """The peer on the ring of `path`, its final state against elsync's `answer`."""
+    problem = path.with_name(path.stem + "_problem.json")
+    bench.resolve(path, problem)
+    r = bench.run_limited(bench.peer_sim(problem, PEER, RING_TOL), LIMIT_S, LIMIT_MIB)
+    if r["finished"]:
+        r["max_diff_from_elsync"] = bench.error(r, answer)
+        del r["final_state"]
+        log(f"ring {n} {PEER}: {r['median_s']:.3f} s, differs by {r['max_diff_from_elsync']:.1e}")
+    return r
 
 
 def rings(log):
     rows = {}
     for n in RINGS:
-        path = bench.WORK / f"ring_{n}_20s.json"
-        ring(n, path)
-        integ = {"kind": "bdf_sparse", "rtol": RING_TOL, "atol": RING_TOL}
-        r = run_timed(bench.elsync_sim(path, integ))
-        del r["final_state"]
-        r["per_follower_us"] = r["median_s"] / n * 1e6
-        r["cpu_per_follower_ms"] = r["cpu_s"] / n * 1e3
-        rows[n] = r
-        log(
-            f"ring {n}: {r['median_s']:.3f} s integration, {r['process_wall_s']:.3f} s process,"
-            f" CPU {r['cpu_s']:.3f} s, {r['peak_rss_mib']:.0f} MiB, {r['steps']} steps,"
-            f" {r['rhs_evaluations']} evaluations, {r['per_follower_us']:.1f} us/follower"
-        )
+        path, bound, kc2 = ring(n)
+        answer = None
+        for kind in METHODS[n]:
+            integ = {"kind": kind, "rtol": RING_TOL, "atol": RING_TOL}
+            r = bench.run_limited(bench.elsync_sim(path, integ), LIMIT_S, LIMIT_MIB)
+            if r["finished"] and kind == "auto":
+                answer = np.array(r["final_state"])
+            r.pop("final_state", None)
+            r.update(followers=n, kind=kind, kc2_bound=bound, kc2=kc2)
+            rows[f"{n} {kind}"] = r
+            if r["finished"]:
+                log(
+                    f"ring {n} {kind}: {r['median_s']:.3f} s integration, CPU {r['cpu_s']:.3f}"
+                    f" s, {r['peak_rss_mib']:.0f} MiB, {r['steps']} steps,"
+                    f" {r['rhs_evaluations']} evaluations, {r['factorisations']} factorisations"
+                )
+            else:
+                log(f"ring {n} {kind}: stopped ({r['stopped_by']}), CPU {r['cpu_s']:.1f} s")
+        if n in PEER_RINGS and answer is not None:
+            r = peer(path, n, answer, log)
+            r.update(followers=n, kind=PEER, kc2_bound=bound, kc2=kc2)
+            rows[f"{n} {PEER}"] = r
     return rows
-
-
-def paper(log):
-    scen = bench.WORK / "paper_scenario.json"
-    scen.write_text((bench.ROOT / "examples/paper_scenario.json").read_text())
-    ref = np.array(
-        bench.run(bench.elsync_sim(scen, {"kind": "dopri5", "rtol": 1e-13, "atol": 1e-13}))[
-            "final_state"
-        ]
-    )
-    out = {}
-    for kind in ["bdf_sparse", "auto", "bdf"]:
-
-        def make(tol, kind=kind):
-            return bench.elsync_sim(scen, {"kind": kind, "rtol": tol, "atol": tol})
-
-        tol, _, tried = bench.match_accuracy(f"elsync {kind}", make, ref, log)
-        runs = [run_timed(make(tol)) for _ in range(bench.ROUNDS)]
-        r = runs[-1]
-        r["error"] = bench.error(r, ref)
-        del r["final_state"]
-        r["median_s"] = float(np.median([x["median_s"] for x in runs]))
-        r["cpu_s"] = float(np.median([x["cpu_s"] for x in runs]))
-        r.update(tolerance=tol, ladder_tried=tried)
-        out[kind] = r
-        log(f"paper {kind}: tol {tol:g}, error {r['error']:.2e}, median {r['median_s']:.4f} s")
-    return out
-
-
-def committed():
-    """The committed rows of reports/bench/results.json this is set beside."""
-    data = json.loads((bench.OUT / "results.json").read_text())
-    p = data["simulation"]["paper"]
-    keep = ["elsync BDF", "elsync DOP853→BDF", "CasADi cvodes (BDF, JIT gcc -O3)", "scipy DOP853"]
-    return {k: {f: p[k][f] for f in ("median_s", "tolerance", "error")} for k in keep}
 
 
 def write(data):
     (bench.OUT / "stiff.json").write_text(json.dumps(data, indent=1, default=str))
     rows = data["rings"]
-    small, big = rows[RINGS[0]], rows[RINGS[-1]]
-    flat = max(r["per_follower_us"] for r in rows.values()) / min(
-        r["per_follower_us"] for r in rows.values()
-    )
 
     def yes(ok):
         return "yes" if ok else "**no**"
 
     lines = [
-        "# Sparse stiff integrator (issue 13): rings and the paper's scenario",
+        "# Stiff integrator (issue 13): directed rings",
         "",
         "Written by `scripts/bench stiff` (`benches/stiff.py`; do not edit by hand). Raw data: "
         f"`stiff.json`. Date {data['date']}; 1-min load average {data['load'][0]:.1f} at start, "
-        f"{data['load'][1]:.1f} at end, on {os.cpu_count()} CPUs shared with other jobs: wall "
-        "times are inflated by the load, CPU time (user + sys of the process) is the steadier "
-        "figure. Jacobian values: the emitted analytic closed-loop Jacobian (sim::jacobian).",
+        f"{data['load'][1]:.1f} at end, on {os.cpu_count()} CPUs shared with other jobs; CPU "
+        "time (user + sys of the process) is the steadier figure. Ring: leader → 1, i → i + 1, "
+        f"n → 1, {RING_HORIZON:g} s, rtol = atol = {RING_TOL:g}, the paper's gains and initial "
+        f"state rule with k_c2 = ⌈{KC2_FACTOR:g} × bound⌉ (the bound of eq. (eq_r2_them) for the "
+        "ring, Lemma 2's P). Each run stopped beyond "
+        f"{LIMIT_S:g} s of wall time. The paper's scenario (`auto` against CasADi cvodes and "
+        "scipy) is in `results.md`.",
         "",
-        f"## Directed ring, 20 s, `bdf_sparse` at rtol = atol = {RING_TOL:g}",
-        "",
-        "| followers | states | integration wall (s) | process wall (s) | CPU (s) | peak RSS (MiB)"
-        " | steps | RHS evaluations (w/o Jacobians) | wall per follower (µs) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| followers | states | k_c2 bound | k_c2 | method | integration wall (s) | CPU (s) | "
+        "peak RSS (MiB) | steps | RHS evaluations | factorisations | CPU per follower (ms) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for n, r in rows.items():
-        lines.append(
-            f"| {n} | {9 * n + 1} | {r['median_s']:.3f} | {r['process_wall_s']:.3f} | "
-            f"{r['cpu_s']:.3f} | {r['peak_rss_mib']:.0f} | {r['steps']} | "
-            f"{r['rhs_evaluations']} | {r['per_follower_us']:.1f} |"
-        )
+    for r in rows.values():
+        n = r["followers"]
+        head = f"| {n} | {9 * n + 1} | {r['kc2_bound']:.0f} | {r['kc2']:.0f} | `{r['kind']}` |"
+        if r["finished"]:
+            lines.append(
+                f"{head} {r['median_s']:.2f} | {r['cpu_s']:.2f} | {r['peak_rss_mib']:.0f} | "
+                f"{r.get('steps', '')} | {r['rhs_evaluations']} | {r.get('factorisations', '')} | "
+                f"{1e3 * r['cpu_s'] / n:.2f} |"
+            )
+        else:
+            lines.append(
+                f"{head} stopped ({r['stopped_by']}) | {r['cpu_s']:.1f} | "
+                f"{r['peak_rss_mib']:.0f} | | | | |"
+            )
+    auto = {r["followers"]: r for r in rows.values() if r["kind"] == "auto"}
+    big = auto[RINGS[-1]]
+    done = {n: r for n, r in auto.items() if r["finished"]}
+    per = {n: r["cpu_s"] / n for n, r in done.items()}
+    flat = max(per.values()) / min(per.values()) if per else float("nan")
+    # Flat "from 100 to 10,000" needs both ends measured.
+    flat_met = RINGS[0] in done and RINGS[-1] in done and flat <= FLAT_WITHIN
+    steps = {n: r["steps"] for n, r in done.items()}
+    met = big["finished"] and big["median_s"] <= RING_10000_WALL_S
+    met = met and big["peak_rss_mib"] <= RING_10000_RSS_MIB
     lines += [
         "",
-        f"- 10,000 followers ≤ {RING_10000_WALL_S:g} s: {yes(big['median_s'] <= RING_10000_WALL_S)}"
-        f" ({big['median_s']:.2f} s wall, {big['cpu_s']:.2f} s CPU);"
-        f" ≤ 1 GiB: {yes(big['peak_rss_mib'] <= RING_10000_RSS_MIB)}"
-        f" ({big['peak_rss_mib']:.0f} MiB).",
-        f"- cost per follower flat within {FLAT_WITHIN:g}× from {RINGS[0]} to {RINGS[-1]}: "
-        f"{yes(flat <= FLAT_WITHIN)} (max/min {flat:.2f}; {small['per_follower_us']:.1f} → "
-        f"{big['per_follower_us']:.1f} µs).",
-        "",
-        "## Paper's scenario to final-state error ≤ 1e-8 (same rule and reference as results.md)",
-        "",
-        "| method | tolerance | error | RHS evaluations (w/o Jacobians) | median wall (s) "
-        "| CPU (s) |",
-        "|---|---|---|---|---|---|",
+        f"- 10,000 followers ≤ {RING_10000_WALL_S:g} s and ≤ 1 GiB: "
+        + (
+            f"{yes(met)} ({big['median_s']:.2f} s, {big['peak_rss_mib']:.0f} MiB)."
+            if big["finished"]
+            else f"**no** (not finished in {LIMIT_S:g} s; {big['peak_rss_mib']:.0f} MiB)."
+        ),
+        f"- CPU per follower flat within {FLAT_WITHIN:g}× over the finished `auto` runs "
+        f"({', '.join(map(str, done))} followers): {yes(flat_met)} (max/min "
+        f"{flat:.2f}); steps {', '.join(f'{steps[n]} at {n}' for n in done)}.",
     ]
-    for k, r in data["paper"].items():
-        lines.append(
-            f"| elsync {k} | {r['tolerance']:g} | {r['error']:.2e} | {r['rhs_evaluations']} | "
-            f"{r['median_s']:.4f} | {r['cpu_s']:.3f} |"
+    peers = [r for r in rows.values() if r["kind"] == PEER]
+    lines += [
+        f"- The peer, `{PEER}` (CasADi's cvodes: BDF with CasADi's default linear solver, "
+        "its SX virtual machine; its process CPU includes building the expression) at the same "
+        "tolerance: "
+        + "; ".join(
+            f"{r['followers']} followers "
+            + (
+                f"{r['median_s']:.2f} s, final state within {r['max_diff_from_elsync']:.1e} of "
+                "elsync `auto`'s"
+                if r["finished"]
+                else f"stopped ({r['stopped_by']})"
+            )
+            for r in peers
         )
-    lines += ["", "Committed rows of `results.md` (quiet machine) for comparison:", ""]
-    lines += ["| method | tolerance | error | median wall (s) |", "|---|---|---|---|"]
-    for k, r in data["committed"].items():
-        lines.append(f"| {k} | {r['tolerance']} | {r['error']:.2e} | {r['median_s']:.4f} |")
+        + f"; not run at {RINGS[-1]} followers (beyond the size where it stops or elsync "
+        "does not finish).",
+    ]
     (bench.OUT / "stiff.md").write_text("\n".join(lines) + "\n")
 
 
@@ -166,22 +189,10 @@ def main():
     bench.WORK.mkdir(parents=True, exist_ok=True)
     load = [os.getloadavg()[0]]
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-
-    def log(s):
-        print(s, flush=True)
-
-    which = sys.argv[1:] or ["rings", "paper"]
-    data = {"date": date, "rings": {}, "paper": {}, "committed": committed()}
-    if "rings" in which:
-        data["rings"] = rings(log)
-    if "paper" in which:
-        data["paper"] = paper(log)
+    data = {"date": date, "rings": rings(lambda s: print(s, flush=True))}
     load.append(os.getloadavg()[0])
     data["load"] = load
-    if data["rings"] and data["paper"]:
-        write(data)
-    else:
-        print(json.dumps(data, indent=1, default=str))
+    write(data)
 
 
 if __name__ == "__main__":

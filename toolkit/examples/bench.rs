@@ -122,6 +122,8 @@ fn sim(scenario: &Scenario, integrator: Integrator, reps: usize) -> Value {
     json!({
         "median_s": median(times.clone()), "times_s": times,
         "rhs_evaluations": stats.rhs_evaluations, "steps": stats.steps,
+        "jacobian_evaluations": stats.jacobian_evaluations,
+        "factorisations": stats.factorisations,
         "final_state": y,
     })
 }

@@ -7,7 +7,7 @@ use elsync::integrate::auto::{self, Choice};
 use elsync::integrate::colouring::ColouredDifference;
 use elsync::integrate::implicit::{self, Method};
 use elsync::integrate::jacobian::{Pattern, SparseJacobian};
-use elsync::integrate::{dopri5, sparse_bdf, OdeSystem, Tolerances};
+use elsync::integrate::{dop853, dopri5, sparse_bdf, OdeSystem, Tolerances};
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run;
@@ -178,7 +178,154 @@ fn auto_picks_the_implicit_method_for_a_stiff_system() {
         .flat_map(|b| [1.0 / (lambda(b) - 1.0), 1.0])
         .collect();
     let d = auto::decide(&mut Pairs, 0.0, &slow, 10.0, &tol(1e-8));
-    assert_eq!(d.choice, Choice::SparseBdf, "{d:?}");
+    assert_eq!(d.choice, Choice::Implicit, "{d:?}");
+}
+
+/// `"auto"` on the pairs from y(0) = (1, 1, …) at rtol = atol = 1e-7: DOP853 starts (the
+/// fast modes are excited: ρh = 4.2 < 6.1 at t = 0), they decay within ≈ 0.5 s, DOP853's step
+/// then grows to its stability limit 6.1/10⁴ and the checks hand over to the BDF. So the BDF
+/// ran (it factorised), the run needs under a tenth of DOP853's evaluations (measured 1,543
+/// against 187,855), and its final error against the exact solution is below atol = 1e-7
+/// (measured 1.6e-8; the state is ≈ 4.5e-5 at t = 10, so atol is what the tolerance
+/// controls there).
+#[test]
+fn auto_hands_over_to_the_bdf_once_the_explicit_steps_are_held_by_stability() {
+    let t1 = 10.0;
+    let start = auto::decide(&mut Pairs, 0.0, &[1.0; 2 * PAIRS], t1, &tol(1e-7));
+    assert_eq!(start.choice, Choice::Dop853, "{start:?}");
+    let run = |explicit_only: bool| {
+        let mut y = vec![1.0; 2 * PAIRS];
+        let mut times = Vec::new();
+        let record = |_: &mut Pairs, t: f64, _: &[f64]| {
+            times.push(t);
+            Ok::<(), ()>(())
+        };
+        let stats = if explicit_only {
+            dop853::integrate(&mut Pairs, &mut y, 0.0, t1, &tol(1e-7), record)
+        } else {
+            auto::integrate(&mut Pairs, &mut y, 0.0, t1, &tol(1e-7), record)
+        }
+        .unwrap();
+        (stats, max_diff(&y, &pairs_exact(t1)), times)
+    };
+    let (explicit, _, _) = run(true);
+    let (stats, err, times) = run(false);
+    assert!(stats.factorisations > 0, "the BDF never ran: {stats:?}");
+    // after_step saw every accepted step of both phases once, in order, ending on t1.
+    assert_eq!(times.len(), stats.steps, "{stats:?}");
+    assert!(
+        times.windows(2).all(|w| w[0] < w[1]),
+        "times not increasing"
+    );
+    assert_eq!(times.last().copied(), Some(t1));
+    assert!(
+        stats.rhs_evaluations < explicit.rhs_evaluations / 10,
+        "auto {stats:?} against DOP853 {explicit:?}"
+    );
+    assert!(err <= 1e-7, "error {err:e}");
+}
+
+/// y₁' = y₂, y₂' = −y₁ (ρ = 1): DoPri5's steps at rtol = 1e-6 are ≈ 0.1, far inside its
+/// stability interval, so `"auto"` never hands over and is DoPri5 step for step: the same
+/// steps and the same final state, bit for bit, plus its checks' own work.
+#[test]
+fn auto_never_hands_over_a_loop_that_is_not_stiff() {
+    struct Oscillator;
+    impl OdeSystem for Oscillator {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+            dy.copy_from_slice(&[y[1], -y[0]]);
+        }
+    }
+    impl SparseJacobian for Oscillator {
+        fn pattern(&self) -> Pattern {
+            Pattern {
+                row_starts: vec![0, 1, 2],
+                columns: vec![1, 0],
+            }
+        }
+        fn jacobian(&mut self, _t: f64, _y: &[f64], values: &mut [f64]) {
+            values.copy_from_slice(&[1.0, -1.0]);
+        }
+    }
+    let ok = |_: &mut Oscillator, _: f64, _: &[f64]| Ok::<(), ()>(());
+    let (mut a, mut b) = (vec![1.0, 0.0], vec![1.0, 0.0]);
+    let by_auto = auto::integrate(&mut Oscillator, &mut a, 0.0, 50.0, &tol(1e-6), ok).unwrap();
+    let by_dopri5 = dopri5::integrate(&mut Oscillator, &mut b, 0.0, 50.0, &tol(1e-6), ok).unwrap();
+    assert!(by_auto.steps > 2 * auto::CHECK_STEPS, "{by_auto:?}");
+    assert_eq!(by_auto.factorisations, 0, "{by_auto:?}");
+    assert_eq!(
+        (by_auto.steps, by_auto.rejected),
+        (by_dopri5.steps, by_dopri5.rejected)
+    );
+    // auto's own work: the test at t₀ (2 evaluations, 1 Jacobian) and a Jacobian per check.
+    assert_eq!(by_auto.rhs_evaluations, by_dopri5.rhs_evaluations + 2);
+    assert_eq!(
+        by_auto.jacobian_evaluations,
+        1 + by_auto.steps / auto::CHECK_STEPS
+    );
+    assert_eq!(a, b);
+}
+
+/// Runs `s` with `"auto"` and with DoPri5 at rtol = 1e-6, atol = 1e-8 (the report's
+/// tolerances) and DoPri5 at 1e-12: auto hands over to the BDF (its run factorises), needs
+/// fewer evaluations than DoPri5, and its final state is as close to DoPri5 at 1e-12 as
+/// DoPri5's own at 1e-6, within 2× (the loop's neutral modes carry the global error of both).
+fn auto_as_accurate_as_dopri5_with_fewer_evaluations(s: &Scenario) {
+    let run_with = |integrator| {
+        let s = Scenario {
+            mode: Mode::Continuous { integrator },
+            ..s.clone()
+        };
+        let r = run::run_scenario(&s).unwrap();
+        (r.stats, r.final_state)
+    };
+    let loose = Tolerances {
+        rtol: 1e-6,
+        atol: 1e-8,
+        max_steps: 1_000_000,
+    };
+    let (_, reference) = run_with(Integrator::Dopri5(tol(1e-12)));
+    let (explicit, by_dopri5) = run_with(Integrator::Dopri5(loose));
+    let (stats, by_auto) = run_with(Integrator::Auto(loose));
+    assert!(stats.factorisations > 0, "no hand-over: {stats:?}");
+    assert!(
+        stats.rhs_evaluations < explicit.rhs_evaluations,
+        "auto {stats:?} against DoPri5 {explicit:?}"
+    );
+    let (err, explicit_err) = (
+        max_diff(&by_auto, &reference),
+        max_diff(&by_dopri5, &reference),
+    );
+    assert!(
+        err <= 2.0 * explicit_err,
+        "auto {err:e}, DoPri5 {explicit_err:e}"
+    );
+}
+
+/// The paper's scenario over 4 s (37 states: the dense BDF takes over; measured errors 7.4e-4
+/// for auto, 7.9e-4 for DoPri5).
+#[test]
+fn auto_on_the_paper_scenario_is_as_accurate_as_dopri5_with_fewer_evaluations() {
+    auto_as_accurate_as_dopri5_with_fewer_evaluations(&Scenario {
+        horizon: 4.0,
+        ..Default::default()
+    });
+}
+
+/// A directed ring of 8 followers over 6 s (73 states, above [`auto::DENSE_BDF_STATES`]: the
+/// sparse BDF takes over).
+#[test]
+fn auto_hands_a_ring_over_to_the_sparse_bdf() {
+    let s = Scenario {
+        graph: ring(8),
+        horizon: 6.0,
+        ..Default::default()
+    };
+    assert!(ClosedLoop::new(&s.prepare().unwrap()).dim() > auto::DENSE_BDF_STATES);
+    auto_as_accurate_as_dopri5_with_fewer_evaluations(&s);
 }
 
 /// The paper's scenario (Fig. 1 graph, tanh ε = 0.01) over 2 s: the sparse BDF at

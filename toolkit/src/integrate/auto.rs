@@ -1,27 +1,58 @@
-//! `"kind": "auto"`: an explicit or the sparse implicit method, chosen at the start by an
-//! estimate of stiffness.
+//! `"kind": "auto"`: an explicit method while the loop is not stiff, the BDF once it is,
+//! judged by an estimate of stiffness at the start and again during the explicit phase.
 //!
-//! At (t₀, y₀) it estimates
+//! The test compares
 //! - ρ, the spectral radius of J = ∂f/∂y, by 30 steps of the power iteration on the sparse J
 //!   ([`SparseJacobian::jacobian`]) from a fixed start vector: ρ ≈ (‖J³⁰v‖/‖v‖)^{1/30}
 //!   (this converges to ρ for complex dominant pairs too; the factor c^{1/30} of the start
-//!   vector's weight c is the estimate's error);
-//! - h_tol, the step the explicit method would take for the tolerance: Hairer's starting-step
-//!   estimate (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4) for the method's order p,
-//!   h = min(100 h₀, (0.01/max(‖f‖, ‖f′‖))^{1/(p+1)}) in the scaled norm of the tolerances,
-//!   capped at the horizon.
+//!   vector's weight c is the estimate's error),
+//! - with β, the explicit method's stability interval on the negative real axis: 6.1 for
+//!   DOP853 (the constant of Hairer's `dop853.f` stiffness test, used for rtol < 1e-6) and 3.3
+//!   for DoPri5 (otherwise).
 //!
-//! The explicit method is DOP853 for rtol < 1e-6 and DoPri5 otherwise; its stability interval
-//! on the negative real axis is β = 6.1 (DOP853, the constant of Hairer's `dop853.f`
-//! stiffness test) or 3.3 (DoPri5). When ρ·h_tol > β, the explicit method would already be
-//! held by stability rather than by the tolerance, and the sparse BDF
-//! ([`super::sparse_bdf`]) is chosen. The test is made once, at t₀: a loop whose stiffness
-//! appears later (the paper's loop once the sliding variables reach their boundary layer) is
-//! judged by its start.
+//! At t₀ ([`decide`]) the step is h_tol, the step the explicit method would take for the
+//! tolerance: Hairer's starting-step estimate (Hairer, Nørsett, Wanner, *Solving ODEs I*,
+//! II.4) for the method's order p, h = min(100 h₀, (0.01/max(‖f‖, ‖f′‖))^{1/(p+1)}) in the
+//! scaled norm of the tolerances, capped at the horizon. When ρ·h_tol > β the explicit method
+//! would be held by stability from the start and the BDF runs the whole horizon.
+//!
+//! Otherwise the explicit method starts, and every [`CHECK_STEPS`] accepted steps ρ is
+//! estimated again at the current state and compared with the mean accepted step h̄ of those
+//! steps: when ρ·h̄ > [`HELD`]·β at [`STRIKES`] checks in a row, the explicit steps are held
+//! by stability (an explicit method at its stability limit takes ρh ≈ β, with step-size
+//! rejections), and the BDF takes over from there to t₁ at the same tolerances. On the
+//! paper's loop (tanh, ε = 0.01) at rtol = 1e-6, atol = 1e-8 this happens once the sliding
+//! variables are inside their boundary layer: sampled every 250 DoPri5 steps, ρh is 1.6 at
+//! t = 0.7 s and 2.1–3.4 from 1.2 s on (ρ ≈ 710–760 s⁻¹), so the BDF takes over at ≈ 1.5 s and
+//! the 20 s run needs 5,958 evaluations instead of DoPri5's 30,943. A directed ring of 100
+//! followers at rtol = atol = 1e-6 reaches ρh ≈ 3.4–3.8 from t ≈ 5 s. A loop that is not
+//! stiff pays only the checks (one Jacobian and 30 products J·v every [`CHECK_STEPS`] steps,
+//! counted in [`Stats::jacobian_evaluations`]).
+//!
+//! The BDF is diffsol's on dense matrices ([`super::implicit`], finite-difference Jacobian)
+//! for at most [`DENSE_BDF_STATES`] states, the sparse one ([`super::sparse_bdf`], analytic
+//! Jacobian) above. The BDF's step budget is what the explicit phase left of `max_steps`.
 
+use super::implicit::{self, Method};
 use super::jacobian::SparseJacobian;
 use super::ode::{IntegrateError, Stats, Tolerances};
 use super::{dop853, dopri5, sparse_bdf};
+
+/// Accepted explicit steps between two stiffness checks.
+pub const CHECK_STEPS: usize = 50;
+
+/// The fraction of β above which ρ·h̄ counts as held by stability.
+pub const HELD: f64 = 0.6;
+
+/// Consecutive checks held by stability before the BDF takes over.
+pub const STRIKES: usize = 2;
+
+/// Up to this many states the BDF is the dense one, above it the sparse one. Measured on
+/// directed rings (paper's gains, rtol = atol = 1e-6, 20 s, CPU time): 5 followers (46 states)
+/// dense 0.064 s against sparse 0.076 s, 11 followers (100 states) 0.39 s against 0.25 s,
+/// 20 followers 1.07 s against 0.43 s; the paper's 4 followers (37 states, atol = 1e-8) 0.041 s
+/// against 0.099 s.
+pub const DENSE_BDF_STATES: usize = 64;
 
 /// Power-iteration steps of the spectral-radius estimate.
 const POWER_STEPS: usize = 30;
@@ -33,8 +64,8 @@ pub enum Choice {
     Dopri5,
     /// DOP853 (rtol < 1e-6).
     Dop853,
-    /// The sparse BDF.
-    SparseBdf,
+    /// The BDF from the start (dense or sparse by size).
+    Implicit,
 }
 
 /// The stiffness test's figures and its choice.
@@ -66,7 +97,7 @@ pub fn decide<S: SparseJacobian>(
     let rho = spectral_radius(sys, t0, y);
     let h = explicit_step(sys, t0, y, tol, order, t1 - t0);
     let choice = if rho * h > beta {
-        Choice::SparseBdf
+        Choice::Implicit
     } else {
         explicit
     };
@@ -78,23 +109,100 @@ pub fn decide<S: SparseJacobian>(
     }
 }
 
-/// Integrates with the method [`decide`] picks, calling `after_step` after every accepted
-/// step.
+/// Integrates with the method [`decide`] picks at t₀, handing an explicit run over to the
+/// BDF once it is held by stability (module doc), calling `after_step` after every accepted
+/// step of either phase. The counts are the sums over both phases.
 ///
 /// # Errors
-/// Those of the chosen method.
+/// Those of the methods run.
 pub fn integrate<S: SparseJacobian, E>(
     sys: &mut S,
     y: &mut [f64],
     t0: f64,
     t1: f64,
     tol: &Tolerances,
+    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+) -> Result<Stats, IntegrateError<E>> {
+    let decision = decide(sys, t0, y, t1, tol);
+    let mut monitor = Monitor::new(t0, decision.stability_interval);
+    let stop = |sys: &mut S, t: f64, y: &[f64]| monitor.held(sys, t, y);
+    let (mut stats, t) = match decision.choice {
+        Choice::Implicit => (Stats::default(), t0),
+        Choice::Dopri5 => dopri5::integrate_until(sys, y, t0, t1, tol, &mut after_step, stop)?,
+        Choice::Dop853 => dop853::integrate_until(sys, y, t0, t1, tol, &mut after_step, stop)?,
+    };
+    // The test at t₀: two evaluations of f and one Jacobian; the checks: one Jacobian each.
+    stats += Stats {
+        rhs_evaluations: 2,
+        jacobian_evaluations: 1 + monitor.checks,
+        ..Stats::default()
+    };
+    if t < t1 {
+        let left = Tolerances {
+            max_steps: tol.max_steps.saturating_sub(stats.steps + stats.rejected),
+            ..*tol
+        };
+        stats += bdf(sys, y, t, t1, &left, after_step)?;
+    }
+    Ok(stats)
+}
+
+/// The BDF from t to t1: dense up to [`DENSE_BDF_STATES`] states, sparse above.
+fn bdf<S: SparseJacobian, E>(
+    sys: &mut S,
+    y: &mut [f64],
+    t: f64,
+    t1: f64,
+    tol: &Tolerances,
     after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
-    match decide(sys, t0, y, t1, tol).choice {
-        Choice::Dopri5 => dopri5::integrate(sys, y, t0, t1, tol, after_step),
-        Choice::Dop853 => dop853::integrate(sys, y, t0, t1, tol, after_step),
-        Choice::SparseBdf => sparse_bdf::integrate(sys, y, t0, t1, tol, after_step),
+    if y.len() <= DENSE_BDF_STATES {
+        implicit::integrate(sys, y, t, t1, tol, Method::Bdf, after_step)
+    } else {
+        sparse_bdf::integrate(sys, y, t, t1, tol, after_step)
+    }
+}
+
+/// The stiffness checks of the explicit phase (module doc).
+struct Monitor {
+    /// β of the explicit method.
+    beta: f64,
+    /// Accepted steps since the last check.
+    steps: usize,
+    /// The time of the last check.
+    since: f64,
+    /// Consecutive checks held by stability.
+    strikes: usize,
+    /// Checks made.
+    checks: usize,
+}
+
+impl Monitor {
+    fn new(t0: f64, beta: f64) -> Self {
+        Self {
+            beta,
+            steps: 0,
+            since: t0,
+            strikes: 0,
+            checks: 0,
+        }
+    }
+
+    /// Counts an accepted step ending at (t, y); true when the BDF should take over.
+    fn held<S: SparseJacobian>(&mut self, sys: &mut S, t: f64, y: &[f64]) -> bool {
+        self.steps += 1;
+        if self.steps < CHECK_STEPS {
+            return false;
+        }
+        let mean_step = (t - self.since) / self.steps as f64;
+        (self.steps, self.since) = (0, t);
+        self.checks += 1;
+        if spectral_radius(sys, t, y) * mean_step > HELD * self.beta {
+            self.strikes += 1;
+        } else {
+            self.strikes = 0;
+        }
+        self.strikes >= STRIKES
     }
 }
 

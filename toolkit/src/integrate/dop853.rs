@@ -231,8 +231,26 @@ pub fn integrate<S: OdeSystem, E>(
     t0: f64,
     t1: f64,
     tol: &Tolerances,
-    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
+    integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false).map(|(stats, _)| stats)
+}
+
+/// As [`integrate`], but stops early after the first accepted step at which
+/// `stop(sys, t, y)` (asked after `after_step`) is true; returns the counts and the time
+/// reached (t1 when `stop` never held), with y the state there.
+///
+/// # Errors
+/// As [`integrate`].
+pub fn integrate_until<S: OdeSystem, E>(
+    sys: &mut S,
+    y: &mut [f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+    mut stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
+) -> Result<(Stats, f64), IntegrateError<E>> {
     let (mut k, mut ynew, mut stats, mut h) = start::<_, 12>(sys, y, t0, t1, tol);
     let mut t = t0;
     let mut just_rejected = false;
@@ -258,13 +276,16 @@ pub fn integrate<S: OdeSystem, E>(
             }
             just_rejected = false;
             after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
+            if stop(sys, t, y) {
+                return Ok((stats, t));
+            }
         } else {
             stats.rejected += 1;
             just_rejected = true;
         }
         h *= factor;
     }
-    Ok(stats)
+    Ok((stats, t1))
 }
 
 /// One step of size h from (t, y) with k[0] = f(t, y) given: fills the stages k[1..12] (11

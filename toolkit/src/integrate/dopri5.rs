@@ -59,8 +59,26 @@ pub fn integrate<S: OdeSystem, E2>(
     t0: f64,
     t1: f64,
     tol: &Tolerances,
-    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
 ) -> Result<Stats, IntegrateError<E2>> {
+    integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false).map(|(stats, _)| stats)
+}
+
+/// As [`integrate`], but stops early after the first accepted step at which
+/// `stop(sys, t, y)` (asked after `after_step`) is true; returns the counts and the time
+/// reached (t1 when `stop` never held), with y the state there.
+///
+/// # Errors
+/// As [`integrate`].
+pub fn integrate_until<S: OdeSystem, E2>(
+    sys: &mut S,
+    y: &mut [f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
+    mut stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
+) -> Result<(Stats, f64), IntegrateError<E2>> {
     let (mut k, mut ynew, mut stats, mut h) = start::<_, 7>(sys, y, t0, t1, tol);
     let mut t = t0;
     while t < t1 {
@@ -78,6 +96,9 @@ pub fn integrate<S: OdeSystem, E2>(
             k.swap(0, 6);
             stats.steps += 1;
             after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
+            if stop(sys, t, y) {
+                return Ok((stats, t));
+            }
         } else {
             stats.rejected += 1;
         }
@@ -88,7 +109,7 @@ pub fn integrate<S: OdeSystem, E2>(
         };
         h *= factor;
     }
-    Ok(stats)
+    Ok((stats, t1))
 }
 
 /// The scaled RMS norm of the embedded error estimate h Σ Eⱼ kⱼ.

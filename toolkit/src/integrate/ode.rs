@@ -46,6 +46,17 @@ pub struct Stats {
     pub factorisations: usize,
 }
 
+impl std::ops::AddAssign for Stats {
+    /// The counts of two phases of one integration, summed.
+    fn add_assign(&mut self, other: Self) {
+        self.steps += other.steps;
+        self.rejected += other.rejected;
+        self.rhs_evaluations += other.rhs_evaluations;
+        self.jacobian_evaluations += other.jacobian_evaluations;
+        self.factorisations += other.factorisations;
+    }
+}
+
 /// True for 0 (a count the method does not make).
 #[allow(clippy::trivially_copy_pass_by_ref)] // serde passes the field by reference
 fn is_zero(count: &usize) -> bool {

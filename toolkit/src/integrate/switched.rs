@@ -66,12 +66,7 @@ pub fn integrate<S: OdeSystem, E>(
         stats = dop853::integrate(sys, y, t0, switch, &tol, &mut after_step)?;
     }
     if t1 > switch {
-        let stiff = implicit::integrate(sys, y, switch, t1, &tol, Method::Bdf, &mut after_step)?;
-        stats.steps += stiff.steps;
-        stats.rejected += stiff.rejected;
-        stats.rhs_evaluations += stiff.rhs_evaluations;
-        stats.jacobian_evaluations += stiff.jacobian_evaluations;
-        stats.factorisations += stiff.factorisations;
+        stats += implicit::integrate(sys, y, switch, t1, &tol, Method::Bdf, &mut after_step)?;
     }
     Ok(stats)
 }

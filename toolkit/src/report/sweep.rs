@@ -10,10 +10,14 @@
 //! converge. The position error q_i − q_0 is recorded too but not part of the criterion,
 //! because x_1 is a path integral (errata's eq. (15)): x_i = x_0 does not imply q_i = q_0.
 //!
-//! Integrator: Dormand–Prince 5(4) with rtol 1e-6, atol 1e-8. The step size adapts to the
-//! stiffness of each cell (k_c3/ε = 300 with tanh switching, and high k_c2), so no cell is
-//! misjudged by a fixed step that is unstable for it; the tolerance is four orders below the
-//! threshold. Horizon 10 s by default: long enough for the paper's example to settle below
+//! Integrator: `"auto"` ([`crate::integrate::auto`]) with rtol 1e-6, atol 1e-8: Dormand–Prince
+//! 5(4) while a run is not stiff, the BDF once DoPri5's steps are held by stability (k_c3/ε =
+//! 300 with tanh switching once the sliding variables are in their boundary layer, and high
+//! k_c2). The step size adapts to each cell, so no cell is misjudged by a fixed step that is
+//! unstable for it; the tolerance is four orders below the threshold. On the 1,600 runs of
+//! the paper's map this cuts the CPU time of DoPri5 alone by about a third (53–60 s against
+//! 81 s, `scripts/convergence-map-sweep --jobs 2`, 2026-12-17) and changes one verdict of
+//! 1,600, a run whose tail error is at the threshold (0.0110 with DoPri5, 0.0097 with auto). Horizon 10 s by default: long enough for the paper's example to settle below
 //! 1e-2 in x and z (its errors there are about 1e-3), short enough for the time budget.
 //!
 //! Position convergence ([`Criterion::Position`], issue 16): every follower's largest
@@ -41,7 +45,8 @@ use crate::sweep::SweepError;
 pub const CRITERION: &str = "Each cell re-simulates the scenario with that (k_c2, κ) and the other gains \
 unchanged, for several seeded random initial conditions x_i(0) = scale·U[−1, 1]² (the scenario's scale, 3 if its \
 initial state is explicit; seeds 1, 2, …), over a shorter \
-horizon with an adaptive Dormand–Prince 5(4) integrator (rtol 1e-6, atol 1e-8). A run converges when it completes \
+horizon with an adaptive integrator (rtol 1e-6, atol 1e-8): Dormand–Prince 5(4), handing over to the BDF once the \
+run is stiff. A run converges when it completes \
 without divergence and, for every follower, the largest ‖x_i − x_0‖ and ‖z_i − z_0‖ over the last tenth of the \
 horizon are at most the threshold — what Theorem 1 promises (s → 0, x_r → 0). The joint position error is recorded \
 in sweep.json but is not part of the criterion (x₁ is a path integral, so x_i = x_0 does not force q_i = q_0).";
@@ -314,7 +319,7 @@ fn cell_scenario(
     s.gains.kappa = kappa;
     s.horizon = config.horizon;
     s.mode = Mode::Continuous {
-        integrator: Integrator::Dopri5(Tolerances {
+        integrator: Integrator::Auto(Tolerances {
             rtol: 1e-6,
             atol: 1e-8,
             max_steps: 2_000_000,

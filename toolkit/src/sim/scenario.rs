@@ -172,8 +172,8 @@ pub enum Integrator {
     /// diffsol's variable-order BDF on the loop's sparse Jacobian (pattern from the graph,
     /// sparse LU): [`crate::integrate::sparse_bdf`].
     BdfSparse(Tolerances),
-    /// DoPri5/DOP853 or the sparse BDF, chosen at t = 0 by a stiffness estimate:
-    /// [`crate::integrate::auto`].
+    /// DoPri5/DOP853 while the loop is not stiff, the BDF once a stiffness estimate (at t = 0
+    /// and during the explicit phase) says it is: [`crate::integrate::auto`].
     Auto(Tolerances),
     /// DOP853 (explicit, order 8) up to `switch_at`, diffsol's BDF after it, both with error
     /// control at the same tolerances.
