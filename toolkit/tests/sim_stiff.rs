@@ -305,6 +305,29 @@ fn auto_as_accurate_as_dopri5_with_fewer_evaluations(s: &Scenario) {
     );
 }
 
+/// A step budget spent across the hand-over: the BDF gets what DoPri5 left, and its failure
+/// names the hand-over and the user's `max_steps` (the paper's scenario hands over at ≈ 1.5 s
+/// after ≈ 600 steps; 700 steps do not reach 3 s).
+#[test]
+fn auto_reports_a_step_budget_spent_after_the_hand_over() {
+    let s = Scenario {
+        horizon: 3.0,
+        mode: Mode::Continuous {
+            integrator: Integrator::Auto(Tolerances {
+                rtol: 1e-6,
+                atol: 1e-8,
+                max_steps: 700,
+            }),
+        },
+        ..Default::default()
+    };
+    let err = run::run_scenario(&s).unwrap_err().to_string();
+    assert!(
+        err.contains("the BDF took over at t = ") && err.contains("of max_steps = 700 left"),
+        "{err}"
+    );
+}
+
 /// The paper's scenario over 4 s (37 states: the dense BDF takes over; measured errors 7.4e-4
 /// for auto, 7.9e-4 for DoPri5).
 #[test]

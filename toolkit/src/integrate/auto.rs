@@ -138,11 +138,21 @@ pub fn integrate<S: SparseJacobian, E>(
         ..Stats::default()
     };
     if t < t1 {
+        let used = stats.steps + stats.rejected;
         let left = Tolerances {
-            max_steps: tol.max_steps.saturating_sub(stats.steps + stats.rejected),
+            max_steps: tol.max_steps.saturating_sub(used),
             ..*tol
         };
-        stats += bdf(sys, y, t, t1, &left, after_step)?;
+        stats += bdf(sys, y, t, t1, &left, after_step).map_err(|e| match e {
+            IntegrateError::Implicit { t: at, message } => IntegrateError::Implicit {
+                t: at,
+                message: format!(
+                    "{message} (the BDF took over at t = {t} s with {} of max_steps = {} left)",
+                    left.max_steps, tol.max_steps
+                ),
+            },
+            other => other,
+        })?;
     }
     Ok(stats)
 }
