@@ -34,7 +34,7 @@
 //! Jacobian) above. The BDF's step budget is what the explicit phase left of `max_steps`.
 
 use super::implicit::{self, Method};
-use super::jacobian::SparseJacobian;
+use super::jacobian::{Pattern, SparseJacobian};
 use super::ode::{IntegrateError, Stats, Tolerances};
 use super::{dop853, dopri5, sparse_bdf};
 
@@ -94,7 +94,7 @@ pub fn decide<S: SparseJacobian>(
     } else {
         (Choice::Dopri5, 5, 3.3)
     };
-    let rho = spectral_radius(sys, t0, y);
+    let rho = SpectralRadius::new(sys).at(sys, t0, y);
     let h = explicit_step(sys, t0, y, tol, order, t1 - t0);
     let choice = if rho * h > beta {
         Choice::Implicit
@@ -185,6 +185,8 @@ struct Monitor {
     strikes: usize,
     /// Checks made.
     checks: usize,
+    /// The estimate, made at the first check.
+    radius: Option<SpectralRadius>,
 }
 
 impl Monitor {
@@ -195,6 +197,7 @@ impl Monitor {
             since: t0,
             strikes: 0,
             checks: 0,
+            radius: None,
         }
     }
 
@@ -207,7 +210,8 @@ impl Monitor {
         let mean_step = (t - self.since) / self.steps as f64;
         (self.steps, self.since) = (0, t);
         self.checks += 1;
-        if spectral_radius(sys, t, y) * mean_step > HELD * self.beta {
+        let radius = self.radius.get_or_insert_with(|| SpectralRadius::new(sys));
+        if radius.at(sys, t, y) * mean_step > HELD * self.beta {
             self.strikes += 1;
         } else {
             self.strikes = 0;
@@ -216,20 +220,40 @@ impl Monitor {
     }
 }
 
-/// (‖J^k v‖/‖v‖)^{1/k} for k = [`POWER_STEPS`], v = (1, −1/2, 1/3, …) (fixed, with every
-/// entry nonzero).
-fn spectral_radius<S: SparseJacobian>(sys: &mut S, t: f64, y: &[f64]) -> f64 {
-    let pattern = sys.pattern();
-    let mut values = vec![0.0; pattern.columns.len()];
-    sys.jacobian(t, y, &mut values);
-    let mut v: Vec<f64> = (0..y.len())
+/// The spectral-radius estimate of one system: its Jacobian's pattern (made once: it is the
+/// graph's, the same at every state) and a buffer for the Jacobian's values.
+struct SpectralRadius {
+    pattern: Pattern,
+    values: Vec<f64>,
+}
+
+impl SpectralRadius {
+    fn new<S: SparseJacobian>(sys: &S) -> Self {
+        let pattern = sys.pattern();
+        let values = vec![0.0; pattern.columns.len()];
+        Self { pattern, values }
+    }
+
+    /// (‖J^k v‖/‖v‖)^{1/k} for J = J(t, y), k = [`POWER_STEPS`], v = (1, −1/2, 1/3, …)
+    /// (fixed, with every entry nonzero).
+    fn at<S: SparseJacobian>(&mut self, sys: &mut S, t: f64, y: &[f64]) -> f64 {
+        let Self { pattern, values } = self;
+        sys.jacobian(t, y, values);
+        power_iteration(pattern, values, y.len())
+    }
+}
+
+/// The growth rate of [`POWER_STEPS`] products J·v from the fixed start vector (see
+/// [`SpectralRadius::at`]).
+fn power_iteration(pattern: &Pattern, values: &[f64], n: usize) -> f64 {
+    let mut v: Vec<f64> = (0..n)
         .map(|i| (if i % 2 == 0 { 1.0 } else { -1.0 }) / (1 + i % 7) as f64)
         .collect();
     let mut log_growth = 0.0;
-    let mut next = vec![0.0; y.len()];
+    let mut next = vec![0.0; n];
     for _ in 0..POWER_STEPS {
         let before = norm(&v);
-        pattern.multiply(&values, &v, &mut next);
+        pattern.multiply(values, &v, &mut next);
         let after = norm(&next);
         if !(after > 0.0 && after.is_finite()) {
             return if after == 0.0 { 0.0 } else { f64::INFINITY };

@@ -17,8 +17,9 @@
 //! unstable for it; the tolerance is four orders below the threshold. On the 1,600 runs of
 //! the paper's map this cuts the CPU time of DoPri5 alone by about a third (53–60 s against
 //! 81 s, `scripts/convergence-map-sweep --jobs 2`, 2026-12-17) and changes one verdict of
-//! 1,600, a run whose tail error is at the threshold (0.0110 with DoPri5, 0.0097 with auto). Horizon 10 s by default: long enough for the paper's example to settle below
-//! 1e-2 in x and z (its errors there are about 1e-3), short enough for the time budget.
+//! 1,600, a run whose tail error is at the threshold (0.0110 with DoPri5, 0.0097 with auto).
+//! Horizon 10 s by default: long enough for the paper's example to settle below 1e-2 in x and
+//! z (its errors there are about 1e-3), short enough for the time budget.
 //!
 //! Position convergence ([`Criterion::Position`], issue 16): every follower's largest
 //! ‖q_i − q_0‖ over the last tenth at most the threshold. It is counted for the paper's design
