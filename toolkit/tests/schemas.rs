@@ -125,6 +125,26 @@ fn every_variant_of_the_scenario_types_validates() {
     }
 }
 
+/// The schema takes an integrator without `kind` (the parser reads it as `auto`) and still
+/// refuses a fixed-step one without its `kind`.
+#[test]
+fn an_integrator_without_kind_validates_only_with_tolerances() {
+    let schema = read("schemas/scenario.schema.json");
+    let with = |integrator: Value| serde_json::json!({"mode": {"kind": "continuous", "integrator": integrator}});
+    let kindless = with(serde_json::json!({"rtol": 1e-6, "atol": 1e-8}));
+    assert_valid("schemas/scenario.schema.json", &kindless, "kindless");
+    let parsed: Scenario = serde_json::from_value(kindless).unwrap();
+    assert!(matches!(
+        parsed.mode,
+        Mode::Continuous {
+            integrator: Integrator::Auto(_)
+        }
+    ));
+    let fixed = with(serde_json::json!({"dt": 1e-3}));
+    assert!(!check(&schema, &schema, &fixed, "").is_empty());
+    assert!(serde_json::from_value::<Scenario>(fixed).is_err());
+}
+
 #[test]
 fn a_field_missing_from_the_schema_fails() {
     // The check itself: a key the types do not have must be refused.

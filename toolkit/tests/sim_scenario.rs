@@ -181,3 +181,50 @@ fn a_dense_jacobian_over_the_limit_is_refused_up_front() {
     }
     assert!(scenario("bdf_sparse").is_ok());
 }
+
+/// An integrator object without `kind` is `auto` at its tolerances (the adaptive run of a
+/// user who names no method), a named kind stays that kind, and an error inside a kindless
+/// object is positioned as inside any other kind's.
+#[test]
+fn an_integrator_without_kind_is_auto() {
+    use elsync::integrate::Tolerances;
+    use elsync::sim::scenario::{Integrator, Mode};
+    let parse = |integrator: &str| {
+        let text = format!(
+            r#"{{"mode": {{"kind": "continuous",
+            "integrator": {integrator}}}}}"#
+        );
+        Scenario::parse(&text, std::path::Path::new("s.json")).map(|s| s.mode)
+    };
+    let tol = Tolerances {
+        rtol: 1e-7,
+        atol: 1e-9,
+        max_steps: 500,
+    };
+    assert_eq!(
+        parse(r#"{"rtol": 1e-7, "atol": 1e-9, "max_steps": 500}"#).unwrap(),
+        Mode::Continuous {
+            integrator: Integrator::Auto(tol)
+        }
+    );
+    assert_eq!(
+        parse(r#"{"kind": "dopri5", "rtol": 1e-7, "atol": 1e-9, "max_steps": 500}"#).unwrap(),
+        Mode::Continuous {
+            integrator: Integrator::Dopri5(tol)
+        }
+    );
+    // serde positions an error inside the internally tagged `mode` object at that object's
+    // end: column 12 + `"integrator": ` (14) + the integrator + `}` + 1.
+    for (integrator, message) in [
+        (r#"{"rtol": 1e-7}"#, "missing field `atol`"),
+        (
+            r#"{"rtol": 1e-7, "atol": 1e-9, "dt": 0.1}"#,
+            "unknown field `dt`",
+        ),
+        (r#"{"rtol": "tight", "atol": 1e-9}"#, "invalid type: string"),
+    ] {
+        let err = parse(integrator).unwrap_err().to_string();
+        let message = format!("s.json:2:{}: {message}", integrator.len() + 28);
+        assert!(err.contains(&message), "{integrator}: {err}");
+    }
+}

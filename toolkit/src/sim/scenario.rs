@@ -132,7 +132,8 @@ pub struct AgentInitial {
 pub enum Mode {
     /// Controller states integrated together with the plant.
     Continuous {
-        /// The integrator.
+        /// The integrator; an object without `kind` is `auto`.
+        #[serde(deserialize_with = "integrator_auto_by_default")]
         integrator: Integrator,
     },
     /// The controller runs every `h` seconds on sampled positions; τ is held (zero-order
@@ -152,6 +153,20 @@ pub enum Mode {
         #[serde(default)]
         seed: u64,
     },
+}
+
+/// Reads an integrator whose `kind` defaults to `"auto"`: `{"rtol": 1e-6, "atol": 1e-8}` is
+/// `Integrator::Auto` at those tolerances, the adaptive run a user who names no method gets.
+/// Errors inside the object keep the position serde gives them for any `kind`: the end of the
+/// internally tagged `mode` object that holds it.
+fn integrator_auto_by_default<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Integrator, D::Error> {
+    let mut given = serde_json::Value::deserialize(d)?;
+    if let serde_json::Value::Object(map) = &mut given {
+        map.entry("kind").or_insert_with(|| "auto".into());
+    }
+    Integrator::deserialize(given).map_err(serde::de::Error::custom)
 }
 
 /// The integrator of the continuous mode.
