@@ -136,30 +136,31 @@ def error(r, ref):
     return float(np.max(np.abs(np.array(r["final_state"]) - ref)))
 
 
-def match_accuracy(name, make, ref, log):
-    """A tolerance of LADDER reaching TARGET, coarse to fine: the decades 1e-7, 1e-8, … in turn
-    down to the first, d, whose error is ≤ TARGET; then 5d and 2d, looser first; the first of
-    5d, 2d, d that reaches TARGET is taken (d alone if d = 1e-7). Returns the tolerance, its
-    run and every tolerance tried with its error; (None, None, tried) if no tolerance of the
-    ladder reaches TARGET."""
+def match_accuracy(name, make, ref, log, target=TARGET, ladder=LADDER):
+    """A tolerance of `ladder` (shaped as LADDER: a decade, then 5, 2, 1 × each next decade)
+    reaching `target`, coarse to fine: the decades 1e-7, 1e-8, … in turn down to the first, d,
+    whose error is ≤ target; then 5d and 2d, looser first; the first of 5d, 2d, d that reaches
+    target is taken (d alone if d is the first decade). Returns the tolerance, its run and
+    every tolerance tried with its error; (None, None, tried) if no tolerance of the ladder
+    reaches target."""
     tried = {}
 
     def attempt(tol):
         r = run(make(tol))
         tried[tol] = e = error(r, ref)
         log(f"  {name} tol={tol:g}: error {e:.2e}, {r['median_s']:.4f} s")
-        return r if e <= TARGET else None
+        return r if e <= target else None
 
-    for i in range(0, len(LADDER), 3):  # the decades sit at 0, 3, 6, …
-        hit = attempt(LADDER[i])
+    for i in range(0, len(ladder), 3):  # the decades sit at 0, 3, 6, …
+        hit = attempt(ladder[i])
         if hit is None:
             continue
-        for looser in LADDER[max(i - 2, 0) : i]:  # 5d, 2d
+        for looser in ladder[max(i - 2, 0) : i]:  # 5d, 2d
             r = attempt(looser)
             if r is not None:
                 return looser, r, tried
-        return LADDER[i], hit, tried
-    log(f"  {name} never reached error {TARGET:g} on the ladder")
+        return ladder[i], hit, tried
+    log(f"  {name} never reached error {target:g} on the ladder")
     return None, None, tried
 
 
@@ -236,12 +237,13 @@ def adaptive_methods(scen, problem):
     }
 
 
-def ladders(methods, ref, log):
-    """Each method's tolerance by match_accuracy: (cases for interleave, extra fields, the
-    ladders of the methods that never reached TARGET)."""
+def ladders(methods, ref, log, **accuracy):
+    """Each method's tolerance by match_accuracy (`accuracy`: its target and ladder, if not
+    TARGET and LADDER): (cases for interleave, extra fields, the ladders of the methods that
+    never reached the target)."""
     cases, extra, unreached = {}, {}, {}
     for name, make in methods.items():
-        tol, first, tried = match_accuracy(name, make, ref, log)
+        tol, first, tried = match_accuracy(name, make, ref, log, **accuracy)
         if tol is None:
             unreached[name] = tried
             continue

@@ -1,7 +1,9 @@
 """The stiff integrator's ring rows of issue 13 (item 4): directed rings of 100, 1,000 and
 10,000 followers over 20 s at rtol = atol = 1e-6 with `auto` and `bdf_sparse`, at gains the
-theorem admits for the ring. The paper's scenario ladder (elsync's methods, `auto` among them,
-against CasADi cvodes and scipy) is `scripts/bench simulation` (reports/bench/results.md).
+theorem admits for the ring, and the 100-ring's ladder to equal accuracy (each method's time to
+a final-state error ≤ 1e-4 against a checked reference), the peer CasADi cvodes beside elsync.
+The paper's scenario ladder (elsync's methods, `auto` among them, against CasADi cvodes and
+scipy) is `scripts/bench simulation` (reports/bench/results.md).
 Started by `scripts/bench stiff`; writes reports/bench/stiff.md and stiff.json. Every run is
 its own process, stopped beyond LIMIT_S of wall time; integration wall time (inside the
 process), the process's CPU time (user + sys) and peak RSS from os.wait4.
@@ -35,6 +37,19 @@ FLAT_WITHIN = 2.0  # target: cost per follower flat within 2x from 100 to 10,000
 RING_10000_WALL_S = 20.0
 RING_10000_RSS_MIB = 1024.0
 ELSYNC = bench.BENCH.parent.parent / "elsync"
+# Equal accuracy on one ring (equal tolerance is not equal accuracy: at rtol = atol = 1e-6 on
+# the 100-ring cvodes' final state is ≈ 10× closer to a tight reference than elsync's): each
+# method's time to a final-state error ≤ ACCURACY_TARGET (rad, rad/s and the observer and
+# path states alike: max norm), by run.py's matched-accuracy ladder, against a reference by
+# `bdf_sparse` at ACCURACY_REF_TOL that cvodes at ACCURACY_REF_CHECK_TOL must meet within
+# ACCURACY_REF_AGREE. The 1,000-ring is not laddered: its tolerance-1e-6 runs take 1-3 min.
+ACCURACY_RING = 100
+ACCURACY_TARGET = 1e-4
+# 1e-6, then 5, 2, 1 × 10^-e for e = 7 … 10 (the shape of run.py's LADDER)
+ACCURACY_LADDER = [1e-6] + [float(f"{m}e-{e}") for e in range(7, 11) for m in (5, 2, 1)]
+ACCURACY_REF_TOL = 1e-11
+ACCURACY_REF_CHECK_TOL = 1e-10
+ACCURACY_REF_AGREE = ACCURACY_TARGET / 10
 
 
 def kc2_bound(path, kappa):
@@ -102,6 +117,77 @@ def rings(log):
             r.update(followers=n, kind=PEER, kc2_bound=bound, kc2=kc2)
             rows[f"{n} {PEER}"] = r
     return rows
+
+
+def equal_accuracy(log):
+    """The ACCURACY_RING ring's ladder to ACCURACY_TARGET for `auto`, `bdf_sparse` and the
+    peer, medians of run.py's interleaved rounds."""
+    path, _, kc2 = ring(ACCURACY_RING)
+    problem = path.with_name(path.stem + "_problem.json")
+    bench.resolve(path, problem)
+    tight = {"kind": "bdf_sparse", "rtol": ACCURACY_REF_TOL, "atol": ACCURACY_REF_TOL}
+    ref = np.array(bench.run(bench.elsync_sim(path, tight))["final_state"])
+    check = bench.run(bench.peer_sim(problem, PEER, ACCURACY_REF_CHECK_TOL))
+    agree = bench.error(check, ref)
+    log(
+        f"reference: bdf_sparse {ACCURACY_REF_TOL:g} and {PEER} {ACCURACY_REF_CHECK_TOL:g} "
+        f"agree to {agree:.2e}"
+    )
+    if agree > ACCURACY_REF_AGREE:
+        raise SystemExit(f"stiff: references disagree by {agree:.2e} > {ACCURACY_REF_AGREE:g}")
+
+    def elsync(kind):
+        return lambda tol: bench.elsync_sim(path, {"kind": kind, "rtol": tol, "atol": tol})
+
+    methods = {"auto": elsync("auto"), "bdf_sparse": elsync("bdf_sparse")}
+    methods[PEER] = lambda tol: bench.peer_sim(problem, PEER, tol)
+    accuracy = {"target": ACCURACY_TARGET, "ladder": ACCURACY_LADDER}
+    cases, extra, unreached = bench.ladders(methods, ref, log, **accuracy)
+    results = bench.interleave(cases, log)
+    bench.finish(results, extra, ref)
+    return {
+        "followers": ACCURACY_RING,
+        "kc2": kc2,
+        "reference_agreement": agree,
+        "methods": results,
+        "unreached": unreached,
+    }
+
+
+def accuracy_lines(acc):
+    """The equal-accuracy table and the peer's ratio to elsync's best."""
+    n, rows = acc["followers"], acc["methods"]
+    lines = [
+        "",
+        f"## Equal accuracy: the {n}-ring to a final-state error ≤ {ACCURACY_TARGET:g}",
+        "",
+        f"Reference: `bdf_sparse` at rtol = atol = {ACCURACY_REF_TOL:g}; `{PEER}` at "
+        f"{ACCURACY_REF_CHECK_TOL:g} is within {acc['reference_agreement']:.1e} of it "
+        f"(required ≤ {ACCURACY_REF_AGREE:g}). Each method's loosest tolerance of the ladder "
+        f"{', '.join(f'{t:g}' for t in ACCURACY_LADDER)} (rtol = atol) reaching the error, "
+        "run.py's matched-accuracy search; times are medians of "
+        f"{bench.ROUNDS} interleaved runs (integration wall inside the process).",
+        "",
+        "| method | tolerance | error | median (s) | steps | RHS evaluations | factorisations |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, r in rows.items():
+        lines.append(
+            f"| `{name}` | {r['tolerance']:g} | {r['error']:.2e} | {r['median_s']:.3f} | "
+            f"{r.get('steps', '')} | {r.get('rhs_evaluations', '')} | "
+            f"{r.get('factorisations', '')} |"
+        )
+    for name, tried in acc["unreached"].items():
+        ladder = ", ".join(f"{t:g}: {e:.1e}" for t, e in tried.items())
+        lines.append(f"| `{name}` | not reached ({ladder}) | | | | | |")
+    own = [r["median_s"] for name, r in rows.items() if name != PEER]
+    if PEER in rows and own:
+        lines += [
+            "",
+            f"- `{PEER}` / elsync's best at equal accuracy: "
+            f"{rows[PEER]['median_s'] / min(own):.2f}×.",
+        ]
+    return lines
 
 
 def write(data):
@@ -182,6 +268,7 @@ def write(data):
         + f"; not run at {RINGS[-1]} followers (beyond the size where it stops or elsync "
         "does not finish).",
     ]
+    lines += accuracy_lines(data["equal_accuracy"])
     (bench.OUT / "stiff.md").write_text("\n".join(lines) + "\n")
 
 
@@ -189,7 +276,11 @@ def main():
     bench.WORK.mkdir(parents=True, exist_ok=True)
     load = [os.getloadavg()[0]]
     date = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
-    data = {"date": date, "rings": rings(lambda s: print(s, flush=True))}
+
+    def log(line):
+        print(line, flush=True)
+
+    data = {"date": date, "rings": rings(log), "equal_accuracy": equal_accuracy(log)}
     load.append(os.getloadavg()[0])
     data["load"] = load
     write(data)

@@ -277,7 +277,13 @@ def test_simulate_gives_the_observer_states_and_their_errors():
 
 @pytest.mark.parametrize(
     "scenario",
-    [{"horizon": -1.0}, {"horizonx": 1.0}, {"gains": {"kc1": 0.0}}],
+    [
+        {"horizon": -1.0},
+        {"horizonx": 1.0},
+        {"gains": {"kc1": 0.0}},
+        # a key the scenario does not keep: refused for a dict as for a file
+        {"switching": {"kind": "sign", "epsilon": 0.01}},
+    ],
 )
 def test_bad_scenario_raises_the_clis_message(cli, tmp_path, scenario):
     file = tmp_path / "bad.json"
@@ -289,6 +295,19 @@ def test_bad_scenario_raises_the_clis_message(cli, tmp_path, scenario):
     assert done.stderr == f"error: {info.value}\n"
     with pytest.raises(elsync.InputError):
         elsync.simulate(scenario)
+
+
+def test_an_integrator_without_kind_runs_auto():
+    base = {"horizon": 2.0, "output": {"csv_interval": 0.5}}
+    tolerances = {"rtol": 1e-6, "atol": 1e-8}
+
+    def summary(integrator):
+        scenario = {**base, "mode": {"kind": "continuous", "integrator": integrator}}
+        return elsync.simulate(scenario)["summary"]
+
+    kindless = summary(tolerances)
+    assert kindless == summary({"kind": "auto", **tolerances})
+    assert kindless != summary({"kind": "dopri5", **tolerances})
 
 
 def test_simulate_rejects_a_non_scenario():

@@ -5,9 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use elsync::input;
 use elsync::sim::run::{run_cancellable, Run};
-use elsync::sim::scenario::{Prepared, Scenario, ScenarioError};
+use elsync::sim::scenario::{Prepared, Scenario};
 use elsync::sim::series::{FollowerSeries, TimeSeries, Vector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
@@ -25,7 +24,7 @@ fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult
     };
     let parsed = if scenario.is_instance_of::<PyDict>() {
         let text = crate::json::from_python(py, scenario, DICT_SOURCE)?;
-        input::parse_json(&text, Path::new(DICT_SOURCE)).map_err(ScenarioError::from)
+        Scenario::parse(&text, Path::new(DICT_SOURCE))
     } else if let Ok(path) = scenario.extract::<PathBuf>() {
         Scenario::read(&path)
     } else {

@@ -9,12 +9,18 @@
 //! afterwards. Its BDF is the quasi-constant-step form (the backward differences are
 //! interpolated to the new step when h changes, as in Shampine and Reichelt's `ode15s` and
 //! scipy's `BDF`), so the Newton matrix depends on h only through γ, as in CVODE's
-//! fixed-leading-coefficient form. Its reuse rules are CVODE's (diffsol's defaults, kept):
-//! the Newton matrix is refactorised every 20 steps (MSBP), when γ changed by more than 30 %
-//! since the last factorisation (DGMAX), and after an error-test or convergence failure; J
-//! is re-evaluated every 50 steps (MSBJ) and on a convergence failure with a current
-//! factorisation. diffsol's own sparsity detection (a probe vector per column) and colouring
-//! are O(n²) and are never used here: the pattern comes from [`SparseJacobian::pattern`].
+//! fixed-leading-coefficient form. Its reuse rules are CVODE's with the dense BDF's two
+//! intervals ([`BDF_NEWTON_MATRIX_STEPS`], [`BDF_JACOBIAN_STEPS`]): the Newton matrix is
+//! refactorised every 100 steps (CVODE's MSBP: 20), when γ changed by more than 30 % since the
+//! last factorisation (DGMAX), and after an error-test or convergence failure; J is
+//! re-evaluated every 200 steps (MSBJ: 50) and on a convergence failure with a current
+//! factorisation. Measured against CVODE's 20 and 50 (`target/release/examples/bench sim
+//! reports/bench/inputs/ring_100_20s.json '{"kind":"bdf_sparse","rtol":1e-6,"atol":1e-6}' 1`,
+//! the 100-follower ring at the theorem's gains): 551 → 404 factorisations, 1.8–2.5 → 1.3 s;
+//! on the paper's scenario at rtol = atol = 1e-9 the final error against DoPri5 at 1e-13 is
+//! 2.28e-6, the dense BDF's 2.29e-6, with 367 factorisations against 573 before. diffsol's
+//! own sparsity detection (a probe vector per column) and colouring are O(n²) and are never
+//! used here: the pattern comes from [`SparseJacobian::pattern`].
 //!
 //! [`Stats::rhs_evaluations`] counts the evaluations of f the method makes; those a system
 //! makes inside [`SparseJacobian::jacobian`] are its own (none for the closed loop's analytic
@@ -31,7 +37,7 @@ use diffsol::{
 };
 use faer::sparse::SymbolicSparseColMat;
 
-use super::implicit::drive;
+use super::implicit::{drive, BDF_JACOBIAN_STEPS, BDF_NEWTON_MATRIX_STEPS};
 use super::jacobian::{by_columns, check, Pattern, SparseJacobian};
 use super::ode::{IntegrateError, Stats, Tolerances};
 
@@ -229,6 +235,8 @@ pub fn integrate<S: SparseJacobian, E>(
         .build_from_eqn(eqn)
         .map_err(|e| failed(e.to_string()))?;
     problem.ode_options.max_number_timesteps = tol.max_steps;
+    problem.ode_options.update_rhs_jacobian_after_steps = BDF_JACOBIAN_STEPS;
+    problem.ode_options.update_jacobian_after_steps = BDF_NEWTON_MATRIX_STEPS;
     let mut hook = |t: f64, state: &[f64]| -> Result<(), E> {
         let mut sys = problem.eqn.sys.borrow_mut();
         after_step(&mut sys, t, state)
