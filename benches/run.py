@@ -138,11 +138,11 @@ def error(r, ref):
 
 def match_accuracy(name, make, ref, log, target=TARGET, ladder=LADDER):
     """A tolerance of `ladder` (shaped as LADDER: a decade, then 5, 2, 1 × each next decade)
-    reaching `target`, coarse to fine: the decades 1e-7, 1e-8, … in turn down to the first, d,
-    whose error is ≤ target; then 5d and 2d, looser first; the first of 5d, 2d, d that reaches
-    target is taken (d alone if d is the first decade). Returns the tolerance, its run and
-    every tolerance tried with its error; (None, None, tried) if no tolerance of the ladder
-    reaches target."""
+    reaching `target`, coarse to fine: the ladder's decades (LADDER's 1e-7, 1e-8, …) in turn
+    down to the first, d, whose error is ≤ target; then 5d and 2d, looser first; the first of
+    5d, 2d, d that reaches target is taken (d alone if d is the first decade). Returns the
+    tolerance, its run and every tolerance tried with its error; (None, None, tried) if no
+    tolerance of the ladder reaches target."""
     tried = {}
 
     def attempt(tol):

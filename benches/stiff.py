@@ -38,7 +38,8 @@ RING_10000_WALL_S = 20.0
 RING_10000_RSS_MIB = 1024.0
 ELSYNC = bench.BENCH.parent.parent / "elsync"
 # Equal accuracy on one ring (equal tolerance is not equal accuracy: at rtol = atol = 1e-6 on
-# the 100-ring cvodes' final state is ≈ 10× closer to a tight reference than elsync's): each
+# the 100-ring cvodes' final state is 5.6× closer to a tight reference than `auto`'s and 2.7×
+# than `bdf_sparse`'s, stiff.json of 2026-12-17 06:18 UTC): each
 # method's time to a final-state error ≤ ACCURACY_TARGET (rad, rad/s and the observer and
 # path states alike: max norm), by run.py's matched-accuracy ladder, against a reference by
 # `bdf_sparse` at ACCURACY_REF_TOL that cvodes at ACCURACY_REF_CHECK_TOL must meet within

@@ -297,6 +297,12 @@ def test_bad_scenario_raises_the_clis_message(cli, tmp_path, scenario):
         elsync.simulate(scenario)
 
 
+def test_a_dict_scenario_is_as_strict_as_a_file():
+    # the CLI's message for the same key in a file: docs/errors.md
+    with pytest.raises(elsync.InputError, match="`switching.epsilon`: unknown field for this kind"):
+        elsync.simulate({"switching": {"kind": "sign", "epsilon": 0.01}})
+
+
 def test_an_integrator_without_kind_runs_auto():
     base = {"horizon": 2.0, "output": {"csv_interval": 0.5}}
     tolerances = {"rtol": 1e-6, "atol": 1e-8}

@@ -5,7 +5,8 @@
 //! bench scenario                         the built-in (paper's Section V) scenario
 //! bench problem  SCENARIO                 the resolved closed loop for the Python peers
 //! bench sim      SCENARIO INTEGRATOR REPS  integrate the continuous mode (INTEGRATOR: the
-//!                                          scenario's `integrator` JSON), median wall time
+//!                                          scenario's `integrator` JSON with its `kind`),
+//!                                          median wall time
 //! bench gains    N SEED REPS GRAPH_OUT    every quantity of the gains crate (Lemma 2's P)
 //! bench sdp      N SEED REPS GRAPH_OUT    the SDP for the optimal diagonal P
 //! ```

@@ -218,10 +218,16 @@ fn an_integrator_without_kind_is_auto() {
     for (integrator, message) in [
         (r#"{"rtol": 1e-7}"#, "missing field `atol`"),
         (
-            r#"{"rtol": 1e-7, "atol": 1e-9, "dt": 0.1}"#,
-            "unknown field `dt`",
+            r#"{"rtol": 1e-7, "atol": 1e-9, "h": 0.1}"#,
+            "unknown field `h`",
         ),
         (r#"{"rtol": "tight", "atol": 1e-9}"#, "invalid type: string"),
+        // a key of another kind: no default, the missing kind is named
+        (r#"{"dt": 1e-4}"#, "missing field `kind`"),
+        (
+            r#"{"rtol": 1e-7, "atol": 1e-9, "switch_at": 1}"#,
+            "missing field `kind`",
+        ),
     ] {
         let err = parse(integrator).unwrap_err().to_string();
         let message = format!("s.json:2:{}: {message}", integrator.len() + 28);

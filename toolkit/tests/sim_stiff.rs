@@ -5,6 +5,7 @@
 
 use elsync::integrate::auto::{self, Choice};
 use elsync::integrate::colouring::ColouredDifference;
+use elsync::integrate::implicit::BDF_JACOBIAN_STEPS;
 use elsync::integrate::implicit::{self, Method};
 use elsync::integrate::jacobian::{Pattern, SparseJacobian};
 use elsync::integrate::{dop853, dopri5, sparse_bdf, OdeSystem, Tolerances};
@@ -105,8 +106,8 @@ impl SparseJacobian for CountedPairs {
 }
 
 /// The sparse BDF's statistics count every Jacobian evaluation (the system's own count) and
-/// at least one factorisation per Jacobian (each new J is factored into I − hγJ), and the
-/// summary JSON shows both.
+/// at least one factorisation per Jacobian (each new J is factored into I − hγJ), J is
+/// re-evaluated on the dense BDF's schedule, and the summary JSON shows both counts.
 #[test]
 fn sparse_bdf_counts_jacobians_and_factorisations() {
     let mut sys = CountedPairs(0);
@@ -116,6 +117,13 @@ fn sparse_bdf_counts_jacobians_and_factorisations() {
     })
     .unwrap();
     assert!(sys.0 > 0, "{stats:?}");
+    // No Newton failure on a linear system: J is re-evaluated on the BDF's schedule only,
+    // once at the start and every BDF_JACOBIAN_STEPS steps (3 in 553 steps; CVODE's 50
+    // would make it 12).
+    assert!(
+        stats.jacobian_evaluations <= 1 + stats.steps / BDF_JACOBIAN_STEPS,
+        "{stats:?}"
+    );
     assert_eq!(stats.jacobian_evaluations, sys.0, "{stats:?}");
     assert!(
         stats.factorisations >= stats.jacobian_evaluations,
@@ -385,8 +393,8 @@ fn ring(n: usize) -> serde_json::Value {
 /// On a directed ring of `n` followers over 0.05 s at rtol = atol = 1e-10 the sparse and the
 /// dense BDF (diffsol's, dense finite-difference Jacobian and LU) end within 1e-6 of each
 /// other (the bound of the paper-loop comparisons; at 1e-8 they differed by 1.6e-6 on 20
-/// followers: their Jacobian-reuse settings differ, so do their step sequences, and on this
-/// loop each one's error is 1e2–1e4 × its tolerance), and the pattern's coloured difference
+/// followers: their Jacobians differ, finite differences against the analytic one, so do
+/// their step sequences, and on this loop each one's error is 1e2–1e4 × its tolerance), and the pattern's coloured difference
 /// takes `groups` evaluations, not one per state.
 fn sparse_and_dense_bdf_agree_on_a_ring(n: usize) {
     let s = Scenario {

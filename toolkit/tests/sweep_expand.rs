@@ -421,6 +421,31 @@ fn cells_over_the_budget_are_rows_not_hangs() {
     );
 }
 
+/// An axis that replaces the whole integrator with objects without `max_steps` (one of them
+/// kindless, so `auto`) is held to the budget's steps all the same.
+#[test]
+fn an_integrator_axis_without_max_steps_keeps_the_budget() {
+    let integrators = json!([
+        {"kind": "dopri5", "rtol": 1e-12, "atol": 1e-14},
+        {"rtol": 1e-12, "atol": 1e-14}
+    ]);
+    let spec = json!({"base": {"horizon": 0.05}, "budget": {"steps": 5},
+        "axes": [{"path": "mode.integrator", "values": integrators}]});
+    let e = expansion(spec).unwrap();
+    let rows = elsync::sweep::run::run_cells(&e, 0..2, || {}).unwrap();
+    for row in rows {
+        assert_eq!(
+            row.columns[1].1,
+            Datum::Text("over budget".into()),
+            "{row:?}"
+        );
+        assert!(
+            matches!(&row.columns[2].1, Datum::Text(t) if t.contains("budget of 5 steps")),
+            "{row:?}"
+        );
+    }
+}
+
 /// A runner that holds the whole table (`elsync sweep`, `elsync.sweep`) refuses a sweep whose
 /// cells × columns exceed the limit, with the numbers, before any cell is checked (10⁷ cells
 /// of the paper's 4 followers were accepted, checked for minutes, and would have needed

@@ -48,10 +48,11 @@ pub const HELD: f64 = 0.6;
 pub const STRIKES: usize = 2;
 
 /// Up to this many states the BDF is the dense one, above it the sparse one. Measured on
-/// directed rings (paper's gains, rtol = atol = 1e-6, 20 s, CPU time): 5 followers (46 states)
-/// dense 0.064 s against sparse 0.076 s, 11 followers (100 states) 0.39 s against 0.25 s,
-/// 20 followers 1.07 s against 0.43 s; the paper's 4 followers (37 states, atol = 1e-8) 0.041 s
-/// against 0.099 s.
+/// directed rings (paper's gains, rtol = atol = 1e-6, 20 s, median of 5 runs of `bench sim`,
+/// both BDFs with the same reuse intervals): 5 followers (46 states) dense 0.036 s against
+/// sparse 0.065 s, 7 followers (64 states) 0.081 s against 0.110 s, 11 followers (100 states)
+/// 0.31 s against 0.15 s, 20 followers 1.70 s against 0.50 s; a ring of 4 (37 states,
+/// atol = 1e-8) 0.025 s against 0.057 s.
 pub const DENSE_BDF_STATES: usize = 64;
 
 /// Power-iteration steps of the spectral-radius estimate.

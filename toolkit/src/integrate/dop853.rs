@@ -8,14 +8,14 @@
 //! ‖e‖ = h e₅ / √(n (e₅ + 0.01 e₃)); a step is accepted when ‖e‖ ≤ 1, then
 //! h ← h·clamp(0.9‖e‖^{−1/8}, 1/3, 6) (no increase right after a rejection).
 //!
-//! A limit of that norm, measured on the paper's loop: with E₅ = h√(e₅/n) and E₃ = h√(e₃/n)
-//! (each estimate alone), ‖e‖ = E₅²/√(E₅² + 0.01 E₃²) ≈ 10 E₅²/E₃ when E₃ dominates, so a
+//! A limit of that norm, measured on the paper's loop: with ε₅ = h√(e₅/n) and ε₃ = h√(e₃/n)
+//! (each estimate alone), ‖e‖ = ε₅²/√(ε₅² + 0.01 ε₃²) ≈ 10 ε₅²/ε₃ when ε₃ dominates, so a
 //! step whose two estimates are both large can pass. At rtol = atol = 1e-10 the step from
-//! t = 0.11099 s (h = 2.92 ms, across a tanh layer of the sliding variables) has E₅ = 149,
-//! E₃ = 2.6e5, ‖e‖ = 0.86, and a true local error δ of maxᵢ |δᵢ|/sᵢ = 1.4e3 (against 64
-//! substeps of h/64): it is accepted, and the run's final error is 8.8e-6 against 9.5e-9 at rtol = 2e-10 and
-//! 1.2e-9 at 5e-11 (DoPri5 at 1e-13 the reference).
-//! Kept as `dop853.f` has it (a method of its own would not be Hairer's DOP853).
+//! t = 0.11099 s (h = 2.92 ms, across a tanh layer of the sliding variables) has ε₅ = 149,
+//! ε₃ = 2.6e5, ‖e‖ = 0.86, and a true local error δ of maxᵢ |δᵢ|/sᵢ = 1.4e3 (against 64
+//! substeps of h/64): it is accepted, and the run's final error is 8.8e-6 against 9.5e-9 at
+//! rtol = 2e-10 and 1.2e-9 at 5e-11 (DoPri5 at 1e-13 the reference). Kept as `dop853.f` has
+//! it (a method of its own would not be Hairer's DOP853).
 
 use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
 use super::step::{combine, next_step, start};

@@ -20,7 +20,8 @@
 use std::cell::{Cell, RefCell};
 
 use diffsol::{
-    NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverStopReason, Vector,
+    NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverOptions,
+    OdeSolverStopReason, Vector,
 };
 
 use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
@@ -39,6 +40,13 @@ pub const BDF_JACOBIAN_STEPS: usize = 200;
 /// instructions, 100 executes 645 M for 27,433 instead of 27,709 evaluations and a final error
 /// of 7.3e-9 instead of 6.4e-9.
 pub const BDF_NEWTON_MATRIX_STEPS: usize = 100;
+
+/// The BDF's reuse intervals, [`BDF_JACOBIAN_STEPS`] and [`BDF_NEWTON_MATRIX_STEPS`], in
+/// diffsol's options (the dense and the sparse BDF alike).
+pub(super) fn set_bdf_reuse(options: &mut OdeSolverOptions<f64>) {
+    options.update_rhs_jacobian_after_steps = BDF_JACOBIAN_STEPS;
+    options.update_jacobian_after_steps = BDF_NEWTON_MATRIX_STEPS;
+}
 
 /// Which diffsol method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -132,8 +140,7 @@ pub fn integrate<S: OdeSystem, E>(
         .map_err(failed)?;
     problem.ode_options.max_number_timesteps = tol.max_steps;
     if method == Method::Bdf {
-        problem.ode_options.update_rhs_jacobian_after_steps = BDF_JACOBIAN_STEPS;
-        problem.ode_options.update_jacobian_after_steps = BDF_NEWTON_MATRIX_STEPS;
+        set_bdf_reuse(&mut problem.ode_options);
     }
     let mut hook = |t: f64, state: &[f64]| -> Result<(), E> {
         let mut sys = shared.sys.borrow_mut();

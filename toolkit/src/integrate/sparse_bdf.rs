@@ -10,7 +10,7 @@
 //! interpolated to the new step when h changes, as in Shampine and Reichelt's `ode15s` and
 //! scipy's `BDF`), so the Newton matrix depends on h only through γ, as in CVODE's
 //! fixed-leading-coefficient form. Its reuse rules are CVODE's with the dense BDF's two
-//! intervals ([`BDF_NEWTON_MATRIX_STEPS`], [`BDF_JACOBIAN_STEPS`]): the Newton matrix is
+//! intervals ([`super::implicit::BDF_NEWTON_MATRIX_STEPS`], [`super::implicit::BDF_JACOBIAN_STEPS`]): the Newton matrix is
 //! refactorised every 100 steps (CVODE's MSBP: 20), when γ changed by more than 30 % since the
 //! last factorisation (DGMAX), and after an error-test or convergence failure; J is
 //! re-evaluated every 200 steps (MSBJ: 50) and on a convergence failure with a current
@@ -37,7 +37,7 @@ use diffsol::{
 };
 use faer::sparse::SymbolicSparseColMat;
 
-use super::implicit::{drive, BDF_JACOBIAN_STEPS, BDF_NEWTON_MATRIX_STEPS};
+use super::implicit::{drive, set_bdf_reuse};
 use super::jacobian::{by_columns, check, Pattern, SparseJacobian};
 use super::ode::{IntegrateError, Stats, Tolerances};
 
@@ -235,8 +235,7 @@ pub fn integrate<S: SparseJacobian, E>(
         .build_from_eqn(eqn)
         .map_err(|e| failed(e.to_string()))?;
     problem.ode_options.max_number_timesteps = tol.max_steps;
-    problem.ode_options.update_rhs_jacobian_after_steps = BDF_JACOBIAN_STEPS;
-    problem.ode_options.update_jacobian_after_steps = BDF_NEWTON_MATRIX_STEPS;
+    set_bdf_reuse(&mut problem.ode_options);
     let mut hook = |t: f64, state: &[f64]| -> Result<(), E> {
         let mut sys = problem.eqn.sys.borrow_mut();
         after_step(&mut sys, t, state)

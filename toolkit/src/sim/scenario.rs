@@ -157,14 +157,18 @@ pub enum Mode {
 
 /// Reads an integrator whose `kind` defaults to `"auto"`: `{"rtol": 1e-6, "atol": 1e-8}` is
 /// `Integrator::Auto` at those tolerances, the adaptive run a user who names no method gets.
-/// Errors inside the object keep the position serde gives them for any `kind`: the end of the
-/// internally tagged `mode` object that holds it.
+/// An object with a key only another kind has (`dt` of `rk4`, `switch_at` of `dop853_bdf`)
+/// gets no default and is refused for its missing `kind`. Errors inside the object keep the
+/// position serde gives them for any `kind`: the end of the internally tagged `mode` object
+/// that holds it.
 fn integrator_auto_by_default<'de, D: serde::Deserializer<'de>>(
     d: D,
 ) -> Result<Integrator, D::Error> {
     let mut given = serde_json::Value::deserialize(d)?;
     if let serde_json::Value::Object(map) = &mut given {
-        map.entry("kind").or_insert_with(|| "auto".into());
+        if !["dt", "switch_at"].iter().any(|k| map.contains_key(*k)) {
+            map.entry("kind").or_insert_with(|| "auto".into());
+        }
     }
     Integrator::deserialize(given).map_err(serde::de::Error::custom)
 }

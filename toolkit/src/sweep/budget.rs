@@ -25,12 +25,20 @@ pub fn fixed_steps(s: &Scenario) -> Option<f64> {
     }
 }
 
-/// Caps the `max_steps` of an adaptive integrator in a scenario's JSON at `steps`.
+/// Caps the `max_steps` of an adaptive integrator (every kind but `rk4`, a kindless one
+/// included) in a scenario's JSON at `steps`, setting it where the integrator has none (an
+/// axis that replaces the whole integrator object would otherwise escape the budget).
 pub fn cap_max_steps(scenario: &mut Value, steps: usize) {
-    if let Some(max) = scenario
-        .pointer_mut("/mode/integrator/max_steps")
-        .filter(|m| m.as_u64().is_none_or(|m| m > steps as u64))
-    {
+    let Some(Value::Object(integrator)) = scenario.pointer_mut("/mode/integrator") else {
+        return;
+    };
+    if integrator.get("kind").and_then(Value::as_str) == Some("rk4") {
+        return;
+    }
+    let max = integrator
+        .entry("max_steps")
+        .or_insert_with(|| steps.into());
+    if max.as_u64().is_none_or(|m| m > steps as u64) {
         *max = steps.into();
     }
 }
@@ -124,6 +132,23 @@ mod tests {
         let mut rk4 = json!({"mode": {"integrator": {"kind": "rk4", "dt": 0.001}}});
         cap_max_steps(&mut rk4, 10);
         assert_eq!(rk4["mode"]["integrator"].get("max_steps"), None);
+    }
+
+    /// An adaptive integrator without `max_steps` (an axis over `mode.integrator` whose
+    /// objects leave it out, kindless ones included) gets the budget's.
+    #[test]
+    fn max_steps_is_set_where_an_adaptive_integrator_has_none() {
+        for integrator in [
+            json!({"kind": "dopri5", "rtol": 1e-6, "atol": 1e-8}),
+            json!({"rtol": 1e-6, "atol": 1e-8}),
+        ] {
+            let mut s = json!({"mode": {"kind": "continuous", "integrator": integrator}});
+            cap_max_steps(&mut s, 1000);
+            assert_eq!(s["mode"]["integrator"]["max_steps"], json!(1000), "{s}");
+        }
+        let mut sampled = json!({"mode": {"kind": "sampled", "h": 0.01, "dt": 0.001}});
+        cap_max_steps(&mut sampled, 10);
+        assert_eq!(sampled["mode"].get("max_steps"), None);
     }
 
     #[test]
