@@ -145,6 +145,23 @@ fn an_integrator_without_kind_validates_only_with_tolerances() {
     assert!(serde_json::from_value::<Scenario>(fixed).is_err());
 }
 
+/// The schema and the scenario's check agree on rtol's upper bound: below 1.
+#[test]
+fn schema_and_validation_agree_on_rtol_below_one() {
+    let schema = read("schemas/scenario.schema.json");
+    for (rtol, ok) in [(0.5, true), (1.0, false), (1e3, false)] {
+        let v = serde_json::json!({"mode": {"kind": "continuous",
+            "integrator": {"kind": "dopri5", "rtol": rtol, "atol": 1e-8}}});
+        let schema_ok = check(&schema, &schema, &v, "").is_empty();
+        let parsed: Scenario = serde_json::from_value(v).unwrap();
+        assert_eq!(
+            (schema_ok, parsed.prepare().is_ok()),
+            (ok, ok),
+            "rtol {rtol}"
+        );
+    }
+}
+
 #[test]
 fn a_field_missing_from_the_schema_fails() {
     // The check itself: a key the types do not have must be refused.

@@ -5,8 +5,7 @@
 
 use elsync::integrate::auto::{self, Choice};
 use elsync::integrate::colouring::ColouredDifference;
-use elsync::integrate::implicit::BDF_JACOBIAN_STEPS;
-use elsync::integrate::implicit::{self, Method};
+use elsync::integrate::implicit::{self, Method, BDF_JACOBIAN_STEPS};
 use elsync::integrate::jacobian::{Pattern, SparseJacobian};
 use elsync::integrate::{dop853, dopri5, sparse_bdf, OdeSystem, Tolerances};
 use elsync::sim::closed_loop::ClosedLoop;
@@ -313,9 +312,54 @@ fn auto_as_accurate_as_dopri5_with_fewer_evaluations(s: &Scenario) {
     );
 }
 
-/// A step budget spent across the hand-over: the BDF gets what DoPri5 left, and its failure
-/// names the hand-over and the user's `max_steps` (the paper's scenario hands over at ≈ 1.5 s
-/// after ≈ 600 steps; 700 steps do not reach 3 s).
+/// A stiffly coupled small loop (leader → 1, leader → 2, 1 → 3, every weight 1e5; 28 states,
+/// so `auto` hands over to the dense BDF): within 20,000 steps `auto`, whose dense BDF takes
+/// the loop's analytic Jacobian, reaches 0.2 s as close to a tight reference as the sparse BDF
+/// (the same Jacobian) at the same tolerance, within 2× (measured 4.3e-3 against 6.0e-3),
+/// while the dense BDF on differences stalls at ≈ 1 ms (`auto` used that one before and ran
+/// > 60 s without `max_steps`).
+#[test]
+fn auto_crosses_a_stiffly_coupled_loop_on_the_analytic_jacobian() {
+    let text = r#"{"horizon": 0.2,
+        "graph": {"leader": 0, "followers": [1, 2, 3], "edges": [
+            {"from": 0, "to": 1, "weight": 1e5}, {"from": 0, "to": 2, "weight": 1e5},
+            {"from": 1, "to": 3, "weight": 1e5}]}}"#;
+    let base = Scenario::parse(text, std::path::Path::new("stiff.json")).unwrap();
+    let budget = Tolerances {
+        rtol: 1e-6,
+        atol: 1e-8,
+        max_steps: 20_000,
+    };
+    let run_with = |integrator| {
+        let s = Scenario {
+            mode: Mode::Continuous { integrator },
+            ..base.clone()
+        };
+        run::run_scenario(&s).map(|r| (r.stats, r.final_state))
+    };
+    let (stats, by_auto) = run_with(Integrator::Auto(budget)).unwrap();
+    assert!(stats.factorisations > 0, "no hand-over: {stats:?}");
+    let (_, by_sparse) = run_with(Integrator::BdfSparse(budget)).unwrap();
+    let (_, reference) = run_with(Integrator::BdfSparse(tol(1e-10))).unwrap();
+    let (err, sparse_err) = (
+        max_diff(&by_auto, &reference),
+        max_diff(&by_sparse, &reference),
+    );
+    assert!(
+        err <= 2.0 * sparse_err,
+        "auto {err:e}, sparse BDF {sparse_err:e}"
+    );
+    let stalled = run_with(Integrator::Bdf(budget)).unwrap_err().to_string();
+    assert!(
+        stalled.contains("more than 20000 steps needed"),
+        "{stalled}"
+    );
+}
+
+/// A step budget spent across the hand-over: the BDF gets what DoPri5 left, and the failure is
+/// the step limit of the whole run, worded as every integrator's (what a sweep counts as
+/// "over budget"; the paper's scenario hands over at ≈ 1.5 s after ≈ 600 steps; 700 steps do
+/// not reach 3 s).
 #[test]
 fn auto_reports_a_step_budget_spent_after_the_hand_over() {
     let s = Scenario {
@@ -329,10 +373,17 @@ fn auto_reports_a_step_budget_spent_after_the_hand_over() {
         },
         ..Default::default()
     };
-    let err = run::run_scenario(&s).unwrap_err().to_string();
+    let err = run::run_scenario(&s).unwrap_err();
+    let run::SimulateError::Integrator(message) = &err else {
+        panic!("{err:?}");
+    };
     assert!(
-        err.contains("the BDF took over at t = ") && err.contains("of max_steps = 700 left"),
-        "{err}"
+        message.starts_with("more than 700 steps needed (stopped at t = "),
+        "{message}"
+    );
+    assert!(
+        elsync::sweep::budget::stopped_by_steps(message, 700),
+        "{message}"
     );
 }
 

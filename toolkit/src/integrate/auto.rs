@@ -29,9 +29,9 @@
 //! stiff pays only the checks (one Jacobian and 30 products J·v every [`CHECK_STEPS`] steps,
 //! counted in [`Stats::jacobian_evaluations`]).
 //!
-//! The BDF is diffsol's on dense matrices ([`super::implicit`], finite-difference Jacobian)
-//! for at most [`DENSE_BDF_STATES`] states, the sparse one ([`super::sparse_bdf`], analytic
-//! Jacobian) above. The BDF's step budget is what the explicit phase left of `max_steps`.
+//! The BDF is diffsol's on dense matrices ([`implicit::integrate_analytic`]) for at most
+//! [`DENSE_BDF_STATES`] states, the sparse one ([`super::sparse_bdf`]) above, both on the
+//! system's analytic Jacobian. The BDF's step budget is what the explicit phase left of `max_steps`.
 
 use super::implicit::{self, Method};
 use super::jacobian::{Pattern, SparseJacobian};
@@ -52,7 +52,9 @@ pub const STRIKES: usize = 2;
 /// both BDFs with the same reuse intervals): 5 followers (46 states) dense 0.036 s against
 /// sparse 0.065 s, 7 followers (64 states) 0.081 s against 0.110 s, 11 followers (100 states)
 /// 0.31 s against 0.15 s, 20 followers 1.70 s against 0.50 s; a ring of 4 (37 states,
-/// atol = 1e-8) 0.025 s against 0.057 s.
+/// atol = 1e-8) 0.025 s against 0.057 s. Those dense runs assembled J from differences (the
+/// `bdf` kind); `auto`'s dense BDF takes the analytic J, which saves the n + 1 evaluations of
+/// each assembly, so the dense side can only be faster than measured.
 pub const DENSE_BDF_STATES: usize = 64;
 
 /// Power-iteration steps of the spectral-radius estimate.
@@ -145,6 +147,11 @@ pub fn integrate<S: SparseJacobian, E>(
             ..*tol
         };
         stats += bdf(sys, y, t, t1, &left, after_step).map_err(|e| match e {
+            // The whole run's limit: the explicit phase's steps and the BDF's add up to it.
+            IntegrateError::TooManySteps { t: at, .. } => IntegrateError::TooManySteps {
+                max_steps: tol.max_steps,
+                t: at,
+            },
             IntegrateError::Implicit { t: at, message } => IntegrateError::Implicit {
                 t: at,
                 message: format!(
@@ -168,7 +175,7 @@ fn bdf<S: SparseJacobian, E>(
     after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
     if y.len() <= DENSE_BDF_STATES {
-        implicit::integrate(sys, y, t, t1, tol, Method::Bdf, after_step)
+        implicit::integrate_analytic(sys, y, t, t1, tol, Method::Bdf, after_step)
     } else {
         sparse_bdf::integrate(sys, y, t, t1, tol, after_step)
     }

@@ -3,7 +3,10 @@
 //! matrices and an LU linear solver.
 //!
 //! The Jacobian–vector product diffsol asks for (it assembles the dense Jacobian from it, one
-//! column per product) is a forward difference of the same right-hand side, J v ≈
+//! column per product) comes from the system's own Jacobian in [`integrate_analytic`] (what
+//! `auto` uses: one [`SparseJacobian::jacobian`] per assembled matrix, no evaluation of f),
+//! and in [`integrate`] (the `bdf` and `esdirk34` kinds) is a forward difference of the same
+//! right-hand side, J v ≈
 //! (f(y + δv) − f(y))/δ with δ = √ε·(1 + ‖y‖∞)/‖v‖∞; f(y) is cached for the columns of one
 //! Jacobian. Every evaluation, the difference ones included, counts in
 //! [`Stats::rhs_evaluations`]; a Jacobian (one new base point) counts in
@@ -19,11 +22,13 @@
 
 use std::cell::{Cell, RefCell};
 
+use diffsol::error::{DiffsolError, OdeSolverError};
 use diffsol::{
     NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverOptions,
     OdeSolverStopReason, Vector,
 };
 
+use super::jacobian::{check, Pattern, SparseJacobian};
 use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
 
 /// Steps between BDF's scheduled Jacobian re-evaluations. On the paper's loop (tanh,
@@ -57,23 +62,51 @@ pub enum Method {
     Esdirk34,
 }
 
+/// Where the products J·v diffsol assembles its dense Jacobian from come from.
+enum Products<S> {
+    /// Forward differences of f; `base` caches f at the base point.
+    Differences,
+    /// The system's own Jacobian ([`SparseJacobian::jacobian`]), evaluated once per base
+    /// point into `values` (`base`'s third entry) in the order of `pattern`.
+    Analytic {
+        jacobian: fn(&mut S, f64, &[f64], &mut [f64]),
+        pattern: Pattern,
+    },
+}
+
 /// The right-hand side shared by the solver's closures: the system, the evaluation counts and
-/// the cached base point (t, y, f(t, y)) of the difference quotients.
+/// the cached base point (t, y, and f(t, y) for differences or J(t, y)'s values).
 struct Shared<'s, S> {
     sys: RefCell<&'s mut S>,
     evaluations: Cell<usize>,
     /// New base points: the Jacobians assembled from the products.
     jacobians: Cell<usize>,
     base: RefCell<(f64, Vec<f64>, Vec<f64>)>,
+    products: Products<S>,
 }
 
-impl<S: OdeSystem> Shared<'_, S> {
+impl<'s, S: OdeSystem> Shared<'s, S> {
+    fn new(sys: &'s mut S, products: Products<S>) -> Self {
+        let n = sys.dim();
+        let cached = match &products {
+            Products::Differences => n,
+            Products::Analytic { pattern, .. } => pattern.columns.len(),
+        };
+        Self {
+            sys: RefCell::new(sys),
+            evaluations: Cell::new(0),
+            jacobians: Cell::new(0),
+            base: RefCell::new((f64::NAN, vec![0.0; n], vec![0.0; cached])),
+            products,
+        }
+    }
+
     fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64]) {
         self.evaluations.set(self.evaluations.get() + 1);
         self.sys.borrow_mut().rhs(t, y, dy);
     }
 
-    /// J(t, y)·v by a forward difference.
+    /// J(t, y)·v, by a forward difference or from the system's Jacobian.
     fn jac_mul(&self, t: f64, y: &[f64], v: &[f64], jv: &mut [f64]) {
         let vmax = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         if vmax == 0.0 {
@@ -85,9 +118,18 @@ impl<S: OdeSystem> Shared<'_, S> {
             self.jacobians.set(self.jacobians.get() + 1);
             base.0 = t;
             base.1.copy_from_slice(y);
-            let mut f0 = std::mem::take(&mut base.2);
-            self.rhs(t, y, &mut f0);
-            base.2 = f0;
+            let mut cached = std::mem::take(&mut base.2);
+            match &self.products {
+                Products::Differences => self.rhs(t, y, &mut cached),
+                Products::Analytic { jacobian, .. } => {
+                    jacobian(&mut self.sys.borrow_mut(), t, y, &mut cached);
+                }
+            }
+            base.2 = cached;
+        }
+        if let Products::Analytic { pattern, .. } = &self.products {
+            pattern.multiply(&base.2, v, jv);
+            return;
         }
         let ymax = y.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         let delta = f64::EPSILON.sqrt() * (1.0 + ymax) / vmax;
@@ -113,15 +155,57 @@ pub fn integrate<S: OdeSystem, E>(
     t1: f64,
     tol: &Tolerances,
     method: Method,
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+) -> Result<Stats, IntegrateError<E>> {
+    let shared = Shared::new(sys, Products::Differences);
+    run(shared, y, t0, t1, tol, method, after_step)
+}
+
+/// As [`integrate`], with diffsol's dense Jacobian assembled from the system's own
+/// ([`SparseJacobian::jacobian`]) instead of differences: one Jacobian evaluation and no
+/// evaluation of f per assembled matrix, and no difference error. On a stiffly coupled loop
+/// (a star of 3 followers with edge weights 1e5, 0.2 s at rtol = 1e-6) the differences'
+/// BDF made no progress in 60 s where the sparse BDF on the analytic Jacobian took 0.3 s.
+///
+/// # Errors
+/// As [`integrate`].
+pub fn integrate_analytic<S: SparseJacobian, E>(
+    sys: &mut S,
+    y: &mut [f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+    method: Method,
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+) -> Result<Stats, IntegrateError<E>> {
+    let pattern = sys.pattern();
+    check(&pattern, sys.dim()).map_err(|message| IntegrateError::Implicit { t: t0, message })?;
+    let products = Products::Analytic {
+        jacobian: S::jacobian,
+        pattern,
+    };
+    run(
+        Shared::new(sys, products),
+        y,
+        t0,
+        t1,
+        tol,
+        method,
+        after_step,
+    )
+}
+
+/// Both entry points: diffsol's `method` on `shared`.
+fn run<S: OdeSystem, E>(
+    shared: Shared<'_, S>,
+    y: &mut [f64],
+    t0: f64,
+    t1: f64,
+    tol: &Tolerances,
+    method: Method,
     mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
-    let n = sys.dim();
-    let shared = Shared {
-        sys: RefCell::new(sys),
-        evaluations: Cell::new(0),
-        jacobians: Cell::new(0),
-        base: RefCell::new((f64::NAN, vec![0.0; n], vec![0.0; n])),
-    };
+    let n = y.len();
     let y0 = y.to_vec();
     let failed = |e: diffsol::DiffsolError| IntegrateError::Implicit {
         t: t0,
@@ -169,7 +253,9 @@ pub fn integrate<S: OdeSystem, E>(
 
 /// Steps `solver` to `t1`, copying each accepted state into `y` and handing it to `hook`;
 /// returns steps, rejected steps (error-test failures) and factorisations (linear solver
-/// setups).
+/// setups). diffsol's step limit is [`IntegrateError::TooManySteps`], as for the explicit
+/// methods (a sweep counts such a cell "over budget"), any other failure
+/// [`IntegrateError::Implicit`].
 pub(super) fn drive<'a, Eqn, Sv, E>(
     mut solver: Sv,
     t1: f64,
@@ -180,9 +266,18 @@ where
     Eqn: OdeEquations<T = f64> + 'a,
     Sv: OdeSolverMethod<'a, Eqn>,
 {
-    let failed = |t: f64, e: diffsol::DiffsolError| IntegrateError::Implicit {
-        t,
-        message: e.to_string(),
+    let failed = |t: f64, e: DiffsolError| match e {
+        // diffsol's step limit (`max_number_timesteps`) worded as every integrator's.
+        DiffsolError::OdeSolverError(OdeSolverError::TooManyTimesteps { time, num_steps }) => {
+            IntegrateError::TooManySteps {
+                max_steps: num_steps,
+                t: time,
+            }
+        }
+        e => IntegrateError::Implicit {
+            t,
+            message: e.to_string(),
+        },
     };
     solver
         .set_stop_time(t1)
@@ -225,12 +320,7 @@ mod tests {
     #[test]
     fn difference_jacobian_matches_the_matrix() {
         let mut sys = Stiff;
-        let shared = Shared {
-            sys: RefCell::new(&mut sys),
-            evaluations: Cell::new(0),
-            jacobians: Cell::new(0),
-            base: RefCell::new((f64::NAN, vec![0.0; 2], vec![0.0; 2])),
-        };
+        let shared = Shared::new(&mut sys, Products::Differences);
         let mut jv = [0.0; 2];
         shared.jac_mul(0.0, &[0.3, -0.7], &[1.0, 0.0], &mut jv);
         // Linear f: the difference quotient is exact up to rounding of δ ≈ 1.5e-8 (≈ 1e-5
@@ -246,5 +336,34 @@ mod tests {
         );
         // The base f(y) was evaluated once for both columns.
         assert_eq!(shared.evaluations.get(), 3);
+    }
+
+    impl SparseJacobian for Stiff {
+        fn pattern(&self) -> Pattern {
+            Pattern {
+                row_starts: vec![0, 2, 3],
+                columns: vec![0, 1, 1],
+            }
+        }
+        fn jacobian(&mut self, _t: f64, _y: &[f64], values: &mut [f64]) {
+            values.copy_from_slice(&[-1000.0, 1.0, -1.0]);
+        }
+    }
+
+    #[test]
+    fn analytic_products_are_the_jacobians_columns_without_evaluations() {
+        let mut sys = Stiff;
+        let products = Products::Analytic {
+            jacobian: Stiff::jacobian,
+            pattern: Stiff.pattern(),
+        };
+        let shared = Shared::new(&mut sys, products);
+        let mut jv = [0.0; 2];
+        shared.jac_mul(0.0, &[0.3, -0.7], &[1.0, 0.0], &mut jv);
+        assert_eq!(jv, [-1000.0, 0.0]);
+        shared.jac_mul(0.0, &[0.3, -0.7], &[0.0, 1.0], &mut jv);
+        assert_eq!(jv, [1.0, -1.0]);
+        // One Jacobian for the base point, no evaluation of f.
+        assert_eq!((shared.jacobians.get(), shared.evaluations.get()), (1, 0));
     }
 }

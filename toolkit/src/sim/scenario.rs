@@ -360,9 +360,20 @@ fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
 }
 
 /// An adaptive integrator's rtol and atol must be finite and > 0, and rtol at least
-/// [`MIN_RTOL`].
+/// [`MIN_RTOL`] and below 1.
 fn check_tolerances(tol: &Tolerances) -> Result<(), ScenarioError> {
     positive("mode.integrator.rtol", tol.rtol)?;
+    if tol.rtol >= 1.0 {
+        // At rtol ≥ 1 a step may be as wrong as the state; measured: at 50 the explicit
+        // methods stop with a step underflow, at 1e3 a 0.2 s run did not end in 60 s.
+        return Err(invalid(
+            "mode.integrator.rtol",
+            format!(
+                "{} must be below 1 (a relative error of 100 %)",
+                short(tol.rtol)
+            ),
+        ));
+    }
     if tol.rtol < MIN_RTOL {
         return Err(invalid(
             "mode.integrator.rtol",

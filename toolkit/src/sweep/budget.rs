@@ -27,7 +27,9 @@ pub fn fixed_steps(s: &Scenario) -> Option<f64> {
 
 /// Caps the `max_steps` of an adaptive integrator (every kind but `rk4`, a kindless one
 /// included) in a scenario's JSON at `steps`, setting it where the integrator has none (an
-/// axis that replaces the whole integrator object would otherwise escape the budget).
+/// axis that replaces the whole integrator object would otherwise escape the budget). A
+/// value that is no step count (−1, 1.5, "10", null) is left for the scenario's check to
+/// refuse.
 pub fn cap_max_steps(scenario: &mut Value, steps: usize) {
     let Some(Value::Object(integrator)) = scenario.pointer_mut("/mode/integrator") else {
         return;
@@ -38,7 +40,7 @@ pub fn cap_max_steps(scenario: &mut Value, steps: usize) {
     let max = integrator
         .entry("max_steps")
         .or_insert_with(|| steps.into());
-    if max.as_u64().is_none_or(|m| m > steps as u64) {
+    if max.as_u64().is_some_and(|m| m > steps as u64) {
         *max = steps.into();
     }
 }
@@ -135,7 +137,7 @@ mod tests {
     }
 
     /// An adaptive integrator without `max_steps` (an axis over `mode.integrator` whose
-    /// objects leave it out, kindless ones included) gets the budget's.
+    /// objects leave it out, kindless ones included) gets the budget's; an invalid one stays.
     #[test]
     fn max_steps_is_set_where_an_adaptive_integrator_has_none() {
         for integrator in [
@@ -145,6 +147,14 @@ mod tests {
             let mut s = json!({"mode": {"kind": "continuous", "integrator": integrator}});
             cap_max_steps(&mut s, 1000);
             assert_eq!(s["mode"]["integrator"]["max_steps"], json!(1000), "{s}");
+        }
+        for invalid in [json!(-1), json!(1.5), json!("10"), json!(null), json!(1e30)] {
+            let mut s = json!({"mode": {"integrator": {"kind": "bdf", "max_steps": invalid}}});
+            cap_max_steps(&mut s, 1000);
+            assert_eq!(
+                s["mode"]["integrator"]["max_steps"], invalid,
+                "kept for the check"
+            );
         }
         let mut sampled = json!({"mode": {"kind": "sampled", "h": 0.01, "dt": 0.001}});
         cap_max_steps(&mut sampled, 10);

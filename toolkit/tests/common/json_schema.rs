@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
-const KNOWN: [&str; 20] = [
+const KNOWN: [&str; 21] = [
     "$schema",
     "default",
     "$id",
@@ -29,6 +29,7 @@ const KNOWN: [&str; 20] = [
     "minimum",
     "maximum",
     "exclusiveMinimum",
+    "exclusiveMaximum",
 ];
 
 pub fn root() -> PathBuf {
@@ -102,6 +103,14 @@ pub fn check(root: &Value, schema: &Value, v: &Value, path: &str) -> Vec<String>
     ) {
         if x <= min {
             problems.push(format!("{path}: {x} <= {min}"));
+        }
+    }
+    if let (Some(x), Some(max)) = (
+        v.as_f64(),
+        s.get("exclusiveMaximum").and_then(Value::as_f64),
+    ) {
+        if x >= max {
+            problems.push(format!("{path}: {x} >= {max}"));
         }
     }
     if let Some(Value::Array(options)) = s.get("oneOf") {
