@@ -228,6 +228,16 @@ fn bad_specs_name_the_spec_field() {
             "axes[1].path",
         ),
         (
+            json!({"axes": [{"path": "mode.integrator.rtol", "values": [1e-5, 1e-8]},
+                            {"path": "mode.integrator", "values": [{"rtol": 1e-3, "atol": 1e-8}]}]}),
+            "`axes[1].path`: `mode.integrator` and axis 0's `mode.integrator.rtol` overlap",
+        ),
+        (
+            json!({"axes": [{"path": "graph", "family": {"kind": "drop_one_edge"}},
+                            {"path": "graph.edges.0.weight", "values": [2]}]}),
+            "`axes[1].path`: `graph.edges.0.weight` and axis 0's `graph` overlap",
+        ),
+        (
             json!({"sampling": {"kind": "random", "cells": 0}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
             "`sampling.cells`: must be between 1 and 100000000, got 0",
         ),

@@ -35,6 +35,13 @@ impl FieldPath {
         Ok(Self { keys })
     }
 
+    /// Whether this field lies inside `outer` (`mode.integrator.rtol` inside
+    /// `mode.integrator`; a path is inside itself).
+    #[must_use]
+    pub fn within(&self, outer: &FieldPath) -> bool {
+        self.keys.starts_with(&outer.keys)
+    }
+
     /// The first key (`graph` of `graph.edges.0.weight`).
     #[must_use]
     pub fn first(&self) -> Option<&str> {

@@ -279,6 +279,18 @@ impl SweepSpec {
                     format!("`{}` is already axis {j}", a.path),
                 ));
             }
+            // One axis inside another (`mode.integrator.rtol` and `mode.integrator`): the
+            // later would overwrite the earlier's values while its column still showed them.
+            let overlapping = |b: &CheckedAxis| b.path.within(&a.path) || a.path.within(&b.path);
+            if let Some(j) = axes[..i].iter().position(overlapping) {
+                return Err(spec_error(
+                    format!("axes[{i}].path"),
+                    format!(
+                        "`{}` and axis {j}'s `{}` overlap: one is part of the other",
+                        a.path, axes[j].path
+                    ),
+                ));
+            }
         }
         let cells = self.cell_count(&axes)?;
         Ok((axes, cells))
