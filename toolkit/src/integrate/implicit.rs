@@ -164,8 +164,8 @@ pub fn integrate<S: OdeSystem, E>(
 /// As [`integrate`], with diffsol's dense Jacobian assembled from the system's own
 /// ([`SparseJacobian::jacobian`]) instead of differences: one Jacobian evaluation and no
 /// evaluation of f per assembled matrix, and no difference error. On a stiffly coupled loop
-/// (a star of 3 followers with edge weights 1e5, 0.2 s at rtol = 1e-6) the differences'
-/// BDF made no progress in 60 s where the sparse BDF on the analytic Jacobian took 0.3 s.
+/// (leader → 1, leader → 2, 1 → 3, every weight 1e5, 0.2 s at rtol = 1e-6) the differences'
+/// BDF made no progress in 60 s; this one takes 0.08 s, the sparse BDF 0.2 s.
 ///
 /// # Errors
 /// As [`integrate`].
