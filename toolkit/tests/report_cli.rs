@@ -248,6 +248,17 @@ fn a_directory_that_is_not_a_sweep_and_a_field_that_is_not_an_axis_exit_2() {
             "{err}"
         );
     }
+    // One axis as both: a map of an axis against itself is refused (it drew a diagonal).
+    let (code, err) = report(&["--sweep", sweep, "--x", "gains.kc2", "--y", "/gains/kc2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--x and --y both name gains.kc2: a map needs two different axes"),
+        "{err}"
+    );
+    // An unwritable --out is named before the sweep's directory is read.
+    let (code, err) = report(&["--sweep", sweep, "--out", "/dev/null/x"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.starts_with("error: --out /dev/null/x: "), "{err}");
     assert!(
         !out.join("report").exists(),
         "nothing is written for a bad axis"
@@ -266,6 +277,26 @@ fn a_directory_that_is_not_a_sweep_and_a_field_that_is_not_an_axis_exit_2() {
     let (code, err) = report(&["--x", "gains.kc2"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--sweep"), "{err}");
+    std::fs::remove_dir_all(&dir).expect("cleanup");
+}
+
+/// `--y` alone on the first varied axis: x is the next varied one, not the same axis.
+#[test]
+fn a_given_y_leaves_x_to_another_axis() {
+    let dir = temp("sweep-y");
+    let out = small_sweep(&dir);
+    let page = dir.join("page");
+    let (code, err) = report(&[
+        "--sweep",
+        out.to_str().expect("utf-8"),
+        "--y",
+        "gains.kc2",
+        "--out",
+        page.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let slice = std::fs::read_to_string(page.join("sweep_slice.csv")).expect("slice");
+    assert!(slice.starts_with("gains.kappa,gains.kc2,cells,"), "{slice}");
     std::fs::remove_dir_all(&dir).expect("cleanup");
 }
 

@@ -278,10 +278,22 @@ fn bad_specs_name_the_spec_field() {
             json!({"base": {"horizon": -1}, "axes": [{"path": "gains.kc2", "values": [1]}]}),
             "`base`",
         ),
+        (
+            json!({"base": {"initial": {"kind": "random_x", "scale": 1, "seed": 0}},
+                   "axes": [{"path": "initial.scale", "values": [1]},
+                            {"path": "initial.seed", "range": {"low": 0, "high": 9, "count": 10}}]}),
+            "`axes[1].range`: `initial.seed` takes integers and a range's points are real \
+             numbers: list the integers in `values`",
+        ),
     ] {
         let err = expansion(spec.clone()).unwrap_err().to_string();
         assert!(err.contains(needle), "{spec}: {err}");
     }
+    // A range over a real field of the same object is a sweep, and integers in `values` too.
+    let seeds = json!({"base": {"initial": {"kind": "random_x", "scale": 1, "seed": 0}},
+        "axes": [{"path": "initial.scale", "range": {"low": 0.5, "high": 2, "count": 3}},
+                 {"path": "initial.seed", "values": [0, 1, 2]}]});
+    assert_eq!(expansion(seeds).unwrap().len(), 9);
     let err = SweepSpec::parse("{\"axes\": [], \"sed\": 1}", Path::new("s.json")).unwrap_err();
     assert!(err.to_string().starts_with("s.json:1:"), "{err}");
     // `cells` means nothing in a grid or a list: refused, naming it.

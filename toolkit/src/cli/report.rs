@@ -25,11 +25,11 @@ pub struct Args {
     /// its verdicts) instead of a scenario's report
     #[arg(long, value_name = "DIR", conflicts_with = "scenario")]
     sweep: Option<PathBuf>,
-    /// The sweep's axis across the maps (a field path of an axis) [default: the first
-    /// varied axis]
+    /// The sweep's axis across the maps (a field path of an axis; not --y's) [default: the
+    /// first varied axis that --y does not name]
     #[arg(long, value_name = "FIELD", requires = "sweep")]
     x: Option<String>,
-    /// The sweep's axis up the maps [default: the next varied axis]
+    /// The sweep's axis up the maps [default: the next varied axis other than --x's]
     #[arg(long, value_name = "FIELD", requires = "sweep")]
     y: Option<String>,
     /// Cells per axis of the convergence map (k_c2 × κ)
@@ -65,6 +65,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
             Some(out) => out.clone(),
             None => report_in(dir)?,
         };
+        check_writable(&out)?;
         let report = report::sweep_report(dir, args.x.as_deref(), args.y.as_deref())?;
         return write(&report, &out);
     }

@@ -56,6 +56,12 @@ pub enum ReportError {
         /// The sweep's axes, comma-separated.
         axes: String,
     },
+    /// `--x` and `--y` name the same axis (a map of one axis against itself is a diagonal).
+    #[error("--x and --y both name {field}: a map needs two different axes")]
+    SameAxis {
+        /// The axis named twice.
+        field: String,
+    },
     /// The output directory could not be written (the user's `--out`: bad input).
     #[error("cannot write {path}: {detail}")]
     Write {
@@ -74,7 +80,8 @@ impl ReportError {
             ReportError::Scenario(_)
             | ReportError::Write { .. }
             | ReportError::SweepDir { .. }
-            | ReportError::NotAnAxis { .. } => ErrorKind::Input,
+            | ReportError::NotAnAxis { .. }
+            | ReportError::SameAxis { .. } => ErrorKind::Input,
             ReportError::Simulate(e) => e.kind(),
             ReportError::Sweep(e) => e.kind(),
             _ => ErrorKind::Internal,

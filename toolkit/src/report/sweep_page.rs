@@ -92,12 +92,7 @@ pub fn page(
     let varied: Vec<usize> = (0..axes.len())
         .filter(|&a| levels[a].levels.len() > 1)
         .collect();
-    let pick = |flag: &'static str, field: Option<&str>, default: Option<usize>| match field {
-        Some(f) => find_axis(&axes, flag, f).map(Some),
-        None => Ok(default),
-    };
-    let xa = pick("--x", x, varied.first().copied().or(Some(0)))?;
-    let ya = pick("--y", y, varied.iter().copied().find(|&a| Some(a) != xa))?;
+    let (xa, ya) = map_axes(&axes, &varied, x, y)?;
     let mut figs = Vec::new();
     if let (Some(xa), Some(ya)) = (xa, ya) {
         let data = MapData {
@@ -114,6 +109,31 @@ pub fn page(
     }
     figs.push(sweep_slice::marginals(&levels, &verdicts)?);
     files(spec, &table, &axes, &levels, &figs)
+}
+
+/// The map's axes: `--x` and `--y` where given (two different axes), else the first varied
+/// axes that are not the other one; x falls back to the first axis that is not y, and without
+/// a second axis there is no map.
+fn map_axes(
+    axes: &[SweepAxis],
+    varied: &[usize],
+    x: Option<&str>,
+    y: Option<&str>,
+) -> Result<(Option<usize>, Option<usize>), ReportError> {
+    let given = |flag, field: Option<&str>| field.map(|f| find_axis(axes, flag, f)).transpose();
+    let (gx, gy) = (given("--x", x)?, given("--y", y)?);
+    if let (Some(a), Some(b)) = (gx, gy) {
+        if a == b {
+            return Err(ReportError::SameAxis {
+                field: axes[a].path.to_string(),
+            });
+        }
+    }
+    let other = |taken: Option<usize>| varied.iter().copied().find(|&a| Some(a) != taken);
+    let xa = gx
+        .or_else(|| other(gy))
+        .or_else(|| (0..axes.len()).find(|&a| Some(a) != gy));
+    Ok((xa, gy.or_else(|| other(xa))))
 }
 
 fn find_axis(axes: &[SweepAxis], flag: &'static str, field: &str) -> Result<usize, ReportError> {

@@ -19,6 +19,7 @@ use serde_json::Value;
 
 use super::error::SweepError;
 use super::number::{json_number, shortest};
+use super::path::FieldPath;
 use super::row::Datum;
 use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
 use crate::input::InputError;
@@ -142,6 +143,7 @@ impl Expansion {
         let base_json = serde_json::to_value(base.scenario())
             .map_err(|e| SweepError::Internal(format!("the base scenario: {e}")))?;
         let (axes, cells) = spec.check(&base_json["graph"])?;
+        refuse_ranges_on_integers(&axes, &base_json)?;
         let columns = columns(&axes, &base_json);
         if matches!(spec.sampling, Sampling::LatinHypercube { .. }) {
             // Its strata (cells × axes) are allocated here: bounded as a whole table.
@@ -496,6 +498,33 @@ fn cell_rng(seed: u64, index: usize) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(index as u64);
     rng
+}
+
+/// A range's points are real numbers, so a range axis over a field that takes only integers
+/// (the base parses with 1 there but not with 1.0, e.g. `initial.seed`) is refused up front
+/// with what to use instead (before: every cell failed with serde's "expected u64").
+fn refuse_ranges_on_integers(axes: &[CheckedAxis], base: &Value) -> Result<(), SweepError> {
+    let parses = |path: &FieldPath, value: Value| {
+        let mut json = base.clone();
+        path.set(&mut json, value).is_ok()
+            && Scenario::parse(&json.to_string(), Path::new("")).is_ok()
+    };
+    let on_integers = |a: &CheckedAxis| {
+        matches!(a.domain, Domain::Range(_))
+            && parses(&a.path, 1.into())
+            && !parses(&a.path, number(1.0))
+    };
+    match axes.iter().position(on_integers) {
+        Some(i) => Err(SweepError::Spec {
+            field: format!("axes[{i}].range"),
+            problem: format!(
+                "`{}` takes integers and a range's points are real numbers: list the \
+                 integers in `values`",
+                axes[i].path
+            ),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// A Latin hypercube's strata for `axis`: a permutation of 0..cells.
