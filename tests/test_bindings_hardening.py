@@ -21,6 +21,19 @@ def test_a_nan_in_a_dict_names_its_field_path():
         )
 
 
+def test_a_dict_that_contains_itself_is_an_input_error():
+    # Searching it for NaNs recursed without a bound: a native stack overflow killed Python.
+    looped = {"horizon": 0.05}
+    looped["robots"] = looped
+    with pytest.raises(elsync.InputError, match=r"nested more than 128 levels deep"):
+        elsync.simulate(looped)
+    deep = [0.0]
+    for _ in range(20_000):
+        deep = [deep]
+    with pytest.raises(elsync.InputError, match=r"field `edges\[0\](\[0\])+` is nested"):
+        elsync.gains({"leader": 0, "followers": [1], "edges": deep})
+
+
 def test_ctrl_c_stops_a_running_simulation():
     # 2e7 RK4 steps: minutes of work, stopped by the interrupt after 0.2 s. Without the
     # signal check the call would run to its end and only then see the interrupt.

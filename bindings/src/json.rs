@@ -31,22 +31,40 @@ fn numpy_to_json<'py>(value: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> 
     }
 }
 
+/// The deepest nesting of dicts and lists an input may have: serde_json's recursion limit,
+/// so nothing the Rust side could read is refused, and a dict that contains itself is an
+/// error instead of a native stack overflow.
+const MAX_DEPTH: usize = 128;
+
 /// The path (`gains.kc2`, `initial.agents.1.q[0]`) of the first NaN or infinity in
-/// `value`, whose dicts, lists and tuples are searched (numpy arrays through `tolist`).
-fn non_finite_path(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Option<String>> {
+/// `value`, whose dicts, lists and tuples are searched (numpy arrays through `tolist`), at
+/// nesting `depth`; `InputError` for `what` nested deeper than [`MAX_DEPTH`].
+fn non_finite_path(
+    value: &Bound<'_, PyAny>,
+    path: &str,
+    depth: usize,
+    what: &str,
+) -> PyResult<Option<String>> {
+    if depth > MAX_DEPTH {
+        return Err(input_error(format!(
+            "{what}: field `{path}` is nested more than {MAX_DEPTH} levels deep (a dict or \
+             list that contains itself?)"
+        )));
+    }
     let child = |key: &str| match path {
         "" => key.to_string(),
         _ => format!("{path}.{key}"),
     };
+    let search = |item: &Bound<'_, PyAny>, at: &str| non_finite_path(item, at, depth + 1, what);
     if let Ok(dict) = value.cast::<PyDict>() {
         for (key, item) in dict.iter() {
-            if let Some(found) = non_finite_path(&item, &child(&key.str()?.to_string()))? {
+            if let Some(found) = search(&item, &child(&key.str()?.to_string()))? {
                 return Ok(Some(found));
             }
         }
     } else if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
         for (k, item) in value.try_iter()?.enumerate() {
-            if let Some(found) = non_finite_path(&item?, &format!("{path}[{k}]"))? {
+            if let Some(found) = search(&item?, &format!("{path}[{k}]"))? {
                 return Ok(Some(found));
             }
         }
@@ -55,7 +73,7 @@ fn non_finite_path(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Option<Stri
             return Ok(Some(path.to_string()));
         }
     } else if value.hasattr("tolist")? && !value.is_instance_of::<PyString>() {
-        return non_finite_path(&value.call_method0("tolist")?, path);
+        return non_finite_path(&value.call_method0("tolist")?, path, depth, what);
     }
     Ok(None)
 }
@@ -63,7 +81,7 @@ fn non_finite_path(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Option<Stri
 /// The JSON text of the dict `value`, given as `what`; `InputError` naming the field path
 /// of a NaN or infinity (JSON has neither) or whatever else JSON cannot hold.
 pub fn from_python(py: Python<'_>, value: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
-    if let Some(path) = non_finite_path(value, "")? {
+    if let Some(path) = non_finite_path(value, "", 0, what)? {
         return Err(input_error(format!(
             "{what}: field `{path}` is not a finite number (NaN or infinity)"
         )));

@@ -228,8 +228,18 @@ fn switched_is_dop853_then_bdf() {
     .unwrap();
     assert!(stats.rhs_evaluations < dopri.rhs_evaluations);
 
-    // A hand-over at or after t1 is DOP853 alone; at t0, BDF alone.
-    for (at, expected) in [(t1, None), (20.0, None), (0.0, Some(Method::Bdf))] {
+    // A hand-over at or after t1 is DOP853 alone; at t0, BDF alone; within rounding level of
+    // either end, at that end (before: the BDF refused a phase starting at its stop time, and
+    // DOP853 underflowed on a phase of 1e-15 s).
+    let just_before_t1 = f64::from_bits(t1.to_bits() - 1);
+    for (at, expected) in [
+        (t1, None),
+        (20.0, None),
+        (just_before_t1, None),
+        (0.0, Some(Method::Bdf)),
+        (1e-15, Some(Method::Bdf)),
+        (5e-324, Some(Method::Bdf)),
+    ] {
         let mut a = [1.0, 1.0];
         let sa = switched::integrate(
             &mut Stiff,
@@ -256,6 +266,21 @@ fn switched_is_dop853_then_bdf() {
         }
         .unwrap();
         assert_eq!((a, sa), (b, sb), "switch_at = {at}");
+    }
+}
+
+/// A span shorter than rounding level (1e-15 s from t = 0, and the last ulp before t = 10) is
+/// one step to its end for both explicit methods, not a step size underflow: the interval,
+/// not the solution, makes the step that short.
+#[test]
+fn explicit_methods_cross_a_span_below_rounding_level() {
+    for (t0, t1) in [(0.0, 1e-15), (f64::from_bits(10f64.to_bits() - 1), 10.0)] {
+        let (mut a, mut b) = ([1.0, 1.0], [1.0, 1.0]);
+        let done = |_: &mut Stiff, _: f64, _: &[f64]| Ok::<(), ()>(());
+        let by5 = dopri5::integrate(&mut Stiff, &mut a, t0, t1, &tol(1e-10), done).unwrap();
+        let by8 = dop853::integrate(&mut Stiff, &mut b, t0, t1, &tol(1e-10), done).unwrap();
+        assert_eq!((by5.steps, by8.steps), (1, 1), "[{t0}, {t1}]");
+        assert!(max_diff(&a, &[1.0, 1.0]) < 1e-11 && max_diff(&b, &[1.0, 1.0]) < 1e-11);
     }
 }
 

@@ -356,6 +356,47 @@ fn auto_crosses_a_stiffly_coupled_loop_on_the_analytic_jacobian() {
     );
 }
 
+/// A pinning weight of 1e8 (ρ ≈ 6.5e8 s⁻¹): the test at t₀ picks DoPri5 by accuracy (its
+/// tolerance step ≈ 7.5e-13 s), whose step then underflows at t₀; `auto` hands over to the
+/// BDF there (before: "step size underflow at t = 0 s", while `bdf_sparse` ran) and ends as
+/// close to a tight reference as the sparse BDF at the same tolerance, within 2× (measured:
+/// both 1.9e-2 from the 1e-10 reference).
+#[test]
+fn auto_hands_over_where_the_explicit_step_underflows() {
+    let text = r#"{"horizon": 0.05, "graph": {"leader": 0, "followers": [1],
+        "edges": [{"from": 0, "to": 1, "weight": 1e8}]}}"#;
+    let base = Scenario::parse(text, std::path::Path::new("pinned.json")).unwrap();
+    let loose = Tolerances {
+        rtol: 1e-6,
+        atol: 1e-8,
+        max_steps: 100_000,
+    };
+    let run_with = |integrator| {
+        let s = Scenario {
+            mode: Mode::Continuous { integrator },
+            ..base.clone()
+        };
+        run::run_scenario(&s).map(|r| (r.stats, r.final_state))
+    };
+    let underflow = run_with(Integrator::Dopri5(loose)).unwrap_err().to_string();
+    assert!(
+        underflow.contains("step size underflow at t = 0 s"),
+        "{underflow}"
+    );
+    let (stats, by_auto) = run_with(Integrator::Auto(loose)).unwrap();
+    assert!(stats.factorisations > 0, "no hand-over: {stats:?}");
+    let (_, by_sparse) = run_with(Integrator::BdfSparse(loose)).unwrap();
+    let (_, reference) = run_with(Integrator::BdfSparse(tol(1e-10))).unwrap();
+    let (err, sparse_err) = (
+        max_diff(&by_auto, &reference),
+        max_diff(&by_sparse, &reference),
+    );
+    assert!(
+        err <= 2.0 * sparse_err,
+        "auto {err:e}, sparse BDF {sparse_err:e}"
+    );
+}
+
 /// A step budget spent across the hand-over: the BDF gets what DoPri5 left, and the failure is
 /// the step limit of the whole run, worded as every integrator's (what a sweep counts as
 /// "over budget"; the paper's scenario hands over at ≈ 1.5 s after ≈ 600 steps; 700 steps do

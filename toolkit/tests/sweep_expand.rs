@@ -104,6 +104,21 @@ fn random_samples_are_reproducible_and_inside_their_ranges() {
     assert_ne!(value(&a, 0), value(&c, 0));
 }
 
+/// A range across most of the doubles (high − low overflows): every drawn point is finite and
+/// inside it (before: low + u·(high − low) drew ±inf, and the cell's message showed it).
+#[test]
+fn a_range_wider_than_the_largest_double_draws_finite_points() {
+    let e = expansion(
+        json!({"base": base(), "sampling": {"kind": "random", "cells": 50},
+        "axes": [{"path": "gains.kc2", "range": {"low": -1.7e308, "high": 1.7e308}}]}),
+    )
+    .unwrap();
+    for k in 0..e.len() {
+        let x = value(&e, k)[0].as_f64().expect("a number");
+        assert!((-1.7e308..=1.7e308).contains(&x), "cell {k}: {x}");
+    }
+}
+
 #[test]
 fn a_latin_hypercube_uses_every_stratum_of_every_axis_once() {
     let n = 50;
@@ -315,6 +330,30 @@ fn bad_specs_name_the_spec_field() {
         err.contains("s.json:1:1: a sweep spec must be a JSON object"),
         "{err}"
     );
+}
+
+/// An override of follower 1 made by a `robots.1.m2` axis starts from the cell's common
+/// robot whichever axis comes first (before: with it first, follower 1 kept the base's m1
+/// while the row showed the `robot.m1` axis's value); the leader's likewise.
+#[test]
+fn a_follower_override_starts_from_the_cells_robot_in_either_axis_order() {
+    let m1 = json!({"path": "robot.m1", "values": [0.5, 5.0]});
+    let m2 = json!({"path": "robots.1.m2", "values": [0.3]});
+    let leader = json!({"path": "leader.robot.m2", "values": [0.35]});
+    for axes in [json!([m1, m2, leader]), json!([m2, leader, m1])] {
+        let e = expansion(json!({"axes": axes})).unwrap();
+        for k in 0..e.len() {
+            let cell = e.cell(k).unwrap();
+            let s = cell.prepared().unwrap().scenario();
+            let (one, lead) = (&s.robots["1"], s.leader.robot.as_ref().unwrap());
+            assert_eq!((one.m1, one.m2), (s.robot.m1, 0.3), "cell {k} of {axes}");
+            assert_eq!((lead.m1, lead.m2), (s.robot.m1, 0.35), "cell {k} of {axes}");
+        }
+        let m1s: Vec<f64> = (0..e.len())
+            .map(|k| e.cell(k).unwrap().prepared().unwrap().scenario().robot.m1)
+            .collect();
+        assert_eq!(m1s, [0.5, 5.0]);
+    }
 }
 
 const PAPER_EDGES: usize = 5;

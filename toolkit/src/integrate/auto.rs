@@ -29,13 +29,18 @@
 //! stiff pays only the checks (one Jacobian and 30 products J·v every [`CHECK_STEPS`] steps,
 //! counted in [`Stats::jacobian_evaluations`]).
 //!
+//! An explicit step that falls below rounding level hands over too: a transient faster than
+//! the explicit method can follow (a pinning weight of 1e8 on one follower: ρ ≈ 6.5e8 s⁻¹,
+//! h_tol ≈ 7.5e-13 s, so the test at t₀ picks DoPri5 by accuracy, whose step then underflows
+//! at t₀) is the BDF's from there.
+//!
 //! The BDF is diffsol's on dense matrices ([`implicit::integrate_analytic`]) for at most
 //! [`DENSE_BDF_STATES`] states, the sparse one ([`super::sparse_bdf`]) above, both on the
 //! system's analytic Jacobian. The BDF's step budget is what the explicit phase left of `max_steps`.
 
 use super::implicit::{self, Method};
 use super::jacobian::{Pattern, SparseJacobian};
-use super::ode::{IntegrateError, Stats, Tolerances};
+use super::ode::{IntegrateError, Reached, Stats, Tolerances};
 use super::{dop853, dopri5, sparse_bdf};
 
 /// Accepted explicit steps between two stiffness checks.
@@ -113,7 +118,7 @@ pub fn decide<S: SparseJacobian>(
 }
 
 /// Integrates with the method [`decide`] picks at t₀, handing an explicit run over to the
-/// BDF once it is held by stability (module doc), calling `after_step` after every accepted
+/// BDF once it is held by stability or its step underflows (module doc), calling `after_step` after every accepted
 /// step of either phase. The counts are the sums over both phases.
 ///
 /// # Errors
@@ -129,10 +134,14 @@ pub fn integrate<S: SparseJacobian, E>(
     let decision = decide(sys, t0, y, t1, tol);
     let mut monitor = Monitor::new(t0, decision.stability_interval);
     let stop = |sys: &mut S, t: f64, y: &[f64]| monitor.held(sys, t, y);
-    let (mut stats, t) = match decision.choice {
-        Choice::Implicit => (Stats::default(), t0),
+    let (mut stats, reached) = match decision.choice {
+        Choice::Implicit => (Stats::default(), Reached::Stopped(t0)),
         Choice::Dopri5 => dopri5::integrate_until(sys, y, t0, t1, tol, &mut after_step, stop)?,
         Choice::Dop853 => dop853::integrate_until(sys, y, t0, t1, tol, &mut after_step, stop)?,
+    };
+    let t = match reached {
+        Reached::End => t1,
+        Reached::Stopped(t) | Reached::Underflow(t) => t,
     };
     // The test at t₀: two evaluations of f and one Jacobian; the checks: one Jacobian each.
     stats += Stats {

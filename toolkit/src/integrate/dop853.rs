@@ -17,7 +17,7 @@
 //! rtol = 2e-10 and 1.2e-9 at 5e-11 (DoPri5 at 1e-13 the reference). Kept as `dop853.f` has
 //! it (a method of its own would not be Hairer's DOP853).
 
-use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
+use super::ode::{IntegrateError, OdeSystem, Reached, Stats, Tolerances};
 use super::step::{combine, next_step, start};
 
 /// Nodes c_i of the 12 stages.
@@ -243,15 +243,18 @@ pub fn integrate<S: OdeSystem, E>(
     tol: &Tolerances,
     after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
-    integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false).map(|(stats, _)| stats)
+    match integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false)? {
+        (_, Reached::Underflow(t)) => Err(IntegrateError::StepSizeUnderflow { t }),
+        (stats, _) => Ok(stats),
+    }
 }
 
 /// As [`integrate`], but stops early after the first accepted step at which
-/// `stop(sys, t, y)` (asked after `after_step`) is true; returns the counts and the time
-/// reached (t1 when `stop` never held), with y the state there.
+/// `stop(sys, t, y)` (asked after `after_step`) is true, or where the step falls below
+/// rounding level; returns the counts and where it ended, with y the state there.
 ///
 /// # Errors
-/// As [`integrate`].
+/// As [`integrate`], except a step size underflow ([`Reached::Underflow`]).
 pub fn integrate_until<S: OdeSystem, E>(
     sys: &mut S,
     y: &mut [f64],
@@ -260,12 +263,17 @@ pub fn integrate_until<S: OdeSystem, E>(
     tol: &Tolerances,
     mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
     mut stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
-) -> Result<(Stats, f64), IntegrateError<E>> {
+) -> Result<(Stats, Reached), IntegrateError<E>> {
     let (mut k, mut ynew, mut stats, mut h) = start::<_, 12>(sys, y, t0, t1, tol);
     let mut t = t0;
     let mut just_rejected = false;
     while t < t1 {
-        h = next_step(t, h, t1, &stats, tol.max_steps)?;
+        h = match next_step(t, h, t1, &stats, tol.max_steps) {
+            Err(IntegrateError::StepSizeUnderflow { t }) => {
+                return Ok((stats, Reached::Underflow(t)));
+            }
+            step => step?,
+        };
         step(sys, t, y, h, &mut k, &mut ynew);
         stats.rhs_evaluations += 11;
         let err = error_norm(y, &ynew, &k, h, tol);
@@ -287,7 +295,7 @@ pub fn integrate_until<S: OdeSystem, E>(
             just_rejected = false;
             after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
             if stop(sys, t, y) {
-                return Ok((stats, t));
+                return Ok((stats, Reached::Stopped(t)));
             }
         } else {
             stats.rejected += 1;
@@ -295,7 +303,7 @@ pub fn integrate_until<S: OdeSystem, E>(
         }
         h *= factor;
     }
-    Ok((stats, t1))
+    Ok((stats, Reached::End))
 }
 
 /// One step of size h from (t, y) with k[0] = f(t, y) given: fills the stages k[1..12] (11

@@ -2,7 +2,7 @@
 //! the mixed error norm ‖e‖ = RMS(eᵢ / (atol + rtol·max(|yᵢ|, |ŷᵢ|))), accept when ‖e‖ ≤ 1,
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
-use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
+use super::ode::{IntegrateError, OdeSystem, Reached, Stats, Tolerances};
 use super::step::{combine, next_step, start};
 
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
@@ -61,15 +61,18 @@ pub fn integrate<S: OdeSystem, E2>(
     tol: &Tolerances,
     after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
 ) -> Result<Stats, IntegrateError<E2>> {
-    integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false).map(|(stats, _)| stats)
+    match integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false)? {
+        (_, Reached::Underflow(t)) => Err(IntegrateError::StepSizeUnderflow { t }),
+        (stats, _) => Ok(stats),
+    }
 }
 
 /// As [`integrate`], but stops early after the first accepted step at which
-/// `stop(sys, t, y)` (asked after `after_step`) is true; returns the counts and the time
-/// reached (t1 when `stop` never held), with y the state there.
+/// `stop(sys, t, y)` (asked after `after_step`) is true, or where the step falls below
+/// rounding level; returns the counts and where it ended, with y the state there.
 ///
 /// # Errors
-/// As [`integrate`].
+/// As [`integrate`], except a step size underflow ([`Reached::Underflow`]).
 pub fn integrate_until<S: OdeSystem, E2>(
     sys: &mut S,
     y: &mut [f64],
@@ -78,11 +81,16 @@ pub fn integrate_until<S: OdeSystem, E2>(
     tol: &Tolerances,
     mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
     mut stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
-) -> Result<(Stats, f64), IntegrateError<E2>> {
+) -> Result<(Stats, Reached), IntegrateError<E2>> {
     let (mut k, mut ynew, mut stats, mut h) = start::<_, 7>(sys, y, t0, t1, tol);
     let mut t = t0;
     while t < t1 {
-        h = next_step(t, h, t1, &stats, tol.max_steps)?;
+        h = match next_step(t, h, t1, &stats, tol.max_steps) {
+            Err(IntegrateError::StepSizeUnderflow { t }) => {
+                return Ok((stats, Reached::Underflow(t)));
+            }
+            step => step?,
+        };
         for s in 1..7 {
             combine(&mut ynew, y, h, &A[s][..s], &k);
             sys.rhs(t + C[s] * h, &ynew, &mut k[s]);
@@ -97,7 +105,7 @@ pub fn integrate_until<S: OdeSystem, E2>(
             stats.steps += 1;
             after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
             if stop(sys, t, y) {
-                return Ok((stats, t));
+                return Ok((stats, Reached::Stopped(t)));
             }
         } else {
             stats.rejected += 1;
@@ -109,7 +117,7 @@ pub fn integrate_until<S: OdeSystem, E2>(
         };
         h *= factor;
     }
-    Ok((stats, t1))
+    Ok((stats, Reached::End))
 }
 
 /// The scaled RMS norm of the embedded error estimate h Σ Eⱼ kⱼ.

@@ -20,4 +20,4 @@ pub mod sparse_bdf;
 mod step;
 pub mod switched;
 
-pub use ode::{IntegrateError, OdeSystem, Stats, Tolerances};
+pub use ode::{IntegrateError, OdeSystem, Reached, Stats, Tolerances};

@@ -63,6 +63,20 @@ fn is_zero(count: &usize) -> bool {
     *count == 0
 }
 
+/// Where an explicit run that may end early ([`super::dopri5::integrate_until`],
+/// [`super::dop853::integrate_until`]) ended, with y the state there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reached {
+    /// t₁.
+    End,
+    /// The caller's `stop` held after the step ending at this time.
+    Stopped(f64),
+    /// The step fell below rounding level at this time (y is the last accepted state): the
+    /// explicit method cannot go on, another may ([`IntegrateError::StepSizeUnderflow`] for a
+    /// caller without one).
+    Underflow(f64),
+}
+
 /// Why an integration stopped early.
 #[derive(Debug, thiserror::Error)]
 pub enum IntegrateError<E> {

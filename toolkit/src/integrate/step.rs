@@ -28,7 +28,9 @@ pub(crate) fn start<S: OdeSystem, const K: usize>(
 ///
 /// # Errors
 /// [`IntegrateError::TooManySteps`] once `stats` has used up `max_steps` (accepted plus
-/// rejected), [`IntegrateError::StepSizeUnderflow`] when the step is below rounding level at `t`.
+/// rejected), [`IntegrateError::StepSizeUnderflow`] when a step that does not reach `t1` is
+/// below rounding level at `t` (a last step shortened to land on `t1` may be shorter: the
+/// interval left, not the solution, makes it so).
 pub(crate) fn next_step<E>(
     t: f64,
     h: f64,
@@ -39,11 +41,18 @@ pub(crate) fn next_step<E>(
     if stats.steps + stats.rejected >= max_steps {
         return Err(IntegrateError::TooManySteps { max_steps, t });
     }
-    let h = if t + h > t1 { t1 - t } else { h };
-    if h <= 1e-14 * t.abs().max(1.0) {
+    if t + h > t1 {
+        return Ok(t1 - t);
+    }
+    if t + h < t1 && below_rounding(h, t) {
         return Err(IntegrateError::StepSizeUnderflow { t });
     }
     Ok(h)
+}
+
+/// Whether a step `h` from `t` is below rounding level: h ≤ 1e-14 · max(|t|, 1).
+pub(crate) fn below_rounding(h: f64, t: f64) -> bool {
+    h <= 1e-14 * t.abs().max(1.0)
 }
 
 /// out ← y + h Σⱼ aⱼ kⱼ over the stages kⱼ of an explicit Runge–Kutta step (zero aⱼ skipped).

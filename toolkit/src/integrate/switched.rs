@@ -17,6 +17,7 @@
 use super::dop853;
 use super::implicit::{self, Method};
 use super::ode::{default_max_steps, IntegrateError, OdeSystem, Stats, Tolerances};
+use super::step::below_rounding;
 
 /// Tolerances of both phases and the hand-over time.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -45,8 +46,8 @@ impl Switched {
     }
 }
 
-/// Integrates `sys` from `t0` to `t1`: DOP853 up to `opts.switch_at` (clamped to [t0, t1]),
-/// BDF after it, calling `after_step(sys, t, y)` after every accepted step of either (the
+/// Integrates `sys` from `t0` to `t1`: DOP853 up to `opts.switch_at` (clamped to [t0, t1];
+/// within rounding level of an end, at that end), BDF after it, calling `after_step(sys, t, y)` after every accepted step of either (the
 /// last one lands on t1). The returned counts are the sums over both phases.
 ///
 /// # Errors
@@ -60,7 +61,12 @@ pub fn integrate<S: OdeSystem, E>(
     mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
     let tol = opts.tolerances();
-    let switch = opts.switch_at.clamp(t0, t1);
+    // A phase below rounding level is none (diffsol refuses to start at its stop time).
+    let switch = match opts.switch_at.clamp(t0, t1) {
+        s if below_rounding(t1 - s, t1) => t1,
+        s if below_rounding(s - t0, t0) => t0,
+        s => s,
+    };
     let mut stats = Stats::default();
     if switch > t0 {
         stats = dop853::integrate(sys, y, t0, switch, &tol, &mut after_step)?;

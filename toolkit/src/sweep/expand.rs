@@ -324,7 +324,12 @@ impl Expansion {
         if self.spec.per_cell_seeds {
             self.seed_cell(index, &mut json);
         }
-        for (axis, value) in self.axes.iter().zip(params) {
+        // `robot` axes first: an override that a `robots.K.…` or `leader.robot.…` axis
+        // creates starts from the cell's common robot, whatever the order of the axes.
+        let mut order: Vec<usize> = (0..self.axes.len()).collect();
+        order.sort_by_key(|&k| self.axes[k].path.first() != Some("robot"));
+        for k in order {
+            let (axis, value) = (&self.axes[k], &params[k]);
             axis.path.set(&mut json, value.clone()).map_err(|problem| {
                 self.cell_error(index, choices, axis.path.to_string(), problem)
             })?;
@@ -658,9 +663,11 @@ fn shifted(e: ScenarioError, origin: Option<Origin<'_>>) -> ScenarioError {
     }
 }
 
-/// low + t·(high − low) on the range's scale.
+/// low + t·(high − low) on the range's scale; (1 − t)·low + t·high where high − low
+/// overflows (a range across most of the doubles), so every point is finite and in the range.
 fn on_scale(r: &Range, t: f64) -> f64 {
     match r.scale {
+        Scale::Linear if (r.high - r.low).is_infinite() => (1.0 - t) * r.low + t * r.high,
         Scale::Linear => r.low + t * (r.high - r.low),
         Scale::Log => (r.low.ln() + t * (r.high.ln() - r.low.ln())).exp(),
     }
