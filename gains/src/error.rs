@@ -128,17 +128,18 @@ pub enum TopologyError {
     },
 }
 
-/// Gains or constants that the bounds cannot use.
+/// Gains or constants that the bounds cannot use (values in Rust's shortest round-trip form:
+/// -1.7e308, not its 309 digits).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GainError {
     /// κ must be a finite number greater than 1 (eq. (cd-02)).
-    #[error("kappa must be finite and > 1, got {kappa}")]
+    #[error("kappa must be finite and > 1, got {kappa:?}")]
     KappaNotAboveOne {
         /// The value given.
         kappa: f64,
     },
     /// A gain or constant that must be positive and finite is not.
-    #[error("{name} must be positive and finite, got {value}")]
+    #[error("{name} must be positive and finite, got {value:?}")]
     NotPositive {
         /// Which gain (`k_c1`, `k_o2`, ...).
         name: &'static str,
@@ -146,7 +147,7 @@ pub enum GainError {
         value: f64,
     },
     /// z̄₀ must be a finite non-negative number (Assumption 1).
-    #[error("zbar0 must be finite and >= 0, got {value}")]
+    #[error("zbar0 must be finite and >= 0, got {value:?}")]
     NegativeZbar0 {
         /// The value given.
         value: f64,

@@ -136,6 +136,10 @@ fn bad_gains_and_usage_exit_2() {
         ),
         (vec!["gains", "--kc2", "-1"], "k_c2 must be positive"),
         (
+            vec!["gains", "--kc2=-1.7e308"],
+            "k_c2 must be positive and finite, got -1.7e308\n",
+        ),
+        (
             vec!["gains", "--zbar0", "-1"],
             "zbar0 must be finite and >= 0",
         ),

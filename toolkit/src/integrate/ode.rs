@@ -63,8 +63,8 @@ fn is_zero(count: &usize) -> bool {
     *count == 0
 }
 
-/// Where an explicit run that may end early ([`super::dopri5::integrate_until`],
-/// [`super::dop853::integrate_until`]) ended, with y the state there.
+/// Where an explicit run that may end early (`integrate_until` of DoPri5 and DOP853) ended,
+/// with y the state there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Reached {
     /// t₁.
