@@ -7,7 +7,7 @@ use elsync::integrate::auto::{self, Choice};
 use elsync::integrate::colouring::ColouredDifference;
 use elsync::integrate::implicit::{self, Method, BDF_JACOBIAN_STEPS};
 use elsync::integrate::jacobian::{Pattern, SparseJacobian};
-use elsync::integrate::{dop853, dopri5, sparse_bdf, OdeSystem, Tolerances};
+use elsync::integrate::{dop853, dopri5, sparse_bdf, OdeSystem, Stats, Tolerances};
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run;
@@ -312,6 +312,35 @@ fn auto_as_accurate_as_dopri5_with_fewer_evaluations(s: &Scenario) {
     );
 }
 
+/// The scenario `text` run with `integrator`: its counts and final state, or the error.
+fn run_text(text: &str, integrator: Integrator) -> Result<(Stats, Vec<f64>), String> {
+    let base = Scenario::parse(text, std::path::Path::new("scenario.json")).unwrap();
+    let s = Scenario {
+        mode: Mode::Continuous { integrator },
+        ..base
+    };
+    run::run_scenario(&s)
+        .map(|r| (r.stats, r.final_state))
+        .map_err(|e| e.to_string())
+}
+
+/// `auto` at `budget` on the scenario `text` hands over to the BDF and ends as close to the
+/// sparse BDF at 1e-10 as the sparse BDF at `budget`, within 2×.
+fn auto_is_as_close_as_the_sparse_bdf(text: &str, budget: Tolerances) {
+    let (stats, by_auto) = run_text(text, Integrator::Auto(budget)).unwrap();
+    assert!(stats.factorisations > 0, "no hand-over: {stats:?}");
+    let (_, by_sparse) = run_text(text, Integrator::BdfSparse(budget)).unwrap();
+    let (_, reference) = run_text(text, Integrator::BdfSparse(tol(1e-10))).unwrap();
+    let (err, sparse_err) = (
+        max_diff(&by_auto, &reference),
+        max_diff(&by_sparse, &reference),
+    );
+    assert!(
+        err <= 2.0 * sparse_err,
+        "auto {err:e}, sparse BDF {sparse_err:e}"
+    );
+}
+
 /// A stiffly coupled small loop (leader → 1, leader → 2, 1 → 3, every weight 1e5; 28 states,
 /// so `auto` hands over to the dense BDF): within 20,000 steps `auto`, whose dense BDF takes
 /// the loop's analytic Jacobian, reaches 0.2 s as close to a tight reference as the sparse BDF
@@ -324,32 +353,13 @@ fn auto_crosses_a_stiffly_coupled_loop_on_the_analytic_jacobian() {
         "graph": {"leader": 0, "followers": [1, 2, 3], "edges": [
             {"from": 0, "to": 1, "weight": 1e5}, {"from": 0, "to": 2, "weight": 1e5},
             {"from": 1, "to": 3, "weight": 1e5}]}}"#;
-    let base = Scenario::parse(text, std::path::Path::new("stiff.json")).unwrap();
     let budget = Tolerances {
         rtol: 1e-6,
         atol: 1e-8,
         max_steps: 20_000,
     };
-    let run_with = |integrator| {
-        let s = Scenario {
-            mode: Mode::Continuous { integrator },
-            ..base.clone()
-        };
-        run::run_scenario(&s).map(|r| (r.stats, r.final_state))
-    };
-    let (stats, by_auto) = run_with(Integrator::Auto(budget)).unwrap();
-    assert!(stats.factorisations > 0, "no hand-over: {stats:?}");
-    let (_, by_sparse) = run_with(Integrator::BdfSparse(budget)).unwrap();
-    let (_, reference) = run_with(Integrator::BdfSparse(tol(1e-10))).unwrap();
-    let (err, sparse_err) = (
-        max_diff(&by_auto, &reference),
-        max_diff(&by_sparse, &reference),
-    );
-    assert!(
-        err <= 2.0 * sparse_err,
-        "auto {err:e}, sparse BDF {sparse_err:e}"
-    );
-    let stalled = run_with(Integrator::Bdf(budget)).unwrap_err().to_string();
+    auto_is_as_close_as_the_sparse_bdf(text, budget);
+    let stalled = run_text(text, Integrator::Bdf(budget)).unwrap_err();
     assert!(
         stalled.contains("more than 20000 steps needed"),
         "{stalled}"
@@ -365,36 +375,17 @@ fn auto_crosses_a_stiffly_coupled_loop_on_the_analytic_jacobian() {
 fn auto_hands_over_where_the_explicit_step_underflows() {
     let text = r#"{"horizon": 0.05, "graph": {"leader": 0, "followers": [1],
         "edges": [{"from": 0, "to": 1, "weight": 1e8}]}}"#;
-    let base = Scenario::parse(text, std::path::Path::new("pinned.json")).unwrap();
-    let loose = Tolerances {
+    let budget = Tolerances {
         rtol: 1e-6,
         atol: 1e-8,
         max_steps: 100_000,
     };
-    let run_with = |integrator| {
-        let s = Scenario {
-            mode: Mode::Continuous { integrator },
-            ..base.clone()
-        };
-        run::run_scenario(&s).map(|r| (r.stats, r.final_state))
-    };
-    let underflow = run_with(Integrator::Dopri5(loose)).unwrap_err().to_string();
+    let underflow = run_text(text, Integrator::Dopri5(budget)).unwrap_err();
     assert!(
         underflow.contains("step size underflow at t = 0 s"),
         "{underflow}"
     );
-    let (stats, by_auto) = run_with(Integrator::Auto(loose)).unwrap();
-    assert!(stats.factorisations > 0, "no hand-over: {stats:?}");
-    let (_, by_sparse) = run_with(Integrator::BdfSparse(loose)).unwrap();
-    let (_, reference) = run_with(Integrator::BdfSparse(tol(1e-10))).unwrap();
-    let (err, sparse_err) = (
-        max_diff(&by_auto, &reference),
-        max_diff(&by_sparse, &reference),
-    );
-    assert!(
-        err <= 2.0 * sparse_err,
-        "auto {err:e}, sparse BDF {sparse_err:e}"
-    );
+    auto_is_as_close_as_the_sparse_bdf(text, budget);
 }
 
 /// A step budget spent across the hand-over: the BDF gets what DoPri5 left, and the failure is
