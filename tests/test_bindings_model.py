@@ -148,6 +148,15 @@ def test_inputs_of_other_dtypes_and_layouts_are_converted():
             lambda: elsync.model.energy([0.0, 0.0], [np.inf, 0.0], O, 9.8),
             r"^qd is not finite at index \[0\]: inf$",
         ),
+        (  # 31 point dimensions and the matrix's 2: numpy's limit (a PanicException before)
+            lambda: elsync.model.mass_matrix(np.zeros((1,) * 31), O),
+            r"^the result would have 33 dimensions \(the points' 31 and the value's\); "
+            r"numpy allows 32$",
+        ),
+        (  # 10^12 points of a broadcast view: refused before any work (minutes of it before)
+            lambda: elsync.model.mass_matrix(np.broadcast_to(0.0, (10**6, 10**6)), O),
+            r"^\[1000000, 1000000\] points would hold more than 134217728 numbers \(1 GiB\)",
+        ),
     ],
 )
 def test_bad_input_raises_input_error(call, message):

@@ -10,7 +10,7 @@
 use elsync::model::{ModelParams, RobotParams, RobotParamsError};
 use numpy::ndarray::ArrayD;
 
-use crate::points::{broadcast_shape, map_points, Arg, Output, PointsError};
+use crate::points::{checked_shape, map_points, Arg, Output, PointsError};
 
 /// Bad input to a model function. Raised as `elsync.InputError`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -95,7 +95,7 @@ pub(crate) fn evaluate<F>(args: &[Arg], output: Output, f: F) -> Result<ArrayD<f
 where
     F: Fn(&[&[f64]]) -> Vec<f64>,
 {
-    broadcast_shape(args)?;
+    checked_shape(args, output)?;
     for arg in args {
         check_parameters(arg)?;
     }

@@ -32,6 +32,21 @@ pub enum PointsError {
         /// Their leading shapes.
         shapes: Vec<Vec<usize>>,
     },
+    /// The result would have more dimensions than numpy allows.
+    #[error("the result would have {ndim} dimensions (the points' {lead} and the value's); numpy allows {MAX_DIMS}")]
+    TooManyDimensions {
+        /// Its dimensions.
+        ndim: usize,
+        /// Those of the points.
+        lead: usize,
+    },
+    /// The result, or an argument broadcast to the points, would hold more than
+    /// [`MAX_VALUES`] numbers.
+    #[error("{shape:?} points would hold more than {MAX_VALUES} numbers (1 GiB); evaluate them in parts")]
+    TooLarge {
+        /// The points' broadcast shape.
+        shape: Vec<usize>,
+    },
     /// An input entry is NaN or infinite.
     #[error("{name} is not finite at index {index:?}: {value}")]
     NotFinite {
@@ -43,6 +58,13 @@ pub enum PointsError {
         value: f64,
     },
 }
+
+/// numpy's limit on an array's dimensions.
+pub const MAX_DIMS: usize = 32;
+
+/// The most numbers a result, or an argument broadcast to the points, may hold: 2²⁷ f64,
+/// 1 GiB (a broadcast view of 10¹² points was searched for NaNs for minutes before).
+pub const MAX_VALUES: usize = 1 << 27;
 
 /// Shape of one output point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -192,6 +214,40 @@ fn flatten(arg: &Arg, lead: &[usize]) -> Vec<f64> {
         .collect()
 }
 
+/// The points' broadcast shape ([`broadcast_shape`]) of a result of at most [`MAX_DIMS`]
+/// dimensions and [`MAX_VALUES`] numbers (counting each argument's values broadcast to the
+/// points), checked before any work.
+pub fn checked_shape(args: &[Arg], output: Output) -> Result<Vec<usize>, PointsError> {
+    let lead = broadcast_shape(args)?;
+    check_size(&lead, args, output)?;
+    Ok(lead)
+}
+
+fn check_size(lead: &[usize], args: &[Arg], output: Output) -> Result<(), PointsError> {
+    let ndim = lead.len() + output.trailing_shape().len();
+    if ndim > MAX_DIMS {
+        return Err(PointsError::TooManyDimensions {
+            ndim,
+            lead: lead.len(),
+        });
+    }
+    let width = args
+        .iter()
+        .map(|a| a.len.max(1))
+        .chain([output.len()])
+        .max()
+        .unwrap_or(1);
+    let values = lead
+        .iter()
+        .try_fold(width, |total, &d| total.checked_mul(d));
+    match values {
+        Some(v) if v <= MAX_VALUES => Ok(()),
+        _ => Err(PointsError::TooLarge {
+            shape: lead.to_vec(),
+        }),
+    }
+}
+
 /// Runs `f` at every broadcast point of `args` and gathers the results (module doc).
 /// `f` gets one slice per argument (of its core length, or 1 for a scalar) and returns the
 /// point's result in the generated code's (column-major) order.
@@ -203,7 +259,7 @@ pub fn map_points<F>(args: &[Arg], output: Output, f: F) -> Result<ArrayD<f64>, 
 where
     F: Fn(&[&[f64]]) -> Vec<f64>,
 {
-    let lead = broadcast_shape(args)?;
+    let lead = checked_shape(args, output)?;
     for arg in args {
         arg.check_finite()?;
     }

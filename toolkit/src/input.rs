@@ -46,7 +46,8 @@ pub enum InputError {
 pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
 /// The text of the input file `file`: a regular file of at most [`MAX_INPUT_BYTES`]
-/// (checked before and while reading, so a growing file cannot pass either).
+/// (checked before and while reading, so a growing file cannot pass either). Its kind is
+/// checked before it is opened too: opening a FIFO waits for a writer, forever.
 ///
 /// # Errors
 /// [`InputError::NotAFile`], [`InputError::TooLarge`], or [`InputError::Read`].
@@ -56,12 +57,16 @@ pub fn read_text(file: &Path) -> Result<String, InputError> {
         file: file.to_path_buf(),
         source,
     };
+    let not_a_file = || InputError::NotAFile {
+        file: file.to_path_buf(),
+    };
+    if !std::fs::metadata(file).map_err(read_error)?.is_file() {
+        return Err(not_a_file());
+    }
     let handle = std::fs::File::open(file).map_err(read_error)?;
     let metadata = handle.metadata().map_err(read_error)?;
     if !metadata.is_file() {
-        return Err(InputError::NotAFile {
-            file: file.to_path_buf(),
-        });
+        return Err(not_a_file());
     }
     let too_large = || InputError::TooLarge {
         file: file.to_path_buf(),

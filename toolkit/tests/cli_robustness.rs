@@ -254,6 +254,48 @@ fn devices_and_oversized_files_are_refused_with_the_limit() {
     }
 }
 
+/// A FIFO given as an input file is refused at once (opening it waited for a writer forever).
+#[test]
+fn a_fifo_is_refused_without_waiting_for_a_writer() {
+    let dir = scratch("fifo");
+    let fifo = dir.join("input.json");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(made.success());
+    let fifo = fifo.to_str().unwrap();
+    for args in [
+        ["gains", "--graph", fifo],
+        ["simulate", "--scenario", fifo],
+        ["sweep", fifo, "--jobs=1"],
+    ] {
+        let mut child = elsync()
+            .args(args)
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("runs");
+        let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+        let status = loop {
+            if let Some(status) = child.try_wait().expect("waits") {
+                break status;
+            }
+            if std::time::Instant::now() > deadline {
+                child.kill().expect("kill");
+                panic!("{args:?} still waiting after 20 s");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let out = child.wait_with_output().expect("output");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("input.json: not a regular file"),
+            "{args:?}: {err}"
+        );
+    }
+}
+
 /// A graph JSON of a directed path 0 → 1 → … → n with string or integer ids.
 fn path_graph(n: usize) -> String {
     let followers: Vec<String> = (1..=n).map(|i| i.to_string()).collect();

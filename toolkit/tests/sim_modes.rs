@@ -46,6 +46,57 @@ fn sampled_mode_converges_to_continuous() {
     }
 }
 
+/// A horizon of 0.2 s with h = 0.03 s (no multiple of it) ends at 0.2 s: 6 periods of 30 plant
+/// steps and a last one of 20 (before: 7 whole periods, to 0.21 s, while the summary said
+/// 0.2), so the leader's path integral ends where a continuous run's does.
+#[test]
+fn a_sampled_run_ends_at_its_horizon() {
+    let base = Scenario {
+        horizon: 0.2,
+        mode: Mode::Continuous {
+            integrator: Integrator::Rk4 { dt: 1e-3 },
+        },
+        ..Default::default()
+    };
+    let sampled = Scenario {
+        mode: Mode::Sampled {
+            h: 0.03,
+            dt: 1e-3,
+            noise_std: 0.0,
+            quantum: 0.0,
+            seed: 0,
+        },
+        ..base.clone()
+    };
+    let (c, s) = (
+        run::run_scenario(&base).unwrap(),
+        run::run_scenario(&sampled).unwrap(),
+    );
+    assert_eq!(s.stats.steps, 6 * 30 + 20);
+    let path = elsync::sim::layout::leader_path_index(4);
+    let (a, b) = (c.final_state[path], s.final_state[path]);
+    assert!((a - b).abs() <= 1e-9 * a.abs(), "{a} against {b}");
+}
+
+/// A quantum below the double's resolution at the angles (1e-320 rad) leaves them as they are:
+/// the run equals the unquantised one (before: q/quantum overflowed, NaN in q1, exit 1).
+#[test]
+fn a_quantum_below_resolution_is_no_quantisation() {
+    let with = |quantum| Scenario {
+        horizon: 0.1,
+        mode: Mode::Sampled {
+            h: 0.01,
+            dt: 1e-3,
+            noise_std: 0.0,
+            quantum,
+            seed: 0,
+        },
+        ..Default::default()
+    };
+    let tiny = run::run_scenario(&with(1e-320)).unwrap().final_state;
+    assert_eq!(tiny, run::run_scenario(&with(0.0)).unwrap().final_state);
+}
+
 /// DoPri5 at rtol = atol = 1e-10 and RK4 at dt = 1e-4 reach the same final state to 1e-6 on
 /// the stiff tanh loop (RK4's own error at this step is ~1e-8 here; the looser bound allows
 /// for error accumulation of the adaptive method over 2 s).

@@ -27,7 +27,7 @@ def gains(
     ko1: float | None = None,
     ko2: float | None = None,
     zbar0: float | None = None,
-    p: Literal["lemma2", "optimal", "both"] = "both",
+    p: Literal["lemma2", "corrected", "optimal", "both", "all"] = "both",
     gap: float | None = None,
     max_seconds: float | None = None,
 ) -> dict[str, Any]:

@@ -99,7 +99,9 @@ impl<'a> SampledLoop<'a> {
     }
 
     /// Runs from 0 to `horizon` with sampling period `h` and plant step `dt`, calling
-    /// `hook(t, y, held torques)` after every plant step.
+    /// `hook(t, y, held torques)` after every plant step. A horizon that is no multiple of h
+    /// ends with a shorter last period (its plant steps as near dt as divide it), so nothing
+    /// runs past the horizon.
     ///
     /// # Errors
     /// The hook's error.
@@ -118,16 +120,24 @@ impl<'a> SampledLoop<'a> {
         let mut stats = Stats::default();
         for k in 0..samples {
             let t = h * k as f64;
-            self.sample(t, y, h);
+            let (period, steps, step) = match t + h > horizon * (1.0 + 1e-9) {
+                true => {
+                    let period = horizon - t;
+                    let steps = (period / dt).round().max(1.0) as usize;
+                    (period, steps, period / steps as f64)
+                }
+                false => (h, substeps, dt),
+            };
+            self.sample(t, y, period);
             let mut held = HeldTorques {
                 agents: self.agents,
                 taus: &self.held,
             };
-            for j in 0..substeps {
-                stepper.step(&mut held, t + dt * j as f64, y, dt);
+            for j in 0..steps {
+                stepper.step(&mut held, t + step * j as f64, y, step);
                 stats.steps += 1;
                 stats.rhs_evaluations += 4;
-                if j + 1 == substeps {
+                if j + 1 == steps {
                     for (i, st) in self.states.iter().enumerate() {
                         layout::set_observer(y, i, &st.observer);
                         if self.agents.corrected {
@@ -135,7 +145,7 @@ impl<'a> SampledLoop<'a> {
                         }
                     }
                 }
-                hook(t + dt * (j + 1) as f64, y, &self.held)?;
+                hook(t + step * (j + 1) as f64, y, &self.held)?;
             }
         }
         Ok(stats)
