@@ -64,6 +64,7 @@ pub fn read_text(file: &Path) -> Result<String, InputError> {
         return Err(not_a_file());
     }
     let handle = std::fs::File::open(file).map_err(read_error)?;
+    // Again on the open handle: the path may name another file since the first check.
     let metadata = handle.metadata().map_err(read_error)?;
     if !metadata.is_file() {
         return Err(not_a_file());

@@ -477,8 +477,8 @@ fn ring(n: usize) -> serde_json::Value {
 /// dense BDF (diffsol's, dense finite-difference Jacobian and LU) end within 1e-6 of each
 /// other (the bound of the paper-loop comparisons; at 1e-8 they differed by 1.6e-6 on 20
 /// followers: their Jacobians differ, finite differences against the analytic one, so do
-/// their step sequences, and on this loop each one's error is 1e2–1e4 × its tolerance), and the pattern's coloured difference
-/// takes `groups` evaluations, not one per state.
+/// their step sequences, and on this loop each one's error is 1e2–1e4 × its tolerance), and
+/// the pattern's coloured difference takes `groups` evaluations, not one per state.
 fn sparse_and_dense_bdf_agree_on_a_ring(n: usize) {
     let s = Scenario {
         graph: ring(n),

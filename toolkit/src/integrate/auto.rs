@@ -36,7 +36,8 @@
 //!
 //! The BDF is diffsol's on dense matrices ([`implicit::integrate_analytic`]) for at most
 //! [`DENSE_BDF_STATES`] states, the sparse one ([`super::sparse_bdf`]) above, both on the
-//! system's analytic Jacobian. The BDF's step budget is what the explicit phase left of `max_steps`.
+//! system's analytic Jacobian. The BDF's step budget is what the explicit phase left of
+//! `max_steps`.
 
 use super::implicit::{self, Method};
 use super::jacobian::{Pattern, SparseJacobian};
@@ -118,8 +119,9 @@ pub fn decide<S: SparseJacobian>(
 }
 
 /// Integrates with the method [`decide`] picks at t₀, handing an explicit run over to the
-/// BDF once it is held by stability or its step underflows (module doc), calling `after_step` after every accepted
-/// step of either phase. The counts are the sums over both phases.
+/// BDF once it is held by stability or its step underflows (module doc), calling
+/// `after_step` after every accepted step of either phase. The counts are the sums over both
+/// phases.
 ///
 /// # Errors
 /// Those of the methods run.

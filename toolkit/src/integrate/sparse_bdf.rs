@@ -10,8 +10,8 @@
 //! interpolated to the new step when h changes, as in Shampine and Reichelt's `ode15s` and
 //! scipy's `BDF`), so the Newton matrix depends on h only through γ, as in CVODE's
 //! fixed-leading-coefficient form. Its reuse rules are CVODE's with the dense BDF's two
-//! intervals ([`super::implicit::BDF_NEWTON_MATRIX_STEPS`], [`super::implicit::BDF_JACOBIAN_STEPS`]): the Newton matrix is
-//! refactorised every 100 steps (CVODE's MSBP: 20), when γ changed by more than 30 % since the
+//! intervals ([`super::implicit::BDF_NEWTON_MATRIX_STEPS`],
+//! [`super::implicit::BDF_JACOBIAN_STEPS`]): the Newton matrix is refactorised every 100 steps (CVODE's MSBP: 20), when γ changed by more than 30 % since the
 //! last factorisation (DGMAX), and after an error-test or convergence failure; J is
 //! re-evaluated every 200 steps (MSBJ: 50) and on a convergence failure with a current
 //! factorisation. Measured against CVODE's 20 and 50 (`target/release/examples/bench sim

@@ -47,8 +47,9 @@ impl Switched {
 }
 
 /// Integrates `sys` from `t0` to `t1`: DOP853 up to `opts.switch_at` (clamped to [t0, t1];
-/// within rounding level of an end, at that end), BDF after it, calling `after_step(sys, t, y)` after every accepted step of either (the
-/// last one lands on t1). The returned counts are the sums over both phases.
+/// within rounding level of an end, at that end), BDF after it, calling
+/// `after_step(sys, t, y)` after every accepted step of either (the last one lands on t1).
+/// The returned counts are the sums over both phases.
 ///
 /// # Errors
 /// Those of [`dop853::integrate`] and [`implicit::integrate`].

@@ -31,7 +31,8 @@ pub struct Measurement {
 }
 
 /// A sampling position sensor: q + N(0, σ²) per joint, then rounded to a multiple of the
-/// quantum (when positive and above the double's resolution at q). Seeded, so every run is reproducible.
+/// quantum (when positive and above the double's resolution at q). Seeded, so every run is
+/// reproducible.
 #[derive(Debug, Clone)]
 pub struct PositionSensor {
     noise: Option<Normal<f64>>,
@@ -59,11 +60,14 @@ impl PositionSensor {
             if let Some(n) = &self.noise {
                 *v += n.sample(&mut self.rng);
             }
-            // A quantum so small that q/quantum overflows is below the double's resolution
-            // at q, where rounding to it leaves q as it is (1e-320 gave inf, then NaN).
-            let steps = (*v / self.quantum).round();
-            if self.quantum > 0.0 && steps.is_finite() {
-                *v = steps * self.quantum;
+            if self.quantum > 0.0 {
+                // A quantum so small that q/quantum overflows is below the double's
+                // resolution at q, where rounding to it leaves q as it is (1e-320 gave inf,
+                // then NaN).
+                let steps = (*v / self.quantum).round();
+                if steps.is_finite() {
+                    *v = steps * self.quantum;
+                }
             }
         }
         Measurement { q: m, path: None }
