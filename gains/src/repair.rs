@@ -32,6 +32,29 @@ pub const RATE_FRACTION: f64 = 0.8;
 /// γ = 6 on the paper's graph (γ max |λ| = 14.3 = 11.1κ) still converges.
 pub const FAST_MODE_LIMIT: f64 = 12.0;
 
+/// μ of the heterogeneous design's leader observer (hd-08) is this multiple of γ: for every
+/// eigenvalue λ of L+B its error mode −μλ (hd-02) is then this many times faster than the
+/// outer loop's mode −γλ (rp-07), so the feed-forward it feeds settles first. A rule, not a
+/// bound: the cascade needs the observer to converge, which it does for every μ > 0.
+pub const OBSERVER_SPEEDUP: f64 = 2.0;
+
+/// β of the integral term (rp-10) is this fraction of γ · min Re λ(L+B): per eigenvalue the
+/// reduced outer loop μ² + γλμ + γβλ = 0 is then critically damped for the slowest real λ.
+pub const INTEGRAL_FRACTION: f64 = 0.25;
+
+/// μ = [`OBSERVER_SPEEDUP`] γ (hd-08).
+#[must_use]
+pub fn leader_observer_gain(gamma: f64) -> f64 {
+    OBSERVER_SPEEDUP * gamma
+}
+
+/// β = [`INTEGRAL_FRACTION`] γ min Re λ(L+B) (rp-10), with the spectrum of [`outer_spectrum`]
+/// (its lower bound on min Re λ above the dense limit, so β is then smaller: the safe side).
+#[must_use]
+pub fn integral_gain(gamma: f64, spectrum: &OuterSpectrum) -> f64 {
+    INTEGRAL_FRACTION * gamma * spectrum.min_re
+}
+
 /// What the repair's gain rule uses of L+B, and whether it is exact or a bound.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OuterSpectrum {

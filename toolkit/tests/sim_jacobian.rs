@@ -153,7 +153,7 @@ fn rhs_error(s: &Scenario, states: usize, seed: u64) -> f64 {
     let mut sys = closed_loop(s);
     let mut jac = LoopJacobian::new(&sys.agents);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (n, corrected) = (sys.len(), sys.agents.corrected);
+    let (n, corrected) = (sys.len(), sys.agents.blocks.corrected);
     let mut worst: f64 = 0.0;
     for _ in 0..states {
         let (t, y) = random_state(&sys, &mut rng);

@@ -9,13 +9,11 @@
 //! The tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which the position
 //! error stops decaying (design doc §5): the convergence thresholds below are stated against it.
 
-use elsync::integrate::Tolerances;
-use elsync::sim::controller::{Controller, NeighbourMessages, Sensed};
-use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::controller::{Controller, ControllerState, NeighbourMessages, Sensed};
+use elsync::sim::correction::{Auto, CorrectionRate, Design, GammaSpec};
 use elsync::sim::run::{self, Run};
-use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
+use elsync::sim::scenario::{Mode, Scenario};
 use elsync_gains::Gains;
-use rand::{Rng, SeedableRng};
 
 /// The repaired design with the proposed γ (rp-09) and saturation 0.5 rad (rp-12).
 fn repaired() -> Design {
@@ -25,17 +23,9 @@ fn repaired() -> Design {
     }
 }
 
-/// DoPri5 at rtol 1e-6: the closed loop's error control (the tail errors are ~1e-2, far above
-/// the integration error).
-fn dopri5() -> Mode {
-    Mode::Continuous {
-        integrator: Integrator::Dopri5(Tolerances {
-            rtol: 1e-6,
-            atol: 1e-8,
-            max_steps: 10_000_000,
-        }),
-    }
-}
+mod common;
+
+use common::random_case::dopri5;
 
 /// The paper's example with k_c2 = 40, tanh ε = 0.01 (the default), 30 s.
 fn paper_example(design: Design) -> Scenario {
@@ -186,70 +176,15 @@ fn sampled_repaired_converges() {
 /// a `Measurement`: positions and P) and of the messages only.
 #[test]
 fn correction_takes_only_measurements_and_messages() {
-    let _: fn(&Controller, &Sensed, &NeighbourMessages) -> [f64; 2] = Controller::correction_rate;
+    let _: fn(&Controller, &ControllerState, &Sensed, &NeighbourMessages) -> CorrectionRate =
+        Controller::correction_rate;
 }
 
-/// A seeded random case: `n` followers (3–10), a random spanning tree from the leader plus
-/// extra edges (probability 0.15), q(0) ∈ U[−π, π]², q̇(0) ∈ U[−1, 1]², x̂(0) = ẑ(0) = 0;
-/// arms identical or ±20 % per physical parameter.
+/// A seeded random case of [`common::random_case`] with the repaired design: arms identical or
+/// ±20 % per physical parameter; the horizon of [`horizon_for`].
 fn random_case(seed: u64, heterogeneous: bool) -> Scenario {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let n = rng.random_range(3..=10usize);
-    let mut edges = Vec::new();
-    for k in 1..=n {
-        let parent = rng.random_range(0..k);
-        edges.push((parent, k));
-    }
-    for from in 1..=n {
-        for to in 1..=n {
-            if from != to && !edges.contains(&(from, to)) && rng.random_bool(0.15) {
-                edges.push((from, to));
-            }
-        }
-    }
-    let graph = serde_json::json!({
-        "leader": "0",
-        "followers": (1..=n).map(|k| k.to_string()).collect::<Vec<_>>(),
-        "edges": edges.iter().map(|&(f, t)| serde_json::json!(
-            {"from": f.to_string(), "to": t.to_string(), "weight": 1.0})).collect::<Vec<_>>(),
-    });
-    let pi = std::f64::consts::PI;
-    let mut agents = std::collections::BTreeMap::new();
-    let mut robots = std::collections::BTreeMap::new();
-    for k in 1..=n {
-        let q = [rng.random_range(-pi..pi), rng.random_range(-pi..pi)];
-        let qd = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
-        let initial = AgentInitial {
-            q,
-            qd,
-            xhat: Some([0.0; 2]),
-            zhat: [0.0; 2],
-        };
-        agents.insert(k.to_string(), initial);
-        if heterogeneous {
-            let mut r = elsync::model::RobotParams::paper();
-            let mut vary = |v: &mut f64| *v *= rng.random_range(0.8..1.2);
-            for v in [
-                &mut r.m1, &mut r.m2, &mut r.l1, &mut r.l2, &mut r.lc1, &mut r.lc2, &mut r.j1,
-                &mut r.j2,
-            ] {
-                vary(v);
-            }
-            robots.insert(k.to_string(), r);
-        }
-    }
-    let mut s = Scenario {
-        graph,
-        robots,
-        initial: Initial::Explicit { agents },
-        gains: Gains {
-            kc2: 40.0,
-            ..Gains::default()
-        },
-        design: repaired(),
-        mode: dopri5(),
-        ..Default::default()
-    };
+    let spread = heterogeneous.then_some(0.2);
+    let mut s = common::random_case::random_case(seed, spread, repaired());
     s.horizon = horizon_for(&s);
     s
 }

@@ -76,6 +76,27 @@ fn design_line(d: &DesignRecord) -> String {
             if *gamma_auto { " (auto)" } else { "" },
             saturation.map_or("none".to_string(), |c| format!("{c} rad")),
         ),
+        DesignRecord::Heterogeneous {
+            gamma,
+            gamma_auto,
+            mu,
+            beta,
+            saturation,
+            exosystem_states,
+            x_error,
+        } => format!(
+            "design: heterogeneous, gamma = {gamma:.6}{}, mu = {}, beta = {}, saturation {}; \
+             {}; x error = {x_error}",
+            if *gamma_auto { " (auto)" } else { "" },
+            mu.map_or("none".to_string(), |m| format!("{m:.6}")),
+            beta.map_or("none".to_string(), |b| format!("{b:.6}")),
+            saturation.map_or("none".to_string(), |c| format!("{c} rad")),
+            match exosystem_states {
+                0 => "no leader observer (every model equals the leader's: the repaired design)"
+                    .to_string(),
+                k => format!("leader observer of {k} exosystem states"),
+            },
+        ),
     }
 }
 

@@ -602,6 +602,9 @@ fn position_caption(sw: &SweepResult) -> String {
         crate::sim::correction::Design::Repaired { .. } => {
             "the repaired design (γ \"auto\", saturation 0.5 rad)"
         }
+        crate::sim::correction::Design::Heterogeneous { .. } => {
+            "the heterogeneous design on arms that differ (γ, μ \"auto\", saturation 0.5 rad)"
+        }
     };
     format!(
         "Position convergence of {design}: {} × {} cells, {n} initial conditions each; {} cells with every initial \

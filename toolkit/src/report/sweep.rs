@@ -273,7 +273,7 @@ pub fn spec(
 ) -> Result<SweepSpec, ReportError> {
     let size = match design {
         Design::Paper => config.size,
-        Design::Repaired { .. } => repaired_size(config),
+        Design::Repaired { .. } | Design::Heterogeneous { .. } => repaired_size(config),
     };
     let mut scenario = base.clone();
     let gains = (scenario.gains.kc2, scenario.gains.kappa);

@@ -6,16 +6,18 @@
 use std::collections::HashMap;
 
 use crate::sim::controller::{
-    ControlOutput, Controller, ControllerState, Message, NeighbourMessages, Sensed,
+    ControlOutput, Controller, ControllerState, LeaderTracking, Message, NeighbourMessages,
+    Sensed,
 };
-use crate::sim::layout;
+use crate::sim::correction::CorrectionRate;
+use crate::sim::layout::{self, Blocks};
 use crate::sim::leader::{Leader, LeaderState};
 use crate::sim::measurement::Measurement;
 use crate::sim::network::Network;
 use crate::sim::observer::ObserverState;
 use crate::sim::plant::{Plant, PlantState};
 use crate::sim::scenario::{Initial, Prepared};
-use crate::sim::snapshot::AgentSnapshot;
+use crate::sim::snapshot::{AgentSnapshot, TrackingSnapshot};
 use crate::sim::x_map::{self, X2Map};
 
 /// Followers (plants and controllers), the leader and the graph: the parts of a closed loop
@@ -30,8 +32,9 @@ pub struct Agents {
     pub network: Network,
     /// The leader.
     pub leader: Leader,
-    /// True with the repaired design: the ODE state has the correction block.
-    pub corrected: bool,
+    /// The blocks the design adds to the ODE state: the correction block (repaired and
+    /// heterogeneous designs) and the tracking block (heterogeneous design).
+    pub blocks: Blocks,
 }
 
 impl Agents {
@@ -41,15 +44,24 @@ impl Agents {
         let (scenario, checked) = (prepared.scenario(), prepared.checked());
         // One x₂ map per distinct robot (keyed by the bits of O and g).
         let mut maps: HashMap<[u64; 6], X2Map> = HashMap::new();
+        let tracking = prepared.tracking();
         let controllers = checked
-            .models
+            .controller_models
             .iter()
             .map(|m| {
                 let key = [m.o[0], m.o[1], m.o[2], m.o[3], m.o[4], m.g].map(f64::to_bits);
                 let map = maps.entry(key).or_insert_with(|| X2Map::new(m)).clone();
                 let c = Controller::with_map(*m, map, scenario.gains, scenario.switching);
-                match prepared.correction() {
+                let c = match prepared.correction() {
                     Some(correction) => c.with_correction(correction),
+                    None => c,
+                };
+                match tracking {
+                    Some(t) => c.with_tracking(LeaderTracking {
+                        exosystem: std::sync::Arc::clone(&t.exosystem),
+                        mu: t.mu,
+                        leader_model: checked.leader_model,
+                    }),
                     None => c,
                 }
             })
@@ -63,7 +75,34 @@ impl Agents {
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
-            corrected: prepared.correction().is_some(),
+            blocks: Blocks {
+                corrected: prepared.correction().is_some(),
+                tracking: tracking.map_or(0, |t| 2 + t.exosystem.dim()),
+            },
+        }
+    }
+
+    /// What the leader sends at `t` from its `state`: (x₀, z₀, q₀) and, in the heterogeneous
+    /// design, its exosystem state η₀(t) (hd-01).
+    #[must_use]
+    pub fn leader_message(&self, t: f64, state: &LeaderState) -> Message {
+        let mut message = state.message();
+        if let Some(tracking) = self.controllers.first().and_then(Controller::tracking) {
+            message.eta = tracking.exosystem.leader_state(t);
+        }
+        message
+    }
+
+    /// Writes follower i's correction and tracking rates from its output into `dy` (nothing
+    /// in the paper's design).
+    pub fn correction_rates(&self, dy: &mut [f64], i: usize, out: &ControlOutput) {
+        let n = self.len();
+        if self.blocks.corrected {
+            layout::set_correction(dy, n, i, &out.correction_rate.w);
+        }
+        if self.blocks.tracking > 0 {
+            let sigma = &out.correction_rate.sigma;
+            layout::set_tracking(dy, n, i, self.blocks, sigma, &out.eta_rate);
         }
     }
 
@@ -96,7 +135,9 @@ impl Agents {
     }
 
     /// Writes follower i's rates into `dy`: the plant under torque `tau`, the observer's
-    /// rate `obs` (zero when the observer is not part of the ODE) and the true dP/dt.
+    /// rate `obs` (zero when the observer is not part of the ODE) and dP/dt = M̂₁₁(q₂) q̇₁ of
+    /// the controller's model of its arm (the plant's own when the controller knows it
+    /// exactly).
     pub fn follower_rates(
         &self,
         y: &[f64],
@@ -107,6 +148,11 @@ impl Agents {
     ) {
         let ps = layout::plant_state(y, i);
         let r = self.plants[i].rates(&ps, tau);
+        let model = self.controllers[i].model();
+        let path_rate = match *model == self.plants[i].model {
+            true => r.path_rate,
+            false => x_map::m11(ps.q[1], model) * ps.qd[0],
+        };
         layout::set_follower(
             dy,
             i,
@@ -115,7 +161,7 @@ impl Agents {
                 qd: r.qdd,
             },
             obs,
-            r.path_rate,
+            path_rate,
         );
     }
 
@@ -125,7 +171,7 @@ impl Agents {
     pub fn initial_state(&self, prepared: &Prepared) -> Vec<f64> {
         let (scenario, ids) = (prepared.scenario(), &prepared.checked().ids);
         let n = self.len();
-        let mut y = vec![0.0; layout::dim(n, self.corrected)];
+        let mut y = vec![0.0; layout::dim(n, self.blocks)];
         let mut draw = uniform_draws(&scenario.initial);
         for (i, c) in self.controllers.iter().enumerate() {
             let (q, qd, observer) = match &scenario.initial {
@@ -163,13 +209,21 @@ impl Agents {
             .map(|i| {
                 let plant = layout::plant_state(y, i);
                 let c = &self.controllers[i];
+                let tracking = c.tracking().map(|t| {
+                    let (sigma, eta) = layout::tracking(y, n, i, self.blocks);
+                    TrackingSnapshot {
+                        sigma,
+                        leader_estimate: t.exosystem.kinematics(&eta).q,
+                    }
+                });
                 AgentSnapshot {
                     plant,
                     x: x_map::x_of(plant.q, layout::path(y, i), c.x2_map(), c.model()),
-                    z: self.plants[i].z(&plant),
+                    z: Plant { model: *c.model() }.z(&plant),
                     observer: layout::observer_state(y, i),
                     tau: taus[i],
                     correction: layout::correction(y, n, i),
+                    tracking,
                 }
             })
             .collect();
@@ -194,8 +248,8 @@ pub(crate) struct Scratch<'a> {
     pub(crate) sensed: &'a mut [Sensed],
     /// What each sends.
     pub(crate) messages: &'a mut [Message],
-    /// Each ẇ_i (rp-02).
-    pub(crate) rates: &'a mut [[f64; 2]],
+    /// Each follower's correction rates (ẇ_i of rp-02 and what goes with it).
+    pub(crate) rates: &'a mut [CorrectionRate],
 }
 
 /// The messages of one instant, for controllers in `states`: every controller senses
@@ -219,10 +273,10 @@ pub(crate) fn send_messages(
         messages[i].q = sensed[i].q;
     }
     for (i, c) in agents.controllers.iter().enumerate() {
-        rates[i] = c.correction_rate(&sensed[i], &agents.inbox(i, leader, messages));
+        rates[i] = c.correction_rate(&states(i), &sensed[i], &agents.inbox(i, leader, messages));
     }
     for (i, c) in agents.controllers.iter().enumerate() {
-        messages[i] = c.message(&states(i), &sensed[i], &rates[i]);
+        messages[i] = c.message(&states(i), &sensed[i], &rates[i].w);
     }
 }
 

@@ -6,7 +6,8 @@
 use crate::integrate::jacobian::{Pattern, SparseJacobian};
 use crate::integrate::OdeSystem;
 use crate::sim::agents::{exchange, Agents, Scratch};
-use crate::sim::controller::{ControlOutput, ControllerState, Message, Sensed};
+use crate::sim::controller::{ControlOutput, Message, Sensed};
+use crate::sim::correction::CorrectionRate;
 use crate::sim::jacobian::PatternJacobian;
 use crate::sim::layout;
 use crate::sim::leader::{LeaderAt, LeaderState};
@@ -26,8 +27,8 @@ pub struct ClosedLoop {
     messages: Vec<Message>,
     /// What each controller sensed at the instant being evaluated (a scratch buffer).
     sensed: Vec<Sensed>,
-    /// Each controller's ẇ at the instant being evaluated (a scratch buffer).
-    rates: Vec<[f64; 2]>,
+    /// Each controller's correction rates at the instant being evaluated (a scratch buffer).
+    rates: Vec<CorrectionRate>,
     /// The analytic Jacobian in the pattern's order, made at its first use (only the stiff
     /// methods ask for it).
     jacobian: Option<Box<PatternJacobian>>,
@@ -49,7 +50,7 @@ impl ClosedLoop {
             leader_at: None,
             messages: vec![Message::default(); n],
             sensed: vec![Sensed::default(); n],
-            rates: vec![[0.0; 2]; n],
+            rates: vec![CorrectionRate::default(); n],
             jacobian: None,
         }
     }
@@ -77,7 +78,8 @@ impl ClosedLoop {
 
     /// The torque applied to each follower at (t, y).
     pub fn torques(&mut self, t: f64, y: &[f64]) -> Vec<[f64; 2]> {
-        let leader = self.leader_state(t, y).message();
+        let leader = self.leader_state(t, y);
+        let leader = self.agents.leader_message(t, &leader);
         let mut taus = vec![[0.0; 2]; self.len()];
         let Self {
             agents,
@@ -98,7 +100,7 @@ impl ClosedLoop {
 
 impl OdeSystem for ClosedLoop {
     fn dim(&self) -> usize {
-        layout::dim(self.len(), self.agents.corrected)
+        layout::dim(self.len(), self.agents.blocks)
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
@@ -115,12 +117,10 @@ impl OdeSystem for ClosedLoop {
             messages,
             rates,
         };
-        let n = agents.len();
-        outputs(agents, &mut scratch, y, &leader.message(), |i, out| {
+        let message = agents.leader_message(t, &leader);
+        outputs(agents, &mut scratch, y, &message, |i, out| {
             agents.follower_rates(y, dy, i, &out.tau, &out.observer_rate);
-            if agents.corrected {
-                layout::set_correction(dy, n, i, &out.correction_rate);
-            }
+            agents.correction_rates(dy, i, out);
         });
         dy[layout::leader_path_index(agents.len())] = leader.path_rate;
     }
@@ -133,7 +133,7 @@ impl OdeSystem for ClosedLoop {
 /// this kind).
 impl SparseJacobian for ClosedLoop {
     fn pattern(&self) -> Pattern {
-        sparsity::pattern(&self.agents.network, self.agents.corrected)
+        sparsity::pattern(&self.agents.network, self.agents.blocks.corrected)
     }
 
     fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
@@ -142,7 +142,7 @@ impl SparseJacobian for ClosedLoop {
         } = self;
         jacobian
             .get_or_insert_with(|| {
-                let pattern = sparsity::pattern(&agents.network, agents.corrected);
+                let pattern = sparsity::pattern(&agents.network, agents.blocks.corrected);
                 Box::new(PatternJacobian::new(agents, pattern))
             })
             .values(agents, t, y, values);
@@ -158,11 +158,7 @@ fn outputs(
     each: impl FnMut(usize, &ControlOutput),
 ) {
     let n = agents.len();
-    let states = |i| ControllerState {
-        observer: layout::observer_state(y, i),
-        correction: layout::correction(y, n, i),
-        sampled_path: None,
-    };
+    let states = |i| layout::controller_state(y, n, i, agents.blocks);
     let measure = |i| layout::continuous_measurement(y, i);
     exchange(agents, scratch, states, measure, leader, each);
 }

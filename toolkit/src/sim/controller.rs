@@ -4,14 +4,21 @@
 //!
 //! Its inputs are a [`Measurement`], its own [`ControllerState`] and [`NeighbourMessages`]:
 //! nothing here can read q̇ or a true z. With the repaired design ([`Correction`]) the same
-//! law runs on x' = x − w and ẑ' = ẑ − ẇ (rp-01), (rp-04).
+//! law runs on x' = x − w and ẑ' = ẑ − ẇ (rp-01), (rp-04); the heterogeneous design
+//! ([`LeaderTracking`]) adds a leader observer (hd-02) and the mismatch feed-forward (hd-03),
+//! (hd-04), read from the controller's own observer of the leader, never from the leader's
+//! true state.
+
+use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
 use elsync_gains::Gains;
 
 use crate::model::{generated, ModelParams};
-use crate::sim::correction::Correction;
+use crate::sim::correction::{Correction, CorrectionRate};
+use crate::sim::exosystem::{ExoState, Exosystem, MAX_STATES};
+use crate::sim::feedforward;
 use crate::sim::measurement::Measurement;
 use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
 use crate::sim::vec2;
@@ -62,6 +69,9 @@ pub struct Message {
     pub zhat: [f64; 2],
     /// q_j as measured (q₀ from the leader): only the correction (rp-03) reads it.
     pub q: [f64; 2],
+    /// η_j, follower j's estimate of the leader's exosystem state (hd-02) (η₀(t) from the
+    /// leader); zero, and read by nobody, outside the heterogeneous design.
+    pub eta: ExoState,
 }
 
 /// Follower i's inbox: the leader's message weighted by b_i (when b_i > 0) and the messages of
@@ -84,6 +94,10 @@ pub struct ControllerState {
     pub observer: ObserverState,
     /// w_i of (rp-01), zero in the paper's design.
     pub correction: [f64; 2],
+    /// σ_i of the integral term (rp-10), zero without it.
+    pub sigma: [f64; 2],
+    /// η_i of the leader observer (hd-02), zero outside the heterogeneous design.
+    pub eta: ExoState,
     /// Sampled mode only: (P, previous sample q).
     pub sampled_path: Option<(f64, [f64; 2])>,
 }
@@ -114,8 +128,40 @@ pub struct ControlOutput {
     pub observer_rate: ObserverState,
     /// s_i of (cd-04) (s'_i with the repaired design).
     pub s: [f64; 2],
-    /// ẇ_i of (rp-02), zero in the paper's design.
-    pub correction_rate: [f64; 2],
+    /// ẇ_i of (rp-02) (with the feed-forward of (hd-03)), σ̇_i and ẅ_ff; zero in the paper's
+    /// design.
+    pub correction_rate: CorrectionRate,
+    /// η̇_i of the leader observer (hd-02), zero outside the heterogeneous design.
+    pub eta_rate: ExoState,
+}
+
+impl ControlOutput {
+    /// The output of a controller whose states are frozen (between samples of the sampled
+    /// mode): torque `tau` held, every controller rate zero.
+    #[must_use]
+    pub fn frozen(tau: &[f64; 2]) -> Self {
+        Self {
+            u: [0.0; 2],
+            tau: *tau,
+            observer_rate: ObserverState::default(),
+            s: [0.0; 2],
+            correction_rate: CorrectionRate::default(),
+            eta_rate: [0.0; MAX_STATES],
+        }
+    }
+}
+
+/// The heterogeneous design's part of a controller: its observer of the leader's exosystem
+/// (hd-02) and what it needs for the mismatch feed-forward (hd-03), (hd-04).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeaderTracking {
+    /// The leader's exosystem (S, C): an assumption of the design is that every follower
+    /// knows the class of the leader's trajectory (module [`crate::sim::exosystem`]).
+    pub exosystem: Arc<Exosystem>,
+    /// μ > 0 of (hd-02).
+    pub mu: f64,
+    /// O₀: an assumption of the design is that every follower knows the leader's model.
+    pub leader_model: ModelParams,
 }
 
 /// Follower i's controller: its robot model (exact knowledge, Remark 3), gains and switching.
@@ -126,6 +172,7 @@ pub struct Controller {
     gains: Gains,
     switching: Switching,
     correction: Option<Correction>,
+    tracking: Option<LeaderTracking>,
 }
 
 impl Controller {
@@ -145,6 +192,7 @@ impl Controller {
             gains,
             switching,
             correction: None,
+            tracking: None,
         }
     }
 
@@ -152,6 +200,14 @@ impl Controller {
     #[must_use]
     pub fn with_correction(mut self, correction: Correction) -> Self {
         self.correction = Some(correction);
+        self
+    }
+
+    /// The same controller running the heterogeneous design's leader observer and
+    /// feed-forward with `tracking` (hd-02)…(hd-04); it needs a correction too.
+    #[must_use]
+    pub fn with_tracking(mut self, tracking: LeaderTracking) -> Self {
+        self.tracking = Some(tracking);
         self
     }
 
@@ -183,6 +239,12 @@ impl Controller {
     #[must_use]
     pub fn correction(&self) -> Option<Correction> {
         self.correction
+    }
+
+    /// Its leader observer and feed-forward (the heterogeneous design), `None` otherwise.
+    #[must_use]
+    pub fn tracking(&self) -> Option<&LeaderTracking> {
+        self.tracking.as_ref()
     }
 
     /// x_i from measured positions, errata eq. (15) (P from the continuous sensor or from the
@@ -217,12 +279,19 @@ impl Controller {
     }
 
     /// ẇ_i of (rp-02)/(rp-03)/(rp-12) from the measured q_i and the angles q_j, q₀ of the
-    /// inbox (nothing else of the messages); zero in the paper's design. Only the `q` fields of
-    /// `inbox.messages` are read, so they may be filled before the rest of the messages.
+    /// inbox (nothing else of the messages), with σ̇_i of (rp-10) and, in the heterogeneous
+    /// design, the feed-forward ẇ_ff, ẅ_ff of (hd-03), (hd-04) from the controller's own η_i;
+    /// zero in the paper's design. Only the `q` fields of `inbox.messages` are read, so they
+    /// may be filled before the rest of the messages.
     #[must_use]
-    pub fn correction_rate(&self, sensed: &Sensed, inbox: &NeighbourMessages) -> [f64; 2] {
+    pub fn correction_rate(
+        &self,
+        state: &ControllerState,
+        sensed: &Sensed,
+        inbox: &NeighbourMessages,
+    ) -> CorrectionRate {
         let Some(correction) = &self.correction else {
-            return [0.0; 2];
+            return CorrectionRate::default();
         };
         let q2 = sensed.q[1];
         let senders = inbox
@@ -230,17 +299,47 @@ impl Controller {
             .iter()
             .map(|&(j, a)| (a, inbox.messages[j].q))
             .chain(inbox.leader.map(|(b, m)| (b, m.q)));
-        correction.rate(
+        let mut rate = correction.rate(
             &sensed.q,
             x_map::m11(q2, &self.model),
             generated::t22(q2, &self.model.o),
             &self.x2_map,
             senders,
-        )
+            &state.sigma,
+        );
+        if let Some(tracking) = &self.tracking {
+            let leader = tracking.exosystem.kinematics(&state.eta);
+            let (wd, wdd) = feedforward::mismatch(&self.model, &tracking.leader_model, &leader);
+            rate.w = vec2::add(&rate.w, &wd);
+            rate.feedforward_rate = wdd;
+        }
+        rate
     }
 
-    /// The message (x'_i, ẑ'_i, q_i) sent to out-neighbours, eqs. (rp-01), (rp-04), with
-    /// ẇ_i = `correction_rate` (x' = x and ẑ' = ẑ exactly in the paper's design, w = ẇ = 0).
+    /// η̇_i of the leader observer (hd-02) from its own η_i and the η_j, η₀ of the inbox; zero
+    /// outside the heterogeneous design.
+    #[must_use]
+    pub fn leader_observer_rate(
+        &self,
+        state: &ControllerState,
+        inbox: &NeighbourMessages,
+    ) -> ExoState {
+        let Some(tracking) = &self.tracking else {
+            return [0.0; MAX_STATES];
+        };
+        let senders = inbox
+            .edges
+            .iter()
+            .map(|&(j, a)| (a, &inbox.messages[j].eta))
+            .chain(inbox.leader.map(|(b, m)| (b, &m.eta)));
+        tracking
+            .exosystem
+            .observer_rate(tracking.mu, &state.eta, senders)
+    }
+
+    /// The message (x'_i, ẑ'_i, q_i, η_i) sent to out-neighbours, eqs. (rp-01), (rp-04),
+    /// (hd-02), with ẇ_i = `correction_rate` (x' = x and ẑ' = ẑ exactly in the paper's design,
+    /// w = ẇ = 0).
     #[must_use]
     pub fn message(
         &self,
@@ -252,24 +351,29 @@ impl Controller {
             x: vec2::sub(&sensed.x, &state.correction),
             zhat: vec2::sub(&state.observer.zhat, correction_rate),
             q: sensed.q,
+            eta: state.eta,
         }
     }
 
-    /// u_i, τ_i and the observer rate, from what the controller sensed this instant, its
-    /// correction rate ẇ_i and its inbox. The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ)
+    /// u_i, τ_i and the observer rates, from what the controller sensed this instant, its
+    /// correction rates and its inbox. The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ)
     /// of the law and the observer use the uncorrected x and ẑ (rp-04).
     #[must_use]
     pub fn output(
         &self,
         state: &ControllerState,
         sensed: &Sensed,
-        correction_rate: &[f64; 2],
+        correction_rate: &CorrectionRate,
         inbox: &NeighbourMessages,
     ) -> ControlOutput {
-        let own = self.message(state, sensed, correction_rate);
+        let own = self.message(state, sensed, &correction_rate.w);
         let (x_ir, z_ir) = local_differences(&own, inbox);
         let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
-        let u = self.control_law(&state.observer, &sensed.x, &sensed.terms, &s);
+        let feedforward = self
+            .tracking
+            .as_ref()
+            .map(|_| &correction_rate.feedforward_rate);
+        let u = self.control_law(&state.observer, &sensed.x, &sensed.terms, &s, feedforward);
         let g = sensed.gravity;
         ControlOutput {
             u,
@@ -283,6 +387,7 @@ impl Controller {
             ),
             s,
             correction_rate: *correction_rate,
+            eta_rate: self.leader_observer_rate(state, inbox),
         }
     }
 
@@ -290,18 +395,25 @@ impl Controller {
     /// with x̃_i = x̂_i − x_i. It reuses the observer's δ and D row: f = [0, δ ẑ₁²] (equ14) and,
     /// D being lower triangular with D₁₁ = 1, D⁻¹ = [[1, 0], [−D₂₁/D₂₂, 1/D₂₂]] (the generated
     /// `f_vector` and `d_matrix_inv` compute the same; `tests/sim_one_follower.rs` uses them).
+    /// The heterogeneous design adds ẅ_ff of (hd-04) to v (`feedforward`), so that on the
+    /// consensus set the switching term has the same leader term to dominate as for
+    /// identical arms (hd-05).
     fn control_law(
         &self,
         obs: &ObserverState,
         x: &[f64; 2],
         terms: &ObserverTerms,
         s: &[f64; 2],
+        feedforward: Option<&[f64; 2]>,
     ) -> [f64; 2] {
         let g = &self.gains;
         let f = [0.0, terms.delta * obs.zhat[0] * obs.zhat[0]];
-        let v: [f64; 2] = std::array::from_fn(|k| {
+        let mut v: [f64; 2] = std::array::from_fn(|k| {
             g.kc1 * (obs.xhat[k] - x[k]) - g.kc2 * s[k] - g.kc3 * self.switching.apply(s[k]) - f[k]
         });
+        if let Some(wdd) = feedforward {
+            v = vec2::add(&v, wdd);
+        }
         [v[0], (v[1] - terms.d21 * v[0]) / terms.d22]
     }
 }

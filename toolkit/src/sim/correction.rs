@@ -1,7 +1,10 @@
-//! The repaired design of issue 16 (`docs/repaired_design.md`, labels rp-NN): follower i
-//! keeps a correction w_i ∈ R² and uses x' = x − w (rp-01) and ẑ' = ẑ − ẇ (rp-04) wherever
-//! the paper uses x and ẑ; ẇ_i is computed from measured and received **angles** only
-//! (rp-02), (rp-03), (rp-12). The paper's design is w ≡ 0.
+//! The correction w of the repaired design (`docs/repaired_design.md`, labels rp-NN) and of
+//! the heterogeneous design (`docs/heterogeneous_design.md`, labels hd-NN): follower i keeps a
+//! correction w_i ∈ R² and uses x' = x − w (rp-01) and ẑ' = ẑ − ẇ (rp-04) wherever the paper
+//! uses x and ẑ; the feedback part of ẇ_i is computed from measured and received **angles**
+//! only (rp-02), (rp-03), (rp-12), with an integral σ_i of the disagreement (rp-10) when
+//! β > 0. The heterogeneous design adds the feed-forward (hd-03) from its leader observer.
+//! The paper's design is w ≡ 0.
 
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +25,22 @@ pub enum Design {
         #[serde(default)]
         saturation: Option<f64>,
     },
+    /// The repaired design with the mismatch feed-forward (hd-03), (hd-04) from a distributed
+    /// observer of the leader's exosystem (hd-02), and the integral term (rp-10): positions
+    /// converge for arms that differ (`docs/heterogeneous_design.md`).
+    Heterogeneous {
+        /// γ of (rp-02): a number > 0 or `"auto"` (rp-09).
+        gamma: GammaSpec,
+        /// μ of the leader observer (hd-02): a number > 0 or `"auto"` (hd-08: μ = 2γ).
+        mu: GammaSpec,
+        /// β of the integral term (rp-10): a number > 0 or `"auto"` (γ min Re λ(L+B) / 4);
+        /// omitted or null = no integral term.
+        #[serde(default)]
+        beta: Option<GammaSpec>,
+        /// c of (rp-12) (rad), as in the repaired design; omitted or null = none.
+        #[serde(default)]
+        saturation: Option<f64>,
+    },
 }
 
 impl Design {
@@ -32,7 +51,7 @@ impl Design {
     }
 }
 
-/// γ as the scenario gives it.
+/// γ (or μ, β) as the scenario gives it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum GammaSpec {
@@ -87,6 +106,20 @@ pub struct Correction {
     pub gamma: f64,
     /// c > 0 of (rp-12), `None` for no saturation.
     pub saturation: Option<f64>,
+    /// β > 0 of the integral term (rp-10), `None` for none (the repaired design).
+    pub beta: Option<f64>,
+}
+
+/// The rates of a follower's correction states at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CorrectionRate {
+    /// ẇ_i (rp-02), with the feed-forward ẇ_ff (hd-03) in the heterogeneous design.
+    pub w: [f64; 2],
+    /// σ̇_i of the integral term (rp-10), zero without it.
+    pub sigma: [f64; 2],
+    /// ẅ_ff (hd-04), the feed-forward's own rate, which the law adds to v; zero without the
+    /// feed-forward.
+    pub feedforward_rate: [f64; 2],
 }
 
 impl Correction {
@@ -96,7 +129,8 @@ impl Correction {
     /// (follower i's own map applied to the received angles). `m11` and `t22` are M₁₁(q_i2)
     /// and T₂₂(q_i2) of follower i's model at its measured q_i2; `senders` are the weighted
     /// received angles (a_ij, q_j) and (b_i, q₀): the measured and received angles, nothing
-    /// else, so no velocity can enter.
+    /// else, so no velocity can enter. With the integral term (rp-10) the disagreement d of
+    /// each joint (sat_c(e_ir1) and sat_c(ζ_ir / T₂₂)) is added to σ_i in ẇ_i, and σ̇_i = β d.
     #[must_use]
     pub fn rate(
         &self,
@@ -105,7 +139,8 @@ impl Correction {
         t22: f64,
         x2_map: &X2Map,
         senders: impl Iterator<Item = (f64, [f64; 2])>,
-    ) -> [f64; 2] {
+        sigma: &[f64; 2],
+    ) -> CorrectionRate {
         let own_x2 = x2_map.x2(q[1]);
         let mut e1 = 0.0;
         let mut zeta = 0.0;
@@ -114,9 +149,15 @@ impl Correction {
             zeta += a * (own_x2 - x2_map.x2(qj[1]));
         }
         let sat = |v: f64| self.saturation.map_or(v, |c| v.clamp(-c, c));
-        [
-            -self.gamma * m11 * sat(e1),
-            -self.gamma * t22 * sat(zeta / t22),
-        ]
+        let d = [sat(e1), sat(zeta / t22)];
+        let (w, sigma_rate) = match self.beta {
+            None => (d, [0.0; 2]),
+            Some(beta) => ([d[0] + sigma[0], d[1] + sigma[1]], [beta * d[0], beta * d[1]]),
+        };
+        CorrectionRate {
+            w: [-self.gamma * m11 * w[0], -self.gamma * t22 * w[1]],
+            sigma: sigma_rate,
+            feedforward_rate: [0.0; 2],
+        }
     }
 }

@@ -6,8 +6,13 @@
 //! own path integral P₀ (the leader knows its trajectory). With the repaired design
 //! ([`crate::sim::correction`]) each follower's correction w_i (2 entries, `w1`, `w2`) follows,
 //! in graph order, after P₀; the paper's design has no such block, so its layout is unchanged.
-//! A new state (e.g. a controller's extra states) is added here.
+//! With the heterogeneous design each follower's tracking states follow the correction block,
+//! [`Blocks::tracking`] entries each in graph order: σ_i (2, `sigma1`, `sigma2`, of rp-10) and
+//! η_i (the leader observer's, hd-02, `eta1`, …). A new state (e.g. a controller's extra
+//! states) is added here.
 
+use crate::sim::controller::ControllerState;
+use crate::sim::exosystem::{ExoState, MAX_STATES};
 use crate::sim::measurement::Measurement;
 use crate::sim::observer::ObserverState;
 use crate::sim::plant::PlantState;
@@ -30,10 +35,63 @@ pub const NAMES: [&str; STRIDE] = [
     "q1", "q2", "qd1", "qd2", "xhat1", "xhat2", "zhat1", "zhat2", "P",
 ];
 
-/// Length of the ODE state of `n` followers, with the correction block when `corrected`.
+/// The blocks of the ODE state after the followers' and P₀, which the design adds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Blocks {
+    /// The correction block (w_i, 2 entries per follower): the repaired and heterogeneous
+    /// designs.
+    pub corrected: bool,
+    /// Entries per follower of the tracking block, σ_i (2) then η_i: the heterogeneous
+    /// design; 0 without the block.
+    pub tracking: usize,
+}
+
+impl Blocks {
+    /// The exosystem states per follower in the tracking block.
+    #[must_use]
+    pub fn eta_len(&self) -> usize {
+        self.tracking.saturating_sub(2)
+    }
+}
+
+/// Length of the ODE state of `n` followers with the design's `blocks`.
 #[must_use]
-pub fn dim(n: usize, corrected: bool) -> usize {
-    n * STRIDE + 1 + if corrected { 2 * n } else { 0 }
+pub fn dim(n: usize, blocks: Blocks) -> usize {
+    let correction = if blocks.corrected { 2 * n } else { 0 };
+    n * STRIDE + 1 + correction + n * blocks.tracking
+}
+
+/// Index of the first entry of the tracking block for `n` followers (the correction block,
+/// which every design with a tracking block has, comes first).
+fn tracking_start(n: usize) -> usize {
+    n * STRIDE + 1 + 2 * n
+}
+
+/// Follower i's (σ_i, η_i) in `y` of `n` followers (zero without a tracking block).
+#[must_use]
+pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> ([f64; 2], ExoState) {
+    let mut eta = [0.0; MAX_STATES];
+    if blocks.tracking == 0 {
+        return ([0.0; 2], eta);
+    }
+    let k = tracking_start(n) + i * blocks.tracking;
+    eta[..blocks.eta_len()].copy_from_slice(&y[k + 2..k + blocks.tracking]);
+    ([y[k], y[k + 1]], eta)
+}
+
+/// Writes follower i's tracking entries (σ_i and η_i, or their rates) into `y` of `n`
+/// followers, which must have the tracking block.
+pub fn set_tracking(
+    y: &mut [f64],
+    n: usize,
+    i: usize,
+    blocks: Blocks,
+    sigma: &[f64; 2],
+    eta: &ExoState,
+) {
+    let k = tracking_start(n) + i * blocks.tracking;
+    y[k..k + 2].copy_from_slice(sigma);
+    y[k + 2..k + blocks.tracking].copy_from_slice(&eta[..blocks.eta_len()]);
 }
 
 /// Index of follower i's w_i in the correction block of `n` followers.
@@ -83,6 +141,20 @@ pub fn observer_state(y: &[f64], i: usize) -> ObserverState {
     }
 }
 
+/// Follower i's controller state in `y` of `n` followers with the design's `blocks` (the
+/// continuous mode: no sampled path).
+#[must_use]
+pub fn controller_state(y: &[f64], n: usize, i: usize, blocks: Blocks) -> ControllerState {
+    let (sigma, eta) = tracking(y, n, i, blocks);
+    ControllerState {
+        observer: observer_state(y, i),
+        correction: correction(y, n, i),
+        sigma,
+        eta,
+        sampled_path: None,
+    }
+}
+
 /// Follower i's true path integral P in `y` (the continuous sensor's value).
 #[must_use]
 pub fn path(y: &[f64], i: usize) -> f64 {
@@ -115,17 +187,26 @@ pub fn set_observer(y: &mut [f64], i: usize, obs: &ObserverState) {
     y[b + ZHAT..b + ZHAT + 2].copy_from_slice(&obs.zhat);
 }
 
-/// The name of entry `k` of the state of followers `ids`: the follower's id (`leader` for
-/// P₀) and the entry's name.
+/// The name of entry `k` of the state of followers `ids` with the design's `blocks`: the
+/// follower's id (`leader` for P₀) and the entry's name.
 #[must_use]
-pub fn describe(k: usize, ids: &[String]) -> (String, &'static str) {
+pub fn describe(k: usize, ids: &[String], blocks: Blocks) -> (String, String) {
     let n = ids.len();
+    if k >= tracking_start(n) && blocks.tracking > 0 {
+        let c = k - tracking_start(n);
+        let name = match c % blocks.tracking {
+            0 => "sigma1".to_string(),
+            1 => "sigma2".to_string(),
+            e => format!("eta{}", e - 1),
+        };
+        return (ids[c / blocks.tracking].clone(), name);
+    }
     match k.cmp(&(n * STRIDE)) {
-        std::cmp::Ordering::Less => (ids[k / STRIDE].clone(), NAMES[k % STRIDE]),
-        std::cmp::Ordering::Equal => ("leader".to_string(), "P0"),
+        std::cmp::Ordering::Less => (ids[k / STRIDE].clone(), NAMES[k % STRIDE].to_string()),
+        std::cmp::Ordering::Equal => ("leader".to_string(), "P0".to_string()),
         std::cmp::Ordering::Greater => {
             let c = k - n * STRIDE - 1;
-            (ids[c / 2].clone(), ["w1", "w2"][c % 2])
+            (ids[c / 2].clone(), ["w1", "w2"][c % 2].to_string())
         }
     }
 }

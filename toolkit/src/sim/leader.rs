@@ -276,6 +276,7 @@ impl LeaderState {
             x: self.x,
             zhat: self.z,
             q: self.plant.q,
+            eta: [0.0; crate::sim::exosystem::MAX_STATES],
         }
     }
 }

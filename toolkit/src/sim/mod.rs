@@ -19,7 +19,11 @@
 //! - [`x_map`]: x of the errata's eq. (15) and its inverse.
 //! - [`observer`]: the observers (ob-03)/(ob-08).
 //! - [`controller`]: the law (cd-02)–(cd-05), (eq_r2_in); messages and inboxes.
-//! - [`correction`]: the repaired design of issue 16 (rp-01…rp-12), the correction w.
+//! - [`correction`]: the correction w of the repaired design (rp-01…rp-12) and of the
+//!   heterogeneous design.
+//! - [`exosystem`]: the leader's trajectory as an exosystem (hd-01) and the distributed leader
+//!   observer (hd-02) of the heterogeneous design.
+//! - [`feedforward`]: the heterogeneous design's mismatch feed-forward (hd-03), (hd-04).
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
 //! - [`limits`]: the divergence threshold and the limits on initial states, steps and rows.
@@ -40,6 +44,8 @@ pub mod agents;
 pub mod closed_loop;
 pub mod controller;
 pub mod correction;
+pub mod exosystem;
+pub mod feedforward;
 pub mod jacobian;
 pub mod layout;
 pub mod leader;

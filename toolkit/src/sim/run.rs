@@ -109,12 +109,13 @@ pub fn run_cancellable(prepared: &Prepared, cancel: &AtomicBool) -> Result<Run, 
     let tracker = LyapunovTracker::new(&theorem, p, checked.network.clone(), scenario.gains.kappa);
     let mut rec = Recorder::new(prepared, tracker);
     let ids = &checked.ids;
+    let blocks = sys.agents.blocks;
     // Every recorded instant: stop on divergence first, then the true quantities.
     let mut record = |agents: &Agents, t: f64, y: &[f64], taus: &[[f64; 2]]| {
         let (leader, snapshots) = agents.snapshot(t, y, taus);
         rec.record(t, &leader, &snapshots);
     };
-    check_finite(0.0, &y, ids)?;
+    check_finite(0.0, &y, ids, blocks)?;
     let taus = sys.torques(0.0, &y);
     record(&sys.agents, 0.0, &y, &taus);
     let stats = match scenario.mode {
@@ -125,7 +126,7 @@ pub fn run_cancellable(prepared: &Prepared, cancel: &AtomicBool) -> Result<Run, 
             integrator,
             |sys, t, y| {
                 check_cancel(t, cancel)?;
-                check_finite(t, y, ids)?;
+                check_finite(t, y, ids, blocks)?;
                 let taus = sys.torques(t, y);
                 record(&sys.agents, t, y, &taus);
                 Ok(())
@@ -146,7 +147,7 @@ pub fn run_cancellable(prepared: &Prepared, cancel: &AtomicBool) -> Result<Run, 
                 dt,
                 |t, y, taus| {
                     check_cancel(t, cancel)?;
-                    check_finite(t, y, ids)?;
+                    check_finite(t, y, ids, blocks)?;
                     record(&sys.agents, t, y, taus);
                     Ok::<(), SimulateError>(())
                 },
@@ -200,10 +201,15 @@ pub fn integrate_continuous(
 }
 
 /// Stops a run whose state is non-finite or beyond [`BLOW_UP`], naming time and follower.
-fn check_finite(t: f64, y: &[f64], ids: &[String]) -> Result<(), SimulateError> {
+fn check_finite(
+    t: f64,
+    y: &[f64],
+    ids: &[String],
+    blocks: layout::Blocks,
+) -> Result<(), SimulateError> {
     for (k, v) in y.iter().enumerate() {
         if !v.is_finite() || v.abs() > BLOW_UP {
-            let (agent, what) = layout::describe(k, ids);
+            let (agent, what) = layout::describe(k, ids, blocks);
             let kind = if v.is_nan() {
                 "NaN".to_string()
             } else {

@@ -4,7 +4,9 @@
 //! integrated by RK4 with step `dt` under the held τ (zero-order hold).
 //!
 //! With the repaired design ẇ_k is computed from the sampled angles and held: w is advanced
-//! by h ẇ_k over the sample, and ẑ' = ẑ − ẇ_k is used at the sample (design doc §4).
+//! by h ẇ_k over the sample, and ẑ' = ẑ − ẇ_k is used at the sample (design doc §4). The
+//! heterogeneous design's σ is advanced by h σ̇_k the same way, and its leader observer η by
+//! one RK4 step of (hd-02) with the received η_j, η₀ held over the sample.
 //!
 //! [`SampledLoop`] owns the controllers' states, what they sensed and sent, and the held
 //! torques; in the ODE state the observer (and correction) entries are frozen between
@@ -14,7 +16,9 @@
 use crate::integrate::rk4::Rk4;
 use crate::integrate::{OdeSystem, Stats};
 use crate::sim::agents::{exchange, Agents, Scratch};
-use crate::sim::controller::{Controller, ControllerState, Message, Sensed};
+use crate::sim::controller::{Controller, ControllerState, Message, NeighbourMessages, Sensed};
+use crate::sim::correction::CorrectionRate;
+use crate::sim::exosystem::{ExoState, MAX_STATES};
 use crate::sim::layout;
 use crate::sim::measurement::PositionSensor;
 use crate::sim::observer::{observer_rate, ObserverGains, ObserverState};
@@ -29,7 +33,7 @@ pub struct SampledLoop<'a> {
     states: Vec<ControllerState>,
     messages: Vec<Message>,
     sensed: Vec<Sensed>,
-    rates: Vec<[f64; 2]>,
+    rates: Vec<CorrectionRate>,
     /// The torques held since the last sample.
     held: Vec<[f64; 2]>,
 }
@@ -43,15 +47,11 @@ impl<'a> SampledLoop<'a> {
             agents,
             sensor,
             states: (0..n)
-                .map(|i| ControllerState {
-                    observer: layout::observer_state(y, i),
-                    correction: layout::correction(y, n, i),
-                    sampled_path: None,
-                })
+                .map(|i| layout::controller_state(y, n, i, agents.blocks))
                 .collect(),
             messages: vec![Message::default(); n],
             sensed: vec![Sensed::default(); n],
-            rates: vec![[0.0; 2]; n],
+            rates: vec![CorrectionRate::default(); n],
             held: vec![[0.0; 2]; n],
         }
     }
@@ -71,10 +71,8 @@ impl<'a> SampledLoop<'a> {
             measured.push(m);
         }
         let n = agents.len();
-        let leader = agents
-            .leader
-            .state(t, y[layout::leader_path_index(n)])
-            .message();
+        let leader = agents.leader.state(t, y[layout::leader_path_index(n)]);
+        let leader = agents.leader_message(t, &leader);
         let mut scratch = Scratch {
             sensed: &mut self.sensed,
             messages: &mut self.messages,
@@ -92,9 +90,14 @@ impl<'a> SampledLoop<'a> {
         );
         for (i, (c, out)) in agents.controllers.iter().zip(&outs).enumerate() {
             self.held[i] = out.tau;
+            let inbox = agents.inbox(i, &leader, &self.messages);
             let st = &mut self.states[i];
             st.observer = advance_observer(c, &st.observer, &self.sensed[i], &out.u, h);
-            st.correction = vec2::add_scaled(&st.correction, h, &out.correction_rate);
+            st.correction = vec2::add_scaled(&st.correction, h, &out.correction_rate.w);
+            if c.tracking().is_some() {
+                st.sigma = vec2::add_scaled(&st.sigma, h, &out.correction_rate.sigma);
+                st.eta = advance_leader_observer(c, st, &inbox, h);
+            }
         }
     }
 
@@ -116,7 +119,8 @@ impl<'a> SampledLoop<'a> {
         let samples = ((horizon / h) - 1e-9).ceil().max(1.0) as usize;
         let substeps = (h / dt).round().max(1.0) as usize;
         let n = self.agents.len();
-        let mut stepper = Rk4::new(layout::dim(n, self.agents.corrected));
+        let blocks = self.agents.blocks;
+        let mut stepper = Rk4::new(layout::dim(n, blocks));
         let mut stats = Stats::default();
         for k in 0..samples {
             let t = h * k as f64;
@@ -140,8 +144,11 @@ impl<'a> SampledLoop<'a> {
                 if j + 1 == steps {
                     for (i, st) in self.states.iter().enumerate() {
                         layout::set_observer(y, i, &st.observer);
-                        if self.agents.corrected {
+                        if blocks.corrected {
                             layout::set_correction(y, n, i, &st.correction);
+                        }
+                        if blocks.tracking > 0 {
+                            layout::set_tracking(y, n, i, blocks, &st.sigma, &st.eta);
                         }
                     }
                 }
@@ -161,17 +168,16 @@ struct HeldTorques<'a> {
 
 impl OdeSystem for HeldTorques<'_> {
     fn dim(&self) -> usize {
-        layout::dim(self.agents.len(), self.agents.corrected)
+        layout::dim(self.agents.len(), self.agents.blocks)
     }
 
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
-        let n = self.agents.len();
+        
         for (i, tau) in self.taus.iter().enumerate() {
             self.agents
                 .follower_rates(y, dy, i, tau, &ObserverState::default());
-            if self.agents.corrected {
-                layout::set_correction(dy, n, i, &[0.0; 2]);
-            }
+            let frozen = crate::sim::controller::ControlOutput::frozen(tau);
+            self.agents.correction_rates(dy, i, &frozen);
         }
         dy[layout::leader_path_index(self.agents.len())] = self.agents.leader.path_rate(t);
     }
@@ -198,6 +204,42 @@ impl OdeSystem for HeldObserver<'_> {
         let r = observer_rate(&o, &self.sensed.x, self.u, &self.sensed.terms, &self.gains);
         dy.copy_from_slice(&[r.xhat[0], r.xhat[1], r.zhat[0], r.zhat[1]]);
     }
+}
+
+/// The leader observer (hd-02) of one controller with its inbox's η_j, η₀ held, as a system
+/// of dimension [`MAX_STATES`] for the RK4 stepper.
+struct HeldLeaderObserver<'a> {
+    controller: &'a Controller,
+    state: ControllerState,
+    inbox: &'a NeighbourMessages<'a>,
+}
+
+impl OdeSystem for HeldLeaderObserver<'_> {
+    fn dim(&self) -> usize {
+        MAX_STATES
+    }
+
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
+        self.state.eta.copy_from_slice(y);
+        dy.copy_from_slice(&self.controller.leader_observer_rate(&self.state, self.inbox));
+    }
+}
+
+/// One RK4 step of the leader observer over `h` with the received estimates held.
+fn advance_leader_observer(
+    controller: &Controller,
+    state: &ControllerState,
+    inbox: &NeighbourMessages,
+    h: f64,
+) -> ExoState {
+    let mut sys = HeldLeaderObserver {
+        controller,
+        state: *state,
+        inbox,
+    };
+    let mut eta = state.eta;
+    Rk4::new(MAX_STATES).step(&mut sys, 0.0, &mut eta, h);
+    eta
 }
 
 /// One RK4 step of the observer ODE over `h` (as sensed at the sample).

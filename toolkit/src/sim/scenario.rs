@@ -34,6 +34,7 @@ use crate::integrate::Tolerances;
 use crate::model::{ModelParams, RobotParams};
 use crate::sim::controller::Switching;
 use crate::sim::correction::{Correction, Design, GammaSpec};
+use crate::sim::exosystem::Exosystem;
 use crate::sim::leader::LeaderTrajectory;
 use crate::sim::limits::{
     INITIAL_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES, MAX_SERIES_VALUES,
@@ -50,6 +51,11 @@ pub struct Scenario {
     pub robot: RobotParams,
     /// Per-follower overrides, keyed by follower id (robots may differ).
     pub robots: BTreeMap<String, RobotParams>,
+    /// What a follower's controller takes its arm to be, keyed by follower id (default: its
+    /// true arm, from `robots` or `robot`): a model error when they differ. Not written when
+    /// empty.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub controller_robots: BTreeMap<String, RobotParams>,
     /// The communication graph, in the format of `elsync gains`.
     pub graph: serde_json::Value,
     /// The leader.
@@ -224,6 +230,7 @@ impl Default for Scenario {
         Self {
             robot: RobotParams::paper(),
             robots: BTreeMap::new(),
+            controller_robots: BTreeMap::new(),
             graph: paper_graph(),
             leader: LeaderSpec::default(),
             gains: Gains::default(),
@@ -276,8 +283,11 @@ pub struct Checked {
     pub graph: elsync_gains::Graph,
     /// The graph as the simulator uses it.
     pub network: Network,
-    /// Each follower's model, in graph order.
+    /// Each follower's model (its true arm), in graph order.
     pub models: Vec<ModelParams>,
+    /// Each follower's controller's model of its arm, in graph order (`models` unless
+    /// `controller_robots` says otherwise).
+    pub controller_models: Vec<ModelParams>,
     /// The leader's model.
     pub leader_model: ModelParams,
     /// The P of the theorem's check for this graph (see [`ProofP::choose`]).
@@ -291,6 +301,17 @@ pub struct Prepared {
     scenario: Scenario,
     checked: Arc<Checked>,
     correction: Option<Correction>,
+    tracking: Option<TrackingDesign>,
+}
+
+/// The heterogeneous design's leader observer, resolved: the leader's exosystem (hd-01) and
+/// μ of (hd-02).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackingDesign {
+    /// The exosystem of the leader's trajectory.
+    pub exosystem: Arc<Exosystem>,
+    /// μ > 0.
+    pub mu: f64,
 }
 
 impl Prepared {
@@ -312,6 +333,14 @@ impl Prepared {
         self.correction
     }
 
+    /// The heterogeneous design's leader observer, `None` in the other designs and when it
+    /// reduces to the repaired design (every controller's model equals the leader's and no
+    /// integral term: the feed-forward is then identically zero, hd-06).
+    #[must_use]
+    pub fn tracking(&self) -> Option<&TrackingDesign> {
+        self.tracking.as_ref()
+    }
+
     /// The scenario changed by `change`, checked again. The parsed graph, the models and the
     /// graph analysis are reused when `change` leaves `graph`, `robot`, `robots` and
     /// `leader.robot` as they were (else everything is prepared again).
@@ -325,17 +354,19 @@ impl Prepared {
         let same_parts = scenario.graph == old.graph
             && scenario.robot == old.robot
             && scenario.robots == old.robots
+            && scenario.controller_robots == old.controller_robots
             && scenario.leader.robot == old.leader.robot;
         if !same_parts {
             return scenario.prepare();
         }
         scenario.check_fields(&self.checked.ids)?;
-        let correction = scenario.resolve_design(&self.checked.graph)?;
+        let (correction, tracking) = scenario.resolve_design(&self.checked)?;
         scenario.bound_adaptive_steps(self.checked.ids.len());
         Ok(Prepared {
             scenario,
             checked: Arc::clone(&self.checked),
             correction,
+            tracking,
         })
     }
 }
@@ -614,25 +645,42 @@ impl Scenario {
                 None => Ok(default_model),
             })
             .collect::<Result<Vec<_>, _>>()?;
+        if let Some(id) = self.controller_robots.keys().find(|id| !ids.contains(id)) {
+            return Err(invalid(
+                format!("controller_robots.{id}"),
+                "not a follower of the graph",
+            ));
+        }
+        let controller_models = ids
+            .iter()
+            .zip(&models)
+            .map(|(id, true_model)| match self.controller_robots.get(id) {
+                Some(r) => model_of(&format!("controller_robots.{id}"), r),
+                None => Ok(*true_model),
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let leader_model = match &self.leader.robot {
             Some(r) => model_of("leader.robot", r)?,
             None => default_model,
         };
         let proof_p = ProofP::choose(&graph).map_err(|e| invalid("graph", e.to_string()))?;
-        let correction = self.resolve_design(&graph)?;
+        let checked = Checked {
+            ids,
+            graph,
+            network,
+            models,
+            controller_models,
+            leader_model,
+            proof_p,
+        };
+        let (correction, tracking) = self.resolve_design(&checked)?;
         let mut scenario = self.clone();
-        scenario.bound_adaptive_steps(ids.len());
+        scenario.bound_adaptive_steps(checked.ids.len());
         Ok(Prepared {
             scenario,
             correction,
-            checked: Arc::new(Checked {
-                ids,
-                graph,
-                network,
-                models,
-                leader_model,
-                proof_p,
-            }),
+            tracking,
+            checked: Arc::new(checked),
         })
     }
 
@@ -688,14 +736,20 @@ impl Scenario {
         )
     }
 
-    /// The repaired design's correction: γ checked (finite, > 0) or proposed for `graph` and
-    /// κ by (rp-09), the saturation checked (finite, > 0).
+    /// The design's correction and leader observer: γ checked (finite, > 0) or proposed for
+    /// the graph and κ by (rp-09), the saturation checked (finite, > 0); for the
+    /// heterogeneous design also μ (hd-08) and β (rp-10), the leader's exosystem (hd-01), and
+    /// the integrators that can run it.
     fn resolve_design(
         &self,
-        graph: &elsync_gains::Graph,
-    ) -> Result<Option<Correction>, ScenarioError> {
-        let Design::Repaired { gamma, saturation } = self.design else {
-            return Ok(None);
+        checked: &Checked,
+    ) -> Result<(Option<Correction>, Option<TrackingDesign>), ScenarioError> {
+        let (gamma, saturation) = match self.design {
+            Design::Paper => {
+                self.exact_models_for_analytic_jacobian(checked)?;
+                return Ok((None, None));
+            }
+            Design::Repaired { gamma, saturation } | Design::Heterogeneous { gamma, saturation, .. } => (gamma, saturation),
         };
         if let Some(c) = saturation {
             positive("design.saturation", c)?;
@@ -706,13 +760,72 @@ impl Scenario {
                 g
             }
             GammaSpec::Auto(_) => {
-                let m = elsync_gains::matrices::GraphMatrices::new(graph);
+                let m = elsync_gains::matrices::GraphMatrices::new(&checked.graph);
                 elsync_gains::repair::propose(&m, self.gains.kappa)
                     .map_err(|e| invalid("design.gamma", e.to_string()))?
                     .gamma
             }
         };
-        Ok(Some(Correction { gamma, saturation }))
+        let Design::Heterogeneous { mu, beta, .. } = self.design else {
+            self.exact_models_for_analytic_jacobian(checked)?;
+            let correction = Correction { gamma, saturation, beta: None };
+            return Ok((Some(correction), None));
+        };
+        let beta = match beta {
+            None => None,
+            Some(GammaSpec::Value(b)) => {
+                positive("design.beta", b)?;
+                Some(b)
+            }
+            Some(GammaSpec::Auto(_)) => {
+                let m = elsync_gains::matrices::GraphMatrices::new(&checked.graph);
+                let spectrum = elsync_gains::repair::outer_spectrum(&m)
+                    .map_err(|e| invalid("design.beta", e.to_string()))?;
+                Some(elsync_gains::repair::integral_gain(gamma, &spectrum))
+            }
+        };
+        let mu = match mu {
+            GammaSpec::Value(m) => {
+                positive("design.mu", m)?;
+                m
+            }
+            GammaSpec::Auto(_) => elsync_gains::repair::leader_observer_gain(gamma),
+        };
+        let correction = Correction { gamma, saturation, beta };
+        let feedforward_vanishes = checked.controller_models.iter().all(|m| *m == checked.leader_model);
+        if feedforward_vanishes && beta.is_none() {
+            self.exact_models_for_analytic_jacobian(checked)?;
+            return Ok((Some(correction), None));
+        }
+        let exosystem = Exosystem::new(&self.leader.trajectory).map_err(|e| invalid("leader.trajectory", format!("the heterogeneous design's leader observer {e}")))?;
+        self.explicit_or_difference_jacobian("the heterogeneous design's leader observer")?;
+        Ok((Some(correction), Some(TrackingDesign { exosystem: Arc::new(exosystem), mu })))
+    }
+
+    /// The analytic Jacobian (`auto`, `bdf_sparse`) is that of a plant its controller knows
+    /// exactly: a model error (`controller_robots`) needs another integrator.
+    fn exact_models_for_analytic_jacobian(&self, checked: &Checked) -> Result<(), ScenarioError> {
+        match checked.models == checked.controller_models {
+            true => Ok(()),
+            false => self.explicit_or_difference_jacobian("a model error (controller_robots)"),
+        }
+    }
+
+    /// `what` has no analytic Jacobian: `auto` and `bdf_sparse` are refused, naming the
+    /// integrators that can run it.
+    fn explicit_or_difference_jacobian(&self, what: &str) -> Result<(), ScenarioError> {
+        match self.mode {
+            Mode::Continuous {
+                integrator: Integrator::Auto(_) | Integrator::BdfSparse(_),
+            } => Err(invalid(
+                "mode.integrator.kind",
+                format!(
+                    "{what} has no analytic Jacobian, which \"auto\" and \"bdf_sparse\" need: \
+                     use \"dopri5\", \"rk4\", \"bdf\", \"esdirk34\" or \"dop853_bdf\""
+                ),
+            )),
+            _ => Ok(()),
+        }
     }
 
     /// The leader's position, velocity and acceleration stay within [`MAGNITUDE_LIMIT`] over

@@ -119,13 +119,17 @@ pub struct FollowerSeries {
     pub tau: Vector,
     /// w_i of (rp-01), the repaired design's correction; `None` in the paper's design.
     pub correction: Option<Vector>,
+    /// σ_i of the integral term (rp-10) (rad) and C η_i, the follower's estimate of the
+    /// leader's position from its leader observer (hd-02) (rad): the heterogeneous design's
+    /// tracking states; `None` in the other designs.
+    pub tracking: Option<[Vector; 2]>,
     /// ‖q_i − q₀‖, ‖q̇_i − q̇₀‖, ‖x'_i − x₀‖ (x' = x − w, = x in the paper's design),
     /// ‖z_i − z₀‖, ‖x̂_i − x_i‖, ‖ẑ_i − z_i‖, named by [`ERROR_NAMES`].
     pub errors: [Scalar; 6],
 }
 
 impl FollowerSeries {
-    fn new(id: &str, corrected: bool) -> Self {
+    fn new(id: &str, corrected: bool, tracking: bool) -> Self {
         Self {
             id: id.to_string(),
             q: Vector::new("q", RAD),
@@ -136,6 +140,7 @@ impl FollowerSeries {
             zhat: Vector::new("zhat", Z_UNITS),
             tau: Vector::new("tau", ["N·m", "N·m"]),
             correction: corrected.then(|| Vector::new("w", X_UNITS)),
+            tracking: tracking.then(|| [Vector::new("sigma", RAD), Vector::new("q0hat", RAD)]),
             errors: std::array::from_fn(|k| Scalar::new(ERROR_NAMES[k], ERROR_UNITS[k])),
         }
     }
@@ -204,10 +209,15 @@ const FOLLOWER_CSV: [&str; 12] = [
 /// The repaired design's extra columns per follower, prefixed `{id}_`: w₁ (kg·m²), w₂ (kg^½·m).
 const CORRECTION_CSV: [&str; 2] = ["w1_kg_m2", "w2_kg_sqrt_m"];
 
+/// The heterogeneous design's extra columns per follower after [`CORRECTION_CSV`], prefixed
+/// `{id}_`: σ (rad) and the leader observer's estimate of q₀ (rad).
+const TRACKING_CSV: [&str; 4] = ["sigma1_rad", "sigma2_rad", "q0hat1_rad", "q0hat2_rad"];
+
 impl TimeSeries {
-    /// An empty series for followers `ids`, with the correction w when `corrected`.
+    /// An empty series for followers `ids`, with the correction w when `corrected` and the
+    /// heterogeneous design's σ and estimate of q₀ when `tracking`.
     #[must_use]
-    pub fn new(ids: &[String], corrected: bool) -> Self {
+    pub fn new(ids: &[String], corrected: bool, tracking: bool) -> Self {
         Self {
             t: Scalar::new("t", "s"),
             leader: LeaderSeries {
@@ -218,7 +228,7 @@ impl TimeSeries {
             },
             followers: ids
                 .iter()
-                .map(|id| FollowerSeries::new(id, corrected))
+                .map(|id| FollowerSeries::new(id, corrected, tracking))
                 .collect(),
         }
     }
@@ -260,6 +270,10 @@ impl TimeSeries {
             if let Some(w) = &mut f.correction {
                 w.values.push(a.correction);
             }
+            if let (Some([sigma, estimate]), Some(t)) = (&mut f.tracking, &a.tracking) {
+                sigma.values.push(t.sigma);
+                estimate.values.push(t.leader_estimate);
+            }
             for (col, v) in f.errors.iter_mut().zip(e) {
                 col.values.push(*v);
             }
@@ -281,7 +295,8 @@ impl TimeSeries {
                 .correction
                 .as_ref()
                 .map_or(&[][..], |_| &CORRECTION_CSV[..]);
-            for col in FOLLOWER_CSV.iter().chain(extra) {
+            let tracking = f.tracking.as_ref().map_or(&[][..], |_| &TRACKING_CSV[..]);
+            for col in FOLLOWER_CSV.iter().chain(extra).chain(tracking) {
                 let _ = write!(out, ",{}", csv_field(&format!("{}_{col}", f.id)));
             }
         }
@@ -296,7 +311,8 @@ impl TimeSeries {
                 let vectors = [&f.q, &f.qd, &f.tau].map(|c| c.values[k]);
                 let errors = f.errors.iter().map(|c| c.values[k]);
                 let w = f.correction.iter().flat_map(|w| w.values[k]);
-                for v in vectors.iter().flatten().copied().chain(errors).chain(w) {
+                let tracking = f.tracking.iter().flatten().flat_map(|c| c.values[k]);
+                for v in vectors.iter().flatten().copied().chain(errors).chain(w).chain(tracking) {
                     let _ = write!(out, ",{v:e}");
                 }
             }

@@ -21,4 +21,16 @@ pub struct AgentSnapshot {
     pub tau: [f64; 2],
     /// The correction w_i of the repaired design (rp-01), zero in the paper's design.
     pub correction: [f64; 2],
+    /// The heterogeneous design's tracking states, `None` in the other designs.
+    pub tracking: Option<TrackingSnapshot>,
+}
+
+/// A follower's tracking states in the heterogeneous design at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingSnapshot {
+    /// σ_i of the integral term (rp-10).
+    pub sigma: [f64; 2],
+    /// C η_i: the follower's estimate of the leader's position from its leader observer
+    /// (hd-02) (rad).
+    pub leader_estimate: [f64; 2],
 }

@@ -25,7 +25,13 @@ use crate::sim::network::Network;
 #[must_use]
 pub fn pattern(network: &Network, corrected: bool) -> Pattern {
     let n = network.len();
-    let dim = layout::dim(n, corrected);
+    let dim = layout::dim(
+        n,
+        layout::Blocks {
+            corrected,
+            tracking: 0,
+        },
+    );
     let p0 = layout::leader_path_index(n);
     let w = |i: usize| n * STRIDE + 1 + 2 * i..n * STRIDE + 3 + 2 * i;
     let angles = |i: usize| [i * STRIDE + Q, i * STRIDE + Q + 1];

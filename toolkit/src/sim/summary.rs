@@ -106,6 +106,24 @@ pub enum DesignRecord {
         /// [`REPAIRED_X_ERROR`].
         x_error: &'static str,
     },
+    /// The heterogeneous design (hd-01…hd-08).
+    Heterogeneous {
+        /// γ of (rp-02) used.
+        gamma: f64,
+        /// γ was `"auto"` in the scenario (rp-09).
+        gamma_auto: bool,
+        /// μ of the leader observer (hd-02), `None` when it was left out (every controller's
+        /// model equals the leader's and no integral term: the repaired design, hd-06).
+        mu: Option<f64>,
+        /// β of the integral term (rp-10), `None` for none.
+        beta: Option<f64>,
+        /// c of (rp-12) (rad), `None` for none.
+        saturation: Option<f64>,
+        /// The leader observer's exosystem states (hd-01), 0 when it was left out.
+        exosystem_states: usize,
+        /// [`REPAIRED_X_ERROR`].
+        x_error: &'static str,
+    },
 }
 
 impl DesignRecord {
@@ -117,6 +135,15 @@ impl DesignRecord {
                 gamma: c.gamma,
                 gamma_auto: matches!(gamma, GammaSpec::Auto(_)),
                 saturation: c.saturation,
+                x_error: REPAIRED_X_ERROR,
+            },
+            (Design::Heterogeneous { gamma, .. }, Some(c)) => Self::Heterogeneous {
+                gamma: c.gamma,
+                gamma_auto: matches!(gamma, GammaSpec::Auto(_)),
+                mu: prepared.tracking().map(|t| t.mu),
+                beta: c.beta,
+                saturation: c.saturation,
+                exosystem_states: prepared.tracking().map_or(0, |t| t.exosystem.dim()),
                 x_error: REPAIRED_X_ERROR,
             },
             _ => Self::Paper {
@@ -160,7 +187,11 @@ impl Recorder {
             tail_start: scenario.horizon * (1.0 - TAIL_FRACTION),
             csv_interval: scenario.output.csv_interval,
             next_row: 0.0,
-            series: TimeSeries::new(&checked.ids, prepared.correction().is_some()),
+            series: TimeSeries::new(
+                &checked.ids,
+                prepared.correction().is_some(),
+                prepared.tracking().is_some(),
+            ),
             lyapunov,
         }
     }

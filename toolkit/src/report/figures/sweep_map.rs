@@ -161,6 +161,11 @@ pub fn figure(
             "Position convergence q_i → q_0, the repaired design (coarser grid)",
             "sweep_repaired.json",
         ),
+        (Design::Heterogeneous { .. }, _) => (
+            "fig-sweep-heterogeneous",
+            "Position convergence q_i → q_0, the heterogeneous design, arms that differ (coarser grid)",
+            "sweep_heterogeneous.json",
+        ),
     };
     let svg = render(id, SIZE, |root| {
         let root = root.titled(title, TITLE_FONT)?;

@@ -31,7 +31,8 @@ pub mod generated;
 use crate::integrate::jacobian::Pattern;
 use crate::model::ModelParams;
 use crate::sim::agents::{send_messages, Agents, Scratch};
-use crate::sim::controller::{ControllerState, Message, Sensed, Switching};
+use crate::sim::controller::{Message, Sensed, Switching};
+use crate::sim::correction::CorrectionRate;
 use crate::sim::layout;
 
 /// Rows of a follower's rates and columns of its own block in the emitted functions:
@@ -156,7 +157,7 @@ pub struct LoopJacobian {
     params: Vec<FollowerParams>,
     sensed: Vec<Sensed>,
     messages: Vec<Message>,
-    rates: Vec<[f64; 2]>,
+    rates: Vec<CorrectionRate>,
     points: Vec<FollowerPoint>,
     rhs_blocks: Vec<[f64; OWN * COLUMNS]>,
     message_blocks: Vec<[f64; MESSAGE * COLUMNS]>,
@@ -171,7 +172,7 @@ impl LoopJacobian {
             params: agents.controllers.iter().map(FollowerParams::new).collect(),
             sensed: vec![Sensed::default(); n],
             messages: vec![Message::default(); n],
-            rates: vec![[0.0; 2]; n],
+            rates: vec![CorrectionRate::default(); n],
             points: vec![FollowerPoint::default(); n],
             rhs_blocks: vec![[0.0; OWN * COLUMNS]; n],
             message_blocks: vec![[0.0; MESSAGE * COLUMNS]; n],
@@ -187,11 +188,7 @@ impl LoopJacobian {
             .leader
             .state(t, y[layout::leader_path_index(n)])
             .message();
-        let states = |i| ControllerState {
-            observer: layout::observer_state(y, i),
-            correction: layout::correction(y, n, i),
-            sampled_path: None,
-        };
+        let states = |i| layout::controller_state(y, n, i, agents.blocks);
         let mut scratch = Scratch {
             sensed: &mut self.sensed,
             messages: &mut self.messages,
@@ -219,7 +216,7 @@ impl LoopJacobian {
                 for (r, v) in recv.iter_mut().zip(received) {
                     *r += a * v;
                 }
-                if agents.corrected {
+                if agents.blocks.corrected {
                     recv[ANGLE_SUMS + 1] += a * x2_map.x2(m.q[1]);
                 }
             }
@@ -259,7 +256,7 @@ impl LoopJacobian {
 
     /// ∂f/∂y at (t, y) as a dense row-major matrix (for small n).
     pub fn dense(&mut self, agents: &Agents, t: f64, y: &[f64]) -> Vec<f64> {
-        let dim = layout::dim(agents.len(), agents.corrected);
+        let dim = layout::dim(agents.len(), agents.blocks);
         let mut entries = Vec::new();
         self.triplets(agents, t, y, &mut entries);
         let mut j = vec![0.0; dim * dim];
@@ -273,7 +270,7 @@ impl LoopJacobian {
     /// and, in the repaired design, each in-neighbour's in-neighbours', and the leader's P₀.
     fn follower_rows(&self, agents: &Agents, i: usize, out: &mut Vec<Triplet>) {
         let n = agents.len();
-        let own = own_len(agents.corrected);
+        let own = own_len(agents.blocks.corrected);
         let index = |agent: usize, k: usize| entry_index(n, agent, k);
         let rhs = &self.rhs_blocks[i];
         let at = |r: usize, c: usize| rhs[c * OWN + r];
@@ -299,7 +296,7 @@ impl LoopJacobian {
                     out.push((index(i, r), index(j, c), v));
                 }
             }
-            if !agents.corrected {
+            if !agents.blocks.corrected {
                 continue; // γ = 0: m_j does not depend on the angle sums.
             }
             let o_j = &self.params[j].model.o;
