@@ -15,7 +15,7 @@ import elsync
 from elsync_symbolic import bindings_check
 from elsync_symbolic import model as sym
 
-GENERATED_RS = Path(__file__).resolve().parent.parent / "toolkit/src/model/generated.rs"
+GENERATED_RS = Path(__file__).resolve().parent.parent / "follower/src/generated.rs"
 PAPER_PHYS = np.array(sym.PAPER_PHYSICAL)
 O = elsync.model.o_from_physical(PAPER_PHYS)  # [0.1027, 0.024, 0.012, 0.26, 0.06]
 #: Hand-computed entries below are a few roundings off the generated evaluation order;

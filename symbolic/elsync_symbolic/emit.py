@@ -1,8 +1,10 @@
 """`python -m elsync_symbolic emit [--check]`: the Rust model module, its golden vectors and
 what the Python bindings need to expose it.
 
-Writes toolkit/src/model/generated.rs (every function of `emit_functions.SPECS`, walked
-instruction by instruction after CSE), toolkit/tests/golden/*.json, the closed loop's
+Writes follower/src/generated.rs (every function of `emit_functions.SPECS`, walked
+instruction by instruction after CSE, calling its functions through the crate's `math` shim so
+that the `#![no_std]` follower crate compiles it; the toolkit re-exports it as
+`elsync::model::generated`), toolkit/tests/golden/*.json, the closed loop's
 per-follower functions of `follower.LOOP_SPECS` (issue 13) to
 toolkit/src/sim/jacobian/generated.rs with toolkit/tests/golden_loop/*.json, and, from the
 model's specs
@@ -21,7 +23,7 @@ from .rust_codegen import Signature, render_function, rustfmt
 from .sx_walk import UnsupportedOpError, walk
 
 ROOT = Path(__file__).resolve().parents[2]
-GENERATED = Path("toolkit/src/model/generated.rs")
+GENERATED = Path("follower/src/generated.rs")
 GOLDEN_DIR = Path("toolkit/tests/golden")
 LOOP_GENERATED = Path("toolkit/src/sim/jacobian/generated.rs")
 LOOP_GOLDEN_DIR = Path("toolkit/tests/golden_loop")
@@ -35,7 +37,10 @@ HEADER = f"""\
 
 //! The model functions of toolkit/src/model, emitted from CasADi SX Functions instruction
 //! by instruction after common-subexpression elimination. O = [O1..O5] is `o`; matrices
-//! are column-major (`m[0] = M11, m[1] = M21, m[2] = M12, m[3] = M22`).
+//! are column-major (`m[0] = M11, m[1] = M21, m[2] = M12, m[3] = M22`). Functions of a real
+//! are called through [`crate::math`] (std's or libm's), so the module is `no_std`.
+
+use crate::math;
 """
 
 LOOP_HEADER = f"""\
@@ -53,13 +58,17 @@ LOOP_HEADER = f"""\
 """
 
 
-def rust_module(header: str = HEADER, specs: tuple = emit_functions.SPECS) -> str:
+def rust_module(
+    header: str = HEADER, specs: tuple = emit_functions.SPECS, math: str | None = "math"
+) -> str:
     """The complete, rustfmt-formatted source of generated.rs (or of another generated module:
-    `header` and `specs`)."""
+    `header`, `specs`, and `math`, the shim module of its function calls or None for std's
+    methods)."""
     parts = [header]
     for spec in specs:
         program = walk(emit_functions.function(spec))
-        parts.append(render_function(Signature(spec.name, spec.inputs, spec.doc), program))
+        sig = Signature(spec.name, spec.inputs, spec.doc)
+        parts.append(render_function(sig, program, math))
     return rustfmt("\n".join(parts), cwd=str(ROOT))
 
 
@@ -67,7 +76,7 @@ def emission() -> dict[Path, str]:
     """Every emitted file (relative to the repository root) and its content."""
     files = {
         GENERATED: rust_module(),
-        LOOP_GENERATED: rust_module(LOOP_HEADER, follower.LOOP_SPECS),
+        LOOP_GENERATED: rust_module(LOOP_HEADER, follower.LOOP_SPECS, math=None),
         BINDINGS_TABLE: rustfmt(emit_bindings.rust_table(COMMAND), cwd=str(ROOT)),
         BINDINGS_STUBS: emit_bindings.python_stub(COMMAND, ROOT),
     }

@@ -1,5 +1,5 @@
 """What the Python bindings need to expose every emitted function, from the same `SPECS` as
-toolkit/src/model/generated.rs: the pyo3 wrappers and the module table of `elsync.model`
+follower/src/generated.rs: the pyo3 wrappers and the module table of `elsync.model`
 (bindings/src/model_table.rs) and its type stubs (bindings/python/elsync/model.pyi).
 
 Adding a model function is one `Spec` in `emit_functions`: `emit` then writes the Rust

@@ -8,8 +8,14 @@ sign(0) = 0 (and sign keeps -0.0 and NaN), comparisons and logic give 1.0 / 0.0 
 as Rust's `min`/`max`). Functions Rust takes from the platform libm (sin, exp, pow, atan2,
 hypot, log1p, ...) give the same bits as CasADi; asinh and acosh are computed by Rust's
 std in its own way, atanh by the formula below, and agree to a few ulps.
+
+With `math="math"` every function-style op (the templates marked "R") is rendered as a call
+of the shim module `math` instead (`math::cos(w1)` for `w1.cos()`), so that the module also
+compiles in a `#![no_std]` crate: follower/src/math.rs defines each function as the std
+method of the same name (identical bits) or, without std, as libm's.
 """
 
+import re
 import subprocess
 from dataclasses import dataclass
 
@@ -66,6 +72,14 @@ RUST_OPS: dict[str, str] = {
 }
 
 
+#: op name -> (shim function name, arity) of the "R" templates, for `math` rendering.
+MATH_FUNCTIONS: dict[str, tuple[str, int]] = {
+    op: (re.match(r"R\{0\}\.(\w+)\(", t).group(1), 2 if "{1}" in t else 1)
+    for op, t in RUST_OPS.items()
+    if t.startswith("R{0}.")
+} | {"atanh": ("atanh", 1)}
+
+
 @dataclass(frozen=True)
 class Signature:
     """Rust names of a Function's inputs, and its doc comment lines."""
@@ -75,10 +89,11 @@ class Signature:
     doc: tuple[str, ...]
 
 
-#: Rust's std::f64::consts by their documented decimal expansions (which parse to the same
-#: f64 in Python and Rust); a constant equal to one is emitted by name, as clippy wants.
+#: Rust's core::f64::consts (std's, re-exported) by their documented decimal expansions (which
+#: parse to the same f64 in Python and Rust); a constant equal to one is emitted by name, as
+#: clippy wants; `core::` so that a `#![no_std]` crate compiles it too.
 STD_CONSTS = {
-    float(digits): f"std::f64::consts::{name}"
+    float(digits): f"core::f64::consts::{name}"
     for name, digits in (
         ("PI", "3.14159265358979323846264338327950288"),
         ("TAU", "6.28318530717958647692528676655900577"),
@@ -124,16 +139,22 @@ def _operand(v: Value, names: tuple[str, ...], n_in: tuple[int, ...], ctx: str) 
     return f"({text})" if ctx != "bare" and text.startswith("-") else text
 
 
-def _expression(ins: Instr, names: tuple[str, ...], n_in: tuple[int, ...]) -> str:
+def _expression(
+    ins: Instr, names: tuple[str, ...], n_in: tuple[int, ...], math: str | None = None
+) -> str:
     template = RUST_OPS[ins.op]
+    if math is not None and ins.op in MATH_FUNCTIONS:
+        args = ", ".join(_operand(a, names, n_in, "bare") for a in ins.args)
+        return f"{math}::{MATH_FUNCTIONS[ins.op][0]}({args})"
     receiver = template.startswith("R")
     ctxs = ["receiver" if receiver else "operand", "operand"]
     ops = [_operand(a, names, n_in, ctx) for a, ctx in zip(ins.args, ctxs, strict=False)]
     return template.removeprefix("R").format(*ops)
 
 
-def render_function(sig: Signature, p: Program) -> str:
-    """`pub fn` source for one program; scalar inputs are `f64`, others `&[f64; n]`."""
+def render_function(sig: Signature, p: Program, math: str | None = None) -> str:
+    """`pub fn` source for one program; scalar inputs are `f64`, others `&[f64; n]`; with
+    `math`, functions are called from that shim module (see the module doc)."""
     if len(p.outputs) != 1 or len(sig.inputs) != len(p.n_in):
         raise ValueError(f"function {p.name!r}: one output and {len(p.n_in)} input names expected")
     read = {v.ref[0] for v in p.uses() if v.kind == "input"}
@@ -143,9 +164,9 @@ def render_function(sig: Signature, p: Program) -> str:
     )
     out = p.outputs[0]
     ret = "f64" if len(out) == 1 else f"[f64; {len(out)}]"
-    lines = [f"let w{ins.k} = {_expression(ins, sig.inputs, p.n_in)};" for ins in p.instrs]
+    lines = [f"let w{ins.k} = {_expression(ins, sig.inputs, p.n_in, math)};" for ins in p.instrs]
     if len(out) == 1 and p.instrs and out[0] == Value("var", p.instrs[-1].k):
-        tail = _expression(p.instrs[-1], sig.inputs, p.n_in)  # no `let x = ..; x`
+        tail = _expression(p.instrs[-1], sig.inputs, p.n_in, math)  # no `let x = ..; x`
         lines.pop()
     else:
         values = [_operand(v, sig.inputs, p.n_in, "bare") for v in out]

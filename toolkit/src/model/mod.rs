@@ -4,7 +4,7 @@
 //! The functions of [`generated`] take $O = [O_1, \dots, O_5]$ (paper, Sec. II-A) as
 //! `o: &[f64; 5]`; [`RobotParams::model`] is the validated way to obtain it.
 
-pub mod generated;
+pub use elsync_follower::generated;
 
 use serde::{Deserialize, Serialize};
 

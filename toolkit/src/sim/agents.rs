@@ -215,7 +215,7 @@ pub(crate) fn send_messages(
         rates,
     } = scratch;
     for (i, c) in agents.controllers.iter().enumerate() {
-        sensed[i] = c.sense(&states(i), &measure(i));
+        sensed[i] = c.sense(&measure(i));
         messages[i].q = sensed[i].q;
     }
     for (i, c) in agents.controllers.iter().enumerate() {

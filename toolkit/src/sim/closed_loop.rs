@@ -161,7 +161,6 @@ fn outputs(
     let states = |i| ControllerState {
         observer: layout::observer_state(y, i),
         correction: layout::correction(y, n, i),
-        sampled_path: None,
     };
     let measure = |i| layout::continuous_measurement(y, i);
     exchange(agents, scratch, states, measure, leader, each);

@@ -1,6 +1,9 @@
 //! The distributed controller of follower i, exactly as the paper writes it: x from measured
 //! positions (errata eq. (15)), the observers (ob-03)/(ob-08), ξ, x_ir, z_ir, s_i
-//! (cd-02 … cd-05), the law (eq_r2_in) and τ = u + G(q).
+//! (cd-02 … cd-05), the law (eq_r2_in) and τ = u + G(q). The arithmetic is the follower
+//! crate's ([`elsync_follower::Law`], the code `elsync export` deploys); this module gives it
+//! the simulator's types: the scenario's [`Switching`] and [`Correction`], a [`Measurement`]
+//! and [`NeighbourMessages`] indexed over the whole network.
 //!
 //! Its inputs are a [`Measurement`], its own [`ControllerState`] and [`NeighbourMessages`]:
 //! nothing here can read q̇ or a true z. With the repaired design ([`Correction`]) the same
@@ -8,14 +11,16 @@
 
 use serde::{Deserialize, Serialize};
 
+use elsync_follower::{design, law, Law, Model};
 use elsync_gains::Gains;
 
-use crate::model::{generated, ModelParams};
+pub use elsync_follower::{ControlOutput, Message, Sensed};
+
+use crate::model::ModelParams;
 use crate::sim::correction::Correction;
 use crate::sim::measurement::Measurement;
-use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
-use crate::sim::vec2;
-use crate::sim::x_map::{self, X2Map};
+use crate::sim::observer::ObserverState;
+use crate::sim::x_map::X2Map;
 
 /// The switching function applied to each component of s_i in (eq_r2_in).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,33 +40,22 @@ pub enum Switching {
     },
 }
 
-impl Switching {
-    /// The function's value at `s`.
-    #[must_use]
-    pub fn apply(&self, s: f64) -> f64 {
-        match *self {
-            Self::Sign => {
-                if s == 0.0 {
-                    0.0
-                } else {
-                    s.signum()
-                }
-            }
-            Self::Tanh { epsilon } => (s / epsilon).tanh(),
-            Self::Sat { epsilon } => (s / epsilon).clamp(-1.0, 1.0),
+impl From<Switching> for law::Switching {
+    fn from(s: Switching) -> Self {
+        match s {
+            Switching::Sign => Self::Sign,
+            Switching::Tanh { epsilon } => Self::Tanh(epsilon),
+            Switching::Sat { epsilon } => Self::Sat(epsilon),
         }
     }
 }
 
-/// What follower j sends to its out-neighbours, and what the leader sends (x₀, z₀, q₀).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Message {
-    /// x'_j = x_j − w_j (rp-01; x_j in the paper's design, x₀ from the leader).
-    pub x: [f64; 2],
-    /// ẑ'_j = ẑ_j − ẇ_j (rp-04; ẑ_j in the paper's design, z₀ from the leader).
-    pub zhat: [f64; 2],
-    /// q_j as measured (q₀ from the leader): only the correction (rp-03) reads it.
-    pub q: [f64; 2],
+impl Switching {
+    /// The function's value at `s`.
+    #[must_use]
+    pub fn apply(&self, s: f64) -> f64 {
+        law::Switching::from(*self).apply(s)
+    }
 }
 
 /// Follower i's inbox: the leader's message weighted by b_i (when b_i > 0) and the messages of
@@ -76,46 +70,24 @@ pub struct NeighbourMessages<'a> {
     pub messages: &'a [Message],
 }
 
-/// The controller's own state: the observer, the correction w and, in the sampled mode, the
-/// accumulated path integral P with the previous position sample.
+impl<'a> NeighbourMessages<'a> {
+    /// The weighted messages (a_ij, m_j) of the in-neighbours in order, then (b_i, m₀).
+    pub fn senders(&self) -> impl Iterator<Item = (f64, &'a Message)> + 'a {
+        let messages = self.messages;
+        self.edges
+            .iter()
+            .map(move |&(j, a)| (a, &messages[j]))
+            .chain(self.leader)
+    }
+}
+
+/// The controller's own state: the observer and the correction w.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerState {
     /// (x̂ᵢ, ẑᵢ).
     pub observer: ObserverState,
     /// w_i of (rp-01), zero in the paper's design.
     pub correction: [f64; 2],
-    /// Sampled mode only: (P, previous sample q).
-    pub sampled_path: Option<(f64, [f64; 2])>,
-}
-
-/// What the controller derives from one measurement: x_i and the model terms at the measured
-/// q, from one evaluation of the generated `controller_terms` (whose sine and cosine of q₂
-/// the x₂ map shares once inlined).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sensed {
-    /// q_i as measured.
-    pub q: [f64; 2],
-    /// x_i, errata eq. (15).
-    pub x: [f64; 2],
-    /// δ, D₂₁, D₂₂ at the measured q₂ (the observer's and the law's).
-    pub terms: ObserverTerms,
-    /// G_i(q_i) at the measured q, eq. (equ01).
-    pub gravity: [f64; 2],
-}
-
-/// The controller's output at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlOutput {
-    /// u_i of (eq_r2_in).
-    pub u: [f64; 2],
-    /// τ_i = u_i + G_i(q_i) at the measured q.
-    pub tau: [f64; 2],
-    /// The observer's time derivative (ob-03)/(ob-08).
-    pub observer_rate: ObserverState,
-    /// s_i of (cd-04) (s'_i with the repaired design).
-    pub s: [f64; 2],
-    /// ẇ_i of (rp-02), zero in the paper's design.
-    pub correction_rate: [f64; 2],
 }
 
 /// Follower i's controller: its robot model (exact knowledge, Remark 3), gains and switching.
@@ -126,6 +98,7 @@ pub struct Controller {
     gains: Gains,
     switching: Switching,
     correction: Option<Correction>,
+    law: Law,
 }
 
 impl Controller {
@@ -139,12 +112,30 @@ impl Controller {
     /// `X2Map::new(&model)`; many identical robots share one computation).
     #[must_use]
     pub fn with_map(model: ModelParams, x2_map: X2Map, gains: Gains, switching: Switching) -> Self {
+        let law = Law {
+            model: Model {
+                o: model.o,
+                g: model.g,
+                x2: *x2_map.series(),
+            },
+            gains: law::Gains {
+                ko1: gains.ko1,
+                ko2: gains.ko2,
+                kc1: gains.kc1,
+                kc2: gains.kc2,
+                kc3: gains.kc3,
+                kappa: gains.kappa,
+            },
+            switching: switching.into(),
+            design: design::Design::Paper,
+        };
         Self {
             x2_map,
             model,
             gains,
             switching,
             correction: None,
+            law,
         }
     }
 
@@ -152,6 +143,10 @@ impl Controller {
     #[must_use]
     pub fn with_correction(mut self, correction: Correction) -> Self {
         self.correction = Some(correction);
+        self.law.design = design::Design::Repaired(design::Correction {
+            gamma: correction.gamma,
+            saturation: correction.saturation.unwrap_or(f64::INFINITY),
+        });
         self
     }
 
@@ -185,35 +180,17 @@ impl Controller {
         self.correction
     }
 
-    /// x_i from measured positions, errata eq. (15) (P from the continuous sensor or from the
-    /// sampled accumulation), and the model terms at the measured q (the observer's
-    /// [`ObserverTerms`] among them).
-    ///
-    /// # Panics
-    /// If neither the measurement nor the state carries P (a wiring error of the simulator).
+    /// The follower crate's law this controller runs (what `elsync export` writes out).
     #[must_use]
-    pub fn sense(&self, state: &ControllerState, meas: &Measurement) -> Sensed {
-        let path = meas
-            .path
-            .or(state.sampled_path.map(|(p, _)| p))
-            .expect("either the sensor or the sampled accumulator provides P");
-        let [int_m12, delta, d21, d22, g1, g2] =
-            generated::controller_terms(&meas.q, &self.model.o, self.model.g);
-        Sensed {
-            q: meas.q,
-            x: x_map::x_from_parts(path, int_m12, self.x2_map.x2(meas.q[1])),
-            terms: ObserverTerms { delta, d21, d22 },
-            gravity: [g1, g2],
-        }
+    pub fn law(&self) -> &Law {
+        &self.law
     }
 
-    /// Sampled mode: adds the trapezoidal Stieltjes increment of P from the previous sample to
-    /// `meas` (see [`crate::sim::measurement`]).
-    pub fn accumulate_path(&self, state: &mut ControllerState, meas: &Measurement) {
-        if let Some((p, last)) = &mut state.sampled_path {
-            *p += x_map::path_increment(*last, meas.q, &self.model);
-            *last = meas.q;
-        }
+    /// x_i from measured positions, errata eq. (15), and the model terms at the measured q
+    /// (the observer's terms among them).
+    #[must_use]
+    pub fn sense(&self, meas: &Measurement) -> Sensed {
+        self.law.sense(meas.path, meas.q)
     }
 
     /// ẇ_i of (rp-02)/(rp-03)/(rp-12) from the measured q_i and the angles q_j, q₀ of the
@@ -221,22 +198,8 @@ impl Controller {
     /// `inbox.messages` are read, so they may be filled before the rest of the messages.
     #[must_use]
     pub fn correction_rate(&self, sensed: &Sensed, inbox: &NeighbourMessages) -> [f64; 2] {
-        let Some(correction) = &self.correction else {
-            return [0.0; 2];
-        };
-        let q2 = sensed.q[1];
-        let senders = inbox
-            .edges
-            .iter()
-            .map(|&(j, a)| (a, inbox.messages[j].q))
-            .chain(inbox.leader.map(|(b, m)| (b, m.q)));
-        correction.rate(
-            &sensed.q,
-            x_map::m11(q2, &self.model),
-            generated::t22(q2, &self.model.o),
-            &self.x2_map,
-            senders,
-        )
+        self.law
+            .correction_rate(sensed, inbox.senders().map(|(w, m)| (w, m.q)))
     }
 
     /// The message (x'_i, ẑ'_i, q_i) sent to out-neighbours, eqs. (rp-01), (rp-04), with
@@ -248,11 +211,8 @@ impl Controller {
         sensed: &Sensed,
         correction_rate: &[f64; 2],
     ) -> Message {
-        Message {
-            x: vec2::sub(&sensed.x, &state.correction),
-            zhat: vec2::sub(&state.observer.zhat, correction_rate),
-            q: sensed.q,
-        }
+        self.law
+            .message(&state.observer, &state.correction, sensed, correction_rate)
     }
 
     /// u_i, τ_i and the observer rate, from what the controller sensed this instant, its
@@ -267,68 +227,12 @@ impl Controller {
         inbox: &NeighbourMessages,
     ) -> ControlOutput {
         let own = self.message(state, sensed, correction_rate);
-        let (x_ir, z_ir) = local_differences(&own, inbox);
-        let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
-        let u = self.control_law(&state.observer, &sensed.x, &sensed.terms, &s);
-        let g = sensed.gravity;
-        ControlOutput {
-            u,
-            tau: vec2::add(&u, &g),
-            observer_rate: observer_rate(
-                &state.observer,
-                &sensed.x,
-                &u,
-                &sensed.terms,
-                &ObserverGains::from(&self.gains),
-            ),
-            s,
-            correction_rate: *correction_rate,
-        }
+        self.law.output(
+            &state.observer,
+            sensed,
+            &own,
+            correction_rate,
+            inbox.senders(),
+        )
     }
-
-    /// eq. (eq_r2_in): u_i = D_i⁻¹(q_i)(k_{c,1} x̃_i − k_{c,2} s_i − k_{c,3} sw(s_i) − f_i(q_i, ẑ_i)),
-    /// with x̃_i = x̂_i − x_i. It reuses the observer's δ and D row: f = [0, δ ẑ₁²] (equ14) and,
-    /// D being lower triangular with D₁₁ = 1, D⁻¹ = [[1, 0], [−D₂₁/D₂₂, 1/D₂₂]] (the generated
-    /// `f_vector` and `d_matrix_inv` compute the same; `tests/sim_one_follower.rs` uses them).
-    fn control_law(
-        &self,
-        obs: &ObserverState,
-        x: &[f64; 2],
-        terms: &ObserverTerms,
-        s: &[f64; 2],
-    ) -> [f64; 2] {
-        let g = &self.gains;
-        let f = [0.0, terms.delta * obs.zhat[0] * obs.zhat[0]];
-        let v: [f64; 2] = std::array::from_fn(|k| {
-            g.kc1 * (obs.xhat[k] - x[k]) - g.kc2 * s[k] - g.kc3 * self.switching.apply(s[k]) - f[k]
-        });
-        [v[0], (v[1] - terms.d21 * v[0]) / terms.d22]
-    }
-}
-
-/// eq. (cd-03): x_ir = Σ a_ij (x_i − x_j) + b_i (x_i − x₀),
-/// z_ir = Σ a_ij (ẑ_i − ẑ_j) + b_i (ẑ_i − z₀).
-#[must_use]
-pub fn local_differences(own: &Message, inbox: &NeighbourMessages) -> ([f64; 2], [f64; 2]) {
-    let mut x_ir = [0.0; 2];
-    let mut z_ir = [0.0; 2];
-    let senders = inbox
-        .edges
-        .iter()
-        .map(|&(j, a)| (a, &inbox.messages[j]))
-        .chain(inbox.leader);
-    for (w, m) in senders {
-        for k in 0..2 {
-            x_ir[k] += w * (own.x[k] - m.x[k]);
-            z_ir[k] += w * (own.zhat[k] - m.zhat[k]);
-        }
-    }
-    (x_ir, z_ir)
-}
-
-/// eq. (cd-04): s_i = z_ir + κ x_ir (equivalently s = ((L + B) ⊗ I₂) ξ of (cd-05) with
-/// ξ_i = ẑ_i − z₀ + κ (x_i − x₀) of (cd-02)).
-#[must_use]
-pub fn sliding_variable(x_ir: &[f64; 2], z_ir: &[f64; 2], kappa: f64) -> [f64; 2] {
-    vec2::add_scaled(z_ir, kappa, x_ir)
 }

@@ -5,8 +5,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::sim::x_map::X2Map;
-
 /// Which control law the followers run.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -80,43 +78,12 @@ pub enum Auto {
     Auto,
 }
 
-/// The resolved correction law of one follower (γ known).
+/// The resolved correction law of one follower (γ known); the follower crate computes ẇ_i
+/// from it ([`elsync_follower::Correction::rate`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Correction {
     /// γ > 0 of (rp-02).
     pub gamma: f64,
     /// c > 0 of (rp-12), `None` for no saturation.
     pub saturation: Option<f64>,
-}
-
-impl Correction {
-    /// eq. (rp-02), (rp-03), (rp-12): ẇ_i = −γ [M₁₁(q_i2) sat_c(e_ir1), T₂₂(q_i2)
-    /// sat_c(ζ_ir / T₂₂(q_i2))] with e_ir1 = Σ a_ij (q_i1 − q_j1) + b_i (q_i1 − q₀1) and
-    /// ζ_ir = Σ a_ij (X₂ᵢ(q_i2) − X₂ᵢ(q_j2)) + b_i (X₂ᵢ(q_i2) − X₂ᵢ(q₀2)), X₂ᵢ = `x2_map`
-    /// (follower i's own map applied to the received angles). `m11` and `t22` are M₁₁(q_i2)
-    /// and T₂₂(q_i2) of follower i's model at its measured q_i2; `senders` are the weighted
-    /// received angles (a_ij, q_j) and (b_i, q₀): the measured and received angles, nothing
-    /// else, so no velocity can enter.
-    #[must_use]
-    pub fn rate(
-        &self,
-        q: &[f64; 2],
-        m11: f64,
-        t22: f64,
-        x2_map: &X2Map,
-        senders: impl Iterator<Item = (f64, [f64; 2])>,
-    ) -> [f64; 2] {
-        let own_x2 = x2_map.x2(q[1]);
-        let mut e1 = 0.0;
-        let mut zeta = 0.0;
-        for (a, qj) in senders {
-            e1 += a * (q[0] - qj[0]);
-            zeta += a * (own_x2 - x2_map.x2(qj[1]));
-        }
-        let sat = |v: f64| self.saturation.map_or(v, |c| v.clamp(-c, c));
-        [
-            -self.gamma * m11 * sat(e1),
-            -self.gamma * t22 * sat(zeta / t22),
-        ]
-    }
 }

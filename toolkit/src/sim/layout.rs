@@ -95,7 +95,7 @@ pub fn continuous_measurement(y: &[f64], i: usize) -> Measurement {
     let b = i * STRIDE;
     Measurement {
         q: [y[b + Q], y[b + Q + 1]],
-        path: Some(y[b + PATH]),
+        path: y[b + PATH],
     }
 }
 

@@ -272,11 +272,7 @@ impl LeaderState {
     /// What the leader sends its out-neighbours: (x₀, z₀, q₀).
     #[must_use]
     pub fn message(&self) -> Message {
-        Message {
-            x: self.x,
-            zhat: self.z,
-            q: self.plant.q,
-        }
+        Message::new(self.x, self.z, self.plant.q)
     }
 }
 

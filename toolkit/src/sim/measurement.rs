@@ -11,7 +11,7 @@
 //! - *sampled-data mode*: the controller accumulates P from successive samples only, by the
 //!   trapezoidal Stieltjes sum P ← P + ½(M₁₁(q₂ₖ) + M₁₁(q₂ₖ₊₁))(q₁ₖ₊₁ − q₁ₖ), which is
 //!   second-order accurate in h and uses nothing but measured positions
-//!   ([`crate::sim::x_map::path_increment`]).
+//!   ([`elsync_follower::State::accumulate_path`]).
 //!
 //! Sampled positions may carry seeded Gaussian noise and quantisation ([`PositionSensor`]);
 //! the continuous mode is noise-free (a noisy signal is not an ODE right-hand side).
@@ -25,9 +25,9 @@ use rand_distr::{Distribution, Normal};
 pub struct Measurement {
     /// Measured joint angles q (rad).
     pub q: [f64; 2],
-    /// The continuous sensor's path integral P (continuous mode); `None` in the sampled mode,
-    /// where the controller accumulates P itself from successive samples.
-    pub path: Option<f64>,
+    /// The path integral P: the continuous sensor's (continuous mode), or what the controller
+    /// accumulated from successive samples (sampled mode, [`elsync_follower::State`]).
+    pub path: f64,
 }
 
 /// A sampling position sensor: q + N(0, σ²) per joint, then rounded to a multiple of the
@@ -54,7 +54,7 @@ impl PositionSensor {
     }
 
     /// Samples the true positions `q`.
-    pub fn sample(&mut self, q: [f64; 2]) -> Measurement {
+    pub fn sample(&mut self, q: [f64; 2]) -> [f64; 2] {
         let mut m = q;
         for v in &mut m {
             if let Some(n) = &self.noise {
@@ -70,6 +70,6 @@ impl PositionSensor {
                 }
             }
         }
-        Measurement { q: m, path: None }
+        m
     }
 }

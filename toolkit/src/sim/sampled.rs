@@ -1,7 +1,9 @@
 //! The sampled-data mode: at t_k = k h every controller samples its positions (through a
 //! [`PositionSensor`]), accumulates P, exchanges messages, computes u and τ, and advances its
 //! observer over [t_k, t_k + h] by one RK4 step with x, u and q₂ held; the plant is
-//! integrated by RK4 with step `dt` under the held τ (zero-order hold).
+//! integrated by RK4 with step `dt` under the held τ (zero-order hold). Every controller
+//! step is the follower crate's code ([`elsync_follower`]: its [`State`], its `Law`'s phases
+//! in the order of `elsync_follower::step`, each phase for every follower before the next).
 //!
 //! With the repaired design ẇ_k is computed from the sampled angles and held: w is advanced
 //! by h ẇ_k over the sample, and ẑ' = ẑ − ẇ_k is used at the sample (design doc §4).
@@ -11,22 +13,23 @@
 //! samples and written back at each sample's end, so the summary and the time series read
 //! them as in the continuous mode.
 
+use elsync_follower::State;
+
 use crate::integrate::rk4::Rk4;
 use crate::integrate::{OdeSystem, Stats};
 use crate::sim::agents::{exchange, Agents, Scratch};
-use crate::sim::controller::{Controller, ControllerState, Message, Sensed};
+use crate::sim::controller::{ControllerState, Message, Sensed};
 use crate::sim::layout;
-use crate::sim::measurement::PositionSensor;
-use crate::sim::observer::{observer_rate, ObserverGains, ObserverState};
-use crate::sim::{vec2, x_map};
+use crate::sim::measurement::{Measurement, PositionSensor};
+use crate::sim::observer::ObserverState;
 
 /// The sampled-data closed loop: the agents and the controllers' own state between samples.
 #[derive(Debug, Clone)]
 pub struct SampledLoop<'a> {
     agents: &'a Agents,
     sensor: PositionSensor,
-    /// Each controller's state (observer, accumulated P).
-    states: Vec<ControllerState>,
+    /// Each controller's state (observer, correction, accumulated P).
+    states: Vec<State>,
     messages: Vec<Message>,
     sensed: Vec<Sensed>,
     rates: Vec<[f64; 2]>,
@@ -43,10 +46,9 @@ impl<'a> SampledLoop<'a> {
             agents,
             sensor,
             states: (0..n)
-                .map(|i| ControllerState {
-                    observer: layout::observer_state(y, i),
+                .map(|i| State {
                     correction: layout::correction(y, n, i),
-                    sampled_path: None,
+                    ..State::new(layout::observer_state(y, i))
                 })
                 .collect(),
             messages: vec![Message::default(); n],
@@ -60,16 +62,16 @@ impl<'a> SampledLoop<'a> {
     /// hold, advance every observer over `h` and every correction by h ẇ_k.
     fn sample(&mut self, t: f64, y: &[f64], h: f64) {
         let agents = self.agents;
-        let mut measured = Vec::with_capacity(agents.len());
-        for (i, st) in self.states.iter_mut().enumerate() {
-            let m = self.sensor.sample(layout::plant_state(y, i).q);
-            let c = &agents.controllers[i];
-            match st.sampled_path {
-                None => st.sampled_path = Some((x_map::path_from_rest(m.q, c.model()), m.q)),
-                Some(_) => c.accumulate_path(st, &m),
-            }
-            measured.push(m);
-        }
+        let measured: Vec<Measurement> = self
+            .states
+            .iter_mut()
+            .enumerate()
+            .map(|(i, st)| {
+                let q = self.sensor.sample(layout::plant_state(y, i).q);
+                let path = st.accumulate_path(&agents.controllers[i].model().o, q);
+                Measurement { q, path }
+            })
+            .collect();
         let n = agents.len();
         let leader = agents
             .leader
@@ -85,7 +87,10 @@ impl<'a> SampledLoop<'a> {
         exchange(
             agents,
             &mut scratch,
-            |i| states[i],
+            |i| ControllerState {
+                observer: states[i].observer,
+                correction: states[i].correction,
+            },
             |i| measured[i],
             &leader,
             |_, out| outs.push(*out),
@@ -93,8 +98,11 @@ impl<'a> SampledLoop<'a> {
         for (i, (c, out)) in agents.controllers.iter().zip(&outs).enumerate() {
             self.held[i] = out.tau;
             let st = &mut self.states[i];
-            st.observer = advance_observer(c, &st.observer, &self.sensed[i], &out.u, h);
-            st.correction = vec2::add_scaled(&st.correction, h, &out.correction_rate);
+            (st.observer, st.correction) =
+                c.law()
+                    .advance(&st.observer, &st.correction, &self.sensed[i], out, h);
+            st.last_time = t;
+            st.samples += 1;
         }
     }
 
@@ -174,49 +182,5 @@ impl OdeSystem for HeldTorques<'_> {
             }
         }
         dy[layout::leader_path_index(self.agents.len())] = self.agents.leader.path_rate(t);
-    }
-}
-
-/// The observer ODE (ob-03)/(ob-08) with x, u and the model terms at q₂ held, as a system
-/// of dimension 4 (x̂, ẑ) for the RK4 stepper.
-struct HeldObserver<'a> {
-    sensed: &'a Sensed,
-    u: &'a [f64; 2],
-    gains: ObserverGains,
-}
-
-impl OdeSystem for HeldObserver<'_> {
-    fn dim(&self) -> usize {
-        4
-    }
-
-    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) {
-        let o = ObserverState {
-            xhat: [y[0], y[1]],
-            zhat: [y[2], y[3]],
-        };
-        let r = observer_rate(&o, &self.sensed.x, self.u, &self.sensed.terms, &self.gains);
-        dy.copy_from_slice(&[r.xhat[0], r.xhat[1], r.zhat[0], r.zhat[1]]);
-    }
-}
-
-/// One RK4 step of the observer ODE over `h` (as sensed at the sample).
-fn advance_observer(
-    c: &Controller,
-    obs: &ObserverState,
-    sensed: &Sensed,
-    u: &[f64; 2],
-    h: f64,
-) -> ObserverState {
-    let mut sys = HeldObserver {
-        sensed,
-        u,
-        gains: ObserverGains::from(c.gains()),
-    };
-    let mut y = [obs.xhat[0], obs.xhat[1], obs.zhat[0], obs.zhat[1]];
-    Rk4::new(4).step(&mut sys, 0.0, &mut y, h);
-    ObserverState {
-        xhat: [y[0], y[1]],
-        zhat: [y[2], y[3]],
     }
 }

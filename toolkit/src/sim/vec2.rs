@@ -1,23 +1,8 @@
 //! Arithmetic on the two-component vectors of a two-link arm ([f64; 2]): one spelling of
-//! each operation, with the same floating-point operations as written out by hand.
+//! each operation, with the same floating-point operations as written out by hand (those the
+//! controller uses are the follower crate's).
 
-/// a − b.
-#[must_use]
-pub fn sub(a: &[f64; 2], b: &[f64; 2]) -> [f64; 2] {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-/// a + b.
-#[must_use]
-pub fn add(a: &[f64; 2], b: &[f64; 2]) -> [f64; 2] {
-    [a[0] + b[0], a[1] + b[1]]
-}
-
-/// a + c b.
-#[must_use]
-pub fn add_scaled(a: &[f64; 2], c: f64, b: &[f64; 2]) -> [f64; 2] {
-    [a[0] + c * b[0], a[1] + c * b[1]]
-}
+pub use elsync_follower::vec2::{add, add_scaled, sub};
 
 /// ‖a‖² = a₁² + a₂².
 #[must_use]

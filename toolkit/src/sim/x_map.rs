@@ -7,7 +7,8 @@
 //! computed once per robot by the trapezoid rule on N equispaced points (spectrally accurate
 //! for periodic integrands), and
 //! ∫₀^{q₂} T₂₂ = a₀ q₂ + Σₖ aₖ sin(k q₂)/k,
-//! evaluated with one `sin_cos` and Clenshaw's recurrence (see [`X2Map::x2`]).
+//! evaluated with one `sin_cos` and Clenshaw's recurrence by the follower crate's
+//! [`X2Series`] (the controller's copy of the map).
 //!
 //! **x₁.** The symbolic verification found that the errata's x₁ satisfies ẋ₁ = z₁ only when
 //! ∫ M₁₁(q₂) dq₁ is read as a path (Stieltjes) integral along the trajectory,
@@ -15,6 +16,8 @@
 //! q = 0 along the path that first moves q₂ (with q₁ = 0, contributing nothing) and then q₁,
 //! so that at a configuration q reached this way P = M₁₁(q₂) q₁ ([`path_from_rest`]).
 //! How P is obtained without reading q̇ is the measurement layer's business.
+
+use elsync_follower::{model, X2Series};
 
 use crate::model::{generated, ModelParams};
 
@@ -31,11 +34,9 @@ const TRUNCATION: f64 = 1e-16;
 /// The map q₂ ↦ x₂ = ∫₀^{q₂} T₂₂(s) ds of one robot, errata eq. (15).
 #[derive(Debug, Clone, PartialEq)]
 pub struct X2Map {
-    /// Mean value a₀ of T₂₂ over a period.
-    a0: f64,
-    /// bₖ = aₖ / k for k = 1, 2, … in groups of four, [b₄ₘ₊₁, b₄ₘ₊₂, b₄ₘ₊₃, b₄ₘ₊₄] for
-    /// m = 0, 1, …, the last group padded with zeros (see [`X2Map::x2`]).
-    sine_coefficients: Vec<[f64; 4]>,
+    /// a₀ and bₖ = aₖ / k for k = 1, 2, …, the mean value and the sine coefficients of T₂₂'s
+    /// integral.
+    series: X2Series,
 }
 
 impl X2Map {
@@ -45,10 +46,12 @@ impl X2Map {
         Self::with_points(model, FOURIER_POINTS)
     }
 
-    /// As [`X2Map::new`] with `n` points (n ≥ 4); for convergence studies.
+    /// As [`X2Map::new`] with `n` points, clamped to [4, 258] (258 points give the
+    /// [`elsync_follower::x2::MAX_COEFFICIENTS`] the controller holds); for convergence
+    /// studies.
     #[must_use]
     pub fn with_points(model: &ModelParams, n: usize) -> Self {
-        let n = n.max(4);
+        let n = n.clamp(4, 2 * elsync_follower::x2::MAX_COEFFICIENTS + 2);
         let samples: Vec<f64> = (0..n)
             .map(|j| generated::t22(std::f64::consts::TAU * j as f64 / n as f64, &model.o))
             .collect();
@@ -72,57 +75,33 @@ impl X2Map {
             sine_coefficients.pop();
         }
         Self {
-            a0,
-            sine_coefficients: sine_coefficients
-                .chunks(4)
-                .map(|c| std::array::from_fn(|r| c.get(r).copied().unwrap_or(0.0)))
-                .collect(),
+            series: X2Series::new(a0, &sine_coefficients)
+                .expect("n ≤ 258 points give at most MAX_COEFFICIENTS coefficients"),
         }
     }
 
-    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15). The sine series Σ bₖ sin kq₂ is split by
-    /// k mod 4 into four series Σₘ b₄ₘ₊ᵣ φₘ, r = 1…4, with φₘ = sin((4m + r)q₂), which obeys
-    /// the three-term recurrence φₘ₊₁ = α φₘ − φₘ₋₁, α = 2cos 4q₂. Each is summed by Clenshaw's
-    /// algorithm, βₘ = b₄ₘ₊ᵣ + α βₘ₊₁ − βₘ₊₂ (added as (b₄ₘ₊ᵣ − βₘ₊₂) + α βₘ₊₁, so that a
-    /// step waits for one product and one sum), Sᵣ = φ₀β₀ − φ₋₁β₁ with φ₋₁ = −sin((4 − r)q₂):
-    /// four independent dependency chains of a quarter of the series' length, from one
-    /// `sin_cos` (the multiple angles by the double- and triple-angle formulas).
+    /// The map as the follower crate's series (what the controller evaluates).
+    #[must_use]
+    pub fn series(&self) -> &X2Series {
+        &self.series
+    }
+
+    /// x₂ = ∫₀^{q₂} T₂₂(s) ds, errata eq. (15) ([`X2Series::x2`]).
     #[must_use]
     pub fn x2(&self, q2: f64) -> f64 {
-        let (s1, c1) = q2.sin_cos();
-        let s2 = 2.0 * s1 * c1;
-        let c2 = (c1 - s1) * (c1 + s1);
-        let s3 = s1 * (3.0 - 4.0 * s1 * s1);
-        let s4 = 2.0 * s2 * c2;
-        let alpha = 2.0 * ((c2 - s2) * (c2 + s2));
-        // After the loop, beta0 = β₀ and beta1 = β₁ of each of the four series.
-        let (mut beta0, mut beta1) = ([0.0; 4], [0.0; 4]);
-        for b in self.sine_coefficients.iter().rev() {
-            for r in 0..4 {
-                (beta0[r], beta1[r]) = ((b[r] - beta1[r]) + alpha * beta0[r], beta0[r]);
-            }
-        }
-        let series = (s1 * beta0[0] + s3 * beta1[0])
-            + s2 * (beta0[1] + beta1[1])
-            + (s3 * beta0[2] + s1 * beta1[2])
-            + s4 * beta0[3];
-        self.a0 * q2 + series
+        self.series.x2(q2)
     }
 
     /// The q₂ with x₂(q₂) = `x2`. x₂ is strictly increasing (T₂₂ > 0 for a positive definite
     /// M), so Newton from the linear guess x₂/a₀, safeguarded by bisection, converges.
     #[must_use]
     pub fn inverse(&self, x2: f64, model: &ModelParams) -> f64 {
-        let period_gain = self.a0 * std::f64::consts::TAU;
+        let a0 = self.series.a0;
+        let period_gain = a0 * std::f64::consts::TAU;
         // x₂(q + 2π) = x₂(q) + 2π a₀, and |x₂(q) − a₀q| ≤ Σ|bₖ|, which brackets the root.
-        let wobble: f64 = self
-            .sine_coefficients
-            .iter()
-            .flatten()
-            .map(|b| b.abs())
-            .sum();
-        let (mut lo, mut hi) = ((x2 - wobble) / self.a0, (x2 + wobble) / self.a0);
-        let mut q = x2 / self.a0;
+        let wobble: f64 = self.series.used().iter().flatten().map(|b| b.abs()).sum();
+        let (mut lo, mut hi) = ((x2 - wobble) / a0, (x2 + wobble) / a0);
+        let mut q = x2 / a0;
         for _ in 0..100 {
             let r = self.x2(q) - x2;
             if r.abs() <= 4.0 * f64::EPSILON * (x2.abs() + period_gain) {
@@ -147,7 +126,7 @@ impl X2Map {
 /// M₁₁(q₂) of eq. (equ01).
 #[must_use]
 pub fn m11(q2: f64, model: &ModelParams) -> f64 {
-    generated::mass_matrix(q2, &model.o)[0]
+    model::m11(q2, &model.o)
 }
 
 /// x₁ = P + ∫₀^{q₂} M₁₂, errata eq. (15), from the path integral P = ∫ M₁₁(q₂) dq₁.
@@ -160,14 +139,7 @@ pub fn x1(path: f64, q2: f64, model: &ModelParams) -> f64 {
 /// q₂ and then q₁: P = M₁₁(q₂) q₁ (the convention that fixes the constant of integration).
 #[must_use]
 pub fn path_from_rest(q: [f64; 2], model: &ModelParams) -> f64 {
-    m11(q[1], model) * q[0]
-}
-
-/// The trapezoidal Stieltjes increment ½(M₁₁(q₂ₖ) + M₁₁(q₂ₖ₊₁))(q₁ₖ₊₁ − q₁ₖ) of P between
-/// two successive position samples (sampled-data mode).
-#[must_use]
-pub fn path_increment(previous: [f64; 2], next: [f64; 2], model: &ModelParams) -> f64 {
-    0.5 * (m11(previous[1], model) + m11(next[1], model)) * (next[0] - previous[0])
+    model::path_from_rest(q, &model.o)
 }
 
 /// The errata's x = [x₁, x₂] at a configuration `q` with path integral `path`.
@@ -177,7 +149,7 @@ pub fn x_of(q: [f64; 2], path: f64, map: &X2Map, model: &ModelParams) -> [f64; 2
 }
 
 /// [`x_of`] from its parts: the path integral P, ∫₀^{q₂} M₁₂ and x₂(q₂) already evaluated (the
-/// controller takes ∫₀^{q₂} M₁₂ from the generated `controller_terms`).
+/// leader takes ∫₀^{q₂} M₁₂ from its own evaluation of q₀).
 #[must_use]
 pub fn x_from_parts(path: f64, int_m12: f64, x2: f64) -> [f64; 2] {
     [path + int_m12, x2]
@@ -203,11 +175,11 @@ mod tests {
     fn x2_recurrence_equals_the_plain_sine_sum() {
         let model = RobotParams::paper().model().unwrap();
         let map = X2Map::new(&model);
-        let b: Vec<f64> = map.sine_coefficients.iter().flatten().copied().collect();
+        let b: Vec<f64> = map.series.used().iter().flatten().copied().collect();
         let mut worst: f64 = 0.0;
         for j in -2000..=2000 {
             let q2 = 0.01 * j as f64 + 1.2345e-3;
-            let plain = map.a0 * q2
+            let plain = map.series.a0 * q2
                 + b.iter()
                     .enumerate()
                     .map(|(k, bk)| bk * ((k + 1) as f64 * q2).sin())

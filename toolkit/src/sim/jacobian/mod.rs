@@ -190,7 +190,6 @@ impl LoopJacobian {
         let states = |i| ControllerState {
             observer: layout::observer_state(y, i),
             correction: layout::correction(y, n, i),
-            sampled_path: None,
         };
         let mut scratch = Scratch {
             sensed: &mut self.sensed,

@@ -3,7 +3,10 @@
 
 //! The model functions of toolkit/src/model, emitted from CasADi SX Functions instruction
 //! by instruction after common-subexpression elimination. O = [O1..O5] is `o`; matrices
-//! are column-major (`m[0] = M11, m[1] = M21, m[2] = M12, m[3] = M22`).
+//! are column-major (`m[0] = M11, m[1] = M21, m[2] = M12, m[3] = M22`). Functions of a real
+//! are called through [`crate::math`] (std's or libm's), so the module is `no_std`.
+
+use crate::math;
 
 /// O = [O1..O5] from [m1, m2, l1, l2, lc1, lc2, J1, J2, g] (Sec. II-A; g unused).
 pub fn o_from_physical(phys: &[f64; 9]) -> [f64; 5] {
@@ -29,7 +32,7 @@ pub fn o_from_physical(phys: &[f64; 9]) -> [f64; 5] {
 /// M(q), eq. (equ01).
 pub fn mass_matrix(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = o[1] * w1;
@@ -40,7 +43,7 @@ pub fn mass_matrix(q2: f64, o: &[f64; 5]) -> [f64; 4] {
 /// M(q)⁻¹ (eq. (equ01)), by the adjugate.
 pub fn mass_matrix_inv(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * o[2];
@@ -58,7 +61,7 @@ pub fn mass_matrix_inv(q2: f64, o: &[f64; 5]) -> [f64; 4] {
 /// |M(q)|, eq. (equ01).
 pub fn mass_det(q2: f64, o: &[f64; 5]) -> f64 {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * o[2];
@@ -71,11 +74,11 @@ pub fn mass_det(q2: f64, o: &[f64; 5]) -> f64 {
 /// G(q), eq. (equ01).
 pub fn gravity(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 2] {
     let w0 = o[3] * g;
-    let w1 = q[0].cos();
+    let w1 = math::cos(q[0]);
     let w2 = w0 * w1;
     let w3 = o[4] * g;
     let w4 = q[0] + q[1];
-    let w5 = w4.cos();
+    let w5 = math::cos(w4);
     let w6 = w3 * w5;
     let w7 = w2 + w6;
     [w7, w6]
@@ -83,7 +86,7 @@ pub fn gravity(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 2] {
 
 /// C(q, q̇) q̇, eq. (equ01).
 pub fn coriolis_qd(q2: f64, qd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
-    let w0 = q2.sin();
+    let w0 = math::sin(q2);
     let w1 = o[1] * w0;
     let w2 = w1 * qd[1];
     let w3 = w2 * qd[0];
@@ -100,7 +103,7 @@ pub fn coriolis_qd(q2: f64, qd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
 /// T(q), eq. (equaa-100).
 pub fn transform(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = o[1] * w1;
@@ -109,14 +112,14 @@ pub fn transform(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w7 = w5 * w5;
     let w8 = w6 - w7;
     let w9 = w8 / w3;
-    let w10 = w9.sqrt();
+    let w10 = math::sqrt(w9);
     [w3, 0.0, w5, w10]
 }
 
 /// A(q) = T(q)⁻¹ as printed in the errata's eq. (10).
 pub fn a_matrix(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = 1.0 / w3;
@@ -126,17 +129,17 @@ pub fn a_matrix(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w8 = w6 * w6;
     let w9 = w7 - w8;
     let w10 = w3 * w9;
-    let w11 = w10.sqrt();
+    let w11 = math::sqrt(w10);
     let w12 = w6 / w11;
     let w13 = -w12;
     let w14 = w3 / w9;
-    let w15 = w14.sqrt();
+    let w15 = math::sqrt(w14);
     [w4, 0.0, w13, w15]
 }
 
 /// D(q), eq. (equ14).
 pub fn d_matrix(q2: f64, o: &[f64; 5]) -> [f64; 4] {
-    let w0 = q2.cos();
+    let w0 = math::cos(q2);
     let w1 = o[1] * w0;
     let w2 = o[2] + w1;
     let w3 = 2.0 * o[1];
@@ -146,17 +149,17 @@ pub fn d_matrix(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w7 = w2 * w2;
     let w8 = w6 - w7;
     let w9 = w5 * w8;
-    let w10 = w9.sqrt();
+    let w10 = math::sqrt(w9);
     let w11 = w2 / w10;
     let w12 = -w11;
     let w13 = w5 / w8;
-    let w14 = w13.sqrt();
+    let w14 = math::sqrt(w13);
     [1.0, w12, 0.0, w14]
 }
 
 /// D(q)⁻¹ (eq. (equ14)), by the adjugate.
 pub fn d_matrix_inv(q2: f64, o: &[f64; 5]) -> [f64; 4] {
-    let w0 = q2.cos();
+    let w0 = math::cos(q2);
     let w1 = o[1] * w0;
     let w2 = o[2] + w1;
     let w3 = 2.0 * o[1];
@@ -166,10 +169,10 @@ pub fn d_matrix_inv(q2: f64, o: &[f64; 5]) -> [f64; 4] {
     let w7 = w2 * w2;
     let w8 = w6 - w7;
     let w9 = w5 * w8;
-    let w10 = w9.sqrt();
+    let w10 = math::sqrt(w9);
     let w11 = w2 / w10;
     let w12 = w5 / w8;
-    let w13 = w12.sqrt();
+    let w13 = math::sqrt(w12);
     let w14 = w11 / w13;
     let w15 = 1.0 / w13;
     [1.0, w14, 0.0, w15]
@@ -177,10 +180,10 @@ pub fn d_matrix_inv(q2: f64, o: &[f64; 5]) -> [f64; 4] {
 
 /// δ(q2), eq. (equ2a-1).
 pub fn delta(q2: f64, o: &[f64; 5]) -> f64 {
-    let w0 = q2.sin();
+    let w0 = math::sin(q2);
     let w1 = o[1] * w0;
     let w2 = 2.0 * o[1];
-    let w3 = q2.cos();
+    let w3 = math::cos(q2);
     let w4 = w2 * w3;
     let w5 = o[0] + w4;
     let w6 = w5 * o[2];
@@ -189,7 +192,7 @@ pub fn delta(q2: f64, o: &[f64; 5]) -> f64 {
     let w9 = w8 * w8;
     let w10 = w6 - w9;
     let w11 = w5 * w10;
-    let w12 = w11.sqrt();
+    let w12 = math::sqrt(w11);
     let w13 = w12 * w5;
     let w14 = w1 / w13;
     -w14
@@ -197,10 +200,10 @@ pub fn delta(q2: f64, o: &[f64; 5]) -> f64 {
 
 /// f(q, z) = [0, δ(q2) z1²], eq. (equ14).
 pub fn f_vector(q2: f64, z: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
-    let w0 = q2.sin();
+    let w0 = math::sin(q2);
     let w1 = o[1] * w0;
     let w2 = 2.0 * o[1];
-    let w3 = q2.cos();
+    let w3 = math::cos(q2);
     let w4 = w2 * w3;
     let w5 = o[0] + w4;
     let w6 = w5 * o[2];
@@ -209,7 +212,7 @@ pub fn f_vector(q2: f64, z: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     let w9 = w8 * w8;
     let w10 = w6 - w9;
     let w11 = w5 * w10;
-    let w12 = w11.sqrt();
+    let w12 = math::sqrt(w11);
     let w13 = w12 * w5;
     let w14 = w1 / w13;
     let w15 = z[0] * z[0];
@@ -221,7 +224,7 @@ pub fn f_vector(q2: f64, z: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
 /// T22 = √(|M| / M11), eq. (equ12).
 pub fn t22(q2: f64, o: &[f64; 5]) -> f64 {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * o[2];
@@ -230,13 +233,13 @@ pub fn t22(q2: f64, o: &[f64; 5]) -> f64 {
     let w7 = w6 * w6;
     let w8 = w4 - w7;
     let w9 = w8 / w3;
-    w9.sqrt()
+    math::sqrt(w9)
 }
 
 /// ∫₀^q2 M12(s) ds = O3 q2 + O2 sin q2.
 pub fn int_m12(q2: f64, o: &[f64; 5]) -> f64 {
     let w0 = o[2] * q2;
-    let w1 = q2.sin();
+    let w1 = math::sin(q2);
     let w2 = o[1] * w1;
     w0 + w2
 }
@@ -250,7 +253,7 @@ pub fn forward_dynamics(
     g: f64,
 ) -> [f64; 2] {
     let w0 = 2.0 * o[1];
-    let w1 = q[1].cos();
+    let w1 = math::cos(q[1]);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * o[2];
@@ -259,7 +262,7 @@ pub fn forward_dynamics(
     let w7 = w6 * w6;
     let w8 = w4 - w7;
     let w9 = o[2] / w8;
-    let w10 = q[1].sin();
+    let w10 = math::sin(q[1]);
     let w11 = o[1] * w10;
     let w12 = w11 * qd[1];
     let w13 = w12 * qd[0];
@@ -269,11 +272,11 @@ pub fn forward_dynamics(
     let w17 = w13 + w16;
     let w18 = tau[0] + w17;
     let w19 = o[3] * g;
-    let w20 = q[0].cos();
+    let w20 = math::cos(q[0]);
     let w21 = w19 * w20;
     let w22 = o[4] * g;
     let w23 = q[0] + q[1];
-    let w24 = w23.cos();
+    let w24 = math::cos(w23);
     let w25 = w22 * w24;
     let w26 = w21 + w25;
     let w27 = w18 - w26;
@@ -302,7 +305,7 @@ pub fn forward_dynamics_jac(
     g: f64,
 ) -> [f64; 8] {
     let w0 = 2.0 * o[1];
-    let w1 = q[1].cos();
+    let w1 = math::cos(q[1]);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * o[2];
@@ -312,11 +315,11 @@ pub fn forward_dynamics_jac(
     let w8 = w4 - w7;
     let w9 = o[2] / w8;
     let w10 = o[3] * g;
-    let w11 = q[0].sin();
+    let w11 = math::sin(q[0]);
     let w12 = w10 * w11;
     let w13 = o[4] * g;
     let w14 = q[0] + q[1];
-    let w15 = w14.sin();
+    let w15 = math::sin(w14);
     let w16 = w13 * w15;
     let w17 = w12 + w16;
     let w18 = w9 * w17;
@@ -335,7 +338,7 @@ pub fn forward_dynamics_jac(
     let w31 = w27 + w30;
     let w32 = w31 + w16;
     let w33 = w9 * w32;
-    let w34 = q[1].sin();
+    let w34 = math::sin(q[1]);
     let w35 = o[1] * w34;
     let w36 = w35 * qd[1];
     let w37 = w36 * qd[0];
@@ -343,9 +346,9 @@ pub fn forward_dynamics_jac(
     let w39 = w38 * qd[1];
     let w40 = w37 + w39;
     let w41 = tau[0] + w40;
-    let w42 = q[0].cos();
+    let w42 = math::cos(q[0]);
     let w43 = w10 * w42;
-    let w44 = w14.cos();
+    let w44 = math::cos(w14);
     let w45 = w13 * w44;
     let w46 = w43 + w45;
     let w47 = w41 - w46;
@@ -406,7 +409,7 @@ pub fn forward_dynamics_jac(
 /// z = T(q) q̇, eq. (equ02).
 pub fn z_from_qd(q2: f64, qd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * qd[0];
@@ -418,7 +421,7 @@ pub fn z_from_qd(q2: f64, qd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     let w10 = w6 * w6;
     let w11 = w9 - w10;
     let w12 = w11 / w3;
-    let w13 = w12.sqrt();
+    let w13 = math::sqrt(w12);
     let w14 = w13 * qd[1];
     [w8, w14]
 }
@@ -426,7 +429,7 @@ pub fn z_from_qd(q2: f64, qd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
 /// ż = Ṫ q̇ + T q̈ (z = T q̇, eq. (equ02)).
 pub fn z_dot(q2: f64, qd: &[f64; 2], qdd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     let w0 = 2.0 * o[1];
-    let w1 = q2.cos();
+    let w1 = math::cos(q2);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * qdd[0];
@@ -434,7 +437,7 @@ pub fn z_dot(q2: f64, qd: &[f64; 2], qdd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     let w6 = o[2] + w5;
     let w7 = w6 * qdd[1];
     let w8 = w4 + w7;
-    let w9 = q2.sin();
+    let w9 = math::sin(q2);
     let w10 = w0 * w9;
     let w11 = w10 * qd[1];
     let w12 = w11 * qd[0];
@@ -455,7 +458,7 @@ pub fn z_dot(q2: f64, qd: &[f64; 2], qdd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
     let w27 = w26 / w3;
     let w28 = w27 * w10;
     let w29 = w22 + w28;
-    let w30 = w26.sqrt();
+    let w30 = math::sqrt(w26);
     let w31 = 2.0 * w30;
     let w32 = w29 / w31;
     let w33 = w32 * qd[1];
@@ -471,7 +474,7 @@ pub fn z_dot(q2: f64, qd: &[f64; 2], qdd: &[f64; 2], o: &[f64; 5]) -> [f64; 2] {
 /// the angle sum, so the same up to rounding.
 pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 3] {
     let w0 = 2.0 * o[1];
-    let w1 = q[1].cos();
+    let w1 = math::cos(q[1]);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * o[2];
@@ -480,7 +483,7 @@ pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g:
     let w7 = w6 * w6;
     let w8 = w4 - w7;
     let w9 = o[2] / w8;
-    let w10 = q[1].sin();
+    let w10 = math::sin(q[1]);
     let w11 = o[1] * w10;
     let w12 = w11 * qd[1];
     let w13 = w12 * qd[0];
@@ -490,11 +493,11 @@ pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g:
     let w17 = w13 + w16;
     let w18 = tau[0] + w17;
     let w19 = o[3] * g;
-    let w20 = q[0].cos();
+    let w20 = math::cos(q[0]);
     let w21 = w19 * w20;
     let w22 = o[4] * g;
     let w23 = w20 * w1;
-    let w24 = q[0].sin();
+    let w24 = math::sin(q[0]);
     let w25 = w24 * w10;
     let w26 = w23 - w25;
     let w27 = w22 * w26;
@@ -522,11 +525,11 @@ pub fn plant_rates(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2], o: &[f64; 5], g:
 /// with cos(q1 + q2) by the angle sum, so the same up to rounding.
 pub fn controller_terms(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 6] {
     let w0 = o[2] * q[1];
-    let w1 = q[1].sin();
+    let w1 = math::sin(q[1]);
     let w2 = o[1] * w1;
     let w3 = w0 + w2;
     let w4 = 2.0 * o[1];
-    let w5 = q[1].cos();
+    let w5 = math::cos(q[1]);
     let w6 = w4 * w5;
     let w7 = o[0] + w6;
     let w8 = w7 * o[2];
@@ -535,20 +538,20 @@ pub fn controller_terms(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 6] {
     let w11 = w10 * w10;
     let w12 = w8 - w11;
     let w13 = w7 * w12;
-    let w14 = w13.sqrt();
+    let w14 = math::sqrt(w13);
     let w15 = w14 * w7;
     let w16 = w2 / w15;
     let w17 = -w16;
     let w18 = w10 / w14;
     let w19 = -w18;
     let w20 = w7 / w12;
-    let w21 = w20.sqrt();
+    let w21 = math::sqrt(w20);
     let w22 = o[3] * g;
-    let w23 = q[0].cos();
+    let w23 = math::cos(q[0]);
     let w24 = w22 * w23;
     let w25 = o[4] * g;
     let w26 = w23 * w5;
-    let w27 = q[0].sin();
+    let w27 = math::sin(q[0]);
     let w28 = w27 * w1;
     let w29 = w26 - w28;
     let w30 = w25 * w29;
@@ -559,7 +562,7 @@ pub fn controller_terms(q: &[f64; 2], o: &[f64; 5], g: f64) -> [f64; 6] {
 /// ½ q̇ᵀ M q̇ + g (O4 sin q1 + O5 sin(q1 + q2)): kinetic plus potential energy.
 pub fn energy(q: &[f64; 2], qd: &[f64; 2], o: &[f64; 5], g: f64) -> f64 {
     let w0 = 2.0 * o[1];
-    let w1 = q[1].cos();
+    let w1 = math::cos(q[1]);
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
     let w4 = w3 * qd[0];
@@ -574,10 +577,10 @@ pub fn energy(q: &[f64; 2], qd: &[f64; 2], o: &[f64; 5], g: f64) -> f64 {
     let w13 = qd[1] * w12;
     let w14 = w9 + w13;
     let w15 = 0.5 * w14;
-    let w16 = q[0].sin();
+    let w16 = math::sin(q[0]);
     let w17 = o[3] * w16;
     let w18 = q[0] + q[1];
-    let w19 = w18.sin();
+    let w19 = math::sin(w18);
     let w20 = o[4] * w19;
     let w21 = w17 + w20;
     let w22 = g * w21;

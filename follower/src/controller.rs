@@ -1,0 +1,176 @@
+//! Follower i's controller at one instant, in the order its data arrive: [`Law::sense`] (x of
+//! the errata's eq. (15) and the model terms at the measured q), [`Law::correction_rate`]
+//! (ẇ_i from received angles), [`Law::message`] (what it sends), [`Law::output`] (u_i and τ_i
+//! from the received messages) and [`Law::advance`] (the observer and w over one period).
+//! [`crate::step`] runs them in this order for one follower; the simulator runs each phase
+//! for every follower before the next, which is the same computation when every message of
+//! a sample is received before the law runs.
+
+use crate::design::Design;
+use crate::generated;
+use crate::law::{self, Gains, Switching};
+use crate::message::Message;
+use crate::model::Model;
+use crate::observer::{self, ObserverGains, ObserverState, ObserverTerms};
+use crate::vec2;
+
+/// Everything of follower i's controller that is not its graph: its arm's model, its gains,
+/// its switching function and its design.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Law {
+    /// The arm's model (exact knowledge, Remark 3).
+    pub model: Model,
+    /// Gains of the observer and the law.
+    pub gains: Gains,
+    /// The switching function of (eq_r2_in).
+    pub switching: Switching,
+    /// The design (the paper's, or the repaired one with its correction).
+    pub design: Design,
+}
+
+/// What the controller derives from one position sample: x_i and the model terms at the
+/// measured q, from one evaluation of the generated `controller_terms`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sensed {
+    /// q_i as measured (rad).
+    pub q: [f64; 2],
+    /// x_i, errata eq. (15).
+    pub x: [f64; 2],
+    /// δ, D₂₁, D₂₂ at the measured q₂ (the observer's and the law's).
+    pub terms: ObserverTerms,
+    /// G_i(q_i) at the measured q, eq. (equ01).
+    pub gravity: [f64; 2],
+}
+
+/// The controller's output at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// u_i of (eq_r2_in).
+    pub u: [f64; 2],
+    /// τ_i = u_i + G_i(q_i) at the measured q (N m).
+    pub tau: [f64; 2],
+    /// The observer's time derivative (ob-03)/(ob-08).
+    pub observer_rate: ObserverState,
+    /// s_i of (cd-04) (s'_i with the repaired design).
+    pub s: [f64; 2],
+    /// ẇ_i of (rp-02), zero in the paper's design.
+    pub correction_rate: [f64; 2],
+}
+
+impl Law {
+    /// The observer part of the gains.
+    #[must_use]
+    pub fn observer_gains(&self) -> ObserverGains {
+        ObserverGains {
+            ko1: self.gains.ko1,
+            ko2: self.gains.ko2,
+        }
+    }
+
+    /// x_i = [P + ∫₀^{q₂} M₁₂, x₂(q₂)] (errata eq. (15)) from the path integral P and the
+    /// measured q, and the model terms at q.
+    #[must_use]
+    pub fn sense(&self, path: f64, q: [f64; 2]) -> Sensed {
+        let m = &self.model;
+        let [int_m12, delta, d21, d22, g1, g2] = generated::controller_terms(&q, &m.o, m.g);
+        Sensed {
+            q,
+            x: [path + int_m12, m.x2.x2(q[1])],
+            terms: ObserverTerms { delta, d21, d22 },
+            gravity: [g1, g2],
+        }
+    }
+
+    /// ẇ_i of the design from the measured q_i and the weighted received angles `senders`
+    /// (see [`Design::correction_rate`]).
+    #[must_use]
+    pub fn correction_rate(
+        &self,
+        sensed: &Sensed,
+        senders: impl Iterator<Item = (f64, [f64; 2])>,
+    ) -> [f64; 2] {
+        self.design.correction_rate(&self.model, &sensed.q, senders)
+    }
+
+    /// The message (x'_i, ẑ'_i, q_i) sent to out-neighbours, eqs. (rp-01), (rp-04), with
+    /// ẇ_i = `correction_rate` (x' = x and ẑ' = ẑ exactly in the paper's design, w = ẇ = 0);
+    /// unstamped (see [`Message::stamped`]).
+    #[must_use]
+    pub fn message(
+        &self,
+        observer: &ObserverState,
+        correction: &[f64; 2],
+        sensed: &Sensed,
+        correction_rate: &[f64; 2],
+    ) -> Message {
+        Message::new(
+            vec2::sub(&sensed.x, correction),
+            vec2::sub(&observer.zhat, correction_rate),
+            sensed.q,
+        )
+    }
+
+    /// u_i, τ_i and the observer rate from what the controller sensed, its own message `own`
+    /// and the weighted received messages `senders` (in-neighbours in order, then the
+    /// leader). The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ) of the law and the observer
+    /// use the uncorrected x and ẑ (rp-04).
+    #[must_use]
+    pub fn output<'a>(
+        &self,
+        observer: &ObserverState,
+        sensed: &Sensed,
+        own: &Message,
+        correction_rate: &[f64; 2],
+        senders: impl Iterator<Item = (f64, &'a Message)>,
+    ) -> ControlOutput {
+        let (x_ir, z_ir) = law::local_differences(own, senders);
+        let s = law::sliding_variable(&x_ir, &z_ir, self.gains.kappa);
+        let u = law::control_law(
+            &self.gains,
+            &self.switching,
+            observer,
+            &sensed.x,
+            &sensed.terms,
+            &s,
+        );
+        ControlOutput {
+            u,
+            tau: vec2::add(&u, &sensed.gravity),
+            observer_rate: observer::observer_rate(
+                observer,
+                &sensed.x,
+                &u,
+                &sensed.terms,
+                &self.observer_gains(),
+            ),
+            s,
+            correction_rate: *correction_rate,
+        }
+    }
+
+    /// The observer after one RK4 step over `h` with x, u and q₂ held as sensed, and the
+    /// correction after w ← w + h ẇ_k.
+    #[must_use]
+    pub fn advance(
+        &self,
+        observer: &ObserverState,
+        correction: &[f64; 2],
+        sensed: &Sensed,
+        out: &ControlOutput,
+        h: f64,
+    ) -> (ObserverState, [f64; 2]) {
+        (
+            observer::advance(
+                observer,
+                &sensed.x,
+                &out.u,
+                &sensed.terms,
+                &self.observer_gains(),
+                h,
+            ),
+            vec2::add_scaled(correction, h, &out.correction_rate),
+        )
+    }
+}
