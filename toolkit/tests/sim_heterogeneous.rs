@@ -16,9 +16,10 @@ mod common;
 
 use common::random_case::{dopri5, random_case, varied_arm};
 use elsync::model::RobotParams;
-use elsync::sim::controller::{Controller, ControllerState, NeighbourMessages, Sensed};
-use elsync::sim::correction::{Auto, CorrectionRate, Design, GammaSpec};
-use elsync::sim::exosystem::ExoState;
+use elsync::sim::controller::{
+    Controller, ControllerState, CorrectionRate, ExoState, NeighbourMessages, Sensed,
+};
+use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run::{self, Run};
 use elsync::sim::scenario::{Mode, Scenario};
 use elsync_gains::Gains;
@@ -62,7 +63,12 @@ fn worst(v: &[f64]) -> f64 {
 fn paper_example_differing_arms(design: Design) -> Scenario {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let robots = ["1", "2", "3", "4"]
-        .map(|id| (id.to_string(), varied_arm(&mut rng, &RobotParams::paper(), 0.25)))
+        .map(|id| {
+            (
+                id.to_string(),
+                varied_arm(&mut rng, &RobotParams::paper(), 0.25),
+            )
+        })
         .into();
     Scenario {
         robots,
@@ -142,10 +148,17 @@ fn run_case(k: u64) -> Case {
 /// max over followers and the last tenth of the horizon of ‖C η_i − q₀‖ (rad), from the series.
 fn leader_observer_tail(r: &Run) -> f64 {
     let s = &r.series;
-    let start = s.t.values.iter().position(|&t| t >= 0.9 * r.summary.horizon).unwrap();
+    let start =
+        s.t.values
+            .iter()
+            .position(|&t| t >= 0.9 * r.summary.horizon)
+            .unwrap();
     let mut worst = 0.0_f64;
     for f in &s.followers {
-        let [_, estimate] = f.tracking.as_ref().expect("the heterogeneous design's series");
+        let [_, estimate] = f
+            .tracking
+            .as_ref()
+            .expect("the heterogeneous design's series");
         for k in start..s.t.values.len() {
             let (e, q0) = (estimate.values[k], s.leader.q.values[k]);
             worst = worst.max((e[0] - q0[0]).hypot(e[1] - q0[1]));
@@ -180,7 +193,16 @@ fn differing_arms_converge(cases: u64) {
         worst(&tails),
     );
     for c in &results {
-        println!("heterogeneous case: {c:?}");
+        println!(
+            "heterogeneous case: seed {}, {} followers, worst position tail {:.3e} rad, fitted rate {}, min Re λ(L+B) {:.4}, max h {:.2}, leader observer tail {:.1e} rad",
+            c.seed,
+            c.followers,
+            c.tail,
+            c.fitted_rate.map_or("none".to_string(), |r| format!("{r:.3} 1/s")),
+            c.min_re,
+            c.max_h,
+            c.observer_tail,
+        );
     }
     for &k in &above {
         explain_case(k);
@@ -322,7 +344,11 @@ fn a_model_error_is_reduced_by_the_observer_not_by_the_integral_term() {
         }
         worst(&position_tails(&run::run_scenario(&s).unwrap()))
     };
-    let (plain, integral, fast) = (tail(None, None), tail(Some(AUTO), None), tail(None, Some((20.0, 100.0))));
+    let (plain, integral, fast) = (
+        tail(None, None),
+        tail(Some(AUTO), None),
+        tail(None, Some((20.0, 100.0))),
+    );
     println!(
         "model error ±5 %: worst tail {plain} rad, with β auto {integral}, with k_o1 = 20, k_o2 = 100: {fast}"
     );
@@ -405,6 +431,9 @@ fn bad_heterogeneous_input_names_the_field() {
     ];
     for (json, field) in cases {
         let message = err(&json);
-        assert!(message.contains(&format!("`{field}`")), "{field}: {message}");
+        assert!(
+            message.contains(&format!("`{field}`")),
+            "{field}: {message}"
+        );
     }
 }

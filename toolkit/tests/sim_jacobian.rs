@@ -244,8 +244,8 @@ fn jacobian_error(s: &Scenario, states: usize, seed: u64) -> f64 {
                 assert!(
                     ratio <= 1.0,
                     "entry ({r}, {c}) = {:?}/{:?}: analytic {a:e}, fd {f:e}",
-                    layout::describe(r, &ids(sys.len())),
-                    layout::describe(c, &ids(sys.len()))
+                    layout::describe(r, &ids(sys.len()), sys.agents.blocks),
+                    layout::describe(c, &ids(sys.len()), sys.agents.blocks)
                 );
                 worst = worst.max(ratio);
             }

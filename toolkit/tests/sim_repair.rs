@@ -9,8 +9,10 @@
 //! The tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which the position
 //! error stops decaying (design doc §5): the convergence thresholds below are stated against it.
 
-use elsync::sim::controller::{Controller, ControllerState, NeighbourMessages, Sensed};
-use elsync::sim::correction::{Auto, CorrectionRate, Design, GammaSpec};
+use elsync::sim::controller::{
+    Controller, ControllerState, CorrectionRate, NeighbourMessages, Sensed,
+};
+use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run::{self, Run};
 use elsync::sim::scenario::{Mode, Scenario};
 use elsync_gains::Gains;

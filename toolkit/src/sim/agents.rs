@@ -6,10 +6,9 @@
 use std::collections::HashMap;
 
 use crate::sim::controller::{
-    ControlOutput, Controller, ControllerState, LeaderTracking, Message, NeighbourMessages,
-    Sensed,
+    ControlOutput, Controller, ControllerState, CorrectionRate, LeaderTracking, Message,
+    NeighbourMessages, Sensed,
 };
-use crate::sim::correction::CorrectionRate;
 use crate::sim::layout::{self, Blocks};
 use crate::sim::leader::{Leader, LeaderState};
 use crate::sim::measurement::Measurement;
@@ -58,7 +57,7 @@ impl Agents {
                 };
                 match tracking {
                     Some(t) => c.with_tracking(LeaderTracking {
-                        exosystem: std::sync::Arc::clone(&t.exosystem),
+                        exosystem: t.exosystem,
                         mu: t.mu,
                         leader_model: checked.leader_model,
                     }),
@@ -87,8 +86,8 @@ impl Agents {
     #[must_use]
     pub fn leader_message(&self, t: f64, state: &LeaderState) -> Message {
         let mut message = state.message();
-        if let Some(tracking) = self.controllers.first().and_then(Controller::tracking) {
-            message.eta = tracking.exosystem.leader_state(t);
+        if self.blocks.tracking > 0 {
+            message.eta = crate::sim::exosystem::leader_state(&self.leader.trajectory, t);
         }
         message
     }
@@ -213,7 +212,7 @@ impl Agents {
                     let (sigma, eta) = layout::tracking(y, n, i, self.blocks);
                     TrackingSnapshot {
                         sigma,
-                        leader_estimate: t.exosystem.kinematics(&eta).q,
+                        leader_estimate: t.exosystem.motion(&eta).q,
                     }
                 });
                 AgentSnapshot {
@@ -269,7 +268,7 @@ pub(crate) fn send_messages(
         rates,
     } = scratch;
     for (i, c) in agents.controllers.iter().enumerate() {
-        sensed[i] = c.sense(&states(i), &measure(i));
+        sensed[i] = c.sense(&measure(i));
         messages[i].q = sensed[i].q;
     }
     for (i, c) in agents.controllers.iter().enumerate() {

@@ -6,8 +6,7 @@
 use crate::integrate::jacobian::{Pattern, SparseJacobian};
 use crate::integrate::OdeSystem;
 use crate::sim::agents::{exchange, Agents, Scratch};
-use crate::sim::controller::{ControlOutput, Message, Sensed};
-use crate::sim::correction::CorrectionRate;
+use crate::sim::controller::{ControlOutput, CorrectionRate, Message, Sensed};
 use crate::sim::jacobian::PatternJacobian;
 use crate::sim::layout;
 use crate::sim::leader::{LeaderAt, LeaderState};

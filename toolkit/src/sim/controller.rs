@@ -1,6 +1,9 @@
 //! The distributed controller of follower i, exactly as the paper writes it: x from measured
 //! positions (errata eq. (15)), the observers (ob-03)/(ob-08), ξ, x_ir, z_ir, s_i
-//! (cd-02 … cd-05), the law (eq_r2_in) and τ = u + G(q).
+//! (cd-02 … cd-05), the law (eq_r2_in) and τ = u + G(q). The arithmetic is the follower
+//! crate's ([`elsync_follower::Law`], the code `elsync export` deploys); this module gives it
+//! the simulator's types: the scenario's [`Switching`] and [`Correction`], a [`Measurement`]
+//! and [`NeighbourMessages`] indexed over the whole network.
 //!
 //! Its inputs are a [`Measurement`], its own [`ControllerState`] and [`NeighbourMessages`]:
 //! nothing here can read q̇ or a true z. With the repaired design ([`Correction`]) the same
@@ -9,20 +12,20 @@
 //! (hd-04), read from the controller's own observer of the leader, never from the leader's
 //! true state.
 
-use std::sync::Arc;
-
 use serde::{Deserialize, Serialize};
 
+use elsync_follower::{design, law, Law, Model};
 use elsync_gains::Gains;
 
-use crate::model::{generated, ModelParams};
-use crate::sim::correction::{Correction, CorrectionRate};
-use crate::sim::exosystem::{ExoState, Exosystem, MAX_STATES};
-use crate::sim::feedforward;
+pub use elsync_follower::{
+    ControlOutput, CorrectionRate, ExoState, Exosystem, Message, Sensed, Tracking,
+};
+
+use crate::model::ModelParams;
+use crate::sim::correction::Correction;
 use crate::sim::measurement::Measurement;
-use crate::sim::observer::{observer_rate, ObserverGains, ObserverState, ObserverTerms};
-use crate::sim::vec2;
-use crate::sim::x_map::{self, X2Map};
+use crate::sim::observer::ObserverState;
+use crate::sim::x_map::X2Map;
 
 /// The switching function applied to each component of s_i in (eq_r2_in).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -42,36 +45,22 @@ pub enum Switching {
     },
 }
 
-impl Switching {
-    /// The function's value at `s`.
-    #[must_use]
-    pub fn apply(&self, s: f64) -> f64 {
-        match *self {
-            Self::Sign => {
-                if s == 0.0 {
-                    0.0
-                } else {
-                    s.signum()
-                }
-            }
-            Self::Tanh { epsilon } => (s / epsilon).tanh(),
-            Self::Sat { epsilon } => (s / epsilon).clamp(-1.0, 1.0),
+impl From<Switching> for law::Switching {
+    fn from(s: Switching) -> Self {
+        match s {
+            Switching::Sign => Self::Sign,
+            Switching::Tanh { epsilon } => Self::Tanh(epsilon),
+            Switching::Sat { epsilon } => Self::Sat(epsilon),
         }
     }
 }
 
-/// What follower j sends to its out-neighbours, and what the leader sends (x₀, z₀, q₀).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Message {
-    /// x'_j = x_j − w_j (rp-01; x_j in the paper's design, x₀ from the leader).
-    pub x: [f64; 2],
-    /// ẑ'_j = ẑ_j − ẇ_j (rp-04; ẑ_j in the paper's design, z₀ from the leader).
-    pub zhat: [f64; 2],
-    /// q_j as measured (q₀ from the leader): only the correction (rp-03) reads it.
-    pub q: [f64; 2],
-    /// η_j, follower j's estimate of the leader's exosystem state (hd-02) (η₀(t) from the
-    /// leader); zero, and read by nobody, outside the heterogeneous design.
-    pub eta: ExoState,
+impl Switching {
+    /// The function's value at `s`.
+    #[must_use]
+    pub fn apply(&self, s: f64) -> f64 {
+        law::Switching::from(*self).apply(s)
+    }
 }
 
 /// Follower i's inbox: the leader's message weighted by b_i (when b_i > 0) and the messages of
@@ -86,78 +75,36 @@ pub struct NeighbourMessages<'a> {
     pub messages: &'a [Message],
 }
 
-/// The controller's own state: the observer, the correction w and, in the sampled mode, the
-/// accumulated path integral P with the previous position sample.
+impl<'a> NeighbourMessages<'a> {
+    /// The weighted messages (a_ij, m_j) of the in-neighbours in order, then (b_i, m₀).
+    pub fn senders(&self) -> impl Iterator<Item = (f64, &'a Message)> + Clone + 'a {
+        let messages = self.messages;
+        self.edges
+            .iter()
+            .map(move |&(j, a)| (a, &messages[j]))
+            .chain(self.leader)
+    }
+}
+
+/// The controller's own state: the observer, the correction w and the heterogeneous design's
+/// σ and η.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControllerState {
     /// (x̂ᵢ, ẑᵢ).
     pub observer: ObserverState,
     /// w_i of (rp-01), zero in the paper's design.
     pub correction: [f64; 2],
-    /// σ_i of the integral term (rp-10), zero without it.
-    pub sigma: [f64; 2],
-    /// η_i of the leader observer (hd-02), zero outside the heterogeneous design.
-    pub eta: ExoState,
-    /// Sampled mode only: (P, previous sample q).
-    pub sampled_path: Option<(f64, [f64; 2])>,
-}
-
-/// What the controller derives from one measurement: x_i and the model terms at the measured
-/// q, from one evaluation of the generated `controller_terms` (whose sine and cosine of q₂
-/// the x₂ map shares once inlined).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sensed {
-    /// q_i as measured.
-    pub q: [f64; 2],
-    /// x_i, errata eq. (15).
-    pub x: [f64; 2],
-    /// δ, D₂₁, D₂₂ at the measured q₂ (the observer's and the law's).
-    pub terms: ObserverTerms,
-    /// G_i(q_i) at the measured q, eq. (equ01).
-    pub gravity: [f64; 2],
-}
-
-/// The controller's output at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlOutput {
-    /// u_i of (eq_r2_in).
-    pub u: [f64; 2],
-    /// τ_i = u_i + G_i(q_i) at the measured q.
-    pub tau: [f64; 2],
-    /// The observer's time derivative (ob-03)/(ob-08).
-    pub observer_rate: ObserverState,
-    /// s_i of (cd-04) (s'_i with the repaired design).
-    pub s: [f64; 2],
-    /// ẇ_i of (rp-02) (with the feed-forward of (hd-03)), σ̇_i and ẅ_ff; zero in the paper's
-    /// design.
-    pub correction_rate: CorrectionRate,
-    /// η̇_i of the leader observer (hd-02), zero outside the heterogeneous design.
-    pub eta_rate: ExoState,
-}
-
-impl ControlOutput {
-    /// The output of a controller whose states are frozen (between samples of the sampled
-    /// mode): torque `tau` held, every controller rate zero.
-    #[must_use]
-    pub fn frozen(tau: &[f64; 2]) -> Self {
-        Self {
-            u: [0.0; 2],
-            tau: *tau,
-            observer_rate: ObserverState::default(),
-            s: [0.0; 2],
-            correction_rate: CorrectionRate::default(),
-            eta_rate: [0.0; MAX_STATES],
-        }
-    }
+    /// σ_i (rp-10) and η_i (hd-02), zero outside the heterogeneous design.
+    pub tracking: Tracking,
 }
 
 /// The heterogeneous design's part of a controller: its observer of the leader's exosystem
 /// (hd-02) and what it needs for the mismatch feed-forward (hd-03), (hd-04).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeaderTracking {
     /// The leader's exosystem (S, C): an assumption of the design is that every follower
     /// knows the class of the leader's trajectory (module [`crate::sim::exosystem`]).
-    pub exosystem: Arc<Exosystem>,
+    pub exosystem: Exosystem,
     /// μ > 0 of (hd-02).
     pub mu: f64,
     /// O₀: an assumption of the design is that every follower knows the leader's model.
@@ -172,7 +119,7 @@ pub struct Controller {
     gains: Gains,
     switching: Switching,
     correction: Option<Correction>,
-    tracking: Option<LeaderTracking>,
+    law: Law,
 }
 
 impl Controller {
@@ -186,13 +133,30 @@ impl Controller {
     /// `X2Map::new(&model)`; many identical robots share one computation).
     #[must_use]
     pub fn with_map(model: ModelParams, x2_map: X2Map, gains: Gains, switching: Switching) -> Self {
+        let law = Law {
+            model: Model {
+                o: model.o,
+                g: model.g,
+                x2: *x2_map.series(),
+            },
+            gains: law::Gains {
+                ko1: gains.ko1,
+                ko2: gains.ko2,
+                kc1: gains.kc1,
+                kc2: gains.kc2,
+                kc3: gains.kc3,
+                kappa: gains.kappa,
+            },
+            switching: switching.into(),
+            design: design::Design::Paper,
+        };
         Self {
             x2_map,
             model,
             gains,
             switching,
             correction: None,
-            tracking: None,
+            law,
         }
     }
 
@@ -200,15 +164,42 @@ impl Controller {
     #[must_use]
     pub fn with_correction(mut self, correction: Correction) -> Self {
         self.correction = Some(correction);
+        self.law.design = design::Design::Repaired(design::Correction {
+            gamma: correction.gamma,
+            saturation: correction.saturation.unwrap_or(f64::INFINITY),
+            beta: correction.beta.unwrap_or(0.0),
+        });
         self
     }
 
     /// The same controller running the heterogeneous design's leader observer and
-    /// feed-forward with `tracking` (hd-02)…(hd-04); it needs a correction too.
+    /// feed-forward with `tracking` (hd-02)…(hd-04), on its correction (set first).
+    ///
+    /// # Panics
+    /// Without a correction (a wiring error of the simulator).
     #[must_use]
     pub fn with_tracking(mut self, tracking: LeaderTracking) -> Self {
-        self.tracking = Some(tracking);
+        let correction = *self
+            .law
+            .design
+            .correction()
+            .expect("the heterogeneous design runs on a correction");
+        self.law.design = design::Design::Heterogeneous(design::Heterogeneous {
+            correction,
+            mu: tracking.mu,
+            leader: tracking.leader_model.o,
+            exosystem: tracking.exosystem,
+        });
         self
+    }
+
+    /// Its leader observer's constants (the heterogeneous design), `None` otherwise.
+    #[must_use]
+    pub fn tracking(&self) -> Option<&design::Heterogeneous> {
+        match &self.law.design {
+            design::Design::Heterogeneous(h) => Some(h),
+            _ => None,
+        }
     }
 
     /// The robot model the controller uses.
@@ -241,48 +232,24 @@ impl Controller {
         self.correction
     }
 
-    /// Its leader observer and feed-forward (the heterogeneous design), `None` otherwise.
+    /// The follower crate's law this controller runs (what `elsync export` writes out).
     #[must_use]
-    pub fn tracking(&self) -> Option<&LeaderTracking> {
-        self.tracking.as_ref()
+    pub fn law(&self) -> &Law {
+        &self.law
     }
 
-    /// x_i from measured positions, errata eq. (15) (P from the continuous sensor or from the
-    /// sampled accumulation), and the model terms at the measured q (the observer's
-    /// [`ObserverTerms`] among them).
-    ///
-    /// # Panics
-    /// If neither the measurement nor the state carries P (a wiring error of the simulator).
+    /// x_i from measured positions, errata eq. (15), and the model terms at the measured q
+    /// (the observer's terms among them).
     #[must_use]
-    pub fn sense(&self, state: &ControllerState, meas: &Measurement) -> Sensed {
-        let path = meas
-            .path
-            .or(state.sampled_path.map(|(p, _)| p))
-            .expect("either the sensor or the sampled accumulator provides P");
-        let [int_m12, delta, d21, d22, g1, g2] =
-            generated::controller_terms(&meas.q, &self.model.o, self.model.g);
-        Sensed {
-            q: meas.q,
-            x: x_map::x_from_parts(path, int_m12, self.x2_map.x2(meas.q[1])),
-            terms: ObserverTerms { delta, d21, d22 },
-            gravity: [g1, g2],
-        }
-    }
-
-    /// Sampled mode: adds the trapezoidal Stieltjes increment of P from the previous sample to
-    /// `meas` (see [`crate::sim::measurement`]).
-    pub fn accumulate_path(&self, state: &mut ControllerState, meas: &Measurement) {
-        if let Some((p, last)) = &mut state.sampled_path {
-            *p += x_map::path_increment(*last, meas.q, &self.model);
-            *last = meas.q;
-        }
+    pub fn sense(&self, meas: &Measurement) -> Sensed {
+        self.law.sense(meas.path, meas.q)
     }
 
     /// ẇ_i of (rp-02)/(rp-03)/(rp-12) from the measured q_i and the angles q_j, q₀ of the
     /// inbox (nothing else of the messages), with σ̇_i of (rp-10) and, in the heterogeneous
-    /// design, the feed-forward ẇ_ff, ẅ_ff of (hd-03), (hd-04) from the controller's own η_i;
-    /// zero in the paper's design. Only the `q` fields of `inbox.messages` are read, so they
-    /// may be filled before the rest of the messages.
+    /// design, the feed-forward of (hd-03), (hd-04) from the controller's own η_i; zero in the
+    /// paper's design. Only the `q` fields of `inbox.messages` are read, so they may be filled
+    /// before the rest of the messages.
     #[must_use]
     pub fn correction_rate(
         &self,
@@ -290,30 +257,8 @@ impl Controller {
         sensed: &Sensed,
         inbox: &NeighbourMessages,
     ) -> CorrectionRate {
-        let Some(correction) = &self.correction else {
-            return CorrectionRate::default();
-        };
-        let q2 = sensed.q[1];
-        let senders = inbox
-            .edges
-            .iter()
-            .map(|&(j, a)| (a, inbox.messages[j].q))
-            .chain(inbox.leader.map(|(b, m)| (b, m.q)));
-        let mut rate = correction.rate(
-            &sensed.q,
-            x_map::m11(q2, &self.model),
-            generated::t22(q2, &self.model.o),
-            &self.x2_map,
-            senders,
-            &state.sigma,
-        );
-        if let Some(tracking) = &self.tracking {
-            let leader = tracking.exosystem.kinematics(&state.eta);
-            let (wd, wdd) = feedforward::mismatch(&self.model, &tracking.leader_model, &leader);
-            rate.w = vec2::add(&rate.w, &wd);
-            rate.feedforward_rate = wdd;
-        }
-        rate
+        let angles = inbox.senders().map(|(w, m)| (w, m.q));
+        self.law.correction_rate(sensed, angles, &state.tracking)
     }
 
     /// η̇_i of the leader observer (hd-02) from its own η_i and the η_j, η₀ of the inbox; zero
@@ -324,22 +269,15 @@ impl Controller {
         state: &ControllerState,
         inbox: &NeighbourMessages,
     ) -> ExoState {
-        let Some(tracking) = &self.tracking else {
-            return [0.0; MAX_STATES];
-        };
-        let senders = inbox
-            .edges
-            .iter()
-            .map(|&(j, a)| (a, &inbox.messages[j].eta))
-            .chain(inbox.leader.map(|(b, m)| (b, &m.eta)));
-        tracking
-            .exosystem
-            .observer_rate(tracking.mu, &state.eta, senders)
+        let estimates = inbox.senders().map(|(a, m)| (a, &m.eta));
+        self.law
+            .design
+            .leader_observer_rate(&state.tracking.eta, estimates)
     }
 
     /// The message (x'_i, ẑ'_i, q_i, η_i) sent to out-neighbours, eqs. (rp-01), (rp-04),
-    /// (hd-02), with ẇ_i = `correction_rate` (x' = x and ẑ' = ẑ exactly in the paper's design,
-    /// w = ẇ = 0).
+    /// (hd-02), with ẇ_i = `correction_rate` (x' = x and ẑ' = ẑ exactly in the paper's
+    /// design, w = ẇ = 0).
     #[must_use]
     pub fn message(
         &self,
@@ -347,17 +285,18 @@ impl Controller {
         sensed: &Sensed,
         correction_rate: &[f64; 2],
     ) -> Message {
-        Message {
-            x: vec2::sub(&sensed.x, &state.correction),
-            zhat: vec2::sub(&state.observer.zhat, correction_rate),
-            q: sensed.q,
-            eta: state.eta,
-        }
+        self.law.message(
+            &state.observer,
+            &state.correction,
+            sensed,
+            correction_rate,
+            &state.tracking.eta,
+        )
     }
 
     /// u_i, τ_i and the observer rates, from what the controller sensed this instant, its
-    /// correction rates and its inbox. The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ)
-    /// of the law and the observer use the uncorrected x and ẑ (rp-04).
+    /// correction rates and its inbox. The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ) of
+    /// the law and the observer use the uncorrected x and ẑ (rp-04).
     #[must_use]
     pub fn output(
         &self,
@@ -367,80 +306,12 @@ impl Controller {
         inbox: &NeighbourMessages,
     ) -> ControlOutput {
         let own = self.message(state, sensed, &correction_rate.w);
-        let (x_ir, z_ir) = local_differences(&own, inbox);
-        let s = sliding_variable(&x_ir, &z_ir, self.gains.kappa);
-        let feedforward = self
-            .tracking
-            .as_ref()
-            .map(|_| &correction_rate.feedforward_rate);
-        let u = self.control_law(&state.observer, &sensed.x, &sensed.terms, &s, feedforward);
-        let g = sensed.gravity;
-        ControlOutput {
-            u,
-            tau: vec2::add(&u, &g),
-            observer_rate: observer_rate(
-                &state.observer,
-                &sensed.x,
-                &u,
-                &sensed.terms,
-                &ObserverGains::from(&self.gains),
-            ),
-            s,
-            correction_rate: *correction_rate,
-            eta_rate: self.leader_observer_rate(state, inbox),
-        }
+        self.law.output(
+            &state.observer,
+            sensed,
+            &own,
+            correction_rate,
+            inbox.senders(),
+        )
     }
-
-    /// eq. (eq_r2_in): u_i = D_i⁻¹(q_i)(k_{c,1} x̃_i − k_{c,2} s_i − k_{c,3} sw(s_i) − f_i(q_i, ẑ_i)),
-    /// with x̃_i = x̂_i − x_i. It reuses the observer's δ and D row: f = [0, δ ẑ₁²] (equ14) and,
-    /// D being lower triangular with D₁₁ = 1, D⁻¹ = [[1, 0], [−D₂₁/D₂₂, 1/D₂₂]] (the generated
-    /// `f_vector` and `d_matrix_inv` compute the same; `tests/sim_one_follower.rs` uses them).
-    /// The heterogeneous design adds ẅ_ff of (hd-04) to v (`feedforward`), so that on the
-    /// consensus set the switching term has the same leader term to dominate as for
-    /// identical arms (hd-05).
-    fn control_law(
-        &self,
-        obs: &ObserverState,
-        x: &[f64; 2],
-        terms: &ObserverTerms,
-        s: &[f64; 2],
-        feedforward: Option<&[f64; 2]>,
-    ) -> [f64; 2] {
-        let g = &self.gains;
-        let f = [0.0, terms.delta * obs.zhat[0] * obs.zhat[0]];
-        let mut v: [f64; 2] = std::array::from_fn(|k| {
-            g.kc1 * (obs.xhat[k] - x[k]) - g.kc2 * s[k] - g.kc3 * self.switching.apply(s[k]) - f[k]
-        });
-        if let Some(wdd) = feedforward {
-            v = vec2::add(&v, wdd);
-        }
-        [v[0], (v[1] - terms.d21 * v[0]) / terms.d22]
-    }
-}
-
-/// eq. (cd-03): x_ir = Σ a_ij (x_i − x_j) + b_i (x_i − x₀),
-/// z_ir = Σ a_ij (ẑ_i − ẑ_j) + b_i (ẑ_i − z₀).
-#[must_use]
-pub fn local_differences(own: &Message, inbox: &NeighbourMessages) -> ([f64; 2], [f64; 2]) {
-    let mut x_ir = [0.0; 2];
-    let mut z_ir = [0.0; 2];
-    let senders = inbox
-        .edges
-        .iter()
-        .map(|&(j, a)| (a, &inbox.messages[j]))
-        .chain(inbox.leader);
-    for (w, m) in senders {
-        for k in 0..2 {
-            x_ir[k] += w * (own.x[k] - m.x[k]);
-            z_ir[k] += w * (own.zhat[k] - m.zhat[k]);
-        }
-    }
-    (x_ir, z_ir)
-}
-
-/// eq. (cd-04): s_i = z_ir + κ x_ir (equivalently s = ((L + B) ⊗ I₂) ξ of (cd-05) with
-/// ξ_i = ẑ_i − z₀ + κ (x_i − x₀) of (cd-02)).
-#[must_use]
-pub fn sliding_variable(x_ir: &[f64; 2], z_ir: &[f64; 2], kappa: f64) -> [f64; 2] {
-    vec2::add_scaled(z_ir, kappa, x_ir)
 }

@@ -11,7 +11,7 @@
 //! η_i (the leader observer's, hd-02, `eta1`, …). A new state (e.g. a controller's extra
 //! states) is added here.
 
-use crate::sim::controller::ControllerState;
+use crate::sim::controller::{ControllerState, Tracking};
 use crate::sim::exosystem::{ExoState, MAX_STATES};
 use crate::sim::measurement::Measurement;
 use crate::sim::observer::ObserverState;
@@ -149,9 +149,7 @@ pub fn controller_state(y: &[f64], n: usize, i: usize, blocks: Blocks) -> Contro
     ControllerState {
         observer: observer_state(y, i),
         correction: correction(y, n, i),
-        sigma,
-        eta,
-        sampled_path: None,
+        tracking: Tracking { sigma, eta },
     }
 }
 
@@ -167,7 +165,7 @@ pub fn continuous_measurement(y: &[f64], i: usize) -> Measurement {
     let b = i * STRIDE;
     Measurement {
         q: [y[b + Q], y[b + Q + 1]],
-        path: Some(y[b + PATH]),
+        path: y[b + PATH],
     }
 }
 

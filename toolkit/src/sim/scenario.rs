@@ -34,7 +34,7 @@ use crate::integrate::Tolerances;
 use crate::model::{ModelParams, RobotParams};
 use crate::sim::controller::Switching;
 use crate::sim::correction::{Correction, Design, GammaSpec};
-use crate::sim::exosystem::Exosystem;
+use crate::sim::exosystem::{self, Exosystem};
 use crate::sim::leader::LeaderTrajectory;
 use crate::sim::limits::{
     INITIAL_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES, MAX_SERIES_VALUES,
@@ -309,7 +309,7 @@ pub struct Prepared {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackingDesign {
     /// The exosystem of the leader's trajectory.
-    pub exosystem: Arc<Exosystem>,
+    pub exosystem: Exosystem,
     /// μ > 0.
     pub mu: f64,
 }
@@ -749,7 +749,10 @@ impl Scenario {
                 self.exact_models_for_analytic_jacobian(checked)?;
                 return Ok((None, None));
             }
-            Design::Repaired { gamma, saturation } | Design::Heterogeneous { gamma, saturation, .. } => (gamma, saturation),
+            Design::Repaired { gamma, saturation }
+            | Design::Heterogeneous {
+                gamma, saturation, ..
+            } => (gamma, saturation),
         };
         if let Some(c) = saturation {
             positive("design.saturation", c)?;
@@ -768,7 +771,11 @@ impl Scenario {
         };
         let Design::Heterogeneous { mu, beta, .. } = self.design else {
             self.exact_models_for_analytic_jacobian(checked)?;
-            let correction = Correction { gamma, saturation, beta: None };
+            let correction = Correction {
+                gamma,
+                saturation,
+                beta: None,
+            };
             return Ok((Some(correction), None));
         };
         let beta = match beta {
@@ -791,15 +798,27 @@ impl Scenario {
             }
             GammaSpec::Auto(_) => elsync_gains::repair::leader_observer_gain(gamma),
         };
-        let correction = Correction { gamma, saturation, beta };
-        let feedforward_vanishes = checked.controller_models.iter().all(|m| *m == checked.leader_model);
+        let correction = Correction {
+            gamma,
+            saturation,
+            beta,
+        };
+        let feedforward_vanishes = checked
+            .controller_models
+            .iter()
+            .all(|m| *m == checked.leader_model);
         if feedforward_vanishes && beta.is_none() {
             self.exact_models_for_analytic_jacobian(checked)?;
             return Ok((Some(correction), None));
         }
-        let exosystem = Exosystem::new(&self.leader.trajectory).map_err(|e| invalid("leader.trajectory", format!("the heterogeneous design's leader observer {e}")))?;
+        let exosystem = exosystem::of(&self.leader.trajectory).map_err(|e| {
+            invalid(
+                "leader.trajectory",
+                format!("the heterogeneous design's leader observer {e}"),
+            )
+        })?;
         self.explicit_or_difference_jacobian("the heterogeneous design's leader observer")?;
-        Ok((Some(correction), Some(TrackingDesign { exosystem: Arc::new(exosystem), mu })))
+        Ok((Some(correction), Some(TrackingDesign { exosystem, mu })))
     }
 
     /// The analytic Jacobian (`auto`, `bdf_sparse`) is that of a plant its controller knows

@@ -312,7 +312,14 @@ impl TimeSeries {
                 let errors = f.errors.iter().map(|c| c.values[k]);
                 let w = f.correction.iter().flat_map(|w| w.values[k]);
                 let tracking = f.tracking.iter().flatten().flat_map(|c| c.values[k]);
-                for v in vectors.iter().flatten().copied().chain(errors).chain(w).chain(tracking) {
+                for v in vectors
+                    .iter()
+                    .flatten()
+                    .copied()
+                    .chain(errors)
+                    .chain(w)
+                    .chain(tracking)
+                {
                     let _ = write!(out, ",{v:e}");
                 }
             }

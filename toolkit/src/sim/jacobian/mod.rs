@@ -31,8 +31,7 @@ pub mod generated;
 use crate::integrate::jacobian::Pattern;
 use crate::model::ModelParams;
 use crate::sim::agents::{send_messages, Agents, Scratch};
-use crate::sim::controller::{Message, Sensed, Switching};
-use crate::sim::correction::CorrectionRate;
+use crate::sim::controller::{CorrectionRate, Message, Sensed, Switching};
 use crate::sim::layout;
 
 /// Rows of a follower's rates and columns of its own block in the emitted functions:
