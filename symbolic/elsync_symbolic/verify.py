@@ -14,7 +14,7 @@ import sys
 import time
 from pathlib import Path
 
-from . import bindings_check, checks, delta_sup, repair_checks
+from . import bindings_check, checks, delta_sup, heterogeneous_checks, repair_checks
 from .verdict import Verdict, judge
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
@@ -32,7 +32,12 @@ FLOAT_ATOL = 1e-12
 
 def run_all() -> list[Verdict]:
     """Every check, in the paper's order, then the generated Rust through the bindings."""
-    identities = {c.label: c for c in [*checks.identities(), *repair_checks.identities()]}
+    identities = {
+        c.label: c
+        for c in [
+            *checks.identities(), *repair_checks.identities(), *heterogeneous_checks.identities()
+        ]
+    }  # fmt: skip
     identities["equ-002.corrected"] = delta_sup.equ_002_corrected()
     order = [
         "model-M", "model-C", "model-G", "skew", "remark-inf-M11", "equ03", "equ10", "equ11",
@@ -40,8 +45,13 @@ def run_all() -> list[Verdict]:
         "equ-002", "equ-002.reciprocal", "equ-002.corrected", "equ3-14",
         "errata-15.x1-frozen", "errata-15.x1-path", "errata-15.x1-potential", "errata-15.x2",
         "ob-05", "ob-05-hurwitz", "ob-12", "eq_r2_02", *repair_checks.ORDER,
+        *heterogeneous_checks.ORDER,
     ]  # fmt: skip
-    bounds = {"equ-002": delta_sup.equ_002, "equ-002.reciprocal": delta_sup.equ_002_reciprocal}
+    bounds = {
+        "equ-002": delta_sup.equ_002,
+        "equ-002.reciprocal": delta_sup.equ_002_reciprocal,
+        "hd-02-hurwitz": heterogeneous_checks.observer_hurwitz,
+    }
     missing = set(identities) - set(order)
     if missing:
         raise RuntimeError(f"checks without a place in the report order: {sorted(missing)}")

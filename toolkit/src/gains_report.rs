@@ -315,6 +315,12 @@ pub struct RepairInfo {
     pub gamma: f64,
     /// γ · min Re λ(L+B) (1/s), the reduced outer loop's rate (rp-07).
     pub predicted_rate: f64,
+    /// The heterogeneous design's μ = 2γ (hd-08).
+    pub mu: f64,
+    /// μ · min Re λ(L+B) (1/s), the leader observer's slowest rate (hd-02).
+    pub leader_observer_rate: f64,
+    /// The heterogeneous design's β = γ min Re λ(L+B) / 4 (rp-10).
+    pub beta: f64,
 }
 
 impl From<elsync_gains::repair::RepairGain> for RepairInfo {
@@ -325,6 +331,10 @@ impl From<elsync_gains::repair::RepairGain> for RepairInfo {
             exact: r.spectrum.exact,
             gamma: r.gamma,
             predicted_rate: r.predicted_rate,
+            mu: elsync_gains::repair::leader_observer_gain(r.gamma),
+            leader_observer_rate: elsync_gains::repair::leader_observer_gain(r.gamma)
+                * r.spectrum.min_re,
+            beta: elsync_gains::repair::integral_gain(r.gamma, &r.spectrum),
         }
     }
 }
@@ -341,6 +351,12 @@ impl Report {
             ("repair.max_abs_lambda", self.repair.max_abs_lambda),
             ("repair.gamma", self.repair.gamma),
             ("repair.predicted_rate", self.repair.predicted_rate),
+            ("repair.mu", self.repair.mu),
+            (
+                "repair.leader_observer_rate",
+                self.repair.leader_observer_rate,
+            ),
+            ("repair.beta", self.repair.beta),
         ];
         numbers.extend(self.h.iter().map(|x| ("h", *x)));
         for b in &self.p {

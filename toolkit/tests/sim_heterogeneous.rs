@@ -5,7 +5,7 @@
 //! sampled mode; and the scenario checks.
 //!
 //! The default tests run a few of the seeded random cases; the full set (50 cases) is the
-//! `#[ignore]`d `*_full` test, run by `scripts/heterogeneous-evidence`, which commits its
+//! `#[ignore]`d `*_full` test, run by `scripts/design-evidence heterogeneous`, which commits its
 //! printed figures to `reports/heterogeneous/random_cases.txt`.
 //!
 //! Thresholds: the tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which
@@ -248,9 +248,9 @@ fn random_differing_arms_converge() {
     differing_arms_converge(8);
 }
 
-/// All 50 random cases (`scripts/heterogeneous-evidence`).
+/// All 50 random cases (`scripts/design-evidence heterogeneous`).
 #[test]
-#[ignore = "the full evidence, 50 runs: scripts/heterogeneous-evidence"]
+#[ignore = "the full evidence, 50 runs: scripts/design-evidence heterogeneous"]
 fn random_differing_arms_converge_full() {
     differing_arms_converge(50);
 }

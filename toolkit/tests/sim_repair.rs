@@ -3,7 +3,7 @@
 //! random graphs, the paper's design unchanged, the sampled mode, and the scenario checks.
 //!
 //! The default tests run a few of the seeded random cases; the full sets (50 identical-arm and
-//! 20 heterogeneous cases) are the `#[ignore]`d `*_full` tests, run by `scripts/repair-evidence`,
+//! 20 heterogeneous cases) are the `#[ignore]`d `*_full` tests, run by `scripts/design-evidence repair`,
 //! which commits their printed figures to `reports/repair/random_cases.txt`.
 //!
 //! The tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which the position
@@ -282,9 +282,9 @@ fn random_identical_arms_converge() {
     identical_arms_converge(12);
 }
 
-/// (c) All 50 random identical-arm cases (`scripts/repair-evidence`).
+/// (c) All 50 random identical-arm cases (`scripts/design-evidence repair`).
 #[test]
-#[ignore = "the full evidence, ~50 runs: scripts/repair-evidence"]
+#[ignore = "the full evidence, ~50 runs: scripts/design-evidence repair"]
 fn random_identical_arms_converge_full() {
     identical_arms_converge(50);
 }
@@ -323,9 +323,9 @@ fn random_heterogeneous_arms_pinned_verdict() {
     heterogeneous_arms_pinned_verdict(4);
 }
 
-/// (c) All 20 heterogeneous cases (`scripts/repair-evidence`).
+/// (c) All 20 heterogeneous cases (`scripts/design-evidence repair`).
 #[test]
-#[ignore = "the full evidence, 20 runs: scripts/repair-evidence"]
+#[ignore = "the full evidence, 20 runs: scripts/design-evidence repair"]
 fn random_heterogeneous_arms_pinned_verdict_full() {
     heterogeneous_arms_pinned_verdict(20);
 }

@@ -283,12 +283,19 @@ fn table(report: &Report) -> String {
     let r = &report.repair;
     let _ = writeln!(
         out,
-        "repaired design (issue 16): γ = {} (rp-09), predicted rate γ·min Re λ(L+B) = {} 1/s; min Re λ = {}, max |λ| = {}{}",
+        "repaired design: γ = {} (rp-09), predicted rate γ·min Re λ(L+B) = {} 1/s; min Re λ = {}, max |λ| = {}{}",
         num(r.gamma),
         num(r.predicted_rate),
         num(r.min_re_lambda),
         num(r.max_abs_lambda),
         if r.exact { "" } else { " (bounds)" }
+    );
+    let _ = writeln!(
+        out,
+        "heterogeneous design: μ = {} (hd-08: 2γ), leader observer rate μ·min Re λ = {} 1/s; β = {} (rp-10: γ·min Re λ/4, for a model error)",
+        num(r.mu),
+        num(r.leader_observer_rate),
+        num(r.beta),
     );
     out.trim_end().to_string()
 }
