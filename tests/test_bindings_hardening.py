@@ -5,6 +5,7 @@ import _thread
 import json
 import signal
 import threading
+import time
 
 import pytest
 
@@ -103,3 +104,39 @@ def test_a_chunk_of_a_sweep_too_large_to_hold_whole_runs():
 def test_a_bad_search_setting_raises_input_error(name, value):
     with pytest.raises(elsync.InputError, match=rf"^{name}: expected a positive finite number"):
         elsync.gains(p="optimal", **{name: value})
+
+
+def test_ctrl_c_cancels_a_running_sweep_between_cells():
+    """elsync.sweep ran every cell (18 s) before it saw the interrupt; now it stops between
+    cells, the running ones at their next step. 400 cells of 2 s of RK4 at 0.1 ms (2e4 steps
+    each, about 20 s on one core) are interrupted after 0.3 s; the call must return within
+    5 s of that (the slack covers a loaded CI machine, far below the sweep's length)."""
+    spec = {
+        "base": {"horizon": 2.0, "output": {"csv_interval": 0.5}},
+        "axes": [{"path": "gains.kc2", "range": {"low": 5, "high": 80, "count": 400}}],
+    }
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    result = None
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            result = elsync.sweep(spec)
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
+    assert result is None, "the sweep was interrupted, not finished"
+    assert time.monotonic() - start < 5.3
+
+
+@pytest.mark.parametrize(("start", "stop"), [(0, 0), (3, 2), (2, 5), (5, 6), (-1, 1)])
+def test_run_chunk_refuses_an_empty_or_outside_part(start, stop):
+    """run_chunk(…, 3, 2) and (…, 0, 0) returned an empty table and (…, 2, 5) of a 3-cell
+    sweep a short one, silently."""
+    spec = {
+        "base": {"horizon": 0.02, "output": {"csv_interval": 0.01}},
+        "axes": [{"path": "gains.kc2", "values": [5, 10, 20]}],
+    }
+    with pytest.raises(elsync.InputError, match=rf"^cells {start}\.\.{stop} are not a part of"):
+        elsync.dask.run_chunk(json.dumps(spec), "<test>", start, stop)

@@ -2,6 +2,7 @@
 the row-major (..., r, c) layout of matrices, bad input, and the verdict row of
 `elsync_symbolic.bindings_check` (the bindings against CasADi at 10^4 seeded points)."""
 
+import inspect
 import math
 import re
 from pathlib import Path
@@ -151,7 +152,7 @@ def test_inputs_of_other_dtypes_and_layouts_are_converted():
         (  # 31 point dimensions and the matrix's 2: numpy's limit (a PanicException before)
             lambda: elsync.model.mass_matrix(np.zeros((1,) * 31), O),
             r"^the result would have 33 dimensions \(the points' 31 and the value's\); "
-            r"numpy allows 32$",
+            r"a model function returns at most 32$",
         ),
         (  # 10^12 points of a broadcast view: refused before any work (minutes of it before)
             lambda: elsync.model.mass_matrix(np.broadcast_to(0.0, (10**6, 10**6)), O),
@@ -163,6 +164,62 @@ def test_bad_input_raises_input_error(call, message):
     with pytest.raises(elsync.InputError, match=message) as info:
         call()
     assert isinstance(info.value, ValueError)
+
+
+#: The core length of every argument of the model functions (0: a scalar).
+CORE = {"q2": 0, "g": 0, "q": 2, "qd": 2, "qdd": 2, "tau": 2, "z": 2, "O": 5, "phys": 9}
+#: A valid value of each argument at one point.
+POINT = {"q2": 0.3, "g": 9.8, "O": O, "phys": PAPER_PHYS}
+
+
+def _arguments(function):
+    names = list(inspect.signature(function).parameters)
+    assert set(names) <= set(CORE), f"{function.__name__}: {names}"
+    return names
+
+
+@pytest.mark.parametrize("name", sorted(elsync.model.GENERATED))
+def test_every_number_of_dimensions_is_a_result_or_an_input_error(name):
+    """numpy 2 allows 64 dimensions; 33 to 64 raised a PanicException with a Rust backtrace
+    (rust-numpy's view asserts 32). Each argument in turn gets 0…64 leading dimensions of
+    size 1: a result of at most 32 dimensions comes out, anything else is an InputError."""
+    function = getattr(elsync.model, name)
+    names = _arguments(function)
+    point = {a: np.asarray(POINT.get(a, np.full(CORE[a], 0.1) if CORE[a] else 0.1)) for a in names}
+    trailing = np.asarray(function(*point.values())).ndim
+    for varied in names:
+        for lead in range(65):
+            args = dict(point)
+            args[varied] = point[varied].reshape((1,) * lead + point[varied].shape)
+            result_ndim = lead + trailing
+            if lead + point[varied].ndim <= 32 and result_ndim <= 32:
+                out = function(*args.values())
+                assert out.ndim == result_ndim, (varied, lead)
+                assert np.isfinite(out).all()
+            else:
+                with pytest.raises(elsync.InputError, match=r"dimensions"):
+                    function(*args.values())
+
+
+def test_odd_strides_and_unaligned_data_are_read_as_numpy_shows_them():
+    """Strides that are no multiple of 8 bytes (as_strided) were divided by 8 by the view, so
+    other numbers were read than numpy shows; unaligned data (frombuffer at an odd offset)
+    likewise. Both are copied first."""
+    raw = np.arange(40, dtype=np.float64)
+    odd = np.lib.stride_tricks.as_strided(raw, shape=(3,), strides=(12,))
+    buffer = bytes(1) + np.array([0.0, 1.0, 2.0]).tobytes()
+    unaligned = np.frombuffer(buffer, dtype=np.float64, offset=1)
+    reversed_odd = np.lib.stride_tricks.as_strided(raw[10:], shape=(3,), strides=(-12,))
+    for q2 in [odd, unaligned, reversed_odd, odd[::-1]]:
+        expected = elsync.model.mass_matrix(np.array(q2), O)  # an ordinary copy
+        np.testing.assert_array_equal(elsync.model.mass_matrix(q2, O), expected)
+
+
+def test_a_result_that_is_not_finite_is_an_input_error():
+    """Finite inputs whose value overflows (|q| of 1e200 in the potential energy) gave inf;
+    now the point is named."""
+    with pytest.raises(elsync.InputError, match=r"^the result is not finite at point \[1\]"):
+        elsync.model.energy([[0.0, 0.0], [0.0, 0.0]], [[0.0, 0.0], [1e200, 0.0]], O, 9.8)
 
 
 def test_bindings_equal_casadi_at_ten_thousand_points():

@@ -7,6 +7,7 @@
 
 mod errors;
 mod gains;
+mod interrupt;
 mod json;
 mod model;
 mod model_table;

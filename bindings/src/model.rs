@@ -9,6 +9,8 @@
 
 use elsync::model::{ModelParams, RobotParams, RobotParamsError};
 use numpy::ndarray::ArrayD;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::prelude::*;
 
 use crate::points::{checked_shape, map_points, Arg, Output, PointsError};
 
@@ -90,6 +92,35 @@ pub(crate) fn fixed<const N: usize>(values: &[f64]) -> [f64; N] {
         .expect("map_points hands each argument its core length")
 }
 
+/// An argument as numpy converted it, in a form whose ndarray view reads what numpy shows,
+/// checked before the view is taken: more than [`crate::points::MAX_DIMS`] dimensions is an
+/// error (rust-numpy's view asserts 32, and numpy 2 allows 64: a `PanicException`), and an
+/// array whose strides are no multiple of 8 bytes or whose data is not aligned to 8 (from
+/// `as_strided` or `frombuffer`) is copied (the view divides the strides by 8 and would read
+/// other numbers than numpy's).
+///
+/// # Errors
+/// [`PointsError::ArgumentDimensions`], or what numpy raises copying it.
+pub(crate) fn well_formed<'py>(
+    name: &'static str,
+    array: &PyReadonlyArrayDyn<'py, f64>,
+) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+    let ndim = array.ndim();
+    if ndim > crate::points::MAX_DIMS {
+        return Err(ModelError::from(PointsError::ArgumentDimensions { name, ndim }).into());
+    }
+    let size = std::mem::size_of::<f64>();
+    let odd = array.strides().iter().any(|s| s.unsigned_abs() % size != 0)
+        || array.data() as usize % std::mem::align_of::<f64>() != 0;
+    match odd {
+        false => Ok(array.clone()),
+        true => Ok(array
+            .call_method0("copy")?
+            .cast_into::<PyArrayDyn<f64>>()?
+            .readonly()),
+    }
+}
+
 /// Checks the arguments and evaluates `f` at every broadcast point.
 pub(crate) fn evaluate<F>(args: &[Arg], output: Output, f: F) -> Result<ArrayD<f64>, ModelError>
 where
@@ -133,6 +164,7 @@ macro_rules! model_function {
             py: ::pyo3::Python<'py>,
             $($arg: ::numpy::PyArrayLikeDyn<'py, f64, ::numpy::AllowTypeChange>),*
         ) -> ::pyo3::PyResult<::pyo3::Bound<'py, ::numpy::PyArrayDyn<f64>>> {
+            $(let $arg = $crate::model::well_formed(stringify!($arg), &$arg)?;)*
             let args = [$($crate::points::Arg {
                 name: stringify!($arg),
                 len: $len,

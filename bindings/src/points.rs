@@ -32,8 +32,16 @@ pub enum PointsError {
         /// Their leading shapes.
         shapes: Vec<Vec<usize>>,
     },
+    /// An argument has more dimensions than a model function takes (numpy 2 allows 64).
+    #[error("{name} has {ndim} dimensions; a model function takes at most {MAX_DIMS}")]
+    ArgumentDimensions {
+        /// The argument.
+        name: &'static str,
+        /// Its dimensions.
+        ndim: usize,
+    },
     /// The result would have more dimensions than numpy allows.
-    #[error("the result would have {ndim} dimensions (the points' {lead} and the value's); numpy allows {MAX_DIMS}")]
+    #[error("the result would have {ndim} dimensions (the points' {lead} and the value's); a model function returns at most {MAX_DIMS}")]
     TooManyDimensions {
         /// Its dimensions.
         ndim: usize,
@@ -57,9 +65,17 @@ pub enum PointsError {
         /// The entry.
         value: f64,
     },
+    /// The function's value at a point is not finite, though every input there is: the
+    /// inputs are too large for double precision.
+    #[error("the result is not finite at point {index:?}: its inputs there are too large for double precision")]
+    NotFiniteResult {
+        /// The point's index in the broadcast shape.
+        index: Vec<usize>,
+    },
 }
 
-/// numpy's limit on an array's dimensions.
+/// The most dimensions of an argument or a result: numpy 1's limit (numpy 2 allows 64, but
+/// rust-numpy's array view asserts 32).
 pub const MAX_DIMS: usize = 32;
 
 /// The most numbers a result, or an argument broadcast to the points, may hold: 2²⁷ f64,
@@ -253,8 +269,8 @@ fn check_size(lead: &[usize], args: &[Arg], output: Output) -> Result<(), Points
 /// point's result in the generated code's (column-major) order.
 ///
 /// # Errors
-/// [`PointsError`] for a wrong last dimension, leading shapes that do not broadcast, or a
-/// non-finite input entry.
+/// [`PointsError`] for a wrong last dimension, leading shapes that do not broadcast, a
+/// non-finite input entry, or a non-finite result.
 pub fn map_points<F>(args: &[Arg], output: Output, f: F) -> Result<ArrayD<f64>, PointsError>
 where
     F: Fn(&[&[f64]]) -> Vec<f64>,
@@ -275,7 +291,13 @@ where
             .iter()
             .map(|(values, len)| &values[k * len..(k + 1) * len])
             .collect();
-        output.store(&f(&point), out);
+        let result = f(&point);
+        if !result.iter().all(|v| v.is_finite()) {
+            return Err(PointsError::NotFiniteResult {
+                index: unravel(k, &lead),
+            });
+        }
+        output.store(&result, out);
     }
     let mut shape = lead;
     shape.extend(output.trailing_shape());
@@ -342,6 +364,16 @@ mod tests {
         })
         .unwrap();
         assert_eq!(out.into_raw_vec_and_offset().0, [12.0, 34.0, 56.0]);
+    }
+
+    #[test]
+    fn a_non_finite_result_is_an_error_with_its_point() {
+        let x = arr1(&[1.0, 1e300]).into_dyn();
+        let err = map_points(&[arg("x", 0, &x)], Output::Scalar, |p| {
+            vec![p[0][0] * p[0][0]]
+        })
+        .unwrap_err();
+        assert_eq!(err, PointsError::NotFiniteResult { index: vec![1] });
     }
 
     #[test]

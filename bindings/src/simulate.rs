@@ -3,10 +3,9 @@
 //! every recorded quantity of its time series as numpy arrays.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use elsync::sim::run::{run_cancellable, Run};
-use elsync::sim::scenario::{Prepared, Scenario};
+use elsync::sim::scenario::Scenario;
 use elsync::sim::series::{FollowerSeries, TimeSeries, Vector};
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::IntoPyArray;
@@ -14,6 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
 use crate::errors::{input_error, InputError, SimulateFailure};
+use crate::interrupt::run_interruptible;
 
 /// What stands for a scenario given as a dict in messages.
 pub const DICT_SOURCE: &str = "<scenario dict>";
@@ -37,31 +37,6 @@ fn scenario_arg(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult
         )));
     };
     parsed.map_err(|e| InputError::new_err(e.to_string()))
-}
-
-/// How often the waiting Python thread looks for a signal (Ctrl-C) while a run works.
-const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(20);
-
-/// Runs `prepared` on a worker thread while this one, without the GIL, wakes every
-/// [`SIGNAL_POLL`] to run Python's signal handlers: on Ctrl-C the run is cancelled (it stops
-/// at its next step) and the `KeyboardInterrupt` is raised.
-fn run_interruptible(py: Python<'_>, prepared: &Prepared) -> PyResult<Run> {
-    let cancel = AtomicBool::new(false);
-    std::thread::scope(|scope| {
-        let worker = scope.spawn(|| run_cancellable(prepared, &cancel));
-        while !worker.is_finished() {
-            py.detach(|| std::thread::park_timeout(SIGNAL_POLL));
-            if let Err(interrupt) = py.check_signals() {
-                cancel.store(true, Ordering::Relaxed);
-                let _ = worker.join();
-                return Err(interrupt);
-            }
-        }
-        match worker.join() {
-            Ok(result) => result.map_err(|e| SimulateFailure(e).into()),
-            Err(panic) => std::panic::resume_unwind(panic),
-        }
-    })
 }
 
 /// One vector quantity over time: shape (T, 2).
@@ -116,7 +91,9 @@ pub fn simulate<'py>(
     let prepared = scenario
         .prepare()
         .map_err(|e| InputError::new_err(e.to_string()))?;
-    let result = run_interruptible(py, &prepared)?;
+    // On Ctrl-C the run stops at its next step.
+    let result = run_interruptible(py, |cancel| run_cancellable(&prepared, cancel))?
+        .map_err(SimulateFailure)?;
     let ts = &result.series;
     let ids: Vec<&str> = ts.followers.iter().map(|f| f.id.as_str()).collect();
     let out = PyDict::new(py);

@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::errors::{input_error, SweepFailure};
+use crate::interrupt::run_interruptible;
 
 /// The name of a dict spec in messages.
 const DICT_SOURCE: &str = "<sweep dict>";
@@ -56,7 +57,10 @@ pub fn sweep_size(py: Python<'_>, text: &str, source: &str) -> PyResult<usize> {
     .map_err(|e| SweepFailure(e).into())
 }
 
-/// Runs cells start..stop (default: all, each checked first) of the sweep spec `text`.
+/// Runs cells start..stop (default: all, each checked first; a part must be non-empty and
+/// inside the sweep) of the sweep spec `text`;
+/// Ctrl-C cancels it between cells (the running ones stop at their next step) and raises
+/// KeyboardInterrupt.
 ///
 /// Returns {"columns": [name, ...], "data": {name: [value or None per cell]}, "cells":
 /// number of rows}: the table of those cells, the same rows as `elsync sweep`.
@@ -69,18 +73,22 @@ pub fn sweep_table<'py>(
     start: Option<usize>,
     stop: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let table = py
-        .detach(|| {
-            let e = expansion(text, source)?;
-            let (start, stop) = (start.unwrap_or(0), stop.unwrap_or(e.len()).min(e.len()));
-            e.check_table(stop.saturating_sub(start))?;
-            if start == 0 && stop == e.len() {
-                e.check_all()?;
-            }
-            let rows = elsync::sweep::run::run_cells(&e, start..stop.max(start), || {})?;
-            Table::new(e.columns().to_vec(), rows)
-        })
-        .map_err(SweepFailure)?;
+    let table = run_interruptible(py, |cancel| {
+        let e = expansion(text, source)?;
+        let (start, stop) = (start.unwrap_or(0), stop.unwrap_or(e.len()));
+        if !(start < stop && stop <= e.len()) {
+            let cells = e.len();
+            return Err(SweepError::Cells { start, stop, cells });
+        }
+        e.check_table(stop - start)?;
+        if start == 0 && stop == e.len() {
+            e.check_all()?;
+        }
+        let cells = start..stop;
+        let rows = elsync::sweep::run::run_cells_cancellable(&e, cells, || {}, cancel)?;
+        Table::new(e.columns().to_vec(), rows)
+    })?
+    .map_err(SweepFailure)?;
     let out = PyDict::new(py);
     let data = PyDict::new(py);
     for (c, name) in table.columns.iter().enumerate() {

@@ -21,11 +21,13 @@ pub enum InputError {
         /// The file the user named.
         file: PathBuf,
     },
-    /// The file is larger than [`MAX_INPUT_BYTES`].
-    #[error("cannot read {}: larger than the limit of {} MiB for an input file", file.display(), MAX_INPUT_BYTES >> 20)]
+    /// The file is larger than its limit ([`MAX_INPUT_BYTES`] for an input file).
+    #[error("cannot read {}: larger than the limit of {} MiB for this file", file.display(), mebibytes(*limit))]
     TooLarge {
         /// The file the user named.
         file: PathBuf,
+        /// The limit in bytes.
+        limit: u64,
     },
     /// The file is not valid JSON, or does not have the expected fields and types.
     #[error("{}:{line}:{column}: {message}", file.display())]
@@ -45,6 +47,15 @@ pub enum InputError {
 /// (a graph of 10⁶ edges is about 40 MiB), and a bound on the memory a bad path can take.
 pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 
+/// `bytes` in MiB, to one decimal where it is not whole.
+fn mebibytes(bytes: u64) -> String {
+    let mib = bytes as f64 / f64::from(1 << 20);
+    match mib.fract() == 0.0 {
+        true => format!("{mib}"),
+        false => format!("{mib:.1}"),
+    }
+}
+
 /// The text of the input file `file`: a regular file of at most [`MAX_INPUT_BYTES`]
 /// (checked before and while reading, so a growing file cannot pass either). Its kind is
 /// checked before it is opened too: opening a FIFO waits for a writer, forever.
@@ -52,7 +63,14 @@ pub const MAX_INPUT_BYTES: u64 = 64 << 20;
 /// # Errors
 /// [`InputError::NotAFile`], [`InputError::TooLarge`], or [`InputError::Read`].
 pub fn read_text(file: &Path) -> Result<String, InputError> {
-    use std::io::Read as _;
+    read_text_limited(file, MAX_INPUT_BYTES)
+}
+
+/// The text of `file` as [`read_text`], with a size limit of `limit` bytes.
+///
+/// # Errors
+/// As [`read_text`].
+pub fn read_text_limited(file: &Path, limit: u64) -> Result<String, InputError> {
     let read_error = |source| InputError::Read {
         file: file.to_path_buf(),
         source,
@@ -69,19 +87,40 @@ pub fn read_text(file: &Path) -> Result<String, InputError> {
     if !metadata.is_file() {
         return Err(not_a_file());
     }
-    let too_large = || InputError::TooLarge {
-        file: file.to_path_buf(),
-    };
-    if metadata.len() > MAX_INPUT_BYTES {
-        return Err(too_large());
+    if metadata.len() > limit {
+        return Err(InputError::TooLarge {
+            file: file.to_path_buf(),
+            limit,
+        });
     }
+    read_bounded(handle, file, limit)
+}
+
+/// The text of `reader` (named `file` in errors), read up to `limit` bytes and one more, so
+/// that an endless stream takes no more memory than the limit.
+///
+/// # Errors
+/// [`InputError::TooLarge`] past the limit, [`InputError::Read`] if reading fails or the
+/// text is not UTF-8.
+pub fn read_bounded(
+    reader: impl std::io::Read,
+    file: &Path,
+    limit: u64,
+) -> Result<String, InputError> {
+    use std::io::Read as _;
     let mut text = String::new();
-    handle
-        .take(MAX_INPUT_BYTES + 1)
+    reader
+        .take(limit.saturating_add(1))
         .read_to_string(&mut text)
-        .map_err(read_error)?;
-    match text.len() as u64 > MAX_INPUT_BYTES {
-        true => Err(too_large()),
+        .map_err(|source| InputError::Read {
+            file: file.to_path_buf(),
+            source,
+        })?;
+    match text.len() as u64 > limit {
+        true => Err(InputError::TooLarge {
+            file: file.to_path_buf(),
+            limit,
+        }),
         false => Ok(text),
     }
 }

@@ -269,6 +269,59 @@ fn switched_is_dop853_then_bdf() {
     }
 }
 
+/// `max_steps` bounds both phases together, as the schema says (before, each phase had its
+/// own, and a budget of 1,500 steps let a cell take 2,103): the limit is a fraction of the
+/// run's steps, so one of the phases must stop at it, and the error names the whole run's
+/// limit.
+#[test]
+fn switched_max_steps_is_the_total_of_both_phases() {
+    let opts = Switched {
+        rtol: 1e-10,
+        atol: 1e-10,
+        max_steps: 1_000_000,
+        switch_at: 0.05,
+    };
+    let free = switched::integrate(&mut Stiff, &mut [1.0, 1.0], 0.0, 10.0, &opts, |_, _, _| {
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    let mut first = [1.0, 1.0];
+    let explicit = dop853::integrate(&mut Stiff, &mut first, 0.0, 0.05, &tol(1e-10), |_, _, _| {
+        Ok::<(), ()>(())
+    })
+    .unwrap();
+    let explicit_steps = explicit.steps + explicit.rejected;
+    let bdf_steps = free.steps + free.rejected - explicit_steps;
+    assert!(
+        explicit_steps > 10 && bdf_steps > 10,
+        "{explicit_steps} + {bdf_steps}"
+    );
+    // Below the total but above either phase's own count: the two phases together exceed it.
+    let limit = explicit_steps.max(bdf_steps) + 1;
+    assert!(limit < explicit_steps + bdf_steps);
+    let mut taken = 0;
+    let err = switched::integrate(
+        &mut Stiff,
+        &mut [1.0, 1.0],
+        0.0,
+        10.0,
+        &Switched {
+            max_steps: limit,
+            ..opts
+        },
+        |_, _, _| {
+            taken += 1;
+            Ok::<(), ()>(())
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, elsync::integrate::IntegrateError::TooManySteps { max_steps, .. } if max_steps == limit),
+        "{err:?}"
+    );
+    assert!(taken <= limit, "{taken} accepted steps > the limit {limit}");
+}
+
 /// A span shorter than rounding level (1e-15 s from t = 0, and the last ulp before t = 10) is
 /// one step to its end for both explicit methods, not a step size underflow: the interval,
 /// not the solution, makes the step that short.

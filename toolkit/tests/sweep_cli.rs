@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::cli::elsync;
+use common::cli::{elsync, elsync_bounded};
 use serde_json::{json, Value};
 
 fn scratch(name: &str) -> PathBuf {
@@ -262,6 +262,71 @@ fn a_tampered_chunk_is_found_and_rerun() {
         assert_eq!(read(out.join("sweep.csv")), csv);
         assert_eq!(read(chunk.clone()), original.as_bytes());
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Replaces `file` by a FIFO (`"fifo"`) or a symbolic link to /dev/zero (`"zero"`).
+fn plant(file: &Path, kind: &str) {
+    std::fs::remove_file(file).unwrap();
+    match kind {
+        "fifo" => assert!(Command::new("mkfifo").arg(file).status().unwrap().success()),
+        _ => std::os::unix::fs::symlink("/dev/zero", file).unwrap(),
+    }
+}
+
+/// Files read back from `--out` get an input file's checks (a regular file, a size cap, no
+/// link out of the directory): a chunk that is a FIFO or a link to /dev/zero fails its
+/// check and is rerun by `sweep` and named by `report --sweep`; such a manifest is an
+/// `--out` error of both. Before, each blocked forever or read until memory ran out. A
+/// link that stays inside the directory is read.
+#[test]
+fn files_read_back_from_out_are_checked_like_inputs() {
+    let dir = scratch("read-back");
+    let file = write_spec(&dir, &tiny());
+    let out = dir.join("out");
+    let out_arg = out.to_str().unwrap();
+    let report = dir.join("report");
+    let report_arg = report.to_str().unwrap();
+    assert_eq!(elsync(&["sweep", &file, "--out", out_arg]).0, 0);
+    let chunk = out.join("chunks/chunk-000000000.json");
+    let original = read(chunk.clone());
+    for kind in ["fifo", "zero"] {
+        plant(&chunk, kind);
+        let (code, _, err) =
+            elsync_bounded(&["report", "--sweep", out_arg, "--out", report_arg], 60);
+        assert_eq!(code, 2, "{kind}: {err}");
+        assert!(err.contains("chunk-000000000.json"), "{kind}: {err}");
+        let (code, _, err) = elsync_bounded(&["sweep", &file, "--out", out_arg], 60);
+        assert_eq!(code, 0, "{kind}: {err}");
+        assert!(
+            err.contains("chunk chunk-000000000.json failed its check"),
+            "{kind}: {err}"
+        );
+        assert_eq!(read(chunk.clone()), original, "{kind}");
+    }
+    let manifest = out.join("sweep-manifest.json");
+    let manifest_text = read(manifest.clone());
+    for kind in ["fifo", "zero"] {
+        plant(&manifest, kind);
+        for args in [
+            vec!["sweep", &file, "--out", out_arg],
+            vec!["report", "--sweep", out_arg, "--out", report_arg],
+        ] {
+            let (code, _, err) = elsync_bounded(&args, 60);
+            assert_eq!(code, 2, "{kind} {args:?}: {err}");
+            assert!(
+                err.contains("sweep-manifest.json"),
+                "{kind} {args:?}: {err}"
+            );
+        }
+    }
+    std::fs::remove_file(&manifest).unwrap();
+    std::fs::write(&manifest, &manifest_text).unwrap();
+    std::fs::rename(&chunk, out.join("kept.json")).unwrap();
+    std::os::unix::fs::symlink("../kept.json", &chunk).unwrap();
+    let (code, text, err) = elsync_bounded(&["sweep", &file, "--out", out_arg], 60);
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("(0 run, 2 already done)"), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -332,6 +332,54 @@ fn bad_specs_name_the_spec_field() {
     );
 }
 
+/// Two spellings of one array element (`edges/0` and `edges/00` or `edges/+0`) are one field:
+/// the second axis is refused, naming both (before, both passed the duplicate check and the
+/// later overwrote the earlier while both columns showed their values). A `~` that is not
+/// an RFC 6901 escape is refused; an object key `00` is a name and stays its own field.
+#[test]
+fn two_spellings_of_one_field_are_refused_naming_both_axes() {
+    let graph = json!({"leader": 0, "followers": [1, 2],
+                       "edges": [{"from": 0, "to": 1, "weight": 1}, {"from": 1, "to": 2, "weight": 1}]});
+    let mut b = base();
+    b["graph"] = graph;
+    for loose in [
+        "/graph/edges/00/weight",
+        "graph.edges.+0.weight",
+        "/graph/edges/00",
+    ] {
+        let spec = json!({"base": b, "axes": [{"path": "graph.edges.0.weight", "values": [2, 3]},
+                                              {"path": loose, "values": [4, 5]}]});
+        let err = expansion(spec).unwrap_err().to_string();
+        assert!(
+            err.contains("`axes[1].path`")
+                && err.contains("is not an array index (RFC 6901")
+                && err.contains("the field of axis 0 (`graph.edges.0.weight`)"),
+            "{loose}: {err}"
+        );
+    }
+    // Alone, a loose index is refused too, with the canonical spelling.
+    let spec = json!({"base": b, "axes": [{"path": "/graph/edges/01/weight", "values": [2]}]});
+    let err = expansion(spec).unwrap_err().to_string();
+    assert!(err.contains("write `graph.edges.1.weight`"), "{err}");
+    let spec = json!({"base": b, "axes": [{"path": "/gains/kc~2", "values": [2]}]});
+    let err = expansion(spec).unwrap_err().to_string();
+    assert!(
+        err.contains("`axes[0].path`") && err.contains("RFC 6901"),
+        "{err}"
+    );
+    // Canonical spellings of two different edges are two fields.
+    let spec = json!({"base": b, "axes": [{"path": "/graph/edges/0/weight", "values": [2]},
+                                          {"path": "graph.edges.1.weight", "values": [3]}]});
+    let e = expansion(spec).unwrap();
+    let cell = e.cell(0).unwrap();
+    let scenario = serde_json::to_value(cell.prepared().unwrap().scenario()).unwrap();
+    let edges = &scenario["graph"]["edges"];
+    assert_eq!(
+        (edges[0]["weight"].as_f64(), edges[1]["weight"].as_f64()),
+        (Some(2.0), Some(3.0))
+    );
+}
+
 /// An override of follower 1 made by a `robots.1.m2` axis starts from the cell's common
 /// robot whichever axis comes first (before: with it first, follower 1 kept the base's m1
 /// while the row showed the `robot.m1` axis's value); the leader's likewise.

@@ -14,7 +14,12 @@ from ._frame import frame, spec_text
 
 
 def run_chunk(text: str, source: str, start: int, stop: int) -> dict[str, Any]:
-    """The table of cells start..stop of the spec text (what a Dask task runs)."""
+    """The table of cells start..stop of the spec text (what a Dask task runs); the part must
+    be non-empty and inside the sweep (InputError otherwise)."""
+    if start < 0 or stop < 0:
+        raise _elsync.InputError(
+            f"cells {start}..{stop} are not a part of the sweep's cells (negative index)"
+        )
     return _elsync.sweep_table(text, source, start, stop)
 
 

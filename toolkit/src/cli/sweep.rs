@@ -3,10 +3,10 @@
 //! (`sweep.csv`, `sweep.npz`, the chunk files; see [`elsync::sweep::store`]), else as CSV
 //! on stdout. `-` as SPEC reads the spec from stdin.
 
-use std::io::{IsTerminal as _, Read as _};
+use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
 
-use elsync::input::{InputError, MAX_INPUT_BYTES};
+use elsync::input::{read_bounded, MAX_INPUT_BYTES};
 use elsync::sweep::expand::Expansion;
 use elsync::sweep::store::{Progress, Store};
 use elsync::sweep::table::Table;
@@ -54,21 +54,8 @@ fn expansion(spec: &Path) -> Result<Expansion, CliError> {
         return Ok(Expansion::read(spec)?);
     }
     let file = Path::new(STDIN);
-    let mut text = String::new();
-    std::io::stdin()
-        .take(MAX_INPUT_BYTES + 1)
-        .read_to_string(&mut text)
-        .map_err(|source| InputError::Read {
-            file: file.to_path_buf(),
-            source,
-        })
+    let text = read_bounded(std::io::stdin(), file, MAX_INPUT_BYTES)
         .map_err(elsync::sweep::SweepError::from)?;
-    if text.len() as u64 > MAX_INPUT_BYTES {
-        let too_large = InputError::TooLarge {
-            file: file.to_path_buf(),
-        };
-        return Err(elsync::sweep::SweepError::from(too_large).into());
-    }
     Ok(Expansion::parse(&text, file)?)
 }
 

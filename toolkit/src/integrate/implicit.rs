@@ -19,6 +19,11 @@
 //! MSBJ) and refactorises the Newton matrix every [`BDF_NEWTON_MATRIX_STEPS`] steps instead
 //! of 20 (CVODE's MSBP); diffsol still does both when Newton fails to converge, and
 //! refactorises after error-test failures and step-size changes over 30 %.
+//!
+//! A dense Jacobian of a large loop is long work inside one step (n products, then an LU of
+//! O(n³)): each product first asks [`OdeSystem::cancelled`], and a cancelled run leaves
+//! diffsol's step by unwinding (with a payload of its own, without the panic hook: no message)
+//! to [`run`], which returns [`IntegrateError::Cancelled`]. The LU itself is not interrupted.
 
 use std::cell::{Cell, RefCell};
 
@@ -106,8 +111,12 @@ impl<'s, S: OdeSystem> Shared<'s, S> {
         self.sys.borrow_mut().rhs(t, y, dy);
     }
 
-    /// J(t, y)·v, by a forward difference or from the system's Jacobian.
+    /// J(t, y)·v, by a forward difference or from the system's Jacobian; leaves the step by
+    /// unwinding with [`Interrupt`] if the system is cancelled.
     fn jac_mul(&self, t: f64, y: &[f64], v: &[f64], jv: &mut [f64]) {
+        if self.sys.borrow().cancelled() {
+            std::panic::resume_unwind(Box::new(Interrupt { t }));
+        }
         let vmax = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         if vmax == 0.0 {
             jv.fill(0.0);
@@ -195,6 +204,11 @@ pub fn integrate_analytic<S: SparseJacobian, E>(
     )
 }
 
+/// The unwinding payload of a cancelled Jacobian product: where the step started.
+struct Interrupt {
+    t: f64,
+}
+
 /// Both entry points: diffsol's `method` on `shared`.
 fn run<S: OdeSystem, E>(
     shared: Shared<'_, S>,
@@ -230,7 +244,7 @@ fn run<S: OdeSystem, E>(
         let mut sys = shared.sys.borrow_mut();
         after_step(&mut sys, t, state)
     };
-    let steps = match method {
+    let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match method {
         Method::Bdf => drive(
             problem.bdf::<NalgebraLU<f64>>().map_err(failed)?,
             t1,
@@ -243,7 +257,14 @@ fn run<S: OdeSystem, E>(
             y,
             &mut hook,
         ),
-    }?;
+    }));
+    let steps = match stepped {
+        Ok(steps) => steps?,
+        Err(payload) => match payload.downcast::<Interrupt>() {
+            Ok(at) => return Err(IntegrateError::Cancelled { t: at.t }),
+            Err(other) => std::panic::resume_unwind(other),
+        },
+    };
     Ok(Stats {
         rhs_evaluations: shared.evaluations.get(),
         jacobian_evaluations: shared.jacobians.get(),

@@ -25,6 +25,13 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Writes f(t, y) into `dy`.
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+    /// Whether the caller wants the integration stopped now. The methods whose one step can
+    /// take long (the dense implicit ones: a Jacobian of n products) look at it inside that
+    /// work and stop with [`IntegrateError::Cancelled`]; every method's step callback can
+    /// stop it between steps. Default: never.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Work done by an integration.
@@ -83,6 +90,13 @@ pub enum IntegrateError<E> {
     /// The per-step callback asked to stop (e.g. a diverging state).
     #[error(transparent)]
     Stopped(E),
+    /// [`OdeSystem::cancelled`] held inside a step's work, at time `t` (the state of the
+    /// step being attempted, not an accepted one).
+    #[error("stopped at t = {t} s at the caller's request")]
+    Cancelled {
+        /// Where the step being attempted started (s).
+        t: f64,
+    },
     /// The adaptive step size fell below the smallest representable step at time `t`.
     #[error("step size underflow at t = {t} s (the solution is not smooth enough here)")]
     StepSizeUnderflow {

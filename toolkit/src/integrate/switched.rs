@@ -27,7 +27,8 @@ pub struct Switched {
     pub rtol: f64,
     /// Absolute tolerance of both phases.
     pub atol: f64,
-    /// Upper bound on the steps of each phase (as [`Tolerances::max_steps`]).
+    /// Upper bound on the steps of the whole run, both phases together (as
+    /// [`Tolerances::max_steps`]).
     #[serde(default = "default_max_steps")]
     pub max_steps: usize,
     /// When DOP853 hands over to BDF (s, on the integration's own clock).
@@ -49,10 +50,12 @@ impl Switched {
 /// Integrates `sys` from `t0` to `t1`: DOP853 up to `opts.switch_at` (clamped to [t0, t1];
 /// within rounding level of an end, at that end), BDF after it, calling
 /// `after_step(sys, t, y)` after every accepted step of either (the last one lands on t1).
-/// The returned counts are the sums over both phases.
+/// The returned counts are the sums over both phases, and `opts.max_steps` bounds their sum:
+/// the BDF may take what the DOP853 left.
 ///
 /// # Errors
-/// Those of [`dop853::integrate`] and [`implicit::integrate`].
+/// Those of [`dop853::integrate`] and [`implicit::integrate`]; a step limit is the run's
+/// ([`IntegrateError::TooManySteps`] with `opts.max_steps`).
 pub fn integrate<S: OdeSystem, E>(
     sys: &mut S,
     y: &mut [f64],
@@ -73,7 +76,23 @@ pub fn integrate<S: OdeSystem, E>(
         stats = dop853::integrate(sys, y, t0, switch, &tol, &mut after_step)?;
     }
     if t1 > switch {
-        stats += implicit::integrate(sys, y, switch, t1, &tol, Method::Bdf, &mut after_step)?;
+        let too_many = |t| IntegrateError::TooManySteps {
+            max_steps: tol.max_steps,
+            t,
+        };
+        let left = match tol.max_steps.checked_sub(stats.steps + stats.rejected) {
+            Some(left) if left > 0 => left,
+            _ => return Err(too_many(switch)),
+        };
+        let bdf = Tolerances {
+            max_steps: left,
+            ..tol
+        };
+        stats += implicit::integrate(sys, y, switch, t1, &bdf, Method::Bdf, &mut after_step)
+            .map_err(|e| match e {
+                IntegrateError::TooManySteps { t, .. } => too_many(t),
+                e => e,
+            })?;
     }
     Ok(stats)
 }

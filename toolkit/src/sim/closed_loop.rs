@@ -3,6 +3,9 @@
 //! [`crate::sim::layout`]), with the scratch space to evaluate every controller inside the
 //! ODE's right-hand side and its analytic Jacobian ([`LoopJacobian`]).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
 use crate::integrate::jacobian::{Pattern, SparseJacobian};
 use crate::integrate::OdeSystem;
 use crate::sim::agents::{exchange, Agents, Scratch};
@@ -31,6 +34,8 @@ pub struct ClosedLoop {
     /// The analytic Jacobian in the pattern's order, made at its first use (only the stiff
     /// methods ask for it).
     jacobian: Option<Box<PatternJacobian>>,
+    /// Set by another thread to stop the integration ([`OdeSystem::cancelled`]).
+    cancel: Arc<AtomicBool>,
 }
 
 impl ClosedLoop {
@@ -51,7 +56,15 @@ impl ClosedLoop {
             sensed: vec![Sensed::default(); n],
             rates: vec![[0.0; 2]; n],
             jacobian: None,
+            cancel: Arc::default(),
         }
+    }
+
+    /// This loop, its integration stopped once `cancel` is set (inside a step's work where
+    /// the method looks at [`OdeSystem::cancelled`]).
+    #[must_use]
+    pub fn cancellable(self, cancel: Arc<AtomicBool>) -> Self {
+        Self { cancel, ..self }
     }
 
     /// Number of followers.
@@ -123,6 +136,10 @@ impl OdeSystem for ClosedLoop {
             }
         });
         dy[layout::leader_path_index(agents.len())] = leader.path_rate;
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
     }
 }
 

@@ -2,6 +2,7 @@
 //! summary and a time series recorded after every step, and a clear error on divergence.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use crate::error::ErrorKind;
 use crate::integrate::{auto, dopri5, implicit, rk4, sparse_bdf, switched, IntegrateError, Stats};
@@ -82,7 +83,7 @@ pub fn run_scenario(scenario: &Scenario) -> Result<Run, SimulateError> {
 /// # Errors
 /// [`SimulateError::Diverged`] naming time and follower, [`SimulateError::Integrator`].
 pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
-    run_cancellable(prepared, &AtomicBool::new(false))
+    run_cancellable(prepared, &Arc::new(AtomicBool::new(false)))
 }
 
 /// [`run`], stopping with [`SimulateError::Cancelled`] at the first recorded instant after
@@ -90,9 +91,12 @@ pub fn run(prepared: &Prepared) -> Result<Run, SimulateError> {
 ///
 /// # Errors
 /// As [`run`], and [`SimulateError::Cancelled`].
-pub fn run_cancellable(prepared: &Prepared, cancel: &AtomicBool) -> Result<Run, SimulateError> {
+pub fn run_cancellable(
+    prepared: &Prepared,
+    cancel: &Arc<AtomicBool>,
+) -> Result<Run, SimulateError> {
     let (scenario, checked) = (prepared.scenario(), prepared.checked());
-    let mut sys = ClosedLoop::new(prepared);
+    let mut sys = ClosedLoop::new(prepared).cancellable(cancel.clone());
     let mut y = sys.agents.initial_state(prepared);
     let zbar0 = crate::sim::leader::zbar0(
         &scenario.leader.trajectory,
@@ -195,6 +199,7 @@ pub fn integrate_continuous(
     };
     result.map_err(|e| match e {
         IntegrateError::Stopped(e) => e,
+        IntegrateError::Cancelled { t } => SimulateError::Cancelled { t },
         other => SimulateError::Integrator(other.to_string()),
     })
 }
@@ -226,7 +231,7 @@ mod tests {
     #[test]
     fn a_set_cancel_flag_stops_the_run_at_its_first_step() {
         let prepared = Scenario::default().prepare().unwrap();
-        let err = run_cancellable(&prepared, &AtomicBool::new(true)).unwrap_err();
+        let err = run_cancellable(&prepared, &Arc::new(AtomicBool::new(true))).unwrap_err();
         assert!(
             matches!(err, SimulateError::Cancelled { t } if t > 0.0 && t <= 1e-3),
             "{err:?}"

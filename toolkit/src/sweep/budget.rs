@@ -71,12 +71,13 @@ pub struct Deadlines {
 
 impl Deadlines {
     /// Runs `body` with a watchdog: a flag from [`Deadlines::start`] is set once its
-    /// deadline passes (checked every 50 ms, or a tenth of the budget if shorter).
-    pub fn watch<R>(budget: &Budget, body: impl FnOnce(&Deadlines) -> R) -> R {
+    /// deadline passes, and every flag once `cancel` is set (checked every 50 ms, or a tenth
+    /// of the budget if shorter).
+    pub fn watch<R>(budget: &Budget, cancel: &AtomicBool, body: impl FnOnce(&Deadlines) -> R) -> R {
         let deadlines = Deadlines::default();
         let tick = Duration::from_secs_f64((budget.seconds / 10.0).min(0.05));
         std::thread::scope(|scope| {
-            scope.spawn(|| deadlines.patrol(tick));
+            scope.spawn(|| deadlines.patrol(tick, cancel));
             let result = body(&deadlines);
             deadlines.lock().0 = true;
             deadlines.wake.notify_all();
@@ -99,13 +100,14 @@ impl Deadlines {
             .unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
-    fn patrol(&self, tick: Duration) {
+    fn patrol(&self, tick: Duration, cancel: &AtomicBool) {
         let mut state = self.lock();
         while !state.0 {
             let now = Instant::now();
+            let cancelled = cancel.load(Ordering::Relaxed);
             // A flag only the watchdog still holds belongs to a finished cell.
             state.1.retain(|(deadline, flag)| {
-                if now >= *deadline {
+                if now >= *deadline || cancelled {
                     flag.store(true, Ordering::Relaxed);
                 }
                 now < *deadline && Arc::strong_count(flag) > 1
@@ -167,7 +169,7 @@ mod tests {
             steps: 1,
             seconds: 0.05,
         };
-        Deadlines::watch(&budget, |d| {
+        Deadlines::watch(&budget, &AtomicBool::new(false), |d| {
             let (late, early) = (d.start(0.05), d.start(60.0));
             std::thread::sleep(Duration::from_millis(300));
             assert!(late.load(Ordering::Relaxed));

@@ -39,6 +39,22 @@ pub enum SweepError {
         /// What is wrong.
         problem: String,
     },
+    /// A part of the sweep asked for (a Dask chunk) that is empty or not inside its cells.
+    #[error("cells {start}..{stop} are not a part of the sweep's cells 0..{cells} (start < stop ≤ {cells})")]
+    Cells {
+        /// The first cell asked for.
+        start: usize,
+        /// One past the last.
+        stop: usize,
+        /// The sweep's number of cells.
+        cells: usize,
+    },
+    /// The caller's cancel flag was set (Ctrl-C in Python) before every cell had run.
+    #[error("sweep cancelled after {done} of its cells")]
+    Cancelled {
+        /// The cells that had finished.
+        done: usize,
+    },
     /// A failure of ours (serialising a result).
     #[error("internal: {0}")]
     Internal(String),
@@ -49,7 +65,7 @@ impl SweepError {
     #[must_use]
     pub fn kind(&self) -> ErrorKind {
         match self {
-            SweepError::Internal(_) => ErrorKind::Internal,
+            SweepError::Internal(_) | SweepError::Cancelled { .. } => ErrorKind::Internal,
             _ => ErrorKind::Input,
         }
     }

@@ -142,7 +142,7 @@ impl Expansion {
             .map_err(|e| SweepError::Base(shifted(e, origin)))?;
         let base_json = serde_json::to_value(base.scenario())
             .map_err(|e| SweepError::Internal(format!("the base scenario: {e}")))?;
-        let (axes, cells) = spec.check(&base_json["graph"])?;
+        let (axes, cells) = spec.check(&base_json)?;
         refuse_ranges_on_integers(&axes, &base_json)?;
         let columns = columns(&axes, &base_json);
         if matches!(spec.sampling, Sampling::LatinHypercube { .. }) {

@@ -20,19 +20,62 @@ impl FieldPath {
     /// Parses a JSON pointer (RFC 6901, with `~0` and `~1`) or a dotted path.
     ///
     /// # Errors
-    /// What is wrong with it (empty, an empty key).
+    /// What is wrong with it (empty, an empty key, a `~` in a pointer that is not `~0` or
+    /// `~1`).
     pub fn parse(text: &str) -> Result<Self, String> {
         let keys: Vec<String> = match text.strip_prefix('/') {
             Some(pointer) => pointer
                 .split('/')
-                .map(|k| k.replace("~1", "/").replace("~0", "~"))
-                .collect(),
+                .map(|k| unescape(k).ok_or_else(|| bad_escape(text, k)))
+                .collect::<Result<_, _>>()?,
             None => text.split('.').map(str::to_string).collect(),
         };
         if keys.iter().any(String::is_empty) {
             return Err(format!("`{text}` has an empty key"));
         }
         Ok(Self { keys })
+    }
+
+    /// The JSON pointer of this path (RFC 6901: `~` and `/` in a key escaped), one spelling
+    /// per field once its array indices are canonical.
+    #[must_use]
+    pub fn pointer(&self) -> String {
+        self.keys
+            .iter()
+            .map(|k| format!("/{}", k.replace('~', "~0").replace('/', "~1")))
+            .collect()
+    }
+
+    /// Checks the path's array indices against `root` (the whole scenario as JSON): where the
+    /// path steps into an array of `root`, its key must be an index as RFC 6901 writes it
+    /// (`0`, or digits without a leading zero). A key that a looser reading takes for an
+    /// index (`00`, `+1`) is refused, with the path it would address, so that two spellings
+    /// of one field cannot pass for two fields.
+    ///
+    /// # Errors
+    /// [`LooseIndex`] with the key and the canonical path.
+    pub fn check_indices(&self, root: &Value) -> Result<(), LooseIndex> {
+        let mut node = Some(root);
+        for (depth, key) in self.keys.iter().enumerate() {
+            node = match node {
+                Some(Value::Array(items)) => {
+                    if array_index(key).is_none() {
+                        if let Some(i) = loose_index(key) {
+                            let mut keys = self.keys.clone();
+                            keys[depth] = i.to_string();
+                            return Err(LooseIndex {
+                                key: key.clone(),
+                                addresses: FieldPath { keys },
+                            });
+                        }
+                    }
+                    array_index(key).and_then(|i| items.get(i))
+                }
+                Some(Value::Object(map)) => map.get(key),
+                _ => None,
+            };
+        }
+        Ok(())
     }
 
     /// Whether this field lies inside `outer` (`mode.integrator.rtol` inside
@@ -75,8 +118,7 @@ impl FieldPath {
                 }
                 Value::Array(items) => {
                     let n = items.len();
-                    key.parse::<usize>()
-                        .ok()
+                    array_index(key)
                         .and_then(|i| items.get_mut(i))
                         .ok_or_else(|| {
                             format!("`{self}`: `{key}` is not an index of an array of {n}")
@@ -94,6 +136,56 @@ impl FieldPath {
     }
 }
 
+/// A path whose key steps into an array with an index that RFC 6901 does not allow.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LooseIndex {
+    /// The key as written (`00`, `+1`).
+    pub key: String,
+    /// The field a looser reading would address (`graph.edges.0.weight`).
+    pub addresses: FieldPath,
+}
+
+/// An array index as RFC 6901 writes it: `0`, or decimal digits without a leading zero (no
+/// sign, no `-` for past the end).
+fn array_index(key: &str) -> Option<usize> {
+    let digits = key.bytes().all(|b| b.is_ascii_digit());
+    match (digits, key.as_bytes()) {
+        (true, [b'0']) => Some(0),
+        (true, [b'1'..=b'9', ..]) => key.parse().ok(),
+        _ => None,
+    }
+}
+
+/// What Rust's integer parsing reads as an index: a `+` and leading zeros allowed.
+fn loose_index(key: &str) -> Option<usize> {
+    key.parse().ok()
+}
+
+/// A pointer's key with `~1` → `/` and `~0` → `~`; `None` for a `~` followed by anything
+/// else (RFC 6901 has only those two escapes).
+fn unescape(key: &str) -> Option<String> {
+    let mut out = String::with_capacity(key.len());
+    let mut chars = key.chars();
+    while let Some(c) = chars.next() {
+        match c {
+            '~' => match chars.next() {
+                Some('0') => out.push('~'),
+                Some('1') => out.push('/'),
+                _ => return None,
+            },
+            c => out.push(c),
+        }
+    }
+    Some(out)
+}
+
+fn bad_escape(text: &str, key: &str) -> String {
+    format!(
+        "`{text}`: the key `{key}` has a `~` that is not `~0` (for `~`) or `~1` (for `/`), the \
+         only escapes of a JSON pointer (RFC 6901)"
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,6 +198,13 @@ mod tests {
         assert_eq!(a, b);
         assert_eq!(FieldPath::parse("/a~1b/c~0d").unwrap().keys, ["a/b", "c~d"]);
         assert!(FieldPath::parse("gains..kc2").is_err());
+        for bad in ["/a~2b", "/a~", "/~/x", "/a~~0"] {
+            let err = FieldPath::parse(bad).unwrap_err();
+            assert!(err.contains("RFC 6901"), "{bad}: {err}");
+        }
+        let odd = FieldPath::parse("/a~1b/c~0d/e.f").unwrap();
+        assert_eq!(odd.pointer(), "/a~1b/c~0d/e.f");
+        assert_eq!(FieldPath::parse(&odd.pointer()).unwrap(), odd);
         assert!(FieldPath::parse("").is_err());
     }
 
@@ -143,5 +242,37 @@ mod tests {
             .set(&mut s, json!(0))
             .unwrap_err();
         assert!(err.contains("`c` is 3, not an object"), "{err}");
+        for loose in ["a.01.b", "a.+1.b", "a.-0"] {
+            let err = FieldPath::parse(loose)
+                .unwrap()
+                .set(&mut s, json!(0))
+                .unwrap_err();
+            assert!(err.contains("not an index"), "{loose}: {err}");
+        }
+    }
+
+    #[test]
+    fn a_loose_array_index_is_refused_with_the_field_it_addresses() {
+        let root = json!({"graph": {"edges": [{"weight": 1}], "leader": {"00": 1}}});
+        for (loose, key) in [("graph.edges.00.weight", "00"), ("/graph/edges/+0", "+0")] {
+            let err = FieldPath::parse(loose)
+                .unwrap()
+                .check_indices(&root)
+                .unwrap_err();
+            assert_eq!(err.key, key);
+            assert_eq!(
+                err.addresses.to_string().trim_end_matches(".weight"),
+                "graph.edges.0"
+            );
+        }
+        // Object keys are names, not indices: `00` there is its own key.
+        assert!(FieldPath::parse("graph.leader.00")
+            .unwrap()
+            .check_indices(&root)
+            .is_ok());
+        assert!(FieldPath::parse("graph.edges.0.weight")
+            .unwrap()
+            .check_indices(&root)
+            .is_ok());
     }
 }

@@ -3,6 +3,8 @@
 //! cells into chunks, threads or Dask workers gives the same rows (except a cell stopped by
 //! the budget's seconds, which depends on the machine's speed).
 
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
 use rayon::prelude::*;
 
 use super::budget::{fixed_steps, stopped_by_steps, Deadlines};
@@ -25,16 +27,41 @@ pub fn run_cells(
     cells: std::ops::Range<usize>,
     on_cell: impl Fn() + Sync,
 ) -> Result<Vec<Row>, SweepError> {
+    run_cells_cancellable(expansion, cells, on_cell, &AtomicBool::new(false))
+}
+
+/// [`run_cells`], stopping with [`SweepError::Cancelled`] once `cancel` is set (by another
+/// thread): no cell starts after it, and the running ones stop at their next step.
+///
+/// # Errors
+/// As [`run_cells`], and [`SweepError::Cancelled`].
+pub fn run_cells_cancellable(
+    expansion: &Expansion,
+    cells: std::ops::Range<usize>,
+    on_cell: impl Fn() + Sync,
+    cancel: &AtomicBool,
+) -> Result<Vec<Row>, SweepError> {
     let budget = expansion.budget();
-    Deadlines::watch(&budget, |deadlines| {
+    let done = AtomicUsize::new(0);
+    let cancelled = || SweepError::Cancelled {
+        done: done.load(Ordering::Relaxed),
+    };
+    Deadlines::watch(&budget, cancel, |deadlines| {
         cells
             .into_par_iter()
             .map(|index| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(cancelled());
+                }
                 let cell = expansion.cell(index)?;
                 let outcome = match &cell.work {
                     Work::Run(prepared) => run_one(prepared, &budget, deadlines),
                     Work::NoSpanningTree(why) => Outcome::NoSpanningTree(why.clone()),
                 };
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(cancelled());
+                }
+                done.fetch_add(1, Ordering::Relaxed);
                 on_cell();
                 Ok(Row::new(index, cell.columns, &outcome))
             })

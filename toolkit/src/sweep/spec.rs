@@ -253,15 +253,13 @@ impl SweepSpec {
         Ok(crate::input::parse_json(text, file)?)
     }
 
-    /// The axes checked against the sampling (families generated from `base_graph` where
-    /// they name no graph), and the number of cells.
+    /// The axes checked against the sampling and the base scenario `base` (the whole
+    /// scenario as JSON: families generated from its graph where they name no graph, array
+    /// indices of the paths checked against its arrays), and the number of cells.
     ///
     /// # Errors
     /// [`SweepError::Spec`] naming the axis field (`axes[1].range.count`) and the problem.
-    pub fn check(
-        &self,
-        base_graph: &serde_json::Value,
-    ) -> Result<(Vec<CheckedAxis>, usize), SweepError> {
+    pub fn check(&self, base: &serde_json::Value) -> Result<(Vec<CheckedAxis>, usize), SweepError> {
         if self.axes.is_empty() {
             return Err(spec_error("axes".into(), "at least one axis is needed"));
         }
@@ -270,8 +268,9 @@ impl SweepSpec {
             .axes
             .iter()
             .enumerate()
-            .map(|(i, a)| check_axis(i, a, self.sampling, base_graph))
+            .map(|(i, a)| check_axis(i, a, self.sampling, &base["graph"]))
             .collect::<Result<Vec<_>, _>>()?;
+        refuse_loose_indices(&axes, base)?;
         for (i, a) in axes.iter().enumerate() {
             if let Some(j) = axes[..i].iter().position(|b| b.path == a.path) {
                 return Err(spec_error(
@@ -294,6 +293,20 @@ impl SweepSpec {
         }
         let cells = self.cell_count(&axes)?;
         Ok((axes, cells))
+    }
+
+    /// The spec with every axis path that parses in its JSON-pointer form: specs that differ
+    /// only in how their paths are spelt (`gains.kc2`, `/gains/kc2`, `/a~1b`) are the same
+    /// sweep, with the same rows.
+    #[must_use]
+    pub fn normalised(&self) -> Self {
+        let mut spec = self.clone();
+        for axis in &mut spec.axes {
+            if let Ok(path) = FieldPath::parse(&axis.path) {
+                axis.path = path.pointer();
+            }
+        }
+        spec
     }
 
     fn cell_count(&self, axes: &[CheckedAxis]) -> Result<usize, SweepError> {
@@ -358,6 +371,37 @@ impl SweepSpec {
             )),
         }
     }
+}
+
+/// An axis path with an array index that RFC 6901 does not allow (`edges.00`, `edges.+0`)
+/// is refused, naming the axis that already has the field it would address, if one does:
+/// two spellings of one field would pass the check for two axes while the later overwrote
+/// the earlier.
+fn refuse_loose_indices(axes: &[CheckedAxis], base: &serde_json::Value) -> Result<(), SweepError> {
+    for (i, a) in axes.iter().enumerate() {
+        let Err(loose) = a.path.check_indices(base) else {
+            continue;
+        };
+        let other = axes
+            .iter()
+            .position(|b| b.path.within(&loose.addresses) || loose.addresses.within(&b.path));
+        let clash = match other {
+            Some(j) => format!(
+                "; it would address `{}`, the field of axis {j} (`{}`)",
+                loose.addresses, axes[j].path
+            ),
+            None => format!("; write `{}`", loose.addresses),
+        };
+        return Err(spec_error(
+            format!("axes[{i}].path"),
+            format!(
+                "`{}`: `{}` is not an array index (RFC 6901: decimal digits without a sign or a \
+                 leading zero){clash}",
+                a.path, loose.key
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn check_budget(b: &Budget) -> Result<(), SweepError> {

@@ -50,6 +50,16 @@ struct Manifest {
     spec: SweepSpec,
 }
 
+impl Manifest {
+    /// The manifest with its spec's paths in one spelling ([`SweepSpec::normalised`]).
+    fn normalised(&self) -> Self {
+        Self {
+            spec: self.spec.normalised(),
+            ..self.clone()
+        }
+    }
+}
+
 /// A chunk file.
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -116,9 +126,14 @@ impl Store {
         };
         store.refuse_symlinked_chunks()?;
         let path = dir.join(MANIFEST_FILE);
-        match std::fs::read_to_string(&path) {
+        match read_inside(dir, &path, MANIFEST_LIMIT) {
             Ok(text) => match serde_json::from_str::<Manifest>(&text) {
-                Ok(found) if found == manifest => Ok(store),
+                Ok(found) if found.normalised() == manifest.normalised() => {
+                    // The same sweep, perhaps with its paths spelt otherwise: the chunks'
+                    // digests are keyed by the manifest as written there.
+                    store.manifest = text;
+                    Ok(store)
+                }
                 Ok(_) => Err(store.error(format!(
                     "{} describes another sweep (a different spec); use another directory",
                     path.display()
@@ -132,7 +147,7 @@ impl Store {
                     crate::input::strip_position(&e.to_string())
                 ))),
             },
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(None) => {
                 store.refuse_foreign_files()?;
                 store.created = Some(Created {
                     dir: std::fs::symlink_metadata(dir).is_err(),
@@ -144,7 +159,7 @@ impl Store {
                 }
                 Ok(store)
             }
-            Err(e) => Err(store.error(format!("cannot read {}: {e}", path.display()))),
+            Err(Some(why)) => Err(store.error(why)),
         }
     }
 
@@ -162,8 +177,9 @@ impl Store {
             dir: dir.to_path_buf(),
             problem: format!("not the output directory of `elsync sweep --out`: {why}"),
         };
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| not_a_sweep(format!("cannot read {}: {e}", path.display())))?;
+        let text = read_inside(dir, &path, MANIFEST_LIMIT).map_err(|why| {
+            not_a_sweep(why.unwrap_or_else(|| format!("{} does not exist", path.display())))
+        })?;
         let manifest: Manifest = serde_json::from_str(&text)
             .map_err(|e| not_a_sweep(format!("{} is not a sweep manifest: {e}", path.display())))?;
         if manifest.chunk_cells != CHUNK_CELLS {
@@ -312,9 +328,13 @@ impl Store {
     /// check.
     fn done(&self, k: usize) -> Option<Result<Table, String>> {
         let cells = self.chunk_cells(k);
-        let text =
-            std::fs::read_to_string(self.chunks_dir().join(Self::chunk_name(cells.start))).ok()?;
-        Some(self.verify(cells, &text))
+        let path = self.chunks_dir().join(Self::chunk_name(cells.start));
+        let limit = chunk_limit(cells.len(), self.columns.len());
+        match read_inside(&self.dir, &path, limit) {
+            Ok(text) => Some(self.verify(cells, &text)),
+            Err(None) => None,
+            Err(Some(why)) => Some(Err(why)),
+        }
     }
 
     fn verify(&self, cells: std::ops::Range<usize>, text: &str) -> Result<Table, String> {
@@ -421,6 +441,42 @@ impl Store {
         };
         Ok((table, progress))
     }
+}
+
+/// The largest manifest read back: the spec it holds was an input file.
+const MANIFEST_LIMIT: u64 = crate::input::MAX_INPUT_BYTES;
+
+/// The largest chunk file read back for `cells` cells of `columns` columns: 64 bytes a value
+/// (a float's shortest text is at most 24 bytes, its quotes and comma 3), and the input
+/// limit besides for the column names and the rows' error messages.
+fn chunk_limit(cells: usize, columns: usize) -> u64 {
+    crate::input::MAX_INPUT_BYTES + 64 * (cells as u64) * (columns as u64)
+}
+
+/// The text of `path`, a file that this program wrote into the output directory `dir`, read
+/// with the checks of an input file (a regular file, at most `limit` bytes, a FIFO refused
+/// before it is opened) and refused if it is a symbolic link out of `dir`: a file there may
+/// have been replaced by anything. `Err(None)` if it does not exist, `Err(Some(why))` if it
+/// cannot be read or fails a check.
+fn read_inside(dir: &Path, path: &Path, limit: u64) -> Result<String, Option<String>> {
+    let link = match std::fs::symlink_metadata(path) {
+        Ok(m) => m.file_type().is_symlink(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(None),
+        Err(e) => return Err(Some(format!("cannot read {}: {e}", path.display()))),
+    };
+    if link {
+        let inside = match (std::fs::canonicalize(path), std::fs::canonicalize(dir)) {
+            (Ok(target), Ok(dir)) => target.starts_with(dir),
+            _ => false,
+        };
+        if !inside {
+            return Err(Some(format!(
+                "{} is a symbolic link out of the output directory; refusing to read it",
+                path.display()
+            )));
+        }
+    }
+    crate::input::read_text_limited(path, limit).map_err(|e| Some(e.to_string()))
 }
 
 /// 64-bit FNV-1a of `bytes`.
