@@ -153,8 +153,9 @@ pub enum GainsError {
     /// A gain or constant is out of range.
     #[error(transparent)]
     Gain(#[from] GainError),
-    /// A numerical step failed on valid input.
-    #[error("internal: {0}")]
+    /// A numerical step failed: on valid input (internal), or because the graph's weights
+    /// put a result beyond the range of f64 ([`ComputeError::OutOfRange`], bad input).
+    #[error("{prefix}{0}", prefix = if out_of_range(.0) { "" } else { "internal: " })]
     Compute(#[from] ComputeError),
     /// A gain is larger than [`GAIN_LIMIT`], beyond which the report's numbers overflow.
     #[error("gain `{name}` (--{name}) = {value:e} exceeds the limit {GAIN_LIMIT:e}")]
@@ -199,10 +200,17 @@ impl GainsError {
     #[must_use]
     pub fn kind(&self) -> ErrorKind {
         match self {
+            GainsError::Compute(e) if out_of_range(e) => ErrorKind::Input,
             GainsError::Compute(_) | GainsError::NonFinite { .. } => ErrorKind::Internal,
             _ => ErrorKind::Input,
         }
     }
+}
+
+/// Whether `e` is the graph's fault: extreme weights (a subnormal one) make a result that no
+/// f64 holds.
+fn out_of_range(e: &ComputeError) -> bool {
+    matches!(e, ComputeError::OutOfRange { .. })
 }
 
 /// The report for `request`, with the optimiser's default settings.

@@ -530,6 +530,44 @@ fn cells_over_the_budget_are_rows_not_hangs() {
     );
 }
 
+/// `budget.seconds` holds for the dense implicit methods too: a cell of 300 followers
+/// (2,700 states: each Jacobian is 2,700 products by differences, all inside one step) with a
+/// budget of 1 s is a row "over budget" well within 10 s, for each method. Before, the
+/// deadline was seen only between steps and the first one ran for about 60 s. The bound of
+/// 10 s is the budget plus the cell's set-up (the graph's analysis and diffsol's 2,700² dense
+/// matrices, about 0.5 s here) with room for a loaded machine, far below the 60 s.
+#[test]
+fn the_seconds_budget_stops_dense_implicit_cells_inside_a_step() {
+    let n = 300;
+    let edges: Vec<Value> = (0..n).map(|i| json!({"from": i, "to": i + 1})).collect();
+    let graph = json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges});
+    for integrator in [
+        json!({"kind": "bdf", "rtol": 1e-6, "atol": 1e-8}),
+        json!({"kind": "esdirk34", "rtol": 1e-6, "atol": 1e-8}),
+        json!({"kind": "dop853_bdf", "rtol": 1e-6, "atol": 1e-8, "switch_at": 0.0}),
+    ] {
+        let spec = json!({"base": {"graph": graph, "horizon": 1.0, "output": {"csv_interval": 0.5},
+                                    "mode": {"kind": "continuous", "integrator": integrator}},
+                          "budget": {"seconds": 1.0},
+                          "axes": [{"path": "gains.kc2", "values": [40]}]});
+        let e = expansion(spec).unwrap();
+        let start = std::time::Instant::now();
+        let rows = elsync::sweep::run::run_cells(&e, 0..1, || {}).unwrap();
+        let took = start.elapsed().as_secs_f64();
+        let row = &rows[0].columns;
+        assert_eq!(
+            row[1].1,
+            Datum::Text("over budget".into()),
+            "{integrator}: {row:?}"
+        );
+        assert!(
+            matches!(&row[2].1, Datum::Text(t) if t.contains("budget of 1 s per cell")),
+            "{integrator}: {row:?}"
+        );
+        assert!(took < 10.0, "{integrator}: {took} s for a budget of 1 s");
+    }
+}
+
 /// An axis that replaces the whole integrator with objects without `max_steps` (one of them
 /// kindless, so `auto`) is held to the budget's steps all the same.
 #[test]

@@ -348,6 +348,23 @@ fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioErro
 }
 
 /// `v` must be finite and > 0.
+/// A number the scenario's fields determine (γ of `"auto"`, a follower's in-degree) under
+/// the rule of the given ones: finite and at most [`MAGNITUDE_LIMIT`] in magnitude; the
+/// error names the field it comes from and `what` it is.
+fn derived(field: &str, what: &str, v: f64) -> Result<f64, ScenarioError> {
+    match v.is_finite() && v.abs() <= MAGNITUDE_LIMIT {
+        true => Ok(v),
+        false => Err(invalid(
+            field,
+            format!(
+                "{what} = {}, more than the limit {MAGNITUDE_LIMIT:e} of every number of a \
+                 scenario",
+                short(v)
+            ),
+        )),
+    }
+}
+
 fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -589,12 +606,32 @@ impl Scenario {
             .map_err(|e| invalid("graph", e.to_string()))
     }
 
+    /// The weighted in-degree of every follower, d_i + b_i (the diagonal of L + B, the
+    /// coupling every controller multiplies its errors by), within [`MAGNITUDE_LIMIT`] as
+    /// any number of the scenario: weights of 1e300 passed the ratio check and the gains
+    /// crate, and the run was NaN from its first step.
+    fn check_in_degrees(graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
+        let mut degree = graph.pinning.clone();
+        for link in &graph.links {
+            degree[link.to] += link.weight;
+        }
+        for (id, d) in graph.followers.iter().zip(degree) {
+            derived(
+                "graph",
+                &format!("follower {id}'s in-degree (the sum of its edges' weights)"),
+                d,
+            )?;
+        }
+        Ok(())
+    }
+
     /// Checks every field, parses the graph and computes what the simulator needs.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] naming the first invalid field.
     pub fn prepare(&self) -> Result<Prepared, ScenarioError> {
         let graph = self.parse_graph()?;
+        Self::check_in_degrees(&graph)?;
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
         self.check_fields(&ids)?;
         let network = Network::from_graph(&graph);
@@ -707,9 +744,10 @@ impl Scenario {
             }
             GammaSpec::Auto(_) => {
                 let m = elsync_gains::matrices::GraphMatrices::new(graph);
-                elsync_gains::repair::propose(&m, self.gains.kappa)
+                let gamma = elsync_gains::repair::propose(&m, self.gains.kappa)
                     .map_err(|e| invalid("design.gamma", e.to_string()))?
-                    .gamma
+                    .gamma;
+                derived("design.gamma", "\"auto\" gives γ", gamma)?
             }
         };
         Ok(Some(Correction { gamma, saturation }))
