@@ -332,6 +332,54 @@ fn bad_specs_name_the_spec_field() {
     );
 }
 
+/// Two spellings of one array element (`edges/0` and `edges/00` or `edges/+0`) are one field:
+/// the second axis is refused, naming both (before, both passed the duplicate check and the
+/// later overwrote the earlier while both columns showed their values). A `~` that is not
+/// an RFC 6901 escape is refused; an object key `00` is a name and stays its own field.
+#[test]
+fn two_spellings_of_one_field_are_refused_naming_both_axes() {
+    let graph = json!({"leader": 0, "followers": [1, 2],
+                       "edges": [{"from": 0, "to": 1, "weight": 1}, {"from": 1, "to": 2, "weight": 1}]});
+    let mut b = base();
+    b["graph"] = graph;
+    for loose in [
+        "/graph/edges/00/weight",
+        "graph.edges.+0.weight",
+        "/graph/edges/00",
+    ] {
+        let spec = json!({"base": b, "axes": [{"path": "graph.edges.0.weight", "values": [2, 3]},
+                                              {"path": loose, "values": [4, 5]}]});
+        let err = expansion(spec).unwrap_err().to_string();
+        assert!(
+            err.contains("`axes[1].path`")
+                && err.contains("is not an array index (RFC 6901")
+                && err.contains("the field of axis 0 (`graph.edges.0.weight`)"),
+            "{loose}: {err}"
+        );
+    }
+    // Alone, a loose index is refused too, with the canonical spelling.
+    let spec = json!({"base": b, "axes": [{"path": "/graph/edges/01/weight", "values": [2]}]});
+    let err = expansion(spec).unwrap_err().to_string();
+    assert!(err.contains("write `graph.edges.1.weight`"), "{err}");
+    let spec = json!({"base": b, "axes": [{"path": "/gains/kc~2", "values": [2]}]});
+    let err = expansion(spec).unwrap_err().to_string();
+    assert!(
+        err.contains("`axes[0].path`") && err.contains("RFC 6901"),
+        "{err}"
+    );
+    // Canonical spellings of two different edges are two fields.
+    let spec = json!({"base": b, "axes": [{"path": "/graph/edges/0/weight", "values": [2]},
+                                          {"path": "graph.edges.1.weight", "values": [3]}]});
+    let e = expansion(spec).unwrap();
+    let cell = e.cell(0).unwrap();
+    let scenario = serde_json::to_value(cell.prepared().unwrap().scenario()).unwrap();
+    let edges = &scenario["graph"]["edges"];
+    assert_eq!(
+        (edges[0]["weight"].as_f64(), edges[1]["weight"].as_f64()),
+        (Some(2.0), Some(3.0))
+    );
+}
+
 /// An override of follower 1 made by a `robots.1.m2` axis starts from the cell's common
 /// robot whichever axis comes first (before: with it first, follower 1 kept the base's m1
 /// while the row showed the `robot.m1` axis's value); the leader's likewise.
@@ -480,6 +528,44 @@ fn cells_over_the_budget_are_rows_not_hangs() {
         matches!(&row[2].1, Datum::Text(t) if t.contains("budget of 5 steps")),
         "{row:?}"
     );
+}
+
+/// `budget.seconds` holds for the dense implicit methods too: a cell of 300 followers
+/// (2,700 states: each Jacobian is 2,700 products by differences, all inside one step) with a
+/// budget of 1 s is a row "over budget" well within 10 s, for each method. Before, the
+/// deadline was seen only between steps and the first one ran for about 60 s. The bound of
+/// 10 s is the budget plus the cell's set-up (the graph's analysis and diffsol's 2,700² dense
+/// matrices, about 0.5 s here) with room for a loaded machine, far below the 60 s.
+#[test]
+fn the_seconds_budget_stops_dense_implicit_cells_inside_a_step() {
+    let n = 300;
+    let edges: Vec<Value> = (0..n).map(|i| json!({"from": i, "to": i + 1})).collect();
+    let graph = json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges});
+    for integrator in [
+        json!({"kind": "bdf", "rtol": 1e-6, "atol": 1e-8}),
+        json!({"kind": "esdirk34", "rtol": 1e-6, "atol": 1e-8}),
+        json!({"kind": "dop853_bdf", "rtol": 1e-6, "atol": 1e-8, "switch_at": 0.0}),
+    ] {
+        let spec = json!({"base": {"graph": graph, "horizon": 1.0, "output": {"csv_interval": 0.5},
+                                    "mode": {"kind": "continuous", "integrator": integrator}},
+                          "budget": {"seconds": 1.0},
+                          "axes": [{"path": "gains.kc2", "values": [40]}]});
+        let e = expansion(spec).unwrap();
+        let start = std::time::Instant::now();
+        let rows = elsync::sweep::run::run_cells(&e, 0..1, || {}).unwrap();
+        let took = start.elapsed().as_secs_f64();
+        let row = &rows[0].columns;
+        assert_eq!(
+            row[1].1,
+            Datum::Text("over budget".into()),
+            "{integrator}: {row:?}"
+        );
+        assert!(
+            matches!(&row[2].1, Datum::Text(t) if t.contains("budget of 1 s per cell")),
+            "{integrator}: {row:?}"
+        );
+        assert!(took < 10.0, "{integrator}: {took} s for a budget of 1 s");
+    }
 }
 
 /// An axis that replaces the whole integrator with objects without `max_steps` (one of them
