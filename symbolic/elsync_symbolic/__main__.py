@@ -5,6 +5,7 @@ import importlib
 import sys
 
 SUBCOMMANDS = {
+    "classify": "read an arm from its URDF and tell whether the paper's method applies",
     "emit": "generate the Rust model module and golden vectors (--check: compare only)",
     "verify": "check every claim of the paper and write the verdicts (--check: compare only)",
 }
