@@ -63,6 +63,7 @@ class Classification:
     T: ca.SX | None = None
     f: ca.SX | None = None
     D: ca.SX | None = None
+    symbols: "_Arm | None" = None  # the symbols T, f, D are expressions of
     obstruction: dict | None = None
     spot_check: dict | None = None
     extra: dict = field(default_factory=dict)
@@ -148,6 +149,7 @@ def classify_chain(chain: Chain, name: str) -> Classification:
         joints=[j.name for j in chain.joints],
         kinds=[j.kind for j in chain.joints],
         cyclic=[],
+        symbols=arm,
     )
     for k in range(arm.n):
         v = arm.check(

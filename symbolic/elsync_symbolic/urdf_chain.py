@@ -112,7 +112,8 @@ def parse(text: bytes, source: str) -> Chain:
         with redirect_stderr(warnings):  # the parser prints unknown tags; they are ignored
             robot = urdf_model.URDF.from_xml_string(text)
     except ParseError as e:
-        raise UrdfError(f"{source}:{_line(tree, e.path)}: {e.path}: {e.e}") from e
+        where = str(e.path)
+        raise UrdfError(f"{source}:{_line(tree, where)}: {where}: {e.e}") from e
     except (AssertionError, ValueError, TypeError, KeyError) as e:
         raise UrdfError(f"{source}: not a URDF robot: {e}") from e
     return _chain(robot, _Locator(tree, source))
