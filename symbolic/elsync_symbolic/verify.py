@@ -12,9 +12,10 @@ import argparse
 import json
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
-from . import bindings_check, checks, delta_sup, repair_checks
+from . import arm_checks, bindings_check, checks, delta_sup, repair_checks
 from .verdict import Verdict, judge
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
@@ -31,17 +32,24 @@ FLOAT_ATOL = 1e-12
 
 
 def run_all() -> list[Verdict]:
-    """Every check, in the paper's order, then the generated Rust through the bindings."""
-    identities = {c.label: c for c in [*checks.identities(), *repair_checks.identities()]}
+    """Every check, in the paper's order, then the closing remark on arms from URDF, then
+    the generated Rust through the bindings."""
+    identities = {
+        c.label: c
+        for c in [*checks.identities(), *repair_checks.identities(), *arm_checks.identities()]
+    }
     identities["equ-002.corrected"] = delta_sup.equ_002_corrected()
     order = [
         "model-M", "model-C", "model-G", "skew", "remark-inf-M11", "equ03", "equ10", "equ11",
         "equbb-01", "equaa-100", "equ14-A", "errata-A", "equ14-D", "equ14-f",
         "equ-002", "equ-002.reciprocal", "equ-002.corrected", "equ3-14",
         "errata-15.x1-frozen", "errata-15.x1-path", "errata-15.x1-potential", "errata-15.x2",
-        "ob-05", "ob-05-hurwitz", "ob-12", "eq_r2_02", *repair_checks.ORDER,
+        "ob-05", "ob-05-hurwitz", "ob-12", "eq_r2_02", *repair_checks.ORDER, *arm_checks.ORDER,
     ]  # fmt: skip
     bounds = {"equ-002": delta_sup.equ_002, "equ-002.reciprocal": delta_sup.equ_002_reciprocal}
+    bounds |= {
+        f"arm-{name}": partial(arm_checks.example_arm, name) for name in arm_checks.ARM_NAMES
+    }
     missing = set(identities) - set(order)
     if missing:
         raise RuntimeError(f"checks without a place in the report order: {sorted(missing)}")
