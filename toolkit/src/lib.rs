@@ -55,3 +55,4 @@ pub mod report;
 pub mod sim;
 #[cfg(feature = "sweep")]
 pub mod sweep;
+pub mod urdf;

@@ -48,6 +48,7 @@ pub mod measurement;
 pub mod network;
 pub mod observer;
 pub mod plant;
+pub mod robot_source;
 pub mod run;
 pub mod sampled;
 pub mod scenario;

@@ -559,13 +559,23 @@ impl Scenario {
     /// Parses the scenario text of `file`, strictly: besides serde's checks (unknown keys,
     /// types, nulls where a number is due), an array where an object is due and a key that
     /// the scenario does not keep (such as an `epsilon` of `{"kind": "sign"}`) are refused.
+    /// A robot given as `{"urdf": PATH}` is read from that file (relative to `file`'s folder;
+    /// [`crate::sim::robot_source`]).
     ///
     /// # Errors
     /// [`ScenarioError::Input`] with line and column, or [`ScenarioError::Invalid`] naming
     /// the field.
     pub fn parse(text: &str, file: &std::path::Path) -> Result<Self, ScenarioError> {
-        let scenario: Scenario = crate::input::parse_json(text, file)?;
-        let given: serde_json::Value = crate::input::parse_json(text, file)?;
+        let mut given: serde_json::Value = crate::input::parse_json(text, file)?;
+        let from_urdf = crate::sim::robot_source::resolve(&mut given, file)
+            .map_err(|e| invalid(e.field, e.problem))?;
+        let scenario: Scenario = if from_urdf {
+            // a robot was replaced: the text's positions no longer apply, name the field
+            serde_json::from_value(given.clone())
+                .map_err(|e| invalid("(scenario)", e.to_string()))?
+        } else {
+            crate::input::parse_json(text, file)?
+        };
         let mut kept = serde_json::to_value(&scenario)
             .map_err(|e| invalid("(scenario)", format!("cannot be serialised: {e}")))?;
         // The paper's design is not written back; compare against it all the same, so that
