@@ -388,7 +388,37 @@ def _paper_form(arm: _Arm) -> dict:
         mine - paper,
     )
     v = judge(ident, POINTS)
-    return {"O": [float(x) for x in O], "holds": holds(v), "verdict": v.as_json()}
+    form = {"O": [float(x) for x in O], "holds": holds(v), "verdict": v.as_json()}
+    if holds(v):
+        form["physical"] = paper_physical(arm.chain)
+    return form
+
+
+def paper_physical(chain: Chain) -> dict:
+    """The paper's m1, m2, l1, lc1, lc2, J1, J2 of a two-joint chain of its form, read off
+    the joints and bodies at q = 0: l1 the distance between the axes, lc_i the centres of
+    mass along the arm, J_i = a·I_i·a (what the toolkit's Rust reader computes; their O is
+    checked against the fitted one by tests/test_urdf_cross.py)."""
+    frame1 = chain.joints[0].origin
+    frame2 = frame1 @ chain.joints[1].origin
+    axis = frame1[:3, :3] @ chain.joints[0].axis
+
+    def along(v):
+        return v - (v @ axis) * axis
+
+    link1 = along(frame2[:3, 3] - frame1[:3, 3])
+    l1 = float(np.linalg.norm(link1))
+    frames = (frame1, frame2)
+    lc = [
+        float(along(f[:3, :3] @ b.com) @ link1 / l1)
+        for f, b in zip(frames, chain.bodies, strict=True)
+    ]
+    J = [
+        float(j.axis @ b.inertia @ j.axis) for j, b in zip(chain.joints, chain.bodies, strict=True)
+    ]
+    masses = [b.mass for b in chain.bodies]
+    names = ("m1", "m2", "l1", "lc1", "lc2", "j1", "j2")
+    return dict(zip(names, (*masses, l1, *lc, *J), strict=True))
 
 
 def _text(c: Classification) -> str:

@@ -5,7 +5,7 @@ Parsing is ROS's own parser, `urdf_parser_py` (PyPI `urdfdom-py`, offline, on lx
 module turns its objects into a `Chain` and refuses what the classifier cannot treat, naming
 the element and its line: a file that does not parse, a joint type other than revolute,
 continuous, prismatic or fixed, a link with two child joints (not a serial chain), a moving
-link without `<inertial>`.
+joint's child link without `<inertial>` (links fixed to it may have none: massless frames).
 
 Conventions (URDF's): a joint's `<origin>` places its frame in the parent link's frame
 (x y z, then roll-pitch-yaw, R = Rz(yaw) Ry(pitch) Rx(roll)); the joint's motion is a
@@ -218,8 +218,10 @@ def _range(joint, kind: str) -> tuple[float, float]:
 def _merged(parts, where: _Locator) -> Body:
     """One body from links rigidly attached to a joint's child (parallel-axis theorem)."""
     masses, coms, inertias = [], [], []
-    for pose, link in parts:
+    for k, (pose, link) in enumerate(parts):
         inertial = link.inertial
+        if inertial is None and k > 0:
+            continue  # a frame fixed to the body (a tool, a sensor) may be massless
         if inertial is None:
             raise UrdfError(f"{where('link', link.name)}: moving link without <inertial>")
         if inertial.inertia is None:

@@ -97,8 +97,8 @@ struct Element<'a> {
 /// # Errors
 /// [`UrdfError`] naming the file, line, column and element: not XML, not a `<robot>`, a
 /// joint type other than revolute, continuous, prismatic or fixed, a link parent of two
-/// joints or two roots (not a serial chain), a moving link without `<inertial>`, a
-/// malformed number.
+/// joints or two roots (not a serial chain), a moving joint's child link without
+/// `<inertial>` (links fixed to it may have none), a malformed number.
 pub fn parse(text: &str, file: &str) -> Result<Chain, UrdfError> {
     let doc = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
@@ -286,9 +286,12 @@ impl Context<'_> {
     /// One body from the links rigidly attached to a joint's child (parallel-axis theorem).
     fn merged(&self, parts: &[(Pose, &Element)]) -> Result<Body, UrdfError> {
         let mut masses = Vec::new();
-        for (pose, link) in parts {
+        for (k, (pose, link)) in parts.iter().enumerate() {
             let what = format!("link '{}'", link.name);
             let Some(inertial) = link.node.children().find(|n| n.has_tag_name("inertial")) else {
+                if k > 0 {
+                    continue; // a frame fixed to the body (a tool, a sensor) may be massless
+                }
                 return Err(self.error(link.node, &what, "moving link without <inertial>"));
             };
             let mass_node = inertial.children().find(|n| n.has_tag_name("mass"));
