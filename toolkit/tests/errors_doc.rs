@@ -43,7 +43,11 @@ fn rows() -> Vec<Row> {
 
 fn run(row: &Row, dir: &Path) -> (i32, String) {
     let file = dir.join("scenario.json");
-    let text = row.scenario.replace("<BOM>", "\u{feff}");
+    let arms = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/arms");
+    let text = row
+        .scenario
+        .replace("<BOM>", "\u{feff}")
+        .replace("<ARMS>", &arms.display().to_string());
     std::fs::write(&file, text).unwrap();
     let (args, full) = match row.args.strip_suffix(" > /dev/full") {
         Some(a) => (a, true),

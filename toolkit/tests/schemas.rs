@@ -40,6 +40,18 @@ fn the_example_scenario_and_the_default_validate() {
         &json(&Scenario::default()),
         "default",
     );
+    assert_valid(
+        "schemas/scenario.schema.json",
+        &read("examples/urdf_scenario.json"),
+        "URDF robot",
+    );
+}
+
+#[test]
+fn a_urdf_robot_with_physical_keys_fails_the_schema() {
+    let root = read("schemas/scenario.schema.json");
+    let mixed = serde_json::json!({"robot": {"urdf": "arms/planar_2r.urdf", "m1": 1.0}});
+    assert!(!check(&root, &root, &mixed, "").is_empty());
 }
 
 #[test]

@@ -32,7 +32,7 @@ pub fn paper_params(chain: &Chain, g: f64, file: &str) -> Result<RobotParams, Ur
             chain.joints[0].at,
             "(robot)".into(),
             format!(
-                "the paper's arm has two revolute joints, this one {} moving joints {names:?}",
+                "the paper's arm has two revolute joints, this one has {} moving joints {names:?}",
                 names.len()
             ),
         ));
