@@ -13,6 +13,7 @@ transformation matrix in a particular upper triangular form") as verdicts.
   the structure where the method applies, W ≡ 0 (which fails) where it does not.
 """
 
+import functools
 from pathlib import Path
 
 import casadi as ca
@@ -186,9 +187,34 @@ def _entries(coeff: ca.SX, q: ca.SX) -> list[ca.SX]:
     ]
 
 
+@functools.cache
+def classified(name: str) -> classify.Classification:
+    """The classification of examples/arms/NAME.urdf (once per process)."""
+    return classify.classify(ARMS / f"{name}.urdf")
+
+
+def table() -> list[dict]:
+    """One row per example arm for the report (symbolic/arms.json, written by `verify`)."""
+    rows = []
+    for name in ARM_NAMES:
+        c = classified(name)
+        rows.append(
+            {
+                "arm": name,
+                "file": f"examples/arms/{name}.urdf",
+                "joints": [f"{j} ({k})" for j, k in zip(c.joints, c.kinds, strict=True)],
+                "applies": c.applies,
+                "summary": c.summary,
+                "T": c.T_text,
+                "verdict": f"arm-{name}",
+            }
+        )
+    return rows
+
+
 def example_arm(name: str) -> Verdict:
     """arm-NAME: the verdict that decides the example arm (module doc)."""
-    result = classify.classify(ARMS / f"{name}.urdf")
+    result = classified(name)
     deciding = next(
         v for v in result.verdicts if v.label == ("structure" if result.applies else "W")
     )

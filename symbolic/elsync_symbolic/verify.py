@@ -1,6 +1,7 @@
 """`python -m elsync_symbolic verify [--check | --print]`: a verdict for every claim.
 
-- `verify` runs every check and writes symbolic/verdicts.json and symbolic/verdicts.md;
+- `verify` runs every check and writes symbolic/verdicts.json and symbolic/verdicts.md, and
+  symbolic/arms.json, the example arms' classification for the report (`arm_checks.table`);
 - `verify --check` re-runs them and exits 1 naming each label whose fresh verdict differs from
   the committed JSON (strings compared exactly where deterministic, floats within
   `FLOAT_RTOL`/`FLOAT_ATOL`);
@@ -21,6 +22,7 @@ from .verdict import Verdict, judge
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
 JSON_PATH = PACKAGE_ROOT / "verdicts.json"
 MD_PATH = PACKAGE_ROOT / "verdicts.md"
+ARMS_PATH = PACKAGE_ROOT / "arms.json"
 
 #: Float comparison in `--check`: the sample points are bit-identical across machines (seeded
 #: PCG64), but libm may differ in the last bits and a golden-section argmax is located only
@@ -142,6 +144,7 @@ def _parser() -> argparse.ArgumentParser:
     mode.add_argument("--print", action="store_true", help="print the Markdown table only")
     p.add_argument("--json", type=Path, default=JSON_PATH, help="verdicts JSON path")
     p.add_argument("--md", type=Path, default=MD_PATH, help="verdicts Markdown path")
+    p.add_argument("--arms", type=Path, default=ARMS_PATH, help="example arms JSON path")
     return p
 
 
@@ -153,6 +156,18 @@ def _load(path: Path) -> list[dict]:
     if not isinstance(data, list):
         raise ValueError(f"{path}: expected a JSON list of verdict objects")
     return data
+
+
+def arms_table() -> list[dict]:
+    """The example arms' rows (`arm_checks.table`; classified once, shared with run_all)."""
+    return arm_checks.table()
+
+
+def _read_or_empty(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError:
+        return ""
 
 
 def main(argv: list[str]) -> int:
@@ -175,8 +190,11 @@ def main(argv: list[str]) -> int:
     if args.print:
         sys.stdout.write(markdown(verdicts))
         return 0
+    arms = json.dumps(arms_table(), ensure_ascii=False, indent=2) + "\n"
     if args.check:
         problems = differences([v.as_json() for v in verdicts], committed)
+        if _read_or_empty(args.arms) != arms:
+            problems.append(f"{args.arms}: differs from a fresh classification of the arms")
         for p in problems:
             print(f"verify --check: {p}", file=sys.stderr)
         if not problems:
@@ -184,5 +202,6 @@ def main(argv: list[str]) -> int:
         return 1 if problems else 0
     args.json.write_text(to_json(verdicts), encoding="utf-8")
     args.md.write_text(markdown(verdicts), encoding="utf-8")
-    print(f"wrote {args.json} and {args.md}: {len(verdicts)} verdicts in {elapsed:.1f} s")
+    args.arms.write_text(arms, encoding="utf-8")
+    print(f"wrote {args.json}, {args.md}, {args.arms}: {len(verdicts)} verdicts in {elapsed:.1f} s")
     return 0

@@ -124,29 +124,45 @@ def _fast_run():
 
 def test_check_detects_a_tampered_file(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(verify, "run_all", _fast_run)
+    monkeypatch.setattr(verify, "arms_table", lambda: [])
     path, md = tmp_path / "v.json", tmp_path / "v.md"
-    assert verify.main(["--json", str(path), "--md", str(md)]) == 0
-    assert verify.main(["--check", "--json", str(path)]) == 0
+    assert (
+        verify.main(["--json", str(path), "--md", str(md), "--arms", str(tmp_path / "a.json")]) == 0
+    )
+    assert verify.main(["--check", "--json", str(path), "--arms", str(tmp_path / "a.json")]) == 0
 
     data = json.loads(path.read_text())
     data[1]["verdict"] = "fails"
     path.write_text(json.dumps(data))
-    assert verify.main(["--check", "--json", str(path)]) == 1
+    assert verify.main(["--check", "--json", str(path), "--arms", str(tmp_path / "a.json")]) == 1
     assert "model-G: verdict differs" in capsys.readouterr().err
 
 
 def test_check_float_tolerance(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(verify, "run_all", _fast_run)
+    monkeypatch.setattr(verify, "arms_table", lambda: [])
     path = tmp_path / "v.json"
-    assert verify.main(["--json", str(path), "--md", str(tmp_path / "v.md")]) == 0
+    assert (
+        verify.main(
+            [
+                "--json",
+                str(path),
+                "--md",
+                str(tmp_path / "v.md"),
+                "--arms",
+                str(tmp_path / "a.json"),
+            ]
+        )
+        == 0
+    )
     data = json.loads(path.read_text())
     value = data[0]["counterexample"]["lhs_minus_rhs"][0]
     data[0]["counterexample"]["lhs_minus_rhs"][0] = value * (1 + 1e-9)  # last-bits noise
     path.write_text(json.dumps(data))
-    assert verify.main(["--check", "--json", str(path)]) == 0
+    assert verify.main(["--check", "--json", str(path), "--arms", str(tmp_path / "a.json")]) == 0
     data[0]["counterexample"]["lhs_minus_rhs"][0] = value * 1.01  # a real change
     path.write_text(json.dumps(data))
-    assert verify.main(["--check", "--json", str(path)]) == 1
+    assert verify.main(["--check", "--json", str(path), "--arms", str(tmp_path / "a.json")]) == 1
     assert "errata-15.x1-potential: counterexample differs" in capsys.readouterr().err
 
 
@@ -154,17 +170,30 @@ def test_check_accepts_another_form_of_a_failing_residual_but_not_another_size(
     tmp_path, monkeypatch, capsys
 ):
     monkeypatch.setattr(verify, "run_all", _fast_run)
+    monkeypatch.setattr(verify, "arms_table", lambda: [])
     path = tmp_path / "v.json"
-    assert verify.main(["--json", str(path), "--md", str(tmp_path / "v.md")]) == 0
+    assert (
+        verify.main(
+            [
+                "--json",
+                str(path),
+                "--md",
+                str(tmp_path / "v.md"),
+                "--arms",
+                str(tmp_path / "a.json"),
+            ]
+        )
+        == 0
+    )
     data = json.loads(path.read_text())
     assert data[0]["verdict"] == "fails"
     residual = data[0]["residual"]
     residual["expression"] = "another form of the same residual (a sympy timeout)"
     path.write_text(json.dumps(data))
-    assert verify.main(["--check", "--json", str(path)]) == 0
+    assert verify.main(["--check", "--json", str(path), "--arms", str(tmp_path / "a.json")]) == 0
     residual["max_relative"] *= 1.01
     path.write_text(json.dumps(data))
-    assert verify.main(["--check", "--json", str(path)]) == 1
+    assert verify.main(["--check", "--json", str(path), "--arms", str(tmp_path / "a.json")]) == 1
     assert "errata-15.x1-potential: residual differs" in capsys.readouterr().err
 
 
@@ -215,8 +244,21 @@ def test_non_finite_numbers_stay_valid_json():
 
 def test_print_writes_nothing(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(verify, "run_all", _fast_run)
+    monkeypatch.setattr(verify, "arms_table", lambda: [])
     path = tmp_path / "v.json"
     assert verify.main(["--print", "--json", str(path), "--md", str(tmp_path / "v.md")]) == 0
     assert not path.exists() and not (tmp_path / "v.md").exists()
     out = capsys.readouterr().out
     assert "| errata-15.x1-potential | **fails** |" in out and "| model-G | **exact** |" in out
+
+
+def test_check_detects_a_tampered_arms_table(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(verify, "run_all", _fast_run)
+    monkeypatch.setattr(verify, "arms_table", lambda: [{"arm": "planar_2r", "applies": True}])
+    path, arms = tmp_path / "v.json", tmp_path / "a.json"
+    argv = ["--json", str(path), "--arms", str(arms)]
+    assert verify.main([*argv, "--md", str(tmp_path / "v.md")]) == 0
+    assert verify.main(["--check", *argv]) == 0
+    arms.write_text(arms.read_text().replace("true", "false"))
+    assert verify.main(["--check", *argv]) == 1
+    assert "differs from a fresh classification of the arms" in capsys.readouterr().err
