@@ -5,7 +5,7 @@
 use elsync::report::{self, Report, SweepConfig};
 use elsync::sim::scenario::Scenario;
 
-const FIGURES: [&str; 19] = [
+const FIGURES: [&str; 25] = [
     "fig-graph",
     "fig-bound-kappa",
     "fig-varpi",
@@ -25,6 +25,12 @@ const FIGURES: [&str; 19] = [
     "fig-designs-xhat",
     "fig-designs-zhat",
     "fig-designs-torque",
+    "fig-arms-position",
+    "fig-arms-x",
+    "fig-arms-z",
+    "fig-arms-xhat",
+    "fig-arms-zhat",
+    "fig-arms-torque",
 ];
 
 fn short() -> Scenario {

@@ -37,6 +37,26 @@ pub struct RobotParams {
     pub g: f64,
 }
 
+impl RobotParams {
+    /// The arm with m1, m2, l1, l2, lc1, lc2, J1, J2 multiplied by `factors` in that order
+    /// (g kept): a payload, a tolerance, another model of arm.
+    #[must_use]
+    pub fn scaled(&self, factors: &[f64; 8]) -> Self {
+        let [m1, m2, l1, l2, lc1, lc2, j1, j2] = *factors;
+        Self {
+            m1: self.m1 * m1,
+            m2: self.m2 * m2,
+            l1: self.l1 * l1,
+            l2: self.l2 * l2,
+            lc1: self.lc1 * lc1,
+            lc2: self.lc2 * lc2,
+            j1: self.j1 * j1,
+            j2: self.j2 * j2,
+            g: self.g,
+        }
+    }
+}
+
 /// Validated model parameters: $O$ and gravity, with $M(q)$ positive definite for every
 /// $q_2$. Obtain them from [`RobotParams::model`] or [`ModelParams::from_o`]
 /// (`non_exhaustive`: other crates cannot build one unvalidated).

@@ -1,11 +1,14 @@
-//! The two designs side by side (issue 16): the report's scenario with gains that satisfy
-//! Theorem 1 ([`comparison_kc2`]), simulated for `SweepConfig::comparison_horizon` s (default
-//! [`super::sweep::COMPARISON_HORIZON`]) with the paper's design and
-//! with the repaired one (`docs/repaired_design.md`: γ `"auto"` of rp-09, saturation 0.5 rad
-//! of rp-12), both by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors judged are ~1e-2, four
-//! orders above the integration error). Figures of the position, x, z and observer errors
-//! and of the torques for both designs; per follower tail errors, fitted decay rates and peak
-//! torques; and the outer loop's predicted rate γ·min Re λ(L+B) (rp-07).
+//! The designs side by side: the report's scenario with gains that satisfy Theorem 1
+//! ([`comparison_kc2`]), simulated for `SweepConfig::comparison_horizon` s (default
+//! [`super::sweep::COMPARISON_HORIZON`]) by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors
+//! judged are ~1e-2, four orders above the integration error), twice: [`run`] on the
+//! scenario's arms with the paper's design and the repaired one (`docs/repaired_design.md`:
+//! γ `"auto"` of rp-09, saturation 0.5 rad of rp-12), and [`run_differing_arms`] on arms that
+//! differ (each follower's within ±25 % of the scenario's per parameter) with the paper's, the
+//! repaired and the heterogeneous design (`docs/heterogeneous_design.md`). Figures of the
+//! position, x, z and observer errors and of the torques of the last two designs of each;
+//! per follower tail errors, fitted decay rates and peak torques; and the outer loop's
+//! predicted rate γ·min Re λ(L+B) (rp-07).
 
 use std::fmt::Write as _;
 
@@ -17,7 +20,7 @@ use super::region::Region;
 use super::series::{self, thinned, time_figure};
 use super::sweep::REPAIRED;
 use crate::integrate::Tolerances;
-use crate::sim::correction::Design;
+use crate::sim::correction::{Auto, Design, GammaSpec};
 use crate::sim::run::{self, Run};
 use crate::sim::scenario::{Integrator, Mode, OutputSpec, Prepared};
 use crate::sim::series::{FollowerSeries, TimeSeries};
@@ -56,10 +59,36 @@ pub struct FollowerRow {
     pub peak_torque: f64,
 }
 
-/// The comparison's numbers (`designs.json`).
+/// The heterogeneous design of the comparison on differing arms: γ and μ `"auto"` (rp-09,
+/// hd-08), saturation 0.5 rad (rp-12), no integral term.
+pub const HETEROGENEOUS: Design = Design::Heterogeneous {
+    gamma: GammaSpec::Auto(Auto::Auto),
+    mu: GammaSpec::Auto(Auto::Auto),
+    beta: None,
+    saturation: Some(0.5),
+};
+
+/// The spread of the differing arms: each physical parameter of each follower within ±25 %
+/// of the scenario's arm.
+pub const ARM_SPREAD: f64 = 0.25;
+/// The ChaCha8 seed of the differing arms' factors.
+pub const ARM_SEED: u64 = 7;
+
+/// One design's rows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DesignRows {
+    /// The design's name (`paper`, `repaired`, `heterogeneous`).
+    pub design: &'static str,
+    /// Per follower.
+    pub followers: Vec<FollowerRow>,
+}
+
+/// The comparison's numbers (`designs.json`, `designs_differing_arms.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComparisonData {
-    /// k_c2 of both runs.
+    /// The followers' arms: `"the scenario's"` or the differing arms' spread and seed.
+    pub arms: String,
+    /// k_c2 of every run.
     pub kc2: f64,
     /// Horizon (s).
     pub horizon: f64,
@@ -69,29 +98,74 @@ pub struct ComparisonData {
     pub min_re_lambda: f64,
     /// γ · min Re λ(L+B) (1/s), the rate (rp-07) predicts for the position error.
     pub predicted_rate: f64,
-    /// Per follower, the paper's design.
-    pub paper: Vec<FollowerRow>,
-    /// Per follower, the repaired design.
-    pub repaired: Vec<FollowerRow>,
+    /// Per design, in the order run.
+    pub designs: Vec<DesignRows>,
 }
 
-/// Both runs and their numbers.
+/// The runs and their numbers.
 #[derive(Debug, Clone)]
 pub struct Comparison {
-    /// The paper's design.
-    pub paper: Run,
-    /// The repaired design.
-    pub repaired: Run,
+    /// (design name, its run), in the order run.
+    pub runs: Vec<(&'static str, Run)>,
     /// The numbers.
     pub data: ComparisonData,
 }
 
-/// Runs both designs on the base scenario's graph, robots, leader and initial state, over
-/// `horizon` s.
+/// The paper's and the repaired design on the base scenario's graph, robots, leader and
+/// initial state, over `horizon` s.
 ///
 /// # Errors
 /// [`ReportError`] if a run or the spectrum fails.
 pub fn run(base: &Prepared, region: &Region, horizon: f64) -> Result<Comparison, ReportError> {
+    let designs = [("paper", Design::Paper), ("repaired", REPAIRED)];
+    compare(base, region, horizon, "the scenario's".into(), &designs)
+}
+
+/// The paper's, the repaired and the heterogeneous design on the base scenario with every
+/// follower's arm drawn within ±[`ARM_SPREAD`] of its arm per parameter (ChaCha8 seed
+/// [`ARM_SEED`], followers in graph order), over `horizon` s.
+///
+/// # Errors
+/// [`ReportError`] if the arms, a run or the spectrum fail.
+pub fn run_differing_arms(
+    base: &Prepared,
+    region: &Region,
+    horizon: f64,
+) -> Result<Comparison, ReportError> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(ARM_SEED);
+    let arm = base.scenario().robot;
+    let robots = base
+        .checked()
+        .ids
+        .iter()
+        .map(|id| {
+            let factors =
+                std::array::from_fn(|_| rng.random_range(1.0 - ARM_SPREAD..1.0 + ARM_SPREAD));
+            (id.clone(), arm.scaled(&factors))
+        })
+        .collect();
+    let differing = base.vary(|s| s.robots = robots)?;
+    let designs = [
+        ("paper", Design::Paper),
+        ("repaired", REPAIRED),
+        ("heterogeneous", HETEROGENEOUS),
+    ];
+    let arms = format!(
+        "each follower's within ±{} % of the scenario's per parameter (ChaCha8 seed {ARM_SEED})",
+        ARM_SPREAD * 100.0
+    );
+    compare(&differing, region, horizon, arms, &designs)
+}
+
+/// Each of `designs` on `base` with the comparison's k_c2, horizon, integrator and output.
+fn compare(
+    base: &Prepared,
+    region: &Region,
+    horizon: f64,
+    arms: String,
+    designs: &[(&'static str, Design)],
+) -> Result<Comparison, ReportError> {
     let kc2 = comparison_kc2(base, region);
     let with = |design: Design| {
         base.vary(|s| {
@@ -111,32 +185,41 @@ pub fn run(base: &Prepared, region: &Region, horizon: f64) -> Result<Comparison,
             };
         })
     };
-    let (paper, repaired) = (with(Design::Paper)?, with(REPAIRED)?);
-    let gamma = repaired
-        .correction()
+    let prepared = designs
+        .iter()
+        .map(|&(name, design)| Ok((name, with(design)?)))
+        .collect::<Result<Vec<_>, ReportError>>()?;
+    let gamma = prepared
+        .iter()
+        .find_map(|(_, p)| p.correction())
         .ok_or(ReportError::Figure {
             figure: "fig-designs",
-            detail: "the repaired design resolved to no correction".into(),
+            detail: "no design resolved to a correction".into(),
         })?
         .gamma;
     let matrices = elsync_gains::matrices::GraphMatrices::new(&base.checked().graph);
     let spectrum = elsync_gains::repair::outer_spectrum(&matrices)?;
-    let (paper, repaired) = rayon::join(|| run::run(&paper), || run::run(&repaired));
-    let (paper, repaired) = (paper?, repaired?);
+    use rayon::prelude::*;
+    let runs = prepared
+        .par_iter()
+        .map(|(name, p)| Ok((*name, run::run(p)?)))
+        .collect::<Result<Vec<_>, ReportError>>()?;
     let data = ComparisonData {
+        arms,
         kc2,
         horizon,
         gamma,
         min_re_lambda: spectrum.min_re,
         predicted_rate: gamma * spectrum.min_re,
-        paper: rows(&paper),
-        repaired: rows(&repaired),
+        designs: runs
+            .iter()
+            .map(|(design, r)| DesignRows {
+                design,
+                followers: rows(r),
+            })
+            .collect(),
     };
-    Ok(Comparison {
-        paper,
-        repaired,
-        data,
-    })
+    Ok(Comparison { runs, data })
 }
 
 fn rows(r: &Run) -> Vec<FollowerRow> {
@@ -160,9 +243,10 @@ fn torque_norm(f: &FollowerSeries) -> Vec<f64> {
     f.tau.values.iter().map(|t| t[0].hypot(t[1])).collect()
 }
 
-/// One plotted quantity: (id, title, y label, column, caption).
+/// One plotted quantity: (ids in the comparison on the scenario's arms and on differing arms,
+/// title, y label, column, caption).
 type Quantity = (
-    &'static str,
+    [&'static str; 2],
     &'static str,
     &'static str,
     fn(&FollowerSeries) -> Vec<f64>,
@@ -171,62 +255,73 @@ type Quantity = (
 
 const QUANTITIES: [Quantity; 6] = [
     (
-        "fig-designs-position",
-        "Position error, both designs",
+        ["fig-designs-position", "fig-arms-position"],
+        "Position error",
         "‖q_i − q_0‖ (rad)",
         |f| f.errors[0].values.clone(),
-        "‖q_i − q_0‖: the paper's design keeps a constant offset, the repaired design's decays to the tanh layer's floor (~1e-2 rad).",
+        "‖q_i − q_0‖: the paper's design keeps a constant offset, the repaired design's decays to the tanh layer's floor (~1e-2 rad) on identical arms, the heterogeneous design's on arms that differ.",
     ),
     (
-        "fig-designs-x",
-        "x error, both designs",
+        ["fig-designs-x", "fig-arms-x"],
+        "x error",
         "x error (model units)",
         |f| f.errors[2].values.clone(),
-        "‖x_i − x_0‖ for the paper's design; ‖x'_i − x_0‖, x' = x − w (rp-01), for the repaired design (its true x_i ends at x_0 + w_i: w absorbs the path integral's offset).",
+        "‖x_i − x_0‖ for the paper's design; ‖x'_i − x_0‖, x' = x − w (rp-01), for the repaired and heterogeneous designs (their true x_i ends at x_0 + w_i: w absorbs the path integral's offset and, for arms that differ, the arms' mismatch).",
     ),
     (
-        "fig-designs-z",
-        "z error, both designs",
+        ["fig-designs-z", "fig-arms-z"],
+        "z error",
         "‖z_i − z_0‖ (model units)",
         |f| f.errors[3].values.clone(),
-        "‖z_i − z_0‖, z = T(q)q̇, from the true states.",
+        "‖z_i − z_0‖, z = T(q)q̇, from the true states (for arms that differ z_i ≠ z_0 at q_i = q_0: each arm has its own T).",
     ),
     (
-        "fig-designs-xhat",
-        "Observer error in x, both designs",
+        ["fig-designs-xhat", "fig-arms-xhat"],
+        "Observer error in x",
         "‖x̂_i − x_i‖ (model units)",
         |f| f.errors[4].values.clone(),
-        "‖x̂_i − x_i‖: the observer is the paper's in both designs (rp-04), fed the uncorrected x.",
+        "‖x̂_i − x_i‖: the observer is the paper's in every design (rp-04), fed the uncorrected x.",
     ),
     (
-        "fig-designs-zhat",
-        "Observer error in z, both designs",
+        ["fig-designs-zhat", "fig-arms-zhat"],
+        "Observer error in z",
         "‖ẑ_i − z_i‖ (model units)",
         |f| f.errors[5].values.clone(),
-        "‖ẑ_i − z_i‖: its error dynamics are the paper's (ob-05)/(ob-12) in both designs (claim rp-04).",
+        "‖ẑ_i − z_i‖: its error dynamics are the paper's (ob-05)/(ob-12) in every design (claim rp-04).",
     ),
     (
-        "fig-designs-torque",
-        "Torque norms, both designs",
+        ["fig-designs-torque", "fig-arms-torque"],
+        "Torque norms",
         "‖τ_i‖ (N·m)",
         torque_norm,
         "‖τ_i‖ = ‖u_i + G_i(q_i)‖; the peaks are at t ≈ 0.",
     ),
 ];
 
-/// The comparison's figures (data: `designs.csv`, `csv`).
+/// The comparison's figures of its last two designs (the earlier dashed, the later solid; the
+/// table has every design), with the ids of the comparison on the scenario's arms (`which` =
+/// 0) or on differing arms (1) (data: `data_file`, `csv`).
 ///
 /// # Errors
 /// [`ReportError::Figure`].
-pub fn figures(c: &Comparison, csv: &str) -> Result<Vec<Figure>, ReportError> {
+pub fn figures(
+    c: &Comparison,
+    which: usize,
+    (data_file, csv): (&str, &str),
+) -> Result<Vec<Figure>, ReportError> {
+    let plotted = &c.runs[c.runs.len().saturating_sub(2)..];
+    let names: Vec<&str> = plotted.iter().map(|(name, _)| *name).collect();
     QUANTITIES
         .iter()
-        .map(|&(id, title, y_label, column, caption)| {
+        .map(|&(ids, title, y_label, column, caption)| {
             let mut curves = Vec::new();
-            for (ts, name, stroke) in [
-                (&c.paper.series, "paper", Stroke::Dashed),
-                (&c.repaired.series, "repaired", Stroke::Solid),
-            ] {
+            for (k, (name, r)) in plotted.iter().enumerate() {
+                let stroke = if k + 1 == plotted.len() {
+                    Stroke::Solid
+                } else {
+                    Stroke::Dashed
+                };
+                let ts = &r.series;
                 for (i, f) in ts.followers.iter().enumerate() {
                     curves.push(Series {
                         label: format!("follower {}, {name}", f.id),
@@ -237,28 +332,31 @@ pub fn figures(c: &Comparison, csv: &str) -> Result<Vec<Figure>, ReportError> {
                 }
             }
             let text = series::Text {
-                id,
-                title,
+                id: ids[which],
+                title: format!("{title}, {} designs", names.join(" and ")),
                 y_label,
                 caption: format!(
-                    "{caption} Paper's design dashed, repaired solid; k_c2 = {}, {} s.",
+                    "{caption} {} dashed, {} solid; arms: {}; k_c2 = {}, {} s.",
+                    names[0],
+                    names[names.len() - 1],
+                    c.data.arms,
                     super::figures::num(c.data.kc2),
                     super::figures::num(c.data.horizon)
                 ),
             };
-            time_figure(&text, true, curves, c.data.horizon, ("designs.csv", csv))
+            time_figure(&text, true, curves, c.data.horizon, (data_file, csv))
         })
         .collect()
 }
 
-/// The plotted quantities of both runs as one long-form CSV: `design,t_s,follower` and the
+/// The plotted quantities of every run as one long-form CSV: `design,t_s,follower` and the
 /// columns of `QUANTITIES` (units in the header).
 #[must_use]
 pub fn csv(c: &Comparison) -> String {
     let mut out =
         String::from("design,t_s,follower,err_q_rad,err_x,err_z,err_xhat,err_zhat,tau_norm_N_m\n");
-    for (name, ts) in [("paper", &c.paper.series), ("repaired", &c.repaired.series)] {
-        write_rows(&mut out, name, ts);
+    for (name, r) in &c.runs {
+        write_rows(&mut out, name, &r.series);
     }
     out
 }

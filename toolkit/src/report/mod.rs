@@ -140,6 +140,7 @@ pub fn generate(
         region,
     } = basis(scenario)?;
     let comparison = designs::run(&prepared, &region, sweep.comparison_horizon)?;
+    let differing_arms = designs::run_differing_arms(&prepared, &region, sweep.comparison_horizon)?;
     let repaired_sweep = sweep::run(scenario, sweep, &region, sweep::REPAIRED, &on_run)?;
     let sweep = sweep::run(scenario, sweep, &region, Design::Paper, &on_run)?;
     let inputs = html::Inputs {
@@ -150,6 +151,7 @@ pub fn generate(
         sweep,
         repaired_sweep,
         comparison,
+        differing_arms,
     };
     Ok(Report {
         files: html::page(&inputs, &region)?,

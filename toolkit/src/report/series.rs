@@ -112,7 +112,7 @@ fn figure(ts: &TimeSeries, spec: &Spec, csv: &str) -> Result<Figure, ReportError
     }
     let text = Text {
         id: spec.id,
-        title: spec.title,
+        title: spec.title.into(),
         y_label: spec.y_label,
         caption: spec.caption.into(),
     };
@@ -125,7 +125,7 @@ pub(super) struct Text {
     /// Element id.
     pub id: &'static str,
     /// Title.
-    pub title: &'static str,
+    pub title: String,
     /// Vertical axis label.
     pub y_label: &'static str,
     /// Caption.
@@ -152,7 +152,7 @@ pub(super) fn time_figure(
         Axis::linear(text.y_label, (lo - pad, hi + pad))
     };
     let chart = LineChart {
-        title: text.title.into(),
+        title: text.title.clone(),
         x: Axis::linear("time t (s)", (0.0, t_end)),
         y,
         bands: vec![],

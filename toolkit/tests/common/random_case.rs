@@ -26,13 +26,9 @@ pub fn dopri5() -> Mode {
 /// The paper's arm with each of m1, m2, l1, l2, lc1, lc2, J1, J2 multiplied by a factor drawn
 /// from U[1 − spread, 1 + spread] (g kept).
 pub fn varied_arm(rng: &mut impl Rng, base: &RobotParams, spread: f64) -> RobotParams {
-    let mut r = *base;
-    for v in [
-        &mut r.m1, &mut r.m2, &mut r.l1, &mut r.l2, &mut r.lc1, &mut r.lc2, &mut r.j1, &mut r.j2,
-    ] {
-        *v *= rng.random_range(1.0 - spread..1.0 + spread);
-    }
-    r
+    base.scaled(&std::array::from_fn(|_| {
+        rng.random_range(1.0 - spread..1.0 + spread)
+    }))
 }
 
 /// A seeded random case: `n` followers (3–10), a random spanning tree from the leader plus
