@@ -2,9 +2,9 @@
 //! the errata's eq. (15) and the model terms at the measured q), [`Law::correction_rate`]
 //! (ẇ_i from received angles), [`Law::message`] (what it sends), [`Law::output`] (u_i and τ_i
 //! from the received messages) and [`Law::advance`] (the observer and w over one period).
-//! [`crate::step`] runs them in this order for one follower; the simulator runs each phase
-//! for every follower before the next, which is the same computation when every message of
-//! a sample is received before the law runs.
+//! The crate's `step` runs them in this order for one follower; the simulator runs each
+//! phase for every follower before the next, which is the same computation when every
+//! message of a sample is received before the law runs.
 
 use crate::design::Design;
 use crate::generated;

@@ -43,8 +43,10 @@
 //! - [`input`]: reading JSON input with file, line and column in errors.
 //! - [`output`]: writing an output directory's files all together or not at all.
 //! - [`error`]: [`error::ErrorKind`], what kind of failure a library error is.
+//! - [`export`]: one follower's controller as a crate of its own (`elsync export`).
 
 pub mod error;
+pub mod export;
 pub mod gains_report;
 pub mod input;
 pub mod integrate;

@@ -24,6 +24,8 @@ enum Command {
     Report(cli::report::Args),
     /// Run a design sweep (schemas/sweep.schema.json) in parallel, resumably with --out.
     Sweep(cli::sweep::Args),
+    /// Write one follower's controller as a crate (Rust and C) that replays the simulator.
+    Export(cli::export::Args),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cli::simulate::run(args),
         Command::Report(args) => cli::report::run(args),
         Command::Sweep(args) => cli::sweep::run(args),
+        Command::Export(args) => cli::export::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

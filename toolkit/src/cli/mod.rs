@@ -1,5 +1,6 @@
 //! Subcommands of `elsync`, one module each, and the error type they share.
 
+pub mod export;
 pub mod gains;
 pub mod report;
 pub mod simulate;
@@ -27,6 +28,9 @@ pub enum CliError {
     /// A sweep's spec, a cell or its output directory is bad, or a sweep failed.
     #[error(transparent)]
     Sweep(#[from] elsync::sweep::SweepError),
+    /// A follower cannot be exported (names the field, the follower or `--out`).
+    #[error(transparent)]
+    Export(#[from] elsync::export::ExportError),
     /// Output could not be written or serialised.
     #[error("internal: cannot write output: {0}")]
     Output(String),
@@ -109,6 +113,7 @@ impl CliError {
             CliError::Simulation(e) => e.kind(),
             CliError::Report(e) => e.kind(),
             CliError::Sweep(e) => e.kind(),
+            CliError::Export(e) => e.kind(),
             CliError::Output(_) => ErrorKind::Internal,
             CliError::OutDir { .. } => ErrorKind::Input,
         }

@@ -13,6 +13,7 @@
 //! samples and written back at each sample's end, so the summary and the time series read
 //! them as in the continuous mode.
 
+use elsync_follower::message::LEADER;
 use elsync_follower::State;
 
 use crate::integrate::rk4::Rk4;
@@ -35,6 +36,25 @@ pub struct SampledLoop<'a> {
     rates: Vec<[f64; 2]>,
     /// The torques held since the last sample.
     held: Vec<[f64; 2]>,
+    /// Every sample's controller inputs and outputs, when recording.
+    log: Option<Vec<SampleRecord>>,
+}
+
+/// What the controllers received and gave at one sample t_k, messages stamped as the follower
+/// crate stamps them (sender index, sample number k, t_k): enough to replay any follower's
+/// `elsync_follower::step` on it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleRecord {
+    /// t_k (s).
+    pub t: f64,
+    /// The leader's message.
+    pub leader: Message,
+    /// Each follower's measured angles (rad).
+    pub measured: Vec<[f64; 2]>,
+    /// Each follower's message.
+    pub messages: Vec<Message>,
+    /// Each follower's torque (N m).
+    pub taus: Vec<[f64; 2]>,
 }
 
 impl<'a> SampledLoop<'a> {
@@ -55,7 +75,21 @@ impl<'a> SampledLoop<'a> {
             sensed: vec![Sensed::default(); n],
             rates: vec![[0.0; 2]; n],
             held: vec![[0.0; 2]; n],
+            log: None,
         }
+    }
+
+    /// The same loop keeping a [`SampleRecord`] of every sample ([`SampledLoop::records`]).
+    #[must_use]
+    pub fn recording(mut self) -> Self {
+        self.log = Some(Vec::new());
+        self
+    }
+
+    /// The samples recorded so far (empty unless [`SampledLoop::recording`]).
+    #[must_use]
+    pub fn records(&self) -> &[SampleRecord] {
+        self.log.as_deref().unwrap_or_default()
     }
 
     /// The controllers' step at the sample time `t`: sense, exchange, compute the torques to
@@ -95,6 +129,18 @@ impl<'a> SampledLoop<'a> {
             &leader,
             |_, out| outs.push(*out),
         );
+        if let Some(log) = &mut self.log {
+            let k = self.states.first().map_or(0, |st| st.samples);
+            log.push(SampleRecord {
+                t,
+                leader: leader.stamped(LEADER, k, t),
+                measured: measured.iter().map(|m| m.q).collect(),
+                messages: (0..n)
+                    .map(|i| self.messages[i].stamped(i as u32, k, t))
+                    .collect(),
+                taus: outs.iter().map(|o| o.tau).collect(),
+            });
+        }
         for (i, (c, out)) in agents.controllers.iter().zip(&outs).enumerate() {
             self.held[i] = out.tau;
             let st = &mut self.states[i];

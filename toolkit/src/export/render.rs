@@ -1,0 +1,366 @@
+//! The files of an exported crate (pure: [`generate`] returns them, `write` writes them):
+//! the follower crate's source, this follower's constants as Rust source, the C interface,
+//! its header, the README and the golden tests with the recorded samples.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use elsync_follower::{Design, Law, Message, Switching};
+
+use crate::export::spec::FollowerSpec;
+use crate::sim::sampled::SampleRecord;
+
+/// The follower crate's source files, embedded at build time (the exported crate builds it
+/// from `follower/`).
+const FOLLOWER_SOURCES: [(&str, &str); 12] = [
+    ("lib.rs", include_str!("../../../follower/src/lib.rs")),
+    (
+        "controller.rs",
+        include_str!("../../../follower/src/controller.rs"),
+    ),
+    ("design.rs", include_str!("../../../follower/src/design.rs")),
+    (
+        "generated.rs",
+        include_str!("../../../follower/src/generated.rs"),
+    ),
+    ("law.rs", include_str!("../../../follower/src/law.rs")),
+    ("math.rs", include_str!("../../../follower/src/math.rs")),
+    (
+        "message.rs",
+        include_str!("../../../follower/src/message.rs"),
+    ),
+    ("model.rs", include_str!("../../../follower/src/model.rs")),
+    (
+        "observer.rs",
+        include_str!("../../../follower/src/observer.rs"),
+    ),
+    ("step.rs", include_str!("../../../follower/src/step.rs")),
+    ("vec2.rs", include_str!("../../../follower/src/vec2.rs")),
+    ("x2.rs", include_str!("../../../follower/src/x2.rs")),
+];
+
+/// libm as the workspace's Cargo.lock pins it, so the crate builds `--offline` from the
+/// local registry cache.
+const LIBM_LOCK: &str = "[[package]]\nname = \"libm\"\nversion = \"0.2.16\"\nsource = \
+    \"registry+https://github.com/rust-lang/crates.io-index\"\nchecksum = \
+    \"b6d2cec3eae94f9f509c767b45932f1ada8350c4bdb85af2fcab4a3c14807981\"\n";
+
+/// The words of one message in the golden data: seq, send_time, sender | layout << 32, then
+/// x, ẑ, q.
+const MESSAGE_WORDS: usize = 9;
+
+/// Every file of the exported crate of `spec`, replaying `records`; `scenario` names the
+/// scenario in the README.
+#[must_use]
+pub fn generate(
+    spec: &FollowerSpec,
+    records: &[SampleRecord],
+    scenario: &str,
+) -> Vec<(PathBuf, String)> {
+    let lib = crate_name(&spec.id).replace('-', "_");
+    let fill = |template: &str| fill(template, spec, records.len(), scenario, &lib);
+    let mut files = vec![
+        ("Cargo.toml".into(), cargo_toml(&crate_name(&spec.id))),
+        ("Cargo.lock".into(), cargo_lock(&crate_name(&spec.id))),
+        (
+            "README.md".into(),
+            fill(include_str!("templates/README.md")),
+        ),
+        ("src/lib.rs".into(), fill(include_str!("templates/lib.rs"))),
+        (
+            "src/ffi.rs".into(),
+            include_str!("templates/ffi.rs").to_string(),
+        ),
+        ("src/params.rs".into(), params_source(spec)),
+        (
+            "include/elsync_follower.h".into(),
+            fill(include_str!("templates/elsync_follower.h")),
+        ),
+        (
+            "tests/golden.rs".into(),
+            fill(include_str!("templates/golden.rs")),
+        ),
+        (
+            "tests/c_abi.rs".into(),
+            include_str!("templates/c_abi.rs").to_string(),
+        ),
+        (
+            "tests/golden.c".into(),
+            include_str!("templates/golden.c").to_string(),
+        ),
+        (
+            "tests/data/golden_data.rs".into(),
+            golden_rust(spec, records),
+        ),
+        ("tests/data/golden_data.h".into(), golden_c(spec, records)),
+        ("follower/Cargo.toml".into(), FOLLOWER_TOML.to_string()),
+    ];
+    for (name, source) in FOLLOWER_SOURCES {
+        files.push((PathBuf::from("follower/src").join(name), source.to_string()));
+    }
+    files
+}
+
+/// The exported package's name: `elsync-follower-` and the id, every character other than
+/// an ASCII letter or digit replaced by `_`.
+#[must_use]
+pub fn crate_name(id: &str) -> String {
+    let id: String = id
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("elsync-follower-{id}")
+}
+
+const FOLLOWER_TOML: &str = "[package]\nname = \"elsync-follower\"\nversion = \"0.1.0\"\n\
+    edition = \"2021\"\nlicense = \"MIT\"\npublish = false\n\n[features]\ndefault = [\"std\"]\n\
+    std = []\n\n[dependencies]\nlibm = \"0.2.16\"\n";
+
+fn cargo_toml(name: &str) -> String {
+    format!(
+        "[package]\nname = \"{name}\"\nversion = \"0.1.0\"\nedition = \"2021\"\npublish = false\n\n\
+         # Its own workspace: it builds in its own directory, wherever it is copied.\n\
+         [workspace]\n\n[lib]\ncrate-type = [\"rlib\", \"staticlib\", \"cdylib\"]\n\n\
+         [features]\ndefault = [\"std\"]\nstd = [\"elsync-follower/std\"]\n\n\
+         [dependencies]\nelsync-follower = {{ path = \"follower\", default-features = false }}\n"
+    )
+}
+
+fn cargo_lock(name: &str) -> String {
+    format!(
+        "# This file is automatically @generated by Cargo.\n# It is not intended for manual editing.\n\
+         version = 4\n\n[[package]]\nname = \"{name}\"\nversion = \"0.1.0\"\ndependencies = [\n \
+         \"elsync-follower\",\n]\n\n[[package]]\nname = \"elsync-follower\"\nversion = \"0.1.0\"\n\
+         dependencies = [\n \"libm\",\n]\n\n{LIBM_LOCK}"
+    )
+}
+
+/// `template` with its `@NAME@` placeholders filled.
+fn fill(template: &str, spec: &FollowerSpec, samples: usize, scenario: &str, lib: &str) -> String {
+    let neighbours = spec
+        .in_edges
+        .iter()
+        .map(|(j, _)| j.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    let neighbours_text = match spec.in_edges.is_empty() {
+        true => "none".to_string(),
+        false => spec
+            .in_edges
+            .iter()
+            .zip(&spec.in_ids)
+            .map(|((j, a), id)| format!("follower `{id}` (index {j}, a = {a:?})"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    };
+    let leader_text = match spec.leader_weight > 0.0 {
+        true => format!("b = {:?}, read", spec.leader_weight),
+        false => "b = 0: not read, pass any message".to_string(),
+    };
+    [
+        ("@ID@", spec.id.clone()),
+        ("@INDEX@", spec.index.to_string()),
+        ("@IN_DEGREE@", spec.in_degree().to_string()),
+        ("@NEIGHBOURS@", neighbours),
+        ("@NEIGHBOURS_TEXT@", neighbours_text),
+        ("@LEADER_TEXT@", leader_text),
+        ("@PERIOD@", format!("{:?}", spec.period)),
+        ("@MAX_AGE@", format!("{:?}", spec.max_age())),
+        ("@SAMPLES@", samples.to_string()),
+        ("@SCENARIO@", scenario.to_string()),
+        ("@SWITCHING@", switching_text(&spec.law.switching)),
+        ("@DESIGN@", design_text(&spec.law.design)),
+        ("@LIB@", lib.to_string()),
+    ]
+    .iter()
+    .fold(template.to_string(), |t, (k, v)| t.replace(k, v))
+}
+
+fn switching_text(s: &Switching) -> String {
+    match s {
+        Switching::Sign => "sign".into(),
+        Switching::Tanh(e) => format!("tanh, ε = {e:?}"),
+        Switching::Sat(e) => format!("sat, ε = {e:?}"),
+    }
+}
+
+fn design_text(d: &Design) -> String {
+    match d {
+        Design::Paper => "the paper's".into(),
+        Design::Repaired(c) => format!("repaired, γ = {:?}, c = {:?}", c.gamma, c.saturation),
+    }
+}
+
+/// A Rust expression of exactly `v` (Rust's `{:?}` is the shortest decimal that reads back
+/// as the same double).
+fn real(v: f64) -> String {
+    match v {
+        f64::INFINITY => "f64::INFINITY".into(),
+        _ => format!("{v:?}"),
+    }
+}
+
+fn reals(v: &[f64]) -> String {
+    v.iter().map(|&x| real(x)).collect::<Vec<_>>().join(", ")
+}
+
+/// src/params.rs: the follower's constants as a `const` [`elsync_follower::Params`].
+fn params_source(spec: &FollowerSpec) -> String {
+    let Law {
+        model,
+        gains,
+        switching,
+        design,
+    } = &spec.law;
+    let groups: String = model
+        .x2
+        .coefficients
+        .iter()
+        .map(|g| format!("            [{}],\n", reals(g)))
+        .collect();
+    let switching = match switching {
+        Switching::Sign => "Switching::Sign".to_string(),
+        Switching::Tanh(e) => format!("Switching::Tanh({})", real(*e)),
+        Switching::Sat(e) => format!("Switching::Sat({})", real(*e)),
+    };
+    let design = match design {
+        Design::Paper => "Design::Paper".to_string(),
+        Design::Repaired(c) => format!(
+            "Design::Repaired(Correction {{\n            gamma: {},\n            saturation: {},\n        }})",
+            real(c.gamma),
+            real(c.saturation)
+        ),
+    };
+    let (neighbours, weights): (Vec<String>, Vec<f64>) = spec
+        .in_edges
+        .iter()
+        .map(|(j, a)| (j.to_string(), *a))
+        .unzip();
+    let mut s = format!(
+        "//! Follower `{id}`'s constants, written by `elsync export` (every number exactly as the\n\
+         //! simulator used it).\n\n\
+         use elsync_follower::{{{imports}Design, Gains, Law, Model, ObserverState, Params, Switching, X2Series}};\n\n\
+         /// Its in-degree (in-neighbours among the followers).\npub const IN_DEGREE: usize = {n};\n\n\
+         /// The observer's value before the first sample.\npub const INITIAL: ObserverState = ObserverState {{\n    \
+         xhat: [{xhat}],\n    zhat: [{zhat}],\n}};\n\n",
+        id = spec.id,
+        imports = match spec.law.design {
+            Design::Paper => "",
+            Design::Repaired(_) => "Correction, ",
+        },
+        n = spec.in_degree(),
+        xhat = reals(&spec.initial.xhat),
+        zhat = reals(&spec.initial.zhat),
+    );
+    let _ = write!(
+        s,
+        "/// The law (arm model, gains, switching, design) and the in-edges.\n\
+         pub const PARAMS: Params<IN_DEGREE> = Params {{\n    law: Law {{\n        model: Model {{\n            \
+         o: [{o}],\n            g: {g},\n            x2: X2Series {{\n                a0: {a0},\n                \
+         coefficients: [\n{groups}                ],\n                groups: {ngroups},\n                reserved: 0,\n            }},\n        }},\n        \
+         gains: Gains {{\n            ko1: {ko1},\n            ko2: {ko2},\n            kc1: {kc1},\n            kc2: {kc2},\n            kc3: {kc3},\n            kappa: {kappa},\n        }},\n        \
+         switching: {switching},\n        design: {design},\n    }},\n    id: {id},\n    neighbours: [{neighbours}],\n    \
+         weights: [{weights}],\n    leader_weight: {b},\n    period: {period},\n    max_age: {max_age},\n}};\n",
+        o = reals(&model.o),
+        g = real(model.g),
+        a0 = real(model.x2.a0),
+        groups = groups.replace("            [", "                    ["),
+        ngroups = model.x2.groups,
+        ko1 = real(gains.ko1),
+        ko2 = real(gains.ko2),
+        kc1 = real(gains.kc1),
+        kc2 = real(gains.kc2),
+        kc3 = real(gains.kc3),
+        kappa = real(gains.kappa),
+        id = spec.index,
+        neighbours = neighbours.join(", "),
+        weights = reals(&weights),
+        b = real(spec.leader_weight),
+        period = real(spec.period),
+        max_age = real(spec.max_age()),
+    );
+    s
+}
+
+fn message_words(m: &Message) -> [u64; MESSAGE_WORDS] {
+    let v = m.values();
+    [
+        m.seq,
+        m.send_time.to_bits(),
+        u64::from(m.sender) | (u64::from(m.layout) << 32),
+        v[0].to_bits(),
+        v[1].to_bits(),
+        v[2].to_bits(),
+        v[3].to_bits(),
+        v[4].to_bits(),
+        v[5].to_bits(),
+    ]
+}
+
+/// One record's words: t, q, the inbox's messages in the order of the in-edges, the leader's,
+/// the torque and the message.
+fn record_words(spec: &FollowerSpec, r: &SampleRecord) -> Vec<u64> {
+    let i = spec.index as usize;
+    let mut w = vec![
+        r.t.to_bits(),
+        r.measured[i][0].to_bits(),
+        r.measured[i][1].to_bits(),
+    ];
+    for (j, _) in &spec.in_edges {
+        w.extend(message_words(&r.messages[*j as usize]));
+    }
+    w.extend(message_words(&r.leader));
+    w.extend(r.taus[i].map(f64::to_bits));
+    w.extend(message_words(&r.messages[i]));
+    w
+}
+
+/// The record length in words.
+fn record_len(spec: &FollowerSpec) -> usize {
+    3 + MESSAGE_WORDS * (spec.in_degree() + 2) + 2
+}
+
+fn words_text(spec: &FollowerSpec, records: &[SampleRecord], suffix: &str) -> String {
+    records
+        .iter()
+        .map(|r| {
+            let line: Vec<String> = record_words(spec, r)
+                .iter()
+                .map(|w| format!("0x{w:016x}{suffix}"))
+                .collect();
+            format!("    {},\n", line.join(", "))
+        })
+        .collect()
+}
+
+const GOLDEN_DOC: &str =
+    "The simulator's first samples of this follower, written by `elsync export`: per sample \
+    t_k, q, the inbox's messages, the leader's, the torque and the message it gave, as the bits of \
+    each number (a message is 9 words: seq, send_time, sender | layout << 32, x, zhat, q).";
+
+fn golden_rust(spec: &FollowerSpec, records: &[SampleRecord]) -> String {
+    format!(
+        "// {GOLDEN_DOC}\n\nconst GOLDEN_SAMPLES: usize = {n};\nconst GOLDEN_RECORD_WORDS: usize = {w};\n\
+         #[rustfmt::skip]\nconst GOLDEN: [u64; {total}] = [\n{body}];\n",
+        n = records.len(),
+        w = record_len(spec),
+        total = records.len() * record_len(spec),
+        body = words_text(spec, records, ""),
+    )
+}
+
+fn golden_c(spec: &FollowerSpec, records: &[SampleRecord]) -> String {
+    format!(
+        "/* {GOLDEN_DOC} */\n#include <stdint.h>\n#define GOLDEN_SAMPLES {n}\n#define GOLDEN_RECORD_WORDS {w}\n\
+         static const uint64_t GOLDEN[] = {{\n{body}}};\n",
+        n = records.len(),
+        w = record_len(spec),
+        body = words_text(spec, records, "u"),
+    )
+}
