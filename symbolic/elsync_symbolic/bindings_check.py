@@ -1,5 +1,5 @@
 """Verdict row `bindings-model`: every generated Rust model function, called through the
-Python bindings (`elsync.model`, the compiled follower/src/generated.rs), against
+Python bindings (`elsync.model`, the compiled toolkit/src/model/generated.rs), against
 CasADi's evaluation of the same SX Function (`emit_functions.SPECS`) at `N_POINTS` seeded
 random points.
 
@@ -43,7 +43,7 @@ EXTREME_ANGLE = 1e3
 N_PAPER = 1_000
 
 STATEMENT = (
-    "every generated Rust model function (follower/src/generated.rs), called through the "
+    "every generated Rust model function (toolkit/src/model/generated.rs), called through the "
     "Python bindings elsync.model, equals CasADi's evaluation of its SX Function "
     f"to relative error ≤ {TOLERANCE:g}"
 )

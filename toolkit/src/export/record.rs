@@ -1,7 +1,7 @@
 //! The controllers' inputs and outputs at the first samples of a sampled run: the golden data
 //! an exported crate replays.
 
-use crate::export::ExportError;
+use crate::export::error::ExportError;
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::measurement::PositionSensor;
 use crate::sim::sampled::{SampleRecord, SampledLoop};

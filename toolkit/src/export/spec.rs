@@ -4,7 +4,7 @@
 
 use elsync_follower::{Law, ObserverState, Params, State};
 
-use crate::export::ExportError;
+use crate::export::error::ExportError;
 use crate::sim::agents::Agents;
 use crate::sim::layout;
 use crate::sim::scenario::{Mode, Prepared};

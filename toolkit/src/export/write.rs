@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::export::ExportError;
+use crate::export::error::ExportError;
 use crate::output::OutputError;
 
 fn at(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {

@@ -1,0 +1,53 @@
+//! The sampled scenario an export records: the scenario's own sampled mode, or a sampling
+//! period given for a continuous one.
+
+use crate::export::error::ExportError;
+use crate::sim::scenario::{Mode, Scenario};
+
+/// How many samples of the simulator's run the exported crate's tests replay.
+pub const GOLDEN_SAMPLES: usize = 200;
+
+/// The largest plant step of the recorded run of a continuous scenario (s): the paper's rk4
+/// step.
+const PLANT_STEP: f64 = 1e-4;
+
+/// The scenario whose controllers run every `h` seconds (or as its sampled mode says when `h`
+/// is `None`), for [`GOLDEN_SAMPLES`] samples at most: the run the exported crate replays. A
+/// continuous scenario's plant is integrated by RK4 in steps of at most 10⁻⁴ s that divide h.
+///
+/// # Errors
+/// [`ExportError::NoPeriod`] for a continuous scenario without `h`, [`ExportError::BadPeriod`]
+/// for an `h` that is not a positive number.
+pub fn sampled_scenario(scenario: &Scenario, h: Option<f64>) -> Result<Scenario, ExportError> {
+    if let Some(value) = h.filter(|h| !(h.is_finite() && *h > 0.0)) {
+        return Err(ExportError::BadPeriod { value });
+    }
+    let (h, dt, noise_std, quantum, seed) = match (scenario.mode, h) {
+        (
+            Mode::Sampled {
+                h: own,
+                dt,
+                noise_std,
+                quantum,
+                seed,
+            },
+            h,
+        ) => (h.unwrap_or(own), dt, noise_std, quantum, seed),
+        (Mode::Continuous { .. }, Some(h)) => {
+            let steps = ((h / PLANT_STEP) - 1e-9).ceil().max(1.0);
+            (h, h / steps, 0.0, 0.0, 0)
+        }
+        (Mode::Continuous { .. }, None) => return Err(ExportError::NoPeriod),
+    };
+    Ok(Scenario {
+        mode: Mode::Sampled {
+            h,
+            dt,
+            noise_std,
+            quantum,
+            seed,
+        },
+        horizon: scenario.horizon.min(h * GOLDEN_SAMPLES as f64),
+        ..scenario.clone()
+    })
+}

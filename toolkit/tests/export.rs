@@ -1,0 +1,267 @@
+//! `elsync export` and the follower crate: `elsync_follower::step`, fed the recorded inputs of
+//! a sampled run, reproduces every torque and message of the simulator bit for bit (every
+//! design and switching kind); an exported crate passes its own `cargo test` (Rust and C);
+//! bad input is refused with exit 2 and nothing written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use elsync::export::{self, record::record, FollowerSpec};
+use elsync::sim::controller::Switching;
+use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::scenario::{Mode, Scenario};
+use elsync_follower::step::FIRST_SAMPLE;
+use elsync_follower::{step, Message};
+
+/// The paper's example, sampled at 1 ms (plant step 0.25 ms) for 0.5 s, with `switching`,
+/// `design` and, when `noisy`, position noise and quantisation.
+fn sampled(switching: Switching, design: Design, noisy: bool) -> Scenario {
+    Scenario {
+        switching,
+        design,
+        horizon: 0.5,
+        mode: Mode::Sampled {
+            h: 1e-3,
+            dt: 2.5e-4,
+            noise_std: if noisy { 1e-4 } else { 0.0 },
+            quantum: if noisy { 1e-5 } else { 0.0 },
+            seed: 11,
+        },
+        ..Scenario::default()
+    }
+}
+
+fn designs() -> [Design; 3] {
+    [
+        Design::Paper,
+        Design::Repaired {
+            gamma: GammaSpec::Auto(Auto::Auto),
+            saturation: Some(0.5),
+        },
+        Design::Repaired {
+            gamma: GammaSpec::Value(2.0),
+            saturation: None,
+        },
+    ]
+}
+
+fn switchings() -> [Switching; 3] {
+    [
+        Switching::Sign,
+        Switching::Tanh { epsilon: 0.01 },
+        Switching::Sat { epsilon: 0.01 },
+    ]
+}
+
+/// Every follower of `scenario` (the paper's graph: in-degree 1 each) replayed through
+/// `step` on the recorded samples: torques and messages equal to the bit.
+fn replay_matches(scenario: &Scenario) {
+    let prepared = scenario.prepare().unwrap();
+    let records = record(&prepared).unwrap();
+    assert_eq!(records.len(), 500);
+    for id in &prepared.checked().ids {
+        let spec = FollowerSpec::new(&prepared, id).unwrap();
+        let params = spec.params::<1>().unwrap();
+        let i = spec.index as usize;
+        let j = spec.in_edges[0].0 as usize;
+        let mut state = spec.initial_state();
+        for (k, r) in records.iter().enumerate() {
+            let out = step(
+                &mut state,
+                &params,
+                r.t,
+                r.measured[i],
+                &[r.messages[j]],
+                &r.leader,
+            )
+            .unwrap_or_else(|e| panic!("follower {id}, sample {k}: {e:?}"));
+            let what = format!("follower {id}, sample {k}, {scenario:?}");
+            assert_eq!(
+                out.tau.map(f64::to_bits),
+                r.taus[i].map(f64::to_bits),
+                "{what}"
+            );
+            assert_eq!(out.message.encode(), r.messages[i].encode(), "{what}");
+            assert_eq!(out.flags, if k == 0 { FIRST_SAMPLE } else { 0 }, "{what}");
+        }
+    }
+}
+
+#[test]
+fn step_reproduces_the_sampled_simulator_for_every_design_and_switching() {
+    for design in designs() {
+        for switching in switchings() {
+            replay_matches(&sampled(switching, design, false));
+        }
+    }
+}
+
+#[test]
+fn step_reproduces_the_sampled_simulator_with_noise_and_quantisation() {
+    replay_matches(&sampled(
+        Switching::Tanh { epsilon: 0.01 },
+        designs()[1],
+        true,
+    ));
+}
+
+/// The replay can fail: one ulp more of k_c2 changes a torque within the first samples.
+#[test]
+fn a_one_ulp_change_of_a_gain_is_seen() {
+    let prepared = sampled(Switching::Tanh { epsilon: 0.01 }, Design::Paper, false)
+        .prepare()
+        .unwrap();
+    let records = record(&prepared).unwrap();
+    let spec = FollowerSpec::new(&prepared, "1").unwrap();
+    let mut params = spec.params::<1>().unwrap();
+    params.law.gains.kc2 = f64::from_bits(params.law.gains.kc2.to_bits() + 1);
+    let (i, j) = (spec.index as usize, spec.in_edges[0].0 as usize);
+    let mut state = spec.initial_state();
+    let differs = records.iter().take(10).any(|r| {
+        let out = step(
+            &mut state,
+            &params,
+            r.t,
+            r.measured[i],
+            &[r.messages[j]],
+            &r.leader,
+        );
+        out.unwrap().tau != r.taus[i]
+    });
+    assert!(differs);
+}
+
+/// A message from another sender than the slot's in-neighbour, and a non-finite angle, are
+/// refused and leave the state as it was.
+#[test]
+fn step_refuses_a_wrong_sender_and_a_nan() {
+    let prepared = sampled(Switching::Sign, Design::Paper, false)
+        .prepare()
+        .unwrap();
+    let records = record(&prepared).unwrap();
+    let spec = FollowerSpec::new(&prepared, "2").unwrap();
+    let params = spec.params::<1>().unwrap();
+    let (i, j) = (spec.index as usize, spec.in_edges[0].0 as usize);
+    let r = &records[0];
+    let mut state = spec.initial_state();
+    let wrong = Message {
+        sender: spec.index,
+        ..r.messages[j]
+    };
+    let err = step(&mut state, &params, r.t, r.measured[i], &[wrong], &r.leader);
+    assert_eq!(
+        err,
+        Err(elsync_follower::StepError::WrongSender { slot: 0 })
+    );
+    let nan = [f64::NAN, 0.0];
+    let err = step(&mut state, &params, r.t, nan, &[r.messages[j]], &r.leader);
+    assert_eq!(err, Err(elsync_follower::StepError::NonFiniteMeasurement));
+    assert_eq!(state, spec.initial_state());
+    assert!(spec.params::<2>().is_err());
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("export-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn elsync(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_elsync"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The paper's example exported (follower 1, h = 1 ms, the repaired design via a scenario
+/// file): the crate's own `cargo test` passes offline (the Rust golden test, the C program
+/// linked with the staticlib), without a warning. Its target directory is kept under
+/// CARGO_TARGET_TMPDIR, so a rerun only recompiles what changed.
+#[test]
+fn an_exported_crate_passes_its_own_tests() {
+    let dir = scratch("crate");
+    let scenario = dir.with_extension("json");
+    let mut s = Scenario {
+        design: designs()[1],
+        ..Scenario::default()
+    };
+    s.switching = Switching::Sat { epsilon: 0.01 };
+    std::fs::write(&scenario, serde_json::to_string(&s).unwrap()).unwrap();
+    let out = elsync(&[
+        "export",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--follower",
+        "1",
+        "--out",
+        dir.to_str().unwrap(),
+        "--h",
+        "0.001",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("export-target");
+    let test = Command::new(env!("CARGO"))
+        .args(["test", "--offline"])
+        .current_dir(&dir)
+        .env("CARGO_TARGET_DIR", target)
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&test.stdout),
+        String::from_utf8_lossy(&test.stderr),
+    );
+    assert!(test.status.success(), "{stdout}\n{stderr}");
+    assert!(!stderr.contains("warning"), "{stderr}");
+    for name in [
+        "steps_reproduce_the_simulator_bit_for_bit ... ok",
+        "a_c_program_linked_with_the_staticlib_replays_the_golden_steps ... ok",
+    ] {
+        assert!(stdout.contains(name), "{stdout}");
+    }
+    let readme = std::fs::read_to_string(dir.join("README.md")).unwrap();
+    assert!(
+        readme.contains("follower `3` (index 2, a = 1.0)"),
+        "{readme}"
+    );
+    assert!(!readme.contains('@'), "a placeholder left: {readme}");
+}
+
+/// Bad input: exit 2, the message names the field, and nothing is written.
+#[test]
+fn bad_exports_are_refused_and_write_nothing() {
+    let dir = scratch("refused");
+    let out = dir.to_str().unwrap();
+    let cases: [(&[&str], &str); 3] = [
+        (&["--follower", "9", "--h", "0.001"], "--follower `9`"),
+        (&["--follower", "1"], "scenario field `mode`"),
+        (&["--follower", "1", "--h=-1"], "--h -1"),
+    ];
+    for (args, message) in cases {
+        let run = elsync(&[&["export", "--out", out], args].concat());
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: {stderr}");
+        assert!(!dir.exists(), "{args:?} wrote {out}");
+    }
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("keep.txt"), "mine").unwrap();
+    let run = elsync(&["export", "--out", out, "--follower", "1", "--h", "0.001"]);
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("not an empty directory"));
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // An empty directory is filled.
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = elsync(&["export", "--out", out, "--follower", "4", "--h", "0.002"]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(dir.join("include/elsync_follower.h").exists());
+    assert_eq!(export::render::crate_name("a b/É"), "elsync-follower-a_b__");
+}
