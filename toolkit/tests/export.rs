@@ -13,10 +13,18 @@ use elsync::sim::scenario::{Mode, Scenario};
 use elsync_follower::step::FIRST_SAMPLE;
 use elsync_follower::{step, Message};
 
-/// The paper's example, sampled at 1 ms (plant step 0.25 ms) for 0.5 s, with `switching`,
-/// `design` and, when `noisy`, position noise and quantisation.
+/// Follower 2's arm differs from the others' and the leader's (every mass +20 %), so that the
+/// heterogeneous design runs its leader observer and feed-forward.
+fn differing_arms() -> std::collections::BTreeMap<String, elsync::model::RobotParams> {
+    let arm = elsync::model::RobotParams::paper().scaled(&[1.2, 1.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]);
+    [("2".to_string(), arm)].into()
+}
+
+/// The paper's example with [`differing_arms`], sampled at 1 ms (plant step 0.25 ms) for
+/// 0.5 s, with `switching`, `design` and, when `noisy`, position noise and quantisation.
 fn sampled(switching: Switching, design: Design, noisy: bool) -> Scenario {
     Scenario {
+        robots: differing_arms(),
         switching,
         design,
         horizon: 0.5,
@@ -31,7 +39,7 @@ fn sampled(switching: Switching, design: Design, noisy: bool) -> Scenario {
     }
 }
 
-fn designs() -> [Design; 3] {
+fn designs() -> [Design; 5] {
     [
         Design::Paper,
         Design::Repaired {
@@ -40,6 +48,18 @@ fn designs() -> [Design; 3] {
         },
         Design::Repaired {
             gamma: GammaSpec::Value(2.0),
+            saturation: None,
+        },
+        Design::Heterogeneous {
+            gamma: GammaSpec::Auto(Auto::Auto),
+            mu: GammaSpec::Auto(Auto::Auto),
+            beta: None,
+            saturation: Some(0.5),
+        },
+        Design::Heterogeneous {
+            gamma: GammaSpec::Value(2.0),
+            mu: GammaSpec::Value(3.0),
+            beta: Some(GammaSpec::Auto(Auto::Auto)),
             saturation: None,
         },
     ]
@@ -173,8 +193,9 @@ fn elsync(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
-/// The paper's example exported (follower 1, h = 1 ms, the repaired design via a scenario
-/// file): the crate's own `cargo test` passes offline (the Rust golden test, the C program
+/// The paper's example exported (follower 1, h = 1 ms, the heterogeneous design with its
+/// integral term on [`differing_arms`] via a scenario file): the crate's own `cargo test`
+/// passes offline (the Rust golden test, the C program
 /// linked with the staticlib), without a warning. Its target directory is kept under
 /// CARGO_TARGET_TMPDIR, so a rerun only recompiles what changed.
 #[test]
@@ -182,7 +203,8 @@ fn an_exported_crate_passes_its_own_tests() {
     let dir = scratch("crate");
     let scenario = dir.with_extension("json");
     let mut s = Scenario {
-        design: designs()[1],
+        robots: differing_arms(),
+        design: designs()[4],
         ..Scenario::default()
     };
     s.switching = Switching::Sat { epsilon: 0.01 };

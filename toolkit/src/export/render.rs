@@ -5,20 +5,28 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use elsync_follower::{Design, Law, Message, Switching};
+use elsync_follower::{Block, Correction, Design, Law, Message, Switching, MAX_STATES};
 
 use crate::export::spec::FollowerSpec;
 use crate::sim::sampled::SampleRecord;
 
 /// The follower crate's source files, embedded at build time (the exported crate builds it
 /// from `follower/`).
-const FOLLOWER_SOURCES: [(&str, &str); 12] = [
+const FOLLOWER_SOURCES: [(&str, &str); 15] = [
     ("lib.rs", include_str!("../../../follower/src/lib.rs")),
     (
         "controller.rs",
         include_str!("../../../follower/src/controller.rs"),
     ),
     ("design.rs", include_str!("../../../follower/src/design.rs")),
+    (
+        "exosystem.rs",
+        include_str!("../../../follower/src/exosystem.rs"),
+    ),
+    (
+        "feedforward.rs",
+        include_str!("../../../follower/src/feedforward.rs"),
+    ),
     (
         "generated.rs",
         include_str!("../../../follower/src/generated.rs"),
@@ -34,6 +42,7 @@ const FOLLOWER_SOURCES: [(&str, &str); 12] = [
         "observer.rs",
         include_str!("../../../follower/src/observer.rs"),
     ),
+    ("rk4.rs", include_str!("../../../follower/src/rk4.rs")),
     ("step.rs", include_str!("../../../follower/src/step.rs")),
     ("vec2.rs", include_str!("../../../follower/src/vec2.rs")),
     ("x2.rs", include_str!("../../../follower/src/x2.rs")),
@@ -46,8 +55,8 @@ const LIBM_LOCK: &str = "[[package]]\nname = \"libm\"\nversion = \"0.2.16\"\nsou
     \"b6d2cec3eae94f9f509c767b45932f1ada8350c4bdb85af2fcab4a3c14807981\"\n";
 
 /// The words of one message in the golden data: seq, send_time, sender | layout << 32, then
-/// x, ẑ, q.
-const MESSAGE_WORDS: usize = 9;
+/// x, ẑ, q, η (the templates golden.rs and golden.c read as many).
+const MESSAGE_WORDS: usize = 9 + MAX_STATES;
 
 /// Every file of the exported crate of `spec`, replaying `records`; `scenario` names the
 /// scenario in the README.
@@ -191,9 +200,67 @@ fn switching_text(s: &Switching) -> String {
 }
 
 fn design_text(d: &Design) -> String {
+    let correction = |c: &Correction| {
+        format!(
+            "γ = {:?}, c = {:?}, β = {:?}",
+            c.gamma, c.saturation, c.beta
+        )
+    };
     match d {
         Design::Paper => "the paper's".into(),
-        Design::Repaired(c) => format!("repaired, γ = {:?}, c = {:?}", c.gamma, c.saturation),
+        Design::Repaired(c) => format!("repaired, {}", correction(c)),
+        Design::Heterogeneous(h) => format!(
+            "heterogeneous, {}, μ = {:?}, {} exosystem states",
+            correction(&h.correction),
+            h.mu,
+            h.exosystem.dim()
+        ),
+    }
+}
+
+/// A `Correction { … }` expression.
+fn correction_source(c: &Correction, indent: &str) -> String {
+    format!(
+        "Correction {{\n{indent}    gamma: {},\n{indent}    saturation: {},\n{indent}    beta: {},\n{indent}}}",
+        real(c.gamma),
+        real(c.saturation),
+        real(c.beta)
+    )
+}
+
+/// The `Design` expression of `design`.
+fn design_source(design: &Design) -> String {
+    match design {
+        Design::Paper => "Design::Paper".to_string(),
+        Design::Repaired(c) => format!("Design::Repaired({})", correction_source(c, "        ")),
+        Design::Heterogeneous(h) => {
+            let blocks: Vec<String> = h
+                .exosystem
+                .blocks
+                .iter()
+                .map(|b| match *b {
+                    Block::Chain { joint, len } => {
+                        format!("Block::Chain {{ joint: {joint}, len: {len} }}")
+                    }
+                    Block::Oscillator { joint, omega } => {
+                        format!(
+                            "Block::Oscillator {{ joint: {joint}, omega: {} }}",
+                            real(omega)
+                        )
+                    }
+                })
+                .collect();
+            format!(
+                "Design::Heterogeneous(Heterogeneous {{\n            correction: {},\n            mu: {},\n            \
+                 leader: [{}],\n            exosystem: Exosystem {{\n                blocks: [\n                    {},\n                ],\n                \
+                 count: {},\n            }},\n        }})",
+                correction_source(&h.correction, "            "),
+                real(h.mu),
+                reals(&h.leader),
+                blocks.join(",\n                    "),
+                h.exosystem.count
+            )
+        }
     }
 }
 
@@ -229,14 +296,7 @@ fn params_source(spec: &FollowerSpec) -> String {
         Switching::Tanh(e) => format!("Switching::Tanh({})", real(*e)),
         Switching::Sat(e) => format!("Switching::Sat({})", real(*e)),
     };
-    let design = match design {
-        Design::Paper => "Design::Paper".to_string(),
-        Design::Repaired(c) => format!(
-            "Design::Repaired(Correction {{\n            gamma: {},\n            saturation: {},\n        }})",
-            real(c.gamma),
-            real(c.saturation)
-        ),
-    };
+    let design = design_source(design);
     let (neighbours, weights): (Vec<String>, Vec<f64>) = spec
         .in_edges
         .iter()
@@ -253,6 +313,7 @@ fn params_source(spec: &FollowerSpec) -> String {
         imports = match spec.law.design {
             Design::Paper => "",
             Design::Repaired(_) => "Correction, ",
+            Design::Heterogeneous(_) => "Block, Correction, Exosystem, Heterogeneous, ",
         },
         n = spec.in_degree(),
         xhat = reals(&spec.initial.xhat),
@@ -290,17 +351,15 @@ fn params_source(spec: &FollowerSpec) -> String {
 
 fn message_words(m: &Message) -> [u64; MESSAGE_WORDS] {
     let v = m.values();
-    [
+    let header = [
         m.seq,
         m.send_time.to_bits(),
         u64::from(m.sender) | (u64::from(m.layout) << 32),
-        v[0].to_bits(),
-        v[1].to_bits(),
-        v[2].to_bits(),
-        v[3].to_bits(),
-        v[4].to_bits(),
-        v[5].to_bits(),
-    ]
+    ];
+    std::array::from_fn(|k| match k {
+        0..3 => header[k],
+        _ => v[k - 3].to_bits(),
+    })
 }
 
 /// One record's words: t, q, the inbox's messages in the order of the in-edges, the leader's,
@@ -342,7 +401,7 @@ fn words_text(spec: &FollowerSpec, records: &[SampleRecord], suffix: &str) -> St
 const GOLDEN_DOC: &str =
     "The simulator's first samples of this follower, written by `elsync export`: per sample \
     t_k, q, the inbox's messages, the leader's, the torque and the message it gave, as the bits of \
-    each number (a message is 9 words: seq, send_time, sender | layout << 32, x, zhat, q).";
+    each number (a message is 25 words: seq, send_time, sender | layout << 32, x, zhat, q, eta).";
 
 fn golden_rust(spec: &FollowerSpec, records: &[SampleRecord]) -> String {
     format!(

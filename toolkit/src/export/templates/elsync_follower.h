@@ -15,8 +15,10 @@
 #define ELSYNC_PERIOD @PERIOD@
 /* The sender of the leader's messages; the encoded size of a message; its layout number. */
 #define ELSYNC_LEADER 0xFFFFFFFFu
-#define ELSYNC_MESSAGE_BYTES 72
-#define ELSYNC_MESSAGE_LAYOUT 1u
+#define ELSYNC_MESSAGE_BYTES 200
+#define ELSYNC_MESSAGE_LAYOUT 2u
+/* The leader-observer states a message and the state carry (the heterogeneous design). */
+#define ELSYNC_EXO_STATES 16
 
 /* Output.flags */
 #define ELSYNC_FLAG_FIRST_SAMPLE 1u
@@ -34,7 +36,7 @@
 #define ELSYNC_E_WRONG_LENGTH (-7)
 #define ELSYNC_E_WRONG_LAYOUT (-8)
 
-/* One message; encoded little-endian in this order (72 bytes). */
+/* One message; encoded little-endian in this order (200 bytes). */
 typedef struct {
     uint64_t seq;       /* the sender's sample number k */
     double send_time;   /* t_k at the sender (s) */
@@ -43,6 +45,8 @@ typedef struct {
     double x[2];        /* x' = x - w (x0 from the leader) */
     double zhat[2];     /* z' = zhat - wdot (z0 from the leader) */
     double q[2];        /* measured joint angles (rad; q0 from the leader) */
+    double eta[ELSYNC_EXO_STATES]; /* the leader observer's estimate (eta0(t) from the leader);
+                                    * zero outside the heterogeneous design */
 } ElsyncMessage;
 
 typedef struct {
@@ -54,6 +58,8 @@ typedef struct {
 typedef struct {
     ElsyncObserver observer;
     double correction[2];
+    double sigma[2];
+    double eta[ELSYNC_EXO_STATES];
     double path;
     double last_q[2];
     double last_time;

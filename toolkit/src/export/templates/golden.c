@@ -12,7 +12,10 @@ static double real(uint64_t w) {
     return d;
 }
 
-/* A message from its 9 words: seq, send_time, sender | layout << 32, x, zhat, q. */
+/* The words of a message in the golden data. */
+#define WORDS (9 + ELSYNC_EXO_STATES)
+
+/* A message from its words: seq, send_time, sender | layout << 32, x, zhat, q, eta. */
 static ElsyncMessage message(const uint64_t *w) {
     ElsyncMessage m;
     m.seq = w[0];
@@ -24,6 +27,7 @@ static ElsyncMessage message(const uint64_t *w) {
         m.zhat[k] = real(w[5 + k]);
         m.q[k] = real(w[7 + k]);
     }
+    for (int k = 0; k < ELSYNC_EXO_STATES; k++) m.eta[k] = real(w[9 + k]);
     return m;
 }
 
@@ -38,9 +42,9 @@ int main(void) {
     for (size_t k = 0; k < GOLDEN_SAMPLES; k++) {
         const uint64_t *r = GOLDEN + k * GOLDEN_RECORD_WORDS;
         ElsyncMessage inbox[ELSYNC_IN_DEGREE + 1];
-        for (int j = 0; j < ELSYNC_IN_DEGREE; j++) inbox[j] = message(r + 3 + 9 * j);
-        ElsyncMessage leader = message(r + 3 + 9 * ELSYNC_IN_DEGREE);
-        const uint64_t *want = r + 3 + 9 * (ELSYNC_IN_DEGREE + 1);
+        for (int j = 0; j < ELSYNC_IN_DEGREE; j++) inbox[j] = message(r + 3 + WORDS * j);
+        ElsyncMessage leader = message(r + 3 + WORDS * ELSYNC_IN_DEGREE);
+        const uint64_t *want = r + 3 + WORDS * (ELSYNC_IN_DEGREE + 1);
         double q[2] = {real(r[1]), real(r[2])};
         ElsyncOutput out;
         int32_t rc = elsync_step(&state, real(r[0]), q, inbox, &leader, &out);

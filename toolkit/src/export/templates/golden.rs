@@ -5,7 +5,10 @@ use @LIB@::{initial_state, step, Message, IN_DEGREE};
 
 include!("data/golden_data.rs");
 
-/// A message from its 9 words: seq, send_time, sender | layout << 32, x, zhat, q.
+/// The words of a message in the golden data.
+const WORDS: usize = 9 + @LIB@::MAX_STATES;
+
+/// A message from its words: seq, send_time, sender | layout << 32, x, zhat, q, eta.
 fn message(w: &[u64]) -> Message {
     let v = |k: usize| f64::from_bits(w[3 + k]);
     Message {
@@ -16,6 +19,7 @@ fn message(w: &[u64]) -> Message {
         x: [v(0), v(1)],
         zhat: [v(2), v(3)],
         q: [v(4), v(5)],
+        eta: core::array::from_fn(|k| v(6 + k)),
     }
 }
 
@@ -23,9 +27,9 @@ fn message(w: &[u64]) -> Message {
 fn steps_reproduce_the_simulator_bit_for_bit() {
     let mut state = initial_state();
     for (k, r) in GOLDEN.chunks(GOLDEN_RECORD_WORDS).enumerate() {
-        let inbox: [Message; IN_DEGREE] = core::array::from_fn(|j| message(&r[3 + 9 * j..]));
-        let leader = message(&r[3 + 9 * IN_DEGREE..]);
-        let want = &r[3 + 9 * (IN_DEGREE + 1)..];
+        let inbox: [Message; IN_DEGREE] = core::array::from_fn(|j| message(&r[3 + WORDS * j..]));
+        let leader = message(&r[3 + WORDS * IN_DEGREE..]);
+        let want = &r[3 + WORDS * (IN_DEGREE + 1)..];
         let q = [f64::from_bits(r[1]), f64::from_bits(r[2])];
         let out = step(&mut state, f64::from_bits(r[0]), q, &inbox, &leader).unwrap();
         assert_eq!(out.tau.map(f64::to_bits), [want[0], want[1]], "torque at sample {k}");
@@ -39,8 +43,8 @@ fn steps_reproduce_the_simulator_bit_for_bit() {
 fn a_repeated_time_is_refused_and_leaves_the_state() {
     let mut state = initial_state();
     let r = &GOLDEN[..GOLDEN_RECORD_WORDS];
-    let inbox: [Message; IN_DEGREE] = core::array::from_fn(|j| message(&r[3 + 9 * j..]));
-    let leader = message(&r[3 + 9 * IN_DEGREE..]);
+    let inbox: [Message; IN_DEGREE] = core::array::from_fn(|j| message(&r[3 + WORDS * j..]));
+    let leader = message(&r[3 + WORDS * IN_DEGREE..]);
     let (t, q) = (f64::from_bits(r[0]), [f64::from_bits(r[1]), f64::from_bits(r[2])]);
     step(&mut state, t, q, &inbox, &leader).unwrap();
     let before = state;

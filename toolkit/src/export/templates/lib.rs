@@ -9,7 +9,7 @@ pub mod params;
 
 pub use elsync_follower::message::{self, Message};
 pub use elsync_follower::step::{FIRST_SAMPLE, STALE_LEADER, STALE_NEIGHBOUR};
-pub use elsync_follower::{Output, State, StepError};
+pub use elsync_follower::{Output, State, StepError, MAX_STATES};
 pub use params::{INITIAL, IN_DEGREE, PARAMS};
 
 /// The state before the first sample (the observer as the simulator starts it).
