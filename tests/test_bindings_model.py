@@ -182,13 +182,14 @@ def _arguments(function):
 def test_every_number_of_dimensions_is_a_result_or_an_input_error(name):
     """numpy 2 allows 64 dimensions; 33 to 64 raised a PanicException with a Rust backtrace
     (rust-numpy's view asserts 32). Each argument in turn gets 0…64 leading dimensions of
-    size 1: a result of at most 32 dimensions comes out, anything else is an InputError."""
+    size 1, up to numpy's 64 dimensions in all: a result of at most 32 dimensions comes out,
+    anything else is an InputError."""
     function = getattr(elsync.model, name)
     names = _arguments(function)
     point = {a: np.asarray(POINT.get(a, np.full(CORE[a], 0.1) if CORE[a] else 0.1)) for a in names}
     trailing = np.asarray(function(*point.values())).ndim
     for varied in names:
-        for lead in range(65):
+        for lead in range(65 - point[varied].ndim):
             args = dict(point)
             args[varied] = point[varied].reshape((1,) * lead + point[varied].shape)
             result_ndim = lead + trailing

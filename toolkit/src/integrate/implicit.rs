@@ -21,18 +21,20 @@
 //! refactorises after error-test failures and step-size changes over 30 %.
 //!
 //! A dense Jacobian of a large loop is long work inside one step (n products, then an LU of
-//! O(n³)): each product first asks [`OdeSystem::cancelled`], and a cancelled run leaves
-//! diffsol's step by unwinding (with a payload of its own, without the panic hook: no message)
-//! to [`run`], which returns [`IntegrateError::Cancelled`]. The LU itself is not interrupted.
+//! O(n³)): each product and each elimination step of the LU ([`super::dense_lu`]) first
+//! looks at the system's [`OdeSystem::cancel_flag`], and a cancelled run leaves diffsol's
+//! step by unwinding (with a payload of its own, without the panic hook: no message) to
+//! [`run`], which returns [`IntegrateError::Cancelled`].
 
 use std::cell::{Cell, RefCell};
 
 use diffsol::error::{DiffsolError, OdeSolverError};
 use diffsol::{
-    NalgebraLU, NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverOptions,
-    OdeSolverStopReason, Vector,
+    NalgebraMat, OdeBuilder, OdeEquations, OdeSolverMethod, OdeSolverOptions, OdeSolverStopReason,
+    Vector,
 };
 
+use super::dense_lu::{Cancellation, Interrupt, InterruptibleLu};
 use super::jacobian::{check, Pattern, SparseJacobian};
 use super::ode::{IntegrateError, OdeSystem, Stats, Tolerances};
 
@@ -88,6 +90,8 @@ struct Shared<'s, S> {
     jacobians: Cell<usize>,
     base: RefCell<(f64, Vec<f64>, Vec<f64>)>,
     products: Products<S>,
+    /// The system's cancel flag.
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl<'s, S: OdeSystem> Shared<'s, S> {
@@ -98,6 +102,7 @@ impl<'s, S: OdeSystem> Shared<'s, S> {
             Products::Analytic { pattern, .. } => pattern.columns.len(),
         };
         Self {
+            cancel: sys.cancel_flag(),
             sys: RefCell::new(sys),
             evaluations: Cell::new(0),
             jacobians: Cell::new(0),
@@ -114,7 +119,8 @@ impl<'s, S: OdeSystem> Shared<'s, S> {
     /// J(t, y)·v, by a forward difference or from the system's Jacobian; leaves the step by
     /// unwinding with [`Interrupt`] if the system is cancelled.
     fn jac_mul(&self, t: f64, y: &[f64], v: &[f64], jv: &mut [f64]) {
-        if self.sys.borrow().cancelled() {
+        let cancelled = self.cancel.as_ref();
+        if cancelled.is_some_and(|f| f.load(std::sync::atomic::Ordering::Relaxed)) {
             std::panic::resume_unwind(Box::new(Interrupt { t }));
         }
         let vmax = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
@@ -204,11 +210,6 @@ pub fn integrate_analytic<S: SparseJacobian, E>(
     )
 }
 
-/// The unwinding payload of a cancelled Jacobian product: where the step started.
-struct Interrupt {
-    t: f64,
-}
-
 /// Both entry points: diffsol's `method` on `shared`.
 fn run<S: OdeSystem, E>(
     shared: Shared<'_, S>,
@@ -244,24 +245,31 @@ fn run<S: OdeSystem, E>(
         let mut sys = shared.sys.borrow_mut();
         after_step(&mut sys, t, state)
     };
+    let watch = Cancellation::watch(shared.cancel.clone());
     let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match method {
         Method::Bdf => drive(
-            problem.bdf::<NalgebraLU<f64>>().map_err(failed)?,
+            problem.bdf::<InterruptibleLu>().map_err(failed)?,
             t1,
             y,
             &mut hook,
         ),
         Method::Esdirk34 => drive(
-            problem.esdirk34::<NalgebraLU<f64>>().map_err(failed)?,
+            problem.esdirk34::<InterruptibleLu>().map_err(failed)?,
             t1,
             y,
             &mut hook,
         ),
     }));
+    drop(watch);
     let steps = match stepped {
         Ok(steps) => steps?,
         Err(payload) => match payload.downcast::<Interrupt>() {
-            Ok(at) => return Err(IntegrateError::Cancelled { t: at.t }),
+            Ok(at) => {
+                // Inside the LU the time is the Jacobian's (t₀ before the first one).
+                let jacobian_t = shared.base.borrow().0;
+                let t = [at.t, jacobian_t, t0].into_iter().find(|t| !t.is_nan());
+                return Err(IntegrateError::Cancelled { t: t.unwrap_or(t0) });
+            }
             Err(other) => std::panic::resume_unwind(other),
         },
     };

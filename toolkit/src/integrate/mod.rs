@@ -10,6 +10,7 @@
 
 pub mod auto;
 pub mod colouring;
+mod dense_lu;
 pub mod dop853;
 pub mod dopri5;
 pub mod implicit;

@@ -25,12 +25,13 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Writes f(t, y) into `dy`.
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
-    /// Whether the caller wants the integration stopped now. The methods whose one step can
-    /// take long (the dense implicit ones: a Jacobian of n products) look at it inside that
-    /// work and stop with [`IntegrateError::Cancelled`]; every method's step callback can
-    /// stop it between steps. Default: never.
-    fn cancelled(&self) -> bool {
-        false
+    /// The flag by which the caller stops the integration (set from another thread), if
+    /// any. The methods whose one step can take long (the dense implicit ones: a Jacobian of
+    /// n products and an LU of O(n³)) look at it inside that work and stop with
+    /// [`IntegrateError::Cancelled`]; every method's step callback can stop it between
+    /// steps. Default: none.
+    fn cancel_flag(&self) -> Option<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+        None
     }
 }
 

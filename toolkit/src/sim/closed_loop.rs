@@ -3,7 +3,7 @@
 //! [`crate::sim::layout`]), with the scratch space to evaluate every controller inside the
 //! ODE's right-hand side and its analytic Jacobian ([`LoopJacobian`]).
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use crate::integrate::jacobian::{Pattern, SparseJacobian};
@@ -34,7 +34,7 @@ pub struct ClosedLoop {
     /// The analytic Jacobian in the pattern's order, made at its first use (only the stiff
     /// methods ask for it).
     jacobian: Option<Box<PatternJacobian>>,
-    /// Set by another thread to stop the integration ([`OdeSystem::cancelled`]).
+    /// Set by another thread to stop the integration ([`OdeSystem::cancel_flag`]).
     cancel: Arc<AtomicBool>,
 }
 
@@ -61,7 +61,7 @@ impl ClosedLoop {
     }
 
     /// This loop, its integration stopped once `cancel` is set (inside a step's work where
-    /// the method looks at [`OdeSystem::cancelled`]).
+    /// the method looks at [`OdeSystem::cancel_flag`]).
     #[must_use]
     pub fn cancellable(self, cancel: Arc<AtomicBool>) -> Self {
         Self { cancel, ..self }
@@ -138,8 +138,8 @@ impl OdeSystem for ClosedLoop {
         dy[layout::leader_path_index(agents.len())] = leader.path_rate;
     }
 
-    fn cancelled(&self) -> bool {
-        self.cancel.load(Ordering::Relaxed)
+    fn cancel_flag(&self) -> Option<Arc<AtomicBool>> {
+        Some(self.cancel.clone())
     }
 }
 

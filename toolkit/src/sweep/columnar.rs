@@ -11,50 +11,37 @@
 //! already a dependency of the Python side, and the format is ~100 lines here. Column order
 //! is kept (`numpy.load` lists the archive's entries in order).
 //!
-//! Types: floats `<f8`, integers `<i8`, booleans `|b1`, text `<U n` (n its longest value).
-//! A missing value (an option that is absent, a diverged run's summary) follows pandas'
-//! convention: a float or integer column with a missing value is `<f8` with NaN there, a
-//! boolean column with one is `<f8` (1, 0, NaN), a text column has "" there.
+//! Types are the spec's ([`super::expand::Expansion::column_types`]), the same whatever the
+//! results: a number column is `<f8` with NaN where a value is missing (an option that is
+//! absent, a diverged run's summary), the cell index and an axis of integers `<i8`, a
+//! verdict column `<f8` with 1, 0 and NaN (numpy has no nullable boolean; pandas' is
+//! `.astype("boolean")`), text `<U n` (n its longest value) with "" where missing. Member
+//! names are UTF-8, flagged so in the archive (bit 11), so that numpy reads a non-ASCII
+//! follower id as written.
 
 use super::error::SweepError;
 use super::row::Datum;
 use super::table::{ColumnType, Table};
 
-/// The `.npz` bytes of `table`.
+/// The `.npz` bytes of `table`, whose columns have `types`.
 ///
 /// # Errors
-/// [`SweepError::Internal`] if the archive would exceed the 4 GiB of a ZIP without ZIP64.
-pub fn to_npz(table: &Table) -> Result<Vec<u8>, SweepError> {
+/// [`SweepError::Internal`] if the archive would exceed the 4 GiB of a ZIP without ZIP64,
+/// or an integer column holds another value.
+pub fn to_npz(table: &Table, types: &[ColumnType]) -> Result<Vec<u8>, SweepError> {
     let mut zip = Zip::default();
-    for (c, name) in table.columns.iter().enumerate() {
-        zip.add(&format!("{name}.npy"), &npy(table, c))?;
+    for ((c, name), &kind) in table.columns.iter().enumerate().zip(types) {
+        zip.add(&format!("{name}.npy"), &npy(table, c, kind)?)?;
     }
     zip.finish()
 }
 
-/// Column `c` as a `.npy` file (format version 1.0).
-fn npy(table: &Table, c: usize) -> Vec<u8> {
-    let has_null = table.column(c).any(|d| *d == Datum::Null);
-    let (descr, body) = match (table.column_type(c), has_null) {
-        (ColumnType::Text, _) => text_column(table, c),
-        (ColumnType::Int, false) => (
-            "<i8".to_string(),
-            table
-                .column(c)
-                .flat_map(|d| match d {
-                    Datum::Int(i) => i.to_le_bytes(),
-                    _ => [0; 8],
-                })
-                .collect(),
-        ),
-        (ColumnType::Bool, false) => (
-            "|b1".to_string(),
-            table
-                .column(c)
-                .map(|d| u8::from(*d == Datum::Bool(true)))
-                .collect(),
-        ),
-        _ => (
+/// Column `c` of type `kind` as a `.npy` file (format version 1.0).
+fn npy(table: &Table, c: usize, kind: ColumnType) -> Result<Vec<u8>, SweepError> {
+    let (descr, body) = match kind {
+        ColumnType::Text => text_column(table, c),
+        ColumnType::Int => ("<i8".to_string(), int_column(table, c)?),
+        ColumnType::Float | ColumnType::Bool => (
             "<f8".to_string(),
             table
                 .column(c)
@@ -75,7 +62,24 @@ fn npy(table: &Table, c: usize) -> Vec<u8> {
     out.extend((header.len() as u16).to_le_bytes());
     out.extend(header.as_bytes());
     out.extend(body);
-    out
+    Ok(out)
+}
+
+/// An integer column's bytes: every value an integer (the spec makes it so).
+fn int_column(table: &Table, c: usize) -> Result<Vec<u8>, SweepError> {
+    let mut body = Vec::with_capacity(table.rows.len() * 8);
+    for d in table.column(c) {
+        match d {
+            Datum::Int(i) => body.extend(i.to_le_bytes()),
+            other => {
+                return Err(SweepError::Internal(format!(
+                    "column `{}` of integers holds {other:?}",
+                    table.columns[c]
+                )))
+            }
+        }
+    }
+    Ok(body)
 }
 
 /// A float column's value: integers and booleans widened, a missing value NaN.
@@ -124,6 +128,10 @@ struct Zip {
 /// A 1980-01-01 00:00 DOS date: archives of the same table are the same bytes.
 const DOS_DATE: u16 = 0x21;
 
+/// The general-purpose flag "the name is UTF-8" (bit 11, APPNOTE 4.4.4); without it readers
+/// take the name for CP437.
+const UTF8_NAME: u16 = 1 << 11;
+
 impl Zip {
     fn add(&mut self, name: &str, data: &[u8]) -> Result<(), SweepError> {
         let too_big = || SweepError::Internal("the .npz archive would exceed 4 GiB".into());
@@ -136,7 +144,7 @@ impl Zip {
         let crc = crc32(data);
         let name_len = name.len() as u16;
         let mut local = 0x0403_4b50_u32.to_le_bytes().to_vec();
-        for v in [20_u16, 0, 0, 0, DOS_DATE] {
+        for v in [20_u16, UTF8_NAME, 0, 0, DOS_DATE] {
             local.extend(v.to_le_bytes());
         }
         for v in [crc, size, size] {
@@ -146,7 +154,7 @@ impl Zip {
             local.extend(v.to_le_bytes());
         }
         self.central.extend(0x0201_4b50_u32.to_le_bytes());
-        for v in [20_u16, 20, 0, 0, 0, DOS_DATE] {
+        for v in [20_u16, 20, UTF8_NAME, 0, 0, DOS_DATE] {
             self.central.extend(v.to_le_bytes());
         }
         for v in [crc, size, size] {
@@ -217,7 +225,7 @@ mod tests {
             columns: vec!["a".into()],
             rows: vec![vec![Datum::Float(1.5)], vec![Datum::Null]],
         };
-        let bytes = npy(&table, 0);
+        let bytes = npy(&table, 0, ColumnType::Float).unwrap();
         let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
         assert_eq!((10 + header_len) % 64, 0);
         assert_eq!(bytes.len(), 10 + header_len + 16);

@@ -22,6 +22,7 @@ use super::number::{json_number, shortest};
 use super::path::FieldPath;
 use super::row::Datum;
 use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
+use super::table::ColumnType;
 use crate::input::InputError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError};
 
@@ -46,6 +47,7 @@ pub struct Expansion {
     strata: Vec<Vec<u32>>,
     by_graph: Mutex<HashMap<String, Prepared>>,
     columns: Vec<String>,
+    column_types: Vec<ColumnType>,
 }
 
 /// One cell, ready to run.
@@ -144,7 +146,9 @@ impl Expansion {
             .map_err(|e| SweepError::Internal(format!("the base scenario: {e}")))?;
         let (axes, cells) = spec.check(&base_json)?;
         refuse_ranges_on_integers(&axes, &base_json)?;
-        let columns = columns(&axes, &base_json);
+        let (columns, column_types): (Vec<String>, Vec<ColumnType>) =
+            columns(&axes, &base_json).into_iter().unzip();
+        check_column_names(&columns)?;
         if matches!(spec.sampling, Sampling::LatinHypercube { .. }) {
             // Its strata (cells × axes) are allocated here: bounded as a whole table.
             check_table_size(cells, columns.len())?;
@@ -164,6 +168,7 @@ impl Expansion {
             strata,
             by_graph: Mutex::new(HashMap::new()),
             columns,
+            column_types,
         })
     }
 
@@ -190,6 +195,13 @@ impl Expansion {
     #[must_use]
     pub fn columns(&self) -> &[String] {
         &self.columns
+    }
+
+    /// The type of each of [`Expansion::columns`], a function of the spec alone: the cell
+    /// index an integer, an axis's from its values, the summary's from its fields.
+    #[must_use]
+    pub fn column_types(&self) -> &[ColumnType] {
+        &self.column_types
     }
 
     /// What the sweep will do, before anything is expanded: the cells, how they arise, and
@@ -599,8 +611,9 @@ fn shown(domain: &Domain, c: Choice) -> String {
     }
 }
 
-/// The columns of a sweep over `axes` from `base` (see [`Expansion::columns`]).
-fn columns(axes: &[CheckedAxis], base: &Value) -> Vec<String> {
+/// The columns of a sweep over `axes` from `base` (see [`Expansion::columns`]) and their
+/// types ([`Expansion::column_types`]).
+fn columns(axes: &[CheckedAxis], base: &Value) -> Vec<(String, ColumnType)> {
     let mut ids: Vec<String> = Vec::new();
     let mut add = |graph: &Value| {
         for id in follower_ids(graph).unwrap_or_default() {
@@ -623,12 +636,58 @@ fn columns(axes: &[CheckedAxis], base: &Value) -> Vec<String> {
             }
         }
     }
+    let leading = [ColumnType::Int, ColumnType::Text, ColumnType::Text];
     super::row::LEADING
         .iter()
         .map(|c| c.to_string())
-        .chain(axes.iter().map(|a| format!("param.{}", a.path)))
-        .chain(super::row::summary_columns(&ids))
+        .zip(leading)
+        .chain(
+            axes.iter()
+                .map(|a| (format!("param.{}", a.path), param_type(&a.domain))),
+        )
+        .chain(
+            // Any of them may miss a value (a part absent from a run): a count is a float.
+            super::row::summary_columns(&ids)
+                .into_iter()
+                .map(|(name, d)| (name, ColumnType::of([&d, &Datum::Null]))),
+        )
         .collect()
+}
+
+/// The type of an axis's column: that of every value it can take.
+fn param_type(domain: &Domain) -> ColumnType {
+    let data: Vec<Datum> = match domain {
+        Domain::Range(_) => return ColumnType::Float,
+        Domain::Values(v) => (0..v.len())
+            .map(|j| datum(domain, Choice::Pick(j)))
+            .collect(),
+        Domain::Family { .. } => return ColumnType::Text,
+    };
+    ColumnType::of(&data)
+}
+
+/// Every column name can name a column: unique (two follower ids could make the same name)
+/// and without a NUL (a ZIP reader ends an `.npz` member's name there, so that 31 columns of
+/// one follower collapsed into one).
+fn check_column_names(columns: &[String]) -> Result<(), SweepError> {
+    let refuse = |problem: String| SweepError::Spec {
+        field: "graph".into(),
+        problem,
+    };
+    if let Some(c) = columns.iter().find(|c| c.contains('\0')) {
+        return Err(refuse(format!(
+            "the column {c:?} has a NUL character (from a follower id): a column name cannot \
+             hold one; rename the follower"
+        )));
+    }
+    let mut seen = std::collections::HashSet::new();
+    match columns.iter().find(|c| !seen.insert(c.as_str())) {
+        Some(c) => Err(refuse(format!(
+            "two columns are named {c:?} (follower ids that differ only where the dotted \
+             column names join them); rename a follower"
+        ))),
+        None => Ok(()),
+    }
 }
 
 /// The follower ids of a graph in either format, `None` if it is not one.

@@ -175,16 +175,16 @@ impl Row {
     }
 }
 
-/// The summary's columns for followers `ids`: those of a summary in which every optional
-/// part is present (the theorem's assessment and V_c check, the repaired design's fields),
-/// so that every run's columns are among them. A part that is absent from a run leaves its
-/// columns empty.
+/// The summary's columns for followers `ids`, each with a value of its kind: those of a
+/// summary in which every optional part is present (the theorem's assessment and V_c check,
+/// the repaired design's fields), so that every run's columns are among them. A part that is
+/// absent from a run leaves its columns empty.
 #[must_use]
-pub fn summary_columns(ids: &[String]) -> Vec<String> {
+pub fn summary_columns(ids: &[String]) -> Vec<(String, Datum)> {
     let mut columns = Vec::new();
     let prototype = serde_json::to_value(prototype(ids)).unwrap_or(Value::Null);
     flatten(&prototype, String::new(), &mut columns);
-    columns.into_iter().map(|(name, _)| name).collect()
+    columns
 }
 
 /// A summary with every option present (its numbers mean nothing: only its shape is used).

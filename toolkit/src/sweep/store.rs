@@ -427,7 +427,7 @@ impl Store {
             table.rows.extend(chunk.rows);
         }
         let csv = table.to_csv();
-        let npz = super::columnar::to_npz(&table)?;
+        let npz = super::columnar::to_npz(&table, expansion.column_types())?;
         let _one = self
             .writing
             .lock()

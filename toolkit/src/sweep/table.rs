@@ -1,5 +1,5 @@
 //! The tidy table of a sweep: one row per cell in index order, in columns that depend on
-//! the spec alone ([`super::expand::Expansion::columns`]), and its CSV form.
+//! the spec alone (the expansion's `columns`, with their `column_types`), and its CSV form.
 
 use std::collections::HashMap;
 use std::fmt::Write as _;
@@ -17,17 +17,51 @@ pub struct Table {
     pub rows: Vec<Vec<Datum>>,
 }
 
-/// The type a column holds.
+/// The type a column holds, fixed by the spec (the expansion's `column_types`), never by the
+/// results: a column that a run leaves empty keeps its type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColumnType {
-    /// Floats (integers in a float column are widened).
+    /// Numbers, any of them missing (integers in a float column are widened).
     Float,
-    /// Integers only.
+    /// Integers that every row has (the cell index, an axis of integers).
     Int,
-    /// Booleans only.
+    /// Verdicts, any of them missing.
     Bool,
     /// Text, or values of mixed kinds (written as their CSV text).
     Text,
+}
+
+impl ColumnType {
+    /// The type of a column that can hold exactly `values` (a [`Datum::Null`] among them is
+    /// a missing value): integers stay integers only without a missing value.
+    pub fn of<'a>(values: impl IntoIterator<Item = &'a Datum>) -> Self {
+        let mut kind = None;
+        let mut missing = false;
+        for d in values {
+            let k = match d {
+                Datum::Null => {
+                    missing = true;
+                    continue;
+                }
+                Datum::Float(_) => ColumnType::Float,
+                Datum::Int(_) => ColumnType::Int,
+                Datum::Bool(_) => ColumnType::Bool,
+                Datum::Text(_) => ColumnType::Text,
+            };
+            kind = Some(match (kind, k) {
+                (None, k) => k,
+                (Some(a), b) if a == b => a,
+                (Some(ColumnType::Int), ColumnType::Float)
+                | (Some(ColumnType::Float), ColumnType::Int) => ColumnType::Float,
+                _ => ColumnType::Text,
+            });
+        }
+        match (kind, missing) {
+            (Some(ColumnType::Int), true) => ColumnType::Float,
+            (Some(k), _) => k,
+            (None, _) => ColumnType::Text,
+        }
+    }
 }
 
 impl Table {
@@ -68,29 +102,6 @@ impl Table {
     /// The values of column `c`.
     pub fn column(&self, c: usize) -> impl Iterator<Item = &Datum> {
         self.rows.iter().map(move |r| &r[c])
-    }
-
-    /// The type of column `c` (ignoring nulls; a column of nulls only is text).
-    #[must_use]
-    pub fn column_type(&self, c: usize) -> ColumnType {
-        let mut kind = None;
-        for d in self.column(c) {
-            let k = match d {
-                Datum::Null => continue,
-                Datum::Float(_) => ColumnType::Float,
-                Datum::Int(_) => ColumnType::Int,
-                Datum::Bool(_) => ColumnType::Bool,
-                Datum::Text(_) => ColumnType::Text,
-            };
-            kind = Some(match (kind, k) {
-                (None, k) => k,
-                (Some(a), b) if a == b => a,
-                (Some(ColumnType::Int), ColumnType::Float)
-                | (Some(ColumnType::Float), ColumnType::Int) => ColumnType::Float,
-                _ => ColumnType::Text,
-            });
-        }
-        kind.unwrap_or(ColumnType::Text)
     }
 
     /// The CSV text: a header of column names, then one line per cell; floats in their
