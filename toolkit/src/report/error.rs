@@ -26,6 +26,9 @@ pub enum ReportError {
     /// The committed verdicts file is malformed.
     #[error("symbolic/verdicts.json: {0}")]
     Verdicts(String),
+    /// The committed classification of the example arms is malformed.
+    #[error("symbolic/arms.json: {0}")]
+    Arms(String),
     /// A figure could not be drawn.
     #[error("figure `{figure}`: {detail}")]
     Figure {

@@ -2,12 +2,14 @@
 //! the symbolic verification's verdicts, the gains crate's matrices and bounds, plots of the
 //! admissible gain region, the closed-loop simulation (the paper's Figs. 2–4 and torques),
 //! an empirical convergence map beside the theorem's sufficient region with position maps of
-//! both designs, and the paper's and the repaired design side by side ([`designs`]); the
-//! data behind every figure is written beside the page.
+//! both designs, the paper's and the repaired design side by side ([`designs`]), and whether
+//! the paper's method applies to other arms ([`arms`]); the data behind every figure is
+//! written beside the page.
 //!
 //! The output is deterministic: fixed seeds, no timestamps or paths, floats printed with fixed
 //! formats, and the sweep's cells collected in grid order whatever the thread schedule.
 
+pub mod arms;
 pub mod designs;
 pub mod error;
 pub mod figures;
