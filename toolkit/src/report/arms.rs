@@ -22,7 +22,14 @@ at random states (≤ 1e-10 relative). The control design for the three-joint ar
 structure is not part of this toolkit.";
 
 /// Column headers of [`rows`].
-pub const HEADER: [&str; 6] = ["arm", "joints", "verdict", "method applies", "T (rows)", "why"];
+pub const HEADER: [&str; 6] = [
+    "arm",
+    "joints",
+    "verdict",
+    "method applies",
+    "T (rows)",
+    "why",
+];
 
 /// One classified example arm.
 #[derive(Debug, Clone, Deserialize)]
@@ -57,13 +64,18 @@ pub fn load() -> Result<Vec<Arm>, ReportError> {
 pub fn rows(arms: &[Arm], verdicts: &[Verdict]) -> Vec<[String; 6]> {
     arms.iter()
         .map(|a| {
-            let verdict = verdicts
-                .iter()
-                .find(|v| v.label == a.verdict)
-                .map_or_else(|| "(missing)".to_string(), |v| format!("{}: {}", a.verdict, v.verdict));
+            let verdict = verdicts.iter().find(|v| v.label == a.verdict).map_or_else(
+                || "(missing)".to_string(),
+                |v| format!("{}: {}", a.verdict, v.verdict),
+            );
             let t = a.t.as_ref().map_or_else(
                 || "—".to_string(),
-                |rows| rows.iter().map(|r| r.join(", ")).collect::<Vec<_>>().join("; "),
+                |rows| {
+                    rows.iter()
+                        .map(|r| r.join(", "))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                },
             );
             [
                 format!("{} ({})", a.arm, a.file),

@@ -6,13 +6,13 @@ use std::fmt::Write as _;
 
 use elsync_gains::{Assessment, GraphAnalysis, PAnalysis};
 
+use super::arms::{self, Arm};
 use super::designs::{self, Comparison};
 use super::error::ReportError;
 use super::figures::{self, num, Figure};
 use super::region::Region;
 use super::series;
 use super::sweep::{Criterion, SweepResult};
-use super::arms::{self, Arm};
 use super::verdicts::{self, Verdict};
 use crate::model::RobotParams;
 use crate::sim::run::Run;
