@@ -8,10 +8,10 @@
 //! the centre of mass in the frame the origin's rpy rotates to. The same reading as the
 //! Python side's `elsync_symbolic.urdf_chain`.
 
+use super::error::UrdfError;
 use super::geometry::{
     add, dot, mat_mul, mat_vec, parallel_axis, rpy, scale, sub, transpose, Mat3, Vec3,
 };
-use super::UrdfError;
 
 /// A pose: rotation and position of a frame in the root frame.
 #[derive(Debug, Clone, Copy, PartialEq)]

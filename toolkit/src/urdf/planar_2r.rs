@@ -7,8 +7,8 @@
 //! link fixed to link 2 (its tool or tip). Anything else is refused, naming what differs.
 
 use super::chain::{Body, Chain, Joint, JointKind};
+use super::error::UrdfError;
 use super::geometry::{cross, dot, mat_vec, norm, scale, sub, transpose, Vec3};
-use super::UrdfError;
 use crate::model::RobotParams;
 
 /// Geometric tolerance, relative to the arm's size (the largest of its lengths): URDF numbers
