@@ -40,6 +40,7 @@
 //! - [`gains_report`]: the report of `elsync gains` (the same for the CLI and Python).
 //! - `report` (feature `report`): the HTML report of `elsync report`.
 //! - `sweep` (feature `sweep`): design sweeps, cells in parallel (rayon), their tidy table.
+//! - [`urdf`]: a scenario's robot read from its URDF, checked to be the paper's planar 2R arm.
 //! - [`input`]: reading JSON input with file, line and column in errors.
 //! - [`output`]: writing an output directory's files all together or not at all.
 //! - [`error`]: [`error::ErrorKind`], what kind of failure a library error is.
