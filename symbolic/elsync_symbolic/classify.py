@@ -114,12 +114,10 @@ class _Arm:
         text = f"{text} ∈ [±{bound:g}]^{self.n}"
         return Variable(sx, names), uniform(-bound, bound, self.n), text
 
-    def identity(self, label, statement, lhs, with_z=False, with_u=False) -> Identity:
+    def identity(self, label, statement, lhs, with_z=False) -> Identity:
         blocks = [self.q_block()]
         if with_z:
             blocks.append(self.block(self.z, "z", SPEED, "z"))
-        if with_u:
-            blocks.append(self.block(self.u, "u", INPUT, "u"))
         return Identity(
             label=label,
             statement=statement,
@@ -314,12 +312,12 @@ def _finish(arm: _Arm, result, T, text, structure, claimed_f=None) -> Classifica
     D = ca.jacobian(zd, arm.u)
     # f_k may depend on z1 … z_{k−1} only
     forbidden = ca.vertcat(*[ca.jacobian(f[k], arm.z[k:]).T for k in range(arm.n)])
-    v = arm.check("structure", f"structure {structure}", forbidden, with_z=True)
-    result.verdicts.append(v)
+    checks = [arm.check("structure", f"structure {structure}", forbidden, with_z=True)]
     if claimed_f is not None:
-        v2 = arm.check("f-closed-form", "f equals its closed form", f - claimed_f, with_z=True)
-        result.verdicts.append(v2)
-    if not all(holds(x) for x in result.verdicts[-2 if claimed_f is not None else -1 :]):
+        closed = f - claimed_f
+        checks.append(arm.check("f-closed-form", "f equals its closed form", closed, with_z=True))
+    result.verdicts.extend(checks)
+    if not all(holds(v) for v in checks):
         result.summary = "does not apply: the structure check fails (see the verdicts)"
         return result
     if claimed_f is None:

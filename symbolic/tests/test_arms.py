@@ -137,3 +137,26 @@ def test_moving_link_without_inertial_exits_2(tmp_path):
 def test_missing_file_exits_2(tmp_path):
     run = _run(tmp_path / "none.urdf")
     assert run.returncode == 2 and "cannot read" in run.stderr
+
+
+def test_one_joint_arm_and_four_joint_arm(tmp_path):
+    text = (ARMS / "planar_3r.urdf").read_text()
+    one = (
+        text[: text.index('  <link name="link2">')] + text[text.index('  <joint name="shoulder"') :]
+    )
+    one = one[: one.index('  <joint name="elbow"')] + "</robot>\n"
+    (tmp_path / "one.urdf").write_text(one)
+    single = classify.classify(tmp_path / "one.urdf")
+    assert single.applies and single.T_text == [["M11"]]
+    assert single.spot_check["max_relative"] <= TOL
+    four = text.replace(
+        "</robot>",
+        '  <link name="link4"><inertial><mass value="0.1"/>'
+        '<inertia ixx="1e-4" ixy="0" ixz="0" iyy="1e-4" iyz="0" izz="1e-4"/></inertial></link>\n'
+        '  <joint name="j4" type="revolute"><parent link="link3"/><child link="link4"/>'
+        '<origin xyz="0.2 0 0"/><axis xyz="0 -1 0"/>'
+        '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n</robot>',
+    )
+    (tmp_path / "four.urdf").write_text(four)
+    result = classify.classify(tmp_path / "four.urdf")
+    assert not result.applies and "n ≤ 3" in result.summary
