@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 from urdf_parser_py import urdf as urdf_model
+from urdf_parser_py.xml_reflection import core as reflection
 from urdf_parser_py.xml_reflection.core import ParseError
 
 #: URDF joint types the classifier treats; continuous is a revolute joint without limits.
@@ -102,15 +103,18 @@ def read(path: Path) -> Chain:
 
 def parse(text: bytes, source: str) -> Chain:
     """`read` on the file's bytes; `source` names it in messages."""
+    # entities stay unexpanded and nothing is fetched: a URDF cannot make us read other files
+    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
     try:
-        tree = etree.fromstring(text)
+        tree = etree.fromstring(text, parser)
     except etree.XMLSyntaxError as e:
         line, column = e.position
         raise UrdfError(f"{source}:{line}:{column}: not XML: {e.msg}") from e
     warnings = io.StringIO()
     try:
         with redirect_stderr(warnings):  # the parser prints unknown tags; they are ignored
-            robot = urdf_model.URDF.from_xml_string(text)
+            path = reflection.Path(urdf_model.URDF.XML_REFL.tag, tree=etree.ElementTree(tree))
+            robot = urdf_model.URDF.from_xml(tree, path)
     except ParseError as e:
         where = str(e.path)
         raise UrdfError(f"{source}:{_line(tree, where)}: {where}: {e.e}") from e

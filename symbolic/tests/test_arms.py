@@ -160,3 +160,16 @@ def test_one_joint_arm_and_four_joint_arm(tmp_path):
     (tmp_path / "four.urdf").write_text(four)
     result = classify.classify(tmp_path / "four.urdf")
     assert not result.applies and "n ≤ 3" in result.summary
+
+
+def test_an_external_entity_is_not_read(tmp_path):
+    path = tmp_path / "xxe.urdf"
+    secret = tmp_path / "secret.txt"
+    secret.write_text("do-not-read")
+    path.write_text(
+        f'<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY s SYSTEM "file://{secret}">]>\n'
+        '<robot name="&s;"><link name="base"/></robot>\n'
+    )
+    run = _run(path)
+    assert run.returncode == 2 and "external entity" in run.stderr
+    assert "do-not-read" not in run.stderr + run.stdout
