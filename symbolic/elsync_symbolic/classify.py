@@ -63,6 +63,7 @@ class Classification:
     T: ca.SX | None = None
     f: ca.SX | None = None
     D: ca.SX | None = None
+    A: ca.SX | None = None
     symbols: "_Arm | None" = None  # the symbols T, f, D are expressions of
     obstruction: dict | None = None
     spot_check: dict | None = None
@@ -178,7 +179,7 @@ def _two(arm: _Arm, result: Classification) -> Classification:
     T = ca.blockcat([[M[0, 0], M[0, 1]], [0, ca.sqrt(h22)]])
     delta = ca.jacobian(M[0, 0], q[1]) / (2 * M[0, 0] ** 2 * ca.sqrt(h22))
     claimed = ca.vertcat(0, delta * arm.z[0] ** 2)
-    result.extra["delta"] = _delta_range(arm, delta)
+    result.extra["delta"] = {"formula": "∂2M11/(2 M11² sqrt(h22))", **_delta_range(arm, delta)}
     result.extra["paper_form"] = _paper_form(arm)
     text = [["M11", "M12"], ["0", "sqrt(|M|/M11)"]]
     return _finish(arm, result, T, text, "ż = [0, δ z1²] + D u", claimed)
@@ -325,12 +326,23 @@ def _finish(arm: _Arm, result, T, text, structure, claimed_f=None) -> Classifica
             *[ca.substitute(f[k], arm.z[k:], ca.DM.zeros(arm.n - k)) for k in range(arm.n)]
         )
     result.T, result.f, result.D, result.T_text = T, claimed_f, D, text
+    result.A = ca.solve(T, ca.SX.eye(arm.n))  # q̇ = A z, eq. (equ14)
+    result.extra["at_q0"] = _at_zero(arm, {"T": T, "A": result.A, "D": D})
     result.spot_check = spot_check(arm, T, claimed_f, D)
     result.applies = result.spot_check["max_relative"] <= NUMERIC_TOL
     result.summary = (
         f"applies: {structure}" if result.applies else "spot check against the dynamics fails"
     )
     return result
+
+
+def _at_zero(arm: _Arm, matrices: dict) -> dict:
+    """The matrices' numbers at q = 0 (rows), an example of what the formulas give."""
+    zero = ca.DM.zeros(arm.n)
+    return {
+        name: np.array(ca.evalf(ca.substitute(m, arm.q, zero))).tolist()
+        for name, m in matrices.items()
+    }
 
 
 def spot_check(arm: _Arm, T, f, D) -> dict:
