@@ -83,7 +83,7 @@ pub struct DesignRows {
     pub followers: Vec<FollowerRow>,
 }
 
-/// The comparison's numbers (`designs.json`, `designs_differing_arms.json`).
+/// The comparison's numbers (`designs.json`, `differing-arms.json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ComparisonData {
     /// The followers' arms: `"the scenario's"` or the differing arms' spread and seed.
