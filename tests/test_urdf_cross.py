@@ -4,7 +4,7 @@ Python classifier's reading (`elsync_symbolic.classify`) of the paper's planar 2
 Python: its O fitted to M and G of the full rigid-body model equals o_from_physical of the
 physical parameters it reads off the joints and bodies (`classify.paper_physical`).
 Rust: `elsync simulate` with the URDF robot and with those Python parameters gives the same
-summary. Tolerances: the two readings compose the same decimal numbers in different orders
+summary; the bindings take the same robot in a dict. Tolerances: the two readings compose the same decimal numbers in different orders
 (rounding ~1e-16 relative); 1e-12 for O leaves margin, and 1e-9 for the simulated summaries
 covers the growth of a 1e-16 parameter difference over a 0.5 s RK4 run, while any real
 difference (a wrong lc, a missed merge) moves them by far more; the absolute 1e-12 covers
@@ -21,6 +21,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
+import elsync
 from elsync_symbolic import classify, model
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -99,3 +100,14 @@ def test_rust_refuses_what_python_classifies_as_another_arm(cli, tmp_path):
     )
     assert done.returncode == 2 and "3 moving joints" in done.stderr
     assert not classify.classify(ROOT / "examples/arms/planar_3r.urdf").applies
+
+
+def test_the_bindings_take_a_urdf_robot():
+    """elsync.simulate with a dict whose robot is the planar 2R URDF (an absolute path; a
+    relative one is taken from the working directory) runs as the paper's robot: the URDF's
+    numbers are the paper's, read as written, so the summaries are identical."""
+    short = {"horizon": 0.2}
+    urdf = {**short, "robot": {"urdf": str(ARMS[0])}}
+    assert elsync.simulate(urdf)["summary"] == elsync.simulate(short)["summary"]
+    with pytest.raises(elsync.InputError, match="robot.urdf"):
+        elsync.simulate({**short, "robot": {"urdf": str(ROOT / "examples/arms/scara.urdf")}})
