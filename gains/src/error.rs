@@ -2,6 +2,7 @@
 //! numerical failures (ours, exit code 1).
 
 use crate::node::NodeId;
+use crate::number::shortest;
 
 /// The largest ratio of two edge weights of one graph (10⁸): weights over eight orders of
 /// magnitude are accepted; beyond, the extreme entries of H, Q and λ_min(Q) leave f64's
@@ -81,8 +82,8 @@ pub enum TopologyError {
     /// smallest: L+B is then too ill-conditioned for its verdicts to mean anything (scaling
     /// every weight by one factor changes nothing, so only the ratio is limited).
     #[error(
-        "edge weights span a ratio of {ratio:e} (smallest {smallest}, largest {largest}), more than the limit {limit:e}",
-        limit = WEIGHT_RATIO_LIMIT
+        "edge weights span a ratio of {} (smallest {smallest}, largest {largest}), more than the limit {}",
+        shortest(*ratio), shortest(WEIGHT_RATIO_LIMIT)
     )]
     WeightRange {
         /// The edge with the smallest weight, as `from -> to`.
@@ -139,7 +140,7 @@ pub enum GainError {
         kappa: f64,
     },
     /// A gain or constant that must be positive and finite is not.
-    #[error("{name} must be positive and finite, got {value:?}")]
+    #[error("{name} must be positive and finite, got {}", shortest(*value))]
     NotPositive {
         /// Which gain (`k_c1`, `k_o2`, ...).
         name: &'static str,
@@ -147,7 +148,7 @@ pub enum GainError {
         value: f64,
     },
     /// z̄₀ must be a finite non-negative number (Assumption 1).
-    #[error("zbar0 must be finite and >= 0, got {value:?}")]
+    #[error("zbar0 must be finite and >= 0, got {}", shortest(*value))]
     NegativeZbar0 {
         /// The value given.
         value: f64,
@@ -164,7 +165,7 @@ pub enum ComputeError {
         detail: String,
     },
     /// Some h_i = ((L+B)^{-1} 1)_i is not positive: L+B is not a nonsingular M-matrix numerically.
-    #[error("h_{index} = {value} is not positive; L+B is not numerically a nonsingular M-matrix")]
+    #[error("h_{index} = {} is not positive; L+B is not numerically a nonsingular M-matrix", shortest(*value))]
     NotMMatrix {
         /// 1-based follower number (row of L+B).
         index: usize,
@@ -190,7 +191,7 @@ pub enum ComputeError {
     /// A computed quantity, once the weight scaling is undone, is not a finite number (or
     /// underflows to zero where it must be positive): the graph's weights put it beyond
     /// the range of f64. The verdicts do not depend on this (they are computed scaled).
-    #[error("{quantity} = {value:e} is outside the range of f64 numbers (extreme edge weights)")]
+    #[error("{quantity} = {} is outside the range of f64 numbers (extreme edge weights)", shortest(*value))]
     OutOfRange {
         /// Which quantity (`h_3`, `λ_min(Q) for lemma2's P`, ...).
         quantity: String,

@@ -76,6 +76,7 @@ mod grouping;
 mod incomplete;
 pub mod matrices;
 pub mod node;
+pub mod number;
 pub mod repair;
 pub mod sdp;
 pub mod spectra;

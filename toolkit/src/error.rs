@@ -10,16 +10,12 @@ pub enum ErrorKind {
     Internal,
 }
 
-/// `v` for a message: the shortest decimal that reads back as `v`, in exponent form when
-/// plain digits would be long (Rust's `{}` writes 1e300 as 301 digits), so at most 17
-/// significant digits.
+/// `v` for a message, in the one number format ([`elsync_gains::number::shortest`]: the
+/// shortest decimal that reads back as `v`, in exponent form when plain digits would be long;
+/// Rust's `{}` writes 1e300 as 301 digits).
 #[must_use]
 pub fn short_number(v: f64) -> String {
-    let a = v.abs();
-    match a != 0.0 && !(1e-4..1e16).contains(&a) && a.is_finite() {
-        true => format!("{v:e}"),
-        false => format!("{v}"),
-    }
+    elsync_gains::number::shortest(v)
 }
 
 #[cfg(test)]

@@ -217,12 +217,36 @@ impl<'de> serde::de::Visitor<'de> for UniqueKeysVisitor {
     }
 }
 
-/// serde_json appends " at line L column C"; the error reports those as fields.
+/// serde_json's message without the " at line L column C" it appends (the error reports
+/// those as fields), and in the user's words where serde names a Rust type ("expected struct
+/// RawSampling", "expected internally tagged enum Design"): the user wrote JSON, and the
+/// type's name is ours.
 pub fn strip_position(message: &str) -> String {
-    match message.rfind(" at line ") {
-        Some(at) => message[..at].to_string(),
-        None => message.to_string(),
+    let message = match message.rfind(" at line ") {
+        Some(at) => &message[..at],
+        None => message,
+    };
+    let mut out = message.to_string();
+    for (rust, json) in [
+        (
+            "expected internally tagged enum ",
+            "expected an object with a `kind`",
+        ),
+        ("expected struct ", "expected an object"),
+        ("expected tuple struct ", "expected a value"),
+        (
+            "expected enum ",
+            "expected one of the names the schema lists",
+        ),
+    ] {
+        while let Some(at) = out.find(rust) {
+            let name_end = out[at + rust.len()..]
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .map_or(out.len(), |k| at + rust.len() + k);
+            out.replace_range(at..name_end, json);
+        }
     }
+    out
 }
 
 #[cfg(test)]
@@ -243,6 +267,26 @@ mod tests {
             other => panic!("unexpected {other:?}"),
         }
         assert!(err.to_string().starts_with("p.json:2:10: "), "{err}");
+    }
+
+    /// serde's "expected struct RawSampling" names our type, not the user's JSON.
+    #[test]
+    fn rust_type_names_become_json_words() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        #[serde(tag = "kind")]
+        enum Shape {
+            Circle { r: f64 },
+        }
+        let err = parse_json::<Point>("3", Path::new("p.json")).unwrap_err();
+        assert!(err.to_string().ends_with("expected an object"), "{err}");
+        let err = parse_json::<Shape>("3", Path::new("p.json")).unwrap_err();
+        assert!(
+            err.to_string()
+                .ends_with("expected an object with a `kind`"),
+            "{err}"
+        );
+        assert!(!err.to_string().contains("Shape"), "{err}");
     }
 
     #[test]

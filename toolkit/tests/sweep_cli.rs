@@ -330,6 +330,37 @@ fn files_read_back_from_out_are_checked_like_inputs() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Specs that differ only in how their paths are spelt (a dotted path, a JSON pointer, `~1`
+/// for a `/`) are the same sweep: an interrupted `--out` resumes under either spelling with
+/// the same bytes (before, the other spelling was refused as "another sweep").
+#[test]
+fn a_respelt_path_resumes_the_same_sweep() {
+    let dir = scratch("respelt");
+    let dotted = tiny();
+    let mut pointer = tiny();
+    pointer["axes"][0]["path"] = json!("/gains/kc2");
+    pointer["axes"][1]["path"] = json!("/switching/epsilon");
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    std::fs::write(&a, dotted.to_string()).unwrap();
+    std::fs::write(&b, pointer.to_string()).unwrap();
+    let out = dir.join("out");
+    let out_arg = out.to_str().unwrap();
+    let (code, _, err) = elsync(&["sweep", a.to_str().unwrap(), "--out", out_arg]);
+    assert_eq!(code, 0, "{err}");
+    let csv = read(out.join("sweep.csv"));
+    let (code, text, err) = elsync(&["sweep", b.to_str().unwrap(), "--out", out_arg]);
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("(0 run, 2 already done)"), "{text}");
+    assert_eq!(read(out.join("sweep.csv")), csv);
+    // A different field is still another sweep.
+    pointer["axes"][0]["path"] = json!("/gains/kc1");
+    std::fs::write(&b, pointer.to_string()).unwrap();
+    let (code, _, err) = elsync(&["sweep", b.to_str().unwrap(), "--out", out_arg]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("describes another sweep"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A directory with files but no manifest is not a sweep's: refused, its files untouched.
 #[test]
 fn a_foreign_directory_is_refused_and_left_as_it_was() {

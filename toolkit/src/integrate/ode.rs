@@ -3,6 +3,8 @@
 //! ([`IntegrateError`]).
 
 /// Tolerances and limits of an adaptive integration (every adaptive method takes them).
+use crate::error::short_number;
+
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Tolerances {
@@ -93,19 +95,19 @@ pub enum IntegrateError<E> {
     Stopped(E),
     /// [`OdeSystem::cancelled`] held inside a step's work, at time `t` (the state of the
     /// step being attempted, not an accepted one).
-    #[error("stopped at t = {t} s at the caller's request")]
+    #[error("stopped at t = {} s at the caller's request", short_number(*t))]
     Cancelled {
         /// Where the step being attempted started (s).
         t: f64,
     },
     /// The adaptive step size fell below the smallest representable step at time `t`.
-    #[error("step size underflow at t = {t} s (the solution is not smooth enough here)")]
+    #[error("step size underflow at t = {} s (the solution is not smooth enough here)", short_number(*t))]
     StepSizeUnderflow {
         /// Where it happened (s).
         t: f64,
     },
     /// More than the allowed number of steps were needed.
-    #[error("more than {max_steps} steps needed (stopped at t = {t} s)")]
+    #[error("more than {max_steps} steps needed (stopped at t = {} s)", short_number(*t))]
     TooManySteps {
         /// The limit.
         max_steps: usize,
@@ -113,7 +115,7 @@ pub enum IntegrateError<E> {
         t: f64,
     },
     /// The implicit solver (diffsol) reported a failure.
-    #[error("implicit solver failed at t = {t} s: {message}")]
+    #[error("implicit solver failed at t = {} s: {message}", short_number(*t))]
     Implicit {
         /// The solver time when it failed (s).
         t: f64,

@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use crate::error::ErrorKind;
+use crate::error::{short_number, ErrorKind};
 use crate::integrate::{auto, dopri5, implicit, rk4, sparse_bdf, switched, IntegrateError, Stats};
 use crate::sim::agents::Agents;
 use crate::sim::closed_loop::ClosedLoop;
@@ -24,7 +24,7 @@ pub enum SimulateError {
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
     /// The state of a follower became non-finite or exceeded [`BLOW_UP`].
-    #[error("simulation diverged at t = {t:.6} s: follower `{agent}` has {what}")]
+    #[error("simulation diverged at t = {} s: follower `{agent}` has {what}", short_number(*t))]
     Diverged {
         /// Time (s).
         t: f64,
@@ -37,7 +37,7 @@ pub enum SimulateError {
     #[error("integrator failed: {0}")]
     Integrator(String),
     /// The caller's cancel flag was set (Ctrl-C in Python), seen at this recorded instant.
-    #[error("simulation cancelled at t = {t:.6} s")]
+    #[error("simulation cancelled at t = {} s", short_number(*t))]
     Cancelled {
         /// Time (s).
         t: f64,
@@ -212,7 +212,7 @@ fn check_finite(t: f64, y: &[f64], ids: &[String]) -> Result<(), SimulateError> 
             let kind = if v.is_nan() {
                 "NaN".to_string()
             } else {
-                format!("|value| > {BLOW_UP:e}")
+                format!("|value| > {}", short_number(BLOW_UP))
             };
             return Err(SimulateError::Diverged {
                 t,

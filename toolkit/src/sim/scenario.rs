@@ -714,7 +714,8 @@ impl Scenario {
             return Err(invalid(
                 "output.csv_interval",
                 format!(
-                    "{rows:e} rows × {} followers × {SERIES_VALUES_PER_FOLLOWER} values need {values:e} numbers in memory, more than the limit {MAX_SERIES_VALUES:e}",
+                    "{} rows × {} followers × {SERIES_VALUES_PER_FOLLOWER} values need {values:e} numbers in memory, more than the limit {MAX_SERIES_VALUES:e}",
+                    short(rows),
                     ids.len()
                 ),
             ));
@@ -822,7 +823,8 @@ impl Scenario {
             false => Err(invalid(
                 field,
                 format!(
-                    "{steps:e} steps × {followers} followers × {stride} state entries need {work:e} updates, more than the limit {MAX_STATE_STEPS:e}; use fewer steps or followers"
+                    "{} steps × {followers} followers × {stride} state entries need {work:e} updates, more than the limit {MAX_STATE_STEPS:e}; use fewer steps or followers",
+                    short(steps)
                 ),
             )),
         }

@@ -1,16 +1,8 @@
-//! The one number format of sweep tables and messages: the shortest decimal that reads back
-//! as the same `f64` (Rust's round-trip digits), without a trailing `.0`, so that `10` and
-//! `10.0` print alike and `-1e308` is six characters, not 309.
+//! The one number format of sweep tables and messages ([`shortest`], the gains crate's: the
+//! shortest decimal that reads back as the same `f64`, without a trailing `.0`, so that `10`
+//! and `10.0` print alike and `-1e308` is six characters, not 309), and JSON numbers in it.
 
-/// `x` as its shortest round-trip decimal (`10`, `0.1`, `1e-7`, `-1e308`, `NaN`, `inf`).
-#[must_use]
-pub fn shortest(x: f64) -> String {
-    let text = format!("{x:?}");
-    match text.strip_suffix(".0") {
-        Some(integral) => integral.to_string(),
-        None => text,
-    }
-}
+pub use elsync_gains::number::shortest;
 
 /// A JSON number in the same format (integers as they are).
 #[must_use]

@@ -125,6 +125,10 @@ impl Store {
             writing: Mutex::new(()),
         };
         store.refuse_symlinked_chunks()?;
+        // Before any cell runs: a `chunks` that cannot be written (a file, read-only) failed
+        // only once the first 64 cells were done.
+        crate::output::check_writable(&store.chunks_dir())
+            .map_err(|e| store.error(e.to_string()))?;
         let path = dir.join(MANIFEST_FILE);
         match read_inside(dir, &path, MANIFEST_LIMIT) {
             Ok(text) => match serde_json::from_str::<Manifest>(&text) {
