@@ -110,8 +110,11 @@ pub(crate) fn well_formed<'py>(
         return Err(ModelError::from(PointsError::ArgumentDimensions { name, ndim }).into());
     }
     let size = std::mem::size_of::<f64>();
-    let odd = array.strides().iter().any(|s| s.unsigned_abs() % size != 0)
-        || array.data() as usize % std::mem::align_of::<f64>() != 0;
+    let odd = array
+        .strides()
+        .iter()
+        .any(|s| !s.unsigned_abs().is_multiple_of(size))
+        || !(array.data() as usize).is_multiple_of(std::mem::align_of::<f64>());
     match odd {
         false => Ok(array.clone()),
         true => Ok(array

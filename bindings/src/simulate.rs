@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use elsync::sim::run::{run_cancellable, Run};
+use elsync::sim::run::run_cancellable;
 use elsync::sim::scenario::Scenario;
 use elsync::sim::series::{FollowerSeries, TimeSeries, Vector};
 use numpy::ndarray::{Array1, Array2, Array3};
