@@ -14,6 +14,9 @@ use elsync::sim::sampled::SampleRecord;
 use elsync::sim::scenario::{Mode, Scenario};
 use elsync_follower::{step, Message, Params, State};
 
+/// One sample's inputs: t_k, the measured q, the in-neighbour's message, the leader's.
+type Input = (f64, [f64; 2], Message, Message);
+
 /// The cases: (name, switching, design).
 fn cases() -> Vec<(&'static str, Switching, Design)> {
     let repaired = Design::Repaired {
@@ -35,10 +38,7 @@ fn cases() -> Vec<(&'static str, Switching, Design)> {
 }
 
 /// Follower 1's parameters, initial state and the inputs of 200 recorded samples.
-fn setup(
-    switching: Switching,
-    design: Design,
-) -> (Params<1>, State, Vec<(f64, [f64; 2], Message, Message)>) {
+fn setup(switching: Switching, design: Design) -> (Params<1>, State, Vec<Input>) {
     let scenario = Scenario {
         switching,
         design,
@@ -66,11 +66,7 @@ fn setup(
 /// Every recorded sample stepped once from the initial state (the time of a step is this
 /// divided by the number of samples).
 #[inline(never)]
-fn run_all(
-    params: &Params<1>,
-    initial: State,
-    inputs: &[(f64, [f64; 2], Message, Message)],
-) -> f64 {
+fn run_all(params: &Params<1>, initial: State, inputs: &[Input]) -> f64 {
     let mut state = initial;
     let mut sum = 0.0;
     for (t, q, m, leader) in inputs {
@@ -84,11 +80,7 @@ fn run_all(
 /// 128-byte red zone) is filled with a pattern, one step runs (through an `inline(never)`
 /// function), and the lowest byte no longer holding the pattern marks the depth. Run on a
 /// fresh thread with a 1 MiB stack, so the painted region is mapped stack memory.
-fn stack_bytes(
-    params: &Params<1>,
-    initial: State,
-    input: (f64, [f64; 2], Message, Message),
-) -> usize {
+fn stack_bytes(params: &Params<1>, initial: State, input: Input) -> usize {
     const REGION: usize = 64 * 1024;
     const GAP: usize = 256;
     const PATTERN: u8 = 0xA5;

@@ -25,8 +25,8 @@
 //! | (equ01) the arm, M, C, G | [`model`] (generated), [`sim::plant`] |
 //! | (equ02), (equ14): T, D, f, δ | [`model::generated`] |
 //! | errata eq. (15): the x-maps | [`sim::x_map`], [`sim::measurement`] (the path integral P) |
-//! | (ob-03), (ob-08): the observers | [`sim::observer`] |
-//! | (cd-02)–(cd-05), (eq_r2_in): the law | [`sim::controller`] |
+//! | (ob-03), (ob-08): the observers | [`sim::observer`] (the `elsync_follower` crate's) |
+//! | (cd-02)–(cd-05), (eq_r2_in): the law | [`sim::controller`] (on `elsync_follower::Law`) |
 //! | (cd-03) over the graph, L+B | [`sim::network`], `elsync_gains::matrices` |
 //! | Assumption 1, z̄₀ | [`sim::leader`] |
 //! | Lemma 2, (eq_r2_them), α₁…α₄ | `elsync_gains` (`analysis`, `bounds`, `sdp`) |

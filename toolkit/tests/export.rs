@@ -265,3 +265,140 @@ fn bad_exports_are_refused_and_write_nothing() {
     assert!(dir.join("include/elsync_follower.h").exists());
     assert_eq!(export::render::crate_name("a b/É"), "elsync-follower-a_b__");
 }
+
+/// The arms' RK4 plant between samples under held torques, and the leader's P₀: the parts of
+/// the simulator's ODE that do not belong to a controller (component for component the same
+/// stages, so the same bits).
+struct Plants<'a> {
+    agents: &'a elsync::sim::agents::Agents,
+    taus: Vec<[f64; 2]>,
+}
+
+impl elsync::integrate::OdeSystem for Plants<'_> {
+    fn dim(&self) -> usize {
+        4 * self.agents.len() + 1
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        for (i, plant) in self.agents.plants.iter().enumerate() {
+            let state = elsync::sim::plant::PlantState {
+                q: [y[4 * i], y[4 * i + 1]],
+                qd: [y[4 * i + 2], y[4 * i + 3]],
+            };
+            let r = plant.rates(&state, &self.taus[i]);
+            dy[4 * i..4 * i + 4].copy_from_slice(&[state.qd[0], state.qd[1], r.qdd[0], r.qdd[1]]);
+        }
+        dy[4 * self.agents.len()] = self.agents.leader.path_rate(t);
+    }
+}
+
+/// A closed loop of RK4 plants, each driven by its follower's `step` alone, ends in the
+/// simulator's final plant states to the bit. The messages of a sample are exchanged in two
+/// rounds, as a synchronous network would: each follower's message comes from a `step` on a
+/// copy of its state whose inbox carries only the neighbours' measured angles (a message
+/// depends on the inbox through ẇ, which reads only angles), and the torque from the real
+/// `step` on those messages.
+fn closed_loop_matches(scenario: &Scenario) {
+    use elsync::sim::layout;
+    use elsync_follower::message::{LAYOUT, LEADER};
+    let prepared = scenario.prepare().unwrap();
+    let Mode::Sampled {
+        h,
+        dt,
+        noise_std,
+        quantum,
+        seed,
+    } = scenario.mode
+    else {
+        panic!("a sampled scenario")
+    };
+    let expected = elsync::sim::run::run(&prepared).unwrap().final_state;
+    let agents = elsync::sim::closed_loop::ClosedLoop::new(&prepared).agents;
+    let n = agents.len();
+    let y0 = agents.initial_state(&prepared);
+    let specs: Vec<FollowerSpec> = (prepared.checked().ids.iter())
+        .map(|id| FollowerSpec::new(&prepared, id).unwrap())
+        .collect();
+    let params: Vec<_> = specs.iter().map(|s| s.params::<1>().unwrap()).collect();
+    let mut states: Vec<_> = specs.iter().map(FollowerSpec::initial_state).collect();
+    let mut y: Vec<f64> = (0..n)
+        .flat_map(|i| {
+            let p = layout::plant_state(&y0, i);
+            [p.q[0], p.q[1], p.qd[0], p.qd[1]]
+        })
+        .chain([y0[layout::leader_path_index(n)]])
+        .collect();
+    let mut sensor = elsync::sim::measurement::PositionSensor::new(noise_std, quantum, seed);
+    let mut plants = Plants {
+        agents: &agents,
+        taus: vec![[0.0; 2]; n],
+    };
+    let mut rk4 = elsync::integrate::rk4::Rk4::new(4 * n + 1);
+    let samples = ((scenario.horizon / h) - 1e-9).ceil() as usize;
+    let substeps = (h / dt).round() as usize;
+    for k in 0..samples {
+        let t = h * k as f64;
+        let q: Vec<[f64; 2]> = (0..n)
+            .map(|i| sensor.sample([y[4 * i], y[4 * i + 1]]))
+            .collect();
+        let leader = agents
+            .leader
+            .state(t, y[4 * n])
+            .message()
+            .stamped(LEADER, k as u64, t);
+        let angles: Vec<Message> = (0..n)
+            .map(|i| {
+                Message {
+                    q: q[i],
+                    layout: LAYOUT,
+                    ..Message::default()
+                }
+                .stamped(i as u32, k as u64, t)
+            })
+            .collect();
+        let inbox = |i: usize, sent: &[Message]| [sent[params[i].neighbours[0] as usize]];
+        let messages: Vec<Message> = (0..n)
+            .map(|i| {
+                let mut copy = states[i];
+                step(&mut copy, &params[i], t, q[i], &inbox(i, &angles), &leader)
+                    .unwrap()
+                    .message
+            })
+            .collect();
+        for i in 0..n {
+            let out = step(
+                &mut states[i],
+                &params[i],
+                t,
+                q[i],
+                &inbox(i, &messages),
+                &leader,
+            );
+            let out = out.unwrap();
+            assert_eq!(out.message, messages[i]);
+            plants.taus[i] = out.tau;
+        }
+        for j in 0..substeps {
+            rk4.step(&mut plants, t + dt * j as f64, &mut y, dt);
+        }
+    }
+    for i in 0..n {
+        let p = layout::plant_state(&expected, i);
+        let got = [y[4 * i], y[4 * i + 1], y[4 * i + 2], y[4 * i + 3]];
+        assert_eq!(
+            got.map(f64::to_bits),
+            [p.q[0], p.q[1], p.qd[0], p.qd[1]].map(f64::to_bits),
+            "follower {i}"
+        );
+    }
+}
+
+#[test]
+fn a_closed_loop_of_steps_reproduces_the_simulator() {
+    for design in designs() {
+        for switching in switchings() {
+            closed_loop_matches(&sampled(switching, design, false));
+        }
+    }
+    closed_loop_matches(&sampled(Switching::Sign, designs()[1], true));
+}
