@@ -12,6 +12,7 @@ acosh and atanh, which Rust's std computes itself, correctly rounded to within a
 
 import json
 import math
+import re
 import shutil
 import struct
 import subprocess
@@ -24,7 +25,12 @@ import pytest
 
 from elsync_symbolic import emit, emit_bindings, emit_functions, golden, model
 from elsync_symbolic.error_bound import evaluate
-from elsync_symbolic.rust_codegen import Signature, float_literal, render_function
+from elsync_symbolic.rust_codegen import (
+    MATH_FUNCTIONS,
+    Signature,
+    float_literal,
+    render_function,
+)
 from elsync_symbolic.sx_walk import OP_NAMES, UnsupportedOpError, walk
 
 N_SAMPLES = 60
@@ -255,6 +261,21 @@ def test_unsupported_op_raises_a_named_error():
     f = ca.Function("uses_erf", [X], [ca.erf(X) * X])
     with pytest.raises(UnsupportedOpError, match="'uses_erf'.*OP_ERF"):
         walk(f)
+
+
+def test_math_rendering_calls_the_shim_instead_of_methods():
+    f = ca.Function("f", [X, Y], [ca.cos(X) + ca.atan2(X, Y) + ca.atanh(X) + ca.fabs(-3.0 * Y)])
+    source = render_function(Signature("f", ("x", "y"), ()), walk(f), math="math")
+    assert "math::cos(x)" in source and "math::atan2(x, y)" in source
+    assert "math::atanh(x)" in source and "math::abs(" in source
+    assert ".cos()" not in source and ".abs()" not in source
+
+
+def test_every_shim_function_is_defined_in_the_follower_crate():
+    text = (emit.ROOT / "follower/src/math.rs").read_text(encoding="utf-8")
+    defined = set(re.findall(r"^\s*(?:pub fn )?(\w+)(?: =>|\()", text, flags=re.MULTILINE))
+    missing = {name for name, _ in MATH_FUNCTIONS.values()} - defined
+    assert not missing, f"follower/src/math.rs lacks {sorted(missing)}"
 
 
 def test_emission_is_deterministic():
