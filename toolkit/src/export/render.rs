@@ -2,7 +2,6 @@
 //! the follower crate's source, this follower's constants as Rust source, the C interface,
 //! its header, the README and the golden tests with the recorded samples.
 
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use elsync_follower::{Design, Law, Message, Switching};
@@ -71,7 +70,10 @@ pub fn generate(
             "src/ffi.rs".into(),
             include_str!("templates/ffi.rs").to_string(),
         ),
-        ("src/params.rs".into(), params_source(spec)),
+        (
+            "src/params.rs".into(),
+            fill(include_str!("templates/params.rs")),
+        ),
         (
             "include/elsync_follower.h".into(),
             fill(include_str!("templates/elsync_follower.h")),
@@ -141,14 +143,49 @@ fn cargo_lock(name: &str) -> String {
     )
 }
 
-/// `template` with its `@NAME@` placeholders filled.
+/// `template` with its `@NAME@` placeholders filled, in one pass (a value is never read
+/// as a placeholder).
 fn fill(template: &str, spec: &FollowerSpec, samples: usize, scenario: &str, lib: &str) -> String {
-    let neighbours = spec
+    let values = placeholders(spec, samples, scenario, lib);
+    let mut out = String::with_capacity(template.len());
+    let mut rest = template;
+    while let Some(open) = rest.find('@') {
+        out.push_str(&rest[..open]);
+        let after = &rest[open + 1..];
+        let name = after.find('@').map(|close| &after[..close]);
+        match name.and_then(|n| values.iter().find(|(k, _)| *k == n)) {
+            Some((k, v)) => {
+                out.push_str(v);
+                rest = &after[k.len() + 1..];
+            }
+            None => {
+                out.push('@');
+                rest = after;
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Every placeholder of the templates and its text.
+fn placeholders(
+    spec: &FollowerSpec,
+    samples: usize,
+    scenario: &str,
+    lib: &str,
+) -> Vec<(&'static str, String)> {
+    let Law {
+        model,
+        gains,
+        switching,
+        design,
+    } = &spec.law;
+    let (neighbours, weights): (Vec<String>, Vec<f64>) = spec
         .in_edges
         .iter()
-        .map(|(j, _)| j.to_string())
-        .collect::<Vec<_>>()
-        .join(", ");
+        .map(|(j, a)| (j.to_string(), *a))
+        .unzip();
     let neighbours_text = match spec.in_edges.is_empty() {
         true => "none".to_string(),
         false => spec
@@ -163,23 +200,69 @@ fn fill(template: &str, spec: &FollowerSpec, samples: usize, scenario: &str, lib
         true => format!("b = {:?}, read", spec.leader_weight),
         false => "b = 0: not read, pass any message".to_string(),
     };
-    [
-        ("@ID@", spec.id.clone()),
-        ("@INDEX@", spec.index.to_string()),
-        ("@IN_DEGREE@", spec.in_degree().to_string()),
-        ("@NEIGHBOURS@", neighbours),
-        ("@NEIGHBOURS_TEXT@", neighbours_text),
-        ("@LEADER_TEXT@", leader_text),
-        ("@PERIOD@", format!("{:?}", spec.period)),
-        ("@MAX_AGE@", format!("{:?}", spec.max_age())),
-        ("@SAMPLES@", samples.to_string()),
-        ("@SCENARIO@", scenario.to_string()),
-        ("@SWITCHING@", switching_text(&spec.law.switching)),
-        ("@DESIGN@", design_text(&spec.law.design)),
-        ("@LIB@", lib.to_string()),
+    let coefficients: String = (model.x2.coefficients.iter())
+        .map(|g| format!("                    [{}],\n", reals(g)))
+        .collect();
+    vec![
+        ("ID", spec.id.clone()),
+        ("INDEX", spec.index.to_string()),
+        ("IN_DEGREE", spec.in_degree().to_string()),
+        ("NEIGHBOURS", neighbours.join(", ")),
+        ("WEIGHTS", reals(&weights)),
+        ("B", real(spec.leader_weight)),
+        ("NEIGHBOURS_TEXT", neighbours_text),
+        ("LEADER_TEXT", leader_text),
+        ("PERIOD", real(spec.period)),
+        ("MAX_AGE", real(spec.max_age())),
+        ("SAMPLES", samples.to_string()),
+        ("SCENARIO", scenario.to_string()),
+        ("SWITCHING", switching_text(switching)),
+        ("DESIGN", design_text(design)),
+        ("LIB", lib.to_string()),
+        ("XHAT", reals(&spec.initial.xhat)),
+        ("ZHAT", reals(&spec.initial.zhat)),
+        ("O", reals(&model.o)),
+        ("G", real(model.g)),
+        ("A0", real(model.x2.a0)),
+        ("COEFFICIENTS", coefficients),
+        ("GROUPS", model.x2.groups.to_string()),
+        ("KO1", real(gains.ko1)),
+        ("KO2", real(gains.ko2)),
+        ("KC1", real(gains.kc1)),
+        ("KC2", real(gains.kc2)),
+        ("KC3", real(gains.kc3)),
+        ("KAPPA", real(gains.kappa)),
+        ("SWITCHING_EXPR", switching_expr(switching)),
+        ("DESIGN_EXPR", design_expr(design)),
+        (
+            "IMPORTS",
+            match design {
+                Design::Paper => String::new(),
+                Design::Repaired(_) => "Correction, ".into(),
+            },
+        ),
     ]
-    .iter()
-    .fold(template.to_string(), |t, (k, v)| t.replace(k, v))
+}
+
+/// The Rust expression of a switching function.
+fn switching_expr(s: &Switching) -> String {
+    match s {
+        Switching::Sign => "Switching::Sign".into(),
+        Switching::Tanh(e) => format!("Switching::Tanh({})", real(*e)),
+        Switching::Sat(e) => format!("Switching::Sat({})", real(*e)),
+    }
+}
+
+/// The Rust expression of a design.
+fn design_expr(d: &Design) -> String {
+    match d {
+        Design::Paper => "Design::Paper".into(),
+        Design::Repaired(c) => format!(
+            "Design::Repaired(Correction {{ gamma: {}, saturation: {} }})",
+            real(c.gamma),
+            real(c.saturation)
+        ),
+    }
 }
 
 fn switching_text(s: &Switching) -> String {
@@ -208,84 +291,6 @@ fn real(v: f64) -> String {
 
 fn reals(v: &[f64]) -> String {
     v.iter().map(|&x| real(x)).collect::<Vec<_>>().join(", ")
-}
-
-/// src/params.rs: the follower's constants as a `const` [`elsync_follower::Params`].
-fn params_source(spec: &FollowerSpec) -> String {
-    let Law {
-        model,
-        gains,
-        switching,
-        design,
-    } = &spec.law;
-    let groups: String = model
-        .x2
-        .coefficients
-        .iter()
-        .map(|g| format!("            [{}],\n", reals(g)))
-        .collect();
-    let switching = match switching {
-        Switching::Sign => "Switching::Sign".to_string(),
-        Switching::Tanh(e) => format!("Switching::Tanh({})", real(*e)),
-        Switching::Sat(e) => format!("Switching::Sat({})", real(*e)),
-    };
-    let design = match design {
-        Design::Paper => "Design::Paper".to_string(),
-        Design::Repaired(c) => format!(
-            "Design::Repaired(Correction {{\n            gamma: {},\n            saturation: {},\n        }})",
-            real(c.gamma),
-            real(c.saturation)
-        ),
-    };
-    let (neighbours, weights): (Vec<String>, Vec<f64>) = spec
-        .in_edges
-        .iter()
-        .map(|(j, a)| (j.to_string(), *a))
-        .unzip();
-    let mut s = format!(
-        "//! Follower `{id}`'s constants, written by `elsync export` (every number exactly as the\n\
-         //! simulator used it).\n\n\
-         use elsync_follower::{{{imports}Design, Gains, Law, Model, ObserverState, Params, Switching, X2Series}};\n\n\
-         /// Its in-degree (in-neighbours among the followers).\npub const IN_DEGREE: usize = {n};\n\n\
-         /// The observer's value before the first sample.\npub const INITIAL: ObserverState = ObserverState {{\n    \
-         xhat: [{xhat}],\n    zhat: [{zhat}],\n}};\n\n",
-        id = spec.id,
-        imports = match spec.law.design {
-            Design::Paper => "",
-            Design::Repaired(_) => "Correction, ",
-        },
-        n = spec.in_degree(),
-        xhat = reals(&spec.initial.xhat),
-        zhat = reals(&spec.initial.zhat),
-    );
-    let _ = write!(
-        s,
-        "/// The law (arm model, gains, switching, design) and the in-edges.\n\
-         pub const PARAMS: Params<IN_DEGREE> = Params {{\n    law: Law {{\n        model: Model {{\n            \
-         o: [{o}],\n            g: {g},\n            x2: X2Series {{\n                a0: {a0},\n                \
-         coefficients: [\n{groups}                ],\n                groups: {ngroups},\n                reserved: 0,\n            }},\n        }},\n        \
-         gains: Gains {{\n            ko1: {ko1},\n            ko2: {ko2},\n            kc1: {kc1},\n            kc2: {kc2},\n            kc3: {kc3},\n            kappa: {kappa},\n        }},\n        \
-         switching: {switching},\n        design: {design},\n    }},\n    id: {id},\n    neighbours: [{neighbours}],\n    \
-         weights: [{weights}],\n    leader_weight: {b},\n    period: {period},\n    max_age: {max_age},\n}};\n",
-        o = reals(&model.o),
-        g = real(model.g),
-        a0 = real(model.x2.a0),
-        groups = groups.replace("            [", "                    ["),
-        ngroups = model.x2.groups,
-        ko1 = real(gains.ko1),
-        ko2 = real(gains.ko2),
-        kc1 = real(gains.kc1),
-        kc2 = real(gains.kc2),
-        kc3 = real(gains.kc3),
-        kappa = real(gains.kappa),
-        id = spec.index,
-        neighbours = neighbours.join(", "),
-        weights = reals(&weights),
-        b = real(spec.leader_weight),
-        period = real(spec.period),
-        max_age = real(spec.max_age()),
-    );
-    s
 }
 
 fn message_words(m: &Message) -> [u64; MESSAGE_WORDS] {
