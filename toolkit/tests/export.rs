@@ -96,6 +96,54 @@ fn step_reproduces_the_sampled_simulator_for_every_design_and_switching() {
     }
 }
 
+/// Follower `id` of `prepared` (in-degree `N`) replayed through `step` on `records`.
+fn replay_follower<const N: usize>(
+    prepared: &elsync::sim::scenario::Prepared,
+    records: &[elsync::sim::sampled::SampleRecord],
+    id: &str,
+) {
+    let spec = FollowerSpec::new(prepared, id).unwrap();
+    let params = spec.params::<N>().unwrap();
+    let i = spec.index as usize;
+    let mut state = spec.initial_state();
+    for (k, r) in records.iter().enumerate() {
+        let inbox: [Message; N] =
+            std::array::from_fn(|e| r.messages[params.neighbours[e] as usize]);
+        let out = step(&mut state, &params, r.t, r.measured[i], &inbox, &r.leader).unwrap();
+        assert_eq!(
+            out.tau.map(f64::to_bits),
+            r.taus[i].map(f64::to_bits),
+            "{id} at {k}"
+        );
+        assert_eq!(out.message.encode(), r.messages[i].encode(), "{id} at {k}");
+    }
+}
+
+/// In-degrees 0 (only the leader) and 2 (the order of the in-edges is the simulator's order
+/// of summation): follower 1 hears only the leader, 2 hears 1 and 3, 3 hears 2 and 1.
+#[test]
+fn step_reproduces_the_simulator_for_in_degrees_zero_and_two() {
+    let edges = [
+        ("0", "1", 1.0),
+        ("1", "2", 0.5),
+        ("3", "2", 2.0),
+        ("2", "3", 1.5),
+        ("1", "3", 0.25),
+    ];
+    let edges: Vec<_> = (edges.iter())
+        .map(|(a, b, w)| serde_json::json!({"from": a, "to": b, "weight": w}))
+        .collect();
+    let scenario = Scenario {
+        graph: serde_json::json!({"leader": "0", "followers": ["1", "2", "3"], "edges": edges}),
+        ..sampled(Switching::Sat { epsilon: 0.01 }, designs()[1], false)
+    };
+    let prepared = scenario.prepare().unwrap();
+    let records = record(&prepared).unwrap();
+    replay_follower::<0>(&prepared, &records, "1");
+    replay_follower::<2>(&prepared, &records, "2");
+    replay_follower::<2>(&prepared, &records, "3");
+}
+
 #[test]
 fn step_reproduces_the_sampled_simulator_with_noise_and_quantisation() {
     replay_matches(&sampled(

@@ -64,6 +64,15 @@ int main(void) {
             return 1;
         }
     }
+    ElsyncOutput out;
+    double q[2] = {0.0, 0.0};
+    uint8_t short_bytes[ELSYNC_MESSAGE_BYTES - 1] = {0};
+    ElsyncMessage m;
+    if (elsync_step(NULL, 1e9, q, NULL, NULL, &out) != ELSYNC_E_NULL_POINTER ||
+        elsync_message_decode(short_bytes, sizeof short_bytes, &m) != ELSYNC_E_WRONG_LENGTH) {
+        fprintf(stderr, "a null pointer or a short message was not refused\n");
+        return 1;
+    }
     printf("%d samples bit for bit\n", (int)GOLDEN_SAMPLES);
     return 0;
 }
