@@ -103,7 +103,7 @@ pub struct ControllerState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LeaderTracking {
     /// The leader's exosystem (S, C): an assumption of the design is that every follower
-    /// knows the class of the leader's trajectory (module [`crate::sim::exosystem`]).
+    /// knows the class of the leader's trajectory (the toolkit builds it in `sim::exosystem`).
     pub exosystem: Exosystem,
     /// μ > 0 of (hd-02).
     pub mu: f64,
