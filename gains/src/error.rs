@@ -82,8 +82,8 @@ pub enum TopologyError {
     /// smallest: L+B is then too ill-conditioned for its verdicts to mean anything (scaling
     /// every weight by one factor changes nothing, so only the ratio is limited).
     #[error(
-        "edge weights span a ratio of {} (smallest {smallest}, largest {largest}), more than the limit {}",
-        shortest(*ratio), shortest(WEIGHT_RATIO_LIMIT)
+        "edge weights span a ratio of {ratio:e} (smallest {smallest}, largest {largest}), more than the limit {limit:e}",
+        limit = WEIGHT_RATIO_LIMIT
     )]
     WeightRange {
         /// The edge with the smallest weight, as `from -> to`.

@@ -24,7 +24,7 @@ use elsync_gains::{
 };
 use serde::Serialize;
 
-use crate::error::{short_number, ErrorKind};
+use crate::error::ErrorKind;
 use crate::input::{self, InputError};
 
 /// Graphs up to this many followers have their matrices in the report.
@@ -158,7 +158,7 @@ pub enum GainsError {
     #[error("{prefix}{0}", prefix = if out_of_range(.0) { "" } else { "internal: " })]
     Compute(#[from] ComputeError),
     /// A gain is larger than [`GAIN_LIMIT`], beyond which the report's numbers overflow.
-    #[error("gain `{name}` (--{name}) = {} exceeds the limit {}", short_number(*value), short_number(GAIN_LIMIT))]
+    #[error("gain `{name}` (--{name}) = {value:e} exceeds the limit {GAIN_LIMIT:e}")]
     GainTooLarge {
         /// The gain's field name (and CLI flag).
         name: &'static str,

@@ -228,6 +228,34 @@ fn check_finite(t: f64, y: &[f64], ids: &[String]) -> Result<(), SimulateError> 
 mod tests {
     use super::*;
 
+    /// Times in messages are in the one number format: before, `{t:.6}` wrote 2e-4 as
+    /// 0.000200 and a time of 1e-124 as 0.000000, and the integrators' `{t}` wrote 124 digits.
+    #[test]
+    fn times_in_messages_are_shortest_decimals() {
+        let diverged = SimulateError::Diverged {
+            t: 2e-4,
+            agent: "1".into(),
+            what: "NaN in q1".into(),
+        };
+        assert!(
+            diverged.to_string().contains("at t = 0.0002 s:"),
+            "{diverged}"
+        );
+        let cancelled = SimulateError::Cancelled { t: 1e-124 };
+        assert_eq!(
+            cancelled.to_string(),
+            "simulation cancelled at t = 1e-124 s"
+        );
+        let steps: IntegrateError<std::convert::Infallible> = IntegrateError::TooManySteps {
+            max_steps: 10,
+            t: 1e-124,
+        };
+        assert_eq!(
+            steps.to_string(),
+            "more than 10 steps needed (stopped at t = 1e-124 s)"
+        );
+    }
+
     #[test]
     fn a_set_cancel_flag_stops_the_run_at_its_first_step() {
         let prepared = Scenario::default().prepare().unwrap();
