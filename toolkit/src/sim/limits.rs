@@ -12,6 +12,13 @@ pub const BLOW_UP: f64 = 1e8;
 /// `elsync gains` on gains.
 pub const MAGNITUDE_LIMIT: f64 = 1e6;
 
+/// The largest weighted in-degree of a follower (the sum of its in-edges' weights, its
+/// coupling), the limit of a number derived from the graph: at the weight-ratio limit
+/// (1e8) with unit weights elsewhere, so every graph that check admits at its scale keeps it,
+/// and the coupling terms stay far from overflow (gains ≤ 1e6 times errors ≤ 1e8 times it are
+/// below 1e22; weights of 1e300 ran NaN from the first step).
+pub const IN_DEGREE_LIMIT: f64 = 1e8;
+
 /// The largest magnitude of an initial state entry (q, q̇, x̂, ẑ, or the random scale).
 pub const INITIAL_LIMIT: f64 = MAGNITUDE_LIMIT;
 

@@ -36,8 +36,9 @@ use crate::sim::controller::Switching;
 use crate::sim::correction::{Correction, Design, GammaSpec};
 use crate::sim::leader::LeaderTrajectory;
 use crate::sim::limits::{
-    INITIAL_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES, MAX_SERIES_VALUES,
-    MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP, SERIES_VALUES_PER_FOLLOWER,
+    INITIAL_LIMIT, IN_DEGREE_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES,
+    MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP,
+    SERIES_VALUES_PER_FOLLOWER,
 };
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
@@ -349,18 +350,15 @@ fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioErro
 
 /// `v` must be finite and > 0.
 /// A number the scenario's fields determine (γ of `"auto"`, a follower's in-degree) under
-/// the rule of the given ones: finite and at most [`MAGNITUDE_LIMIT`] in magnitude; the
-/// error names the field it comes from and `what` it is.
-fn derived(field: &str, what: &str, v: f64) -> Result<f64, ScenarioError> {
-    match v.is_finite() && v.abs() <= MAGNITUDE_LIMIT {
+/// the rule of the given ones: finite and at most `limit` in magnitude ([`MAGNITUDE_LIMIT`]
+/// for what the controllers use as a gain); the error names the field it comes from and
+/// `what` it is.
+fn derived(field: &str, what: &str, v: f64, limit: f64) -> Result<f64, ScenarioError> {
+    match v.is_finite() && v.abs() <= limit {
         true => Ok(v),
         false => Err(invalid(
             field,
-            format!(
-                "{what} = {}, more than the limit {MAGNITUDE_LIMIT:e} of every number of a \
-                 scenario",
-                short(v)
-            ),
+            format!("{what} = {}, more than the limit {limit:e}", short(v)),
         )),
     }
 }
@@ -607,20 +605,17 @@ impl Scenario {
     }
 
     /// The weighted in-degree of every follower, d_i + b_i (the diagonal of L + B, the
-    /// coupling every controller multiplies its errors by), within [`MAGNITUDE_LIMIT`] as
-    /// any number of the scenario: weights of 1e300 passed the ratio check and the gains
-    /// crate, and the run was NaN from its first step.
+    /// coupling every controller multiplies its errors by), finite and within
+    /// [`IN_DEGREE_LIMIT`]: weights of 1e300 passed the ratio check and the gains crate, and
+    /// the run was NaN from its first step.
     fn check_in_degrees(graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
         let mut degree = graph.pinning.clone();
         for link in &graph.links {
             degree[link.to] += link.weight;
         }
         for (id, d) in graph.followers.iter().zip(degree) {
-            derived(
-                "graph",
-                &format!("follower {id}'s in-degree (the sum of its edges' weights)"),
-                d,
-            )?;
+            let what = format!("follower {id}'s in-degree (the sum of its edges' weights)");
+            derived("graph", &what, d, IN_DEGREE_LIMIT)?;
         }
         Ok(())
     }
@@ -748,7 +743,7 @@ impl Scenario {
                 let gamma = elsync_gains::repair::propose(&m, self.gains.kappa)
                     .map_err(|e| invalid("design.gamma", e.to_string()))?
                     .gamma;
-                derived("design.gamma", "\"auto\" gives γ", gamma)?
+                derived("design.gamma", "\"auto\" gives γ", gamma, MAGNITUDE_LIMIT)?
             }
         };
         Ok(Some(Correction { gamma, saturation }))
