@@ -379,7 +379,6 @@ fn invalid(field: impl Into<String>, problem: impl Into<String>) -> ScenarioErro
     }
 }
 
-/// `v` must be finite and > 0.
 /// A number the scenario's fields determine (γ of `"auto"`, a follower's in-degree) under
 /// the rule of the given ones: finite and at most `limit` in magnitude ([`MAGNITUDE_LIMIT`]
 /// for what the controllers use as a gain); the error names the field it comes from and
@@ -394,6 +393,7 @@ fn derived(field: &str, what: &str, v: f64, limit: f64) -> Result<f64, ScenarioE
     }
 }
 
+/// `v` must be finite and > 0.
 fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -833,7 +833,12 @@ impl Scenario {
                 let spectrum = elsync_gains::repair::outer_spectrum(&m)
                     .map_err(|e| invalid("design.beta", e.to_string()))?;
                 let beta = elsync_gains::repair::integral_gain(gamma, &spectrum);
-                Some(derived("design.beta", "\"auto\" gives β", beta)?)
+                Some(derived(
+                    "design.beta",
+                    "\"auto\" gives β",
+                    beta,
+                    MAGNITUDE_LIMIT,
+                )?)
             }
         };
         let mu = match mu {
@@ -843,7 +848,7 @@ impl Scenario {
             }
             GammaSpec::Auto(_) => {
                 let mu = elsync_gains::repair::leader_observer_gain(gamma);
-                derived("design.mu", "\"auto\" gives μ", mu)?
+                derived("design.mu", "\"auto\" gives μ", mu, MAGNITUDE_LIMIT)?
             }
         };
         let correction = Correction {
