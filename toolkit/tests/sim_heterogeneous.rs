@@ -167,21 +167,10 @@ fn leader_observer_tail(r: &Run) -> f64 {
     worst
 }
 
-/// Cases 0..`cases` on two threads (results in case order).
-fn run_cases(cases: u64) -> Vec<Case> {
-    let (even, odd): (Vec<u64>, Vec<u64>) = (0..cases).partition(|k| k % 2 == 0);
-    let other = std::thread::spawn(move || odd.into_iter().map(run_case).collect::<Vec<_>>());
-    let even: Vec<Case> = even.into_iter().map(run_case).collect();
-    let odd = other.join().unwrap();
-    (0..cases as usize)
-        .map(|k| if k % 2 == 0 { even[k / 2] } else { odd[k / 2] })
-        .collect()
-}
-
 /// `cases` seeded random cases: every follower's position tail ≤ 2e-2 rad except the pinned
 /// [`KNOWN_ABOVE`]; every case above is printed with its measured figures.
 fn differing_arms_converge(cases: u64) {
-    let results = run_cases(cases);
+    let results = common::random_case::on_two_threads(cases, run_case);
     let above: Vec<u64> = (0..cases)
         .filter(|&k| results[k as usize].tail > 2e-2)
         .collect();

@@ -233,14 +233,7 @@ fn random_worst(cases: u64, heterogeneous: bool) -> Vec<Worst> {
             fitted_rate: e.decay_rate,
         }
     };
-    let (even, odd): (Vec<u64>, Vec<u64>) = (0..cases).partition(|k| k % 2 == 0);
-    let other = std::thread::spawn(move || odd.into_iter().map(run_one).collect::<Vec<_>>());
-    let even: Vec<Worst> = even.into_iter().map(run_one).collect();
-    let odd = other.join().unwrap();
-    // Interleave back into case order: k = 0, 1, 2, … (even k from this thread, odd from the other).
-    (0..cases as usize)
-        .map(|k| if k % 2 == 0 { even[k / 2] } else { odd[k / 2] })
-        .collect()
+    common::random_case::on_two_threads(cases, run_one)
 }
 
 /// (c) `cases` seeded random cases with identical arms: every follower's position error over

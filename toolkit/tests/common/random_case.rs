@@ -89,3 +89,18 @@ pub fn random_case(seed: u64, spread: Option<f64>, design: Design) -> Scenario {
         ..Default::default()
     }
 }
+
+/// `run(k)` for the cases k = 0..`cases` on two threads (even k on this one, odd on another),
+/// the results in case order.
+pub fn on_two_threads<T: Copy + Send + 'static>(
+    cases: u64,
+    run: impl Fn(u64) -> T + Copy + Send + 'static,
+) -> Vec<T> {
+    let (even, odd): (Vec<u64>, Vec<u64>) = (0..cases).partition(|k| k % 2 == 0);
+    let other = std::thread::spawn(move || odd.into_iter().map(run).collect::<Vec<_>>());
+    let even: Vec<T> = even.into_iter().map(run).collect();
+    let odd = other.join().unwrap();
+    (0..cases as usize)
+        .map(|k| if k % 2 == 0 { even[k / 2] } else { odd[k / 2] })
+        .collect()
+}
