@@ -65,8 +65,8 @@ pub struct Scenario {
     pub gains: Gains,
     /// Switching function of (eq_r2_in).
     pub switching: Switching,
-    /// The paper's law (default) or the repaired design of issue 16 (not written when it is
-    /// the paper's, so the paper's scenarios serialise as before).
+    /// The paper's law (default), the repaired design or the heterogeneous design (not written
+    /// when it is the paper's, so the paper's scenarios serialise as before).
     #[serde(skip_serializing_if = "Design::is_paper")]
     pub design: Design,
     /// Initial conditions.

@@ -11,9 +11,10 @@ pub use crate::sim::leader::LeaderState;
 pub struct AgentSnapshot {
     /// True plant state.
     pub plant: PlantState,
-    /// True x (errata eq. (15), with the true path integral).
+    /// True x (errata eq. (15), with the true path integral), in the controller's model of
+    /// its arm (the plant's own without a model error).
     pub x: [f64; 2],
-    /// True z = T q̇.
+    /// True z = T q̇, with T of the controller's model of its arm.
     pub z: [f64; 2],
     /// Observer state.
     pub observer: ObserverState,
