@@ -91,10 +91,10 @@ fn design_line(d: &DesignRecord) -> String {
             mu.map_or("none".to_string(), |m| format!("{m:.6}")),
             beta.map_or("none".to_string(), |b| format!("{b:.6}")),
             saturation.map_or("none".to_string(), |c| format!("{c} rad")),
-            match exosystem_states {
-                0 => "no leader observer (every model equals the leader's: the repaired design)"
+            match mu {
+                None => "no leader observer (every model equals the leader's: the repaired design)"
                     .to_string(),
-                k => format!("leader observer of {k} exosystem states"),
+                Some(_) => format!("leader observer of {exosystem_states} exosystem states"),
             },
         ),
     }
