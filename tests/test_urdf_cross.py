@@ -5,10 +5,11 @@ Python: its O fitted to M and G of the full rigid-body model equals o_from_physi
 physical parameters it reads off the joints and bodies (`classify.paper_physical`).
 Rust: `elsync simulate` with the URDF robot and with those Python parameters gives the same
 summary; the bindings take the same robot in a dict. Tolerances: the two readings compose the
-same decimal numbers in different orders (rounding ~1e-16 relative); 1e-12 for O leaves margin, and 1e-9 for the simulated summaries
-covers the growth of a 1e-16 parameter difference over a 0.5 s RK4 run, while any real
-difference (a wrong lc, a missed merge) moves them by far more; the absolute 1e-12 covers
-summary values at rounding level (errors of ~1e-13 after convergence).
+same decimal numbers in different orders (rounding ~1e-16 relative); 1e-12 for O leaves
+margin, and 1e-9 for the simulated summaries covers the growth of a 1e-16 parameter
+difference over a 0.5 s RK4 run, while any real difference (a wrong lc, a missed merge) moves
+them by far more; the absolute 1e-12 covers summary values at rounding level (errors of
+~1e-13 after convergence).
 """
 
 import json
