@@ -8,6 +8,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use elsync::export::{record::record, FollowerSpec};
+use elsync::model::RobotParams;
 use elsync::sim::controller::Switching;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::sampled::SampleRecord;
@@ -34,12 +35,40 @@ fn cases() -> Vec<(&'static str, Switching, Design)> {
         ("repaired_tanh", Switching::Tanh { epsilon: 0.01 }, repaired),
         ("repaired_sat", Switching::Sat { epsilon: 0.01 }, repaired),
         ("repaired_sign", Switching::Sign, repaired),
+        (
+            "heterogeneous_tanh",
+            Switching::Tanh { epsilon: 0.01 },
+            HETEROGENEOUS,
+        ),
+        (
+            "heterogeneous_sat",
+            Switching::Sat { epsilon: 0.01 },
+            HETEROGENEOUS,
+        ),
+        ("heterogeneous_sign", Switching::Sign, HETEROGENEOUS),
     ]
 }
 
+/// The heterogeneous design (γ, μ auto, saturation 0.5 rad), run with follower 1's arm 20 %
+/// heavier than the leader's so that its leader observer and feed-forward work.
+const HETEROGENEOUS: Design = Design::Heterogeneous {
+    gamma: GammaSpec::Auto(Auto::Auto),
+    mu: GammaSpec::Auto(Auto::Auto),
+    beta: None,
+    saturation: Some(0.5),
+};
+
 /// Follower 1's parameters, initial state and the inputs of 200 recorded samples.
 fn setup(switching: Switching, design: Design) -> (Params<1>, State, Vec<Input>) {
+    let robots = match design {
+        Design::Heterogeneous { .. } => {
+            let heavier = [1.2, 1.2, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+            [("1".to_string(), RobotParams::paper().scaled(&heavier))].into()
+        }
+        _ => Default::default(),
+    };
     let scenario = Scenario {
+        robots,
         switching,
         design,
         horizon: 0.2,
