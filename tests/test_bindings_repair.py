@@ -59,3 +59,32 @@ def test_the_default_design_is_the_papers_and_unchanged():
     paper = elsync.simulate(PAPER_EXAMPLE)
     tails = [a["errors"]["position"]["tail_max"] for a in paper["summary"]["agents"]]
     assert max(tails) >= 0.1, tails
+
+
+def test_the_heterogeneous_design_returns_its_leader_observer():
+    """With arms that differ, the heterogeneous design's run carries σ and each follower's
+    estimate of q0 (T, N, 2, rad), and the estimate converges to the leader's angles: its
+    error decays like e^{−μ min Re λ(L+B) t} (≈ e^{−2.06 t} on the paper's graph), so over the
+    last tenth of 10 s it is below 1e-6 rad (from ~1 rad at t = 0)."""
+    heavier = {
+        "m1": 0.6, "m2": 0.48, "l1": 0.4, "l2": 0.3, "lc1": 0.2, "lc2": 0.15,
+        "j1": 0.0067, "j2": 0.003, "g": 9.8,
+    }  # fmt: skip
+    run = elsync.simulate(
+        {
+            "robots": {"1": heavier},
+            "design": {"kind": "heterogeneous", "gamma": "auto", "mu": "auto"},
+            "gains": {"ko1": 3, "ko2": 5, "kc1": 5, "kc2": 40, "kc3": 3, "kappa": 1.286915},
+            "horizon": 10,
+            "mode": {
+                "kind": "continuous",
+                "integrator": {"kind": "dopri5", "rtol": 1e-8, "atol": 1e-10},
+            },
+        }
+    )
+    assert run["sigma"].shape == run["q0hat"].shape == run["x"].shape
+    assert run["units"]["q0hat"] == run["units"]["q"]
+    tail = run["t"] >= 9.0
+    error = run["q0hat"][tail] - run["leader"]["q"][tail][:, None, :]
+    assert abs(error).max() < 1e-6
+    assert run["summary"]["design"]["exosystem_states"] == 4

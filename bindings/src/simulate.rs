@@ -72,7 +72,9 @@ fn error_norms(ts: &TimeSeries, index: usize) -> Array2<f64> {
 /// ids, in the order of the arrays), "t" (T,), "leader" {"q", "qd", "x", "z": (T, 2)},
 /// "q", "qd", "x", "z", "xhat", "zhat", "tau" (T, N, 2) (x and z from the true states, x̂
 /// and ẑ the observers' estimates), with the repaired design also "w" (T, N, 2) (the
-/// correction of rp-01; summary["design"] gives γ), "errors" {name: (T, N)} with the
+/// correction of rp-01; summary["design"] gives γ), with the heterogeneous design's leader
+/// observer also "sigma" (T, N, 2) (the integral term's state, rp-10) and "q0hat" (T, N, 2)
+/// (each follower's estimate C η_i of the leader's angles), "errors" {name: (T, N)} with the
 /// summary's error names (position, velocity, x, z, x_observer, z_observer; norms of the
 /// errors; x is ‖x − w − x₀‖ with the repaired design), "units"
 /// {name: unit} of every array, and "csv" (the text of timeseries.csv). The arrays hold
@@ -119,6 +121,13 @@ pub fn simulate<'py>(
             let array = per_follower(ts, |f| f.correction.as_ref().unwrap_or(w));
             out.set_item(w.name, array.into_pyarray(py))?;
             units.set_item(w.name, w.units)?;
+        }
+        if let Some(tracking) = &first.tracking {
+            for (index, v) in tracking.iter().enumerate() {
+                let array = per_follower(ts, |f| f.tracking.as_ref().map_or(v, |t| &t[index]));
+                out.set_item(v.name, array.into_pyarray(py))?;
+                units.set_item(v.name, v.units)?;
+            }
         }
     }
     let errors = PyDict::new(py);
