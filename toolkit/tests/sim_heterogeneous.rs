@@ -14,7 +14,7 @@
 
 mod common;
 
-use common::random_case::{dopri5, random_case, varied_arm};
+use common::random_case::{dopri5, paper_example, position_tails, random_case, varied_arm};
 use elsync::model::RobotParams;
 use elsync::sim::controller::{
     Controller, ControllerState, CorrectionRate, ExoState, NeighbourMessages, Sensed,
@@ -45,15 +45,6 @@ fn repaired() -> Design {
     }
 }
 
-/// Per follower, max over the last tenth of ‖q_i − q₀‖ (rad).
-fn position_tails(r: &Run) -> Vec<f64> {
-    r.summary
-        .agents
-        .iter()
-        .map(|a| a.errors["position"].tail_max)
-        .collect()
-}
-
 fn worst(v: &[f64]) -> f64 {
     v.iter().copied().fold(0.0, f64::max)
 }
@@ -72,14 +63,7 @@ fn paper_example_differing_arms(design: Design) -> Scenario {
         .into();
     Scenario {
         robots,
-        gains: Gains {
-            kc2: 40.0,
-            ..Gains::default()
-        },
-        horizon: 30.0,
-        design,
-        mode: dopri5(),
-        ..Default::default()
+        ..paper_example(design)
     }
 }
 

@@ -15,7 +15,6 @@ use elsync::sim::controller::{
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run::{self, Run};
 use elsync::sim::scenario::{Mode, Scenario};
-use elsync_gains::Gains;
 
 /// The repaired design with the proposed γ (rp-09) and saturation 0.5 rad (rp-12).
 fn repaired() -> Design {
@@ -27,30 +26,7 @@ fn repaired() -> Design {
 
 mod common;
 
-use common::random_case::dopri5;
-
-/// The paper's example with k_c2 = 40, tanh ε = 0.01 (the default), 30 s.
-fn paper_example(design: Design) -> Scenario {
-    Scenario {
-        gains: Gains {
-            kc2: 40.0,
-            ..Gains::default()
-        },
-        horizon: 30.0,
-        design,
-        mode: dopri5(),
-        ..Default::default()
-    }
-}
-
-/// Per follower, max over the last tenth of ‖q_i − q₀‖ (rad).
-fn position_tails(r: &Run) -> Vec<f64> {
-    r.summary
-        .agents
-        .iter()
-        .map(|a| a.errors["position"].tail_max)
-        .collect()
-}
+use common::random_case::{paper_example, position_tails};
 
 fn peak_torque(r: &Run) -> f64 {
     r.summary

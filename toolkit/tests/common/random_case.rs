@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use elsync::integrate::Tolerances;
 use elsync::model::RobotParams;
 use elsync::sim::correction::Design;
+use elsync::sim::run::Run;
 use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
 use elsync_gains::Gains;
 use rand::{Rng, SeedableRng};
@@ -21,6 +22,29 @@ pub fn dopri5() -> Mode {
             max_steps: 10_000_000,
         }),
     }
+}
+
+/// The paper's example with k_c2 = 40, tanh ε = 0.01 (the default), 30 s, DoPri5.
+pub fn paper_example(design: Design) -> Scenario {
+    Scenario {
+        gains: Gains {
+            kc2: 40.0,
+            ..Gains::default()
+        },
+        horizon: 30.0,
+        design,
+        mode: dopri5(),
+        ..Default::default()
+    }
+}
+
+/// Per follower, max over the last tenth of ‖q_i − q₀‖ (rad).
+pub fn position_tails(r: &Run) -> Vec<f64> {
+    r.summary
+        .agents
+        .iter()
+        .map(|a| a.errors["position"].tail_max)
+        .collect()
 }
 
 /// The paper's arm with each of m1, m2, l1, l2, lc1, lc2, J1, J2 multiplied by a factor drawn
