@@ -48,8 +48,12 @@ pub struct Sensed {
 /// The controller's output at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput {
-    /// u_i of (eq_r2_in).
+    /// u_i of (eq_r2_in), less the extended-state observer's cancellation D⁻¹ d̂_i (hd-09).
     pub u: [f64; 2],
+    /// The u the observer's model of ż is driven with: u_i of (eq_r2_in) before the
+    /// cancellation, so that the observer predicts ż = f + D u + d̂ (hd-09); u itself without
+    /// an extended state.
+    pub observer_input: [f64; 2],
     /// τ_i = u_i + G_i(q_i) at the measured q (N m).
     pub tau: [f64; 2],
     /// The observer's time derivative (ob-03)/(ob-08).
@@ -61,6 +65,8 @@ pub struct ControlOutput {
     pub correction_rate: CorrectionRate,
     /// η̇_i of the leader observer (hd-02), zero outside the heterogeneous design.
     pub eta_rate: ExoState,
+    /// d̂̇_i = −k_{o,3}(x̂_i − x_i) of the extended-state observer (hd-09), zero without it.
+    pub disturbance_rate: [f64; 2],
 }
 
 impl ControlOutput {
@@ -70,11 +76,13 @@ impl ControlOutput {
     pub fn frozen(tau: &[f64; 2]) -> Self {
         Self {
             u: [0.0; 2],
+            observer_input: [0.0; 2],
             tau: *tau,
             observer_rate: ObserverState::default(),
             s: [0.0; 2],
             correction_rate: CorrectionRate::default(),
             eta_rate: [0.0; MAX_STATES],
+            disturbance_rate: [0.0; 2],
         }
     }
 }
@@ -139,9 +147,10 @@ impl Law {
     }
 
     /// u_i, τ_i and the observer rates from what the controller sensed, its own message `own`
-    /// (which carries its η_i) and the weighted received messages `senders` (in-neighbours in
-    /// order, then the leader). The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ) of the law
-    /// and the observer use the uncorrected x and ẑ (rp-04).
+    /// (which carries its η_i), its estimate `disturbance` d̂_i (hd-09; zero without an
+    /// extended state) and the weighted received messages `senders` (in-neighbours in order,
+    /// then the leader). The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ) of the law and the
+    /// observer use the uncorrected x and ẑ (rp-04).
     #[must_use]
     pub fn output<'a>(
         &self,
@@ -149,6 +158,7 @@ impl Law {
         sensed: &Sensed,
         own: &Message,
         correction_rate: &CorrectionRate,
+        disturbance: &[f64; 2],
         senders: impl Iterator<Item = (f64, &'a Message)> + Clone,
     ) -> ControlOutput {
         let (x_ir, z_ir) = law::local_differences(own, senders.clone());
@@ -157,7 +167,7 @@ impl Law {
             .design
             .tracks_leader()
             .then_some(&correction_rate.feedforward_rate);
-        let u = law::control_law(
+        let nominal = law::control_law(
             &self.gains,
             &self.switching,
             observer,
@@ -169,24 +179,34 @@ impl Law {
         let eta_rate = self
             .design
             .leader_observer_rate(&own.eta, senders.map(|(a, m)| (a, &m.eta)));
+        let (u, disturbance_rate) = match self.design.extended_state_gain() {
+            None => (nominal, [0.0; 2]),
+            Some(ko3) => (
+                vec2::sub(&nominal, &law::d_inverse(&sensed.terms, disturbance)),
+                vec2::scale(-ko3, &vec2::sub(&observer.xhat, &sensed.x)),
+            ),
+        };
         ControlOutput {
             u,
+            observer_input: nominal,
             tau: vec2::add(&u, &sensed.gravity),
             observer_rate: observer::observer_rate(
                 observer,
                 &sensed.x,
-                &u,
+                &nominal,
                 &sensed.terms,
                 &self.observer_gains(),
             ),
             s,
             correction_rate: *correction_rate,
             eta_rate,
+            disturbance_rate,
         }
     }
 
     /// The leader observer after one RK4 step over `h` of (hd-02) with the received η_j, η₀
-    /// of `senders` held, and σ after σ ← σ + h σ̇_k (the heterogeneous design's states).
+    /// of `senders` held, σ after σ ← σ + h σ̇_k and d̂ after d̂ ← d̂ + h d̂̇_k (the
+    /// heterogeneous design's states).
     #[must_use]
     pub fn advance_tracking<'a>(
         &self,
@@ -202,11 +222,13 @@ impl Law {
         Tracking {
             sigma: vec2::add_scaled(&tracking.sigma, h, &out.correction_rate.sigma),
             eta: crate::rk4::step(&tracking.eta, h, rate),
+            disturbance: vec2::add_scaled(&tracking.disturbance, h, &out.disturbance_rate),
         }
     }
 
-    /// The observer after one RK4 step over `h` with x, u and q₂ held as sensed, and the
-    /// correction after w ← w + h ẇ_k.
+    /// The observer after one RK4 step over `h` with x, its input u (before an extended
+    /// state's cancellation, hd-09) and q₂ held as sensed, and the correction after
+    /// w ← w + h ẇ_k.
     #[must_use]
     pub fn advance(
         &self,
@@ -220,7 +242,7 @@ impl Law {
             observer::advance(
                 observer,
                 &sensed.x,
-                &out.u,
+                &out.observer_input,
                 &sensed.terms,
                 &self.observer_gains(),
                 h,

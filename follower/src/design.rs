@@ -52,10 +52,13 @@ pub struct Heterogeneous {
     pub leader: [f64; 5],
     /// The leader's exosystem (an assumption: every follower knows its class).
     pub exosystem: Exosystem,
+    /// k_{o,3} of the extended-state observer (hd-09) (1/s³); 0 for none.
+    pub ko3: f64,
 }
 
-/// The heterogeneous design's states: σ_i of the integral term (rp-10) and η_i of the leader
-/// observer (hd-02); zero in the other designs.
+/// The heterogeneous design's states: σ_i of the integral term (rp-10), η_i of the leader
+/// observer (hd-02) and d̂_i of the extended-state observer (hd-09); zero in the other
+/// designs.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Tracking {
@@ -63,6 +66,8 @@ pub struct Tracking {
     pub sigma: [f64; 2],
     /// η_i.
     pub eta: ExoState,
+    /// d̂_i, the estimate of what the model misses in ż (rad/s²).
+    pub disturbance: [f64; 2],
 }
 
 /// The rates of a follower's correction states at one instant.
@@ -131,6 +136,15 @@ impl Design {
     #[must_use]
     pub fn tracks_leader(&self) -> bool {
         matches!(self, Self::Heterogeneous(_))
+    }
+
+    /// k_{o,3} of the extended-state observer (hd-09), `None` without one.
+    #[must_use]
+    pub fn extended_state_gain(&self) -> Option<f64> {
+        match self {
+            Self::Heterogeneous(h) if h.ko3 > 0.0 => Some(h.ko3),
+            _ => None,
+        }
     }
 }
 

@@ -102,5 +102,11 @@ pub fn control_law(
     if let Some(wdd) = feedforward {
         v = vec2::add(&v, wdd);
     }
+    d_inverse(terms, &v)
+}
+
+/// D⁻¹ v = [v₁, (v₂ − D₂₁ v₁) / D₂₂] (D lower triangular with D₁₁ = 1, equ14).
+#[must_use]
+pub fn d_inverse(terms: &ObserverTerms, v: &[f64; 2]) -> [f64; 2] {
     [v[0], (v[1] - terms.d21 * v[0]) / terms.d22]
 }

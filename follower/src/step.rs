@@ -94,6 +94,7 @@ impl State {
             self.correction,
             self.last_q,
             self.tracking.sigma,
+            self.tracking.disturbance,
         ]
         .iter()
         .flatten()
@@ -183,7 +184,14 @@ pub fn step<const N: usize>(
             &next.tracking.eta,
         )
         .stamped(params.id, state.samples, t_k);
-    let out = law.output(&next.observer, &sensed, &message, &rate, senders());
+    let out = law.output(
+        &next.observer,
+        &sensed,
+        &message,
+        &rate,
+        &next.tracking.disturbance,
+        senders(),
+    );
     if law.design.tracks_leader() {
         next.tracking = law.advance_tracking(&next.tracking, &out, senders(), params.period);
     }

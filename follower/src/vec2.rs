@@ -18,3 +18,9 @@ pub fn add(a: &[f64; 2], b: &[f64; 2]) -> [f64; 2] {
 pub fn add_scaled(a: &[f64; 2], c: f64, b: &[f64; 2]) -> [f64; 2] {
     [a[0] + c * b[0], a[1] + c * b[1]]
 }
+
+/// c a.
+#[must_use]
+pub fn scale(c: f64, a: &[f64; 2]) -> [f64; 2] {
+    [c * a[0], c * a[1]]
+}

@@ -230,7 +230,57 @@ def model_error_no_forcing() -> Identity:
     )
 
 
-ORDER = ["hd-01", "hd-02", "hd-02-hurwitz", "hd-03", "hd-06", "hd-07"]
+def extended_state_error_dynamics() -> Identity:
+    """(hd-09): the extended-state observer dx̂ = −k1 x̃ + ẑ, dẑ = −k2 x̃ + f + D u + d̂,
+    dd̂ = −k3 x̃ with the applied u = u_nom − D⁻¹ d̂ (so dẑ = −k2 x̃ + f + D u_nom: the
+    follower crate drives its observer with the law's u_nom), on a plant
+    whose ż = f + D u + Δ (Δ what the model misses, here constant): the errors
+    (x̃, z̃, d̃ = d̂ − Δ) of each joint obey a linear system with the characteristic polynomial
+    s³ + k1 s² + k2 s + k3, so they vanish when k1 k2 > k3 > 0 (Routh–Hurwitz)."""
+    sym = ca.SX.sym
+    x, z, xh, zh, dh, delta, f, u = (
+        sym(n, 2) for n in ("x", "z", "xh", "zh", "dh", "Delta", "f", "u")
+    )
+    k1, k2, k3, d21, d22 = (sym(n) for n in ("k1", "k2", "k3", "D21", "D22"))
+    d = ca.vertcat(ca.horzcat(1, 0), ca.horzcat(d21, d22))
+    applied = u - ca.solve(d, dh)
+    xt = xh - x
+    lhs = ca.vertcat(
+        -k1 * xt + zh - z,
+        (-k2 * xt + f + d @ applied + dh) - (f + d @ applied + delta),
+        -k3 * xt,
+    )
+    zt, dt = zh - z, dh - delta
+    rhs = ca.vertcat(-k1 * xt + zt, -k2 * xt + dt, -k3 * xt)
+    return Identity(
+        "hd-09",
+        "the extended-state observer (d̂ with dd̂ = −k_o3 x̃, the observer driven by the law's "
+        "u before the cancellation u = u_nom − D⁻¹ d̂) on a plant with a constant model error Δ "
+        "in ż: the errors (x̃, z̃, d̂ − Δ) obey (ė1, ė2, ė3) = (−k1 e1 + e2, −k2 e1 + e3, "
+        "−k3 e1) per joint, Hurwitz iff k1 k2 > k3 > 0",
+        lhs,
+        rhs,
+        domain(
+            [
+                box(
+                    ca.vertcat(x, z, xh, zh, dh, delta, f, u),
+                    names("v", 16),
+                    -10,
+                    10,
+                    "(x, z, x̂, ẑ, d̂, Δ, f, u)",
+                ),
+                box(ca.vertcat(k1, k2, k3), ("k1", "k2", "k3"), 0.1, 50, "k_o", positive=True),
+                box(d21, ("D21",), -2, 2, "D21"),
+                box(d22, ("D22",), 0.5, 5, "D22", positive=True),
+            ]
+        ),  # fmt: skip
+        note="a model error that varies in time is removed only up to the observer's lag; "
+        "measured in toolkit/tests/sim_heterogeneous.rs (±5 %: 2.4 rad with the paper's "
+        "observer, 0.011 rad with the poles at −40)",
+    )
+
+
+ORDER = ["hd-01", "hd-02", "hd-02-hurwitz", "hd-03", "hd-06", "hd-07", "hd-09"]
 
 
 def identities() -> list[Identity]:
@@ -239,4 +289,5 @@ def identities() -> list[Identity]:
     return [
         exosystem_state(), observer_error_dynamics(), consensus_is_a_solution(),
         feedforward_vanishes_for_identical_arms(), model_error_no_forcing(),
+        extended_state_error_dynamics(),
     ]  # fmt: skip

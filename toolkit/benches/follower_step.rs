@@ -56,6 +56,7 @@ const HETEROGENEOUS: Design = Design::Heterogeneous {
     mu: GammaSpec::Auto(Auto::Auto),
     beta: None,
     saturation: Some(0.5),
+    ko3: None,
 };
 
 /// Follower 1's parameters, initial state and the inputs of 200 recorded samples.

@@ -55,12 +55,14 @@ fn designs() -> [Design; 5] {
             mu: GammaSpec::Auto(Auto::Auto),
             beta: None,
             saturation: Some(0.5),
+            ko3: None,
         },
         Design::Heterogeneous {
             gamma: GammaSpec::Value(2.0),
             mu: GammaSpec::Value(3.0),
             beta: Some(GammaSpec::Auto(Auto::Auto)),
             saturation: None,
+            ko3: Some(4.0),
         },
     ]
 }

@@ -35,6 +35,7 @@ fn heterogeneous(beta: Option<GammaSpec>) -> Design {
         mu: AUTO,
         beta,
         saturation: Some(0.5),
+        ko3: None,
     }
 }
 
@@ -328,6 +329,65 @@ fn a_model_error_is_reduced_by_the_observer_not_by_the_integral_term() {
     assert!(plain > 2e-2 && integral > 2e-2, "{plain} {integral}");
     assert!((integral / plain - 1.0).abs() < 0.2, "{plain} {integral}");
     assert!(fast * 3.0 <= plain, "{plain} {fast}");
+}
+
+/// The extended-state observer (hd-09) on the ±5 % model error above, with the bandwidth
+/// parameterisation k_o1 = 3ω, k_o2 = 3ω², k_o3 = ω³ (the three observer poles at −ω). It
+/// estimates what the model misses in ż and the law cancels it, so the observer's bias of ẑ
+/// goes (measured worst tails, without → with k_o3: ω = 10: 0.29 → 0.10 rad, ω = 20: 0.16 →
+/// 0.033, ω = 40: 0.11 → 0.011). Pinned: at every ω the extended state at least halves the
+/// worst tail of the same observer without it, and at ω = 40 it meets the 2e-2 target that the
+/// observer without it misses.
+#[test]
+fn a_model_error_is_removed_by_the_extended_state_observer() {
+    let tail = |omega: f64, extended: bool| {
+        let mut s = with_model_error(Design::Heterogeneous {
+            gamma: AUTO,
+            mu: AUTO,
+            beta: None,
+            saturation: Some(0.5),
+            ko3: extended.then_some(omega.powi(3)),
+        });
+        (s.gains.ko1, s.gains.ko2) = (3.0 * omega, 3.0 * omega * omega);
+        worst(&position_tails(&run::run_scenario(&s).unwrap()))
+    };
+    for omega in [10.0, 20.0, 40.0] {
+        let (without, with) = (tail(omega, false), tail(omega, true));
+        println!("model error ±5 %, observer poles at −{omega}: worst tail {without} rad, with the extended state {with} rad");
+        assert!(with * 2.0 <= without, "ω = {omega}: {without} {with}");
+        if omega == 40.0 {
+            assert!(with <= 2e-2 && without > 2e-2, "{without} {with}");
+        }
+    }
+}
+
+/// The extended-state observer in the sampled mode (h = 1e-3 s, d̂ advanced by one Euler step
+/// per sample, ωh = 0.02): with the poles at −20 it at least halves the worst tail of the
+/// ±5 % model error, as in the continuous mode.
+#[test]
+fn sampled_extended_state_observer_reduces_a_model_error() {
+    let omega: f64 = 20.0;
+    let tail = |ko3| {
+        let mut s = with_model_error(Design::Heterogeneous {
+            gamma: AUTO,
+            mu: AUTO,
+            beta: None,
+            saturation: Some(0.5),
+            ko3,
+        });
+        (s.gains.ko1, s.gains.ko2) = (3.0 * omega, 3.0 * omega * omega);
+        s.mode = Mode::Sampled {
+            h: 1e-3,
+            dt: 1e-4,
+            noise_std: 0.0,
+            quantum: 0.0,
+            seed: 0,
+        };
+        worst(&position_tails(&run::run_scenario(&s).unwrap()))
+    };
+    let (without, with) = (tail(None), tail(Some(omega.powi(3))));
+    println!("sampled, model error ±5 %, poles at −{omega}: worst tail {without} rad, with the extended state {with} rad");
+    assert!(with * 2.0 <= without, "{without} {with}");
 }
 
 /// The sampled mode (h = 1e-3, plant RK4 step 1e-4) on the paper's example with differing

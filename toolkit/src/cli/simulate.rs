@@ -83,10 +83,11 @@ fn design_line(d: &DesignRecord) -> String {
             beta,
             saturation,
             exosystem_states,
+            ko3,
             x_error,
         } => format!(
             "design: heterogeneous, gamma = {gamma:.6}{}, mu = {}, beta = {}, saturation {}; \
-             {}; x error = {x_error}",
+             {}{}; x error = {x_error}",
             if *gamma_auto { " (auto)" } else { "" },
             mu.map_or("none".to_string(), |m| format!("{m:.6}")),
             beta.map_or("none".to_string(), |b| format!("{b:.6}")),
@@ -96,6 +97,9 @@ fn design_line(d: &DesignRecord) -> String {
                     .to_string(),
                 Some(_) => format!("leader observer of {exosystem_states} exosystem states"),
             },
+            ko3.map_or(String::new(), |k| format!(
+                "; extended-state observer k_o3 = {k}"
+            )),
         ),
     }
 }

@@ -282,10 +282,11 @@ fn design_text(d: &Design) -> String {
         Design::Paper => "the paper's".into(),
         Design::Repaired(c) => format!("repaired, {}", correction(c)),
         Design::Heterogeneous(h) => format!(
-            "heterogeneous, {}, μ = {:?}, {} exosystem states",
+            "heterogeneous, {}, μ = {:?}, {} exosystem states, k_o3 = {:?}",
             correction(&h.correction),
             h.mu,
-            h.exosystem.dim()
+            h.exosystem.dim(),
+            h.ko3
         ),
     }
 }
@@ -325,12 +326,13 @@ fn design_expr(design: &Design) -> String {
             format!(
                 "Design::Heterogeneous(Heterogeneous {{\n            correction: {},\n            mu: {},\n            \
                  leader: [{}],\n            exosystem: Exosystem {{\n                blocks: [\n                    {},\n                ],\n                \
-                 count: {},\n            }},\n        }})",
+                 count: {},\n            }},\n            ko3: {},\n        }})",
                 correction_source(&h.correction, "            "),
                 real(h.mu),
                 reals(&h.leader),
                 blocks.join(",\n                    "),
-                h.exosystem.count
+                h.exosystem.count,
+                real(h.ko3)
             )
         }
     }

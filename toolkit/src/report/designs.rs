@@ -66,6 +66,7 @@ pub const HETEROGENEOUS: Design = Design::Heterogeneous {
     mu: GammaSpec::Auto(Auto::Auto),
     beta: None,
     saturation: Some(0.5),
+    ko3: None,
 };
 
 /// The spread of the differing arms: each physical parameter of each follower within ±25 %

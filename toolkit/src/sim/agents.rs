@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use crate::sim::controller::{
     ControlOutput, Controller, ControllerState, CorrectionRate, LeaderTracking, Message,
-    NeighbourMessages, Sensed,
+    NeighbourMessages, Sensed, Tracking,
 };
 use crate::sim::layout::{self, Blocks};
 use crate::sim::leader::{Leader, LeaderState};
@@ -60,6 +60,7 @@ impl Agents {
                         exosystem: t.exosystem,
                         mu: t.mu,
                         leader_model: checked.leader_model,
+                        ko3: t.ko3.unwrap_or(0.0),
                     }),
                     None => c,
                 }
@@ -74,9 +75,12 @@ impl Agents {
             controllers,
             network: checked.network.clone(),
             leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
-            blocks: Blocks {
-                corrected: prepared.correction().is_some(),
-                tracking: tracking.map_or(0, |t| 2 + t.exosystem.dim()),
+            blocks: match tracking {
+                Some(t) => Blocks::heterogeneous(t.exosystem.dim(), t.ko3.is_some()),
+                None => Blocks {
+                    corrected: prepared.correction().is_some(),
+                    ..Blocks::default()
+                },
             },
         }
     }
@@ -100,8 +104,12 @@ impl Agents {
             layout::set_correction(dy, n, i, &out.correction_rate.w);
         }
         if self.blocks.tracking > 0 {
-            let sigma = &out.correction_rate.sigma;
-            layout::set_tracking(dy, n, i, self.blocks, sigma, &out.eta_rate);
+            let rates = Tracking {
+                sigma: out.correction_rate.sigma,
+                eta: out.eta_rate,
+                disturbance: out.disturbance_rate,
+            };
+            layout::set_tracking(dy, n, i, self.blocks, &rates);
         }
     }
 
@@ -209,10 +217,10 @@ impl Agents {
                 let plant = layout::plant_state(y, i);
                 let c = &self.controllers[i];
                 let tracking = c.tracking().map(|t| {
-                    let (sigma, eta) = layout::tracking(y, n, i, self.blocks);
+                    let state = layout::tracking(y, n, i, self.blocks);
                     TrackingSnapshot {
-                        sigma,
-                        leader_estimate: t.exosystem.motion(&eta).q,
+                        sigma: state.sigma,
+                        leader_estimate: t.exosystem.motion(&state.eta).q,
                     }
                 });
                 AgentSnapshot {

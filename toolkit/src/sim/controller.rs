@@ -109,6 +109,8 @@ pub struct LeaderTracking {
     pub mu: f64,
     /// O₀: an assumption of the design is that every follower knows the leader's model.
     pub leader_model: ModelParams,
+    /// k_{o,3} of the extended-state observer (hd-09); 0 for none.
+    pub ko3: f64,
 }
 
 /// Follower i's controller: its robot model (exact knowledge, Remark 3), gains and switching.
@@ -189,6 +191,7 @@ impl Controller {
             mu: tracking.mu,
             leader: tracking.leader_model.o,
             exosystem: tracking.exosystem,
+            ko3: tracking.ko3,
         });
         self
     }
@@ -311,6 +314,7 @@ impl Controller {
             sensed,
             &own,
             correction_rate,
+            &state.tracking.disturbance,
             inbox.senders(),
         )
     }

@@ -38,6 +38,10 @@ pub enum Design {
         /// c of (rp-12) (rad), as in the repaired design; omitted or null = none.
         #[serde(default)]
         saturation: Option<f64>,
+        /// k_{o,3} of the extended-state observer (hd-09) (1/s³): 0 < k_{o,3} < k_{o,1} k_{o,2};
+        /// omitted or null = none.
+        #[serde(default)]
+        ko3: Option<f64>,
     },
 }
 

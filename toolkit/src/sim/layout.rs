@@ -7,12 +7,11 @@
 //! ([`crate::sim::correction`]) each follower's correction w_i (2 entries, `w1`, `w2`) follows,
 //! in graph order, after P₀; the paper's design has no such block, so its layout is unchanged.
 //! With the heterogeneous design each follower's tracking states follow the correction block,
-//! [`Blocks::tracking`] entries each in graph order: σ_i (2, `sigma1`, `sigma2`, of rp-10) and
-//! η_i (the leader observer's, hd-02, `eta1`, …). A new state (e.g. a controller's extra
-//! states) is added here.
+//! [`Blocks::tracking`] entries each in graph order: σ_i (2, `sigma1`, `sigma2`, of rp-10),
+//! η_i (the leader observer's, hd-02, `eta1`, …) and, with an extended-state observer, d̂_i
+//! (2, `dhat1`, `dhat2`, hd-09). A new state (e.g. a controller's extra states) is added here.
 
 use crate::sim::controller::{ControllerState, Tracking};
-use crate::sim::exosystem::{ExoState, MAX_STATES};
 use crate::sim::measurement::Measurement;
 use crate::sim::observer::ObserverState;
 use crate::sim::plant::PlantState;
@@ -41,16 +40,30 @@ pub struct Blocks {
     /// The correction block (w_i, 2 entries per follower): the repaired and heterogeneous
     /// designs.
     pub corrected: bool,
-    /// Entries per follower of the tracking block, σ_i (2) then η_i: the heterogeneous
-    /// design; 0 without the block.
+    /// Entries per follower of the tracking block, σ_i (2), η_i, then d̂_i (2) when
+    /// `disturbance`: the heterogeneous design; 0 without the block.
     pub tracking: usize,
+    /// The tracking block ends with the extended-state observer's d̂_i (hd-09).
+    pub disturbance: bool,
 }
 
 impl Blocks {
+    /// The tracking block of the heterogeneous design: σ_i, `eta_len` exosystem states and,
+    /// with an extended-state observer, d̂_i.
+    #[must_use]
+    pub fn heterogeneous(eta_len: usize, disturbance: bool) -> Self {
+        Self {
+            corrected: true,
+            tracking: 2 + eta_len + if disturbance { 2 } else { 0 },
+            disturbance,
+        }
+    }
+
     /// The exosystem states per follower in the tracking block.
     #[must_use]
     pub fn eta_len(&self) -> usize {
-        self.tracking.saturating_sub(2)
+        let disturbance = if self.disturbance { 2 } else { 0 };
+        self.tracking.saturating_sub(2 + disturbance)
     }
 }
 
@@ -67,31 +80,34 @@ fn tracking_start(n: usize) -> usize {
     n * STRIDE + 1 + 2 * n
 }
 
-/// Follower i's (σ_i, η_i) in `y` of `n` followers (zero without a tracking block).
+/// Follower i's tracking states (σ_i, η_i, d̂_i) in `y` of `n` followers (zero without a
+/// tracking block, or d̂_i without an extended state).
 #[must_use]
-pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> ([f64; 2], ExoState) {
-    let mut eta = [0.0; MAX_STATES];
+pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> Tracking {
+    let mut t = Tracking::default();
     if blocks.tracking == 0 {
-        return ([0.0; 2], eta);
+        return t;
     }
     let k = tracking_start(n) + i * blocks.tracking;
-    eta[..blocks.eta_len()].copy_from_slice(&y[k + 2..k + blocks.tracking]);
-    ([y[k], y[k + 1]], eta)
+    let e = k + 2 + blocks.eta_len();
+    t.sigma = [y[k], y[k + 1]];
+    t.eta[..blocks.eta_len()].copy_from_slice(&y[k + 2..e]);
+    if blocks.disturbance {
+        t.disturbance = [y[e], y[e + 1]];
+    }
+    t
 }
 
-/// Writes follower i's tracking entries (σ_i and η_i, or their rates) into `y` of `n`
+/// Writes follower i's tracking entries (σ_i, η_i, d̂_i, or their rates) into `y` of `n`
 /// followers, which must have the tracking block.
-pub fn set_tracking(
-    y: &mut [f64],
-    n: usize,
-    i: usize,
-    blocks: Blocks,
-    sigma: &[f64; 2],
-    eta: &ExoState,
-) {
+pub fn set_tracking(y: &mut [f64], n: usize, i: usize, blocks: Blocks, t: &Tracking) {
     let k = tracking_start(n) + i * blocks.tracking;
-    y[k..k + 2].copy_from_slice(sigma);
-    y[k + 2..k + blocks.tracking].copy_from_slice(&eta[..blocks.eta_len()]);
+    let e = k + 2 + blocks.eta_len();
+    y[k..k + 2].copy_from_slice(&t.sigma);
+    y[k + 2..e].copy_from_slice(&t.eta[..blocks.eta_len()]);
+    if blocks.disturbance {
+        y[e..e + 2].copy_from_slice(&t.disturbance);
+    }
 }
 
 /// Index of follower i's w_i in the correction block of `n` followers.
@@ -145,11 +161,10 @@ pub fn observer_state(y: &[f64], i: usize) -> ObserverState {
 /// continuous mode: no sampled path).
 #[must_use]
 pub fn controller_state(y: &[f64], n: usize, i: usize, blocks: Blocks) -> ControllerState {
-    let (sigma, eta) = tracking(y, n, i, blocks);
     ControllerState {
         observer: observer_state(y, i),
         correction: correction(y, n, i),
-        tracking: Tracking { sigma, eta },
+        tracking: tracking(y, n, i, blocks),
     }
 }
 
@@ -195,7 +210,8 @@ pub fn describe(k: usize, ids: &[String], blocks: Blocks) -> (String, String) {
         let name = match c % blocks.tracking {
             0 => "sigma1".to_string(),
             1 => "sigma2".to_string(),
-            e => format!("eta{}", e - 1),
+            e if e < 2 + blocks.eta_len() => format!("eta{}", e - 1),
+            e => format!("dhat{}", e - 1 - blocks.eta_len()),
         };
         return (ids[c / blocks.tracking].clone(), name);
     }

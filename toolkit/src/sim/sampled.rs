@@ -210,8 +210,7 @@ impl<'a> SampledLoop<'a> {
                             layout::set_correction(y, n, i, &st.correction);
                         }
                         if blocks.tracking > 0 {
-                            let t = &st.tracking;
-                            layout::set_tracking(y, n, i, blocks, &t.sigma, &t.eta);
+                            layout::set_tracking(y, n, i, blocks, &st.tracking);
                         }
                     }
                 }

@@ -313,6 +313,8 @@ pub struct TrackingDesign {
     pub exosystem: Exosystem,
     /// μ > 0.
     pub mu: f64,
+    /// k_{o,3} of the extended-state observer (hd-09), `None` for none.
+    pub ko3: Option<f64>,
 }
 
 impl Prepared {
@@ -813,7 +815,7 @@ impl Scenario {
                 derived("design.gamma", "\"auto\" gives γ", gamma, MAGNITUDE_LIMIT)?
             }
         };
-        let Design::Heterogeneous { mu, beta, .. } = self.design else {
+        let Design::Heterogeneous { mu, beta, ko3, .. } = self.design else {
             self.exact_models_for_analytic_jacobian(checked)?;
             let correction = Correction {
                 gamma,
@@ -860,7 +862,10 @@ impl Scenario {
             .controller_models
             .iter()
             .all(|m| *m == checked.leader_model);
-        if feedforward_vanishes && beta.is_none() {
+        if let Some(k) = ko3 {
+            self.extended_state_gain(k)?;
+        }
+        if feedforward_vanishes && beta.is_none() && ko3.is_none() {
             self.exact_models_for_analytic_jacobian(checked)?;
             return Ok((Some(correction), None));
         }
@@ -871,7 +876,30 @@ impl Scenario {
             )
         })?;
         self.explicit_or_difference_jacobian("the heterogeneous design's leader observer")?;
-        Ok((Some(correction), Some(TrackingDesign { exosystem, mu })))
+        Ok((
+            Some(correction),
+            Some(TrackingDesign { exosystem, mu, ko3 }),
+        ))
+    }
+
+    /// k_{o,3} of the extended-state observer (hd-09): finite, > 0 and below k_{o,1} k_{o,2},
+    /// where s³ + k_{o,1} s² + k_{o,2} s + k_{o,3} (its error's characteristic polynomial) is
+    /// Hurwitz; an integrator that can run it.
+    fn extended_state_gain(&self, ko3: f64) -> Result<(), ScenarioError> {
+        positive("design.ko3", ko3)?;
+        let bound = self.gains.ko1 * self.gains.ko2;
+        if ko3 >= bound {
+            return Err(invalid(
+                "design.ko3",
+                format!(
+                    "must be below k_o1 k_o2 = {} for the extended-state observer to be \
+                     stable (s³ + k_o1 s² + k_o2 s + k_o3 Hurwitz), got {}",
+                    short(bound),
+                    short(ko3)
+                ),
+            ));
+        }
+        self.explicit_or_difference_jacobian("the extended-state observer (design.ko3)")
     }
 
     /// The analytic Jacobian (`auto`, `bdf_sparse`) is that of a plant its controller knows

@@ -29,7 +29,7 @@ pub fn pattern(network: &Network, corrected: bool) -> Pattern {
         n,
         layout::Blocks {
             corrected,
-            tracking: 0,
+            ..layout::Blocks::default()
         },
     );
     let p0 = layout::leader_path_index(n);

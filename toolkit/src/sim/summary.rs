@@ -121,6 +121,8 @@ pub enum DesignRecord {
         saturation: Option<f64>,
         /// The leader observer's exosystem states (hd-01), 0 when it was left out.
         exosystem_states: usize,
+        /// k_{o,3} of the extended-state observer (hd-09), `None` for none.
+        ko3: Option<f64>,
         /// [`REPAIRED_X_ERROR`].
         x_error: &'static str,
     },
@@ -144,6 +146,7 @@ impl DesignRecord {
                 beta: c.beta,
                 saturation: c.saturation,
                 exosystem_states: prepared.tracking().map_or(0, |t| t.exosystem.dim()),
+                ko3: prepared.tracking().and_then(|t| t.ko3),
                 x_error: REPAIRED_X_ERROR,
             },
             _ => Self::Paper {

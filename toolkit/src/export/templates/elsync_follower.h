@@ -60,6 +60,7 @@ typedef struct {
     double correction[2];
     double sigma[2];
     double eta[ELSYNC_EXO_STATES];
+    double disturbance[2];
     double path;
     double last_q[2];
     double last_time;
