@@ -361,6 +361,87 @@ fn a_model_error_is_removed_by_the_extended_state_observer() {
     }
 }
 
+/// The seeded random case 2000 + k (as [`heterogeneous_case`]) whose controllers each know their
+/// arm only to within ±5 % per parameter (seed 3000 + k), with the extended-state observer's
+/// poles at −40 (k_o1 = 120, k_o2 = 4,800, k_o3 = 64,000) or, with `extended` false, the same
+/// observer gains without d̂.
+fn model_error_case(k: u64, extended: bool) -> Scenario {
+    let omega: f64 = 40.0;
+    let mut s = heterogeneous_case(
+        k,
+        Design::Heterogeneous {
+            gamma: AUTO,
+            mu: AUTO,
+            beta: None,
+            saturation: Some(0.5),
+            ko3: extended.then_some(omega.powi(3)),
+        },
+    );
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3000 + k);
+    s.controller_robots = s
+        .robots
+        .iter()
+        .map(|(id, arm)| (id.clone(), varied_arm(&mut rng, arm, 0.05)))
+        .collect();
+    (s.gains.ko1, s.gains.ko2) = (3.0 * omega, 3.0 * omega * omega);
+    s
+}
+
+/// `cases` seeded random cases with a ±5 % model error: every follower's position tail with the
+/// extended-state observer ≤ 2e-2 rad except the pinned [`MODEL_ERROR_KNOWN_ABOVE`], and below
+/// the tail of the same observer gains without d̂ in every case (measured over 50: 48 ≤ 2e-2
+/// with d̂, typical 0.006–0.016 rad; 0 of 50 without, 0.024–0.15 rad).
+fn model_error_is_removed(cases: u64) {
+    let results = common::random_case::on_two_threads(cases, |k| {
+        let tail_of = |s: Scenario| worst(&position_tails(&run::run_scenario(&s).unwrap()));
+        (
+            tail_of(model_error_case(k, true)),
+            tail_of(model_error_case(k, false)),
+        )
+    });
+    let above: Vec<u64> = (0..cases)
+        .filter(|&k| results[k as usize].0 > 2e-2)
+        .collect();
+    println!(
+        "model error ±5 %, extended-state observer (poles at −40): {cases} cases (seeds 2000..{}), {} with every tail ≤ 2e-2, above: {above:?}",
+        2000 + cases - 1,
+        cases as usize - above.len(),
+    );
+    for (k, (with, without)) in results.iter().enumerate() {
+        println!(
+            "model error case: seed {}, worst position tail {with:.3e} rad with d̂, {without:.3e} rad without",
+            2000 + k
+        );
+    }
+    let known: Vec<u64> = MODEL_ERROR_KNOWN_ABOVE
+        .iter()
+        .copied()
+        .filter(|&k| k < cases)
+        .collect();
+    assert_eq!(above, known, "{results:?}");
+    assert!(
+        results.iter().all(|(with, without)| with < without),
+        "{results:?}"
+    );
+}
+
+/// Model-error cases above 2e-2 rad with the extended-state observer, pinned: the two deepest
+/// graphs of the 50, the same two as without a model error ([`KNOWN_ABOVE`], the tanh floor).
+const MODEL_ERROR_KNOWN_ABOVE: &[u64] = &[24, 37];
+
+/// The first 4 model-error cases (seeds 2000–2003).
+#[test]
+fn random_model_error_is_removed() {
+    model_error_is_removed(4);
+}
+
+/// All 50 model-error cases (`scripts/design-evidence heterogeneous`).
+#[test]
+#[ignore = "the full evidence, 50 runs: scripts/design-evidence heterogeneous"]
+fn random_model_error_is_removed_full() {
+    model_error_is_removed(50);
+}
+
 /// The extended-state observer in the sampled mode (h = 1e-3 s, d̂ advanced by one Euler step
 /// per sample, ωh = 0.02): with the poles at −20 it at least halves the worst tail of the
 /// ±5 % model error, as in the continuous mode.
