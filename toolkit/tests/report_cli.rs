@@ -277,6 +277,15 @@ fn a_directory_that_is_not_a_sweep_and_a_field_that_is_not_an_axis_exit_2() {
     let (code, err) = report(&["--x", "gains.kc2"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--sweep"), "{err}");
+    // The scenario report's flags are refused with --sweep (they would be ignored).
+    for flag in ["--grid", "--initial-conditions"] {
+        let (code, err) = report(&["--sweep", sweep, flag, "3"]);
+        assert_eq!(code, 2, "{flag}: {err}");
+        assert!(
+            err.contains(flag) && err.contains("--sweep"),
+            "{flag}: {err}"
+        );
+    }
     std::fs::remove_dir_all(&dir).expect("cleanup");
 }
 

@@ -234,3 +234,48 @@ fn an_integrator_without_kind_is_auto() {
         assert!(err.contains(&message), "{integrator}: {err}");
     }
 }
+
+/// `random_x` initial states are keyed by follower id: listing the paper's followers in another
+/// order (and with a follower id "10" that sorts after "9" by value, not before "2" as text)
+/// gives every follower the same q(0), and the paper's own listing (ids in order) keeps the
+/// draws it always had.
+#[test]
+fn random_initial_states_do_not_depend_on_the_listing_order() {
+    let initial_q = |followers: &[&str], rename: Option<(&str, &str)>| {
+        let mut s = elsync::sim::scenario::Scenario {
+            horizon: 0.01,
+            ..Default::default()
+        };
+        let mut graph = s.graph.clone();
+        let text = |v: &serde_json::Value| v.as_str().unwrap().to_string();
+        let map = |id: String| match rename {
+            Some((from, to)) if id == from => to.to_string(),
+            _ => id,
+        };
+        graph["followers"] = followers.iter().map(|f| map(f.to_string())).collect();
+        for e in graph["edges"].as_array_mut().unwrap() {
+            let (from, to) = (map(text(&e["from"])), map(text(&e["to"])));
+            (e["from"], e["to"]) = (from.into(), to.into());
+        }
+        s.graph = graph;
+        let r = elsync::sim::run::run_scenario(&s).unwrap();
+        let mut q: Vec<(String, [f64; 2])> = r
+            .series
+            .followers
+            .iter()
+            .map(|f| (f.id.clone(), f.q.values[0]))
+            .collect();
+        q.sort_by(|a, b| a.0.cmp(&b.0));
+        q
+    };
+    let listed = initial_q(&["1", "2", "3", "4"], None);
+    assert_eq!(listed, initial_q(&["4", "2", "1", "3"], None));
+    let renamed = initial_q(&["1", "2", "3", "4"], Some(("4", "10")));
+    assert_eq!(
+        renamed,
+        initial_q(&["10", "3", "2", "1"], Some(("4", "10")))
+    );
+    // "10" takes the draws of the follower with the largest id, as "4" did.
+    let by_id = |q: &[(String, [f64; 2])], id: &str| q.iter().find(|(i, _)| i == id).unwrap().1;
+    assert_eq!(by_id(&listed, "4"), by_id(&renamed, "10"));
+}

@@ -32,11 +32,12 @@ pub struct Args {
     /// The sweep's axis up the maps [default: the next varied axis other than --x's]
     #[arg(long, value_name = "FIELD", requires = "sweep")]
     y: Option<String>,
-    /// Cells per axis of the convergence map (k_c2 × κ)
-    #[arg(long, value_name = "N", default_value_t = 20, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=200))]
+    /// Cells per axis of the convergence map (k_c2 × κ); not with --sweep (its cells are the
+    /// sweep's)
+    #[arg(long, value_name = "N", default_value_t = 20, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=200), conflicts_with = "sweep")]
     grid: u64,
-    /// Seeded initial conditions per cell
-    #[arg(long, value_name = "N", default_value_t = 4, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=64))]
+    /// Seeded initial conditions per cell; not with --sweep
+    #[arg(long, value_name = "N", default_value_t = 4, allow_hyphen_values = true, value_parser = clap::value_parser!(u64).range(1..=64), conflicts_with = "sweep")]
     initial_conditions: u64,
 }
 

@@ -179,11 +179,11 @@ impl Agents {
         let (scenario, ids) = (prepared.scenario(), &prepared.checked().ids);
         let n = self.len();
         let mut y = vec![0.0; layout::dim(n, self.blocks)];
-        let mut draw = uniform_draws(&scenario.initial);
+        let draws = random_x_draws(&scenario.initial, ids);
         for (i, c) in self.controllers.iter().enumerate() {
             let (q, qd, observer) = match &scenario.initial {
                 Initial::RandomX { scale, .. } => {
-                    let x0 = [scale * draw(), scale * draw()];
+                    let x0 = [scale * draws[i][0], scale * draws[i][1]];
                     let q = x_map::q_from_x(x0, c.x2_map(), c.model());
                     (q, [0.0; 2], ObserverState::default())
                 }
@@ -238,15 +238,29 @@ impl Agents {
     }
 }
 
-/// Uniform draws on [−1, 1] (MATLAB's `rands`) from the initial condition's seed.
-fn uniform_draws(initial: &Initial) -> impl FnMut() -> f64 {
+/// Two uniform draws on [−1, 1] (MATLAB's `rands`) per follower from the initial condition's
+/// seed, taken in the followers' id order (integer ids by value, then the others by text), not
+/// in the order the graph lists them: a follower's random initial x does not depend on how the
+/// followers are listed. (The paper's example lists its followers in id order.)
+fn random_x_draws(initial: &Initial, ids: &[String]) -> Vec<[f64; 2]> {
     use rand::{Rng, SeedableRng};
     let seed = match initial {
         Initial::RandomX { seed, .. } => *seed,
-        Initial::Explicit { .. } => 0,
+        Initial::Explicit { .. } => return vec![[0.0; 2]; ids.len()],
     };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    move || rng.random_range(-1.0..=1.0)
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    order.sort_by_cached_key(|&i| {
+        (
+            ids[i].parse::<u64>().map_err(|_| ids[i].clone()),
+            ids[i].clone(),
+        )
+    });
+    let mut draws = vec![[0.0; 2]; ids.len()];
+    for i in order {
+        draws[i] = [rng.random_range(-1.0..=1.0), rng.random_range(-1.0..=1.0)];
+    }
+    draws
 }
 
 /// The per-instant buffers of one evaluation of every controller.
