@@ -369,12 +369,14 @@ fn auto_crosses_a_stiffly_coupled_loop_on_the_analytic_jacobian() {
 /// A pinning weight of 1e8 (ρ ≈ 6.5e8 s⁻¹): the test at t₀ picks DoPri5 by accuracy (its
 /// tolerance step ≈ 7.5e-13 s), whose step then underflows at t₀; `auto` hands over to the
 /// BDF there (before: "step size underflow at t = 0 s", while `bdf_sparse` ran) and ends as
-/// close to a tight reference as the sparse BDF at the same tolerance, within 2× (measured:
-/// both 1.9e-2 from the 1e-10 reference).
+/// close to a tight reference as the sparse BDF at the same tolerance, within 2×. The tanh
+/// layer is ε = 2 (stiffness 1e8 / 2 = 5e7, below `SWITCHING_STIFFNESS_LIMIT`, which refuses
+/// the default ε = 0.01 at this weight).
 #[test]
 fn auto_hands_over_where_the_explicit_step_underflows() {
     let text = r#"{"horizon": 0.05, "graph": {"leader": 0, "followers": [1],
-        "edges": [{"from": 0, "to": 1, "weight": 1e8}]}}"#;
+        "edges": [{"from": 0, "to": 1, "weight": 1e8}]},
+        "switching": {"kind": "tanh", "epsilon": 2}}"#;
     let budget = Tolerances {
         rtol: 1e-6,
         atol: 1e-8,

@@ -60,3 +60,13 @@ pub const MAX_STEPS: f64 = 1e8;
 
 /// The most rows the time series (CSV) of a run may have.
 pub const MAX_CSV_ROWS: f64 = 1e7;
+
+/// The largest stiffness of the switching layer that `auto` and `bdf_sparse` take: a
+/// follower's weighted in-degree over ε of tanh/sat (its sliding variable s_i crosses the layer
+/// |s| < ε within an error of ε over its in-degree). Measured on the paper's example (one edge's
+/// weight raised, 5 s, rtol 1e-6): ε = 0.01 — `auto` fails at a weight of 1e6 ("too many
+/// nonlinear solver failures"), `bdf_sparse` at 1e7 and runs 26,524 steps at 1e6; ε = 0.001 —
+/// both fail at 1e5 and pass at 1e4; ε = 0.1 — both pass up to 1e7 (17,746–18,319 steps).
+/// Every failure has in-degree/ε ≥ 1e8; at that stiffness DoPri5, the dense BDF and ESDIRK3(4)
+/// did not finish 5 s within 120 s.
+pub const SWITCHING_STIFFNESS_LIMIT: f64 = 1e8;

@@ -39,7 +39,7 @@ use crate::sim::leader::LeaderTrajectory;
 use crate::sim::limits::{
     INITIAL_LIMIT, IN_DEGREE_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES,
     MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP,
-    SERIES_VALUES_PER_FOLLOWER,
+    SERIES_VALUES_PER_FOLLOWER, SWITCHING_STIFFNESS_LIMIT,
 };
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
@@ -396,6 +396,15 @@ fn derived(field: &str, what: &str, v: f64, limit: f64) -> Result<f64, ScenarioE
 }
 
 /// `v` must be finite and > 0.
+/// Every follower's weighted in-degree d_i + b_i (the diagonal of L + B), in graph order.
+fn in_degrees(graph: &elsync_gains::Graph) -> Vec<f64> {
+    let mut degree = graph.pinning.clone();
+    for link in &graph.links {
+        degree[link.to] += link.weight;
+    }
+    degree
+}
+
 fn positive(field: &str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
@@ -652,15 +661,50 @@ impl Scenario {
     /// [`IN_DEGREE_LIMIT`]: weights of 1e300 passed the ratio check and the gains crate, and
     /// the run was NaN from its first step.
     fn check_in_degrees(graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
-        let mut degree = graph.pinning.clone();
-        for link in &graph.links {
-            degree[link.to] += link.weight;
-        }
-        for (id, d) in graph.followers.iter().zip(degree) {
+        for (id, d) in graph.followers.iter().zip(in_degrees(graph)) {
             let what = format!("follower {id}'s in-degree (the sum of its edges' weights)");
             derived("graph", &what, d, IN_DEGREE_LIMIT)?;
         }
         Ok(())
+    }
+
+    /// The switching layer's stiffness, a follower's in-degree d_i + b_i over ε of tanh/sat,
+    /// below [`SWITCHING_STIFFNESS_LIMIT`] when `auto` or `bdf_sparse` integrates the run:
+    /// beyond it their Newton iterations fail inside the layer (measured; refused before the
+    /// run, naming the follower and the numbers).
+    fn check_switching_stiffness(&self, graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
+        let (
+            Mode::Continuous {
+                integrator: Integrator::Auto(_) | Integrator::BdfSparse(_),
+            },
+            Switching::Tanh { epsilon } | Switching::Sat { epsilon },
+        ) = (self.mode, self.switching)
+        else {
+            return Ok(());
+        };
+        let Some((id, d)) = graph
+            .followers
+            .iter()
+            .zip(in_degrees(graph))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+        else {
+            return Ok(());
+        };
+        match d / epsilon < SWITCHING_STIFFNESS_LIMIT {
+            true => Ok(()),
+            false => Err(invalid(
+                "mode.integrator.kind",
+                format!(
+                    "follower {id}'s in-degree {} over switching.epsilon = {} is {}, at or above \
+                     {SWITCHING_STIFFNESS_LIMIT:e}, where the Newton iterations of \"auto\" and \
+                     \"bdf_sparse\" fail inside the switching layer (measured): use a larger \
+                     epsilon or smaller weights",
+                    short(d),
+                    short(epsilon),
+                    short(d / epsilon)
+                ),
+            )),
+        }
     }
 
     /// Checks every field, parses the graph and computes what the simulator needs.
@@ -672,6 +716,7 @@ impl Scenario {
         Self::check_in_degrees(&graph)?;
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
         self.check_fields(&ids)?;
+        self.check_switching_stiffness(&graph)?;
         let network = Network::from_graph(&graph);
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
