@@ -1,5 +1,5 @@
-//! `elsync.gains`: [`elsync::gains_report::report`], the function behind `elsync gains --json`,
-//! returning the same structure as a dict.
+//! `elsync._elsync.gains`, behind `elsync.gains`: [`elsync::gains_report::report`], the
+//! function behind `elsync gains --json`, returning the same structure as Python objects.
 
 use std::path::PathBuf;
 
@@ -15,19 +15,21 @@ use crate::errors::{input_error, GainsFailure};
 pub const DICT_SOURCE: &str = "<graph dict>";
 
 /// The graph argument: None (the paper's Fig. 1), a path, or a dict in one of the JSON
-/// graph formats (ours or networkx node-link).
+/// graph formats (ours or networkx node-link), held as the document
+/// [`GraphInput::Text`] reads (the gain report's one way in for a graph that is not a file).
 enum GraphArg {
     Paper,
     File(PathBuf),
-    Json(String),
+    Document(String),
 }
 
-fn graph_arg(py: Python<'_>, graph: Option<&Bound<'_, PyAny>>) -> PyResult<GraphArg> {
+fn graph_arg(graph: Option<&Bound<'_, PyAny>>) -> PyResult<GraphArg> {
     let Some(graph) = graph else {
         return Ok(GraphArg::Paper);
     };
     if graph.is_instance_of::<PyDict>() {
-        return crate::json::from_python(py, graph, DICT_SOURCE).map(GraphArg::Json);
+        let value = crate::values::from_python(graph, DICT_SOURCE)?;
+        return Ok(GraphArg::Document(value.to_string()));
     }
     graph.extract::<PathBuf>().map(GraphArg::File).map_err(|_| {
         input_error(format!(
@@ -82,23 +84,8 @@ fn positive_arg(name: &str, value: Option<f64>, default: f64) -> PyResult<f64> {
     }
 }
 
-/// The gains Theorem 1 guarantees for a communication graph (eq. (eq_r2_them)), for Lemma
-/// 2's P and the SDP's optimal P: the dict `elsync gains --json` prints for the same input
-/// (schema "elsync-gains/2").
-///
-/// graph: None (the paper's Fig. 1), a path to a JSON graph file, or a dict in our format
-/// or networkx's node-link format (`networkx.node_link_data(G)` of a DiGraph).
-/// kappa: κ > 1 of eq. (cd-02), or None / "auto" for the κ minimising the k_c2 bound.
-/// kc1, kc2, kc3, ko1, ko2: the gains (None: the paper's Sec. V values, `Gains::default()`).
-/// zbar0: z̄₀ = sup_t ‖ż₀(t)‖ of Assumption 1, if known.
-/// p: "lemma2", "corrected", "optimal", "both" or "all" (as `--p`).
-/// gap: the relative gap (bound − value)/value at which the optimal P's search stops
-/// (`--gap`); max_seconds: its wall-time budget (`--max-seconds`); None: the CLI's defaults.
-/// The optimal P's value, certified upper bound and gap are in its entry of `p`, under
-/// `["sdp"]["solve"]`.
-///
-/// Raises elsync.InputError (a ValueError) with the CLI's message for a bad graph or bad
-/// gains, elsync.InternalError for a numerical failure.
+/// The report of `elsync gains --json` for the same input (schema "elsync-gains/2") as a
+/// dict; `elsync.gains` documents the arguments.
 #[pyfunction]
 #[pyo3(signature = (
     graph=None, *, kappa=None, kc1=None, kc2=None, kc3=None, ko1=None, ko2=None, zbar0=None,
@@ -125,14 +112,14 @@ pub fn gains<'py>(
         max_seconds: positive_arg("max_seconds", max_seconds, defaults.max_seconds)?,
         ..defaults
     };
-    let graph = graph_arg(py, graph)?;
+    let graph = graph_arg(graph)?;
     let kappa = kappa_arg(kappa)?;
     let paper = Gains::default();
     let request = GainsRequest {
         graph: match &graph {
             GraphArg::Paper => GraphInput::Paper,
             GraphArg::File(path) => GraphInput::File(path),
-            GraphArg::Json(text) => GraphInput::Text {
+            GraphArg::Document(text) => GraphInput::Text {
                 text,
                 name: DICT_SOURCE,
             },
@@ -152,5 +139,5 @@ pub fn gains<'py>(
     let report = py
         .detach(|| report_with(&request, settings, &mut |_| {}))
         .map_err(GainsFailure)?;
-    crate::json::to_python(py, &report)
+    crate::values::serialize_to_python(py, &report)
 }

@@ -22,12 +22,10 @@ const DICT_SOURCE: &str = "<sweep dict>";
 ///
 /// Raises elsync.InputError for an unreadable file or a dict JSON cannot hold.
 #[pyfunction]
-pub fn sweep_spec_text(py: Python<'_>, spec: &Bound<'_, PyAny>) -> PyResult<(String, String)> {
+pub fn sweep_spec_text(spec: &Bound<'_, PyAny>) -> PyResult<(String, String)> {
     if spec.is_instance_of::<PyDict>() {
-        return Ok((
-            crate::json::from_python(py, spec, DICT_SOURCE)?,
-            DICT_SOURCE.into(),
-        ));
+        let value = crate::values::from_python(spec, DICT_SOURCE)?;
+        return Ok((value.to_string(), DICT_SOURCE.into()));
     }
     let Ok(path) = spec.extract::<std::path::PathBuf>() else {
         return Err(input_error(format!(

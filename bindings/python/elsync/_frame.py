@@ -2,9 +2,12 @@
 `elsync.sweep` and `elsync.dask.sweep` so that both build it the same way."""
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import _elsync
+
+if TYPE_CHECKING:
+    import pandas
 
 
 def spec_text(spec: dict[str, Any] | str | os.PathLike[str]) -> tuple[str, str]:
@@ -14,7 +17,7 @@ def spec_text(spec: dict[str, Any] | str | os.PathLike[str]) -> tuple[str, str]:
     return _elsync.sweep_spec_text(spec)
 
 
-def frame(tables: list[dict[str, Any]]) -> Any:
+def frame(tables: list[dict[str, Any]]) -> "pandas.DataFrame":
     """One DataFrame of consecutive chunks' tables: the union of their columns in the order
     they first appear (the order of the table of all cells at once), a column a chunk does
     not have is None there."""

@@ -7,10 +7,14 @@ scenario and seeds depend on (spec, cell index) only, never on the worker.
 """
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from . import _elsync
 from ._frame import frame, spec_text
+
+if TYPE_CHECKING:
+    import distributed
+    import pandas
 
 
 def run_chunk(text: str, source: str, start: int, stop: int) -> dict[str, Any]:
@@ -25,10 +29,10 @@ def run_chunk(text: str, source: str, start: int, stop: int) -> dict[str, Any]:
 
 def sweep(
     spec: dict[str, Any] | str | os.PathLike[str],
-    client: Any,
+    client: "distributed.Client",
     chunk: int = 64,
     progress: bool = False,
-) -> Any:
+) -> "pandas.DataFrame":
     """Runs the sweep spec (a dict or a path, schemas/sweep.schema.json) on the Dask
     `client`, `chunk` cells per task; every cell is checked here first (InputError naming
     the cell and field, nothing submitted). With progress=True, Dask's progress display
