@@ -69,15 +69,15 @@ CASES = [
 def test_built_in_graph_matches_cli(cli, args, kwargs):
     # Exact equality: both serialise the same Rust report with serde_json, and Python's json
     # reads the shortest round-trip decimals back to the same floats.
-    assert without_timing(elsync.gains(**kwargs)) == without_timing(cli_json(cli, *args))
+    assert without_timing(elsync.gains(**kwargs).to_dict()) == without_timing(cli_json(cli, *args))
 
 
 @pytest.mark.parametrize("name", ["paper_graph.json", "paper_graph_networkx.json"])
 def test_graph_file_matches_cli(cli, name):
     path = EXAMPLES / name
     expected = without_timing(cli_json(cli, "--graph", str(path), "--zbar0", "1"))
-    assert without_timing(elsync.gains(str(path), zbar0=1)) == expected
-    assert without_timing(elsync.gains(path, zbar0=1)) == expected  # a Path works too
+    assert without_timing(elsync.gains(str(path), zbar0=1).to_dict()) == expected
+    assert without_timing(elsync.gains(path, zbar0=1).to_dict()) == expected  # a Path works too
 
 
 def test_graph_dict_matches_cli_but_for_the_source(cli, tmp_path):
@@ -94,7 +94,7 @@ def test_graph_dict_matches_cli_but_for_the_source(cli, tmp_path):
     file = tmp_path / "g.json"
     file.write_text(json.dumps(graph))
     expected = without_timing(cli_json(cli, "--graph", str(file)))
-    got = without_timing(elsync.gains(graph))
+    got = without_timing(elsync.gains(graph).to_dict())
     assert got["graph"]["source"] == elsync.GRAPH_DICT_SOURCE
     got["graph"]["source"] = expected["graph"]["source"]
     assert got == expected
@@ -107,7 +107,7 @@ def test_networkx_node_link_dict_matches_cli(cli, tmp_path):
     file = tmp_path / "nx.json"
     file.write_text(json.dumps(data))
     expected = without_timing(cli_json(cli, "--graph", str(file), "--p", "lemma2"))
-    got = without_timing(elsync.gains(data, p="lemma2"))
+    got = without_timing(elsync.gains(data, p="lemma2").to_dict())
     assert got["graph"]["followers"] == ["1", "2", "3"]
     got["graph"]["source"] = expected["graph"]["source"]
     assert got == expected
@@ -123,20 +123,24 @@ def test_graph_dict_may_hold_numpy_values(cli):
         ],
     }
     expected = without_timing(cli_json(cli, "--graph", str(EXAMPLES / "paper_graph.json")))
-    got = without_timing(elsync.gains(graph))
+    got = without_timing(elsync.gains(graph).to_dict())
     got["graph"]["source"] = expected["graph"]["source"]
     assert got == expected
 
 
 def test_graph_dict_with_a_non_json_value_raises_input_error():
-    with pytest.raises(elsync.InputError, match="^<graph dict>: .*object is not JSON-compatible"):
+    with pytest.raises(
+        elsync.InputError,
+        match=r"^<graph dict>: field `followers\[0\]` \(object\) is not JSON-compatible",
+    ):
         elsync.gains({"leader": 0, "followers": [object()], "edges": []})
 
 
 def test_kappa_auto_is_the_default():
-    assert without_timing(elsync.gains(kappa="auto")) == without_timing(elsync.gains())
-    assert elsync.gains(kappa="auto", p="lemma2")["kappa"]["auto"] is True
-    assert elsync.gains(kappa=2, p="lemma2")["kappa"]["auto"] is False
+    auto = elsync.gains(kappa="auto").to_dict()
+    assert without_timing(auto) == without_timing(elsync.gains().to_dict())
+    assert elsync.gains(kappa="auto", p="lemma2").to_dict()["kappa"]["auto"] is True
+    assert elsync.gains(kappa=2, p="lemma2").to_dict()["kappa"]["auto"] is False
 
 
 UNREACHABLE = {"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}
@@ -226,53 +230,53 @@ def test_simulate_matches_cli_summary_and_timeseries(cli, tmp_path):
     assert done.returncode == 0, done.stderr
     run = elsync.simulate(SHORT)
     # The same deterministic run: summaries equal exactly, the CSV text byte for byte.
-    assert run["summary"] == json.loads(done.stdout)
-    assert run["csv"] == (out / "timeseries.csv").read_text()
-    assert elsync.simulate(file)["summary"] == run["summary"]
+    assert run.summary == json.loads(done.stdout)
+    assert run.to_csv() == (out / "timeseries.csv").read_text()
+    assert elsync.simulate(file).summary == run.summary
 
 
 def test_simulate_arrays_are_the_csv_columns(cli, tmp_path):
     run = elsync.simulate(SHORT)
-    lines = run["csv"].splitlines()
+    lines = run.to_csv().splitlines()
     header = lines[0].split(",")
     table = np.array([[float(x) for x in line.split(",")] for line in lines[1:]])
     col = {name: table[:, j] for j, name in enumerate(header)}
-    ids = run["ids"]
+    ids = run.ids
     assert ids == ["1", "2", "3", "4"]
     n_rows = len(lines) - 1
-    assert run["t"].shape == (n_rows,) and run["t"].dtype == np.float64
-    assert run["q"].shape == run["qd"].shape == run["tau"].shape == (n_rows, 4, 2)
-    np.testing.assert_array_equal(run["t"], col["t_s"])
-    np.testing.assert_array_equal(run["leader"]["qd"][:, 1], col["leader_qd2_rad_per_s"])
-    np.testing.assert_array_equal(run["q"][:, 2, 0], col["3_q1_rad"])  # follower "3", q1
-    np.testing.assert_array_equal(run["tau"][:, 0, 1], col["1_tau2_N_m"])
-    np.testing.assert_array_equal(run["errors"]["z_observer"][:, 3], col["4_err_zhat"])
-    assert set(run["errors"]) == set(run["summary"]["agents"][0]["errors"])
+    assert run.t.shape == (n_rows,) and run.t.dtype == np.float64
+    assert run.q.shape == run.qd.shape == run.tau.shape == (n_rows, 4, 2)
+    np.testing.assert_array_equal(run.t, col["t_s"])
+    np.testing.assert_array_equal(run.leader.qd[:, 1], col["leader_qd2_rad_per_s"])
+    np.testing.assert_array_equal(run.q[:, 2, 0], col["3_q1_rad"])  # follower "3", q1
+    np.testing.assert_array_equal(run.tau[:, 0, 1], col["1_tau2_N_m"])
+    np.testing.assert_array_equal(run.errors["z_observer"][:, 3], col["4_err_zhat"])
+    assert set(run.errors) == set(run.summary["agents"][0]["errors"])
     # The summary's final values are the last row's errors.
-    final = run["summary"]["agents"][1]["errors"]["velocity"]["final_value"]
-    assert run["errors"]["velocity"][-1, 1] == final
+    final = run.summary["agents"][1]["errors"]["velocity"]["final_value"]
+    assert run.errors["velocity"][-1, 1] == final
 
 
 def test_simulate_gives_the_observer_states_and_their_errors():
     run = elsync.simulate(SHORT)
-    n_rows = len(run["t"])
+    n_rows = len(run.t)
     for name in ("x", "z", "xhat", "zhat"):
-        assert run[name].shape == (n_rows, 4, 2), name
-        assert name in run["units"]
-    assert run["leader"]["x"].shape == run["leader"]["z"].shape == (n_rows, 2)
+        assert getattr(run, name).shape == (n_rows, 4, 2), name
+        assert name in run.units
+    assert run.leader.x.shape == run.leader.z.shape == (n_rows, 2)
     # The error norms are recomputed from the arrays: ‖x̂ − x‖, ‖ẑ − z‖ and ‖x − x₀‖ (both
     # sides take the hypotenuse of the same doubles, so they agree to rounding: 1e-15
     # relative, plus 1e-300 for exact zeros).
     pairs = {
-        "x_observer": run["xhat"] - run["x"],
-        "z_observer": run["zhat"] - run["z"],
-        "x": run["x"] - run["leader"]["x"][:, None, :],
+        "x_observer": run.xhat - run.x,
+        "z_observer": run.zhat - run.z,
+        "x": run.x - run.leader.x[:, None, :],
     }
     for name, diff in pairs.items():
         norm = np.hypot(diff[..., 0], diff[..., 1])
-        np.testing.assert_allclose(run["errors"][name], norm, rtol=1e-15, atol=1e-300)
-    assert run["units"]["q"] == ["rad", "rad"]
-    assert run["units"]["errors"]["position"] == "rad"
+        np.testing.assert_allclose(run.errors[name], norm, rtol=1e-15, atol=1e-300)
+    assert run.units["q"] == ["rad", "rad"]
+    assert run.units["error_position"] == "rad"
 
 
 @pytest.mark.parametrize(
@@ -309,7 +313,7 @@ def test_an_integrator_without_kind_runs_auto():
 
     def summary(integrator):
         scenario = {**base, "mode": {"kind": "continuous", "integrator": integrator}}
-        return elsync.simulate(scenario)["summary"]
+        return elsync.simulate(scenario).summary
 
     kindless = summary(tolerances)
     assert kindless == summary({"kind": "auto", **tolerances})

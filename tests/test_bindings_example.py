@@ -24,7 +24,7 @@ def test_example_writes_its_plot(tmp_path):
     followers = re.findall(r"^follower (\S+): final", done.stdout, flags=re.MULTILINE)
     assert followers == ["1", "2", "3", "4", "5"]
     bound = float(re.search(r"k_c2 bound \(optimal P, κ = [\d.]+\): ([\d.]+)", done.stdout)[1])
-    from_gains = elsync.gains(_example_graph(), p="optimal")["p"][0]["kc2_bound"]
+    from_gains = elsync.gains(_example_graph(), p="optimal").p["optimal"].kc2_bound
     assert abs(bound - from_gains) <= 5e-4  # printed with 3 decimals
 
 

@@ -24,7 +24,14 @@ def solve_of(report):
 
 @pytest.mark.parametrize("gap", [1e-3, 1e-6])
 def test_the_optimal_p_is_certified_at_the_requested_gap(gap):
-    s = solve_of(elsync.gains(RING, p="optimal", gap=gap, max_seconds=30))
+    gains = elsync.gains(RING, p="optimal", gap=gap, max_seconds=30)
+    s = solve_of(gains.to_dict())
+    certificate = gains.p["optimal"].certificate
+    assert (certificate.value, certificate.bound, certificate.gap) == (
+        s["value"],
+        s["bound"],
+        s["gap"],
+    )
     assert s["stop"] == "gap"
     assert s["gap"] <= gap
     # value ≤ bound up to the bound's rounding (n·u·‖Q‖ ≈ 12 · 2.2e-16 · 4, far below 1e-12).

@@ -28,21 +28,21 @@ def test_repaired_design_positions_converge_on_the_paper_example():
     run = elsync.simulate({**PAPER_EXAMPLE, "design": REPAIRED})
     # The target: every follower's ‖q_i − q₀‖ over the last tenth of 30 s ≤ 1e-2 rad
     # (tanh ε = 0.01 leaves a floor ~1e-2; sim_repair.rs asserts the same bound).
-    tails = [a["errors"]["position"]["tail_max"] for a in run["summary"]["agents"]]
+    tails = [a["errors"]["position"]["tail_max"] for a in run.summary["agents"]]
     assert all(e <= 1e-2 for e in tails), tails
     # The arrays agree: the recorded instants of the last tenth are a subset of every step.
-    last = run["t"] >= 27.0
-    assert run["errors"]["position"][last].max() <= max(tails)
-    design = run["summary"]["design"]
+    last = run.t >= 27.0
+    assert run.errors["position"][last].max() <= max(tails)
+    design = run.summary["design"]
     assert design["kind"] == "repaired" and design["gamma_auto"] is True
     # rp-09 on the paper's graph: γ = 0.8 κ* / min Re λ(L+B) = 5.693 (docs/repaired_design.md).
     assert abs(design["gamma"] - 5.693) < 5e-4
-    w = run["w"]
-    assert w.shape == run["x"].shape and run["units"]["w"] == run["units"]["x"]
+    w = run.w
+    assert w.shape == run.x.shape and run.units["w"] == run.units["x"]
     # The repaired design's x error is ‖x − w − x₀‖ (rp-01), recomputed from the arrays to
     # rounding (a 2-norm of differences of O(10) numbers: 1e-12 absolute).
-    x_err = np.linalg.norm(run["x"] - w - run["leader"]["x"][:, None, :], axis=2)
-    np.testing.assert_allclose(run["errors"]["x"], x_err, rtol=0, atol=1e-12)
+    x_err = np.linalg.norm(run.x - w - run.leader.x[:, None, :], axis=2)
+    np.testing.assert_allclose(run.errors["x"], x_err, rtol=0, atol=1e-12)
     # w is what absorbs the offset: it ends far from zero (the paper's offsets are ~1 rad).
     assert np.abs(w[-1]).max() > 0.1
 
@@ -50,14 +50,14 @@ def test_repaired_design_positions_converge_on_the_paper_example():
 def test_the_default_design_is_the_papers_and_unchanged():
     default = elsync.simulate(SHORT)
     explicit = elsync.simulate({**SHORT, "design": {"kind": "paper"}})
-    assert "w" not in default
-    assert default["summary"]["design"] == {"kind": "paper", "x_error": "‖x_i − x_0‖"}
-    assert default["summary"] == explicit["summary"]
+    assert default.w is None and default.sigma is None and default.q0hat is None
+    assert default.summary["design"] == {"kind": "paper", "x_error": "‖x_i − x_0‖"}
+    assert default.summary == explicit.summary
     for name in ("q", "qd", "x", "z", "xhat", "zhat", "tau"):
-        np.testing.assert_array_equal(default[name], explicit[name])
+        np.testing.assert_array_equal(getattr(default, name), getattr(explicit, name))
     # The paper's design on the paper's example keeps its q₁ offsets (the defect repaired).
     paper = elsync.simulate(PAPER_EXAMPLE)
-    tails = [a["errors"]["position"]["tail_max"] for a in paper["summary"]["agents"]]
+    tails = [a["errors"]["position"]["tail_max"] for a in paper.summary["agents"]]
     assert max(tails) >= 0.1, tails
 
 
@@ -82,9 +82,9 @@ def test_the_heterogeneous_design_returns_its_leader_observer():
             },
         }
     )
-    assert run["sigma"].shape == run["q0hat"].shape == run["x"].shape
-    assert run["units"]["q0hat"] == run["units"]["q"]
-    tail = run["t"] >= 9.0
-    error = run["q0hat"][tail] - run["leader"]["q"][tail][:, None, :]
+    assert run.sigma.shape == run.q0hat.shape == run.x.shape
+    assert run.units["q0hat"] == run.units["q"]
+    tail = run.t >= 9.0
+    error = run.q0hat[tail] - run.leader.q[tail][:, None, :]
     assert abs(error).max() < 1e-6
-    assert run["summary"]["design"]["exosystem_states"] == 4
+    assert run.summary["design"]["exosystem_states"] == 4

@@ -109,6 +109,6 @@ def test_the_bindings_take_a_urdf_robot():
     numbers are the paper's, read as written, so the summaries are identical."""
     short = {"horizon": 0.2}
     urdf = {**short, "robot": {"urdf": str(ARMS[0])}}
-    assert elsync.simulate(urdf)["summary"] == elsync.simulate(short)["summary"]
+    assert elsync.simulate(urdf).summary == elsync.simulate(short).summary
     with pytest.raises(elsync.InputError, match="robot.urdf"):
         elsync.simulate({**short, "robot": {"urdf": str(ROOT / "examples/arms/scara.urdf")}})

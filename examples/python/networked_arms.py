@@ -37,11 +37,11 @@ def graph() -> dict:
     return nx.node_link_data(g, edges="edges")
 
 
-def plot(run: dict, title: str, file: Path) -> None:
+def plot(run: elsync.Simulation, title: str, file: Path) -> None:
     fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 6))
-    for k, agent in enumerate(run["ids"]):
-        axes[0].semilogy(run["t"], run["errors"]["x"][:, k], label=f"follower {agent}")
-        axes[1].semilogy(run["t"], run["errors"]["x_observer"][:, k])
+    for k, agent in enumerate(run.ids):
+        axes[0].semilogy(run.t, run.errors["x"][:, k], label=f"follower {agent}")
+        axes[1].semilogy(run.t, run.errors["x_observer"][:, k])
     axes[0].set_ylabel("‖x_i − x_0‖ (tracking)")
     axes[1].set_ylabel("‖x̂_i − x_i‖ (observer)")
     axes[1].set_xlabel("t (s)")
@@ -60,19 +60,18 @@ def main(argv: list[str]) -> int:
 
     topology = graph()
     report = elsync.gains(topology, p="optimal")
-    (optimal,) = report["p"]
-    bound = optimal["kc2_bound"]
+    bound = report.p["optimal"].kc2_bound
     kc2 = MARGIN * bound
-    print(f"k_c2 bound (optimal P, κ = {report['kappa']['value']:.4f}): {bound:.3f}")
+    print(f"k_c2 bound (optimal P, κ = {report.kappa:.4f}): {bound:.3f}")
 
-    gains = dict(report["gains"], kc2=kc2)
-    run = elsync.simulate({"graph": topology, "gains": gains, "horizon": HORIZON_S})
-    errors = run["errors"]
-    for k, agent in enumerate(run["ids"]):
+    gains = dict(report.gains, kc2=kc2)
+    run = elsync.Scenario({"graph": topology, "gains": gains, "horizon": HORIZON_S}).run()
+    errors = run.errors
+    for k, agent in enumerate(run.ids):
         print(
             f"follower {agent}: final ‖x_i − x_0‖ = {errors['x'][-1, k]:.2e}, "
             f"‖q_i − q_0‖ = {errors['position'][-1, k]:.2e} rad, "
-            f"peak ‖τ‖ = {run['summary']['agents'][k]['peak_torque']:.1f} N·m"
+            f"peak ‖τ‖ = {run.summary['agents'][k]['peak_torque']:.1f} N·m"
         )
     file = args.output / "networked_arms.png"
     plot(run, f"k_c2 = {kc2:.1f} ({MARGIN:g} × the bound {bound:.1f})", file)

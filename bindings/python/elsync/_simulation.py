@@ -192,8 +192,8 @@ class Simulation:
             variables[f"error_{name}"] = (errors, a, {"units": self.units[f"error_{name}"]})
         for name, a in self.leader._asdict().items():
             variables[f"leader_{name}"] = (("time", "joint"), a)
-        time = ("time", self.t, {"units": "s"})
-        return xr.Dataset(variables, coords={"time": time, "follower": self.ids, "joint": JOINTS})
+        coords = {"time": ("time", self.t, {"units": "s"}), "follower": self.ids}
+        return xr.Dataset(variables, coords={**coords, "joint": list(JOINTS)})
 
     def plot(self, *, log: bool = True) -> "matplotlib.figure.Figure":
         """Plots the error norms and the torques of every follower against time.
