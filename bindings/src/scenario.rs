@@ -4,13 +4,14 @@
 
 use std::path::{Path, PathBuf};
 
+use elsync::input::InputError;
 use elsync::sim::run::run_cancellable;
 use elsync::sim::scenario::{self, Scenario, ScenarioError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use serde_json::Value;
+use serde_json::{Map, Value};
 
-use crate::errors::{input_error, InputError, SimulateFailure};
+use crate::errors::{input_error, SimulateFailure};
 use crate::interrupt::run_interruptible;
 use crate::run::Run;
 
@@ -18,20 +19,56 @@ use crate::run::Run;
 pub const DICT_SOURCE: &str = "<scenario dict>";
 
 fn scenario_error(e: ScenarioError) -> PyErr {
-    InputError::new_err(e.to_string())
+    crate::errors::InputError::new_err(e.to_string())
 }
 
-/// The scenario parsed from the JSON value of a dict, strictly (as a file is).
-fn from_value(value: &Value) -> Result<Scenario, ScenarioError> {
+/// `base` (a scenario's fields) with `fields` merged in, parsed as strictly as a file.
+fn parse_merged(
+    base: &Map<String, Value>,
+    fields: &Map<String, Value>,
+) -> Result<Scenario, ScenarioError> {
+    let mut value = Value::Object(base.clone());
+    merge(&mut value, Value::Object(fields.clone()));
     Scenario::parse(&value.to_string(), Path::new(DICT_SOURCE))
+}
+
+/// [`parse_merged`], its errors naming a field: serde's (a type, a missing or unknown key)
+/// come at a position in a text the user never saw, so the field named is the first of
+/// `fields` that fails merged alone into `base` (whose own fields parse).
+fn parse_naming_the_field(
+    base: &Map<String, Value>,
+    fields: &Map<String, Value>,
+) -> Result<Scenario, ScenarioError> {
+    let error = match parse_merged(base, fields) {
+        Ok(scenario) => return Ok(scenario),
+        Err(e) => e,
+    };
+    let ScenarioError::Input(InputError::Json { message, .. }) = &error else {
+        return Err(error);
+    };
+    let alone = |(key, value): &(&String, &Value)| {
+        let field = Map::from_iter([((*key).clone(), (*value).clone())]);
+        parse_merged(base, &field).is_err()
+    };
+    let field = fields
+        .iter()
+        .find(alone)
+        .map_or("(scenario)", |(key, _)| key.as_str());
+    Err(ScenarioError::Invalid {
+        field: field.to_string(),
+        problem: message.clone(),
+    })
 }
 
 fn scenario_arg(scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
     let Some(scenario) = scenario else {
         return Ok(Scenario::default());
     };
-    let parsed = if scenario.is_instance_of::<PyDict>() {
-        from_value(&crate::values::from_python(scenario, DICT_SOURCE)?)
+    let parsed = if let Ok(dict) = scenario.cast::<PyDict>() {
+        parse_naming_the_field(
+            &Map::new(),
+            &crate::values::dict_from_python(dict, DICT_SOURCE)?,
+        )
     } else if let Ok(path) = scenario.extract::<PathBuf>() {
         Scenario::read(&path)
     } else {
@@ -49,7 +86,9 @@ fn scenario_arg(scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
 fn merge(target: &mut Value, patch: Value) {
     match (target, patch) {
         (Value::Object(old), Value::Object(new))
-            if new.get("kind").is_none_or(|kind| old.get("kind") == Some(kind)) =>
+            if new
+                .get("kind")
+                .is_none_or(|kind| old.get("kind") == Some(kind)) =>
         {
             for (key, value) in new {
                 merge(old.entry(key).or_insert(Value::Null), value);
@@ -59,24 +98,24 @@ fn merge(target: &mut Value, patch: Value) {
     }
 }
 
-/// `prepared` with `changes` (a JSON object of scenario fields) merged into its scenario:
-/// the result parsed as strictly as a file and prepared by [`scenario::Prepared::vary`],
-/// which re-checks the changed scenario's fields and reuses the parsed graph and its analysis
-/// when the graph and the arms are unchanged.
+/// `prepared` with `changes` (scenario fields) merged into its scenario: the result parsed
+/// as strictly as a file and prepared by [`scenario::Prepared::vary`], which re-checks the
+/// changed scenario's fields and reuses the parsed graph and its analysis when the graph and
+/// the arms are unchanged.
 ///
 /// # Errors
 /// [`ScenarioError::Invalid`] naming the first invalid field.
 pub fn varied(
     prepared: &scenario::Prepared,
-    changes: Value,
+    changes: &Map<String, Value>,
 ) -> Result<scenario::Prepared, ScenarioError> {
-    let mut value = serde_json::to_value(prepared.scenario())
-        .map_err(|e| ScenarioError::Invalid {
+    let Ok(Value::Object(base)) = serde_json::to_value(prepared.scenario()) else {
+        return Err(ScenarioError::Invalid {
             field: "(scenario)".into(),
-            problem: format!("cannot be serialised: {e}"),
-        })?;
-    merge(&mut value, changes);
-    let changed = from_value(&value)?;
+            problem: "cannot be written as a JSON object".into(),
+        });
+    };
+    let changed = parse_naming_the_field(&base, changes)?;
     prepared.vary(|s| *s = changed)
 }
 
@@ -98,9 +137,9 @@ impl Prepared {
 
     /// This scenario with `changes` (a dict of fields) merged in: see [`varied`].
     fn vary(&self, py: Python<'_>, changes: &Bound<'_, PyDict>) -> PyResult<Self> {
-        let changes = crate::values::from_python(changes, DICT_SOURCE)?;
+        let changes = crate::values::dict_from_python(changes, DICT_SOURCE)?;
         let inner = py
-            .detach(|| varied(&self.inner, changes))
+            .detach(|| varied(&self.inner, &changes))
             .map_err(scenario_error)?;
         Ok(Self { inner })
     }

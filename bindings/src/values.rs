@@ -28,6 +28,14 @@ pub fn from_python(value: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
     Reader { what }.read(value, "", 0)
 }
 
+/// The dict `dict`, given as `what`, as a JSON object: [`from_python`] of a dict.
+///
+/// # Errors
+/// As [`from_python`].
+pub fn dict_from_python(dict: &Bound<'_, PyDict>, what: &str) -> PyResult<Map<String, Value>> {
+    Reader { what }.object(dict, "", 0)
+}
+
 /// What names the input in messages.
 struct Reader<'a> {
     what: &'a str,
@@ -60,11 +68,12 @@ impl Reader<'_> {
         } else if value.is_instance_of::<PyString>() {
             Ok(Value::String(value.extract()?))
         } else if let Ok(dict) = value.cast::<PyDict>() {
-            self.object(dict, path, depth)
+            self.object(dict, path, depth).map(Value::Object)
         } else if value.is_instance_of::<PyList>() || value.is_instance_of::<PyTuple>() {
-            let items = value.try_iter()?.enumerate().map(|(k, item)| {
-                self.read(&item?, &format!("{path}[{k}]"), depth + 1)
-            });
+            let items = value
+                .try_iter()?
+                .enumerate()
+                .map(|(k, item)| self.read(&item?, &format!("{path}[{k}]"), depth + 1));
             Ok(Value::Array(items.collect::<PyResult<_>>()?))
         } else if value.hasattr("tolist")? {
             self.read(&value.call_method0("tolist")?, path, depth)
@@ -84,7 +93,12 @@ impl Reader<'_> {
         }
     }
 
-    fn object(&self, dict: &Bound<'_, PyDict>, path: &str, depth: usize) -> PyResult<Value> {
+    fn object(
+        &self,
+        dict: &Bound<'_, PyDict>,
+        path: &str,
+        depth: usize,
+    ) -> PyResult<Map<String, Value>> {
         let mut map = Map::new();
         for (key, item) in dict.iter() {
             let name = if key.is_instance_of::<PyString>() || key.is_instance_of::<PyInt>() {
@@ -99,7 +113,7 @@ impl Reader<'_> {
             };
             map.insert(name, self.read(&item, &at, depth + 1)?);
         }
-        Ok(Value::Object(map))
+        Ok(map)
     }
 }
 
