@@ -73,6 +73,8 @@ def test_a_varied_scenario_runs_as_the_same_scenario_made_whole(scenario):
 
 
 def test_vary_with_another_graph_prepares_it(scenario):
+    networkx = json.loads((ROOT / "examples" / "paper_graph_networkx.json").read_text())
+    assert scenario.vary(graph=networkx).ids == scenario.ids  # replaced, not merged
     graph = {
         "leader": 0,
         "followers": [7, 8],

@@ -22,14 +22,27 @@ fn scenario_error(e: ScenarioError) -> PyErr {
     crate::errors::InputError::new_err(e.to_string())
 }
 
-/// `base` (a scenario's fields) with `fields` merged in, parsed as strictly as a file.
+/// Top-level fields a change replaces whole: documents in a format of their own (a graph in
+/// ours or networkx's), whose keys mean nothing merged into another's.
+const REPLACED_WHOLE: [&str; 1] = ["graph"];
+
+/// `base` (a scenario's fields) with `fields` merged in ([`merge`], but for
+/// [`REPLACED_WHOLE`]), parsed as strictly as a file.
 fn parse_merged(
     base: &Map<String, Value>,
     fields: &Map<String, Value>,
 ) -> Result<Scenario, ScenarioError> {
-    let mut value = Value::Object(base.clone());
-    merge(&mut value, Value::Object(fields.clone()));
-    Scenario::parse(&value.to_string(), Path::new(DICT_SOURCE))
+    let mut value = base.clone();
+    for (key, field) in fields {
+        match REPLACED_WHOLE.contains(&key.as_str()) {
+            true => drop(value.insert(key.clone(), field.clone())),
+            false => merge(
+                value.entry(key.clone()).or_insert(Value::Null),
+                field.clone(),
+            ),
+        }
+    }
+    Scenario::parse(&Value::Object(value).to_string(), Path::new(DICT_SOURCE))
 }
 
 /// [`parse_merged`], its errors naming a field: serde's (a type, a missing or unknown key)

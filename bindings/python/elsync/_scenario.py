@@ -111,7 +111,7 @@ class Scenario:
             ``mode``, ``graph``, ...). A dict is merged into the field key by key
             (``gains={"kc2": 40}`` keeps the other gains), unless it names another
             ``kind`` (``design={"kind": "repaired", ...}``), which replaces the field;
-            any other value replaces the field.
+            a ``graph`` and any other value replace the field.
 
         Returns
         -------
