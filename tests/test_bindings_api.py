@@ -228,3 +228,19 @@ def test_the_native_stubs_name_what_the_module_has():
     }
     native = {n for n in dir(elsync._elsync) if not n.startswith("_")} - {"model"}
     assert stubbed == native
+
+
+@pytest.mark.parametrize(
+    ("scenario", "message"),
+    [
+        ({1.5: 2.0}, r"^<scenario dict>: has a key of type float$"),
+        (
+            {"robots": {"1": {"m1": 1j}}},
+            r"field `robots\.1\.m1` \(complex\) is not JSON-compatible",
+        ),
+        ({"initial": {"seed": 2**70}}, r"field `initial\.seed` is an integer out of the 64-bit"),
+    ],
+)
+def test_a_value_json_cannot_hold_is_named_by_its_field(scenario, message):
+    with pytest.raises(elsync.InputError, match=message):
+        elsync.Scenario(scenario)

@@ -43,7 +43,10 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn error(&self, path: &str, problem: &str) -> PyErr {
-        input_error(format!("{}: field `{path}` {problem}", self.what))
+        match path {
+            "" => input_error(format!("{}: {problem}", self.what)),
+            _ => input_error(format!("{}: field `{path}` {problem}", self.what)),
+        }
     }
 
     fn read(&self, value: &Bound<'_, PyAny>, path: &str, depth: usize) -> PyResult<Value> {
