@@ -34,12 +34,10 @@ fn parse_merged(
 ) -> Result<Scenario, ScenarioError> {
     let mut value = base.clone();
     for (key, field) in fields {
+        let old = value.entry(key.clone()).or_insert(Value::Null);
         match REPLACED_WHOLE.contains(&key.as_str()) {
-            true => drop(value.insert(key.clone(), field.clone())),
-            false => merge(
-                value.entry(key.clone()).or_insert(Value::Null),
-                field.clone(),
-            ),
+            true => *old = field.clone(),
+            false => merge(old, field.clone()),
         }
     }
     Scenario::parse(&Value::Object(value).to_string(), Path::new(DICT_SOURCE))
