@@ -60,6 +60,11 @@ def test_vary_merges_dicts_and_leaves_the_original(scenario):
     adaptive = scenario.vary(mode={"kind": "continuous", "integrator": dopri5})
     assert adaptive.to_dict()["mode"]["integrator"]["kind"] == "dopri5"
     assert "dt" not in adaptive.to_dict()["mode"]["integrator"]
+    # a dict with a key the field lacks replaces it: tolerances without a kind run `auto`
+    tolerances = scenario.vary(mode={"integrator": {"rtol": 1e-6, "atol": 1e-8}})
+    assert tolerances.to_dict()["mode"]["integrator"]["kind"] == "auto"
+    urdf = scenario.vary(robot={"urdf": str(ROOT / "examples" / "arms" / "planar_2r.urdf")})
+    assert urdf.run().summary == scenario.run().summary  # the paper's arm, read from its URDF
 
 
 def test_a_varied_scenario_runs_as_the_same_scenario_made_whole(scenario):

@@ -22,25 +22,15 @@ fn scenario_error(e: ScenarioError) -> PyErr {
     crate::errors::InputError::new_err(e.to_string())
 }
 
-/// Top-level fields a change replaces whole: documents in a format of their own (a graph in
-/// ours or networkx's), whose keys mean nothing merged into another's.
-const REPLACED_WHOLE: [&str; 1] = ["graph"];
-
-/// `base` (a scenario's fields) with `fields` merged in ([`merge`], but for
-/// [`REPLACED_WHOLE`]), parsed as strictly as a file.
+/// `base` (a scenario's fields) with `fields` merged in ([`merge`]), parsed as strictly as a
+/// file.
 fn parse_merged(
     base: &Map<String, Value>,
     fields: &Map<String, Value>,
 ) -> Result<Scenario, ScenarioError> {
-    let mut value = base.clone();
-    for (key, field) in fields {
-        let old = value.entry(key.clone()).or_insert(Value::Null);
-        match REPLACED_WHOLE.contains(&key.as_str()) {
-            true => *old = field.clone(),
-            false => merge(old, field.clone()),
-        }
-    }
-    Scenario::parse(&Value::Object(value).to_string(), Path::new(DICT_SOURCE))
+    let mut value = Value::Object(base.clone());
+    merge(&mut value, Value::Object(fields.clone()));
+    Scenario::parse(&value.to_string(), Path::new(DICT_SOURCE))
 }
 
 /// [`parse_merged`], its errors naming a field: serde's (a type, a missing or unknown key)
@@ -91,22 +81,28 @@ fn scenario_arg(scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
     parsed.map_err(scenario_error)
 }
 
-/// `patch` merged into `target`: an object into an object key by key (recursively), unless
-/// it names another `kind` (another variant: its fields replace the old ones); any other
-/// value replaces the target.
+/// `patch` merged into `target`: an object that [`refines`] an object is merged key by key
+/// (recursively); anything else replaces the target (another variant, a robot from its URDF
+/// instead of its parameters, a graph in another format, a number).
 fn merge(target: &mut Value, patch: Value) {
     match (target, patch) {
-        (Value::Object(old), Value::Object(new))
-            if new
-                .get("kind")
-                .is_none_or(|kind| old.get("kind") == Some(kind)) =>
-        {
+        (Value::Object(old), Value::Object(new)) if refines(old, &new) => {
             for (key, value) in new {
                 merge(old.entry(key).or_insert(Value::Null), value);
             }
         }
         (target, patch) => *target = patch,
     }
+}
+
+/// Whether `new` changes some fields of `old`: every key of `new` is one of `old`'s, and
+/// its `kind`, if it names one, is `old`'s.
+fn refines(old: &Map<String, Value>, new: &Map<String, Value>) -> bool {
+    new.iter().all(|(key, value)| match old.get(key) {
+        Some(same) if key == "kind" => same == value,
+        Some(_) => true,
+        None => false,
+    })
 }
 
 /// `prepared` with `changes` (scenario fields) merged into its scenario: the result parsed

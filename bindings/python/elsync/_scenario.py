@@ -108,10 +108,13 @@ class Scenario:
         ----------
         **changes
             Top-level scenario fields (``horizon``, ``gains``, ``design``, ``initial``,
-            ``mode``, ``graph``, ...). A dict is merged into the field key by key
-            (``gains={"kc2": 40}`` keeps the other gains), unless it names another
-            ``kind`` (``design={"kind": "repaired", ...}``), which replaces the field;
-            a ``graph`` and any other value replace the field.
+            ``mode``, ``graph``, ``robots``, ...). A dict whose keys the field already has
+            (and that names no other ``kind``) changes those keys, recursively:
+            ``gains={"kc2": 40}`` keeps the other gains, ``initial={"seed": 7}`` the scale.
+            Any other dict replaces the field (``design={"kind": "repaired", ...}``,
+            ``robot={"urdf": "arm.urdf"}``, a networkx graph, ``mode={"kind": "continuous",
+            "integrator": {"rtol": 1e-6, "atol": 1e-8}}`` replaces RK4's ``dt``), as does
+            any other value.
 
         Returns
         -------
