@@ -19,6 +19,17 @@ Rust test `sim_jacobian` evaluates both at random points). Follower i's inputs:
   paper's design is γ = 0, and no saturation is c = f64::MAX); `eps` (1): ε of the switching
   function; `o` (5), `g` (1): the robot.
 
+The heterogeneous design and a model error (docs/heterogeneous_design.md) have functions of
+their own (`follower_tracking_*`), so that those of the paper's and the repaired design stay
+as they are; they take five more inputs:
+
+- `beta` (1): β of the integral term (rp-10), 0 for none; `sigma` (2): its state σ_i;
+- `ff` (4): the mismatch feed-forward (ẇ_ff, ẅ_ff) of (hd-03), (hd-04), a function of the
+  follower's leader observer η_i that toolkit/src/sim/jacobian differentiates itself (the
+  chain rule through η_i);
+- `plant_o` (5), `plant_g` (1): the arm's true parameters, which differ from the controller's
+  `o`, `g` under a model error (`controller_robots`).
+
 The rhs depends on the messages only through these sums, linearly, so ∂f_i/∂(message of j)
 = a_ij ∂f_i/∂recv · ∂ρᵢ/∂m, with ρᵢ(x', ẑ', q) = (x', ẑ', q₁, X₂ᵢ(q₂)) and
 ∂ρᵢ/∂m = diag(1, 1, 1, 1, 1, T₂₂ᵢ(q_j2)).
@@ -56,6 +67,10 @@ INPUT_LEN = {
     "o": 5,
     "g": 1,
 }
+#: The further inputs of the `follower_tracking_*` functions.
+TRACKING_INPUT_LEN = {"beta": 1, "sigma": 2, "ff": 4, "plant_o": 5, "plant_g": 1}
+#: Rows of the tracking rhs and columns of its own block: y (9), w (2), σ (2).
+TRACKING_OWN = 13
 
 
 @dataclass(frozen=True)
@@ -80,6 +95,22 @@ class FollowerSymbols:
 
 def symbols() -> FollowerSymbols:
     return FollowerSymbols(**{n: ca.SX.sym(n, k) for n, k in INPUT_LEN.items()})
+
+
+@dataclass(frozen=True)
+class TrackingSymbols(FollowerSymbols):
+    """The SX symbols of the `follower_tracking_*` functions' inputs (see the module doc)."""
+
+    beta: ca.SX
+    sigma: ca.SX
+    ff: ca.SX
+    plant_o: ca.SX
+    plant_g: ca.SX
+
+
+def tracking_symbols() -> TrackingSymbols:
+    lengths = {**INPUT_LEN, **TRACKING_INPUT_LEN}
+    return TrackingSymbols(**{n: ca.SX.sym(n, k) for n, k in lengths.items()})
 
 
 def switching(kind: str, s: ca.SX, eps: ca.SX) -> ca.SX:
@@ -130,6 +161,27 @@ def correction_rate(s: FollowerSymbols) -> ca.SX:
     return ca.vertcat(-gamma * m11 * clamp(e1, c), -gamma * t22 * clamp(zeta / t22, c))
 
 
+def disagreement(s: FollowerSymbols) -> ca.SX:
+    """The clamped disagreements d_i = [sat_c(d q_i1 − E), sat_c((d X₂ᵢ(q_i2) − Ξ)/T₂₂)] of
+    (rp-03), (rp-12)."""
+    c = s.corr[1]
+    t22 = model.t22(s.y[1], s.o)
+    e1 = s.weight * s.y[0] - s.recv[4]
+    zeta = s.weight * s.x2 - s.recv[5]
+    return ca.vertcat(clamp(e1, c), clamp(zeta / t22, c))
+
+
+def tracking_correction_rate(s: TrackingSymbols) -> ca.SX:
+    """ẇ_i of the heterogeneous design: −γ diag(M₁₁, T₂₂)(d_i + σ_i) (rp-10; d_i alone when
+    β = 0, as the follower crate reads it) plus the feed-forward ẇ_ff (hd-03)."""
+    m11 = model.mass_matrix(s.y[1], s.o)[0, 0]
+    t22 = model.t22(s.y[1], s.o)
+    d = disagreement(s)
+    held = ca.if_else(s.beta[0] > 0, d + s.sigma, d)
+    gamma = s.corr[0]
+    return ca.vertcat(-gamma * m11 * held[0] + s.ff[0], -gamma * t22 * held[1] + s.ff[1])
+
+
 def own_x(s: FollowerSymbols) -> ca.SX:
     """x_i of errata eq. (15) from P, ∫₀^{q2} M₁₂ and X₂ᵢ(q_i2)."""
     return ca.vertcat(s.y[8] + model.int_m12(s.y[1], s.o), s.x2)
@@ -140,18 +192,38 @@ def message(s: FollowerSymbols) -> ca.SX:
     return ca.vertcat(own_x(s) - s.w, s.y[6:8] - correction_rate(s), s.y[0:2])
 
 
+def tracking_message(s: TrackingSymbols) -> ca.SX:
+    """(x'_i, ẑ'_i, q_i) of the heterogeneous design, ẇ_i = `tracking_correction_rate`."""
+    return ca.vertcat(own_x(s) - s.w, s.y[6:8] - tracking_correction_rate(s), s.y[0:2])
+
+
 def rhs(kind: str, s: FollowerSymbols) -> ca.SX:
     """Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] (11) under switching `kind`: the
     controller's output (cd-03), (cd-04), (eq_r2_in), the observer (ob-03)/(ob-08) and the
     plant (equ01) under τ = u + G(q), as in ClosedLoop::rhs."""
+    return _rates(kind, s, correction_rate(s), message(s))
+
+
+def tracking_rhs(kind: str, s: TrackingSymbols) -> ca.SX:
+    """The heterogeneous design's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇] (13): `rhs` with ẇ_i
+    of `tracking_correction_rate`, ẅ_ff added to v (hd-04), the plant's own parameters in q̈
+    (a model error) and σ̇_i = β d_i (rp-10); Ṗ = M̂₁₁(q₂) q̇₁ of the controller's model, as
+    the continuous sensor of a model error integrates it."""
+    wdot = tracking_correction_rate(s)
+    rates = _rates(kind, s, wdot, tracking_message(s), s.ff[2:4], (s.plant_o, s.plant_g))
+    path = model.mass_matrix(s.y[1], s.o)[0, 0] * s.y[2]
+    return ca.vertcat(rates[0:8], path, wdot, s.beta[0] * disagreement(s))
+
+
+def _rates(kind: str, s: FollowerSymbols, wdot, sent, wdd=None, plant_model=None) -> ca.SX:
+    """The rates of `rhs` with ẇ_i = `wdot`, the message `sent`, `wdd` (or nothing) added to
+    v, and the plant's (O, g) = `plant_model` (the controller's when None)."""
     q, qd, xhat, zhat = s.y[0:2], s.y[2:4], s.y[4:6], s.y[6:8]
     kc1, kc2, kc3, ko1, ko2, kappa = (s.gains[k] for k in range(6))
     d = model.d_matrix(q[1], s.o)
     d21, d22 = d[1, 0], d[1, 1]
     delta = model.delta(q[1], s.o)
     x = own_x(s)
-    wdot = correction_rate(s)
-    sent = message(s)
     x_ir = s.weight * sent[0:2] - s.recv[0:2]
     z_ir = s.weight * sent[2:4] - s.recv[2:4]
     sliding = z_ir + kappa * x_ir
@@ -160,6 +232,8 @@ def rhs(kind: str, s: FollowerSymbols) -> ca.SX:
         kc1 * (xhat[k] - x[k]) - kc2 * sliding[k] - kc3 * switching(kind, sliding[k], s.eps) - f[k]
         for k in range(2)
     ]
+    if wdd is not None:
+        v = [v[k] + wdd[k] for k in range(2)]
     u = ca.vertcat(v[0], (v[1] - d21 * v[0]) / d22)
     tau = u + gravity_by_angle_sum(_plant_symbols(q, qd, u, s.o, s.g))
     xt = xhat - x
@@ -169,16 +243,34 @@ def rhs(kind: str, s: FollowerSymbols) -> ca.SX:
         -ko2 * xt[0] + u[0],
         -ko2 * xt[1] + delta * zhat[0] * zhat[0] + d21 * u[0] + d22 * u[1],
     )
-    plant = plant_rates(_plant_symbols(q, qd, tau, s.o, s.g))
+    plant_o, plant_g = (s.o, s.g) if plant_model is None else plant_model
+    plant = plant_rates(_plant_symbols(q, qd, tau, plant_o, plant_g))
     return ca.vertcat(qd, plant[0:2], observer, plant[2], wdot)
 
 
-def _own_jacobian(expr: ca.SX, s: FollowerSymbols) -> ca.SX:
-    """∂expr/∂(y, w) with X₂ᵢ(q_i2) differentiated through: ∂X₂ᵢ/∂q_i2 = T₂₂ᵢ(q_i2)."""
-    own = ca.vertcat(s.y, s.w)
-    dx2 = ca.SX.zeros(1, OWN)
+def _own_jacobian(expr: ca.SX, s: FollowerSymbols, own: ca.SX | None = None) -> ca.SX:
+    """∂expr/∂own, own = (y, w) by default, with X₂ᵢ(q_i2) differentiated through:
+    ∂X₂ᵢ/∂q_i2 = T₂₂ᵢ(q_i2)."""
+    own = ca.vertcat(s.y, s.w) if own is None else own
+    dx2 = ca.SX.zeros(1, own.numel())
     dx2[0, 1] = model.t22(s.y[1], s.o)
     return ca.jacobian(expr, own) + ca.jacobian(expr, s.x2) @ dx2
+
+
+def _tracking_columns(expr: ca.SX, s: TrackingSymbols) -> ca.SX:
+    """[∂expr/∂(y, w, σ) | ∂expr/∂ff | ∂expr/∂recv]."""
+    own = _own_jacobian(expr, s, ca.vertcat(s.y, s.w, s.sigma))
+    return ca.horzcat(own, ca.jacobian(expr, s.ff), ca.jacobian(expr, s.recv))
+
+
+def tracking_rhs_jacobian(kind: str, s: TrackingSymbols) -> ca.SX:
+    """[∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] (13 × 23) of `tracking_rhs`."""
+    return _tracking_columns(tracking_rhs(kind, s), s)
+
+
+def tracking_message_jacobian(s: TrackingSymbols) -> ca.SX:
+    """[∂m_i/∂(y, w, σ) | ∂m_i/∂ff | ∂m_i/∂recv] (6 × 23) of `tracking_message`."""
+    return _tracking_columns(tracking_message(s), s)
 
 
 def rhs_jacobian(kind: str, s: FollowerSymbols) -> ca.SX:
@@ -212,6 +304,52 @@ _JAC_DOC = (
 )
 
 
+_TRACKING_INPUTS = (*_INPUTS, *TRACKING_INPUT_LEN)
+_TRACKING_RHS_DOC = (
+    "rhs of follower i's closed loop in the heterogeneous design or under a model error",
+    "(switching {kind}), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_{kind}` with",
+    "(rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's",
+    "own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).",
+)
+_TRACKING_JAC_DOC = (
+    "[∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_{kind}` (13 × 23,",
+    "column-major; X₂ᵢ differentiated through).",
+)
+
+
+def _tracking_specs() -> list[Spec]:
+    specs = []
+    for kind in SWITCHINGS:
+        for name, doc, function in (
+            ("rhs", _TRACKING_RHS_DOC, tracking_rhs),
+            ("jacobian", _TRACKING_JAC_DOC, tracking_rhs_jacobian),
+        ):
+            specs.append(
+                Spec(
+                    f"follower_tracking_{name}_{kind}",
+                    _TRACKING_INPUTS,
+                    tuple(line.format(kind=kind) for line in doc),
+                    lambda s, kind=kind, function=function: function(kind, s),
+                    symbols=tracking_symbols,
+                    cases=GOLDEN_CASES,
+                )
+            )
+    specs.append(
+        Spec(
+            "follower_tracking_message_jacobian",
+            _TRACKING_INPUTS,
+            (
+                "[∂m_i/∂(y, w, σ) | ∂m_i/∂ff | ∂m_i/∂recv] of follower i's message in the",
+                "heterogeneous design (rp-01), (rp-04), (rp-10), (hd-03) (6 × 23, column-major).",
+            ),
+            tracking_message_jacobian,
+            symbols=tracking_symbols,
+            cases=GOLDEN_CASES,
+        )
+    )
+    return specs
+
+
 def _specs() -> tuple[Spec, ...]:
     specs = []
     for kind in SWITCHINGS:
@@ -239,7 +377,7 @@ def _specs() -> tuple[Spec, ...]:
             cases=GOLDEN_CASES,
         )
     )
-    return tuple(specs)
+    return tuple(specs + _tracking_specs())
 
 
 #: The closed-loop functions emitted to toolkit/src/sim/jacobian/generated.rs.

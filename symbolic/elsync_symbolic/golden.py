@@ -81,9 +81,11 @@ def _follower_input(name: str, rng: np.random.Generator, k: int) -> list[float] 
         return [log(-2.0, 2.5)]
     if name == "weight":
         return [float(rng.uniform(0.5, 4.0))]
-    ranges = {"w": 3.0, "x2": 10.0, "recv": 40.0}
+    if name == "beta":
+        return [0.0 if k % 3 == 0 else log(-2.0, 0.5)]
+    ranges = {"w": 3.0, "x2": 10.0, "recv": 40.0, "sigma": 2.0, "ff": 20.0}
     if name in ranges:
-        n = follower.INPUT_LEN[name]
+        n = {**follower.INPUT_LEN, **follower.TRACKING_INPUT_LEN}[name]
         return [float(x) for x in rng.uniform(-ranges[name], ranges[name], n)]
     return None
 
@@ -91,6 +93,10 @@ def _follower_input(name: str, rng: np.random.Generator, k: int) -> list[float] 
 def _inputs(spec: Spec, rng: np.random.Generator, k: int) -> list[list[float]]:
     phys = list(model.PAPER_PHYSICAL) if k < N_PAPER else _physical(rng)
     o, g = o_and_g(phys)
+    plant_o, plant_g = o, g
+    if "plant_o" in spec.inputs and k % 4 != 1:
+        # A model error: the arm's parameters 0.9–1.1 of the controller's (every fourth case exact).
+        plant_o, plant_g = o_and_g([p * float(rng.uniform(0.9, 1.1)) for p in phys])
     inputs = []
     for name in spec.inputs:
         loop_input = _follower_input(name, rng, k)
@@ -102,6 +108,10 @@ def _inputs(spec: Spec, rng: np.random.Generator, k: int) -> list[list[float]]:
             inputs.append(o)
         elif name == "g":
             inputs.append([g])
+        elif name == "plant_o":
+            inputs.append(plant_o)
+        elif name == "plant_g":
+            inputs.append([plant_g])
         elif name in ("q2", "q"):
             inputs.append([_angle(rng, k + j) for j in range(INPUT_LEN[name])])
         else:

@@ -147,7 +147,9 @@ def _expression(
         args = ", ".join(_operand(a, names, n_in, "bare") for a in ins.args)
         return f"{math}::{MATH_FUNCTIONS[ins.op][0]}({args})"
     receiver = template.startswith("R")
-    ctxs = ["receiver" if receiver else "operand", "operand"]
+    # if_else_zero's value is a block's tail, where a negative literal needs no parentheses.
+    second = "bare" if ins.op == "if_else_zero" else "operand"
+    ctxs = ["receiver" if receiver else "operand", second]
     ops = [_operand(a, names, n_in, ctx) for a, ctx in zip(ins.args, ctxs, strict=False)]
     return template.removeprefix("R").format(*ops)
 

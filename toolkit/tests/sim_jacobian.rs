@@ -1,8 +1,10 @@
 //! The closed loop's analytic Jacobian (issue 13, `elsync::sim::jacobian`): the emitted
 //! per-follower rhs against `ClosedLoop::rhs`, and the assembled Jacobian against central
 //! differences of `ClosedLoop::rhs`, at seeded random states, on the paper's graph (paper
-//! design; tanh, sat and sign) and on a directed ring of 20 with the repaired design
-//! (heterogeneous arms, so that a receiver's and a sender's x₂ maps differ).
+//! design; tanh, sat and sign), on a directed ring of 20 with the repaired design
+//! (heterogeneous arms, so that a receiver's and a sender's x₂ maps differ), and with the
+//! heterogeneous design (leader observer, feed-forward, integral term) and model errors
+//! (`controller_robots`) on rings and random digraphs.
 
 use elsync::integrate::colouring::ColouredDifference;
 use elsync::integrate::jacobian::SparseJacobian;
@@ -52,6 +54,37 @@ fn ring(n: usize, saturation: Option<f64>) -> Scenario {
         saturation,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(20);
+    let edges = (0..n).map(|k| (k, (k + 1) % n)).collect();
+    network(n, edges, &[0], design, &mut rng)
+}
+
+/// The heterogeneous design (γ, μ auto, saturation 0.5), with the integral term (β auto) when
+/// `integral`.
+fn heterogeneous(integral: bool) -> Design {
+    Design::Heterogeneous {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        mu: GammaSpec::Auto(Auto::Auto),
+        beta: integral.then_some(GammaSpec::Auto(Auto::Auto)),
+        saturation: Some(0.5),
+    }
+}
+
+/// `s` with every other follower's controller taking its arm to be the true one with each
+/// parameter off by a factor in [0.9, 1.1] (a model error).
+fn with_model_error(mut s: Scenario, seed: u64) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let ids: Vec<String> = s.robots.keys().cloned().collect();
+    for id in ids.iter().step_by(2) {
+        let factors = std::array::from_fn(|_| rng.random_range(0.9..1.1));
+        let model = s.robots[id].scaled(&factors);
+        s.controller_robots.insert(id.clone(), model);
+    }
+    s
+}
+
+/// The directed ring of [`ring`] with `design`.
+fn ring_with(n: usize, design: Design, seed: u64) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let edges = (0..n).map(|k| (k, (k + 1) % n)).collect();
     network(n, edges, &[0], design, &mut rng)
 }
@@ -121,7 +154,8 @@ fn network(
 }
 
 /// A random state of the closed loop: angles in [−π, π], velocities and observer states of
-/// size ≲ 2, path integrals ≲ 5, corrections ≲ 0.5, and a random time in [0, 20].
+/// size ≲ 2, path integrals ≲ 5, corrections ≲ 0.5, σ and η ≲ 2, and a random time in
+/// [0, 20].
 fn random_state(sys: &ClosedLoop, rng: &mut ChaCha8Rng) -> (f64, Vec<f64>) {
     let n = sys.len();
     let mut y = vec![0.0; sys.dim()];
@@ -137,8 +171,15 @@ fn random_state(sys: &ClosedLoop, rng: &mut ChaCha8Rng) -> (f64, Vec<f64>) {
         }
     }
     y[layout::leader_path_index(n)] = rng.random_range(-5.0..5.0);
-    for v in &mut y[layout::leader_path_index(n) + 1..] {
-        *v = rng.random_range(-0.5..0.5);
+    let tracking = layout::tracking_index(n, 0, sys.agents.blocks);
+    for (k, v) in y
+        .iter_mut()
+        .enumerate()
+        .skip(layout::leader_path_index(n) + 1)
+    {
+        // σ and η (the tracking block): of the size of the leader's [2t, 2, sin t, cos t].
+        let size = if k < tracking { 0.5 } else { 2.0 };
+        *v = rng.random_range(-size..size);
     }
     (rng.random_range(0.0..20.0), y)
 }
@@ -165,6 +206,11 @@ fn rhs_error(s: &Scenario, states: usize, seed: u64) -> f64 {
             let mut expected: Vec<f64> = dy[i * layout::STRIDE..(i + 1) * layout::STRIDE].to_vec();
             let w = layout::correction(&dy, n, i);
             expected.extend(if corrected { w } else { [0.0; 2] });
+            if emitted.len() > expected.len() {
+                // The tracking functions' σ̇ (zero without the tracking block).
+                expected.extend(layout::tracking(&dy, n, i, sys.agents.blocks).0);
+            }
+            assert_eq!(emitted.len(), expected.len(), "follower {i}");
             let block_max = expected.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             for (k, (a, b)) in emitted.iter().zip(&expected).enumerate() {
                 let err = (a - b).abs() / b.abs().max(1e-12 * block_max).max(f64::MIN_POSITIVE);
@@ -177,14 +223,62 @@ fn rhs_error(s: &Scenario, states: usize, seed: u64) -> f64 {
 }
 
 /// The cases of the rhs and central-difference comparisons: the paper's graph and design
-/// with each switching function, and the repaired ring of 20 with and without saturation.
-fn cases() -> [(&'static str, Scenario); 5] {
-    [
+/// with each switching function, the repaired ring of 20 with and without saturation, and
+/// [`heterogeneous_cases`].
+fn cases() -> Vec<(&'static str, Scenario)> {
+    let mut cases = vec![
         ("paper, tanh", paper(Switching::Tanh { epsilon: 0.01 })),
         ("paper, sat", paper(Switching::Sat { epsilon: 0.5 })),
         ("paper, sign", paper(Switching::Sign)),
         ("ring 20 repaired, c = 0.5", ring(20, Some(0.5))),
         ("ring 20 repaired, no saturation", ring(20, None)),
+    ];
+    cases.extend(heterogeneous_cases());
+    cases
+}
+
+/// Seeded random cases of the heterogeneous design (arms ±20 %, so the feed-forward is
+/// nonzero) and of model errors: a ring of 20 with and without the integral term, a random
+/// digraph of 12 with each switching function, and model errors in the paper's, the repaired
+/// and the heterogeneous design.
+fn heterogeneous_cases() -> Vec<(&'static str, Scenario)> {
+    let digraph = |switching, seed| Scenario {
+        switching,
+        ..random_digraph(12, heterogeneous(true), seed)
+    };
+    vec![
+        (
+            "ring 20 heterogeneous",
+            ring_with(20, heterogeneous(false), 21),
+        ),
+        (
+            "ring 20 heterogeneous, β",
+            ring_with(20, heterogeneous(true), 22),
+        ),
+        (
+            "digraph 12 heterogeneous, β, tanh",
+            digraph(Switching::Tanh { epsilon: 0.01 }, 23),
+        ),
+        (
+            "digraph 12 heterogeneous, β, sat",
+            digraph(Switching::Sat { epsilon: 0.5 }, 24),
+        ),
+        (
+            "digraph 12 heterogeneous, β, sign",
+            digraph(Switching::Sign, 25),
+        ),
+        (
+            "ring 20 paper, model error",
+            with_model_error(ring_with(20, Design::Paper, 26), 1),
+        ),
+        (
+            "ring 20 repaired, model error",
+            with_model_error(ring(20, Some(0.5)), 2),
+        ),
+        (
+            "digraph 12 heterogeneous, β, model error",
+            with_model_error(random_digraph(12, heterogeneous(true), 27), 3),
+        ),
     ]
 }
 
@@ -263,6 +357,77 @@ fn the_assembled_jacobian_matches_central_differences() {
     for (name, s) in cases() {
         let worst = jacobian_error(&s, 3, 11);
         println!("{name}: worst |analytic - fd| / tolerance {worst:e}");
+    }
+}
+
+/// Each block that the heterogeneous design adds, on its ring of 20 with the integral term
+/// (in-neighbour of follower i: i − 1): its largest entry exceeds the FD tolerance that an
+/// absent block would be held to by more than 10×, as in
+/// [`every_block_of_the_chain_rule_is_above_the_tolerance`].
+#[test]
+fn every_block_of_the_heterogeneous_design_is_above_the_tolerance() {
+    let s = ring_with(20, heterogeneous(true), 22);
+    let sys = closed_loop(&s);
+    let mut jac = LoopJacobian::new(&sys.agents);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (t, y) = random_state(&sys, &mut rng);
+    let (n, dim, blocks) = (sys.len(), sys.dim(), sys.agents.blocks);
+    let j = jac.dense(&sys.agents, t, &y);
+    let sigma = move |i: usize| {
+        let k = layout::tracking_index(n, i, blocks);
+        vec![k, k + 1]
+    };
+    let eta = move |i: usize| {
+        let k = layout::tracking_index(n, i, blocks) + 2;
+        (k..k + blocks.eta_len()).collect::<Vec<_>>()
+    };
+    let follower_rows = move |i: usize| {
+        let w = layout::correction_index(n, i);
+        let mut rows: Vec<usize> = (0..layout::STRIDE)
+            .map(|k| i * layout::STRIDE + k)
+            .collect();
+        rows.extend([w, w + 1]);
+        rows
+    };
+    let before = move |i: usize| (i + n - 1) % n;
+    type Indices = Box<dyn Fn(usize) -> Vec<usize>>;
+    let cases: [(&str, Indices, Indices); 5] = [
+        ("own σ", Box::new(follower_rows), Box::new(sigma)),
+        (
+            "own η (feed-forward)",
+            Box::new(follower_rows),
+            Box::new(eta),
+        ),
+        (
+            "in-neighbour's σ",
+            Box::new(follower_rows),
+            Box::new(move |i| sigma(before(i))),
+        ),
+        (
+            "in-neighbour's η (its feed-forward in ẑ')",
+            Box::new(follower_rows),
+            Box::new(move |i| eta(before(i))),
+        ),
+        (
+            "leader observer, in-neighbour's η",
+            Box::new(eta),
+            Box::new(move |i| eta(before(i))),
+        ),
+    ];
+    for (name, rows, columns) in cases {
+        let mut margin: f64 = 0.0;
+        for i in 0..n {
+            for r in rows(i) {
+                let row = &j[r * dim..(r + 1) * dim];
+                let floor =
+                    FD_RELATIVE * FD_ROW_FLOOR * row.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+                for &c in &columns(i) {
+                    margin = margin.max(row[c].abs() / floor);
+                }
+            }
+        }
+        println!("{name}: largest entry / absent-block tolerance = {margin:e}");
+        assert!(margin > 10.0, "{name}: {margin:e}");
     }
 }
 
@@ -365,6 +530,14 @@ fn the_wired_jacobian_is_the_coloured_difference() {
         ),
         ("digraph 30, paper", random_digraph(30, Design::Paper, 5)),
         ("digraph 30, repaired", random_digraph(30, repaired, 5)),
+        (
+            "digraph 30, heterogeneous",
+            random_digraph(30, heterogeneous(true), 5),
+        ),
+        (
+            "digraph 30, heterogeneous, model error",
+            with_model_error(random_digraph(30, heterogeneous(true), 5), 4),
+        ),
     ];
     for (name, s) in cases {
         let mut sys = closed_loop(&s);

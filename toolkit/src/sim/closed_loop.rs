@@ -144,12 +144,12 @@ impl OdeSystem for ClosedLoop {
 
 /// The pattern from the graph ([`sparsity`]); the values from the analytic Jacobian
 /// ([`PatternJacobian`]: the emitted per-follower blocks assembled by the chain rule, no
-/// evaluation of f). It covers every closed loop of the continuous mode: the paper's and the
-/// repaired design, each with tanh, sat and sign switching (the sampled mode is no ODE of
-/// this kind).
+/// evaluation of f). It covers every closed loop of the continuous mode: the paper's, the
+/// repaired and the heterogeneous design, with or without a model error, each with tanh, sat
+/// and sign switching (the sampled mode is no ODE of this kind).
 impl SparseJacobian for ClosedLoop {
     fn pattern(&self) -> Pattern {
-        sparsity::pattern(&self.agents.network, self.agents.blocks.corrected)
+        sparsity::pattern(&self.agents.network, self.agents.blocks)
     }
 
     fn jacobian(&mut self, t: f64, y: &[f64], values: &mut [f64]) {
@@ -158,7 +158,7 @@ impl SparseJacobian for ClosedLoop {
         } = self;
         jacobian
             .get_or_insert_with(|| {
-                let pattern = sparsity::pattern(&agents.network, agents.blocks.corrected);
+                let pattern = sparsity::pattern(&agents.network, agents.blocks);
                 Box::new(PatternJacobian::new(agents, pattern))
             })
             .values(agents, t, y, values);

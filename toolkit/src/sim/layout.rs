@@ -67,6 +67,13 @@ fn tracking_start(n: usize) -> usize {
     n * STRIDE + 1 + 2 * n
 }
 
+/// Index of follower i's σ_i (η_i follows it) in the tracking block of `n` followers with
+/// the design's `blocks`.
+#[must_use]
+pub fn tracking_index(n: usize, i: usize, blocks: Blocks) -> usize {
+    tracking_start(n) + i * blocks.tracking
+}
+
 /// Follower i's (σ_i, η_i) in `y` of `n` followers (zero without a tracking block).
 #[must_use]
 pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> ([f64; 2], ExoState) {
@@ -74,7 +81,7 @@ pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> ([f64; 2], Exo
     if blocks.tracking == 0 {
         return ([0.0; 2], eta);
     }
-    let k = tracking_start(n) + i * blocks.tracking;
+    let k = tracking_index(n, i, blocks);
     eta[..blocks.eta_len()].copy_from_slice(&y[k + 2..k + blocks.tracking]);
     ([y[k], y[k + 1]], eta)
 }
@@ -89,7 +96,7 @@ pub fn set_tracking(
     sigma: &[f64; 2],
     eta: &ExoState,
 ) {
-    let k = tracking_start(n) + i * blocks.tracking;
+    let k = tracking_index(n, i, blocks);
     y[k..k + 2].copy_from_slice(sigma);
     y[k + 2..k + blocks.tracking].copy_from_slice(&eta[..blocks.eta_len()]);
 }

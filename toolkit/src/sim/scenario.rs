@@ -781,17 +781,13 @@ impl Scenario {
 
     /// The design's correction and leader observer: γ checked (finite, > 0) or proposed for
     /// the graph and κ by (rp-09), the saturation checked (finite, > 0); for the
-    /// heterogeneous design also μ (hd-08) and β (rp-10), the leader's exosystem (hd-01), and
-    /// the integrators that can run it.
+    /// heterogeneous design also μ (hd-08) and β (rp-10) and the leader's exosystem (hd-01).
     fn resolve_design(
         &self,
         checked: &Checked,
     ) -> Result<(Option<Correction>, Option<TrackingDesign>), ScenarioError> {
         let (gamma, saturation) = match self.design {
-            Design::Paper => {
-                self.exact_models_for_analytic_jacobian(checked)?;
-                return Ok((None, None));
-            }
+            Design::Paper => return Ok((None, None)),
             Design::Repaired { gamma, saturation }
             | Design::Heterogeneous {
                 gamma, saturation, ..
@@ -814,7 +810,6 @@ impl Scenario {
             }
         };
         let Design::Heterogeneous { mu, beta, .. } = self.design else {
-            self.exact_models_for_analytic_jacobian(checked)?;
             let correction = Correction {
                 gamma,
                 saturation,
@@ -861,7 +856,6 @@ impl Scenario {
             .iter()
             .all(|m| *m == checked.leader_model);
         if feedforward_vanishes && beta.is_none() {
-            self.exact_models_for_analytic_jacobian(checked)?;
             return Ok((Some(correction), None));
         }
         let exosystem = exosystem::of(&self.leader.trajectory).map_err(|e| {
@@ -870,34 +864,7 @@ impl Scenario {
                 format!("the heterogeneous design's leader observer {e}"),
             )
         })?;
-        self.explicit_or_difference_jacobian("the heterogeneous design's leader observer")?;
         Ok((Some(correction), Some(TrackingDesign { exosystem, mu })))
-    }
-
-    /// The analytic Jacobian (`auto`, `bdf_sparse`) is that of a plant its controller knows
-    /// exactly: a model error (`controller_robots`) needs another integrator.
-    fn exact_models_for_analytic_jacobian(&self, checked: &Checked) -> Result<(), ScenarioError> {
-        match checked.models == checked.controller_models {
-            true => Ok(()),
-            false => self.explicit_or_difference_jacobian("a model error (controller_robots)"),
-        }
-    }
-
-    /// `what` has no analytic Jacobian: `auto` and `bdf_sparse` are refused, naming the
-    /// integrators that can run it.
-    fn explicit_or_difference_jacobian(&self, what: &str) -> Result<(), ScenarioError> {
-        match self.mode {
-            Mode::Continuous {
-                integrator: Integrator::Auto(_) | Integrator::BdfSparse(_),
-            } => Err(invalid(
-                "mode.integrator.kind",
-                format!(
-                    "{what} has no analytic Jacobian, which \"auto\" and \"bdf_sparse\" need: \
-                     use \"dopri5\", \"rk4\", \"bdf\", \"esdirk34\" or \"dop853_bdf\""
-                ),
-            )),
-            _ => Ok(()),
-        }
     }
 
     /// The leader's position, velocity and acceleration stay within [`MAGNITUDE_LIMIT`] over

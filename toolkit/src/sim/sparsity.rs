@@ -15,25 +15,34 @@
 //!   the correction, the two-hop q_k; P₀ when b_i > 0;
 //! - ẇ_i (rp-02): q_i, w_i and the in-neighbours' q_j;
 //! - Ṗ₀ (the leader's path rate): t only, the diagonal.
+//!
+//! The heterogeneous design adds σ_i (rp-10) and η_i (hd-02) per follower. ẇ_i reads σ_i and,
+//! through the feed-forward ẇ_ff (hd-03), η_i; so the message's ẑ'_i does, and the rows
+//! that read an in-neighbour's message also read its σ_j and η_j; v_i adds ẅ_ff(η_i) (hd-04).
+//! Hence:
+//! - q̈ᵢ and the observer's rates: also σ_i, η_i and every in-neighbour's σ_j, η_j;
+//! - ẇ_i: also σ_i and η_i; σ̇_i = β d_i: q_i and the in-neighbours' q_j;
+//! - η̇_i = S η_i + μ [Σ a_ij (η_j − η_i) + b_i (η₀ − η_i)]: η_i and the in-neighbours' η_j
+//!   (η₀ depends on t only).
 
 use crate::integrate::jacobian::Pattern;
-use crate::sim::layout::{self, PATH, Q, QD, STRIDE, XHAT, ZHAT};
+use crate::sim::layout::{self, Blocks, PATH, Q, QD, STRIDE, XHAT, ZHAT};
 use crate::sim::network::Network;
 
-/// The pattern of the closed loop of `network`'s followers, with the correction block when
-/// `corrected` (the repaired design).
+/// The pattern of the closed loop of `network`'s followers with the design's `blocks`: the
+/// correction block (the repaired and heterogeneous designs) and the tracking block (the
+/// heterogeneous design).
 #[must_use]
-pub fn pattern(network: &Network, corrected: bool) -> Pattern {
+pub fn pattern(network: &Network, blocks: Blocks) -> Pattern {
     let n = network.len();
-    let dim = layout::dim(
-        n,
-        layout::Blocks {
-            corrected,
-            tracking: 0,
-        },
-    );
+    let corrected = blocks.corrected;
+    let dim = layout::dim(n, blocks);
     let p0 = layout::leader_path_index(n);
     let w = |i: usize| n * STRIDE + 1 + 2 * i..n * STRIDE + 3 + 2 * i;
+    let tracking = |i: usize| {
+        let k = layout::tracking_index(n, i, blocks);
+        k..k + blocks.tracking
+    };
     let angles = |i: usize| [i * STRIDE + Q, i * STRIDE + Q + 1];
     let mut rows: Vec<Vec<usize>> = vec![Vec::new(); dim];
     for i in 0..n {
@@ -42,6 +51,7 @@ pub fn pattern(network: &Network, corrected: bool) -> Pattern {
         if corrected {
             full.extend(w(i));
         }
+        full.extend(tracking(i));
         for &(j, _) in network.in_edges(i) {
             let bj = j * STRIDE;
             full.extend([bj + Q, bj + Q + 1, bj + PATH, bj + ZHAT, bj + ZHAT + 1]);
@@ -51,6 +61,7 @@ pub fn pattern(network: &Network, corrected: bool) -> Pattern {
                     full.extend(angles(k));
                 }
             }
+            full.extend(tracking(j));
         }
         if network.leader_weight(i) > 0.0 {
             full.push(p0);
@@ -69,10 +80,42 @@ pub fn pattern(network: &Network, corrected: bool) -> Pattern {
             }
             for r in w(i) {
                 rows[r].clone_from(&own);
+                rows[r].extend(tracking(i));
             }
+            tracking_rows(network, blocks, i, &own, &mut rows);
         }
     }
     compress(rows)
+}
+
+/// Follower i's rows of σ̇_i (the columns `angles`, those of ẇ_i's disagreements) and of η̇_i
+/// (its own η_i and its in-neighbours' η_j), when `blocks` has the tracking block.
+fn tracking_rows(
+    network: &Network,
+    blocks: Blocks,
+    i: usize,
+    angles: &[usize],
+    rows: &mut [Vec<usize>],
+) {
+    if blocks.tracking == 0 {
+        return;
+    }
+    let n = network.len();
+    let sigma = layout::tracking_index(n, i, blocks);
+    let eta = |j: usize| {
+        let k = layout::tracking_index(n, j, blocks) + 2;
+        k..k + blocks.eta_len()
+    };
+    for r in sigma..sigma + 2 {
+        rows[r] = angles.to_vec();
+    }
+    let mut observer: Vec<usize> = eta(i).collect();
+    for &(j, _) in network.in_edges(i) {
+        observer.extend(eta(j));
+    }
+    for r in eta(i) {
+        rows[r].clone_from(&observer);
+    }
 }
 
 /// Rows of column lists (any order, repeats allowed) → a CSR pattern with the diagonal.

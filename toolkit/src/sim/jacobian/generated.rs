@@ -5,9 +5,11 @@
 //! from CasADi SX Functions instruction by instruction after common-subexpression
 //! elimination. Inputs: `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂), `recv` = (X, Z, E, Ξ),
 //! `weight` = Σ a_ij + b_i, `gains` = (k_c1, k_c2, k_c3, k_o1, k_o2, κ), `corr` = (γ, c),
-//! `eps`, `o`, `g` (symbolic/elsync_symbolic/follower.py); matrices are column-major.
+//! `eps`, `o`, `g`, and for the heterogeneous design's and a model error's
+//! `follower_tracking_*` also `beta`, `sigma`, `ff` = (ẇ_ff, ẅ_ff), `plant_o`, `plant_g`
+//! (symbolic/elsync_symbolic/follower.py); matrices are column-major.
 
-// Ten inputs, as the symbolic side names them.
+// Ten (or fifteen) inputs, as the symbolic side names them.
 #![allow(clippy::too_many_arguments)]
 
 /// rhs of follower i's closed loop (switching tanh), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]:
@@ -2057,5 +2059,2596 @@ pub fn follower_message_jacobian(
         -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
         0.0, 0.0, w66, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w68, 0.0, 0.0,
+    ]
+}
+
+/// rhs of follower i's closed loop in the heterogeneous design or under a model error
+/// (switching tanh), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_tanh` with
+/// (rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's
+/// own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
+pub fn follower_tracking_rhs_tanh(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    eps: f64,
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 13] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = o[2] * y[1];
+    let w11 = y[1].sin();
+    let w12 = o[1] * w11;
+    let w13 = w10 + w12;
+    let w14 = y[8] + w13;
+    let w15 = y[4] - w14;
+    let w16 = gains[0] * w15;
+    let w17 = 2.0 * o[1];
+    let w18 = w17 * w1;
+    let w19 = o[0] + w18;
+    let w20 = corr[0] * w19;
+    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w22 = weight * y[0];
+    let w23 = w22 - recv[4];
+    let w24 = w23.abs();
+    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
+    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
+    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
+    let w28 = if w23 < 0.0 {
+        -1.0
+    } else if w23 > 0.0 {
+        1.0
+    } else {
+        w23
+    };
+    let w29 = corr[1] * w28;
+    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
+    let w31 = w26 + w30;
+    let w32 = w31 + sigma[0];
+    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
+    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
+    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
+    let w36 = w33 + w35;
+    let w37 = w20 * w36;
+    let w38 = ff[0] - w37;
+    let w39 = y[6] - w38;
+    let w40 = weight * w39;
+    let w41 = w40 - recv[2];
+    let w42 = w14 - w[0];
+    let w43 = weight * w42;
+    let w44 = w43 - recv[0];
+    let w45 = gains[5] * w44;
+    let w46 = w41 + w45;
+    let w47 = gains[1] * w46;
+    let w48 = w16 - w47;
+    let w49 = w46 / eps;
+    let w50 = w49.tanh();
+    let w51 = gains[2] * w50;
+    let w52 = w48 - w51;
+    let w53 = w52 + ff[2];
+    let w54 = o[3] * g;
+    let w55 = y[0].cos();
+    let w56 = w54 * w55;
+    let w57 = o[4] * g;
+    let w58 = w55 * w1;
+    let w59 = y[0].sin();
+    let w60 = w59 * w11;
+    let w61 = w58 - w60;
+    let w62 = w57 * w61;
+    let w63 = w56 + w62;
+    let w64 = w53 + w63;
+    let w65 = plant_o[1] * w11;
+    let w66 = w65 * y[3];
+    let w67 = w66 * y[2];
+    let w68 = y[2] + y[3];
+    let w69 = w65 * w68;
+    let w70 = w69 * y[3];
+    let w71 = w67 + w70;
+    let w72 = w64 + w71;
+    let w73 = plant_o[3] * plant_g;
+    let w74 = w73 * w55;
+    let w75 = plant_o[4] * plant_g;
+    let w76 = w75 * w61;
+    let w77 = w74 + w76;
+    let w78 = w72 - w77;
+    let w79 = w9 * w78;
+    let w80 = w6 / w8;
+    let w81 = y[5] - x2;
+    let w82 = gains[0] * w81;
+    let w83 = w19 * o[2];
+    let w84 = o[1] * w1;
+    let w85 = o[2] + w84;
+    let w86 = w85 * w85;
+    let w87 = w83 - w86;
+    let w88 = w87 / w19;
+    let w89 = w88.sqrt();
+    let w90 = corr[0] * w89;
+    let w91 = weight * x2;
+    let w92 = w91 - recv[5];
+    let w93 = w92 / w89;
+    let w94 = w93.abs();
+    let w95 = if w94 <= corr[1] { 1.0 } else { 0.0 };
+    let w96 = if w95 == 0.0 { 0.0 } else { w93 };
+    let w97 = if w95 == 0.0 { 1.0 } else { 0.0 };
+    let w98 = if w93 < 0.0 {
+        -1.0
+    } else if w93 > 0.0 {
+        1.0
+    } else {
+        w93
+    };
+    let w99 = corr[1] * w98;
+    let w100 = if w97 == 0.0 { 0.0 } else { w99 };
+    let w101 = w96 + w100;
+    let w102 = w101 + sigma[1];
+    let w103 = if w21 == 0.0 { 0.0 } else { w102 };
+    let w104 = if w34 == 0.0 { 0.0 } else { w101 };
+    let w105 = w103 + w104;
+    let w106 = w90 * w105;
+    let w107 = ff[1] - w106;
+    let w108 = y[7] - w107;
+    let w109 = weight * w108;
+    let w110 = w109 - recv[3];
+    let w111 = x2 - w[1];
+    let w112 = weight * w111;
+    let w113 = w112 - recv[1];
+    let w114 = gains[5] * w113;
+    let w115 = w110 + w114;
+    let w116 = gains[1] * w115;
+    let w117 = w82 - w116;
+    let w118 = w115 / eps;
+    let w119 = w118.tanh();
+    let w120 = gains[2] * w119;
+    let w121 = w117 - w120;
+    let w122 = w19 * w87;
+    let w123 = w122.sqrt();
+    let w124 = w123 * w19;
+    let w125 = w12 / w124;
+    let w126 = w125 * y[6];
+    let w127 = w126 * y[6];
+    let w128 = w121 + w127;
+    let w129 = w128 + ff[3];
+    let w130 = w85 / w123;
+    let w131 = w130 * w53;
+    let w132 = w129 + w131;
+    let w133 = w19 / w87;
+    let w134 = w133.sqrt();
+    let w135 = w132 / w134;
+    let w136 = w135 + w62;
+    let w137 = w65 * y[2];
+    let w138 = w137 * y[2];
+    let w139 = w136 - w138;
+    let w140 = w139 - w76;
+    let w141 = w80 * w140;
+    let w142 = w79 - w141;
+    let w143 = w3 / w8;
+    let w144 = w143 * w140;
+    let w145 = w80 * w78;
+    let w146 = w144 - w145;
+    let w147 = gains[3] * w15;
+    let w148 = y[6] - w147;
+    let w149 = gains[3] * w81;
+    let w150 = y[7] - w149;
+    let w151 = gains[4] * w15;
+    let w152 = w53 - w151;
+    let w153 = gains[4] * w81;
+    let w154 = w153 + w127;
+    let w155 = w154 + w131;
+    let w156 = w132 - w155;
+    let w157 = w19 * y[2];
+    let w158 = beta * w31;
+    let w159 = beta * w101;
+    [
+        y[2], y[3], w142, w146, w148, w150, w152, w156, w157, w38, w107, w158, w159,
+    ]
+}
+
+/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_tanh` (13 × 23,
+/// column-major; X₂ᵢ differentiated through).
+pub fn follower_tracking_jacobian_tanh(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    eps: f64,
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 299] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = plant_o[3] * plant_g;
+    let w11 = y[0].sin();
+    let w12 = w10 * w11;
+    let w13 = plant_o[4] * plant_g;
+    let w14 = w1 * w11;
+    let w15 = y[1].sin();
+    let w16 = y[0].cos();
+    let w17 = w15 * w16;
+    let w18 = w14 + w17;
+    let w19 = w13 * w18;
+    let w20 = w12 + w19;
+    let w21 = 2.0 * o[1];
+    let w22 = w21 * w1;
+    let w23 = o[0] + w22;
+    let w24 = corr[0] * w23;
+    let w25 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w26 = weight * y[0];
+    let w27 = w26 - recv[4];
+    let w28 = w27.abs();
+    let w29 = if w28 <= corr[1] { 1.0 } else { 0.0 };
+    let w30 = if w29 == 0.0 { 0.0 } else { weight };
+    let w31 = if w25 == 0.0 { 0.0 } else { w30 };
+    let w32 = if w25 == 0.0 { 1.0 } else { 0.0 };
+    let w33 = if w32 == 0.0 { 0.0 } else { w30 };
+    let w34 = w31 + w33;
+    let w35 = w24 * w34;
+    let w36 = weight * w35;
+    let w37 = gains[1] * w36;
+    let w38 = if w29 == 0.0 { 0.0 } else { w27 };
+    let w39 = if w29 == 0.0 { 1.0 } else { 0.0 };
+    let w40 = if w27 < 0.0 {
+        -1.0
+    } else if w27 > 0.0 {
+        1.0
+    } else {
+        w27
+    };
+    let w41 = corr[1] * w40;
+    let w42 = if w39 == 0.0 { 0.0 } else { w41 };
+    let w43 = w38 + w42;
+    let w44 = w43 + sigma[0];
+    let w45 = if w25 == 0.0 { 0.0 } else { w44 };
+    let w46 = if w32 == 0.0 { 0.0 } else { w43 };
+    let w47 = w45 + w46;
+    let w48 = w24 * w47;
+    let w49 = ff[0] - w48;
+    let w50 = y[6] - w49;
+    let w51 = weight * w50;
+    let w52 = w51 - recv[2];
+    let w53 = o[2] * y[1];
+    let w54 = o[1] * w15;
+    let w55 = w53 + w54;
+    let w56 = y[8] + w55;
+    let w57 = w56 - w[0];
+    let w58 = weight * w57;
+    let w59 = w58 - recv[0];
+    let w60 = gains[5] * w59;
+    let w61 = w52 + w60;
+    let w62 = w61 / eps;
+    let w63 = w62.tanh();
+    let w64 = w63 * w63;
+    let w65 = 1.0 - w64;
+    let w66 = w36 / eps;
+    let w67 = w65 * w66;
+    let w68 = gains[2] * w67;
+    let w69 = w37 + w68;
+    let w70 = o[3] * g;
+    let w71 = w70 * w11;
+    let w72 = o[4] * g;
+    let w73 = w72 * w18;
+    let w74 = w71 + w73;
+    let w75 = w69 + w74;
+    let w76 = w20 - w75;
+    let w77 = w9 * w76;
+    let w78 = w6 / w8;
+    let w79 = o[1] * w1;
+    let w80 = o[2] + w79;
+    let w81 = w23 * o[2];
+    let w82 = w80 * w80;
+    let w83 = w81 - w82;
+    let w84 = w23 * w83;
+    let w85 = w84.sqrt();
+    let w86 = w80 / w85;
+    let w87 = w86 * w69;
+    let w88 = w23 / w83;
+    let w89 = w88.sqrt();
+    let w90 = w87 / w89;
+    let w91 = w90 + w73;
+    let w92 = w19 - w91;
+    let w93 = w78 * w92;
+    let w94 = w77 - w93;
+    let w95 = w3 / w8;
+    let w96 = w95 * w92;
+    let w97 = w78 * w76;
+    let w98 = w96 - w97;
+    let w99 = -w69;
+    let w100 = -w35;
+    let w101 = beta * weight;
+    let w102 = if w29 == 0.0 { 0.0 } else { w101 };
+    let w103 = y[3] * w5;
+    let w104 = y[2] * w103;
+    let w105 = y[2] + y[3];
+    let w106 = w105 * w5;
+    let w107 = y[3] * w106;
+    let w108 = w104 + w107;
+    let w109 = gains[0] * w80;
+    let w110 = weight * w80;
+    let w111 = gains[5] * w110;
+    let w112 = w21 * w15;
+    let w113 = corr[0] * w112;
+    let w114 = w47 * w113;
+    let w115 = weight * w114;
+    let w116 = w111 - w115;
+    let w117 = gains[1] * w116;
+    let w118 = w109 + w117;
+    let w119 = w116 / eps;
+    let w120 = w65 * w119;
+    let w121 = gains[2] * w120;
+    let w122 = w118 + w121;
+    let w123 = w16 * w15;
+    let w124 = w11 * w1;
+    let w125 = w123 + w124;
+    let w126 = w72 * w125;
+    let w127 = w122 + w126;
+    let w128 = w108 - w127;
+    let w129 = w13 * w125;
+    let w130 = w128 + w129;
+    let w131 = w9 * w130;
+    let w132 = y[4] - w56;
+    let w133 = gains[0] * w132;
+    let w134 = gains[1] * w61;
+    let w135 = w133 - w134;
+    let w136 = gains[2] * w63;
+    let w137 = w135 - w136;
+    let w138 = w137 + ff[2];
+    let w139 = w70 * w16;
+    let w140 = w16 * w1;
+    let w141 = w11 * w15;
+    let w142 = w140 - w141;
+    let w143 = w72 * w142;
+    let w144 = w139 + w143;
+    let w145 = w138 + w144;
+    let w146 = plant_o[1] * w15;
+    let w147 = w146 * y[3];
+    let w148 = w147 * y[2];
+    let w149 = w146 * w105;
+    let w150 = w149 * y[3];
+    let w151 = w148 + w150;
+    let w152 = w145 + w151;
+    let w153 = w10 * w16;
+    let w154 = w13 * w142;
+    let w155 = w153 + w154;
+    let w156 = w152 - w155;
+    let w157 = w9 / w8;
+    let w158 = 2.0 * w6;
+    let w159 = w158 * w146;
+    let w160 = w0 * w15;
+    let w161 = plant_o[2] * w160;
+    let w162 = w159 - w161;
+    let w163 = w157 * w162;
+    let w164 = w156 * w163;
+    let w165 = w131 - w164;
+    let w166 = w85 * w23;
+    let w167 = w79 / w166;
+    let w168 = w54 / w166;
+    let w169 = w168 / w166;
+    let w170 = 2.0 * w80;
+    let w171 = w170 * w54;
+    let w172 = o[2] * w112;
+    let w173 = w171 - w172;
+    let w174 = w23 * w173;
+    let w175 = w83 * w112;
+    let w176 = w174 - w175;
+    let w177 = 2.0 * w85;
+    let w178 = w176 / w177;
+    let w179 = w23 * w178;
+    let w180 = w85 * w112;
+    let w181 = w179 - w180;
+    let w182 = w169 * w181;
+    let w183 = w167 - w182;
+    let w184 = y[6] * w183;
+    let w185 = y[6] * w184;
+    let w186 = weight * x2;
+    let w187 = w186 - recv[5];
+    let w188 = w83 / w23;
+    let w189 = w188.sqrt();
+    let w190 = w187 / w189;
+    let w191 = w190.abs();
+    let w192 = if w191 <= corr[1] { 1.0 } else { 0.0 };
+    let w193 = if w192 == 0.0 { 0.0 } else { w190 };
+    let w194 = if w192 == 0.0 { 1.0 } else { 0.0 };
+    let w195 = if w190 < 0.0 {
+        -1.0
+    } else if w190 > 0.0 {
+        1.0
+    } else {
+        w190
+    };
+    let w196 = corr[1] * w195;
+    let w197 = if w194 == 0.0 { 0.0 } else { w196 };
+    let w198 = w193 + w197;
+    let w199 = w198 + sigma[1];
+    let w200 = if w25 == 0.0 { 0.0 } else { w199 };
+    let w201 = if w32 == 0.0 { 0.0 } else { w198 };
+    let w202 = w200 + w201;
+    let w203 = w173 / w23;
+    let w204 = w188 / w23;
+    let w205 = w204 * w112;
+    let w206 = w203 + w205;
+    let w207 = 2.0 * w189;
+    let w208 = w206 / w207;
+    let w209 = corr[0] * w208;
+    let w210 = w202 * w209;
+    let w211 = corr[0] * w189;
+    let w212 = w190 / w189;
+    let w213 = w212 * w208;
+    let w214 = -w213;
+    let w215 = if w192 == 0.0 { 0.0 } else { w214 };
+    let w216 = if w25 == 0.0 { 0.0 } else { w215 };
+    let w217 = if w32 == 0.0 { 0.0 } else { w215 };
+    let w218 = w216 + w217;
+    let w219 = w211 * w218;
+    let w220 = w210 + w219;
+    let w221 = weight * w220;
+    let w222 = gains[1] * w221;
+    let w223 = w211 * w202;
+    let w224 = ff[1] - w223;
+    let w225 = y[7] - w224;
+    let w226 = weight * w225;
+    let w227 = w226 - recv[3];
+    let w228 = x2 - w[1];
+    let w229 = weight * w228;
+    let w230 = w229 - recv[1];
+    let w231 = gains[5] * w230;
+    let w232 = w227 + w231;
+    let w233 = w232 / eps;
+    let w234 = w233.tanh();
+    let w235 = w234 * w234;
+    let w236 = 1.0 - w235;
+    let w237 = w221 / eps;
+    let w238 = w236 * w237;
+    let w239 = gains[2] * w238;
+    let w240 = w222 + w239;
+    let w241 = w185 - w240;
+    let w242 = w54 / w85;
+    let w243 = w86 / w85;
+    let w244 = w243 * w178;
+    let w245 = w242 + w244;
+    let w246 = w138 * w245;
+    let w247 = w86 * w122;
+    let w248 = w246 + w247;
+    let w249 = w241 - w248;
+    let w250 = w249 / w89;
+    let w251 = y[5] - x2;
+    let w252 = gains[0] * w251;
+    let w253 = gains[1] * w232;
+    let w254 = w252 - w253;
+    let w255 = gains[2] * w234;
+    let w256 = w254 - w255;
+    let w257 = w168 * y[6];
+    let w258 = w257 * y[6];
+    let w259 = w256 + w258;
+    let w260 = w259 + ff[3];
+    let w261 = w86 * w138;
+    let w262 = w260 + w261;
+    let w263 = w262 / w89;
+    let w264 = w263 / w89;
+    let w265 = w112 / w83;
+    let w266 = w88 / w83;
+    let w267 = w266 * w173;
+    let w268 = w265 + w267;
+    let w269 = 2.0 * w89;
+    let w270 = w268 / w269;
+    let w271 = w264 * w270;
+    let w272 = w250 + w271;
+    let w273 = w272 - w126;
+    let w274 = y[2] * w5;
+    let w275 = y[2] * w274;
+    let w276 = w273 - w275;
+    let w277 = w276 + w129;
+    let w278 = w78 * w277;
+    let w279 = w263 + w143;
+    let w280 = w146 * y[2];
+    let w281 = w280 * y[2];
+    let w282 = w279 - w281;
+    let w283 = w282 - w154;
+    let w284 = w146 / w8;
+    let w285 = w78 / w8;
+    let w286 = w285 * w162;
+    let w287 = w284 + w286;
+    let w288 = w283 * w287;
+    let w289 = w278 - w288;
+    let w290 = w165 - w289;
+    let w291 = weight / w189;
+    let w292 = if w192 == 0.0 { 0.0 } else { w291 };
+    let w293 = if w25 == 0.0 { 0.0 } else { w292 };
+    let w294 = if w32 == 0.0 { 0.0 } else { w292 };
+    let w295 = w293 + w294;
+    let w296 = w211 * w295;
+    let w297 = weight * w296;
+    let w298 = gains[5] * weight;
+    let w299 = w297 + w298;
+    let w300 = gains[1] * w299;
+    let w301 = gains[0] + w300;
+    let w302 = w299 / eps;
+    let w303 = w236 * w302;
+    let w304 = gains[2] * w303;
+    let w305 = w301 + w304;
+    let w306 = w305 / w89;
+    let w307 = w78 * w306;
+    let w308 = w307 * w189;
+    let w309 = w290 + w308;
+    let w310 = w95 * w277;
+    let w311 = w160 / w8;
+    let w312 = w95 / w8;
+    let w313 = w312 * w162;
+    let w314 = w311 + w313;
+    let w315 = w283 * w314;
+    let w316 = w310 - w315;
+    let w317 = w78 * w130;
+    let w318 = w156 * w287;
+    let w319 = w317 - w318;
+    let w320 = w316 - w319;
+    let w321 = w95 * w306;
+    let w322 = w321 * w189;
+    let w323 = w320 - w322;
+    let w324 = gains[3] * w80;
+    let w325 = gains[3] * w189;
+    let w326 = gains[4] * w80;
+    let w327 = w326 - w122;
+    let w328 = w185 - w248;
+    let w329 = w249 - w328;
+    let w330 = gains[4] - w305;
+    let w331 = w330 * w189;
+    let w332 = w329 + w331;
+    let w333 = y[2] * w112;
+    let w334 = -w333;
+    let w335 = w296 * w189;
+    let w336 = w220 + w335;
+    let w337 = -w336;
+    let w338 = beta * w291;
+    let w339 = w338 * w189;
+    let w340 = beta * w213;
+    let w341 = w339 - w340;
+    let w342 = if w192 == 0.0 { 0.0 } else { w341 };
+    let w343 = 2.0 * w147;
+    let w344 = w9 * w343;
+    let w345 = y[2] * w146;
+    let w346 = 2.0 * w345;
+    let w347 = w78 * w346;
+    let w348 = w344 + w347;
+    let w349 = w95 * w346;
+    let w350 = w78 * w343;
+    let w351 = w349 + w350;
+    let w352 = -w351;
+    let w353 = y[3] * w146;
+    let w354 = w353 + w149;
+    let w355 = w345 + w354;
+    let w356 = w9 * w355;
+    let w357 = w78 * w355;
+    let w358 = -w357;
+    let w359 = w9 * gains[0];
+    let w360 = w86 * gains[0];
+    let w361 = w360 / w89;
+    let w362 = w78 * w361;
+    let w363 = w359 - w362;
+    let w364 = w95 * w361;
+    let w365 = w78 * gains[0];
+    let w366 = w364 - w365;
+    let w367 = -gains[3];
+    let w368 = gains[0] - gains[4];
+    let w369 = gains[0] / w89;
+    let w370 = w78 * w369;
+    let w371 = -w370;
+    let w372 = w95 * w369;
+    let w373 = gains[1] * weight;
+    let w374 = weight / eps;
+    let w375 = w65 * w374;
+    let w376 = gains[2] * w375;
+    let w377 = w373 + w376;
+    let w378 = w9 * w377;
+    let w379 = y[6] * w168;
+    let w380 = 2.0 * w379;
+    let w381 = w86 * w377;
+    let w382 = w380 - w381;
+    let w383 = w382 / w89;
+    let w384 = w78 * w383;
+    let w385 = w378 + w384;
+    let w386 = -w385;
+    let w387 = w95 * w383;
+    let w388 = w78 * w377;
+    let w389 = w387 + w388;
+    let w390 = -w377;
+    let w391 = w236 * w374;
+    let w392 = gains[2] * w391;
+    let w393 = w373 + w392;
+    let w394 = w393 / w89;
+    let w395 = w78 * w394;
+    let w396 = w95 * w394;
+    let w397 = -w396;
+    let w398 = -w393;
+    let w399 = gains[1] * w298;
+    let w400 = gains[0] + w399;
+    let w401 = w298 / eps;
+    let w402 = w65 * w401;
+    let w403 = gains[2] * w402;
+    let w404 = w400 + w403;
+    let w405 = w86 * w404;
+    let w406 = w405 / w89;
+    let w407 = w78 * w406;
+    let w408 = w9 * w404;
+    let w409 = w407 - w408;
+    let w410 = w78 * w404;
+    let w411 = w95 * w406;
+    let w412 = w410 - w411;
+    let w413 = gains[4] - w404;
+    let w414 = w399 + w403;
+    let w415 = w9 * w414;
+    let w416 = w86 * w414;
+    let w417 = w416 / w89;
+    let w418 = w78 * w417;
+    let w419 = w415 - w418;
+    let w420 = w95 * w417;
+    let w421 = w78 * w414;
+    let w422 = w420 - w421;
+    let w423 = w236 * w401;
+    let w424 = gains[2] * w423;
+    let w425 = w399 + w424;
+    let w426 = w425 / w89;
+    let w427 = w78 * w426;
+    let w428 = -w427;
+    let w429 = w95 * w426;
+    let w430 = weight * w24;
+    let w431 = gains[1] * w430;
+    let w432 = w430 / eps;
+    let w433 = w65 * w432;
+    let w434 = gains[2] * w433;
+    let w435 = w431 + w434;
+    let w436 = w86 * w435;
+    let w437 = w436 / w89;
+    let w438 = w78 * w437;
+    let w439 = w9 * w435;
+    let w440 = w438 - w439;
+    let w441 = if w25 == 0.0 { 0.0 } else { w440 };
+    let w442 = w78 * w435;
+    let w443 = w95 * w437;
+    let w444 = w442 - w443;
+    let w445 = if w25 == 0.0 { 0.0 } else { w444 };
+    let w446 = -w435;
+    let w447 = if w25 == 0.0 { 0.0 } else { w446 };
+    let w448 = -w24;
+    let w449 = if w25 == 0.0 { 0.0 } else { w448 };
+    let w450 = weight * w211;
+    let w451 = gains[1] * w450;
+    let w452 = w450 / eps;
+    let w453 = w236 * w452;
+    let w454 = gains[2] * w453;
+    let w455 = w451 + w454;
+    let w456 = w455 / w89;
+    let w457 = w78 * w456;
+    let w458 = if w25 == 0.0 { 0.0 } else { w457 };
+    let w459 = w95 * w456;
+    let w460 = -w459;
+    let w461 = if w25 == 0.0 { 0.0 } else { w460 };
+    let w462 = -w455;
+    let w463 = if w25 == 0.0 { 0.0 } else { w462 };
+    let w464 = -w211;
+    let w465 = if w25 == 0.0 { 0.0 } else { w464 };
+    let w466 = w381 / w89;
+    let w467 = w78 * w466;
+    let w468 = w378 - w467;
+    let w469 = w95 * w466;
+    let w470 = w469 - w388;
+    let w471 = -w395;
+    let w472 = w86 / w89;
+    let w473 = w78 * w472;
+    let w474 = w9 - w473;
+    let w475 = w95 * w472;
+    let w476 = w475 - w78;
+    let w477 = w78 / w89;
+    let w478 = -w477;
+    let w479 = w95 / w89;
+    let w480 = gains[1] * gains[5];
+    let w481 = gains[5] / eps;
+    let w482 = w65 * w481;
+    let w483 = gains[2] * w482;
+    let w484 = w480 + w483;
+    let w485 = w9 * w484;
+    let w486 = w86 * w484;
+    let w487 = w486 / w89;
+    let w488 = w78 * w487;
+    let w489 = w485 - w488;
+    let w490 = w95 * w487;
+    let w491 = w78 * w484;
+    let w492 = w490 - w491;
+    let w493 = w236 * w481;
+    let w494 = gains[2] * w493;
+    let w495 = w480 + w494;
+    let w496 = w495 / w89;
+    let w497 = w78 * w496;
+    let w498 = -w497;
+    let w499 = w95 * w496;
+    let w500 = w65 / eps;
+    let w501 = gains[2] * w500;
+    let w502 = gains[1] + w501;
+    let w503 = w9 * w502;
+    let w504 = w86 * w502;
+    let w505 = w504 / w89;
+    let w506 = w78 * w505;
+    let w507 = w503 - w506;
+    let w508 = w95 * w505;
+    let w509 = w78 * w502;
+    let w510 = w508 - w509;
+    let w511 = w236 / eps;
+    let w512 = gains[2] * w511;
+    let w513 = gains[1] + w512;
+    let w514 = w513 / w89;
+    let w515 = w78 * w514;
+    let w516 = -w515;
+    let w517 = w95 * w514;
+    let w518 = if w29 == 0.0 { 0.0 } else { -1.0 };
+    let w519 = if w25 == 0.0 { 0.0 } else { w518 };
+    let w520 = if w32 == 0.0 { 0.0 } else { w518 };
+    let w521 = w519 + w520;
+    let w522 = w24 * w521;
+    let w523 = weight * w522;
+    let w524 = gains[1] * w523;
+    let w525 = w523 / eps;
+    let w526 = w65 * w525;
+    let w527 = gains[2] * w526;
+    let w528 = w524 + w527;
+    let w529 = w86 * w528;
+    let w530 = w529 / w89;
+    let w531 = w78 * w530;
+    let w532 = w9 * w528;
+    let w533 = w531 - w532;
+    let w534 = w78 * w528;
+    let w535 = w95 * w530;
+    let w536 = w534 - w535;
+    let w537 = -w528;
+    let w538 = -w522;
+    let w539 = -beta;
+    let w540 = if w29 == 0.0 { 0.0 } else { w539 };
+    let w541 = 1.0 / w189;
+    let w542 = -w541;
+    let w543 = if w192 == 0.0 { 0.0 } else { w542 };
+    let w544 = if w25 == 0.0 { 0.0 } else { w543 };
+    let w545 = if w32 == 0.0 { 0.0 } else { w543 };
+    let w546 = w544 + w545;
+    let w547 = w211 * w546;
+    let w548 = weight * w547;
+    let w549 = gains[1] * w548;
+    let w550 = w548 / eps;
+    let w551 = w236 * w550;
+    let w552 = gains[2] * w551;
+    let w553 = w549 + w552;
+    let w554 = w553 / w89;
+    let w555 = w78 * w554;
+    let w556 = w95 * w554;
+    let w557 = -w556;
+    let w558 = -w553;
+    let w559 = -w547;
+    let w560 = beta / w189;
+    let w561 = -w560;
+    let w562 = if w192 == 0.0 { 0.0 } else { w561 };
+    [
+        0.0, 0.0, w94, w98, 0.0, 0.0, w99, 0.0, 0.0, w100, 0.0, w102, 0.0, 0.0, 0.0, w309, w323,
+        w324, w325, w327, w332, w334, w114, w337, 0.0, w342, 1.0, 0.0, w348, w352, 0.0, 0.0, 0.0,
+        0.0, w23, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w356, w358, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w363, w366, w367, 0.0, w368, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w371,
+        w372, 0.0, w367, 0.0, w368, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w386, w389, 1.0, 0.0, w390,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w395, w397, 0.0, 1.0, 0.0, w398, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, w409, w412, gains[3], 0.0, w413, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, w419, w422, 0.0, 0.0, w414, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w428, w429, 0.0,
+        0.0, 0.0, w425, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w441, w445, 0.0, 0.0, w447, 0.0, 0.0,
+        w449, 0.0, 0.0, 0.0, 0.0, 0.0, w458, w461, 0.0, 0.0, 0.0, w463, 0.0, 0.0, w465, 0.0, 0.0,
+        0.0, 0.0, w468, w470, 0.0, 0.0, w377, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w471, w396,
+        0.0, 0.0, 0.0, w393, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w474, w476, 0.0, 0.0, 1.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w478, w479, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, w489, w492, 0.0, 0.0, w484, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w498, w499,
+        0.0, 0.0, 0.0, w495, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w507, w510, 0.0, 0.0, w502, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w516, w517, 0.0, 0.0, 0.0, w513, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w533, w536, 0.0, 0.0, w537, 0.0, 0.0, w538, 0.0, w540, 0.0, 0.0, 0.0, w555,
+        w557, 0.0, 0.0, 0.0, w558, 0.0, 0.0, w559, 0.0, w562,
+    ]
+}
+
+/// rhs of follower i's closed loop in the heterogeneous design or under a model error
+/// (switching sat), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_sat` with
+/// (rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's
+/// own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
+pub fn follower_tracking_rhs_sat(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    eps: f64,
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 13] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = o[2] * y[1];
+    let w11 = y[1].sin();
+    let w12 = o[1] * w11;
+    let w13 = w10 + w12;
+    let w14 = y[8] + w13;
+    let w15 = y[4] - w14;
+    let w16 = gains[0] * w15;
+    let w17 = 2.0 * o[1];
+    let w18 = w17 * w1;
+    let w19 = o[0] + w18;
+    let w20 = corr[0] * w19;
+    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w22 = weight * y[0];
+    let w23 = w22 - recv[4];
+    let w24 = w23.abs();
+    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
+    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
+    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
+    let w28 = if w23 < 0.0 {
+        -1.0
+    } else if w23 > 0.0 {
+        1.0
+    } else {
+        w23
+    };
+    let w29 = corr[1] * w28;
+    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
+    let w31 = w26 + w30;
+    let w32 = w31 + sigma[0];
+    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
+    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
+    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
+    let w36 = w33 + w35;
+    let w37 = w20 * w36;
+    let w38 = ff[0] - w37;
+    let w39 = y[6] - w38;
+    let w40 = weight * w39;
+    let w41 = w40 - recv[2];
+    let w42 = w14 - w[0];
+    let w43 = weight * w42;
+    let w44 = w43 - recv[0];
+    let w45 = gains[5] * w44;
+    let w46 = w41 + w45;
+    let w47 = gains[1] * w46;
+    let w48 = w16 - w47;
+    let w49 = w46 / eps;
+    let w50 = w49.abs();
+    let w51 = if w50 <= 1.0 { 1.0 } else { 0.0 };
+    let w52 = if w51 == 0.0 { 0.0 } else { w49 };
+    let w53 = if w51 == 0.0 { 1.0 } else { 0.0 };
+    let w54 = if w49 < 0.0 {
+        -1.0
+    } else if w49 > 0.0 {
+        1.0
+    } else {
+        w49
+    };
+    let w55 = if w53 == 0.0 { 0.0 } else { w54 };
+    let w56 = w52 + w55;
+    let w57 = gains[2] * w56;
+    let w58 = w48 - w57;
+    let w59 = w58 + ff[2];
+    let w60 = o[3] * g;
+    let w61 = y[0].cos();
+    let w62 = w60 * w61;
+    let w63 = o[4] * g;
+    let w64 = w61 * w1;
+    let w65 = y[0].sin();
+    let w66 = w65 * w11;
+    let w67 = w64 - w66;
+    let w68 = w63 * w67;
+    let w69 = w62 + w68;
+    let w70 = w59 + w69;
+    let w71 = plant_o[1] * w11;
+    let w72 = w71 * y[3];
+    let w73 = w72 * y[2];
+    let w74 = y[2] + y[3];
+    let w75 = w71 * w74;
+    let w76 = w75 * y[3];
+    let w77 = w73 + w76;
+    let w78 = w70 + w77;
+    let w79 = plant_o[3] * plant_g;
+    let w80 = w79 * w61;
+    let w81 = plant_o[4] * plant_g;
+    let w82 = w81 * w67;
+    let w83 = w80 + w82;
+    let w84 = w78 - w83;
+    let w85 = w9 * w84;
+    let w86 = w6 / w8;
+    let w87 = y[5] - x2;
+    let w88 = gains[0] * w87;
+    let w89 = w19 * o[2];
+    let w90 = o[1] * w1;
+    let w91 = o[2] + w90;
+    let w92 = w91 * w91;
+    let w93 = w89 - w92;
+    let w94 = w93 / w19;
+    let w95 = w94.sqrt();
+    let w96 = corr[0] * w95;
+    let w97 = weight * x2;
+    let w98 = w97 - recv[5];
+    let w99 = w98 / w95;
+    let w100 = w99.abs();
+    let w101 = if w100 <= corr[1] { 1.0 } else { 0.0 };
+    let w102 = if w101 == 0.0 { 0.0 } else { w99 };
+    let w103 = if w101 == 0.0 { 1.0 } else { 0.0 };
+    let w104 = if w99 < 0.0 {
+        -1.0
+    } else if w99 > 0.0 {
+        1.0
+    } else {
+        w99
+    };
+    let w105 = corr[1] * w104;
+    let w106 = if w103 == 0.0 { 0.0 } else { w105 };
+    let w107 = w102 + w106;
+    let w108 = w107 + sigma[1];
+    let w109 = if w21 == 0.0 { 0.0 } else { w108 };
+    let w110 = if w34 == 0.0 { 0.0 } else { w107 };
+    let w111 = w109 + w110;
+    let w112 = w96 * w111;
+    let w113 = ff[1] - w112;
+    let w114 = y[7] - w113;
+    let w115 = weight * w114;
+    let w116 = w115 - recv[3];
+    let w117 = x2 - w[1];
+    let w118 = weight * w117;
+    let w119 = w118 - recv[1];
+    let w120 = gains[5] * w119;
+    let w121 = w116 + w120;
+    let w122 = gains[1] * w121;
+    let w123 = w88 - w122;
+    let w124 = w121 / eps;
+    let w125 = w124.abs();
+    let w126 = if w125 <= 1.0 { 1.0 } else { 0.0 };
+    let w127 = if w126 == 0.0 { 0.0 } else { w124 };
+    let w128 = if w126 == 0.0 { 1.0 } else { 0.0 };
+    let w129 = if w124 < 0.0 {
+        -1.0
+    } else if w124 > 0.0 {
+        1.0
+    } else {
+        w124
+    };
+    let w130 = if w128 == 0.0 { 0.0 } else { w129 };
+    let w131 = w127 + w130;
+    let w132 = gains[2] * w131;
+    let w133 = w123 - w132;
+    let w134 = w19 * w93;
+    let w135 = w134.sqrt();
+    let w136 = w135 * w19;
+    let w137 = w12 / w136;
+    let w138 = w137 * y[6];
+    let w139 = w138 * y[6];
+    let w140 = w133 + w139;
+    let w141 = w140 + ff[3];
+    let w142 = w91 / w135;
+    let w143 = w142 * w59;
+    let w144 = w141 + w143;
+    let w145 = w19 / w93;
+    let w146 = w145.sqrt();
+    let w147 = w144 / w146;
+    let w148 = w147 + w68;
+    let w149 = w71 * y[2];
+    let w150 = w149 * y[2];
+    let w151 = w148 - w150;
+    let w152 = w151 - w82;
+    let w153 = w86 * w152;
+    let w154 = w85 - w153;
+    let w155 = w3 / w8;
+    let w156 = w155 * w152;
+    let w157 = w86 * w84;
+    let w158 = w156 - w157;
+    let w159 = gains[3] * w15;
+    let w160 = y[6] - w159;
+    let w161 = gains[3] * w87;
+    let w162 = y[7] - w161;
+    let w163 = gains[4] * w15;
+    let w164 = w59 - w163;
+    let w165 = gains[4] * w87;
+    let w166 = w165 + w139;
+    let w167 = w166 + w143;
+    let w168 = w144 - w167;
+    let w169 = w19 * y[2];
+    let w170 = beta * w31;
+    let w171 = beta * w107;
+    [
+        y[2], y[3], w154, w158, w160, w162, w164, w168, w169, w38, w113, w170, w171,
+    ]
+}
+
+/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_sat` (13 × 23,
+/// column-major; X₂ᵢ differentiated through).
+pub fn follower_tracking_jacobian_sat(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    eps: f64,
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 299] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = 2.0 * o[1];
+    let w11 = w10 * w1;
+    let w12 = o[0] + w11;
+    let w13 = corr[0] * w12;
+    let w14 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w15 = weight * y[0];
+    let w16 = w15 - recv[4];
+    let w17 = w16.abs();
+    let w18 = if w17 <= corr[1] { 1.0 } else { 0.0 };
+    let w19 = if w18 == 0.0 { 0.0 } else { w16 };
+    let w20 = if w18 == 0.0 { 1.0 } else { 0.0 };
+    let w21 = if w16 < 0.0 {
+        -1.0
+    } else if w16 > 0.0 {
+        1.0
+    } else {
+        w16
+    };
+    let w22 = corr[1] * w21;
+    let w23 = if w20 == 0.0 { 0.0 } else { w22 };
+    let w24 = w19 + w23;
+    let w25 = w24 + sigma[0];
+    let w26 = if w14 == 0.0 { 0.0 } else { w25 };
+    let w27 = if w14 == 0.0 { 1.0 } else { 0.0 };
+    let w28 = if w27 == 0.0 { 0.0 } else { w24 };
+    let w29 = w26 + w28;
+    let w30 = w13 * w29;
+    let w31 = ff[0] - w30;
+    let w32 = y[6] - w31;
+    let w33 = weight * w32;
+    let w34 = w33 - recv[2];
+    let w35 = o[2] * y[1];
+    let w36 = y[1].sin();
+    let w37 = o[1] * w36;
+    let w38 = w35 + w37;
+    let w39 = y[8] + w38;
+    let w40 = w39 - w[0];
+    let w41 = weight * w40;
+    let w42 = w41 - recv[0];
+    let w43 = gains[5] * w42;
+    let w44 = w34 + w43;
+    let w45 = w44 / eps;
+    let w46 = w45.abs();
+    let w47 = if w46 <= 1.0 { 1.0 } else { 0.0 };
+    let w48 = if w18 == 0.0 { 0.0 } else { weight };
+    let w49 = if w14 == 0.0 { 0.0 } else { w48 };
+    let w50 = if w27 == 0.0 { 0.0 } else { w48 };
+    let w51 = w49 + w50;
+    let w52 = w13 * w51;
+    let w53 = weight * w52;
+    let w54 = w53 / eps;
+    let w55 = gains[2] * w54;
+    let w56 = -w55;
+    let w57 = if w47 == 0.0 { 0.0 } else { w56 };
+    let w58 = gains[1] * w53;
+    let w59 = w57 - w58;
+    let w60 = o[3] * g;
+    let w61 = y[0].sin();
+    let w62 = w60 * w61;
+    let w63 = o[4] * g;
+    let w64 = w1 * w61;
+    let w65 = y[0].cos();
+    let w66 = w36 * w65;
+    let w67 = w64 + w66;
+    let w68 = w63 * w67;
+    let w69 = w62 + w68;
+    let w70 = w59 - w69;
+    let w71 = plant_o[3] * plant_g;
+    let w72 = w71 * w61;
+    let w73 = plant_o[4] * plant_g;
+    let w74 = w73 * w67;
+    let w75 = w72 + w74;
+    let w76 = w70 + w75;
+    let w77 = w9 * w76;
+    let w78 = w6 / w8;
+    let w79 = o[1] * w1;
+    let w80 = o[2] + w79;
+    let w81 = w12 * o[2];
+    let w82 = w80 * w80;
+    let w83 = w81 - w82;
+    let w84 = w12 * w83;
+    let w85 = w84.sqrt();
+    let w86 = w80 / w85;
+    let w87 = w86 * w59;
+    let w88 = w12 / w83;
+    let w89 = w88.sqrt();
+    let w90 = w87 / w89;
+    let w91 = w90 - w68;
+    let w92 = w91 + w74;
+    let w93 = w78 * w92;
+    let w94 = w77 - w93;
+    let w95 = w3 / w8;
+    let w96 = w95 * w92;
+    let w97 = w78 * w76;
+    let w98 = w96 - w97;
+    let w99 = -w52;
+    let w100 = beta * weight;
+    let w101 = if w18 == 0.0 { 0.0 } else { w100 };
+    let w102 = weight * w80;
+    let w103 = gains[5] * w102;
+    let w104 = w10 * w36;
+    let w105 = corr[0] * w104;
+    let w106 = w29 * w105;
+    let w107 = weight * w106;
+    let w108 = w103 - w107;
+    let w109 = w108 / eps;
+    let w110 = gains[2] * w109;
+    let w111 = -w110;
+    let w112 = if w47 == 0.0 { 0.0 } else { w111 };
+    let w113 = gains[0] * w80;
+    let w114 = gains[1] * w108;
+    let w115 = w113 + w114;
+    let w116 = w112 - w115;
+    let w117 = w65 * w36;
+    let w118 = w61 * w1;
+    let w119 = w117 + w118;
+    let w120 = w63 * w119;
+    let w121 = w116 - w120;
+    let w122 = y[3] * w5;
+    let w123 = y[2] * w122;
+    let w124 = y[2] + y[3];
+    let w125 = w124 * w5;
+    let w126 = y[3] * w125;
+    let w127 = w123 + w126;
+    let w128 = w121 + w127;
+    let w129 = w73 * w119;
+    let w130 = w128 + w129;
+    let w131 = w9 * w130;
+    let w132 = y[4] - w39;
+    let w133 = gains[0] * w132;
+    let w134 = gains[1] * w44;
+    let w135 = w133 - w134;
+    let w136 = if w47 == 0.0 { 0.0 } else { w45 };
+    let w137 = if w47 == 0.0 { 1.0 } else { 0.0 };
+    let w138 = if w45 < 0.0 {
+        -1.0
+    } else if w45 > 0.0 {
+        1.0
+    } else {
+        w45
+    };
+    let w139 = if w137 == 0.0 { 0.0 } else { w138 };
+    let w140 = w136 + w139;
+    let w141 = gains[2] * w140;
+    let w142 = w135 - w141;
+    let w143 = w142 + ff[2];
+    let w144 = w60 * w65;
+    let w145 = w65 * w1;
+    let w146 = w61 * w36;
+    let w147 = w145 - w146;
+    let w148 = w63 * w147;
+    let w149 = w144 + w148;
+    let w150 = w143 + w149;
+    let w151 = plant_o[1] * w36;
+    let w152 = w151 * y[3];
+    let w153 = w152 * y[2];
+    let w154 = w151 * w124;
+    let w155 = w154 * y[3];
+    let w156 = w153 + w155;
+    let w157 = w150 + w156;
+    let w158 = w71 * w65;
+    let w159 = w73 * w147;
+    let w160 = w158 + w159;
+    let w161 = w157 - w160;
+    let w162 = w9 / w8;
+    let w163 = 2.0 * w6;
+    let w164 = w163 * w151;
+    let w165 = w0 * w36;
+    let w166 = plant_o[2] * w165;
+    let w167 = w164 - w166;
+    let w168 = w162 * w167;
+    let w169 = w161 * w168;
+    let w170 = w131 - w169;
+    let w171 = w83 / w12;
+    let w172 = w171.sqrt();
+    let w173 = corr[0] * w172;
+    let w174 = weight * x2;
+    let w175 = w174 - recv[5];
+    let w176 = w175 / w172;
+    let w177 = w176.abs();
+    let w178 = if w177 <= corr[1] { 1.0 } else { 0.0 };
+    let w179 = if w178 == 0.0 { 0.0 } else { w176 };
+    let w180 = if w178 == 0.0 { 1.0 } else { 0.0 };
+    let w181 = if w176 < 0.0 {
+        -1.0
+    } else if w176 > 0.0 {
+        1.0
+    } else {
+        w176
+    };
+    let w182 = corr[1] * w181;
+    let w183 = if w180 == 0.0 { 0.0 } else { w182 };
+    let w184 = w179 + w183;
+    let w185 = w184 + sigma[1];
+    let w186 = if w14 == 0.0 { 0.0 } else { w185 };
+    let w187 = if w27 == 0.0 { 0.0 } else { w184 };
+    let w188 = w186 + w187;
+    let w189 = w173 * w188;
+    let w190 = ff[1] - w189;
+    let w191 = y[7] - w190;
+    let w192 = weight * w191;
+    let w193 = w192 - recv[3];
+    let w194 = x2 - w[1];
+    let w195 = weight * w194;
+    let w196 = w195 - recv[1];
+    let w197 = gains[5] * w196;
+    let w198 = w193 + w197;
+    let w199 = w198 / eps;
+    let w200 = w199.abs();
+    let w201 = if w200 <= 1.0 { 1.0 } else { 0.0 };
+    let w202 = 2.0 * w80;
+    let w203 = w202 * w37;
+    let w204 = o[2] * w104;
+    let w205 = w203 - w204;
+    let w206 = w205 / w12;
+    let w207 = w171 / w12;
+    let w208 = w207 * w104;
+    let w209 = w206 + w208;
+    let w210 = 2.0 * w172;
+    let w211 = w209 / w210;
+    let w212 = corr[0] * w211;
+    let w213 = w188 * w212;
+    let w214 = w176 / w172;
+    let w215 = w214 * w211;
+    let w216 = -w215;
+    let w217 = if w178 == 0.0 { 0.0 } else { w216 };
+    let w218 = if w14 == 0.0 { 0.0 } else { w217 };
+    let w219 = if w27 == 0.0 { 0.0 } else { w217 };
+    let w220 = w218 + w219;
+    let w221 = w173 * w220;
+    let w222 = w213 + w221;
+    let w223 = weight * w222;
+    let w224 = w223 / eps;
+    let w225 = gains[2] * w224;
+    let w226 = -w225;
+    let w227 = if w201 == 0.0 { 0.0 } else { w226 };
+    let w228 = gains[1] * w223;
+    let w229 = w227 - w228;
+    let w230 = w85 * w12;
+    let w231 = w79 / w230;
+    let w232 = w37 / w230;
+    let w233 = w232 / w230;
+    let w234 = w12 * w205;
+    let w235 = w83 * w104;
+    let w236 = w234 - w235;
+    let w237 = 2.0 * w85;
+    let w238 = w236 / w237;
+    let w239 = w12 * w238;
+    let w240 = w85 * w104;
+    let w241 = w239 - w240;
+    let w242 = w233 * w241;
+    let w243 = w231 - w242;
+    let w244 = y[6] * w243;
+    let w245 = y[6] * w244;
+    let w246 = w229 + w245;
+    let w247 = w86 * w116;
+    let w248 = w37 / w85;
+    let w249 = w86 / w85;
+    let w250 = w249 * w238;
+    let w251 = w248 + w250;
+    let w252 = w143 * w251;
+    let w253 = w247 - w252;
+    let w254 = w246 + w253;
+    let w255 = w254 / w89;
+    let w256 = y[5] - x2;
+    let w257 = gains[0] * w256;
+    let w258 = gains[1] * w198;
+    let w259 = w257 - w258;
+    let w260 = if w201 == 0.0 { 0.0 } else { w199 };
+    let w261 = if w201 == 0.0 { 1.0 } else { 0.0 };
+    let w262 = if w199 < 0.0 {
+        -1.0
+    } else if w199 > 0.0 {
+        1.0
+    } else {
+        w199
+    };
+    let w263 = if w261 == 0.0 { 0.0 } else { w262 };
+    let w264 = w260 + w263;
+    let w265 = gains[2] * w264;
+    let w266 = w259 - w265;
+    let w267 = w232 * y[6];
+    let w268 = w267 * y[6];
+    let w269 = w266 + w268;
+    let w270 = w269 + ff[3];
+    let w271 = w86 * w143;
+    let w272 = w270 + w271;
+    let w273 = w272 / w89;
+    let w274 = w273 / w89;
+    let w275 = w104 / w83;
+    let w276 = w88 / w83;
+    let w277 = w276 * w205;
+    let w278 = w275 + w277;
+    let w279 = 2.0 * w89;
+    let w280 = w278 / w279;
+    let w281 = w274 * w280;
+    let w282 = w255 + w281;
+    let w283 = w282 - w120;
+    let w284 = y[2] * w5;
+    let w285 = y[2] * w284;
+    let w286 = w283 - w285;
+    let w287 = w286 + w129;
+    let w288 = w78 * w287;
+    let w289 = w273 + w148;
+    let w290 = w151 * y[2];
+    let w291 = w290 * y[2];
+    let w292 = w289 - w291;
+    let w293 = w292 - w159;
+    let w294 = w151 / w8;
+    let w295 = w78 / w8;
+    let w296 = w295 * w167;
+    let w297 = w294 + w296;
+    let w298 = w293 * w297;
+    let w299 = w288 - w298;
+    let w300 = w170 - w299;
+    let w301 = weight / w172;
+    let w302 = if w178 == 0.0 { 0.0 } else { w301 };
+    let w303 = if w14 == 0.0 { 0.0 } else { w302 };
+    let w304 = if w27 == 0.0 { 0.0 } else { w302 };
+    let w305 = w303 + w304;
+    let w306 = w173 * w305;
+    let w307 = weight * w306;
+    let w308 = gains[5] * weight;
+    let w309 = w307 + w308;
+    let w310 = w309 / eps;
+    let w311 = gains[2] * w310;
+    let w312 = -w311;
+    let w313 = if w201 == 0.0 { 0.0 } else { w312 };
+    let w314 = gains[1] * w309;
+    let w315 = gains[0] + w314;
+    let w316 = w313 - w315;
+    let w317 = w316 / w89;
+    let w318 = w78 * w317;
+    let w319 = w318 * w172;
+    let w320 = w300 - w319;
+    let w321 = w95 * w287;
+    let w322 = w165 / w8;
+    let w323 = w95 / w8;
+    let w324 = w323 * w167;
+    let w325 = w322 + w324;
+    let w326 = w293 * w325;
+    let w327 = w321 - w326;
+    let w328 = w78 * w130;
+    let w329 = w161 * w297;
+    let w330 = w328 - w329;
+    let w331 = w327 - w330;
+    let w332 = w95 * w317;
+    let w333 = w332 * w172;
+    let w334 = w331 + w333;
+    let w335 = gains[3] * w80;
+    let w336 = gains[3] * w172;
+    let w337 = gains[4] * w80;
+    let w338 = w116 + w337;
+    let w339 = w245 + w253;
+    let w340 = w254 - w339;
+    let w341 = w316 + gains[4];
+    let w342 = w341 * w172;
+    let w343 = w340 + w342;
+    let w344 = y[2] * w104;
+    let w345 = -w344;
+    let w346 = w306 * w172;
+    let w347 = w222 + w346;
+    let w348 = -w347;
+    let w349 = beta * w301;
+    let w350 = w349 * w172;
+    let w351 = beta * w215;
+    let w352 = w350 - w351;
+    let w353 = if w178 == 0.0 { 0.0 } else { w352 };
+    let w354 = 2.0 * w152;
+    let w355 = w9 * w354;
+    let w356 = y[2] * w151;
+    let w357 = 2.0 * w356;
+    let w358 = w78 * w357;
+    let w359 = w355 + w358;
+    let w360 = w95 * w357;
+    let w361 = w78 * w354;
+    let w362 = w360 + w361;
+    let w363 = -w362;
+    let w364 = y[3] * w151;
+    let w365 = w364 + w154;
+    let w366 = w356 + w365;
+    let w367 = w9 * w366;
+    let w368 = w78 * w366;
+    let w369 = -w368;
+    let w370 = w9 * gains[0];
+    let w371 = w86 * gains[0];
+    let w372 = w371 / w89;
+    let w373 = w78 * w372;
+    let w374 = w370 - w373;
+    let w375 = w95 * w372;
+    let w376 = w78 * gains[0];
+    let w377 = w375 - w376;
+    let w378 = -gains[3];
+    let w379 = gains[0] - gains[4];
+    let w380 = gains[0] / w89;
+    let w381 = w78 * w380;
+    let w382 = -w381;
+    let w383 = w95 * w380;
+    let w384 = weight / eps;
+    let w385 = gains[2] * w384;
+    let w386 = -w385;
+    let w387 = if w47 == 0.0 { 0.0 } else { w386 };
+    let w388 = gains[1] * weight;
+    let w389 = w387 - w388;
+    let w390 = w9 * w389;
+    let w391 = y[6] * w232;
+    let w392 = 2.0 * w391;
+    let w393 = w86 * w389;
+    let w394 = w392 + w393;
+    let w395 = w394 / w89;
+    let w396 = w78 * w395;
+    let w397 = w390 - w396;
+    let w398 = w95 * w395;
+    let w399 = w78 * w389;
+    let w400 = w398 - w399;
+    let w401 = if w201 == 0.0 { 0.0 } else { w386 };
+    let w402 = w401 - w388;
+    let w403 = w402 / w89;
+    let w404 = w78 * w403;
+    let w405 = -w404;
+    let w406 = w95 * w403;
+    let w407 = w308 / eps;
+    let w408 = gains[2] * w407;
+    let w409 = -w408;
+    let w410 = if w47 == 0.0 { 0.0 } else { w409 };
+    let w411 = gains[1] * w308;
+    let w412 = gains[0] + w411;
+    let w413 = w410 - w412;
+    let w414 = w9 * w413;
+    let w415 = w86 * w413;
+    let w416 = w415 / w89;
+    let w417 = w78 * w416;
+    let w418 = w414 - w417;
+    let w419 = w95 * w416;
+    let w420 = w78 * w413;
+    let w421 = w419 - w420;
+    let w422 = w413 + gains[4];
+    let w423 = if w47 == 0.0 { 0.0 } else { w408 };
+    let w424 = w411 + w423;
+    let w425 = w9 * w424;
+    let w426 = w86 * w424;
+    let w427 = w426 / w89;
+    let w428 = w78 * w427;
+    let w429 = w425 - w428;
+    let w430 = w95 * w427;
+    let w431 = w78 * w424;
+    let w432 = w430 - w431;
+    let w433 = if w201 == 0.0 { 0.0 } else { w408 };
+    let w434 = w411 + w433;
+    let w435 = w434 / w89;
+    let w436 = w78 * w435;
+    let w437 = -w436;
+    let w438 = w95 * w435;
+    let w439 = weight * w13;
+    let w440 = gains[1] * w439;
+    let w441 = -w440;
+    let w442 = if w14 == 0.0 { 0.0 } else { w441 };
+    let w443 = w439 / eps;
+    let w444 = gains[2] * w443;
+    let w445 = -w444;
+    let w446 = if w14 == 0.0 { 0.0 } else { w445 };
+    let w447 = if w47 == 0.0 { 0.0 } else { w446 };
+    let w448 = w442 + w447;
+    let w449 = w9 * w448;
+    let w450 = w86 * w448;
+    let w451 = w450 / w89;
+    let w452 = w78 * w451;
+    let w453 = w449 - w452;
+    let w454 = w95 * w451;
+    let w455 = w78 * w448;
+    let w456 = w454 - w455;
+    let w457 = -w13;
+    let w458 = if w14 == 0.0 { 0.0 } else { w457 };
+    let w459 = weight * w173;
+    let w460 = gains[1] * w459;
+    let w461 = -w460;
+    let w462 = if w14 == 0.0 { 0.0 } else { w461 };
+    let w463 = w459 / eps;
+    let w464 = gains[2] * w463;
+    let w465 = -w464;
+    let w466 = if w14 == 0.0 { 0.0 } else { w465 };
+    let w467 = if w201 == 0.0 { 0.0 } else { w466 };
+    let w468 = w462 + w467;
+    let w469 = w468 / w89;
+    let w470 = w78 * w469;
+    let w471 = -w470;
+    let w472 = w95 * w469;
+    let w473 = -w173;
+    let w474 = if w14 == 0.0 { 0.0 } else { w473 };
+    let w475 = if w47 == 0.0 { 0.0 } else { w385 };
+    let w476 = w388 + w475;
+    let w477 = w9 * w476;
+    let w478 = w86 * w476;
+    let w479 = w478 / w89;
+    let w480 = w78 * w479;
+    let w481 = w477 - w480;
+    let w482 = w95 * w479;
+    let w483 = w78 * w476;
+    let w484 = w482 - w483;
+    let w485 = if w201 == 0.0 { 0.0 } else { w385 };
+    let w486 = w388 + w485;
+    let w487 = w486 / w89;
+    let w488 = w78 * w487;
+    let w489 = -w488;
+    let w490 = w95 * w487;
+    let w491 = w86 / w89;
+    let w492 = w78 * w491;
+    let w493 = w9 - w492;
+    let w494 = w95 * w491;
+    let w495 = w494 - w78;
+    let w496 = w78 / w89;
+    let w497 = -w496;
+    let w498 = w95 / w89;
+    let w499 = gains[1] * gains[5];
+    let w500 = gains[5] / eps;
+    let w501 = gains[2] * w500;
+    let w502 = if w47 == 0.0 { 0.0 } else { w501 };
+    let w503 = w499 + w502;
+    let w504 = w9 * w503;
+    let w505 = w86 * w503;
+    let w506 = w505 / w89;
+    let w507 = w78 * w506;
+    let w508 = w504 - w507;
+    let w509 = w95 * w506;
+    let w510 = w78 * w503;
+    let w511 = w509 - w510;
+    let w512 = if w201 == 0.0 { 0.0 } else { w501 };
+    let w513 = w499 + w512;
+    let w514 = w513 / w89;
+    let w515 = w78 * w514;
+    let w516 = -w515;
+    let w517 = w95 * w514;
+    let w518 = gains[2] / eps;
+    let w519 = if w47 == 0.0 { 0.0 } else { w518 };
+    let w520 = gains[1] + w519;
+    let w521 = w9 * w520;
+    let w522 = w86 * w520;
+    let w523 = w522 / w89;
+    let w524 = w78 * w523;
+    let w525 = w521 - w524;
+    let w526 = w95 * w523;
+    let w527 = w78 * w520;
+    let w528 = w526 - w527;
+    let w529 = if w201 == 0.0 { 0.0 } else { w518 };
+    let w530 = gains[1] + w529;
+    let w531 = w530 / w89;
+    let w532 = w78 * w531;
+    let w533 = -w532;
+    let w534 = w95 * w531;
+    let w535 = if w18 == 0.0 { 0.0 } else { -1.0 };
+    let w536 = if w14 == 0.0 { 0.0 } else { w535 };
+    let w537 = if w27 == 0.0 { 0.0 } else { w535 };
+    let w538 = w536 + w537;
+    let w539 = w13 * w538;
+    let w540 = weight * w539;
+    let w541 = w540 / eps;
+    let w542 = gains[2] * w541;
+    let w543 = -w542;
+    let w544 = if w47 == 0.0 { 0.0 } else { w543 };
+    let w545 = gains[1] * w540;
+    let w546 = w544 - w545;
+    let w547 = w9 * w546;
+    let w548 = w86 * w546;
+    let w549 = w548 / w89;
+    let w550 = w78 * w549;
+    let w551 = w547 - w550;
+    let w552 = w95 * w549;
+    let w553 = w78 * w546;
+    let w554 = w552 - w553;
+    let w555 = -w539;
+    let w556 = -beta;
+    let w557 = if w18 == 0.0 { 0.0 } else { w556 };
+    let w558 = 1.0 / w172;
+    let w559 = -w558;
+    let w560 = if w178 == 0.0 { 0.0 } else { w559 };
+    let w561 = if w14 == 0.0 { 0.0 } else { w560 };
+    let w562 = if w27 == 0.0 { 0.0 } else { w560 };
+    let w563 = w561 + w562;
+    let w564 = w173 * w563;
+    let w565 = weight * w564;
+    let w566 = w565 / eps;
+    let w567 = gains[2] * w566;
+    let w568 = -w567;
+    let w569 = if w201 == 0.0 { 0.0 } else { w568 };
+    let w570 = gains[1] * w565;
+    let w571 = w569 - w570;
+    let w572 = w571 / w89;
+    let w573 = w78 * w572;
+    let w574 = -w573;
+    let w575 = w95 * w572;
+    let w576 = -w564;
+    let w577 = beta / w172;
+    let w578 = -w577;
+    let w579 = if w178 == 0.0 { 0.0 } else { w578 };
+    [
+        0.0, 0.0, w94, w98, 0.0, 0.0, w59, 0.0, 0.0, w99, 0.0, w101, 0.0, 0.0, 0.0, w320, w334,
+        w335, w336, w338, w343, w345, w106, w348, 0.0, w353, 1.0, 0.0, w359, w363, 0.0, 0.0, 0.0,
+        0.0, w12, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w367, w369, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w374, w377, w378, 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w382,
+        w383, 0.0, w378, 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w397, w400, 1.0, 0.0, w389,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w405, w406, 0.0, 1.0, 0.0, w402, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, w418, w421, gains[3], 0.0, w422, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, w429, w432, 0.0, 0.0, w424, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w437, w438, 0.0,
+        0.0, 0.0, w434, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w453, w456, 0.0, 0.0, w448, 0.0, 0.0,
+        w458, 0.0, 0.0, 0.0, 0.0, 0.0, w471, w472, 0.0, 0.0, 0.0, w468, 0.0, 0.0, w474, 0.0, 0.0,
+        0.0, 0.0, w481, w484, 0.0, 0.0, w476, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w489, w490,
+        0.0, 0.0, 0.0, w486, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w493, w495, 0.0, 0.0, 1.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w497, w498, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, w508, w511, 0.0, 0.0, w503, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w516, w517,
+        0.0, 0.0, 0.0, w513, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w525, w528, 0.0, 0.0, w520, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w533, w534, 0.0, 0.0, 0.0, w530, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w551, w554, 0.0, 0.0, w546, 0.0, 0.0, w555, 0.0, w557, 0.0, 0.0, 0.0, w574,
+        w575, 0.0, 0.0, 0.0, w571, 0.0, 0.0, w576, 0.0, w579,
+    ]
+}
+
+/// rhs of follower i's closed loop in the heterogeneous design or under a model error
+/// (switching sign), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_sign` with
+/// (rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's
+/// own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
+pub fn follower_tracking_rhs_sign(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    _eps: f64,
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 13] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = o[2] * y[1];
+    let w11 = y[1].sin();
+    let w12 = o[1] * w11;
+    let w13 = w10 + w12;
+    let w14 = y[8] + w13;
+    let w15 = y[4] - w14;
+    let w16 = gains[0] * w15;
+    let w17 = 2.0 * o[1];
+    let w18 = w17 * w1;
+    let w19 = o[0] + w18;
+    let w20 = corr[0] * w19;
+    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w22 = weight * y[0];
+    let w23 = w22 - recv[4];
+    let w24 = w23.abs();
+    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
+    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
+    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
+    let w28 = if w23 < 0.0 {
+        -1.0
+    } else if w23 > 0.0 {
+        1.0
+    } else {
+        w23
+    };
+    let w29 = corr[1] * w28;
+    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
+    let w31 = w26 + w30;
+    let w32 = w31 + sigma[0];
+    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
+    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
+    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
+    let w36 = w33 + w35;
+    let w37 = w20 * w36;
+    let w38 = ff[0] - w37;
+    let w39 = y[6] - w38;
+    let w40 = weight * w39;
+    let w41 = w40 - recv[2];
+    let w42 = w14 - w[0];
+    let w43 = weight * w42;
+    let w44 = w43 - recv[0];
+    let w45 = gains[5] * w44;
+    let w46 = w41 + w45;
+    let w47 = gains[1] * w46;
+    let w48 = w16 - w47;
+    let w49 = if w46 < 0.0 {
+        -1.0
+    } else if w46 > 0.0 {
+        1.0
+    } else {
+        w46
+    };
+    let w50 = gains[2] * w49;
+    let w51 = w48 - w50;
+    let w52 = w51 + ff[2];
+    let w53 = o[3] * g;
+    let w54 = y[0].cos();
+    let w55 = w53 * w54;
+    let w56 = o[4] * g;
+    let w57 = w54 * w1;
+    let w58 = y[0].sin();
+    let w59 = w58 * w11;
+    let w60 = w57 - w59;
+    let w61 = w56 * w60;
+    let w62 = w55 + w61;
+    let w63 = w52 + w62;
+    let w64 = plant_o[1] * w11;
+    let w65 = w64 * y[3];
+    let w66 = w65 * y[2];
+    let w67 = y[2] + y[3];
+    let w68 = w64 * w67;
+    let w69 = w68 * y[3];
+    let w70 = w66 + w69;
+    let w71 = w63 + w70;
+    let w72 = plant_o[3] * plant_g;
+    let w73 = w72 * w54;
+    let w74 = plant_o[4] * plant_g;
+    let w75 = w74 * w60;
+    let w76 = w73 + w75;
+    let w77 = w71 - w76;
+    let w78 = w9 * w77;
+    let w79 = w6 / w8;
+    let w80 = y[5] - x2;
+    let w81 = gains[0] * w80;
+    let w82 = w19 * o[2];
+    let w83 = o[1] * w1;
+    let w84 = o[2] + w83;
+    let w85 = w84 * w84;
+    let w86 = w82 - w85;
+    let w87 = w86 / w19;
+    let w88 = w87.sqrt();
+    let w89 = corr[0] * w88;
+    let w90 = weight * x2;
+    let w91 = w90 - recv[5];
+    let w92 = w91 / w88;
+    let w93 = w92.abs();
+    let w94 = if w93 <= corr[1] { 1.0 } else { 0.0 };
+    let w95 = if w94 == 0.0 { 0.0 } else { w92 };
+    let w96 = if w94 == 0.0 { 1.0 } else { 0.0 };
+    let w97 = if w92 < 0.0 {
+        -1.0
+    } else if w92 > 0.0 {
+        1.0
+    } else {
+        w92
+    };
+    let w98 = corr[1] * w97;
+    let w99 = if w96 == 0.0 { 0.0 } else { w98 };
+    let w100 = w95 + w99;
+    let w101 = w100 + sigma[1];
+    let w102 = if w21 == 0.0 { 0.0 } else { w101 };
+    let w103 = if w34 == 0.0 { 0.0 } else { w100 };
+    let w104 = w102 + w103;
+    let w105 = w89 * w104;
+    let w106 = ff[1] - w105;
+    let w107 = y[7] - w106;
+    let w108 = weight * w107;
+    let w109 = w108 - recv[3];
+    let w110 = x2 - w[1];
+    let w111 = weight * w110;
+    let w112 = w111 - recv[1];
+    let w113 = gains[5] * w112;
+    let w114 = w109 + w113;
+    let w115 = gains[1] * w114;
+    let w116 = w81 - w115;
+    let w117 = if w114 < 0.0 {
+        -1.0
+    } else if w114 > 0.0 {
+        1.0
+    } else {
+        w114
+    };
+    let w118 = gains[2] * w117;
+    let w119 = w116 - w118;
+    let w120 = w19 * w86;
+    let w121 = w120.sqrt();
+    let w122 = w121 * w19;
+    let w123 = w12 / w122;
+    let w124 = w123 * y[6];
+    let w125 = w124 * y[6];
+    let w126 = w119 + w125;
+    let w127 = w126 + ff[3];
+    let w128 = w84 / w121;
+    let w129 = w128 * w52;
+    let w130 = w127 + w129;
+    let w131 = w19 / w86;
+    let w132 = w131.sqrt();
+    let w133 = w130 / w132;
+    let w134 = w133 + w61;
+    let w135 = w64 * y[2];
+    let w136 = w135 * y[2];
+    let w137 = w134 - w136;
+    let w138 = w137 - w75;
+    let w139 = w79 * w138;
+    let w140 = w78 - w139;
+    let w141 = w3 / w8;
+    let w142 = w141 * w138;
+    let w143 = w79 * w77;
+    let w144 = w142 - w143;
+    let w145 = gains[3] * w15;
+    let w146 = y[6] - w145;
+    let w147 = gains[3] * w80;
+    let w148 = y[7] - w147;
+    let w149 = gains[4] * w15;
+    let w150 = w52 - w149;
+    let w151 = gains[4] * w80;
+    let w152 = w151 + w125;
+    let w153 = w152 + w129;
+    let w154 = w130 - w153;
+    let w155 = w19 * y[2];
+    let w156 = beta * w31;
+    let w157 = beta * w100;
+    [
+        y[2], y[3], w140, w144, w146, w148, w150, w154, w155, w38, w106, w156, w157,
+    ]
+}
+
+/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_sign` (13 × 23,
+/// column-major; X₂ᵢ differentiated through).
+pub fn follower_tracking_jacobian_sign(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    _eps: f64,
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 299] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = plant_o[3] * plant_g;
+    let w11 = y[0].sin();
+    let w12 = w10 * w11;
+    let w13 = plant_o[4] * plant_g;
+    let w14 = w1 * w11;
+    let w15 = y[1].sin();
+    let w16 = y[0].cos();
+    let w17 = w15 * w16;
+    let w18 = w14 + w17;
+    let w19 = w13 * w18;
+    let w20 = w12 + w19;
+    let w21 = 2.0 * o[1];
+    let w22 = w21 * w1;
+    let w23 = o[0] + w22;
+    let w24 = corr[0] * w23;
+    let w25 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w26 = weight * y[0];
+    let w27 = w26 - recv[4];
+    let w28 = w27.abs();
+    let w29 = if w28 <= corr[1] { 1.0 } else { 0.0 };
+    let w30 = if w29 == 0.0 { 0.0 } else { weight };
+    let w31 = if w25 == 0.0 { 0.0 } else { w30 };
+    let w32 = if w25 == 0.0 { 1.0 } else { 0.0 };
+    let w33 = if w32 == 0.0 { 0.0 } else { w30 };
+    let w34 = w31 + w33;
+    let w35 = w24 * w34;
+    let w36 = weight * w35;
+    let w37 = gains[1] * w36;
+    let w38 = o[3] * g;
+    let w39 = w38 * w11;
+    let w40 = o[4] * g;
+    let w41 = w40 * w18;
+    let w42 = w39 + w41;
+    let w43 = w37 + w42;
+    let w44 = w20 - w43;
+    let w45 = w9 * w44;
+    let w46 = w6 / w8;
+    let w47 = o[1] * w1;
+    let w48 = o[2] + w47;
+    let w49 = w23 * o[2];
+    let w50 = w48 * w48;
+    let w51 = w49 - w50;
+    let w52 = w23 * w51;
+    let w53 = w52.sqrt();
+    let w54 = w48 / w53;
+    let w55 = w54 * w37;
+    let w56 = w23 / w51;
+    let w57 = w56.sqrt();
+    let w58 = w55 / w57;
+    let w59 = w58 + w41;
+    let w60 = w19 - w59;
+    let w61 = w46 * w60;
+    let w62 = w45 - w61;
+    let w63 = w3 / w8;
+    let w64 = w63 * w60;
+    let w65 = w46 * w44;
+    let w66 = w64 - w65;
+    let w67 = -w37;
+    let w68 = -w35;
+    let w69 = beta * weight;
+    let w70 = if w29 == 0.0 { 0.0 } else { w69 };
+    let w71 = y[3] * w5;
+    let w72 = y[2] * w71;
+    let w73 = y[2] + y[3];
+    let w74 = w73 * w5;
+    let w75 = y[3] * w74;
+    let w76 = w72 + w75;
+    let w77 = gains[0] * w48;
+    let w78 = weight * w48;
+    let w79 = gains[5] * w78;
+    let w80 = if w29 == 0.0 { 0.0 } else { w27 };
+    let w81 = if w29 == 0.0 { 1.0 } else { 0.0 };
+    let w82 = if w27 < 0.0 {
+        -1.0
+    } else if w27 > 0.0 {
+        1.0
+    } else {
+        w27
+    };
+    let w83 = corr[1] * w82;
+    let w84 = if w81 == 0.0 { 0.0 } else { w83 };
+    let w85 = w80 + w84;
+    let w86 = w85 + sigma[0];
+    let w87 = if w25 == 0.0 { 0.0 } else { w86 };
+    let w88 = if w32 == 0.0 { 0.0 } else { w85 };
+    let w89 = w87 + w88;
+    let w90 = w21 * w15;
+    let w91 = corr[0] * w90;
+    let w92 = w89 * w91;
+    let w93 = weight * w92;
+    let w94 = w79 - w93;
+    let w95 = gains[1] * w94;
+    let w96 = w77 + w95;
+    let w97 = w16 * w15;
+    let w98 = w11 * w1;
+    let w99 = w97 + w98;
+    let w100 = w40 * w99;
+    let w101 = w96 + w100;
+    let w102 = w76 - w101;
+    let w103 = w13 * w99;
+    let w104 = w102 + w103;
+    let w105 = w9 * w104;
+    let w106 = o[2] * y[1];
+    let w107 = o[1] * w15;
+    let w108 = w106 + w107;
+    let w109 = y[8] + w108;
+    let w110 = y[4] - w109;
+    let w111 = gains[0] * w110;
+    let w112 = w24 * w89;
+    let w113 = ff[0] - w112;
+    let w114 = y[6] - w113;
+    let w115 = weight * w114;
+    let w116 = w115 - recv[2];
+    let w117 = w109 - w[0];
+    let w118 = weight * w117;
+    let w119 = w118 - recv[0];
+    let w120 = gains[5] * w119;
+    let w121 = w116 + w120;
+    let w122 = gains[1] * w121;
+    let w123 = w111 - w122;
+    let w124 = if w121 < 0.0 {
+        -1.0
+    } else if w121 > 0.0 {
+        1.0
+    } else {
+        w121
+    };
+    let w125 = gains[2] * w124;
+    let w126 = w123 - w125;
+    let w127 = w126 + ff[2];
+    let w128 = w38 * w16;
+    let w129 = w16 * w1;
+    let w130 = w11 * w15;
+    let w131 = w129 - w130;
+    let w132 = w40 * w131;
+    let w133 = w128 + w132;
+    let w134 = w127 + w133;
+    let w135 = plant_o[1] * w15;
+    let w136 = w135 * y[3];
+    let w137 = w136 * y[2];
+    let w138 = w135 * w73;
+    let w139 = w138 * y[3];
+    let w140 = w137 + w139;
+    let w141 = w134 + w140;
+    let w142 = w10 * w16;
+    let w143 = w13 * w131;
+    let w144 = w142 + w143;
+    let w145 = w141 - w144;
+    let w146 = w9 / w8;
+    let w147 = 2.0 * w6;
+    let w148 = w147 * w135;
+    let w149 = w0 * w15;
+    let w150 = plant_o[2] * w149;
+    let w151 = w148 - w150;
+    let w152 = w146 * w151;
+    let w153 = w145 * w152;
+    let w154 = w105 - w153;
+    let w155 = w53 * w23;
+    let w156 = w47 / w155;
+    let w157 = w107 / w155;
+    let w158 = w157 / w155;
+    let w159 = 2.0 * w48;
+    let w160 = w159 * w107;
+    let w161 = o[2] * w90;
+    let w162 = w160 - w161;
+    let w163 = w23 * w162;
+    let w164 = w51 * w90;
+    let w165 = w163 - w164;
+    let w166 = 2.0 * w53;
+    let w167 = w165 / w166;
+    let w168 = w23 * w167;
+    let w169 = w53 * w90;
+    let w170 = w168 - w169;
+    let w171 = w158 * w170;
+    let w172 = w156 - w171;
+    let w173 = y[6] * w172;
+    let w174 = y[6] * w173;
+    let w175 = weight * x2;
+    let w176 = w175 - recv[5];
+    let w177 = w51 / w23;
+    let w178 = w177.sqrt();
+    let w179 = w176 / w178;
+    let w180 = w179.abs();
+    let w181 = if w180 <= corr[1] { 1.0 } else { 0.0 };
+    let w182 = if w181 == 0.0 { 0.0 } else { w179 };
+    let w183 = if w181 == 0.0 { 1.0 } else { 0.0 };
+    let w184 = if w179 < 0.0 {
+        -1.0
+    } else if w179 > 0.0 {
+        1.0
+    } else {
+        w179
+    };
+    let w185 = corr[1] * w184;
+    let w186 = if w183 == 0.0 { 0.0 } else { w185 };
+    let w187 = w182 + w186;
+    let w188 = w187 + sigma[1];
+    let w189 = if w25 == 0.0 { 0.0 } else { w188 };
+    let w190 = if w32 == 0.0 { 0.0 } else { w187 };
+    let w191 = w189 + w190;
+    let w192 = w162 / w23;
+    let w193 = w177 / w23;
+    let w194 = w193 * w90;
+    let w195 = w192 + w194;
+    let w196 = 2.0 * w178;
+    let w197 = w195 / w196;
+    let w198 = corr[0] * w197;
+    let w199 = w191 * w198;
+    let w200 = corr[0] * w178;
+    let w201 = w179 / w178;
+    let w202 = w201 * w197;
+    let w203 = -w202;
+    let w204 = if w181 == 0.0 { 0.0 } else { w203 };
+    let w205 = if w25 == 0.0 { 0.0 } else { w204 };
+    let w206 = if w32 == 0.0 { 0.0 } else { w204 };
+    let w207 = w205 + w206;
+    let w208 = w200 * w207;
+    let w209 = w199 + w208;
+    let w210 = weight * w209;
+    let w211 = gains[1] * w210;
+    let w212 = w174 - w211;
+    let w213 = w107 / w53;
+    let w214 = w54 / w53;
+    let w215 = w214 * w167;
+    let w216 = w213 + w215;
+    let w217 = w127 * w216;
+    let w218 = w54 * w96;
+    let w219 = w217 + w218;
+    let w220 = w212 - w219;
+    let w221 = w220 / w57;
+    let w222 = y[5] - x2;
+    let w223 = gains[0] * w222;
+    let w224 = w200 * w191;
+    let w225 = ff[1] - w224;
+    let w226 = y[7] - w225;
+    let w227 = weight * w226;
+    let w228 = w227 - recv[3];
+    let w229 = x2 - w[1];
+    let w230 = weight * w229;
+    let w231 = w230 - recv[1];
+    let w232 = gains[5] * w231;
+    let w233 = w228 + w232;
+    let w234 = gains[1] * w233;
+    let w235 = w223 - w234;
+    let w236 = if w233 < 0.0 {
+        -1.0
+    } else if w233 > 0.0 {
+        1.0
+    } else {
+        w233
+    };
+    let w237 = gains[2] * w236;
+    let w238 = w235 - w237;
+    let w239 = w157 * y[6];
+    let w240 = w239 * y[6];
+    let w241 = w238 + w240;
+    let w242 = w241 + ff[3];
+    let w243 = w54 * w127;
+    let w244 = w242 + w243;
+    let w245 = w244 / w57;
+    let w246 = w245 / w57;
+    let w247 = w90 / w51;
+    let w248 = w56 / w51;
+    let w249 = w248 * w162;
+    let w250 = w247 + w249;
+    let w251 = 2.0 * w57;
+    let w252 = w250 / w251;
+    let w253 = w246 * w252;
+    let w254 = w221 + w253;
+    let w255 = w254 - w100;
+    let w256 = y[2] * w5;
+    let w257 = y[2] * w256;
+    let w258 = w255 - w257;
+    let w259 = w258 + w103;
+    let w260 = w46 * w259;
+    let w261 = w245 + w132;
+    let w262 = w135 * y[2];
+    let w263 = w262 * y[2];
+    let w264 = w261 - w263;
+    let w265 = w264 - w143;
+    let w266 = w135 / w8;
+    let w267 = w46 / w8;
+    let w268 = w267 * w151;
+    let w269 = w266 + w268;
+    let w270 = w265 * w269;
+    let w271 = w260 - w270;
+    let w272 = w154 - w271;
+    let w273 = weight / w178;
+    let w274 = if w181 == 0.0 { 0.0 } else { w273 };
+    let w275 = if w25 == 0.0 { 0.0 } else { w274 };
+    let w276 = if w32 == 0.0 { 0.0 } else { w274 };
+    let w277 = w275 + w276;
+    let w278 = w200 * w277;
+    let w279 = weight * w278;
+    let w280 = gains[5] * weight;
+    let w281 = w279 + w280;
+    let w282 = gains[1] * w281;
+    let w283 = gains[0] + w282;
+    let w284 = w283 / w57;
+    let w285 = w46 * w284;
+    let w286 = w285 * w178;
+    let w287 = w272 + w286;
+    let w288 = w63 * w259;
+    let w289 = w149 / w8;
+    let w290 = w63 / w8;
+    let w291 = w290 * w151;
+    let w292 = w289 + w291;
+    let w293 = w265 * w292;
+    let w294 = w288 - w293;
+    let w295 = w46 * w104;
+    let w296 = w145 * w269;
+    let w297 = w295 - w296;
+    let w298 = w294 - w297;
+    let w299 = w63 * w284;
+    let w300 = w299 * w178;
+    let w301 = w298 - w300;
+    let w302 = gains[3] * w48;
+    let w303 = gains[3] * w178;
+    let w304 = gains[4] * w48;
+    let w305 = w304 - w96;
+    let w306 = w174 - w219;
+    let w307 = w220 - w306;
+    let w308 = gains[4] - w283;
+    let w309 = w308 * w178;
+    let w310 = w307 + w309;
+    let w311 = y[2] * w90;
+    let w312 = -w311;
+    let w313 = w278 * w178;
+    let w314 = w209 + w313;
+    let w315 = -w314;
+    let w316 = beta * w273;
+    let w317 = w316 * w178;
+    let w318 = beta * w202;
+    let w319 = w317 - w318;
+    let w320 = if w181 == 0.0 { 0.0 } else { w319 };
+    let w321 = 2.0 * w136;
+    let w322 = w9 * w321;
+    let w323 = y[2] * w135;
+    let w324 = 2.0 * w323;
+    let w325 = w46 * w324;
+    let w326 = w322 + w325;
+    let w327 = w63 * w324;
+    let w328 = w46 * w321;
+    let w329 = w327 + w328;
+    let w330 = -w329;
+    let w331 = y[3] * w135;
+    let w332 = w331 + w138;
+    let w333 = w323 + w332;
+    let w334 = w9 * w333;
+    let w335 = w46 * w333;
+    let w336 = -w335;
+    let w337 = w9 * gains[0];
+    let w338 = w54 * gains[0];
+    let w339 = w338 / w57;
+    let w340 = w46 * w339;
+    let w341 = w337 - w340;
+    let w342 = w63 * w339;
+    let w343 = w46 * gains[0];
+    let w344 = w342 - w343;
+    let w345 = -gains[3];
+    let w346 = gains[0] - gains[4];
+    let w347 = gains[0] / w57;
+    let w348 = w46 * w347;
+    let w349 = -w348;
+    let w350 = w63 * w347;
+    let w351 = gains[1] * weight;
+    let w352 = w9 * w351;
+    let w353 = y[6] * w157;
+    let w354 = 2.0 * w353;
+    let w355 = w54 * w351;
+    let w356 = w354 - w355;
+    let w357 = w356 / w57;
+    let w358 = w46 * w357;
+    let w359 = w352 + w358;
+    let w360 = -w359;
+    let w361 = w63 * w357;
+    let w362 = w46 * w351;
+    let w363 = w361 + w362;
+    let w364 = -w351;
+    let w365 = w351 / w57;
+    let w366 = w46 * w365;
+    let w367 = w63 * w365;
+    let w368 = -w367;
+    let w369 = gains[1] * w280;
+    let w370 = gains[0] + w369;
+    let w371 = w54 * w370;
+    let w372 = w371 / w57;
+    let w373 = w46 * w372;
+    let w374 = w9 * w370;
+    let w375 = w373 - w374;
+    let w376 = w46 * w370;
+    let w377 = w63 * w372;
+    let w378 = w376 - w377;
+    let w379 = gains[4] - w370;
+    let w380 = w9 * w369;
+    let w381 = w54 * w369;
+    let w382 = w381 / w57;
+    let w383 = w46 * w382;
+    let w384 = w380 - w383;
+    let w385 = w63 * w382;
+    let w386 = w46 * w369;
+    let w387 = w385 - w386;
+    let w388 = w369 / w57;
+    let w389 = w46 * w388;
+    let w390 = -w389;
+    let w391 = w63 * w388;
+    let w392 = weight * w24;
+    let w393 = gains[1] * w392;
+    let w394 = w54 * w393;
+    let w395 = w394 / w57;
+    let w396 = w46 * w395;
+    let w397 = w9 * w393;
+    let w398 = w396 - w397;
+    let w399 = if w25 == 0.0 { 0.0 } else { w398 };
+    let w400 = w46 * w393;
+    let w401 = w63 * w395;
+    let w402 = w400 - w401;
+    let w403 = if w25 == 0.0 { 0.0 } else { w402 };
+    let w404 = -w393;
+    let w405 = if w25 == 0.0 { 0.0 } else { w404 };
+    let w406 = -w24;
+    let w407 = if w25 == 0.0 { 0.0 } else { w406 };
+    let w408 = weight * w200;
+    let w409 = gains[1] * w408;
+    let w410 = w409 / w57;
+    let w411 = w46 * w410;
+    let w412 = if w25 == 0.0 { 0.0 } else { w411 };
+    let w413 = w63 * w410;
+    let w414 = -w413;
+    let w415 = if w25 == 0.0 { 0.0 } else { w414 };
+    let w416 = -w409;
+    let w417 = if w25 == 0.0 { 0.0 } else { w416 };
+    let w418 = -w200;
+    let w419 = if w25 == 0.0 { 0.0 } else { w418 };
+    let w420 = w355 / w57;
+    let w421 = w46 * w420;
+    let w422 = w352 - w421;
+    let w423 = w63 * w420;
+    let w424 = w423 - w362;
+    let w425 = -w366;
+    let w426 = w54 / w57;
+    let w427 = w46 * w426;
+    let w428 = w9 - w427;
+    let w429 = w63 * w426;
+    let w430 = w429 - w46;
+    let w431 = w46 / w57;
+    let w432 = -w431;
+    let w433 = w63 / w57;
+    let w434 = gains[1] * gains[5];
+    let w435 = w9 * w434;
+    let w436 = w54 * w434;
+    let w437 = w436 / w57;
+    let w438 = w46 * w437;
+    let w439 = w435 - w438;
+    let w440 = w63 * w437;
+    let w441 = w46 * w434;
+    let w442 = w440 - w441;
+    let w443 = w434 / w57;
+    let w444 = w46 * w443;
+    let w445 = -w444;
+    let w446 = w63 * w443;
+    let w447 = w9 * gains[1];
+    let w448 = w54 * gains[1];
+    let w449 = w448 / w57;
+    let w450 = w46 * w449;
+    let w451 = w447 - w450;
+    let w452 = w63 * w449;
+    let w453 = w46 * gains[1];
+    let w454 = w452 - w453;
+    let w455 = gains[1] / w57;
+    let w456 = w46 * w455;
+    let w457 = -w456;
+    let w458 = w63 * w455;
+    let w459 = if w29 == 0.0 { 0.0 } else { -1.0 };
+    let w460 = if w25 == 0.0 { 0.0 } else { w459 };
+    let w461 = if w32 == 0.0 { 0.0 } else { w459 };
+    let w462 = w460 + w461;
+    let w463 = w24 * w462;
+    let w464 = weight * w463;
+    let w465 = gains[1] * w464;
+    let w466 = w54 * w465;
+    let w467 = w466 / w57;
+    let w468 = w46 * w467;
+    let w469 = w9 * w465;
+    let w470 = w468 - w469;
+    let w471 = w46 * w465;
+    let w472 = w63 * w467;
+    let w473 = w471 - w472;
+    let w474 = -w465;
+    let w475 = -w463;
+    let w476 = -beta;
+    let w477 = if w29 == 0.0 { 0.0 } else { w476 };
+    let w478 = 1.0 / w178;
+    let w479 = -w478;
+    let w480 = if w181 == 0.0 { 0.0 } else { w479 };
+    let w481 = if w25 == 0.0 { 0.0 } else { w480 };
+    let w482 = if w32 == 0.0 { 0.0 } else { w480 };
+    let w483 = w481 + w482;
+    let w484 = w200 * w483;
+    let w485 = weight * w484;
+    let w486 = gains[1] * w485;
+    let w487 = w486 / w57;
+    let w488 = w46 * w487;
+    let w489 = w63 * w487;
+    let w490 = -w489;
+    let w491 = -w486;
+    let w492 = -w484;
+    let w493 = beta / w178;
+    let w494 = -w493;
+    let w495 = if w181 == 0.0 { 0.0 } else { w494 };
+    [
+        0.0, 0.0, w62, w66, 0.0, 0.0, w67, 0.0, 0.0, w68, 0.0, w70, 0.0, 0.0, 0.0, w287, w301,
+        w302, w303, w305, w310, w312, w92, w315, 0.0, w320, 1.0, 0.0, w326, w330, 0.0, 0.0, 0.0,
+        0.0, w23, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w334, w336, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w341, w344, w345, 0.0, w346, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w349,
+        w350, 0.0, w345, 0.0, w346, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w360, w363, 1.0, 0.0, w364,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w366, w368, 0.0, 1.0, 0.0, w364, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, w375, w378, gains[3], 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, w384, w387, 0.0, 0.0, w369, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w390, w391, 0.0,
+        0.0, 0.0, w369, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w399, w403, 0.0, 0.0, w405, 0.0, 0.0,
+        w407, 0.0, 0.0, 0.0, 0.0, 0.0, w412, w415, 0.0, 0.0, 0.0, w417, 0.0, 0.0, w419, 0.0, 0.0,
+        0.0, 0.0, w422, w424, 0.0, 0.0, w351, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w425, w367,
+        0.0, 0.0, 0.0, w351, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w428, w430, 0.0, 0.0, 1.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w432, w433, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, w439, w442, 0.0, 0.0, w434, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w445, w446,
+        0.0, 0.0, 0.0, w434, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w451, w454, 0.0, 0.0, gains[1],
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w457, w458, 0.0, 0.0, 0.0, gains[1], 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, w470, w473, 0.0, 0.0, w474, 0.0, 0.0, w475, 0.0, w477, 0.0, 0.0, 0.0,
+        w488, w490, 0.0, 0.0, 0.0, w491, 0.0, 0.0, w492, 0.0, w495,
+    ]
+}
+
+/// [∂m_i/∂(y, w, σ) | ∂m_i/∂ff | ∂m_i/∂recv] of follower i's message in the
+/// heterogeneous design (rp-01), (rp-04), (rp-10), (hd-03) (6 × 23, column-major).
+pub fn follower_tracking_message_jacobian(
+    y: &[f64; 9],
+    _w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    _gains: &[f64; 6],
+    corr: &[f64; 2],
+    _eps: f64,
+    o: &[f64; 5],
+    _g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    _ff: &[f64; 4],
+    _plant_o: &[f64; 5],
+    _plant_g: f64,
+) -> [f64; 138] {
+    let w0 = 2.0 * o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = o[0] + w2;
+    let w4 = corr[0] * w3;
+    let w5 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w6 = weight * y[0];
+    let w7 = w6 - recv[4];
+    let w8 = w7.abs();
+    let w9 = if w8 <= corr[1] { 1.0 } else { 0.0 };
+    let w10 = if w9 == 0.0 { 0.0 } else { weight };
+    let w11 = if w5 == 0.0 { 0.0 } else { w10 };
+    let w12 = if w5 == 0.0 { 1.0 } else { 0.0 };
+    let w13 = if w12 == 0.0 { 0.0 } else { w10 };
+    let w14 = w11 + w13;
+    let w15 = w4 * w14;
+    let w16 = o[1] * w1;
+    let w17 = o[2] + w16;
+    let w18 = w3 * o[2];
+    let w19 = w17 * w17;
+    let w20 = w18 - w19;
+    let w21 = w20 / w3;
+    let w22 = w21.sqrt();
+    let w23 = if w9 == 0.0 { 0.0 } else { w7 };
+    let w24 = if w9 == 0.0 { 1.0 } else { 0.0 };
+    let w25 = if w7 < 0.0 {
+        -1.0
+    } else if w7 > 0.0 {
+        1.0
+    } else {
+        w7
+    };
+    let w26 = corr[1] * w25;
+    let w27 = if w24 == 0.0 { 0.0 } else { w26 };
+    let w28 = w23 + w27;
+    let w29 = w28 + sigma[0];
+    let w30 = if w5 == 0.0 { 0.0 } else { w29 };
+    let w31 = if w12 == 0.0 { 0.0 } else { w28 };
+    let w32 = w30 + w31;
+    let w33 = y[1].sin();
+    let w34 = w0 * w33;
+    let w35 = corr[0] * w34;
+    let w36 = w32 * w35;
+    let w37 = -w36;
+    let w38 = weight * x2;
+    let w39 = w38 - recv[5];
+    let w40 = w39 / w22;
+    let w41 = w40.abs();
+    let w42 = if w41 <= corr[1] { 1.0 } else { 0.0 };
+    let w43 = if w42 == 0.0 { 0.0 } else { w40 };
+    let w44 = if w42 == 0.0 { 1.0 } else { 0.0 };
+    let w45 = if w40 < 0.0 {
+        -1.0
+    } else if w40 > 0.0 {
+        1.0
+    } else {
+        w40
+    };
+    let w46 = corr[1] * w45;
+    let w47 = if w44 == 0.0 { 0.0 } else { w46 };
+    let w48 = w43 + w47;
+    let w49 = w48 + sigma[1];
+    let w50 = if w5 == 0.0 { 0.0 } else { w49 };
+    let w51 = if w12 == 0.0 { 0.0 } else { w48 };
+    let w52 = w50 + w51;
+    let w53 = 2.0 * w17;
+    let w54 = o[1] * w33;
+    let w55 = w53 * w54;
+    let w56 = o[2] * w34;
+    let w57 = w55 - w56;
+    let w58 = w57 / w3;
+    let w59 = w21 / w3;
+    let w60 = w59 * w34;
+    let w61 = w58 + w60;
+    let w62 = 2.0 * w22;
+    let w63 = w61 / w62;
+    let w64 = corr[0] * w63;
+    let w65 = w52 * w64;
+    let w66 = corr[0] * w22;
+    let w67 = w40 / w22;
+    let w68 = w67 * w63;
+    let w69 = -w68;
+    let w70 = if w42 == 0.0 { 0.0 } else { w69 };
+    let w71 = if w5 == 0.0 { 0.0 } else { w70 };
+    let w72 = if w12 == 0.0 { 0.0 } else { w70 };
+    let w73 = w71 + w72;
+    let w74 = w66 * w73;
+    let w75 = w65 + w74;
+    let w76 = weight / w22;
+    let w77 = if w42 == 0.0 { 0.0 } else { w76 };
+    let w78 = if w5 == 0.0 { 0.0 } else { w77 };
+    let w79 = if w12 == 0.0 { 0.0 } else { w77 };
+    let w80 = w78 + w79;
+    let w81 = w66 * w80;
+    let w82 = w81 * w22;
+    let w83 = w75 + w82;
+    let w84 = if w5 == 0.0 { 0.0 } else { w4 };
+    let w85 = if w5 == 0.0 { 0.0 } else { w66 };
+    let w86 = if w9 == 0.0 { 0.0 } else { -1.0 };
+    let w87 = if w5 == 0.0 { 0.0 } else { w86 };
+    let w88 = if w12 == 0.0 { 0.0 } else { w86 };
+    let w89 = w87 + w88;
+    let w90 = w4 * w89;
+    let w91 = 1.0 / w22;
+    let w92 = -w91;
+    let w93 = if w42 == 0.0 { 0.0 } else { w92 };
+    let w94 = if w5 == 0.0 { 0.0 } else { w93 };
+    let w95 = if w12 == 0.0 { 0.0 } else { w93 };
+    let w96 = w94 + w95;
+    let w97 = w66 * w96;
+    [
+        0.0, 0.0, w15, 0.0, 1.0, 0.0, w17, w22, w37, w83, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w84, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w85, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, w90, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w97, 0.0, 0.0,
     ]
 }

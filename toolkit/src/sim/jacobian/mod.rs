@@ -23,26 +23,55 @@
 //! design only; in the paper's design w ≡ 0, γ = 0 and ∂M_j/∂(E, Ξ) = 0. Rows of P₀ are zero
 //! (its rate depends on t only).
 //!
+//! The heterogeneous design (and a model error, `controller_robots`) runs the emitted
+//! `follower_tracking_*` functions instead: the same chain rule on a block y_i, w_i, σ_i
+//! (rp-10) whose rates take the plant's own parameters and the mismatch feed-forward
+//! ff_i = (ẇ_ff, ẅ_ff)(η_i) of (hd-03), (hd-04) as inputs; [`tracking`] differentiates ff_i
+//! in η_i and gives the leader observer's rows (hd-02). The paper's and the repaired design
+//! keep their own functions, so their Jacobian is unchanged bit for bit.
+//!
 //! [`LoopJacobian`] evaluates the blocks and assembles the triplets; [`PatternJacobian`] puts
 //! them in the order of the loop's sparsity pattern, which is what the stiff integrators read.
 
 pub mod generated;
+pub mod tracking;
 
 use crate::integrate::jacobian::Pattern;
 use crate::model::ModelParams;
 use crate::sim::agents::{send_messages, Agents, Scratch};
 use crate::sim::controller::{CorrectionRate, Message, Sensed, Switching};
 use crate::sim::layout;
+use tracking::{FeedforwardJacobian, LeaderObserver, FEEDFORWARD};
 
-/// Rows of a follower's rates and columns of its own block in the emitted functions:
-/// y (9), then w (2).
-const OWN: usize = 11;
 /// Entries of a message (x', ẑ', q) and of the received sums r = (X, Z, E, Ξ).
 const MESSAGE: usize = 6;
-/// Columns of an emitted Jacobian: (y, w), then r.
-const COLUMNS: usize = OWN + MESSAGE;
 /// Where E and Ξ (the angle sums of rp-03) are in r.
 const ANGLE_SUMS: usize = 4;
+/// Rows of the tracking functions' rates and columns of their own block: y (9), w (2), σ (2).
+const TRACKING_OWN: usize = 13;
+
+/// The columns of one kind of emitted Jacobian block: the own block (y, w and, in the
+/// tracking functions, σ) in `0..own`, which is also the number of rows of the rates; the
+/// feed-forward in `own..recv` (none in the plain functions); the received sums r from `recv`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Shape {
+    own: usize,
+    recv: usize,
+}
+
+/// The paper's and the repaired design's functions: y (9), w (2), then r.
+const PLAIN: Shape = Shape { own: 11, recv: 11 };
+/// The `follower_tracking_*` functions: y, w, σ, then ff (4), then r.
+const TRACKING: Shape = Shape {
+    own: TRACKING_OWN,
+    recv: TRACKING_OWN + FEEDFORWARD,
+};
+
+impl Shape {
+    fn columns(self) -> usize {
+        self.recv + MESSAGE
+    }
+}
 
 /// One follower's inputs to the emitted functions at one (t, y).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -58,6 +87,19 @@ pub struct FollowerPoint {
     pub recv: [f64; MESSAGE],
     /// d_i = Σ_j a_ij + b_i.
     pub weight: f64,
+    /// σ_i of the integral term (rp-10); zero without it.
+    pub sigma: [f64; 2],
+    /// The feed-forward (ẇ_ff, ẅ_ff) of (hd-03), (hd-04) at η_i; zero outside the
+    /// heterogeneous design.
+    pub ff: [f64; FEEDFORWARD],
+}
+
+/// What the tracking functions take beyond the plain ones: β of (rp-10) (0 for none) and the
+/// plant's own parameters (the controller's model differs from them under a model error).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct TrackingParams {
+    beta: f64,
+    plant: ModelParams,
 }
 
 /// One follower's constant inputs to the emitted functions.
@@ -69,19 +111,28 @@ struct FollowerParams {
     corr: [f64; 2],
     switching: Switching,
     model: ModelParams,
+    /// `Some` when the loop runs the tracking functions.
+    tracking: Option<TrackingParams>,
 }
 
 impl FollowerParams {
-    fn new(c: &crate::sim::controller::Controller) -> Self {
+    /// The constants of controller `c` of an arm with parameters `plant`; `tracking`: whether
+    /// the loop runs the tracking functions.
+    fn new(c: &crate::sim::controller::Controller, plant: &ModelParams, tracking: bool) -> Self {
         let g = c.gains();
         let corr = c.correction().map_or([0.0, f64::MAX], |k| {
             [k.gamma, k.saturation.unwrap_or(f64::MAX)]
         });
+        let beta = c.correction().and_then(|k| k.beta).unwrap_or(0.0);
         Self {
             gains: [g.kc1, g.kc2, g.kc3, g.ko1, g.ko2, g.kappa],
             corr,
             switching: c.switching(),
             model: *c.model(),
+            tracking: tracking.then_some(TrackingParams {
+                beta,
+                plant: *plant,
+            }),
         }
     }
 
@@ -109,26 +160,80 @@ impl FollowerParams {
         )
     }
 
-    fn rhs(&self, p: &FollowerPoint) -> [f64; OWN] {
-        let f: Emitted<_> = match self.switching {
-            Switching::Tanh { .. } => generated::follower_rhs_tanh,
-            Switching::Sat { .. } => generated::follower_rhs_sat,
-            Switching::Sign => generated::follower_rhs_sign,
-        };
-        self.call(f, p)
+    /// `f` (one of the emitted tracking functions) at `p` with these constants and `extra`.
+    fn call_tracking<R>(
+        &self,
+        f: TrackingEmitted<R>,
+        p: &FollowerPoint,
+        extra: &TrackingParams,
+    ) -> R {
+        f(
+            &p.y,
+            &p.w,
+            p.x2,
+            &p.recv,
+            p.weight,
+            &self.gains,
+            &self.corr,
+            self.eps(),
+            &self.model.o,
+            self.model.g,
+            extra.beta,
+            &p.sigma,
+            &p.ff,
+            &extra.plant.o,
+            extra.plant.g,
+        )
     }
 
-    fn jacobian(&self, p: &FollowerPoint) -> [f64; OWN * COLUMNS] {
+    fn rhs(&self, p: &FollowerPoint) -> Vec<f64> {
+        use generated as e;
+        if let Some(extra) = &self.tracking {
+            let f: TrackingEmitted<_> = match self.switching {
+                Switching::Tanh { .. } => e::follower_tracking_rhs_tanh,
+                Switching::Sat { .. } => e::follower_tracking_rhs_sat,
+                Switching::Sign => e::follower_tracking_rhs_sign,
+            };
+            return self.call_tracking(f, p, extra).to_vec();
+        }
         let f: Emitted<_> = match self.switching {
-            Switching::Tanh { .. } => generated::follower_jacobian_tanh,
-            Switching::Sat { .. } => generated::follower_jacobian_sat,
-            Switching::Sign => generated::follower_jacobian_sign,
+            Switching::Tanh { .. } => e::follower_rhs_tanh,
+            Switching::Sat { .. } => e::follower_rhs_sat,
+            Switching::Sign => e::follower_rhs_sign,
         };
-        self.call(f, p)
+        self.call(f, p).to_vec()
     }
 
-    fn message_jacobian(&self, p: &FollowerPoint) -> [f64; MESSAGE * COLUMNS] {
-        self.call(generated::follower_message_jacobian, p)
+    /// The emitted [∂f_i/∂own | ∂f_i/∂ff | ∂f_i/∂r] at `p` into `out` (column-major, of
+    /// [`Self::shape`]).
+    fn jacobian(&self, p: &FollowerPoint, out: &mut [f64]) {
+        use generated as e;
+        if let Some(extra) = &self.tracking {
+            let f: TrackingEmitted<_> = match self.switching {
+                Switching::Tanh { .. } => e::follower_tracking_jacobian_tanh,
+                Switching::Sat { .. } => e::follower_tracking_jacobian_sat,
+                Switching::Sign => e::follower_tracking_jacobian_sign,
+            };
+            return out.copy_from_slice(&self.call_tracking(f, p, extra));
+        }
+        let f: Emitted<_> = match self.switching {
+            Switching::Tanh { .. } => e::follower_jacobian_tanh,
+            Switching::Sat { .. } => e::follower_jacobian_sat,
+            Switching::Sign => e::follower_jacobian_sign,
+        };
+        out.copy_from_slice(&self.call(f, p));
+    }
+
+    /// The emitted [∂m_i/∂own | ∂m_i/∂ff | ∂m_i/∂r] at `p` into `out`.
+    fn message_jacobian(&self, p: &FollowerPoint, out: &mut [f64]) {
+        match &self.tracking {
+            Some(extra) => out.copy_from_slice(&self.call_tracking(
+                generated::follower_tracking_message_jacobian,
+                p,
+                extra,
+            )),
+            None => out.copy_from_slice(&self.call(generated::follower_message_jacobian, p)),
+        }
     }
 }
 
@@ -146,6 +251,26 @@ type Emitted<R> = fn(
     f64,
 ) -> R;
 
+/// The signature of the emitted tracking functions: those of [`Emitted`], then (beta, sigma,
+/// ff, plant_o, plant_g).
+type TrackingEmitted<R> = fn(
+    &[f64; layout::STRIDE],
+    &[f64; 2],
+    f64,
+    &[f64; MESSAGE],
+    f64,
+    &[f64; 6],
+    &[f64; 2],
+    f64,
+    &[f64; 5],
+    f64,
+    f64,
+    &[f64; 2],
+    &[f64; FEEDFORWARD],
+    &[f64; 5],
+    f64,
+) -> R;
+
 /// One entry (row, column, value) of the Jacobian; entries with the same (row, column) add.
 pub type Triplet = (usize, usize, f64);
 
@@ -154,12 +279,20 @@ pub type Triplet = (usize, usize, f64);
 #[derive(Debug, Clone)]
 pub struct LoopJacobian {
     params: Vec<FollowerParams>,
+    /// The emitted functions' columns (the same for every follower of a loop).
+    shape: Shape,
+    /// The leader observer's rows (the heterogeneous design), `None` without one.
+    leader_observer: Option<LeaderObserver>,
     sensed: Vec<Sensed>,
     messages: Vec<Message>,
     rates: Vec<CorrectionRate>,
     points: Vec<FollowerPoint>,
-    rhs_blocks: Vec<[f64; OWN * COLUMNS]>,
-    message_blocks: Vec<[f64; MESSAGE * COLUMNS]>,
+    /// Each follower's ∂ff_i/∂η_i (the heterogeneous design).
+    feedforward: Vec<FeedforwardJacobian>,
+    /// Each follower's emitted rhs Jacobian block, `shape.own × shape.columns()` entries.
+    rhs_blocks: Vec<f64>,
+    /// Each follower's emitted message Jacobian block, `MESSAGE × shape.columns()` entries.
+    message_blocks: Vec<f64>,
 }
 
 impl LoopJacobian {
@@ -167,20 +300,42 @@ impl LoopJacobian {
     #[must_use]
     pub fn new(agents: &Agents) -> Self {
         let n = agents.len();
+        let model_error = agents
+            .controllers
+            .iter()
+            .zip(&agents.plants)
+            .any(|(c, p)| *c.model() != p.model);
+        let tracking = agents.blocks.tracking > 0 || model_error;
+        let params: Vec<_> = agents
+            .controllers
+            .iter()
+            .zip(&agents.plants)
+            .map(|(c, p)| FollowerParams::new(c, &p.model, tracking))
+            .collect();
+        let shape = if tracking { TRACKING } else { PLAIN };
+        let leader_observer = agents
+            .controllers
+            .first()
+            .and_then(|c| c.tracking())
+            .map(LeaderObserver::new);
         Self {
-            params: agents.controllers.iter().map(FollowerParams::new).collect(),
+            params,
+            shape,
+            leader_observer,
             sensed: vec![Sensed::default(); n],
             messages: vec![Message::default(); n],
             rates: vec![CorrectionRate::default(); n],
             points: vec![FollowerPoint::default(); n],
-            rhs_blocks: vec![[0.0; OWN * COLUMNS]; n],
-            message_blocks: vec![[0.0; MESSAGE * COLUMNS]; n],
+            feedforward: vec![[[0.0; elsync_follower::MAX_STATES]; FEEDFORWARD]; n],
+            rhs_blocks: vec![0.0; n * shape.own * shape.columns()],
+            message_blocks: vec![0.0; n * MESSAGE * shape.columns()],
         }
     }
 
     /// Every follower's inputs to the emitted functions at (t, y): the controllers sense and
     /// exchange their messages as in `ClosedLoop`'s rhs (the same [`send_messages`]), and
-    /// each follower's inbox is summed into r_i.
+    /// each follower's inbox is summed into r_i; in the heterogeneous design also σ_i, the
+    /// feed-forward at η_i and its derivative in η_i.
     pub fn points(&mut self, agents: &Agents, t: f64, y: &[f64]) -> &[FollowerPoint] {
         let n = agents.len();
         let leader = agents
@@ -201,24 +356,7 @@ impl LoopJacobian {
             &leader,
         );
         for i in 0..n {
-            let x2_map = agents.controllers[i].x2_map();
-            let senders = agents
-                .network
-                .in_edges(i)
-                .iter()
-                .map(|&(j, a)| (a, &self.messages[j]))
-                .chain(Some((agents.network.leader_weight(i), &leader)));
-            let (mut recv, mut weight) = ([0.0; MESSAGE], 0.0);
-            for (a, m) in senders.filter(|(a, _)| *a > 0.0) {
-                weight += a;
-                let received = [m.x[0], m.x[1], m.zhat[0], m.zhat[1], m.q[0]];
-                for (r, v) in recv.iter_mut().zip(received) {
-                    *r += a * v;
-                }
-                if agents.blocks.corrected {
-                    recv[ANGLE_SUMS + 1] += a * x2_map.x2(m.q[1]);
-                }
-            }
+            let (recv, weight) = self.received(agents, i, &leader);
             let b = i * layout::STRIDE;
             self.points[i] = FollowerPoint {
                 y: std::array::from_fn(|k| y[b + k]),
@@ -226,16 +364,54 @@ impl LoopJacobian {
                 x2: self.sensed[i].x[1],
                 recv,
                 weight,
+                ..FollowerPoint::default()
             };
+            self.track(agents, y, i);
         }
         &self.points
     }
 
-    /// Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] at `point` from the emitted rhs (the
-    /// expression the Jacobian blocks are derived from; `tests/sim_jacobian.rs` checks it
-    /// against `ClosedLoop`'s rhs).
+    /// r_i and d_i of follower i from its inbox of this instant.
+    fn received(&self, agents: &Agents, i: usize, leader: &Message) -> ([f64; MESSAGE], f64) {
+        let x2_map = agents.controllers[i].x2_map();
+        let senders = agents
+            .network
+            .in_edges(i)
+            .iter()
+            .map(|&(j, a)| (a, &self.messages[j]))
+            .chain(Some((agents.network.leader_weight(i), leader)));
+        let (mut recv, mut weight) = ([0.0; MESSAGE], 0.0);
+        for (a, m) in senders.filter(|(a, _)| *a > 0.0) {
+            weight += a;
+            let received = [m.x[0], m.x[1], m.zhat[0], m.zhat[1], m.q[0]];
+            for (r, v) in recv.iter_mut().zip(received) {
+                *r += a * v;
+            }
+            if agents.blocks.corrected {
+                recv[ANGLE_SUMS + 1] += a * x2_map.x2(m.q[1]);
+            }
+        }
+        (recv, weight)
+    }
+
+    /// Follower i's σ_i, ff_i and ∂ff_i/∂η_i at y (the heterogeneous design; nothing else).
+    fn track(&mut self, agents: &Agents, y: &[f64], i: usize) {
+        let Some(h) = agents.controllers[i].tracking() else {
+            return;
+        };
+        let (sigma, eta) = layout::tracking(y, agents.len(), i, agents.blocks);
+        let own = &self.params[i].model.o;
+        self.points[i].sigma = sigma;
+        self.points[i].ff = tracking::feedforward(h, own, &eta);
+        self.feedforward[i] = tracking::feedforward_jacobian(h, own, &eta);
+    }
+
+    /// Follower i's rates at `point` from the emitted rhs (the expression the Jacobian blocks
+    /// are derived from; `tests/sim_jacobian.rs` checks it against `ClosedLoop`'s rhs):
+    /// [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ], and σ̇ when the loop runs the tracking functions (the
+    /// heterogeneous design, a model error).
     #[must_use]
-    pub fn follower_rhs(&self, i: usize, point: &FollowerPoint) -> [f64; OWN] {
+    pub fn follower_rhs(&self, i: usize, point: &FollowerPoint) -> Vec<f64> {
         self.params[i].rhs(point)
     }
 
@@ -243,14 +419,24 @@ impl LoopJacobian {
     /// column add), by the chain rule of the module documentation.
     pub fn triplets(&mut self, agents: &Agents, t: f64, y: &[f64], out: &mut Vec<Triplet>) {
         self.points(agents, t, y);
-        for i in 0..agents.len() {
-            self.rhs_blocks[i] = self.params[i].jacobian(&self.points[i]);
-            self.message_blocks[i] = self.params[i].message_jacobian(&self.points[i]);
+        let (rhs_len, message_len) = self.block_lens();
+        for (i, p) in self.params.iter().enumerate() {
+            let point = &self.points[i];
+            p.jacobian(point, &mut self.rhs_blocks[i * rhs_len..(i + 1) * rhs_len]);
+            let message = &mut self.message_blocks[i * message_len..(i + 1) * message_len];
+            p.message_jacobian(point, message);
         }
         out.clear();
         for i in 0..agents.len() {
             self.follower_rows(agents, i, out);
+            self.leader_observer_rows(agents, i, out);
         }
+    }
+
+    /// Entries of one follower's rhs block and of its message block.
+    fn block_lens(&self) -> (usize, usize) {
+        let columns = self.shape.columns();
+        (self.shape.own * columns, MESSAGE * columns)
     }
 
     /// ∂f/∂y at (t, y) as a dense row-major matrix (for small n).
@@ -265,29 +451,35 @@ impl LoopJacobian {
         j
     }
 
-    /// The rows of follower i's rates (its block and w_i): its own block, each in-neighbour's
-    /// and, in the repaired design, each in-neighbour's in-neighbours', and the leader's P₀.
+    /// The rows of follower i's rates (its block, w_i and σ_i): its own block, each
+    /// in-neighbour's and, in the repaired design, each in-neighbour's in-neighbours', the
+    /// leader's P₀ and, through the feed-forward, its own and its in-neighbours' η.
     fn follower_rows(&self, agents: &Agents, i: usize, out: &mut Vec<Triplet>) {
         let n = agents.len();
-        let own = own_len(agents.blocks.corrected);
-        let index = |agent: usize, k: usize| entry_index(n, agent, k);
-        let rhs = &self.rhs_blocks[i];
-        let at = |r: usize, c: usize| rhs[c * OWN + r];
+        let own = own_len(agents.blocks);
+        let index = |agent: usize, k: usize| entry_index(n, agents.blocks, agent, k);
+        let (rhs_len, message_len) = self.block_lens();
+        let rows = self.shape.own;
+        let rhs = &self.rhs_blocks[i * rhs_len..(i + 1) * rhs_len];
+        let at = |r: usize, c: usize| rhs[c * rows + r];
         for c in 0..own {
             for r in 0..own {
                 out.push((index(i, r), index(i, c), at(r, c)));
             }
         }
+        self.through_feedforward(agents, i, &|r, f| at(r, self.shape.own + f), own, i, out);
+        let recv = self.shape.recv;
         let o_i = &self.params[i].model.o;
         for &(j, a) in agents.network.in_edges(i) {
             // ∂f_i/∂m_j = a_ij ∂F_i/∂r_i · Rᵢ(q_j).
             let t22 = crate::model::generated::t22(self.messages[j].q[1], o_i);
-            let d: [[f64; MESSAGE]; OWN] = std::array::from_fn(|r| {
-                std::array::from_fn(|m| {
-                    a * at(r, OWN + m) * if m == MESSAGE - 1 { t22 } else { 1.0 }
+            let d: [[f64; MESSAGE]; TRACKING_OWN] = std::array::from_fn(|r| {
+                std::array::from_fn(|m| match r < rows {
+                    true => a * at(r, recv + m) * if m == MESSAGE - 1 { t22 } else { 1.0 },
+                    false => 0.0,
                 })
             });
-            let mj = &self.message_blocks[j];
+            let mj = &self.message_blocks[j * message_len..(j + 1) * message_len];
             let msg = |m: usize, c: usize| mj[c * MESSAGE + m];
             for c in 0..own {
                 for (r, dr) in d.iter().enumerate().take(own) {
@@ -295,6 +487,12 @@ impl LoopJacobian {
                     out.push((index(i, r), index(j, c), v));
                 }
             }
+            let via_ff = |r: usize, f: usize| -> f64 {
+                (0..MESSAGE)
+                    .map(|m| d[r][m] * msg(m, self.shape.own + f))
+                    .sum()
+            };
+            self.through_feedforward(agents, i, &via_ff, own, j, out);
             if !agents.blocks.corrected {
                 continue; // γ = 0: m_j does not depend on the angle sums.
             }
@@ -304,7 +502,7 @@ impl LoopJacobian {
                 for (r, dr) in d.iter().enumerate().take(own) {
                     let via = |e: usize| -> f64 {
                         (0..MESSAGE)
-                            .map(|m| dr[m] * msg(m, OWN + ANGLE_SUMS + e))
+                            .map(|m| dr[m] * msg(m, recv + ANGLE_SUMS + e))
                             .sum()
                     };
                     out.push((index(i, r), index(k, 0), a_jk * via(0)));
@@ -316,9 +514,51 @@ impl LoopJacobian {
         if b > 0.0 {
             let p0 = layout::leader_path_index(n);
             for r in 0..own {
-                out.push((index(i, r), p0, b * at(r, OWN)));
+                out.push((index(i, r), p0, b * at(r, recv)));
             }
         }
+    }
+
+    /// Follower i's rows (the first `own`) in the columns of η_k, by the chain rule through
+    /// follower k's feed-forward: Σ_f `d_ff`(r, f) ∂ff_k/∂η_k (the heterogeneous design;
+    /// nothing else).
+    fn through_feedforward(
+        &self,
+        agents: &Agents,
+        i: usize,
+        d_ff: &dyn Fn(usize, usize) -> f64,
+        own: usize,
+        k: usize,
+        out: &mut Vec<Triplet>,
+    ) {
+        let Some(observer) = &self.leader_observer else {
+            return;
+        };
+        let n = agents.len();
+        let eta_k = layout::tracking_index(n, k, agents.blocks) + 2;
+        let dff = &self.feedforward[k];
+        for e in 0..observer.dim() {
+            for r in 0..own {
+                let v: f64 = (0..FEEDFORWARD).map(|f| d_ff(r, f) * dff[f][e]).sum();
+                out.push((entry_index(n, agents.blocks, i, r), eta_k + e, v));
+            }
+        }
+    }
+
+    /// Follower i's rows of η̇_i (hd-02), the heterogeneous design; nothing else.
+    fn leader_observer_rows(&self, agents: &Agents, i: usize, out: &mut Vec<Triplet>) {
+        let Some(observer) = &self.leader_observer else {
+            return;
+        };
+        let (n, blocks) = (agents.len(), agents.blocks);
+        let eta = |j: usize| layout::tracking_index(n, j, blocks) + 2;
+        let neighbours = agents
+            .network
+            .in_edges(i)
+            .iter()
+            .filter(|(_, a)| *a > 0.0)
+            .map(|&(j, a)| (eta(j), a));
+        observer.rows(eta(i), neighbours, self.points[i].weight, out);
     }
 }
 
@@ -380,20 +620,22 @@ impl PatternJacobian {
     }
 }
 
-/// Entries of a follower's rows and columns: its ODE block, and w_i when `corrected`.
-fn own_len(corrected: bool) -> usize {
-    if corrected {
-        OWN
-    } else {
-        layout::STRIDE
+/// Entries of a follower's rows and columns: its ODE block, w_i with the correction and σ_i
+/// with the tracking block.
+fn own_len(blocks: layout::Blocks) -> usize {
+    match (blocks.corrected, blocks.tracking > 0) {
+        (_, true) => TRACKING_OWN,
+        (true, false) => PLAIN.own,
+        (false, false) => layout::STRIDE,
     }
 }
 
-/// The ODE index of entry k of follower i's extended block (y_i, then w_i) of `n` followers.
-fn entry_index(n: usize, i: usize, k: usize) -> usize {
-    if k < layout::STRIDE {
-        i * layout::STRIDE + k
-    } else {
-        layout::correction_index(n, i) + k - layout::STRIDE
+/// The ODE index of entry k of follower i's extended block (y_i, then w_i, then σ_i) of `n`
+/// followers with the design's `blocks`.
+fn entry_index(n: usize, blocks: layout::Blocks, i: usize, k: usize) -> usize {
+    match k {
+        k if k < layout::STRIDE => i * layout::STRIDE + k,
+        k if k < PLAIN.own => layout::correction_index(n, i) + k - layout::STRIDE,
+        k => layout::tracking_index(n, i, blocks) + k - PLAIN.own,
     }
 }
