@@ -15,13 +15,14 @@
 mod common;
 
 use common::random_case::{dopri5, paper_example, position_tails, random_case, varied_arm};
+use elsync::integrate::{Stats, Tolerances};
 use elsync::model::RobotParams;
 use elsync::sim::controller::{
     Controller, ControllerState, CorrectionRate, ExoState, NeighbourMessages, Sensed,
 };
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run::{self, Run};
-use elsync::sim::scenario::{Mode, Scenario};
+use elsync::sim::scenario::{Integrator, Mode, Scenario};
 use elsync_gains::Gains;
 use rand::SeedableRng;
 
@@ -388,12 +389,6 @@ fn bad_heterogeneous_input_names_the_field() {
             "leader.trajectory",
         ),
         (
-            format!(
-                r#"{{{design}, "robots": {{"1": {arm}}}, "mode": {{"kind": "continuous", "integrator": {{"rtol": 1e-6, "atol": 1e-8}}}}}}"#
-            ),
-            "mode.integrator.kind",
-        ),
-        (
             format!(r#"{{{design}, "controller_robots": {{"9": {arm}}}}}"#),
             "controller_robots.9",
         ),
@@ -409,4 +404,101 @@ fn bad_heterogeneous_input_names_the_field() {
             "{field}: {message}"
         );
     }
+}
+
+/// Max over the entries of |a − b|.
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// `s` run with `integrator`: its counts and final state.
+fn final_state(s: &Scenario, integrator: Integrator) -> (Stats, Vec<f64>) {
+    let s = Scenario {
+        mode: Mode::Continuous { integrator },
+        ..s.clone()
+    };
+    let r = run::run_scenario(&s).unwrap();
+    (r.stats, r.final_state)
+}
+
+fn tolerances(rtol: f64, atol: f64) -> Tolerances {
+    Tolerances {
+        rtol,
+        atol,
+        max_steps: 10_000_000,
+    }
+}
+
+/// The sparse BDF on the analytic Jacobian of the heterogeneous design (leader observer,
+/// feed-forward, integral term) on the paper's example with differing arms over 2 s: at
+/// rtol = atol = 1e-12 it ends within 1e-6 of DoPri5 at 1e-13 (the bound of the paper loop's
+/// comparison in sim_stiff.rs), and tightening from 1e-10 shrinks the difference at least
+/// tenfold, so the agreement is convergence.
+#[test]
+fn the_sparse_bdf_agrees_with_dopri5_at_tight_tolerance() {
+    let s = Scenario {
+        horizon: 2.0,
+        ..paper_example_differing_arms(heterogeneous(Some(AUTO)))
+    };
+    let (_, reference) = final_state(&s, Integrator::Dopri5(tolerances(1e-13, 1e-13)));
+    let by = |t| final_state(&s, Integrator::BdfSparse(tolerances(t, t)));
+    let ((loose_stats, loose), (_, tight)) = (by(1e-10), by(1e-12));
+    assert!(loose_stats.factorisations > 0, "{loose_stats:?}");
+    let (loose, tight) = (max_diff(&loose, &reference), max_diff(&tight, &reference));
+    println!("sparse BDF against DoPri5 1e-13: {loose:e} at 1e-10, {tight:e} at 1e-12");
+    assert!(tight < 1e-6, "final-state difference {tight:e}");
+    assert!(
+        tight < loose / 10.0,
+        "{loose:e} at 1e-10, {tight:e} at 1e-12"
+    );
+}
+
+/// `auto` at rtol = 1e-6, atol = 1e-8 on `s` hands over to the BDF (it factorises) on the
+/// heterogeneous design's analytic Jacobian and ends as close to DoPri5 at 1e-12 as DoPri5 at
+/// its own tolerance, within 2× (the loop's neutral modes carry the global error of both).
+fn auto_as_accurate_as_dopri5(name: &str, s: &Scenario) {
+    let loose = tolerances(1e-6, 1e-8);
+    let (_, reference) = final_state(s, Integrator::Dopri5(tolerances(1e-12, 1e-12)));
+    let (explicit, by_dopri5) = final_state(s, Integrator::Dopri5(loose));
+    let (stats, by_auto) = final_state(s, Integrator::Auto(loose));
+    let (err, explicit_err) = (
+        max_diff(&by_auto, &reference),
+        max_diff(&by_dopri5, &reference),
+    );
+    println!(
+        "{name}: auto {err:e} ({} evaluations, {} factorisations), DoPri5 {explicit_err:e} ({} evaluations)",
+        stats.rhs_evaluations, stats.factorisations, explicit.rhs_evaluations
+    );
+    assert!(stats.factorisations > 0, "{name}: no hand-over: {stats:?}");
+    assert!(
+        err <= 2.0 * explicit_err,
+        "{name}: auto {err:e}, DoPri5 {explicit_err:e}"
+    );
+}
+
+/// `auto` on the heterogeneous design with the integral term over 4 s: the paper's example
+/// with differing arms (69 states: the sparse BDF takes over), and three of its followers in
+/// a chain (52 states: the dense BDF on the same analytic Jacobian).
+#[test]
+fn auto_runs_the_heterogeneous_design_on_its_analytic_jacobian() {
+    let four = Scenario {
+        horizon: 4.0,
+        ..paper_example_differing_arms(heterogeneous(Some(AUTO)))
+    };
+    let three = Scenario {
+        graph: serde_json::json!({"leader": "0", "followers": ["1", "2", "3"], "edges": [
+            {"from": "0", "to": "1"}, {"from": "1", "to": "2"}, {"from": "2", "to": "3"}]}),
+        robots: four
+            .robots
+            .iter()
+            .take(3)
+            .map(|(k, v)| (k.clone(), *v))
+            .collect(),
+        ..four.clone()
+    };
+    auto_as_accurate_as_dopri5("paper example, 4 followers", &four);
+    auto_as_accurate_as_dopri5("chain of 3", &three);
 }
