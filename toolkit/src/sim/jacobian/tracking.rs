@@ -6,9 +6,11 @@
 //! functions (their `ff` columns), so ∂f_i/∂η_i = ∂f_i/∂ff · ∂ff_i/∂η_i and, through ẑ'_j of
 //! the message, ∂f_i/∂η_j = ∂f_i/∂m_j · ∂m_j/∂ff_j · ∂ff_j/∂η_j. ∂ff/∂η is 4 × dim η of a
 //! smooth function of (q̂₀₂, q̂̇₀, q̂̈₀) = (Cη, CSη, CS²η): two evaluations of the generated
-//! z and ż of both models per state of η, a few per cent of one follower's emitted Jacobian
-//! (measured: `benches/jacobian.rs`, `docs/heterogeneous_design.md` §2), with an error of
-//! ~1e-10 relative, far below what the Newton iteration of a stiff method notices.
+//! z and ż of both models per state of η, ≈ 10 % of one Jacobian evaluation (measured on the
+//! 1,000-ring, `benches/jacobian.rs`; `docs/heterogeneous_design.md` §2), with an error of
+//! ~1e-10 relative, far below what the Newton iteration of a stiff method notices. An
+//! emitted derivative would save at most those 10 % of the Jacobian evaluations, which are
+//! a few tenths of a per cent of a run's work (one per ≈ 400 evaluations of f).
 //!
 //! The leader observer η̇_i = S η_i + μ [Σ_j a_ij (η_j − η_i) + b_i (η₀ − η_i)] (hd-02) is
 //! linear: ∂η̇_i/∂η_i = S − μ d_i I with d_i = Σ_j a_ij + b_i, ∂η̇_i/∂η_j = μ a_ij I, and η₀
