@@ -106,8 +106,8 @@ fn tracking_rows(
         let k = layout::tracking_index(n, j, blocks) + 2;
         k..k + blocks.eta_len()
     };
-    for r in sigma..sigma + 2 {
-        rows[r] = angles.to_vec();
+    for row in &mut rows[sigma..sigma + 2] {
+        *row = angles.to_vec();
     }
     let mut observer: Vec<usize> = eta(i).collect();
     for &(j, _) in network.in_edges(i) {

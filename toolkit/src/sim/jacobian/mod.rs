@@ -539,7 +539,7 @@ impl LoopJacobian {
         let dff = &self.feedforward[k];
         for e in 0..observer.dim() {
             for r in 0..own {
-                let v: f64 = (0..FEEDFORWARD).map(|f| d_ff(r, f) * dff[f][e]).sum();
+                let v: f64 = dff.iter().enumerate().map(|(f, d)| d_ff(r, f) * d[e]).sum();
                 out.push((entry_index(n, agents.blocks, i, r), eta_k + e, v));
             }
         }
