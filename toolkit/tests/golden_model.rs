@@ -130,6 +130,33 @@ macro_rules! follower_fn {
     };
 }
 
+/// One tracking closed-loop function's fifteen inputs: those of `follower_fn`, then (beta,
+/// sigma, ff, plant_o, plant_g).
+macro_rules! tracking_fn {
+    ($f:path) => {
+        |x: &[Vec<f64>]| {
+            $f(
+                &a(&x[0]),
+                &a(&x[1]),
+                x[2][0],
+                &a(&x[3]),
+                x[4][0],
+                &a(&x[5]),
+                &a(&x[6]),
+                x[7][0],
+                &a(&x[8]),
+                x[9][0],
+                x[10][0],
+                &a(&x[11]),
+                &a(&x[12]),
+                &a(&x[13]),
+                x[14][0],
+            )
+            .to_vec()
+        }
+    };
+}
+
 /// Every generated closed-loop function.
 const LOOP_FUNCTIONS: &[(&str, Eval)] = {
     use elsync::sim::jacobian::generated as f;
@@ -152,6 +179,34 @@ const LOOP_FUNCTIONS: &[(&str, Eval)] = {
         (
             "follower_message_jacobian",
             follower_fn!(f::follower_message_jacobian),
+        ),
+        (
+            "follower_tracking_rhs_tanh",
+            tracking_fn!(f::follower_tracking_rhs_tanh),
+        ),
+        (
+            "follower_tracking_rhs_sat",
+            tracking_fn!(f::follower_tracking_rhs_sat),
+        ),
+        (
+            "follower_tracking_rhs_sign",
+            tracking_fn!(f::follower_tracking_rhs_sign),
+        ),
+        (
+            "follower_tracking_jacobian_tanh",
+            tracking_fn!(f::follower_tracking_jacobian_tanh),
+        ),
+        (
+            "follower_tracking_jacobian_sat",
+            tracking_fn!(f::follower_tracking_jacobian_sat),
+        ),
+        (
+            "follower_tracking_jacobian_sign",
+            tracking_fn!(f::follower_tracking_jacobian_sign),
+        ),
+        (
+            "follower_tracking_message_jacobian",
+            tracking_fn!(f::follower_tracking_message_jacobian),
         ),
     ]
 };
