@@ -18,7 +18,8 @@
 
 use elsync_follower::{feedforward, ExoState, Heterogeneous, MAX_STATES};
 
-use super::Triplet;
+/// One entry (row, column, value) of the Jacobian, as the loop's triplets.
+type Entry = (usize, usize, f64);
 
 /// Entries of the feed-forward (ẇ_ff, ẅ_ff).
 pub const FEEDFORWARD: usize = 4;
@@ -63,7 +64,7 @@ pub struct LeaderObserver {
     mu: f64,
     dim: usize,
     /// (row, column, value) of S, from S e_k (exact: S is a linear map of 0, ±1 and ±ω).
-    s: Vec<Triplet>,
+    s: Vec<Entry>,
 }
 
 impl LeaderObserver {
@@ -98,7 +99,7 @@ impl LeaderObserver {
         own: usize,
         neighbours: impl Iterator<Item = (usize, f64)>,
         weight: f64,
-        out: &mut Vec<Triplet>,
+        out: &mut Vec<Entry>,
     ) {
         out.extend(self.s.iter().map(|&(r, c, v)| (own + r, own + c, v)));
         out.extend((0..self.dim).map(|k| (own + k, own + k, -self.mu * weight)));
