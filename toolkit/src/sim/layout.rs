@@ -80,6 +80,13 @@ fn tracking_start(n: usize) -> usize {
     n * STRIDE + 1 + 2 * n
 }
 
+/// Index of follower i's σ_i (η_i follows it) in the tracking block of `n` followers with
+/// the design's `blocks`.
+#[must_use]
+pub fn tracking_index(n: usize, i: usize, blocks: Blocks) -> usize {
+    tracking_start(n) + i * blocks.tracking
+}
+
 /// Follower i's tracking states (σ_i, η_i, d̂_i) in `y` of `n` followers (zero without a
 /// tracking block, or d̂_i without an extended state).
 #[must_use]
@@ -88,7 +95,7 @@ pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> Tracking {
     if blocks.tracking == 0 {
         return t;
     }
-    let k = tracking_start(n) + i * blocks.tracking;
+    let k = tracking_index(n, i, blocks);
     let e = k + 2 + blocks.eta_len();
     t.sigma = [y[k], y[k + 1]];
     t.eta[..blocks.eta_len()].copy_from_slice(&y[k + 2..e]);
@@ -101,7 +108,7 @@ pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> Tracking {
 /// Writes follower i's tracking entries (σ_i, η_i, d̂_i, or their rates) into `y` of `n`
 /// followers, which must have the tracking block.
 pub fn set_tracking(y: &mut [f64], n: usize, i: usize, blocks: Blocks, t: &Tracking) {
-    let k = tracking_start(n) + i * blocks.tracking;
+    let k = tracking_index(n, i, blocks);
     let e = k + 2 + blocks.eta_len();
     y[k..k + 2].copy_from_slice(&t.sigma);
     y[k + 2..e].copy_from_slice(&t.eta[..blocks.eta_len()]);

@@ -828,17 +828,13 @@ impl Scenario {
 
     /// The design's correction and leader observer: γ checked (finite, > 0) or proposed for
     /// the graph and κ by (rp-09), the saturation checked (finite, > 0); for the
-    /// heterogeneous design also μ (hd-08) and β (rp-10), the leader's exosystem (hd-01), and
-    /// the integrators that can run it.
+    /// heterogeneous design also μ (hd-08) and β (rp-10) and the leader's exosystem (hd-01).
     fn resolve_design(
         &self,
         checked: &Checked,
     ) -> Result<(Option<Correction>, Option<TrackingDesign>), ScenarioError> {
         let (gamma, saturation) = match self.design {
-            Design::Paper => {
-                self.exact_models_for_analytic_jacobian(checked)?;
-                return Ok((None, None));
-            }
+            Design::Paper => return Ok((None, None)),
             Design::Repaired { gamma, saturation }
             | Design::Heterogeneous {
                 gamma, saturation, ..
@@ -861,7 +857,6 @@ impl Scenario {
             }
         };
         let Design::Heterogeneous { mu, beta, ko3, .. } = self.design else {
-            self.exact_models_for_analytic_jacobian(checked)?;
             let correction = Correction {
                 gamma,
                 saturation,
@@ -911,7 +906,6 @@ impl Scenario {
             self.extended_state_gain(k)?;
         }
         if feedforward_vanishes && beta.is_none() && ko3.is_none() {
-            self.exact_models_for_analytic_jacobian(checked)?;
             return Ok((Some(correction), None));
         }
         let exosystem = exosystem::of(&self.leader.trajectory).map_err(|e| {
@@ -920,7 +914,6 @@ impl Scenario {
                 format!("the heterogeneous design's leader observer {e}"),
             )
         })?;
-        self.explicit_or_difference_jacobian("the heterogeneous design's leader observer")?;
         Ok((
             Some(correction),
             Some(TrackingDesign { exosystem, mu, ko3 }),
@@ -929,7 +922,8 @@ impl Scenario {
 
     /// k_{o,3} of the extended-state observer (hd-09): finite, > 0 and below k_{o,1} k_{o,2},
     /// where s³ + k_{o,1} s² + k_{o,2} s + k_{o,3} (its error's characteristic polynomial) is
-    /// Hurwitz; an integrator that can run it.
+    /// Hurwitz; an integrator that can run it (the analytic Jacobian has no d̂ rows, so `auto`
+    /// and `bdf_sparse` are refused).
     fn extended_state_gain(&self, ko3: f64) -> Result<(), ScenarioError> {
         positive("design.ko3", ko3)?;
         let bound = self.gains.ko1 * self.gains.ko2;
@@ -944,30 +938,14 @@ impl Scenario {
                 ),
             ));
         }
-        self.explicit_or_difference_jacobian("the extended-state observer (design.ko3)")
-    }
-
-    /// The analytic Jacobian (`auto`, `bdf_sparse`) is that of a plant its controller knows
-    /// exactly: a model error (`controller_robots`) needs another integrator.
-    fn exact_models_for_analytic_jacobian(&self, checked: &Checked) -> Result<(), ScenarioError> {
-        match checked.models == checked.controller_models {
-            true => Ok(()),
-            false => self.explicit_or_difference_jacobian("a model error (controller_robots)"),
-        }
-    }
-
-    /// `what` has no analytic Jacobian: `auto` and `bdf_sparse` are refused, naming the
-    /// integrators that can run it.
-    fn explicit_or_difference_jacobian(&self, what: &str) -> Result<(), ScenarioError> {
         match self.mode {
             Mode::Continuous {
                 integrator: Integrator::Auto(_) | Integrator::BdfSparse(_),
             } => Err(invalid(
                 "mode.integrator.kind",
-                format!(
-                    "{what} has no analytic Jacobian, which \"auto\" and \"bdf_sparse\" need: \
-                     use \"dopri5\", \"rk4\", \"bdf\", \"esdirk34\" or \"dop853_bdf\""
-                ),
+                "the extended-state observer (design.ko3) has no analytic Jacobian, which \
+                 \"auto\" and \"bdf_sparse\" need: use \"dopri5\", \"rk4\", \"bdf\", \
+                 \"esdirk34\" or \"dop853_bdf\"",
             )),
             _ => Ok(()),
         }
