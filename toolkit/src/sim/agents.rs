@@ -251,13 +251,69 @@ pub(crate) struct Scratch<'a> {
     pub(crate) rates: &'a mut [CorrectionRate],
 }
 
-/// The messages of one instant, for controllers in `states`: every controller senses
-/// (`measure(i)`) and sends its angles; every controller computes ẇ_i from the received
-/// angles (rp-03); every controller sends (x', ẑ', q) (rp-01, rp-04). `scratch` then holds
-/// what each sensed, its ẇ_i and its message.
+/// How the messages of one instant reach their receivers. [`AtOnce`]: every receiver reads
+/// every sender's message of this instant (the paper's assumption, both modes); the sampled
+/// mode's network layer (`sim::link::Links`) delivers delayed, lost and quantised
+/// copies instead. The sampled loop calls, at every sample k, `begin`, then the exchange
+/// calls `update` twice and `inbox` per receiver, then the loop calls `commit`.
+pub trait Delivery {
+    /// Sample k at t_k (s) begins.
+    fn begin(&mut self, _k: u64, _t: f64) {}
+
+    /// Follower i's inbox, given every sender's message of this instant as it stands
+    /// (`messages`: after [`Delivery::update`]) and the leader's.
+    fn inbox<'a>(
+        &'a self,
+        agents: &'a Agents,
+        i: usize,
+        leader: &'a Message,
+        messages: &'a [Message],
+    ) -> NeighbourMessages<'a>;
+
+    /// The senders' messages of this instant have changed: called once their angles are
+    /// set, and once they are complete.
+    fn update(&mut self, _leader: &Message, _messages: &[Message]) {}
+
+    /// The sample's messages are complete and its controllers have run.
+    fn commit(&mut self, _leader: &Message, _messages: &[Message]) {}
+}
+
+/// Every message arrives at the instant it is sent, unchanged.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AtOnce;
+
+impl Delivery for AtOnce {
+    fn inbox<'a>(
+        &'a self,
+        agents: &'a Agents,
+        i: usize,
+        leader: &'a Message,
+        messages: &'a [Message],
+    ) -> NeighbourMessages<'a> {
+        agents.inbox(i, leader, messages)
+    }
+}
+
+/// The messages of one instant, for controllers in `states`, delivered at once
+/// ([`send_messages_via`] with [`AtOnce`]).
 pub(crate) fn send_messages(
     agents: &Agents,
     scratch: &mut Scratch,
+    states: &impl Fn(usize) -> ControllerState,
+    measure: impl Fn(usize) -> Measurement,
+    leader: &Message,
+) {
+    send_messages_via(agents, scratch, &mut AtOnce, states, measure, leader);
+}
+
+/// The messages of one instant, for controllers in `states`: every controller senses
+/// (`measure(i)`) and sends its angles; every controller computes ẇ_i from the received
+/// angles (rp-03); every controller sends (x', ẑ', q) (rp-01, rp-04). `scratch` then holds
+/// what each sensed, its ẇ_i and its message; `delivery` says what each receiver reads.
+pub(crate) fn send_messages_via(
+    agents: &Agents,
+    scratch: &mut Scratch,
+    delivery: &mut impl Delivery,
     states: &impl Fn(usize) -> ControllerState,
     measure: impl Fn(usize) -> Measurement,
     leader: &Message,
@@ -271,12 +327,15 @@ pub(crate) fn send_messages(
         sensed[i] = c.sense(&measure(i));
         messages[i].q = sensed[i].q;
     }
+    delivery.update(leader, messages);
     for (i, c) in agents.controllers.iter().enumerate() {
-        rates[i] = c.correction_rate(&states(i), &sensed[i], &agents.inbox(i, leader, messages));
+        let inbox = delivery.inbox(agents, i, leader, messages);
+        rates[i] = c.correction_rate(&states(i), &sensed[i], &inbox);
     }
     for (i, c) in agents.controllers.iter().enumerate() {
         messages[i] = c.message(&states(i), &sensed[i], &rates[i].w);
     }
+    delivery.update(leader, messages);
 }
 
 /// The exchange of one instant ([`send_messages`]); then `each` receives every controller's
@@ -287,11 +346,25 @@ pub(crate) fn exchange(
     states: impl Fn(usize) -> ControllerState,
     measure: impl Fn(usize) -> Measurement,
     leader: &Message,
+    each: impl FnMut(usize, &ControlOutput),
+) {
+    exchange_via(agents, scratch, &mut AtOnce, states, measure, leader, each);
+}
+
+/// The exchange of one instant through `delivery` ([`send_messages_via`]); then `each`
+/// receives every controller's output in graph order.
+pub(crate) fn exchange_via(
+    agents: &Agents,
+    scratch: &mut Scratch,
+    delivery: &mut impl Delivery,
+    states: impl Fn(usize) -> ControllerState,
+    measure: impl Fn(usize) -> Measurement,
+    leader: &Message,
     mut each: impl FnMut(usize, &ControlOutput),
 ) {
-    send_messages(agents, scratch, &states, measure, leader);
+    send_messages_via(agents, scratch, delivery, &states, measure, leader);
     for (i, c) in agents.controllers.iter().enumerate() {
-        let inbox = agents.inbox(i, leader, scratch.messages);
+        let inbox = delivery.inbox(agents, i, leader, scratch.messages);
         let out = c.output(&states(i), &scratch.sensed[i], &scratch.rates[i], &inbox);
         each(i, &out);
     }

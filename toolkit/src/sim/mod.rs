@@ -26,6 +26,7 @@
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
 //! - [`limits`]: the divergence threshold and the limits on initial states, steps and rows.
+//! - [`link`]: the sampled mode's network: delays, losses, quantisation, switching graphs.
 //! - [`agents`]: the agents together; one instant's exchange of messages.
 //! - [`closed_loop`]: the continuous-mode ODE.
 //! - [`jacobian`]: the continuous-mode ODE's analytic Jacobian, assembled over the graph from
@@ -48,6 +49,7 @@ pub mod jacobian;
 pub mod layout;
 pub mod leader;
 pub mod limits;
+pub mod link;
 pub mod measurement;
 pub mod network;
 pub mod observer;

@@ -10,6 +10,7 @@ use crate::sim::agents::Agents;
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::layout;
 use crate::sim::limits::BLOW_UP;
+use crate::sim::link::Links;
 use crate::sim::measurement::PositionSensor;
 use crate::sim::sampled::SampledLoop;
 use crate::sim::scenario::{Integrator, Mode, Prepared, Scenario, ScenarioError};
@@ -144,18 +145,21 @@ pub fn run_cancellable(
             seed,
         } => {
             let sensor = PositionSensor::new(noise_std, quantum, seed);
-            SampledLoop::new(&sys.agents, &y, sensor).run(
-                &mut y,
-                scenario.horizon,
-                h,
-                dt,
-                |t, y, taus| {
-                    check_cancel(t, cancel)?;
-                    check_finite(t, y, ids, blocks)?;
-                    record(&sys.agents, t, y, taus);
-                    Ok::<(), SimulateError>(())
-                },
-            )?
+            let mut sampled = SampledLoop::new(&sys.agents, &y, sensor);
+            if let Some(network) = &scenario.network {
+                let links =
+                    Links::new(network, &checked.graph, h).map_err(|e| ScenarioError::Invalid {
+                        field: e.field,
+                        problem: e.problem,
+                    })?;
+                sampled = sampled.with_links(links);
+            }
+            sampled.run(&mut y, scenario.horizon, h, dt, |t, y, taus| {
+                check_cancel(t, cancel)?;
+                check_finite(t, y, ids, blocks)?;
+                record(&sys.agents, t, y, taus);
+                Ok::<(), SimulateError>(())
+            })?
         }
     };
     let (summary, series) = rec.finish(prepared, stats, theorem);

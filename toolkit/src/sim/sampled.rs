@@ -20,15 +20,17 @@ use elsync_follower::State;
 
 use crate::integrate::rk4::Rk4;
 use crate::integrate::{OdeSystem, Stats};
-use crate::sim::agents::{exchange, Agents, Scratch};
+use crate::sim::agents::{exchange_via, Agents, Delivery, Scratch};
 use crate::sim::controller::{ControlOutput, ControllerState, CorrectionRate, Message, Sensed};
 use crate::sim::layout;
+use crate::sim::link::Links;
 use crate::sim::measurement::{Measurement, PositionSensor};
 use crate::sim::observer::ObserverState;
 
-/// The sampled-data closed loop: the agents and the controllers' own state between samples.
+/// The sampled-data closed loop: the agents and the controllers' own state between samples,
+/// and how messages reach the controllers (`D`: a [`Links`] network or at once).
 #[derive(Debug, Clone)]
-pub struct SampledLoop<'a> {
+pub struct SampledLoop<'a, D = Option<Links>> {
     agents: &'a Agents,
     sensor: PositionSensor,
     /// Each controller's state (observer, correction, accumulated P).
@@ -40,6 +42,8 @@ pub struct SampledLoop<'a> {
     held: Vec<[f64; 2]>,
     /// Every sample's controller inputs and outputs, when recording.
     log: Option<Vec<SampleRecord>>,
+    /// How messages reach the controllers (`None`: every message arrives at once).
+    delivery: D,
 }
 
 /// What the controllers received and gave at one sample t_k, messages stamped as the follower
@@ -60,7 +64,8 @@ pub struct SampleRecord {
 }
 
 impl<'a> SampledLoop<'a> {
-    /// The sampled loop of `agents` from the ODE state `y` (the observers' initial states).
+    /// The sampled loop of `agents` from the ODE state `y` (the observers' initial states),
+    /// every message arriving at once.
     #[must_use]
     pub fn new(agents: &'a Agents, y: &[f64], sensor: PositionSensor) -> Self {
         let n = agents.len();
@@ -82,7 +87,38 @@ impl<'a> SampledLoop<'a> {
             rates: vec![CorrectionRate::default(); n],
             held: vec![[0.0; 2]; n],
             log: None,
+            delivery: None,
         }
+    }
+
+    /// The same loop with the messages carried by `links` ([`crate::sim::link`]).
+    #[must_use]
+    pub fn with_links(self, links: Links) -> Self {
+        self.with_delivery(Some(links))
+    }
+}
+
+impl<'a, D: Delivery> SampledLoop<'a, D> {
+    /// The same loop with its messages delivered by `delivery`.
+    #[must_use]
+    pub fn with_delivery<E: Delivery>(self, delivery: E) -> SampledLoop<'a, E> {
+        SampledLoop {
+            agents: self.agents,
+            sensor: self.sensor,
+            states: self.states,
+            messages: self.messages,
+            sensed: self.sensed,
+            rates: self.rates,
+            held: self.held,
+            log: self.log,
+            delivery,
+        }
+    }
+
+    /// How messages reach the controllers (a network's statistics so far).
+    #[must_use]
+    pub fn delivery(&self) -> &D {
+        &self.delivery
     }
 
     /// The same loop keeping a [`SampleRecord`] of every sample ([`SampledLoop::records`]).
@@ -115,6 +151,8 @@ impl<'a> SampledLoop<'a> {
         let n = agents.len();
         let leader = agents.leader.state(t, y[layout::leader_path_index(n)]);
         let leader = agents.leader_message(t, &leader);
+        let k = self.states.first().map_or(0, |st| st.samples);
+        self.delivery.begin(k, t);
         let mut scratch = Scratch {
             sensed: &mut self.sensed,
             messages: &mut self.messages,
@@ -122,9 +160,10 @@ impl<'a> SampledLoop<'a> {
         };
         let states = &self.states;
         let mut outs = Vec::with_capacity(n);
-        exchange(
+        exchange_via(
             agents,
             &mut scratch,
+            &mut self.delivery,
             |i| ControllerState {
                 observer: states[i].observer,
                 correction: states[i].correction,
@@ -134,8 +173,8 @@ impl<'a> SampledLoop<'a> {
             &leader,
             |_, out| outs.push(*out),
         );
+        self.delivery.commit(&leader, &self.messages);
         if let Some(log) = &mut self.log {
-            let k = self.states.first().map_or(0, |st| st.samples);
             log.push(SampleRecord {
                 t,
                 leader: leader.stamped(LEADER, k, t),
@@ -150,7 +189,7 @@ impl<'a> SampledLoop<'a> {
             self.held[i] = out.tau;
             let st = &mut self.states[i];
             if c.tracking().is_some() {
-                let inbox = agents.inbox(i, &leader, &self.messages);
+                let inbox = self.delivery.inbox(agents, i, &leader, &self.messages);
                 st.tracking = c
                     .law()
                     .advance_tracking(&st.tracking, out, inbox.senders(), h);

@@ -41,6 +41,7 @@ use crate::sim::limits::{
     MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP,
     SERIES_VALUES_PER_FOLLOWER,
 };
+use crate::sim::link::spec::NetworkSpec;
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
 
@@ -75,6 +76,11 @@ pub struct Scenario {
     pub horizon: f64,
     /// Continuous or sampled-data execution.
     pub mode: Mode,
+    /// Delays, losses, quantisation and switching of the messages (sampled mode only;
+    /// `sim::link`); without it every message arrives at once. Not written when
+    /// absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network: Option<NetworkSpec>,
     /// Output options.
     pub output: OutputSpec,
 }
@@ -245,6 +251,7 @@ impl Default for Scenario {
             mode: Mode::Continuous {
                 integrator: Integrator::Rk4 { dt: 1e-4 },
             },
+            network: None,
             output: OutputSpec::default(),
         }
     }
@@ -361,6 +368,7 @@ impl Prepared {
             return scenario.prepare();
         }
         scenario.check_fields(&self.checked.ids)?;
+        scenario.check_network(&self.checked.graph)?;
         let (correction, tracking) = scenario.resolve_design(&self.checked)?;
         scenario.bound_adaptive_steps(self.checked.ids.len());
         Ok(Prepared {
@@ -670,6 +678,7 @@ impl Scenario {
         Self::check_in_degrees(&graph)?;
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
         self.check_fields(&ids)?;
+        self.check_network(&graph)?;
         let network = Network::from_graph(&graph);
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
@@ -777,6 +786,22 @@ impl Scenario {
             "output.converged_threshold",
             self.output.converged_threshold,
         )
+    }
+
+    /// The `network` block, in the sampled mode only (its delivery is at the samples),
+    /// checked against the graph by [`crate::sim::link::schedule::check`].
+    fn check_network(&self, graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
+        let Some(network) = &self.network else {
+            return Ok(());
+        };
+        let Mode::Sampled { h, .. } = self.mode else {
+            return Err(invalid(
+                "network",
+                "needs the sampled mode (`mode.kind` = \"sampled\"): messages are delivered at the samples",
+            ));
+        };
+        crate::sim::link::schedule::check(network, graph, h, self.horizon)
+            .map_err(|e| invalid(e.field, e.problem))
     }
 
     /// The design's correction and leader observer: γ checked (finite, > 0) or proposed for
