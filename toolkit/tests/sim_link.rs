@@ -442,3 +442,75 @@ fn random_failures_are_checked_before_the_run() {
     assert!(problem.contains("without a path"), "{problem}");
     assert!(run::run_scenario(&with_network(&base, failures(0.1, 1.0))).is_ok());
 }
+
+/// Every kind of delay, loss and quantiser, per-edge overrides, a switching sequence and
+/// failures: a valid scenario that, written back from the types, validates against
+/// `schemas/scenario.schema.json` (a field the types have and the schema lacks fails).
+#[test]
+fn every_network_kind_validates_against_the_schema() {
+    let delays = [
+        json!({"kind": "constant", "seconds": 0.002}),
+        json!({"kind": "uniform", "min": 0.0, "max": 0.003}),
+        json!({"kind": "random_walk", "min": 0.001, "max": 0.004, "rate": 0.5}),
+    ];
+    let drops = [
+        json!({"kind": "none"}),
+        json!({"kind": "bernoulli", "p": 0.1}),
+        json!({"kind": "gilbert_elliott", "p_bad": 0.05, "p_good": 0.3, "loss_good": 0.01, "loss_bad": 0.9}),
+    ];
+    let quantisers = [
+        json!({"kind": "none"}),
+        json!({"kind": "uniform", "step": 1e-4}),
+        json!({"kind": "logarithmic", "rho": 0.95}),
+    ];
+    let base = paper(Design::Paper);
+    for k in 0..3 {
+        let spec = json!({
+            "seed": k,
+            "default": {"delay": delays[k], "drop": drops[k], "quantiser": quantisers[k]},
+            "edges": [{"from": "0", "to": "1", "delay": delays[(k + 1) % 3],
+                       "drop": drops[(k + 1) % 3], "quantiser": quantisers[(k + 2) % 3]}],
+            "switching": {"window": 1.0,
+                          "sequence": [{"t": 0.5, "graph": {"edges": graph_edges(&base)}}],
+                          "failures": {"fail_rate": 0.01, "repair_rate": 10.0}}
+        });
+        let s = with_network(&base, spec);
+        assert!(s.prepare().is_ok(), "variant {k}");
+        common::json_schema::assert_valid(
+            "schemas/scenario.schema.json",
+            &serde_json::to_value(&s).unwrap(),
+            &format!("network variant {k}"),
+        );
+    }
+}
+
+/// From the command line a bad `network` field exits 2 naming it and writes nothing (the
+/// `--out` folder is not created); the same scenario with a valid network writes its run.
+#[test]
+fn the_cli_refuses_a_bad_network_and_writes_nothing() {
+    let dir = std::env::temp_dir().join(format!("elsync-sim-link-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    let file = dir.join("scenario.json");
+    let scenario = |p: f64| {
+        json!({"horizon": 0.2, "mode": {"kind": "sampled", "h": 0.001, "dt": 0.001},
+               "network": {"default": {"drop": {"kind": "bernoulli", "p": p}}}})
+    };
+    std::fs::write(&file, scenario(-0.5).to_string()).unwrap();
+    let args = [
+        "simulate",
+        "--scenario",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, _, stderr) = common::cli::elsync(&args);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("`network.default.drop.p`"), "{stderr}");
+    assert!(!out.exists());
+    std::fs::write(&file, scenario(0.5).to_string()).unwrap();
+    let (code, _, stderr) = common::cli::elsync(&args);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
