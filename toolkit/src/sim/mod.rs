@@ -15,6 +15,7 @@
 //! - [`scenario`]: the scenario file, its checks, [`scenario::Prepared`].
 //! - [`layout`]: where each state lives in the ODE vector.
 //! - [`plant`]: the arm, eq. (equ01), from the true state.
+//! - [`model_error`]: a relative error per parameter of the controllers' models.
 //! - [`measurement`]: what a controller may read (positions; the path integral P).
 //! - [`x_map`]: x of the errata's eq. (15) and its inverse.
 //! - [`observer`]: the observers (ob-03)/(ob-08).
@@ -51,6 +52,7 @@ pub mod leader;
 pub mod limits;
 pub mod link;
 pub mod measurement;
+pub mod model_error;
 pub mod network;
 pub mod observer;
 pub mod plant;

@@ -42,6 +42,7 @@ use crate::sim::limits::{
     SERIES_VALUES_PER_FOLLOWER,
 };
 use crate::sim::link::spec::NetworkSpec;
+use crate::sim::model_error::ModelError;
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
 
@@ -58,6 +59,11 @@ pub struct Scenario {
     /// empty.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub controller_robots: BTreeMap<String, RobotParams>,
+    /// A relative error per physical parameter of the controllers' models, as a default and
+    /// per follower, on top of `controller_robots` ([`crate::sim::model_error`]). Not
+    /// written when empty.
+    #[serde(skip_serializing_if = "ModelError::is_empty")]
+    pub model_error: ModelError,
     /// The communication graph, in the format of `elsync gains`.
     pub graph: serde_json::Value,
     /// The leader.
@@ -238,6 +244,7 @@ impl Default for Scenario {
             robot: RobotParams::paper(),
             robots: BTreeMap::new(),
             controller_robots: BTreeMap::new(),
+            model_error: ModelError::default(),
             graph: paper_graph(),
             leader: LeaderSpec::default(),
             gains: Gains::default(),
@@ -363,6 +370,7 @@ impl Prepared {
             && scenario.robot == old.robot
             && scenario.robots == old.robots
             && scenario.controller_robots == old.controller_robots
+            && scenario.model_error == old.model_error
             && scenario.leader.robot == old.leader.robot;
         if !same_parts {
             return scenario.prepare();
@@ -702,12 +710,20 @@ impl Scenario {
                 "not a follower of the graph",
             ));
         }
+        self.model_error
+            .check(&ids)
+            .map_err(|e| invalid(e.field, e.problem))?;
         let controller_models = ids
             .iter()
             .zip(&models)
-            .map(|(id, true_model)| match self.controller_robots.get(id) {
-                Some(r) => model_of(&format!("controller_robots.{id}"), r),
-                None => Ok(*true_model),
+            .map(|(id, true_model)| {
+                let given = self.controller_robots.get(id);
+                let arm = given.or(self.robots.get(id)).unwrap_or(&self.robot);
+                match (self.model_error.apply(id, arm), given) {
+                    (Some(r), _) => model_of(&format!("model_error (follower {id})"), &r),
+                    (None, Some(r)) => model_of(&format!("controller_robots.{id}"), r),
+                    (None, None) => Ok(*true_model),
+                }
             })
             .collect::<Result<Vec<_>, _>>()?;
         let leader_model = match &self.leader.robot {

@@ -356,12 +356,15 @@ impl Expansion {
         for _ in 0..self.axes.len() {
             let _ = rng.random::<f64>();
         }
-        let (initial, noise) = (rng.next_u64(), rng.next_u64());
+        let (initial, noise, network) = (rng.next_u64(), rng.next_u64(), rng.next_u64());
         if json["initial"]["kind"] == "random_x" {
             json["initial"]["seed"] = initial.into();
         }
         if json["mode"]["kind"] == "sampled" {
             json["mode"]["seed"] = noise.into();
+        }
+        if json["network"].is_object() {
+            json["network"]["seed"] = network.into();
         }
     }
 

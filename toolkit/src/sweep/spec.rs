@@ -27,9 +27,9 @@ pub struct SweepSpec {
     /// Seed of the random and Latin-hypercube samples and of the per-cell seeds.
     #[serde(default)]
     pub seed: u64,
-    /// Give every cell its own initial-condition seed (`initial.seed` of `random_x`) and
-    /// noise seed (`mode.seed` of `sampled`), derived from (`seed`, cell index); an axis on
-    /// those fields overrides it.
+    /// Give every cell its own initial-condition seed (`initial.seed` of `random_x`), noise
+    /// seed (`mode.seed` of `sampled`) and network seed (`network.seed`, when the base has a
+    /// network), derived from (`seed`, cell index); an axis on those fields overrides it.
     #[serde(default)]
     pub per_cell_seeds: bool,
     /// The work limit of every cell.
