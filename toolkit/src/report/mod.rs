@@ -15,6 +15,7 @@ pub mod error;
 pub mod figures;
 pub mod html;
 pub mod region;
+pub mod sensitivity;
 pub mod series;
 pub mod sweep;
 pub mod sweep_page;

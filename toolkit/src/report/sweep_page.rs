@@ -16,7 +16,8 @@
 //! distinct values is cut into [`BINS`] equal bins. An axis is drawn on a log scale when its
 //! range is logarithmic in the spec, or its values are positive and span a factor of at least
 //! [`LOG_SPAN`]. A map's square aggregates every cell at its two levels (all other axes): its
-//! colour is the fraction of them that meet the verdict.
+//! colour is the fraction of them that meet the verdict. A table ranks the numeric axes by
+//! how much they move the tail error (Spearman's ρ, [`super::sensitivity`]).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -25,6 +26,7 @@ use super::error::ReportError;
 use super::figures::sweep_slice::{self, CellVerdicts, Level, Levels, MapData};
 use super::figures::{self, Figure};
 use super::html::{esc, figure_html, table as html_table, STYLE};
+use super::sensitivity::{self, Sensitivity};
 use crate::sweep::path::FieldPath;
 use crate::sweep::row::Datum;
 use crate::sweep::spec::{Domain, Scale};
@@ -108,7 +110,12 @@ pub fn page(
         }
     }
     figs.push(sweep_slice::marginals(&levels, &verdicts)?);
-    files(spec, &table, &axes, &levels, &figs)
+    let named: Vec<(String, usize)> = axes
+        .iter()
+        .map(|a| (a.path.to_string(), a.column))
+        .collect();
+    let ranking = sensitivity::ranking(&table, &named);
+    files(spec, &table, &axes, &levels, &figs, &ranking)
 }
 
 /// The map's axes: `--x` and `--y` where given (two different axes), else the first varied
@@ -304,6 +311,7 @@ fn files(
     axes: &[SweepAxis],
     levels: &[Levels],
     figs: &[Figure],
+    ranking: &[Sensitivity],
 ) -> Result<Vec<(String, String)>, ReportError> {
     let status = table.columns.iter().position(|c| c == "status");
     let count = |s: &str| {
@@ -346,6 +354,7 @@ Every figure is followed by a link to the data it was drawn from.</p>\n",
     for f in figs {
         figure_html(&mut o, f);
     }
+    sensitivity_html(&mut o, ranking);
     o.push_str("</body>\n</html>\n");
     let mut files = vec![("index.html".to_string(), o)];
     for f in figs {
@@ -355,6 +364,34 @@ Every figure is followed by a link to the data it was drawn from.</p>\n",
     }
     Ok(files)
 }
+
+/// The section ranking the axes by Spearman's ρ with the tail error.
+fn sensitivity_html(o: &mut String, ranking: &[Sensitivity]) {
+    let _ = writeln!(
+        o,
+        "<h2>Sensitivity: which parameter moves the tail error most</h2>\n<p>{}</p>",
+        esc(SENSITIVITY)
+    );
+    let rows: Vec<Vec<String>> = ranking
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            vec![
+                (k + 1).to_string(),
+                format!("<code>{}</code>", esc(&s.axis)),
+                s.rho.map_or("—".into(), |r| format!("{r:.3}")),
+            ]
+        })
+        .collect();
+    html_table(o, &["rank", "axis", "Spearman ρ"], &rows);
+}
+
+/// The sensitivity ranking in words, for the page.
+pub const SENSITIVITY: &str = "Per numeric axis, Spearman's rank correlation ρ between the axis's value and the \
+cell's tail error (the largest ‖q_i − q_0‖ over the last tenth of the horizon, over the followers; a cell that did \
+not finish counts as the worst), ranked by |ρ|: ρ near ±1 means the tail error grows (or falls) with the parameter \
+across the sweep, near 0 that it does not depend on it monotonically. Measured on these cells, not proven; it \
+does not see interactions between axes. — where the axis or the tail is constant.";
 
 /// The verdicts in words, for the page.
 pub const CRITERIA: &str = "A cell is one run. It converges when it finished and, for every follower, the largest \
