@@ -52,7 +52,7 @@ def cpu_of(args: list[str]) -> tuple[float, float]:
     """(CPU seconds of the child, wall seconds) of one run of `elsync args`."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run([str(BINARY), *args], check=True, stdout=subprocess.DEVNULL)
+    subprocess.run([str(BINARY), *args], check=True, capture_output=True)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -95,7 +95,7 @@ def main() -> None:
         "figure to read; the least of "
         f"{a.repeats} interleaved runs of each case.",
         "",
-        "| case: the paper's scenario, sampled h = 1 ms, dt = 0.1 ms, 20 s | CPU (s) | over plain |",
+        "| the paper's scenario, sampled h = 1 ms, dt = 0.1 ms, 20 s | CPU (s) | over plain |",
         "|---|---|---|",
     ]
     for name, cpu in costs:

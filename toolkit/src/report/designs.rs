@@ -132,6 +132,25 @@ pub fn run_differing_arms(
     region: &Region,
     horizon: f64,
 ) -> Result<Comparison, ReportError> {
+    let differing = differing_arms(base)?;
+    let designs = [
+        ("paper", Design::Paper),
+        ("repaired", REPAIRED),
+        ("heterogeneous", HETEROGENEOUS),
+    ];
+    let arms = format!(
+        "each follower's within ±{} % of the scenario's per parameter (ChaCha8 seed {ARM_SEED})",
+        ARM_SPREAD * 100.0
+    );
+    compare(&differing, region, horizon, arms, &designs)
+}
+
+/// The base scenario with every follower's arm drawn within ±[`ARM_SPREAD`] of its arm per
+/// parameter (ChaCha8 seed [`ARM_SEED`], followers in graph order).
+///
+/// # Errors
+/// [`ReportError`] if an arm is not a valid one.
+pub fn differing_arms(base: &Prepared) -> Result<Prepared, ReportError> {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(ARM_SEED);
     let arm = base.scenario().robot;
@@ -145,17 +164,7 @@ pub fn run_differing_arms(
             (id.clone(), arm.scaled(&factors))
         })
         .collect();
-    let differing = base.vary(|s| s.robots = robots)?;
-    let designs = [
-        ("paper", Design::Paper),
-        ("repaired", REPAIRED),
-        ("heterogeneous", HETEROGENEOUS),
-    ];
-    let arms = format!(
-        "each follower's within ±{} % of the scenario's per parameter (ChaCha8 seed {ARM_SEED})",
-        ARM_SPREAD * 100.0
-    );
-    compare(&differing, region, horizon, arms, &designs)
+    Ok(base.vary(|s| s.robots = robots)?)
 }
 
 /// Each of `designs` on `base` with the comparison's k_c2, horizon, integrator and output.

@@ -2,9 +2,10 @@
 //! the symbolic verification's verdicts, the gains crate's matrices and bounds, plots of the
 //! admissible gain region, the closed-loop simulation (the paper's Figs. 2–4 and torques),
 //! an empirical convergence map beside the theorem's sufficient region with position maps of
-//! both designs, the paper's and the repaired design side by side ([`designs`]), and whether
-//! the paper's method applies to other arms ([`arms`]); the data behind every figure is
-//! written beside the page.
+//! both designs, the paper's and the repaired design side by side ([`designs`]), whether
+//! the paper's method applies to other arms ([`arms`]) and the designs' measured margins to
+//! delay, loss and model error ([`robustness`]); the data behind every figure is written
+//! beside the page.
 //!
 //! The output is deterministic: fixed seeds, no timestamps or paths, floats printed with fixed
 //! formats, and the sweep's cells collected in grid order whatever the thread schedule.
@@ -15,6 +16,7 @@ pub mod error;
 pub mod figures;
 pub mod html;
 pub mod region;
+pub mod robustness;
 pub mod sensitivity;
 pub mod series;
 pub mod sweep;
@@ -144,6 +146,7 @@ pub fn generate(
     } = basis(scenario)?;
     let comparison = designs::run(&prepared, &region, sweep.comparison_horizon)?;
     let differing_arms = designs::run_differing_arms(&prepared, &region, sweep.comparison_horizon)?;
+    let robustness = robustness::run(&prepared, &region)?;
     let repaired_sweep = sweep::run(scenario, sweep, &region, sweep::REPAIRED, &on_run)?;
     let sweep = sweep::run(scenario, sweep, &region, Design::Paper, &on_run)?;
     let inputs = html::Inputs {
@@ -155,6 +158,7 @@ pub fn generate(
         repaired_sweep,
         comparison,
         differing_arms,
+        robustness,
     };
     Ok(Report {
         files: html::page(&inputs, &region)?,
