@@ -11,6 +11,7 @@ use super::designs::{self, Comparison};
 use super::error::ReportError;
 use super::figures::{self, num, Figure};
 use super::region::Region;
+use super::robustness::{self, Curve};
 use super::series;
 use super::sweep::{Criterion, SweepResult};
 use super::verdicts::{self, Verdict};
@@ -101,7 +102,7 @@ pub struct Inputs<'a> {
     /// The three designs side by side on arms that differ.
     pub differing_arms: designs::Comparison,
     /// The designs' curves against delay, loss and model error.
-    pub robustness: Vec<super::robustness::Curve>,
+    pub robustness: Vec<Curve>,
 }
 
 /// Builds the whole report: its files (`index.html` and the data beside it) as (name,
@@ -132,8 +133,8 @@ pub fn page(inp: &Inputs, region: &Region) -> Result<Vec<(String, String)>, Repo
         1,
         ("differing-arms.csv", &differing_csv),
     )?;
-    let robustness_csv = super::robustness::csv(&inp.robustness);
-    let robustness_figs = super::robustness::figures(&inp.robustness, &robustness_csv)?;
+    let robustness_csv = robustness::csv(&inp.robustness);
+    let robustness_figs = robustness::figures(&inp.robustness, &robustness_csv)?;
     let verdicts = verdicts::load()?;
     let arms = arms::load()?;
 
@@ -191,7 +192,7 @@ the figures show the last two"),
     };
     designs_section(&mut o, &inp.differing_arms, &differing_figs, &arms_text);
     arms_section(&mut o, &arms, &verdicts);
-    super::robustness::section(&mut o, 11, &inp.robustness, &robustness_figs);
+    robustness_section(&mut o, 11, &inp.robustness, &robustness_figs);
     o.push_str("</body>\n</html>\n");
 
     let mut files = vec![("index.html".to_string(), o)];
@@ -366,6 +367,67 @@ identically (CasADi/sympy), <b>numeric</b> = holds at every seeded sample point,
         })
         .collect();
     table(o, &["label", "verdict", "claim", "why it fails"], &rows);
+}
+
+/// Section 11: how the margins were found, their table, the figures and the closing note.
+fn robustness_section(o: &mut String, number: usize, curves: &[Curve], figs: &[Figure]) {
+    let _ = writeln!(
+        o,
+        "<h2 id=\"robustness\">{number}. Robustness margins</h2>\n<p>{}</p>",
+        esc(robustness::HOW)
+    );
+    let designs: Vec<&str> = curves.iter().fold(Vec::new(), |mut v, c| {
+        if !v.contains(&c.design) {
+            v.push(c.design);
+        }
+        v
+    });
+    let rows: Vec<Vec<String>> = designs
+        .iter()
+        .map(|d| {
+            let mut row = vec![esc(d)];
+            for p in robustness::Parameter::ALL {
+                let c = curves.iter().find(|c| c.design == *d && c.parameter == p);
+                row.push(c.map_or("—".into(), |c| figures::short_number(c.margin)));
+            }
+            row.push("not modelled".into());
+            row
+        })
+        .collect();
+    table(
+        o,
+        &[
+            "design",
+            "delay (s)",
+            "loss probability",
+            "model error e",
+            "jitter",
+        ],
+        &rows,
+    );
+    for f in figs {
+        figure_html(o, f);
+    }
+    let note: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{}: delay {} s, loss {}, model error {}",
+                r[0], r[1], r[2], r[3]
+            )
+        })
+        .collect();
+    let _ = writeln!(
+        o,
+        "<p><strong>Closing note.</strong> Measured margins (largest level at which the tail \
+error stays within {} × the nominal run's, h = {} s, {} s): {}. These are \
+observations on one scenario and one seed each, not guarantees: no theorem of the paper or of \
+elsync covers delays, losses or model error.</p>",
+        robustness::TOLERATED,
+        robustness::H,
+        robustness::HORIZON,
+        note.join("; ")
+    );
 }
 
 fn arms_section(o: &mut String, list: &[Arm], verdicts: &[Verdict]) {

@@ -24,7 +24,6 @@ use serde::Serialize;
 use super::designs::{self, comparison_kc2, HETEROGENEOUS};
 use super::error::ReportError;
 use super::figures::{self, colour, Axis, Figure, LineChart, Series, Stroke};
-use super::html::{esc, figure_html, table};
 use super::region::Region;
 use super::sweep::REPAIRED;
 use crate::sim::correction::Design;
@@ -297,64 +296,6 @@ nominal; a level whose run did not finish is left out). Measured, not proven.",
             })
         })
         .collect()
-}
-
-/// The section: how the margins were found, their table, the figures and the closing note.
-pub fn section(o: &mut String, number: usize, curves: &[Curve], figs: &[Figure]) {
-    let _ = writeln!(
-        o,
-        "<h2 id=\"robustness\">{number}. Robustness margins</h2>\n<p>{}</p>",
-        esc(HOW)
-    );
-    let designs: Vec<&str> = curves.iter().fold(Vec::new(), |mut v, c| {
-        if !v.contains(&c.design) {
-            v.push(c.design);
-        }
-        v
-    });
-    let rows: Vec<Vec<String>> = designs
-        .iter()
-        .map(|d| {
-            let mut row = vec![esc(d)];
-            for p in Parameter::ALL {
-                let c = curves.iter().find(|c| c.design == *d && c.parameter == p);
-                row.push(c.map_or("—".into(), |c| figures::short_number(c.margin)));
-            }
-            row.push("not modelled".into());
-            row
-        })
-        .collect();
-    table(
-        o,
-        &[
-            "design",
-            "delay (s)",
-            "loss probability",
-            "model error e",
-            "jitter",
-        ],
-        &rows,
-    );
-    for f in figs {
-        figure_html(o, f);
-    }
-    let note: Vec<String> = rows
-        .iter()
-        .map(|r| {
-            format!(
-                "{}: delay {} s, loss {}, model error {}",
-                r[0], r[1], r[2], r[3]
-            )
-        })
-        .collect();
-    let _ = writeln!(
-        o,
-        "<p><strong>Closing note.</strong> Measured margins (largest level at which the tail \
-error stays within {TOLERATED} × the nominal run's, h = {H} s, {HORIZON} s): {}. These are \
-observations on one scenario and one seed each, not guarantees: no theorem of the paper or of \
-elsync covers delays, losses or model error.</p>",
-        note.join("; ")
-    );
 }
 
 /// How the margins are found, for the page.
