@@ -63,7 +63,9 @@ def run_on_dask(spec: dict, chunk: int) -> pd.DataFrame:
 # %% Sensitivity: Spearman's rho of each varied axis with the tail error, largest |rho| first
 def ranking(df: pd.DataFrame) -> list[tuple[str, float]]:
     params = [c for c in df.columns if c.startswith("param.") and df[c].nunique() > 1]
-    rho = {p.removeprefix("param."): df[p].corr(df["tail"], method="spearman") for p in params}
+    # Spearman's rho is Pearson's correlation of the ranks (ties at their mean rank).
+    tail = df["tail"].rank()
+    rho = {p.removeprefix("param."): df[p].rank().corr(tail) for p in params}
     return sorted(rho.items(), key=lambda kv: -abs(kv[1]))
 
 
