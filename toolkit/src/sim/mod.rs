@@ -15,6 +15,7 @@
 //! - [`scenario`]: the scenario file, its checks, [`scenario::Prepared`].
 //! - [`layout`]: where each state lives in the ODE vector.
 //! - [`plant`]: the arm, eq. (equ01), from the true state.
+//! - [`model_error`]: a relative error per parameter of the controllers' models.
 //! - [`measurement`]: what a controller may read (positions; the path integral P).
 //! - [`x_map`]: x of the errata's eq. (15) and its inverse.
 //! - [`observer`]: the observers (ob-03)/(ob-08).
@@ -26,6 +27,7 @@
 //! - [`network`]: who listens to whom, (L+B) applied to stacked 2-vectors.
 //! - [`leader`]: q₀(t), z̄₀ of Assumption 1, the leader's state and message.
 //! - [`limits`]: the divergence threshold and the limits on initial states, steps and rows.
+//! - [`link`]: the sampled mode's network: delays, losses, quantisation, switching graphs.
 //! - [`agents`]: the agents together; one instant's exchange of messages.
 //! - [`closed_loop`]: the continuous-mode ODE.
 //! - [`jacobian`]: the continuous-mode ODE's analytic Jacobian, assembled over the graph from
@@ -48,7 +50,9 @@ pub mod jacobian;
 pub mod layout;
 pub mod leader;
 pub mod limits;
+pub mod link;
 pub mod measurement;
+pub mod model_error;
 pub mod network;
 pub mod observer;
 pub mod plant;

@@ -41,6 +41,8 @@ use crate::sim::limits::{
     MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP,
     SERIES_VALUES_PER_FOLLOWER, SWITCHING_STIFFNESS_LIMIT,
 };
+use crate::sim::link::spec::NetworkSpec;
+use crate::sim::model_error::ModelError;
 use crate::sim::network::Network;
 use crate::sim::theorem::ProofP;
 
@@ -57,6 +59,11 @@ pub struct Scenario {
     /// empty.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
     pub controller_robots: BTreeMap<String, RobotParams>,
+    /// A relative error per physical parameter of the controllers' models, as a default and
+    /// per follower, on top of `controller_robots` ([`crate::sim::model_error`]). Not
+    /// written when empty.
+    #[serde(skip_serializing_if = "ModelError::is_empty")]
+    pub model_error: ModelError,
     /// The communication graph, in the format of `elsync gains`.
     pub graph: serde_json::Value,
     /// The leader.
@@ -75,6 +82,11 @@ pub struct Scenario {
     pub horizon: f64,
     /// Continuous or sampled-data execution.
     pub mode: Mode,
+    /// Delays, losses, quantisation and switching of the messages (sampled mode only;
+    /// `sim::link`); without it every message arrives at once. Not written when
+    /// absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network: Option<NetworkSpec>,
     /// Output options.
     pub output: OutputSpec,
 }
@@ -232,6 +244,7 @@ impl Default for Scenario {
             robot: RobotParams::paper(),
             robots: BTreeMap::new(),
             controller_robots: BTreeMap::new(),
+            model_error: ModelError::default(),
             graph: paper_graph(),
             leader: LeaderSpec::default(),
             gains: Gains::default(),
@@ -245,6 +258,7 @@ impl Default for Scenario {
             mode: Mode::Continuous {
                 integrator: Integrator::Rk4 { dt: 1e-4 },
             },
+            network: None,
             output: OutputSpec::default(),
         }
     }
@@ -358,11 +372,13 @@ impl Prepared {
             && scenario.robot == old.robot
             && scenario.robots == old.robots
             && scenario.controller_robots == old.controller_robots
+            && scenario.model_error == old.model_error
             && scenario.leader.robot == old.leader.robot;
         if !same_parts {
             return scenario.prepare();
         }
         scenario.check_fields(&self.checked.ids)?;
+        scenario.check_network(&self.checked.graph)?;
         let (correction, tracking) = scenario.resolve_design(&self.checked)?;
         scenario.bound_adaptive_steps(self.checked.ids.len());
         Ok(Prepared {
@@ -717,6 +733,7 @@ impl Scenario {
         let ids: Vec<String> = graph.followers.iter().map(|id| id.0.clone()).collect();
         self.check_fields(&ids)?;
         self.check_switching_stiffness(&graph)?;
+        self.check_network(&graph)?;
         let network = Network::from_graph(&graph);
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
@@ -740,12 +757,20 @@ impl Scenario {
                 "not a follower of the graph",
             ));
         }
+        self.model_error
+            .check(&ids)
+            .map_err(|e| invalid(e.field, e.problem))?;
         let controller_models = ids
             .iter()
             .zip(&models)
-            .map(|(id, true_model)| match self.controller_robots.get(id) {
-                Some(r) => model_of(&format!("controller_robots.{id}"), r),
-                None => Ok(*true_model),
+            .map(|(id, true_model)| {
+                let given = self.controller_robots.get(id);
+                let arm = given.or(self.robots.get(id)).unwrap_or(&self.robot);
+                match (self.model_error.apply(id, arm), given) {
+                    (Some(r), _) => model_of(&format!("model_error (follower {id})"), &r),
+                    (None, Some(r)) => model_of(&format!("controller_robots.{id}"), r),
+                    (None, None) => Ok(*true_model),
+                }
             })
             .collect::<Result<Vec<_>, _>>()?;
         let leader_model = match &self.leader.robot {
@@ -824,6 +849,22 @@ impl Scenario {
             "output.converged_threshold",
             self.output.converged_threshold,
         )
+    }
+
+    /// The `network` block, in the sampled mode only (its delivery is at the samples),
+    /// checked against the graph by [`crate::sim::link::schedule::check`].
+    fn check_network(&self, graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
+        let Some(network) = &self.network else {
+            return Ok(());
+        };
+        let Mode::Sampled { h, .. } = self.mode else {
+            return Err(invalid(
+                "network",
+                "needs the sampled mode (`mode.kind` = \"sampled\"): messages are delivered at the samples",
+            ));
+        };
+        crate::sim::link::schedule::check(network, graph, h, self.horizon)
+            .map_err(|e| invalid(e.field, e.problem))
     }
 
     /// The design's correction and leader observer: γ checked (finite, > 0) or proposed for
