@@ -33,6 +33,7 @@ fn heterogeneous_ring(n: usize) -> Scenario {
         mu: GammaSpec::Auto(Auto::Auto),
         beta: None,
         saturation: Some(0.5),
+        ko3: None,
     };
     let robots = (1..=n)
         .map(|k| {
