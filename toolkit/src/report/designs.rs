@@ -145,7 +145,7 @@ pub fn run_differing_arms(
             (id.clone(), arm.scaled(&factors))
         })
         .collect();
-    let differing = base.vary(|s| s.robots = robots)?;
+    let differing = base.with_robots(robots)?;
     let designs = [
         ("paper", Design::Paper),
         ("repaired", REPAIRED),

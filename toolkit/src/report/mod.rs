@@ -27,7 +27,7 @@ use elsync_gains::{Extra, GraphAnalysis};
 
 use crate::sim::correction::Design;
 use crate::sim::run;
-use crate::sim::scenario::Scenario;
+use crate::sim::scenario::{OutputSpec, Scenario};
 
 pub use error::ReportError;
 pub use sweep::{SweepConfig, SweepResult};
@@ -59,9 +59,12 @@ impl Report {
 
 /// Coarsens the scenario's CSV interval to at most [`series::MAX_POINTS`] rows, the points
 /// the figures draw (the summary's statistics are taken at every step regardless).
-fn plotted(s: &mut Scenario) {
+fn plotted(s: &Scenario) -> OutputSpec {
     let interval = s.horizon / series::MAX_POINTS as f64;
-    s.output.csv_interval = s.output.csv_interval.max(interval);
+    OutputSpec {
+        csv_interval: s.output.csv_interval.max(interval),
+        ..s.output
+    }
 }
 
 /// The optimal P's search settings of the report: relative gap 10⁻⁹. The page prints the
@@ -100,7 +103,7 @@ fn basis(scenario: &Scenario) -> Result<Basis, ReportError> {
         // Lemma 2's P gives no bound for this graph: the corrected P (Q ≻ 0 always) does.
         analysis = optimal_with(true)?;
     }
-    let run = run::run(&prepared.vary(plotted)?)?;
+    let run = run::run(&prepared.with_output(plotted(prepared.scenario()))?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
     Ok(Basis {
         prepared,

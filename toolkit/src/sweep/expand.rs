@@ -1,6 +1,7 @@
-//! Cells from a spec, deterministically: cell index → the axes' values → the scenario →
-//! [`Prepared`] (through [`Prepared::vary`] of the base, or of the first cell with the same
-//! graph, so a graph is parsed and analysed once per sweep).
+//! Cells from a spec, deterministically: cell index → the axes' values → the scenario (read
+//! once from its JSON value) → [`Prepared`] (through [`Prepared::with_scenario`] of the base,
+//! or of the first cell with the same graph, so a graph is validated and analysed once per
+//! sweep).
 //!
 //! Randomness (random and Latin-hypercube draws, per-cell seeds) comes from ChaCha8 seeded by
 //! the spec's `seed`, stream = cell index: a cell's scenario depends on (spec, index) only,
@@ -24,7 +25,7 @@ use super::row::Datum;
 use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
 use super::table::ColumnType;
 use crate::input::InputError;
-use crate::sim::scenario::{Prepared, Scenario, ScenarioError};
+use crate::sim::scenario::{Prepared, Scenario, ScenarioError, ScenarioGraph};
 
 /// The most values (cells × columns) a sweep's table may hold: ≈ 1 GiB at
 /// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (161 columns with one axis)
@@ -45,7 +46,7 @@ pub struct Expansion {
     base_json: Value,
     base: Prepared,
     strata: Vec<Vec<u32>>,
-    by_graph: Mutex<HashMap<String, Prepared>>,
+    by_graph: Mutex<HashMap<ScenarioGraph, Prepared>>,
     columns: Vec<String>,
     column_types: Vec<ColumnType>,
 }
@@ -389,7 +390,7 @@ impl Expansion {
             .find(|(axis, value)| {
                 let mut json = self.base_json.clone();
                 axis.path.set(&mut json, (*value).clone()).is_err()
-                    || Scenario::parse(&json.to_string(), Path::new("")).is_err()
+                    || Scenario::from_value(json, Path::new("")).is_err()
             })
             .map_or_else(|| "(scenario)".to_string(), |(a, _)| a.path.to_string())
     }
@@ -422,9 +423,9 @@ impl Expansion {
             })
             .collect();
         let json = self.cell_json(index, &checked, &choices)?;
-        let scenario = Scenario::parse(&json.to_string(), Path::new("")).map_err(|e| {
+        let scenario = Scenario::from_value(json, Path::new("")).map_err(|e| {
             let problem = match e {
-                ScenarioError::Input(InputError::Json { message, .. }) => message,
+                ScenarioError::Shape { message } => message,
                 other => other.to_string(),
             };
             self.cell_error(index, &choices, self.culprit(&checked), problem)
@@ -455,12 +456,12 @@ impl Expansion {
     /// Prepares `scenario` by varying the base, or the first prepared scenario with its graph.
     fn prepare(&self, scenario: Scenario) -> Result<Prepared, ScenarioError> {
         if scenario.graph == self.base.scenario().graph {
-            return self.base.vary(|s| *s = scenario);
+            return self.base.with_scenario(scenario);
         }
-        let key = scenario.graph.to_string();
+        let key = scenario.graph.clone();
         let known = self.lock().get(&key).cloned();
         match known {
-            Some(p) => p.vary(|s| *s = scenario),
+            Some(p) => p.with_scenario(scenario),
             None => {
                 let prepared = scenario.prepare()?;
                 self.lock().entry(key).or_insert_with(|| prepared.clone());
@@ -469,7 +470,7 @@ impl Expansion {
         }
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<String, Prepared>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<ScenarioGraph, Prepared>> {
         // A panic while holding the lock cannot leave the map half-written (one insert).
         self.by_graph
             .lock()
@@ -523,8 +524,7 @@ fn cell_rng(seed: u64, index: usize) -> ChaCha8Rng {
 fn refuse_ranges_on_integers(axes: &[CheckedAxis], base: &Value) -> Result<(), SweepError> {
     let parses = |path: &FieldPath, value: Value| {
         let mut json = base.clone();
-        path.set(&mut json, value).is_ok()
-            && Scenario::parse(&json.to_string(), Path::new("")).is_ok()
+        path.set(&mut json, value).is_ok() && Scenario::from_value(json, Path::new("")).is_ok()
     };
     let on_integers = |a: &CheckedAxis| {
         matches!(a.domain, Domain::Range(_))
@@ -692,9 +692,8 @@ fn check_column_names(columns: &[String]) -> Result<(), SweepError> {
 
 /// The follower ids of a graph in either format, `None` if it is not one.
 fn follower_ids(graph: &Value) -> Option<Vec<String>> {
-    let file: elsync_gains::GraphFile = serde_json::from_value(graph.clone()).ok()?;
-    let topology = file.into_topology().ok()?;
-    Some(topology.followers.into_iter().map(|id| id.0).collect())
+    let graph = ScenarioGraph::from_value(graph).ok()?;
+    Some(graph.follower_ids().map(str::to_string).collect())
 }
 
 /// A scenario error at a position inside the spec's `base`, moved to its position in the

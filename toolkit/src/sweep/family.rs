@@ -11,9 +11,10 @@
 //! The graphs are written in the format of `elsync gains` (`leader`, `followers`, `edges`),
 //! whatever the format of the original (ours or networkx node-link).
 
-use elsync_gains::{Edge, GraphFile, NodeId, Topology, TopologyError};
+use elsync_gains::{Edge, NodeId, Topology, TopologyError};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use crate::sim::scenario::ScenarioGraph;
 
 /// One generated graph of a family.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,8 +58,8 @@ pub fn members(kind: FamilyKind, graph: &Value) -> Result<Vec<Member>, String> {
 /// The graph, checked (it must have a spanning tree from the leader: the family's starting
 /// point is a working network).
 fn topology(graph: &Value) -> Result<Topology, String> {
-    let file: GraphFile = serde_json::from_value(graph.clone()).map_err(|e| e.to_string())?;
-    let topology = file.into_topology().map_err(|e| e.to_string())?;
+    let graph = ScenarioGraph::from_value(graph).map_err(|e| e.to_string())?;
+    let topology = graph.topology().clone();
     topology
         .validate()
         .map_err(|e| format!("the family's graph: {e}"))?;

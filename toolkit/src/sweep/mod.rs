@@ -1,8 +1,8 @@
-//! Design sweeps (issue 14): a spec of axes over the scenario's fields, expanded into cells
+//! Design sweeps: a spec of axes over the scenario's fields, expanded into cells
 //! deterministically, run in parallel, gathered into one tidy table.
 //!
 //! ```text
-//! spec (JSON) ──check──▶ expand: cell index → params → Scenario → Prepared (vary of the base)
+//! spec (JSON) ──check──▶ expand: cell index → params → Scenario → Prepared (with_scenario of the base)
 //!     │
 //!     ▼
 //! run: cells in parallel (rayon) ──▶ row: Summary of `elsync simulate --json`, flattened

@@ -1,0 +1,101 @@
+//! Reading a scenario: from a file's text (errors at their line and column) or from a JSON
+//! value (a sweep's cell), deserialised once, strictly: besides serde's checks (unknown
+//! keys, types, nulls where a number is due), an array where an object is due and a key that
+//! the scenario does not keep (such as an `epsilon` of `{"kind": "sign"}`) are refused.
+
+use std::path::Path;
+
+use serde::Deserialize;
+use serde_json::Value;
+
+use super::check::written;
+use super::error::{invalid, ScenarioError};
+use super::types::Scenario;
+
+impl Scenario {
+    /// Reads a scenario file.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Input`] with file, line and column.
+    pub fn read(file: &Path) -> Result<Self, ScenarioError> {
+        Self::parse(&crate::input::read_text(file)?, file)
+    }
+
+    /// Parses the scenario text of `file`, strictly (see the module docs). A robot given as
+    /// `{"urdf": PATH}` is read from that file (relative to `file`'s folder;
+    /// [`crate::sim::robot_source`]).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Input`] with line and column, or [`ScenarioError::Invalid`] naming
+    /// the field.
+    pub fn parse(text: &str, file: &Path) -> Result<Self, ScenarioError> {
+        let given: Value = crate::input::parse_json(text, file)?;
+        Self::typed(given, file).map_err(|(e, in_text)| match (e, in_text) {
+            // serde's message has no position in a value: the text's parse gives it one
+            (e @ ScenarioError::Shape { .. }, true) => {
+                crate::input::parse_json::<Scenario>(text, file).map_or_else(Into::into, |_| e)
+            }
+            (e, _) => e,
+        })
+    }
+
+    /// A scenario from a JSON value, strictly as [`Scenario::parse`]; a URDF robot's path
+    /// is relative to `file`'s folder.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Shape`] with serde's message, or [`ScenarioError::Invalid`] naming
+    /// the field.
+    pub fn from_value(given: Value, file: &Path) -> Result<Self, ScenarioError> {
+        Self::typed(given, file).map_err(|(e, _)| e)
+    }
+
+    /// `given` read as a scenario; the error says with it whether it is serde's on what the
+    /// text said (no robot was replaced by its URDF's parameters).
+    fn typed(mut given: Value, file: &Path) -> Result<Self, (ScenarioError, bool)> {
+        let from_urdf = crate::sim::robot_source::resolve(&mut given, file)
+            .map_err(|e| (invalid(e.field, e.problem), false))?;
+        let scenario = Scenario::deserialize(&given).map_err(|e| {
+            let message = e.to_string();
+            (ScenarioError::Shape { message }, !from_urdf)
+        })?;
+        let mut kept = written(&scenario).map_err(|e| (e, false))?;
+        // The paper's design is not written back; compare against it all the same, so that
+        // a key it lacks (`design.gamma` of `{"kind": "paper"}`) is named by its path.
+        if let (Value::Object(map), Ok(design)) = (&mut kept, serde_json::to_value(scenario.design))
+        {
+            map.entry("design").or_insert(design);
+        }
+        same_shape(&given, &kept, "").map_err(|e| (e, false))?;
+        Ok(scenario)
+    }
+}
+
+/// `given` (the file's JSON) against `kept` (the parsed scenario written back): where
+/// `kept` has an object, `given` must have one, and every key of it must be kept.
+fn same_shape(
+    given: &serde_json::Value,
+    kept: &serde_json::Value,
+    path: &str,
+) -> Result<(), ScenarioError> {
+
+    let name = |key: &str| match path {
+        "" => key.to_string(),
+        _ => format!("{path}.{key}"),
+    };
+    match (given, kept) {
+        (Value::Object(g), Value::Object(k)) => {
+            for (key, value) in g {
+                match k.get(key) {
+                    Some(kept_value) => same_shape(value, kept_value, &name(key))?,
+                    None => return Err(invalid(name(key), "unknown field for this kind")),
+                }
+            }
+            Ok(())
+        }
+        (_, Value::Object(_)) => Err(invalid(
+            if path.is_empty() { "(scenario)" } else { path },
+            format!("expected an object, got {given}"),
+        )),
+        _ => Ok(()),
+    }
+}
