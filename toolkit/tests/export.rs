@@ -9,7 +9,7 @@ use std::process::Command;
 use elsync::export::{self, record::record, FollowerSpec};
 use elsync::sim::controller::Switching;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
-use elsync::sim::scenario::{Mode, Scenario};
+use elsync::sim::scenario::{Mode, Scenario, ScenarioGraph};
 use elsync_follower::step::FIRST_SAMPLE;
 use elsync_follower::{step, Message};
 
@@ -154,7 +154,10 @@ fn step_reproduces_the_simulator_for_in_degrees_zero_and_two() {
         .map(|(a, b, w)| serde_json::json!({"from": a, "to": b, "weight": w}))
         .collect();
     let scenario = Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ["1", "2", "3"], "edges": edges}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": "0", "followers": ["1", "2", "3"], "edges": edges}),
+        )
+        .unwrap(),
         ..sampled(Switching::Sat { epsilon: 0.01 }, designs()[1], false)
     };
     let prepared = scenario.prepare().unwrap();

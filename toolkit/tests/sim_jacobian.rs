@@ -13,7 +13,7 @@ use elsync::sim::controller::Switching;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::jacobian::LoopJacobian;
 use elsync::sim::layout;
-use elsync::sim::scenario::Scenario;
+use elsync::sim::scenario::{Scenario, ScenarioGraph};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -113,7 +113,10 @@ fn network(
         })
         .collect();
     Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": links}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": "0", "followers": ids, "edges": links}),
+        )
+        .unwrap(),
         robots,
         design,
         ..Default::default()

@@ -3,12 +3,12 @@
 
 use elsync::model::{generated, ModelParams, RobotParams};
 use elsync::sim::run;
-use elsync::sim::scenario::{AgentInitial, Initial, Scenario};
+use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioGraph};
 use elsync::sim::x_map::{self, X2Map};
 
 fn scenario() -> Scenario {
     Scenario {
-        graph: serde_json::json!({"leader": 0, "followers": [1], "edges": [{"from": 0, "to": 1, "weight": 1.5}]}),
+        graph: ScenarioGraph::from_value(&serde_json::json!({"leader": 0, "followers": [1], "edges": [{"from": 0, "to": 1, "weight": 1.5}]})).unwrap(),
         horizon: 3.0,
         initial: Initial::Explicit {
             agents: [(

@@ -1,6 +1,6 @@
 //! Scenario validation: every invalid field is named.
 
-use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioError};
+use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioError, ScenarioGraph};
 
 fn field_of(s: &Scenario) -> String {
     match s.prepare() {
@@ -56,7 +56,10 @@ fn nan_initial_state_is_named() {
 #[test]
 fn graph_errors_come_from_the_gains_crate() {
     let s = Scenario {
-        graph: serde_json::json!({"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}),
+        )
+        .unwrap(),
         ..Default::default()
     };
     let err = s.prepare().unwrap_err().to_string();

@@ -11,10 +11,10 @@
 //! The graphs are written in the format of `elsync gains` (`leader`, `followers`, `edges`),
 //! whatever the format of the original (ours or networkx node-link).
 
+use crate::sim::scenario::ScenarioGraph;
 use elsync_gains::{Edge, NodeId, Topology, TopologyError};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
-use crate::sim::scenario::ScenarioGraph;
 
 /// One generated graph of a family.
 #[derive(Debug, Clone, PartialEq)]

@@ -8,7 +8,7 @@ use elsync::integrate::Tolerances;
 use elsync::model::RobotParams;
 use elsync::sim::correction::Design;
 use elsync::sim::run::Run;
-use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario};
+use elsync::sim::scenario::{AgentInitial, Initial, Integrator, Mode, Scenario, ScenarioGraph};
 use elsync_gains::Gains;
 use rand::{Rng, SeedableRng};
 
@@ -74,12 +74,13 @@ pub fn random_case(seed: u64, spread: Option<f64>, design: Design) -> Scenario {
             }
         }
     }
-    let graph = serde_json::json!({
+    let graph = ScenarioGraph::from_value(&serde_json::json!({
         "leader": "0",
         "followers": (1..=n).map(|k| k.to_string()).collect::<Vec<_>>(),
         "edges": edges.iter().map(|&(f, t)| serde_json::json!(
             {"from": f.to_string(), "to": t.to_string(), "weight": 1.0})).collect::<Vec<_>>(),
-    });
+    }))
+    .unwrap();
     let pi = std::f64::consts::PI;
     let mut agents = BTreeMap::new();
     let mut robots = BTreeMap::new();

@@ -77,7 +77,6 @@ fn same_shape(
     kept: &serde_json::Value,
     path: &str,
 ) -> Result<(), ScenarioError> {
-
     let name = |key: &str| match path {
         "" => key.to_string(),
         _ => format!("{path}.{key}"),

@@ -40,7 +40,6 @@ pub struct Checked {
     pub proof_p: Option<ProofP>,
 }
 
-
 /// Each follower's true arm and its controller's model of it, and the leader's arm, in
 /// graph order.
 #[derive(Debug, Clone)]
@@ -60,7 +59,6 @@ pub struct Prepared {
     tracking: Option<TrackingDesign>,
 }
 
-
 /// The heterogeneous design's leader observer, resolved: the leader's exosystem (hd-01) and
 /// μ of (hd-02).
 #[derive(Debug, Clone, PartialEq)]
@@ -70,7 +68,6 @@ pub struct TrackingDesign {
     /// μ > 0.
     pub mu: f64,
 }
-
 
 impl Prepared {
     /// The scenario.
@@ -310,14 +307,15 @@ impl Scenario {
         let model_of =
             |field: &str, r: &RobotParams| r.model().map_err(|e| invalid(field, e.to_string()));
         let default_model = model_of("robot", &self.robot)?;
-        let not_a_follower = |field: &str, given: &BTreeMap<String, RobotParams>| {
-            match given.keys().find(|id| !ids.contains(id)) {
-                Some(id) => Err(invalid(
-                    format!("{field}.{id}"),
-                    "not a follower of the graph",
-                )),
-                None => Ok(()),
-            }
+        let not_a_follower = |field: &str, given: &BTreeMap<String, RobotParams>| match given
+            .keys()
+            .find(|id| !ids.contains(id))
+        {
+            Some(id) => Err(invalid(
+                format!("{field}.{id}"),
+                "not a follower of the graph",
+            )),
+            None => Ok(()),
         };
         not_a_follower("robots", &self.robots)?;
         let models = ids
