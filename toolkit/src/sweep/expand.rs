@@ -28,7 +28,7 @@ use crate::input::InputError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError, ScenarioGraph};
 
 /// The most values (cells × columns) a sweep's table may hold: ≈ 1 GiB at
-/// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (161 columns with one axis)
+/// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (164 columns with one axis)
 /// fit, 10⁷ cells of one follower do not.
 pub const MAX_TABLE_VALUES: f64 = 2e7;
 
@@ -645,12 +645,7 @@ fn columns(axes: &[CheckedAxis], base: &Value) -> Vec<(String, ColumnType)> {
             axes.iter()
                 .map(|a| (format!("param.{}", a.path), param_type(&a.domain))),
         )
-        .chain(
-            // Any of them may miss a value (a part absent from a run): a count is a float.
-            super::row::summary_columns(&ids)
-                .into_iter()
-                .map(|(name, d)| (name, ColumnType::of([&d, &Datum::Null]))),
-        )
+        .chain(super::row::summary_columns(&ids))
         .collect()
 }
 

@@ -5,7 +5,7 @@
 //! spec (JSON) ──check──▶ expand: cell index → params → Scenario → Prepared (with_scenario of the base)
 //!     │
 //!     ▼
-//! run: cells in parallel (rayon) ──▶ row: Summary of `elsync simulate --json`, flattened
+//! run: cells in parallel (rayon) ──▶ row: the Summary in its explicit columns
 //!     │
 //!     ▼
 //! table (CSV) · columnar (NumPy .npz) · store (resumable output directory, per chunk)
@@ -19,7 +19,7 @@
 //! - [`path`]: a field path (JSON pointer or dotted) and setting it in the scenario.
 //! - [`expand`]: cells from a spec; every cell checked before anything runs.
 //! - [`run`]: the batch runner.
-//! - [`row`]: one cell's row, the flattened summary.
+//! - [`row`]: one cell's row, the summary in its explicit columns.
 //! - [`table`]: the table of all rows; CSV.
 //! - [`columnar`]: the table as a NumPy `.npz` (a column per array).
 //! - [`error`]: why a sweep cannot be run or written.

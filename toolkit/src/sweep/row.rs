@@ -1,14 +1,16 @@
-//! One cell's result as a flat row: its index and status, its parameters, and the
-//! [`Summary`] of `elsync simulate --json` flattened to dotted column names
-//! (`agents.<id>.errors.position.tail_max`, `theorem.assessment.kc2_margin`, `stats.steps`).
+//! One cell's result as a flat row: its index and status, its parameters, and the values of
+//! its [`Summary`] under dotted column names (`agents.<id>.errors.position.tail_max`,
+//! `theorem.assessment.kc2_margin`, `stats.steps`), each column listed explicitly.
 //! The columns are a function of the spec alone ([`summary_columns`] of every follower id
 //! the spec's graphs have): a value a run does not have is an empty cell.
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use elsync_gains::{Assessment, PChoice};
+
 use crate::sim::run::SimulateError;
-use crate::sim::summary::Summary;
+use crate::sim::summary::{AgentSummary, DesignRecord, ErrorStats, Summary};
 
 /// One value of a table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -102,11 +104,11 @@ pub struct Row {
 /// How a cell's run ended: its summary as JSON, or why there is none.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// The run finished: the JSON of its [`Summary`].
-    Finished(Value),
+    /// The run finished with this summary.
+    Finished(Box<Summary>),
     /// It diverged (the message names time and follower).
     Diverged(String),
-    /// Its integrator or the summary's serialisation failed.
+    /// Its integrator failed.
     Failed(String),
     /// It needed more work than the spec's budget allows (not run, or stopped).
     OverBudget(String),
@@ -128,10 +130,7 @@ impl Outcome {
     #[must_use]
     pub fn of(result: Result<&Summary, &SimulateError>) -> Self {
         match result {
-            Ok(summary) => match serde_json::to_value(summary) {
-                Ok(v) => Outcome::Finished(v),
-                Err(e) => Outcome::Failed(format!("internal: cannot serialise the summary: {e}")),
-            },
+            Ok(summary) => Outcome::Finished(Box::new(summary.clone())),
             Err(e @ SimulateError::Diverged { .. }) => Outcome::Diverged(e.to_string()),
             Err(e) => Outcome::Failed(e.to_string()),
         }
@@ -166,7 +165,7 @@ impl Row {
         ];
         columns.extend(params);
         if let Outcome::Finished(summary) = outcome {
-            flatten(summary, String::new(), &mut columns);
+            summary_row(summary, &mut columns);
         }
         Self {
             cell: index,
@@ -175,124 +174,332 @@ impl Row {
     }
 }
 
-/// The summary's columns for followers `ids`, each with a value of its kind: those of a
-/// summary in which every optional part is present (the theorem's assessment and V_c check,
-/// the repaired design's fields), so that every run's columns are among them. A part that is
-/// absent from a run leaves its columns empty.
-#[must_use]
-pub fn summary_columns(ids: &[String]) -> Vec<(String, Datum)> {
-    let mut columns = Vec::new();
-    let prototype = serde_json::to_value(prototype(ids)).unwrap_or(Value::Null);
-    flatten(&prototype, String::new(), &mut columns);
-    columns
+/// The type a column holds, fixed by the spec (the expansion's `column_types`), never by the
+/// results: a column that a run leaves empty keeps its type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColumnType {
+    /// Numbers, any of them missing (integers in a float column are widened).
+    Float,
+    /// Integers that every row has (the cell index, an axis of integers).
+    Int,
+    /// Verdicts, any of them missing.
+    Bool,
+    /// Text, or values of mixed kinds (written as their CSV text).
+    Text,
 }
 
-/// A summary with every option present (its numbers mean nothing: only its shape is used).
-fn prototype(ids: &[String]) -> Summary {
-    use crate::sim::summary::{AgentSummary, DesignRecord, ErrorStats, REPAIRED_X_ERROR};
-    use crate::sim::theorem::{LyapunovCheck, TheoremCheck};
-    let stats = ErrorStats {
-        final_value: 0.0,
-        peak: 0.0,
-        tail_max: 0.0,
-        decay_rate: Some(0.0),
-        converged: true,
-    };
-    let agents = ids
-        .iter()
-        .map(|id| AgentSummary {
-            id: id.clone(),
-            errors: crate::sim::series::ERROR_NAMES
-                .iter()
-                .map(|name| (name.to_string(), stats))
-                .collect(),
-            peak_torque: 0.0,
-        })
-        .collect();
-    let assessment = elsync_gains::Assessment {
-        kc2_bound: 0.0,
-        kc2_margin: 0.0,
-        varpi_interval: Some((0.0, 0.0)),
-        varpi: Some(0.0),
-        alphas: Some(elsync_gains::Alphas {
-            alpha1: 0.0,
-            alpha2: 0.0,
-            alpha3: 0.0,
-            alpha4: 0.0,
-        }),
-        alpha_bar: Some(0.0),
-        kc3: elsync_gains::analysis::Kc3Condition {
-            zbar0: Some(0.0),
-            satisfied: Some(true),
-        },
-        satisfied: Some(true),
-    };
-    Summary {
-        horizon: 0.0,
-        converged_threshold: 0.0,
-        // The implicit methods' counts are left out of a summary when zero: nonzero here so
-        // that their columns exist (empty for explicit runs).
-        stats: crate::integrate::Stats {
-            jacobian_evaluations: 1,
-            factorisations: 1,
-            ..Default::default()
-        },
-        agents,
-        theorem: TheoremCheck {
-            zbar0: 0.0,
-            p_choice: Some(elsync_gains::PChoice::Lemma2),
-            assessment: Some(assessment),
-            lyapunov: Some(LyapunovCheck {
-                initial: 0.0,
-                final_value: 0.0,
-                intervals: 0,
-                violations: 0,
-                worst_excess: 0.0,
-                worst_time: 0.0,
-            }),
-        },
-        design: DesignRecord::Repaired {
-            gamma: 0.0,
-            gamma_auto: false,
-            saturation: Some(0.0),
-            x_error: REPAIRED_X_ERROR,
-        },
+impl ColumnType {
+    /// The type of a column that can hold exactly `values` (a [`Datum::Null`] among them is
+    /// a missing value): integers stay integers only without a missing value.
+    pub fn of<'a>(values: impl IntoIterator<Item = &'a Datum>) -> Self {
+        let mut kind = None;
+        let mut missing = false;
+        for d in values {
+            let k = match d {
+                Datum::Null => {
+                    missing = true;
+                    continue;
+                }
+                Datum::Float(_) => ColumnType::Float,
+                Datum::Int(_) => ColumnType::Int,
+                Datum::Bool(_) => ColumnType::Bool,
+                Datum::Text(_) => ColumnType::Text,
+            };
+            kind = Some(match (kind, k) {
+                (None, k) => k,
+                (Some(a), b) if a == b => a,
+                (Some(ColumnType::Int), ColumnType::Float)
+                | (Some(ColumnType::Float), ColumnType::Int) => ColumnType::Float,
+                _ => ColumnType::Text,
+            });
+        }
+        match (kind, missing) {
+            (Some(ColumnType::Int), true) => ColumnType::Float,
+            (Some(k), _) => k,
+            (None, _) => ColumnType::Text,
+        }
     }
 }
-/// Appends the scalars of `v` under dotted names; an array of objects with an `id` is keyed
-/// by the ids, any other array by position.
-fn flatten(v: &Value, prefix: String, out: &mut Vec<(String, Datum)>) {
-    let join = |key: &str| match prefix.is_empty() {
-        true => key.to_string(),
-        false => format!("{prefix}.{key}"),
-    };
-    match v {
-        Value::Object(map) => {
-            for (key, value) in map {
-                flatten(value, join(key), out);
-            }
+
+/// The summary's columns for followers `ids`, in table order, each with its type: every
+/// field of [`Summary`] a run can have, listed explicitly (per follower [`agent_fields`],
+/// then [`RUN_COLUMNS`]); a part absent from a run (the theorem's assessment, a design's
+/// fields) leaves its columns empty, so every number may be missing and is a float column.
+#[must_use]
+pub fn summary_columns(ids: &[String]) -> Vec<(String, ColumnType)> {
+    let per_agent = ids.iter().flat_map(|id| {
+        agent_fields(None).map(move |(name, kind, _)| (format!("agents.{id}.{name}"), kind))
+    });
+    let run = RUN_COLUMNS
+        .iter()
+        .map(|(name, kind, _)| (name.to_string(), *kind));
+    per_agent.chain(run).collect()
+}
+
+/// The values of `summary` in its columns ([`summary_columns`]); a column it has no value
+/// in is left out.
+fn summary_row(summary: &Summary, out: &mut Vec<(String, Datum)>) {
+    for agent in &summary.agents {
+        let values = agent_fields(Some(agent))
+            .filter_map(|(name, _, d)| Some((format!("agents.{}.{name}", agent.id), d?)));
+        out.extend(values);
+    }
+    let run = RUN_COLUMNS
+        .iter()
+        .filter_map(|(name, _, get)| Some((name.to_string(), get(summary)?)));
+    out.extend(run);
+}
+
+/// A follower's columns (after `agents.<id>.`), their types and `agent`'s values: its
+/// errors' statistics by error name in alphabetical order, then its peak torque.
+fn agent_fields(
+    agent: Option<&AgentSummary>,
+) -> impl Iterator<Item = (String, ColumnType, Option<Datum>)> + '_ {
+    let mut names = crate::sim::series::ERROR_NAMES;
+    names.sort_unstable();
+    let errors = names.into_iter().flat_map(move |error| {
+        let stats = agent.and_then(|a| a.errors.get(error));
+        ERROR_STATS.iter().map(move |&(stat, kind, get)| {
+            (format!("errors.{error}.{stat}"), kind, stats.and_then(get))
+        })
+    });
+    let torque = (
+        "peak_torque".to_string(),
+        F,
+        agent.and_then(|a| float(a.peak_torque)),
+    );
+    errors.chain(std::iter::once(torque))
+}
+
+/// A summary's value in one column, `None` for none: an absent part, a number that is not
+/// finite (the summary's JSON writes it as null), a count the method does not make (the
+/// JSON leaves it out).
+type Get<T> = fn(&T) -> Option<Datum>;
+
+fn float(x: f64) -> Option<Datum> {
+    x.is_finite().then_some(Datum::Float(x))
+}
+
+fn count(n: usize) -> Option<Datum> {
+    Some(Datum::Int(n as i64))
+}
+
+fn nonzero(n: usize) -> Option<Datum> {
+    (n > 0).then_some(Datum::Int(n as i64))
+}
+
+fn text(t: &str) -> Option<Datum> {
+    Some(Datum::Text(t.to_string()))
+}
+
+fn verdict(b: bool) -> Option<Datum> {
+    Some(Datum::Bool(b))
+}
+
+const F: ColumnType = ColumnType::Float;
+const B: ColumnType = ColumnType::Bool;
+const T: ColumnType = ColumnType::Text;
+
+/// The statistics of one error, `errors.<name>.<stat>`, in table order.
+const ERROR_STATS: [(&str, ColumnType, Get<ErrorStats>); 5] = [
+    ("converged", B, |e| verdict(e.converged)),
+    ("decay_rate", F, |e| e.decay_rate.and_then(float)),
+    ("final_value", F, |e| float(e.final_value)),
+    ("peak", F, |e| float(e.peak)),
+    ("tail_max", F, |e| float(e.tail_max)),
+];
+
+/// The theorem's assessment, if the run has one.
+fn assessment(s: &Summary) -> Option<&Assessment> {
+    s.theorem.assessment.as_ref()
+}
+
+/// The repaired or heterogeneous design's (γ, γ was auto, saturation).
+fn correction(s: &Summary) -> Option<(f64, bool, Option<f64>)> {
+    match s.design {
+        DesignRecord::Paper { .. } => None,
+        DesignRecord::Repaired {
+            gamma,
+            gamma_auto,
+            saturation,
+            ..
         }
-        Value::Array(items) => {
-            for (k, item) in items.iter().enumerate() {
-                let key = match item.get("id") {
-                    Some(Value::String(id)) => id.clone(),
-                    _ => k.to_string(),
-                };
-                let inner = match item {
-                    Value::Object(map) => {
-                        let mut map = map.clone();
-                        map.remove("id");
-                        Value::Object(map)
-                    }
-                    other => other.clone(),
-                };
-                flatten(&inner, join(&key), out);
+        | DesignRecord::Heterogeneous {
+            gamma,
+            gamma_auto,
+            saturation,
+            ..
+        } => Some((gamma, gamma_auto, saturation)),
+    }
+}
+
+/// The heterogeneous design's (μ, β, exosystem states).
+fn tracking(s: &Summary) -> Option<(Option<f64>, Option<f64>, usize)> {
+    match s.design {
+        DesignRecord::Heterogeneous {
+            mu,
+            beta,
+            exosystem_states,
+            ..
+        } => Some((mu, beta, exosystem_states)),
+        _ => None,
+    }
+}
+
+/// The run's columns, after the followers', in table order (alphabetical by path, the
+/// order of the summary's JSON keys).
+const RUN_COLUMNS: [(&str, ColumnType, Get<Summary>); 36] = [
+    ("converged_threshold", F, |s| float(s.converged_threshold)),
+    ("design.beta", F, |s| tracking(s)?.1.and_then(float)),
+    ("design.exosystem_states", F, |s| count(tracking(s)?.2)),
+    ("design.gamma", F, |s| float(correction(s)?.0)),
+    ("design.gamma_auto", B, |s| verdict(correction(s)?.1)),
+    ("design.kind", T, |s| text(design_kind(&s.design))),
+    ("design.mu", F, |s| tracking(s)?.0.and_then(float)),
+    ("design.saturation", F, |s| correction(s)?.2.and_then(float)),
+    ("design.x_error", T, |s| text(x_error(&s.design))),
+    ("horizon", F, |s| float(s.horizon)),
+    ("stats.factorisations", F, |s| {
+        nonzero(s.stats.factorisations)
+    }),
+    ("stats.jacobian_evaluations", F, |s| {
+        nonzero(s.stats.jacobian_evaluations)
+    }),
+    ("stats.rejected", F, |s| count(s.stats.rejected)),
+    ("stats.rhs_evaluations", F, |s| {
+        count(s.stats.rhs_evaluations)
+    }),
+    ("stats.steps", F, |s| count(s.stats.steps)),
+    ("theorem.assessment.alpha_bar", F, |s| {
+        assessment(s)?.alpha_bar.and_then(float)
+    }),
+    ("theorem.assessment.alphas.alpha1", F, |s| {
+        float(assessment(s)?.alphas?.alpha1)
+    }),
+    ("theorem.assessment.alphas.alpha2", F, |s| {
+        float(assessment(s)?.alphas?.alpha2)
+    }),
+    ("theorem.assessment.alphas.alpha3", F, |s| {
+        float(assessment(s)?.alphas?.alpha3)
+    }),
+    ("theorem.assessment.alphas.alpha4", F, |s| {
+        float(assessment(s)?.alphas?.alpha4)
+    }),
+    ("theorem.assessment.kc2_bound", F, |s| {
+        float(assessment(s)?.kc2_bound)
+    }),
+    ("theorem.assessment.kc2_margin", F, |s| {
+        float(assessment(s)?.kc2_margin)
+    }),
+    ("theorem.assessment.kc3.satisfied", B, |s| {
+        verdict(assessment(s)?.kc3.satisfied?)
+    }),
+    ("theorem.assessment.kc3.zbar0", F, |s| {
+        float(assessment(s)?.kc3.zbar0?)
+    }),
+    ("theorem.assessment.satisfied", B, |s| {
+        verdict(assessment(s)?.satisfied?)
+    }),
+    ("theorem.assessment.varpi", F, |s| {
+        float(assessment(s)?.varpi?)
+    }),
+    ("theorem.assessment.varpi_interval.0", F, |s| {
+        float(assessment(s)?.varpi_interval?.0)
+    }),
+    ("theorem.assessment.varpi_interval.1", F, |s| {
+        float(assessment(s)?.varpi_interval?.1)
+    }),
+    ("theorem.lyapunov.final_value", F, |s| {
+        float(s.theorem.lyapunov?.final_value)
+    }),
+    ("theorem.lyapunov.initial", F, |s| {
+        float(s.theorem.lyapunov?.initial)
+    }),
+    ("theorem.lyapunov.intervals", F, |s| {
+        count(s.theorem.lyapunov?.intervals)
+    }),
+    ("theorem.lyapunov.violations", F, |s| {
+        count(s.theorem.lyapunov?.violations)
+    }),
+    ("theorem.lyapunov.worst_excess", F, |s| {
+        float(s.theorem.lyapunov?.worst_excess)
+    }),
+    ("theorem.lyapunov.worst_time", F, |s| {
+        float(s.theorem.lyapunov?.worst_time)
+    }),
+    ("theorem.p_choice", T, |s| {
+        text(p_choice(s.theorem.p_choice?))
+    }),
+    ("theorem.zbar0", F, |s| float(s.theorem.zbar0)),
+];
+
+/// The design's `kind`, as the summary's JSON names it.
+fn design_kind(d: &DesignRecord) -> &'static str {
+    match d {
+        DesignRecord::Paper { .. } => "paper",
+        DesignRecord::Repaired { .. } => "repaired",
+        DesignRecord::Heterogeneous { .. } => "heterogeneous",
+    }
+}
+
+/// The quantity the design's `x` error measures.
+fn x_error(d: &DesignRecord) -> &'static str {
+    match *d {
+        DesignRecord::Paper { x_error }
+        | DesignRecord::Repaired { x_error, .. }
+        | DesignRecord::Heterogeneous { x_error, .. } => x_error,
+    }
+}
+
+/// The P of the theorem's check, as the summary's JSON names it.
+fn p_choice(p: PChoice) -> &'static str {
+    match p {
+        PChoice::Lemma2 => "lemma2",
+        PChoice::Corrected => "corrected",
+        PChoice::Optimal => "optimal",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::correction::{Auto, Design, GammaSpec};
+    use crate::sim::scenario::Scenario;
+
+    /// Every value of a run's row has its column, in each design: the heterogeneous
+    /// design's μ, β and exosystem states are columns (they were not when the columns came
+    /// from a summary of the repaired design, and its cells failed).
+    #[test]
+    fn every_design_has_its_columns() {
+        let auto = GammaSpec::Auto(Auto::Auto);
+        let designs = [
+            Design::Paper,
+            Design::Repaired {
+                gamma: auto,
+                saturation: Some(0.5),
+            },
+            Design::Heterogeneous {
+                gamma: auto,
+                mu: auto,
+                beta: Some(auto),
+                saturation: Some(0.5),
+            },
+        ];
+        for design in designs {
+            let scenario = Scenario {
+                design,
+                horizon: 0.01,
+                ..Scenario::default()
+            };
+            let run = crate::sim::run::run_scenario(&scenario).unwrap();
+            let ids: Vec<String> = run.summary.agents.iter().map(|a| a.id.clone()).collect();
+            let columns: Vec<String> = summary_columns(&ids).into_iter().map(|c| c.0).collect();
+            let mut row = Vec::new();
+            summary_row(&run.summary, &mut row);
+            for (name, _) in &row {
+                assert!(columns.contains(name), "{design:?}: {name}");
             }
-        }
-        scalar => {
-            if let Some(d) = Datum::from_scalar(scalar) {
-                out.push((prefix, d));
-            }
+            assert!(row.iter().any(|(n, _)| n == "design.kind"));
         }
     }
 }

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use super::error::SweepError;
 use super::number::shortest;
+pub use super::row::ColumnType;
 use super::row::{Datum, Row};
 
 /// A sweep's results, column names and rows of values (missing values are [`Datum::Null`]).
@@ -15,53 +16,6 @@ pub struct Table {
     pub columns: Vec<String>,
     /// One row per cell, in index order, one value per column.
     pub rows: Vec<Vec<Datum>>,
-}
-
-/// The type a column holds, fixed by the spec (the expansion's `column_types`), never by the
-/// results: a column that a run leaves empty keeps its type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ColumnType {
-    /// Numbers, any of them missing (integers in a float column are widened).
-    Float,
-    /// Integers that every row has (the cell index, an axis of integers).
-    Int,
-    /// Verdicts, any of them missing.
-    Bool,
-    /// Text, or values of mixed kinds (written as their CSV text).
-    Text,
-}
-
-impl ColumnType {
-    /// The type of a column that can hold exactly `values` (a [`Datum::Null`] among them is
-    /// a missing value): integers stay integers only without a missing value.
-    pub fn of<'a>(values: impl IntoIterator<Item = &'a Datum>) -> Self {
-        let mut kind = None;
-        let mut missing = false;
-        for d in values {
-            let k = match d {
-                Datum::Null => {
-                    missing = true;
-                    continue;
-                }
-                Datum::Float(_) => ColumnType::Float,
-                Datum::Int(_) => ColumnType::Int,
-                Datum::Bool(_) => ColumnType::Bool,
-                Datum::Text(_) => ColumnType::Text,
-            };
-            kind = Some(match (kind, k) {
-                (None, k) => k,
-                (Some(a), b) if a == b => a,
-                (Some(ColumnType::Int), ColumnType::Float)
-                | (Some(ColumnType::Float), ColumnType::Int) => ColumnType::Float,
-                _ => ColumnType::Text,
-            });
-        }
-        match (kind, missing) {
-            (Some(ColumnType::Int), true) => ColumnType::Float,
-            (Some(k), _) => k,
-            (None, _) => ColumnType::Text,
-        }
-    }
 }
 
 impl Table {
