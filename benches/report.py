@@ -119,7 +119,7 @@ def _sdp_200(r):
 
 
 def _optimal_p(op):
-    """The optimal diagonal P (issue 15): elsync alone at scale against the targets, then
+    """The optimal diagonal P: elsync alone at scale against the targets, then
     elsync against the CVXPY peers on the same SDP."""
     tol = op["gap_tolerance"]
     lines = [

@@ -439,7 +439,7 @@ def sdp_200_peer_alone(log):
     return r
 
 
-# The optimal diagonal P (gains/src/eigopt): elsync alone at scale, targets of issue 15.
+# The optimal diagonal P (gains/src/eigopt): elsync alone at scale, against its targets.
 OPTIMAL_P_CASES = [(f, n) for n in (1_000, 10_000) for f in ("bench", "ring", "random")] + [
     ("complete", n) for n in (100, 300, 1_000)
 ]

@@ -1,4 +1,4 @@
-"""The stiff integrator's ring rows of issue 13 (item 4): directed rings of 100, 1,000 and
+"""The stiff integrator's ring rows: directed rings of 100, 1,000 and
 10,000 followers over 20 s at rtol = atol = 1e-6 with `auto` and `bdf_sparse`, at gains the
 theorem admits for the ring, and the 100-ring's ladder to equal accuracy (each method's time to
 a final-state error ≤ 1e-4 against a checked reference), the peer CasADi cvodes beside elsync.

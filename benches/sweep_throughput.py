@@ -1,4 +1,4 @@
-"""Sweep throughput (issue 14, item 5): cells per second and per CPU-second, locally
+"""Sweep throughput: cells per second and per CPU-second, locally
 (`elsync sweep --jobs 1|2`) and through Dask (`elsync.dask.sweep` on a LocalCluster of 1 and
 2 single-threaded worker processes on 127.0.0.1), the overhead per Dask chunk (chunk sizes
 1, 10, 100), and one 10^5-cell sweep (wall time, max RSS, output size). Writes

@@ -1,4 +1,4 @@
-"""`elsync.gains`' optimal P from Python (issue 15): the gap tolerance and the time budget are
+"""`elsync.gains`' optimal P from Python: the gap tolerance and the time budget are
 arguments, the result carries the certified value, bound and gap, and a bad tolerance is a
 ValueError naming the argument."""
 

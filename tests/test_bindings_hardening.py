@@ -1,4 +1,4 @@
-"""The Python bindings under hostile input (issue 12): a NaN in a dict is named by its field
+"""The Python bindings under hostile input: a NaN in a dict is named by its field
 path, and Ctrl-C stops a running `elsync.simulate`."""
 
 import _thread

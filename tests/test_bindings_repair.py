@@ -1,4 +1,4 @@
-"""The repaired design of issue 16 (docs/repaired_design.md) from Python: positions converge on
+"""The repaired design (docs/repaired_design.md) from Python: positions converge on
 the paper's example, the run reports its design, γ and the correction w, and the default
 (paper's) design is unchanged.
 """

@@ -1,4 +1,4 @@
-//! Scale benchmarks of issue 3, item 8: every quantity of items 3–4 (L+B, H, P, Q, λ̄_P,
+//! Scale benchmarks: every quantity of the graph analysis (L+B, H, P, Q, λ̄_P,
 //! λ_min(Q), σ̄(L+B), the bound and α's) for n = 2,000 and n = 100,000 followers, and the
 //! SDP for the optimal P. Figures: gains/benches/README.md.
 
@@ -43,7 +43,7 @@ fn sdp(c: &mut Criterion) {
     group.finish();
 }
 
-/// Issue 12, item 1: each family at n = 100,000 and 200,000, unit weights and weights
+/// Each family at n = 100,000 and 200,000, unit weights and weights
 /// over six decades, with Lemma 2's and the corrected P (target at 100,000: each ≤ 5 s,
 /// ≤ 1 GiB). `scripts/gains-scale` runs the same graphs through the CLI with peak RSS.
 fn families(c: &mut Criterion) {

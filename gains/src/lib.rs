@@ -19,7 +19,7 @@
 //! - [`matrices`]: L+B and its products (sparse).
 //! - [`spectra`]: eigenvalues and singular values (dense and Lanczos).
 //! - [`analysis`]: Lemma 2's, the corrected and the SDP's P, with their constants.
-//! - [`eigopt`]: the optimal diagonal P, certified (interior-point method for n ≤ 2,000, L-BFGS ascent with Noda's eigen-oracle above).
+//! - [`eigopt`]: the optimal diagonal P, certified (interior-point method for n ≤ 500, L-BFGS ascent with Noda's eigen-oracle above).
 //! - [`sdp`]: the SDP for the optimal diagonal P (the dense reference for small n).
 //! - [`repair`]: the repaired design's graph quantities and correction gain γ.
 //! - [`bounds`]: [`Gains`] (the one gain type, the paper's values as its `Default`), the

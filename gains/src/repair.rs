@@ -1,4 +1,4 @@
-//! The outer-loop gain γ of the repaired design (issue 16, `docs/repaired_design.md`).
+//! The outer-loop gain γ of the repaired design (`docs/repaired_design.md`).
 //!
 //! The repair adds to each follower a correction ẇ_i = −γ [M₁₁(q_i2) e_ir1, ζ_ir] (rp-02);
 //! on the inner loop's sliding set its position offsets obey ė = −γ (L+B) e (rp-07, rp-08,

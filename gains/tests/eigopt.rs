@@ -33,7 +33,7 @@ fn solve(method: Method, m: &GraphMatrices, h: &[f64], warm: &[f64]) -> EigOptSo
     solve
 }
 
-/// Both methods' values agree with clarabel's t to 1e-6 relative (the cross-check;
+/// Both methods' values agree with clarabel's t to 1e-6 relative (the cross-check against the reference;
 /// clarabel's own tolerances are 1e-8), they stop on their own (not at a limit; the
 /// interior-point method at the gap), each value is at least the warm start's, each bound
 /// is a bound (at least clarabel's t up to clarabel's accuracy, 1e-7 relative) and at
@@ -159,7 +159,7 @@ fn a_failing_subproblem_still_returns_a_certified_point() {
 
 /// The large-n method (the L-BFGS ascent with Noda's oracle) against the interior-point
 /// method on a sparse graph of a few hundred followers: the ascent reaches the relative gap
-/// 1e-4 (the target) on its own; its value is at most its bound; each method's
+/// 1e-4 (the target) on its own; its value is at most its bound; each method's
 /// value is at most the other's bound (both bounds are certified upper bounds on f*, both
 /// values λ_min of a feasible P; allowance 1e-12 relative for the rounding of a bound, a
 /// sum of n products of O(1) numbers); and the values agree to the two gaps. The

@@ -1,4 +1,4 @@
-//! The interior-point method stops on its certified gap (issue 15): at the requested
+//! The interior-point method stops on its certified gap: at the requested
 //! tolerance, with the value a dense λ_min(Q) of the returned P and the bound above it, on
 //! the shapes that made it stall before (a complete digraph, whose λ_min is tiny against
 //! ‖Q‖) and on a directed path (h_i up to n, so P spans two decades).

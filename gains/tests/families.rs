@@ -1,6 +1,6 @@
 //! The scale families (stars, directed paths, binary trees, directed rings, random sparse
 //! digraphs, random weights over six decades) above the dense limit, against closed forms
-//! and against the dense answers (issue 12, item 1).
+//! and against the dense answers.
 
 use elsync_gains::generate::{with_random_weights, Family};
 use elsync_gains::matrices::GraphMatrices;

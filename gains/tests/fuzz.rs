@@ -1,5 +1,5 @@
 //! Fuzzing the graph parsers (our JSON and networkx node-link) with structured
-//! generators (issue 12, item 6). `cargo test` runs 10⁴ cases per target; the long pass is
+//! generators. `cargo test` runs 10⁴ cases per target; the long pass is
 //! `scripts/fuzz` (`ELSYNC_FUZZ_CASES=1000000`). Properties: no panic; every failure is a
 //! named bad-input error (a serde error with a position, or a `TopologyError` whose
 //! message carries no raw control character); a valid generated graph round-trips.

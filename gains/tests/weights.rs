@@ -1,4 +1,4 @@
-//! Extreme weights (issue 12, item 3): verdicts do not depend on the weights' overall
+//! Extreme weights: verdicts do not depend on the weights' overall
 //! scale, bad weights and overflowing weight sums are named at their edge, and every
 //! reported number is finite.
 

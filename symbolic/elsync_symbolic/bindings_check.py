@@ -31,7 +31,7 @@ from .emit_functions import INPUT_LEN, SPECS, Spec, function
 from .golden import RANGES, _physical, o_and_g
 
 LABEL = "bindings-model"
-#: Points per function (the issue asks for at least 10^4).
+#: Points per function (at least 10^4).
 N_POINTS = 10_000
 SEED = 20261213
 #: Largest relative error accepted (module doc).

@@ -1,4 +1,4 @@
-"""The closed loop of one follower as CasADi expressions (issue 13): its right-hand side in
+"""The closed loop of one follower as CasADi expressions: its right-hand side in
 its own ODE block and in what it receives, its message, and their exact Jacobian blocks, from
 which toolkit/src/sim/jacobian assembles the network's Jacobian by the chain rule over the
 graph.

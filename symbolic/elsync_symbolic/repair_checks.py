@@ -1,4 +1,4 @@
-"""The identities the repaired design of issue 16 relies on (docs/repaired_design.md, labels
+"""The identities the repaired design relies on (docs/repaired_design.md, labels
 (rp-..)), in the style of `checks`: each builder returns an `Identity` with a verdict.
 
 The repair: follower i keeps a correction w_i ∈ R² and uses x'_i = x_i − w_i (rp-01) and

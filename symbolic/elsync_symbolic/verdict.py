@@ -26,9 +26,9 @@ import sympy as sp
 from .sympy_bridge import UnsupportedOperation, simplify_to_zero, sx_to_sympy
 from .term_size import term_size
 
-#: Relative residual at or below which a sampled identity counts as holding (the issue's bound).
+#: Relative residual at or below which a sampled identity counts as holding.
 NUMERIC_TOL = 1e-10
-#: Number of seeded random points per numeric check (the issue asks for ≥ 10^4).
+#: Number of seeded random points per numeric check (at least 10^4).
 N_POINTS = 10_000
 #: Seed of numpy's default_rng for every check's sample.
 SEED = 20170101

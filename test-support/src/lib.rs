@@ -4,7 +4,7 @@
 
 use proptest::test_runner::{Config, RngSeed};
 
-/// The fuzz targets' proptest configuration (issue 12): `ELSYNC_FUZZ_CASES` cases (the long pass
+/// The fuzz targets' proptest configuration: `ELSYNC_FUZZ_CASES` cases (the long pass
 /// of `scripts/fuzz` sets 10⁶), else 10,000; a fixed seed, so every run draws the same inputs;
 /// no failure-persistence files.
 pub fn fuzz_config() -> Config {

@@ -1,4 +1,4 @@
-//! Criterion benchmark of the closed loop's analytic Jacobian (issue 13): one assembled
+//! Criterion benchmark of the closed loop's analytic Jacobian: one assembled
 //! Jacobian (`LoopJacobian::triplets`) against one `ClosedLoop::rhs`, on the paper's scenario
 //! (4 followers, paper design, tanh) and on directed rings of 20 and 1,000 followers with the
 //! repaired design. Run with `cargo bench -p elsync --bench jacobian`.

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of the simulator (issue 4, item 10). Run with
+//! Criterion benchmarks of the simulator. Run with
 //! `cargo bench -p elsync --bench simulate`. Throughput is reported in agent-steps
 //! (followers × integrator steps) per second.
 

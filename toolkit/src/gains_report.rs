@@ -306,7 +306,7 @@ pub struct Report {
     pub improvement: Option<Improvement>,
     /// What the decay rate of the theorem means.
     pub rate_note: &'static str,
-    /// The repaired design's proposed γ (issue 16, rp-09) for this graph and κ.
+    /// The repaired design's proposed γ (rp-09) for this graph and κ.
     pub repair: RepairInfo,
 }
 

@@ -65,7 +65,7 @@ fn clap_exit(e: &clap::Error) -> ExitCode {
     }
 }
 
-/// Fuzzing the argument handling in-process (issue 12): random argument lists from the
+/// Fuzzing the argument handling in-process: random argument lists from the
 /// flags, near-misses and extreme numbers are parsed by clap and, for `elsync gains`,
 /// validated and reported on the paper's graph. No input may panic; every report is finite.
 /// `cargo test` runs 10⁴ cases, `scripts/fuzz` `ELSYNC_FUZZ_CASES`.

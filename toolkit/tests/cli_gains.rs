@@ -296,7 +296,7 @@ fn json_proposes_the_repairs_gamma() {
 
 #[test]
 fn extreme_weights_on_the_papers_graph_give_the_verdicts_of_weight_one() {
-    // Scaling every weight by w cannot change whether Q ≻ 0 for a P (issue 12): Lemma 2's Q
+    // Scaling every weight by w cannot change whether Q ≻ 0 for a P: Lemma 2's Q
     // scales by w², 1e-400 or 1e600 here, so its numbers are reported for p_scale·P.
     let verdicts = |w: f64| {
         let graph: serde_json::Value =

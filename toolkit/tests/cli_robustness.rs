@@ -1,4 +1,4 @@
-//! The binary under hostile conditions (issue 12): closed and full stdout, `--out`
+//! The binary under hostile conditions: closed and full stdout, `--out`
 //! directories with symlinks and unwritable entries, extreme gains, Lemma 2's counterexample.
 
 mod common;

@@ -1,4 +1,4 @@
-//! The report's convergence map is one instance of a general sweep (issue 14): the committed
+//! The report's convergence map is one instance of a general sweep: the committed
 //! spec `examples/sweeps/convergence_map.json` is the map's grid (20 κ × 20 k_c2 cell
 //! centres × 4 initial-condition seeds, the map's horizon, integrator and threshold), and
 //! `elsync sweep` on it reproduces the committed report's verdicts (`reports/paper/sweep.json`).

@@ -1,4 +1,4 @@
-//! Fuzzing the scenario parser (issue 12): `cargo test` runs 10⁴ cases per property, the
+//! Fuzzing the scenario parser: `cargo test` runs 10⁴ cases per property, the
 //! long pass is `scripts/fuzz` (`ELSYNC_FUZZ_CASES`, 10⁶). Inputs are the default scenario
 //! with one value somewhere replaced (by a leaf, an array, an object of stray keys), and
 //! random JSON shaped from the scenario's keys. Properties: parsing and preparing never

@@ -2,7 +2,7 @@
 //! of the same SX Function, at the seeded points of `toolkit/tests/golden/*.json` (written
 //! by `python -m elsync_symbolic emit`, which also checks them with `emit --check`), and
 //! likewise the closed loop's per-follower functions of `elsync::sim::jacobian::generated`
-//! (rhs and Jacobian blocks, issue 13) at those of `toolkit/tests/golden_loop/*.json`.
+//! (rhs and Jacobian blocks) at those of `toolkit/tests/golden_loop/*.json`.
 //!
 //! Tolerance: an entry passes when |rust − casadi| ≤ 1e-13 · max(|casadi|, scale, MIN_POSITIVE).
 //! `scale` (stored per entry by the emitter, symbolic/elsync_symbolic/error_bound.py) is a

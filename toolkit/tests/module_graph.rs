@@ -1,4 +1,4 @@
-//! No import circle between the modules of any crate of the workspace (issue 11).
+//! No import circle between the modules of any crate of the workspace.
 //!
 //! A module is one `.rs` file (a `mod.rs` or a crate root holds its directory's module); an
 //! inline `mod x { … }` block belongs to its file. Module A depends on module B when A's file

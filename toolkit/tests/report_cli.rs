@@ -300,7 +300,7 @@ fn a_given_y_leaves_x_to_another_axis() {
     std::fs::remove_dir_all(&dir).expect("cleanup");
 }
 
-/// A hostile pass over `--sweep` (issue 12): a manifest whose cell count was edited to
+/// A hostile pass over `--sweep`: a manifest whose cell count was edited to
 /// disagree with its spec (0 cells panicked on an empty table) is named, and a `report`
 /// entry of the sweep's directory that is a symbolic link (the default output, which wrote
 /// the page into the link's target) is refused; an explicit `--out` is still written.

@@ -9,7 +9,7 @@
 //! printed figures to `reports/heterogeneous/random_cases.txt`.
 //!
 //! Thresholds: the tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which
-//! the position error stops decaying (`docs/repaired_design.md` §5b): the criterion,
+//! the position error stops decaying (`docs/repaired_design.md` §5b): the criterion,
 //! ≤ 2e-2 rad over the last 3 s of 30 s, is stated against it.
 
 mod common;

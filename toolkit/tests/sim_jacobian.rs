@@ -1,4 +1,4 @@
-//! The closed loop's analytic Jacobian (issue 13, `elsync::sim::jacobian`): the emitted
+//! The closed loop's analytic Jacobian (`elsync::sim::jacobian`): the emitted
 //! per-follower rhs against `ClosedLoop::rhs`, and the assembled Jacobian against central
 //! differences of `ClosedLoop::rhs`, at seeded random states, on the paper's graph (paper
 //! design; tanh, sat and sign) and on a directed ring of 20 with the repaired design

@@ -53,7 +53,7 @@ fn run(comp: f64, dt: f64, t1: f64) -> Vec<[f64; 4]> {
 /// With τ = G gravity is cancelled and M q̈ + C q̇ = 0: by the skew symmetry of Ṁ − 2C the
 /// kinetic energy ½ q̇ᵀMq̇ is constant. (The *total* energy is constant for τ = 0; both are
 /// checked.) RK4 with dt = 1e-4 has a local error ~dt⁵ ≈ 1e-20 per step, so over 10⁵ steps
-/// the drift must stay below 1e-9 relative, as the issue asks.
+/// the drift must stay below 1e-9 relative.
 #[test]
 fn energy_is_conserved_without_control() {
     let model = plant().model;

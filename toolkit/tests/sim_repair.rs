@@ -1,4 +1,4 @@
-//! The repaired design of issue 16 (`docs/repaired_design.md`, rp-01…rp-12) in the closed
+//! The repaired design (`docs/repaired_design.md`, rp-01…rp-12) in the closed
 //! loop: convergence of q_i → q₀ on the paper's example, the outer loop's rate (rp-07), seeded
 //! random graphs, the paper's design unchanged, the sampled mode, and the scenario checks.
 //!
@@ -36,7 +36,7 @@ fn peak_torque(r: &Run) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// (a) Every follower's position error over the last tenth ≤ 1e-2 rad, the issue's target with
+/// (a) Every follower's position error over the last tenth ≤ 1e-2 rad, the design's target with
 /// ε = 0.01 (prototype: 0.0050–0.0091); and (b) on the same run, the measured decay rate of
 /// max_i |q_i1 − q_01| is within a factor 2 of the predicted γ·min Re λ(L+B) (rp-07; prototype:
 /// 0.91 against 1.03). The fit is least squares on ln e over [2 s, first time e < 5e-2]: after

@@ -1,4 +1,4 @@
-//! The sparse stiff integrator (issue 13): diffsol's BDF on a [`SparseJacobian`] with faer's
+//! The sparse stiff integrator: diffsol's BDF on a [`SparseJacobian`] with faer's
 //! sparse LU, the closed loop's Jacobian pattern from the graph (checked by coloured finite
 //! differences), its analytic values against coloured ones in a whole run, and
 //! `"kind": "auto"`.

@@ -43,7 +43,7 @@ fn simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
 }
 
 /// The quadrature reference is summed over unit panels, each to 1e-15, so its own error is
-/// below ~1e-14 on |q₂| ≤ 20; the spectral map must agree to 1e-12 absolute (the bar).
+/// below ~1e-14 on |q₂| ≤ 20; the spectral map must agree to 1e-12 absolute.
 #[test]
 fn x2_matches_adaptive_quadrature_to_1e_12() {
     let model = paper();

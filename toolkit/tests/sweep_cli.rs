@@ -521,7 +521,7 @@ fn a_failed_new_directory_keeps_no_manifest() {
 }
 
 /// A negative `--jobs` is named as the flag's bad value (it was "unexpected argument '-1'",
-/// as `--kappa -1` was before issue 12); 0 and more than 1,024 are out of its range.
+/// as `--kappa -1` once was); 0 and more than 1,024 are out of its range.
 #[test]
 fn a_bad_jobs_count_names_the_flag() {
     let dir = scratch("jobs");

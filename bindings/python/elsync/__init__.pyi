@@ -31,7 +31,7 @@ def gains(
     gap: float | None = None,
     max_seconds: float | None = None,
 ) -> dict[str, Any]:
-    """The dict `elsync gains --json` prints for the same input (schema "elsync-gains/1").
+    """The dict `elsync gains --json` prints for the same input (schema "elsync-gains/2").
 
     gap, max_seconds: the optimal P's relative gap tolerance and wall-time budget (the CLI's
     `--gap`, `--max-seconds`; None: its defaults); its value, certified upper bound and gap

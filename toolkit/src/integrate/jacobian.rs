@@ -1,5 +1,5 @@
 //! The Jacobian ∂f/∂y of an [`OdeSystem`] together with its sparsity: what a stiff integrator
-//! factors (I − hγJ) when the state is too large for a dense matrix (issue 13).
+//! factors (I − hγJ) when the state is too large for a dense matrix.
 
 use super::ode::OdeSystem;
 

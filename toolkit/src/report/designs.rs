@@ -25,7 +25,7 @@ use crate::sim::run::{self, Run};
 use crate::sim::scenario::{Integrator, Mode, OutputSpec, Prepared};
 use crate::sim::series::{FollowerSeries, TimeSeries};
 
-/// The position target over the last tenth (rad), the issue's 1e-2 with tanh ε = 0.01.
+/// The position target over the last tenth (rad), the criterion 1e-2 rad with tanh ε = 0.01.
 pub const THRESHOLD: f64 = 1e-2;
 /// The issue's k_c2 for the paper's example (its theorem bound is 27.98 with the optimal P).
 pub const ISSUE_KC2: f64 = 40.0;

@@ -21,7 +21,7 @@
 //! Horizon 10 s by default: long enough for the paper's example to settle below 1e-2 in x and
 //! z (its errors there are about 1e-3), short enough for the time budget.
 //!
-//! Position convergence ([`Criterion::Position`], issue 16): every follower's largest
+//! Position convergence ([`Criterion::Position`]): every follower's largest
 //! ‖q_i − q_0‖ over the last tenth at most the threshold. It is counted for the paper's design
 //! on the same runs, and for the repaired design ([`crate::sim::correction`], γ `"auto"`,
 //! saturation 0.5 rad) on a coarser grid of its own: half the cells per axis

@@ -1,4 +1,4 @@
-//! The continuous-mode closed loop's analytic Jacobian ∂f/∂y (issue 13), assembled by the
+//! The continuous-mode closed loop's analytic Jacobian ∂f/∂y, assembled by the
 //! chain rule over the graph from the per-follower blocks that the symbolic side emits
 //! ([`generated`], from `symbolic/elsync_symbolic/follower.py`).
 //!
