@@ -3,7 +3,7 @@
 //! ([`IntegrateError`]).
 
 /// Tolerances and limits of an adaptive integration (every adaptive method takes them).
-use crate::error::short_number;
+use elsync_gains::number::shortest as short_number;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]

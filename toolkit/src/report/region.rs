@@ -94,7 +94,7 @@ impl Region {
         format!(
             "chosen: κ = {:.3}, k_c2 = {}",
             self.gains.kappa,
-            figures::short_number(self.gains.kc2)
+            figures::label_number(self.gains.kc2)
         )
     }
 
@@ -124,8 +124,8 @@ impl Region {
                 self.bound(0, elsync_gains::optimal_kappa()),
                 self.p[0].0,
                 self.bound(1, elsync_gains::optimal_kappa()),
-                figures::short_number(self.gains.kc1),
-                figures::short_number(self.gains.ko2),
+                figures::label_number(self.gains.kc1),
+                figures::label_number(self.gains.ko2),
             ),
             svg: figures::render("fig-bound-kappa", figures::SIZE, |a| figures::line_chart(a, &chart))?,
             data_file: "bound_vs_kappa.csv".into(),
@@ -226,7 +226,7 @@ impl Region {
             bands: vec![],
             series: self.curves(&rows),
             markers: vec![Marker {
-                label: format!("chosen: |k_c1 − k_o2| = {}", figures::short_number(now)),
+                label: format!("chosen: |k_c1 − k_o2| = {}", figures::label_number(now)),
                 at: (now, at(0, now)),
             }],
         };

@@ -4,7 +4,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use crate::error::{short_number, ErrorKind};
+use crate::error::ErrorKind;
 use crate::integrate::{auto, dopri5, implicit, rk4, sparse_bdf, switched, IntegrateError, Stats};
 use crate::sim::agents::Agents;
 use crate::sim::closed_loop::ClosedLoop;
@@ -16,6 +16,7 @@ use crate::sim::scenario::{Integrator, Mode, Prepared, Scenario, ScenarioError};
 use crate::sim::series::TimeSeries;
 use crate::sim::summary::{Recorder, Summary};
 use crate::sim::theorem::{self, LyapunovTracker};
+use elsync_gains::number::shortest as short_number;
 
 /// A run that could not be completed.
 #[derive(Debug, thiserror::Error)]

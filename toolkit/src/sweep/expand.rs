@@ -19,13 +19,14 @@ use rayon::prelude::*;
 use serde_json::Value;
 
 use super::error::SweepError;
-use super::number::{json_number, shortest};
+use super::number::json_number;
 use super::path::FieldPath;
 use super::row::Datum;
 use super::spec::{CheckedAxis, Domain, Range, Sampling, Scale, SweepSpec};
 use super::table::ColumnType;
 use crate::input::InputError;
 use crate::sim::scenario::{Prepared, Scenario, ScenarioError, ScenarioGraph};
+use elsync_gains::number::shortest;
 
 /// The most values (cells × columns) a sweep's table may hold: ≈ 1 GiB at
 /// [`BYTES_PER_VALUE`]. 10⁵ cells of the paper's 4 followers (164 columns with one axis)

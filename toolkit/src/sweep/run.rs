@@ -10,11 +10,11 @@ use rayon::prelude::*;
 use super::budget::{fixed_steps, stopped_by_steps, Deadlines};
 use super::error::SweepError;
 use super::expand::{Expansion, Work};
-use super::number::shortest;
 use super::row::{Outcome, Row};
 use super::spec::Budget;
 use crate::sim::run::SimulateError;
 use crate::sim::scenario::Prepared;
+use elsync_gains::number::shortest;
 
 /// Runs cells `cells` of the sweep; `on_cell` after each finished one. A run that diverges,
 /// whose integrator fails or that exceeds the budget, and a cell whose graph has no

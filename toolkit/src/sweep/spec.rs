@@ -5,8 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use super::error::SweepError;
 use super::family::{FamilyKind, Member};
-use super::number::shortest;
 use super::path::FieldPath;
+use elsync_gains::number::shortest;
 
 /// The most cells a sweep may have (a grid's product of axis sizes, or a sample's `cells`).
 pub const MAX_CELLS: usize = 100_000_000;

@@ -5,9 +5,9 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 
 use super::error::SweepError;
-use super::number::shortest;
 pub use super::row::ColumnType;
 use super::row::{Datum, Row};
+use elsync_gains::number::shortest;
 
 /// A sweep's results, column names and rows of values (missing values are [`Datum::Null`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]

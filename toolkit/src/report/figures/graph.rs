@@ -96,7 +96,7 @@ pub fn figure(graph: &Graph, topology_json: String) -> Result<Figure, ReportErro
                     (shaft[0].1 + shaft[1].1) / 2 - 24,
                 );
                 root.draw(&Text::new(
-                    format!("w = {}", super::short_number(w)),
+                    format!("w = {}", super::label_number(w)),
                     mid,
                     TICK_FONT,
                 ))?;

@@ -147,7 +147,7 @@ impl Axis {
         if self.log {
             power_of_ten(v)
         } else {
-            short_number(v)
+            label_number(v)
         }
     }
 }
@@ -170,13 +170,14 @@ fn power_of_ten(v: f64) -> String {
 pub(crate) fn num(v: f64) -> String {
     match v.abs() {
         a if a != 0.0 && !(1e-3..1e6).contains(&a) => format!("{v:.3e}"),
-        _ => short_number(v),
+        _ => label_number(v),
     }
 }
 
-/// A tick label without trailing zeros (plotters' default prints e.g. "2.0000000000000004").
+/// A figure's label: at most 6 decimals, without trailing zeros (plotters' default prints
+/// e.g. "2.0000000000000004"); messages and tables use [`elsync_gains::number::shortest`].
 #[must_use]
-pub fn short_number(v: f64) -> String {
+pub fn label_number(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     match s {

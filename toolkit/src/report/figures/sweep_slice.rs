@@ -8,7 +8,7 @@ use plotters::prelude::*;
 
 use super::sweep_map::{bound_style, ALL, NONE, SOME};
 use super::{
-    colour, line_chart, render, short_number, Axis, DrawResult, Figure, LineChart, Series, Stroke,
+    colour, label_number, line_chart, render, Axis, DrawResult, Figure, LineChart, Series, Stroke,
     AXIS_FONT, SIZE, TICK_FONT, TITLE_FONT,
 };
 use crate::report::error::ReportError;
@@ -138,7 +138,7 @@ impl Levels {
                 .enumerate()
                 .map(|(i, s)| format!("{i}: {s}"))
                 .collect(),
-            None => self.levels.iter().map(|l| short_number(l.value)).collect(),
+            None => self.levels.iter().map(|l| label_number(l.value)).collect(),
         };
         match words.len() {
             n if n > 8 => format!("{}, …, {} ({n} levels)", words[0], words[n - 1]),
@@ -171,13 +171,13 @@ impl Levels {
 
     fn tick(&self, v: f64) -> String {
         match (self.log, &self.texts) {
-            (true, _) if (v - v.round()).abs() < 1e-9 => short_number(10f64.powf(v.round())),
+            (true, _) if (v - v.round()).abs() < 1e-9 => label_number(10f64.powf(v.round())),
             (true, _) => String::new(),
             (false, Some(_)) if (v - v.round()).abs() < 1e-9 && v >= 0.0 => {
                 format!("{}", v.round() as i64)
             }
             (false, Some(_)) => String::new(),
-            (false, None) => short_number(v),
+            (false, None) => label_number(v),
         }
     }
 }
@@ -312,7 +312,7 @@ fn draw_legend(area: &DrawingArea<SVGBackend, Shift>, words: &str, bound: bool) 
             [(10, y - 10), (40, y + 10)],
             graded(f).filled(),
         ))?;
-        area.draw(&Text::new(short_number(f), (48, y - 9), TICK_FONT))?;
+        area.draw(&Text::new(label_number(f), (48, y - 9), TICK_FONT))?;
         y += 30;
     }
     if bound {
@@ -485,7 +485,7 @@ pub fn marginals(axes: &[Levels], cells: &[CellVerdicts]) -> Result<Figure, Repo
     let bounds: Vec<String> = axes
         .iter()
         .zip(&charts)
-        .filter_map(|(a, (_, b))| b.map(|b| format!("{}: {}", a.name, short_number(b))))
+        .filter_map(|(a, (_, b))| b.map(|b| format!("{}: {}", a.name, label_number(b))))
         .collect();
     let caption = format!(
         "One panel per axis ({}), all other axes aggregated: the fraction of the cells at each level that \

@@ -3,11 +3,11 @@
 //! scenario's [`Scenario::check_fields`] runs them in a fixed order, so the first invalid
 //! field is always the one named. Limits: [`crate::sim::limits`].
 
+use elsync_gains::number::shortest as short;
 use elsync_gains::Gains;
 
 use super::error::{invalid, ScenarioError};
 use super::types::{Initial, Integrator, LeaderSpec, Mode, OutputSpec, Scenario};
-use crate::error::short_number as short;
 use crate::integrate::Tolerances;
 use crate::sim::controller::Switching;
 use crate::sim::limits::{
