@@ -32,6 +32,31 @@
 //! | Lemma 2, (eq_r2_them), α₁…α₄ | `elsync_gains` (`analysis`, `bounds`, `sdp`) |
 //! | (eq_r2_001), (eq_r2_16): V_c along a run | [`sim::theorem`] |
 //!
+//! # Use
+//!
+//! The root re-exports what a user of the library needs: a [`Scenario`] (every field
+//! defaults to the paper's Section V example), checked once into a [`Prepared`], changed by
+//! its typed updates and run as often as needed into a [`Run`] (its [`Summary`] and
+//! [`TimeSeries`]).
+//!
+//! ```
+//! use elsync::{Gains, Integrator, Scenario, Tolerances};
+//!
+//! let scenario = Scenario { horizon: 0.05, ..Scenario::default() };
+//! let prepared = scenario.prepare()?;
+//! let run = elsync::run(&prepared)?;
+//! assert_eq!(run.summary.agents.len(), 4);
+//! assert_eq!(run.series.len(), 6); // t = 0, 0.01, …, 0.05
+//!
+//! let adaptive = Integrator::Dopri5(Tolerances { rtol: 1e-6, atol: 1e-8, max_steps: 100_000 });
+//! let faster = prepared
+//!     .with_gains(Gains { kc2: 40.0, ..Gains::default() })?
+//!     .with_integrator(adaptive)?;
+//! let run = elsync::run(&faster)?;
+//! assert!(run.stats.rejected < run.stats.steps);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! # Modules
 //!
 //! - [`model`]: robot parameters and the generated model functions.
@@ -59,3 +84,13 @@ pub mod sim;
 #[cfg(feature = "sweep")]
 pub mod sweep;
 pub mod urdf;
+
+pub use elsync_gains::Gains;
+pub use error::ErrorKind;
+pub use integrate::Tolerances;
+pub use model::RobotParams;
+pub use sim::correction::Design;
+pub use sim::run::{run, run_scenario, Run, SimulateError};
+pub use sim::scenario::{Integrator, Mode, Prepared, Scenario, ScenarioError, ScenarioGraph};
+pub use sim::series::TimeSeries;
+pub use sim::summary::Summary;
