@@ -83,7 +83,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         initial_conditions: args.initial_conditions,
         ..SweepConfig::default()
     };
-    let bar = progress(report::sweep::total_runs(&config));
+    let bar = progress(report::convergence_map::total_runs(&config));
     let result = report::generate(&scenario, &config, || bar.inc(1));
     bar.finish_and_clear();
     write(&result?, &out)

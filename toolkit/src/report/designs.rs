@@ -1,6 +1,6 @@
 //! The designs side by side: the report's scenario with gains that satisfy Theorem 1
 //! ([`comparison_kc2`]), simulated for `SweepConfig::comparison_horizon` s (default
-//! [`super::sweep::COMPARISON_HORIZON`]) by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors
+//! [`super::convergence_map::COMPARISON_HORIZON`]) by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors
 //! judged are ~1e-2, four orders above the integration error), twice: [`run`] on the
 //! scenario's arms with the paper's design and the repaired one (`docs/repaired_design.md`:
 //! γ `"auto"` of rp-09, saturation 0.5 rad of rp-12), and [`run_differing_arms`] on arms that
@@ -14,11 +14,11 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::convergence_map::REPAIRED;
 use super::error::ReportError;
 use super::figures::{colour, Figure, Series, Stroke};
 use super::region::Region;
 use super::series::{self, thinned, time_figure};
-use super::sweep::REPAIRED;
 use crate::integrate::Tolerances;
 use crate::sim::correction::{Auto, Design, GammaSpec};
 use crate::sim::run::{self, Run};

@@ -10,13 +10,13 @@
 //! formats, and the sweep's cells collected in grid order whatever the thread schedule.
 
 pub mod arms;
+pub mod convergence_map;
 pub mod designs;
 pub mod error;
 pub mod figures;
 pub mod html;
 pub mod region;
 pub mod series;
-pub mod sweep;
 pub mod sweep_page;
 pub mod verdicts;
 
@@ -29,8 +29,8 @@ use crate::sim::correction::Design;
 use crate::sim::run;
 use crate::sim::scenario::{OutputSpec, Scenario};
 
+pub use convergence_map::{SweepConfig, SweepResult};
 pub use error::ReportError;
-pub use sweep::{SweepConfig, SweepResult};
 
 /// The files of a report: `index.html` and the data beside it, as (file name, contents).
 #[derive(Debug, Clone)]
@@ -115,7 +115,7 @@ fn basis(scenario: &Scenario) -> Result<Basis, ReportError> {
 }
 
 /// The sweep spec of the report's convergence map of `design` for `scenario`
-/// ([`sweep::spec`]): `elsync sweep` on it runs exactly the map's runs.
+/// ([`convergence_map::spec`]): `elsync sweep` on it runs exactly the map's runs.
 ///
 /// # Errors
 /// [`ReportError`] naming what failed.
@@ -124,11 +124,11 @@ pub fn map_spec(
     config: &SweepConfig,
     design: Design,
 ) -> Result<crate::sweep::spec::SweepSpec, ReportError> {
-    sweep::spec(scenario, config, &basis(scenario)?.region, design)
+    convergence_map::spec(scenario, config, &basis(scenario)?.region, design)
 }
 
 /// Builds the report of `scenario`; `on_run` is called once per finished run of either
-/// convergence map ([`sweep::total_runs`] in all, for a progress bar).
+/// convergence map ([`convergence_map::total_runs`] in all, for a progress bar).
 ///
 /// # Errors
 /// [`ReportError`] naming what failed.
@@ -146,8 +146,9 @@ pub fn generate(
     } = basis(scenario)?;
     let comparison = designs::run(&prepared, &region, sweep.comparison_horizon)?;
     let differing_arms = designs::run_differing_arms(&prepared, &region, sweep.comparison_horizon)?;
-    let repaired_sweep = sweep::run(scenario, sweep, &region, sweep::REPAIRED, &on_run)?;
-    let sweep = sweep::run(scenario, sweep, &region, Design::Paper, &on_run)?;
+    let repaired_sweep =
+        convergence_map::run(scenario, sweep, &region, convergence_map::REPAIRED, &on_run)?;
+    let sweep = convergence_map::run(scenario, sweep, &region, Design::Paper, &on_run)?;
     let inputs = html::Inputs {
         scenario,
         graph,

@@ -7,9 +7,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::{colour, render, Axis, DrawResult, Figure, AXIS_FONT, SIZE, TICK_FONT, TITLE_FONT};
+use crate::report::convergence_map::{kc2_range, Criterion, SweepResult};
 use crate::report::error::ReportError;
 use crate::report::region::{Region, KAPPA_RANGE};
-use crate::report::sweep::{kc2_range, Criterion, SweepResult};
 use crate::sim::correction::Design;
 
 /// Fill of a cell where every run converges.
