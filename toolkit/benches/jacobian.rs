@@ -8,7 +8,7 @@ use elsync::integrate::OdeSystem;
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::jacobian::LoopJacobian;
-use elsync::sim::scenario::Scenario;
+use elsync::sim::scenario::{Scenario, ScenarioGraph};
 
 /// A directed ring 1 → 2 → … → n → 1, the leader pinning follower 1, the repaired design.
 fn ring(n: usize) -> Scenario {
@@ -18,7 +18,10 @@ fn ring(n: usize) -> Scenario {
         edges.push(serde_json::json!({"from": ids[k], "to": ids[(k + 1) % n], "weight": 1.0}));
     }
     Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        )
+        .unwrap(),
         design: Design::Repaired {
             gamma: GammaSpec::Auto(Auto::Auto),
             saturation: Some(0.5),

@@ -7,7 +7,7 @@ use elsync::integrate::Stats;
 use elsync::integrate::Tolerances;
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::run;
-use elsync::sim::scenario::{Integrator, Scenario};
+use elsync::sim::scenario::{Integrator, Scenario, ScenarioGraph};
 
 /// Integrates `scenario` without recording; returns (final state, integrator work).
 fn integrate(scenario: &Scenario, integrator: Integrator) -> (Vec<f64>, Stats) {
@@ -111,7 +111,7 @@ fn ring(c: &mut Criterion) {
     let mut edges = vec![serde_json::json!({"from": 0, "to": 1})];
     edges.extend((1..=n).map(|i| serde_json::json!({"from": i, "to": i % n + 1})));
     let scenario = Scenario {
-        graph: serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges}),
+        graph: ScenarioGraph::from_value(&serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges})).unwrap(),
         horizon: 1.0,
         ..Default::default()
     };

@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use elsync::report::region::Region;
-use elsync::report::{sweep, SweepConfig};
+use elsync::report::{convergence_map, SweepConfig};
 use elsync::sim::correction::Design;
 use elsync::sim::scenario::Scenario;
 
@@ -27,7 +27,9 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     group.bench_function("paper_5x5x4_runs_of_10s", |b| {
-        b.iter(|| sweep::run(&scenario, &config, &region, Design::Paper, || {}).expect("sweep"));
+        b.iter(|| {
+            convergence_map::run(&scenario, &config, &region, Design::Paper, || {}).expect("sweep")
+        });
     });
     group.finish();
 }

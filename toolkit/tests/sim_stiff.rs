@@ -11,7 +11,7 @@ use elsync::integrate::{dop853, dopri5, sparse_bdf, OdeSystem, Stats, Tolerances
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::run;
-use elsync::sim::scenario::{Integrator, Mode, Scenario};
+use elsync::sim::scenario::{Integrator, Mode, Scenario, ScenarioGraph};
 use rand::{Rng, SeedableRng};
 
 fn tol(t: f64) -> Tolerances {
@@ -467,10 +467,12 @@ fn paper_scenario_agrees_with_dopri5_at_tight_tolerance() {
 }
 
 /// A directed ring 0 → 1 → 2 → … → n → 1 of `n` followers (leader 0 pins follower 1).
-fn ring(n: usize) -> serde_json::Value {
+fn ring(n: usize) -> ScenarioGraph {
     let mut edges = vec![serde_json::json!({"from": 0, "to": 1})];
     edges.extend((1..=n).map(|k| serde_json::json!({"from": k, "to": k % n + 1})));
-    serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges})
+    let graph =
+        serde_json::json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges});
+    ScenarioGraph::from_value(&graph).unwrap()
 }
 
 /// On a directed ring of `n` followers over 0.05 s at rtol = atol = 1e-10 the sparse and the

@@ -14,7 +14,7 @@
 //! - [`spec`]: the spec file, its axes and sampling, the budget, their checks.
 //! - [`family`]: generated graph families (a dropped link, a new robot).
 //! - [`span`]: where `base` is in the spec file, for error positions.
-//! - [`number`]: the one number format of tables and messages.
+//! - [`number`]: JSON numbers in the one number format of tables and messages.
 //! - [`budget`]: every cell's work limit (steps, seconds).
 //! - [`path`]: a field path (JSON pointer or dotted) and setting it in the scenario.
 //! - [`expand`]: cells from a spec; every cell checked before anything runs.

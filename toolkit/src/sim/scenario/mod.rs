@@ -17,12 +17,12 @@
 //!   would start exact and stay exact, and its Fig. 4 shows non-trivial observation errors).
 //!
 //! In parts, each depending only on those before it:
-//! - [`error`]: [`ScenarioError`].
-//! - [`graph`]: [`ScenarioGraph`], the graph typed when the scenario is read.
-//! - [`types`]: the schema, [`Scenario`] and its parts.
-//! - [`check`]: the field checks, a `validate` per part.
-//! - [`parse`]: text or JSON value → [`Scenario`], strictly.
-//! - [`prepared`]: [`Scenario::prepare`] → [`Prepared`] and its typed updates
+//! - [`error`], what can be wrong: [`ScenarioError`].
+//! - [`graph`], [`ScenarioGraph`], the graph typed when the scenario is read.
+//! - [`types`], the schema, [`Scenario`] and its parts.
+//! - [`check`], the field checks, a `validate` per part.
+//! - [`parse`], text or JSON value → [`Scenario`], strictly.
+//! - [`prepared`], [`Scenario::prepare`] → [`Prepared`] and its typed updates
 //!   ([`Prepared::with_gains`], [`Prepared::with_seed`], [`Prepared::with_integrator`], …),
 //!   which check again only what they change and reuse the graph's analysis.
 
