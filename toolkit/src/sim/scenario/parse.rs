@@ -65,6 +65,11 @@ impl Scenario {
         {
             map.entry("design").or_insert(design);
         }
+        // The graph is as strict as its own format (either one, unknown keys refused) and is
+        // written back in ours: it is not compared.
+        if let (Value::Object(map), Some(graph)) = (&mut kept, given.get("graph")) {
+            map.insert("graph".into(), graph.clone());
+        }
         same_shape(&given, &kept, "").map_err(|e| (e, false))?;
         Ok(scenario)
     }
@@ -96,5 +101,23 @@ fn same_shape(
             format!("expected an object, got {given}"),
         )),
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A networkx node-link graph is read as it is (its keys are not those of our format,
+    /// in which the scenario writes it back), and an unknown key in it is still refused.
+    #[test]
+    fn a_node_link_graph_is_its_own_format() {
+        let graph = r#"{"directed": true, "multigraph": false, "graph": {"leader": 0},
+            "nodes": [{"id": 0}, {"id": 1}], "links": [{"source": 0, "target": 1}]}"#;
+        let text = format!(r#"{{"graph": {graph}}}"#);
+        let s = Scenario::parse(&text, Path::new("s.json")).unwrap();
+        assert_eq!(s.graph.follower_ids().collect::<Vec<_>>(), ["1"]);
+        let bad = text.replace("\"directed\"", "\"sideways\": 1, \"directed\"");
+        assert!(Scenario::parse(&bad, Path::new("s.json")).is_err());
     }
 }
