@@ -1,4 +1,4 @@
-//! Criterion benchmark of the closed loop's analytic Jacobian (issue 13): one assembled
+//! Criterion benchmark of the closed loop's analytic Jacobian: one assembled
 //! Jacobian (`LoopJacobian::triplets`) against one `ClosedLoop::rhs`, on the paper's scenario
 //! (4 followers, paper design, tanh) and on directed rings of 20 and 1,000 followers with the
 //! repaired design, and on the ring of 1,000 with the heterogeneous design (arms ±25 %), where
@@ -12,7 +12,7 @@ use elsync::model::RobotParams;
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::jacobian::{tracking, LoopJacobian};
-use elsync::sim::scenario::Scenario;
+use elsync::sim::scenario::{Scenario, ScenarioGraph};
 
 /// A directed ring 1 → 2 → … → n → 1, the leader pinning follower 1, the repaired design.
 fn ring(n: usize) -> Scenario {
@@ -58,7 +58,10 @@ fn ring_with(n: usize, design: Design) -> Scenario {
         edges.push(serde_json::json!({"from": ids[k], "to": ids[(k + 1) % n], "weight": 1.0}));
     }
     Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": "0", "followers": ids, "edges": edges}),
+        )
+        .unwrap(),
         design,
         ..Default::default()
     }

@@ -9,7 +9,7 @@
 //! printed figures to `reports/heterogeneous/random_cases.txt`.
 //!
 //! Thresholds: the tanh(s/ε) boundary layer (ε = 0.01) leaves a residual ~1e-2 rad below which
-//! the position error stops decaying (`docs/repaired_design.md` §5b): the criterion,
+//! the position error stops decaying (`docs/repaired_design.md` §5b): the criterion,
 //! ≤ 2e-2 rad over the last 3 s of 30 s, is stated against it.
 
 mod common;
@@ -630,8 +630,11 @@ fn auto_runs_the_heterogeneous_design_on_its_analytic_jacobian() {
         ..paper_example_differing_arms(heterogeneous(Some(AUTO)))
     };
     let three = Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ["1", "2", "3"], "edges": [
+        graph: elsync::sim::scenario::ScenarioGraph::from_value(
+            &serde_json::json!({"leader": "0", "followers": ["1", "2", "3"], "edges": [
             {"from": "0", "to": "1"}, {"from": "1", "to": "2"}, {"from": "2", "to": "3"}]}),
+        )
+        .unwrap(),
         robots: four
             .robots
             .iter()

@@ -1,4 +1,4 @@
-//! The closed loop's analytic Jacobian (issue 13, `elsync::sim::jacobian`): the emitted
+//! The closed loop's analytic Jacobian (`elsync::sim::jacobian`): the emitted
 //! per-follower rhs against `ClosedLoop::rhs`, and the assembled Jacobian against central
 //! differences of `ClosedLoop::rhs`, at seeded random states, on the paper's graph (paper
 //! design; tanh, sat and sign), on a directed ring of 20 with the repaired design
@@ -15,7 +15,7 @@ use elsync::sim::controller::Switching;
 use elsync::sim::correction::{Auto, Design, GammaSpec};
 use elsync::sim::jacobian::LoopJacobian;
 use elsync::sim::layout;
-use elsync::sim::scenario::Scenario;
+use elsync::sim::scenario::{Scenario, ScenarioGraph};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -147,7 +147,10 @@ fn network(
         })
         .collect();
     Scenario {
-        graph: serde_json::json!({"leader": "0", "followers": ids, "edges": links}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": "0", "followers": ids, "edges": links}),
+        )
+        .unwrap(),
         robots,
         design,
         ..Default::default()

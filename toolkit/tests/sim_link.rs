@@ -108,7 +108,10 @@ fn a_perfect_network_is_the_plain_sampled_mode_bit_for_bit() {
 
 /// Every edge of the scenario's graph as a switching graph's edge list.
 fn graph_edges(s: &Scenario) -> Vec<serde_json::Value> {
-    s.graph["edges"].as_array().unwrap().clone()
+    serde_json::to_value(&s.graph).unwrap()["edges"]
+        .as_array()
+        .unwrap()
+        .clone()
 }
 
 /// By hand: receiver i reads, at sample s, the messages every sender (and the leader) sent
@@ -236,10 +239,12 @@ fn an_edges_drop_pattern_does_not_depend_on_the_other_edges() {
         ..Default::default()
     };
     let mut crowded = alone.clone();
-    crowded.graph["edges"]
+    let mut graph = serde_json::to_value(&crowded.graph).unwrap();
+    graph["edges"]
         .as_array_mut()
         .unwrap()
         .push(json!({"from": "4", "to": "2", "weight": 2.0}));
+    crowded.graph = elsync::sim::scenario::ScenarioGraph::from_value(&graph).unwrap();
     let edge = json!({"from": "1", "to": "2", "drop": {"kind": "bernoulli", "p": 0.3}});
     let quiet = arrivals(
         &alone.prepare().unwrap(),

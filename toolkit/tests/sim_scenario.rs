@@ -1,6 +1,6 @@
 //! Scenario validation: every invalid field is named.
 
-use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioError};
+use elsync::sim::scenario::{AgentInitial, Initial, Scenario, ScenarioError, ScenarioGraph};
 
 fn field_of(s: &Scenario) -> String {
     match s.prepare() {
@@ -56,7 +56,10 @@ fn nan_initial_state_is_named() {
 #[test]
 fn graph_errors_come_from_the_gains_crate() {
     let s = Scenario {
-        graph: serde_json::json!({"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}),
+        graph: ScenarioGraph::from_value(
+            &serde_json::json!({"leader": 0, "followers": [1, 2], "edges": [{"from": 0, "to": 1}]}),
+        )
+        .unwrap(),
         ..Default::default()
     };
     let err = s.prepare().unwrap_err().to_string();
@@ -246,7 +249,7 @@ fn random_initial_states_do_not_depend_on_the_listing_order() {
             horizon: 0.01,
             ..Default::default()
         };
-        let mut graph = s.graph.clone();
+        let mut graph = serde_json::to_value(&s.graph).unwrap();
         let text = |v: &serde_json::Value| v.as_str().unwrap().to_string();
         let map = |id: String| match rename {
             Some((from, to)) if id == from => to.to_string(),
@@ -257,7 +260,7 @@ fn random_initial_states_do_not_depend_on_the_listing_order() {
             let (from, to) = (map(text(&e["from"])), map(text(&e["to"])));
             (e["from"], e["to"]) = (from.into(), to.into());
         }
-        s.graph = graph;
+        s.graph = elsync::sim::scenario::ScenarioGraph::from_value(&graph).unwrap();
         let r = elsync::sim::run::run_scenario(&s).unwrap();
         let mut q: Vec<(String, [f64; 2])> = r
             .series

@@ -1,6 +1,6 @@
 //! The designs side by side: the report's scenario with gains that satisfy Theorem 1
 //! ([`comparison_kc2`]), simulated for `SweepConfig::comparison_horizon` s (default
-//! [`super::sweep::COMPARISON_HORIZON`]) by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors
+//! [`super::convergence_map::COMPARISON_HORIZON`]) by DoPri5 (rtol 1e-6, atol 1e-8: the tail errors
 //! judged are ~1e-2, four orders above the integration error), twice: [`run`] on the
 //! scenario's arms with the paper's design and the repaired one (`docs/repaired_design.md`:
 //! γ `"auto"` of rp-09, saturation 0.5 rad of rp-12), and [`run_differing_arms`] on arms that
@@ -14,18 +14,18 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::convergence_map::REPAIRED;
 use super::error::ReportError;
 use super::figures::{colour, Figure, Series, Stroke};
 use super::region::Region;
 use super::series::{self, thinned, time_figure};
-use super::sweep::REPAIRED;
 use crate::integrate::Tolerances;
 use crate::sim::correction::{Auto, Design, GammaSpec};
 use crate::sim::run::{self, Run};
 use crate::sim::scenario::{Integrator, Mode, OutputSpec, Prepared};
 use crate::sim::series::{FollowerSeries, TimeSeries};
 
-/// The position target over the last tenth (rad), the issue's 1e-2 with tanh ε = 0.01.
+/// The position target over the last tenth (rad), the criterion 1e-2 rad with tanh ε = 0.01.
 pub const THRESHOLD: f64 = 1e-2;
 /// The issue's k_c2 for the paper's example (its theorem bound is 27.98 with the optimal P).
 pub const ISSUE_KC2: f64 = 40.0;
@@ -165,7 +165,7 @@ pub fn differing_arms(base: &Prepared) -> Result<Prepared, ReportError> {
             (id.clone(), arm.scaled(&factors))
         })
         .collect();
-    Ok(base.vary(|s| s.robots = robots)?)
+    Ok(base.with_robots(robots)?)
 }
 
 /// Each of `designs` on `base` with the comparison's k_c2, horizon, integrator and output.

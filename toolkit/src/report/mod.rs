@@ -11,6 +11,7 @@
 //! formats, and the sweep's cells collected in grid order whatever the thread schedule.
 
 pub mod arms;
+pub mod convergence_map;
 pub mod designs;
 pub mod error;
 pub mod figures;
@@ -19,7 +20,6 @@ pub mod region;
 pub mod robustness;
 pub mod sensitivity;
 pub mod series;
-pub mod sweep;
 pub mod sweep_page;
 pub mod verdicts;
 
@@ -30,10 +30,10 @@ use elsync_gains::{Extra, GraphAnalysis};
 
 use crate::sim::correction::Design;
 use crate::sim::run;
-use crate::sim::scenario::Scenario;
+use crate::sim::scenario::{OutputSpec, Scenario};
 
+pub use convergence_map::{SweepConfig, SweepResult};
 pub use error::ReportError;
-pub use sweep::{SweepConfig, SweepResult};
 
 /// The files of a report: `index.html` and the data beside it, as (file name, contents).
 #[derive(Debug, Clone)]
@@ -62,9 +62,12 @@ impl Report {
 
 /// Coarsens the scenario's CSV interval to at most [`series::MAX_POINTS`] rows, the points
 /// the figures draw (the summary's statistics are taken at every step regardless).
-fn plotted(s: &mut Scenario) {
+fn plotted(s: &Scenario) -> OutputSpec {
     let interval = s.horizon / series::MAX_POINTS as f64;
-    s.output.csv_interval = s.output.csv_interval.max(interval);
+    OutputSpec {
+        csv_interval: s.output.csv_interval.max(interval),
+        ..s.output
+    }
 }
 
 /// The optimal P's search settings of the report: relative gap 10⁻⁹. The page prints the
@@ -103,7 +106,7 @@ fn basis(scenario: &Scenario) -> Result<Basis, ReportError> {
         // Lemma 2's P gives no bound for this graph: the corrected P (Q ≻ 0 always) does.
         analysis = optimal_with(true)?;
     }
-    let run = run::run(&prepared.vary(plotted)?)?;
+    let run = run::run(&prepared.with_output(plotted(prepared.scenario()))?)?;
     let region = region::Region::new(&analysis, scenario, run.summary.theorem.zbar0)?;
     Ok(Basis {
         prepared,
@@ -115,7 +118,7 @@ fn basis(scenario: &Scenario) -> Result<Basis, ReportError> {
 }
 
 /// The sweep spec of the report's convergence map of `design` for `scenario`
-/// ([`sweep::spec`]): `elsync sweep` on it runs exactly the map's runs.
+/// ([`convergence_map::spec`]): `elsync sweep` on it runs exactly the map's runs.
 ///
 /// # Errors
 /// [`ReportError`] naming what failed.
@@ -124,11 +127,11 @@ pub fn map_spec(
     config: &SweepConfig,
     design: Design,
 ) -> Result<crate::sweep::spec::SweepSpec, ReportError> {
-    sweep::spec(scenario, config, &basis(scenario)?.region, design)
+    convergence_map::spec(scenario, config, &basis(scenario)?.region, design)
 }
 
 /// Builds the report of `scenario`; `on_run` is called once per finished run of either
-/// convergence map ([`sweep::total_runs`] in all, for a progress bar).
+/// convergence map ([`convergence_map::total_runs`] in all, for a progress bar).
 ///
 /// # Errors
 /// [`ReportError`] naming what failed.
@@ -147,8 +150,9 @@ pub fn generate(
     let comparison = designs::run(&prepared, &region, sweep.comparison_horizon)?;
     let differing_arms = designs::run_differing_arms(&prepared, &region, sweep.comparison_horizon)?;
     let robustness = robustness::run(&prepared, &region)?;
-    let repaired_sweep = sweep::run(scenario, sweep, &region, sweep::REPAIRED, &on_run)?;
-    let sweep = sweep::run(scenario, sweep, &region, Design::Paper, &on_run)?;
+    let repaired_sweep =
+        convergence_map::run(scenario, sweep, &region, convergence_map::REPAIRED, &on_run)?;
+    let sweep = convergence_map::run(scenario, sweep, &region, Design::Paper, &on_run)?;
     let inputs = html::Inputs {
         scenario,
         graph,

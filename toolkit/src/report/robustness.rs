@@ -21,11 +21,11 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+use super::convergence_map::REPAIRED;
 use super::designs::{self, comparison_kc2, HETEROGENEOUS};
 use super::error::ReportError;
 use super::figures::{self, colour, Axis, Figure, LineChart, Series, Stroke};
 use super::region::Region;
-use super::sweep::REPAIRED;
 use crate::sim::correction::Design;
 use crate::sim::link::spec::{Delay, Drop, LinkSpec, NetworkSpec};
 use crate::sim::model_error::{ModelError, ParameterErrors};

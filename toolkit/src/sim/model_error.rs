@@ -8,8 +8,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::short_number as short;
 use crate::model::RobotParams;
+use elsync_gains::number::shortest as short;
 
 /// Relative errors of the eight physical parameters (0 where not given); g is known.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -1,11 +1,11 @@
-//! Design sweeps (issue 14): a spec of axes over the scenario's fields, expanded into cells
+//! Design sweeps: a spec of axes over the scenario's fields, expanded into cells
 //! deterministically, run in parallel, gathered into one tidy table.
 //!
 //! ```text
-//! spec (JSON) ──check──▶ expand: cell index → params → Scenario → Prepared (vary of the base)
+//! spec (JSON) ──check──▶ expand: cell index → params → Scenario → Prepared (with_scenario of the base)
 //!     │
 //!     ▼
-//! run: cells in parallel (rayon) ──▶ row: Summary of `elsync simulate --json`, flattened
+//! run: cells in parallel (rayon) ──▶ row: the Summary in its explicit columns
 //!     │
 //!     ▼
 //! table (CSV) · columnar (NumPy .npz) · store (resumable output directory, per chunk)
@@ -14,12 +14,12 @@
 //! - [`spec`]: the spec file, its axes and sampling, the budget, their checks.
 //! - [`family`]: generated graph families (a dropped link, a new robot).
 //! - [`span`]: where `base` is in the spec file, for error positions.
-//! - [`number`]: the one number format of tables and messages.
+//! - [`number`]: JSON numbers in the one number format of tables and messages.
 //! - [`budget`]: every cell's work limit (steps, seconds).
 //! - [`path`]: a field path (JSON pointer or dotted) and setting it in the scenario.
 //! - [`expand`]: cells from a spec; every cell checked before anything runs.
 //! - [`run`]: the batch runner.
-//! - [`row`]: one cell's row, the flattened summary.
+//! - [`row`]: one cell's row, the summary in its explicit columns.
 //! - [`table`]: the table of all rows; CSV.
 //! - [`columnar`]: the table as a NumPy `.npz` (a column per array).
 //! - [`error`]: why a sweep cannot be run or written.

@@ -11,7 +11,7 @@ use super::spec::{
     find_edge, graph_edges, invalid, GraphEdge, NetworkSpec, SpecError, SwitchingSpec,
 };
 use super::stream::{streams, EdgeStream, Purpose};
-use crate::error::short_number as short;
+use elsync_gains::number::shortest as short;
 
 /// The weights of every slot over time.
 #[derive(Debug, Clone)]

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use elsync_gains::{Graph, NodeId};
 
-use crate::error::short_number as short;
+use elsync_gains::number::shortest as short;
 
 /// The `network` block: a default link, per-edge overrides, the seed of the edges' random
 /// streams and the switching of the graph.
