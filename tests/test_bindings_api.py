@@ -67,6 +67,23 @@ def test_vary_merges_dicts_and_leaves_the_original(scenario):
     assert urdf.run().summary == scenario.run().summary  # the paper's arm, read from its URDF
 
 
+def test_vary_of_a_field_the_scenario_does_not_write_keeps_the_others(scenario):
+    # a default design, an empty model_error and no network are not in to_dict(): a change of
+    # them is added to the scenario, which keeps its horizon and gains
+    base = scenario.vary(gains={"kc2": 40})
+    sampled = {"kind": "sampled", "h": 0.001, "dt": 0.0005}
+    changes = [
+        {"design": {"kind": "repaired", "gamma": "auto", "saturation": 0.5}},
+        {"model_error": {"default": {"m1": 0.05}}},
+        {"mode": sampled, "network": {"default": {"drop": {"kind": "bernoulli", "p": 0.1}}}},
+    ]
+    for change in changes:
+        varied = base.vary(**change)
+        assert (varied.horizon, varied.gains["kc2"]) == (base.horizon, 40.0), change
+    network = {"default": {"drop": {"kind": "bernoulli", "p": 0.1}}}
+    assert base.vary(mode=sampled).vary(network=network).horizon == base.horizon
+
+
 def test_a_varied_scenario_runs_as_the_same_scenario_made_whole(scenario):
     varied = scenario.vary(gains={"kc2": 40}, initial={"seed": 7})
     whole = scenario.to_dict()

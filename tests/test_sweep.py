@@ -50,6 +50,28 @@ def _same(a: pd.DataFrame, b: pd.DataFrame) -> None:
                 assert x == y and type(x) is type(y), (c, x, y)
 
 
+def test_column_dtypes_are_fixed_by_the_spec_not_by_the_results():
+    # every cell over its step budget: the summary's numbers are all missing, and stay float64
+    # (NaN); verdicts are pandas' nullable boolean, whether or not a cell has them
+    spec = {
+        "base": {"horizon": 0.3, "mode": {"kind": "sampled", "h": 0.001, "dt": 0.0005}},
+        "budget": {"steps": 50},
+        "axes": [{"path": "horizon", "values": [0.3, 0.4]}],
+    }
+    df = elsync.sweep(spec)
+    assert set(df["status"]) == {"over budget"}, df["status"]
+    tails = [c for c in df.columns if c.endswith(".tail_max")]
+    verdicts = [c for c in df.columns if c.endswith(".converged")]
+    assert tails and verdicts
+    for c in tails:
+        assert df[c].dtype == "float64" and df[c].isna().all(), c
+    for c in verdicts:
+        assert str(df[c].dtype) == "boolean", (c, df[c].dtype)
+    ran = elsync.sweep({**spec, "budget": {}})
+    for c in verdicts:
+        assert str(ran[c].dtype) == "boolean", (c, ran[c].dtype)
+
+
 def test_local_sweep_is_a_table_of_one_row_per_cell():
     df = elsync.sweep(SPEC)
     assert len(df) == 24

@@ -22,15 +22,21 @@ fn scenario_error(e: ScenarioError) -> PyErr {
     crate::errors::InputError::new_err(e.to_string())
 }
 
-/// `base` (a scenario's fields) with `fields` merged in ([`merge`]), parsed as strictly as a
-/// file.
+/// `base` (a scenario's fields) with each of `fields` merged into its field ([`merge`]; a
+/// field the base does not write, such as a default `design` or an absent `network`, is
+/// added, never the whole scenario replaced), parsed as strictly as a file.
 fn parse_merged(
     base: &Map<String, Value>,
     fields: &Map<String, Value>,
 ) -> Result<Scenario, ScenarioError> {
-    let mut value = Value::Object(base.clone());
-    merge(&mut value, Value::Object(fields.clone()));
-    Scenario::parse(&value.to_string(), Path::new(DICT_SOURCE))
+    let mut value = base.clone();
+    for (key, field) in fields {
+        merge(
+            value.entry(key.clone()).or_insert(Value::Null),
+            field.clone(),
+        );
+    }
+    Scenario::parse(&Value::Object(value).to_string(), Path::new(DICT_SOURCE))
 }
 
 /// [`parse_merged`], its errors naming a field: serde's (a type, a missing or unknown key)

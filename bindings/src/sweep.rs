@@ -5,7 +5,7 @@ use std::path::Path;
 
 use elsync::sweep::expand::Expansion;
 use elsync::sweep::row::Datum;
-use elsync::sweep::table::Table;
+use elsync::sweep::table::{ColumnType, Table};
 use elsync::sweep::SweepError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -60,8 +60,9 @@ pub fn sweep_size(py: Python<'_>, text: &str, source: &str) -> PyResult<usize> {
 /// Ctrl-C cancels it between cells (the running ones stop at their next step) and raises
 /// KeyboardInterrupt.
 ///
-/// Returns {"columns": [name, ...], "data": {name: [value or None per cell]}, "cells":
-/// number of rows}: the table of those cells, the same rows as `elsync sweep`.
+/// Returns {"columns": [name, ...], "types": ["float" | "int" | "bool" | "text", ...],
+/// "data": {name: [value or None per cell]}, "cells": number of rows}: the table of those
+/// cells, the same rows as `elsync sweep`.
 #[pyfunction]
 #[pyo3(signature = (text, source, start=None, stop=None))]
 pub fn sweep_table<'py>(
@@ -84,9 +85,11 @@ pub fn sweep_table<'py>(
         }
         let cells = start..stop;
         let rows = elsync::sweep::run::run_cells_cancellable(&e, cells, || {}, cancel)?;
-        Table::new(e.columns().to_vec(), rows)
+        let types: Vec<&'static str> = e.column_types().iter().map(type_name).collect();
+        Ok::<_, SweepError>((Table::new(e.columns().to_vec(), rows)?, types))
     })?
     .map_err(SweepFailure)?;
+    let (table, types) = table;
     let out = PyDict::new(py);
     let data = PyDict::new(py);
     for (c, name) in table.columns.iter().enumerate() {
@@ -103,7 +106,19 @@ pub fn sweep_table<'py>(
         data.set_item(name, values)?;
     }
     out.set_item("columns", &table.columns)?;
+    out.set_item("types", types)?;
     out.set_item("data", data)?;
     out.set_item("cells", table.rows.len())?;
     Ok(out)
+}
+
+/// A column's type as the sweep's spec fixes it (the npz's, `elsync::sweep::columnar`):
+/// `float` (NaN where missing), `int`, `bool` (missing allowed) or `text`.
+fn type_name(t: &ColumnType) -> &'static str {
+    match t {
+        ColumnType::Float => "float",
+        ColumnType::Int => "int",
+        ColumnType::Bool => "bool",
+        ColumnType::Text => "text",
+    }
 }

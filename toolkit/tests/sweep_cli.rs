@@ -564,3 +564,23 @@ fn implicit_and_explicit_cells_share_one_table() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A cell whose axis names a field its object does not have is refused with the field named
+/// once (it was named twice, "scenario field `X`: scenario field `X`: …").
+#[test]
+fn a_cell_error_names_its_field_once() {
+    let dir = scratch("field-once");
+    let spec = json!({"base": {"horizon": 0.3,
+                               "mode": {"kind": "sampled", "h": 0.001, "dt": 0.0005},
+                               "network": {"default": {}}},
+                      "axes": [{"path": "network.default.quantiser.step", "values": [0.1]}]});
+    let file = write_spec(&dir, &spec);
+    let (code, _, err) = elsync(&["sweep", &file]);
+    assert_eq!(code, 2, "{err}");
+    assert_eq!(err.matches("scenario field").count(), 1, "{err}");
+    assert!(
+        err.contains("`network.default.quantiser.step`: unknown field"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -14,6 +14,7 @@ const PLANT_STEP: f64 = 1e-4;
 /// The scenario whose controllers run every `h` seconds (or as its sampled mode says when `h`
 /// is `None`), for [`GOLDEN_SAMPLES`] samples at most: the run the exported crate replays. A
 /// continuous scenario's plant is integrated by RK4 in steps of at most 10⁻⁴ s that divide h.
+/// The scenario's `network` is left out of the recorded run.
 ///
 /// # Errors
 /// [`ExportError::NoPeriod`] for a continuous scenario without `h`, [`ExportError::BadPeriod`]
@@ -48,6 +49,10 @@ pub fn sampled_scenario(scenario: &Scenario, h: Option<f64>) -> Result<Scenario,
             seed,
         },
         horizon: scenario.horizon.min(h * GOLDEN_SAMPLES as f64),
+        // The replay is of the controller alone, every message delivered at once: the
+        // network's delays, losses and switching act between robots, not inside the follower
+        // (and its windows and delays are checked against the full horizon by `simulate`).
+        network: None,
         ..scenario.clone()
     })
 }

@@ -326,6 +326,8 @@ fn cell_scenario(
             max_steps: 2_000_000,
         }),
     };
+    // The map runs continuously: a sampled scenario's network does not apply.
+    s.network = None;
     s.initial = match s.initial {
         Initial::RandomX { scale, .. } => Initial::RandomX { scale, seed },
         Initial::Explicit { .. } => Initial::RandomX { scale: 3.0, seed },

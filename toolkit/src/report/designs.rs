@@ -189,6 +189,8 @@ fn compare(
                     max_steps: 10_000_000,
                 }),
             };
+            // The comparison runs continuously: a sampled scenario's network does not apply.
+            s.network = None;
             s.output = OutputSpec {
                 csv_interval: horizon / series::MAX_POINTS as f64,
                 converged_threshold: THRESHOLD,

@@ -427,12 +427,14 @@ impl Expansion {
             })
             .collect();
         let json = self.cell_json(index, &checked, &choices)?;
-        let scenario = Scenario::from_value(json, Path::new("")).map_err(|e| {
-            let problem = match e {
-                ScenarioError::Shape { message } => message,
-                other => other.to_string(),
-            };
-            self.cell_error(index, &choices, self.culprit(&checked), problem)
+        let scenario = Scenario::from_value(json, Path::new("")).map_err(|e| match e {
+            ScenarioError::Invalid { field, problem } => {
+                self.cell_error(index, &choices, field, problem)
+            }
+            ScenarioError::Shape { message } => {
+                self.cell_error(index, &choices, self.culprit(&checked), message)
+            }
+            other => self.cell_error(index, &choices, self.culprit(&checked), other.to_string()),
         })?;
         let prepared = self.prepare(scenario).map_err(|e| match e {
             ScenarioError::Invalid { field, problem } => {
