@@ -44,7 +44,9 @@ def _same(a: pd.DataFrame, b: pd.DataFrame) -> None:
     for c in a.columns:
         assert a[c].dtype == b[c].dtype, c
         for x, y in zip(a[c], b[c], strict=True):
-            if isinstance(x, float) and isinstance(y, float) and math.isnan(x):
+            if x is pd.NA or y is pd.NA:
+                assert x is y, (c, x, y)
+            elif isinstance(x, float) and isinstance(y, float) and math.isnan(x):
                 assert math.isnan(y), c
             else:
                 assert x == y and type(x) is type(y), (c, x, y)
@@ -131,9 +133,10 @@ def test_the_cli_writes_the_same_table(tmp_path):
     assert list(csv.columns) == list(from_path.columns)
     numeric = [c for c in csv.columns if from_path[c].dtype == "float64"]
     assert numeric
-    for c in numeric:
-        assert csv[c].equals(from_path[c]), c
     import numpy as np
+
+    for c in numeric:  # the CSV's text reads back as int64 where every value is whole
+        assert np.array_equal(csv[c].to_numpy(float), from_path[c].to_numpy(), equal_nan=True), c
 
     npz = np.load(tmp_path / "out" / "sweep.npz")
     assert list(npz.keys()) == list(csv.columns)
