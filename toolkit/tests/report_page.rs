@@ -5,7 +5,7 @@
 use elsync::report::{self, Report, SweepConfig};
 use elsync::sim::scenario::Scenario;
 
-const FIGURES: [&str; 25] = [
+const FIGURES: [&str; 26] = [
     "fig-graph",
     "fig-bound-kappa",
     "fig-varpi",
@@ -19,6 +19,7 @@ const FIGURES: [&str; 25] = [
     "fig-sweep",
     "fig-sweep-position",
     "fig-sweep-repaired",
+    "fig-sweep-heterogeneous",
     "fig-designs-position",
     "fig-designs-x",
     "fig-designs-z",
@@ -129,10 +130,12 @@ fn output_is_identical_for_one_and_two_threads() {
 #[test]
 fn sweep_cells_follow_the_stated_criterion() {
     let r = generate(2);
-    // The paper's design on the 3 × 3 grid, the repaired design on half of it rounded up (2 × 2).
+    // The paper's design on the 3 × 3 grid, the repaired and the heterogeneous design on half
+    // of it rounded up (2 × 2).
     for (name, design, n_cells) in [
         ("sweep.json", "paper", 9),
         ("sweep_repaired.json", "repaired", 4),
+        ("sweep_heterogeneous.json", "heterogeneous", 4),
     ] {
         let sweep: serde_json::Value = serde_json::from_str(file(&r, name)).expect("JSON");
         assert_eq!(sweep["design"]["kind"], design);

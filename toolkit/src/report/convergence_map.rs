@@ -53,7 +53,7 @@ horizon are at most the threshold — what Theorem 1 promises (s → 0, x_r → 
 in sweep.json but is not part of the criterion (x₁ is a path integral, so x_i = x_0 does not force q_i = q_0).";
 
 /// The position criterion in words, for the page.
-pub const POSITION_CRITERION: &str = "Position convergence: a run counts when it completes without divergence and, for every follower, the largest ‖q_i − q_0‖ over the last tenth of the horizon is at most the same threshold. For the paper's design it is read off the runs of the map above; the repaired design (γ = \"auto\", saturation 0.5 rad) is run on a coarser grid, half the cells per axis over the same ranges (a quarter of the runs, to keep the report's time), with the same seeds, horizon and integrator.";
+pub const POSITION_CRITERION: &str = "Position convergence: a run counts when it completes without divergence and, for every follower, the largest ‖q_i − q_0‖ over the last tenth of the horizon is at most the same threshold. For the paper's design it is read off the runs of the map above; the repaired design (γ = \"auto\", saturation 0.5 rad) is run on a coarser grid, half the cells per axis over the same ranges (a quarter of the runs, to keep the report's time), with the same seeds, horizon and integrator; so is the heterogeneous design (γ, μ \"auto\", saturation 0.5 rad) on the arms of the comparison of arms that differ (each parameter of each follower within ±25 % of the scenario's arm).";
 
 /// What a cell's colour counts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -76,11 +76,12 @@ pub fn repaired_size(config: &SweepConfig) -> usize {
     config.size.div_ceil(2)
 }
 
-/// Runs of both maps (for a progress bar).
+/// Runs of the three maps (for a progress bar): the paper's, and the repaired and the
+/// heterogeneous design's on the coarser grid.
 #[must_use]
 pub fn total_runs(config: &SweepConfig) -> u64 {
     let (a, b) = (config.size as u64, repaired_size(config) as u64);
-    (a * a + b * b) * config.initial_conditions
+    (a * a + 2 * b * b) * config.initial_conditions
 }
 
 /// The grid and the criterion.

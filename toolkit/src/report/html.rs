@@ -97,6 +97,9 @@ pub struct Inputs<'a> {
     pub sweep: SweepResult,
     /// The repaired design's sweep (coarser grid, [`super::convergence_map::repaired_size`]).
     pub repaired_sweep: SweepResult,
+    /// The heterogeneous design's sweep on arms that differ ([`designs::differing_arms`]),
+    /// on the repaired design's grid.
+    pub heterogeneous_sweep: SweepResult,
     /// The paper's and the repaired design side by side on the scenario's arms.
     pub comparison: designs::Comparison,
     /// The three designs side by side on arms that differ.
@@ -120,7 +123,7 @@ pub fn page(inp: &Inputs, region: &Region) -> Result<Vec<(String, String)>, Repo
     let mut sweep_fig = figures::sweep_map::figure(&inp.sweep, region, Criterion::Theorem)?;
     sweep_fig.caption = sweep_caption(&inp.sweep, region);
     let mut position_figs = Vec::new();
-    for sw in [&inp.sweep, &inp.repaired_sweep] {
+    for sw in [&inp.sweep, &inp.repaired_sweep, &inp.heterogeneous_sweep] {
         let mut f = figures::sweep_map::figure(sw, region, Criterion::Position)?;
         f.caption = position_caption(sw);
         position_figs.push(f);

@@ -152,6 +152,13 @@ pub fn generate(
     let robustness = robustness::run(&prepared, &region)?;
     let repaired_sweep =
         convergence_map::run(scenario, sweep, &region, convergence_map::REPAIRED, &on_run)?;
+    let heterogeneous_sweep = convergence_map::run(
+        designs::differing_arms(&prepared)?.scenario(),
+        sweep,
+        &region,
+        designs::HETEROGENEOUS,
+        &on_run,
+    )?;
     let sweep = convergence_map::run(scenario, sweep, &region, Design::Paper, &on_run)?;
     let inputs = html::Inputs {
         scenario,
@@ -160,6 +167,7 @@ pub fn generate(
         run,
         sweep,
         repaired_sweep,
+        heterogeneous_sweep,
         comparison,
         differing_arms,
         robustness,
