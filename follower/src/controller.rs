@@ -67,6 +67,8 @@ pub struct ControlOutput {
     pub eta_rate: ExoState,
     /// d̂̇_i = −k_{o,3}(x̂_i − x_i) of the extended-state observer (hd-09), zero without it.
     pub disturbance_rate: [f64; 2],
+    /// dP̂₀/dt of the virtual leader (hd-10), zero outside the local position loop.
+    pub leader_path_rate: f64,
 }
 
 impl ControlOutput {
@@ -83,6 +85,7 @@ impl ControlOutput {
             correction_rate: CorrectionRate::default(),
             eta_rate: [0.0; MAX_STATES],
             disturbance_rate: [0.0; 2],
+            leader_path_rate: 0.0,
         }
     }
 }
@@ -112,7 +115,8 @@ impl Law {
     }
 
     /// ẇ_i of the design from the measured q_i, the weighted received angles `senders` and
-    /// the follower's own tracking states (see [`Design::correction_rate`]).
+    /// the follower's own tracking states (see [`Design::correction_rate`]; in the local
+    /// position loop the virtual leader's q̂₀ replaces `senders`, hd-12).
     #[must_use]
     pub fn correction_rate(
         &self,
@@ -147,10 +151,12 @@ impl Law {
     }
 
     /// u_i, τ_i and the observer rates from what the controller sensed, its own message `own`
-    /// (which carries its η_i), its estimate `disturbance` d̂_i (hd-09; zero without an
-    /// extended state) and the weighted received messages `senders` (in-neighbours in order,
-    /// then the leader). The sliding variable uses (x', ẑ'); x̃ and f(q, ẑ) of the law and the
-    /// observer use the uncorrected x and ẑ (rp-04).
+    /// (which carries its η_i), its `tracking` states (d̂_i of hd-09, zero without an
+    /// extended state; η_i and P̂₀ᵢ of the local loop's virtual leader) and the weighted
+    /// received messages `senders` (in-neighbours in order, then the leader). The sliding
+    /// variable uses (x', ẑ'); x̃ and f(q, ẑ) of the law and the observer use the uncorrected
+    /// x and ẑ (rp-04). The law's senders are `senders`, or in the local position loop the
+    /// virtual leader alone with b = 1 (hd-12); the leader observer reads `senders` in both.
     #[must_use]
     pub fn output<'a>(
         &self,
@@ -158,10 +164,13 @@ impl Law {
         sensed: &Sensed,
         own: &Message,
         correction_rate: &CorrectionRate,
-        disturbance: &[f64; 2],
+        tracking: &Tracking,
         senders: impl Iterator<Item = (f64, &'a Message)> + Clone,
     ) -> ControlOutput {
-        let (x_ir, z_ir) = law::local_differences(own, senders.clone());
+        let (x_ir, z_ir) = match self.design.virtual_leader(tracking) {
+            Some(leader) => law::local_differences(own, core::iter::once((1.0, &leader))),
+            None => law::local_differences(own, senders.clone()),
+        };
         let s = law::sliding_variable(&x_ir, &z_ir, self.gains.kappa);
         let feedforward = self
             .design
@@ -182,7 +191,7 @@ impl Law {
         let (u, disturbance_rate) = match self.design.extended_state_gain() {
             None => (nominal, [0.0; 2]),
             Some(ko3) => (
-                vec2::sub(&nominal, &law::d_inverse(&sensed.terms, disturbance)),
+                vec2::sub(&nominal, &law::d_inverse(&sensed.terms, &tracking.disturbance)),
                 vec2::scale(-ko3, &vec2::sub(&observer.xhat, &sensed.x)),
             ),
         };
@@ -201,12 +210,13 @@ impl Law {
             correction_rate: *correction_rate,
             eta_rate,
             disturbance_rate,
+            leader_path_rate: self.design.leader_path_rate(&tracking.eta),
         }
     }
 
     /// The leader observer after one RK4 step over `h` of (hd-02) with the received η_j, η₀
-    /// of `senders` held, σ after σ ← σ + h σ̇_k and d̂ after d̂ ← d̂ + h d̂̇_k (the
-    /// heterogeneous design's states).
+    /// of `senders` held, σ after σ ← σ + h σ̇_k, d̂ after d̂ ← d̂ + h d̂̇_k and P̂₀ by the
+    /// trapezoidal increment along the estimate (hd-10) (the heterogeneous design's states).
     #[must_use]
     pub fn advance_tracking<'a>(
         &self,
@@ -219,10 +229,12 @@ impl Law {
             let etas = senders.clone().map(|(a, m)| (a, &m.eta));
             self.design.leader_observer_rate(eta, etas)
         };
+        let eta = crate::rk4::step(&tracking.eta, h, rate);
         Tracking {
             sigma: vec2::add_scaled(&tracking.sigma, h, &out.correction_rate.sigma),
-            eta: crate::rk4::step(&tracking.eta, h, rate),
+            eta,
             disturbance: vec2::add_scaled(&tracking.disturbance, h, &out.disturbance_rate),
+            leader_path: self.design.leader_path_after(tracking, &eta),
         }
     }
 

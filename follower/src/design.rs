@@ -5,12 +5,16 @@
 //! mismatch feed-forward, so that they converge for arms that differ. Everything a design adds
 //! to the paper's law is a method here: [`Design::correction_rate`] is ẇ_i (zero for the
 //! paper's design), which the law reads through x' = x − w (rp-01) and ẑ' = ẑ − ẇ (rp-04);
-//! [`Design::leader_observer_rate`] is η̇_i (hd-02).
+//! [`Design::leader_observer_rate`] is η̇_i (hd-02); [`Design::virtual_leader`] is the one
+//! sender the law and ẇ_i see in the local position loop (hd-11).
 
 use crate::exosystem::{ExoState, Exosystem, MAX_STATES};
 use crate::feedforward;
+use crate::message::Message;
 use crate::model::Model;
 use crate::vec2;
+use crate::virtual_leader::LeaderKnowledge;
+use crate::x2::X2Series;
 
 /// Which control law the follower runs. A caller-owned `#[repr(C)]` value for the C interface
 /// (no allocation in `no_std`), so the heterogeneous variant is held inline, not boxed.
@@ -54,6 +58,23 @@ pub struct Heterogeneous {
     pub exosystem: Exosystem,
     /// k_{o,3} of the extended-state observer (hd-09) (1/s³); 0 for none.
     pub ko3: f64,
+    /// Whom the law and ẇ_i compare the follower with (hd-12).
+    pub position_loop: PositionLoop,
+    /// x₂⁰ of the leader's arm (the virtual leader's x̂₀₂ in the local loop, hd-11).
+    pub leader_x2: X2Series,
+}
+
+/// The senders of the law (eq_r2_in) and of ẇ_i, σ̇_i (rp-02, rp-10, hd-03, hd-04) in the
+/// heterogeneous design; the leader observer (hd-02) reads the real graph in both.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PositionLoop {
+    /// The in-neighbours' and the leader's messages with the graph's weights: a consensus
+    /// over the graph.
+    Graph,
+    /// eq. (hd-12): the follower's virtual leader (hd-11) alone, with b = 1: one agent
+    /// pinned to its own estimate of the leader, local gains independent of the graph.
+    Local,
 }
 
 /// The heterogeneous design's states: σ_i of the integral term (rp-10), η_i of the leader
@@ -68,6 +89,9 @@ pub struct Tracking {
     pub eta: ExoState,
     /// d̂_i, the estimate of what the model misses in ż (rad/s²).
     pub disturbance: [f64; 2],
+    /// P̂₀ᵢ, the leader's path integral along the estimate η_i (hd-10): the local position
+    /// loop only.
+    pub leader_path: f64,
 }
 
 /// The rates of a follower's correction states at one instant.
@@ -108,7 +132,10 @@ impl Design {
         let Some(correction) = self.correction() else {
             return CorrectionRate::default();
         };
-        let mut rate = correction.rate(model, q, senders, &tracking.sigma);
+        let mut rate = match self.virtual_leader(tracking) {
+            Some(leader) => correction.rate(model, q, core::iter::once((1.0, leader.q)), &tracking.sigma),
+            None => correction.rate(model, q, senders, &tracking.sigma),
+        };
         if let Self::Heterogeneous(h) = self {
             let estimate = h.exosystem.motion(&tracking.eta);
             let (wd, wdd) = feedforward::mismatch(&model.o, &h.leader, &estimate);
@@ -129,6 +156,43 @@ impl Design {
         match self {
             Self::Heterogeneous(h) => h.exosystem.observer_rate(h.mu, eta, senders),
             _ => [0.0; MAX_STATES],
+        }
+    }
+
+    /// The message of follower i's virtual leader (hd-11) at its own η_i and P̂₀ᵢ in the
+    /// local position loop (the one sender of its law and ẇ_i, with b = 1), `None` otherwise.
+    #[must_use]
+    pub fn virtual_leader(&self, tracking: &Tracking) -> Option<Message> {
+        self.leader_knowledge()
+            .map(|k| k.message(tracking.leader_path, &tracking.eta))
+    }
+
+    /// dP̂₀/dt (hd-10) at η_i in the local position loop, 0 otherwise.
+    #[must_use]
+    pub fn leader_path_rate(&self, eta: &ExoState) -> f64 {
+        self.leader_knowledge().map_or(0.0, |k| k.path_rate(eta))
+    }
+
+    /// P̂₀ after η_i moved from `tracking.eta` to `next_eta` over one sample in the local
+    /// position loop (unchanged otherwise).
+    #[must_use]
+    pub fn leader_path_after(&self, tracking: &Tracking, next_eta: &ExoState) -> f64 {
+        self.leader_knowledge().map_or(tracking.leader_path, |k| {
+            k.path_after(tracking.leader_path, &tracking.eta, next_eta)
+        })
+    }
+
+    /// What the local position loop knows of the leader, `None` in every other design.
+    fn leader_knowledge(&self) -> Option<LeaderKnowledge<'_>> {
+        match self {
+            Self::Heterogeneous(h) if h.position_loop == PositionLoop::Local => {
+                Some(LeaderKnowledge {
+                    o: &h.leader,
+                    x2: &h.leader_x2,
+                    exosystem: &h.exosystem,
+                })
+            }
+            _ => None,
         }
     }
 

@@ -41,10 +41,11 @@ pub mod observer;
 pub mod rk4;
 pub mod step;
 pub mod vec2;
+pub mod virtual_leader;
 pub mod x2;
 
 pub use controller::{ControlOutput, Law, Sensed};
-pub use design::{Correction, CorrectionRate, Design, Heterogeneous, Tracking};
+pub use design::{Correction, CorrectionRate, Design, Heterogeneous, PositionLoop, Tracking};
 pub use exosystem::{Block, ExoState, Exosystem, Motion, MAX_STATES};
 pub use law::{Gains, Switching};
 pub use message::Message;

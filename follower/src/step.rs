@@ -99,7 +99,7 @@ impl State {
         .iter()
         .flatten()
         .chain(&self.tracking.eta)
-        .chain([self.path, self.last_time].iter())
+        .chain([self.tracking.leader_path, self.path, self.last_time].iter())
         .all(|v| v.is_finite())
     }
 }
@@ -189,7 +189,7 @@ pub fn step<const N: usize>(
         &sensed,
         &message,
         &rate,
-        &next.tracking.disturbance,
+        &next.tracking,
         senders(),
     );
     if law.design.tracks_leader() {

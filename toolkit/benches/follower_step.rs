@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use elsync::export::{record::record, FollowerSpec};
 use elsync::model::RobotParams;
 use elsync::sim::controller::Switching;
-use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
 use elsync::sim::sampled::SampleRecord;
 use elsync::sim::scenario::{Mode, Scenario};
 use elsync_follower::{step, Message, Params, State};
@@ -57,6 +57,7 @@ const HETEROGENEOUS: Design = Design::Heterogeneous {
     beta: None,
     saturation: Some(0.5),
     ko3: None,
+    position_loop: PositionLoop::Graph,
 };
 
 /// Follower 1's parameters, initial state and the inputs of 200 recorded samples.

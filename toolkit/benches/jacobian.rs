@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use elsync::integrate::OdeSystem;
 use elsync::model::RobotParams;
 use elsync::sim::closed_loop::ClosedLoop;
-use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
 use elsync::sim::jacobian::{tracking, LoopJacobian};
 use elsync::sim::scenario::{Scenario, ScenarioGraph};
 
@@ -34,6 +34,7 @@ fn heterogeneous_ring(n: usize) -> Scenario {
         beta: None,
         saturation: Some(0.5),
         ko3: None,
+        position_loop: PositionLoop::Graph,
     };
     let robots = (1..=n)
         .map(|k| {

@@ -8,7 +8,7 @@ use std::process::Command;
 
 use elsync::export::{self, record::record, FollowerSpec};
 use elsync::sim::controller::Switching;
-use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
 use elsync::sim::scenario::{Mode, Scenario, ScenarioGraph};
 use elsync_follower::step::FIRST_SAMPLE;
 use elsync_follower::{step, Message};
@@ -56,6 +56,7 @@ fn designs() -> [Design; 5] {
             beta: None,
             saturation: Some(0.5),
             ko3: None,
+            position_loop: PositionLoop::Graph,
         },
         Design::Heterogeneous {
             gamma: GammaSpec::Value(2.0),
@@ -63,6 +64,7 @@ fn designs() -> [Design; 5] {
             beta: Some(GammaSpec::Auto(Auto::Auto)),
             saturation: None,
             ko3: Some(4.0),
+            position_loop: PositionLoop::Graph,
         },
     ]
 }

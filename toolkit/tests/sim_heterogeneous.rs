@@ -20,7 +20,7 @@ use elsync::model::RobotParams;
 use elsync::sim::controller::{
     Controller, ControllerState, CorrectionRate, ExoState, NeighbourMessages, Sensed,
 };
-use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
 use elsync::sim::run::{self, Run};
 use elsync::sim::scenario::{Integrator, Mode, Scenario};
 use elsync_gains::Gains;
@@ -37,6 +37,7 @@ fn heterogeneous(beta: Option<GammaSpec>) -> Design {
         beta,
         saturation: Some(0.5),
         ko3: None,
+        position_loop: PositionLoop::Graph,
     }
 }
 
@@ -348,6 +349,7 @@ fn a_model_error_is_removed_by_the_extended_state_observer() {
             beta: None,
             saturation: Some(0.5),
             ko3: extended.then_some(omega.powi(3)),
+            position_loop: PositionLoop::Graph,
         });
         (s.gains.ko1, s.gains.ko2) = (3.0 * omega, 3.0 * omega * omega);
         worst(&position_tails(&run::run_scenario(&s).unwrap()))
@@ -376,6 +378,7 @@ fn model_error_case(k: u64, extended: bool) -> Scenario {
             beta: None,
             saturation: Some(0.5),
             ko3: extended.then_some(omega.powi(3)),
+            position_loop: PositionLoop::Graph,
         },
     );
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3000 + k);
@@ -456,6 +459,7 @@ fn sampled_extended_state_observer_reduces_a_model_error() {
             beta: None,
             saturation: Some(0.5),
             ko3,
+            position_loop: PositionLoop::Graph,
         });
         (s.gains.ko1, s.gains.ko2) = (3.0 * omega, 3.0 * omega * omega);
         s.mode = Mode::Sampled {

@@ -12,7 +12,7 @@ use elsync::integrate::OdeSystem;
 use elsync::model::RobotParams;
 use elsync::sim::closed_loop::ClosedLoop;
 use elsync::sim::controller::Switching;
-use elsync::sim::correction::{Auto, Design, GammaSpec};
+use elsync::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
 use elsync::sim::jacobian::LoopJacobian;
 use elsync::sim::layout;
 use elsync::sim::scenario::{Scenario, ScenarioGraph};
@@ -67,6 +67,7 @@ fn heterogeneous(integral: bool) -> Design {
         beta: integral.then_some(GammaSpec::Auto(Auto::Auto)),
         saturation: Some(0.5),
         ko3: None,
+        position_loop: PositionLoop::Graph,
     }
 }
 

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use elsync::sim::correction::PositionLoop;
 use elsync::sim::run::run_scenario;
 use elsync::sim::scenario::Scenario;
 use elsync::sim::series::ERROR_NAMES;
@@ -84,10 +85,11 @@ fn design_line(d: &DesignRecord) -> String {
             saturation,
             exosystem_states,
             ko3,
+            position_loop,
             x_error,
         } => format!(
             "design: heterogeneous, gamma = {gamma:.6}{}, mu = {}, beta = {}, saturation {}; \
-             {}{}; x error = {x_error}",
+             {}{}{}; x error = {x_error}",
             if *gamma_auto { " (auto)" } else { "" },
             mu.map_or("none".to_string(), |m| format!("{m:.6}")),
             beta.map_or("none".to_string(), |b| format!("{b:.6}")),
@@ -100,6 +102,11 @@ fn design_line(d: &DesignRecord) -> String {
             ko3.map_or(String::new(), |k| format!(
                 "; extended-state observer k_o3 = {k}"
             )),
+            match position_loop {
+                PositionLoop::Graph => "",
+                PositionLoop::Local => "; local position loop (each follower pinned to its own \
+                                        estimate of the leader)",
+            },
         ),
     }
 }

@@ -4,7 +4,9 @@
 
 use std::path::PathBuf;
 
-use elsync_follower::{Block, Correction, Design, Law, Message, Switching, MAX_STATES};
+use elsync_follower::{
+    Block, Correction, Design, Law, Message, PositionLoop, Switching, X2Series, MAX_STATES,
+};
 
 use crate::export::spec::FollowerSpec;
 use crate::sim::sampled::SampleRecord;
@@ -209,9 +211,6 @@ fn placeholders(
         true => format!("b = {:?}, read", spec.leader_weight),
         false => "b = 0: not read, pass any message".to_string(),
     };
-    let coefficients: String = (model.x2.coefficients.iter())
-        .map(|g| format!("                    [{}],\n", reals(g)))
-        .collect();
     vec![
         ("ID", spec.id.clone()),
         ("INDEX", spec.index.to_string()),
@@ -232,9 +231,7 @@ fn placeholders(
         ("ZHAT", reals(&spec.initial.zhat)),
         ("O", reals(&model.o)),
         ("G", real(model.g)),
-        ("A0", real(model.x2.a0)),
-        ("COEFFICIENTS", coefficients),
-        ("GROUPS", model.x2.groups.to_string()),
+        ("X2_EXPR", x2_source(&model.x2, "            ")),
         ("KO1", real(gains.ko1)),
         ("KO2", real(gains.ko2)),
         ("KC1", real(gains.kc1)),
@@ -248,7 +245,9 @@ fn placeholders(
             match design {
                 Design::Paper => String::new(),
                 Design::Repaired(_) => "Correction, ".into(),
-                Design::Heterogeneous(_) => "Block, Correction, Exosystem, Heterogeneous, ".into(),
+                Design::Heterogeneous(_) => {
+                    "Block, Correction, Exosystem, Heterogeneous, PositionLoop, ".into()
+                }
             },
         ),
     ]
@@ -282,11 +281,15 @@ fn design_text(d: &Design) -> String {
         Design::Paper => "the paper's".into(),
         Design::Repaired(c) => format!("repaired, {}", correction(c)),
         Design::Heterogeneous(h) => format!(
-            "heterogeneous, {}, μ = {:?}, {} exosystem states, k_o3 = {:?}",
+            "heterogeneous, {}, μ = {:?}, {} exosystem states, k_o3 = {:?}, {} position loop",
             correction(&h.correction),
             h.mu,
             h.exosystem.dim(),
-            h.ko3
+            h.ko3,
+            match h.position_loop {
+                PositionLoop::Graph => "graph",
+                PositionLoop::Local => "local",
+            }
         ),
     }
 }
@@ -298,6 +301,19 @@ fn correction_source(c: &Correction, indent: &str) -> String {
         real(c.gamma),
         real(c.saturation),
         real(c.beta)
+    )
+}
+
+/// An `X2Series { … }` expression, its closing brace at `indent`.
+fn x2_source(x2: &X2Series, indent: &str) -> String {
+    let coefficients: String = (x2.coefficients.iter())
+        .map(|g| format!("{indent}        [{}],\n", reals(g)))
+        .collect();
+    format!(
+        "X2Series {{\n{indent}    a0: {},\n{indent}    coefficients: [\n{coefficients}{indent}    ],\n\
+         {indent}    groups: {},\n{indent}    reserved: 0,\n{indent}}}",
+        real(x2.a0),
+        x2.groups
     )
 }
 
@@ -326,13 +342,16 @@ fn design_expr(design: &Design) -> String {
             format!(
                 "Design::Heterogeneous(Heterogeneous {{\n            correction: {},\n            mu: {},\n            \
                  leader: [{}],\n            exosystem: Exosystem {{\n                blocks: [\n                    {},\n                ],\n                \
-                 count: {},\n            }},\n            ko3: {},\n        }})",
+                 count: {},\n            }},\n            ko3: {},\n            position_loop: PositionLoop::{:?},\n            \
+                 leader_x2: {},\n        }})",
                 correction_source(&h.correction, "            "),
                 real(h.mu),
                 reals(&h.leader),
                 blocks.join(",\n                    "),
                 h.exosystem.count,
-                real(h.ko3)
+                real(h.ko3),
+                h.position_loop,
+                x2_source(&h.leader_x2, "            ")
             )
         }
     }

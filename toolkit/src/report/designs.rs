@@ -20,7 +20,7 @@ use super::figures::{colour, Figure, Series, Stroke};
 use super::region::Region;
 use super::series::{self, thinned, time_figure};
 use crate::integrate::Tolerances;
-use crate::sim::correction::{Auto, Design, GammaSpec};
+use crate::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
 use crate::sim::run::{self, Run};
 use crate::sim::scenario::{Integrator, Mode, OutputSpec, Prepared};
 use crate::sim::series::{FollowerSeries, TimeSeries};
@@ -67,6 +67,7 @@ pub const HETEROGENEOUS: Design = Design::Heterogeneous {
     beta: None,
     saturation: Some(0.5),
     ko3: None,
+    position_loop: PositionLoop::Graph,
 };
 
 /// The spread of the differing arms: each physical parameter of each follower within ±25 %

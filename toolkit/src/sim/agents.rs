@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use crate::sim::controller::{
     ControlOutput, Controller, ControllerState, CorrectionRate, LeaderTracking, Message,
-    NeighbourMessages, Sensed, Tracking,
+    NeighbourMessages, PositionLoop, Sensed, Tracking,
 };
 use crate::sim::layout::{self, Blocks};
 use crate::sim::leader::{Leader, LeaderState};
@@ -44,6 +44,7 @@ impl Agents {
         // One x₂ map per distinct robot (keyed by the bits of O and g).
         let mut maps: HashMap<[u64; 6], X2Map> = HashMap::new();
         let tracking = prepared.tracking();
+        let leader = Leader::new(checked.leader_model, scenario.leader.trajectory.clone());
         let controllers = checked
             .controller_models
             .iter()
@@ -61,6 +62,8 @@ impl Agents {
                         mu: t.mu,
                         leader_model: checked.leader_model,
                         ko3: t.ko3.unwrap_or(0.0),
+                        position_loop: t.position_loop,
+                        leader_x2: *leader.x2_map().series(),
                     }),
                     None => c,
                 }
@@ -74,9 +77,13 @@ impl Agents {
                 .collect(),
             controllers,
             network: checked.network.clone(),
-            leader: Leader::new(checked.leader_model, scenario.leader.trajectory.clone()),
+            leader,
             blocks: match tracking {
-                Some(t) => Blocks::heterogeneous(t.exosystem.dim(), t.ko3.is_some()),
+                Some(t) => Blocks::heterogeneous(
+                    t.exosystem.dim(),
+                    t.ko3.is_some(),
+                    t.position_loop == PositionLoop::Local,
+                ),
                 None => Blocks {
                     corrected: prepared.correction().is_some(),
                     ..Blocks::default()
@@ -108,6 +115,7 @@ impl Agents {
                 sigma: out.correction_rate.sigma,
                 eta: out.eta_rate,
                 disturbance: out.disturbance_rate,
+                leader_path: out.leader_path_rate,
             };
             layout::set_tracking(dy, n, i, self.blocks, &rates);
         }

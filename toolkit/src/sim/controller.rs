@@ -18,7 +18,8 @@ use elsync_follower::{design, law, Law, Model};
 use elsync_gains::Gains;
 
 pub use elsync_follower::{
-    ControlOutput, CorrectionRate, ExoState, Exosystem, Message, Sensed, Tracking,
+    ControlOutput, CorrectionRate, ExoState, Exosystem, Message, PositionLoop, Sensed, Tracking,
+    X2Series,
 };
 
 use crate::model::ModelParams;
@@ -111,6 +112,10 @@ pub struct LeaderTracking {
     pub leader_model: ModelParams,
     /// k_{o,3} of the extended-state observer (hd-09); 0 for none.
     pub ko3: f64,
+    /// The position loop's senders: the graph, or the follower's virtual leader (hd-12).
+    pub position_loop: PositionLoop,
+    /// x₂⁰ of the leader's arm (the virtual leader's, hd-11).
+    pub leader_x2: X2Series,
 }
 
 /// Follower i's controller: its robot model (exact knowledge, Remark 3), gains and switching.
@@ -192,6 +197,8 @@ impl Controller {
             leader: tracking.leader_model.o,
             exosystem: tracking.exosystem,
             ko3: tracking.ko3,
+            position_loop: tracking.position_loop,
+            leader_x2: tracking.leader_x2,
         });
         self
     }
@@ -251,7 +258,8 @@ impl Controller {
     /// ẇ_i of (rp-02)/(rp-03)/(rp-12) from the measured q_i and the angles q_j, q₀ of the
     /// inbox (nothing else of the messages), with σ̇_i of (rp-10) and, in the heterogeneous
     /// design, the feed-forward of (hd-03), (hd-04) from the controller's own η_i; zero in the
-    /// paper's design. Only the `q` fields of `inbox.messages` are read, so they may be filled
+    /// paper's design (in the local position loop the virtual leader's q̂₀ replaces the
+    /// inbox, hd-12). Only the `q` fields of `inbox.messages` are read, so they may be filled
     /// before the rest of the messages.
     #[must_use]
     pub fn correction_rate(
@@ -314,7 +322,7 @@ impl Controller {
             sensed,
             &own,
             correction_rate,
-            &state.tracking.disturbance,
+            &state.tracking,
             inbox.senders(),
         )
     }

@@ -42,7 +42,41 @@ pub enum Design {
         /// omitted or null = none.
         #[serde(default)]
         ko3: Option<f64>,
+        /// Whom the law and ẇ_i compare follower i with: `"graph"` (default) or `"local"`
+        /// (hd-12: its own estimate of the leader; `docs/heterogeneous_design.md` §6).
+        #[serde(default, skip_serializing_if = "PositionLoop::is_graph")]
+        position_loop: PositionLoop,
     },
+}
+
+/// The heterogeneous design's position loop (hd-12).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PositionLoop {
+    /// The law and ẇ_i read the in-neighbours' and the leader's messages: a consensus over
+    /// the graph.
+    #[default]
+    Graph,
+    /// The law and ẇ_i read the follower's virtual leader alone (its own estimate η_i of the
+    /// leader, with P̂₀ᵢ), b = 1; the leader observer still reads the graph.
+    Local,
+}
+
+impl PositionLoop {
+    /// True for the default, the graph.
+    #[must_use]
+    pub fn is_graph(&self) -> bool {
+        *self == Self::Graph
+    }
+}
+
+impl From<PositionLoop> for elsync_follower::PositionLoop {
+    fn from(p: PositionLoop) -> Self {
+        match p {
+            PositionLoop::Graph => Self::Graph,
+            PositionLoop::Local => Self::Local,
+        }
+    }
 }
 
 impl Design {

@@ -8,8 +8,9 @@
 //! in graph order, after P₀; the paper's design has no such block, so its layout is unchanged.
 //! With the heterogeneous design each follower's tracking states follow the correction block,
 //! [`Blocks::tracking`] entries each in graph order: σ_i (2, `sigma1`, `sigma2`, of rp-10),
-//! η_i (the leader observer's, hd-02, `eta1`, …) and, with an extended-state observer, d̂_i
-//! (2, `dhat1`, `dhat2`, hd-09). A new state (e.g. a controller's extra states) is added here.
+//! η_i (the leader observer's, hd-02, `eta1`, …), with an extended-state observer d̂_i
+//! (2, `dhat1`, `dhat2`, hd-09) and, in the local position loop, the virtual leader's P̂₀ᵢ
+//! (1, `p0hat`, hd-10). A new state (e.g. a controller's extra states) is added here.
 
 use crate::sim::controller::{ControllerState, Tracking};
 use crate::sim::measurement::Measurement;
@@ -43,27 +44,40 @@ pub struct Blocks {
     /// Entries per follower of the tracking block, σ_i (2), η_i, then d̂_i (2) when
     /// `disturbance`: the heterogeneous design; 0 without the block.
     pub tracking: usize,
-    /// The tracking block ends with the extended-state observer's d̂_i (hd-09).
+    /// The tracking block has the extended-state observer's d̂_i (hd-09).
     pub disturbance: bool,
+    /// The tracking block ends with the virtual leader's P̂₀ᵢ (the local position loop, hd-10).
+    pub leader_path: bool,
 }
 
 impl Blocks {
-    /// The tracking block of the heterogeneous design: σ_i, `eta_len` exosystem states and,
-    /// with an extended-state observer, d̂_i.
+    /// The tracking block of the heterogeneous design: σ_i, `eta_len` exosystem states, d̂_i
+    /// with an extended-state observer and P̂₀ᵢ in the local position loop.
     #[must_use]
-    pub fn heterogeneous(eta_len: usize, disturbance: bool) -> Self {
+    pub fn heterogeneous(eta_len: usize, disturbance: bool, leader_path: bool) -> Self {
         Self {
             corrected: true,
-            tracking: 2 + eta_len + if disturbance { 2 } else { 0 },
+            tracking: 2 + eta_len + 2 * usize::from(disturbance) + usize::from(leader_path),
             disturbance,
+            leader_path,
         }
     }
 
     /// The exosystem states per follower in the tracking block.
     #[must_use]
     pub fn eta_len(&self) -> usize {
-        let disturbance = if self.disturbance { 2 } else { 0 };
-        self.tracking.saturating_sub(2 + disturbance)
+        let extra = 2 * usize::from(self.disturbance) + usize::from(self.leader_path);
+        self.tracking.saturating_sub(2 + extra)
+    }
+
+    /// Offset of d̂_i in a follower's tracking block (P̂₀ᵢ follows d̂_i, or η_i without it).
+    fn disturbance_offset(&self) -> usize {
+        2 + self.eta_len()
+    }
+
+    /// Offset of P̂₀ᵢ in a follower's tracking block.
+    fn leader_path_offset(&self) -> usize {
+        self.disturbance_offset() + 2 * usize::from(self.disturbance)
     }
 }
 
@@ -87,8 +101,8 @@ pub fn tracking_index(n: usize, i: usize, blocks: Blocks) -> usize {
     tracking_start(n) + i * blocks.tracking
 }
 
-/// Follower i's tracking states (σ_i, η_i, d̂_i) in `y` of `n` followers (zero without a
-/// tracking block, or d̂_i without an extended state).
+/// Follower i's tracking states (σ_i, η_i, d̂_i, P̂₀ᵢ) in `y` of `n` followers (zero without
+/// a tracking block, d̂_i without an extended state, P̂₀ᵢ outside the local position loop).
 #[must_use]
 pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> Tracking {
     let mut t = Tracking::default();
@@ -102,10 +116,13 @@ pub fn tracking(y: &[f64], n: usize, i: usize, blocks: Blocks) -> Tracking {
     if blocks.disturbance {
         t.disturbance = [y[e], y[e + 1]];
     }
+    if blocks.leader_path {
+        t.leader_path = y[k + blocks.leader_path_offset()];
+    }
     t
 }
 
-/// Writes follower i's tracking entries (σ_i, η_i, d̂_i, or their rates) into `y` of `n`
+/// Writes follower i's tracking entries (σ_i, η_i, d̂_i, P̂₀ᵢ, or their rates) into `y` of `n`
 /// followers, which must have the tracking block.
 pub fn set_tracking(y: &mut [f64], n: usize, i: usize, blocks: Blocks, t: &Tracking) {
     let k = tracking_index(n, i, blocks);
@@ -114,6 +131,9 @@ pub fn set_tracking(y: &mut [f64], n: usize, i: usize, blocks: Blocks, t: &Track
     y[k + 2..e].copy_from_slice(&t.eta[..blocks.eta_len()]);
     if blocks.disturbance {
         y[e..e + 2].copy_from_slice(&t.disturbance);
+    }
+    if blocks.leader_path {
+        y[k + blocks.leader_path_offset()] = t.leader_path;
     }
 }
 
@@ -217,8 +237,11 @@ pub fn describe(k: usize, ids: &[String], blocks: Blocks) -> (String, String) {
         let name = match c % blocks.tracking {
             0 => "sigma1".to_string(),
             1 => "sigma2".to_string(),
-            e if e < 2 + blocks.eta_len() => format!("eta{}", e - 1),
-            e => format!("dhat{}", e - 1 - blocks.eta_len()),
+            e if e < blocks.disturbance_offset() => format!("eta{}", e - 1),
+            e if e < blocks.leader_path_offset() => {
+                format!("dhat{}", e + 1 - blocks.disturbance_offset())
+            }
+            _ => "p0hat".to_string(),
         };
         return (ids[c / blocks.tracking].clone(), name);
     }

@@ -287,6 +287,12 @@ impl Leader {
         }
     }
 
+    /// Its x₂ map.
+    #[must_use]
+    pub fn x2_map(&self) -> &X2Map {
+        &self.x2_map
+    }
+
     /// Its state at `t` given its path integral P₀(t).
     #[must_use]
     pub fn state(&self, t: f64, path: f64) -> LeaderState {

@@ -18,7 +18,7 @@
 use serde::Serialize;
 
 use crate::integrate::Stats;
-use crate::sim::correction::{Design, GammaSpec};
+use crate::sim::correction::{Design, GammaSpec, PositionLoop};
 use crate::sim::scenario::Prepared;
 use crate::sim::series::{error_norms, TimeSeries, ERROR_NAMES};
 use crate::sim::snapshot::{AgentSnapshot, LeaderState};
@@ -123,6 +123,9 @@ pub enum DesignRecord {
         exosystem_states: usize,
         /// k_{o,3} of the extended-state observer (hd-09), `None` for none.
         ko3: Option<f64>,
+        /// The position loop (hd-12); written only when it is `"local"`.
+        #[serde(skip_serializing_if = "PositionLoop::is_graph")]
+        position_loop: PositionLoop,
         /// [`REPAIRED_X_ERROR`].
         x_error: &'static str,
     },
@@ -139,7 +142,14 @@ impl DesignRecord {
                 saturation: c.saturation,
                 x_error: REPAIRED_X_ERROR,
             },
-            (Design::Heterogeneous { gamma, .. }, Some(c)) => Self::Heterogeneous {
+            (
+                Design::Heterogeneous {
+                    gamma,
+                    position_loop,
+                    ..
+                },
+                Some(c),
+            ) => Self::Heterogeneous {
                 gamma: c.gamma,
                 gamma_auto: matches!(gamma, GammaSpec::Auto(_)),
                 mu: prepared.tracking().map(|t| t.mu),
@@ -147,6 +157,7 @@ impl DesignRecord {
                 saturation: c.saturation,
                 exosystem_states: prepared.tracking().map_or(0, |t| t.exosystem.dim()),
                 ko3: prepared.tracking().and_then(|t| t.ko3),
+                position_loop,
                 x_error: REPAIRED_X_ERROR,
             },
             _ => Self::Paper {

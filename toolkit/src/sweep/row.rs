@@ -463,7 +463,7 @@ fn p_choice(p: PChoice) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sim::correction::{Auto, Design, GammaSpec};
+    use crate::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
     use crate::sim::scenario::Scenario;
 
     /// Every value of a run's row has its column, in each design: the heterogeneous
@@ -484,6 +484,7 @@ mod tests {
                 beta: Some(auto),
                 saturation: Some(0.5),
                 ko3: None,
+                position_loop: PositionLoop::Graph,
             },
         ];
         for design in designs {

@@ -61,6 +61,7 @@ typedef struct {
     double sigma[2];
     double eta[ELSYNC_EXO_STATES];
     double disturbance[2];
+    double leader_path;
     double path;
     double last_q[2];
     double last_time;

@@ -18,13 +18,7 @@ pub const PARAMS: Params<IN_DEGREE> = Params {
         model: Model {
             o: [@O@],
             g: @G@,
-            x2: X2Series {
-                a0: @A0@,
-                coefficients: [
-@COEFFICIENTS@                ],
-                groups: @GROUPS@,
-                reserved: 0,
-            },
+            x2: @X2_EXPR@,
         },
         gains: Gains {
             ko1: @KO1@,

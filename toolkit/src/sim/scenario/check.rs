@@ -31,14 +31,18 @@ impl Scenario {
         self.output.validate(self.horizon, ids.len())
     }
 
-    /// `what` has no analytic Jacobian: `auto` and `bdf_sparse` are refused, naming the
-    /// integrators that can run it.
-    pub(super) fn explicit_or_difference_jacobian(&self, what: &str) -> Result<(), ScenarioError> {
+    /// `what` has no analytic Jacobian: `auto` and `bdf_sparse` are refused, naming `field`
+    /// and the integrators that can run it.
+    pub(super) fn explicit_or_difference_jacobian(
+        &self,
+        field: &str,
+        what: &str,
+    ) -> Result<(), ScenarioError> {
         match self.mode {
             Mode::Continuous {
                 integrator: Integrator::Auto(_) | Integrator::BdfSparse(_),
             } => Err(invalid(
-                "mode.integrator.kind",
+                field,
                 format!(
                     "{what} has no analytic Jacobian, which \"auto\" and \"bdf_sparse\" need: \
                      use \"dopri5\", \"rk4\", \"bdf\", \"esdirk34\" or \"dop853_bdf\""

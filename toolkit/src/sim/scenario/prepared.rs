@@ -15,7 +15,7 @@ use super::check::{self, check_gains, check_magnitudes, derived, positive, writt
 use super::error::{invalid, ScenarioError};
 use super::types::{Initial, Integrator, Mode, OutputSpec, Scenario};
 use crate::model::{ModelParams, RobotParams};
-use crate::sim::correction::{Correction, Design, GammaSpec};
+use crate::sim::correction::{Correction, Design, GammaSpec, PositionLoop};
 use crate::sim::exosystem::{self, Exosystem};
 use crate::sim::limits::MAGNITUDE_LIMIT;
 use crate::sim::network::Network;
@@ -70,6 +70,8 @@ pub struct TrackingDesign {
     pub mu: f64,
     /// k_{o,3} of the extended-state observer (hd-09), `None` for none.
     pub ko3: Option<f64>,
+    /// The position loop's senders (hd-12).
+    pub position_loop: elsync_follower::PositionLoop,
 }
 
 impl Prepared {
@@ -384,7 +386,14 @@ impl Scenario {
                 .map(|p| p.gamma)
                 .map_err(|e| e.to_string())
         })?;
-        let Design::Heterogeneous { mu, beta, ko3, .. } = self.design else {
+        let Design::Heterogeneous {
+            mu,
+            beta,
+            ko3,
+            position_loop,
+            ..
+        } = self.design
+        else {
             let correction = Correction {
                 gamma,
                 saturation,
@@ -401,6 +410,10 @@ impl Scenario {
                 })
             })
             .transpose()?;
+        let local = position_loop == PositionLoop::Local;
+        if local {
+            self.local_position_loop(mu)?;
+        }
         let mu = resolve_gain("design.mu", mu, "μ", || {
             Ok(elsync_gains::repair::leader_observer_gain(gamma))
         })?;
@@ -416,7 +429,7 @@ impl Scenario {
         if let Some(k) = ko3 {
             self.extended_state_gain(k)?;
         }
-        if feedforward_vanishes && beta.is_none() && ko3.is_none() {
+        if feedforward_vanishes && beta.is_none() && ko3.is_none() && !local {
             return Ok((Some(correction), None));
         }
         let exosystem = exosystem::of(&self.leader.trajectory).map_err(|e| {
@@ -427,8 +440,32 @@ impl Scenario {
         })?;
         Ok((
             Some(correction),
-            Some(TrackingDesign { exosystem, mu, ko3 }),
+            Some(TrackingDesign {
+                exosystem,
+                mu,
+                ko3,
+                position_loop: position_loop.into(),
+            }),
         ))
+    }
+
+    /// The local position loop (hd-12) needs an explicit μ (the rule hd-08, μ = 2γ, sets the
+    /// leader observer against the graph loop's rate γ; in the local loop the positions
+    /// converge once η_i has, and on a long graph that takes μ min Re λ(L+B) of the
+    /// horizon's order, which the user sets against the horizon and the stiffness it costs,
+    /// §6 of `docs/heterogeneous_design.md`) and an integrator that can run it (the analytic
+    /// Jacobian has no rows of the virtual leader).
+    fn local_position_loop(&self, mu: GammaSpec) -> Result<(), ScenarioError> {
+        if let GammaSpec::Auto(_) = mu {
+            return Err(invalid(
+                "design.mu",
+                "\"auto\" (μ = 2γ, hd-08) is the graph position loop's rule; with                  \"position_loop\": \"local\" give μ > 0, so that μ min Re λ(L+B) is fast                  enough for the horizon (docs/heterogeneous_design.md §6)",
+            ));
+        }
+        self.explicit_or_difference_jacobian(
+            "design.position_loop",
+            "the local position loop (\"position_loop\": \"local\")",
+        )
     }
 
     /// k_{o,3} of the extended-state observer (hd-09): finite, > 0 and below k_{o,1} k_{o,2},
@@ -448,7 +485,10 @@ impl Scenario {
                 ),
             ));
         }
-        self.explicit_or_difference_jacobian("the extended-state observer (design.ko3)")
+        self.explicit_or_difference_jacobian(
+            "mode.integrator.kind",
+            "the extended-state observer (design.ko3)",
+        )
     }
 }
 
