@@ -191,7 +191,10 @@ impl Law {
         let (u, disturbance_rate) = match self.design.extended_state_gain() {
             None => (nominal, [0.0; 2]),
             Some(ko3) => (
-                vec2::sub(&nominal, &law::d_inverse(&sensed.terms, &tracking.disturbance)),
+                vec2::sub(
+                    &nominal,
+                    &law::d_inverse(&sensed.terms, &tracking.disturbance),
+                ),
                 vec2::scale(-ko3, &vec2::sub(&observer.xhat, &sensed.x)),
             ),
         };

@@ -133,7 +133,9 @@ impl Design {
             return CorrectionRate::default();
         };
         let mut rate = match self.virtual_leader(tracking) {
-            Some(leader) => correction.rate(model, q, core::iter::once((1.0, leader.q)), &tracking.sigma),
+            Some(leader) => {
+                correction.rate(model, q, core::iter::once((1.0, leader.q)), &tracking.sigma)
+            }
             None => correction.rate(model, q, senders, &tracking.sigma),
         };
         if let Self::Heterogeneous(h) = self {

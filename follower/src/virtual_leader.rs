@@ -37,7 +37,10 @@ impl LeaderKnowledge<'_> {
     /// accumulates its own P from position samples.
     #[must_use]
     pub fn path_after(&self, path: f64, eta: &ExoState, next_eta: &ExoState) -> f64 {
-        let (from, to) = (self.exosystem.motion(eta).q, self.exosystem.motion(next_eta).q);
+        let (from, to) = (
+            self.exosystem.motion(eta).q,
+            self.exosystem.motion(next_eta).q,
+        );
         path + model::path_increment(from, to, self.o)
     }
 

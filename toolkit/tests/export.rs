@@ -39,7 +39,7 @@ fn sampled(switching: Switching, design: Design, noisy: bool) -> Scenario {
     }
 }
 
-fn designs() -> [Design; 5] {
+fn designs() -> [Design; 6] {
     [
         Design::Paper,
         Design::Repaired {
@@ -65,6 +65,14 @@ fn designs() -> [Design; 5] {
             saturation: None,
             ko3: Some(4.0),
             position_loop: PositionLoop::Graph,
+        },
+        Design::Heterogeneous {
+            gamma: GammaSpec::Auto(Auto::Auto),
+            mu: GammaSpec::Value(20.0),
+            beta: None,
+            saturation: Some(0.5),
+            ko3: None,
+            position_loop: PositionLoop::Local,
         },
     ]
 }

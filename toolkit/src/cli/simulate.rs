@@ -104,7 +104,8 @@ fn design_line(d: &DesignRecord) -> String {
             )),
             match position_loop {
                 PositionLoop::Graph => "",
-                PositionLoop::Local => "; local position loop (each follower pinned to its own \
+                PositionLoop::Local =>
+                    "; local position loop (each follower pinned to its own \
                                         estimate of the leader)",
             },
         ),

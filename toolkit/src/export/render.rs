@@ -13,7 +13,7 @@ use crate::sim::sampled::SampleRecord;
 
 /// The follower crate's source files, embedded at build time (the exported crate builds it
 /// from `follower/`).
-const FOLLOWER_SOURCES: [(&str, &str); 15] = [
+const FOLLOWER_SOURCES: [(&str, &str); 16] = [
     ("lib.rs", include_str!("../../../follower/src/lib.rs")),
     (
         "controller.rs",
@@ -46,6 +46,10 @@ const FOLLOWER_SOURCES: [(&str, &str); 15] = [
     ("rk4.rs", include_str!("../../../follower/src/rk4.rs")),
     ("step.rs", include_str!("../../../follower/src/step.rs")),
     ("vec2.rs", include_str!("../../../follower/src/vec2.rs")),
+    (
+        "virtual_leader.rs",
+        include_str!("../../../follower/src/virtual_leader.rs"),
+    ),
     ("x2.rs", include_str!("../../../follower/src/x2.rs")),
 ];
 

@@ -459,7 +459,9 @@ impl Scenario {
         if let GammaSpec::Auto(_) = mu {
             return Err(invalid(
                 "design.mu",
-                "\"auto\" (μ = 2γ, hd-08) is the graph position loop's rule; with                  \"position_loop\": \"local\" give μ > 0, so that μ min Re λ(L+B) is fast                  enough for the horizon (docs/heterogeneous_design.md §6)",
+                "\"auto\" (μ = 2γ, hd-08) is the graph position loop's rule; with \
+                 \"position_loop\": \"local\" give μ > 0, so that μ min Re λ(L+B) is fast \
+                 enough for the horizon (docs/heterogeneous_design.md §6)",
             ));
         }
         self.explicit_or_difference_jacobian(

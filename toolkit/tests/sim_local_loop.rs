@@ -1,0 +1,314 @@
+//! The heterogeneous design's local position loop (`"position_loop": "local"`,
+//! `docs/heterogeneous_design.md` §6, hd-10…hd-12): each follower's law and correction rate
+//! see one sender, its virtual leader (its own estimate η_i of the leader with P̂₀ᵢ, b = 1);
+//! the leader observer (hd-02) still runs on the graph.
+//!
+//! Checked here: with an exact estimate the local law is the graph law of one follower pinned
+//! to the leader; the local loop reads only the neighbours' η_j; on a directed ring of 30
+//! followers with differing arms the local loop converges in 20 s where the graph loop does
+//! not; the sampled mode runs it; bad input names the field.
+
+mod common;
+
+use std::collections::BTreeMap;
+
+use common::random_case::{paper_example, position_tails, varied_arm};
+use elsync::model::RobotParams;
+use elsync::sim::agents::Agents;
+use elsync::sim::controller::{ControllerState, Message, NeighbourMessages, Tracking};
+use elsync::sim::correction::{Auto, Design, GammaSpec, PositionLoop};
+use elsync::sim::exosystem::leader_state;
+use elsync::sim::measurement::Measurement;
+use elsync::sim::observer::ObserverState;
+use elsync::sim::run;
+use elsync::sim::scenario::{Mode, Scenario, ScenarioGraph};
+use rand::SeedableRng;
+
+/// The heterogeneous design (γ auto, saturation 0.5 rad) with `position_loop` and μ.
+fn design(position_loop: PositionLoop, mu: GammaSpec) -> Design {
+    Design::Heterogeneous {
+        gamma: GammaSpec::Auto(Auto::Auto),
+        mu,
+        beta: None,
+        saturation: Some(0.5),
+        ko3: None,
+        position_loop,
+    }
+}
+
+fn local(mu: f64) -> Design {
+    design(PositionLoop::Local, GammaSpec::Value(mu))
+}
+
+fn graph_loop() -> Design {
+    design(PositionLoop::Graph, GammaSpec::Auto(Auto::Auto))
+}
+
+fn worst(v: &[f64]) -> f64 {
+    v.iter().copied().fold(0.0, f64::max)
+}
+
+/// `n` followers with the given edges (weight 1) and arms within ±25 % of the paper's per
+/// parameter (seed 5); the paper's gains with k_c2 = 40, tanh ε = 0.01, DoPri5, `horizon`.
+fn network(n: usize, edges: &[(usize, usize)], design: Design, horizon: f64) -> Scenario {
+    let graph = ScenarioGraph::from_value(&serde_json::json!({
+        "leader": "0",
+        "followers": (1..=n).map(|k| k.to_string()).collect::<Vec<_>>(),
+        "edges": edges.iter().map(|&(f, t)| serde_json::json!(
+            {"from": f.to_string(), "to": t.to_string(), "weight": 1.0})).collect::<Vec<_>>(),
+    }))
+    .unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let robots: BTreeMap<String, RobotParams> = (1..=n)
+        .map(|k| {
+            let arm = varied_arm(&mut rng, &RobotParams::paper(), 0.25);
+            (k.to_string(), arm)
+        })
+        .collect();
+    Scenario {
+        graph,
+        robots,
+        horizon,
+        ..paper_example(design)
+    }
+}
+
+/// The pinned directed ring leader → 1, i → i + 1, n → 1.
+fn ring(n: usize, design: Design, horizon: f64) -> Scenario {
+    let edges: Vec<(usize, usize)> = [(0, 1)]
+        .into_iter()
+        .chain((1..=n).map(|k| (k, k % n + 1)))
+        .collect();
+    network(n, &edges, design, horizon)
+}
+
+fn relative_diff(a: &[f64; 2], b: &[f64; 2]) -> f64 {
+    (0..2)
+        .map(|k| (a[k] - b[k]).abs() / (1.0 + a[k].abs().max(b[k].abs())))
+        .fold(0.0, f64::max)
+}
+
+/// hd-12 with an exact estimate: on the one-follower graph pinned to the leader (b = 1), a
+/// follower whose η_i = η₀(t) and P̂₀ᵢ = P₀ computes with the local loop the same ẇ_i, σ̇_i,
+/// ẅ_ff, u_i, τ_i, observer rate and η̇_i as with the graph loop reading the leader's real
+/// message, at seeded random states and times (within 1e-12 relative: the virtual leader's
+/// message is the follower crate's evaluation of the leader's x₀, z₀, the real one the
+/// simulator's). So the consensus q_i ≡ q₀ is a solution of the local loop for every O_i
+/// whenever it is one of the graph loop (hd-03).
+#[test]
+fn with_an_exact_estimate_the_local_law_is_the_one_follower_graph_law() {
+    let one = |d| network(1, &[(0, 1)], d, 1.0).prepare().unwrap();
+    let (local, graph) = (
+        Agents::new(&one(local(3.0))),
+        Agents::new(&one(graph_loop())),
+    );
+    let leader = &graph.leader;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    use rand::Rng;
+    let mut draw = |s: f64| rng.random_range(-s..s);
+    for _ in 0..50 {
+        let t = draw(10.0).abs();
+        let p0 = draw(3.0);
+        let state = ControllerState {
+            observer: ObserverState {
+                xhat: [draw(2.0), draw(2.0)],
+                zhat: [draw(2.0), draw(2.0)],
+            },
+            correction: [draw(1.0), draw(1.0)],
+            tracking: Tracking {
+                sigma: [draw(0.1), draw(0.1)],
+                eta: leader_state(&leader.trajectory, t),
+                leader_path: p0,
+                ..Tracking::default()
+            },
+        };
+        let meas = Measurement {
+            q: [draw(3.0), draw(3.0)],
+            path: draw(3.0),
+        };
+        let message = local.leader_message(t, &leader.state(t, p0));
+        let inbox = NeighbourMessages {
+            leader: Some((1.0, &message)),
+            edges: &[],
+            messages: &[],
+        };
+        let run = |agents: &Agents| {
+            let c = &agents.controllers[0];
+            let sensed = c.sense(&meas);
+            let rate = c.correction_rate(&state, &sensed, &inbox);
+            (rate, c.output(&state, &sensed, &rate, &inbox))
+        };
+        let ((lr, lo), (gr, go)) = (run(&local), run(&graph));
+        let pairs = [
+            (lr.w, gr.w),
+            (lr.sigma, gr.sigma),
+            (lr.feedforward_rate, gr.feedforward_rate),
+            (lo.u, go.u),
+            (lo.tau, go.tau),
+            (lo.observer_rate.xhat, go.observer_rate.xhat),
+            (lo.observer_rate.zhat, go.observer_rate.zhat),
+        ];
+        for (k, (a, b)) in pairs.iter().enumerate() {
+            assert!(
+                relative_diff(a, b) <= 1e-12,
+                "t = {t}, quantity {k}: {a:?} {b:?}"
+            );
+        }
+        assert_eq!(lo.eta_rate, go.eta_rate);
+        let expected = elsync::sim::x_map::m11(leader.trajectory.eval(t).q[1], &leader.model)
+            * leader.trajectory.eval(t).qd[0];
+        let got = lo.leader_path_rate;
+        assert!(
+            (got - expected).abs() <= 1e-12 * (1.0 + expected.abs()),
+            "{got} {expected}"
+        );
+    }
+}
+
+/// Output feedback in the local loop: the law and the correction rate read no neighbour's
+/// x', ẑ' or q (changing them changes nothing), the leader observer reads their η_j (changing
+/// one changes η̇_i and nothing of the law); the signatures are those of
+/// `the_design_takes_only_measurements_own_state_and_messages` (`sim_heterogeneous.rs`).
+#[test]
+fn the_local_loop_reads_only_the_neighbours_eta() {
+    let s = ring(3, local(20.0), 1.0).prepare().unwrap();
+    let agents = Agents::new(&s);
+    let c = &agents.controllers[1];
+    let state = ControllerState {
+        observer: ObserverState {
+            xhat: [0.3, -0.2],
+            zhat: [0.1, 0.4],
+        },
+        correction: [0.05, -0.02],
+        tracking: Tracking {
+            eta: leader_state(&agents.leader.trajectory, 0.7),
+            leader_path: 0.9,
+            ..Tracking::default()
+        },
+    };
+    let sensed = c.sense(&Measurement {
+        q: [1.1, -0.4],
+        path: 0.8,
+    });
+    let leader = Message::new([0.0; 2], [0.0; 2], [0.0; 2]);
+    let outputs = |messages: &[Message]| {
+        let inbox = agents.inbox(1, &leader, messages);
+        let rate = c.correction_rate(&state, &sensed, &inbox);
+        (rate, c.output(&state, &sensed, &rate, &inbox))
+    };
+    let mut messages = vec![Message::new([0.2, 0.1], [0.3, -0.1], [0.5, 0.2]); 3];
+    messages[0].eta = leader_state(&agents.leader.trajectory, 0.6);
+    let (rate, out) = outputs(&messages);
+    let mut other = messages.clone();
+    other[0].x = [5.0, -3.0];
+    other[0].zhat = [7.0, 2.0];
+    other[0].q = [-2.0, 1.5];
+    let (other_rate, other_out) = outputs(&other);
+    assert_eq!(rate, other_rate);
+    assert_eq!(out, other_out);
+    other[0].eta[0] += 1.0;
+    let (eta_rate, eta_out) = outputs(&other);
+    assert_eq!(eta_rate, rate);
+    assert_eq!((eta_out.u, eta_out.tau), (out.u, out.tau));
+    assert_ne!(eta_out.eta_rate, out.eta_rate);
+}
+
+/// On a pinned directed ring of 30 followers with arms within ±25 %, 20 s: the graph loop's
+/// position consensus travels hop by hop at rate ≈ γ (γ min Re λ(L+B) ≈ 0.24/s here) and no
+/// follower ends within 2e-2 rad (measured worst tails 1.0–2.1 rad on the bench's arms); the
+/// local loop at μ = 20 (μ min Re λ(L+B) = 0.65/s) brings every follower within 2e-2 rad
+/// over the summary's tail window (measured 0.007–0.013 rad on the bench's arms).
+#[test]
+fn on_a_ring_the_local_loop_converges_where_the_graph_loop_does_not() {
+    let tails = |d| position_tails(&run::run_scenario(&ring(30, d, 20.0)).unwrap());
+    let (graph, local) = (tails(graph_loop()), tails(local(20.0)));
+    println!(
+        "ring of 30, 20 s: graph loop worst tail {:.3e}, local loop (μ = 20) worst {:.3e}",
+        worst(&graph),
+        worst(&local)
+    );
+    assert!(graph.iter().all(|&t| t > 2e-2), "{graph:?}");
+    assert!(worst(&local) <= 2e-2, "{local:?}");
+}
+
+/// The sampled mode runs the local loop (the follower crate's `step` phases, P̂₀ by the
+/// trapezoidal increment along η_i): on the paper's example (its graph) with every arm within
+/// ±25 % (seed 7, the arms of `sim_heterogeneous.rs`'s sampled test), 15 s, h = 1e-3 s, every
+/// tail below 0.1 rad, the bound of the graph loop's sampled test on the same arms.
+#[test]
+fn sampled_mode_runs_the_local_loop() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let robots = ["1", "2", "3", "4"]
+        .map(|id| {
+            (
+                id.to_string(),
+                varied_arm(&mut rng, &RobotParams::paper(), 0.25),
+            )
+        })
+        .into();
+    let s = Scenario {
+        robots,
+        horizon: 15.0,
+        mode: Mode::Sampled {
+            h: 1e-3,
+            dt: 1e-4,
+            noise_std: 0.0,
+            quantum: 0.0,
+            seed: 0,
+        },
+        ..paper_example(local(20.0))
+    };
+    let tails = position_tails(&run::run_scenario(&s).unwrap());
+    println!("sampled local loop, paper example, arms ±25 %: tails {tails:?}");
+    assert!(worst(&tails) < 0.1, "{tails:?}");
+}
+
+/// Bad input names the field: an unknown value of `design.position_loop`, the field on a
+/// design without a leader observer, μ "auto" with the local loop, and `auto` or
+/// `bdf_sparse` (no analytic Jacobian of the virtual leader).
+#[test]
+fn bad_local_loop_input_names_the_field() {
+    let prepare = |json: &str| {
+        serde_json::from_str::<Scenario>(json)
+            .map_err(|e| e.to_string())
+            .and_then(|s| s.prepare().map(|_| ()).map_err(|e| e.to_string()))
+    };
+    let het = r#""kind": "heterogeneous", "gamma": "auto""#;
+    let cases = [
+        (
+            format!(r#"{{"design": {{{het}, "mu": 5, "position_loop": "ring"}}}}"#),
+            "unknown variant `ring`, expected `graph` or `local`",
+        ),
+        (
+            r#"{"design": {"kind": "repaired", "gamma": "auto", "position_loop": "local"}}"#
+                .to_string(),
+            "position_loop",
+        ),
+        (
+            format!(
+                r#"{{"design": {{{het}, "mu": "auto", "position_loop": "local"}}, "mode": {{"kind": "continuous", "integrator": {{"kind": "dopri5", "rtol": 1e-6, "atol": 1e-8}}}}}}"#
+            ),
+            "`design.mu`",
+        ),
+        (
+            format!(
+                r#"{{"design": {{{het}, "mu": 5, "position_loop": "local"}}, "mode": {{"kind": "continuous", "integrator": {{"kind": "auto", "rtol": 1e-6, "atol": 1e-8}}}}}}"#
+            ),
+            "`design.position_loop`",
+        ),
+        (
+            format!(
+                r#"{{"design": {{{het}, "mu": 5, "position_loop": "local"}}, "mode": {{"kind": "continuous", "integrator": {{"kind": "bdf_sparse", "rtol": 1e-6, "atol": 1e-8}}}}}}"#
+            ),
+            "`design.position_loop`",
+        ),
+    ];
+    for (json, field) in cases {
+        let message = prepare(&json).unwrap_err();
+        assert!(message.contains(field), "{field}: {message}");
+    }
+    let fine = format!(
+        r#"{{"design": {{{het}, "mu": 5, "position_loop": "local"}}, "mode": {{"kind": "continuous", "integrator": {{"kind": "dopri5", "rtol": 1e-6, "atol": 1e-8}}}}}}"#
+    );
+    assert_eq!(prepare(&fine), Ok(()));
+}
