@@ -191,6 +191,42 @@ def feedforward_vanishes_for_identical_arms() -> Identity:
     )
 
 
+def virtual_leader_is_the_leader() -> Identity:
+    """(hd-10), (hd-11): follower i's virtual leader at an exact estimate η_i = η0(t) (the
+    paper's leader class) sends the leader's ẑ0 and q0, and its path rate is the leader's, so
+    P̂0 − P0 is constant (a shift of x̂01 that w_i absorbs, as it absorbs the path integral's
+    constant, rp-01); with the same x2⁰ map x̂02 = x02. The local law (hd-12) is then the graph
+    law of the one-follower graph pinned to the leader (b = 1), and hd-03 carries over."""
+    t, c0, c1, a, w, phi = (ca.SX.sym(n) for n in ("t", "c0", "c1", "A", "omega", "phi"))
+    q0 = ca.vertcat(c0 + c1 * t, a * ca.sin(w * t + phi))
+    qd0 = ca.jacobian(q0, t)
+    eta = ca.vertcat(q0[0], c1, a * ca.sin(w * t + phi), a * ca.cos(w * t + phi))
+    q_hat = ca.vertcat(eta[0], eta[2])  # C η
+    qd_hat = ca.vertcat(eta[1], w * eta[3])  # C S η
+    m11 = lambda q2: model.mass_matrix(q2, O0)[0, 0]  # noqa: E731
+    lhs = ca.vertcat(_z(q_hat[1], qd_hat, O0), m11(q_hat[1]) * qd_hat[0], q_hat)
+    rhs = ca.vertcat(_z(q0[1], qd0, O0), m11(q0[1]) * qd0[0], q0)
+    return Identity(
+        "hd-12",
+        "the local position loop's virtual leader at an exact estimate η_i = η0(t): "
+        "ẑ0 = T0(Cη_i) CSη_i = z0, dP̂0/dt = M11⁰(q̂02) q̂̇01 = dP0/dt and q̂0 = Cη_i = q0, so its "
+        "message is the leader's (x̂01 up to the constant P̂0 − P0, which w_i absorbs): the "
+        "local law and correction rate are the graph law of the one-follower graph pinned to "
+        "the leader (b = 1), and hd-03 makes q_i ≡ q0 a solution for every O_i",
+        lhs,
+        rhs,
+        domain(
+            [
+                O_LEADER,
+                box(ca.vertcat(t, c0, c1), ("t", "c0", "c1"), -10, 10, "(t, c0, c1)"),
+                box(ca.vertcat(a, w, phi), ("A", "omega", "phi"), 0.1, 5, "(A, ω, φ)"),
+            ]
+        ),  # fmt: skip
+        "the local law's equality with the one-follower graph law is checked in the loop: "
+        "toolkit/tests/sim_local_loop.rs (within 1e-12 relative at seeded states)",
+    )
+
+
 GRAVITY = ca.SX.sym("g")
 
 
@@ -280,7 +316,7 @@ def extended_state_error_dynamics() -> Identity:
     )
 
 
-ORDER = ["hd-01", "hd-02", "hd-02-hurwitz", "hd-03", "hd-06", "hd-07", "hd-09"]
+ORDER = ["hd-01", "hd-02", "hd-02-hurwitz", "hd-03", "hd-06", "hd-07", "hd-09", "hd-12"]
 
 
 def identities() -> list[Identity]:
@@ -289,5 +325,5 @@ def identities() -> list[Identity]:
     return [
         exosystem_state(), observer_error_dynamics(), consensus_is_a_solution(),
         feedforward_vanishes_for_identical_arms(), model_error_no_forcing(),
-        extended_state_error_dynamics(),
+        extended_state_error_dynamics(), virtual_leader_is_the_leader(),
     ]  # fmt: skip
