@@ -213,11 +213,12 @@ fn the_local_loop_reads_only_the_neighbours_eta() {
     assert_ne!(eta_out.eta_rate, out.eta_rate);
 }
 
-/// On a pinned directed ring of 30 followers with arms within ±25 %, 20 s: the graph loop's
-/// position consensus travels hop by hop at rate ≈ γ (γ min Re λ(L+B) ≈ 0.24/s here) and no
-/// follower ends within 2e-2 rad (measured worst tails 1.0–2.1 rad on the bench's arms); the
-/// local loop at μ = 20 (μ min Re λ(L+B) = 0.65/s) brings every follower within 2e-2 rad
-/// over the summary's tail window (measured 0.007–0.013 rad on the bench's arms).
+/// On a pinned directed ring of 30 followers with arms within ±25 % (seed 5), 20 s: the graph
+/// loop's position consensus travels hop by hop at rate ≈ γ (γ min Re λ(L+B) = 7.4 × 0.0232
+/// ≈ 0.17/s) and no follower ends within 2e-2 rad (measured worst tail 6.8 rad); the local loop
+/// at μ = 20 (μ min Re λ(L+B) = 0.46/s, the leader observer's slowest rate) brings every
+/// follower within 2e-2 rad over the summary's tail window, the last 2 s (measured worst
+/// 1.3e-2 rad: the tanh layer's floor, ε = 0.01).
 #[test]
 fn on_a_ring_the_local_loop_converges_where_the_graph_loop_does_not() {
     let tails = |d| position_tails(&run::run_scenario(&ring(30, d, 20.0)).unwrap());
@@ -311,4 +312,78 @@ fn bad_local_loop_input_names_the_field() {
         r#"{{"design": {{{het}, "mu": 5, "position_loop": "local"}}, "mode": {{"kind": "continuous", "integrator": {{"kind": "dopri5", "rtol": 1e-6, "atol": 1e-8}}}}}}"#
     );
     assert_eq!(prepare(&fine), Ok(()));
+}
+
+/// Random case 2000 + k of `sim_heterogeneous.rs` (arms within ±25 % per parameter, a random
+/// digraph of 3–10 followers satisfying Assumption 2, random q(0), q̇(0), k_c2 = 40,
+/// ε = 0.01, 30 s) with `design`.
+fn random_case(k: u64, design: Design) -> Scenario {
+    Scenario {
+        horizon: 30.0,
+        ..common::random_case::random_case(2000 + k, Some(0.25), design)
+    }
+}
+
+/// The worst follower's position tail of random case k with the local loop at μ = 20.
+fn local_case_tail(k: u64) -> f64 {
+    worst(&position_tails(
+        &run::run_scenario(&random_case(k, local(20.0))).unwrap(),
+    ))
+}
+
+/// `cases` seeded random cases with the local loop at μ = 20: every follower's tail ≤ 2e-2
+/// rad except the pinned [`KNOWN_ABOVE`]; each case above is printed with its measured cause
+/// (its graph's min Re λ(L+B) and depth max h, its tail with ε halved, over 60 s, and with the
+/// graph loop).
+fn local_loop_random_cases(cases: u64) {
+    let tails = common::random_case::on_two_threads(cases, local_case_tail);
+    let above: Vec<u64> = (0..cases).filter(|&k| tails[k as usize] > 2e-2).collect();
+    println!(
+        "local position loop (μ = 20), arms ±25 %: {cases} cases (seeds 2000..{}), {} with every tail ≤ 2e-2, above: {above:?}, worst tail {}, tails {tails:?}",
+        2000 + cases - 1,
+        cases as usize - above.len(),
+        worst(&tails),
+    );
+    for &k in &above {
+        let tail_of = |s: Scenario| worst(&position_tails(&run::run_scenario(&s).unwrap()));
+        let base = random_case(k, local(20.0));
+        let m =
+            elsync_gains::matrices::GraphMatrices::new(&base.prepare().unwrap().checked().graph);
+        let min_re = elsync_gains::repair::outer_spectrum(&m).unwrap().min_re;
+        let max_h = m.h().unwrap().iter().copied().fold(0.0, f64::max);
+        let half_eps = Scenario {
+            switching: elsync::sim::controller::Switching::Tanh { epsilon: 0.005 },
+            ..base.clone()
+        };
+        let longer = Scenario {
+            horizon: 60.0,
+            ..base.clone()
+        };
+        println!(
+            "local position loop case above 2e-2: seed {}: tail {}, min Re λ(L+B) {min_re:.4}, max h {max_h:.2}, with ε = 0.005: {}, over 60 s: {}, graph loop: {}",
+            2000 + k,
+            tails[k as usize],
+            tail_of(half_eps),
+            tail_of(longer),
+            tail_of(random_case(k, graph_loop())),
+        );
+    }
+    let known: Vec<u64> = KNOWN_ABOVE.iter().copied().filter(|&k| k < cases).collect();
+    assert_eq!(above, known, "{tails:?}");
+}
+
+/// Cases above 2e-2 rad with the local loop, pinned so that a change is noticed.
+const KNOWN_ABOVE: &[u64] = &[];
+
+/// The first 8 random cases (seeds 2000–2007).
+#[test]
+fn random_cases_converge_with_the_local_loop() {
+    local_loop_random_cases(8);
+}
+
+/// All 50 random cases (`scripts/design-evidence heterogeneous-local`).
+#[test]
+#[ignore = "the full evidence, 50 runs: scripts/design-evidence heterogeneous-local"]
+fn random_cases_converge_with_the_local_loop_full() {
+    local_loop_random_cases(50);
 }
