@@ -11,7 +11,9 @@
 //! **Modules**, in the order of the data: [`model`] (O, g, the x₂ series [`x2`], the path
 //! integral), [`generated`] (the model functions emitted from CasADi, through the [`math`]
 //! shim), [`observer`], [`law`] (cd-03), (cd-04), (eq_r2_in), [`design`] (what a design adds
-//! to the law), [`message`], [`controller`] (one instant's phases), [`step`].
+//! to the law; [`exosystem`], [`feedforward`] and [`virtual_leader`], the heterogeneous design's
+//! leader observer, mismatch feed-forward and local position loop), [`message`], [`controller`]
+//! (one instant's phases), [`step`].
 //!
 //! **Math.** With the `std` feature (default) every function of a real is std's, so the
 //! toolkit's simulation gives the same bits as before this crate existed; without it libm's

@@ -155,7 +155,9 @@ impl StepError {
 /// Follower i's step at the sample t_k (s): `q` its measured angles (rad), `inbox[j]` the
 /// latest message of in-neighbour `params.neighbours[j]`, `leader` the leader's (read when
 /// b_i > 0). Senses x, accumulates P, computes ẇ_i, its message, u_i and τ_i = u_i + G(q)
-/// (eq_r2_in), then advances the observer by one RK4 step over h and w by h ẇ_i.
+/// (eq_r2_in), then advances the observer by one RK4 step over h and w by h ẇ_i. In the
+/// heterogeneous design's local position loop the law and ẇ_i read the follower's virtual
+/// leader instead of the messages (hd-12), which then feed only its leader observer.
 ///
 /// # Errors
 /// [`StepError`]: a non-finite input, a time that does not increase, a message from the wrong

@@ -276,7 +276,9 @@ fn the_leader_observer_converges() {
 }
 
 /// Output feedback: the correction rates and the leader observer's rate are functions of the
-/// controller's own state, what it sensed (positions and P) and the messages only.
+/// controller's own state, what it sensed (positions and P) and the messages only (in both
+/// position loops; `sim_local_loop.rs` checks that the local loop reads only the neighbours'
+/// η_j of their messages).
 #[test]
 fn the_design_takes_only_measurements_own_state_and_messages() {
     let _: fn(&Controller, &ControllerState, &Sensed, &NeighbourMessages) -> CorrectionRate =

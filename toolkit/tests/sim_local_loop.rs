@@ -6,7 +6,10 @@
 //! Checked here: with an exact estimate the local law is the graph law of one follower pinned
 //! to the leader; the local loop reads only the neighbours' η_j; on a directed ring of 30
 //! followers with differing arms the local loop converges in 20 s where the graph loop does
-//! not; the sampled mode runs it; bad input names the field.
+//! not; the sampled mode runs it; bad input names the field; and the seeded random cases of
+//! `sim_heterogeneous.rs` (8 by default, all 50 in the `#[ignore]`d `*_full` test, run by
+//! `scripts/design-evidence heterogeneous-local`, which commits its printed figures to
+//! `reports/heterogeneous/local_random_cases.txt`).
 
 mod common;
 
