@@ -45,16 +45,18 @@ fn the_urdf_scenario_resolves_relative_to_its_file() {
 fn a_urdf_can_be_any_robot_slot_with_its_own_gravity() {
     let path = arms().join("planar_2r.urdf");
     let text = format!(
-        r#"{{"robots": {{"2": {{"urdf": {p:?}, "g": 3.5}}}}, "leader": {{"robot": {{"urdf": {p:?}}}}}}}"#,
+        r#"{{"robots": {{"2": {{"urdf": {p:?}, "g": 3.5}}}}, "leader": {{"robot": {{"urdf": {p:?}}}}},
+            "controller_robots": {{"3": {{"urdf": {p:?}, "g": 9.0}}}}}}"#,
         p = path.display().to_string()
     );
     let scenario = Scenario::parse(&text, Path::new("")).unwrap();
-    let light = RobotParams {
-        g: 3.5,
+    let with_g = |g| RobotParams {
+        g,
         ..RobotParams::paper()
     };
-    assert_eq!(scenario.robots["2"], light);
+    assert_eq!(scenario.robots["2"], with_g(3.5));
     assert_eq!(scenario.leader.robot, Some(RobotParams::paper()));
+    assert_eq!(scenario.controller_robots["3"], with_g(9.0));
     scenario.prepare().unwrap();
 }
 

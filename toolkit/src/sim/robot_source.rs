@@ -1,5 +1,6 @@
 //! A scenario's robot given by its URDF, `{"urdf": "PATH"}` or `{"urdf": "PATH", "g": G}`,
-//! anywhere a robot goes (`robot`, `robots.ID`, `leader.robot`): replaced, when the scenario
+//! anywhere a robot goes (`robot`, `robots.ID`, `controller_robots.ID`, `leader.robot`): the
+//! one reader of a robot's source for each of them, replaced, when the scenario
 //! is parsed, by the paper's physical parameters of that arm ([`crate::urdf::robot_params`];
 //! PATH is relative to the scenario file's folder, g defaults to the paper's 9.8 m/s²). The
 //! rest of the toolkit sees physical parameters only, as if the user had typed them.
@@ -33,8 +34,9 @@ pub fn resolve(given: &mut Value, file: &Path) -> Result<bool, UrdfRobotError> {
         for (key, value) in top.iter_mut() {
             match (key.as_str(), value) {
                 ("robot", v) => slots.push(("robot".into(), v)),
-                ("robots", Value::Object(map)) => {
-                    slots.extend(map.iter_mut().map(|(id, v)| (format!("robots.{id}"), v)));
+                (per_follower @ ("robots" | "controller_robots"), Value::Object(map)) => {
+                    let name = per_follower.to_string();
+                    slots.extend(map.iter_mut().map(|(id, v)| (format!("{name}.{id}"), v)));
                 }
                 ("leader", Value::Object(leader)) => {
                     if let Some(v) = leader.get_mut("robot") {

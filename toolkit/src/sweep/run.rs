@@ -79,7 +79,9 @@ fn run_one(prepared: &Prepared, budget: &Budget, deadlines: &Deadlines) -> Outco
         ));
     }
     let cancel = deadlines.start(budget.seconds);
+    let started = std::time::Instant::now();
     let run = crate::sim::run::run_cancellable(prepared, &cancel);
+    let overran = started.elapsed().as_secs_f64() > budget.seconds;
     match run.as_ref().map(|r| &r.summary) {
         Err(SimulateError::Cancelled { t }) => Outcome::OverBudget(format!(
             "stopped at t = {} s: over the budget of {} s per cell (budget.seconds)",
@@ -92,6 +94,12 @@ fn run_one(prepared: &Prepared, budget: &Budget, deadlines: &Deadlines) -> Outco
                 budget.steps
             ))
         }
+        // The watchdog looks at the clock every tick: a run that ended between two looks
+        // after its seconds were spent is over the budget all the same.
+        Ok(_) if overran => Outcome::OverBudget(format!(
+            "finished after the budget of {} s per cell (budget.seconds)",
+            shortest(budget.seconds)
+        )),
         result => Outcome::of(result),
     }
 }

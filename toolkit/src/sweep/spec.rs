@@ -91,6 +91,11 @@ pub const DEFAULT_BUDGET_STEPS: usize = 1_000_000;
 pub const DEFAULT_BUDGET_SECONDS: f64 = 60.0;
 /// The largest budget in steps (a fixed-step run's own limit).
 pub const MAX_BUDGET_STEPS: usize = 100_000_000;
+/// The smallest budget in seconds: the watchdog's clock looks every tenth of the budget,
+/// and a run's own clock is read at its end (a cell that took longer is over the budget
+/// whether or not the watchdog saw it), so that no budget is shorter than a run can be
+/// timed meaningfully.
+pub const MIN_BUDGET_SECONDS: f64 = 1e-3;
 /// The largest budget in seconds (a day).
 pub const MAX_BUDGET_SECONDS: f64 = 86_400.0;
 
@@ -415,11 +420,12 @@ fn check_budget(b: &Budget) -> Result<(), SweepError> {
             ),
         ));
     }
-    if !(b.seconds > 0.0 && b.seconds <= MAX_BUDGET_SECONDS) {
+    if !(b.seconds >= MIN_BUDGET_SECONDS && b.seconds <= MAX_BUDGET_SECONDS) {
         return Err(spec_error(
             "budget.seconds".into(),
             format!(
-                "must be > 0 and at most {} (a day), got {}",
+                "must be at least {} (the watchdog's resolution) and at most {} (a day), got {}",
+                shortest(MIN_BUDGET_SECONDS),
                 shortest(MAX_BUDGET_SECONDS),
                 shortest(b.seconds)
             ),

@@ -8,7 +8,7 @@
 use elsync_gains::Graph;
 
 use super::spec::{
-    find_edge, graph_edges, invalid, GraphEdge, NetworkSpec, SpecError, SwitchingSpec,
+    graph_edges, invalid, slots_once, GraphEdge, NetworkSpec, SpecError, SwitchingSpec,
 };
 use super::stream::{streams, EdgeStream, Purpose};
 use elsync_gains::number::shortest as short;
@@ -48,9 +48,12 @@ impl Schedule {
         let mut sequence = Vec::new();
         for (k, g) in spec.map_or(&[][..], |s| &s.sequence).iter().enumerate() {
             let mut w = vec![0.0; edges.len()];
-            for (m, e) in g.graph.edges.iter().enumerate() {
-                let field = format!("network.switching.sequence[{k}].graph.edges[{m}]");
-                let slot = find_edge(graph, &edges, &e.from, &e.to, &field)?;
+            let named = g.graph.edges.iter().map(|e| (&e.from, &e.to));
+            let field = format!("network.switching.sequence[{k}].graph.edges");
+            for (slot, e) in slots_once(graph, &edges, named, &field)?
+                .into_iter()
+                .zip(&g.graph.edges)
+            {
                 w[slot] = e.weight.unwrap_or(base[slot]);
             }
             sequence.push((first_sample(g.t, h), w));

@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use elsync_gains::{Graph, NodeId};
+use elsync_gains::{Graph, NodeId, TopologyError};
 
 use elsync_gains::number::shortest as short;
 
@@ -265,7 +265,7 @@ pub(crate) fn graph_edges(graph: &Graph) -> Vec<GraphEdge> {
 }
 
 /// The slot of edge `from → to` in `edges`, or an error naming `field`.
-pub(crate) fn find_edge(
+fn find_edge(
     graph: &Graph,
     edges: &[GraphEdge],
     from: &NodeId,
@@ -286,6 +286,32 @@ pub(crate) fn find_edge(
             format!("{from} → {to} is not an edge of the scenario's graph"),
         )
     })
+}
+
+/// The slot of every edge `from → to` of a list named `field` (`network.edges`, a switching
+/// graph's `edges`), each an edge of `graph` and listed once: a repeated edge is refused with
+/// the scenario graph's own error ([`TopologyError::DuplicateEdge`]), naming its entry.
+pub(crate) fn slots_once<'a>(
+    graph: &Graph,
+    edges: &[GraphEdge],
+    named: impl Iterator<Item = (&'a NodeId, &'a NodeId)>,
+    field: &str,
+) -> Result<Vec<usize>, SpecError> {
+    let mut seen = vec![false; edges.len()];
+    let mut slots = Vec::new();
+    for (k, (from, to)) in named.enumerate() {
+        let field = format!("{field}[{k}]");
+        let slot = find_edge(graph, edges, from, to, &field)?;
+        if std::mem::replace(&mut seen[slot], true) {
+            let repeated = TopologyError::DuplicateEdge {
+                from: from.clone(),
+                to: to.clone(),
+            };
+            return Err(invalid(field, repeated.to_string()));
+        }
+        slots.push(slot);
+    }
+    Ok(slots)
 }
 
 /// `v` must be finite and ≥ 0.
@@ -433,16 +459,11 @@ impl NetworkSpec {
     pub(crate) fn links(&self, graph: &Graph) -> Result<Vec<LinkSpec>, SpecError> {
         let edges = graph_edges(graph);
         let mut links = vec![self.default; edges.len()];
-        let mut seen = vec![false; edges.len()];
-        for (k, e) in self.edges.iter().enumerate() {
-            let field = format!("network.edges[{k}]");
-            let slot = find_edge(graph, &edges, &e.from, &e.to, &field)?;
-            if std::mem::replace(&mut seen[slot], true) {
-                return Err(invalid(
-                    field,
-                    format!("{} → {} is given twice", e.from, e.to),
-                ));
-            }
+        let named = self.edges.iter().map(|e| (&e.from, &e.to));
+        for (slot, e) in slots_once(graph, &edges, named, "network.edges")?
+            .into_iter()
+            .zip(&self.edges)
+        {
             links[slot] = e.over(&self.default);
         }
         Ok(links)
@@ -500,9 +521,10 @@ impl SwitchingSpec {
                 ));
             }
             last = g.t;
+            let named = g.graph.edges.iter().map(|e| (&e.from, &e.to));
+            slots_once(graph, &edges, named, &format!("{field}.graph.edges"))?;
             for (m, e) in g.graph.edges.iter().enumerate() {
                 let field = format!("{field}.graph.edges[{m}]");
-                find_edge(graph, &edges, &e.from, &e.to, &field)?;
                 if let Some(w) = e.weight {
                     if !(w.is_finite() && w > 0.0) {
                         return Err(invalid(

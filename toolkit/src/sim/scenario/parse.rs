@@ -76,7 +76,9 @@ impl Scenario {
 }
 
 /// `given` (the file's JSON) against `kept` (the parsed scenario written back): where
-/// `kept` has an object, `given` must have one, and every key of it must be kept.
+/// `kept` has an object, `given` must have one, and every key of it must be kept; an
+/// optional block given as null (`"network": null`) is refused as such: it is left out for
+/// none.
 fn same_shape(
     given: &serde_json::Value,
     kept: &serde_json::Value,
@@ -89,9 +91,16 @@ fn same_shape(
     match (given, kept) {
         (Value::Object(g), Value::Object(k)) => {
             for (key, value) in g {
-                match k.get(key) {
-                    Some(kept_value) => same_shape(value, kept_value, &name(key))?,
-                    None => return Err(invalid(name(key), "unknown field for this kind")),
+                match (k.get(key), value) {
+                    (Some(kept_value), _) => same_shape(value, kept_value, &name(key))?,
+                    // serde reads null as an absent optional block, which is not written back
+                    (None, Value::Null) => {
+                        return Err(invalid(
+                            name(key),
+                            "null is not a value of this block: leave the key out for none",
+                        ))
+                    }
+                    (None, _) => return Err(invalid(name(key), "unknown field for this kind")),
                 }
             }
             Ok(())
