@@ -4,7 +4,6 @@
 
 use std::path::{Path, PathBuf};
 
-use elsync::input::InputError;
 use elsync::sim::run::run_cancellable;
 use elsync::sim::scenario::{self, Scenario, ScenarioError};
 use pyo3::prelude::*;
@@ -24,7 +23,8 @@ fn scenario_error(e: ScenarioError) -> PyErr {
 
 /// `base` (a scenario's fields) with each of `fields` merged into its field ([`merge`]; a
 /// field the base does not write, such as a default `design` or an absent `network`, is
-/// added, never the whole scenario replaced), parsed as strictly as a file.
+/// added, never the whole scenario replaced), parsed as strictly as a file; an error names
+/// the field by its full path ([`Scenario::from_value`]).
 fn parse_merged(
     base: &Map<String, Value>,
     fields: &Map<String, Value>,
@@ -36,35 +36,7 @@ fn parse_merged(
             field.clone(),
         );
     }
-    Scenario::parse(&Value::Object(value).to_string(), Path::new(DICT_SOURCE))
-}
-
-/// [`parse_merged`], its errors naming a field: serde's (a type, a missing or unknown key)
-/// come at a position in a text the user never saw, so the field named is the first of
-/// `fields` that fails merged alone into `base` (whose own fields parse).
-fn parse_naming_the_field(
-    base: &Map<String, Value>,
-    fields: &Map<String, Value>,
-) -> Result<Scenario, ScenarioError> {
-    let error = match parse_merged(base, fields) {
-        Ok(scenario) => return Ok(scenario),
-        Err(e) => e,
-    };
-    let ScenarioError::Input(InputError::Json { message, .. }) = &error else {
-        return Err(error);
-    };
-    let alone = |(key, value): &(&String, &Value)| {
-        let field = Map::from_iter([((*key).clone(), (*value).clone())]);
-        parse_merged(base, &field).is_err()
-    };
-    let field = fields
-        .iter()
-        .find(alone)
-        .map_or("(scenario)", |(key, _)| key.as_str());
-    Err(ScenarioError::Invalid {
-        field: field.to_string(),
-        problem: message.clone(),
-    })
+    Scenario::from_value(Value::Object(value), Path::new(DICT_SOURCE))
 }
 
 fn scenario_arg(scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
@@ -72,7 +44,7 @@ fn scenario_arg(scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Scenario> {
         return Ok(Scenario::default());
     };
     let parsed = if let Ok(dict) = scenario.cast::<PyDict>() {
-        parse_naming_the_field(
+        parse_merged(
             &Map::new(),
             &crate::values::dict_from_python(dict, DICT_SOURCE)?,
         )
@@ -128,7 +100,7 @@ pub fn varied(
             problem: "cannot be written as a JSON object".into(),
         });
     };
-    let changed = parse_naming_the_field(&base, changes)?;
+    let changed = parse_merged(&base, changes)?;
     prepared.vary(|s| *s = changed)
 }
 

@@ -150,14 +150,25 @@ pub fn parse_json<T: DeserializeOwned>(text: &str, file: &Path) -> Result<T, Inp
                 .into(),
         });
     }
-    let at = |e: serde_json::Error| InputError::Json {
-        file: file.to_path_buf(),
-        line: e.line(),
-        column: e.column(),
-        message: strip_position(&e.to_string()),
+    let at = |e: serde_json::Error| {
+        let (line, column) = position(&e);
+        InputError::Json {
+            file: file.to_path_buf(),
+            line,
+            column,
+            message: strip_position(&e.to_string()),
+        }
     };
     serde_json::from_str::<UniqueKeys>(text).map_err(at)?;
     serde_json::from_str(text).map_err(at)
+}
+
+/// The 1-based line and column of serde_json's error `e`: serde_json says column 0 for an
+/// error before a line's first character (the end of a file that ends in a newline), which
+/// is column 1 of that line.
+#[must_use]
+pub fn position(e: &serde_json::Error) -> (usize, usize) {
+    (e.line().max(1), e.column().max(1))
 }
 
 /// Any JSON value whose objects each have every key at most once: serde_json (and so a

@@ -530,15 +530,14 @@ fn cells_over_the_budget_are_rows_not_hangs() {
     );
 }
 
-/// `budget.seconds` holds for the dense implicit methods too: a cell of 300 followers
-/// (2,700 states: each Jacobian is 2,700 products by differences, all inside one step) with a
-/// budget of 1 s is a row "over budget" well within 10 s, for each method. Before, the
-/// deadline was seen only between steps and the first one ran for about 60 s. The bound of
-/// 10 s is the budget plus the cell's set-up (the graph's analysis and diffsol's 2,700² dense
-/// matrices, about 0.5 s here) with room for a loaded machine, far below the 60 s.
+/// `budget.seconds` holds for the dense implicit methods too: a cell of 50 followers (450
+/// states, their limit `MAX_DENSE_STATES`: each Jacobian is 450 products by differences and
+/// a dense LU inside one step; a 1-s run takes about 45 s) with a budget of 1 s is a row
+/// "over budget" well within 10 s, for each method. The bound of 10 s is the budget plus the
+/// cell's set-up with room for a loaded machine.
 #[test]
 fn the_seconds_budget_stops_dense_implicit_cells_inside_a_step() {
-    let n = 300;
+    let n = 50;
     let edges: Vec<Value> = (0..n).map(|i| json!({"from": i, "to": i + 1})).collect();
     let graph = json!({"leader": 0, "followers": (1..=n).collect::<Vec<_>>(), "edges": edges});
     for integrator in [

@@ -44,11 +44,16 @@ pub const MAX_SERIES_VALUES: f64 = 1.25e8;
 /// The numbers a time series records per follower and row: 7 vectors of 2 and 6 errors.
 pub const SERIES_VALUES_PER_FOLLOWER: f64 = 20.0;
 
-/// The most entries of the dense Jacobian of a dense implicit method (`bdf`, `esdirk34`,
-/// `dop853_bdf`): 1.25e8 f64 are 1 GiB for one matrix (diffsol holds the Jacobian and its
-/// LU factors), at 9 state entries a follower 1,242 followers; larger networks need
-/// `bdf_sparse` (a 10,000-follower ring's dense Jacobian would be 65 GB).
-pub const MAX_DENSE_JACOBIAN_ENTRIES: f64 = 1.25e8;
+/// The most states (followers × 9) of a run by a dense implicit method (`bdf`, `esdirk34`,
+/// `dop853_bdf`), whose every Jacobian is n products by differences and a dense LU of O(n³):
+/// 50 followers. Measured (`elsync simulate`, a directed ring leader → 1 → … → n → 1 with the
+/// paper's gains and ε, dense `bdf` at rtol 1e-6, on 2 cores shared with other builds): a
+/// 0.1-s run of 25 followers took 0.43 s (341 steps), of 50 followers 4.45 s (520 steps, 9 ms
+/// a step), of 100 followers 36 s (563 steps, 64 ms a step) where `bdf_sparse` takes the
+/// same 563 steps in 0.47 s; a 0.01-s run of 150 followers took 34 s, of 300 followers
+/// 276 s, so a stiff 20-s run of a few hundred followers ran for hours. Above it
+/// `bdf_sparse` (the same BDF on the sparse Jacobian) or `auto`.
+pub const MAX_DENSE_STATES: usize = 450;
 
 /// The smallest relative tolerance of an adaptive integrator: 10 × the f64 epsilon, the
 /// bound below which Hairer's DOP853 stops with "tolerances are too small" (rounding alone

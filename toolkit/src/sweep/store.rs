@@ -146,8 +146,8 @@ impl Store {
                     "{}:{}:{}: corrupt sweep manifest ({}); remove the directory or use \
                      another",
                     path.display(),
-                    e.line(),
-                    e.column(),
+                    crate::input::position(&e).0,
+                    crate::input::position(&e).1,
                     crate::input::strip_position(&e.to_string())
                 ))),
             },

@@ -11,7 +11,7 @@ use super::types::{Initial, Integrator, LeaderSpec, Mode, OutputSpec, Scenario};
 use crate::integrate::Tolerances;
 use crate::sim::controller::Switching;
 use crate::sim::limits::{
-    INITIAL_LIMIT, IN_DEGREE_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_JACOBIAN_ENTRIES,
+    INITIAL_LIMIT, IN_DEGREE_LIMIT, MAGNITUDE_LIMIT, MAX_CSV_ROWS, MAX_DENSE_STATES,
     MAX_SERIES_VALUES, MAX_STATE_STEPS, MAX_STEPS, MIN_HORIZON, MIN_RTOL, MIN_STEP,
     SERIES_VALUES_PER_FOLLOWER, SWITCHING_STIFFNESS_LIMIT,
 };
@@ -26,7 +26,7 @@ impl Scenario {
         check_magnitudes(&written(self)?, "")?;
         self.mode.validate(self.horizon)?;
         self.check_work(ids.len())?;
-        self.check_dense_jacobian(ids.len())?;
+        self.check_dense_states(ids.len())?;
         self.leader.validate_peak(self.horizon)?;
         self.output.validate(self.horizon, ids.len())
     }
@@ -161,10 +161,10 @@ impl Scenario {
         }
     }
 
-    /// A dense implicit method (`bdf`, `esdirk34`, `dop853_bdf`) holds the Jacobian of
-    /// followers × state entries as a dense matrix: at most [`MAX_DENSE_JACOBIAN_ENTRIES`]
-    /// (refused before the run, with the numbers; `bdf_sparse` and `auto` have no limit).
-    pub(super) fn check_dense_jacobian(&self, followers: usize) -> Result<(), ScenarioError> {
+    /// A dense implicit method (`bdf`, `esdirk34`, `dop853_bdf`) runs at most
+    /// [`MAX_DENSE_STATES`] states, followers × state entries (refused before the run, with
+    /// the numbers; `bdf_sparse` and `auto` have no such limit).
+    pub(super) fn check_dense_states(&self, followers: usize) -> Result<(), ScenarioError> {
         let Mode::Continuous {
             integrator: Integrator::Bdf(_) | Integrator::Esdirk34(_) | Integrator::Dop853Bdf(_),
         } = self.mode
@@ -172,15 +172,15 @@ impl Scenario {
             return Ok(());
         };
         let states = followers * crate::sim::layout::STRIDE;
-        let entries = (states as f64).powi(2);
-        match entries <= MAX_DENSE_JACOBIAN_ENTRIES {
+        match states <= MAX_DENSE_STATES {
             true => Ok(()),
             false => Err(invalid(
                 "mode.integrator.kind",
                 format!(
-                    "a dense Jacobian of {states} × {states} states ({followers} followers) has \
-                     {entries:e} entries, more than the limit {MAX_DENSE_JACOBIAN_ENTRIES:e}; \
-                     use \"bdf_sparse\" or \"auto\""
+                    "a dense implicit method on {states} states ({followers} followers) is more \
+                     than the limit of {MAX_DENSE_STATES} states (measured: its dense Jacobian \
+                     and LU of O(n³) per step make a stiff run of a few hundred followers take \
+                     hours); use \"bdf_sparse\" (the same BDF on the sparse Jacobian) or \"auto\""
                 ),
             )),
         }

@@ -21,6 +21,7 @@
 //! - [`graph`], [`ScenarioGraph`], the graph typed when the scenario is read.
 //! - [`types`], the schema, [`Scenario`] and its parts.
 //! - [`check`], the field checks, a `validate` per part.
+//! - [`located`], the field a serde error on a JSON value falls in.
 //! - [`parse`], text or JSON value → [`Scenario`], strictly.
 //! - [`prepared`], [`Scenario::prepare`] → [`Prepared`] and its typed updates
 //!   ([`Prepared::with_gains`], [`Prepared::with_seed`], [`Prepared::with_integrator`], …),
@@ -29,6 +30,7 @@
 pub mod check;
 pub mod error;
 pub mod graph;
+pub mod located;
 pub mod parse;
 pub mod prepared;
 pub mod types;

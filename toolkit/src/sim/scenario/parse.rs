@@ -40,13 +40,23 @@ impl Scenario {
     }
 
     /// A scenario from a JSON value, strictly as [`Scenario::parse`]; a URDF robot's path
-    /// is relative to `file`'s folder.
+    /// is relative to `file`'s folder. serde's errors name the innermost field they fall in
+    /// (`gains.kc2`: [`located`](super::located)), as the field checks do.
     ///
     /// # Errors
-    /// [`ScenarioError::Shape`] with serde's message, or [`ScenarioError::Invalid`] naming
-    /// the field.
+    /// [`ScenarioError::Invalid`] naming the field, or [`ScenarioError::Shape`] with serde's
+    /// message where it falls in no field.
     pub fn from_value(given: Value, file: &Path) -> Result<Self, ScenarioError> {
-        Self::typed(given, file).map_err(|(e, _)| e)
+        let copy = given.clone();
+        Self::typed(given, file).map_err(|(e, given_as_written)| match e {
+            ScenarioError::Shape { message } if given_as_written => {
+                match super::located::located_error::<Scenario>(&copy) {
+                    Some((field, problem)) => invalid(field, problem),
+                    None => ScenarioError::Shape { message },
+                }
+            }
+            e => e,
+        })
     }
 
     /// `given` read as a scenario; the error says with it whether it is serde's on what the

@@ -182,7 +182,7 @@ impl Prepared {
         mode.validate(scenario.horizon)?;
         check_magnitudes(&written(&mode)?, "mode")?;
         scenario.check_work(self.checked.ids.len())?;
-        scenario.check_dense_jacobian(self.checked.ids.len())?;
+        scenario.check_dense_states(self.checked.ids.len())?;
         scenario.check_on_graph(&self.checked.graph)?;
         self.updated(scenario)
     }
