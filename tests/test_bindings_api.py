@@ -117,7 +117,7 @@ PAPER_ARM = elsync.Scenario().to_dict()["robot"]
         ({"gains": {"kc2": float("nan")}}, r"field `gains\.kc2` is not a finite number"),
         ({"horizonx": 1.0}, r"unknown field `horizonx`"),
         ({"robots": {"9": PAPER_ARM}}, r"`robots\.9`: not a follower of the graph"),
-        ({"gains": {"kc2": "high"}}, r"^scenario field `gains`: invalid type: string"),
+        ({"gains": {"kc2": "high"}}, r"^scenario field `gains\.kc2`: invalid type: string"),
         ({"mode": {"kind": "sampled"}}, r"^scenario field `mode`: missing field `h`"),
     ],
 )

@@ -209,7 +209,7 @@ def test_bad_graph_dict_names_the_problem():
         ),
         ({"kappa": "big"}, "kappa: expected a number or `auto`, got `big`"),
         ({"kappa": [2.0]}, "kappa: expected a number or `auto`"),
-        ({"graph": 3}, "graph must be None, a path or a dict, got int"),
+        ({"graph": 3}, "graph must be None, a path, a dict or a networkx graph, got int"),
     ],
 )
 def test_bad_arguments_raise_input_error(kwargs, message):

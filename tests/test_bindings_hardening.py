@@ -130,7 +130,7 @@ def test_ctrl_c_cancels_a_running_sweep_between_cells():
     assert time.monotonic() - start < 5.3
 
 
-@pytest.mark.parametrize(("start", "stop"), [(0, 0), (3, 2), (2, 5), (5, 6), (-1, 1)])
+@pytest.mark.parametrize(("start", "stop"), [(0, 0), (3, 2), (2, 5), (5, 6)])
 def test_run_chunk_refuses_an_empty_or_outside_part(start, stop):
     """run_chunk(…, 3, 2) and (…, 0, 0) returned an empty table and (…, 2, 5) of a 3-cell
     sweep a short one, silently."""

@@ -7,7 +7,7 @@ use elsync::gains_report::{report_with, GainsRequest, GraphInput, PSelection};
 use elsync_gains::eigopt::Settings;
 use elsync_gains::Gains;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::{PyBool, PyString};
 
 use crate::errors::{input_error, GainsFailure};
 
@@ -27,19 +27,37 @@ fn graph_arg(graph: Option<&Bound<'_, PyAny>>) -> PyResult<GraphArg> {
     let Some(graph) = graph else {
         return Ok(GraphArg::Paper);
     };
-    if graph.is_instance_of::<PyDict>() {
-        let value = crate::values::from_python(graph, DICT_SOURCE)?;
-        return Ok(GraphArg::Document(value.to_string()));
+    if let Ok(path) = graph.extract::<PathBuf>() {
+        return Ok(GraphArg::File(path));
     }
-    graph.extract::<PathBuf>().map(GraphArg::File).map_err(|_| {
-        input_error(format!(
-            "graph must be None, a path or a dict, got {}",
-            graph
-                .get_type()
-                .name()
-                .map_or("?".into(), |n| n.to_string())
-        ))
-    })
+    let value = crate::values::from_python(graph, DICT_SOURCE)?;
+    match value {
+        serde_json::Value::Object(_) => Ok(GraphArg::Document(value.to_string())),
+        _ => Err(input_error(format!(
+            "graph must be None, a path, a dict or a networkx graph, got {}",
+            graph.get_type().name()?
+        ))),
+    }
+}
+
+/// A number argument `name` (None: absent): an `InputError` naming it for anything else (a
+/// string, a list, a bool).
+fn number_arg(name: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<Option<f64>> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(None);
+    };
+    let number = match value.is_instance_of::<PyBool>() {
+        true => None,
+        false => value.extract::<f64>().ok(),
+    };
+    match number {
+        Some(x) => Ok(Some(x)),
+        None => Err(input_error(format!(
+            "{name}: expected a number, got {} ({})",
+            value.repr()?,
+            value.get_type().name()?
+        ))),
+    }
 }
 
 /// κ: None or "auto" for the κ minimising the k_c2 bound, else a number.
@@ -74,12 +92,13 @@ fn p_arg(p: &str) -> PyResult<PSelection> {
 
 /// A positive finite number for `name`, or the default if None (as the CLI's `--gap` and
 /// `--max-seconds`).
-fn positive_arg(name: &str, value: Option<f64>, default: f64) -> PyResult<f64> {
-    match value {
+fn positive_arg(name: &str, value: Option<&Bound<'_, PyAny>>, default: f64) -> PyResult<f64> {
+    match number_arg(name, value)? {
         None => Ok(default),
         Some(v) if v.is_finite() && v > 0.0 => Ok(v),
         Some(v) => Err(input_error(format!(
-            "{name}: expected a positive finite number, got {v}"
+            "{name}: expected a positive finite number, got {}",
+            elsync_gains::number::shortest(v)
         ))),
     }
 }
@@ -96,15 +115,15 @@ pub fn gains<'py>(
     py: Python<'py>,
     graph: Option<&Bound<'py, PyAny>>,
     kappa: Option<&Bound<'py, PyAny>>,
-    kc1: Option<f64>,
-    kc2: Option<f64>,
-    kc3: Option<f64>,
-    ko1: Option<f64>,
-    ko2: Option<f64>,
-    zbar0: Option<f64>,
+    kc1: Option<&Bound<'py, PyAny>>,
+    kc2: Option<&Bound<'py, PyAny>>,
+    kc3: Option<&Bound<'py, PyAny>>,
+    ko1: Option<&Bound<'py, PyAny>>,
+    ko2: Option<&Bound<'py, PyAny>>,
+    zbar0: Option<&Bound<'py, PyAny>>,
     p: &str,
-    gap: Option<f64>,
-    max_seconds: Option<f64>,
+    gap: Option<&Bound<'py, PyAny>>,
+    max_seconds: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let defaults = Settings::default();
     let settings = Settings {
@@ -125,15 +144,15 @@ pub fn gains<'py>(
             },
         },
         gains: Gains {
-            ko1: ko1.unwrap_or(paper.ko1),
-            ko2: ko2.unwrap_or(paper.ko2),
-            kc1: kc1.unwrap_or(paper.kc1),
-            kc2: kc2.unwrap_or(paper.kc2),
-            kc3: kc3.unwrap_or(paper.kc3),
+            ko1: number_arg("ko1", ko1)?.unwrap_or(paper.ko1),
+            ko2: number_arg("ko2", ko2)?.unwrap_or(paper.ko2),
+            kc1: number_arg("kc1", kc1)?.unwrap_or(paper.kc1),
+            kc2: number_arg("kc2", kc2)?.unwrap_or(paper.kc2),
+            kc3: number_arg("kc3", kc3)?.unwrap_or(paper.kc3),
             kappa: kappa.unwrap_or(paper.kappa),
         },
         kappa_auto: kappa.is_none(),
-        zbar0,
+        zbar0: number_arg("zbar0", zbar0)?,
         p: p_arg(p)?,
     };
     let report = py

@@ -4,7 +4,7 @@
 //! floats, ints, strings, bools and None. No JSON text crosses the boundary.
 //!
 //! Numpy arrays and scalars (`np.int64` node ids, an `np.ndarray` of weights) are read
-//! through their `tolist`; a NaN or infinity (JSON has neither) is refused naming its field
+//! through their `tolist`, a networkx graph through its node-link data; a NaN or infinity (JSON has neither) is refused naming its field
 //! path, as is anything else JSON cannot hold.
 
 use pyo3::prelude::*;
@@ -80,6 +80,8 @@ impl Reader<'_> {
             Ok(Value::Array(items.collect::<PyResult<_>>()?))
         } else if value.hasattr("tolist")? {
             self.read(&value.call_method0("tolist")?, path, depth)
+        } else if let Some(data) = networkx_node_link(value).map_err(|e| self.error(path, &e))? {
+            self.read(&data, path, depth)
         } else {
             let problem = format!("({}) is not JSON-compatible", value.get_type().name()?);
             Err(self.error(path, &problem))
@@ -118,6 +120,36 @@ impl Reader<'_> {
         }
         Ok(map)
     }
+}
+
+/// A networkx graph (`networkx.DiGraph`, `networkx.Graph`) as its node-link dict,
+/// `networkx.node_link_data(value, edges="edges")`: the graph's `leader` attribute (else
+/// node 0) is the leader and an edge's `weight` attribute its weight (default 1), as in a
+/// node-link file (`gains/src/format.rs`); `None` for anything else.
+///
+/// # Errors
+/// A message saying how to convert the graph where networkx cannot (networkx < 3.4).
+fn networkx_node_link<'py>(value: &Bound<'py, PyAny>) -> Result<Option<Bound<'py, PyAny>>, String> {
+    let module = value
+        .get_type()
+        .module()
+        .map_or(String::new(), |m| m.to_string());
+    if !module.starts_with("networkx.") || !value.hasattr("adj").unwrap_or(false) {
+        return Ok(None);
+    }
+    let convert = || -> PyResult<Bound<'py, PyAny>> {
+        let json_graph = value.py().import("networkx.readwrite.json_graph")?;
+        let kwargs = PyDict::new(value.py());
+        kwargs.set_item("edges", "edges")?;
+        json_graph.call_method("node_link_data", (value,), Some(&kwargs))
+    };
+    convert().map(Some).map_err(|e| {
+        format!(
+            "is a networkx graph that networkx could not write as node-link data ({e}): \
+             pass networkx.node_link_data(G) instead (examples/paper_graph_networkx.json \
+             shows the format)"
+        )
+    })
 }
 
 /// `value` as Python objects: objects as dicts (keys in serde_json's order), arrays as

@@ -1,6 +1,7 @@
 """`elsync.Scenario`: a scenario checked and prepared once, varied and run as often as needed."""
 
 import os
+from html import escape
 from typing import Any
 
 from . import _elsync
@@ -166,11 +167,32 @@ class Scenario:
         """
         return Simulation(self._prepared.run(), self.to_dict())
 
-    def __repr__(self) -> str:
+    def __reduce__(self) -> tuple[type["Scenario"], tuple[dict[str, Any]]]:
+        # Pickled as its fields (the dict of a scenario file): unpickling checks and
+        # prepares it again, so a pickle never holds an unchecked scenario.
+        return (Scenario, (self.to_dict(),))
+
+    def _description(self) -> str:
         mode = self._fields["mode"]
         method = mode.get("integrator", {}).get("kind", "") if mode["kind"] == "continuous" else ""
         return (
-            f"Scenario({len(self.ids)} followers, {self.design['kind']} design, "
+            f"{len(self.ids)} followers, {self.design['kind']} design, "
             f"horizon {self.horizon:g} s, {mode['kind']} {method}".rstrip()
-            + ")"
         )
+
+    def _repr_html_(self) -> str:
+        rows = [
+            ("followers", ", ".join(self.ids)),
+            ("leader", str(self.graph["leader"])),
+            ("edges", str(len(self.graph["edges"]))),
+            ("design", self.design["kind"]),
+            ("gains", ", ".join(f"{k} = {v:g}" for k, v in self.gains.items())),
+            ("horizon", f"{self.horizon:g} s"),
+            ("mode", self._description().rsplit(", ", 1)[-1]),
+            ("network", "yes" if "network" in self._fields else "none"),
+        ]
+        body = "".join(f"<tr><th>{escape(k)}</th><td>{escape(v)}</td></tr>" for k, v in rows)
+        return f"<p>Scenario</p><table>{body}</table>"
+
+    def __repr__(self) -> str:
+        return f"Scenario({self._description()})"

@@ -17,14 +17,22 @@ if TYPE_CHECKING:
     import pandas
 
 
+def _count(name: str, value: Any, least: int) -> int:
+    """`value` as a whole number ≥ `least` for the argument `name` (an int or a numpy
+    integer, not a bool), else InputError naming it."""
+    if isinstance(value, bool) or not hasattr(value, "__index__"):
+        raise _elsync.InputError(
+            f"{name} must be a whole number, got {value!r} ({type(value).__name__})"
+        )
+    if value.__index__() < least:
+        raise _elsync.InputError(f"{name} must be ≥ {least}, got {value.__index__()}")
+    return value.__index__()
+
+
 def run_chunk(text: str, source: str, start: int, stop: int) -> dict[str, Any]:
     """The table of cells start..stop of the spec text (what a Dask task runs); the part must
     be non-empty and inside the sweep (InputError otherwise)."""
-    if start < 0 or stop < 0:
-        raise _elsync.InputError(
-            f"cells {start}..{stop} are not a part of the sweep's cells (negative index)"
-        )
-    return _elsync.sweep_table(text, source, start, stop)
+    return _elsync.sweep_table(text, source, _count("start", start, 0), _count("stop", stop, 0))
 
 
 def sweep(
@@ -37,8 +45,7 @@ def sweep(
     `client`, `chunk` cells per task; every cell is checked here first (InputError naming
     the cell and field, nothing submitted). With progress=True, Dask's progress display
     (a bar in a notebook). Returns the pandas DataFrame of `elsync.sweep(spec)`."""
-    if chunk < 1:
-        raise _elsync.InputError(f"chunk must be ≥ 1, got {chunk}")
+    chunk = _count("chunk", chunk, 1)
     text, source = spec_text(spec)
     cells = _elsync.sweep_size(text, source)
     starts = list(range(0, cells, chunk))

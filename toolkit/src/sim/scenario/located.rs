@@ -12,40 +12,49 @@ pub fn located_error<T: DeserializeOwned>(value: &Value) -> Option<(String, Stri
     let text = value.to_string();
     let error = serde_json::from_str::<T>(&text).err()?;
     let message = crate::input::strip_position(&error.to_string());
-    let mut best = Span::whole();
-    spans(value, String::new(), 0, crate::input::position(&error).1, &mut best);
-    Some((best.path, message))
+    let mut found = Found {
+        column: crate::input::position(&error).1,
+        within: None,
+        before: None,
+    };
+    spans(value, String::new(), 0, &mut found);
+    let path = found.within.or(found.before).map(|(_, path)| path);
+    Some((path.unwrap_or_else(|| "(scenario)".into()), message))
 }
 
-/// The innermost part of the text found so far that holds the error's column.
-struct Span {
-    path: String,
-    len: usize,
+/// The innermost fields found so far (length of its text, path) around serde's `column`
+/// (the bytes it has read of the line: the value's last byte, or the byte before the one it
+/// peeked at): one whose text holds it, and one whose text ends just before it (serde reads
+/// a buffered value, an internally tagged enum's, to the delimiter after it before it finds
+/// the error inside).
+struct Found {
+    column: usize,
+    within: Option<(usize, String)>,
+    before: Option<(usize, String)>,
 }
 
-impl Span {
-    fn whole() -> Self {
-        Self {
-            path: "(scenario)".into(),
-            len: usize::MAX,
-        }
-    }
-
-    /// Keeps `path` if its text, bytes `start..start + len`, holds the 1-based `column`
-    /// (serde's column is that of the last byte it read) and is shorter than the best.
-    fn offer(&mut self, path: &str, start: usize, len: usize, column: usize) {
-        if !path.is_empty() && start < column && column <= start + len && len < self.len {
-            *self = Self {
-                path: path.to_string(),
-                len,
-            };
+impl Found {
+    /// Offers field `path`, whose text is bytes `start..start + len`.
+    fn offer(&mut self, path: &str, start: usize, len: usize) {
+        let end = start + len;
+        let slot = if path.is_empty() {
+            return;
+        } else if (start..=end).contains(&self.column) {
+            &mut self.within
+        } else if self.column == end + 1 {
+            &mut self.before
+        } else {
+            return;
+        };
+        if slot.as_ref().is_none_or(|(best, _)| len < *best) {
+            *slot = Some((len, path.to_string()));
         }
     }
 }
 
 /// The length of `value`'s compact text (from byte `start`), offering every value and key in
-/// it, with its path, to `best`.
-fn spans(value: &Value, path: String, start: usize, column: usize, best: &mut Span) -> usize {
+/// it, with its path, to `found`.
+fn spans(value: &Value, path: String, start: usize, found: &mut Found) -> usize {
     let len = match value {
         Value::Object(map) => {
             let mut at = start + 1;
@@ -56,9 +65,9 @@ fn spans(value: &Value, path: String, start: usize, column: usize, best: &mut Sp
                     _ => format!("{path}.{key}"),
                 };
                 let key_len = Value::String(key.clone()).to_string().len();
-                best.offer(&name, at, key_len, column);
+                found.offer(&name, at, key_len);
                 at += key_len + 1;
-                at += spans(item, name, at, column, best);
+                at += spans(item, name, at, found);
             }
             at + 1 - start
         }
@@ -66,19 +75,21 @@ fn spans(value: &Value, path: String, start: usize, column: usize, best: &mut Sp
             let mut at = start + 1;
             for (k, item) in items.iter().enumerate() {
                 at += usize::from(k > 0);
-                at += spans(item, format!("{path}[{k}]"), at, column, best);
+                at += spans(item, format!("{path}[{k}]"), at, found);
             }
             at + 1 - start
         }
         scalar => scalar.to_string().len(),
     };
-    best.offer(&path, start, len, column);
+    found.offer(&path, start, len);
     len
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::collections::BTreeMap;
+
     use serde::Deserialize;
     use serde_json::json;
 
@@ -95,6 +106,12 @@ mod tests {
         x: f64,
     }
 
+    #[derive(Debug, Deserialize)]
+    #[serde(tag = "kind", rename_all = "snake_case")]
+    enum Tagged {
+        Point { at: [f64; 2] },
+    }
+
     #[test]
     fn an_error_is_named_by_the_innermost_field_it_falls_in() {
         let at = |v: Value| located_error::<Outer>(&v).map(|(path, _)| path);
@@ -103,11 +120,24 @@ mod tests {
         assert_eq!(at(nested), Some("inner[1].x".into()));
         let unknown = json!({"a": 1, "inner": [{"x": 1, "y": 2}]});
         assert_eq!(at(unknown), Some("inner[0].y".into()));
+        let peeked = json!({"a": [1], "inner": []});
+        assert_eq!(at(peeked), Some("a".into()));
         let missing = json!({"a": 1, "inner": [{}]});
         assert_eq!(at(missing), Some("inner[0]".into()));
+        // serde reads an internally tagged value to the delimiter after it
+        let tagged = json!({"t": {"kind": "point", "at": [0, "a"]}, "u": 1});
+        let at_tagged = located_error::<BTreeMap<String, Tagged>>(&tagged).map(|(p, _)| p);
+        assert_eq!(at_tagged, Some("t".into()));
+        let last =
+            json!({"u": {"kind": "point", "at": [0, 1]}, "t": {"kind": "point", "at": [0, "a"]}});
+        let at_last = located_error::<BTreeMap<String, Tagged>>(&last).map(|(p, _)| p);
+        assert_eq!(at_last, Some("t".into()));
         let fine = json!({"a": 1, "inner": [{"x": 2}]});
         assert_eq!(at(fine.clone()), None);
         let read: Outer = serde_json::from_value(fine).unwrap();
         assert_eq!((read.a, read.inner[0].x), (1.0, 2.0));
+        let Tagged::Point { at } =
+            serde_json::from_value(json!({"kind": "point", "at": [1, 2]})).unwrap();
+        assert_eq!(at, [1.0, 2.0]);
     }
 }
