@@ -468,7 +468,7 @@ fn ids_and_messages_are_shown_as_data_not_as_rust() {
         !err.contains("GammaSpec") && !err.contains("untagged"),
         "{err}"
     );
-    let err = expect_scenario_error(&dir, r#"{"horizon": 1e300}"#, &["1e300 s"]);
+    let err = expect_scenario_error(&dir, r#"{"horizon": 1e300}"#, &["`horizon`", "got 1e300"]);
     assert!(err.len() < 200, "{err}");
 }
 

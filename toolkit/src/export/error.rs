@@ -47,10 +47,12 @@ pub enum ExportError {
         found: usize,
     },
     /// `--out` exists and is not an empty directory.
-    #[error("--out {}: exists and is not an empty directory", dir.display())]
+    #[error("--out {}: exists and is not an empty directory ({found})", dir.display())]
     OutNotEmpty {
         /// The directory given.
         dir: std::path::PathBuf,
+        /// What is there: a directory with files, a regular file, a FIFO, ...
+        found: &'static str,
     },
     /// The crate could not be written into `--out` (the user's path).
     #[error(transparent)]

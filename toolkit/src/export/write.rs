@@ -19,13 +19,30 @@ fn at(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
 /// # Errors
 /// [`ExportError::OutNotEmpty`].
 pub fn check_out(out: &Path) -> Result<(), ExportError> {
-    let empty_dir = || std::fs::read_dir(out).is_ok_and(|mut d| d.next().is_none());
-    match out.symlink_metadata().is_err() || (out.is_dir() && empty_dir()) {
-        true => Ok(()),
-        false => Err(ExportError::OutNotEmpty {
-            dir: out.to_path_buf(),
-        }),
-    }
+    use std::os::unix::fs::FileTypeExt;
+    let Ok(meta) = out.symlink_metadata() else {
+        return Ok(());
+    };
+    let kind = meta.file_type();
+    let found = if kind.is_dir() {
+        match std::fs::read_dir(out).map(|mut d| d.next().is_none()) {
+            Ok(true) => return Ok(()),
+            Ok(false) => "a directory with files",
+            Err(_) => "a directory that cannot be read",
+        }
+    } else if kind.is_symlink() {
+        "a symbolic link"
+    } else if kind.is_fifo() {
+        "a FIFO"
+    } else if kind.is_file() {
+        "a regular file"
+    } else {
+        "a device or socket"
+    };
+    Err(ExportError::OutNotEmpty {
+        dir: out.to_path_buf(),
+        found,
+    })
 }
 
 /// Writes every `(relative path, contents)` of `files` as the directory `out`.

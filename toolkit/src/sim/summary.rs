@@ -172,6 +172,7 @@ pub struct Recorder {
     peak_torque: Vec<f64>,
     tail_start: f64,
     csv_interval: f64,
+    horizon: f64,
     next_row: f64,
     series: TimeSeries,
     lyapunov: Option<LyapunovTracker>,
@@ -189,6 +190,7 @@ impl Recorder {
             peak_torque: vec![0.0; n],
             tail_start: scenario.horizon * (1.0 - TAIL_FRACTION),
             csv_interval: scenario.output.csv_interval,
+            horizon: scenario.horizon,
             next_row: 0.0,
             series: TimeSeries::new(
                 &checked.ids,
@@ -201,7 +203,10 @@ impl Recorder {
 
     /// Records one instant.
     pub fn record(&mut self, t: f64, leader: &LeaderState, agents: &[AgentSnapshot]) {
-        let row = t >= self.next_row - 1e-9 * self.csv_interval;
+        // The series always ends at the horizon, even when it is not a whole number of
+        // intervals (a horizon below csv_interval had only the row at t = 0).
+        let slack = 1e-9 * self.csv_interval;
+        let row = t >= self.next_row - slack || t >= self.horizon - slack;
         if let Some(l) = &mut self.lyapunov {
             l.record(t, leader, agents);
         }

@@ -491,8 +491,8 @@ impl NetworkSpec {
 }
 
 impl SwitchingSpec {
-    /// Checks the fields (not the union): the window, the times, the edges, the weights,
-    /// the rates.
+    /// Checks the fields (not the union): the window, the times (increasing, before the
+    /// horizon), the edges (each once), the weights, the rates.
     pub(crate) fn check_fields(&self, graph: &Graph, horizon: f64) -> Result<(), SpecError> {
         let window = self.window;
         if !(window.is_finite() && window > 0.0 && window <= horizon) {
@@ -510,6 +510,16 @@ impl SwitchingSpec {
         for (k, g) in self.sequence.iter().enumerate() {
             let field = format!("network.switching.sequence[{k}]");
             non_negative(&format!("{field}.t"), g.t)?;
+            if g.t >= horizon {
+                return Err(invalid(
+                    format!("{field}.t"),
+                    format!(
+                        "starts at {} s, at or after the horizon {} s: it would never be active",
+                        short(g.t),
+                        short(horizon)
+                    ),
+                ));
+            }
             if g.t <= last {
                 return Err(invalid(
                     format!("{field}.t"),

@@ -360,14 +360,19 @@ impl OutputSpec {
     }
 }
 
-/// The horizon is finite, > 0 and at least [`MIN_HORIZON`].
+/// The horizon is finite, > 0, at least [`MIN_HORIZON`] and at most [`MAGNITUDE_LIMIT`]
+/// seconds (the rule of every time of a scenario; a horizon of 1e20 s was blamed on the
+/// step it would need).
 pub(super) fn check_horizon(horizon: f64) -> Result<(), ScenarioError> {
     positive("horizon", horizon)?;
-    match horizon >= MIN_HORIZON {
+    match (MIN_HORIZON..=MAGNITUDE_LIMIT).contains(&horizon) {
         true => Ok(()),
         false => Err(invalid(
             "horizon",
-            format!("must be at least {MIN_HORIZON:e} s, got {}", short(horizon)),
+            format!(
+                "must be at least {MIN_HORIZON:e} s and at most {MAGNITUDE_LIMIT:e} s, got {}",
+                short(horizon)
+            ),
         )),
     }
 }
@@ -588,7 +593,7 @@ pub(super) fn check_magnitudes(value: &serde_json::Value, path: &str) -> Result<
 }
 
 /// Top-level keys whose numbers have their own limits: the graph's ids and weights
-/// (checked by the gains crate) and the horizon (checked by the step and row limits).
+/// (checked by the gains crate) and the horizon ([`check_horizon`]).
 const UNLIMITED: [&str; 2] = ["graph", "horizon"];
 
 /// The most steps an adaptive integrator may take for this many followers: the work limit
