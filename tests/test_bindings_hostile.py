@@ -37,6 +37,11 @@ def test_a_changed_fields_type_error_names_its_full_path():
         s.vary(gains={"kc2": "x"})
     with pytest.raises(elsync.InputError, match=r"^scenario field `leader\.trajectory\.q1"):
         s.vary(leader={"trajectory": {"q1": {"polynomial": "x"}}})
+    sampled = elsync.Scenario({"mode": {"kind": "sampled", "h": 0.001, "dt": 0.001}})
+    drop = {"default": {"drop": {"kind": "bernoulli", "p": "x"}}}
+    # an internally tagged block is read whole: it is the field named
+    with pytest.raises(elsync.InputError, match=r"^scenario field `network\.default\.drop`"):
+        sampled.vary(network=drop)
 
 
 def _paper_digraph(weight: float = 1.0) -> nx.DiGraph:

@@ -18,15 +18,16 @@ pub fn located_error<T: DeserializeOwned>(value: &Value) -> Option<(String, Stri
         before: None,
     };
     spans(value, String::new(), 0, &mut found);
-    let path = found.within.or(found.before).map(|(_, path)| path);
+    let path = found.before.or(found.within).map(|(_, path)| path);
     Some((path.unwrap_or_else(|| "(scenario)".into()), message))
 }
 
 /// The innermost fields found so far (length of its text, path) around serde's `column`
 /// (the bytes it has read of the line: the value's last byte, or the byte before the one it
-/// peeked at): one whose text holds it, and one whose text ends just before it (serde reads
-/// a buffered value, an internally tagged enum's, to the delimiter after it before it finds
-/// the error inside).
+/// peeked at): one whose text holds it, and an internally tagged value (an object with a
+/// `kind`, the scenario's one tag) whose text ends just before it: serde reads such a value
+/// whole, and the delimiter after it, before it finds the error inside, so it is the field
+/// named when there is one.
 struct Found {
     column: usize,
     within: Option<(usize, String)>,
@@ -34,14 +35,15 @@ struct Found {
 }
 
 impl Found {
-    /// Offers field `path`, whose text is bytes `start..start + len`.
-    fn offer(&mut self, path: &str, start: usize, len: usize) {
+    /// Offers field `path`, whose text is bytes `start..start + len` (`tagged`: an object
+    /// with a `kind`).
+    fn offer(&mut self, path: &str, start: usize, len: usize, tagged: bool) {
         let end = start + len;
         let slot = if path.is_empty() {
             return;
         } else if (start..=end).contains(&self.column) {
             &mut self.within
-        } else if self.column == end + 1 {
+        } else if tagged && self.column == end + 1 {
             &mut self.before
         } else {
             return;
@@ -65,7 +67,7 @@ fn spans(value: &Value, path: String, start: usize, found: &mut Found) -> usize 
                     _ => format!("{path}.{key}"),
                 };
                 let key_len = Value::String(key.clone()).to_string().len();
-                found.offer(&name, at, key_len);
+                found.offer(&name, at, key_len, false);
                 at += key_len + 1;
                 at += spans(item, name, at, found);
             }
@@ -81,7 +83,8 @@ fn spans(value: &Value, path: String, start: usize, found: &mut Found) -> usize 
         }
         scalar => scalar.to_string().len(),
     };
-    found.offer(&path, start, len);
+    let tagged = value.get("kind").is_some();
+    found.offer(&path, start, len, tagged);
     len
 }
 
@@ -132,6 +135,14 @@ mod tests {
             json!({"u": {"kind": "point", "at": [0, 1]}, "t": {"kind": "point", "at": [0, "a"]}});
         let at_last = located_error::<BTreeMap<String, Tagged>>(&last).map(|(p, _)| p);
         assert_eq!(at_last, Some("t".into()));
+        let nested = json!({"t": {"u": {"kind": "point", "at": ["a", 1]}, "v": 1}});
+        let at_nested =
+            located_error::<BTreeMap<String, BTreeMap<String, Value>>>(&nested).map(|(p, _)| p);
+        assert_eq!(at_nested, None, "a map of values reads");
+        let deep = json!({"t": {"u": {"kind": "point", "at": ["a", 1]}}});
+        let at_deep =
+            located_error::<BTreeMap<String, BTreeMap<String, Tagged>>>(&deep).map(|(p, _)| p);
+        assert_eq!(at_deep, Some("t.u".into()));
         let fine = json!({"a": 1, "inner": [{"x": 2}]});
         assert_eq!(at(fine.clone()), None);
         let read: Outer = serde_json::from_value(fine).unwrap();
