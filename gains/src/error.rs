@@ -134,7 +134,7 @@ pub enum TopologyError {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GainError {
     /// κ must be a finite number greater than 1 (eq. (cd-02)).
-    #[error("kappa must be finite and > 1, got {kappa:?}")]
+    #[error("kappa must be finite and > 1, got {}", shortest(*kappa))]
     KappaNotAboveOne {
         /// The value given.
         kappa: f64,

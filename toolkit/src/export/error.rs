@@ -1,5 +1,7 @@
 //! Why a follower cannot be exported, and whose fault it is.
 
+use elsync_gains::number::shortest;
+
 use crate::error::ErrorKind;
 use crate::sim::scenario::ScenarioError;
 
@@ -24,10 +26,25 @@ pub enum ExportError {
     )]
     NoPeriod,
     /// `--h` is not a positive number.
-    #[error("--h {value}: the sampling period must be a positive number of seconds")]
+    #[error("--h {}: the sampling period must be a positive number of seconds", shortest(*value))]
     BadPeriod {
         /// The value given.
         value: f64,
+    },
+    /// `--h` is so short that the recorded replay (its samples × h) would be shorter than a
+    /// scenario's shortest horizon.
+    #[error(
+        "--h {}: the sampling period must be at least {} s (its replay of {samples} samples \
+         must last the shortest horizon, {} s)",
+        shortest(*value), shortest(*least), shortest(crate::sim::limits::MIN_HORIZON)
+    )]
+    ShortPeriod {
+        /// The value given.
+        value: f64,
+        /// The shortest period.
+        least: f64,
+        /// The samples of the replay.
+        samples: usize,
     },
     /// The recording was asked of a continuous scenario (an internal wiring error).
     #[error("internal: the recorded run is not in the sampled mode")]
@@ -68,6 +85,7 @@ impl ExportError {
             | Self::UnknownFollower { .. }
             | Self::NoPeriod
             | Self::BadPeriod { .. }
+            | Self::ShortPeriod { .. }
             | Self::OutNotEmpty { .. }
             | Self::Output(_) => ErrorKind::Input,
             Self::NotSampled | Self::Diverged { .. } | Self::InDegree { .. } => ErrorKind::Internal,

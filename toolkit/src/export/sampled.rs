@@ -18,10 +18,19 @@ const PLANT_STEP: f64 = 1e-4;
 ///
 /// # Errors
 /// [`ExportError::NoPeriod`] for a continuous scenario without `h`, [`ExportError::BadPeriod`]
-/// for an `h` that is not a positive number.
+/// for an `h` that is not a positive number, [`ExportError::ShortPeriod`] for one whose
+/// replay would be shorter than the shortest horizon.
 pub fn sampled_scenario(scenario: &Scenario, h: Option<f64>) -> Result<Scenario, ExportError> {
     if let Some(value) = h.filter(|h| !(h.is_finite() && *h > 0.0)) {
         return Err(ExportError::BadPeriod { value });
+    }
+    let least = crate::sim::limits::MIN_HORIZON / GOLDEN_SAMPLES as f64;
+    if let Some(value) = h.filter(|h| *h < least) {
+        return Err(ExportError::ShortPeriod {
+            value,
+            least,
+            samples: GOLDEN_SAMPLES,
+        });
     }
     let (h, dt, noise_std, quantum, seed) = match (scenario.mode, h) {
         (
