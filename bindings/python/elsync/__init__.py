@@ -49,10 +49,15 @@ def gains(
 
     Parameters
     ----------
-    graph : dict, str, os.PathLike or None, optional
-        None (the paper's Fig. 1), a path to a JSON graph file, or a dict in our format
+    graph : dict, str, os.PathLike, networkx graph or None, optional
+        None (the paper's Fig. 1), a path to a JSON graph file, a dict in our format
         (``{"leader": 0, "followers": [...], "edges": [{"from", "to", "weight"}]}``) or
-        networkx's node-link format (``networkx.node_link_data(G, edges="edges")``).
+        networkx's node-link format (``networkx.node_link_data(G, edges="edges")``), or a
+        ``networkx.DiGraph`` itself, read as its node-link data: the leader is its graph
+        attribute ``leader`` (``nx.DiGraph(leader=0)``), else node 0, and an edge's
+        ``weight`` attribute its weight (default 1); a ``networkx.Graph`` is undirected.
+        A networkx graph is accepted wherever a graph goes (a scenario's ``graph``, a
+        sweep family's ``of``).
     kappa : float or "auto", optional
         κ > 1 of (cd-02); None or "auto": the κ minimising the k_c2 bound.
     kc1, kc2, kc3, ko1, ko2 : float, optional

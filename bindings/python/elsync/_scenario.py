@@ -42,7 +42,12 @@ class Scenario:
     ------
     InputError
         A bad scenario (a ValueError): the message names the file, line and column, or the
-        field (``scenario field `horizon`: must be finite and > 0, got -1``).
+        field by its full path (``scenario field `horizon`: must be finite and > 0, got -1``,
+        ``scenario field `gains.kc2`: invalid type: string "x", expected f64``).
+
+    Notes
+    -----
+    A Scenario pickles as its fields (`to_dict`): unpickling checks and prepares it again.
 
     See Also
     --------
