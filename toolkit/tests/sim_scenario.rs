@@ -152,37 +152,47 @@ fn a_key_the_papers_design_lacks_is_named_by_its_path() {
     }
 }
 
-/// A dense implicit method on a network whose dense Jacobian would not fit is refused before
-/// the run with the numbers (1,300 followers: 11,700² entries, 1.1 GB, with no check before
-/// the matrix was allocated), and the sparse BDF takes the same network.
+/// A dense implicit method on more than 50 followers (450 states, `MAX_DENSE_STATES`: its
+/// dense Jacobian and LU per step made a stiff run of a few hundred followers take hours) is
+/// refused before the run with the numbers, at 51 followers as at 1,300 (11,700² entries,
+/// 1.1 GB), and the sparse BDF takes the same networks; 50 followers are taken.
 #[test]
-fn a_dense_jacobian_over_the_limit_is_refused_up_front() {
-    let n = 1300;
-    let followers: Vec<usize> = (1..=n).collect();
-    let edges: Vec<serde_json::Value> = followers
-        .iter()
-        .map(|&i| serde_json::json!({"from": i - 1, "to": i}))
-        .collect();
-    let scenario = |kind: &str| {
-        let text = serde_json::json!({
+fn a_dense_method_over_its_state_limit_is_refused_up_front() {
+    for n in [50, 51, 1300] {
+        let followers: Vec<usize> = (1..=n).collect();
+        let edges: Vec<serde_json::Value> = followers
+            .iter()
+            .map(|&i| serde_json::json!({"from": i - 1, "to": i}))
+            .collect();
+        let scenario = |kind: &str| {
+            let text = serde_json::json!({
             "graph": {"leader": 0, "followers": followers, "edges": edges},
             "mode": {"kind": "continuous",
                      "integrator": {"kind": kind, "rtol": 1e-6, "atol": 1e-8}}})
-        .to_string();
-        Scenario::parse(&text, std::path::Path::new("s.json"))
-            .unwrap()
-            .prepare()
-    };
-    for kind in ["bdf", "esdirk34"] {
-        let err = scenario(kind).unwrap_err().to_string();
-        assert!(
-            err.contains("`mode.integrator.kind`")
-                && err.contains("a dense Jacobian of 11700 × 11700 states (1300 followers)")
-                && err.contains("more than the limit 1.25e8"),
-            "{kind}: {err}"
-        );
+            .to_string();
+            Scenario::parse(&text, std::path::Path::new("s.json"))
+                .unwrap()
+                .prepare()
+        };
+        for kind in ["bdf", "esdirk34"] {
+            if n == 50 {
+                assert!(scenario(kind).is_ok(), "{kind} at {n} followers");
+                continue;
+            }
+            let err = scenario(kind).unwrap_err().to_string();
+            let states = 9 * n;
+            assert!(
+                err.contains("`mode.integrator.kind`")
+                    && err.contains(&format!(
+                        "a dense implicit method on {states} states ({n} followers)"
+                    ))
+                    && err.contains("more than the limit of 450 states")
+                    && err.contains("\"bdf_sparse\""),
+                "{kind}: {err}"
+            );
+        }
+        assert!(scenario("bdf_sparse").is_ok());
     }
-    assert!(scenario("bdf_sparse").is_ok());
 }
 
 /// An integrator object without `kind` is `auto` at its tolerances (the adaptive run of a
