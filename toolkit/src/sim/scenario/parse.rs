@@ -40,13 +40,23 @@ impl Scenario {
     }
 
     /// A scenario from a JSON value, strictly as [`Scenario::parse`]; a URDF robot's path
-    /// is relative to `file`'s folder.
+    /// is relative to `file`'s folder. serde's errors name the innermost field they fall in
+    /// (`gains.kc2`: [`located`](super::located)), as the field checks do.
     ///
     /// # Errors
-    /// [`ScenarioError::Shape`] with serde's message, or [`ScenarioError::Invalid`] naming
-    /// the field.
+    /// [`ScenarioError::Invalid`] naming the field, or [`ScenarioError::Shape`] with serde's
+    /// message where it falls in no field.
     pub fn from_value(given: Value, file: &Path) -> Result<Self, ScenarioError> {
-        Self::typed(given, file).map_err(|(e, _)| e)
+        let copy = given.clone();
+        Self::typed(given, file).map_err(|(e, given_as_written)| match e {
+            ScenarioError::Shape { message } if given_as_written => {
+                match super::located::located_error::<Scenario>(&copy) {
+                    Some((field, problem)) => invalid(field, problem),
+                    None => ScenarioError::Shape { message },
+                }
+            }
+            e => e,
+        })
     }
 
     /// `given` read as a scenario; the error says with it whether it is serde's on what the
@@ -76,7 +86,9 @@ impl Scenario {
 }
 
 /// `given` (the file's JSON) against `kept` (the parsed scenario written back): where
-/// `kept` has an object, `given` must have one, and every key of it must be kept.
+/// `kept` has an object, `given` must have one, and every key of it must be kept; an
+/// optional block given as null (`"network": null`) is refused as such: it is left out for
+/// none.
 fn same_shape(
     given: &serde_json::Value,
     kept: &serde_json::Value,
@@ -89,9 +101,16 @@ fn same_shape(
     match (given, kept) {
         (Value::Object(g), Value::Object(k)) => {
             for (key, value) in g {
-                match k.get(key) {
-                    Some(kept_value) => same_shape(value, kept_value, &name(key))?,
-                    None => return Err(invalid(name(key), "unknown field for this kind")),
+                match (k.get(key), value) {
+                    (Some(kept_value), _) => same_shape(value, kept_value, &name(key))?,
+                    // serde reads null as an absent optional block, which is not written back
+                    (None, Value::Null) => {
+                        return Err(invalid(
+                            name(key),
+                            "null is not a value of this block: leave the key out for none",
+                        ))
+                    }
+                    (None, _) => return Err(invalid(name(key), "unknown field for this kind")),
                 }
             }
             Ok(())
