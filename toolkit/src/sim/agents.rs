@@ -325,17 +325,28 @@ pub(crate) fn send_messages(
     measure: impl Fn(usize) -> Measurement,
     leader: &Message,
 ) {
-    send_messages_via(agents, scratch, &mut AtOnce, states, measure, leader);
+    send_messages_via(
+        agents,
+        scratch,
+        &mut AtOnce,
+        |_| true,
+        states,
+        measure,
+        leader,
+    );
 }
 
 /// The messages of one instant, for controllers in `states`: every controller senses
 /// (`measure(i)`) and sends its angles; every controller computes ẇ_i from the received
 /// angles (rp-03); every controller sends (x', ẑ', q) (rp-01, rp-04). `scratch` then holds
 /// what each sensed, its ẇ_i and its message; `delivery` says what each receiver reads.
+/// Only the controllers for which `active(i)` holds take part; the others' entries of
+/// `scratch` (their newest message) are left as they were.
 pub(crate) fn send_messages_via(
     agents: &Agents,
     scratch: &mut Scratch,
     delivery: &mut impl Delivery,
+    active: impl Fn(usize) -> bool + Copy,
     states: &impl Fn(usize) -> ControllerState,
     measure: impl Fn(usize) -> Measurement,
     leader: &Message,
@@ -345,16 +356,23 @@ pub(crate) fn send_messages_via(
         messages,
         rates,
     } = scratch;
-    for (i, c) in agents.controllers.iter().enumerate() {
+    let taking_part = || {
+        agents
+            .controllers
+            .iter()
+            .enumerate()
+            .filter(move |(i, _)| active(*i))
+    };
+    for (i, c) in taking_part() {
         sensed[i] = c.sense(&measure(i));
         messages[i].q = sensed[i].q;
     }
     delivery.update(leader, messages);
-    for (i, c) in agents.controllers.iter().enumerate() {
+    for (i, c) in taking_part() {
         let inbox = delivery.inbox(agents, i, leader, messages);
         rates[i] = c.correction_rate(&states(i), &sensed[i], &inbox);
     }
-    for (i, c) in agents.controllers.iter().enumerate() {
+    for (i, c) in taking_part() {
         messages[i] = c.message(&states(i), &sensed[i], &rates[i].w);
     }
     delivery.update(leader, messages);
@@ -370,22 +388,39 @@ pub(crate) fn exchange(
     leader: &Message,
     each: impl FnMut(usize, &ControlOutput),
 ) {
-    exchange_via(agents, scratch, &mut AtOnce, states, measure, leader, each);
+    exchange_via(
+        agents,
+        scratch,
+        &mut AtOnce,
+        |_| true,
+        states,
+        measure,
+        leader,
+        each,
+    );
 }
 
-/// The exchange of one instant through `delivery` ([`send_messages_via`]); then `each`
-/// receives every controller's output in graph order.
+/// The exchange of one instant through `delivery` among the controllers for which
+/// `active(i)` holds ([`send_messages_via`]); then `each` receives each of their outputs in
+/// graph order.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn exchange_via(
     agents: &Agents,
     scratch: &mut Scratch,
     delivery: &mut impl Delivery,
+    active: impl Fn(usize) -> bool + Copy,
     states: impl Fn(usize) -> ControllerState,
     measure: impl Fn(usize) -> Measurement,
     leader: &Message,
     mut each: impl FnMut(usize, &ControlOutput),
 ) {
-    send_messages_via(agents, scratch, delivery, &states, measure, leader);
-    for (i, c) in agents.controllers.iter().enumerate() {
+    send_messages_via(agents, scratch, delivery, active, &states, measure, leader);
+    for (i, c) in agents
+        .controllers
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| active(*i))
+    {
         let inbox = delivery.inbox(agents, i, leader, scratch.messages);
         let out = c.output(&states(i), &scratch.sensed[i], &scratch.rates[i], &inbox);
         each(i, &out);

@@ -10,6 +10,7 @@ use crate::sim::agents::Agents;
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::layout;
 use crate::sim::limits::BLOW_UP;
+use crate::sim::link::spec::SpecError;
 use crate::sim::link::Links;
 use crate::sim::measurement::PositionSensor;
 use crate::sim::sampled::SampledLoop;
@@ -148,12 +149,20 @@ pub fn run_cancellable(
             let sensor = PositionSensor::new(noise_std, quantum, seed);
             let mut sampled = SampledLoop::new(&sys.agents, &y, sensor);
             if let Some(network) = &scenario.network {
-                let links =
-                    Links::new(network, &checked.graph, h).map_err(|e| ScenarioError::Invalid {
-                        field: e.field,
-                        problem: e.problem,
-                    })?;
-                sampled = sampled.with_links(links);
+                let invalid = |e: SpecError| ScenarioError::Invalid {
+                    field: e.field,
+                    problem: e.problem,
+                };
+                let clocks = match &network.sampling {
+                    Some(s) => s.own_clocks(&checked.graph, network.seed, h),
+                    None => Ok(None),
+                };
+                sampled = match clocks.map_err(invalid)? {
+                    Some(clocks) => sampled.with_clocks(clocks),
+                    None => {
+                        sampled.with_links(Links::new(network, &checked.graph, h).map_err(invalid)?)
+                    }
+                };
             }
             sampled.run(&mut y, scenario.horizon, h, dt, |t, y, taus| {
                 check_cancel(t, cancel)?;

@@ -23,6 +23,7 @@ use crate::integrate::{OdeSystem, Stats};
 use crate::sim::agents::{exchange_via, Agents, Delivery, Scratch};
 use crate::sim::controller::{ControlOutput, ControllerState, CorrectionRate, Message, Sensed};
 use crate::sim::layout;
+use crate::sim::link::clock::{Clock, Events};
 use crate::sim::link::Links;
 use crate::sim::measurement::{Measurement, PositionSensor};
 use crate::sim::observer::ObserverState;
@@ -42,6 +43,8 @@ pub struct SampledLoop<'a, D = Option<Links>> {
     held: Vec<[f64; 2]>,
     /// Every sample's controller inputs and outputs, when recording.
     log: Option<Vec<SampleRecord>>,
+    /// Each follower's sample instants (`None`: every follower at k h).
+    clocks: Option<Vec<Clock>>,
     /// How messages reach the controllers (`None`: every message arrives at once).
     delivery: D,
 }
@@ -87,6 +90,7 @@ impl<'a> SampledLoop<'a> {
             rates: vec![CorrectionRate::default(); n],
             held: vec![[0.0; 2]; n],
             log: None,
+            clocks: None,
             delivery: None,
         }
     }
@@ -111,6 +115,7 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
             rates: self.rates,
             held: self.held,
             log: self.log,
+            clocks: self.clocks,
             delivery,
         }
     }
@@ -119,6 +124,14 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
     #[must_use]
     pub fn delivery(&self) -> &D {
         &self.delivery
+    }
+
+    /// The same loop with each follower sampling at its own instants ([`Clock`], in follower
+    /// order) instead of k h.
+    #[must_use]
+    pub fn with_clocks(mut self, clocks: Vec<Clock>) -> Self {
+        self.clocks = Some(clocks);
+        self
     }
 
     /// The same loop keeping a [`SampleRecord`] of every sample ([`SampledLoop::records`]).
@@ -134,24 +147,21 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
         self.log.as_deref().unwrap_or_default()
     }
 
-    /// The controllers' step at the sample time `t`: sense, exchange, compute the torques to
-    /// hold, advance every observer over `h` and every correction by h ẇ_k.
-    fn sample(&mut self, t: f64, y: &[f64], h: f64) {
+    /// The step of the controllers `who` at their sample time `t` (event k of the run):
+    /// sense, exchange (the others' newest messages held), compute the torques to hold,
+    /// advance each one's observer over `periods[i]` and its correction by periods[i] ẇ_k.
+    fn sample(&mut self, k: u64, t: f64, y: &[f64], who: &[usize], periods: &[f64]) {
         let agents = self.agents;
-        let measured: Vec<Measurement> = self
-            .states
-            .iter_mut()
-            .enumerate()
-            .map(|(i, st)| {
-                let q = self.sensor.sample(layout::plant_state(y, i).q);
-                let path = st.accumulate_path(&agents.controllers[i].model().o, q);
-                Measurement { q, path }
-            })
-            .collect();
         let n = agents.len();
+        let mut measured = vec![None; n];
+        for &i in who {
+            let st = &mut self.states[i];
+            let q = self.sensor.sample(layout::plant_state(y, i).q);
+            let path = st.accumulate_path(&agents.controllers[i].model().o, q);
+            measured[i] = Some(Measurement { q, path });
+        }
         let leader = agents.leader.state(t, y[layout::leader_path_index(n)]);
         let leader = agents.leader_message(t, &leader);
-        let k = self.states.first().map_or(0, |st| st.samples);
         self.delivery.begin(k, t);
         let mut scratch = Scratch {
             sensed: &mut self.sensed,
@@ -159,33 +169,29 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
             rates: &mut self.rates,
         };
         let states = &self.states;
-        let mut outs = Vec::with_capacity(n);
+        let mut outs = Vec::with_capacity(who.len());
         exchange_via(
             agents,
             &mut scratch,
             &mut self.delivery,
+            |i| measured[i].is_some(),
             |i| ControllerState {
                 observer: states[i].observer,
                 correction: states[i].correction,
                 tracking: states[i].tracking,
             },
-            |i| measured[i],
+            |i| {
+                measured[i].unwrap_or(Measurement {
+                    q: [0.0; 2],
+                    path: 0.0,
+                })
+            },
             &leader,
-            |_, out| outs.push(*out),
+            |i, out| outs.push((i, *out)),
         );
         self.delivery.commit(&leader, &self.messages);
-        if let Some(log) = &mut self.log {
-            log.push(SampleRecord {
-                t,
-                leader: leader.stamped(LEADER, k, t),
-                measured: measured.iter().map(|m| m.q).collect(),
-                messages: (0..n)
-                    .map(|i| self.messages[i].stamped(i as u32, k, t))
-                    .collect(),
-                taus: outs.iter().map(|o| o.tau).collect(),
-            });
-        }
-        for (i, (c, out)) in agents.controllers.iter().zip(&outs).enumerate() {
+        for (i, out) in &outs {
+            let (i, c, h) = (*i, &agents.controllers[*i], periods[*i]);
             self.held[i] = out.tau;
             let st = &mut self.states[i];
             if c.tracking().is_some() {
@@ -200,12 +206,30 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
             st.last_time = t;
             st.samples += 1;
         }
+        if let Some(log) = &mut self.log {
+            log.push(SampleRecord {
+                t,
+                leader: leader.stamped(LEADER, k, t),
+                measured: self.states.iter().map(|st| st.last_q).collect(),
+                messages: (0..n)
+                    .map(|i| {
+                        let st = &self.states[i];
+                        let k = st.samples.saturating_sub(1);
+                        self.messages[i].stamped(i as u32, k, st.last_time)
+                    })
+                    .collect(),
+                taus: self.held.clone(),
+            });
+        }
     }
 
-    /// Runs from 0 to `horizon` with sampling period `h` and plant step `dt`, calling
-    /// `hook(t, y, held torques)` after every plant step. A horizon that is no multiple of h
-    /// ends with a shorter last period (its plant steps as near dt as divide it), so nothing
-    /// runs past the horizon.
+    /// Runs from 0 to `horizon` with plant step `dt`, every follower sampling at its
+    /// [`Clock`]'s instants (default: every period `h`), calling `hook(t, y, held torques)`
+    /// after every plant step. The plant runs between consecutive events of the merged
+    /// instants, in steps of dt where the interval is a whole number of them, else in equal
+    /// steps as near dt as divide it. A follower advances its observer over its period, or
+    /// up to the horizon if that comes first; the last interval ends at the horizon if the
+    /// next instant would pass it, so nothing runs past the horizon.
     ///
     /// # Errors
     /// The hook's error.
@@ -217,23 +241,33 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
         dt: f64,
         mut hook: impl FnMut(f64, &[f64], &[[f64; 2]]) -> Result<(), E>,
     ) -> Result<Stats, E> {
-        let samples = ((horizon / h) - 1e-9).ceil().max(1.0) as usize;
-        let substeps = (h / dt).round().max(1.0) as usize;
         let n = self.agents.len();
         let blocks = self.agents.blocks;
+        let clocks = self
+            .clocks
+            .clone()
+            .unwrap_or_else(|| vec![Clock::regular(h); n]);
+        let mut events = Events::new(&clocks, horizon);
+        let late = |t: f64| t > horizon * (1.0 + 1e-9);
         let mut stepper = Rk4::new(layout::dim(n, blocks));
         let mut stats = Stats::default();
-        for k in 0..samples {
-            let t = h * k as f64;
-            let (period, steps, step) = match t + h > horizon * (1.0 + 1e-9) {
-                true => {
-                    let period = horizon - t;
-                    let steps = (period / dt).round().max(1.0) as usize;
-                    (period, steps, period / steps as f64)
-                }
-                false => (h, substeps, dt),
+        let mut who = Vec::with_capacity(n);
+        let mut periods = vec![0.0; n];
+        let mut k = 0;
+        while let Some(t) = events.next(&mut who) {
+            for &i in &who {
+                let h_i = clocks[i].period;
+                periods[i] = if late(t + h_i) { horizon - t } else { h_i };
+            }
+            self.sample(k, t, y, &who, &periods);
+            k += 1;
+            let next = events.end();
+            let (end, cut) = if late(next) {
+                (horizon, true)
+            } else {
+                (next, false)
             };
-            self.sample(t, y, period);
+            let (steps, step) = plant_steps(end - t, dt, cut);
             let mut held = HeldTorques {
                 agents: self.agents,
                 taus: &self.held,
@@ -244,6 +278,9 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
                 stats.rhs_evaluations += 4;
                 if j + 1 == steps {
                     for (i, st) in self.states.iter().enumerate() {
+                        if !(cut || events.due(i, end)) {
+                            continue;
+                        }
                         layout::set_observer(y, i, &st.observer);
                         if blocks.corrected {
                             layout::set_correction(y, n, i, &st.correction);
@@ -257,6 +294,18 @@ impl<'a, D: Delivery> SampledLoop<'a, D> {
             }
         }
         Ok(stats)
+    }
+}
+
+/// The plant's steps over an interval between events: steps of `dt` when it is a whole
+/// number of them (to 10⁻⁹ relative) and not cut by the horizon, else equal steps as near
+/// dt as divide it.
+fn plant_steps(interval: f64, dt: f64, cut: bool) -> (usize, f64) {
+    let ratio = interval / dt;
+    let steps = ratio.round().max(1.0);
+    match !cut && (ratio - ratio.round()).abs() <= 1e-9 * ratio {
+        true => (steps as usize, dt),
+        false => (steps as usize, interval / steps),
     }
 }
 

@@ -11,6 +11,8 @@ use elsync_gains::{Graph, NodeId};
 
 use elsync_gains::number::shortest as short;
 
+use super::clock::SamplingSpec;
+
 /// The `network` block: a default link, per-edge overrides, the seed of the edges' random
 /// streams and the switching of the graph.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -26,6 +28,10 @@ pub struct NetworkSpec {
     /// Switching graphs and random edge failures, with their union check.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub switching: Option<SwitchingSpec>,
+    /// Each follower's sampling period and jitter (`sim::link::clock`); default every
+    /// follower at the mode's h without jitter.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<SamplingSpec>,
 }
 
 /// What one edge does to its messages.
@@ -426,6 +432,15 @@ impl EdgeSpec {
 }
 
 impl NetworkSpec {
+    /// True when every message arrives at once, unchanged, on a static graph.
+    #[must_use]
+    pub fn is_perfect(&self) -> bool {
+        let perfect = LinkSpec::default();
+        self.default == perfect
+            && self.edges.iter().all(|e| e.over(&self.default) == perfect)
+            && self.switching.is_none()
+    }
+
     /// The resolved link of every slot of [`graph_edges`].
     ///
     /// # Errors

@@ -4,7 +4,7 @@
 //! seed and the edge's (from, to) ids, each id's bytes after its length. A draw depends
 //! on nothing but (seed, from, to, purpose, k): not on the edge's position in any list, the
 //! other edges, the thread count or a sweep's chunking; and each purpose (delay, drop,
-//! burst state, failure) has its own draws, so changing an edge's delay leaves its drop
+//! burst state, failure, jitter) has its own draws, so changing an edge's delay leaves its drop
 //! pattern as it was.
 
 use elsync_gains::Graph;
@@ -32,6 +32,8 @@ pub enum Purpose {
     Burst = 2,
     /// The edge's failure or repair.
     Failure = 3,
+    /// A follower's sampling jitter (on the follower's own stream, `sim::link::clock`).
+    Jitter = 4,
 }
 
 /// One edge's stream.
