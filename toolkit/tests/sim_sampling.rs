@@ -222,6 +222,24 @@ fn a_followers_jitter_does_not_depend_on_the_other_followers() {
     assert_ne!(instants(&a[one]), instants(&a[two]), "another follower");
 }
 
+/// A scenario with every `sampling` field, written back from the types, validates against
+/// `schemas/scenario.schema.json` (a field the types have and the schema lacks fails).
+#[test]
+fn the_sampling_block_validates_against_the_schema() {
+    let s = with_network(
+        &paper(Design::Paper, H, 1.0),
+        json!({"seed": 4, "sampling": {"default": {"period": H, "jitter": 2e-4},
+                                       "followers": [{"id": "3", "period": 3.0 * H, "jitter": 0.0},
+                                                     {"id": "4", "jitter": 1e-4}]}}),
+    );
+    assert!(s.prepare().is_ok());
+    common::json_schema::assert_valid(
+        "schemas/scenario.schema.json",
+        &serde_json::to_value(&s).unwrap(),
+        "sampling",
+    );
+}
+
 fn refused(s: &Scenario) -> (String, String) {
     match s.prepare() {
         Err(ScenarioError::Invalid { field, problem }) => (field, problem),

@@ -1,7 +1,10 @@
 //! The sampled-data mode: at t_k = k h every controller samples its positions (through a
 //! [`PositionSensor`]), accumulates P, exchanges messages, computes u and τ, and advances its
 //! observer over [t_k, t_k + h] by one RK4 step with x, u and q₂ held; the plant is
-//! integrated by RK4 with step `dt` under the held τ (zero-order hold). Every controller
+//! integrated by RK4 with step `dt` under the held τ (zero-order hold). With each follower's
+//! own period h_i and jitter ([`Clock`]) the loop is event-driven on the merged instants of
+//! every follower: at an event only the followers whose instant it is sample and step (each
+//! advancing its observer over its h_i), the others' torques and newest messages held. Every controller
 //! step is the follower crate's code ([`elsync_follower`]: its [`State`], its `Law`'s phases
 //! in the order of `elsync_follower::step`, each phase for every follower before the next).
 //!

@@ -21,6 +21,10 @@
 //! older one arriving after a newer one is discarded. With zero delays, no losses, no
 //! quantisation and a static graph every receiver reads exactly the messages of the plain
 //! sampled mode, bit for bit (`toolkit/tests/sim_link.rs`).
+//!
+//! Each follower's own sampling period and jitter ([`clock`]) make the sampled loop
+//! event-driven on the merged instants of every follower; they run on a perfect network
+//! ([`check`]), every receiver reading the newest message each sender has sent.
 
 pub mod channel;
 pub mod clock;
