@@ -2,11 +2,13 @@
 //! `elsync::sim::link::clock`): every follower at the mode's h without jitter is the plain
 //! sampled mode bit for bit; every follower at 2h is the plain mode at 2h; followers at h
 //! and 2h sample when a hand-built table says; a jittered run samples at the merged instants
-//! of the clocks; a follower's jitter depends on its own stream only; bad fields are refused
-//! naming the field.
+//! of the clocks, and each follower's steps in it are `elsync_follower::step` with its own
+//! period, bit for bit; a follower's jitter depends on its own stream only; bad fields are
+//! refused naming the field.
 
 mod common;
 
+use elsync::export::FollowerSpec;
 use elsync::sim::agents::Agents;
 use elsync::sim::correction::Design;
 use elsync::sim::link::clock::{Clock, SamplingSpec};
@@ -15,6 +17,7 @@ use elsync::sim::measurement::PositionSensor;
 use elsync::sim::run::{self, Run};
 use elsync::sim::sampled::{SampleRecord, SampledLoop};
 use elsync::sim::scenario::{Mode, Prepared, Scenario, ScenarioError};
+use elsync_follower::step;
 use serde_json::json;
 
 const H: f64 = 1e-3;
@@ -190,6 +193,48 @@ fn a_jittered_run_samples_at_the_merged_instants() {
     }
 }
 
+/// In a run with jitter on every follower and follower 2 at 2h, each follower's torques and
+/// messages at its own samples are those of `elsync_follower::step` (the code `elsync
+/// export` deploys, with `Params::period` = h_i) fed the recorded inputs, bit for bit, for
+/// the paper's and the repaired design.
+#[test]
+fn each_followers_steps_are_the_follower_crates_step_with_its_own_period() {
+    let sampling = json!({"default": {"jitter": 0.3 * H},
+                          "followers": [{"id": "2", "period": 2.0 * H, "jitter": 0.5 * H}]});
+    for design in [Design::Paper, repaired()] {
+        let scenario = with_network(
+            &paper(design, H, 0.2),
+            json!({"seed": 5, "sampling": sampling}),
+        );
+        let prepared = scenario.prepare().unwrap();
+        let (records, _) = records(&prepared, clocks(&prepared, sampling.clone(), 5));
+        for id in &prepared.checked().ids {
+            let spec = FollowerSpec::new(&prepared, id).unwrap();
+            assert_eq!(spec.period, if id == "2" { 2.0 * H } else { H });
+            let params = spec.params::<1>().unwrap();
+            let i = spec.index as usize;
+            let j = spec.in_edges[0].0 as usize;
+            let mut state = spec.initial_state();
+            let own = records.iter().filter(|r| r.messages[i].send_time == r.t);
+            let mut samples = 0;
+            for r in own {
+                let inbox = [r.messages[j]];
+                let out = step(&mut state, &params, r.t, r.measured[i], &inbox, &r.leader)
+                    .unwrap_or_else(|e| panic!("follower {id} at {}: {e:?}", r.t));
+                let what = format!("follower {id} at t = {}", r.t);
+                assert_eq!(
+                    out.tau.map(f64::to_bits),
+                    r.taus[i].map(f64::to_bits),
+                    "{what}"
+                );
+                assert_eq!(out.message.encode(), r.messages[i].encode(), "{what}");
+                samples += 1;
+            }
+            assert_eq!(samples, if id == "2" { 100 } else { 200 }, "{id}");
+        }
+    }
+}
+
 /// A follower's instants depend on the seed, its id, its period and its jitter only: not on
 /// the other followers' periods and jitters, nor on the order of the overrides.
 #[test]
@@ -346,5 +391,34 @@ fn the_cli_refuses_a_bad_jitter_and_writes_nothing() {
     let (code, _, stderr) = common::cli::elsync(&args);
     assert_eq!(code, 0, "{stderr}");
     assert!(out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `elsync export` of a follower with its own period in `network.sampling` deploys that
+/// period (and the recorded run it replays samples at it); another follower keeps mode.h.
+#[test]
+fn export_deploys_a_followers_own_period() {
+    let dir = std::env::temp_dir().join(format!("elsync-sampling-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("scenario.json");
+    let scenario = json!({"horizon": 0.5, "mode": {"kind": "sampled", "h": 0.001, "dt": 0.0005},
+        "network": {"sampling": {"default": {"jitter": 0.0002},
+                                 "followers": [{"id": "3", "period": 0.003}]}}});
+    std::fs::write(&file, scenario.to_string()).unwrap();
+    for (id, h) in [("3", "h = 0.003 s"), ("1", "h = 0.001 s")] {
+        let out = dir.join(format!("crate{id}"));
+        let args = [
+            "export",
+            "--scenario",
+            file.to_str().unwrap(),
+            "--follower",
+            id,
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        let (code, stdout, stderr) = common::cli::elsync(&args);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(stdout.contains(h), "{id}: {stdout}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -20,7 +20,7 @@ pub struct Args {
     /// The directory of the crate (must not exist, or be empty)
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Sampling period (s) [default: the scenario's mode.h; required for a continuous scenario]
+    /// Sampling period (s) [default: the follower's network.sampling period, else the scenario's mode.h; required for a continuous scenario]
     #[arg(long, value_name = "SECONDS")]
     h: Option<f64>,
 }
@@ -39,7 +39,7 @@ pub fn run(args: &Args) -> Result<(), CliError> {
         ),
     };
     export::write::check_out(&args.out)?;
-    let sampled = export::sampled_scenario(&scenario, args.h)?.prepare()?;
+    let sampled = export::sampled_scenario(&scenario, args.h, &args.follower)?.prepare()?;
     let spec = FollowerSpec::new(&sampled, &args.follower)?;
     let files = export::generate(&spec, &record(&sampled)?, &name);
     export::write(&args.out, &files)?;

@@ -11,18 +11,30 @@ pub const GOLDEN_SAMPLES: usize = 200;
 /// step.
 const PLANT_STEP: f64 = 1e-4;
 
-/// The scenario whose controllers run every `h` seconds (or as its sampled mode says when `h`
-/// is `None`), for [`GOLDEN_SAMPLES`] samples at most: the run the exported crate replays. A
-/// continuous scenario's plant is integrated by RK4 in steps of at most 10⁻⁴ s that divide h.
-/// The scenario's `network` is left out of the recorded run.
+/// The scenario whose controllers run every `h` seconds (or, when `h` is `None`, at the
+/// period `network.sampling` gives follower `follower`, else as its sampled mode says), for
+/// [`GOLDEN_SAMPLES`] samples at most: the run the exported crate replays. A continuous
+/// scenario's plant is integrated by RK4 in steps of at most 10⁻⁴ s that divide h. The
+/// scenario's `network` is left out of the recorded run (a jitter too: the deployed code
+/// advances over its period and does not know its jitter).
 ///
 /// # Errors
 /// [`ExportError::NoPeriod`] for a continuous scenario without `h`, [`ExportError::BadPeriod`]
 /// for an `h` that is not a positive number.
-pub fn sampled_scenario(scenario: &Scenario, h: Option<f64>) -> Result<Scenario, ExportError> {
+pub fn sampled_scenario(
+    scenario: &Scenario,
+    h: Option<f64>,
+    follower: &str,
+) -> Result<Scenario, ExportError> {
     if let Some(value) = h.filter(|h| !(h.is_finite() && *h > 0.0)) {
         return Err(ExportError::BadPeriod { value });
     }
+    let own = scenario
+        .network
+        .as_ref()
+        .and_then(|n| n.sampling.as_ref())
+        .and_then(|s| s.period_of(follower));
+    let h = h.or(own);
     let (h, dt, noise_std, quantum, seed) = match (scenario.mode, h) {
         (
             Mode::Sampled {

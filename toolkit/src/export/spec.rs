@@ -28,7 +28,7 @@ pub struct FollowerSpec {
     pub in_ids: Vec<String>,
     /// b_i.
     pub leader_weight: f64,
-    /// The sampling period h (s).
+    /// The sampling period h_i (s): the follower's `network.sampling` period, else `mode.h`.
     pub period: f64,
     /// (x̂ᵢ(0), ẑᵢ(0)) as the simulator initialises them.
     pub initial: ObserverState,
@@ -59,7 +59,13 @@ impl FollowerSpec {
             in_edges: edges.iter().map(|&(j, a)| (j as u32, a)).collect(),
             in_ids: edges.iter().map(|&(j, _)| checked.ids[j].clone()).collect(),
             leader_weight: checked.network.leader_weight(i),
-            period: h,
+            period: prepared
+                .scenario()
+                .network
+                .as_ref()
+                .and_then(|n| n.sampling.as_ref())
+                .and_then(|s| s.period_of(id))
+                .unwrap_or(h),
             initial: layout::observer_state(&agents.initial_state(prepared), i),
         })
     }

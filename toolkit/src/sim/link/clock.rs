@@ -247,6 +247,13 @@ impl SamplingSpec {
         }
     }
 
+    /// Follower `id`'s period when the block gives one (its own, else the default's).
+    #[must_use]
+    pub fn period_of(&self, id: &str) -> Option<f64> {
+        let own = self.followers.iter().find(|f| f.id.0 == id);
+        own.and_then(|f| f.period).or(self.default.period)
+    }
+
     /// True when every follower samples at k·h exactly (period h, no jitter): the plain
     /// sampled mode.
     #[must_use]
