@@ -422,3 +422,52 @@ fn export_deploys_a_followers_own_period() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A follower's period and the default jitter are sweep axes: the 2 × 2 grid has its four
+/// cells with the axes' values as parameters, the cell without jitter and with every
+/// follower at h is the plain sampled run (its tail error equal to the bit), and the others
+/// differ from it.
+#[test]
+fn period_and_jitter_are_sweep_axes() {
+    let dir = std::env::temp_dir().join(format!("elsync-sampling-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("sweep.json");
+    let base = json!({"horizon": 0.5, "mode": {"kind": "sampled", "h": 0.001, "dt": 0.0005},
+        "network": {"sampling": {"default": {"jitter": 0.0},
+                                 "followers": [{"id": "2", "period": 0.001}]}}});
+    let spec = json!({"base": base, "axes": [
+        {"path": "/network/sampling/default/jitter", "values": [0.0, 0.0004]},
+        {"path": "/network/sampling/followers/0/period", "values": [0.001, 0.002]}]});
+    std::fs::write(&file, spec.to_string()).unwrap();
+    let (code, stdout, stderr) = common::cli::elsync(&["sweep", file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    let mut lines = stdout.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (jitter, period) = (
+        column("param.network.sampling.default.jitter"),
+        column("param.network.sampling.followers.0.period"),
+    );
+    let (status, tail) = (
+        column("status"),
+        column("agents.2.errors.position.tail_max"),
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let cells: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r[jitter].parse().unwrap(), r[period].parse().unwrap()))
+        .collect();
+    assert_eq!(
+        cells,
+        [(0.0, 0.001), (0.0, 0.002), (0.0004, 0.001), (0.0004, 0.002)]
+    );
+    assert!(rows.iter().all(|r| r[status] == "ok"));
+    let plain: Scenario = serde_json::from_value(json!({"horizon": 0.5,
+        "mode": {"kind": "sampled", "h": 0.001, "dt": 0.0005}}))
+    .unwrap();
+    let plain = run::run_scenario(&plain).unwrap().summary.agents[1].errors["position"].tail_max;
+    let tails: Vec<f64> = rows.iter().map(|r| r[tail].parse().unwrap()).collect();
+    assert_eq!(tails[0].to_bits(), plain.to_bits());
+    assert!(tails[1..].iter().all(|t| *t != plain), "{tails:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
