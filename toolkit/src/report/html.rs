@@ -397,7 +397,6 @@ fn robustness_section(o: &mut String, number: usize, curves: &[Curve], figs: &[F
                 let c = curves.iter().find(|c| c.design == *d && c.parameter == p);
                 row.push(c.map_or("—".into(), |c| figures::label_number(c.margin)));
             }
-            row.push("not modelled".into());
             row
         })
         .collect();
@@ -408,7 +407,7 @@ fn robustness_section(o: &mut String, number: usize, curves: &[Curve], figs: &[F
             "delay (s)",
             "loss probability",
             "model error e",
-            "jitter",
+            "jitter (s)",
         ],
         &rows,
     );
@@ -419,8 +418,8 @@ fn robustness_section(o: &mut String, number: usize, curves: &[Curve], figs: &[F
         .iter()
         .map(|r| {
             format!(
-                "{}: delay {} s, loss {}, model error {}",
-                r[0], r[1], r[2], r[3]
+                "{}: delay {} s, loss {}, model error {}, jitter {} s",
+                r[0], r[1], r[2], r[3], r[4]
             )
         })
         .collect();
@@ -429,7 +428,7 @@ fn robustness_section(o: &mut String, number: usize, curves: &[Curve], figs: &[F
         "<p><strong>Closing note.</strong> Measured margins (largest level at which the tail \
 error stays within {} × the nominal run's, h = {} s, {} s): {}. These are \
 observations on one scenario and one seed each, not guarantees: no theorem of the paper or of \
-elsync covers delays, losses or model error.</p>",
+elsync covers delays, losses, sampling jitter or model error.</p>",
         robustness::TOLERATED,
         robustness::H,
         robustness::HORIZON,

@@ -1,5 +1,5 @@
-//! The report's robustness margins: for each design, the largest delay, loss rate and model
-//! error at which the scenario still converges, found by a one-parameter sweep, with the
+//! The report's robustness margins: for each design, the largest delay, loss rate, sampling
+//! jitter and model error at which the scenario still converges, found by a one-parameter sweep, with the
 //! curve of the tail error against each. Measured on these runs, not proven.
 //!
 //! Every run is the report's scenario with the comparison's k_c2 ([`super::designs`]) in the
@@ -7,8 +7,9 @@
 //! scenario's arms, the heterogeneous design on the arms that differ
 //! ([`super::designs::differing_arms`]). One parameter at a time, the others nominal:
 //! a constant delay on every edge (leader edges too), a Bernoulli loss on every edge
-//! (`docs/network.md`), a relative error e of every physical parameter of every controller's
-//! model (`model_error`). Sampling jitter is not modelled (the controllers share one period).
+//! (`docs/network.md`), a sampling jitter J on every follower (`network.sampling`: sample k at
+//! k h + U[0, J), the controller advancing its observer over h), a relative error e of every
+//! physical parameter of every controller's model (`model_error`).
 //!
 //! The tail error of a run is the largest over its followers of the error over the last
 //! tenth of the horizon: of x for the paper's design (what Theorem 1 promises; its q keeps an
@@ -27,6 +28,7 @@ use super::error::ReportError;
 use super::figures::{self, colour, Axis, Figure, LineChart, Series, Stroke};
 use super::region::Region;
 use crate::sim::correction::Design;
+use crate::sim::link::clock::{ClockSpec, SamplingSpec};
 use crate::sim::link::spec::{Delay, Drop, LinkSpec, NetworkSpec};
 use crate::sim::model_error::{ModelError, ParameterErrors};
 use crate::sim::run::{self, Run};
@@ -47,13 +49,15 @@ pub enum Parameter {
     Delay,
     /// The probability that a message is lost, on every edge.
     Loss,
+    /// The sampling jitter of every follower (s).
+    Jitter,
     /// The relative error of every parameter of every controller's model.
     ModelError,
 }
 
 impl Parameter {
     /// Every parameter.
-    pub const ALL: [Parameter; 3] = [Self::Delay, Self::Loss, Self::ModelError];
+    pub const ALL: [Parameter; 4] = [Self::Delay, Self::Loss, Self::ModelError, Self::Jitter];
 
     /// Its levels.
     #[must_use]
@@ -62,6 +66,7 @@ impl Parameter {
             Self::Delay => &[0.0, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05],
             Self::Loss => &[0.0, 0.1, 0.2, 0.4, 0.6, 0.8, 0.9],
             Self::ModelError => &[0.0, 0.0005, 0.001, 0.002, 0.005, 0.01, 0.05, 0.2],
+            Self::Jitter => &[0.0, 0.0001, 0.0002, 0.0005, 0.0009],
         }
     }
 
@@ -72,6 +77,7 @@ impl Parameter {
             Self::Delay => "delay (s)",
             Self::Loss => "loss probability",
             Self::ModelError => "relative model error e",
+            Self::Jitter => "sampling jitter (s)",
         }
     }
 
@@ -80,6 +86,7 @@ impl Parameter {
             Self::Delay => "fig-robust-delay",
             Self::Loss => "fig-robust-loss",
             Self::ModelError => "fig-robust-model",
+            Self::Jitter => "fig-robust-jitter",
         }
     }
 
@@ -94,6 +101,19 @@ impl Parameter {
                 drop: Drop::Bernoulli { p: level },
                 ..LinkSpec::default()
             },
+            Self::Jitter => {
+                s.network = Some(NetworkSpec {
+                    sampling: Some(SamplingSpec {
+                        default: ClockSpec {
+                            period: None,
+                            jitter: level,
+                        },
+                        followers: Vec::new(),
+                    }),
+                    ..NetworkSpec::default()
+                });
+                return;
+            }
             Self::ModelError => {
                 let e = Some(level);
                 s.model_error = ModelError {
@@ -301,14 +321,15 @@ nominal; a level whose run did not finish is left out). Measured, not proven.",
 /// How the margins are found, for the page.
 pub const HOW: &str = "Each design is run in the sampled mode (h = dt = 1 ms, 10 s, the comparison's k_c2) \
 with one parameter perturbed at a time: a constant delay on every edge, a Bernoulli loss on every edge \
-(docs/network.md), and a relative error e of every physical parameter of every controller's model \
+(docs/network.md), a sampling jitter J on every follower (sample k at k h + U[0, J) on the follower's own \
+seeded stream; the controller does not know its jitter and advances its observer over h, as the exported \
+code does), and a relative error e of every physical parameter of every controller's model \
 (model_error). The tail error is the largest over the followers of the error over the last tenth of the \
 horizon, of x for the paper's design (what Theorem 1 promises; its q keeps an offset) and of q for the \
 others. A sampled loop keeps a residual even unperturbed, so a run counts as converging while it finishes \
 and its tail error is at most 2 × the nominal run's; the margin is the largest level up to which every level \
 converges. The paper's and the repaired design run on the scenario's arms, the heterogeneous design on the \
-arms that differ of section 9. Sampling jitter is not modelled (the controllers share one period). \
-Measured, not proven.";
+arms that differ of section 9. Measured, not proven.";
 
 #[cfg(test)]
 mod tests {
