@@ -5,8 +5,10 @@ robustness sweep. Writes reports/bench/network.md.
    (h = 1 ms, plant RK4 at dt = 0.1 ms): without a network, with a perfect network (every
    edge a channel with zero delay, no loss: the layer's whole bookkeeping, the plain run's
    numbers) and with a lossy one (uniform delays up to 3 ms, Gilbert-Elliott bursts, a
-   logarithmic quantiser). CPU time (user + sys of the process), the least of `--repeats`
-   runs, so that the figure means something on a shared machine.
+   logarithmic quantiser), and with each follower's own clock (`network.sampling`: one
+   follower at 2 ms, every follower's sampling jittered). CPU time (user + sys of the
+   process), the least of `--repeats` runs, so that the figure means something on a shared
+   machine.
 2. `elsync sweep examples/sweeps/robustness_monte_carlo.json --jobs 2`: 1,000 cells (a Latin
    hypercube over delay, loss and model error of the repaired design, 10 s each); wall and
    CPU time.
@@ -42,6 +44,15 @@ CASES = {
                 "delay": {"kind": "uniform", "min": 0.0, "max": 0.003},
                 "drop": {"kind": "gilbert_elliott", "p_bad": 0.02, "p_good": 0.3},
                 "quantiser": {"kind": "logarithmic", "rho": 0.98},
+            }
+        },
+    },
+    "own clocks (follower 3 at h = 2 ms, every follower jitter 0.2 ms)": {
+        "mode": SAMPLED,
+        "network": {
+            "sampling": {
+                "default": {"jitter": 0.0002},
+                "followers": [{"id": "3", "period": 0.002}],
             }
         },
     },

@@ -52,20 +52,22 @@ pub struct SampledLoop<'a, D = Option<Links>> {
     delivery: D,
 }
 
-/// What the controllers received and gave at one sample t_k, messages stamped as the follower
-/// crate stamps them (sender index, sample number k, t_k): enough to replay any follower's
-/// `elsync_follower::step` on it.
+/// What the controllers received and gave at one event t (in the plain mode the sample t_k
+/// of every follower): each follower's newest sample, its message stamped as the follower
+/// crate stamps it (sender index, its sample number, its sample time): enough to replay any
+/// follower's `elsync_follower::step` on the records of its own instants (those where its
+/// message's send time is t).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampleRecord {
     /// t_k (s).
     pub t: f64,
     /// The leader's message.
     pub leader: Message,
-    /// Each follower's measured angles (rad).
+    /// Each follower's newest measured angles (rad).
     pub measured: Vec<[f64; 2]>,
-    /// Each follower's message.
+    /// Each follower's newest message.
     pub messages: Vec<Message>,
-    /// Each follower's torque (N m).
+    /// Each follower's held torque (N m).
     pub taus: Vec<[f64; 2]>,
 }
 

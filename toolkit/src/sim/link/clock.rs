@@ -151,11 +151,20 @@ impl<'a> Events<'a> {
         Some(t)
     }
 
-    /// Where the plant runs to after the last event: the earliest next instant of any
-    /// follower, sampled or not (at or past the horizon after the last event).
+    /// Where the plant runs to after the current event: the next event, or after the last
+    /// one the earliest next instant of any follower (at or near the horizon).
     #[must_use]
     pub fn end(&self) -> f64 {
-        self.times.iter().copied().fold(f64::INFINITY, f64::min)
+        let earliest = |pending: bool| {
+            (0..self.clocks.len())
+                .filter(|&i| !pending || self.next[i] < self.samples[i])
+                .map(|i| self.times[i])
+                .fold(f64::INFINITY, f64::min)
+        };
+        match earliest(true) {
+            t if t.is_finite() => t,
+            _ => earliest(false),
+        }
     }
 
     /// True when follower i's next instant is the one at `end` (it samples there, or would).
