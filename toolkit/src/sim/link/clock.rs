@@ -1,5 +1,6 @@
-//! Each follower's own sample instants: the `network.sampling` block (a period h_i and a
-//! jitter J_i per follower, with a default for all) and the instants it gives,
+//! Each follower's own sample instants: the clocks of the `network.sampling` block
+//! ([`SamplingSpec`]: a period h_i and a jitter J_i per follower, with a default for all)
+//! and the instants they give,
 //! t_{i,k} = k·h_i + δ_{i,k}, δ_{i,0} = 0 (every follower samples at the start) and δ_{i,k}
 //! uniform on [0, J_i) for k ≥ 1, drawn from the follower's own stream ([`stream`], keyed by
 //! the network's seed and the follower's id, purpose [`Purpose::Jitter`]). With J_i < h_i
@@ -9,48 +10,10 @@
 //! (the constant `Params::period` that `elsync export` deploys), while the plant holds its
 //! torque over the actual interval.
 
-use serde::{Deserialize, Serialize};
+use elsync_gains::Graph;
 
-use elsync_gains::number::shortest as short;
-use elsync_gains::{Graph, NodeId};
-
-use super::spec::{invalid, SpecError};
+use super::spec::{SamplingSpec, SpecError};
 use super::stream::{EdgeStream, Purpose};
-
-/// The `network.sampling` block: a default clock and per-follower overrides.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SamplingSpec {
-    /// Every follower's clock unless `followers` says otherwise.
-    pub default: ClockSpec,
-    /// Per-follower overrides; a field left out is the default's.
-    pub followers: Vec<FollowerClock>,
-}
-
-/// One follower's clock.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ClockSpec {
-    /// The sampling period h_i (s), > 0, an integer multiple of `mode.dt`; default `mode.h`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub period: Option<f64>,
-    /// The jitter J_i (s), in [0, h_i); default 0.
-    pub jitter: f64,
-}
-
-/// One follower's overrides of the default [`ClockSpec`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FollowerClock {
-    /// The follower.
-    pub id: NodeId,
-    /// Its period (s), default the default's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub period: Option<f64>,
-    /// Its jitter (s), default the default's.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub jitter: Option<f64>,
-}
 
 /// A follower's resolved clock: period, jitter and stream.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,62 +144,17 @@ impl SamplingSpec {
     /// # Errors
     /// An override of an id that is no follower, or given twice.
     pub fn clocks(&self, graph: &Graph, seed: u64, h: f64) -> Result<Vec<Clock>, SpecError> {
-        let resolve = |id: &NodeId, c: ClockSpec| Clock {
-            period: c.period.unwrap_or(h),
-            jitter: c.jitter,
-            stream: EdgeStream::new(seed, &id.0, &id.0),
-        };
-        let mut clocks: Vec<Clock> = graph
+        let resolved = self.resolved(graph)?;
+        Ok(graph
             .followers
             .iter()
-            .map(|id| resolve(id, self.default))
-            .collect();
-        let mut seen = vec![false; clocks.len()];
-        for (k, f) in self.followers.iter().enumerate() {
-            let field = format!("network.sampling.followers[{k}].id");
-            let Some(i) = graph.followers.iter().position(|id| *id == f.id) else {
-                return Err(invalid(field, format!("{} is not a follower", f.id)));
-            };
-            if std::mem::replace(&mut seen[i], true) {
-                return Err(invalid(field, format!("{} is given twice", f.id)));
-            }
-            clocks[i] = resolve(
-                &f.id,
-                ClockSpec {
-                    period: f.period.or(self.default.period),
-                    jitter: f.jitter.unwrap_or(self.default.jitter),
-                },
-            );
-        }
-        Ok(clocks)
-    }
-
-    /// Checks every field for `graph`, the mode's `h` and `dt` and the `horizon` (s): each
-    /// period finite, > 0, at most the horizon and an integer multiple of dt; each jitter
-    /// finite, ≥ 0 and < its period; every id a follower, once.
-    ///
-    /// # Errors
-    /// [`SpecError`] naming the first invalid field.
-    pub fn check_fields(
-        &self,
-        graph: &Graph,
-        (h, dt): (f64, f64),
-        horizon: f64,
-    ) -> Result<(), SpecError> {
-        check_clock("network.sampling.default", self.default, (h, dt), horizon)?;
-        for (k, f) in self.followers.iter().enumerate() {
-            let own = ClockSpec {
-                period: f.period.or(self.default.period),
-                jitter: f.jitter.unwrap_or(self.default.jitter),
-            };
-            check_clock(
-                &format!("network.sampling.followers[{k}]"),
-                own,
-                (h, dt),
-                horizon,
-            )?;
-        }
-        self.clocks(graph, 0, h).map(|_| ())
+            .zip(resolved)
+            .map(|(id, c)| Clock {
+                period: c.period.unwrap_or(h),
+                jitter: c.jitter,
+                stream: EdgeStream::new(seed, &id.0, &id.0),
+            })
+            .collect())
     }
 
     /// The clocks of `graph`'s followers under `seed` when they are not every follower at
@@ -254,71 +172,6 @@ impl SamplingSpec {
             true => Ok(None),
             false => self.clocks(graph, seed, h).map(Some),
         }
-    }
-
-    /// Follower `id`'s period when the block gives one (its own, else the default's).
-    #[must_use]
-    pub fn period_of(&self, id: &str) -> Option<f64> {
-        let own = self.followers.iter().find(|f| f.id.0 == id);
-        own.and_then(|f| f.period).or(self.default.period)
-    }
-
-    /// True when every follower samples at k·h exactly (period h, no jitter): the plain
-    /// sampled mode.
-    #[must_use]
-    pub fn is_uniform(&self, h: f64) -> bool {
-        let same = |c: ClockSpec| c.period.is_none_or(|p| p == h) && c.jitter == 0.0;
-        same(self.default)
-            && self.followers.iter().all(|f| {
-                same(ClockSpec {
-                    period: f.period.or(self.default.period),
-                    jitter: f.jitter.unwrap_or(self.default.jitter),
-                })
-            })
-    }
-}
-
-fn check_clock(
-    field: &str,
-    c: ClockSpec,
-    (h, dt): (f64, f64),
-    horizon: f64,
-) -> Result<(), SpecError> {
-    let period = c.period.unwrap_or(h);
-    if c.period.is_some() {
-        let f = format!("{field}.period");
-        if !(period.is_finite() && period > 0.0 && period <= horizon) {
-            return Err(invalid(
-                f,
-                format!(
-                    "must be > 0 and at most the horizon {} s, got {}",
-                    short(horizon),
-                    short(period)
-                ),
-            ));
-        }
-        let ratio = period / dt;
-        if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
-            return Err(invalid(
-                f,
-                format!(
-                    "must be an integer multiple of mode.dt = {}, got {}",
-                    short(dt),
-                    short(period)
-                ),
-            ));
-        }
-    }
-    match c.jitter.is_finite() && c.jitter >= 0.0 && c.jitter < period {
-        true => Ok(()),
-        false => Err(invalid(
-            format!("{field}.jitter"),
-            format!(
-                "must be ≥ 0 and smaller than the period {} s, got {}",
-                short(period),
-                short(c.jitter)
-            ),
-        )),
     }
 }
 

@@ -24,7 +24,7 @@
 //!
 //! Each follower's own sampling period and jitter ([`clock`]) make the sampled loop
 //! event-driven on the merged instants of every follower; they run on a perfect network
-//! ([`check`]), every receiver reading the newest message each sender has sent.
+//! ([`schedule::check`]), every receiver reading the newest message each sender has sent.
 
 pub mod channel;
 pub mod clock;
@@ -40,35 +40,6 @@ use crate::sim::controller::{Message, NeighbourMessages};
 use channel::{Channel, Fate};
 use schedule::Schedule;
 use spec::{graph_edges, NetworkSpec, SpecError};
-
-/// Checks the `network` block before a run at the mode's period `h` and plant step `dt`
-/// over `horizon` (s): its links and switching ([`schedule::check`]), its sampling
-/// ([`clock::SamplingSpec::check_fields`]), and that per-follower periods or jitter come
-/// with a perfect network (the delivery of delayed, lost, quantised or switched messages is
-/// counted in samples of one period shared by every follower).
-///
-/// # Errors
-/// [`SpecError`] naming the first invalid field.
-pub fn check(
-    spec: &NetworkSpec,
-    graph: &Graph,
-    (h, dt): (f64, f64),
-    horizon: f64,
-) -> Result<(), SpecError> {
-    schedule::check(spec, graph, h, horizon)?;
-    let Some(sampling) = &spec.sampling else {
-        return Ok(());
-    };
-    sampling.check_fields(graph, (h, dt), horizon)?;
-    match sampling.is_uniform(h) || spec.is_perfect() {
-        true => Ok(()),
-        false => Err(spec::invalid(
-            "network.sampling",
-            "per-follower periods and jitter run on a perfect network only: leave out the \
-             delays, drops, quantisers and switching, or give every follower mode.h without jitter",
-        )),
-    }
-}
 
 /// What the network did over a run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

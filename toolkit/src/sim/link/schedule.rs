@@ -123,17 +123,36 @@ fn unreachable(edges: &[GraphEdge], counts: &[u32], n: usize) -> Vec<usize> {
     (0..n).filter(|i| !reached[*i]).collect()
 }
 
-/// Checks a `network` block for `graph`, sampling period `h` and `horizon` (s): every field
-/// ([`NetworkSpec::check_fields`]), then the switching graphs' union over every window
-/// ([`check_union`]).
+/// Checks a `network` block for `graph`, the mode's sampling period `h` and plant step `dt`
+/// and `horizon` (s): every field ([`NetworkSpec::check_fields`]), the switching graphs'
+/// union over every window ([`check_union`]), the sampling fields
+/// ([`super::spec::SamplingSpec::check_fields`]), and that per-follower periods or jitter come with a
+/// perfect network (the delivery of delayed, lost, quantised or switched messages is counted
+/// in samples of one period shared by every follower).
 ///
 /// # Errors
 /// [`SpecError`] naming the first invalid field.
-pub fn check(spec: &NetworkSpec, graph: &Graph, h: f64, horizon: f64) -> Result<(), SpecError> {
+pub fn check(
+    spec: &NetworkSpec,
+    graph: &Graph,
+    (h, dt): (f64, f64),
+    horizon: f64,
+) -> Result<(), SpecError> {
     spec.check_fields(graph, horizon)?;
-    match &spec.switching {
-        Some(s) => check_union(s, graph, spec.seed, h, horizon),
-        None => Ok(()),
+    if let Some(s) = &spec.switching {
+        check_union(s, graph, spec.seed, h, horizon)?;
+    }
+    let Some(sampling) = &spec.sampling else {
+        return Ok(());
+    };
+    sampling.check_fields(graph, (h, dt), horizon)?;
+    match sampling.is_uniform(h) || spec.is_perfect() {
+        true => Ok(()),
+        false => Err(invalid(
+            "network.sampling",
+            "per-follower periods and jitter run on a perfect network only: leave out the \
+             delays, drops, quantisers and switching, or give every follower mode.h without jitter",
+        )),
     }
 }
 

@@ -11,8 +11,6 @@ use elsync_gains::{Graph, NodeId};
 
 use elsync_gains::number::shortest as short;
 
-use super::clock::SamplingSpec;
-
 /// The `network` block: a default link, per-edge overrides, the seed of the edges' random
 /// streams and the switching of the graph.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -533,5 +531,159 @@ impl SwitchingSpec {
             non_negative("network.switching.failures.repair_rate", f.repair_rate)?;
         }
         Ok(())
+    }
+}
+
+/// The `network.sampling` block: each follower's sampling period and jitter, a default clock
+/// and per-follower overrides (`sim::link::clock`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SamplingSpec {
+    /// Every follower's clock unless `followers` says otherwise.
+    pub default: ClockSpec,
+    /// Per-follower overrides; a field left out is the default's.
+    pub followers: Vec<FollowerClock>,
+}
+
+/// One follower's clock (`sim::link::clock` gives its instants).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClockSpec {
+    /// The sampling period h_i (s), > 0, an integer multiple of `mode.dt`; default `mode.h`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// The jitter J_i (s), in [0, h_i); default 0.
+    pub jitter: f64,
+}
+
+/// One follower's overrides of the default [`ClockSpec`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FollowerClock {
+    /// The follower.
+    pub id: NodeId,
+    /// Its period (s), default the default's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// Its jitter (s), default the default's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<f64>,
+}
+
+impl FollowerClock {
+    /// The default with this follower's overrides.
+    #[must_use]
+    pub fn over(&self, default: &ClockSpec) -> ClockSpec {
+        ClockSpec {
+            period: self.period.or(default.period),
+            jitter: self.jitter.unwrap_or(default.jitter),
+        }
+    }
+}
+
+impl SamplingSpec {
+    /// Each follower's clock as the block gives it, in graph order (its override over the
+    /// default).
+    ///
+    /// # Errors
+    /// An override of an id that is no follower, or given twice.
+    pub fn resolved(&self, graph: &Graph) -> Result<Vec<ClockSpec>, SpecError> {
+        let mut clocks = vec![self.default; graph.followers.len()];
+        let mut seen = vec![false; clocks.len()];
+        for (k, f) in self.followers.iter().enumerate() {
+            let field = format!("network.sampling.followers[{k}].id");
+            let Some(i) = graph.followers.iter().position(|id| *id == f.id) else {
+                return Err(invalid(field, format!("{} is not a follower", f.id)));
+            };
+            if std::mem::replace(&mut seen[i], true) {
+                return Err(invalid(field, format!("{} is given twice", f.id)));
+            }
+            clocks[i] = f.over(&self.default);
+        }
+        Ok(clocks)
+    }
+
+    /// Checks every field for `graph`, the mode's `h` and `dt` and the `horizon` (s): each
+    /// period finite, > 0, at most the horizon and an integer multiple of dt; each jitter
+    /// finite, ≥ 0 and < its period; every id a follower, once.
+    ///
+    /// # Errors
+    /// [`SpecError`] naming the first invalid field.
+    pub fn check_fields(
+        &self,
+        graph: &Graph,
+        (h, dt): (f64, f64),
+        horizon: f64,
+    ) -> Result<(), SpecError> {
+        check_clock("network.sampling.default", self.default, (h, dt), horizon)?;
+        for (k, f) in self.followers.iter().enumerate() {
+            let own = f.over(&self.default);
+            check_clock(
+                &format!("network.sampling.followers[{k}]"),
+                own,
+                (h, dt),
+                horizon,
+            )?;
+        }
+        self.resolved(graph).map(|_| ())
+    }
+
+    /// Follower `id`'s period when the block gives one (its own, else the default's).
+    #[must_use]
+    pub fn period_of(&self, id: &str) -> Option<f64> {
+        let own = self.followers.iter().find(|f| f.id.0 == id);
+        own.and_then(|f| f.period).or(self.default.period)
+    }
+
+    /// True when every follower samples at k·h exactly (period h, no jitter): the plain
+    /// sampled mode.
+    #[must_use]
+    pub fn is_uniform(&self, h: f64) -> bool {
+        let same = |c: ClockSpec| c.period.is_none_or(|p| p == h) && c.jitter == 0.0;
+        same(self.default) && self.followers.iter().all(|f| same(f.over(&self.default)))
+    }
+}
+
+fn check_clock(
+    field: &str,
+    c: ClockSpec,
+    (h, dt): (f64, f64),
+    horizon: f64,
+) -> Result<(), SpecError> {
+    let period = c.period.unwrap_or(h);
+    if c.period.is_some() {
+        let f = format!("{field}.period");
+        if !(period.is_finite() && period > 0.0 && period <= horizon) {
+            return Err(invalid(
+                f,
+                format!(
+                    "must be > 0 and at most the horizon {} s, got {}",
+                    short(horizon),
+                    short(period)
+                ),
+            ));
+        }
+        let ratio = period / dt;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+            return Err(invalid(
+                f,
+                format!(
+                    "must be an integer multiple of mode.dt = {}, got {}",
+                    short(dt),
+                    short(period)
+                ),
+            ));
+        }
+    }
+    match c.jitter.is_finite() && c.jitter >= 0.0 && c.jitter < period {
+        true => Ok(()),
+        false => Err(invalid(
+            format!("{field}.jitter"),
+            format!(
+                "must be ≥ 0 and smaller than the period {} s, got {}",
+                short(period),
+                short(c.jitter)
+            ),
+        )),
     }
 }

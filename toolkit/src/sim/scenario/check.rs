@@ -95,7 +95,7 @@ impl Scenario {
     }
 
     /// The `network` block, in the sampled mode only (its delivery is at the samples),
-    /// checked against the graph by [`crate::sim::link::check`].
+    /// checked against the graph by [`crate::sim::link::schedule::check`].
     fn check_network(&self, graph: &elsync_gains::Graph) -> Result<(), ScenarioError> {
         let Some(network) = &self.network else {
             return Ok(());
@@ -106,7 +106,7 @@ impl Scenario {
                 "needs the sampled mode (`mode.kind` = \"sampled\"): messages are delivered at the samples",
             ));
         };
-        crate::sim::link::check(network, graph, (h, dt), self.horizon)
+        crate::sim::link::schedule::check(network, graph, (h, dt), self.horizon)
             .map_err(|e| invalid(e.field, e.problem))
     }
 
