@@ -126,9 +126,9 @@ fn unreachable(edges: &[GraphEdge], counts: &[u32], n: usize) -> Vec<usize> {
 /// Checks a `network` block for `graph`, the mode's sampling period `h` and plant step `dt`
 /// and `horizon` (s): every field ([`NetworkSpec::check_fields`]), the switching graphs'
 /// union over every window ([`check_union`]), the sampling fields
-/// ([`super::spec::SamplingSpec::check_fields`]), and that per-follower periods or jitter come with a
-/// perfect network (the delivery of delayed, lost, quantised or switched messages is counted
-/// in samples of one period shared by every follower).
+/// ([`super::spec::SamplingSpec::check_fields`]), and that per-follower periods or jitter
+/// come with a perfect network (the delivery of delayed, lost, quantised or switched
+/// messages is counted in samples of one period shared by every follower).
 ///
 /// # Errors
 /// [`SpecError`] naming the first invalid field.
