@@ -104,13 +104,13 @@ impl Scenario {
         let Some(network) = &self.network else {
             return Ok(());
         };
-        let Mode::Sampled { h, .. } = self.mode else {
+        let Mode::Sampled { h, dt, .. } = self.mode else {
             return Err(invalid(
                 "network",
                 "needs the sampled mode (`mode.kind` = \"sampled\"): messages are delivered at the samples",
             ));
         };
-        crate::sim::link::schedule::check(network, graph, h, self.horizon)
+        crate::sim::link::schedule::check(network, graph, (h, dt), self.horizon)
             .map_err(|e| invalid(e.field, e.problem))
     }
 
