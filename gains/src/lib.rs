@@ -74,6 +74,7 @@ pub mod format;
 pub mod generate;
 mod grouping;
 mod incomplete;
+mod lanczos;
 pub mod matrices;
 pub mod node;
 pub mod number;

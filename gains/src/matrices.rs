@@ -43,6 +43,19 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     acc.iter().sum::<f64>() + tail
 }
 
+/// v/‖v‖.
+pub(crate) fn normalised(v: Vec<f64>) -> Vec<f64> {
+    let norm = dot(&v, &v).sqrt();
+    v.into_iter().map(|x| x / norm).collect()
+}
+
+/// y += a x.
+pub(crate) fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
+    }
+}
+
 /// A sparse square matrix in faer's compressed-column form.
 pub type Sparse = SparseColMat<usize, f64>;
 

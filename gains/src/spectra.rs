@@ -2,12 +2,13 @@
 //! λ_min(Q) by Noda's shift-and-invert iteration with a guaranteed enclosure, and σ̄(L+B)
 //! by Lanczos with partial reorthogonalisation (Simon 1984).
 
-use faer::{Mat, Side};
+use faer::Side;
 
 use crate::cholesky::{low_fill, ShiftedCholesky};
 use crate::error::ComputeError;
 use crate::incomplete::IncompletePattern;
-use crate::matrices::{dot, GraphMatrices, Sparse};
+use crate::lanczos::{congruential, Lanczos};
+use crate::matrices::{axpy, dot, normalised, GraphMatrices, Sparse};
 
 /// Largest n for which dense decompositions (and the whole spectrum of Q) are computed.
 pub const DENSE_LIMIT: usize = 1000;
@@ -443,25 +444,9 @@ enum Extreme {
 }
 
 /// An extreme eigenvalue of the symmetric operator `op` (`op(x, y)` sets y = A x) by
-/// Lanczos with partial reorthogonalisation (H. D. Simon, "The Lanczos algorithm with
-/// partial reorthogonalization", Math. Comp. 42 (1984), 115–142), from a fixed
+/// Lanczos with partial reorthogonalisation ([`Lanczos::partial`]) from a fixed
 /// pseudo-random start vector; convergence is checked every [`LANCZOS_CHECK_EVERY`] steps.
-///
-/// Each step subtracts β_{k−1}q_{k−1} from A q_k and projects out q_k twice (the
-/// three-term recurrence with local reorthogonalisation). Simon's recurrence then
-/// estimates ω_j ≈ q_{k+1}ᵀq_j for the older vectors, with a rounding term ε₁‖A‖ of the
-/// sign that increases |ω_j|, ε₁ = √n ε/2 and ‖A‖ estimated by max |α_k| + β_k + β_{k−1}
-/// (the choices of PROPACK and SLEPc). When some |ω_j| exceeds δ = √(ε/steps), q_{k+1}
-/// and then q_{k+2} are orthogonalised against the whole basis (modified Gram–Schmidt,
-/// a second pass if the first removed more than 1 − 1/√2 of the norm: the criterion of
-/// Daniel, Gragg, Kaufman and Stewart). The basis so stays semi-orthogonal
-/// (|q_iᵀq_j| ≤ δ ≤ √(ε/k)), and Simon proves that then the tridiagonal matrix is, up to
-/// O(ε‖A‖), the projection of A onto an orthonormal basis of the Krylov space: its Ritz
-/// values and residual bounds are as good as with full reorthogonalisation, which costs
-/// O(k n) at every step instead of only at the few steps where ω_j reaches δ. If β_k gets
-/// so small that the estimates mean nothing (δβ_k < ε₁‖A‖), every later step is
-/// orthogonalised against the whole basis. It also stops, unconverged, as soon as
-/// `good_enough` accepts the Ritz value.
+/// It also stops, unconverged, as soon as `good_enough` accepts the Ritz value.
 fn lanczos(
     n: usize,
     mut op: impl FnMut(&[f64], &mut [f64]),
@@ -469,66 +454,11 @@ fn lanczos(
     good_enough: impl Fn(f64) -> bool,
 ) -> Result<Ritz, ComputeError> {
     let steps = LANCZOS_MAX_STEPS.min(n);
-    let eps1 = (n as f64).sqrt() * f64::EPSILON / 2.0;
-    let delta = (f64::EPSILON / steps as f64).sqrt();
-    let mut basis: Vec<Vec<f64>> = vec![normalised(start_vector(n))];
-    let (mut alpha, mut beta) = (Vec::new(), Vec::new());
-    // ω estimates for the current vector q_k (ω[k] = 1) and for q_{k−1}.
-    let (mut omega, mut omega_prev) = (vec![1.0], Vec::new());
-    let mut a_norm: f64 = 0.0;
-    let (mut again, mut full) = (false, false);
+    let mut lanczos = Lanczos::partial(congruential(n), steps);
     for k in 0..steps {
-        let mut w = vec![0.0; n];
-        op(&basis[k], &mut w);
-        let b_prev = match k {
-            0 => 0.0,
-            _ => beta[k - 1],
-        };
-        if k > 0 {
-            axpy(-b_prev, &basis[k - 1], &mut w);
-        }
-        let mut a = 0.0;
-        for _ in 0..2 {
-            let c = dot(&w, &basis[k]);
-            axpy(-c, &basis[k], &mut w);
-            a += c;
-        }
-        alpha.push(a);
-        let mut b = dot(&w, &w).sqrt();
-        a_norm = a_norm.max(a.abs() + b + b_prev);
-        full |= delta * b < eps1 * a_norm;
-        let rounding = eps1 * a_norm;
-        let mut next = vec![0.0; k + 2];
-        if b > 0.0 {
-            for j in 0..k {
-                let mut t =
-                    beta[j] * omega[j + 1] + (alpha[j] - a) * omega[j] - b_prev * omega_prev[j];
-                if j > 0 {
-                    t += beta[j - 1] * omega[j - 1];
-                }
-                next[j] = (t + rounding.copysign(t)) / b;
-            }
-            next[k] = rounding / b;
-        }
-        next[k + 1] = 1.0;
-        if full || again || next[..k].iter().any(|x| x.abs() > delta) {
-            // The next vector too: q_{k+1}'s remaining components of size ε would
-            // otherwise grow back at once through the recurrence.
-            again = !again && !full;
-            for _ in 0..2 {
-                for v in &basis {
-                    axpy(-dot(&w, v), v, &mut w);
-                }
-                let before = b;
-                b = dot(&w, &w).sqrt();
-                if b >= before * std::f64::consts::FRAC_1_SQRT_2 {
-                    break;
-                }
-            }
-            next[..=k].fill(eps1);
-        }
+        let b = lanczos.step(&mut op);
         if (k + 1) % LANCZOS_CHECK_EVERY == 0 || k + 1 == steps || b == 0.0 {
-            let (theta, last) = extreme_ritz(&alpha, &beta, which)?;
+            let (theta, last) = extreme_ritz(&lanczos, which)?;
             let converged = (b * last).abs() <= LANCZOS_TOL * theta.abs() || k + 1 == n || b == 0.0;
             if converged || k + 1 == steps || good_enough(theta) {
                 return Ok(Ritz {
@@ -537,10 +467,7 @@ fn lanczos(
                 });
             }
         }
-        beta.push(b);
-        w.iter_mut().for_each(|x| *x /= b);
-        basis.push(w);
-        omega_prev = std::mem::replace(&mut omega, next);
+        lanczos.extend(b);
     }
     Err(ComputeError::NoConvergence {
         what: "Lanczos",
@@ -550,14 +477,10 @@ fn lanczos(
 
 /// The extreme eigenvalue of the Lanczos tridiagonal matrix and the last component of its
 /// eigenvector.
-fn extreme_ritz(alpha: &[f64], beta: &[f64], which: Extreme) -> Result<(f64, f64), ComputeError> {
-    let k = alpha.len();
-    let t = Mat::from_fn(k, k, |i, j| match i.abs_diff(j) {
-        0 => alpha[i],
-        1 => beta[i.min(j)],
-        _ => 0.0,
-    });
-    let evd = t
+fn extreme_ritz(lanczos: &Lanczos, which: Extreme) -> Result<(f64, f64), ComputeError> {
+    let k = lanczos.len();
+    let evd = lanczos
+        .tridiagonal()
         .self_adjoint_eigen(Side::Lower)
         .map_err(|e| no_convergence("tridiagonal eigenproblem", e))?;
     let index = match which {
@@ -565,29 +488,4 @@ fn extreme_ritz(alpha: &[f64], beta: &[f64], which: Extreme) -> Result<(f64, f64
         Extreme::Largest => k - 1,
     };
     Ok((evd.S().column_vector()[index], evd.U()[(k - 1, index)]))
-}
-
-/// A deterministic start vector with no special structure (a fixed linear congruential
-/// sequence in [0.5, 1.5)), so it is not orthogonal to any eigenvector in practice.
-fn start_vector(n: usize) -> Vec<f64> {
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    (0..n)
-        .map(|_| {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            0.5 + (state >> 11) as f64 / (1u64 << 53) as f64
-        })
-        .collect()
-}
-
-fn normalised(v: Vec<f64>) -> Vec<f64> {
-    let norm = dot(&v, &v).sqrt();
-    v.into_iter().map(|x| x / norm).collect()
-}
-
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
-    }
 }

@@ -10,7 +10,7 @@ use faer::linalg::triangular_solve::{
 };
 use faer::{MatMut, MatRef, Par, Side};
 
-use super::lanczos::Krylov;
+use crate::lanczos::Lanczos;
 
 /// Lanczos steps at most (the extreme eigenvalue of a spread spectrum converges first).
 const STEPS: usize = 30;
@@ -20,14 +20,14 @@ const STEPS: usize = 30;
 pub fn max_step(l: MatRef<'_, f64>, mut delta: impl FnMut(&[f64], &mut [f64])) -> f64 {
     let n = l.nrows();
     let mut x = vec![0.0; n];
-    let krylov = Krylov::run(n, STEPS.min(n), |v, w| {
+    let lanczos = Lanczos::run_full(n, STEPS.min(n), |v, w| {
         x.copy_from_slice(v);
         solve(l.transpose(), &mut x, Side::Upper);
         delta(&x, w);
         solve(l, w, Side::Lower);
     });
     // The smallest Ritz value.
-    let lambda = krylov
+    let lambda = lanczos
         .tridiagonal()
         .self_adjoint_eigenvalues(Side::Lower)
         .map_or(f64::NEG_INFINITY, |s| s[0]);

@@ -6,7 +6,7 @@
 use faer::linalg::solvers::{Llt, Solve};
 use faer::{MatMut, Side};
 
-use super::lanczos::Krylov;
+use crate::lanczos::Lanczos;
 
 /// The primal value and the upper bound certified at one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,26 +33,18 @@ const LANCZOS_STEPS: usize = 60;
 /// Krylov space is invariant (a complete digraph's Q has three distinct eigenvalues).
 pub(super) fn smallest_vectors(s: &Llt<f64>, count: usize) -> Vec<Vec<f64>> {
     let n = s.L().nrows();
-    let mut krylov = Krylov::run(n, LANCZOS_STEPS.min(n), |v, w| {
+    let mut lanczos = Lanczos::run_full(n, LANCZOS_STEPS.min(n), |v, w| {
         w.copy_from_slice(v);
         s.solve_in_place(MatMut::from_column_major_slice_mut(w, n, 1));
     });
-    let Ok(evd) = krylov.tridiagonal().self_adjoint_eigen(Side::Lower) else {
-        return vec![krylov.basis.swap_remove(0)];
+    let Ok(evd) = lanczos.tridiagonal().self_adjoint_eigen(Side::Lower) else {
+        return vec![lanczos.basis.swap_remove(0)];
     };
     let u = evd.U();
     // Ascending Ritz values of S⁻¹: the largest (smallest eigenvalues of S) are last.
-    let k = krylov.alpha.len();
-    (0..k)
+    (0..lanczos.len())
         .rev()
         .take(count)
-        .map(|j| {
-            let mut x = vec![0.0; n];
-            for (a, q) in krylov.basis.iter().enumerate() {
-                let c = u[(a, j)];
-                x.iter_mut().zip(q).for_each(|(xi, qi)| *xi += c * qi);
-            }
-            x
-        })
+        .map(|j| lanczos.ritz_vector(|a| u[(a, j)]))
         .collect()
 }

@@ -35,7 +35,6 @@ mod ascent;
 mod boundary;
 mod certificate;
 mod ipm;
-mod lanczos;
 mod operator;
 mod oracle;
 mod settings;
@@ -45,9 +44,9 @@ use faer::Side;
 use serde::Serialize;
 
 use crate::error::ComputeError;
-use crate::matrices::{dot, GraphMatrices};
+use crate::matrices::{axpy, dot, normalised, GraphMatrices};
 use certificate::{box_max, Certificate};
-use oracle::{axpy, normalised, Eigenpairs};
+use oracle::Eigenpairs;
 use subproblem::{Model, Step};
 
 pub use ipm::IPM_LIMIT;

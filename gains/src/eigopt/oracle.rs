@@ -1,12 +1,13 @@
 //! The eigen-oracle of the bundle method: the r smallest eigenpairs of Q(p) = P(L+B) +
 //! (L+B)ᵀP, dense for n ≤ [`DENSE_EIGEN_LIMIT`], else Lanczos on Q x with full
-//! reorthogonalisation from a warm start. This one function is the only eigen-solver call of
+//! reorthogonalisation from a warm start (the crate's one [`Lanczos`]). This one function is the only eigen-solver call of
 //! the bundle method, so a better sparse solver can replace it in one place.
 
-use faer::{Mat, Side};
+use faer::Side;
 
 use crate::error::ComputeError;
-use crate::matrices::{dot, GraphMatrices};
+use crate::lanczos::Lanczos;
+use crate::matrices::{normalised, GraphMatrices};
 
 /// Largest n for which Q is formed densely and fully decomposed.
 pub const DENSE_EIGEN_LIMIT: usize = 1000;
@@ -73,104 +74,47 @@ fn dense(m: &GraphMatrices, p: &[f64], r: usize) -> Result<Eigenpairs, ComputeEr
     })
 }
 
-/// Lanczos with full reorthogonalisation (two Gram–Schmidt passes against the whole basis at
-/// every step: O(k n) per step, affordable for k ≤ [`LANCZOS_MAX_STEPS`]) from `start`.
+/// Lanczos with full reorthogonalisation ([`Lanczos::full`], affordable for
+/// k ≤ [`LANCZOS_MAX_STEPS`]) from `start`.
 fn lanczos(
     m: &GraphMatrices,
     p: &[f64],
     r: usize,
     start: &[f64],
 ) -> Result<Eigenpairs, ComputeError> {
-    let n = m.len();
-    let steps = LANCZOS_MAX_STEPS.min(n);
-    let mut basis = vec![normalised(start.to_vec())];
-    let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
-    let mut w = vec![0.0; n];
+    let steps = LANCZOS_MAX_STEPS.min(m.len());
+    let mut lanczos = Lanczos::full(start.to_vec());
     for k in 0..steps {
-        m.q_apply_into(p, &basis[k], &mut w);
-        if k > 0 {
-            axpy(-beta[k - 1], &basis[k - 1], &mut w);
-        }
-        let a = dot(&w, &basis[k]);
-        alpha.push(a);
-        for _ in 0..2 {
-            for v in &basis {
-                axpy(-dot(&w, v), v, &mut w);
-            }
-        }
-        let b = dot(&w, &w).sqrt();
+        let b = lanczos.step(|v, w| m.q_apply_into(p, v, w));
         let last = k + 1 == steps;
         if (k + 1) % LANCZOS_CHECK_EVERY == 0 || last || b == 0.0 {
-            let (theta, s) = tridiagonal_eigen(&alpha, &beta)?;
-            let scale = theta.iter().fold(0.0_f64, |x, t| x.max(t.abs()));
+            let evd = lanczos
+                .tridiagonal()
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|e| no_convergence("tridiagonal eigenproblem", e))?;
+            let (theta, s) = (evd.S().column_vector(), evd.U());
+            let scale = (0..=k).fold(0.0_f64, |x, j| x.max(theta[j].abs()));
             let want = r.min(k + 1);
             let converged = (0..want).all(|j| (b * s[(k, j)]).abs() <= LANCZOS_RESIDUAL * scale);
             if converged || last || b <= f64::EPSILON * scale {
-                return Ok(ritz_pairs(&basis, &theta, &s, want, converged || b == 0.0));
+                return Ok(Eigenpairs {
+                    values: (0..want).map(|j| theta[j]).collect(),
+                    vectors: (0..want)
+                        .map(|j| normalised(lanczos.ritz_vector(|i| s[(i, j)])))
+                        .collect(),
+                    converged: converged || b == 0.0,
+                });
             }
         }
-        beta.push(b);
-        basis.push(w.iter().map(|x| x / b).collect());
+        lanczos.extend(b);
     }
     unreachable!("the loop returns at its last step")
-}
-
-fn ritz_pairs(
-    basis: &[Vec<f64>],
-    theta: &[f64],
-    s: &Mat<f64>,
-    r: usize,
-    converged: bool,
-) -> Eigenpairs {
-    let n = basis[0].len();
-    let vectors = (0..r)
-        .map(|j| {
-            let mut y = vec![0.0; n];
-            for (i, q) in basis.iter().enumerate().take(s.nrows()) {
-                axpy(s[(i, j)], q, &mut y);
-            }
-            normalised(y)
-        })
-        .collect();
-    Eigenpairs {
-        values: theta[..r].to_vec(),
-        vectors,
-        converged,
-    }
-}
-
-/// Eigenvalues (ascending) and eigenvectors of the Lanczos tridiagonal matrix.
-fn tridiagonal_eigen(alpha: &[f64], beta: &[f64]) -> Result<(Vec<f64>, Mat<f64>), ComputeError> {
-    let k = alpha.len();
-    let t = Mat::from_fn(k, k, |i, j| match i.abs_diff(j) {
-        0 => alpha[i],
-        1 => beta[i.min(j)],
-        _ => 0.0,
-    });
-    let evd = t
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|e| no_convergence("tridiagonal eigenproblem", e))?;
-    let s = evd.S().column_vector();
-    Ok(((0..k).map(|j| s[j]).collect(), evd.U().to_owned()))
 }
 
 fn no_convergence(what: &'static str, e: impl std::fmt::Debug) -> ComputeError {
     ComputeError::NoConvergence {
         what,
         detail: format!("{e:?}"),
-    }
-}
-
-/// v/‖v‖.
-pub fn normalised(v: Vec<f64>) -> Vec<f64> {
-    let norm = dot(&v, &v).sqrt();
-    v.into_iter().map(|x| x / norm).collect()
-}
-
-/// y += a x.
-pub fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
     }
 }
 
