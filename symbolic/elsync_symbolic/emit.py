@@ -51,11 +51,12 @@ LOOP_HEADER = f"""\
 //! from CasADi SX Functions instruction by instruction after common-subexpression
 //! elimination. Inputs: `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂), `recv` = (X, Z, E, Ξ),
 //! `weight` = Σ a_ij + b_i, `gains` = (k_c1, k_c2, k_c3, k_o1, k_o2, κ), `corr` = (γ, c),
-//! `eps`, `o`, `g`, and for the heterogeneous design's and a model error's
+//! `sw`, `dsw` = sw(s), sw′(s) of the switching function at the sliding variable s
+//! (`follower_sliding`), `o`, `g`, and for the heterogeneous design's and a model error's
 //! `follower_tracking_*` also `beta`, `sigma`, `ff` = (ẇ_ff, ẅ_ff), `plant_o`, `plant_g`
 //! (symbolic/elsync_symbolic/follower.py); matrices are column-major.
 
-// Ten (or fifteen) inputs, as the symbolic side names them.
+// Up to eleven (or sixteen) inputs, as the symbolic side names them.
 #![allow(clippy::too_many_arguments)]
 """
 

@@ -16,8 +16,11 @@ Rust test `sim_jacobian` evaluates both at random points). Follower i's inputs:
   E = Σ a_ij q_j1 + b_i q₀1 and Ξ = Σ a_ij X₂ᵢ(q_j2) + b_i X₂ᵢ(q₀2) (the angles of rp-03);
 - `weight` (1): d_i = Σ_j a_ij + b_i, so x_ir = d_i x'_i − X and z_ir = d_i ẑ'_i − Z (cd-03);
 - `gains` (6): k_c1, k_c2, k_c3, k_o1, k_o2, κ; `corr` (2): γ and c of (rp-02), (rp-12) (the
-  paper's design is γ = 0, and no saturation is c = f64::MAX); `eps` (1): ε of the switching
-  function; `o` (5), `g` (1): the robot.
+  paper's design is γ = 0, and no saturation is c = f64::MAX); `sw` (2), `dsw` (2): the
+  switching function's values sw(s_k) and derivatives sw′(s_k) at the sliding variable
+  s = z_ir + κ x_ir of (eq_r2_in) (`follower_sliding` gives s; the caller evaluates its
+  switching function, tanh(s/ε), sat(s/ε) or sign(s), so one function serves all three);
+  `o` (5), `g` (1): the robot.
 
 The heterogeneous design and a model error (docs/heterogeneous_design.md) have functions of
 their own (`follower_tracking_*`), so that those of the paper's and the repaired design stay
@@ -34,10 +37,10 @@ The rhs depends on the messages only through these sums, linearly, so ∂f_i/∂
 = a_ij ∂f_i/∂recv · ∂ρᵢ/∂m, with ρᵢ(x', ẑ', q) = (x', ẑ', q₁, X₂ᵢ(q₂)) and
 ∂ρᵢ/∂m = diag(1, 1, 1, 1, 1, T₂₂ᵢ(q_j2)).
 
-Switching functions and the derivative convention at their kinks: tanh(s/ε) is smooth;
-sat(s/ε) = clamp(s/ε, −1, 1) has derivative 1/ε for |s| ≤ ε and 0 for |s| > ε; sign(s)
-(sign 0 = 0) has derivative 0 everywhere (its jump at 0 has none). The correction's clamp at
-±c (rp-12) likewise has derivative 1 for |v| ≤ c and 0 outside.
+The Jacobians differentiate through sw(s) by the chain rule, ∂sw(s_k)/∂x = sw′(s_k) ∂s_k/∂x,
+with sw′ an input: the derivative convention at the switching functions' kinks is the
+caller's (toolkit/src/sim/jacobian). The correction's clamp at ±c (rp-12) has derivative 1
+for |v| ≤ c and 0 outside.
 """
 
 from dataclasses import dataclass
@@ -47,8 +50,6 @@ import casadi as ca
 from . import model
 from .emit_functions import Spec, gravity_by_angle_sum, plant_rates
 
-#: The switching functions of (eq_r2_in), as toolkit/src/sim/controller.rs names them.
-SWITCHINGS = ("tanh", "sat", "sign")
 #: Rows of the follower's rhs and columns of its own block: y (9) then w (2).
 OWN = 11
 #: Entries of a message (x', ẑ', q) and of the received sums (X, Z, E, Ξ).
@@ -63,7 +64,8 @@ INPUT_LEN = {
     "weight": 1,
     "gains": 6,
     "corr": 2,
-    "eps": 1,
+    "sw": 2,
+    "dsw": 2,
     "o": 5,
     "g": 1,
 }
@@ -84,7 +86,8 @@ class FollowerSymbols:
     weight: ca.SX
     gains: ca.SX
     corr: ca.SX
-    eps: ca.SX
+    sw: ca.SX
+    dsw: ca.SX
     o: ca.SX
     g: ca.SX
 
@@ -111,17 +114,6 @@ class TrackingSymbols(FollowerSymbols):
 def tracking_symbols() -> TrackingSymbols:
     lengths = {**INPUT_LEN, **TRACKING_INPUT_LEN}
     return TrackingSymbols(**{n: ca.SX.sym(n, k) for n, k in lengths.items()})
-
-
-def switching(kind: str, s: ca.SX, eps: ca.SX) -> ca.SX:
-    """sw(s) of (eq_r2_in): tanh(s/ε), sat(s/ε) or sign(s) (conventions in the module doc)."""
-    if kind == "tanh":
-        return ca.tanh(s / eps)
-    if kind == "sat":
-        return clamp(s / eps, 1.0)
-    if kind == "sign":
-        return ca.sign(s)
-    raise ValueError(f"unknown switching function {kind!r} (expected one of {SWITCHINGS})")
 
 
 def clamp(v: ca.SX, c) -> ca.SX:
@@ -197,41 +189,45 @@ def tracking_message(s: TrackingSymbols) -> ca.SX:
     return ca.vertcat(own_x(s) - s.w, s.y[6:8] - tracking_correction_rate(s), s.y[0:2])
 
 
-def rhs(kind: str, s: FollowerSymbols) -> ca.SX:
-    """Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] (11) under switching `kind`: the
-    controller's output (cd-03), (cd-04), (eq_r2_in), the observer (ob-03)/(ob-08) and the
-    plant (equ01) under τ = u + G(q), as in ClosedLoop::rhs."""
-    return _rates(kind, s, correction_rate(s), message(s))
+def sliding(s: FollowerSymbols, sent: ca.SX) -> ca.SX:
+    """The sliding variable s = z_ir + κ x_ir of (eq_r2_in), with x_ir = d_i x'_i − X and
+    z_ir = d_i ẑ'_i − Z (cd-03) from follower i's message `sent`."""
+    x_ir = s.weight * sent[0:2] - s.recv[0:2]
+    z_ir = s.weight * sent[2:4] - s.recv[2:4]
+    return z_ir + s.gains[5] * x_ir
 
 
-def tracking_rhs(kind: str, s: TrackingSymbols) -> ca.SX:
+def rhs(s: FollowerSymbols) -> ca.SX:
+    """Follower i's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ] (11): the controller's output
+    (cd-03), (cd-04), (eq_r2_in), the observer (ob-03)/(ob-08) and the plant (equ01) under
+    τ = u + G(q), as in ClosedLoop::rhs."""
+    return _rates(s, correction_rate(s))
+
+
+def tracking_rhs(s: TrackingSymbols) -> ca.SX:
     """The heterogeneous design's rates [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇] (13): `rhs` with ẇ_i
     of `tracking_correction_rate`, ẅ_ff added to v (hd-04), the plant's own parameters in q̈
     (a model error) and σ̇_i = β d_i (rp-10); Ṗ = M̂₁₁(q₂) q̇₁ of the controller's model, as
     the continuous sensor of a model error integrates it."""
     wdot = tracking_correction_rate(s)
-    rates = _rates(kind, s, wdot, tracking_message(s), s.ff[2:4], (s.plant_o, s.plant_g))
+    rates = _rates(s, wdot, s.ff[2:4], (s.plant_o, s.plant_g))
     path = model.mass_matrix(s.y[1], s.o)[0, 0] * s.y[2]
     return ca.vertcat(rates[0:8], path, wdot, s.beta[0] * disagreement(s))
 
 
-def _rates(kind: str, s: FollowerSymbols, wdot, sent, wdd=None, plant_model=None) -> ca.SX:
-    """The rates of `rhs` with ẇ_i = `wdot`, the message `sent`, `wdd` (or nothing) added to
-    v, and the plant's (O, g) = `plant_model` (the controller's when None)."""
+def _rates(s: FollowerSymbols, wdot, wdd=None, plant_model=None) -> ca.SX:
+    """The rates of `rhs` with ẇ_i = `wdot`, `wdd` (or nothing) added to v, and the plant's
+    (O, g) = `plant_model` (the controller's when None); sw(s) is the input `sw`."""
     q, qd, xhat, zhat = s.y[0:2], s.y[2:4], s.y[4:6], s.y[6:8]
-    kc1, kc2, kc3, ko1, ko2, kappa = (s.gains[k] for k in range(6))
+    kc1, kc2, kc3, ko1, ko2 = (s.gains[k] for k in range(5))
     d = model.d_matrix(q[1], s.o)
     d21, d22 = d[1, 0], d[1, 1]
     delta = model.delta(q[1], s.o)
     x = own_x(s)
-    x_ir = s.weight * sent[0:2] - s.recv[0:2]
-    z_ir = s.weight * sent[2:4] - s.recv[2:4]
-    sliding = z_ir + kappa * x_ir
+    sent = ca.vertcat(x - s.w, s.y[6:8] - wdot)
+    s_i = sliding(s, sent)
     f = [0, delta * zhat[0] * zhat[0]]
-    v = [
-        kc1 * (xhat[k] - x[k]) - kc2 * sliding[k] - kc3 * switching(kind, sliding[k], s.eps) - f[k]
-        for k in range(2)
-    ]
+    v = [kc1 * (xhat[k] - x[k]) - kc2 * s_i[k] - kc3 * s.sw[k] - f[k] for k in range(2)]
     if wdd is not None:
         v = [v[k] + wdd[k] for k in range(2)]
     u = ca.vertcat(v[0], (v[1] - d21 * v[0]) / d22)
@@ -263,9 +259,22 @@ def _tracking_columns(expr: ca.SX, s: TrackingSymbols) -> ca.SX:
     return ca.horzcat(own, ca.jacobian(expr, s.ff), ca.jacobian(expr, s.recv))
 
 
-def tracking_rhs_jacobian(kind: str, s: TrackingSymbols) -> ca.SX:
+def _columns(expr: ca.SX, s: FollowerSymbols) -> ca.SX:
+    """[∂expr/∂(y, w) | ∂expr/∂recv]."""
+    return ca.horzcat(_own_jacobian(expr, s), ca.jacobian(expr, s.recv))
+
+
+def _through_switching(columns, expr: ca.SX, s: FollowerSymbols, sent: ca.SX) -> ca.SX:
+    """`columns(expr)` with sw(s) differentiated through: + ∂expr/∂sw · diag(sw′) ·
+    `columns`(s) of the sliding variable of the message `sent` (the chain rule
+    ∂sw(s_k)/∂x = sw′(s_k) ∂s_k/∂x)."""
+    chain = ca.jacobian(expr, s.sw) @ ca.diag(s.dsw) @ columns(sliding(s, sent), s)
+    return columns(expr, s) + chain
+
+
+def tracking_rhs_jacobian(s: TrackingSymbols) -> ca.SX:
     """[∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] (13 × 23) of `tracking_rhs`."""
-    return _tracking_columns(tracking_rhs(kind, s), s)
+    return _through_switching(_tracking_columns, tracking_rhs(s), s, tracking_message(s))
 
 
 def tracking_message_jacobian(s: TrackingSymbols) -> ca.SX:
@@ -273,99 +282,69 @@ def tracking_message_jacobian(s: TrackingSymbols) -> ca.SX:
     return _tracking_columns(tracking_message(s), s)
 
 
-def rhs_jacobian(kind: str, s: FollowerSymbols) -> ca.SX:
-    """[∂f_i/∂(y_i, w_i) | ∂f_i/∂recv_i] (11 × 17) under switching `kind`."""
-    f = rhs(kind, s)
-    return ca.horzcat(_own_jacobian(f, s), ca.jacobian(f, s.recv))
+def rhs_jacobian(s: FollowerSymbols) -> ca.SX:
+    """[∂f_i/∂(y_i, w_i) | ∂f_i/∂recv_i] (11 × 17)."""
+    return _through_switching(_columns, rhs(s), s, message(s))
 
 
 def message_jacobian(s: FollowerSymbols) -> ca.SX:
     """[∂m_i/∂(y_i, w_i) | ∂m_i/∂recv_i] (6 × 17): only the angle sums E, Ξ of recv enter
     (through ẇ_i in ẑ'_i)."""
-    m = message(s)
-    return ca.horzcat(_own_jacobian(m, s), ca.jacobian(m, s.recv))
+    return _columns(message(s), s)
 
 
 #: Golden cases per closed-loop function: fewer than the model's (each case of a Jacobian
 #: holds 100–190 outputs), enough to reach both sides of every kink (see `golden`).
 GOLDEN_CASES = 60
 
-_INPUTS = ("y", "w", "x2", "recv", "weight", "gains", "corr", "eps", "o", "g")
-_RHS_DOC = (
-    "rhs of follower i's closed loop (switching {kind}), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]:",
-    "eqs. (cd-03), (cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12),",
-    "in its block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂) and the received sums `recv` =",
-    "(X, Z, E, Ξ) with `weight` = Σ a_ij + b_i (symbolic/elsync_symbolic/follower.py).",
-)
-_JAC_DOC = (
-    "[∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs_{kind}` (11 × 17, column-major; X₂ᵢ",
-    "differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂); derivative conventions at the kinks in",
-    "symbolic/elsync_symbolic/follower.py).",
-)
-
-
+_INPUTS = ("y", "w", "x2", "recv", "weight", "gains", "corr", "sw", "dsw", "o", "g")
 _TRACKING_INPUTS = (*_INPUTS, *TRACKING_INPUT_LEN)
-_TRACKING_RHS_DOC = (
-    "rhs of follower i's closed loop in the heterogeneous design or under a model error",
-    "(switching {kind}), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_{kind}` with",
-    "(rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's",
-    "own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).",
-)
-_TRACKING_JAC_DOC = (
-    "[∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_{kind}` (13 × 23,",
-    "column-major; X₂ᵢ differentiated through).",
-)
+#: The sliding variable's inputs: those of the rates but sw(s) and sw′(s).
+_SLIDING_INPUTS = tuple(n for n in _INPUTS if n not in ("sw", "dsw"))
+_TRACKING_SLIDING_INPUTS = tuple(n for n in _TRACKING_INPUTS if n not in ("sw", "dsw"))
 
 
-def _tracking_specs() -> list[Spec]:
-    specs = []
-    for kind in SWITCHINGS:
-        for name, doc, function in (
-            ("rhs", _TRACKING_RHS_DOC, tracking_rhs),
-            ("jacobian", _TRACKING_JAC_DOC, tracking_rhs_jacobian),
-        ):
-            specs.append(
-                Spec(
-                    f"follower_tracking_{name}_{kind}",
-                    _TRACKING_INPUTS,
-                    tuple(line.format(kind=kind) for line in doc),
-                    lambda s, kind=kind, function=function: function(kind, s),
-                    symbols=tracking_symbols,
-                    cases=GOLDEN_CASES,
-                )
-            )
-    specs.append(
-        Spec(
-            "follower_tracking_message_jacobian",
-            _TRACKING_INPUTS,
+def _spec(name: str, inputs: tuple[str, ...], doc: tuple[str, ...], build, symbols) -> Spec:
+    return Spec(name, inputs, doc, build, symbols=symbols, cases=GOLDEN_CASES)
+
+
+def _plain_specs() -> list[Spec]:
+    return [
+        _spec(
+            "follower_sliding",
+            _SLIDING_INPUTS,
             (
-                "[∂m_i/∂(y, w, σ) | ∂m_i/∂ff | ∂m_i/∂recv] of follower i's message in the",
-                "heterogeneous design (rp-01), (rp-04), (rp-10), (hd-03) (6 × 23, column-major).",
+                "The sliding variable s = z_ir + κ x_ir of (eq_r2_in), (cd-03) of follower i, at",
+                "which the caller evaluates sw(s) and sw′(s) for `follower_rhs` and",
+                "`follower_jacobian` (symbolic/elsync_symbolic/follower.py).",
             ),
-            tracking_message_jacobian,
-            symbols=tracking_symbols,
-            cases=GOLDEN_CASES,
-        )
-    )
-    return specs
-
-
-def _specs() -> tuple[Spec, ...]:
-    specs = []
-    for kind in SWITCHINGS:
-        for name, doc, function in (("rhs", _RHS_DOC, rhs), ("jacobian", _JAC_DOC, rhs_jacobian)):
-            specs.append(
-                Spec(
-                    f"follower_{name}_{kind}",
-                    _INPUTS,
-                    tuple(line.format(kind=kind) for line in doc),
-                    lambda s, kind=kind, function=function: function(kind, s),
-                    symbols=symbols,
-                    cases=GOLDEN_CASES,
-                )
-            )
-    specs.append(
-        Spec(
+            lambda s: sliding(s, message(s)),
+            symbols,
+        ),
+        _spec(
+            "follower_rhs",
+            _INPUTS,
+            (
+                "rhs of follower i's closed loop, [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]: eqs. (cd-03),",
+                "(cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12), in its",
+                "block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂), the received sums `recv` =",
+                "(X, Z, E, Ξ) with `weight` = Σ a_ij + b_i and `sw` = sw(s) of its switching",
+                "function (symbolic/elsync_symbolic/follower.py).",
+            ),
+            rhs,
+            symbols,
+        ),
+        _spec(
+            "follower_jacobian",
+            _INPUTS,
+            (
+                "[∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs` (11 × 17, column-major; X₂ᵢ",
+                "differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂), and sw(s) through `dsw` = sw′(s)).",
+            ),
+            rhs_jacobian,
+            symbols,
+        ),
+        _spec(
             "follower_message_jacobian",
             _INPUTS,
             (
@@ -373,12 +352,57 @@ def _specs() -> tuple[Spec, ...]:
                 "(rp-01), (rp-04) (6 × 17, column-major; X₂ᵢ differentiated through).",
             ),
             message_jacobian,
-            symbols=symbols,
-            cases=GOLDEN_CASES,
-        )
-    )
-    return tuple(specs + _tracking_specs())
+            symbols,
+        ),
+    ]
+
+
+def _tracking_specs() -> list[Spec]:
+    return [
+        _spec(
+            "follower_tracking_sliding",
+            _TRACKING_SLIDING_INPUTS,
+            (
+                "`follower_sliding` in the heterogeneous design or under a model error (its",
+                "message's ẇ_i of (rp-10), (hd-03)).",
+            ),
+            lambda s: sliding(s, tracking_message(s)),
+            tracking_symbols,
+        ),
+        _spec(
+            "follower_tracking_rhs",
+            _TRACKING_INPUTS,
+            (
+                "rhs of follower i's closed loop in the heterogeneous design or under a model",
+                "error, [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs` with (rp-10), (hd-03),",
+                "(hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's own",
+                "`plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).",
+            ),
+            tracking_rhs,
+            tracking_symbols,
+        ),
+        _spec(
+            "follower_tracking_jacobian",
+            _TRACKING_INPUTS,
+            (
+                "[∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs` (13 × 23,",
+                "column-major; X₂ᵢ and sw(s) differentiated through).",
+            ),
+            tracking_rhs_jacobian,
+            tracking_symbols,
+        ),
+        _spec(
+            "follower_tracking_message_jacobian",
+            _TRACKING_INPUTS,
+            (
+                "[∂m_i/∂(y, w, σ) | ∂m_i/∂ff | ∂m_i/∂recv] of follower i's message in the",
+                "heterogeneous design (rp-01), (rp-04), (rp-10), (hd-03) (6 × 23, column-major).",
+            ),
+            tracking_message_jacobian,
+            tracking_symbols,
+        ),
+    ]
 
 
 #: The closed-loop functions emitted to toolkit/src/sim/jacobian/generated.rs.
-LOOP_SPECS: tuple[Spec, ...] = _specs()
+LOOP_SPECS: tuple[Spec, ...] = (*_plain_specs(), *_tracking_specs())

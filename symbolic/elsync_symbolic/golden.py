@@ -66,9 +66,9 @@ def _angle(rng: np.random.Generator, k: int) -> float:
 
 def _follower_input(name: str, rng: np.random.Generator, k: int) -> list[float] | None:
     """A closed-loop input (`follower.INPUT_LEN`), or None for a model input: gains in
-    0.5..50 with κ in 1..5; γ and c, ε log-uniform so that both sides of the kinks of sat
-    and of the correction's clamp are reached; γ = 0 (the paper's design) every sixth case
-    and no saturation (c = f64::MAX) every fourth."""
+    0.5..50 with κ in 1..5; sw(s) in −1..1 and sw′(s) log-uniform in 0.01..300; γ and c
+    log-uniform so that both sides of the correction's clamp are reached; γ = 0 (the paper's
+    design) every sixth case and no saturation (c = f64::MAX) every fourth."""
     log = lambda lo, hi: float(10.0 ** rng.uniform(lo, hi))  # noqa: E731
     if name == "y":
         return [_angle(rng, k), _angle(rng, k + 1), *(float(x) for x in rng.uniform(-10, 10, 7))]
@@ -77,13 +77,13 @@ def _follower_input(name: str, rng: np.random.Generator, k: int) -> list[float] 
     if name == "corr":
         gamma = 0.0 if k % 6 == 0 else log(-2.0, 0.5)
         return [gamma, float(np.finfo(float).max) if k % 4 == 0 else log(-1.0, 2.5)]
-    if name == "eps":
-        return [log(-2.0, 2.5)]
+    if name == "dsw":
+        return [log(-2.0, 2.5), log(-2.0, 2.5)]
     if name == "weight":
         return [float(rng.uniform(0.5, 4.0))]
     if name == "beta":
         return [0.0 if k % 3 == 0 else log(-2.0, 0.5)]
-    ranges = {"w": 3.0, "x2": 10.0, "recv": 40.0, "sigma": 2.0, "ff": 20.0}
+    ranges = {"w": 3.0, "x2": 10.0, "recv": 40.0, "sigma": 2.0, "ff": 20.0, "sw": 1.0}
     if name in ranges:
         n = {**follower.INPUT_LEN, **follower.TRACKING_INPUT_LEN}[name]
         return [float(x) for x in rng.uniform(-ranges[name], ranges[name], n)]

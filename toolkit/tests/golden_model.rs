@@ -109,7 +109,9 @@ const FUNCTIONS: &[(&str, Eval)] = &[
     }),
 ];
 
-/// One closed-loop function's ten inputs (y, w, x2, recv, weight, gains, corr, eps, o, g).
+/// One closed-loop function's eleven inputs (y, w, x2, recv, weight, gains, corr, sw, dsw,
+/// o, g), or, with `tracking`, sixteen: those, then (beta, sigma, ff, plant_o, plant_g); with
+/// `sliding`, the same without sw and dsw.
 macro_rules! follower_fn {
     ($f:path) => {
         |x: &[Vec<f64>]| {
@@ -121,19 +123,15 @@ macro_rules! follower_fn {
                 x[4][0],
                 &a(&x[5]),
                 &a(&x[6]),
-                x[7][0],
+                &a(&x[7]),
                 &a(&x[8]),
-                x[9][0],
+                &a(&x[9]),
+                x[10][0],
             )
             .to_vec()
         }
     };
-}
-
-/// One tracking closed-loop function's fifteen inputs: those of `follower_fn`, then (beta,
-/// sigma, ff, plant_o, plant_g).
-macro_rules! tracking_fn {
-    ($f:path) => {
+    (tracking $f:path) => {
         |x: &[Vec<f64>]| {
             $f(
                 &a(&x[0]),
@@ -143,14 +141,52 @@ macro_rules! tracking_fn {
                 x[4][0],
                 &a(&x[5]),
                 &a(&x[6]),
-                x[7][0],
+                &a(&x[7]),
                 &a(&x[8]),
-                x[9][0],
+                &a(&x[9]),
                 x[10][0],
-                &a(&x[11]),
+                x[11][0],
                 &a(&x[12]),
                 &a(&x[13]),
-                x[14][0],
+                &a(&x[14]),
+                x[15][0],
+            )
+            .to_vec()
+        }
+    };
+    (sliding $f:path) => {
+        |x: &[Vec<f64>]| {
+            $f(
+                &a(&x[0]),
+                &a(&x[1]),
+                x[2][0],
+                &a(&x[3]),
+                x[4][0],
+                &a(&x[5]),
+                &a(&x[6]),
+                &a(&x[7]),
+                x[8][0],
+            )
+            .to_vec()
+        }
+    };
+    (tracking sliding $f:path) => {
+        |x: &[Vec<f64>]| {
+            $f(
+                &a(&x[0]),
+                &a(&x[1]),
+                x[2][0],
+                &a(&x[3]),
+                x[4][0],
+                &a(&x[5]),
+                &a(&x[6]),
+                &a(&x[7]),
+                x[8][0],
+                x[9][0],
+                &a(&x[10]),
+                &a(&x[11]),
+                &a(&x[12]),
+                x[13][0],
             )
             .to_vec()
         }
@@ -161,52 +197,31 @@ macro_rules! tracking_fn {
 const LOOP_FUNCTIONS: &[(&str, Eval)] = {
     use elsync::sim::jacobian::generated as f;
     &[
-        ("follower_rhs_tanh", follower_fn!(f::follower_rhs_tanh)),
-        ("follower_rhs_sat", follower_fn!(f::follower_rhs_sat)),
-        ("follower_rhs_sign", follower_fn!(f::follower_rhs_sign)),
         (
-            "follower_jacobian_tanh",
-            follower_fn!(f::follower_jacobian_tanh),
+            "follower_sliding",
+            follower_fn!(sliding f::follower_sliding),
         ),
-        (
-            "follower_jacobian_sat",
-            follower_fn!(f::follower_jacobian_sat),
-        ),
-        (
-            "follower_jacobian_sign",
-            follower_fn!(f::follower_jacobian_sign),
-        ),
+        ("follower_rhs", follower_fn!(f::follower_rhs)),
+        ("follower_jacobian", follower_fn!(f::follower_jacobian)),
         (
             "follower_message_jacobian",
             follower_fn!(f::follower_message_jacobian),
         ),
         (
-            "follower_tracking_rhs_tanh",
-            tracking_fn!(f::follower_tracking_rhs_tanh),
+            "follower_tracking_sliding",
+            follower_fn!(tracking sliding f::follower_tracking_sliding),
         ),
         (
-            "follower_tracking_rhs_sat",
-            tracking_fn!(f::follower_tracking_rhs_sat),
+            "follower_tracking_rhs",
+            follower_fn!(tracking f::follower_tracking_rhs),
         ),
         (
-            "follower_tracking_rhs_sign",
-            tracking_fn!(f::follower_tracking_rhs_sign),
-        ),
-        (
-            "follower_tracking_jacobian_tanh",
-            tracking_fn!(f::follower_tracking_jacobian_tanh),
-        ),
-        (
-            "follower_tracking_jacobian_sat",
-            tracking_fn!(f::follower_tracking_jacobian_sat),
-        ),
-        (
-            "follower_tracking_jacobian_sign",
-            tracking_fn!(f::follower_tracking_jacobian_sign),
+            "follower_tracking_jacobian",
+            follower_fn!(tracking f::follower_tracking_jacobian),
         ),
         (
             "follower_tracking_message_jacobian",
-            tracking_fn!(f::follower_tracking_message_jacobian),
+            follower_fn!(tracking f::follower_tracking_message_jacobian),
         ),
     ]
 };

@@ -5,18 +5,18 @@
 //! from CasADi SX Functions instruction by instruction after common-subexpression
 //! elimination. Inputs: `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂), `recv` = (X, Z, E, Ξ),
 //! `weight` = Σ a_ij + b_i, `gains` = (k_c1, k_c2, k_c3, k_o1, k_o2, κ), `corr` = (γ, c),
-//! `eps`, `o`, `g`, and for the heterogeneous design's and a model error's
+//! `sw`, `dsw` = sw(s), sw′(s) of the switching function at the sliding variable s
+//! (`follower_sliding`), `o`, `g`, and for the heterogeneous design's and a model error's
 //! `follower_tracking_*` also `beta`, `sigma`, `ff` = (ẇ_ff, ẅ_ff), `plant_o`, `plant_g`
 //! (symbolic/elsync_symbolic/follower.py); matrices are column-major.
 
-// Ten (or fifteen) inputs, as the symbolic side names them.
+// Up to eleven (or sixteen) inputs, as the symbolic side names them.
 #![allow(clippy::too_many_arguments)]
 
-/// rhs of follower i's closed loop (switching tanh), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]:
-/// eqs. (cd-03), (cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12),
-/// in its block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂) and the received sums `recv` =
-/// (X, Z, E, Ξ) with `weight` = Σ a_ij + b_i (symbolic/elsync_symbolic/follower.py).
-pub fn follower_rhs_tanh(
+/// The sliding variable s = z_ir + κ x_ir of (eq_r2_in), (cd-03) of follower i, at
+/// which the caller evaluates sw(s) and sw′(s) for `follower_rhs` and
+/// `follower_jacobian` (symbolic/elsync_symbolic/follower.py).
+pub fn follower_sliding(
     y: &[f64; 9],
     w: &[f64; 2],
     x2: f64,
@@ -24,707 +24,57 @@ pub fn follower_rhs_tanh(
     weight: f64,
     gains: &[f64; 6],
     corr: &[f64; 2],
-    eps: f64,
     o: &[f64; 5],
-    g: f64,
-) -> [f64; 11] {
+    _g: f64,
+) -> [f64; 2] {
     let w0 = 2.0 * o[1];
     let w1 = y[1].cos();
     let w2 = w0 * w1;
     let w3 = o[0] + w2;
-    let w4 = w3 * o[2];
-    let w5 = o[1] * w1;
-    let w6 = o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = o[2] / w8;
-    let w10 = o[2] * y[1];
-    let w11 = y[1].sin();
-    let w12 = o[1] * w11;
-    let w13 = w10 + w12;
-    let w14 = y[8] + w13;
-    let w15 = y[4] - w14;
-    let w16 = gains[0] * w15;
-    let w17 = corr[0] * w3;
-    let w18 = weight * y[0];
-    let w19 = w18 - recv[4];
-    let w20 = w19.abs();
-    let w21 = if w20 <= corr[1] { 1.0 } else { 0.0 };
-    let w22 = if w21 == 0.0 { 0.0 } else { w19 };
-    let w23 = if w21 == 0.0 { 1.0 } else { 0.0 };
-    let w24 = if w19 < 0.0 {
+    let w4 = corr[0] * w3;
+    let w5 = weight * y[0];
+    let w6 = w5 - recv[4];
+    let w7 = w6.abs();
+    let w8 = if w7 <= corr[1] { 1.0 } else { 0.0 };
+    let w9 = if w8 == 0.0 { 0.0 } else { w6 };
+    let w10 = if w8 == 0.0 { 1.0 } else { 0.0 };
+    let w11 = if w6 < 0.0 {
         -1.0
-    } else if w19 > 0.0 {
+    } else if w6 > 0.0 {
         1.0
     } else {
-        w19
+        w6
     };
-    let w25 = corr[1] * w24;
-    let w26 = if w23 == 0.0 { 0.0 } else { w25 };
-    let w27 = w22 + w26;
-    let w28 = w17 * w27;
-    let w29 = y[6] + w28;
-    let w30 = weight * w29;
-    let w31 = w30 - recv[2];
-    let w32 = w14 - w[0];
-    let w33 = weight * w32;
-    let w34 = w33 - recv[0];
-    let w35 = gains[5] * w34;
-    let w36 = w31 + w35;
-    let w37 = gains[1] * w36;
-    let w38 = w16 - w37;
-    let w39 = w36 / eps;
-    let w40 = w39.tanh();
-    let w41 = gains[2] * w40;
-    let w42 = w38 - w41;
-    let w43 = o[3] * g;
-    let w44 = y[0].cos();
-    let w45 = w43 * w44;
-    let w46 = o[4] * g;
-    let w47 = w44 * w1;
-    let w48 = y[0].sin();
-    let w49 = w48 * w11;
-    let w50 = w47 - w49;
-    let w51 = w46 * w50;
-    let w52 = w45 + w51;
-    let w53 = w42 + w52;
-    let w54 = w12 * y[3];
-    let w55 = w54 * y[2];
-    let w56 = y[2] + y[3];
-    let w57 = w12 * w56;
-    let w58 = w57 * y[3];
-    let w59 = w55 + w58;
-    let w60 = w53 + w59;
-    let w61 = w60 - w52;
-    let w62 = w9 * w61;
-    let w63 = w6 / w8;
-    let w64 = y[5] - x2;
-    let w65 = gains[0] * w64;
-    let w66 = w8 / w3;
-    let w67 = w66.sqrt();
-    let w68 = corr[0] * w67;
-    let w69 = weight * x2;
-    let w70 = w69 - recv[5];
-    let w71 = w70 / w67;
-    let w72 = w71.abs();
-    let w73 = if w72 <= corr[1] { 1.0 } else { 0.0 };
-    let w74 = if w73 == 0.0 { 0.0 } else { w71 };
-    let w75 = if w73 == 0.0 { 1.0 } else { 0.0 };
-    let w76 = if w71 < 0.0 {
-        -1.0
-    } else if w71 > 0.0 {
-        1.0
-    } else {
-        w71
-    };
-    let w77 = corr[1] * w76;
-    let w78 = if w75 == 0.0 { 0.0 } else { w77 };
-    let w79 = w74 + w78;
-    let w80 = w68 * w79;
-    let w81 = y[7] + w80;
-    let w82 = weight * w81;
-    let w83 = w82 - recv[3];
-    let w84 = x2 - w[1];
-    let w85 = weight * w84;
-    let w86 = w85 - recv[1];
-    let w87 = gains[5] * w86;
-    let w88 = w83 + w87;
-    let w89 = gains[1] * w88;
-    let w90 = w65 - w89;
-    let w91 = w88 / eps;
-    let w92 = w91.tanh();
-    let w93 = gains[2] * w92;
-    let w94 = w90 - w93;
-    let w95 = w3 * w8;
-    let w96 = w95.sqrt();
-    let w97 = w96 * w3;
-    let w98 = w12 / w97;
-    let w99 = w98 * y[6];
-    let w100 = w99 * y[6];
-    let w101 = w94 + w100;
-    let w102 = w6 / w96;
-    let w103 = w102 * w42;
-    let w104 = w101 + w103;
-    let w105 = w3 / w8;
-    let w106 = w105.sqrt();
-    let w107 = w104 / w106;
-    let w108 = w107 + w51;
-    let w109 = w12 * y[2];
-    let w110 = w109 * y[2];
-    let w111 = w108 - w110;
-    let w112 = w111 - w51;
-    let w113 = w63 * w112;
-    let w114 = w62 - w113;
-    let w115 = w105 * w112;
-    let w116 = w63 * w61;
-    let w117 = w115 - w116;
-    let w118 = gains[3] * w15;
-    let w119 = y[6] - w118;
-    let w120 = gains[3] * w64;
-    let w121 = y[7] - w120;
-    let w122 = gains[4] * w15;
-    let w123 = w42 - w122;
-    let w124 = gains[4] * w64;
-    let w125 = w124 + w100;
-    let w126 = w125 + w103;
-    let w127 = w104 - w126;
-    let w128 = w3 * y[2];
-    let w129 = -w28;
-    let w130 = -w80;
-    [
-        y[2], y[3], w114, w117, w119, w121, w123, w127, w128, w129, w130,
-    ]
-}
-
-/// [∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs_tanh` (11 × 17, column-major; X₂ᵢ
-/// differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂); derivative conventions at the kinks in
-/// symbolic/elsync_symbolic/follower.py).
-pub fn follower_jacobian_tanh(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    eps: f64,
-    o: &[f64; 5],
-    g: f64,
-) -> [f64; 187] {
-    let w0 = weight * y[0];
-    let w1 = w0 - recv[4];
-    let w2 = w1.abs();
-    let w3 = if w2 <= corr[1] { 1.0 } else { 0.0 };
-    let w4 = 2.0 * o[1];
-    let w5 = y[1].cos();
-    let w6 = w4 * w5;
-    let w7 = o[0] + w6;
-    let w8 = w7 * o[2];
-    let w9 = o[1] * w5;
-    let w10 = o[2] + w9;
-    let w11 = w10 * w10;
-    let w12 = w8 - w11;
-    let w13 = o[2] / w12;
-    let w14 = corr[0] * w7;
-    let w15 = w14 * weight;
-    let w16 = weight * w15;
-    let w17 = gains[1] * w16;
-    let w18 = if w3 == 0.0 { 0.0 } else { w1 };
-    let w19 = if w3 == 0.0 { 1.0 } else { 0.0 };
-    let w20 = if w1 < 0.0 {
-        -1.0
-    } else if w1 > 0.0 {
-        1.0
-    } else {
-        w1
-    };
-    let w21 = corr[1] * w20;
-    let w22 = if w19 == 0.0 { 0.0 } else { w21 };
-    let w23 = w18 + w22;
-    let w24 = w14 * w23;
-    let w25 = y[6] + w24;
-    let w26 = weight * w25;
-    let w27 = w26 - recv[2];
-    let w28 = o[2] * y[1];
-    let w29 = y[1].sin();
-    let w30 = o[1] * w29;
-    let w31 = w28 + w30;
-    let w32 = y[8] + w31;
-    let w33 = w32 - w[0];
-    let w34 = weight * w33;
-    let w35 = w34 - recv[0];
-    let w36 = gains[5] * w35;
-    let w37 = w27 + w36;
-    let w38 = w37 / eps;
-    let w39 = w38.tanh();
-    let w40 = w39 * w39;
-    let w41 = 1.0 - w40;
-    let w42 = w16 / eps;
-    let w43 = w41 * w42;
-    let w44 = gains[2] * w43;
-    let w45 = w17 + w44;
-    let w46 = w13 * w45;
-    let w47 = -w46;
-    let w48 = if w3 == 0.0 { 0.0 } else { w47 };
-    let w49 = w10 / w12;
-    let w50 = w7 * w12;
-    let w51 = w50.sqrt();
-    let w52 = w10 / w51;
-    let w53 = w52 * w45;
-    let w54 = w7 / w12;
-    let w55 = w54.sqrt();
-    let w56 = w53 / w55;
-    let w57 = w49 * w56;
-    let w58 = -w57;
-    let w59 = if w3 == 0.0 { 0.0 } else { w58 };
-    let w60 = w48 - w59;
-    let w61 = w54 * w56;
-    let w62 = -w61;
-    let w63 = if w3 == 0.0 { 0.0 } else { w62 };
-    let w64 = w49 * w45;
-    let w65 = -w64;
-    let w66 = if w3 == 0.0 { 0.0 } else { w65 };
-    let w67 = w63 - w66;
-    let w68 = -w45;
-    let w69 = if w3 == 0.0 { 0.0 } else { w68 };
-    let w70 = -w15;
-    let w71 = if w3 == 0.0 { 0.0 } else { w70 };
-    let w72 = y[3] * w9;
-    let w73 = y[2] * w72;
-    let w74 = y[2] + y[3];
-    let w75 = w74 * w9;
-    let w76 = y[3] * w75;
-    let w77 = w73 + w76;
-    let w78 = gains[0] * w10;
-    let w79 = weight * w10;
-    let w80 = gains[5] * w79;
-    let w81 = w4 * w29;
-    let w82 = corr[0] * w81;
-    let w83 = w23 * w82;
-    let w84 = weight * w83;
-    let w85 = w80 - w84;
-    let w86 = gains[1] * w85;
-    let w87 = w78 + w86;
-    let w88 = w85 / eps;
-    let w89 = w41 * w88;
-    let w90 = gains[2] * w89;
-    let w91 = w87 + w90;
-    let w92 = o[4] * g;
-    let w93 = y[0].cos();
-    let w94 = w93 * w29;
-    let w95 = y[0].sin();
-    let w96 = w95 * w5;
-    let w97 = w94 + w96;
-    let w98 = w92 * w97;
-    let w99 = w91 + w98;
-    let w100 = w77 - w99;
-    let w101 = w100 + w98;
-    let w102 = w13 * w101;
-    let w103 = y[4] - w32;
-    let w104 = gains[0] * w103;
-    let w105 = gains[1] * w37;
-    let w106 = w104 - w105;
-    let w107 = gains[2] * w39;
-    let w108 = w106 - w107;
-    let w109 = o[3] * g;
-    let w110 = w109 * w93;
-    let w111 = w93 * w5;
-    let w112 = w95 * w29;
-    let w113 = w111 - w112;
-    let w114 = w92 * w113;
-    let w115 = w110 + w114;
-    let w116 = w108 + w115;
-    let w117 = w30 * y[3];
-    let w118 = w117 * y[2];
-    let w119 = w30 * w74;
-    let w120 = w119 * y[3];
-    let w121 = w118 + w120;
-    let w122 = w116 + w121;
-    let w123 = w122 - w115;
-    let w124 = w13 / w12;
-    let w125 = 2.0 * w10;
-    let w126 = w125 * w30;
-    let w127 = o[2] * w81;
-    let w128 = w126 - w127;
-    let w129 = w124 * w128;
-    let w130 = w123 * w129;
-    let w131 = w102 - w130;
-    let w132 = w51 * w7;
-    let w133 = w9 / w132;
-    let w134 = w30 / w132;
-    let w135 = w134 / w132;
-    let w136 = w7 * w128;
-    let w137 = w12 * w81;
-    let w138 = w136 - w137;
-    let w139 = 2.0 * w51;
-    let w140 = w138 / w139;
-    let w141 = w7 * w140;
-    let w142 = w51 * w81;
-    let w143 = w141 - w142;
-    let w144 = w135 * w143;
-    let w145 = w133 - w144;
-    let w146 = y[6] * w145;
-    let w147 = y[6] * w146;
-    let w148 = weight * x2;
-    let w149 = w148 - recv[5];
-    let w150 = w12 / w7;
-    let w151 = w150.sqrt();
-    let w152 = w149 / w151;
-    let w153 = w152.abs();
-    let w154 = if w153 <= corr[1] { 1.0 } else { 0.0 };
-    let w155 = if w154 == 0.0 { 0.0 } else { w152 };
-    let w156 = if w154 == 0.0 { 1.0 } else { 0.0 };
-    let w157 = if w152 < 0.0 {
-        -1.0
-    } else if w152 > 0.0 {
-        1.0
-    } else {
-        w152
-    };
-    let w158 = corr[1] * w157;
-    let w159 = if w156 == 0.0 { 0.0 } else { w158 };
-    let w160 = w155 + w159;
-    let w161 = w128 / w7;
-    let w162 = w150 / w7;
-    let w163 = w162 * w81;
-    let w164 = w161 + w163;
-    let w165 = 2.0 * w151;
-    let w166 = w164 / w165;
-    let w167 = corr[0] * w166;
-    let w168 = w160 * w167;
-    let w169 = corr[0] * w151;
-    let w170 = w152 / w151;
-    let w171 = w170 * w166;
-    let w172 = w169 * w171;
-    let w173 = -w172;
-    let w174 = if w154 == 0.0 { 0.0 } else { w173 };
-    let w175 = w168 + w174;
-    let w176 = weight * w175;
-    let w177 = gains[1] * w176;
-    let w178 = w169 * w160;
-    let w179 = y[7] + w178;
-    let w180 = weight * w179;
-    let w181 = w180 - recv[3];
-    let w182 = x2 - w[1];
-    let w183 = weight * w182;
-    let w184 = w183 - recv[1];
-    let w185 = gains[5] * w184;
-    let w186 = w181 + w185;
-    let w187 = w186 / eps;
-    let w188 = w187.tanh();
-    let w189 = w188 * w188;
-    let w190 = 1.0 - w189;
-    let w191 = w176 / eps;
-    let w192 = w190 * w191;
-    let w193 = gains[2] * w192;
-    let w194 = w177 + w193;
-    let w195 = w147 - w194;
-    let w196 = w30 / w51;
-    let w197 = w52 / w51;
-    let w198 = w197 * w140;
-    let w199 = w196 + w198;
-    let w200 = w108 * w199;
-    let w201 = w52 * w91;
-    let w202 = w200 + w201;
-    let w203 = w195 - w202;
-    let w204 = w203 / w55;
-    let w205 = y[5] - x2;
-    let w206 = gains[0] * w205;
-    let w207 = gains[1] * w186;
-    let w208 = w206 - w207;
-    let w209 = gains[2] * w188;
-    let w210 = w208 - w209;
-    let w211 = w134 * y[6];
-    let w212 = w211 * y[6];
-    let w213 = w210 + w212;
-    let w214 = w52 * w108;
-    let w215 = w213 + w214;
-    let w216 = w215 / w55;
-    let w217 = w216 / w55;
-    let w218 = w81 / w12;
-    let w219 = w54 / w12;
-    let w220 = w219 * w128;
-    let w221 = w218 + w220;
-    let w222 = 2.0 * w55;
-    let w223 = w221 / w222;
-    let w224 = w217 * w223;
-    let w225 = w204 + w224;
-    let w226 = w225 - w98;
-    let w227 = y[2] * w9;
-    let w228 = y[2] * w227;
-    let w229 = w226 - w228;
-    let w230 = w229 + w98;
-    let w231 = w49 * w230;
-    let w232 = w216 + w114;
-    let w233 = w30 * y[2];
-    let w234 = w233 * y[2];
-    let w235 = w232 - w234;
-    let w236 = w235 - w114;
-    let w237 = w30 / w12;
-    let w238 = w49 / w12;
-    let w239 = w238 * w128;
-    let w240 = w237 + w239;
-    let w241 = w236 * w240;
-    let w242 = w231 - w241;
-    let w243 = w131 - w242;
-    let w244 = weight / w151;
-    let w245 = w169 * w244;
-    let w246 = weight * w245;
-    let w247 = if w154 == 0.0 { 0.0 } else { w246 };
-    let w248 = gains[5] * weight;
-    let w249 = w247 + w248;
-    let w250 = gains[1] * w249;
-    let w251 = gains[0] + w250;
-    let w252 = w249 / eps;
-    let w253 = w190 * w252;
-    let w254 = gains[2] * w253;
-    let w255 = w251 + w254;
-    let w256 = w255 / w55;
-    let w257 = w49 * w256;
-    let w258 = w257 * w151;
-    let w259 = w243 + w258;
-    let w260 = w54 * w230;
-    let w261 = w236 * w221;
-    let w262 = w260 - w261;
-    let w263 = w49 * w101;
-    let w264 = w123 * w240;
-    let w265 = w263 - w264;
-    let w266 = w262 - w265;
-    let w267 = w54 * w256;
-    let w268 = w267 * w151;
-    let w269 = w266 - w268;
-    let w270 = gains[3] * w10;
-    let w271 = gains[3] * w151;
-    let w272 = gains[4] * w10;
-    let w273 = w272 - w91;
-    let w274 = w147 - w202;
-    let w275 = w203 - w274;
-    let w276 = gains[4] - w255;
-    let w277 = w276 * w151;
-    let w278 = w275 + w277;
-    let w279 = y[2] * w81;
-    let w280 = -w279;
-    let w281 = w245 * w151;
-    let w282 = -w281;
-    let w283 = if w154 == 0.0 { 0.0 } else { w282 };
-    let w284 = w283 - w175;
-    let w285 = 2.0 * w117;
-    let w286 = w13 * w285;
-    let w287 = y[2] * w30;
-    let w288 = 2.0 * w287;
-    let w289 = w49 * w288;
-    let w290 = w286 + w289;
-    let w291 = w54 * w288;
-    let w292 = w49 * w285;
-    let w293 = w291 + w292;
-    let w294 = -w293;
-    let w295 = y[3] * w30;
-    let w296 = w295 + w119;
-    let w297 = w287 + w296;
-    let w298 = w13 * w297;
-    let w299 = w49 * w297;
-    let w300 = -w299;
-    let w301 = w13 * gains[0];
-    let w302 = w52 * gains[0];
-    let w303 = w302 / w55;
-    let w304 = w49 * w303;
-    let w305 = w301 - w304;
-    let w306 = w54 * w303;
-    let w307 = w49 * gains[0];
-    let w308 = w306 - w307;
-    let w309 = -gains[3];
-    let w310 = gains[0] - gains[4];
-    let w311 = gains[0] / w55;
-    let w312 = w49 * w311;
-    let w313 = -w312;
-    let w314 = w54 * w311;
-    let w315 = gains[1] * weight;
-    let w316 = weight / eps;
-    let w317 = w41 * w316;
-    let w318 = gains[2] * w317;
-    let w319 = w315 + w318;
-    let w320 = w13 * w319;
-    let w321 = y[6] * w134;
-    let w322 = 2.0 * w321;
-    let w323 = w52 * w319;
-    let w324 = w322 - w323;
-    let w325 = w324 / w55;
-    let w326 = w49 * w325;
-    let w327 = w320 + w326;
-    let w328 = -w327;
-    let w329 = w54 * w325;
-    let w330 = w49 * w319;
-    let w331 = w329 + w330;
-    let w332 = -w319;
-    let w333 = w190 * w316;
-    let w334 = gains[2] * w333;
-    let w335 = w315 + w334;
-    let w336 = w335 / w55;
-    let w337 = w49 * w336;
-    let w338 = w54 * w336;
-    let w339 = -w338;
-    let w340 = -w335;
-    let w341 = gains[1] * w248;
-    let w342 = gains[0] + w341;
-    let w343 = w248 / eps;
-    let w344 = w41 * w343;
-    let w345 = gains[2] * w344;
-    let w346 = w342 + w345;
-    let w347 = w52 * w346;
-    let w348 = w347 / w55;
-    let w349 = w49 * w348;
-    let w350 = w13 * w346;
-    let w351 = w349 - w350;
-    let w352 = w49 * w346;
-    let w353 = w54 * w348;
-    let w354 = w352 - w353;
-    let w355 = gains[4] - w346;
-    let w356 = w341 + w345;
-    let w357 = w13 * w356;
-    let w358 = w52 * w356;
-    let w359 = w358 / w55;
-    let w360 = w49 * w359;
-    let w361 = w357 - w360;
-    let w362 = w54 * w359;
-    let w363 = w49 * w356;
-    let w364 = w362 - w363;
-    let w365 = w190 * w343;
-    let w366 = gains[2] * w365;
-    let w367 = w341 + w366;
-    let w368 = w367 / w55;
-    let w369 = w49 * w368;
-    let w370 = -w369;
-    let w371 = w54 * w368;
-    let w372 = gains[1] * gains[5];
-    let w373 = gains[5] / eps;
-    let w374 = w41 * w373;
-    let w375 = gains[2] * w374;
-    let w376 = w372 + w375;
-    let w377 = w13 * w376;
-    let w378 = w52 * w376;
-    let w379 = w378 / w55;
-    let w380 = w49 * w379;
-    let w381 = w377 - w380;
-    let w382 = w54 * w379;
-    let w383 = w49 * w376;
-    let w384 = w382 - w383;
-    let w385 = w190 * w373;
-    let w386 = gains[2] * w385;
-    let w387 = w372 + w386;
-    let w388 = w387 / w55;
-    let w389 = w49 * w388;
-    let w390 = -w389;
-    let w391 = w54 * w388;
-    let w392 = w41 / eps;
-    let w393 = gains[2] * w392;
-    let w394 = gains[1] + w393;
-    let w395 = w13 * w394;
-    let w396 = w52 * w394;
-    let w397 = w396 / w55;
-    let w398 = w49 * w397;
-    let w399 = w395 - w398;
-    let w400 = w54 * w397;
-    let w401 = w49 * w394;
-    let w402 = w400 - w401;
-    let w403 = w190 / eps;
-    let w404 = gains[2] * w403;
-    let w405 = gains[1] + w404;
-    let w406 = w405 / w55;
-    let w407 = w49 * w406;
-    let w408 = -w407;
-    let w409 = w54 * w406;
-    let w410 = weight * w14;
-    let w411 = gains[1] * w410;
-    let w412 = w410 / eps;
-    let w413 = w41 * w412;
-    let w414 = gains[2] * w413;
-    let w415 = w411 + w414;
-    let w416 = w13 * w415;
-    let w417 = w52 * w415;
-    let w418 = w417 / w55;
-    let w419 = w49 * w418;
-    let w420 = w416 - w419;
-    let w421 = if w3 == 0.0 { 0.0 } else { w420 };
-    let w422 = w54 * w418;
-    let w423 = w49 * w415;
-    let w424 = w422 - w423;
-    let w425 = if w3 == 0.0 { 0.0 } else { w424 };
-    let w426 = if w3 == 0.0 { 0.0 } else { w415 };
-    let w427 = if w3 == 0.0 { 0.0 } else { w14 };
-    let w428 = weight * corr[0];
-    let w429 = gains[1] * w428;
-    let w430 = w428 / eps;
-    let w431 = w190 * w430;
-    let w432 = gains[2] * w431;
-    let w433 = w429 + w432;
-    let w434 = w433 / w55;
-    let w435 = w49 * w434;
-    let w436 = -w435;
-    let w437 = if w154 == 0.0 { 0.0 } else { w436 };
-    let w438 = w54 * w434;
-    let w439 = if w154 == 0.0 { 0.0 } else { w438 };
-    let w440 = if w154 == 0.0 { 0.0 } else { w433 };
-    let w441 = if w154 == 0.0 { 0.0 } else { corr[0] };
-    [
-        0.0, 0.0, w60, w67, 0.0, 0.0, w69, 0.0, 0.0, w71, 0.0, 0.0, 0.0, w259, w269, w270, w271,
-        w273, w278, w280, w83, w284, 1.0, 0.0, w290, w294, 0.0, 0.0, 0.0, 0.0, w7, 0.0, 0.0, 0.0,
-        1.0, w298, w300, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w305, w308, w309, 0.0, w310,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w313, w314, 0.0, w309, 0.0, w310, 0.0, 0.0, 0.0, 0.0, 0.0,
-        w328, w331, 1.0, 0.0, w332, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w337, w339, 0.0, 1.0, 0.0, w340,
-        0.0, 0.0, 0.0, 0.0, 0.0, w351, w354, gains[3], 0.0, w355, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        w361, w364, 0.0, 0.0, w356, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w370, w371, 0.0, 0.0, 0.0, w367,
-        0.0, 0.0, 0.0, 0.0, 0.0, w381, w384, 0.0, 0.0, w376, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w390,
-        w391, 0.0, 0.0, 0.0, w387, 0.0, 0.0, 0.0, 0.0, 0.0, w399, w402, 0.0, 0.0, w394, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, w408, w409, 0.0, 0.0, 0.0, w405, 0.0, 0.0, 0.0, 0.0, 0.0, w421, w425,
-        0.0, 0.0, w426, 0.0, 0.0, w427, 0.0, 0.0, 0.0, w437, w439, 0.0, 0.0, 0.0, w440, 0.0, 0.0,
-        w441,
-    ]
-}
-
-/// rhs of follower i's closed loop (switching sat), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]:
-/// eqs. (cd-03), (cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12),
-/// in its block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂) and the received sums `recv` =
-/// (X, Z, E, Ξ) with `weight` = Σ a_ij + b_i (symbolic/elsync_symbolic/follower.py).
-pub fn follower_rhs_sat(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    eps: f64,
-    o: &[f64; 5],
-    g: f64,
-) -> [f64; 11] {
-    let w0 = 2.0 * o[1];
-    let w1 = y[1].cos();
-    let w2 = w0 * w1;
-    let w3 = o[0] + w2;
-    let w4 = w3 * o[2];
-    let w5 = o[1] * w1;
-    let w6 = o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = o[2] / w8;
-    let w10 = o[2] * y[1];
-    let w11 = y[1].sin();
-    let w12 = o[1] * w11;
-    let w13 = w10 + w12;
-    let w14 = y[8] + w13;
-    let w15 = y[4] - w14;
-    let w16 = gains[0] * w15;
-    let w17 = corr[0] * w3;
-    let w18 = weight * y[0];
-    let w19 = w18 - recv[4];
-    let w20 = w19.abs();
-    let w21 = if w20 <= corr[1] { 1.0 } else { 0.0 };
-    let w22 = if w21 == 0.0 { 0.0 } else { w19 };
-    let w23 = if w21 == 0.0 { 1.0 } else { 0.0 };
-    let w24 = if w19 < 0.0 {
-        -1.0
-    } else if w19 > 0.0 {
-        1.0
-    } else {
-        w19
-    };
-    let w25 = corr[1] * w24;
-    let w26 = if w23 == 0.0 { 0.0 } else { w25 };
-    let w27 = w22 + w26;
-    let w28 = w17 * w27;
-    let w29 = y[6] + w28;
-    let w30 = weight * w29;
-    let w31 = w30 - recv[2];
-    let w32 = w14 - w[0];
-    let w33 = weight * w32;
-    let w34 = w33 - recv[0];
-    let w35 = gains[5] * w34;
-    let w36 = w31 + w35;
-    let w37 = gains[1] * w36;
-    let w38 = w16 - w37;
-    let w39 = w36 / eps;
+    let w12 = corr[1] * w11;
+    let w13 = if w10 == 0.0 { 0.0 } else { w12 };
+    let w14 = w9 + w13;
+    let w15 = w4 * w14;
+    let w16 = y[6] + w15;
+    let w17 = weight * w16;
+    let w18 = w17 - recv[2];
+    let w19 = o[2] * y[1];
+    let w20 = y[1].sin();
+    let w21 = o[1] * w20;
+    let w22 = w19 + w21;
+    let w23 = y[8] + w22;
+    let w24 = w23 - w[0];
+    let w25 = weight * w24;
+    let w26 = w25 - recv[0];
+    let w27 = gains[5] * w26;
+    let w28 = w18 + w27;
+    let w29 = w3 * o[2];
+    let w30 = o[1] * w1;
+    let w31 = o[2] + w30;
+    let w32 = w31 * w31;
+    let w33 = w29 - w32;
+    let w34 = w33 / w3;
+    let w35 = w34.sqrt();
+    let w36 = corr[0] * w35;
+    let w37 = weight * x2;
+    let w38 = w37 - recv[5];
+    let w39 = w38 / w35;
     let w40 = w39.abs();
-    let w41 = if w40 <= 1.0 { 1.0 } else { 0.0 };
+    let w41 = if w40 <= corr[1] { 1.0 } else { 0.0 };
     let w42 = if w41 == 0.0 { 0.0 } else { w39 };
     let w43 = if w41 == 0.0 { 1.0 } else { 0.0 };
     let w44 = if w39 < 0.0 {
@@ -734,125 +84,27 @@ pub fn follower_rhs_sat(
     } else {
         w39
     };
-    let w45 = if w43 == 0.0 { 0.0 } else { w44 };
-    let w46 = w42 + w45;
-    let w47 = gains[2] * w46;
-    let w48 = w38 - w47;
-    let w49 = o[3] * g;
-    let w50 = y[0].cos();
-    let w51 = w49 * w50;
-    let w52 = o[4] * g;
-    let w53 = w50 * w1;
-    let w54 = y[0].sin();
-    let w55 = w54 * w11;
-    let w56 = w53 - w55;
-    let w57 = w52 * w56;
-    let w58 = w51 + w57;
-    let w59 = w48 + w58;
-    let w60 = w12 * y[3];
-    let w61 = w60 * y[2];
-    let w62 = y[2] + y[3];
-    let w63 = w12 * w62;
-    let w64 = w63 * y[3];
-    let w65 = w61 + w64;
-    let w66 = w59 + w65;
-    let w67 = w66 - w58;
-    let w68 = w9 * w67;
-    let w69 = w6 / w8;
-    let w70 = y[5] - x2;
-    let w71 = gains[0] * w70;
-    let w72 = w8 / w3;
-    let w73 = w72.sqrt();
-    let w74 = corr[0] * w73;
-    let w75 = weight * x2;
-    let w76 = w75 - recv[5];
-    let w77 = w76 / w73;
-    let w78 = w77.abs();
-    let w79 = if w78 <= corr[1] { 1.0 } else { 0.0 };
-    let w80 = if w79 == 0.0 { 0.0 } else { w77 };
-    let w81 = if w79 == 0.0 { 1.0 } else { 0.0 };
-    let w82 = if w77 < 0.0 {
-        -1.0
-    } else if w77 > 0.0 {
-        1.0
-    } else {
-        w77
-    };
-    let w83 = corr[1] * w82;
-    let w84 = if w81 == 0.0 { 0.0 } else { w83 };
-    let w85 = w80 + w84;
-    let w86 = w74 * w85;
-    let w87 = y[7] + w86;
-    let w88 = weight * w87;
-    let w89 = w88 - recv[3];
-    let w90 = x2 - w[1];
-    let w91 = weight * w90;
-    let w92 = w91 - recv[1];
-    let w93 = gains[5] * w92;
-    let w94 = w89 + w93;
-    let w95 = gains[1] * w94;
-    let w96 = w71 - w95;
-    let w97 = w94 / eps;
-    let w98 = w97.abs();
-    let w99 = if w98 <= 1.0 { 1.0 } else { 0.0 };
-    let w100 = if w99 == 0.0 { 0.0 } else { w97 };
-    let w101 = if w99 == 0.0 { 1.0 } else { 0.0 };
-    let w102 = if w97 < 0.0 {
-        -1.0
-    } else if w97 > 0.0 {
-        1.0
-    } else {
-        w97
-    };
-    let w103 = if w101 == 0.0 { 0.0 } else { w102 };
-    let w104 = w100 + w103;
-    let w105 = gains[2] * w104;
-    let w106 = w96 - w105;
-    let w107 = w3 * w8;
-    let w108 = w107.sqrt();
-    let w109 = w108 * w3;
-    let w110 = w12 / w109;
-    let w111 = w110 * y[6];
-    let w112 = w111 * y[6];
-    let w113 = w106 + w112;
-    let w114 = w6 / w108;
-    let w115 = w114 * w48;
-    let w116 = w113 + w115;
-    let w117 = w3 / w8;
-    let w118 = w117.sqrt();
-    let w119 = w116 / w118;
-    let w120 = w119 + w57;
-    let w121 = w12 * y[2];
-    let w122 = w121 * y[2];
-    let w123 = w120 - w122;
-    let w124 = w123 - w57;
-    let w125 = w69 * w124;
-    let w126 = w68 - w125;
-    let w127 = w117 * w124;
-    let w128 = w69 * w67;
-    let w129 = w127 - w128;
-    let w130 = gains[3] * w15;
-    let w131 = y[6] - w130;
-    let w132 = gains[3] * w70;
-    let w133 = y[7] - w132;
-    let w134 = gains[4] * w15;
-    let w135 = w48 - w134;
-    let w136 = gains[4] * w70;
-    let w137 = w136 + w112;
-    let w138 = w137 + w115;
-    let w139 = w116 - w138;
-    let w140 = w3 * y[2];
-    let w141 = -w28;
-    let w142 = -w86;
-    [
-        y[2], y[3], w126, w129, w131, w133, w135, w139, w140, w141, w142,
-    ]
+    let w45 = corr[1] * w44;
+    let w46 = if w43 == 0.0 { 0.0 } else { w45 };
+    let w47 = w42 + w46;
+    let w48 = w36 * w47;
+    let w49 = y[7] + w48;
+    let w50 = weight * w49;
+    let w51 = w50 - recv[3];
+    let w52 = x2 - w[1];
+    let w53 = weight * w52;
+    let w54 = w53 - recv[1];
+    let w55 = gains[5] * w54;
+    let w56 = w51 + w55;
+    [w28, w56]
 }
 
-/// [∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs_sat` (11 × 17, column-major; X₂ᵢ
-/// differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂); derivative conventions at the kinks in
-/// symbolic/elsync_symbolic/follower.py).
-pub fn follower_jacobian_sat(
+/// rhs of follower i's closed loop, [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]: eqs. (cd-03),
+/// (cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12), in its
+/// block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂), the received sums `recv` =
+/// (X, Z, E, Ξ) with `weight` = Σ a_ij + b_i and `sw` = sw(s) of its switching
+/// function (symbolic/elsync_symbolic/follower.py).
+pub fn follower_rhs(
     y: &[f64; 9],
     w: &[f64; 2],
     x2: f64,
@@ -860,504 +112,8 @@ pub fn follower_jacobian_sat(
     weight: f64,
     gains: &[f64; 6],
     corr: &[f64; 2],
-    eps: f64,
-    o: &[f64; 5],
-    g: f64,
-) -> [f64; 187] {
-    let w0 = 2.0 * o[1];
-    let w1 = y[1].cos();
-    let w2 = w0 * w1;
-    let w3 = o[0] + w2;
-    let w4 = w3 * o[2];
-    let w5 = o[1] * w1;
-    let w6 = o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = o[2] / w8;
-    let w10 = weight * y[0];
-    let w11 = w10 - recv[4];
-    let w12 = w11.abs();
-    let w13 = if w12 <= corr[1] { 1.0 } else { 0.0 };
-    let w14 = corr[0] * w3;
-    let w15 = w14 * weight;
-    let w16 = weight * w15;
-    let w17 = gains[1] * w16;
-    let w18 = -w17;
-    let w19 = if w13 == 0.0 { 0.0 } else { w18 };
-    let w20 = if w13 == 0.0 { 0.0 } else { w11 };
-    let w21 = if w13 == 0.0 { 1.0 } else { 0.0 };
-    let w22 = if w11 < 0.0 {
-        -1.0
-    } else if w11 > 0.0 {
-        1.0
-    } else {
-        w11
-    };
-    let w23 = corr[1] * w22;
-    let w24 = if w21 == 0.0 { 0.0 } else { w23 };
-    let w25 = w20 + w24;
-    let w26 = w14 * w25;
-    let w27 = y[6] + w26;
-    let w28 = weight * w27;
-    let w29 = w28 - recv[2];
-    let w30 = o[2] * y[1];
-    let w31 = y[1].sin();
-    let w32 = o[1] * w31;
-    let w33 = w30 + w32;
-    let w34 = y[8] + w33;
-    let w35 = w34 - w[0];
-    let w36 = weight * w35;
-    let w37 = w36 - recv[0];
-    let w38 = gains[5] * w37;
-    let w39 = w29 + w38;
-    let w40 = w39 / eps;
-    let w41 = w40.abs();
-    let w42 = if w41 <= 1.0 { 1.0 } else { 0.0 };
-    let w43 = w16 / eps;
-    let w44 = gains[2] * w43;
-    let w45 = -w44;
-    let w46 = if w13 == 0.0 { 0.0 } else { w45 };
-    let w47 = if w42 == 0.0 { 0.0 } else { w46 };
-    let w48 = w19 + w47;
-    let w49 = w9 * w48;
-    let w50 = w6 / w8;
-    let w51 = w3 * w8;
-    let w52 = w51.sqrt();
-    let w53 = w6 / w52;
-    let w54 = w53 * w48;
-    let w55 = w3 / w8;
-    let w56 = w55.sqrt();
-    let w57 = w54 / w56;
-    let w58 = w50 * w57;
-    let w59 = w49 - w58;
-    let w60 = w55 * w57;
-    let w61 = w50 * w48;
-    let w62 = w60 - w61;
-    let w63 = -w15;
-    let w64 = if w13 == 0.0 { 0.0 } else { w63 };
-    let w65 = weight * w6;
-    let w66 = gains[5] * w65;
-    let w67 = w0 * w31;
-    let w68 = corr[0] * w67;
-    let w69 = w25 * w68;
-    let w70 = weight * w69;
-    let w71 = w66 - w70;
-    let w72 = w71 / eps;
-    let w73 = gains[2] * w72;
-    let w74 = -w73;
-    let w75 = if w42 == 0.0 { 0.0 } else { w74 };
-    let w76 = gains[0] * w6;
-    let w77 = gains[1] * w71;
-    let w78 = w76 + w77;
-    let w79 = w75 - w78;
-    let w80 = o[4] * g;
-    let w81 = y[0].cos();
-    let w82 = w81 * w31;
-    let w83 = y[0].sin();
-    let w84 = w83 * w1;
-    let w85 = w82 + w84;
-    let w86 = w80 * w85;
-    let w87 = w79 - w86;
-    let w88 = y[3] * w5;
-    let w89 = y[2] * w88;
-    let w90 = y[2] + y[3];
-    let w91 = w90 * w5;
-    let w92 = y[3] * w91;
-    let w93 = w89 + w92;
-    let w94 = w87 + w93;
-    let w95 = w94 + w86;
-    let w96 = w9 * w95;
-    let w97 = y[4] - w34;
-    let w98 = gains[0] * w97;
-    let w99 = gains[1] * w39;
-    let w100 = w98 - w99;
-    let w101 = if w42 == 0.0 { 0.0 } else { w40 };
-    let w102 = if w42 == 0.0 { 1.0 } else { 0.0 };
-    let w103 = if w40 < 0.0 {
-        -1.0
-    } else if w40 > 0.0 {
-        1.0
-    } else {
-        w40
-    };
-    let w104 = if w102 == 0.0 { 0.0 } else { w103 };
-    let w105 = w101 + w104;
-    let w106 = gains[2] * w105;
-    let w107 = w100 - w106;
-    let w108 = o[3] * g;
-    let w109 = w108 * w81;
-    let w110 = w81 * w1;
-    let w111 = w83 * w31;
-    let w112 = w110 - w111;
-    let w113 = w80 * w112;
-    let w114 = w109 + w113;
-    let w115 = w107 + w114;
-    let w116 = w32 * y[3];
-    let w117 = w116 * y[2];
-    let w118 = w32 * w90;
-    let w119 = w118 * y[3];
-    let w120 = w117 + w119;
-    let w121 = w115 + w120;
-    let w122 = w121 - w114;
-    let w123 = w9 / w8;
-    let w124 = 2.0 * w6;
-    let w125 = w124 * w32;
-    let w126 = o[2] * w67;
-    let w127 = w125 - w126;
-    let w128 = w123 * w127;
-    let w129 = w122 * w128;
-    let w130 = w96 - w129;
-    let w131 = w8 / w3;
-    let w132 = w131.sqrt();
-    let w133 = corr[0] * w132;
-    let w134 = weight * x2;
-    let w135 = w134 - recv[5];
-    let w136 = w135 / w132;
-    let w137 = w136.abs();
-    let w138 = if w137 <= corr[1] { 1.0 } else { 0.0 };
-    let w139 = if w138 == 0.0 { 0.0 } else { w136 };
-    let w140 = if w138 == 0.0 { 1.0 } else { 0.0 };
-    let w141 = if w136 < 0.0 {
-        -1.0
-    } else if w136 > 0.0 {
-        1.0
-    } else {
-        w136
-    };
-    let w142 = corr[1] * w141;
-    let w143 = if w140 == 0.0 { 0.0 } else { w142 };
-    let w144 = w139 + w143;
-    let w145 = w133 * w144;
-    let w146 = y[7] + w145;
-    let w147 = weight * w146;
-    let w148 = w147 - recv[3];
-    let w149 = x2 - w[1];
-    let w150 = weight * w149;
-    let w151 = w150 - recv[1];
-    let w152 = gains[5] * w151;
-    let w153 = w148 + w152;
-    let w154 = w153 / eps;
-    let w155 = w154.abs();
-    let w156 = if w155 <= 1.0 { 1.0 } else { 0.0 };
-    let w157 = w127 / w3;
-    let w158 = w131 / w3;
-    let w159 = w158 * w67;
-    let w160 = w157 + w159;
-    let w161 = 2.0 * w132;
-    let w162 = w160 / w161;
-    let w163 = corr[0] * w162;
-    let w164 = w144 * w163;
-    let w165 = w136 / w132;
-    let w166 = w165 * w162;
-    let w167 = w133 * w166;
-    let w168 = -w167;
-    let w169 = if w138 == 0.0 { 0.0 } else { w168 };
-    let w170 = w164 + w169;
-    let w171 = weight * w170;
-    let w172 = w171 / eps;
-    let w173 = gains[2] * w172;
-    let w174 = -w173;
-    let w175 = if w156 == 0.0 { 0.0 } else { w174 };
-    let w176 = gains[1] * w171;
-    let w177 = w175 - w176;
-    let w178 = w52 * w3;
-    let w179 = w5 / w178;
-    let w180 = w32 / w178;
-    let w181 = w180 / w178;
-    let w182 = w3 * w127;
-    let w183 = w8 * w67;
-    let w184 = w182 - w183;
-    let w185 = 2.0 * w52;
-    let w186 = w184 / w185;
-    let w187 = w3 * w186;
-    let w188 = w52 * w67;
-    let w189 = w187 - w188;
-    let w190 = w181 * w189;
-    let w191 = w179 - w190;
-    let w192 = y[6] * w191;
-    let w193 = y[6] * w192;
-    let w194 = w177 + w193;
-    let w195 = w53 * w79;
-    let w196 = w32 / w52;
-    let w197 = w53 / w52;
-    let w198 = w197 * w186;
-    let w199 = w196 + w198;
-    let w200 = w107 * w199;
-    let w201 = w195 - w200;
-    let w202 = w194 + w201;
-    let w203 = w202 / w56;
-    let w204 = y[5] - x2;
-    let w205 = gains[0] * w204;
-    let w206 = gains[1] * w153;
-    let w207 = w205 - w206;
-    let w208 = if w156 == 0.0 { 0.0 } else { w154 };
-    let w209 = if w156 == 0.0 { 1.0 } else { 0.0 };
-    let w210 = if w154 < 0.0 {
-        -1.0
-    } else if w154 > 0.0 {
-        1.0
-    } else {
-        w154
-    };
-    let w211 = if w209 == 0.0 { 0.0 } else { w210 };
-    let w212 = w208 + w211;
-    let w213 = gains[2] * w212;
-    let w214 = w207 - w213;
-    let w215 = w180 * y[6];
-    let w216 = w215 * y[6];
-    let w217 = w214 + w216;
-    let w218 = w53 * w107;
-    let w219 = w217 + w218;
-    let w220 = w219 / w56;
-    let w221 = w220 / w56;
-    let w222 = w67 / w8;
-    let w223 = w55 / w8;
-    let w224 = w223 * w127;
-    let w225 = w222 + w224;
-    let w226 = 2.0 * w56;
-    let w227 = w225 / w226;
-    let w228 = w221 * w227;
-    let w229 = w203 + w228;
-    let w230 = w229 - w86;
-    let w231 = y[2] * w5;
-    let w232 = y[2] * w231;
-    let w233 = w230 - w232;
-    let w234 = w233 + w86;
-    let w235 = w50 * w234;
-    let w236 = w220 + w113;
-    let w237 = w32 * y[2];
-    let w238 = w237 * y[2];
-    let w239 = w236 - w238;
-    let w240 = w239 - w113;
-    let w241 = w32 / w8;
-    let w242 = w50 / w8;
-    let w243 = w242 * w127;
-    let w244 = w241 + w243;
-    let w245 = w240 * w244;
-    let w246 = w235 - w245;
-    let w247 = w130 - w246;
-    let w248 = weight / w132;
-    let w249 = w133 * w248;
-    let w250 = weight * w249;
-    let w251 = if w138 == 0.0 { 0.0 } else { w250 };
-    let w252 = gains[5] * weight;
-    let w253 = w251 + w252;
-    let w254 = w253 / eps;
-    let w255 = gains[2] * w254;
-    let w256 = -w255;
-    let w257 = if w156 == 0.0 { 0.0 } else { w256 };
-    let w258 = gains[1] * w253;
-    let w259 = gains[0] + w258;
-    let w260 = w257 - w259;
-    let w261 = w260 / w56;
-    let w262 = w50 * w261;
-    let w263 = w262 * w132;
-    let w264 = w247 - w263;
-    let w265 = w55 * w234;
-    let w266 = w240 * w225;
-    let w267 = w265 - w266;
-    let w268 = w50 * w95;
-    let w269 = w122 * w244;
-    let w270 = w268 - w269;
-    let w271 = w267 - w270;
-    let w272 = w55 * w261;
-    let w273 = w272 * w132;
-    let w274 = w271 + w273;
-    let w275 = gains[3] * w6;
-    let w276 = gains[3] * w132;
-    let w277 = gains[4] * w6;
-    let w278 = w79 + w277;
-    let w279 = w193 + w201;
-    let w280 = w202 - w279;
-    let w281 = w260 + gains[4];
-    let w282 = w281 * w132;
-    let w283 = w280 + w282;
-    let w284 = y[2] * w67;
-    let w285 = -w284;
-    let w286 = w249 * w132;
-    let w287 = -w286;
-    let w288 = if w138 == 0.0 { 0.0 } else { w287 };
-    let w289 = w288 - w170;
-    let w290 = 2.0 * w116;
-    let w291 = w9 * w290;
-    let w292 = y[2] * w32;
-    let w293 = 2.0 * w292;
-    let w294 = w50 * w293;
-    let w295 = w291 + w294;
-    let w296 = w55 * w293;
-    let w297 = w50 * w290;
-    let w298 = w296 + w297;
-    let w299 = -w298;
-    let w300 = y[3] * w32;
-    let w301 = w300 + w118;
-    let w302 = w292 + w301;
-    let w303 = w9 * w302;
-    let w304 = w50 * w302;
-    let w305 = -w304;
-    let w306 = w9 * gains[0];
-    let w307 = w53 * gains[0];
-    let w308 = w307 / w56;
-    let w309 = w50 * w308;
-    let w310 = w306 - w309;
-    let w311 = w55 * w308;
-    let w312 = w50 * gains[0];
-    let w313 = w311 - w312;
-    let w314 = -gains[3];
-    let w315 = gains[0] - gains[4];
-    let w316 = gains[0] / w56;
-    let w317 = w50 * w316;
-    let w318 = -w317;
-    let w319 = w55 * w316;
-    let w320 = weight / eps;
-    let w321 = gains[2] * w320;
-    let w322 = -w321;
-    let w323 = if w42 == 0.0 { 0.0 } else { w322 };
-    let w324 = gains[1] * weight;
-    let w325 = w323 - w324;
-    let w326 = w9 * w325;
-    let w327 = y[6] * w180;
-    let w328 = 2.0 * w327;
-    let w329 = w53 * w325;
-    let w330 = w328 + w329;
-    let w331 = w330 / w56;
-    let w332 = w50 * w331;
-    let w333 = w326 - w332;
-    let w334 = w55 * w331;
-    let w335 = w50 * w325;
-    let w336 = w334 - w335;
-    let w337 = if w156 == 0.0 { 0.0 } else { w322 };
-    let w338 = w337 - w324;
-    let w339 = w338 / w56;
-    let w340 = w50 * w339;
-    let w341 = -w340;
-    let w342 = w55 * w339;
-    let w343 = w252 / eps;
-    let w344 = gains[2] * w343;
-    let w345 = -w344;
-    let w346 = if w42 == 0.0 { 0.0 } else { w345 };
-    let w347 = gains[1] * w252;
-    let w348 = gains[0] + w347;
-    let w349 = w346 - w348;
-    let w350 = w9 * w349;
-    let w351 = w53 * w349;
-    let w352 = w351 / w56;
-    let w353 = w50 * w352;
-    let w354 = w350 - w353;
-    let w355 = w55 * w352;
-    let w356 = w50 * w349;
-    let w357 = w355 - w356;
-    let w358 = w349 + gains[4];
-    let w359 = if w42 == 0.0 { 0.0 } else { w344 };
-    let w360 = w347 + w359;
-    let w361 = w9 * w360;
-    let w362 = w53 * w360;
-    let w363 = w362 / w56;
-    let w364 = w50 * w363;
-    let w365 = w361 - w364;
-    let w366 = w55 * w363;
-    let w367 = w50 * w360;
-    let w368 = w366 - w367;
-    let w369 = if w156 == 0.0 { 0.0 } else { w344 };
-    let w370 = w347 + w369;
-    let w371 = w370 / w56;
-    let w372 = w50 * w371;
-    let w373 = -w372;
-    let w374 = w55 * w371;
-    let w375 = gains[1] * gains[5];
-    let w376 = gains[5] / eps;
-    let w377 = gains[2] * w376;
-    let w378 = if w42 == 0.0 { 0.0 } else { w377 };
-    let w379 = w375 + w378;
-    let w380 = w9 * w379;
-    let w381 = w53 * w379;
-    let w382 = w381 / w56;
-    let w383 = w50 * w382;
-    let w384 = w380 - w383;
-    let w385 = w55 * w382;
-    let w386 = w50 * w379;
-    let w387 = w385 - w386;
-    let w388 = if w156 == 0.0 { 0.0 } else { w377 };
-    let w389 = w375 + w388;
-    let w390 = w389 / w56;
-    let w391 = w50 * w390;
-    let w392 = -w391;
-    let w393 = w55 * w390;
-    let w394 = gains[2] / eps;
-    let w395 = if w42 == 0.0 { 0.0 } else { w394 };
-    let w396 = gains[1] + w395;
-    let w397 = w9 * w396;
-    let w398 = w53 * w396;
-    let w399 = w398 / w56;
-    let w400 = w50 * w399;
-    let w401 = w397 - w400;
-    let w402 = w55 * w399;
-    let w403 = w50 * w396;
-    let w404 = w402 - w403;
-    let w405 = if w156 == 0.0 { 0.0 } else { w394 };
-    let w406 = gains[1] + w405;
-    let w407 = w406 / w56;
-    let w408 = w50 * w407;
-    let w409 = -w408;
-    let w410 = w55 * w407;
-    let w411 = weight * w14;
-    let w412 = gains[1] * w411;
-    let w413 = if w13 == 0.0 { 0.0 } else { w412 };
-    let w414 = w411 / eps;
-    let w415 = gains[2] * w414;
-    let w416 = if w13 == 0.0 { 0.0 } else { w415 };
-    let w417 = if w42 == 0.0 { 0.0 } else { w416 };
-    let w418 = w413 + w417;
-    let w419 = w9 * w418;
-    let w420 = w53 * w418;
-    let w421 = w420 / w56;
-    let w422 = w50 * w421;
-    let w423 = w419 - w422;
-    let w424 = w55 * w421;
-    let w425 = w50 * w418;
-    let w426 = w424 - w425;
-    let w427 = if w13 == 0.0 { 0.0 } else { w14 };
-    let w428 = weight * corr[0];
-    let w429 = gains[1] * w428;
-    let w430 = if w138 == 0.0 { 0.0 } else { w429 };
-    let w431 = w428 / eps;
-    let w432 = gains[2] * w431;
-    let w433 = if w138 == 0.0 { 0.0 } else { w432 };
-    let w434 = if w156 == 0.0 { 0.0 } else { w433 };
-    let w435 = w430 + w434;
-    let w436 = w435 / w56;
-    let w437 = w50 * w436;
-    let w438 = -w437;
-    let w439 = w55 * w436;
-    let w440 = if w138 == 0.0 { 0.0 } else { corr[0] };
-    [
-        0.0, 0.0, w59, w62, 0.0, 0.0, w48, 0.0, 0.0, w64, 0.0, 0.0, 0.0, w264, w274, w275, w276,
-        w278, w283, w285, w69, w289, 1.0, 0.0, w295, w299, 0.0, 0.0, 0.0, 0.0, w3, 0.0, 0.0, 0.0,
-        1.0, w303, w305, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w310, w313, w314, 0.0, w315,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w318, w319, 0.0, w314, 0.0, w315, 0.0, 0.0, 0.0, 0.0, 0.0,
-        w333, w336, 1.0, 0.0, w325, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w341, w342, 0.0, 1.0, 0.0, w338,
-        0.0, 0.0, 0.0, 0.0, 0.0, w354, w357, gains[3], 0.0, w358, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        w365, w368, 0.0, 0.0, w360, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w373, w374, 0.0, 0.0, 0.0, w370,
-        0.0, 0.0, 0.0, 0.0, 0.0, w384, w387, 0.0, 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w392,
-        w393, 0.0, 0.0, 0.0, w389, 0.0, 0.0, 0.0, 0.0, 0.0, w401, w404, 0.0, 0.0, w396, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, w409, w410, 0.0, 0.0, 0.0, w406, 0.0, 0.0, 0.0, 0.0, 0.0, w423, w426,
-        0.0, 0.0, w418, 0.0, 0.0, w427, 0.0, 0.0, 0.0, w438, w439, 0.0, 0.0, 0.0, w435, 0.0, 0.0,
-        w440,
-    ]
-}
-
-/// rhs of follower i's closed loop (switching sign), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ]:
-/// eqs. (cd-03), (cd-04), (eq_r2_in), (ob-03)/(ob-08), (equ01), (rp-01)…(rp-04), (rp-12),
-/// in its block `y` = (q, q̇, x̂, ẑ, P), `w`, `x2` = X₂ᵢ(q₂) and the received sums `recv` =
-/// (X, Z, E, Ξ) with `weight` = Σ a_ij + b_i (symbolic/elsync_symbolic/follower.py).
-pub fn follower_rhs_sign(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    _eps: f64,
+    sw: &[f64; 2],
+    _dsw: &[f64; 2],
     o: &[f64; 5],
     g: f64,
 ) -> [f64; 11] {
@@ -1406,123 +162,108 @@ pub fn follower_rhs_sign(
     let w36 = w31 + w35;
     let w37 = gains[1] * w36;
     let w38 = w16 - w37;
-    let w39 = if w36 < 0.0 {
+    let w39 = gains[2] * sw[0];
+    let w40 = w38 - w39;
+    let w41 = o[3] * g;
+    let w42 = y[0].cos();
+    let w43 = w41 * w42;
+    let w44 = o[4] * g;
+    let w45 = w42 * w1;
+    let w46 = y[0].sin();
+    let w47 = w46 * w11;
+    let w48 = w45 - w47;
+    let w49 = w44 * w48;
+    let w50 = w43 + w49;
+    let w51 = w40 + w50;
+    let w52 = w12 * y[3];
+    let w53 = w52 * y[2];
+    let w54 = y[2] + y[3];
+    let w55 = w12 * w54;
+    let w56 = w55 * y[3];
+    let w57 = w53 + w56;
+    let w58 = w51 + w57;
+    let w59 = w58 - w50;
+    let w60 = w9 * w59;
+    let w61 = w6 / w8;
+    let w62 = y[5] - x2;
+    let w63 = gains[0] * w62;
+    let w64 = w8 / w3;
+    let w65 = w64.sqrt();
+    let w66 = corr[0] * w65;
+    let w67 = weight * x2;
+    let w68 = w67 - recv[5];
+    let w69 = w68 / w65;
+    let w70 = w69.abs();
+    let w71 = if w70 <= corr[1] { 1.0 } else { 0.0 };
+    let w72 = if w71 == 0.0 { 0.0 } else { w69 };
+    let w73 = if w71 == 0.0 { 1.0 } else { 0.0 };
+    let w74 = if w69 < 0.0 {
         -1.0
-    } else if w36 > 0.0 {
+    } else if w69 > 0.0 {
         1.0
     } else {
-        w36
+        w69
     };
-    let w40 = gains[2] * w39;
-    let w41 = w38 - w40;
-    let w42 = o[3] * g;
-    let w43 = y[0].cos();
-    let w44 = w42 * w43;
-    let w45 = o[4] * g;
-    let w46 = w43 * w1;
-    let w47 = y[0].sin();
-    let w48 = w47 * w11;
-    let w49 = w46 - w48;
-    let w50 = w45 * w49;
-    let w51 = w44 + w50;
-    let w52 = w41 + w51;
-    let w53 = w12 * y[3];
-    let w54 = w53 * y[2];
-    let w55 = y[2] + y[3];
-    let w56 = w12 * w55;
-    let w57 = w56 * y[3];
-    let w58 = w54 + w57;
-    let w59 = w52 + w58;
-    let w60 = w59 - w51;
-    let w61 = w9 * w60;
-    let w62 = w6 / w8;
-    let w63 = y[5] - x2;
-    let w64 = gains[0] * w63;
-    let w65 = w8 / w3;
-    let w66 = w65.sqrt();
-    let w67 = corr[0] * w66;
-    let w68 = weight * x2;
-    let w69 = w68 - recv[5];
-    let w70 = w69 / w66;
-    let w71 = w70.abs();
-    let w72 = if w71 <= corr[1] { 1.0 } else { 0.0 };
-    let w73 = if w72 == 0.0 { 0.0 } else { w70 };
-    let w74 = if w72 == 0.0 { 1.0 } else { 0.0 };
-    let w75 = if w70 < 0.0 {
-        -1.0
-    } else if w70 > 0.0 {
-        1.0
-    } else {
-        w70
-    };
-    let w76 = corr[1] * w75;
-    let w77 = if w74 == 0.0 { 0.0 } else { w76 };
-    let w78 = w73 + w77;
-    let w79 = w67 * w78;
-    let w80 = y[7] + w79;
-    let w81 = weight * w80;
-    let w82 = w81 - recv[3];
-    let w83 = x2 - w[1];
-    let w84 = weight * w83;
-    let w85 = w84 - recv[1];
-    let w86 = gains[5] * w85;
-    let w87 = w82 + w86;
-    let w88 = gains[1] * w87;
-    let w89 = w64 - w88;
-    let w90 = if w87 < 0.0 {
-        -1.0
-    } else if w87 > 0.0 {
-        1.0
-    } else {
-        w87
-    };
-    let w91 = gains[2] * w90;
-    let w92 = w89 - w91;
-    let w93 = w3 * w8;
-    let w94 = w93.sqrt();
-    let w95 = w94 * w3;
-    let w96 = w12 / w95;
-    let w97 = w96 * y[6];
-    let w98 = w97 * y[6];
-    let w99 = w92 + w98;
-    let w100 = w6 / w94;
-    let w101 = w100 * w41;
-    let w102 = w99 + w101;
-    let w103 = w3 / w8;
-    let w104 = w103.sqrt();
-    let w105 = w102 / w104;
-    let w106 = w105 + w50;
-    let w107 = w12 * y[2];
-    let w108 = w107 * y[2];
-    let w109 = w106 - w108;
-    let w110 = w109 - w50;
-    let w111 = w62 * w110;
-    let w112 = w61 - w111;
-    let w113 = w103 * w110;
-    let w114 = w62 * w60;
-    let w115 = w113 - w114;
-    let w116 = gains[3] * w15;
-    let w117 = y[6] - w116;
-    let w118 = gains[3] * w63;
-    let w119 = y[7] - w118;
-    let w120 = gains[4] * w15;
-    let w121 = w41 - w120;
-    let w122 = gains[4] * w63;
-    let w123 = w122 + w98;
-    let w124 = w123 + w101;
-    let w125 = w102 - w124;
-    let w126 = w3 * y[2];
-    let w127 = -w28;
-    let w128 = -w79;
+    let w75 = corr[1] * w74;
+    let w76 = if w73 == 0.0 { 0.0 } else { w75 };
+    let w77 = w72 + w76;
+    let w78 = w66 * w77;
+    let w79 = y[7] + w78;
+    let w80 = weight * w79;
+    let w81 = w80 - recv[3];
+    let w82 = x2 - w[1];
+    let w83 = weight * w82;
+    let w84 = w83 - recv[1];
+    let w85 = gains[5] * w84;
+    let w86 = w81 + w85;
+    let w87 = gains[1] * w86;
+    let w88 = w63 - w87;
+    let w89 = gains[2] * sw[1];
+    let w90 = w88 - w89;
+    let w91 = w3 * w8;
+    let w92 = w91.sqrt();
+    let w93 = w92 * w3;
+    let w94 = w12 / w93;
+    let w95 = w94 * y[6];
+    let w96 = w95 * y[6];
+    let w97 = w90 + w96;
+    let w98 = w6 / w92;
+    let w99 = w98 * w40;
+    let w100 = w97 + w99;
+    let w101 = w3 / w8;
+    let w102 = w101.sqrt();
+    let w103 = w100 / w102;
+    let w104 = w103 + w49;
+    let w105 = w12 * y[2];
+    let w106 = w105 * y[2];
+    let w107 = w104 - w106;
+    let w108 = w107 - w49;
+    let w109 = w61 * w108;
+    let w110 = w60 - w109;
+    let w111 = w101 * w108;
+    let w112 = w61 * w59;
+    let w113 = w111 - w112;
+    let w114 = gains[3] * w15;
+    let w115 = y[6] - w114;
+    let w116 = gains[3] * w62;
+    let w117 = y[7] - w116;
+    let w118 = gains[4] * w15;
+    let w119 = w40 - w118;
+    let w120 = gains[4] * w62;
+    let w121 = w120 + w96;
+    let w122 = w121 + w99;
+    let w123 = w100 - w122;
+    let w124 = w3 * y[2];
+    let w125 = -w28;
+    let w126 = -w78;
     [
-        y[2], y[3], w112, w115, w117, w119, w121, w125, w126, w127, w128,
+        y[2], y[3], w110, w113, w115, w117, w119, w123, w124, w125, w126,
     ]
 }
 
-/// [∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs_sign` (11 × 17, column-major; X₂ᵢ
-/// differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂); derivative conventions at the kinks in
-/// symbolic/elsync_symbolic/follower.py).
-pub fn follower_jacobian_sign(
+/// [∂f_i/∂(y, w) | ∂f_i/∂recv] of `follower_rhs` (11 × 17, column-major; X₂ᵢ
+/// differentiated through, ∂X₂ᵢ/∂q₂ = T₂₂ᵢ(q₂), and sw(s) through `dsw` = sw′(s)).
+pub fn follower_jacobian(
     y: &[f64; 9],
     w: &[f64; 2],
     x2: f64,
@@ -1530,7 +271,8 @@ pub fn follower_jacobian_sign(
     weight: f64,
     gains: &[f64; 6],
     corr: &[f64; 2],
-    _eps: f64,
+    sw: &[f64; 2],
+    dsw: &[f64; 2],
     o: &[f64; 5],
     g: f64,
 ) -> [f64; 187] {
@@ -1567,393 +309,505 @@ pub fn follower_jacobian_sign(
     let w30 = -w29;
     let w31 = if w3 == 0.0 { 0.0 } else { w30 };
     let w32 = w20 - w31;
-    let w33 = w26 * w28;
-    let w34 = -w33;
-    let w35 = if w3 == 0.0 { 0.0 } else { w34 };
-    let w36 = w21 * w17;
-    let w37 = -w36;
-    let w38 = if w3 == 0.0 { 0.0 } else { w37 };
-    let w39 = w35 - w38;
-    let w40 = -w17;
-    let w41 = if w3 == 0.0 { 0.0 } else { w40 };
-    let w42 = -w15;
-    let w43 = if w3 == 0.0 { 0.0 } else { w42 };
-    let w44 = y[3] * w9;
-    let w45 = y[2] * w44;
-    let w46 = y[2] + y[3];
-    let w47 = w46 * w9;
-    let w48 = y[3] * w47;
-    let w49 = w45 + w48;
-    let w50 = gains[0] * w10;
-    let w51 = weight * w10;
-    let w52 = gains[5] * w51;
-    let w53 = if w3 == 0.0 { 0.0 } else { w1 };
-    let w54 = if w3 == 0.0 { 1.0 } else { 0.0 };
-    let w55 = if w1 < 0.0 {
+    let w33 = w24 * gains[2];
+    let w34 = w33 / w27;
+    let w35 = w21 * w34;
+    let w36 = w13 * gains[2];
+    let w37 = w35 - w36;
+    let w38 = w37 * dsw[0];
+    let w39 = w38 * w16;
+    let w40 = if w3 == 0.0 { 0.0 } else { w39 };
+    let w41 = w32 + w40;
+    let w42 = w26 * w28;
+    let w43 = -w42;
+    let w44 = if w3 == 0.0 { 0.0 } else { w43 };
+    let w45 = w21 * w17;
+    let w46 = -w45;
+    let w47 = if w3 == 0.0 { 0.0 } else { w46 };
+    let w48 = w44 - w47;
+    let w49 = w21 * gains[2];
+    let w50 = w26 * w34;
+    let w51 = w49 - w50;
+    let w52 = w51 * dsw[0];
+    let w53 = w52 * w16;
+    let w54 = if w3 == 0.0 { 0.0 } else { w53 };
+    let w55 = w48 + w54;
+    let w56 = gains[2] * dsw[0];
+    let w57 = w56 * w16;
+    let w58 = w17 + w57;
+    let w59 = -w58;
+    let w60 = if w3 == 0.0 { 0.0 } else { w59 };
+    let w61 = -w15;
+    let w62 = if w3 == 0.0 { 0.0 } else { w61 };
+    let w63 = y[3] * w9;
+    let w64 = y[2] * w63;
+    let w65 = y[2] + y[3];
+    let w66 = w65 * w9;
+    let w67 = y[3] * w66;
+    let w68 = w64 + w67;
+    let w69 = gains[0] * w10;
+    let w70 = weight * w10;
+    let w71 = gains[5] * w70;
+    let w72 = if w3 == 0.0 { 0.0 } else { w1 };
+    let w73 = if w3 == 0.0 { 1.0 } else { 0.0 };
+    let w74 = if w1 < 0.0 {
         -1.0
     } else if w1 > 0.0 {
         1.0
     } else {
         w1
     };
-    let w56 = corr[1] * w55;
-    let w57 = if w54 == 0.0 { 0.0 } else { w56 };
-    let w58 = w53 + w57;
-    let w59 = y[1].sin();
-    let w60 = w4 * w59;
-    let w61 = corr[0] * w60;
-    let w62 = w58 * w61;
-    let w63 = weight * w62;
-    let w64 = w52 - w63;
-    let w65 = gains[1] * w64;
-    let w66 = w50 + w65;
-    let w67 = o[4] * g;
-    let w68 = y[0].cos();
-    let w69 = w68 * w59;
-    let w70 = y[0].sin();
-    let w71 = w70 * w5;
-    let w72 = w69 + w71;
-    let w73 = w67 * w72;
-    let w74 = w66 + w73;
-    let w75 = w49 - w74;
-    let w76 = w75 + w73;
-    let w77 = w13 * w76;
-    let w78 = o[2] * y[1];
-    let w79 = o[1] * w59;
-    let w80 = w78 + w79;
-    let w81 = y[8] + w80;
-    let w82 = y[4] - w81;
-    let w83 = gains[0] * w82;
-    let w84 = w14 * w58;
-    let w85 = y[6] + w84;
-    let w86 = weight * w85;
-    let w87 = w86 - recv[2];
-    let w88 = w81 - w[0];
-    let w89 = weight * w88;
-    let w90 = w89 - recv[0];
-    let w91 = gains[5] * w90;
-    let w92 = w87 + w91;
-    let w93 = gains[1] * w92;
-    let w94 = w83 - w93;
-    let w95 = if w92 < 0.0 {
+    let w75 = corr[1] * w74;
+    let w76 = if w73 == 0.0 { 0.0 } else { w75 };
+    let w77 = w72 + w76;
+    let w78 = y[1].sin();
+    let w79 = w4 * w78;
+    let w80 = corr[0] * w79;
+    let w81 = w77 * w80;
+    let w82 = weight * w81;
+    let w83 = w71 - w82;
+    let w84 = gains[1] * w83;
+    let w85 = w69 + w84;
+    let w86 = o[4] * g;
+    let w87 = y[0].cos();
+    let w88 = w87 * w78;
+    let w89 = y[0].sin();
+    let w90 = w89 * w5;
+    let w91 = w88 + w90;
+    let w92 = w86 * w91;
+    let w93 = w85 + w92;
+    let w94 = w68 - w93;
+    let w95 = w94 + w92;
+    let w96 = w13 * w95;
+    let w97 = o[2] * y[1];
+    let w98 = o[1] * w78;
+    let w99 = w97 + w98;
+    let w100 = y[8] + w99;
+    let w101 = y[4] - w100;
+    let w102 = gains[0] * w101;
+    let w103 = w14 * w77;
+    let w104 = y[6] + w103;
+    let w105 = weight * w104;
+    let w106 = w105 - recv[2];
+    let w107 = w100 - w[0];
+    let w108 = weight * w107;
+    let w109 = w108 - recv[0];
+    let w110 = gains[5] * w109;
+    let w111 = w106 + w110;
+    let w112 = gains[1] * w111;
+    let w113 = w102 - w112;
+    let w114 = gains[2] * sw[0];
+    let w115 = w113 - w114;
+    let w116 = o[3] * g;
+    let w117 = w116 * w87;
+    let w118 = w87 * w5;
+    let w119 = w89 * w78;
+    let w120 = w118 - w119;
+    let w121 = w86 * w120;
+    let w122 = w117 + w121;
+    let w123 = w115 + w122;
+    let w124 = w98 * y[3];
+    let w125 = w124 * y[2];
+    let w126 = w98 * w65;
+    let w127 = w126 * y[3];
+    let w128 = w125 + w127;
+    let w129 = w123 + w128;
+    let w130 = w129 - w122;
+    let w131 = w13 / w12;
+    let w132 = 2.0 * w10;
+    let w133 = w132 * w98;
+    let w134 = o[2] * w79;
+    let w135 = w133 - w134;
+    let w136 = w131 * w135;
+    let w137 = w130 * w136;
+    let w138 = w96 - w137;
+    let w139 = w23 * w7;
+    let w140 = w9 / w139;
+    let w141 = w98 / w139;
+    let w142 = w141 / w139;
+    let w143 = w7 * w135;
+    let w144 = w12 * w79;
+    let w145 = w143 - w144;
+    let w146 = 2.0 * w23;
+    let w147 = w145 / w146;
+    let w148 = w7 * w147;
+    let w149 = w23 * w79;
+    let w150 = w148 - w149;
+    let w151 = w142 * w150;
+    let w152 = w140 - w151;
+    let w153 = y[6] * w152;
+    let w154 = y[6] * w153;
+    let w155 = weight * x2;
+    let w156 = w155 - recv[5];
+    let w157 = w12 / w7;
+    let w158 = w157.sqrt();
+    let w159 = w156 / w158;
+    let w160 = w159.abs();
+    let w161 = if w160 <= corr[1] { 1.0 } else { 0.0 };
+    let w162 = if w161 == 0.0 { 0.0 } else { w159 };
+    let w163 = if w161 == 0.0 { 1.0 } else { 0.0 };
+    let w164 = if w159 < 0.0 {
         -1.0
-    } else if w92 > 0.0 {
+    } else if w159 > 0.0 {
         1.0
     } else {
-        w92
+        w159
     };
-    let w96 = gains[2] * w95;
-    let w97 = w94 - w96;
-    let w98 = o[3] * g;
-    let w99 = w98 * w68;
-    let w100 = w68 * w5;
-    let w101 = w70 * w59;
-    let w102 = w100 - w101;
-    let w103 = w67 * w102;
-    let w104 = w99 + w103;
-    let w105 = w97 + w104;
-    let w106 = w79 * y[3];
-    let w107 = w106 * y[2];
-    let w108 = w79 * w46;
-    let w109 = w108 * y[3];
-    let w110 = w107 + w109;
-    let w111 = w105 + w110;
-    let w112 = w111 - w104;
-    let w113 = w13 / w12;
-    let w114 = 2.0 * w10;
-    let w115 = w114 * w79;
-    let w116 = o[2] * w60;
-    let w117 = w115 - w116;
-    let w118 = w113 * w117;
-    let w119 = w112 * w118;
-    let w120 = w77 - w119;
-    let w121 = w23 * w7;
-    let w122 = w9 / w121;
-    let w123 = w79 / w121;
-    let w124 = w123 / w121;
-    let w125 = w7 * w117;
-    let w126 = w12 * w60;
-    let w127 = w125 - w126;
-    let w128 = 2.0 * w23;
-    let w129 = w127 / w128;
-    let w130 = w7 * w129;
-    let w131 = w23 * w60;
-    let w132 = w130 - w131;
-    let w133 = w124 * w132;
-    let w134 = w122 - w133;
-    let w135 = y[6] * w134;
-    let w136 = y[6] * w135;
-    let w137 = weight * x2;
-    let w138 = w137 - recv[5];
-    let w139 = w12 / w7;
-    let w140 = w139.sqrt();
-    let w141 = w138 / w140;
-    let w142 = w141.abs();
-    let w143 = if w142 <= corr[1] { 1.0 } else { 0.0 };
-    let w144 = if w143 == 0.0 { 0.0 } else { w141 };
-    let w145 = if w143 == 0.0 { 1.0 } else { 0.0 };
-    let w146 = if w141 < 0.0 {
-        -1.0
-    } else if w141 > 0.0 {
-        1.0
-    } else {
-        w141
-    };
-    let w147 = corr[1] * w146;
-    let w148 = if w145 == 0.0 { 0.0 } else { w147 };
-    let w149 = w144 + w148;
-    let w150 = w117 / w7;
-    let w151 = w139 / w7;
-    let w152 = w151 * w60;
-    let w153 = w150 + w152;
-    let w154 = 2.0 * w140;
-    let w155 = w153 / w154;
-    let w156 = corr[0] * w155;
-    let w157 = w149 * w156;
-    let w158 = corr[0] * w140;
-    let w159 = w141 / w140;
-    let w160 = w159 * w155;
-    let w161 = w158 * w160;
-    let w162 = -w161;
-    let w163 = if w143 == 0.0 { 0.0 } else { w162 };
-    let w164 = w157 + w163;
-    let w165 = weight * w164;
-    let w166 = gains[1] * w165;
-    let w167 = w136 - w166;
-    let w168 = w79 / w23;
-    let w169 = w24 / w23;
-    let w170 = w169 * w129;
+    let w165 = corr[1] * w164;
+    let w166 = if w163 == 0.0 { 0.0 } else { w165 };
+    let w167 = w162 + w166;
+    let w168 = w135 / w7;
+    let w169 = w157 / w7;
+    let w170 = w169 * w79;
     let w171 = w168 + w170;
-    let w172 = w97 * w171;
-    let w173 = w24 * w66;
-    let w174 = w172 + w173;
-    let w175 = w167 - w174;
-    let w176 = w175 / w27;
-    let w177 = y[5] - x2;
-    let w178 = gains[0] * w177;
-    let w179 = w158 * w149;
-    let w180 = y[7] + w179;
-    let w181 = weight * w180;
-    let w182 = w181 - recv[3];
-    let w183 = x2 - w[1];
-    let w184 = weight * w183;
-    let w185 = w184 - recv[1];
-    let w186 = gains[5] * w185;
-    let w187 = w182 + w186;
-    let w188 = gains[1] * w187;
-    let w189 = w178 - w188;
-    let w190 = if w187 < 0.0 {
-        -1.0
-    } else if w187 > 0.0 {
-        1.0
-    } else {
-        w187
-    };
-    let w191 = gains[2] * w190;
-    let w192 = w189 - w191;
-    let w193 = w123 * y[6];
-    let w194 = w193 * y[6];
-    let w195 = w192 + w194;
-    let w196 = w24 * w97;
-    let w197 = w195 + w196;
-    let w198 = w197 / w27;
-    let w199 = w198 / w27;
-    let w200 = w60 / w12;
-    let w201 = w26 / w12;
-    let w202 = w201 * w117;
-    let w203 = w200 + w202;
-    let w204 = 2.0 * w27;
-    let w205 = w203 / w204;
-    let w206 = w199 * w205;
-    let w207 = w176 + w206;
-    let w208 = w207 - w73;
-    let w209 = y[2] * w9;
-    let w210 = y[2] * w209;
-    let w211 = w208 - w210;
-    let w212 = w211 + w73;
-    let w213 = w21 * w212;
-    let w214 = w198 + w103;
-    let w215 = w79 * y[2];
-    let w216 = w215 * y[2];
-    let w217 = w214 - w216;
-    let w218 = w217 - w103;
-    let w219 = w79 / w12;
-    let w220 = w21 / w12;
-    let w221 = w220 * w117;
-    let w222 = w219 + w221;
-    let w223 = w218 * w222;
-    let w224 = w213 - w223;
-    let w225 = w120 - w224;
-    let w226 = weight / w140;
-    let w227 = w158 * w226;
-    let w228 = weight * w227;
-    let w229 = if w143 == 0.0 { 0.0 } else { w228 };
-    let w230 = gains[5] * weight;
-    let w231 = w229 + w230;
-    let w232 = gains[1] * w231;
-    let w233 = gains[0] + w232;
-    let w234 = w233 / w27;
-    let w235 = w21 * w234;
-    let w236 = w235 * w140;
-    let w237 = w225 + w236;
-    let w238 = w26 * w212;
-    let w239 = w218 * w203;
-    let w240 = w238 - w239;
-    let w241 = w21 * w76;
-    let w242 = w112 * w222;
-    let w243 = w241 - w242;
-    let w244 = w240 - w243;
-    let w245 = w26 * w234;
-    let w246 = w245 * w140;
-    let w247 = w244 - w246;
-    let w248 = gains[3] * w10;
-    let w249 = gains[3] * w140;
-    let w250 = gains[4] * w10;
-    let w251 = w250 - w66;
-    let w252 = w136 - w174;
-    let w253 = w175 - w252;
-    let w254 = gains[4] - w233;
-    let w255 = w254 * w140;
-    let w256 = w253 + w255;
-    let w257 = y[2] * w60;
-    let w258 = -w257;
-    let w259 = w227 * w140;
-    let w260 = -w259;
-    let w261 = if w143 == 0.0 { 0.0 } else { w260 };
-    let w262 = w261 - w164;
-    let w263 = 2.0 * w106;
-    let w264 = w13 * w263;
-    let w265 = y[2] * w79;
-    let w266 = 2.0 * w265;
+    let w172 = 2.0 * w158;
+    let w173 = w171 / w172;
+    let w174 = corr[0] * w173;
+    let w175 = w167 * w174;
+    let w176 = corr[0] * w158;
+    let w177 = w159 / w158;
+    let w178 = w177 * w173;
+    let w179 = w176 * w178;
+    let w180 = -w179;
+    let w181 = if w161 == 0.0 { 0.0 } else { w180 };
+    let w182 = w175 + w181;
+    let w183 = weight * w182;
+    let w184 = gains[1] * w183;
+    let w185 = w154 - w184;
+    let w186 = w98 / w23;
+    let w187 = w24 / w23;
+    let w188 = w187 * w147;
+    let w189 = w186 + w188;
+    let w190 = w115 * w189;
+    let w191 = w24 * w85;
+    let w192 = w190 + w191;
+    let w193 = w185 - w192;
+    let w194 = w193 / w27;
+    let w195 = y[5] - x2;
+    let w196 = gains[0] * w195;
+    let w197 = w176 * w167;
+    let w198 = y[7] + w197;
+    let w199 = weight * w198;
+    let w200 = w199 - recv[3];
+    let w201 = x2 - w[1];
+    let w202 = weight * w201;
+    let w203 = w202 - recv[1];
+    let w204 = gains[5] * w203;
+    let w205 = w200 + w204;
+    let w206 = gains[1] * w205;
+    let w207 = w196 - w206;
+    let w208 = gains[2] * sw[1];
+    let w209 = w207 - w208;
+    let w210 = w141 * y[6];
+    let w211 = w210 * y[6];
+    let w212 = w209 + w211;
+    let w213 = w24 * w115;
+    let w214 = w212 + w213;
+    let w215 = w214 / w27;
+    let w216 = w215 / w27;
+    let w217 = w79 / w12;
+    let w218 = w26 / w12;
+    let w219 = w218 * w135;
+    let w220 = w217 + w219;
+    let w221 = 2.0 * w27;
+    let w222 = w220 / w221;
+    let w223 = w216 * w222;
+    let w224 = w194 + w223;
+    let w225 = w224 - w92;
+    let w226 = y[2] * w9;
+    let w227 = y[2] * w226;
+    let w228 = w225 - w227;
+    let w229 = w228 + w92;
+    let w230 = w21 * w229;
+    let w231 = w215 + w121;
+    let w232 = w98 * y[2];
+    let w233 = w232 * y[2];
+    let w234 = w231 - w233;
+    let w235 = w234 - w121;
+    let w236 = w98 / w12;
+    let w237 = w21 / w12;
+    let w238 = w237 * w135;
+    let w239 = w236 + w238;
+    let w240 = w235 * w239;
+    let w241 = w230 - w240;
+    let w242 = w138 - w241;
+    let w243 = weight / w158;
+    let w244 = w176 * w243;
+    let w245 = weight * w244;
+    let w246 = if w161 == 0.0 { 0.0 } else { w245 };
+    let w247 = gains[5] * weight;
+    let w248 = w246 + w247;
+    let w249 = gains[1] * w248;
+    let w250 = gains[0] + w249;
+    let w251 = w250 / w27;
+    let w252 = w21 * w251;
+    let w253 = w252 * w158;
+    let w254 = w242 + w253;
+    let w255 = weight * gains[5];
+    let w256 = o[1] * w255;
+    let w257 = w5 * w256;
+    let w258 = o[2] * w255;
+    let w259 = w257 + w258;
+    let w260 = w77 * weight;
+    let w261 = corr[0] * w260;
+    let w262 = w4 * w261;
+    let w263 = w78 * w262;
+    let w264 = w259 - w263;
+    let w265 = w38 * w264;
+    let w266 = gains[2] / w27;
     let w267 = w21 * w266;
-    let w268 = w264 + w267;
-    let w269 = w26 * w266;
-    let w270 = w21 * w263;
-    let w271 = w269 + w270;
-    let w272 = -w271;
-    let w273 = y[3] * w79;
-    let w274 = w273 + w108;
-    let w275 = w265 + w274;
-    let w276 = w13 * w275;
-    let w277 = w21 * w275;
-    let w278 = -w277;
-    let w279 = w13 * gains[0];
-    let w280 = w24 * gains[0];
-    let w281 = w280 / w27;
-    let w282 = w21 * w281;
-    let w283 = w279 - w282;
-    let w284 = w26 * w281;
-    let w285 = w21 * gains[0];
-    let w286 = w284 - w285;
-    let w287 = -gains[3];
-    let w288 = gains[0] - gains[4];
-    let w289 = gains[0] / w27;
-    let w290 = w21 * w289;
-    let w291 = -w290;
-    let w292 = w26 * w289;
-    let w293 = gains[1] * weight;
-    let w294 = w13 * w293;
-    let w295 = y[6] * w123;
-    let w296 = 2.0 * w295;
-    let w297 = w24 * w293;
+    let w268 = w267 * dsw[1];
+    let w269 = w176 * weight;
+    let w270 = w177 * w269;
+    let w271 = -w270;
+    let w272 = if w161 == 0.0 { 0.0 } else { w271 };
+    let w273 = w167 * weight;
+    let w274 = corr[0] * w273;
+    let w275 = w272 + w274;
+    let w276 = w275 / w172;
+    let w277 = w169 * w276;
+    let w278 = w4 * w277;
+    let w279 = w78 * w278;
+    let w280 = w276 / w7;
+    let w281 = o[2] * w280;
+    let w282 = w4 * w281;
+    let w283 = w132 * w280;
+    let w284 = o[1] * w283;
+    let w285 = w282 - w284;
+    let w286 = w78 * w285;
+    let w287 = w279 - w286;
+    let w288 = w248 * w158;
+    let w289 = w287 + w288;
+    let w290 = w268 * w289;
+    let w291 = w265 + w290;
+    let w292 = w254 + w291;
+    let w293 = w26 * w229;
+    let w294 = w235 * w220;
+    let w295 = w293 - w294;
+    let w296 = w21 * w95;
+    let w297 = w130 * w239;
     let w298 = w296 - w297;
-    let w299 = w298 / w27;
-    let w300 = w21 * w299;
-    let w301 = w294 + w300;
-    let w302 = -w301;
-    let w303 = w26 * w299;
-    let w304 = w21 * w293;
-    let w305 = w303 + w304;
-    let w306 = -w293;
-    let w307 = w293 / w27;
-    let w308 = w21 * w307;
-    let w309 = w26 * w307;
-    let w310 = -w309;
-    let w311 = gains[1] * w230;
-    let w312 = gains[0] + w311;
-    let w313 = w24 * w312;
-    let w314 = w313 / w27;
-    let w315 = w21 * w314;
-    let w316 = w13 * w312;
-    let w317 = w315 - w316;
-    let w318 = w21 * w312;
-    let w319 = w26 * w314;
-    let w320 = w318 - w319;
-    let w321 = gains[4] - w312;
-    let w322 = w13 * w311;
-    let w323 = w24 * w311;
-    let w324 = w323 / w27;
-    let w325 = w21 * w324;
-    let w326 = w322 - w325;
-    let w327 = w26 * w324;
-    let w328 = w21 * w311;
-    let w329 = w327 - w328;
-    let w330 = w311 / w27;
-    let w331 = w21 * w330;
-    let w332 = -w331;
-    let w333 = w26 * w330;
-    let w334 = gains[1] * gains[5];
-    let w335 = w13 * w334;
-    let w336 = w24 * w334;
-    let w337 = w336 / w27;
-    let w338 = w21 * w337;
-    let w339 = w335 - w338;
-    let w340 = w26 * w337;
-    let w341 = w21 * w334;
-    let w342 = w340 - w341;
-    let w343 = w334 / w27;
-    let w344 = w21 * w343;
-    let w345 = -w344;
-    let w346 = w26 * w343;
-    let w347 = w13 * gains[1];
-    let w348 = w24 * gains[1];
-    let w349 = w348 / w27;
-    let w350 = w21 * w349;
-    let w351 = w347 - w350;
-    let w352 = w26 * w349;
-    let w353 = w21 * gains[1];
-    let w354 = w352 - w353;
-    let w355 = gains[1] / w27;
+    let w299 = w295 - w298;
+    let w300 = w26 * w251;
+    let w301 = w300 * w158;
+    let w302 = w299 - w301;
+    let w303 = w52 * w264;
+    let w304 = w26 * w266;
+    let w305 = w304 * dsw[1];
+    let w306 = w305 * w289;
+    let w307 = w303 - w306;
+    let w308 = w302 + w307;
+    let w309 = gains[3] * w10;
+    let w310 = gains[3] * w158;
+    let w311 = gains[4] * w10;
+    let w312 = w311 - w85;
+    let w313 = w56 * w264;
+    let w314 = w312 - w313;
+    let w315 = w154 - w192;
+    let w316 = w193 - w315;
+    let w317 = gains[4] - w250;
+    let w318 = w317 * w158;
+    let w319 = w316 + w318;
+    let w320 = gains[2] * dsw[1];
+    let w321 = w320 * w289;
+    let w322 = w319 - w321;
+    let w323 = y[2] * w79;
+    let w324 = -w323;
+    let w325 = w244 * w158;
+    let w326 = -w325;
+    let w327 = if w161 == 0.0 { 0.0 } else { w326 };
+    let w328 = w327 - w182;
+    let w329 = 2.0 * w124;
+    let w330 = w13 * w329;
+    let w331 = y[2] * w98;
+    let w332 = 2.0 * w331;
+    let w333 = w21 * w332;
+    let w334 = w330 + w333;
+    let w335 = w26 * w332;
+    let w336 = w21 * w329;
+    let w337 = w335 + w336;
+    let w338 = -w337;
+    let w339 = y[3] * w98;
+    let w340 = w339 + w126;
+    let w341 = w331 + w340;
+    let w342 = w13 * w341;
+    let w343 = w21 * w341;
+    let w344 = -w343;
+    let w345 = w13 * gains[0];
+    let w346 = w24 * gains[0];
+    let w347 = w346 / w27;
+    let w348 = w21 * w347;
+    let w349 = w345 - w348;
+    let w350 = w26 * w347;
+    let w351 = w21 * gains[0];
+    let w352 = w350 - w351;
+    let w353 = -gains[3];
+    let w354 = gains[0] - gains[4];
+    let w355 = gains[0] / w27;
     let w356 = w21 * w355;
     let w357 = -w356;
     let w358 = w26 * w355;
-    let w359 = weight * w14;
-    let w360 = gains[1] * w359;
+    let w359 = w38 * weight;
+    let w360 = gains[1] * weight;
     let w361 = w13 * w360;
-    let w362 = w24 * w360;
-    let w363 = w362 / w27;
-    let w364 = w21 * w363;
-    let w365 = w361 - w364;
-    let w366 = if w3 == 0.0 { 0.0 } else { w365 };
-    let w367 = w26 * w363;
-    let w368 = w21 * w360;
-    let w369 = w367 - w368;
-    let w370 = if w3 == 0.0 { 0.0 } else { w369 };
-    let w371 = if w3 == 0.0 { 0.0 } else { w360 };
-    let w372 = if w3 == 0.0 { 0.0 } else { w14 };
-    let w373 = weight * corr[0];
-    let w374 = gains[1] * w373;
-    let w375 = w374 / w27;
-    let w376 = w21 * w375;
+    let w362 = y[6] * w141;
+    let w363 = 2.0 * w362;
+    let w364 = w24 * w360;
+    let w365 = w363 - w364;
+    let w366 = w365 / w27;
+    let w367 = w21 * w366;
+    let w368 = w361 + w367;
+    let w369 = w359 - w368;
+    let w370 = w26 * w366;
+    let w371 = w21 * w360;
+    let w372 = w370 + w371;
+    let w373 = w52 * weight;
+    let w374 = w372 + w373;
+    let w375 = w56 * weight;
+    let w376 = w360 + w375;
     let w377 = -w376;
-    let w378 = if w143 == 0.0 { 0.0 } else { w377 };
-    let w379 = w26 * w375;
-    let w380 = if w143 == 0.0 { 0.0 } else { w379 };
-    let w381 = if w143 == 0.0 { 0.0 } else { w374 };
-    let w382 = if w143 == 0.0 { 0.0 } else { corr[0] };
+    let w378 = w360 / w27;
+    let w379 = w21 * w378;
+    let w380 = w268 * weight;
+    let w381 = w379 + w380;
+    let w382 = w26 * w378;
+    let w383 = w305 * weight;
+    let w384 = w382 + w383;
+    let w385 = -w384;
+    let w386 = w320 * weight;
+    let w387 = w360 + w386;
+    let w388 = -w387;
+    let w389 = gains[1] * w247;
+    let w390 = gains[0] + w389;
+    let w391 = w24 * w390;
+    let w392 = w391 / w27;
+    let w393 = w21 * w392;
+    let w394 = w13 * w390;
+    let w395 = w393 - w394;
+    let w396 = w38 * w255;
+    let w397 = w395 + w396;
+    let w398 = w21 * w390;
+    let w399 = w26 * w392;
+    let w400 = w398 - w399;
+    let w401 = w52 * w255;
+    let w402 = w400 + w401;
+    let w403 = gains[4] - w390;
+    let w404 = w56 * w255;
+    let w405 = w403 - w404;
+    let w406 = w13 * w389;
+    let w407 = w24 * w389;
+    let w408 = w407 / w27;
+    let w409 = w21 * w408;
+    let w410 = w406 - w409;
+    let w411 = w410 - w396;
+    let w412 = w26 * w408;
+    let w413 = w21 * w389;
+    let w414 = w412 - w413;
+    let w415 = w414 - w401;
+    let w416 = w389 + w404;
+    let w417 = w389 / w27;
+    let w418 = w21 * w417;
+    let w419 = w268 * w255;
+    let w420 = w418 + w419;
+    let w421 = -w420;
+    let w422 = w26 * w417;
+    let w423 = w305 * w255;
+    let w424 = w422 + w423;
+    let w425 = w320 * w255;
+    let w426 = w389 + w425;
+    let w427 = gains[1] * gains[5];
+    let w428 = w13 * w427;
+    let w429 = w24 * w427;
+    let w430 = w429 / w27;
+    let w431 = w21 * w430;
+    let w432 = w428 - w431;
+    let w433 = w38 * gains[5];
+    let w434 = w432 - w433;
+    let w435 = w26 * w430;
+    let w436 = w21 * w427;
+    let w437 = w435 - w436;
+    let w438 = w52 * gains[5];
+    let w439 = w437 - w438;
+    let w440 = w56 * gains[5];
+    let w441 = w427 + w440;
+    let w442 = w427 / w27;
+    let w443 = w21 * w442;
+    let w444 = w268 * gains[5];
+    let w445 = w443 + w444;
+    let w446 = -w445;
+    let w447 = w26 * w442;
+    let w448 = w305 * gains[5];
+    let w449 = w447 + w448;
+    let w450 = w320 * gains[5];
+    let w451 = w427 + w450;
+    let w452 = w13 * gains[1];
+    let w453 = w24 * gains[1];
+    let w454 = w453 / w27;
+    let w455 = w21 * w454;
+    let w456 = w452 - w455;
+    let w457 = w456 - w38;
+    let w458 = w26 * w454;
+    let w459 = w21 * gains[1];
+    let w460 = w458 - w459;
+    let w461 = w460 - w52;
+    let w462 = gains[1] + w56;
+    let w463 = gains[1] / w27;
+    let w464 = w21 * w463;
+    let w465 = w464 + w268;
+    let w466 = -w465;
+    let w467 = w26 * w463;
+    let w468 = w467 + w305;
+    let w469 = gains[1] + w320;
+    let w470 = weight * w14;
+    let w471 = gains[1] * w470;
+    let w472 = w13 * w471;
+    let w473 = w24 * w471;
+    let w474 = w473 / w27;
+    let w475 = w21 * w474;
+    let w476 = w472 - w475;
+    let w477 = w38 * w15;
+    let w478 = w476 - w477;
+    let w479 = if w3 == 0.0 { 0.0 } else { w478 };
+    let w480 = w26 * w474;
+    let w481 = w21 * w471;
+    let w482 = w480 - w481;
+    let w483 = w52 * w15;
+    let w484 = w482 - w483;
+    let w485 = if w3 == 0.0 { 0.0 } else { w484 };
+    let w486 = w56 * w15;
+    let w487 = w471 + w486;
+    let w488 = if w3 == 0.0 { 0.0 } else { w487 };
+    let w489 = if w3 == 0.0 { 0.0 } else { w14 };
+    let w490 = weight * corr[0];
+    let w491 = gains[1] * w490;
+    let w492 = w491 / w27;
+    let w493 = w21 * w492;
+    let w494 = w269 / w158;
+    let w495 = w268 * w494;
+    let w496 = w493 + w495;
+    let w497 = -w496;
+    let w498 = if w161 == 0.0 { 0.0 } else { w497 };
+    let w499 = w26 * w492;
+    let w500 = w305 * w494;
+    let w501 = w499 + w500;
+    let w502 = if w161 == 0.0 { 0.0 } else { w501 };
+    let w503 = w320 * w494;
+    let w504 = w491 + w503;
+    let w505 = if w161 == 0.0 { 0.0 } else { w504 };
+    let w506 = if w161 == 0.0 { 0.0 } else { corr[0] };
     [
-        0.0, 0.0, w32, w39, 0.0, 0.0, w41, 0.0, 0.0, w43, 0.0, 0.0, 0.0, w237, w247, w248, w249,
-        w251, w256, w258, w62, w262, 1.0, 0.0, w268, w272, 0.0, 0.0, 0.0, 0.0, w7, 0.0, 0.0, 0.0,
-        1.0, w276, w278, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w283, w286, w287, 0.0, w288,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w291, w292, 0.0, w287, 0.0, w288, 0.0, 0.0, 0.0, 0.0, 0.0,
-        w302, w305, 1.0, 0.0, w306, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w308, w310, 0.0, 1.0, 0.0, w306,
-        0.0, 0.0, 0.0, 0.0, 0.0, w317, w320, gains[3], 0.0, w321, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        w326, w329, 0.0, 0.0, w311, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w332, w333, 0.0, 0.0, 0.0, w311,
-        0.0, 0.0, 0.0, 0.0, 0.0, w339, w342, 0.0, 0.0, w334, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w345,
-        w346, 0.0, 0.0, 0.0, w334, 0.0, 0.0, 0.0, 0.0, 0.0, w351, w354, 0.0, 0.0, gains[1], 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0, w357, w358, 0.0, 0.0, 0.0, gains[1], 0.0, 0.0, 0.0, 0.0, 0.0,
-        w366, w370, 0.0, 0.0, w371, 0.0, 0.0, w372, 0.0, 0.0, 0.0, w378, w380, 0.0, 0.0, 0.0, w381,
-        0.0, 0.0, w382,
+        0.0, 0.0, w41, w55, 0.0, 0.0, w60, 0.0, 0.0, w62, 0.0, 0.0, 0.0, w292, w308, w309, w310,
+        w314, w322, w324, w81, w328, 1.0, 0.0, w334, w338, 0.0, 0.0, 0.0, 0.0, w7, 0.0, 0.0, 0.0,
+        1.0, w342, w344, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w349, w352, w353, 0.0, w354,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w357, w358, 0.0, w353, 0.0, w354, 0.0, 0.0, 0.0, 0.0, 0.0,
+        w369, w374, 1.0, 0.0, w377, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w381, w385, 0.0, 1.0, 0.0, w388,
+        0.0, 0.0, 0.0, 0.0, 0.0, w397, w402, gains[3], 0.0, w405, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        w411, w415, 0.0, 0.0, w416, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w421, w424, 0.0, 0.0, 0.0, w426,
+        0.0, 0.0, 0.0, 0.0, 0.0, w434, w439, 0.0, 0.0, w441, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w446,
+        w449, 0.0, 0.0, 0.0, w451, 0.0, 0.0, 0.0, 0.0, 0.0, w457, w461, 0.0, 0.0, w462, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, w466, w468, 0.0, 0.0, 0.0, w469, 0.0, 0.0, 0.0, 0.0, 0.0, w479, w485,
+        0.0, 0.0, w488, 0.0, 0.0, w489, 0.0, 0.0, 0.0, w498, w502, 0.0, 0.0, 0.0, w505, 0.0, 0.0,
+        w506,
     ]
 }
 
@@ -1967,7 +821,8 @@ pub fn follower_message_jacobian(
     weight: f64,
     _gains: &[f64; 6],
     corr: &[f64; 2],
-    _eps: f64,
+    _sw: &[f64; 2],
+    _dsw: &[f64; 2],
     o: &[f64; 5],
     _g: f64,
 ) -> [f64; 102] {
@@ -2062,11 +917,9 @@ pub fn follower_message_jacobian(
     ]
 }
 
-/// rhs of follower i's closed loop in the heterogeneous design or under a model error
-/// (switching tanh), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_tanh` with
-/// (rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's
-/// own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
-pub fn follower_tracking_rhs_tanh(
+/// `follower_sliding` in the heterogeneous design or under a model error (its
+/// message's ẇ_i of (rp-10), (hd-03)).
+pub fn follower_tracking_sliding(
     y: &[f64; 9],
     w: &[f64; 2],
     x2: f64,
@@ -2074,1886 +927,103 @@ pub fn follower_tracking_rhs_tanh(
     weight: f64,
     gains: &[f64; 6],
     corr: &[f64; 2],
-    eps: f64,
     o: &[f64; 5],
-    g: f64,
+    _g: f64,
     beta: f64,
     sigma: &[f64; 2],
     ff: &[f64; 4],
-    plant_o: &[f64; 5],
-    plant_g: f64,
-) -> [f64; 13] {
-    let w0 = 2.0 * plant_o[1];
+    _plant_o: &[f64; 5],
+    _plant_g: f64,
+) -> [f64; 2] {
+    let w0 = 2.0 * o[1];
     let w1 = y[1].cos();
     let w2 = w0 * w1;
-    let w3 = plant_o[0] + w2;
-    let w4 = w3 * plant_o[2];
-    let w5 = plant_o[1] * w1;
-    let w6 = plant_o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = plant_o[2] / w8;
-    let w10 = o[2] * y[1];
-    let w11 = y[1].sin();
-    let w12 = o[1] * w11;
-    let w13 = w10 + w12;
-    let w14 = y[8] + w13;
-    let w15 = y[4] - w14;
-    let w16 = gains[0] * w15;
-    let w17 = 2.0 * o[1];
-    let w18 = w17 * w1;
-    let w19 = o[0] + w18;
-    let w20 = corr[0] * w19;
-    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
-    let w22 = weight * y[0];
-    let w23 = w22 - recv[4];
-    let w24 = w23.abs();
-    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
-    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
-    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
-    let w28 = if w23 < 0.0 {
+    let w3 = o[0] + w2;
+    let w4 = corr[0] * w3;
+    let w5 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w6 = weight * y[0];
+    let w7 = w6 - recv[4];
+    let w8 = w7.abs();
+    let w9 = if w8 <= corr[1] { 1.0 } else { 0.0 };
+    let w10 = if w9 == 0.0 { 0.0 } else { w7 };
+    let w11 = if w9 == 0.0 { 1.0 } else { 0.0 };
+    let w12 = if w7 < 0.0 {
         -1.0
-    } else if w23 > 0.0 {
+    } else if w7 > 0.0 {
         1.0
     } else {
-        w23
+        w7
     };
-    let w29 = corr[1] * w28;
-    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
-    let w31 = w26 + w30;
-    let w32 = w31 + sigma[0];
-    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
-    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
-    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
-    let w36 = w33 + w35;
-    let w37 = w20 * w36;
-    let w38 = ff[0] - w37;
-    let w39 = y[6] - w38;
-    let w40 = weight * w39;
-    let w41 = w40 - recv[2];
-    let w42 = w14 - w[0];
-    let w43 = weight * w42;
-    let w44 = w43 - recv[0];
-    let w45 = gains[5] * w44;
-    let w46 = w41 + w45;
-    let w47 = gains[1] * w46;
-    let w48 = w16 - w47;
-    let w49 = w46 / eps;
-    let w50 = w49.tanh();
-    let w51 = gains[2] * w50;
-    let w52 = w48 - w51;
-    let w53 = w52 + ff[2];
-    let w54 = o[3] * g;
-    let w55 = y[0].cos();
-    let w56 = w54 * w55;
-    let w57 = o[4] * g;
-    let w58 = w55 * w1;
-    let w59 = y[0].sin();
-    let w60 = w59 * w11;
-    let w61 = w58 - w60;
-    let w62 = w57 * w61;
-    let w63 = w56 + w62;
-    let w64 = w53 + w63;
-    let w65 = plant_o[1] * w11;
-    let w66 = w65 * y[3];
-    let w67 = w66 * y[2];
-    let w68 = y[2] + y[3];
-    let w69 = w65 * w68;
-    let w70 = w69 * y[3];
-    let w71 = w67 + w70;
-    let w72 = w64 + w71;
-    let w73 = plant_o[3] * plant_g;
-    let w74 = w73 * w55;
-    let w75 = plant_o[4] * plant_g;
-    let w76 = w75 * w61;
-    let w77 = w74 + w76;
-    let w78 = w72 - w77;
-    let w79 = w9 * w78;
-    let w80 = w6 / w8;
-    let w81 = y[5] - x2;
-    let w82 = gains[0] * w81;
-    let w83 = w19 * o[2];
-    let w84 = o[1] * w1;
-    let w85 = o[2] + w84;
-    let w86 = w85 * w85;
-    let w87 = w83 - w86;
-    let w88 = w87 / w19;
-    let w89 = w88.sqrt();
-    let w90 = corr[0] * w89;
-    let w91 = weight * x2;
-    let w92 = w91 - recv[5];
-    let w93 = w92 / w89;
-    let w94 = w93.abs();
-    let w95 = if w94 <= corr[1] { 1.0 } else { 0.0 };
-    let w96 = if w95 == 0.0 { 0.0 } else { w93 };
-    let w97 = if w95 == 0.0 { 1.0 } else { 0.0 };
-    let w98 = if w93 < 0.0 {
-        -1.0
-    } else if w93 > 0.0 {
-        1.0
-    } else {
-        w93
-    };
-    let w99 = corr[1] * w98;
-    let w100 = if w97 == 0.0 { 0.0 } else { w99 };
-    let w101 = w96 + w100;
-    let w102 = w101 + sigma[1];
-    let w103 = if w21 == 0.0 { 0.0 } else { w102 };
-    let w104 = if w34 == 0.0 { 0.0 } else { w101 };
-    let w105 = w103 + w104;
-    let w106 = w90 * w105;
-    let w107 = ff[1] - w106;
-    let w108 = y[7] - w107;
-    let w109 = weight * w108;
-    let w110 = w109 - recv[3];
-    let w111 = x2 - w[1];
-    let w112 = weight * w111;
-    let w113 = w112 - recv[1];
-    let w114 = gains[5] * w113;
-    let w115 = w110 + w114;
-    let w116 = gains[1] * w115;
-    let w117 = w82 - w116;
-    let w118 = w115 / eps;
-    let w119 = w118.tanh();
-    let w120 = gains[2] * w119;
-    let w121 = w117 - w120;
-    let w122 = w19 * w87;
-    let w123 = w122.sqrt();
-    let w124 = w123 * w19;
-    let w125 = w12 / w124;
-    let w126 = w125 * y[6];
-    let w127 = w126 * y[6];
-    let w128 = w121 + w127;
-    let w129 = w128 + ff[3];
-    let w130 = w85 / w123;
-    let w131 = w130 * w53;
-    let w132 = w129 + w131;
-    let w133 = w19 / w87;
-    let w134 = w133.sqrt();
-    let w135 = w132 / w134;
-    let w136 = w135 + w62;
-    let w137 = w65 * y[2];
-    let w138 = w137 * y[2];
-    let w139 = w136 - w138;
-    let w140 = w139 - w76;
-    let w141 = w80 * w140;
-    let w142 = w79 - w141;
-    let w143 = w3 / w8;
-    let w144 = w143 * w140;
-    let w145 = w80 * w78;
-    let w146 = w144 - w145;
-    let w147 = gains[3] * w15;
-    let w148 = y[6] - w147;
-    let w149 = gains[3] * w81;
-    let w150 = y[7] - w149;
-    let w151 = gains[4] * w15;
-    let w152 = w53 - w151;
-    let w153 = gains[4] * w81;
-    let w154 = w153 + w127;
-    let w155 = w154 + w131;
-    let w156 = w132 - w155;
-    let w157 = w19 * y[2];
-    let w158 = beta * w31;
-    let w159 = beta * w101;
-    [
-        y[2], y[3], w142, w146, w148, w150, w152, w156, w157, w38, w107, w158, w159,
-    ]
-}
-
-/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_tanh` (13 × 23,
-/// column-major; X₂ᵢ differentiated through).
-pub fn follower_tracking_jacobian_tanh(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    eps: f64,
-    o: &[f64; 5],
-    g: f64,
-    beta: f64,
-    sigma: &[f64; 2],
-    ff: &[f64; 4],
-    plant_o: &[f64; 5],
-    plant_g: f64,
-) -> [f64; 299] {
-    let w0 = 2.0 * plant_o[1];
-    let w1 = y[1].cos();
-    let w2 = w0 * w1;
-    let w3 = plant_o[0] + w2;
-    let w4 = w3 * plant_o[2];
-    let w5 = plant_o[1] * w1;
-    let w6 = plant_o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = plant_o[2] / w8;
-    let w10 = plant_o[3] * plant_g;
-    let w11 = y[0].sin();
-    let w12 = w10 * w11;
-    let w13 = plant_o[4] * plant_g;
-    let w14 = w1 * w11;
-    let w15 = y[1].sin();
-    let w16 = y[0].cos();
-    let w17 = w15 * w16;
-    let w18 = w14 + w17;
-    let w19 = w13 * w18;
-    let w20 = w12 + w19;
-    let w21 = 2.0 * o[1];
-    let w22 = w21 * w1;
-    let w23 = o[0] + w22;
-    let w24 = corr[0] * w23;
-    let w25 = if 0.0 < beta { 1.0 } else { 0.0 };
-    let w26 = weight * y[0];
-    let w27 = w26 - recv[4];
-    let w28 = w27.abs();
-    let w29 = if w28 <= corr[1] { 1.0 } else { 0.0 };
-    let w30 = if w29 == 0.0 { 0.0 } else { weight };
-    let w31 = if w25 == 0.0 { 0.0 } else { w30 };
-    let w32 = if w25 == 0.0 { 1.0 } else { 0.0 };
-    let w33 = if w32 == 0.0 { 0.0 } else { w30 };
-    let w34 = w31 + w33;
-    let w35 = w24 * w34;
-    let w36 = weight * w35;
-    let w37 = gains[1] * w36;
-    let w38 = if w29 == 0.0 { 0.0 } else { w27 };
-    let w39 = if w29 == 0.0 { 1.0 } else { 0.0 };
-    let w40 = if w27 < 0.0 {
-        -1.0
-    } else if w27 > 0.0 {
-        1.0
-    } else {
-        w27
-    };
-    let w41 = corr[1] * w40;
-    let w42 = if w39 == 0.0 { 0.0 } else { w41 };
-    let w43 = w38 + w42;
-    let w44 = w43 + sigma[0];
-    let w45 = if w25 == 0.0 { 0.0 } else { w44 };
-    let w46 = if w32 == 0.0 { 0.0 } else { w43 };
-    let w47 = w45 + w46;
-    let w48 = w24 * w47;
-    let w49 = ff[0] - w48;
-    let w50 = y[6] - w49;
-    let w51 = weight * w50;
-    let w52 = w51 - recv[2];
-    let w53 = o[2] * y[1];
-    let w54 = o[1] * w15;
-    let w55 = w53 + w54;
-    let w56 = y[8] + w55;
-    let w57 = w56 - w[0];
-    let w58 = weight * w57;
-    let w59 = w58 - recv[0];
-    let w60 = gains[5] * w59;
-    let w61 = w52 + w60;
-    let w62 = w61 / eps;
-    let w63 = w62.tanh();
-    let w64 = w63 * w63;
-    let w65 = 1.0 - w64;
-    let w66 = w36 / eps;
-    let w67 = w65 * w66;
-    let w68 = gains[2] * w67;
-    let w69 = w37 + w68;
-    let w70 = o[3] * g;
-    let w71 = w70 * w11;
-    let w72 = o[4] * g;
-    let w73 = w72 * w18;
-    let w74 = w71 + w73;
-    let w75 = w69 + w74;
-    let w76 = w20 - w75;
-    let w77 = w9 * w76;
-    let w78 = w6 / w8;
-    let w79 = o[1] * w1;
-    let w80 = o[2] + w79;
-    let w81 = w23 * o[2];
-    let w82 = w80 * w80;
-    let w83 = w81 - w82;
-    let w84 = w23 * w83;
-    let w85 = w84.sqrt();
-    let w86 = w80 / w85;
-    let w87 = w86 * w69;
-    let w88 = w23 / w83;
-    let w89 = w88.sqrt();
-    let w90 = w87 / w89;
-    let w91 = w90 + w73;
-    let w92 = w19 - w91;
-    let w93 = w78 * w92;
-    let w94 = w77 - w93;
-    let w95 = w3 / w8;
-    let w96 = w95 * w92;
-    let w97 = w78 * w76;
-    let w98 = w96 - w97;
-    let w99 = -w69;
-    let w100 = -w35;
-    let w101 = beta * weight;
-    let w102 = if w29 == 0.0 { 0.0 } else { w101 };
-    let w103 = y[3] * w5;
-    let w104 = y[2] * w103;
-    let w105 = y[2] + y[3];
-    let w106 = w105 * w5;
-    let w107 = y[3] * w106;
-    let w108 = w104 + w107;
-    let w109 = gains[0] * w80;
-    let w110 = weight * w80;
-    let w111 = gains[5] * w110;
-    let w112 = w21 * w15;
-    let w113 = corr[0] * w112;
-    let w114 = w47 * w113;
-    let w115 = weight * w114;
-    let w116 = w111 - w115;
-    let w117 = gains[1] * w116;
-    let w118 = w109 + w117;
-    let w119 = w116 / eps;
-    let w120 = w65 * w119;
-    let w121 = gains[2] * w120;
-    let w122 = w118 + w121;
-    let w123 = w16 * w15;
-    let w124 = w11 * w1;
-    let w125 = w123 + w124;
-    let w126 = w72 * w125;
-    let w127 = w122 + w126;
-    let w128 = w108 - w127;
-    let w129 = w13 * w125;
-    let w130 = w128 + w129;
-    let w131 = w9 * w130;
-    let w132 = y[4] - w56;
-    let w133 = gains[0] * w132;
-    let w134 = gains[1] * w61;
-    let w135 = w133 - w134;
-    let w136 = gains[2] * w63;
-    let w137 = w135 - w136;
-    let w138 = w137 + ff[2];
-    let w139 = w70 * w16;
-    let w140 = w16 * w1;
-    let w141 = w11 * w15;
-    let w142 = w140 - w141;
-    let w143 = w72 * w142;
-    let w144 = w139 + w143;
-    let w145 = w138 + w144;
-    let w146 = plant_o[1] * w15;
-    let w147 = w146 * y[3];
-    let w148 = w147 * y[2];
-    let w149 = w146 * w105;
-    let w150 = w149 * y[3];
-    let w151 = w148 + w150;
-    let w152 = w145 + w151;
-    let w153 = w10 * w16;
-    let w154 = w13 * w142;
-    let w155 = w153 + w154;
-    let w156 = w152 - w155;
-    let w157 = w9 / w8;
-    let w158 = 2.0 * w6;
-    let w159 = w158 * w146;
-    let w160 = w0 * w15;
-    let w161 = plant_o[2] * w160;
-    let w162 = w159 - w161;
-    let w163 = w157 * w162;
-    let w164 = w156 * w163;
-    let w165 = w131 - w164;
-    let w166 = w85 * w23;
-    let w167 = w79 / w166;
-    let w168 = w54 / w166;
-    let w169 = w168 / w166;
-    let w170 = 2.0 * w80;
-    let w171 = w170 * w54;
-    let w172 = o[2] * w112;
-    let w173 = w171 - w172;
-    let w174 = w23 * w173;
-    let w175 = w83 * w112;
-    let w176 = w174 - w175;
-    let w177 = 2.0 * w85;
-    let w178 = w176 / w177;
-    let w179 = w23 * w178;
-    let w180 = w85 * w112;
-    let w181 = w179 - w180;
-    let w182 = w169 * w181;
-    let w183 = w167 - w182;
-    let w184 = y[6] * w183;
-    let w185 = y[6] * w184;
-    let w186 = weight * x2;
-    let w187 = w186 - recv[5];
-    let w188 = w83 / w23;
-    let w189 = w188.sqrt();
-    let w190 = w187 / w189;
-    let w191 = w190.abs();
-    let w192 = if w191 <= corr[1] { 1.0 } else { 0.0 };
-    let w193 = if w192 == 0.0 { 0.0 } else { w190 };
-    let w194 = if w192 == 0.0 { 1.0 } else { 0.0 };
-    let w195 = if w190 < 0.0 {
-        -1.0
-    } else if w190 > 0.0 {
-        1.0
-    } else {
-        w190
-    };
-    let w196 = corr[1] * w195;
-    let w197 = if w194 == 0.0 { 0.0 } else { w196 };
-    let w198 = w193 + w197;
-    let w199 = w198 + sigma[1];
-    let w200 = if w25 == 0.0 { 0.0 } else { w199 };
-    let w201 = if w32 == 0.0 { 0.0 } else { w198 };
-    let w202 = w200 + w201;
-    let w203 = w173 / w23;
-    let w204 = w188 / w23;
-    let w205 = w204 * w112;
-    let w206 = w203 + w205;
-    let w207 = 2.0 * w189;
-    let w208 = w206 / w207;
-    let w209 = corr[0] * w208;
-    let w210 = w202 * w209;
-    let w211 = corr[0] * w189;
-    let w212 = w190 / w189;
-    let w213 = w212 * w208;
-    let w214 = -w213;
-    let w215 = if w192 == 0.0 { 0.0 } else { w214 };
-    let w216 = if w25 == 0.0 { 0.0 } else { w215 };
-    let w217 = if w32 == 0.0 { 0.0 } else { w215 };
-    let w218 = w216 + w217;
-    let w219 = w211 * w218;
-    let w220 = w210 + w219;
-    let w221 = weight * w220;
-    let w222 = gains[1] * w221;
-    let w223 = w211 * w202;
-    let w224 = ff[1] - w223;
-    let w225 = y[7] - w224;
-    let w226 = weight * w225;
-    let w227 = w226 - recv[3];
-    let w228 = x2 - w[1];
-    let w229 = weight * w228;
-    let w230 = w229 - recv[1];
-    let w231 = gains[5] * w230;
-    let w232 = w227 + w231;
-    let w233 = w232 / eps;
-    let w234 = w233.tanh();
-    let w235 = w234 * w234;
-    let w236 = 1.0 - w235;
-    let w237 = w221 / eps;
-    let w238 = w236 * w237;
-    let w239 = gains[2] * w238;
-    let w240 = w222 + w239;
-    let w241 = w185 - w240;
-    let w242 = w54 / w85;
-    let w243 = w86 / w85;
-    let w244 = w243 * w178;
-    let w245 = w242 + w244;
-    let w246 = w138 * w245;
-    let w247 = w86 * w122;
-    let w248 = w246 + w247;
-    let w249 = w241 - w248;
-    let w250 = w249 / w89;
-    let w251 = y[5] - x2;
-    let w252 = gains[0] * w251;
-    let w253 = gains[1] * w232;
-    let w254 = w252 - w253;
-    let w255 = gains[2] * w234;
-    let w256 = w254 - w255;
-    let w257 = w168 * y[6];
-    let w258 = w257 * y[6];
-    let w259 = w256 + w258;
-    let w260 = w259 + ff[3];
-    let w261 = w86 * w138;
-    let w262 = w260 + w261;
-    let w263 = w262 / w89;
-    let w264 = w263 / w89;
-    let w265 = w112 / w83;
-    let w266 = w88 / w83;
-    let w267 = w266 * w173;
-    let w268 = w265 + w267;
-    let w269 = 2.0 * w89;
-    let w270 = w268 / w269;
-    let w271 = w264 * w270;
-    let w272 = w250 + w271;
-    let w273 = w272 - w126;
-    let w274 = y[2] * w5;
-    let w275 = y[2] * w274;
-    let w276 = w273 - w275;
-    let w277 = w276 + w129;
-    let w278 = w78 * w277;
-    let w279 = w263 + w143;
-    let w280 = w146 * y[2];
-    let w281 = w280 * y[2];
-    let w282 = w279 - w281;
-    let w283 = w282 - w154;
-    let w284 = w146 / w8;
-    let w285 = w78 / w8;
-    let w286 = w285 * w162;
-    let w287 = w284 + w286;
-    let w288 = w283 * w287;
-    let w289 = w278 - w288;
-    let w290 = w165 - w289;
-    let w291 = weight / w189;
-    let w292 = if w192 == 0.0 { 0.0 } else { w291 };
-    let w293 = if w25 == 0.0 { 0.0 } else { w292 };
-    let w294 = if w32 == 0.0 { 0.0 } else { w292 };
-    let w295 = w293 + w294;
-    let w296 = w211 * w295;
-    let w297 = weight * w296;
-    let w298 = gains[5] * weight;
-    let w299 = w297 + w298;
-    let w300 = gains[1] * w299;
-    let w301 = gains[0] + w300;
-    let w302 = w299 / eps;
-    let w303 = w236 * w302;
-    let w304 = gains[2] * w303;
-    let w305 = w301 + w304;
-    let w306 = w305 / w89;
-    let w307 = w78 * w306;
-    let w308 = w307 * w189;
-    let w309 = w290 + w308;
-    let w310 = w95 * w277;
-    let w311 = w160 / w8;
-    let w312 = w95 / w8;
-    let w313 = w312 * w162;
-    let w314 = w311 + w313;
-    let w315 = w283 * w314;
-    let w316 = w310 - w315;
-    let w317 = w78 * w130;
-    let w318 = w156 * w287;
-    let w319 = w317 - w318;
-    let w320 = w316 - w319;
-    let w321 = w95 * w306;
-    let w322 = w321 * w189;
-    let w323 = w320 - w322;
-    let w324 = gains[3] * w80;
-    let w325 = gains[3] * w189;
-    let w326 = gains[4] * w80;
-    let w327 = w326 - w122;
-    let w328 = w185 - w248;
-    let w329 = w249 - w328;
-    let w330 = gains[4] - w305;
-    let w331 = w330 * w189;
-    let w332 = w329 + w331;
-    let w333 = y[2] * w112;
-    let w334 = -w333;
-    let w335 = w296 * w189;
-    let w336 = w220 + w335;
-    let w337 = -w336;
-    let w338 = beta * w291;
-    let w339 = w338 * w189;
-    let w340 = beta * w213;
-    let w341 = w339 - w340;
-    let w342 = if w192 == 0.0 { 0.0 } else { w341 };
-    let w343 = 2.0 * w147;
-    let w344 = w9 * w343;
-    let w345 = y[2] * w146;
-    let w346 = 2.0 * w345;
-    let w347 = w78 * w346;
-    let w348 = w344 + w347;
-    let w349 = w95 * w346;
-    let w350 = w78 * w343;
-    let w351 = w349 + w350;
-    let w352 = -w351;
-    let w353 = y[3] * w146;
-    let w354 = w353 + w149;
-    let w355 = w345 + w354;
-    let w356 = w9 * w355;
-    let w357 = w78 * w355;
-    let w358 = -w357;
-    let w359 = w9 * gains[0];
-    let w360 = w86 * gains[0];
-    let w361 = w360 / w89;
-    let w362 = w78 * w361;
-    let w363 = w359 - w362;
-    let w364 = w95 * w361;
-    let w365 = w78 * gains[0];
-    let w366 = w364 - w365;
-    let w367 = -gains[3];
-    let w368 = gains[0] - gains[4];
-    let w369 = gains[0] / w89;
-    let w370 = w78 * w369;
-    let w371 = -w370;
-    let w372 = w95 * w369;
-    let w373 = gains[1] * weight;
-    let w374 = weight / eps;
-    let w375 = w65 * w374;
-    let w376 = gains[2] * w375;
-    let w377 = w373 + w376;
-    let w378 = w9 * w377;
-    let w379 = y[6] * w168;
-    let w380 = 2.0 * w379;
-    let w381 = w86 * w377;
-    let w382 = w380 - w381;
-    let w383 = w382 / w89;
-    let w384 = w78 * w383;
-    let w385 = w378 + w384;
-    let w386 = -w385;
-    let w387 = w95 * w383;
-    let w388 = w78 * w377;
-    let w389 = w387 + w388;
-    let w390 = -w377;
-    let w391 = w236 * w374;
-    let w392 = gains[2] * w391;
-    let w393 = w373 + w392;
-    let w394 = w393 / w89;
-    let w395 = w78 * w394;
-    let w396 = w95 * w394;
-    let w397 = -w396;
-    let w398 = -w393;
-    let w399 = gains[1] * w298;
-    let w400 = gains[0] + w399;
-    let w401 = w298 / eps;
-    let w402 = w65 * w401;
-    let w403 = gains[2] * w402;
-    let w404 = w400 + w403;
-    let w405 = w86 * w404;
-    let w406 = w405 / w89;
-    let w407 = w78 * w406;
-    let w408 = w9 * w404;
-    let w409 = w407 - w408;
-    let w410 = w78 * w404;
-    let w411 = w95 * w406;
-    let w412 = w410 - w411;
-    let w413 = gains[4] - w404;
-    let w414 = w399 + w403;
-    let w415 = w9 * w414;
-    let w416 = w86 * w414;
-    let w417 = w416 / w89;
-    let w418 = w78 * w417;
-    let w419 = w415 - w418;
-    let w420 = w95 * w417;
-    let w421 = w78 * w414;
-    let w422 = w420 - w421;
-    let w423 = w236 * w401;
-    let w424 = gains[2] * w423;
-    let w425 = w399 + w424;
-    let w426 = w425 / w89;
-    let w427 = w78 * w426;
-    let w428 = -w427;
-    let w429 = w95 * w426;
-    let w430 = weight * w24;
-    let w431 = gains[1] * w430;
-    let w432 = w430 / eps;
-    let w433 = w65 * w432;
-    let w434 = gains[2] * w433;
-    let w435 = w431 + w434;
-    let w436 = w86 * w435;
-    let w437 = w436 / w89;
-    let w438 = w78 * w437;
-    let w439 = w9 * w435;
-    let w440 = w438 - w439;
-    let w441 = if w25 == 0.0 { 0.0 } else { w440 };
-    let w442 = w78 * w435;
-    let w443 = w95 * w437;
-    let w444 = w442 - w443;
-    let w445 = if w25 == 0.0 { 0.0 } else { w444 };
-    let w446 = -w435;
-    let w447 = if w25 == 0.0 { 0.0 } else { w446 };
-    let w448 = -w24;
-    let w449 = if w25 == 0.0 { 0.0 } else { w448 };
-    let w450 = weight * w211;
-    let w451 = gains[1] * w450;
-    let w452 = w450 / eps;
-    let w453 = w236 * w452;
-    let w454 = gains[2] * w453;
-    let w455 = w451 + w454;
-    let w456 = w455 / w89;
-    let w457 = w78 * w456;
-    let w458 = if w25 == 0.0 { 0.0 } else { w457 };
-    let w459 = w95 * w456;
-    let w460 = -w459;
-    let w461 = if w25 == 0.0 { 0.0 } else { w460 };
-    let w462 = -w455;
-    let w463 = if w25 == 0.0 { 0.0 } else { w462 };
-    let w464 = -w211;
-    let w465 = if w25 == 0.0 { 0.0 } else { w464 };
-    let w466 = w381 / w89;
-    let w467 = w78 * w466;
-    let w468 = w378 - w467;
-    let w469 = w95 * w466;
-    let w470 = w469 - w388;
-    let w471 = -w395;
-    let w472 = w86 / w89;
-    let w473 = w78 * w472;
-    let w474 = w9 - w473;
-    let w475 = w95 * w472;
-    let w476 = w475 - w78;
-    let w477 = w78 / w89;
-    let w478 = -w477;
-    let w479 = w95 / w89;
-    let w480 = gains[1] * gains[5];
-    let w481 = gains[5] / eps;
-    let w482 = w65 * w481;
-    let w483 = gains[2] * w482;
-    let w484 = w480 + w483;
-    let w485 = w9 * w484;
-    let w486 = w86 * w484;
-    let w487 = w486 / w89;
-    let w488 = w78 * w487;
-    let w489 = w485 - w488;
-    let w490 = w95 * w487;
-    let w491 = w78 * w484;
-    let w492 = w490 - w491;
-    let w493 = w236 * w481;
-    let w494 = gains[2] * w493;
-    let w495 = w480 + w494;
-    let w496 = w495 / w89;
-    let w497 = w78 * w496;
-    let w498 = -w497;
-    let w499 = w95 * w496;
-    let w500 = w65 / eps;
-    let w501 = gains[2] * w500;
-    let w502 = gains[1] + w501;
-    let w503 = w9 * w502;
-    let w504 = w86 * w502;
-    let w505 = w504 / w89;
-    let w506 = w78 * w505;
-    let w507 = w503 - w506;
-    let w508 = w95 * w505;
-    let w509 = w78 * w502;
-    let w510 = w508 - w509;
-    let w511 = w236 / eps;
-    let w512 = gains[2] * w511;
-    let w513 = gains[1] + w512;
-    let w514 = w513 / w89;
-    let w515 = w78 * w514;
-    let w516 = -w515;
-    let w517 = w95 * w514;
-    let w518 = if w29 == 0.0 { 0.0 } else { -1.0 };
-    let w519 = if w25 == 0.0 { 0.0 } else { w518 };
-    let w520 = if w32 == 0.0 { 0.0 } else { w518 };
-    let w521 = w519 + w520;
-    let w522 = w24 * w521;
-    let w523 = weight * w522;
-    let w524 = gains[1] * w523;
-    let w525 = w523 / eps;
-    let w526 = w65 * w525;
-    let w527 = gains[2] * w526;
-    let w528 = w524 + w527;
-    let w529 = w86 * w528;
-    let w530 = w529 / w89;
-    let w531 = w78 * w530;
-    let w532 = w9 * w528;
-    let w533 = w531 - w532;
-    let w534 = w78 * w528;
-    let w535 = w95 * w530;
-    let w536 = w534 - w535;
-    let w537 = -w528;
-    let w538 = -w522;
-    let w539 = -beta;
-    let w540 = if w29 == 0.0 { 0.0 } else { w539 };
-    let w541 = 1.0 / w189;
-    let w542 = -w541;
-    let w543 = if w192 == 0.0 { 0.0 } else { w542 };
-    let w544 = if w25 == 0.0 { 0.0 } else { w543 };
-    let w545 = if w32 == 0.0 { 0.0 } else { w543 };
-    let w546 = w544 + w545;
-    let w547 = w211 * w546;
-    let w548 = weight * w547;
-    let w549 = gains[1] * w548;
-    let w550 = w548 / eps;
-    let w551 = w236 * w550;
-    let w552 = gains[2] * w551;
-    let w553 = w549 + w552;
-    let w554 = w553 / w89;
-    let w555 = w78 * w554;
-    let w556 = w95 * w554;
-    let w557 = -w556;
-    let w558 = -w553;
-    let w559 = -w547;
-    let w560 = beta / w189;
-    let w561 = -w560;
-    let w562 = if w192 == 0.0 { 0.0 } else { w561 };
-    [
-        0.0, 0.0, w94, w98, 0.0, 0.0, w99, 0.0, 0.0, w100, 0.0, w102, 0.0, 0.0, 0.0, w309, w323,
-        w324, w325, w327, w332, w334, w114, w337, 0.0, w342, 1.0, 0.0, w348, w352, 0.0, 0.0, 0.0,
-        0.0, w23, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w356, w358, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, w363, w366, w367, 0.0, w368, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w371,
-        w372, 0.0, w367, 0.0, w368, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w386, w389, 1.0, 0.0, w390,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w395, w397, 0.0, 1.0, 0.0, w398, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, w409, w412, gains[3], 0.0, w413, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, w419, w422, 0.0, 0.0, w414, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w428, w429, 0.0,
-        0.0, 0.0, w425, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w441, w445, 0.0, 0.0, w447, 0.0, 0.0,
-        w449, 0.0, 0.0, 0.0, 0.0, 0.0, w458, w461, 0.0, 0.0, 0.0, w463, 0.0, 0.0, w465, 0.0, 0.0,
-        0.0, 0.0, w468, w470, 0.0, 0.0, w377, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w471, w396,
-        0.0, 0.0, 0.0, w393, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w474, w476, 0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w478, w479, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, w489, w492, 0.0, 0.0, w484, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w498, w499,
-        0.0, 0.0, 0.0, w495, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w507, w510, 0.0, 0.0, w502, 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w516, w517, 0.0, 0.0, 0.0, w513, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, w533, w536, 0.0, 0.0, w537, 0.0, 0.0, w538, 0.0, w540, 0.0, 0.0, 0.0, w555,
-        w557, 0.0, 0.0, 0.0, w558, 0.0, 0.0, w559, 0.0, w562,
-    ]
-}
-
-/// rhs of follower i's closed loop in the heterogeneous design or under a model error
-/// (switching sat), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_sat` with
-/// (rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's
-/// own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
-pub fn follower_tracking_rhs_sat(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    eps: f64,
-    o: &[f64; 5],
-    g: f64,
-    beta: f64,
-    sigma: &[f64; 2],
-    ff: &[f64; 4],
-    plant_o: &[f64; 5],
-    plant_g: f64,
-) -> [f64; 13] {
-    let w0 = 2.0 * plant_o[1];
-    let w1 = y[1].cos();
-    let w2 = w0 * w1;
-    let w3 = plant_o[0] + w2;
-    let w4 = w3 * plant_o[2];
-    let w5 = plant_o[1] * w1;
-    let w6 = plant_o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = plant_o[2] / w8;
-    let w10 = o[2] * y[1];
-    let w11 = y[1].sin();
-    let w12 = o[1] * w11;
-    let w13 = w10 + w12;
-    let w14 = y[8] + w13;
-    let w15 = y[4] - w14;
-    let w16 = gains[0] * w15;
-    let w17 = 2.0 * o[1];
-    let w18 = w17 * w1;
-    let w19 = o[0] + w18;
-    let w20 = corr[0] * w19;
-    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
-    let w22 = weight * y[0];
-    let w23 = w22 - recv[4];
-    let w24 = w23.abs();
-    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
-    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
-    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
-    let w28 = if w23 < 0.0 {
-        -1.0
-    } else if w23 > 0.0 {
-        1.0
-    } else {
-        w23
-    };
-    let w29 = corr[1] * w28;
-    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
-    let w31 = w26 + w30;
-    let w32 = w31 + sigma[0];
-    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
-    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
-    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
-    let w36 = w33 + w35;
-    let w37 = w20 * w36;
-    let w38 = ff[0] - w37;
-    let w39 = y[6] - w38;
-    let w40 = weight * w39;
-    let w41 = w40 - recv[2];
-    let w42 = w14 - w[0];
-    let w43 = weight * w42;
-    let w44 = w43 - recv[0];
-    let w45 = gains[5] * w44;
-    let w46 = w41 + w45;
-    let w47 = gains[1] * w46;
-    let w48 = w16 - w47;
-    let w49 = w46 / eps;
-    let w50 = w49.abs();
-    let w51 = if w50 <= 1.0 { 1.0 } else { 0.0 };
-    let w52 = if w51 == 0.0 { 0.0 } else { w49 };
-    let w53 = if w51 == 0.0 { 1.0 } else { 0.0 };
-    let w54 = if w49 < 0.0 {
-        -1.0
-    } else if w49 > 0.0 {
-        1.0
-    } else {
-        w49
-    };
-    let w55 = if w53 == 0.0 { 0.0 } else { w54 };
-    let w56 = w52 + w55;
-    let w57 = gains[2] * w56;
-    let w58 = w48 - w57;
-    let w59 = w58 + ff[2];
-    let w60 = o[3] * g;
-    let w61 = y[0].cos();
-    let w62 = w60 * w61;
-    let w63 = o[4] * g;
-    let w64 = w61 * w1;
-    let w65 = y[0].sin();
-    let w66 = w65 * w11;
-    let w67 = w64 - w66;
-    let w68 = w63 * w67;
-    let w69 = w62 + w68;
-    let w70 = w59 + w69;
-    let w71 = plant_o[1] * w11;
-    let w72 = w71 * y[3];
-    let w73 = w72 * y[2];
-    let w74 = y[2] + y[3];
-    let w75 = w71 * w74;
-    let w76 = w75 * y[3];
-    let w77 = w73 + w76;
-    let w78 = w70 + w77;
-    let w79 = plant_o[3] * plant_g;
-    let w80 = w79 * w61;
-    let w81 = plant_o[4] * plant_g;
-    let w82 = w81 * w67;
-    let w83 = w80 + w82;
-    let w84 = w78 - w83;
-    let w85 = w9 * w84;
-    let w86 = w6 / w8;
-    let w87 = y[5] - x2;
-    let w88 = gains[0] * w87;
-    let w89 = w19 * o[2];
-    let w90 = o[1] * w1;
-    let w91 = o[2] + w90;
-    let w92 = w91 * w91;
-    let w93 = w89 - w92;
-    let w94 = w93 / w19;
-    let w95 = w94.sqrt();
-    let w96 = corr[0] * w95;
-    let w97 = weight * x2;
-    let w98 = w97 - recv[5];
-    let w99 = w98 / w95;
-    let w100 = w99.abs();
-    let w101 = if w100 <= corr[1] { 1.0 } else { 0.0 };
-    let w102 = if w101 == 0.0 { 0.0 } else { w99 };
-    let w103 = if w101 == 0.0 { 1.0 } else { 0.0 };
-    let w104 = if w99 < 0.0 {
-        -1.0
-    } else if w99 > 0.0 {
-        1.0
-    } else {
-        w99
-    };
-    let w105 = corr[1] * w104;
-    let w106 = if w103 == 0.0 { 0.0 } else { w105 };
-    let w107 = w102 + w106;
-    let w108 = w107 + sigma[1];
-    let w109 = if w21 == 0.0 { 0.0 } else { w108 };
-    let w110 = if w34 == 0.0 { 0.0 } else { w107 };
-    let w111 = w109 + w110;
-    let w112 = w96 * w111;
-    let w113 = ff[1] - w112;
-    let w114 = y[7] - w113;
-    let w115 = weight * w114;
-    let w116 = w115 - recv[3];
-    let w117 = x2 - w[1];
-    let w118 = weight * w117;
-    let w119 = w118 - recv[1];
-    let w120 = gains[5] * w119;
-    let w121 = w116 + w120;
-    let w122 = gains[1] * w121;
-    let w123 = w88 - w122;
-    let w124 = w121 / eps;
-    let w125 = w124.abs();
-    let w126 = if w125 <= 1.0 { 1.0 } else { 0.0 };
-    let w127 = if w126 == 0.0 { 0.0 } else { w124 };
-    let w128 = if w126 == 0.0 { 1.0 } else { 0.0 };
-    let w129 = if w124 < 0.0 {
-        -1.0
-    } else if w124 > 0.0 {
-        1.0
-    } else {
-        w124
-    };
-    let w130 = if w128 == 0.0 { 0.0 } else { w129 };
-    let w131 = w127 + w130;
-    let w132 = gains[2] * w131;
-    let w133 = w123 - w132;
-    let w134 = w19 * w93;
-    let w135 = w134.sqrt();
-    let w136 = w135 * w19;
-    let w137 = w12 / w136;
-    let w138 = w137 * y[6];
-    let w139 = w138 * y[6];
-    let w140 = w133 + w139;
-    let w141 = w140 + ff[3];
-    let w142 = w91 / w135;
-    let w143 = w142 * w59;
-    let w144 = w141 + w143;
-    let w145 = w19 / w93;
-    let w146 = w145.sqrt();
-    let w147 = w144 / w146;
-    let w148 = w147 + w68;
-    let w149 = w71 * y[2];
-    let w150 = w149 * y[2];
-    let w151 = w148 - w150;
-    let w152 = w151 - w82;
-    let w153 = w86 * w152;
-    let w154 = w85 - w153;
-    let w155 = w3 / w8;
-    let w156 = w155 * w152;
-    let w157 = w86 * w84;
-    let w158 = w156 - w157;
-    let w159 = gains[3] * w15;
-    let w160 = y[6] - w159;
-    let w161 = gains[3] * w87;
-    let w162 = y[7] - w161;
-    let w163 = gains[4] * w15;
-    let w164 = w59 - w163;
-    let w165 = gains[4] * w87;
-    let w166 = w165 + w139;
-    let w167 = w166 + w143;
-    let w168 = w144 - w167;
-    let w169 = w19 * y[2];
-    let w170 = beta * w31;
-    let w171 = beta * w107;
-    [
-        y[2], y[3], w154, w158, w160, w162, w164, w168, w169, w38, w113, w170, w171,
-    ]
-}
-
-/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_sat` (13 × 23,
-/// column-major; X₂ᵢ differentiated through).
-pub fn follower_tracking_jacobian_sat(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    eps: f64,
-    o: &[f64; 5],
-    g: f64,
-    beta: f64,
-    sigma: &[f64; 2],
-    ff: &[f64; 4],
-    plant_o: &[f64; 5],
-    plant_g: f64,
-) -> [f64; 299] {
-    let w0 = 2.0 * plant_o[1];
-    let w1 = y[1].cos();
-    let w2 = w0 * w1;
-    let w3 = plant_o[0] + w2;
-    let w4 = w3 * plant_o[2];
-    let w5 = plant_o[1] * w1;
-    let w6 = plant_o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = plant_o[2] / w8;
-    let w10 = 2.0 * o[1];
-    let w11 = w10 * w1;
-    let w12 = o[0] + w11;
-    let w13 = corr[0] * w12;
-    let w14 = if 0.0 < beta { 1.0 } else { 0.0 };
-    let w15 = weight * y[0];
-    let w16 = w15 - recv[4];
-    let w17 = w16.abs();
-    let w18 = if w17 <= corr[1] { 1.0 } else { 0.0 };
-    let w19 = if w18 == 0.0 { 0.0 } else { w16 };
-    let w20 = if w18 == 0.0 { 1.0 } else { 0.0 };
-    let w21 = if w16 < 0.0 {
-        -1.0
-    } else if w16 > 0.0 {
-        1.0
-    } else {
-        w16
-    };
-    let w22 = corr[1] * w21;
-    let w23 = if w20 == 0.0 { 0.0 } else { w22 };
-    let w24 = w19 + w23;
-    let w25 = w24 + sigma[0];
-    let w26 = if w14 == 0.0 { 0.0 } else { w25 };
-    let w27 = if w14 == 0.0 { 1.0 } else { 0.0 };
-    let w28 = if w27 == 0.0 { 0.0 } else { w24 };
+    let w13 = corr[1] * w12;
+    let w14 = if w11 == 0.0 { 0.0 } else { w13 };
+    let w15 = w10 + w14;
+    let w16 = w15 + sigma[0];
+    let w17 = if w5 == 0.0 { 0.0 } else { w16 };
+    let w18 = if w5 == 0.0 { 1.0 } else { 0.0 };
+    let w19 = if w18 == 0.0 { 0.0 } else { w15 };
+    let w20 = w17 + w19;
+    let w21 = w4 * w20;
+    let w22 = ff[0] - w21;
+    let w23 = y[6] - w22;
+    let w24 = weight * w23;
+    let w25 = w24 - recv[2];
+    let w26 = o[2] * y[1];
+    let w27 = y[1].sin();
+    let w28 = o[1] * w27;
     let w29 = w26 + w28;
-    let w30 = w13 * w29;
-    let w31 = ff[0] - w30;
-    let w32 = y[6] - w31;
-    let w33 = weight * w32;
-    let w34 = w33 - recv[2];
-    let w35 = o[2] * y[1];
-    let w36 = y[1].sin();
-    let w37 = o[1] * w36;
-    let w38 = w35 + w37;
-    let w39 = y[8] + w38;
-    let w40 = w39 - w[0];
-    let w41 = weight * w40;
-    let w42 = w41 - recv[0];
-    let w43 = gains[5] * w42;
-    let w44 = w34 + w43;
-    let w45 = w44 / eps;
-    let w46 = w45.abs();
-    let w47 = if w46 <= 1.0 { 1.0 } else { 0.0 };
-    let w48 = if w18 == 0.0 { 0.0 } else { weight };
-    let w49 = if w14 == 0.0 { 0.0 } else { w48 };
-    let w50 = if w27 == 0.0 { 0.0 } else { w48 };
-    let w51 = w49 + w50;
-    let w52 = w13 * w51;
-    let w53 = weight * w52;
-    let w54 = w53 / eps;
-    let w55 = gains[2] * w54;
-    let w56 = -w55;
-    let w57 = if w47 == 0.0 { 0.0 } else { w56 };
-    let w58 = gains[1] * w53;
-    let w59 = w57 - w58;
-    let w60 = o[3] * g;
-    let w61 = y[0].sin();
-    let w62 = w60 * w61;
-    let w63 = o[4] * g;
-    let w64 = w1 * w61;
-    let w65 = y[0].cos();
-    let w66 = w36 * w65;
-    let w67 = w64 + w66;
-    let w68 = w63 * w67;
-    let w69 = w62 + w68;
-    let w70 = w59 - w69;
-    let w71 = plant_o[3] * plant_g;
-    let w72 = w71 * w61;
-    let w73 = plant_o[4] * plant_g;
-    let w74 = w73 * w67;
-    let w75 = w72 + w74;
-    let w76 = w70 + w75;
-    let w77 = w9 * w76;
-    let w78 = w6 / w8;
-    let w79 = o[1] * w1;
-    let w80 = o[2] + w79;
-    let w81 = w12 * o[2];
-    let w82 = w80 * w80;
-    let w83 = w81 - w82;
-    let w84 = w12 * w83;
-    let w85 = w84.sqrt();
-    let w86 = w80 / w85;
-    let w87 = w86 * w59;
-    let w88 = w12 / w83;
-    let w89 = w88.sqrt();
-    let w90 = w87 / w89;
-    let w91 = w90 - w68;
-    let w92 = w91 + w74;
-    let w93 = w78 * w92;
-    let w94 = w77 - w93;
-    let w95 = w3 / w8;
-    let w96 = w95 * w92;
-    let w97 = w78 * w76;
-    let w98 = w96 - w97;
-    let w99 = -w52;
-    let w100 = beta * weight;
-    let w101 = if w18 == 0.0 { 0.0 } else { w100 };
-    let w102 = weight * w80;
-    let w103 = gains[5] * w102;
-    let w104 = w10 * w36;
-    let w105 = corr[0] * w104;
-    let w106 = w29 * w105;
-    let w107 = weight * w106;
-    let w108 = w103 - w107;
-    let w109 = w108 / eps;
-    let w110 = gains[2] * w109;
-    let w111 = -w110;
-    let w112 = if w47 == 0.0 { 0.0 } else { w111 };
-    let w113 = gains[0] * w80;
-    let w114 = gains[1] * w108;
-    let w115 = w113 + w114;
-    let w116 = w112 - w115;
-    let w117 = w65 * w36;
-    let w118 = w61 * w1;
-    let w119 = w117 + w118;
-    let w120 = w63 * w119;
-    let w121 = w116 - w120;
-    let w122 = y[3] * w5;
-    let w123 = y[2] * w122;
-    let w124 = y[2] + y[3];
-    let w125 = w124 * w5;
-    let w126 = y[3] * w125;
-    let w127 = w123 + w126;
-    let w128 = w121 + w127;
-    let w129 = w73 * w119;
-    let w130 = w128 + w129;
-    let w131 = w9 * w130;
-    let w132 = y[4] - w39;
-    let w133 = gains[0] * w132;
-    let w134 = gains[1] * w44;
-    let w135 = w133 - w134;
-    let w136 = if w47 == 0.0 { 0.0 } else { w45 };
-    let w137 = if w47 == 0.0 { 1.0 } else { 0.0 };
-    let w138 = if w45 < 0.0 {
-        -1.0
-    } else if w45 > 0.0 {
-        1.0
-    } else {
-        w45
-    };
-    let w139 = if w137 == 0.0 { 0.0 } else { w138 };
-    let w140 = w136 + w139;
-    let w141 = gains[2] * w140;
-    let w142 = w135 - w141;
-    let w143 = w142 + ff[2];
-    let w144 = w60 * w65;
-    let w145 = w65 * w1;
-    let w146 = w61 * w36;
-    let w147 = w145 - w146;
-    let w148 = w63 * w147;
-    let w149 = w144 + w148;
-    let w150 = w143 + w149;
-    let w151 = plant_o[1] * w36;
-    let w152 = w151 * y[3];
-    let w153 = w152 * y[2];
-    let w154 = w151 * w124;
-    let w155 = w154 * y[3];
-    let w156 = w153 + w155;
-    let w157 = w150 + w156;
-    let w158 = w71 * w65;
-    let w159 = w73 * w147;
-    let w160 = w158 + w159;
-    let w161 = w157 - w160;
-    let w162 = w9 / w8;
-    let w163 = 2.0 * w6;
-    let w164 = w163 * w151;
-    let w165 = w0 * w36;
-    let w166 = plant_o[2] * w165;
-    let w167 = w164 - w166;
-    let w168 = w162 * w167;
-    let w169 = w161 * w168;
-    let w170 = w131 - w169;
-    let w171 = w83 / w12;
-    let w172 = w171.sqrt();
-    let w173 = corr[0] * w172;
-    let w174 = weight * x2;
-    let w175 = w174 - recv[5];
-    let w176 = w175 / w172;
-    let w177 = w176.abs();
-    let w178 = if w177 <= corr[1] { 1.0 } else { 0.0 };
-    let w179 = if w178 == 0.0 { 0.0 } else { w176 };
-    let w180 = if w178 == 0.0 { 1.0 } else { 0.0 };
-    let w181 = if w176 < 0.0 {
-        -1.0
-    } else if w176 > 0.0 {
-        1.0
-    } else {
-        w176
-    };
-    let w182 = corr[1] * w181;
-    let w183 = if w180 == 0.0 { 0.0 } else { w182 };
-    let w184 = w179 + w183;
-    let w185 = w184 + sigma[1];
-    let w186 = if w14 == 0.0 { 0.0 } else { w185 };
-    let w187 = if w27 == 0.0 { 0.0 } else { w184 };
-    let w188 = w186 + w187;
-    let w189 = w173 * w188;
-    let w190 = ff[1] - w189;
-    let w191 = y[7] - w190;
-    let w192 = weight * w191;
-    let w193 = w192 - recv[3];
-    let w194 = x2 - w[1];
-    let w195 = weight * w194;
-    let w196 = w195 - recv[1];
-    let w197 = gains[5] * w196;
-    let w198 = w193 + w197;
-    let w199 = w198 / eps;
-    let w200 = w199.abs();
-    let w201 = if w200 <= 1.0 { 1.0 } else { 0.0 };
-    let w202 = 2.0 * w80;
-    let w203 = w202 * w37;
-    let w204 = o[2] * w104;
-    let w205 = w203 - w204;
-    let w206 = w205 / w12;
-    let w207 = w171 / w12;
-    let w208 = w207 * w104;
-    let w209 = w206 + w208;
-    let w210 = 2.0 * w172;
-    let w211 = w209 / w210;
-    let w212 = corr[0] * w211;
-    let w213 = w188 * w212;
-    let w214 = w176 / w172;
-    let w215 = w214 * w211;
-    let w216 = -w215;
-    let w217 = if w178 == 0.0 { 0.0 } else { w216 };
-    let w218 = if w14 == 0.0 { 0.0 } else { w217 };
-    let w219 = if w27 == 0.0 { 0.0 } else { w217 };
-    let w220 = w218 + w219;
-    let w221 = w173 * w220;
-    let w222 = w213 + w221;
-    let w223 = weight * w222;
-    let w224 = w223 / eps;
-    let w225 = gains[2] * w224;
-    let w226 = -w225;
-    let w227 = if w201 == 0.0 { 0.0 } else { w226 };
-    let w228 = gains[1] * w223;
-    let w229 = w227 - w228;
-    let w230 = w85 * w12;
-    let w231 = w79 / w230;
-    let w232 = w37 / w230;
-    let w233 = w232 / w230;
-    let w234 = w12 * w205;
-    let w235 = w83 * w104;
-    let w236 = w234 - w235;
-    let w237 = 2.0 * w85;
-    let w238 = w236 / w237;
-    let w239 = w12 * w238;
-    let w240 = w85 * w104;
-    let w241 = w239 - w240;
-    let w242 = w233 * w241;
-    let w243 = w231 - w242;
-    let w244 = y[6] * w243;
-    let w245 = y[6] * w244;
-    let w246 = w229 + w245;
-    let w247 = w86 * w116;
-    let w248 = w37 / w85;
-    let w249 = w86 / w85;
-    let w250 = w249 * w238;
-    let w251 = w248 + w250;
-    let w252 = w143 * w251;
-    let w253 = w247 - w252;
-    let w254 = w246 + w253;
-    let w255 = w254 / w89;
-    let w256 = y[5] - x2;
-    let w257 = gains[0] * w256;
-    let w258 = gains[1] * w198;
-    let w259 = w257 - w258;
-    let w260 = if w201 == 0.0 { 0.0 } else { w199 };
-    let w261 = if w201 == 0.0 { 1.0 } else { 0.0 };
-    let w262 = if w199 < 0.0 {
-        -1.0
-    } else if w199 > 0.0 {
-        1.0
-    } else {
-        w199
-    };
-    let w263 = if w261 == 0.0 { 0.0 } else { w262 };
-    let w264 = w260 + w263;
-    let w265 = gains[2] * w264;
-    let w266 = w259 - w265;
-    let w267 = w232 * y[6];
-    let w268 = w267 * y[6];
-    let w269 = w266 + w268;
-    let w270 = w269 + ff[3];
-    let w271 = w86 * w143;
-    let w272 = w270 + w271;
-    let w273 = w272 / w89;
-    let w274 = w273 / w89;
-    let w275 = w104 / w83;
-    let w276 = w88 / w83;
-    let w277 = w276 * w205;
-    let w278 = w275 + w277;
-    let w279 = 2.0 * w89;
-    let w280 = w278 / w279;
-    let w281 = w274 * w280;
-    let w282 = w255 + w281;
-    let w283 = w282 - w120;
-    let w284 = y[2] * w5;
-    let w285 = y[2] * w284;
-    let w286 = w283 - w285;
-    let w287 = w286 + w129;
-    let w288 = w78 * w287;
-    let w289 = w273 + w148;
-    let w290 = w151 * y[2];
-    let w291 = w290 * y[2];
-    let w292 = w289 - w291;
-    let w293 = w292 - w159;
-    let w294 = w151 / w8;
-    let w295 = w78 / w8;
-    let w296 = w295 * w167;
-    let w297 = w294 + w296;
-    let w298 = w293 * w297;
-    let w299 = w288 - w298;
-    let w300 = w170 - w299;
-    let w301 = weight / w172;
-    let w302 = if w178 == 0.0 { 0.0 } else { w301 };
-    let w303 = if w14 == 0.0 { 0.0 } else { w302 };
-    let w304 = if w27 == 0.0 { 0.0 } else { w302 };
-    let w305 = w303 + w304;
-    let w306 = w173 * w305;
-    let w307 = weight * w306;
-    let w308 = gains[5] * weight;
-    let w309 = w307 + w308;
-    let w310 = w309 / eps;
-    let w311 = gains[2] * w310;
-    let w312 = -w311;
-    let w313 = if w201 == 0.0 { 0.0 } else { w312 };
-    let w314 = gains[1] * w309;
-    let w315 = gains[0] + w314;
-    let w316 = w313 - w315;
-    let w317 = w316 / w89;
-    let w318 = w78 * w317;
-    let w319 = w318 * w172;
-    let w320 = w300 - w319;
-    let w321 = w95 * w287;
-    let w322 = w165 / w8;
-    let w323 = w95 / w8;
-    let w324 = w323 * w167;
-    let w325 = w322 + w324;
-    let w326 = w293 * w325;
-    let w327 = w321 - w326;
-    let w328 = w78 * w130;
-    let w329 = w161 * w297;
-    let w330 = w328 - w329;
-    let w331 = w327 - w330;
-    let w332 = w95 * w317;
-    let w333 = w332 * w172;
-    let w334 = w331 + w333;
-    let w335 = gains[3] * w80;
-    let w336 = gains[3] * w172;
-    let w337 = gains[4] * w80;
-    let w338 = w116 + w337;
-    let w339 = w245 + w253;
-    let w340 = w254 - w339;
-    let w341 = w316 + gains[4];
-    let w342 = w341 * w172;
-    let w343 = w340 + w342;
-    let w344 = y[2] * w104;
-    let w345 = -w344;
-    let w346 = w306 * w172;
-    let w347 = w222 + w346;
-    let w348 = -w347;
-    let w349 = beta * w301;
-    let w350 = w349 * w172;
-    let w351 = beta * w215;
-    let w352 = w350 - w351;
-    let w353 = if w178 == 0.0 { 0.0 } else { w352 };
-    let w354 = 2.0 * w152;
-    let w355 = w9 * w354;
-    let w356 = y[2] * w151;
-    let w357 = 2.0 * w356;
-    let w358 = w78 * w357;
-    let w359 = w355 + w358;
-    let w360 = w95 * w357;
-    let w361 = w78 * w354;
-    let w362 = w360 + w361;
-    let w363 = -w362;
-    let w364 = y[3] * w151;
-    let w365 = w364 + w154;
-    let w366 = w356 + w365;
-    let w367 = w9 * w366;
-    let w368 = w78 * w366;
-    let w369 = -w368;
-    let w370 = w9 * gains[0];
-    let w371 = w86 * gains[0];
-    let w372 = w371 / w89;
-    let w373 = w78 * w372;
-    let w374 = w370 - w373;
-    let w375 = w95 * w372;
-    let w376 = w78 * gains[0];
-    let w377 = w375 - w376;
-    let w378 = -gains[3];
-    let w379 = gains[0] - gains[4];
-    let w380 = gains[0] / w89;
-    let w381 = w78 * w380;
-    let w382 = -w381;
-    let w383 = w95 * w380;
-    let w384 = weight / eps;
-    let w385 = gains[2] * w384;
-    let w386 = -w385;
-    let w387 = if w47 == 0.0 { 0.0 } else { w386 };
-    let w388 = gains[1] * weight;
-    let w389 = w387 - w388;
-    let w390 = w9 * w389;
-    let w391 = y[6] * w232;
-    let w392 = 2.0 * w391;
-    let w393 = w86 * w389;
-    let w394 = w392 + w393;
-    let w395 = w394 / w89;
-    let w396 = w78 * w395;
-    let w397 = w390 - w396;
-    let w398 = w95 * w395;
-    let w399 = w78 * w389;
-    let w400 = w398 - w399;
-    let w401 = if w201 == 0.0 { 0.0 } else { w386 };
-    let w402 = w401 - w388;
-    let w403 = w402 / w89;
-    let w404 = w78 * w403;
-    let w405 = -w404;
-    let w406 = w95 * w403;
-    let w407 = w308 / eps;
-    let w408 = gains[2] * w407;
-    let w409 = -w408;
-    let w410 = if w47 == 0.0 { 0.0 } else { w409 };
-    let w411 = gains[1] * w308;
-    let w412 = gains[0] + w411;
-    let w413 = w410 - w412;
-    let w414 = w9 * w413;
-    let w415 = w86 * w413;
-    let w416 = w415 / w89;
-    let w417 = w78 * w416;
-    let w418 = w414 - w417;
-    let w419 = w95 * w416;
-    let w420 = w78 * w413;
-    let w421 = w419 - w420;
-    let w422 = w413 + gains[4];
-    let w423 = if w47 == 0.0 { 0.0 } else { w408 };
-    let w424 = w411 + w423;
-    let w425 = w9 * w424;
-    let w426 = w86 * w424;
-    let w427 = w426 / w89;
-    let w428 = w78 * w427;
-    let w429 = w425 - w428;
-    let w430 = w95 * w427;
-    let w431 = w78 * w424;
-    let w432 = w430 - w431;
-    let w433 = if w201 == 0.0 { 0.0 } else { w408 };
-    let w434 = w411 + w433;
-    let w435 = w434 / w89;
-    let w436 = w78 * w435;
-    let w437 = -w436;
-    let w438 = w95 * w435;
-    let w439 = weight * w13;
-    let w440 = gains[1] * w439;
-    let w441 = -w440;
-    let w442 = if w14 == 0.0 { 0.0 } else { w441 };
-    let w443 = w439 / eps;
-    let w444 = gains[2] * w443;
-    let w445 = -w444;
-    let w446 = if w14 == 0.0 { 0.0 } else { w445 };
-    let w447 = if w47 == 0.0 { 0.0 } else { w446 };
-    let w448 = w442 + w447;
-    let w449 = w9 * w448;
-    let w450 = w86 * w448;
-    let w451 = w450 / w89;
-    let w452 = w78 * w451;
-    let w453 = w449 - w452;
-    let w454 = w95 * w451;
-    let w455 = w78 * w448;
-    let w456 = w454 - w455;
-    let w457 = -w13;
-    let w458 = if w14 == 0.0 { 0.0 } else { w457 };
-    let w459 = weight * w173;
-    let w460 = gains[1] * w459;
-    let w461 = -w460;
-    let w462 = if w14 == 0.0 { 0.0 } else { w461 };
-    let w463 = w459 / eps;
-    let w464 = gains[2] * w463;
-    let w465 = -w464;
-    let w466 = if w14 == 0.0 { 0.0 } else { w465 };
-    let w467 = if w201 == 0.0 { 0.0 } else { w466 };
-    let w468 = w462 + w467;
-    let w469 = w468 / w89;
-    let w470 = w78 * w469;
-    let w471 = -w470;
-    let w472 = w95 * w469;
-    let w473 = -w173;
-    let w474 = if w14 == 0.0 { 0.0 } else { w473 };
-    let w475 = if w47 == 0.0 { 0.0 } else { w385 };
-    let w476 = w388 + w475;
-    let w477 = w9 * w476;
-    let w478 = w86 * w476;
-    let w479 = w478 / w89;
-    let w480 = w78 * w479;
-    let w481 = w477 - w480;
-    let w482 = w95 * w479;
-    let w483 = w78 * w476;
-    let w484 = w482 - w483;
-    let w485 = if w201 == 0.0 { 0.0 } else { w385 };
-    let w486 = w388 + w485;
-    let w487 = w486 / w89;
-    let w488 = w78 * w487;
-    let w489 = -w488;
-    let w490 = w95 * w487;
-    let w491 = w86 / w89;
-    let w492 = w78 * w491;
-    let w493 = w9 - w492;
-    let w494 = w95 * w491;
-    let w495 = w494 - w78;
-    let w496 = w78 / w89;
-    let w497 = -w496;
-    let w498 = w95 / w89;
-    let w499 = gains[1] * gains[5];
-    let w500 = gains[5] / eps;
-    let w501 = gains[2] * w500;
-    let w502 = if w47 == 0.0 { 0.0 } else { w501 };
-    let w503 = w499 + w502;
-    let w504 = w9 * w503;
-    let w505 = w86 * w503;
-    let w506 = w505 / w89;
-    let w507 = w78 * w506;
-    let w508 = w504 - w507;
-    let w509 = w95 * w506;
-    let w510 = w78 * w503;
-    let w511 = w509 - w510;
-    let w512 = if w201 == 0.0 { 0.0 } else { w501 };
-    let w513 = w499 + w512;
-    let w514 = w513 / w89;
-    let w515 = w78 * w514;
-    let w516 = -w515;
-    let w517 = w95 * w514;
-    let w518 = gains[2] / eps;
-    let w519 = if w47 == 0.0 { 0.0 } else { w518 };
-    let w520 = gains[1] + w519;
-    let w521 = w9 * w520;
-    let w522 = w86 * w520;
-    let w523 = w522 / w89;
-    let w524 = w78 * w523;
-    let w525 = w521 - w524;
-    let w526 = w95 * w523;
-    let w527 = w78 * w520;
-    let w528 = w526 - w527;
-    let w529 = if w201 == 0.0 { 0.0 } else { w518 };
-    let w530 = gains[1] + w529;
-    let w531 = w530 / w89;
-    let w532 = w78 * w531;
-    let w533 = -w532;
-    let w534 = w95 * w531;
-    let w535 = if w18 == 0.0 { 0.0 } else { -1.0 };
-    let w536 = if w14 == 0.0 { 0.0 } else { w535 };
-    let w537 = if w27 == 0.0 { 0.0 } else { w535 };
-    let w538 = w536 + w537;
-    let w539 = w13 * w538;
-    let w540 = weight * w539;
-    let w541 = w540 / eps;
-    let w542 = gains[2] * w541;
-    let w543 = -w542;
-    let w544 = if w47 == 0.0 { 0.0 } else { w543 };
-    let w545 = gains[1] * w540;
-    let w546 = w544 - w545;
-    let w547 = w9 * w546;
-    let w548 = w86 * w546;
-    let w549 = w548 / w89;
-    let w550 = w78 * w549;
-    let w551 = w547 - w550;
-    let w552 = w95 * w549;
-    let w553 = w78 * w546;
-    let w554 = w552 - w553;
-    let w555 = -w539;
-    let w556 = -beta;
-    let w557 = if w18 == 0.0 { 0.0 } else { w556 };
-    let w558 = 1.0 / w172;
-    let w559 = -w558;
-    let w560 = if w178 == 0.0 { 0.0 } else { w559 };
-    let w561 = if w14 == 0.0 { 0.0 } else { w560 };
-    let w562 = if w27 == 0.0 { 0.0 } else { w560 };
-    let w563 = w561 + w562;
-    let w564 = w173 * w563;
-    let w565 = weight * w564;
-    let w566 = w565 / eps;
-    let w567 = gains[2] * w566;
-    let w568 = -w567;
-    let w569 = if w201 == 0.0 { 0.0 } else { w568 };
-    let w570 = gains[1] * w565;
-    let w571 = w569 - w570;
-    let w572 = w571 / w89;
-    let w573 = w78 * w572;
-    let w574 = -w573;
-    let w575 = w95 * w572;
-    let w576 = -w564;
-    let w577 = beta / w172;
-    let w578 = -w577;
-    let w579 = if w178 == 0.0 { 0.0 } else { w578 };
-    [
-        0.0, 0.0, w94, w98, 0.0, 0.0, w59, 0.0, 0.0, w99, 0.0, w101, 0.0, 0.0, 0.0, w320, w334,
-        w335, w336, w338, w343, w345, w106, w348, 0.0, w353, 1.0, 0.0, w359, w363, 0.0, 0.0, 0.0,
-        0.0, w12, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w367, w369, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, w374, w377, w378, 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w382,
-        w383, 0.0, w378, 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w397, w400, 1.0, 0.0, w389,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w405, w406, 0.0, 1.0, 0.0, w402, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, w418, w421, gains[3], 0.0, w422, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, w429, w432, 0.0, 0.0, w424, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w437, w438, 0.0,
-        0.0, 0.0, w434, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w453, w456, 0.0, 0.0, w448, 0.0, 0.0,
-        w458, 0.0, 0.0, 0.0, 0.0, 0.0, w471, w472, 0.0, 0.0, 0.0, w468, 0.0, 0.0, w474, 0.0, 0.0,
-        0.0, 0.0, w481, w484, 0.0, 0.0, w476, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w489, w490,
-        0.0, 0.0, 0.0, w486, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w493, w495, 0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w497, w498, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, w508, w511, 0.0, 0.0, w503, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w516, w517,
-        0.0, 0.0, 0.0, w513, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w525, w528, 0.0, 0.0, w520, 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w533, w534, 0.0, 0.0, 0.0, w530, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, w551, w554, 0.0, 0.0, w546, 0.0, 0.0, w555, 0.0, w557, 0.0, 0.0, 0.0, w574,
-        w575, 0.0, 0.0, 0.0, w571, 0.0, 0.0, w576, 0.0, w579,
-    ]
-}
-
-/// rhs of follower i's closed loop in the heterogeneous design or under a model error
-/// (switching sign), [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs_sign` with
-/// (rp-10), (hd-03), (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's
-/// own `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
-pub fn follower_tracking_rhs_sign(
-    y: &[f64; 9],
-    w: &[f64; 2],
-    x2: f64,
-    recv: &[f64; 6],
-    weight: f64,
-    gains: &[f64; 6],
-    corr: &[f64; 2],
-    _eps: f64,
-    o: &[f64; 5],
-    g: f64,
-    beta: f64,
-    sigma: &[f64; 2],
-    ff: &[f64; 4],
-    plant_o: &[f64; 5],
-    plant_g: f64,
-) -> [f64; 13] {
-    let w0 = 2.0 * plant_o[1];
-    let w1 = y[1].cos();
-    let w2 = w0 * w1;
-    let w3 = plant_o[0] + w2;
-    let w4 = w3 * plant_o[2];
-    let w5 = plant_o[1] * w1;
-    let w6 = plant_o[2] + w5;
-    let w7 = w6 * w6;
-    let w8 = w4 - w7;
-    let w9 = plant_o[2] / w8;
-    let w10 = o[2] * y[1];
-    let w11 = y[1].sin();
-    let w12 = o[1] * w11;
-    let w13 = w10 + w12;
-    let w14 = y[8] + w13;
-    let w15 = y[4] - w14;
-    let w16 = gains[0] * w15;
-    let w17 = 2.0 * o[1];
-    let w18 = w17 * w1;
-    let w19 = o[0] + w18;
-    let w20 = corr[0] * w19;
-    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
-    let w22 = weight * y[0];
-    let w23 = w22 - recv[4];
-    let w24 = w23.abs();
-    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
-    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
-    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
-    let w28 = if w23 < 0.0 {
-        -1.0
-    } else if w23 > 0.0 {
-        1.0
-    } else {
-        w23
-    };
-    let w29 = corr[1] * w28;
-    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
-    let w31 = w26 + w30;
-    let w32 = w31 + sigma[0];
-    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
-    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
-    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
-    let w36 = w33 + w35;
-    let w37 = w20 * w36;
-    let w38 = ff[0] - w37;
-    let w39 = y[6] - w38;
-    let w40 = weight * w39;
-    let w41 = w40 - recv[2];
-    let w42 = w14 - w[0];
-    let w43 = weight * w42;
-    let w44 = w43 - recv[0];
-    let w45 = gains[5] * w44;
-    let w46 = w41 + w45;
-    let w47 = gains[1] * w46;
-    let w48 = w16 - w47;
-    let w49 = if w46 < 0.0 {
+    let w30 = y[8] + w29;
+    let w31 = w30 - w[0];
+    let w32 = weight * w31;
+    let w33 = w32 - recv[0];
+    let w34 = gains[5] * w33;
+    let w35 = w25 + w34;
+    let w36 = w3 * o[2];
+    let w37 = o[1] * w1;
+    let w38 = o[2] + w37;
+    let w39 = w38 * w38;
+    let w40 = w36 - w39;
+    let w41 = w40 / w3;
+    let w42 = w41.sqrt();
+    let w43 = corr[0] * w42;
+    let w44 = weight * x2;
+    let w45 = w44 - recv[5];
+    let w46 = w45 / w42;
+    let w47 = w46.abs();
+    let w48 = if w47 <= corr[1] { 1.0 } else { 0.0 };
+    let w49 = if w48 == 0.0 { 0.0 } else { w46 };
+    let w50 = if w48 == 0.0 { 1.0 } else { 0.0 };
+    let w51 = if w46 < 0.0 {
         -1.0
     } else if w46 > 0.0 {
         1.0
     } else {
         w46
     };
-    let w50 = gains[2] * w49;
-    let w51 = w48 - w50;
-    let w52 = w51 + ff[2];
-    let w53 = o[3] * g;
-    let w54 = y[0].cos();
-    let w55 = w53 * w54;
-    let w56 = o[4] * g;
-    let w57 = w54 * w1;
-    let w58 = y[0].sin();
-    let w59 = w58 * w11;
-    let w60 = w57 - w59;
-    let w61 = w56 * w60;
-    let w62 = w55 + w61;
-    let w63 = w52 + w62;
-    let w64 = plant_o[1] * w11;
-    let w65 = w64 * y[3];
-    let w66 = w65 * y[2];
-    let w67 = y[2] + y[3];
-    let w68 = w64 * w67;
-    let w69 = w68 * y[3];
-    let w70 = w66 + w69;
-    let w71 = w63 + w70;
-    let w72 = plant_o[3] * plant_g;
-    let w73 = w72 * w54;
-    let w74 = plant_o[4] * plant_g;
-    let w75 = w74 * w60;
-    let w76 = w73 + w75;
-    let w77 = w71 - w76;
-    let w78 = w9 * w77;
-    let w79 = w6 / w8;
-    let w80 = y[5] - x2;
-    let w81 = gains[0] * w80;
-    let w82 = w19 * o[2];
-    let w83 = o[1] * w1;
-    let w84 = o[2] + w83;
-    let w85 = w84 * w84;
-    let w86 = w82 - w85;
-    let w87 = w86 / w19;
-    let w88 = w87.sqrt();
-    let w89 = corr[0] * w88;
-    let w90 = weight * x2;
-    let w91 = w90 - recv[5];
-    let w92 = w91 / w88;
-    let w93 = w92.abs();
-    let w94 = if w93 <= corr[1] { 1.0 } else { 0.0 };
-    let w95 = if w94 == 0.0 { 0.0 } else { w92 };
-    let w96 = if w94 == 0.0 { 1.0 } else { 0.0 };
-    let w97 = if w92 < 0.0 {
-        -1.0
-    } else if w92 > 0.0 {
-        1.0
-    } else {
-        w92
-    };
-    let w98 = corr[1] * w97;
-    let w99 = if w96 == 0.0 { 0.0 } else { w98 };
-    let w100 = w95 + w99;
-    let w101 = w100 + sigma[1];
-    let w102 = if w21 == 0.0 { 0.0 } else { w101 };
-    let w103 = if w34 == 0.0 { 0.0 } else { w100 };
-    let w104 = w102 + w103;
-    let w105 = w89 * w104;
-    let w106 = ff[1] - w105;
-    let w107 = y[7] - w106;
-    let w108 = weight * w107;
-    let w109 = w108 - recv[3];
-    let w110 = x2 - w[1];
-    let w111 = weight * w110;
-    let w112 = w111 - recv[1];
-    let w113 = gains[5] * w112;
-    let w114 = w109 + w113;
-    let w115 = gains[1] * w114;
-    let w116 = w81 - w115;
-    let w117 = if w114 < 0.0 {
-        -1.0
-    } else if w114 > 0.0 {
-        1.0
-    } else {
-        w114
-    };
-    let w118 = gains[2] * w117;
-    let w119 = w116 - w118;
-    let w120 = w19 * w86;
-    let w121 = w120.sqrt();
-    let w122 = w121 * w19;
-    let w123 = w12 / w122;
-    let w124 = w123 * y[6];
-    let w125 = w124 * y[6];
-    let w126 = w119 + w125;
-    let w127 = w126 + ff[3];
-    let w128 = w84 / w121;
-    let w129 = w128 * w52;
-    let w130 = w127 + w129;
-    let w131 = w19 / w86;
-    let w132 = w131.sqrt();
-    let w133 = w130 / w132;
-    let w134 = w133 + w61;
-    let w135 = w64 * y[2];
-    let w136 = w135 * y[2];
-    let w137 = w134 - w136;
-    let w138 = w137 - w75;
-    let w139 = w79 * w138;
-    let w140 = w78 - w139;
-    let w141 = w3 / w8;
-    let w142 = w141 * w138;
-    let w143 = w79 * w77;
-    let w144 = w142 - w143;
-    let w145 = gains[3] * w15;
-    let w146 = y[6] - w145;
-    let w147 = gains[3] * w80;
-    let w148 = y[7] - w147;
-    let w149 = gains[4] * w15;
-    let w150 = w52 - w149;
-    let w151 = gains[4] * w80;
-    let w152 = w151 + w125;
-    let w153 = w152 + w129;
-    let w154 = w130 - w153;
-    let w155 = w19 * y[2];
-    let w156 = beta * w31;
-    let w157 = beta * w100;
-    [
-        y[2], y[3], w140, w144, w146, w148, w150, w154, w155, w38, w106, w156, w157,
-    ]
+    let w52 = corr[1] * w51;
+    let w53 = if w50 == 0.0 { 0.0 } else { w52 };
+    let w54 = w49 + w53;
+    let w55 = w54 + sigma[1];
+    let w56 = if w5 == 0.0 { 0.0 } else { w55 };
+    let w57 = if w18 == 0.0 { 0.0 } else { w54 };
+    let w58 = w56 + w57;
+    let w59 = w43 * w58;
+    let w60 = ff[1] - w59;
+    let w61 = y[7] - w60;
+    let w62 = weight * w61;
+    let w63 = w62 - recv[3];
+    let w64 = x2 - w[1];
+    let w65 = weight * w64;
+    let w66 = w65 - recv[1];
+    let w67 = gains[5] * w66;
+    let w68 = w63 + w67;
+    [w35, w68]
 }
 
-/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs_sign` (13 × 23,
-/// column-major; X₂ᵢ differentiated through).
-pub fn follower_tracking_jacobian_sign(
+/// rhs of follower i's closed loop in the heterogeneous design or under a model
+/// error, [q̇, q̈, dx̂/dt, dẑ/dt, Ṗ, ẇ, σ̇]: `follower_rhs` with (rp-10), (hd-03),
+/// (hd-04), β, σ, the feed-forward `ff` = (ẇ_ff, ẅ_ff) and the plant's own
+/// `plant_o`, `plant_g` (symbolic/elsync_symbolic/follower.py).
+pub fn follower_tracking_rhs(
     y: &[f64; 9],
     w: &[f64; 2],
     x2: f64,
@@ -3961,7 +1031,201 @@ pub fn follower_tracking_jacobian_sign(
     weight: f64,
     gains: &[f64; 6],
     corr: &[f64; 2],
-    _eps: f64,
+    sw: &[f64; 2],
+    _dsw: &[f64; 2],
+    o: &[f64; 5],
+    g: f64,
+    beta: f64,
+    sigma: &[f64; 2],
+    ff: &[f64; 4],
+    plant_o: &[f64; 5],
+    plant_g: f64,
+) -> [f64; 13] {
+    let w0 = 2.0 * plant_o[1];
+    let w1 = y[1].cos();
+    let w2 = w0 * w1;
+    let w3 = plant_o[0] + w2;
+    let w4 = w3 * plant_o[2];
+    let w5 = plant_o[1] * w1;
+    let w6 = plant_o[2] + w5;
+    let w7 = w6 * w6;
+    let w8 = w4 - w7;
+    let w9 = plant_o[2] / w8;
+    let w10 = o[2] * y[1];
+    let w11 = y[1].sin();
+    let w12 = o[1] * w11;
+    let w13 = w10 + w12;
+    let w14 = y[8] + w13;
+    let w15 = y[4] - w14;
+    let w16 = gains[0] * w15;
+    let w17 = 2.0 * o[1];
+    let w18 = w17 * w1;
+    let w19 = o[0] + w18;
+    let w20 = corr[0] * w19;
+    let w21 = if 0.0 < beta { 1.0 } else { 0.0 };
+    let w22 = weight * y[0];
+    let w23 = w22 - recv[4];
+    let w24 = w23.abs();
+    let w25 = if w24 <= corr[1] { 1.0 } else { 0.0 };
+    let w26 = if w25 == 0.0 { 0.0 } else { w23 };
+    let w27 = if w25 == 0.0 { 1.0 } else { 0.0 };
+    let w28 = if w23 < 0.0 {
+        -1.0
+    } else if w23 > 0.0 {
+        1.0
+    } else {
+        w23
+    };
+    let w29 = corr[1] * w28;
+    let w30 = if w27 == 0.0 { 0.0 } else { w29 };
+    let w31 = w26 + w30;
+    let w32 = w31 + sigma[0];
+    let w33 = if w21 == 0.0 { 0.0 } else { w32 };
+    let w34 = if w21 == 0.0 { 1.0 } else { 0.0 };
+    let w35 = if w34 == 0.0 { 0.0 } else { w31 };
+    let w36 = w33 + w35;
+    let w37 = w20 * w36;
+    let w38 = ff[0] - w37;
+    let w39 = y[6] - w38;
+    let w40 = weight * w39;
+    let w41 = w40 - recv[2];
+    let w42 = w14 - w[0];
+    let w43 = weight * w42;
+    let w44 = w43 - recv[0];
+    let w45 = gains[5] * w44;
+    let w46 = w41 + w45;
+    let w47 = gains[1] * w46;
+    let w48 = w16 - w47;
+    let w49 = gains[2] * sw[0];
+    let w50 = w48 - w49;
+    let w51 = w50 + ff[2];
+    let w52 = o[3] * g;
+    let w53 = y[0].cos();
+    let w54 = w52 * w53;
+    let w55 = o[4] * g;
+    let w56 = w53 * w1;
+    let w57 = y[0].sin();
+    let w58 = w57 * w11;
+    let w59 = w56 - w58;
+    let w60 = w55 * w59;
+    let w61 = w54 + w60;
+    let w62 = w51 + w61;
+    let w63 = plant_o[1] * w11;
+    let w64 = w63 * y[3];
+    let w65 = w64 * y[2];
+    let w66 = y[2] + y[3];
+    let w67 = w63 * w66;
+    let w68 = w67 * y[3];
+    let w69 = w65 + w68;
+    let w70 = w62 + w69;
+    let w71 = plant_o[3] * plant_g;
+    let w72 = w71 * w53;
+    let w73 = plant_o[4] * plant_g;
+    let w74 = w73 * w59;
+    let w75 = w72 + w74;
+    let w76 = w70 - w75;
+    let w77 = w9 * w76;
+    let w78 = w6 / w8;
+    let w79 = y[5] - x2;
+    let w80 = gains[0] * w79;
+    let w81 = w19 * o[2];
+    let w82 = o[1] * w1;
+    let w83 = o[2] + w82;
+    let w84 = w83 * w83;
+    let w85 = w81 - w84;
+    let w86 = w85 / w19;
+    let w87 = w86.sqrt();
+    let w88 = corr[0] * w87;
+    let w89 = weight * x2;
+    let w90 = w89 - recv[5];
+    let w91 = w90 / w87;
+    let w92 = w91.abs();
+    let w93 = if w92 <= corr[1] { 1.0 } else { 0.0 };
+    let w94 = if w93 == 0.0 { 0.0 } else { w91 };
+    let w95 = if w93 == 0.0 { 1.0 } else { 0.0 };
+    let w96 = if w91 < 0.0 {
+        -1.0
+    } else if w91 > 0.0 {
+        1.0
+    } else {
+        w91
+    };
+    let w97 = corr[1] * w96;
+    let w98 = if w95 == 0.0 { 0.0 } else { w97 };
+    let w99 = w94 + w98;
+    let w100 = w99 + sigma[1];
+    let w101 = if w21 == 0.0 { 0.0 } else { w100 };
+    let w102 = if w34 == 0.0 { 0.0 } else { w99 };
+    let w103 = w101 + w102;
+    let w104 = w88 * w103;
+    let w105 = ff[1] - w104;
+    let w106 = y[7] - w105;
+    let w107 = weight * w106;
+    let w108 = w107 - recv[3];
+    let w109 = x2 - w[1];
+    let w110 = weight * w109;
+    let w111 = w110 - recv[1];
+    let w112 = gains[5] * w111;
+    let w113 = w108 + w112;
+    let w114 = gains[1] * w113;
+    let w115 = w80 - w114;
+    let w116 = gains[2] * sw[1];
+    let w117 = w115 - w116;
+    let w118 = w19 * w85;
+    let w119 = w118.sqrt();
+    let w120 = w119 * w19;
+    let w121 = w12 / w120;
+    let w122 = w121 * y[6];
+    let w123 = w122 * y[6];
+    let w124 = w117 + w123;
+    let w125 = w124 + ff[3];
+    let w126 = w83 / w119;
+    let w127 = w126 * w51;
+    let w128 = w125 + w127;
+    let w129 = w19 / w85;
+    let w130 = w129.sqrt();
+    let w131 = w128 / w130;
+    let w132 = w131 + w60;
+    let w133 = w63 * y[2];
+    let w134 = w133 * y[2];
+    let w135 = w132 - w134;
+    let w136 = w135 - w74;
+    let w137 = w78 * w136;
+    let w138 = w77 - w137;
+    let w139 = w3 / w8;
+    let w140 = w139 * w136;
+    let w141 = w78 * w76;
+    let w142 = w140 - w141;
+    let w143 = gains[3] * w15;
+    let w144 = y[6] - w143;
+    let w145 = gains[3] * w79;
+    let w146 = y[7] - w145;
+    let w147 = gains[4] * w15;
+    let w148 = w51 - w147;
+    let w149 = gains[4] * w79;
+    let w150 = w149 + w123;
+    let w151 = w150 + w127;
+    let w152 = w128 - w151;
+    let w153 = w19 * y[2];
+    let w154 = beta * w31;
+    let w155 = beta * w99;
+    [
+        y[2], y[3], w138, w142, w144, w146, w148, w152, w153, w38, w105, w154, w155,
+    ]
+}
+
+/// [∂f_i/∂(y, w, σ) | ∂f_i/∂ff | ∂f_i/∂recv] of `follower_tracking_rhs` (13 × 23,
+/// column-major; X₂ᵢ and sw(s) differentiated through).
+pub fn follower_tracking_jacobian(
+    y: &[f64; 9],
+    w: &[f64; 2],
+    x2: f64,
+    recv: &[f64; 6],
+    weight: f64,
+    gains: &[f64; 6],
+    corr: &[f64; 2],
+    sw: &[f64; 2],
+    dsw: &[f64; 2],
     o: &[f64; 5],
     g: f64,
     beta: f64,
@@ -4033,482 +1297,635 @@ pub fn follower_tracking_jacobian_sign(
     let w60 = w19 - w59;
     let w61 = w46 * w60;
     let w62 = w45 - w61;
-    let w63 = w3 / w8;
-    let w64 = w63 * w60;
-    let w65 = w46 * w44;
-    let w66 = w64 - w65;
-    let w67 = -w37;
-    let w68 = -w35;
-    let w69 = beta * weight;
-    let w70 = if w29 == 0.0 { 0.0 } else { w69 };
-    let w71 = y[3] * w5;
-    let w72 = y[2] * w71;
-    let w73 = y[2] + y[3];
-    let w74 = w73 * w5;
-    let w75 = y[3] * w74;
-    let w76 = w72 + w75;
-    let w77 = gains[0] * w48;
-    let w78 = weight * w48;
-    let w79 = gains[5] * w78;
-    let w80 = if w29 == 0.0 { 0.0 } else { w27 };
-    let w81 = if w29 == 0.0 { 1.0 } else { 0.0 };
-    let w82 = if w27 < 0.0 {
+    let w63 = w54 * gains[2];
+    let w64 = w63 / w57;
+    let w65 = w46 * w64;
+    let w66 = w9 * gains[2];
+    let w67 = w65 - w66;
+    let w68 = w67 * dsw[0];
+    let w69 = w24 * weight;
+    let w70 = if w32 == 0.0 { 0.0 } else { w69 };
+    let w71 = if w25 == 0.0 { 0.0 } else { w69 };
+    let w72 = w70 + w71;
+    let w73 = weight * w72;
+    let w74 = w68 * w73;
+    let w75 = if w29 == 0.0 { 0.0 } else { w74 };
+    let w76 = w62 + w75;
+    let w77 = w3 / w8;
+    let w78 = w77 * w60;
+    let w79 = w46 * w44;
+    let w80 = w78 - w79;
+    let w81 = w46 * gains[2];
+    let w82 = w77 * w64;
+    let w83 = w81 - w82;
+    let w84 = w83 * dsw[0];
+    let w85 = w84 * w73;
+    let w86 = if w29 == 0.0 { 0.0 } else { w85 };
+    let w87 = w80 + w86;
+    let w88 = gains[2] * dsw[0];
+    let w89 = w88 * w73;
+    let w90 = -w89;
+    let w91 = if w29 == 0.0 { 0.0 } else { w90 };
+    let w92 = w91 - w37;
+    let w93 = -w35;
+    let w94 = beta * weight;
+    let w95 = if w29 == 0.0 { 0.0 } else { w94 };
+    let w96 = y[3] * w5;
+    let w97 = y[2] * w96;
+    let w98 = y[2] + y[3];
+    let w99 = w98 * w5;
+    let w100 = y[3] * w99;
+    let w101 = w97 + w100;
+    let w102 = gains[0] * w48;
+    let w103 = weight * w48;
+    let w104 = gains[5] * w103;
+    let w105 = if w29 == 0.0 { 0.0 } else { w27 };
+    let w106 = if w29 == 0.0 { 1.0 } else { 0.0 };
+    let w107 = if w27 < 0.0 {
         -1.0
     } else if w27 > 0.0 {
         1.0
     } else {
         w27
     };
-    let w83 = corr[1] * w82;
-    let w84 = if w81 == 0.0 { 0.0 } else { w83 };
-    let w85 = w80 + w84;
-    let w86 = w85 + sigma[0];
-    let w87 = if w25 == 0.0 { 0.0 } else { w86 };
-    let w88 = if w32 == 0.0 { 0.0 } else { w85 };
-    let w89 = w87 + w88;
-    let w90 = w21 * w15;
-    let w91 = corr[0] * w90;
-    let w92 = w89 * w91;
-    let w93 = weight * w92;
-    let w94 = w79 - w93;
-    let w95 = gains[1] * w94;
-    let w96 = w77 + w95;
-    let w97 = w16 * w15;
-    let w98 = w11 * w1;
-    let w99 = w97 + w98;
-    let w100 = w40 * w99;
-    let w101 = w96 + w100;
-    let w102 = w76 - w101;
-    let w103 = w13 * w99;
-    let w104 = w102 + w103;
-    let w105 = w9 * w104;
-    let w106 = o[2] * y[1];
-    let w107 = o[1] * w15;
-    let w108 = w106 + w107;
-    let w109 = y[8] + w108;
-    let w110 = y[4] - w109;
-    let w111 = gains[0] * w110;
-    let w112 = w24 * w89;
-    let w113 = ff[0] - w112;
-    let w114 = y[6] - w113;
-    let w115 = weight * w114;
-    let w116 = w115 - recv[2];
-    let w117 = w109 - w[0];
+    let w108 = corr[1] * w107;
+    let w109 = if w106 == 0.0 { 0.0 } else { w108 };
+    let w110 = w105 + w109;
+    let w111 = w110 + sigma[0];
+    let w112 = if w25 == 0.0 { 0.0 } else { w111 };
+    let w113 = if w32 == 0.0 { 0.0 } else { w110 };
+    let w114 = w112 + w113;
+    let w115 = w21 * w15;
+    let w116 = corr[0] * w115;
+    let w117 = w114 * w116;
     let w118 = weight * w117;
-    let w119 = w118 - recv[0];
-    let w120 = gains[5] * w119;
-    let w121 = w116 + w120;
-    let w122 = gains[1] * w121;
-    let w123 = w111 - w122;
-    let w124 = if w121 < 0.0 {
+    let w119 = w104 - w118;
+    let w120 = gains[1] * w119;
+    let w121 = w102 + w120;
+    let w122 = w16 * w15;
+    let w123 = w11 * w1;
+    let w124 = w122 + w123;
+    let w125 = w40 * w124;
+    let w126 = w121 + w125;
+    let w127 = w101 - w126;
+    let w128 = w13 * w124;
+    let w129 = w127 + w128;
+    let w130 = w9 * w129;
+    let w131 = o[2] * y[1];
+    let w132 = o[1] * w15;
+    let w133 = w131 + w132;
+    let w134 = y[8] + w133;
+    let w135 = y[4] - w134;
+    let w136 = gains[0] * w135;
+    let w137 = w24 * w114;
+    let w138 = ff[0] - w137;
+    let w139 = y[6] - w138;
+    let w140 = weight * w139;
+    let w141 = w140 - recv[2];
+    let w142 = w134 - w[0];
+    let w143 = weight * w142;
+    let w144 = w143 - recv[0];
+    let w145 = gains[5] * w144;
+    let w146 = w141 + w145;
+    let w147 = gains[1] * w146;
+    let w148 = w136 - w147;
+    let w149 = gains[2] * sw[0];
+    let w150 = w148 - w149;
+    let w151 = w150 + ff[2];
+    let w152 = w38 * w16;
+    let w153 = w16 * w1;
+    let w154 = w11 * w15;
+    let w155 = w153 - w154;
+    let w156 = w40 * w155;
+    let w157 = w152 + w156;
+    let w158 = w151 + w157;
+    let w159 = plant_o[1] * w15;
+    let w160 = w159 * y[3];
+    let w161 = w160 * y[2];
+    let w162 = w159 * w98;
+    let w163 = w162 * y[3];
+    let w164 = w161 + w163;
+    let w165 = w158 + w164;
+    let w166 = w10 * w16;
+    let w167 = w13 * w155;
+    let w168 = w166 + w167;
+    let w169 = w165 - w168;
+    let w170 = w9 / w8;
+    let w171 = 2.0 * w6;
+    let w172 = w171 * w159;
+    let w173 = w0 * w15;
+    let w174 = plant_o[2] * w173;
+    let w175 = w172 - w174;
+    let w176 = w170 * w175;
+    let w177 = w169 * w176;
+    let w178 = w130 - w177;
+    let w179 = w53 * w23;
+    let w180 = w47 / w179;
+    let w181 = w132 / w179;
+    let w182 = w181 / w179;
+    let w183 = 2.0 * w48;
+    let w184 = w183 * w132;
+    let w185 = o[2] * w115;
+    let w186 = w184 - w185;
+    let w187 = w23 * w186;
+    let w188 = w51 * w115;
+    let w189 = w187 - w188;
+    let w190 = 2.0 * w53;
+    let w191 = w189 / w190;
+    let w192 = w23 * w191;
+    let w193 = w53 * w115;
+    let w194 = w192 - w193;
+    let w195 = w182 * w194;
+    let w196 = w180 - w195;
+    let w197 = y[6] * w196;
+    let w198 = y[6] * w197;
+    let w199 = weight * x2;
+    let w200 = w199 - recv[5];
+    let w201 = w51 / w23;
+    let w202 = w201.sqrt();
+    let w203 = w200 / w202;
+    let w204 = w203.abs();
+    let w205 = if w204 <= corr[1] { 1.0 } else { 0.0 };
+    let w206 = if w205 == 0.0 { 0.0 } else { w203 };
+    let w207 = if w205 == 0.0 { 1.0 } else { 0.0 };
+    let w208 = if w203 < 0.0 {
         -1.0
-    } else if w121 > 0.0 {
+    } else if w203 > 0.0 {
         1.0
     } else {
-        w121
+        w203
     };
-    let w125 = gains[2] * w124;
-    let w126 = w123 - w125;
-    let w127 = w126 + ff[2];
-    let w128 = w38 * w16;
-    let w129 = w16 * w1;
-    let w130 = w11 * w15;
-    let w131 = w129 - w130;
-    let w132 = w40 * w131;
-    let w133 = w128 + w132;
-    let w134 = w127 + w133;
-    let w135 = plant_o[1] * w15;
-    let w136 = w135 * y[3];
-    let w137 = w136 * y[2];
-    let w138 = w135 * w73;
-    let w139 = w138 * y[3];
-    let w140 = w137 + w139;
-    let w141 = w134 + w140;
-    let w142 = w10 * w16;
-    let w143 = w13 * w131;
-    let w144 = w142 + w143;
-    let w145 = w141 - w144;
-    let w146 = w9 / w8;
-    let w147 = 2.0 * w6;
-    let w148 = w147 * w135;
-    let w149 = w0 * w15;
-    let w150 = plant_o[2] * w149;
-    let w151 = w148 - w150;
-    let w152 = w146 * w151;
-    let w153 = w145 * w152;
-    let w154 = w105 - w153;
-    let w155 = w53 * w23;
-    let w156 = w47 / w155;
-    let w157 = w107 / w155;
-    let w158 = w157 / w155;
-    let w159 = 2.0 * w48;
-    let w160 = w159 * w107;
-    let w161 = o[2] * w90;
-    let w162 = w160 - w161;
-    let w163 = w23 * w162;
-    let w164 = w51 * w90;
-    let w165 = w163 - w164;
-    let w166 = 2.0 * w53;
-    let w167 = w165 / w166;
-    let w168 = w23 * w167;
-    let w169 = w53 * w90;
-    let w170 = w168 - w169;
-    let w171 = w158 * w170;
-    let w172 = w156 - w171;
-    let w173 = y[6] * w172;
-    let w174 = y[6] * w173;
-    let w175 = weight * x2;
-    let w176 = w175 - recv[5];
-    let w177 = w51 / w23;
-    let w178 = w177.sqrt();
-    let w179 = w176 / w178;
-    let w180 = w179.abs();
-    let w181 = if w180 <= corr[1] { 1.0 } else { 0.0 };
-    let w182 = if w181 == 0.0 { 0.0 } else { w179 };
-    let w183 = if w181 == 0.0 { 1.0 } else { 0.0 };
-    let w184 = if w179 < 0.0 {
-        -1.0
-    } else if w179 > 0.0 {
-        1.0
-    } else {
-        w179
-    };
-    let w185 = corr[1] * w184;
-    let w186 = if w183 == 0.0 { 0.0 } else { w185 };
-    let w187 = w182 + w186;
-    let w188 = w187 + sigma[1];
-    let w189 = if w25 == 0.0 { 0.0 } else { w188 };
-    let w190 = if w32 == 0.0 { 0.0 } else { w187 };
-    let w191 = w189 + w190;
-    let w192 = w162 / w23;
-    let w193 = w177 / w23;
-    let w194 = w193 * w90;
-    let w195 = w192 + w194;
-    let w196 = 2.0 * w178;
-    let w197 = w195 / w196;
-    let w198 = corr[0] * w197;
-    let w199 = w191 * w198;
-    let w200 = corr[0] * w178;
-    let w201 = w179 / w178;
-    let w202 = w201 * w197;
-    let w203 = -w202;
-    let w204 = if w181 == 0.0 { 0.0 } else { w203 };
-    let w205 = if w25 == 0.0 { 0.0 } else { w204 };
-    let w206 = if w32 == 0.0 { 0.0 } else { w204 };
-    let w207 = w205 + w206;
-    let w208 = w200 * w207;
-    let w209 = w199 + w208;
-    let w210 = weight * w209;
-    let w211 = gains[1] * w210;
-    let w212 = w174 - w211;
-    let w213 = w107 / w53;
-    let w214 = w54 / w53;
-    let w215 = w214 * w167;
-    let w216 = w213 + w215;
-    let w217 = w127 * w216;
-    let w218 = w54 * w96;
-    let w219 = w217 + w218;
-    let w220 = w212 - w219;
-    let w221 = w220 / w57;
-    let w222 = y[5] - x2;
-    let w223 = gains[0] * w222;
-    let w224 = w200 * w191;
-    let w225 = ff[1] - w224;
-    let w226 = y[7] - w225;
-    let w227 = weight * w226;
-    let w228 = w227 - recv[3];
-    let w229 = x2 - w[1];
-    let w230 = weight * w229;
-    let w231 = w230 - recv[1];
-    let w232 = gains[5] * w231;
-    let w233 = w228 + w232;
-    let w234 = gains[1] * w233;
-    let w235 = w223 - w234;
-    let w236 = if w233 < 0.0 {
-        -1.0
-    } else if w233 > 0.0 {
-        1.0
-    } else {
-        w233
-    };
-    let w237 = gains[2] * w236;
-    let w238 = w235 - w237;
-    let w239 = w157 * y[6];
-    let w240 = w239 * y[6];
-    let w241 = w238 + w240;
-    let w242 = w241 + ff[3];
-    let w243 = w54 * w127;
-    let w244 = w242 + w243;
+    let w209 = corr[1] * w208;
+    let w210 = if w207 == 0.0 { 0.0 } else { w209 };
+    let w211 = w206 + w210;
+    let w212 = w211 + sigma[1];
+    let w213 = if w25 == 0.0 { 0.0 } else { w212 };
+    let w214 = if w32 == 0.0 { 0.0 } else { w211 };
+    let w215 = w213 + w214;
+    let w216 = w186 / w23;
+    let w217 = w201 / w23;
+    let w218 = w217 * w115;
+    let w219 = w216 + w218;
+    let w220 = 2.0 * w202;
+    let w221 = w219 / w220;
+    let w222 = corr[0] * w221;
+    let w223 = w215 * w222;
+    let w224 = corr[0] * w202;
+    let w225 = w203 / w202;
+    let w226 = w225 * w221;
+    let w227 = -w226;
+    let w228 = if w205 == 0.0 { 0.0 } else { w227 };
+    let w229 = if w25 == 0.0 { 0.0 } else { w228 };
+    let w230 = if w32 == 0.0 { 0.0 } else { w228 };
+    let w231 = w229 + w230;
+    let w232 = w224 * w231;
+    let w233 = w223 + w232;
+    let w234 = weight * w233;
+    let w235 = gains[1] * w234;
+    let w236 = w198 - w235;
+    let w237 = w132 / w53;
+    let w238 = w54 / w53;
+    let w239 = w238 * w191;
+    let w240 = w237 + w239;
+    let w241 = w151 * w240;
+    let w242 = w54 * w121;
+    let w243 = w241 + w242;
+    let w244 = w236 - w243;
     let w245 = w244 / w57;
-    let w246 = w245 / w57;
-    let w247 = w90 / w51;
-    let w248 = w56 / w51;
-    let w249 = w248 * w162;
-    let w250 = w247 + w249;
-    let w251 = 2.0 * w57;
-    let w252 = w250 / w251;
-    let w253 = w246 * w252;
-    let w254 = w221 + w253;
-    let w255 = w254 - w100;
-    let w256 = y[2] * w5;
-    let w257 = y[2] * w256;
-    let w258 = w255 - w257;
-    let w259 = w258 + w103;
-    let w260 = w46 * w259;
-    let w261 = w245 + w132;
-    let w262 = w135 * y[2];
-    let w263 = w262 * y[2];
-    let w264 = w261 - w263;
-    let w265 = w264 - w143;
-    let w266 = w135 / w8;
-    let w267 = w46 / w8;
-    let w268 = w267 * w151;
-    let w269 = w266 + w268;
-    let w270 = w265 * w269;
-    let w271 = w260 - w270;
-    let w272 = w154 - w271;
-    let w273 = weight / w178;
-    let w274 = if w181 == 0.0 { 0.0 } else { w273 };
-    let w275 = if w25 == 0.0 { 0.0 } else { w274 };
-    let w276 = if w32 == 0.0 { 0.0 } else { w274 };
-    let w277 = w275 + w276;
-    let w278 = w200 * w277;
-    let w279 = weight * w278;
-    let w280 = gains[5] * weight;
-    let w281 = w279 + w280;
-    let w282 = gains[1] * w281;
-    let w283 = gains[0] + w282;
-    let w284 = w283 / w57;
-    let w285 = w46 * w284;
-    let w286 = w285 * w178;
-    let w287 = w272 + w286;
-    let w288 = w63 * w259;
-    let w289 = w149 / w8;
-    let w290 = w63 / w8;
-    let w291 = w290 * w151;
+    let w246 = y[5] - x2;
+    let w247 = gains[0] * w246;
+    let w248 = w224 * w215;
+    let w249 = ff[1] - w248;
+    let w250 = y[7] - w249;
+    let w251 = weight * w250;
+    let w252 = w251 - recv[3];
+    let w253 = x2 - w[1];
+    let w254 = weight * w253;
+    let w255 = w254 - recv[1];
+    let w256 = gains[5] * w255;
+    let w257 = w252 + w256;
+    let w258 = gains[1] * w257;
+    let w259 = w247 - w258;
+    let w260 = gains[2] * sw[1];
+    let w261 = w259 - w260;
+    let w262 = w181 * y[6];
+    let w263 = w262 * y[6];
+    let w264 = w261 + w263;
+    let w265 = w264 + ff[3];
+    let w266 = w54 * w151;
+    let w267 = w265 + w266;
+    let w268 = w267 / w57;
+    let w269 = w268 / w57;
+    let w270 = w115 / w51;
+    let w271 = w56 / w51;
+    let w272 = w271 * w186;
+    let w273 = w270 + w272;
+    let w274 = 2.0 * w57;
+    let w275 = w273 / w274;
+    let w276 = w269 * w275;
+    let w277 = w245 + w276;
+    let w278 = w277 - w125;
+    let w279 = y[2] * w5;
+    let w280 = y[2] * w279;
+    let w281 = w278 - w280;
+    let w282 = w281 + w128;
+    let w283 = w46 * w282;
+    let w284 = w268 + w156;
+    let w285 = w159 * y[2];
+    let w286 = w285 * y[2];
+    let w287 = w284 - w286;
+    let w288 = w287 - w167;
+    let w289 = w159 / w8;
+    let w290 = w46 / w8;
+    let w291 = w290 * w175;
     let w292 = w289 + w291;
-    let w293 = w265 * w292;
-    let w294 = w288 - w293;
-    let w295 = w46 * w104;
-    let w296 = w145 * w269;
-    let w297 = w295 - w296;
-    let w298 = w294 - w297;
-    let w299 = w63 * w284;
-    let w300 = w299 * w178;
-    let w301 = w298 - w300;
-    let w302 = gains[3] * w48;
-    let w303 = gains[3] * w178;
-    let w304 = gains[4] * w48;
-    let w305 = w304 - w96;
-    let w306 = w174 - w219;
-    let w307 = w220 - w306;
-    let w308 = gains[4] - w283;
-    let w309 = w308 * w178;
-    let w310 = w307 + w309;
-    let w311 = y[2] * w90;
-    let w312 = -w311;
-    let w313 = w278 * w178;
-    let w314 = w209 + w313;
-    let w315 = -w314;
-    let w316 = beta * w273;
-    let w317 = w316 * w178;
-    let w318 = beta * w202;
-    let w319 = w317 - w318;
-    let w320 = if w181 == 0.0 { 0.0 } else { w319 };
-    let w321 = 2.0 * w136;
-    let w322 = w9 * w321;
-    let w323 = y[2] * w135;
-    let w324 = 2.0 * w323;
-    let w325 = w46 * w324;
-    let w326 = w322 + w325;
-    let w327 = w63 * w324;
-    let w328 = w46 * w321;
-    let w329 = w327 + w328;
-    let w330 = -w329;
-    let w331 = y[3] * w135;
-    let w332 = w331 + w138;
-    let w333 = w323 + w332;
-    let w334 = w9 * w333;
-    let w335 = w46 * w333;
-    let w336 = -w335;
-    let w337 = w9 * gains[0];
-    let w338 = w54 * gains[0];
-    let w339 = w338 / w57;
-    let w340 = w46 * w339;
-    let w341 = w337 - w340;
-    let w342 = w63 * w339;
-    let w343 = w46 * gains[0];
-    let w344 = w342 - w343;
-    let w345 = -gains[3];
-    let w346 = gains[0] - gains[4];
-    let w347 = gains[0] / w57;
-    let w348 = w46 * w347;
-    let w349 = -w348;
-    let w350 = w63 * w347;
-    let w351 = gains[1] * weight;
-    let w352 = w9 * w351;
-    let w353 = y[6] * w157;
-    let w354 = 2.0 * w353;
-    let w355 = w54 * w351;
-    let w356 = w354 - w355;
-    let w357 = w356 / w57;
-    let w358 = w46 * w357;
-    let w359 = w352 + w358;
-    let w360 = -w359;
-    let w361 = w63 * w357;
-    let w362 = w46 * w351;
-    let w363 = w361 + w362;
-    let w364 = -w351;
-    let w365 = w351 / w57;
-    let w366 = w46 * w365;
-    let w367 = w63 * w365;
-    let w368 = -w367;
-    let w369 = gains[1] * w280;
-    let w370 = gains[0] + w369;
-    let w371 = w54 * w370;
-    let w372 = w371 / w57;
-    let w373 = w46 * w372;
-    let w374 = w9 * w370;
-    let w375 = w373 - w374;
-    let w376 = w46 * w370;
-    let w377 = w63 * w372;
-    let w378 = w376 - w377;
-    let w379 = gains[4] - w370;
-    let w380 = w9 * w369;
-    let w381 = w54 * w369;
-    let w382 = w381 / w57;
-    let w383 = w46 * w382;
-    let w384 = w380 - w383;
-    let w385 = w63 * w382;
-    let w386 = w46 * w369;
-    let w387 = w385 - w386;
-    let w388 = w369 / w57;
-    let w389 = w46 * w388;
-    let w390 = -w389;
-    let w391 = w63 * w388;
-    let w392 = weight * w24;
-    let w393 = gains[1] * w392;
-    let w394 = w54 * w393;
-    let w395 = w394 / w57;
-    let w396 = w46 * w395;
-    let w397 = w9 * w393;
-    let w398 = w396 - w397;
-    let w399 = if w25 == 0.0 { 0.0 } else { w398 };
-    let w400 = w46 * w393;
-    let w401 = w63 * w395;
-    let w402 = w400 - w401;
-    let w403 = if w25 == 0.0 { 0.0 } else { w402 };
-    let w404 = -w393;
-    let w405 = if w25 == 0.0 { 0.0 } else { w404 };
-    let w406 = -w24;
-    let w407 = if w25 == 0.0 { 0.0 } else { w406 };
-    let w408 = weight * w200;
-    let w409 = gains[1] * w408;
-    let w410 = w409 / w57;
-    let w411 = w46 * w410;
-    let w412 = if w25 == 0.0 { 0.0 } else { w411 };
-    let w413 = w63 * w410;
-    let w414 = -w413;
-    let w415 = if w25 == 0.0 { 0.0 } else { w414 };
-    let w416 = -w409;
-    let w417 = if w25 == 0.0 { 0.0 } else { w416 };
-    let w418 = -w200;
-    let w419 = if w25 == 0.0 { 0.0 } else { w418 };
-    let w420 = w355 / w57;
-    let w421 = w46 * w420;
-    let w422 = w352 - w421;
-    let w423 = w63 * w420;
-    let w424 = w423 - w362;
-    let w425 = -w366;
-    let w426 = w54 / w57;
+    let w293 = w288 * w292;
+    let w294 = w283 - w293;
+    let w295 = w178 - w294;
+    let w296 = weight / w202;
+    let w297 = if w205 == 0.0 { 0.0 } else { w296 };
+    let w298 = if w25 == 0.0 { 0.0 } else { w297 };
+    let w299 = if w32 == 0.0 { 0.0 } else { w297 };
+    let w300 = w298 + w299;
+    let w301 = w224 * w300;
+    let w302 = weight * w301;
+    let w303 = gains[5] * weight;
+    let w304 = w302 + w303;
+    let w305 = gains[1] * w304;
+    let w306 = gains[0] + w305;
+    let w307 = w306 / w57;
+    let w308 = w46 * w307;
+    let w309 = w308 * w202;
+    let w310 = w295 + w309;
+    let w311 = weight * gains[5];
+    let w312 = o[1] * w311;
+    let w313 = w1 * w312;
+    let w314 = o[2] * w311;
+    let w315 = w313 + w314;
+    let w316 = w114 * weight;
+    let w317 = corr[0] * w316;
+    let w318 = w21 * w317;
+    let w319 = w15 * w318;
+    let w320 = w315 - w319;
+    let w321 = w68 * w320;
+    let w322 = gains[2] / w57;
+    let w323 = w46 * w322;
+    let w324 = w323 * dsw[1];
+    let w325 = w224 * weight;
+    let w326 = if w32 == 0.0 { 0.0 } else { w325 };
+    let w327 = if w25 == 0.0 { 0.0 } else { w325 };
+    let w328 = w326 + w327;
+    let w329 = w225 * w328;
+    let w330 = w329 / w220;
+    let w331 = w217 * w330;
+    let w332 = w21 * w331;
+    let w333 = w15 * w332;
+    let w334 = w330 / w23;
+    let w335 = w183 * w334;
+    let w336 = o[1] * w335;
+    let w337 = o[2] * w334;
+    let w338 = w21 * w337;
+    let w339 = w336 - w338;
+    let w340 = w15 * w339;
+    let w341 = w333 + w340;
+    let w342 = -w341;
+    let w343 = if w205 == 0.0 { 0.0 } else { w342 };
+    let w344 = w215 * weight;
+    let w345 = corr[0] * w344;
+    let w346 = w345 / w220;
+    let w347 = w217 * w346;
+    let w348 = w21 * w347;
+    let w349 = w15 * w348;
+    let w350 = w343 + w349;
+    let w351 = w346 / w23;
+    let w352 = o[2] * w351;
+    let w353 = w21 * w352;
+    let w354 = w183 * w351;
+    let w355 = o[1] * w354;
+    let w356 = w353 - w355;
+    let w357 = w15 * w356;
+    let w358 = w350 - w357;
+    let w359 = w304 * w202;
+    let w360 = w358 + w359;
+    let w361 = w324 * w360;
+    let w362 = w321 + w361;
+    let w363 = w310 + w362;
+    let w364 = w77 * w282;
+    let w365 = w173 / w8;
+    let w366 = w77 / w8;
+    let w367 = w366 * w175;
+    let w368 = w365 + w367;
+    let w369 = w288 * w368;
+    let w370 = w364 - w369;
+    let w371 = w46 * w129;
+    let w372 = w169 * w292;
+    let w373 = w371 - w372;
+    let w374 = w370 - w373;
+    let w375 = w77 * w307;
+    let w376 = w375 * w202;
+    let w377 = w374 - w376;
+    let w378 = w84 * w320;
+    let w379 = w77 * w322;
+    let w380 = w379 * dsw[1];
+    let w381 = w380 * w360;
+    let w382 = w378 - w381;
+    let w383 = w377 + w382;
+    let w384 = gains[3] * w48;
+    let w385 = gains[3] * w202;
+    let w386 = gains[4] * w48;
+    let w387 = w386 - w121;
+    let w388 = w88 * w320;
+    let w389 = w387 - w388;
+    let w390 = w198 - w243;
+    let w391 = w244 - w390;
+    let w392 = gains[4] - w306;
+    let w393 = w392 * w202;
+    let w394 = w391 + w393;
+    let w395 = gains[2] * dsw[1];
+    let w396 = w395 * w360;
+    let w397 = w394 - w396;
+    let w398 = y[2] * w115;
+    let w399 = -w398;
+    let w400 = w301 * w202;
+    let w401 = w233 + w400;
+    let w402 = -w401;
+    let w403 = beta * w296;
+    let w404 = w403 * w202;
+    let w405 = beta * w226;
+    let w406 = w404 - w405;
+    let w407 = if w205 == 0.0 { 0.0 } else { w406 };
+    let w408 = 2.0 * w160;
+    let w409 = w9 * w408;
+    let w410 = y[2] * w159;
+    let w411 = 2.0 * w410;
+    let w412 = w46 * w411;
+    let w413 = w409 + w412;
+    let w414 = w77 * w411;
+    let w415 = w46 * w408;
+    let w416 = w414 + w415;
+    let w417 = -w416;
+    let w418 = y[3] * w159;
+    let w419 = w418 + w162;
+    let w420 = w410 + w419;
+    let w421 = w9 * w420;
+    let w422 = w46 * w420;
+    let w423 = -w422;
+    let w424 = w9 * gains[0];
+    let w425 = w54 * gains[0];
+    let w426 = w425 / w57;
     let w427 = w46 * w426;
-    let w428 = w9 - w427;
-    let w429 = w63 * w426;
-    let w430 = w429 - w46;
-    let w431 = w46 / w57;
-    let w432 = -w431;
-    let w433 = w63 / w57;
-    let w434 = gains[1] * gains[5];
-    let w435 = w9 * w434;
-    let w436 = w54 * w434;
-    let w437 = w436 / w57;
-    let w438 = w46 * w437;
-    let w439 = w435 - w438;
-    let w440 = w63 * w437;
-    let w441 = w46 * w434;
-    let w442 = w440 - w441;
-    let w443 = w434 / w57;
-    let w444 = w46 * w443;
-    let w445 = -w444;
-    let w446 = w63 * w443;
-    let w447 = w9 * gains[1];
-    let w448 = w54 * gains[1];
-    let w449 = w448 / w57;
-    let w450 = w46 * w449;
-    let w451 = w447 - w450;
-    let w452 = w63 * w449;
-    let w453 = w46 * gains[1];
-    let w454 = w452 - w453;
-    let w455 = gains[1] / w57;
-    let w456 = w46 * w455;
-    let w457 = -w456;
-    let w458 = w63 * w455;
-    let w459 = if w29 == 0.0 { 0.0 } else { -1.0 };
-    let w460 = if w25 == 0.0 { 0.0 } else { w459 };
-    let w461 = if w32 == 0.0 { 0.0 } else { w459 };
-    let w462 = w460 + w461;
-    let w463 = w24 * w462;
-    let w464 = weight * w463;
-    let w465 = gains[1] * w464;
-    let w466 = w54 * w465;
-    let w467 = w466 / w57;
-    let w468 = w46 * w467;
-    let w469 = w9 * w465;
-    let w470 = w468 - w469;
-    let w471 = w46 * w465;
-    let w472 = w63 * w467;
-    let w473 = w471 - w472;
-    let w474 = -w465;
-    let w475 = -w463;
-    let w476 = -beta;
-    let w477 = if w29 == 0.0 { 0.0 } else { w476 };
-    let w478 = 1.0 / w178;
-    let w479 = -w478;
-    let w480 = if w181 == 0.0 { 0.0 } else { w479 };
-    let w481 = if w25 == 0.0 { 0.0 } else { w480 };
-    let w482 = if w32 == 0.0 { 0.0 } else { w480 };
-    let w483 = w481 + w482;
-    let w484 = w200 * w483;
-    let w485 = weight * w484;
-    let w486 = gains[1] * w485;
+    let w428 = w424 - w427;
+    let w429 = w77 * w426;
+    let w430 = w46 * gains[0];
+    let w431 = w429 - w430;
+    let w432 = -gains[3];
+    let w433 = gains[0] - gains[4];
+    let w434 = gains[0] / w57;
+    let w435 = w46 * w434;
+    let w436 = -w435;
+    let w437 = w77 * w434;
+    let w438 = w68 * weight;
+    let w439 = gains[1] * weight;
+    let w440 = w9 * w439;
+    let w441 = y[6] * w181;
+    let w442 = 2.0 * w441;
+    let w443 = w54 * w439;
+    let w444 = w442 - w443;
+    let w445 = w444 / w57;
+    let w446 = w46 * w445;
+    let w447 = w440 + w446;
+    let w448 = w438 - w447;
+    let w449 = w77 * w445;
+    let w450 = w46 * w439;
+    let w451 = w449 + w450;
+    let w452 = w84 * weight;
+    let w453 = w451 + w452;
+    let w454 = w88 * weight;
+    let w455 = w439 + w454;
+    let w456 = -w455;
+    let w457 = w439 / w57;
+    let w458 = w46 * w457;
+    let w459 = w324 * weight;
+    let w460 = w458 + w459;
+    let w461 = w77 * w457;
+    let w462 = w380 * weight;
+    let w463 = w461 + w462;
+    let w464 = -w463;
+    let w465 = w395 * weight;
+    let w466 = w439 + w465;
+    let w467 = -w466;
+    let w468 = gains[1] * w303;
+    let w469 = gains[0] + w468;
+    let w470 = w54 * w469;
+    let w471 = w470 / w57;
+    let w472 = w46 * w471;
+    let w473 = w9 * w469;
+    let w474 = w472 - w473;
+    let w475 = w68 * w311;
+    let w476 = w474 + w475;
+    let w477 = w46 * w469;
+    let w478 = w77 * w471;
+    let w479 = w477 - w478;
+    let w480 = w84 * w311;
+    let w481 = w479 + w480;
+    let w482 = gains[4] - w469;
+    let w483 = w88 * w311;
+    let w484 = w482 - w483;
+    let w485 = w9 * w468;
+    let w486 = w54 * w468;
     let w487 = w486 / w57;
     let w488 = w46 * w487;
-    let w489 = w63 * w487;
-    let w490 = -w489;
-    let w491 = -w486;
-    let w492 = -w484;
-    let w493 = beta / w178;
-    let w494 = -w493;
-    let w495 = if w181 == 0.0 { 0.0 } else { w494 };
+    let w489 = w485 - w488;
+    let w490 = w489 - w475;
+    let w491 = w77 * w487;
+    let w492 = w46 * w468;
+    let w493 = w491 - w492;
+    let w494 = w493 - w480;
+    let w495 = w468 + w483;
+    let w496 = w468 / w57;
+    let w497 = w46 * w496;
+    let w498 = w324 * w311;
+    let w499 = w497 + w498;
+    let w500 = -w499;
+    let w501 = w77 * w496;
+    let w502 = w380 * w311;
+    let w503 = w501 + w502;
+    let w504 = w395 * w311;
+    let w505 = w468 + w504;
+    let w506 = weight * w24;
+    let w507 = gains[1] * w506;
+    let w508 = w54 * w507;
+    let w509 = w508 / w57;
+    let w510 = w46 * w509;
+    let w511 = w9 * w507;
+    let w512 = w510 - w511;
+    let w513 = w68 * w69;
+    let w514 = w512 + w513;
+    let w515 = if w25 == 0.0 { 0.0 } else { w514 };
+    let w516 = w46 * w507;
+    let w517 = w77 * w509;
+    let w518 = w516 - w517;
+    let w519 = w84 * w69;
+    let w520 = w518 + w519;
+    let w521 = if w25 == 0.0 { 0.0 } else { w520 };
+    let w522 = w88 * w69;
+    let w523 = w507 + w522;
+    let w524 = -w523;
+    let w525 = if w25 == 0.0 { 0.0 } else { w524 };
+    let w526 = -w24;
+    let w527 = if w25 == 0.0 { 0.0 } else { w526 };
+    let w528 = weight * w224;
+    let w529 = gains[1] * w528;
+    let w530 = w529 / w57;
+    let w531 = w46 * w530;
+    let w532 = w324 * w325;
+    let w533 = w531 + w532;
+    let w534 = if w25 == 0.0 { 0.0 } else { w533 };
+    let w535 = w77 * w530;
+    let w536 = w380 * w325;
+    let w537 = w535 + w536;
+    let w538 = -w537;
+    let w539 = if w25 == 0.0 { 0.0 } else { w538 };
+    let w540 = w395 * w325;
+    let w541 = w529 + w540;
+    let w542 = -w541;
+    let w543 = if w25 == 0.0 { 0.0 } else { w542 };
+    let w544 = -w224;
+    let w545 = if w25 == 0.0 { 0.0 } else { w544 };
+    let w546 = w443 / w57;
+    let w547 = w46 * w546;
+    let w548 = w440 - w547;
+    let w549 = w548 - w438;
+    let w550 = w77 * w546;
+    let w551 = w550 - w450;
+    let w552 = w551 - w452;
+    let w553 = -w460;
+    let w554 = w54 / w57;
+    let w555 = w46 * w554;
+    let w556 = w9 - w555;
+    let w557 = w77 * w554;
+    let w558 = w557 - w46;
+    let w559 = w46 / w57;
+    let w560 = -w559;
+    let w561 = w77 / w57;
+    let w562 = gains[1] * gains[5];
+    let w563 = w9 * w562;
+    let w564 = w54 * w562;
+    let w565 = w564 / w57;
+    let w566 = w46 * w565;
+    let w567 = w563 - w566;
+    let w568 = w68 * gains[5];
+    let w569 = w567 - w568;
+    let w570 = w77 * w565;
+    let w571 = w46 * w562;
+    let w572 = w570 - w571;
+    let w573 = w84 * gains[5];
+    let w574 = w572 - w573;
+    let w575 = w88 * gains[5];
+    let w576 = w562 + w575;
+    let w577 = w562 / w57;
+    let w578 = w46 * w577;
+    let w579 = w324 * gains[5];
+    let w580 = w578 + w579;
+    let w581 = -w580;
+    let w582 = w77 * w577;
+    let w583 = w380 * gains[5];
+    let w584 = w582 + w583;
+    let w585 = w395 * gains[5];
+    let w586 = w562 + w585;
+    let w587 = w9 * gains[1];
+    let w588 = w54 * gains[1];
+    let w589 = w588 / w57;
+    let w590 = w46 * w589;
+    let w591 = w587 - w590;
+    let w592 = w591 - w68;
+    let w593 = w77 * w589;
+    let w594 = w46 * gains[1];
+    let w595 = w593 - w594;
+    let w596 = w595 - w84;
+    let w597 = gains[1] + w88;
+    let w598 = gains[1] / w57;
+    let w599 = w46 * w598;
+    let w600 = w599 + w324;
+    let w601 = -w600;
+    let w602 = w77 * w598;
+    let w603 = w602 + w380;
+    let w604 = gains[1] + w395;
+    let w605 = if w29 == 0.0 { 0.0 } else { -1.0 };
+    let w606 = if w25 == 0.0 { 0.0 } else { w605 };
+    let w607 = if w32 == 0.0 { 0.0 } else { w605 };
+    let w608 = w606 + w607;
+    let w609 = w24 * w608;
+    let w610 = weight * w609;
+    let w611 = gains[1] * w610;
+    let w612 = w54 * w611;
+    let w613 = w612 / w57;
+    let w614 = w46 * w613;
+    let w615 = w9 * w611;
+    let w616 = w614 - w615;
+    let w617 = w68 * w72;
+    let w618 = -w617;
+    let w619 = if w29 == 0.0 { 0.0 } else { w618 };
+    let w620 = w616 + w619;
+    let w621 = w46 * w611;
+    let w622 = w77 * w613;
+    let w623 = w621 - w622;
+    let w624 = w84 * w72;
+    let w625 = -w624;
+    let w626 = if w29 == 0.0 { 0.0 } else { w625 };
+    let w627 = w623 + w626;
+    let w628 = w88 * w72;
+    let w629 = if w29 == 0.0 { 0.0 } else { w628 };
+    let w630 = w629 - w611;
+    let w631 = -w609;
+    let w632 = -beta;
+    let w633 = if w29 == 0.0 { 0.0 } else { w632 };
+    let w634 = 1.0 / w202;
+    let w635 = -w634;
+    let w636 = if w205 == 0.0 { 0.0 } else { w635 };
+    let w637 = if w25 == 0.0 { 0.0 } else { w636 };
+    let w638 = if w32 == 0.0 { 0.0 } else { w636 };
+    let w639 = w637 + w638;
+    let w640 = w224 * w639;
+    let w641 = weight * w640;
+    let w642 = gains[1] * w641;
+    let w643 = w642 / w57;
+    let w644 = w46 * w643;
+    let w645 = w328 / w202;
+    let w646 = w324 * w645;
+    let w647 = -w646;
+    let w648 = if w205 == 0.0 { 0.0 } else { w647 };
+    let w649 = w644 + w648;
+    let w650 = w380 * w645;
+    let w651 = if w205 == 0.0 { 0.0 } else { w650 };
+    let w652 = w77 * w643;
+    let w653 = w651 - w652;
+    let w654 = w395 * w645;
+    let w655 = if w205 == 0.0 { 0.0 } else { w654 };
+    let w656 = w655 - w642;
+    let w657 = -w640;
+    let w658 = beta / w202;
+    let w659 = -w658;
+    let w660 = if w205 == 0.0 { 0.0 } else { w659 };
     [
-        0.0, 0.0, w62, w66, 0.0, 0.0, w67, 0.0, 0.0, w68, 0.0, w70, 0.0, 0.0, 0.0, w287, w301,
-        w302, w303, w305, w310, w312, w92, w315, 0.0, w320, 1.0, 0.0, w326, w330, 0.0, 0.0, 0.0,
-        0.0, w23, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w334, w336, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, w341, w344, w345, 0.0, w346, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w349,
-        w350, 0.0, w345, 0.0, w346, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w360, w363, 1.0, 0.0, w364,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w366, w368, 0.0, 1.0, 0.0, w364, 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, w375, w378, gains[3], 0.0, w379, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, w384, w387, 0.0, 0.0, w369, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w390, w391, 0.0,
-        0.0, 0.0, w369, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w399, w403, 0.0, 0.0, w405, 0.0, 0.0,
-        w407, 0.0, 0.0, 0.0, 0.0, 0.0, w412, w415, 0.0, 0.0, 0.0, w417, 0.0, 0.0, w419, 0.0, 0.0,
-        0.0, 0.0, w422, w424, 0.0, 0.0, w351, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w425, w367,
-        0.0, 0.0, 0.0, w351, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w428, w430, 0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w432, w433, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-        0.0, 0.0, w439, w442, 0.0, 0.0, w434, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w445, w446,
-        0.0, 0.0, 0.0, w434, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w451, w454, 0.0, 0.0, gains[1],
-        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w457, w458, 0.0, 0.0, 0.0, gains[1], 0.0, 0.0, 0.0,
-        0.0, 0.0, 0.0, 0.0, w470, w473, 0.0, 0.0, w474, 0.0, 0.0, w475, 0.0, w477, 0.0, 0.0, 0.0,
-        w488, w490, 0.0, 0.0, 0.0, w491, 0.0, 0.0, w492, 0.0, w495,
+        0.0, 0.0, w76, w87, 0.0, 0.0, w92, 0.0, 0.0, w93, 0.0, w95, 0.0, 0.0, 0.0, w363, w383,
+        w384, w385, w389, w397, w399, w117, w402, 0.0, w407, 1.0, 0.0, w413, w417, 0.0, 0.0, 0.0,
+        0.0, w23, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, w421, w423, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w428, w431, w432, 0.0, w433, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w436,
+        w437, 0.0, w432, 0.0, w433, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w448, w453, 1.0, 0.0, w456,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w460, w464, 0.0, 1.0, 0.0, w467, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, w476, w481, gains[3], 0.0, w484, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, w490, w494, 0.0, 0.0, w495, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w500, w503, 0.0,
+        0.0, 0.0, w505, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w515, w521, 0.0, 0.0, w525, 0.0, 0.0,
+        w527, 0.0, 0.0, 0.0, 0.0, 0.0, w534, w539, 0.0, 0.0, 0.0, w543, 0.0, 0.0, w545, 0.0, 0.0,
+        0.0, 0.0, w549, w552, 0.0, 0.0, w455, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, w553, w463,
+        0.0, 0.0, 0.0, w466, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, w556, w558, 0.0, 0.0, 1.0, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w560, w561, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, w569, w574, 0.0, 0.0, w576, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w581, w584,
+        0.0, 0.0, 0.0, w586, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w592, w596, 0.0, 0.0, w597, 0.0,
+        0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, w601, w603, 0.0, 0.0, 0.0, w604, 0.0, 0.0, 0.0, 0.0,
+        0.0, 0.0, 0.0, w620, w627, 0.0, 0.0, w630, 0.0, 0.0, w631, 0.0, w633, 0.0, 0.0, 0.0, w649,
+        w653, 0.0, 0.0, 0.0, w656, 0.0, 0.0, w657, 0.0, w660,
     ]
 }
 
@@ -4522,7 +1939,8 @@ pub fn follower_tracking_message_jacobian(
     weight: f64,
     _gains: &[f64; 6],
     corr: &[f64; 2],
-    _eps: f64,
+    _sw: &[f64; 2],
+    _dsw: &[f64; 2],
     o: &[f64; 5],
     _g: f64,
     beta: f64,

@@ -136,16 +136,48 @@ impl FollowerParams {
         }
     }
 
-    /// ε of the switching function (sign has none: 1, unread).
-    fn eps(&self) -> f64 {
-        match self.switching {
-            Switching::Sign => 1.0,
-            Switching::Tanh { epsilon } | Switching::Sat { epsilon } => epsilon,
+    /// sw(s) and sw′(s) of this follower's switching function at its sliding variable s at
+    /// `p` (from the emitted sliding function of the loop's kind).
+    fn switched(&self, p: &FollowerPoint) -> Switched {
+        let (m, corr) = (&self.model, &self.corr);
+        let s = match &self.tracking {
+            Some(extra) => generated::follower_tracking_sliding(
+                &p.y,
+                &p.w,
+                p.x2,
+                &p.recv,
+                p.weight,
+                &self.gains,
+                corr,
+                &m.o,
+                m.g,
+                extra.beta,
+                &p.sigma,
+                &p.ff,
+                &extra.plant.o,
+                extra.plant.g,
+            ),
+            None => generated::follower_sliding(
+                &p.y,
+                &p.w,
+                p.x2,
+                &p.recv,
+                p.weight,
+                &self.gains,
+                corr,
+                &m.o,
+                m.g,
+            ),
+        };
+        Switched {
+            value: s.map(|s| self.switching.apply(s)),
+            slope: s.map(|s| slope(self.switching, s)),
         }
     }
 
-    /// `f` (one of the emitted functions) at `p` with these constants.
-    fn call<R>(&self, f: Emitted<R>, p: &FollowerPoint) -> R {
+    /// `f` (one of the emitted functions) at `p` with these constants and `sw`.
+    fn call<R>(&self, f: Emitted<R>, p: &FollowerPoint, sw: &Switched) -> R {
+        let (m, corr) = (&self.model, &self.corr);
         f(
             &p.y,
             &p.w,
@@ -153,20 +185,24 @@ impl FollowerParams {
             &p.recv,
             p.weight,
             &self.gains,
-            &self.corr,
-            self.eps(),
-            &self.model.o,
-            self.model.g,
+            corr,
+            &sw.value,
+            &sw.slope,
+            &m.o,
+            m.g,
         )
     }
 
-    /// `f` (one of the emitted tracking functions) at `p` with these constants and `extra`.
+    /// `f` (one of the emitted tracking functions) at `p` with these constants, `extra`
+    /// and `sw`.
     fn call_tracking<R>(
         &self,
         f: TrackingEmitted<R>,
         p: &FollowerPoint,
         extra: &TrackingParams,
+        sw: &Switched,
     ) -> R {
+        let (m, corr) = (&self.model, &self.corr);
         f(
             &p.y,
             &p.w,
@@ -174,10 +210,11 @@ impl FollowerParams {
             &p.recv,
             p.weight,
             &self.gains,
-            &self.corr,
-            self.eps(),
-            &self.model.o,
-            self.model.g,
+            corr,
+            &sw.value,
+            &sw.slope,
+            &m.o,
+            m.g,
             extra.beta,
             &p.sigma,
             &p.ff,
@@ -187,57 +224,77 @@ impl FollowerParams {
     }
 
     fn rhs(&self, p: &FollowerPoint) -> Vec<f64> {
-        use generated as e;
-        if let Some(extra) = &self.tracking {
-            let f: TrackingEmitted<_> = match self.switching {
-                Switching::Tanh { .. } => e::follower_tracking_rhs_tanh,
-                Switching::Sat { .. } => e::follower_tracking_rhs_sat,
-                Switching::Sign => e::follower_tracking_rhs_sign,
-            };
-            return self.call_tracking(f, p, extra).to_vec();
+        let sw = self.switched(p);
+        match &self.tracking {
+            Some(extra) => self
+                .call_tracking(generated::follower_tracking_rhs, p, extra, &sw)
+                .to_vec(),
+            None => self.call(generated::follower_rhs, p, &sw).to_vec(),
         }
-        let f: Emitted<_> = match self.switching {
-            Switching::Tanh { .. } => e::follower_rhs_tanh,
-            Switching::Sat { .. } => e::follower_rhs_sat,
-            Switching::Sign => e::follower_rhs_sign,
-        };
-        self.call(f, p).to_vec()
     }
 
     /// The emitted [∂f_i/∂own | ∂f_i/∂ff | ∂f_i/∂r] at `p` into `out` (column-major, of
     /// [`Self::shape`]).
     fn jacobian(&self, p: &FollowerPoint, out: &mut [f64]) {
-        use generated as e;
-        if let Some(extra) = &self.tracking {
-            let f: TrackingEmitted<_> = match self.switching {
-                Switching::Tanh { .. } => e::follower_tracking_jacobian_tanh,
-                Switching::Sat { .. } => e::follower_tracking_jacobian_sat,
-                Switching::Sign => e::follower_tracking_jacobian_sign,
-            };
-            return out.copy_from_slice(&self.call_tracking(f, p, extra));
+        let sw = self.switched(p);
+        match &self.tracking {
+            Some(extra) => out.copy_from_slice(&self.call_tracking(
+                generated::follower_tracking_jacobian,
+                p,
+                extra,
+                &sw,
+            )),
+            None => out.copy_from_slice(&self.call(generated::follower_jacobian, p, &sw)),
         }
-        let f: Emitted<_> = match self.switching {
-            Switching::Tanh { .. } => e::follower_jacobian_tanh,
-            Switching::Sat { .. } => e::follower_jacobian_sat,
-            Switching::Sign => e::follower_jacobian_sign,
-        };
-        out.copy_from_slice(&self.call(f, p));
     }
 
-    /// The emitted [∂m_i/∂own | ∂m_i/∂ff | ∂m_i/∂r] at `p` into `out`.
+    /// The emitted [∂m_i/∂own | ∂m_i/∂ff | ∂m_i/∂r] at `p` into `out` (the message does not
+    /// depend on sw(s), so none is evaluated).
     fn message_jacobian(&self, p: &FollowerPoint, out: &mut [f64]) {
+        let unread = Switched::default();
         match &self.tracking {
             Some(extra) => out.copy_from_slice(&self.call_tracking(
                 generated::follower_tracking_message_jacobian,
                 p,
                 extra,
+                &unread,
             )),
-            None => out.copy_from_slice(&self.call(generated::follower_message_jacobian, p)),
+            None => {
+                out.copy_from_slice(&self.call(generated::follower_message_jacobian, p, &unread))
+            }
         }
     }
 }
 
-/// The signature of the emitted functions: (y, w, x2, recv, weight, gains, corr, eps, o, g).
+/// A follower's switching function at its sliding variable s = (s₁, s₂), the emitted
+/// functions' inputs `sw` and `dsw`.
+#[derive(Debug, Clone, Copy, Default)]
+struct Switched {
+    /// sw(s_k) (eq_r2_in).
+    value: [f64; 2],
+    /// sw′(s_k), by [`slope`].
+    slope: [f64; 2],
+}
+
+/// sw′(s), the derivative of the switching function the Jacobian uses: (1 − tanh²(s/ε))/ε
+/// for tanh(s/ε); for sat(s/ε) = clamp(s/ε, −1, 1), 1/ε on |s/ε| ≤ 1 (kinks included) and 0
+/// outside; 0 for sign(s) everywhere (its jump at 0 has no derivative).
+fn slope(switching: Switching, s: f64) -> f64 {
+    match switching {
+        Switching::Tanh { epsilon } => {
+            let t = (s / epsilon).tanh();
+            (1.0 - t * t) / epsilon
+        }
+        Switching::Sat { epsilon } => match (s / epsilon).abs() <= 1.0 {
+            true => 1.0 / epsilon,
+            false => 0.0,
+        },
+        Switching::Sign => 0.0,
+    }
+}
+
+/// The signature of the emitted functions: (y, w, x2, recv, weight, gains, corr, sw, dsw,
+/// o, g).
 type Emitted<R> = fn(
     &[f64; layout::STRIDE],
     &[f64; 2],
@@ -246,7 +303,8 @@ type Emitted<R> = fn(
     f64,
     &[f64; 6],
     &[f64; 2],
-    f64,
+    &[f64; 2],
+    &[f64; 2],
     &[f64; 5],
     f64,
 ) -> R;
@@ -261,7 +319,8 @@ type TrackingEmitted<R> = fn(
     f64,
     &[f64; 6],
     &[f64; 2],
-    f64,
+    &[f64; 2],
+    &[f64; 2],
     &[f64; 5],
     f64,
     f64,
@@ -637,5 +696,46 @@ fn entry_index(n: usize, blocks: layout::Blocks, i: usize, k: usize) -> usize {
         k if k < layout::STRIDE => i * layout::STRIDE + k,
         k if k < PLAIN.own => layout::correction_index(n, i) + k - layout::STRIDE,
         k => layout::tracking_index(n, i, blocks) + k - PLAIN.own,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// sat's slope is 1/ε on the closed interval |s| ≤ ε and 0 outside (exact: one division).
+    #[test]
+    fn sat_has_slope_one_over_eps_on_the_closed_interval() {
+        let sat = Switching::Sat { epsilon: 0.5 };
+        for (s, want) in [
+            (0.25, 2.0),
+            (-0.5, 2.0),
+            (0.5, 2.0),
+            (0.75, 0.0),
+            (-3.0, 0.0),
+        ] {
+            assert_eq!(slope(sat, s), want, "s = {s}");
+        }
+    }
+
+    #[test]
+    fn sign_has_slope_zero_everywhere() {
+        for s in [0.25, -2.0, 0.0] {
+            assert_eq!(slope(Switching::Sign, s), 0.0, "s = {s}");
+        }
+    }
+
+    /// tanh's slope is its analytic derivative and a central difference of the value agrees
+    /// to 1e-8 relative (step 1e-7 ε: truncation ~1e-14, rounding ~1e-9).
+    #[test]
+    fn tanh_slope_is_the_derivative_of_its_value() {
+        let eps = 0.01;
+        let tanh = Switching::Tanh { epsilon: eps };
+        let d = slope(tanh, 0.003);
+        let exact = (1.0 - 0.3_f64.tanh().powi(2)) / eps;
+        assert!((d - exact).abs() <= 1e-13 * exact, "{d} vs {exact}");
+        let h = 1e-7 * eps;
+        let fd = (tanh.apply(0.003 + h) - tanh.apply(0.003 - h)) / (2.0 * h);
+        assert!((d - fd).abs() <= 1e-8 * d, "{d} vs {fd}");
     }
 }
