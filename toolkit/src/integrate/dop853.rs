@@ -18,7 +18,21 @@
 //! it (a method of its own would not be Hairer's DOP853).
 
 use super::ode::{IntegrateError, OdeSystem, Reached, Stats, Tolerances};
-use super::step::{combine, next_step, start};
+use super::step::{self, Control, Pair, Solution};
+
+/// The pair: the 8th-order weights B, f at the solution evaluated after acceptance.
+const PAIR: Pair<12> = Pair {
+    c: C,
+    a: A,
+    solution: Solution::Weights(B),
+    error_norm,
+    control: Control {
+        order: 8.0,
+        shrink: 1.0 / 3.0,
+        grow: 6.0,
+        hold_after_reject: true,
+    },
+};
 
 /// Nodes c_i of the 12 stages.
 const C: [f64; 12] = [
@@ -35,8 +49,8 @@ const C: [f64; 12] = [
     0.8571428571428571,
     1.0,
 ];
-/// Stage coefficients a_ij (row i = stage, j < i); row 12 holds the 8th-order weights b.
-const A: [[f64; 12]; 13] = [
+/// Stage coefficients a_ij (row i = stage, j < i).
+const A: [[f64; 12]; 12] = [
     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [
         0.05260015195876773,
@@ -192,20 +206,21 @@ const A: [[f64; 12]; 13] = [
         0.6433927460157636,
         0.0,
     ],
-    [
-        0.054293734116568765,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        4.450312892752409,
-        1.8915178993145003,
-        -5.801203960010585,
-        0.3111643669578199,
-        -0.1521609496625161,
-        0.20136540080403034,
-        0.04471061572777259,
-    ],
+];
+/// The 8th-order weights b.
+const B: [f64; 12] = [
+    0.054293734116568765,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.450312892752409,
+    1.8915178993145003,
+    -5.801203960010585,
+    0.3111643669578199,
+    -0.1521609496625161,
+    0.20136540080403034,
+    0.04471061572777259,
 ];
 /// The 3rd-order embedded weights that differ from zero, as (stage, weight).
 const BHH: [(usize, f64); 3] = [
@@ -243,10 +258,7 @@ pub fn integrate<S: OdeSystem, E>(
     tol: &Tolerances,
     after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
 ) -> Result<Stats, IntegrateError<E>> {
-    match integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false)? {
-        (_, Reached::Underflow(t)) => Err(IntegrateError::StepSizeUnderflow { t }),
-        (stats, _) => Ok(stats),
-    }
+    step::integrate(&PAIR, sys, y, t0, t1, tol, after_step)
 }
 
 /// As [`integrate`], but stops early after the first accepted step at which
@@ -261,66 +273,10 @@ pub fn integrate_until<S: OdeSystem, E>(
     t0: f64,
     t1: f64,
     tol: &Tolerances,
-    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
-    mut stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+    stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
 ) -> Result<(Stats, Reached), IntegrateError<E>> {
-    let (mut k, mut ynew, mut stats, mut h) = start::<_, 12>(sys, y, t0, t1, tol);
-    let mut t = t0;
-    let mut just_rejected = false;
-    while t < t1 {
-        h = match next_step(t, h, t1, &stats, tol.max_steps) {
-            Err(IntegrateError::StepSizeUnderflow { t }) => {
-                return Ok((stats, Reached::Underflow(t)));
-            }
-            step => step?,
-        };
-        step(sys, t, y, h, &mut k, &mut ynew);
-        stats.rhs_evaluations += 11;
-        let err = error_norm(y, &ynew, &k, h, tol);
-        let mut factor = if err == 0.0 {
-            6.0
-        } else {
-            (0.9 * err.powf(-0.125)).clamp(1.0 / 3.0, 6.0)
-        };
-        if err <= 1.0 {
-            t += h;
-            y.copy_from_slice(&ynew);
-            // First same as last: f at the new point is the next step's first stage.
-            sys.rhs(t, y, &mut k[0]);
-            stats.rhs_evaluations += 1;
-            stats.steps += 1;
-            if just_rejected {
-                factor = factor.min(1.0);
-            }
-            just_rejected = false;
-            after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
-            if stop(sys, t, y) {
-                return Ok((stats, Reached::Stopped(t)));
-            }
-        } else {
-            stats.rejected += 1;
-            just_rejected = true;
-        }
-        h *= factor;
-    }
-    Ok((stats, Reached::End))
-}
-
-/// One step of size h from (t, y) with k[0] = f(t, y) given: fills the stages k[1..12] (11
-/// evaluations) and writes the 8th-order solution into `ynew`.
-fn step<S: OdeSystem>(
-    sys: &mut S,
-    t: f64,
-    y: &[f64],
-    h: f64,
-    k: &mut [Vec<f64>; 12],
-    ynew: &mut [f64],
-) {
-    for s in 1..12 {
-        combine(ynew, y, h, &A[s][..s], k);
-        sys.rhs(t + C[s] * h, ynew, &mut k[s]);
-    }
-    combine(ynew, y, h, &A[12], k);
+    step::integrate_until(&PAIR, sys, y, t0, t1, tol, after_step, stop)
 }
 
 /// `dop853.f`'s scaled error norm, combining the 5th-order estimate (weights E5) and the
@@ -333,7 +289,7 @@ fn error_norm(y: &[f64], ynew: &[f64], k: &[Vec<f64>; 12], h: f64, tol: &Toleran
         let mut d3 = 0.0;
         for j in 0..12 {
             d5 += E5[j] * k[j][i];
-            d3 += A[12][j] * k[j][i];
+            d3 += B[j] * k[j][i];
         }
         for &(j, b) in &BHH {
             d3 -= b * k[j][i];
@@ -378,7 +334,7 @@ mod tests {
         let mut k: [Vec<f64>; 12] = std::array::from_fn(|_| vec![0.0; 2]);
         LimitCycle.rhs(0.0, &y0, &mut k[0]);
         let mut y1 = [0.0; 2];
-        step(&mut LimitCycle, 0.0, &y0, h, &mut k, &mut y1);
+        step::attempt(&PAIR, &mut LimitCycle, 0.0, &y0, h, &mut k, &mut y1);
         let e = exact(h);
         (y1[0] - e[0]).hypot(y1[1] - e[1])
     }

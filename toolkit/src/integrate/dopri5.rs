@@ -3,19 +3,36 @@
 //! h ← h·clamp(0.9‖e‖^{−1/5}, 0.2, 5) (Hairer, Nørsett, Wanner, *Solving ODEs I*, II.4).
 
 use super::ode::{IntegrateError, OdeSystem, Reached, Stats, Tolerances};
-use super::step::{combine, next_step, start};
+use super::step::{self, Control, Pair, Solution};
 
+/// The pair: its last stage's row holds the fifth-order weights (first same as last).
+const PAIR: Pair<7> = Pair {
+    c: C,
+    a: A,
+    solution: Solution::LastStage,
+    error_norm,
+    control: Control {
+        order: 5.0,
+        shrink: 0.2,
+        grow: 5.0,
+        hold_after_reject: false,
+    },
+};
+
+/// Nodes c_i of the 7 stages.
 const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
-const A: [[f64; 6]; 7] = [
-    [0.0; 6],
-    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+/// Stage coefficients a_ij (row i = stage, j < i); row 6 holds the fifth-order weights.
+const A: [[f64; 7]; 7] = [
+    [0.0; 7],
+    [0.2, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0, 0.0],
     [
         19372.0 / 6561.0,
         -25360.0 / 2187.0,
         64448.0 / 6561.0,
         -212.0 / 729.0,
+        0.0,
         0.0,
         0.0,
     ],
@@ -26,6 +43,7 @@ const A: [[f64; 6]; 7] = [
         49.0 / 176.0,
         -5103.0 / 18656.0,
         0.0,
+        0.0,
     ],
     [
         35.0 / 384.0,
@@ -34,6 +52,7 @@ const A: [[f64; 6]; 7] = [
         125.0 / 192.0,
         -2187.0 / 6784.0,
         11.0 / 84.0,
+        0.0,
     ],
 ];
 /// Fifth-order weights minus the embedded fourth-order weights.
@@ -48,23 +67,20 @@ const E: [f64; 7] = [
 ];
 
 /// Integrates `sys` from `t0` to `t1` with error control, calling `after_step(sys, t, y)` after
-/// every accepted step.
+/// every accepted step (the last one lands on t1).
 ///
 /// # Errors
 /// [`IntegrateError::Stopped`] from the callback, [`IntegrateError::StepSizeUnderflow`],
 /// [`IntegrateError::TooManySteps`].
-pub fn integrate<S: OdeSystem, E2>(
+pub fn integrate<S: OdeSystem, E>(
     sys: &mut S,
     y: &mut [f64],
     t0: f64,
     t1: f64,
     tol: &Tolerances,
-    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
-) -> Result<Stats, IntegrateError<E2>> {
-    match integrate_until(sys, y, t0, t1, tol, after_step, |_, _, _| false)? {
-        (_, Reached::Underflow(t)) => Err(IntegrateError::StepSizeUnderflow { t }),
-        (stats, _) => Ok(stats),
-    }
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+) -> Result<Stats, IntegrateError<E>> {
+    step::integrate(&PAIR, sys, y, t0, t1, tol, after_step)
 }
 
 /// As [`integrate`], but stops early after the first accepted step at which
@@ -73,51 +89,16 @@ pub fn integrate<S: OdeSystem, E2>(
 ///
 /// # Errors
 /// As [`integrate`], except a step size underflow ([`Reached::Underflow`]).
-pub fn integrate_until<S: OdeSystem, E2>(
+pub fn integrate_until<S: OdeSystem, E>(
     sys: &mut S,
     y: &mut [f64],
     t0: f64,
     t1: f64,
     tol: &Tolerances,
-    mut after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E2>,
-    mut stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
-) -> Result<(Stats, Reached), IntegrateError<E2>> {
-    let (mut k, mut ynew, mut stats, mut h) = start::<_, 7>(sys, y, t0, t1, tol);
-    let mut t = t0;
-    while t < t1 {
-        h = match next_step(t, h, t1, &stats, tol.max_steps) {
-            Err(IntegrateError::StepSizeUnderflow { t }) => {
-                return Ok((stats, Reached::Underflow(t)));
-            }
-            step => step?,
-        };
-        for s in 1..7 {
-            combine(&mut ynew, y, h, &A[s][..s], &k);
-            sys.rhs(t + C[s] * h, &ynew, &mut k[s]);
-        }
-        stats.rhs_evaluations += 6;
-        // ynew now holds the fifth-order solution (stage 7 is evaluated at it: FSAL).
-        let err = error_norm(y, &ynew, &k, h, tol);
-        if err <= 1.0 {
-            t += h;
-            y.copy_from_slice(&ynew);
-            k.swap(0, 6);
-            stats.steps += 1;
-            after_step(sys, t, y).map_err(IntegrateError::Stopped)?;
-            if stop(sys, t, y) {
-                return Ok((stats, Reached::Stopped(t)));
-            }
-        } else {
-            stats.rejected += 1;
-        }
-        let factor = if err == 0.0 {
-            5.0
-        } else {
-            (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-        };
-        h *= factor;
-    }
-    Ok((stats, Reached::End))
+    after_step: impl FnMut(&mut S, f64, &[f64]) -> Result<(), E>,
+    stop: impl FnMut(&mut S, f64, &[f64]) -> bool,
+) -> Result<(Stats, Reached), IntegrateError<E>> {
+    step::integrate_until(&PAIR, sys, y, t0, t1, tol, after_step, stop)
 }
 
 /// The scaled RMS norm of the embedded error estimate h Σ Eⱼ kⱼ.
