@@ -84,7 +84,7 @@ pub fn sweep_table<'py>(
             e.check_all()?;
         }
         let cells = start..stop;
-        let rows = elsync::sweep::run::run_cells_cancellable(&e, cells, || {}, cancel)?;
+        let rows = elsync::sweep::batch::run_cells_cancellable(&e, cells, || {}, cancel)?;
         let types: Vec<&'static str> = e.column_types().iter().map(type_name).collect();
         Ok::<_, SweepError>((Table::new(e.columns().to_vec(), rows)?, types))
     })?

@@ -217,7 +217,7 @@ fn out_of_range(e: &ComputeError) -> bool {
 ///
 /// # Errors
 /// [`GainsError`] for a bad graph, bad gains, or a numerical failure.
-pub fn report(request: &GainsRequest) -> Result<Report, GainsError> {
+pub fn report(request: &GainsRequest) -> Result<GainsReport, GainsError> {
     report_with(request, Settings::default(), &mut |_| {})
 }
 
@@ -230,7 +230,7 @@ pub fn report_with(
     request: &GainsRequest,
     settings: Settings,
     progress: &mut dyn FnMut(&Progress),
-) -> Result<Report, GainsError> {
+) -> Result<GainsReport, GainsError> {
     let gains = request.gains;
     gains.validate()?;
     check_gain_limits(&gains)?;
@@ -245,7 +245,7 @@ pub fn report_with(
         &analysis.matrices,
         gains.kappa,
     )?);
-    let mut report = Report::new(&source, &graph, &analysis, &gains, zbar0, request);
+    let mut report = GainsReport::new(&source, &graph, &analysis, &gains, zbar0, request);
     report.repair = repair;
     report.check_finite()?;
     Ok(report)
@@ -281,7 +281,7 @@ fn load(graph: GraphInput) -> Result<(String, Topology), GainsError> {
 
 /// The report, documented in schemas/gains.schema.json.
 #[derive(Debug, Clone, Serialize)]
-pub struct Report {
+pub struct GainsReport {
     /// [`SCHEMA`].
     pub schema: &'static str,
     /// The graph's ids and size.
@@ -347,7 +347,7 @@ impl From<elsync_gains::repair::RepairGain> for RepairInfo {
     }
 }
 
-impl Report {
+impl GainsReport {
     /// Every computed number must be finite (the JSON schema has no NaN or ∞).
     fn check_finite(&self) -> Result<(), GainsError> {
         let mut numbers: Vec<(&'static str, f64)> = vec![
@@ -526,7 +526,7 @@ pub struct Improvement {
     pub relative_reduction: f64,
 }
 
-impl Report {
+impl GainsReport {
     fn new(
         source: &str,
         graph: &Graph,
@@ -560,7 +560,7 @@ impl Report {
                 kc2_bound_optimal: o,
                 relative_reduction: 1.0 - o / l,
             });
-        Report {
+        GainsReport {
             schema: SCHEMA,
             graph: GraphInfo {
                 source: source.to_string(),

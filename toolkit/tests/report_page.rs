@@ -2,7 +2,7 @@
 //! deterministic (also across thread counts), and the sweep classifies by its stated
 //! criterion. Small sweeps and short horizons keep it fast.
 
-use elsync::report::{self, Report, SweepConfig};
+use elsync::report::{self, ReportFiles, SweepConfig};
 use elsync::sim::scenario::Scenario;
 
 const FIGURES: [&str; 26] = [
@@ -51,7 +51,7 @@ fn small() -> SweepConfig {
     }
 }
 
-fn generate(threads: usize) -> Report {
+fn generate(threads: usize) -> ReportFiles {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -60,7 +60,7 @@ fn generate(threads: usize) -> Report {
         .expect("the paper's scenario reports")
 }
 
-fn file<'a>(r: &'a Report, name: &str) -> &'a str {
+fn file<'a>(r: &'a ReportFiles, name: &str) -> &'a str {
     &r.files
         .iter()
         .find(|(n, _)| n == name)

@@ -414,7 +414,7 @@ fn a_dropped_edge_family_has_one_cell_per_edge_and_rows_for_lost_spanning_trees(
     .unwrap();
     assert_eq!(e.len(), PAPER_EDGES * 2);
     e.check_all().unwrap();
-    let rows = elsync::sweep::run::run_cells(&e, 0..e.len(), || {}).unwrap();
+    let rows = elsync::sweep::batch::run_cells(&e, 0..e.len(), || {}).unwrap();
     let table = elsync::sweep::table::Table::new(e.columns().to_vec(), rows).unwrap();
     let col = |name: &str| table.columns.iter().position(|c| c == name).unwrap();
     let text = |r: usize, c: usize| match &table.rows[r][c] {
@@ -478,7 +478,7 @@ fn the_columns_do_not_depend_on_the_outcomes() {
     let mut headers = Vec::new();
     for budget in [1_000_000, 10] {
         let e = expansion(spec(budget)).unwrap();
-        let rows = elsync::sweep::run::run_cells(&e, 0..e.len(), || {}).unwrap();
+        let rows = elsync::sweep::batch::run_cells(&e, 0..e.len(), || {}).unwrap();
         let table = elsync::sweep::table::Table::new(e.columns().to_vec(), rows).unwrap();
         let status = table.column(1).cloned().collect::<Vec<_>>();
         if budget == 10 {
@@ -510,7 +510,7 @@ fn cells_over_the_budget_are_rows_not_hangs() {
     assert!(e.plan().contains("1 cells (a grid of 1)"), "{}", e.plan());
     let over = |spec: Value| {
         let e = expansion(spec).unwrap();
-        let rows = elsync::sweep::run::run_cells(&e, 0..1, || {}).unwrap();
+        let rows = elsync::sweep::batch::run_cells(&e, 0..1, || {}).unwrap();
         rows[0].columns.clone()
     };
     // RK4 at 1 ns over 0.05 s: 5e7 steps, more than the default 1e6.
@@ -552,7 +552,7 @@ fn the_seconds_budget_stops_dense_implicit_cells_inside_a_step() {
                           "axes": [{"path": "gains.kc2", "values": [40]}]});
         let e = expansion(spec).unwrap();
         let start = std::time::Instant::now();
-        let rows = elsync::sweep::run::run_cells(&e, 0..1, || {}).unwrap();
+        let rows = elsync::sweep::batch::run_cells(&e, 0..1, || {}).unwrap();
         let took = start.elapsed().as_secs_f64();
         let row = &rows[0].columns;
         assert_eq!(
@@ -579,7 +579,7 @@ fn an_integrator_axis_without_max_steps_keeps_the_budget() {
     let spec = json!({"base": {"horizon": 0.05}, "budget": {"steps": 5},
         "axes": [{"path": "mode.integrator", "values": integrators}]});
     let e = expansion(spec).unwrap();
-    let rows = elsync::sweep::run::run_cells(&e, 0..2, || {}).unwrap();
+    let rows = elsync::sweep::batch::run_cells(&e, 0..2, || {}).unwrap();
     for row in rows {
         assert_eq!(
             row.columns[1].1,

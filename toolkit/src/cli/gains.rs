@@ -5,7 +5,9 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use elsync::gains_report::{self, GainsRequest, GraphInput, Matrices, PBlock, PSelection, Report};
+use elsync::gains_report::{
+    self, GainsReport, GainsRequest, GraphInput, Matrices, PBlock, PSelection,
+};
 use elsync_gains::eigopt::{Method, Progress, Settings, Stop};
 use elsync_gains::{Gains, PChoice};
 
@@ -226,7 +228,7 @@ fn yes_no(x: Option<bool>, unknown: &str) -> String {
     }
 }
 
-fn table(report: &Report) -> String {
+fn table(report: &GainsReport) -> String {
     let mut out = String::new();
     let g = &report.graph;
     let _ = writeln!(

@@ -113,7 +113,7 @@ fn check_writable(out: &std::path::Path) -> Result<(), CliError> {
     })
 }
 
-fn write(report: &report::Report, out: &std::path::Path) -> Result<(), CliError> {
+fn write(report: &report::ReportFiles, out: &std::path::Path) -> Result<(), CliError> {
     report.write(out)?;
     super::print(&format!("wrote {}\n", out.join("index.html").display()))
 }

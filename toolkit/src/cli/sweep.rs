@@ -89,7 +89,7 @@ fn run_in_pool(args: &Args, expansion: &Expansion) -> Result<(), CliError> {
             };
             store.run(expansion, on_resumed, || bar.inc(1))
         }),
-        None => elsync::sweep::run::run_cells(expansion, 0..expansion.len(), || bar.inc(1))
+        None => elsync::sweep::batch::run_cells(expansion, 0..expansion.len(), || bar.inc(1))
             .and_then(|rows| Table::new(expansion.columns().to_vec(), rows))
             .map(|table| (table, Progress::default())),
     };

@@ -1,7 +1,7 @@
 //! The empirical convergence map: the scenario re-simulated on a grid of (k_c2, κ) with
 //! several seeded initial conditions per cell. The map is one instance of a general sweep
 //! ([`spec`], committed for the paper's scenario as `examples/sweeps/convergence_map.json`),
-//! run by the sweep's batch runner ([`crate::sweep::run`], cells in parallel with rayon).
+//! run by the sweep's batch runner ([`crate::sweep::batch`], cells in parallel with rayon).
 //!
 //! Convergence criterion (what Theorem 1 promises, s → 0 and x_r → 0, i.e. x_i → x_0 and
 //! z_i → z_0): a run converges when it completes without divergence and, for every follower,
@@ -36,9 +36,9 @@ use super::region::{Region, KAPPA_RANGE};
 use crate::integrate::Tolerances;
 use crate::sim::correction::{Auto, Design, GammaSpec};
 use crate::sim::scenario::{Initial, Integrator, Mode, OutputSpec, Scenario};
+use crate::sweep::batch::run_cells;
 use crate::sweep::expand::Expansion;
 use crate::sweep::row::{Datum, Row, STATUS};
-use crate::sweep::run::run_cells;
 use crate::sweep::spec::{Axis, Budget, Sampling, SweepSpec};
 use crate::sweep::SweepError;
 

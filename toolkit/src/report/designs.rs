@@ -18,7 +18,7 @@ use super::convergence_map::REPAIRED;
 use super::error::ReportError;
 use super::figures::{colour, Figure, Series, Stroke};
 use super::region::Region;
-use super::series::{self, thinned, time_figure};
+use super::run_figures::{self, thinned, time_figure};
 use crate::integrate::Tolerances;
 use crate::sim::correction::{Auto, Design, GammaSpec};
 use crate::sim::run::{self, Run};
@@ -192,7 +192,7 @@ fn compare(
             // The comparison runs continuously: a sampled scenario's network does not apply.
             s.network = None;
             s.output = OutputSpec {
-                csv_interval: horizon / series::MAX_POINTS as f64,
+                csv_interval: horizon / run_figures::MAX_POINTS as f64,
                 converged_threshold: THRESHOLD,
             };
         })
@@ -343,7 +343,7 @@ pub fn figures(
                     });
                 }
             }
-            let text = series::Text {
+            let text = run_figures::Text {
                 id: ids[which],
                 title: format!("{title}, {} designs", names.join(" and ")),
                 y_label,

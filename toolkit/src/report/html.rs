@@ -13,7 +13,7 @@ use super::error::ReportError;
 use super::figures::{self, num, Figure};
 use super::region::Region;
 use super::robustness::{self, Curve};
-use super::series;
+use super::run_figures;
 use super::verdicts::{self, Verdict};
 use crate::model::RobotParams;
 use crate::sim::run::Run;
@@ -119,7 +119,7 @@ pub fn page(inp: &Inputs, region: &Region) -> Result<Vec<(String, String)>, Repo
     let topology = json(&s.graph, "graph")?;
     let graph_fig = figures::graph::figure(&inp.graph, topology)?;
     let region_figs = region.figures()?;
-    let series_figs = series::figures(&inp.run.series, &csv)?;
+    let series_figs = run_figures::figures(&inp.run.series, &csv)?;
     let mut sweep_fig = figures::sweep_map::figure(&inp.sweep, region, Criterion::Theorem)?;
     sweep_fig.caption = sweep_caption(&inp.sweep, region);
     let mut position_figs = Vec::new();

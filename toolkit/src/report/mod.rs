@@ -18,8 +18,8 @@ pub mod figures;
 pub mod html;
 pub mod region;
 pub mod robustness;
+pub mod run_figures;
 pub mod sensitivity;
-pub mod series;
 pub mod sweep_page;
 pub mod verdicts;
 
@@ -37,12 +37,12 @@ pub use error::ReportError;
 
 /// The files of a report: `index.html` and the data beside it, as (file name, contents).
 #[derive(Debug, Clone)]
-pub struct Report {
+pub struct ReportFiles {
     /// File name → contents, in a fixed order.
     pub files: Vec<(String, String)>,
 }
 
-impl Report {
+impl ReportFiles {
     /// Writes every file into `dir` (created if needed), all or none ([`crate::output`]).
     ///
     /// # Errors
@@ -60,10 +60,10 @@ impl Report {
     }
 }
 
-/// Coarsens the scenario's CSV interval to at most [`series::MAX_POINTS`] rows, the points
+/// Coarsens the scenario's CSV interval to at most [`run_figures::MAX_POINTS`] rows, the points
 /// the figures draw (the summary's statistics are taken at every step regardless).
 fn plotted(s: &Scenario) -> OutputSpec {
-    let interval = s.horizon / series::MAX_POINTS as f64;
+    let interval = s.horizon / run_figures::MAX_POINTS as f64;
     OutputSpec {
         csv_interval: s.output.csv_interval.max(interval),
         ..s.output
@@ -139,7 +139,7 @@ pub fn generate(
     scenario: &Scenario,
     sweep: &SweepConfig,
     on_run: impl Fn() + Sync,
-) -> Result<Report, ReportError> {
+) -> Result<ReportFiles, ReportError> {
     let Basis {
         prepared,
         graph,
@@ -172,7 +172,7 @@ pub fn generate(
         differing_arms,
         robustness,
     };
-    Ok(Report {
+    Ok(ReportFiles {
         files: html::page(&inputs, &region)?,
     })
 }
@@ -183,8 +183,12 @@ pub fn generate(
 /// # Errors
 /// [`ReportError::SweepDir`] if `dir` is not a finished sweep's output,
 /// [`ReportError::NotAnAxis`] for an `x` or `y` that is not one of its axes.
-pub fn sweep_report(dir: &Path, x: Option<&str>, y: Option<&str>) -> Result<Report, ReportError> {
-    Ok(Report {
+pub fn sweep_report(
+    dir: &Path,
+    x: Option<&str>,
+    y: Option<&str>,
+) -> Result<ReportFiles, ReportError> {
+    Ok(ReportFiles {
         files: sweep_page::page(dir, x, y)?,
     })
 }

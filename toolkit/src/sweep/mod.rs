@@ -25,6 +25,7 @@
 //! - [`error`]: why a sweep cannot be run or written.
 //! - [`store`]: the output directory, one file per chunk of cells, resumable.
 
+pub mod batch;
 pub mod budget;
 pub mod columnar;
 pub mod error;
@@ -33,7 +34,6 @@ pub mod family;
 pub mod number;
 pub mod path;
 pub mod row;
-pub mod run;
 pub mod span;
 pub mod spec;
 pub mod store;

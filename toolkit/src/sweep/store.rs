@@ -23,10 +23,10 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::batch::run_cells;
 use super::error::SweepError;
 use super::expand::Expansion;
 use super::row::Datum;
-use super::run::run_cells;
 use super::spec::SweepSpec;
 use super::table::Table;
 
