@@ -117,22 +117,10 @@ impl Scenario {
     /// running on.
     pub(super) fn bound_adaptive_steps(&mut self, followers: usize) {
         let limit = adaptive_step_limit(followers);
-        match &mut self.mode {
-            Mode::Continuous {
-                integrator:
-                    Integrator::Dopri5(tol)
-                    | Integrator::Bdf(tol)
-                    | Integrator::Esdirk34(tol)
-                    | Integrator::BdfSparse(tol)
-                    | Integrator::Auto(tol),
-            } => tol.max_steps = tol.max_steps.min(limit),
-            Mode::Continuous {
-                integrator: Integrator::Dop853Bdf(opts),
-            } => opts.max_steps = opts.max_steps.min(limit),
-            Mode::Continuous {
-                integrator: Integrator::Rk4 { .. },
+        if let Mode::Continuous { integrator } = &mut self.mode {
+            if let Some(max_steps) = integrator.max_steps_mut() {
+                *max_steps = (*max_steps).min(limit);
             }
-            | Mode::Sampled { .. } => {}
         }
     }
 
@@ -278,19 +266,16 @@ impl Mode {
                 check_step(horizon, "mode.integrator.dt", dt)?;
                 within("mode.integrator.dt", "steps", horizon, dt, MAX_STEPS)
             }
-            Mode::Continuous {
-                integrator:
-                    Integrator::Dopri5(tol)
-                    | Integrator::Bdf(tol)
-                    | Integrator::Esdirk34(tol)
-                    | Integrator::BdfSparse(tol)
-                    | Integrator::Auto(tol),
-            } => check_tolerances(&tol),
-            Mode::Continuous {
-                integrator: Integrator::Dop853Bdf(opts),
-            } => {
-                check_tolerances(&opts.tolerances())?;
-                non_negative("mode.integrator.switch_at", opts.switch_at)
+            Mode::Continuous { integrator } => {
+                if let Some(tol) = integrator.tolerances() {
+                    check_tolerances(&tol)?;
+                }
+                match integrator {
+                    Integrator::Dop853Bdf(opts) => {
+                        non_negative("mode.integrator.switch_at", opts.switch_at)
+                    }
+                    _ => Ok(()),
+                }
             }
             Mode::Sampled {
                 h,

@@ -189,6 +189,35 @@ pub enum Integrator {
     Dop853Bdf(Switched),
 }
 
+impl Integrator {
+    /// An adaptive integrator's tolerances (both phases' for `dop853_bdf`), `None` for RK4.
+    #[must_use]
+    pub fn tolerances(&self) -> Option<Tolerances> {
+        match *self {
+            Integrator::Rk4 { .. } => None,
+            Integrator::Dopri5(tol)
+            | Integrator::Bdf(tol)
+            | Integrator::Esdirk34(tol)
+            | Integrator::BdfSparse(tol)
+            | Integrator::Auto(tol) => Some(tol),
+            Integrator::Dop853Bdf(opts) => Some(opts.tolerances()),
+        }
+    }
+
+    /// An adaptive integrator's step limit, to change it; `None` for RK4.
+    pub fn max_steps_mut(&mut self) -> Option<&mut usize> {
+        match self {
+            Integrator::Rk4 { .. } => None,
+            Integrator::Dopri5(tol)
+            | Integrator::Bdf(tol)
+            | Integrator::Esdirk34(tol)
+            | Integrator::BdfSparse(tol)
+            | Integrator::Auto(tol) => Some(&mut tol.max_steps),
+            Integrator::Dop853Bdf(opts) => Some(&mut opts.max_steps),
+        }
+    }
+}
+
 /// Output options.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
