@@ -79,24 +79,13 @@ def cli(spec_file: Path, out: Path, jobs: int) -> dict:
 def dask_run(the_spec: dict, workers: int, chunk: int) -> dict:
     """elsync.dask.sweep on a fresh LocalCluster; CPU of this process (client and scheduler)
     and of every worker process, measured around the sweep alone."""
-    from distributed import Client, LocalCluster
-
     import elsync.dask
 
     def worker_cpu() -> float:
         r = resource.getrusage(resource.RUSAGE_SELF)
         return r.ru_utime + r.ru_stime
 
-    with (
-        LocalCluster(
-            n_workers=workers,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    with elsync.dask.local_cluster(workers) as client:
         elsync.dask.sweep(spec(2, 0.01), client, chunk=1)  # warm: import elsync on workers
         before = sum(client.run(worker_cpu).values()) + cpu_self()
         t0 = time.perf_counter()

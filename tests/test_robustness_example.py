@@ -2,16 +2,12 @@
 it writes its PNG and ranks every varied axis of the robustness sweep."""
 
 import re
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 pytest.importorskip("distributed")
 pytest.importorskip("matplotlib")
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples/python/robustness_on_dask.py"
 AXES = {
     "network.default.delay.max",
     "network.default.drop.p",
@@ -21,14 +17,8 @@ AXES = {
 }
 
 
-def test_robustness_example_runs_on_dask_and_ranks_the_axes(tmp_path):
-    done = subprocess.run(
-        [sys.executable, str(EXAMPLE), str(tmp_path / "out"), "--tiny"],
-        capture_output=True,
-        text=True,
-        timeout=600,  # a LocalCluster of 2 processes starts slowly on a loaded machine
-    )
-    assert done.returncode == 0, done.stderr
+def test_robustness_example_runs_on_dask_and_ranks_the_axes(tmp_path, run_example):
+    done = run_example("robustness_on_dask.py")
     png = tmp_path / "out" / "robustness_on_dask.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "8 cells, 8 finished" in done.stdout, done.stdout

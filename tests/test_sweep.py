@@ -15,6 +15,9 @@ import elsync.dask
 
 ROOT = Path(__file__).resolve().parent.parent
 BINARY = ROOT / "target" / "release" / "elsync"
+#: Exact float parsing in read_csv: pandas 3's default (its `float_precision` is deprecated),
+#: asked for in pandas 2.
+ROUND_TRIP = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
 
 # 24 cells of 0.02 s of RK4 at 2 ms: a random sample of k_c2 × ε, per-cell initial
 # conditions, and a graph axis: the paper's graph and the same without the edge 3→1 (every
@@ -98,19 +101,8 @@ def test_a_bad_cell_raises_input_error_naming_it():
 
 
 def test_dask_equals_local_bit_for_bit():
-    from distributed import Client, LocalCluster
-
     local = elsync.sweep(SPEC)
-    with (
-        LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    with elsync.dask.local_cluster() as client:
         for chunk in (5, 24):
             _same(elsync.dask.sweep(SPEC, client, chunk=chunk), local)
         with pytest.raises(elsync.InputError):
@@ -129,7 +121,7 @@ def test_the_cli_writes_the_same_table(tmp_path):
     )
     assert done.returncode == 0, done.stderr
     from_path = elsync.sweep(spec)
-    csv = pd.read_csv(tmp_path / "out" / "sweep.csv", float_precision="round_trip")
+    csv = pd.read_csv(tmp_path / "out" / "sweep.csv", **ROUND_TRIP)
     assert list(csv.columns) == list(from_path.columns)
     numeric = [c for c in csv.columns if from_path[c].dtype == "float64"]
     assert numeric

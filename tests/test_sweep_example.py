@@ -2,26 +2,15 @@
 1 s) on its LocalCluster: it writes its PNG and reports every graph's cells."""
 
 import re
-import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 pytest.importorskip("distributed")
 pytest.importorskip("matplotlib")
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples/python/sweep_on_dask.py"
 
-
-def test_sweep_on_dask_example_runs_and_plots(tmp_path):
-    done = subprocess.run(
-        [sys.executable, str(EXAMPLE), str(tmp_path / "out"), "--tiny"],
-        capture_output=True,
-        text=True,
-        timeout=600,  # a LocalCluster of 2 processes starts slowly on a loaded machine
-    )
-    assert done.returncode == 0, done.stderr
+def test_sweep_on_dask_example_runs_and_plots(tmp_path, run_example):
+    done = run_example("sweep_on_dask.py")
     png = tmp_path / "out" / "sweep_on_dask.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert png.stat().st_size > 10_000  # a rendered figure, not an empty canvas

@@ -26,7 +26,6 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402 - the backend must be chosen first
 import pandas as pd  # noqa: E402
-from distributed import Client, LocalCluster  # noqa: E402
 
 import elsync.dask  # noqa: E402
 
@@ -44,16 +43,7 @@ def make_spec(cells: int, horizon: float | None) -> dict:
 
 # %% Run it on a LocalCluster (2 worker processes, loopback only, no dashboard)
 def run_on_dask(spec: dict, chunk: int) -> pd.DataFrame:
-    with (
-        LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    with elsync.dask.local_cluster() as client:
         df = elsync.dask.sweep(spec, client, chunk=chunk)
     tails = [c for c in df.columns if c.endswith(".errors.position.tail_max")]
     df["tail"] = df[tails].max(axis=1).where(df["status"] == "ok", math.inf)

@@ -24,7 +24,6 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402 - the backend must be chosen first
 import pandas as pd  # noqa: E402
-from distributed import Client, LocalCluster  # noqa: E402
 
 import elsync.dask  # noqa: E402
 
@@ -80,16 +79,7 @@ def make_spec(graphs: list[dict], epsilons: list[float], kc2_count: int, horizon
 
 # %% Run it on a LocalCluster (2 worker processes, loopback only, no dashboard)
 def run_on_dask(spec: dict) -> pd.DataFrame:
-    with (
-        LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-        ) as cluster,
-        Client(cluster) as client,
-    ):
+    with elsync.dask.local_cluster() as client:
         df = elsync.dask.sweep(spec, client, chunk=4)
     # The verdict per cell: x and z converged for every follower.
     x_z = [c for c in df.columns if c.endswith((".errors.x.tail_max", ".errors.z.tail_max"))]

@@ -1,4 +1,6 @@
-"""`elsync.dask.sweep`: a sweep on a Dask cluster (`pip install elsync[dask]`).
+"""`elsync.dask.sweep`: a sweep on a Dask cluster (`pip install elsync[dask]`), and
+`elsync.dask.local_cluster()`: a client on a local cluster of worker processes on the
+loopback interface, for examples and tests.
 
 The cells are split into chunks of consecutive indices; `client.map` runs the module-level
 function `run_chunk` on each (on a worker, the Rust batch runner with the GIL released), and
@@ -6,7 +8,9 @@ the gathered tables make the same DataFrame as `elsync.sweep(spec)`, bit for bit
 scenario and seeds depend on (spec, cell index) only, never on the worker.
 """
 
+import contextlib
 import os
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from . import _elsync
@@ -50,3 +54,27 @@ def sweep(
 
         show(futures)
     return frame(client.gather(futures))
+
+
+@contextlib.contextmanager
+def local_cluster(workers: int = 2) -> Iterator["distributed.Client"]:
+    """A Client on a Dask LocalCluster of `workers` single-threaded worker processes bound to
+    the loopback interface (127.0.0.1, nothing reachable from the network) and without a
+    dashboard; the cluster closes when the `with` block ends:
+
+        with elsync.dask.local_cluster() as client:
+            df = elsync.dask.sweep(spec, client)
+    """
+    from distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+        ) as cluster,
+        Client(cluster) as client,
+    ):
+        yield client

@@ -333,28 +333,30 @@ fn correction(s: &Summary) -> Option<(f64, bool, Option<f64>)> {
     }
 }
 
-/// The heterogeneous design's (μ, β, exosystem states).
-fn tracking(s: &Summary) -> Option<(Option<f64>, Option<f64>, usize)> {
+/// The heterogeneous design's (μ, β, exosystem states, k_{o,3}).
+fn tracking(s: &Summary) -> Option<(Option<f64>, Option<f64>, usize, Option<f64>)> {
     match s.design {
         DesignRecord::Heterogeneous {
             mu,
             beta,
             exosystem_states,
+            ko3,
             ..
-        } => Some((mu, beta, exosystem_states)),
+        } => Some((mu, beta, exosystem_states, ko3)),
         _ => None,
     }
 }
 
 /// The run's columns, after the followers', in table order (alphabetical by path, the
 /// order of the summary's JSON keys).
-const RUN_COLUMNS: [(&str, ColumnType, Get<Summary>); 36] = [
+const RUN_COLUMNS: [(&str, ColumnType, Get<Summary>); 37] = [
     ("converged_threshold", F, |s| float(s.converged_threshold)),
     ("design.beta", F, |s| tracking(s)?.1.and_then(float)),
     ("design.exosystem_states", F, |s| count(tracking(s)?.2)),
     ("design.gamma", F, |s| float(correction(s)?.0)),
     ("design.gamma_auto", B, |s| verdict(correction(s)?.1)),
     ("design.kind", T, |s| text(design_kind(&s.design))),
+    ("design.ko3", F, |s| tracking(s)?.3.and_then(float)),
     ("design.mu", F, |s| tracking(s)?.0.and_then(float)),
     ("design.saturation", F, |s| correction(s)?.2.and_then(float)),
     ("design.x_error", T, |s| text(x_error(&s.design))),
@@ -467,7 +469,7 @@ mod tests {
     use crate::sim::scenario::Scenario;
 
     /// Every value of a run's row has its column, in each design: the heterogeneous
-    /// design's μ, β and exosystem states are columns (they were not when the columns came
+    /// design's μ, β, exosystem states and k_o3 are columns (they were not when the columns came
     /// from a summary of the repaired design, and its cells failed).
     #[test]
     fn every_design_has_its_columns() {
@@ -483,7 +485,7 @@ mod tests {
                 mu: auto,
                 beta: Some(auto),
                 saturation: Some(0.5),
-                ko3: None,
+                ko3: Some(10.0),
             },
         ];
         for design in designs {
@@ -501,6 +503,14 @@ mod tests {
                 assert!(columns.contains(name), "{design:?}: {name}");
             }
             assert!(row.iter().any(|(n, _)| n == "design.kind"));
+            // The extended-state observer's k_o3 is the heterogeneous design's column.
+            let ko3 = row.iter().find(|(n, _)| n == "design.ko3").map(|(_, v)| v);
+            match design {
+                Design::Heterogeneous { .. } => {
+                    assert_eq!(ko3, Some(&Datum::Float(10.0)), "{design:?}");
+                }
+                _ => assert_eq!(ko3, None, "{design:?}"),
+            }
         }
     }
 }
