@@ -333,8 +333,16 @@ fn correction(s: &Summary) -> Option<(f64, bool, Option<f64>)> {
     }
 }
 
-/// The heterogeneous design's (μ, β, exosystem states, k_{o,3}).
-fn tracking(s: &Summary) -> Option<(Option<f64>, Option<f64>, usize, Option<f64>)> {
+/// The heterogeneous design's values that only it has.
+struct Tracking {
+    mu: Option<f64>,
+    beta: Option<f64>,
+    exosystem_states: usize,
+    ko3: Option<f64>,
+}
+
+/// The heterogeneous design's μ, β, exosystem states and k_{o,3}.
+fn tracking(s: &Summary) -> Option<Tracking> {
     match s.design {
         DesignRecord::Heterogeneous {
             mu,
@@ -342,7 +350,12 @@ fn tracking(s: &Summary) -> Option<(Option<f64>, Option<f64>, usize, Option<f64>
             exosystem_states,
             ko3,
             ..
-        } => Some((mu, beta, exosystem_states, ko3)),
+        } => Some(Tracking {
+            mu,
+            beta,
+            exosystem_states,
+            ko3,
+        }),
         _ => None,
     }
 }
@@ -351,13 +364,15 @@ fn tracking(s: &Summary) -> Option<(Option<f64>, Option<f64>, usize, Option<f64>
 /// order of the summary's JSON keys).
 const RUN_COLUMNS: [(&str, ColumnType, Get<Summary>); 37] = [
     ("converged_threshold", F, |s| float(s.converged_threshold)),
-    ("design.beta", F, |s| tracking(s)?.1.and_then(float)),
-    ("design.exosystem_states", F, |s| count(tracking(s)?.2)),
+    ("design.beta", F, |s| tracking(s)?.beta.and_then(float)),
+    ("design.exosystem_states", F, |s| {
+        count(tracking(s)?.exosystem_states)
+    }),
     ("design.gamma", F, |s| float(correction(s)?.0)),
     ("design.gamma_auto", B, |s| verdict(correction(s)?.1)),
     ("design.kind", T, |s| text(design_kind(&s.design))),
-    ("design.ko3", F, |s| tracking(s)?.3.and_then(float)),
-    ("design.mu", F, |s| tracking(s)?.0.and_then(float)),
+    ("design.ko3", F, |s| tracking(s)?.ko3.and_then(float)),
+    ("design.mu", F, |s| tracking(s)?.mu.and_then(float)),
     ("design.saturation", F, |s| correction(s)?.2.and_then(float)),
     ("design.x_error", T, |s| text(x_error(&s.design))),
     ("horizon", F, |s| float(s.horizon)),
