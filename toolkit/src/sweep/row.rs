@@ -374,7 +374,9 @@ const RUN_COLUMNS: [(&str, ColumnType, Get<Summary>); 38] = [
     ("design.kind", T, |s| text(design_kind(&s.design))),
     ("design.ko3", F, |s| tracking(s)?.ko3.and_then(float)),
     ("design.mu", F, |s| tracking(s)?.mu.and_then(float)),
-    ("design.position_loop", T, |s| text(position_loop(&s.design)?)),
+    ("design.position_loop", T, |s| {
+        text(position_loop(&s.design)?)
+    }),
     ("design.saturation", F, |s| correction(s)?.2.and_then(float)),
     ("design.x_error", T, |s| text(x_error(&s.design))),
     ("horizon", F, |s| float(s.horizon)),
