@@ -76,7 +76,7 @@ def test_a_nan_in_a_sweep_dict_names_its_field_path():
 
 def test_a_sweep_over_the_table_limit_is_refused_before_it_runs():
     spec = {"axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10**7}}]}
-    with pytest.raises(elsync.InputError, match=r"10000000 cells × 165 columns .* limit"):
+    with pytest.raises(elsync.InputError, match=r"10000000 cells × 166 columns .* limit"):
         elsync.sweep(spec)
 
 
@@ -92,7 +92,7 @@ def test_a_chunk_of_a_sweep_too_large_to_hold_whole_runs():
         "axes": [{"path": "gains.kc2", "range": {"low": 5, "high": 80, "count": 200_000}}],
     }
     text = json.dumps(spec)
-    with pytest.raises(elsync.InputError, match=r"200000 cells × 165 columns .* limit"):
+    with pytest.raises(elsync.InputError, match=r"200000 cells × 166 columns .* limit"):
         elsync.sweep(spec)
     table = elsync.dask.run_chunk(text, "<test>", 0, 2)
     assert table["cells"] == 2

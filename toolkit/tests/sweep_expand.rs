@@ -612,21 +612,21 @@ fn a_table_over_the_memory_limit_is_refused_up_front() {
         {"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 10000}},
         {"path": "gains.kc1", "range": {"low": 1, "high": 2, "count": 1000}}]}))
     .unwrap();
-    // 3 + one per axis + the summary's 161 of 4 followers.
+    // 3 + one per axis + the summary's 162 of 4 followers.
     limit(
         grid.check_table(grid.len()).unwrap_err().to_string(),
         "10000000",
-        166,
+        167,
     );
     assert!(grid.check_table(64).is_ok());
     let hypercube = expansion(json!({"base": base(),
         "sampling": {"kind": "latin_hypercube", "cells": 100_000_000},
         "axes": [{"path": "gains.kc2", "range": {"low": 1, "high": 2}}]}));
-    limit(hypercube.unwrap_err().to_string(), "100000000", 165);
+    limit(hypercube.unwrap_err().to_string(), "100000000", 166);
     let e = expansion(json!({"base": base(), "axes": [
         {"path": "gains.kc2", "range": {"low": 1, "high": 2, "count": 100000}}]}))
     .unwrap();
     assert_eq!(e.len(), 100_000);
-    assert_eq!(e.columns().len(), 165);
+    assert_eq!(e.columns().len(), 166);
     assert!(e.check_table(e.len()).is_ok());
 }
