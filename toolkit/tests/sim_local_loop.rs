@@ -390,3 +390,23 @@ fn random_cases_converge_with_the_local_loop() {
 fn random_cases_converge_with_the_local_loop_full() {
     local_loop_random_cases(50);
 }
+
+/// The default position loop written out (`"position_loop": "graph"`) is the scenario without
+/// the key, through the strict parser the CLI, the sweeps and the bindings use (it is not
+/// written back, so the shape check must not take it for an unknown field).
+#[test]
+fn the_default_position_loop_may_be_written_out() {
+    let het = r#""kind": "heterogeneous", "gamma": "auto", "mu": 5"#;
+    let parse = |json: String| Scenario::parse(&json, std::path::Path::new("s.json"));
+    let written = parse(format!(
+        r#"{{"design": {{{het}, "position_loop": "graph"}}}}"#
+    ))
+    .unwrap();
+    let left_out = parse(format!(r#"{{"design": {{{het}}}}}"#)).unwrap();
+    assert_eq!(written, left_out);
+    let paper = parse(r#"{"design": {"kind": "paper", "position_loop": "graph"}}"#.into());
+    assert!(paper
+        .unwrap_err()
+        .to_string()
+        .contains("design.position_loop"));
+}

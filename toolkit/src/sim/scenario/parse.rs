@@ -75,6 +75,12 @@ impl Scenario {
         {
             map.entry("design").or_insert(design);
         }
+        // Nor is the heterogeneous design's default position loop (`"graph"`, hd-12).
+        if let Some(Value::Object(design)) = kept.get_mut("design") {
+            if design.get("kind").and_then(Value::as_str) == Some("heterogeneous") {
+                design.entry("position_loop").or_insert("graph".into());
+            }
+        }
         // The graph is as strict as its own format (either one, unknown keys refused) and is
         // written back in ours: it is not compared.
         if let (Value::Object(map), Some(graph)) = (&mut kept, given.get("graph")) {
