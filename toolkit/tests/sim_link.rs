@@ -5,6 +5,7 @@
 
 mod common;
 
+use common::refusal::refused;
 use elsync::sim::agents::{Agents, Delivery};
 use elsync::sim::controller::{Message, NeighbourMessages};
 use elsync::sim::correction::Design;
@@ -13,7 +14,7 @@ use elsync::sim::link::Links;
 use elsync::sim::measurement::PositionSensor;
 use elsync::sim::run::{self, Run};
 use elsync::sim::sampled::SampledLoop;
-use elsync::sim::scenario::{Mode, Prepared, Scenario, ScenarioError};
+use elsync::sim::scenario::{Mode, Prepared, Scenario};
 use serde_json::json;
 
 const H: f64 = 1e-3;
@@ -340,13 +341,6 @@ fn receivers_read_the_newest_arrival() {
         assert!((2..=6).contains(&(s - *seq as usize)), "at {s}: {seq}");
     }
     assert!(links.stats().max_age <= 6.0 * H * (1.0 + 1e-9));
-}
-
-fn refused(s: &Scenario) -> (String, String) {
-    match s.prepare() {
-        Err(ScenarioError::Invalid { field, problem }) => (field, problem),
-        other => panic!("not refused: {other:?}"),
-    }
 }
 
 /// Bad `network` fields are refused before anything runs, naming the field and the

@@ -5,10 +5,11 @@
 
 mod common;
 
+use common::refusal::refused;
 use elsync::model::RobotParams;
 use elsync::sim::model_error::ModelError;
 use elsync::sim::run;
-use elsync::sim::scenario::{Mode, Scenario, ScenarioError};
+use elsync::sim::scenario::{Mode, Scenario};
 use serde_json::json;
 
 fn sampled_paper() -> Scenario {
@@ -84,13 +85,6 @@ fn an_error_scales_the_controller_robot_when_given() {
     );
     let models = |s: &Scenario| s.prepare().unwrap().checked().controller_models.clone();
     assert_eq!(models(&s), models(&by_hand));
-}
-
-fn refused(s: &Scenario) -> (String, String) {
-    match s.prepare() {
-        Err(ScenarioError::Invalid { field, problem }) => (field, problem),
-        other => panic!("not refused: {other:?}"),
-    }
 }
 
 #[test]

@@ -8,6 +8,7 @@
 
 mod common;
 
+use common::refusal::refused;
 use elsync::export::FollowerSpec;
 use elsync::sim::agents::Agents;
 use elsync::sim::correction::Design;
@@ -17,7 +18,7 @@ use elsync::sim::link::spec::SamplingSpec;
 use elsync::sim::measurement::PositionSensor;
 use elsync::sim::run::{self, Run};
 use elsync::sim::sampled::{SampleRecord, SampledLoop};
-use elsync::sim::scenario::{Mode, Prepared, Scenario, ScenarioError};
+use elsync::sim::scenario::{Mode, Prepared, Scenario};
 use elsync_follower::step;
 use serde_json::json;
 
@@ -284,13 +285,6 @@ fn the_sampling_block_validates_against_the_schema() {
         &serde_json::to_value(&s).unwrap(),
         "sampling",
     );
-}
-
-fn refused(s: &Scenario) -> (String, String) {
-    match s.prepare() {
-        Err(ScenarioError::Invalid { field, problem }) => (field, problem),
-        other => panic!("not refused: {other:?}"),
-    }
 }
 
 /// Bad `network.sampling` fields are refused before anything runs, naming the field and the

@@ -6,3 +6,4 @@ pub mod cli;
 pub mod csv;
 pub mod json_schema;
 pub mod random_case;
+pub mod refusal;
