@@ -14,9 +14,10 @@
 
 mod common;
 
-use common::random_case::{dopri5, paper_example, position_tails, random_case, varied_arm};
+use common::random_case::{
+    dopri5, paper_example_differing_arms, position_tails, random_case, varied_arm,
+};
 use elsync::integrate::{Stats, Tolerances};
-use elsync::model::RobotParams;
 use elsync::sim::controller::{
     Controller, ControllerState, CorrectionRate, ExoState, NeighbourMessages, Sensed,
 };
@@ -50,24 +51,6 @@ fn repaired() -> Design {
 
 fn worst(v: &[f64]) -> f64 {
     v.iter().copied().fold(0.0, f64::max)
-}
-
-/// The paper's example (its graph, leader, k_c2 = 40, tanh ε = 0.01, 30 s) with every
-/// follower's arm drawn within ±25 % of the paper's per parameter (seed 7).
-fn paper_example_differing_arms(design: Design) -> Scenario {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-    let robots = ["1", "2", "3", "4"]
-        .map(|id| {
-            (
-                id.to_string(),
-                varied_arm(&mut rng, &RobotParams::paper(), 0.25),
-            )
-        })
-        .into();
-    Scenario {
-        robots,
-        ..paper_example(design)
-    }
 }
 
 /// On the paper's example with arms that differ by up to ±25 %, every follower's position

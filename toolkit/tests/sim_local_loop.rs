@@ -15,7 +15,9 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use common::random_case::{paper_example, position_tails, varied_arm};
+use common::random_case::{
+    paper_example, paper_example_differing_arms, position_tails, varied_arm,
+};
 use elsync::model::RobotParams;
 use elsync::sim::agents::Agents;
 use elsync::sim::controller::{ControllerState, Message, NeighbourMessages, Tracking};
@@ -241,17 +243,7 @@ fn on_a_ring_the_local_loop_converges_where_the_graph_loop_does_not() {
 /// tail below 0.1 rad, the bound of the graph loop's sampled test on the same arms.
 #[test]
 fn sampled_mode_runs_the_local_loop() {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-    let robots = ["1", "2", "3", "4"]
-        .map(|id| {
-            (
-                id.to_string(),
-                varied_arm(&mut rng, &RobotParams::paper(), 0.25),
-            )
-        })
-        .into();
     let s = Scenario {
-        robots,
         horizon: 15.0,
         mode: Mode::Sampled {
             h: 1e-3,
@@ -260,7 +252,7 @@ fn sampled_mode_runs_the_local_loop() {
             quantum: 0.0,
             seed: 0,
         },
-        ..paper_example(local(20.0))
+        ..paper_example_differing_arms(local(20.0))
     };
     let tails = position_tails(&run::run_scenario(&s).unwrap());
     println!("sampled local loop, paper example, arms ±25 %: tails {tails:?}");

@@ -38,6 +38,24 @@ pub fn paper_example(design: Design) -> Scenario {
     }
 }
 
+/// The paper's example (its graph, leader, k_c2 = 40, tanh ε = 0.01, 30 s) with every
+/// follower's arm drawn within ±25 % of the paper's per parameter (seed 7).
+pub fn paper_example_differing_arms(design: Design) -> Scenario {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let robots = ["1", "2", "3", "4"]
+        .map(|id| {
+            (
+                id.to_string(),
+                varied_arm(&mut rng, &RobotParams::paper(), 0.25),
+            )
+        })
+        .into();
+    Scenario {
+        robots,
+        ..paper_example(design)
+    }
+}
+
 /// Per follower, max over the last tenth of ‖q_i − q₀‖ (rad).
 pub fn position_tails(r: &Run) -> Vec<f64> {
     r.summary
